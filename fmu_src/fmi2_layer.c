@@ -1,0 +1,827 @@
+/*
+ * fmi2_layer.c -- the FMI 2.0 Co-Simulation interface, shared by every
+ * gearfmu model. It implements the instance lifecycle, the FMI 2.0 state
+ * machine, get/set by value reference with argument checks, doStep with
+ * communication-point checks, and FMU-state get/set/serialize. It knows no
+ * gear: everything model-specific comes through gf_model_definition().
+ *
+ * Rejected calls (bad arguments, out-of-sequence calls, invalid values) return
+ * fmi2Error with a logger message and change nothing: the instance keeps its
+ * state and values. A doStep whose integration fails moves the instance to
+ * the FMI error state; an unbounded motion returns fmi2Discard.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "fmu_state.h"
+#include "model.h"
+
+typedef enum {
+    ST_INSTANTIATED = 1 << 0,
+    ST_INIT = 1 << 1,
+    ST_STEP = 1 << 2,
+    ST_TERMINATED = 1 << 3,
+    ST_ERROR = 1 << 4
+} fmu_state;
+
+#define ANY_STATE (ST_INSTANTIATED | ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR)
+#define INSTANCE_TAG 0x47464d55u  /* "GFMU" */
+#define SNAPSHOT_TAG 0x47534e50u  /* "GSNP" */
+#define MSG_SIZE 1024
+
+typedef struct {
+    unsigned tag;
+    const gf_model *m;
+    fmi2CallbackLogger logger;
+    fmi2CallbackAllocateMemory alloc;
+    fmi2CallbackFreeMemory free_mem;
+    fmi2ComponentEnvironment env;
+    char *name;
+    int logging;
+    int state;
+    gf_data data;
+    double *buf;            /* val | y | d */
+    double start_time, stop_time, last_time;
+    int stop_defined;
+    int terminated;         /* the model ended the simulation (fmi2Discard) */
+    char msg[MSG_SIZE];
+} Instance;
+
+typedef struct {
+    unsigned tag;
+    const gf_model *m;
+    double *buf;
+    double time, start_time, stop_time, last_time;
+    int stop_defined, state, terminated;
+} Snapshot;
+
+/* ---- helpers ------------------------------------------------------------- */
+
+static size_t buf_len(const gf_model *m) { return m->n_vars + m->n_y + m->n_d; }
+
+static void *mem_alloc(Instance *c, size_t n, size_t sz)
+{
+    return c->alloc ? c->alloc(n, sz) : calloc(n, sz);
+}
+
+static void mem_free(Instance *c, void *p)
+{
+    if (!p) return;
+    if (c->free_mem) c->free_mem(p);
+    else free(p);
+}
+
+/* The FMI logger treats its message as a printf format: never hand it a '%'. */
+static void emit(Instance *c, fmi2Status status, const char *category, const char *text)
+{
+    if (!c->logger) return;
+    char clean[MSG_SIZE];
+    size_t i = 0;
+    for (; text[i] && i < MSG_SIZE - 1; ++i) clean[i] = (text[i] == '%') ? '#' : text[i];
+    clean[i] = 0;
+    c->logger(c->env, c->name ? c->name : "?", status, category, clean);
+}
+
+static fmi2Status log_status(Instance *c, fmi2Status status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+static fmi2Status log_status(Instance *c, fmi2Status status, const char *fmt, ...)
+{
+    char text[MSG_SIZE];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    const char *cat = status == fmi2Error ? "logStatusError"
+                    : status == fmi2Discard ? "logStatusDiscard"
+                    : status == fmi2Warning ? "logStatusWarning" : "logCalls";
+    if (status != fmi2OK || c->logging) emit(c, status, cat, text);
+    return status;
+}
+
+static const char *state_name(int s)
+{
+    switch (s) {
+    case ST_INSTANTIATED: return "instantiated";
+    case ST_INIT: return "initialization mode";
+    case ST_STEP: return "step mode";
+    case ST_TERMINATED: return "terminated";
+    case ST_ERROR: return "error";
+    default: return "unknown";
+    }
+}
+
+/* Validate the component pointer and the state for function `fn`. */
+static Instance *checked(fmi2Component comp, const char *fn, int allowed, fmi2Status *rc)
+{
+    Instance *c = (Instance *)comp;
+    *rc = fmi2Error;
+    if (!c || c->tag != INSTANCE_TAG) return NULL;
+    if (!(c->state & allowed)) {
+        log_status(c, fmi2Error, "%s: not allowed in state '%s'", fn, state_name(c->state));
+        return NULL;
+    }
+    *rc = fmi2OK;
+    if (c->logging) log_status(c, fmi2OK, "%s", fn);
+    return c;
+}
+
+static void reset_values(Instance *c)
+{
+    const gf_model *m = c->m;
+    memset(c->buf, 0, buf_len(m) * sizeof(double));
+    for (size_t i = 0; i < m->n_vars; ++i) c->buf[i] = m->vars[i].start;
+    c->data.time = 0.0;
+    c->start_time = c->last_time = 0.0;
+    c->stop_time = INFINITY;
+    c->stop_defined = 0;
+    c->terminated = 0;
+}
+
+/* Outputs before initialization is complete: derived from the start values. */
+static void preview_outputs(Instance *c)
+{
+    char text[MSG_SIZE];
+    gf_msg msg = { text, sizeof text };
+    if (c->m->prepare(&c->data, &msg) == GF_OK) c->m->init_state(&c->data);
+    c->m->outputs(&c->data);
+}
+
+static const char *type_name(gf_type t)
+{
+    return t == GF_REAL ? "Real" : t == GF_INTEGER ? "Integer" : "Boolean";
+}
+
+static fmi2Status check_vrs(Instance *c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                            const void *values, gf_type type)
+{
+    if (nvr == 0) return fmi2OK;
+    if (!vr) return log_status(c, fmi2Error, "%s: vr is NULL with nvr = %zu", fn, nvr);
+    if (!values) return log_status(c, fmi2Error, "%s: value array is NULL with nvr = %zu", fn, nvr);
+    for (size_t i = 0; i < nvr; ++i) {
+        if (vr[i] >= c->m->n_vars)
+            return log_status(c, fmi2Error, "%s: value reference %u does not exist (this model has 0..%zu)",
+                              fn, (unsigned)vr[i], c->m->n_vars - 1);
+        const gf_variable *v = &c->m->vars[vr[i]];
+        if (v->type != type)
+            return log_status(c, fmi2Error, "%s: variable %s (vr %u) is of type %s, not %s",
+                              fn, v->name, (unsigned)vr[i], type_name(v->type), type_name(type));
+    }
+    return fmi2OK;
+}
+
+/* May variable v be set in the instance's current state? */
+static int settable(const Instance *c, const gf_variable *v)
+{
+    if (v->causality == GF_INPUT) return 1;
+    if (v->causality != GF_PARAMETER) return 0;
+    if (c->state & (ST_INSTANTIATED | ST_INIT)) return 1;
+    return v->variability == GF_TUNABLE;
+}
+
+static fmi2Status set_values(fmi2Component comp, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                             const double *v, gf_type type)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, fn, ST_INSTANTIATED | ST_INIT | ST_STEP, &rc);
+    if (!c) return rc;
+    if (check_vrs(c, fn, vr, nvr, v, type) != fmi2OK) return fmi2Error;
+    gf_msg msg = { c->msg, sizeof c->msg };
+    for (size_t i = 0; i < nvr; ++i) {
+        const gf_variable *var = &c->m->vars[vr[i]];
+        if (!settable(c, var)) {
+            const char *why = var->causality == GF_PARAMETER
+                ? "it is a fixed parameter and can only be set before initialization is complete"
+                : "it is not a parameter or an input";
+            return log_status(c, fmi2Error, "%s: cannot set %s in %s: %s", fn, var->name,
+                              state_name(c->state), why);
+        }
+        if (!isfinite(v[i]))
+            return log_status(c, fmi2Error, "%s: %s = %g is invalid: values must be finite", fn, var->name, v[i]);
+        if (type == GF_INTEGER && (v[i] < -2147483648.0 || v[i] > 2147483647.0))
+            return log_status(c, fmi2Error, "%s: %s = %g is out of the Integer range", fn, var->name, v[i]);
+        if (c->m->check_value((unsigned)vr[i], v[i], &msg) != GF_OK)
+            return log_status(c, fmi2Error, "%s: %s", fn, c->msg);
+    }
+    if (c->state != ST_STEP) {
+        for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
+        return fmi2OK;
+    }
+    /* In step mode the new values must also be consistent as a whole (e.g.
+     * thermal interference): apply, check, and roll back on failure. */
+    double old[64];
+    if (nvr > sizeof old / sizeof old[0])
+        return log_status(c, fmi2Error, "%s: at most %zu values per call in step mode", fn,
+                          sizeof old / sizeof old[0]);
+    for (size_t i = 0; i < nvr; ++i) old[i] = c->data.val[vr[i]];
+    for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
+    if (c->m->prepare(&c->data, &msg) != GF_OK) {
+        for (size_t i = nvr; i-- > 0;) c->data.val[vr[i]] = old[i];
+        char keep[MSG_SIZE];
+        gf_msg scratch = { keep, sizeof keep };
+        c->m->prepare(&c->data, &scratch);
+        c->m->outputs(&c->data);
+        return log_status(c, fmi2Error, "%s: %s; the value was not applied", fn, c->msg);
+    }
+    c->m->outputs(&c->data);
+    return fmi2OK;
+}
+
+static fmi2Status get_values(fmi2Component comp, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                             double *out, gf_type type)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, fn, ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
+    if (!c) return rc;
+    if (check_vrs(c, fn, vr, nvr, out, type) != fmi2OK) return fmi2Error;
+    if (c->state == ST_INIT) preview_outputs(c);
+    for (size_t i = 0; i < nvr; ++i)
+        out[i] = (vr[i] == 0 && c->m->vars[0].causality == GF_INDEPENDENT) ? c->data.time : c->data.val[vr[i]];
+    return fmi2OK;
+}
+
+/* ---- inquiry, lifecycle -------------------------------------------------- */
+
+const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
+const char *fmi2GetVersion(void) { return fmi2Version; }
+
+fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean loggingOn, size_t nCategories,
+                               const fmi2String categories[])
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2SetDebugLogging", ANY_STATE, &rc);
+    if (!c) return rc;
+    if (nCategories > 0 && !categories)
+        return log_status(c, fmi2Error, "fmi2SetDebugLogging: categories is NULL with nCategories = %zu",
+                          nCategories);
+    c->logging = loggingOn ? 1 : 0;
+    return fmi2OK;
+}
+
+fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
+                              fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
+                              fmi2Boolean visible, fmi2Boolean loggingOn)
+{
+    const gf_model *m = gf_model_definition();
+    Instance tmp;
+    (void)fmuResourceLocation;
+    (void)visible;
+    memset(&tmp, 0, sizeof tmp);
+    if (functions) {
+        tmp.logger = functions->logger;
+        tmp.alloc = functions->allocateMemory;
+        tmp.free_mem = functions->freeMemory;
+        tmp.env = functions->componentEnvironment;
+    }
+    tmp.name = (char *)(instanceName ? instanceName : "?");
+    tmp.tag = INSTANCE_TAG;
+
+    if (!instanceName || !instanceName[0]) {
+        log_status(&tmp, fmi2Error, "fmi2Instantiate: instanceName is missing");
+        return NULL;
+    }
+    if (fmuType != fmi2CoSimulation) {
+        log_status(&tmp, fmi2Error, "fmi2Instantiate: %s supports Co-Simulation only (fmuType = %d)",
+                   m->model_identifier, (int)fmuType);
+        return NULL;
+    }
+    if (!fmuGUID || strcmp(fmuGUID, m->guid) != 0) {
+        log_status(&tmp, fmi2Error, "fmi2Instantiate: GUID %s does not match this binary's %s",
+                   fmuGUID ? fmuGUID : "(null)", m->guid);
+        return NULL;
+    }
+    Instance *c = (Instance *)mem_alloc(&tmp, 1, sizeof(Instance));
+    if (!c) {
+        log_status(&tmp, fmi2Error, "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    memcpy(c, &tmp, sizeof tmp);
+    c->m = m;
+    c->name = (char *)mem_alloc(c, strlen(instanceName) + 1, 1);
+    c->buf = (double *)mem_alloc(c, buf_len(m), sizeof(double));
+    if (!c->name || !c->buf) {
+        log_status(&tmp, fmi2Error, "fmi2Instantiate: out of memory");
+        mem_free(c, c->buf);
+        mem_free(c, c->name);
+        mem_free(c, c);
+        return NULL;
+    }
+    strcpy(c->name, instanceName);
+    c->data.val = c->buf;
+    c->data.y = c->buf + m->n_vars;
+    c->data.d = c->data.y + m->n_y;
+    c->logging = loggingOn ? 1 : 0;
+    c->state = ST_INSTANTIATED;
+    reset_values(c);
+    return c;
+}
+
+void fmi2FreeInstance(fmi2Component comp)
+{
+    Instance *c = (Instance *)comp;
+    if (!c || c->tag != INSTANCE_TAG) return;
+    c->tag = 0;
+    mem_free(c, c->buf);
+    mem_free(c, c->name);
+    mem_free(c, c);
+}
+
+fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined, fmi2Real tolerance,
+                               fmi2Real startTime, fmi2Boolean stopTimeDefined, fmi2Real stopTime)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2SetupExperiment", ST_INSTANTIATED, &rc);
+    if (!c) return rc;
+    if (!isfinite(startTime))
+        return log_status(c, fmi2Error, "fmi2SetupExperiment: startTime = %g is not finite", startTime);
+    if (stopTimeDefined && !(stopTime >= startTime))
+        return log_status(c, fmi2Error, "fmi2SetupExperiment: stopTime = %g is before startTime = %g",
+                          stopTime, startTime);
+    if (toleranceDefined) {
+        if (!(tolerance > 0.0 && tolerance < 1.0))
+            return log_status(c, fmi2Error, "fmi2SetupExperiment: tolerance = %g is invalid: it must lie in (0, 1)",
+                              tolerance);
+        /* The master's tolerance becomes the relative tolerance of the integrator. */
+        for (size_t i = 0; i < c->m->n_vars; ++i) {
+            if (strcmp(c->m->vars[i].name, "rtol") == 0) {
+                gf_msg msg = { c->msg, sizeof c->msg };
+                if (c->m->check_value((unsigned)i, tolerance, &msg) != GF_OK)
+                    return log_status(c, fmi2Error, "fmi2SetupExperiment: tolerance: %s", c->msg);
+                c->data.val[i] = tolerance;
+            }
+        }
+    }
+    c->start_time = startTime;
+    c->data.time = startTime;
+    c->last_time = startTime;
+    c->stop_defined = stopTimeDefined ? 1 : 0;
+    c->stop_time = stopTimeDefined ? stopTime : INFINITY;
+    return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component comp)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2EnterInitializationMode", ST_INSTANTIATED, &rc);
+    if (!c) return rc;
+    c->state = ST_INIT;
+    return fmi2OK;
+}
+
+fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2ExitInitializationMode", ST_INIT, &rc);
+    if (!c) return rc;
+    gf_msg msg = { c->msg, sizeof c->msg };
+    memset(c->data.y, 0, (c->m->n_y + c->m->n_d) * sizeof(double));
+    if (c->m->prepare(&c->data, &msg) != GF_OK)
+        return log_status(c, fmi2Error, "fmi2ExitInitializationMode: %s", c->msg);
+    c->m->init_state(&c->data);
+    c->data.time = c->start_time;
+    c->last_time = c->start_time;
+    c->m->outputs(&c->data);
+    c->state = ST_STEP;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Terminate(fmi2Component comp)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2Terminate", ST_STEP, &rc);
+    if (!c) return rc;
+    c->state = ST_TERMINATED;
+    return fmi2OK;
+}
+
+fmi2Status fmi2Reset(fmi2Component comp)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2Reset", ANY_STATE, &rc);
+    if (!c) return rc;
+    reset_values(c);
+    c->state = ST_INSTANTIATED;
+    return fmi2OK;
+}
+
+/* ---- get / set ------------------------------------------------------------ */
+
+fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
+{
+    return get_values(c, "fmi2GetReal", vr, nvr, value, GF_REAL);
+}
+
+fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[])
+{
+    double tmp[64];
+    for (size_t done = 0; done < nvr || done == 0; done += 64) {
+        const size_t n = (nvr - done < 64) ? nvr - done : 64;
+        const fmi2Status rc = get_values(comp, "fmi2GetInteger", vr ? vr + done : NULL, n,
+                                         value ? (void *)tmp : NULL, GF_INTEGER);
+        if (rc != fmi2OK) return rc;
+        for (size_t i = 0; i < n; ++i) value[done + i] = (fmi2Integer)tmp[i];
+        if (n == 0) break;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
+{
+    double tmp[64];
+    for (size_t done = 0; done < nvr || done == 0; done += 64) {
+        const size_t n = (nvr - done < 64) ? nvr - done : 64;
+        const fmi2Status rc = get_values(comp, "fmi2GetBoolean", vr ? vr + done : NULL, n,
+                                         value ? (void *)tmp : NULL, GF_BOOLEAN);
+        if (rc != fmi2OK) return rc;
+        for (size_t i = 0; i < n; ++i) value[done + i] = tmp[i] != 0.0 ? fmi2True : fmi2False;
+        if (n == 0) break;
+    }
+    return fmi2OK;
+}
+
+fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2String value[])
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetString", ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
+    if (!c) return rc;
+    (void)vr;
+    (void)value;
+    if (nvr == 0) return fmi2OK;
+    return log_status(c, fmi2Error, "fmi2GetString: this model has no String variables");
+}
+
+fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Real value[])
+{
+    return set_values(c, "fmi2SetReal", vr, nvr, value, GF_REAL);
+}
+
+fmi2Status fmi2SetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[])
+{
+    double tmp[64];
+    if (nvr > 64) {
+        Instance *c = (Instance *)comp;
+        if (!c || c->tag != INSTANCE_TAG) return fmi2Error;
+        return log_status(c, fmi2Error, "fmi2SetInteger: at most 64 values per call");
+    }
+    for (size_t i = 0; value && i < nvr; ++i) tmp[i] = (double)value[i];
+    return set_values(comp, "fmi2SetInteger", vr, nvr, value ? tmp : NULL, GF_INTEGER);
+}
+
+fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
+{
+    double tmp[64];
+    if (nvr > 64) {
+        Instance *c = (Instance *)comp;
+        if (!c || c->tag != INSTANCE_TAG) return fmi2Error;
+        return log_status(c, fmi2Error, "fmi2SetBoolean: at most 64 values per call");
+    }
+    for (size_t i = 0; value && i < nvr; ++i) tmp[i] = value[i] ? 1.0 : 0.0;
+    return set_values(comp, "fmi2SetBoolean", vr, nvr, value ? tmp : NULL, GF_BOOLEAN);
+}
+
+fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, const fmi2String value[])
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2SetString", ST_INSTANTIATED | ST_INIT | ST_STEP, &rc);
+    if (!c) return rc;
+    (void)vr;
+    (void)value;
+    if (nvr == 0) return fmi2OK;
+    return log_status(c, fmi2Error, "fmi2SetString: this model has no String variables");
+}
+
+/* ---- FMU state ------------------------------------------------------------ */
+
+static void snapshot_store(const Instance *c, Snapshot *s)
+{
+    memcpy(s->buf, c->buf, buf_len(c->m) * sizeof(double));
+    s->time = c->data.time;
+    s->start_time = c->start_time;
+    s->stop_time = c->stop_time;
+    s->last_time = c->last_time;
+    s->stop_defined = c->stop_defined;
+    s->state = c->state;
+    s->terminated = c->terminated;
+}
+
+fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetFMUstate", ANY_STATE, &rc);
+    if (!c) return rc;
+    if (!FMUstate) return log_status(c, fmi2Error, "fmi2GetFMUstate: FMUstate is NULL");
+    Snapshot *s = (Snapshot *)*FMUstate;
+    if (s && (s->tag != SNAPSHOT_TAG || s->m != c->m))
+        return log_status(c, fmi2Error, "fmi2GetFMUstate: *FMUstate is not a state of this FMU");
+    if (!s) {
+        s = (Snapshot *)mem_alloc(c, 1, sizeof(Snapshot));
+        if (!s) return log_status(c, fmi2Error, "fmi2GetFMUstate: out of memory");
+        s->buf = (double *)mem_alloc(c, buf_len(c->m), sizeof(double));
+        if (!s->buf) {
+            mem_free(c, s);
+            return log_status(c, fmi2Error, "fmi2GetFMUstate: out of memory");
+        }
+        s->tag = SNAPSHOT_TAG;
+        s->m = c->m;
+    }
+    snapshot_store(c, s);
+    *FMUstate = s;
+    return fmi2OK;
+}
+
+fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2SetFMUstate", ANY_STATE, &rc);
+    if (!c) return rc;
+    const Snapshot *s = (const Snapshot *)FMUstate;
+    if (!s || s->tag != SNAPSHOT_TAG || s->m != c->m)
+        return log_status(c, fmi2Error, "fmi2SetFMUstate: FMUstate is not a state of this FMU");
+    memcpy(c->buf, s->buf, buf_len(c->m) * sizeof(double));
+    c->data.time = s->time;
+    c->start_time = s->start_time;
+    c->stop_time = s->stop_time;
+    c->last_time = s->last_time;
+    c->stop_defined = s->stop_defined;
+    c->state = s->state;
+    c->terminated = s->terminated;
+    return fmi2OK;
+}
+
+fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2FreeFMUstate", ANY_STATE, &rc);
+    if (!c) return rc;
+    if (!FMUstate) return log_status(c, fmi2Error, "fmi2FreeFMUstate: FMUstate is NULL");
+    Snapshot *s = (Snapshot *)*FMUstate;
+    if (!s) return fmi2OK;
+    if (s->tag != SNAPSHOT_TAG || s->m != c->m)
+        return log_status(c, fmi2Error, "fmi2FreeFMUstate: *FMUstate is not a state of this FMU");
+    s->tag = 0;
+    mem_free(c, s->buf);
+    mem_free(c, s);
+    *FMUstate = NULL;
+    return fmi2OK;
+}
+
+static size_t serialized_size(const gf_model *m)
+{
+    return gf_state_size((uint32_t)m->n_vars, (uint32_t)m->n_y, (uint32_t)m->n_d);
+}
+
+fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate FMUstate, size_t *size)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2SerializedFMUstateSize", ANY_STATE, &rc);
+    if (!c) return rc;
+    const Snapshot *s = (const Snapshot *)FMUstate;
+    if (!s || s->tag != SNAPSHOT_TAG || s->m != c->m)
+        return log_status(c, fmi2Error, "fmi2SerializedFMUstateSize: FMUstate is not a state of this FMU");
+    if (!size) return log_status(c, fmi2Error, "fmi2SerializedFMUstateSize: size is NULL");
+    *size = serialized_size(c->m);
+    return fmi2OK;
+}
+
+fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
+                                 size_t size)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2SerializeFMUstate", ANY_STATE, &rc);
+    if (!c) return rc;
+    const Snapshot *s = (const Snapshot *)FMUstate;
+    if (!s || s->tag != SNAPSHOT_TAG || s->m != c->m)
+        return log_status(c, fmi2Error, "fmi2SerializeFMUstate: FMUstate is not a state of this FMU");
+    if (!serializedState) return log_status(c, fmi2Error, "fmi2SerializeFMUstate: serializedState is NULL");
+    const gf_model *m = c->m;
+    gf_state_view v;
+    v.guid = m->guid;
+    v.n_vars = (uint32_t)m->n_vars;
+    v.n_y = (uint32_t)m->n_y;
+    v.n_d = (uint32_t)m->n_d;
+    v.fmi_state = (uint32_t)s->state;
+    v.stop_defined = (uint32_t)s->stop_defined | ((uint32_t)s->terminated << 1);
+    v.time = s->time;
+    v.start_time = s->start_time;
+    v.stop_time = s->stop_time;
+    v.last_time = s->last_time;
+    v.val = s->buf;
+    v.y = s->buf + m->n_vars;
+    v.d = v.y + m->n_y;
+    gf_msg msg = { c->msg, sizeof c->msg };
+    if (gf_state_encode(&v, (unsigned char *)serializedState, size, &msg) != GF_OK)
+        return log_status(c, fmi2Error, "fmi2SerializeFMUstate: %s", c->msg);
+    return fmi2OK;
+}
+
+fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte serializedState[], size_t size,
+                                   fmi2FMUstate *FMUstate)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2DeSerializeFMUstate", ANY_STATE, &rc);
+    if (!c) return rc;
+    if (!FMUstate) return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: FMUstate is NULL");
+    const gf_model *m = c->m;
+    double *tmp = (double *)mem_alloc(c, buf_len(m), sizeof(double));
+    if (!tmp) return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: out of memory");
+    gf_state_view v;
+    v.guid = m->guid;
+    v.n_vars = (uint32_t)m->n_vars;
+    v.n_y = (uint32_t)m->n_y;
+    v.n_d = (uint32_t)m->n_d;
+    v.val = tmp;
+    v.y = tmp + m->n_vars;
+    v.d = v.y + m->n_y;
+    gf_msg msg = { c->msg, sizeof c->msg };
+    if (gf_state_decode(&v, (const unsigned char *)serializedState, size, &msg) != GF_OK) {
+        mem_free(c, tmp);
+        return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: %s", c->msg);
+    }
+    if (v.fmi_state != ST_INSTANTIATED && v.fmi_state != ST_INIT && v.fmi_state != ST_STEP
+        && v.fmi_state != ST_TERMINATED && v.fmi_state != ST_ERROR) {
+        mem_free(c, tmp);
+        return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: invalid FMI state code %u",
+                          (unsigned)v.fmi_state);
+    }
+    Snapshot *s = (Snapshot *)*FMUstate;
+    if (s && (s->tag != SNAPSHOT_TAG || s->m != m)) {
+        mem_free(c, tmp);
+        return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: *FMUstate is not a state of this FMU");
+    }
+    if (!s) {
+        s = (Snapshot *)mem_alloc(c, 1, sizeof(Snapshot));
+        if (!s) {
+            mem_free(c, tmp);
+            return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: out of memory");
+        }
+        s->tag = SNAPSHOT_TAG;
+        s->m = m;
+    } else {
+        mem_free(c, s->buf);
+    }
+    s->buf = tmp;
+    s->time = v.time;
+    s->start_time = v.start_time;
+    s->stop_time = v.stop_time;
+    s->last_time = v.last_time;
+    s->stop_defined = (int)(v.stop_defined & 1u);
+    s->terminated = (int)((v.stop_defined >> 1) & 1u);
+    s->state = (int)v.fmi_state;
+    *FMUstate = s;
+    return fmi2OK;
+}
+
+/* ---- derivatives: not provided -------------------------------------------- */
+
+fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueReference vUnknown_ref[],
+                                        size_t nUnknown, const fmi2ValueReference vKnown_ref[], size_t nKnown,
+                                        const fmi2Real dvKnown[], fmi2Real dvUnknown[])
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetDirectionalDerivative", ANY_STATE, &rc);
+    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
+    if (!c) return rc;
+    return log_status(c, fmi2Error, "fmi2GetDirectionalDerivative: not provided "
+                                    "(providesDirectionalDerivative = false)");
+}
+
+fmi2Status fmi2SetRealInputDerivatives(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
+                                       const fmi2Integer order[], const fmi2Real value[])
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2SetRealInputDerivatives", ANY_STATE, &rc);
+    (void)vr; (void)order; (void)value;
+    if (!c) return rc;
+    if (nvr == 0) return fmi2OK;
+    return log_status(c, fmi2Error, "fmi2SetRealInputDerivatives: inputs are not interpolated "
+                                    "(canInterpolateInputs = false)");
+}
+
+fmi2Status fmi2GetRealOutputDerivatives(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
+                                        const fmi2Integer order[], fmi2Real value[])
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetRealOutputDerivatives", ANY_STATE, &rc);
+    (void)vr; (void)order; (void)value;
+    if (!c) return rc;
+    if (nvr == 0) return fmi2OK;
+    return log_status(c, fmi2Error, "fmi2GetRealOutputDerivatives: not provided "
+                                    "(maxOutputDerivativeOrder = 0)");
+}
+
+/* ---- stepping ------------------------------------------------------------- */
+
+fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint, fmi2Real communicationStepSize,
+                      fmi2Boolean noSetFMUStatePriorToCurrentPoint)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2DoStep", ST_STEP, &rc);
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!c) return rc;
+    const double t = c->data.time;
+    const double cp = currentCommunicationPoint, h = communicationStepSize;
+    if (!isfinite(cp))
+        return log_status(c, fmi2Error, "fmi2DoStep: currentCommunicationPoint = %g is not finite", cp);
+    if (!isfinite(h) || !(h > 0.0))
+        return log_status(c, fmi2Error, "fmi2DoStep: communicationStepSize = %g is invalid: it must be finite and > 0", h);
+    /* Masters compute communication points as t0 + n*h; accept rounding and
+     * adopt the master's time so that the two never drift apart. */
+    const double tol = 1e3 * DBL_EPSILON * fmax(fmax(fabs(t), fabs(h)), 1.0);
+    if (fabs(cp - t) > tol)
+        return log_status(c, fmi2Error,
+                          "fmi2DoStep: currentCommunicationPoint = %.17g does not match the FMU time %.17g",
+                          cp, t);
+    const double t_end = cp + h;
+    if (c->stop_defined && t_end > c->stop_time + tol)
+        return log_status(c, fmi2Error, "fmi2DoStep: step to %.17g passes stopTime = %.17g", t_end, c->stop_time);
+    c->data.time = cp;
+    gf_msg msg = { c->msg, sizeof c->msg };
+    const int res = c->m->do_step(&c->data, t_end, &msg);
+    c->last_time = c->data.time;
+    c->m->outputs(&c->data);
+    if (res == GF_OK) {
+        c->data.time = t_end;
+        c->last_time = t_end;
+        return fmi2OK;
+    }
+    if (res == GF_DISCARD) {
+        c->terminated = 1;
+        return log_status(c, fmi2Discard, "fmi2DoStep: %s", c->msg);
+    }
+    c->state = ST_ERROR;
+    return log_status(c, fmi2Error, "fmi2DoStep: %s", c->msg);
+}
+
+fmi2Status fmi2CancelStep(fmi2Component comp)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2CancelStep", ST_STEP, &rc);
+    if (!c) return rc;
+    return log_status(c, fmi2Error, "fmi2CancelStep: no asynchronous step is pending");
+}
+
+fmi2Status fmi2GetStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Status *value)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetStatus", ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
+    if (!c) return rc;
+    if (!value) return log_status(c, fmi2Error, "fmi2GetStatus: value is NULL");
+    if (s == fmi2DoStepStatus) {
+        *value = fmi2OK;
+        return fmi2OK;
+    }
+    return log_status(c, fmi2Discard, "fmi2GetStatus: status kind %d is not available", (int)s);
+}
+
+fmi2Status fmi2GetRealStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Real *value)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetRealStatus", ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
+    if (!c) return rc;
+    if (!value) return log_status(c, fmi2Error, "fmi2GetRealStatus: value is NULL");
+    if (s == fmi2LastSuccessfulTime) {
+        *value = c->last_time;
+        return fmi2OK;
+    }
+    return log_status(c, fmi2Discard, "fmi2GetRealStatus: status kind %d is not available", (int)s);
+}
+
+fmi2Status fmi2GetIntegerStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Integer *value)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetIntegerStatus", ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
+    (void)value;
+    if (!c) return rc;
+    return log_status(c, fmi2Discard, "fmi2GetIntegerStatus: status kind %d is not available", (int)s);
+}
+
+fmi2Status fmi2GetBooleanStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Boolean *value)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetBooleanStatus", ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
+    if (!c) return rc;
+    if (!value) return log_status(c, fmi2Error, "fmi2GetBooleanStatus: value is NULL");
+    if (s == fmi2Terminated) {
+        /* The slave wants to end the simulation after an unbounded motion. */
+        *value = c->terminated ? fmi2True : fmi2False;
+        return fmi2OK;
+    }
+    return log_status(c, fmi2Discard, "fmi2GetBooleanStatus: status kind %d is not available", (int)s);
+}
+
+fmi2Status fmi2GetStringStatus(fmi2Component comp, const fmi2StatusKind s, fmi2String *value)
+{
+    fmi2Status rc;
+    Instance *c = checked(comp, "fmi2GetStringStatus", ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
+    (void)value;
+    if (!c) return rc;
+    return log_status(c, fmi2Discard, "fmi2GetStringStatus: status kind %d is not available", (int)s);
+}

@@ -1,0 +1,48 @@
+/*
+ * fmu_state.h -- portable, versioned byte encoding of an instance's state
+ * for fmi2SerializeFMUstate / fmi2DeSerializeFMUstate.
+ *
+ * Layout (all integers little-endian, doubles as IEEE-754 binary64 bit
+ * patterns, little-endian; no pointers):
+ *   0   8  magic "GEARFMU\0"
+ *   8   4  format version (GF_STATE_VERSION)
+ *  12   4  total size in bytes
+ *  16  40  model GUID, NUL padded
+ *  56   4  n_vars, 4 n_y, 4 n_d, 4 FMI state, 4 flags (bit 0: stop time defined,
+ *          bit 1: terminated)
+ *  76   8  time, 8 start time, 8 stop time, 8 last successful time
+ * 108  8*(n_vars + n_y + n_d)  values, continuous state, discrete state
+ *  ..   4  FNV-1a checksum of every byte before it
+ */
+#ifndef GEARFMU_FMU_STATE_H
+#define GEARFMU_FMU_STATE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "gf_common.h"
+
+#define GF_STATE_VERSION 1u
+#define GF_STATE_GUID_LEN 40
+
+typedef struct {
+    const char *guid;
+    uint32_t n_vars, n_y, n_d;
+    uint32_t fmi_state;
+    uint32_t stop_defined; /* flags: bit 0 stop time defined, bit 1 terminated */
+    double time, start_time, stop_time, last_time;
+    double *val, *y, *d;  /* arrays of n_vars, n_y, n_d */
+} gf_state_view;
+
+/* Bytes needed to encode a state with these sizes. */
+size_t gf_state_size(uint32_t n_vars, uint32_t n_y, uint32_t n_d);
+
+/* Encode into buf (size >= gf_state_size). */
+int gf_state_encode(const gf_state_view *s, unsigned char *buf, size_t size, gf_msg *msg);
+
+/* Decode and validate: the sizes and guid in `s` are what the caller expects;
+ * the arrays in `s` receive the values. Any mismatch, truncation, corruption
+ * or non-finite value gives GF_ERROR and leaves the outputs unspecified. */
+int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg);
+
+#endif /* GEARFMU_FMU_STATE_H */

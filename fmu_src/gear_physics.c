@@ -1,0 +1,46 @@
+/* gear_physics.c -- see gear_physics.h. */
+#include "gear_physics.h"
+
+#include <math.h>
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+double gf_thermal_backlash_reduction(double dT, double gamma, double module,
+                                     double z1, double z2, double alpha)
+{
+    const double e = dT * gamma; /* thermal strain */
+    return e * (1.0 + e) * module * M_PI + module * e * (z1 + z2) * sin(alpha) / 2.0;
+}
+
+double gf_dead_zone_branch(int region, double x, double b)
+{
+    if (region > 0) return x - b;
+    if (region < 0) return x + b;
+    return 0.0;
+}
+
+int gf_dead_zone_region(double x, double v, double b)
+{
+    if (x > b) return GF_DRIVE_SIDE;
+    if (x < -b) return GF_BACK_SIDE;
+    if (b == 0.0) return (v < 0.0) ? GF_BACK_SIDE : GF_DRIVE_SIDE;
+    if (x == b && v > 0.0) return GF_DRIVE_SIDE;
+    if (x == -b && v < 0.0) return GF_BACK_SIDE;
+    return GF_SEPARATED;
+}
+
+double gf_dead_zone(double x, double b)
+{
+    if (x > b) return x - b;
+    if (x < -b) return x + b;
+    return 0.0;
+}
+
+double gf_stiffness_series3(double c, double s1, double s2, double s3)
+{
+    const double c2 = 2.0 * c * c - 1.0;       /* cos 2th */
+    const double c3 = (4.0 * c * c - 3.0) * c; /* cos 3th */
+    return 1.0 + s1 * c + s2 * c2 + s3 * c3;
+}

@@ -1,0 +1,431 @@
+/*
+ * integrator.c -- DOP853 (Hairer, Norsett & Wanner, Solving ODEs I, 2nd ed.)
+ * with error control, switching-function event location and Gram-Schmidt
+ * renormalised tangent vectors. See integrator.h.
+ *
+ * Event location. After every accepted step each switching function is
+ * sampled on the cubic Hermite interpolant of the base state; the first
+ * sample interval in which a function goes from > 0 to <= 0 brackets the
+ * event. The root of the interpolated function starts a Newton iteration in
+ * which every iterate is a fresh DOP853 step from the step start, so the
+ * integration stops on the switching surface to ~1e-13 and no step ever
+ * straddles a kink of the right-hand side. The model then changes its mode.
+ */
+#include "integrator.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Dormand-Prince 8(5,3) coefficients. */
+static const double C[12] = {
+    0.0, 0.05260015195876773, 0.0789002279381516,
+    0.1183503419072274, 0.2816496580927726, 0.3333333333333333,
+    0.25, 0.3076923076923077, 0.6512820512820513,
+    0.6, 0.8571428571428571, 1.0};
+
+static const double A[12][11] = {
+    {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.05260015195876773, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.0197250569845379, 0.0591751709536137, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.02958758547680685, 0.0, 0.08876275643042054, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.2413651341592667, 0.0, -0.8845494793282861, 0.924834003261792, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.037037037037037035, 0.0, 0.0, 0.17082860872947386, 0.12546768756682242, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.037109375, 0.0, 0.0, 0.17025221101954405, 0.06021653898045596, -0.017578125, 0.0, 0.0, 0.0, 0.0, 0.0},
+    {0.03709200011850479, 0.0, 0.0, 0.17038392571223998, 0.10726203044637328, -0.015319437748624402, 0.008273789163814023, 0.0, 0.0, 0.0, 0.0},
+    {0.6241109587160757, 0.0, 0.0, -3.3608926294469414, -0.868219346841726, 27.59209969944671, 20.154067550477894, -43.48988418106996, 0.0, 0.0, 0.0},
+    {0.47766253643826434, 0.0, 0.0, -2.4881146199716677, -0.590290826836843, 21.230051448181193, 15.279233632882423, -33.28821096898486, -0.020331201708508627, 0.0, 0.0},
+    {-0.9371424300859873, 0.0, 0.0, 5.186372428844064, 1.0914373489967295, -8.149787010746927, -18.52006565999696, 22.739487099350505, 2.4936055526796523, -3.0467644718982196, 0.0},
+    {2.273310147516538, 0.0, 0.0, -10.53449546673725, -2.0008720582248625, -17.9589318631188, 27.94888452941996, -2.8589982771350235, -8.87285693353063, 12.360567175794303, 0.6433927460157636}};
+
+static const double B[12] = {
+    0.054293734116568765, 0.0, 0.0,
+    0.0, 0.0, 4.450312892752409,
+    1.8915178993145003, -5.801203960010585, 0.3111643669578199,
+    -0.1521609496625161, 0.20136540080403034, 0.04471061572777259};
+
+static const double E3[12] = {
+    -0.18980075407240762, 0.0, 0.0,
+    0.0, 0.0, 4.450312892752409,
+    1.8915178993145003, -5.801203960010585, -0.4226823213237919,
+    -0.1521609496625161, 0.20136540080403034, 0.02265179219836082};
+
+static const double E5[12] = {
+    0.01312004499419488, 0.0, 0.0,
+    0.0, 0.0, -1.2251564463762044,
+    -0.4957589496572502, 1.6643771824549864, -0.35032884874997366,
+    0.3341791187130175, 0.08192320648511571, -0.022355307863886294};
+
+#define N_STAGES 12
+#define N_SAMPLES 4          /* event sampling intervals per step */
+#define MAX_NEWTON 4         /* event refinement iterations */
+#define SAFETY 0.9
+#define MIN_FACTOR 0.2
+#define MAX_FACTOR 10.0
+
+typedef struct {
+    const gf_ode *o;
+    size_t n;   /* base dimension */
+    size_t N;   /* full dimension incl. tangent vectors */
+} ode_ctx;
+
+/* Full right-hand side: base state and tangent vectors. */
+static void eval(const ode_ctx *c, double t, const double *y, double *f)
+{
+    const gf_ode *o = c->o;
+    const size_t n = c->n;
+    double J[GF_ODE_MAX_N * GF_ODE_MAX_N];
+    o->rhs(o->ctx, t, y, f, o->n_tan ? J : NULL);
+    for (size_t j = 0; j < o->n_tan; ++j) {
+        const double *w = y + n + j * n;
+        double *fw = f + n + j * n;
+        for (size_t i = 0; i < n; ++i) {
+            double s = 0.0;
+            for (size_t l = 0; l < n; ++l) s += J[i * n + l] * w[l];
+            fw[i] = s;
+        }
+    }
+}
+
+/* One DOP853 step of size h from (t, y) with K[0] = f(t, y) given.
+ * Writes ynew, K[1..12] (K[12] = f(t + h, ynew)) and returns the scaled
+ * error norm (< 1: acceptable). */
+static double dop853_step(const ode_ctx *c, double t, const double *y, double h,
+                          double K[N_STAGES + 1][GF_ODE_MAX_Y], double *ynew)
+{
+    const size_t N = c->N;
+    double ytmp[GF_ODE_MAX_Y];
+    for (size_t s = 1; s < N_STAGES; ++s) {
+        for (size_t i = 0; i < N; ++i) {
+            double acc = 0.0;
+            for (size_t j = 0; j < s; ++j) acc += A[s][j] * K[j][i];
+            ytmp[i] = y[i] + h * acc;
+        }
+        eval(c, t + C[s] * h, ytmp, K[s]);
+    }
+    for (size_t i = 0; i < N; ++i) {
+        double acc = 0.0;
+        for (size_t j = 0; j < N_STAGES; ++j) acc += B[j] * K[j][i];
+        ynew[i] = y[i] + h * acc;
+    }
+    eval(c, t + h, ynew, K[N_STAGES]);
+
+    double e5 = 0.0, e3 = 0.0;
+    for (size_t i = 0; i < N; ++i) {
+        double a5 = 0.0, a3 = 0.0;
+        for (size_t j = 0; j < N_STAGES; ++j) {
+            a5 += E5[j] * K[j][i];
+            a3 += E3[j] * K[j][i];
+        }
+        const double sc = c->o->atol + c->o->rtol * fmax(fabs(y[i]), fabs(ynew[i]));
+        a5 /= sc;
+        a3 /= sc;
+        e5 += a5 * a5;
+        e3 += a3 * a3;
+    }
+    if (e5 == 0.0 && e3 == 0.0) return 0.0;
+    return fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * (double)N);
+}
+
+static double rms_scaled(const ode_ctx *c, const double *a, const double *y)
+{
+    double s = 0.0;
+    for (size_t i = 0; i < c->N; ++i) {
+        const double v = a[i] / (c->o->atol + c->o->rtol * fabs(y[i]));
+        s += v * v;
+    }
+    return sqrt(s / (double)c->N);
+}
+
+/* Initial step size (Hairer's algorithm, as in scipy's select_initial_step). */
+static double initial_step(const ode_ctx *c, double t, const double *y, const double *f0)
+{
+    double y1[GF_ODE_MAX_Y], f1[GF_ODE_MAX_Y], df[GF_ODE_MAX_Y];
+    const double d0 = rms_scaled(c, y, y), d1 = rms_scaled(c, f0, y);
+    double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+    h0 = fmin(h0, c->o->h_max);
+    for (size_t i = 0; i < c->N; ++i) y1[i] = y[i] + h0 * f0[i];
+    eval(c, t + h0, y1, f1);
+    for (size_t i = 0; i < c->N; ++i) df[i] = f1[i] - f0[i];
+    const double d2 = rms_scaled(c, df, y) / h0;
+    double h1;
+    if (d1 <= 1e-15 && d2 <= 1e-15)
+        h1 = fmax(1e-6, h0 * 1e-3);
+    else
+        h1 = pow(0.01 / fmax(d1, d2), 1.0 / 8.0);
+    return fmin(fmin(100.0 * h0, h1), c->o->h_max);
+}
+
+/* Cubic Hermite interpolation of base component i at theta in [0, 1]. */
+static double hermite(double th, double h, double y0, double f0, double y1, double f1)
+{
+    const double t2 = th * th, t3 = t2 * th;
+    return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + th) * h * f0
+         + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * f1;
+}
+
+static double hermite_dtheta(double th, double h, double y0, double f0, double y1, double f1)
+{
+    const double t2 = th * th;
+    return (6 * t2 - 6 * th) * y0 + (3 * t2 - 4 * th + 1) * h * f0
+         + (-6 * t2 + 6 * th) * y1 + (3 * t2 - 2 * th) * h * f1;
+}
+
+typedef struct {
+    double t, h;
+    const double *y0, *f0, *y1, *f1;
+} step_interp;
+
+/* Switching functions at theta on the interpolant. */
+static void g_interp(const ode_ctx *c, const step_interp *s, double th, double *g)
+{
+    double yb[GF_ODE_MAX_N];
+    for (size_t i = 0; i < c->n; ++i)
+        yb[i] = hermite(th, s->h, s->y0[i], s->f0[i], s->y1[i], s->f1[i]);
+    c->o->switching(c->o->ctx, s->t + th * s->h, yb, g);
+}
+
+/* d g_k / d theta on the interpolant, by central difference (g is cheap). */
+static double dg_interp(const ode_ctx *c, const step_interp *s, double th, size_t k)
+{
+    double ya[GF_ODE_MAX_N], yb[GF_ODE_MAX_N], ga[GF_ODE_MAX_G], gb[GF_ODE_MAX_G];
+    double dy[GF_ODE_MAX_N];
+    const double eps = 1e-6;
+    for (size_t i = 0; i < c->n; ++i) {
+        const double yi = hermite(th, s->h, s->y0[i], s->f0[i], s->y1[i], s->f1[i]);
+        dy[i] = hermite_dtheta(th, s->h, s->y0[i], s->f0[i], s->y1[i], s->f1[i]);
+        ya[i] = yi - eps * dy[i];
+        yb[i] = yi + eps * dy[i];
+    }
+    c->o->switching(c->o->ctx, s->t + (th - eps) * s->h, ya, ga);
+    c->o->switching(c->o->ctx, s->t + (th + eps) * s->h, yb, gb);
+    return (gb[k] - ga[k]) / (2.0 * eps);
+}
+
+/* Root of g_k on the interpolant in [a, b] with g(a) > 0 >= g(b) (Illinois). */
+static double root_interp(const ode_ctx *c, const step_interp *s, size_t k,
+                          double a, double ga, double b, double gb)
+{
+    double g[GF_ODE_MAX_G];
+    int side = 0;
+    for (int it = 0; it < 60 && b - a > 1e-15; ++it) {
+        double m = (a * gb - b * ga) / (gb - ga);
+        if (!(m > a && m < b)) m = 0.5 * (a + b);
+        g_interp(c, s, m, g);
+        const double gm = g[k];
+        if (gm > 0.0) {
+            a = m; ga = gm;
+            if (side == +1) gb *= 0.5;
+            side = +1;
+        } else {
+            b = m; gb = gm;
+            if (side == -1) ga *= 0.5;
+            side = -1;
+        }
+    }
+    return b; /* the side where g <= 0 */
+}
+
+/* Modified Gram-Schmidt on the tangent vectors; the same linear map is
+ * applied to their derivatives in f so that f stays f(t, y) (FSAL). */
+static void orthonormalize(const ode_ctx *c, double *y, double *f, gf_ode_stats *st)
+{
+    const size_t n = c->n;
+    for (size_t j = 0; j < c->o->n_tan; ++j) {
+        double *wj = y + n + j * n, *kj = f + n + j * n;
+        for (size_t i = 0; i < j; ++i) {
+            const double *wi = y + n + i * n, *ki = f + n + i * n;
+            double p = 0.0;
+            for (size_t l = 0; l < n; ++l) p += wj[l] * wi[l];
+            for (size_t l = 0; l < n; ++l) {
+                wj[l] -= p * wi[l];
+                kj[l] -= p * ki[l];
+            }
+        }
+        double nn = 0.0;
+        for (size_t l = 0; l < n; ++l) nn += wj[l] * wj[l];
+        nn = sqrt(nn);
+        if (nn > 0.0 && isfinite(nn)) {
+            st->lyap[j] += log(nn);
+            for (size_t l = 0; l < n; ++l) {
+                wj[l] /= nn;
+                kj[l] /= nn;
+            }
+        }
+    }
+}
+
+static int check_state(const ode_ctx *c, double t, const double *y, gf_msg *msg)
+{
+    for (size_t i = 0; i < c->N; ++i) {
+        if (!isfinite(y[i]))
+            return gf_msg_set(msg, GF_ERROR,
+                              "integrator: state component %zu is not finite (%g) at t = %.17g",
+                              i, y[i], t);
+    }
+    for (size_t i = 0; i < c->n; ++i) {
+        if (fabs(y[i]) > c->o->y_max)
+            return gf_msg_set(msg, GF_DISCARD,
+                              "integrator: |state component %zu| = %g exceeds the bound %g at t = %.17g "
+                              "(unbounded motion)", i, fabs(y[i]), c->o->y_max, t);
+    }
+    return GF_OK;
+}
+
+int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
+                     gf_ode_stats *st, gf_msg *msg)
+{
+    ode_ctx c;
+    double K[N_STAGES + 1][GF_ODE_MAX_Y];
+    double ynew[GF_ODE_MAX_Y], yev[GF_ODE_MAX_Y], f0[GF_ODE_MAX_Y];
+    double g0[GF_ODE_MAX_G], g[GF_ODE_MAX_G];
+    const double gtol_resync = 1e-8;
+    int null_events = 0;
+
+    if (o->n < 1 || o->n > GF_ODE_MAX_N || o->n_tan > GF_ODE_MAX_TAN || o->n_tan > o->n
+        || o->n_g > GF_ODE_MAX_G || !(o->rtol > 0.0) || !(o->atol >= 0.0) || !(o->h_max > 0.0))
+        return gf_msg_set(msg, GF_ERROR, "integrator: invalid configuration");
+    if (!(t_end > *t)) return GF_OK;
+
+    c.o = o;
+    c.n = o->n;
+    c.N = o->n * (1 + o->n_tan);
+
+    double h = st->h;
+    eval(&c, *t, y, f0);
+    if (!(h > 0.0)) h = initial_step(&c, *t, y, f0);
+
+    while (*t < t_end) {
+        /* The state must lie inside the current mode at a step start. */
+        if (o->n_g) {
+            o->switching(o->ctx, *t, y, g0);
+            for (size_t k = 0; k < o->n_g; ++k) {
+                if (g0[k] < -gtol_resync) {
+                    o->resync(o->ctx, *t, y);
+                    eval(&c, *t, y, f0);
+                    o->switching(o->ctx, *t, y, g0);
+                    break;
+                }
+            }
+        }
+
+        const double min_step = 16.0 * DBL_EPSILON * fmax(fabs(*t), 1.0);
+        h = fmin(h, o->h_max);
+        const double h_prop = h; /* the proposal before clipping to t_end */
+        int last = 0;
+        if (*t + h >= t_end - min_step) {
+            h = t_end - *t;
+            last = 1;
+        }
+
+        /* Attempt steps until one is accepted. */
+        int rejected = 0;
+        double err;
+        for (;;) {
+            if (h < min_step && !last)
+                return gf_msg_set(msg, GF_DISCARD,
+                                  "integrator: step size %g too small at t = %.17g", h, *t);
+            memcpy(K[0], f0, c.N * sizeof(double));
+            err = dop853_step(&c, *t, y, h, K, ynew);
+            if (err < 1.0) break;
+            if (!isfinite(err)) err = 1e10;
+            h *= fmax(MIN_FACTOR, SAFETY * pow(err, -1.0 / 8.0));
+            last = 0;
+            rejected = 1;
+            st->n_rejected += 1.0;
+        }
+        double factor = (err == 0.0) ? MAX_FACTOR : fmin(MAX_FACTOR, SAFETY * pow(err, -1.0 / 8.0));
+        if (rejected) factor = fmin(1.0, factor);
+        const double h_next = h * factor;
+
+        /* Event detection on the interpolant of the accepted step. */
+        size_t which = 0;
+        double theta = 2.0;
+        if (o->n_g) {
+            double f1[GF_ODE_MAX_Y];
+            memcpy(f1, K[N_STAGES], c.N * sizeof(double));
+            step_interp si = { *t, h, y, f0, ynew, f1 };
+            double gprev[GF_ODE_MAX_G];
+            memcpy(gprev, g0, o->n_g * sizeof(double));
+            for (int s = 1; s <= N_SAMPLES && theta > 1.0; ++s) {
+                const double th = (double)s / N_SAMPLES;
+                if (s == N_SAMPLES)
+                    o->switching(o->ctx, *t + h, ynew, g);
+                else
+                    g_interp(&c, &si, th, g);
+                for (size_t k = 0; k < o->n_g; ++k) {
+                    if (gprev[k] > 0.0 && g[k] <= 0.0) {
+                        const double r = root_interp(&c, &si, k, th - 1.0 / N_SAMPLES, gprev[k], th, g[k]);
+                        if (r < theta) {
+                            theta = r;
+                            which = k;
+                        }
+                    }
+                }
+                memcpy(gprev, g, o->n_g * sizeof(double));
+            }
+            if (theta <= 1.0) {
+                /* Newton on the true solution: each iterate a fresh step from t. */
+                double he = theta * h;
+                if (he < min_step) {
+                    he = 0.0;
+                } else {
+                    for (int it = 0; it < MAX_NEWTON; ++it) {
+                        memcpy(K[0], f0, c.N * sizeof(double));
+                        dop853_step(&c, *t, y, he, K, yev);
+                        o->switching(o->ctx, *t + he, yev, g);
+                        const double gk = g[which];
+                        if (fabs(gk) <= 1e-13 * (1.0 + fabs(yev[0]))) break;
+                        const double dg = dg_interp(&c, &si, he / h, which) / h;
+                        if (!(dg != 0.0) || !isfinite(dg)) break;
+                        double hn = he - gk / dg;
+                        if (!(hn > 0.0)) hn = 0.5 * he;
+                        if (hn > h) hn = h;
+                        if (fabs(hn - he) <= 4.0 * DBL_EPSILON * fmax(fabs(*t), 1.0)) break;
+                        he = hn;
+                        if (it == MAX_NEWTON - 1) {
+                            memcpy(K[0], f0, c.N * sizeof(double));
+                            dop853_step(&c, *t, y, he, K, yev);
+                        }
+                    }
+                }
+                if (he > 0.0) {
+                    *t += he;
+                    memcpy(y, yev, c.N * sizeof(double));
+                    null_events = 0;
+                } else if (++null_events > 8) {
+                    return gf_msg_set(msg, GF_ERROR,
+                                      "integrator: repeated switching without progress at t = %.17g", *t);
+                }
+                st->n_steps += 1.0;
+                st->n_events += 1.0;
+                if (he > 0.0) orthonormalize(&c, y, K[1], st); /* K[1]: scratch */
+                if (null_events)
+                    o->resync(o->ctx, *t, y);
+                else
+                    o->on_switch(o->ctx, *t, y, which);
+                eval(&c, *t, y, f0);
+                h = h_next;
+                st->h = h_next;
+                const int rc = check_state(&c, *t, y, msg);
+                if (rc != GF_OK) return rc;
+                continue;
+            }
+        }
+
+        /* Plain accepted step. */
+        *t = last ? t_end : *t + h;
+        memcpy(y, ynew, c.N * sizeof(double));
+        memcpy(f0, K[N_STAGES], c.N * sizeof(double));
+        orthonormalize(&c, y, f0, st);
+        st->n_steps += 1.0;
+        /* A step shortened only to land on t_end keeps the earlier proposal. */
+        st->h = (last && !rejected) ? h_prop : h_next;
+        h = h_next;
+        const int rc = check_state(&c, *t, y, msg);
+        if (rc != GF_OK) return rc;
+        if (last) break;
+    }
+    return GF_OK;
+}

@@ -1,0 +1,61 @@
+/*
+ * integrator.h -- adaptive Dormand-Prince 8(5,3) (DOP853) integrator with
+ * event location on switching functions and tangent (variational) vectors
+ * kept orthonormal by Gram-Schmidt for Lyapunov exponents.
+ *
+ * It knows nothing of gears: the model supplies the right-hand side and its
+ * Jacobian, its switching functions (positive inside the current mode) and
+ * what to do when one of them crosses zero.
+ *
+ * State layout: y[0..n-1] is the base state, followed by n_tan tangent
+ * vectors of length n. The tangent vectors evolve by w' = J(t, y) w.
+ */
+#ifndef GEARFMU_INTEGRATOR_H
+#define GEARFMU_INTEGRATOR_H
+
+#include <stddef.h>
+
+#include "gf_common.h"
+
+#define GF_ODE_MAX_N 4       /* largest base dimension */
+#define GF_ODE_MAX_TAN 4     /* most tangent vectors */
+#define GF_ODE_MAX_G 4       /* most switching functions */
+#define GF_ODE_MAX_Y (GF_ODE_MAX_N * (1 + GF_ODE_MAX_TAN))
+
+typedef struct {
+    size_t n;      /* base dimension, 1..GF_ODE_MAX_N */
+    size_t n_tan;  /* tangent vectors, 0..min(n, GF_ODE_MAX_TAN) */
+    size_t n_g;    /* switching functions, 0..GF_ODE_MAX_G */
+    void *ctx;     /* handed to every callback */
+
+    /* f = dy/dt of the base state in the current mode; J (n x n, row major)
+     * is filled when not NULL. */
+    void (*rhs)(void *ctx, double t, const double *y, double *f, double *J);
+    /* g[i] > 0 while the base state is inside the current mode. */
+    void (*switching)(void *ctx, double t, const double *y, double *g);
+    /* g[which] crossed zero at (t, y): the model changes its mode. */
+    void (*on_switch)(void *ctx, double t, const double *y, size_t which);
+    /* The state is outside the current mode at a step start (an excursion
+     * shorter than the event sampling resolved): re-select the mode. */
+    void (*resync)(void *ctx, double t, const double *y);
+
+    double rtol, atol;
+    double h_max;  /* largest step (> 0) */
+    double y_max;  /* |y[i]| of the base state beyond this: GF_DISCARD */
+} gf_ode;
+
+typedef struct {
+    double h;           /* next step size proposal (0: choose one) */
+    double lyap[GF_ODE_MAX_TAN]; /* accumulated ln stretch of each tangent vector */
+    double n_steps;     /* accepted steps (an integer kept in a double) */
+    double n_rejected;
+    double n_events;
+} gf_ode_stats;
+
+/* Integrate from *t to t_end (> *t) in place. Returns GF_OK with *t == t_end,
+ * GF_DISCARD (bound exceeded, step size underflow) or GF_ERROR (non-finite
+ * state), leaving *t and y at the last accepted point; msg explains. */
+int gf_ode_integrate(const gf_ode *ode, double *t, double *y, double t_end,
+                     gf_ode_stats *st, gf_msg *msg);
+
+#endif /* GEARFMU_INTEGRATOR_H */

@@ -1,0 +1,320 @@
+/* spur_gear_mesh.c -- the SpurGearMesh model. See spur_gear_mesh.h. */
+#include "spur_gear_mesh.h"
+
+#include <math.h>
+
+#include "gear_physics.h"
+#include "integrator.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* Continuous state: x, v, then two tangent vectors (w1, w2). */
+enum { Y_X, Y_V, Y_W1X, Y_W1V, Y_W2X, Y_W2V, N_Y };
+/* Discrete state. */
+enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_LYAP1, D_LYAP2, N_D };
+
+#define R GF_REAL
+#define I GF_INTEGER
+#define PAR(name, type, start, unit, dunit, desc) \
+    { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc }
+#define OUT(name, type, desc, unit) \
+    { name, type, GF_OUTPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc }
+#define DOUT(name, type, desc) \
+    { name, type, GF_OUTPUT, GF_DISCRETE, 0.0, NULL, NULL, desc }
+
+static const gf_variable vars[SGM_N_VARS] = {
+    { "time", R, GF_INDEPENDENT, GF_CONTINUOUS, 0.0, NULL, NULL,
+      "Dimensionless time t = omega_0 * physical time" },
+    PAR("s", R, 0.1, NULL, NULL, "Time-varying stiffness coefficient k_a/k_m (first harmonic)"),
+    PAR("s2", R, 0.0, NULL, NULL, "Second stiffness harmonic amplitude k_2/k_m"),
+    PAR("s3", R, 0.0, NULL, NULL, "Third stiffness harmonic amplitude k_3/k_m"),
+    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio"),
+    PAR("F_m", R, 0.1, NULL, NULL, "Dimensionless mean load"),
+    PAR("F_h", R, 0.05, NULL, NULL, "Dimensionless transmission-error amplitude"),
+    PAR("omega_h", R, 1.0, NULL, NULL, "Dimensionless mesh frequency omega_h/omega_0"),
+    PAR("phi_h", R, 0.0, "rad", "deg", "Phase of the error excitation relative to the stiffness"),
+    PAR("b", R, 0.5, NULL, NULL, "Dimensionless nominal half backlash (cold)"),
+    PAR("module", R, 5.0, "mm", NULL, "Gear module m"),
+    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the driving gear"),
+    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the driven gear"),
+    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle"),
+    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient of the gears"),
+    PAR("b_c", R, 0.2, "mm", NULL, "Displacement length scale b_c (nominal backlash 2 b b_c)"),
+    PAR("x0", R, 0.0, NULL, NULL, "Initial dimensionless transmission error"),
+    PAR("v0", R, 0.0, NULL, NULL, "Initial dimensionless velocity"),
+    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator"),
+    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the internal DOP853 integrator"),
+    PAR("x_max", R, 1e3, NULL, NULL, "Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)"),
+    { "dT", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL, "Gear temperature rise Delta T_1" },
+    OUT("x", R, "Dimensionless dynamic transmission error", NULL),
+    OUT("v", R, "Dimensionless velocity dx/dt", NULL),
+    OUT("b_eff", R, "Effective dimensionless half backlash b' = b - Delta_b1/(2 b_c)", NULL),
+    OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "mm"),
+    OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL),
+    DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side"),
+    OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start", NULL),
+    OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector", NULL),
+    DOUT("n_steps", R, "Accepted integrator steps since the start"),
+    DOUT("n_events", R, "Located contact switchings since the start"),
+};
+
+#undef R
+#undef I
+#undef PAR
+#undef OUT
+#undef DOUT
+
+static const gf_unit units[] = {
+    { "mm", 0.001, 0.0, 1, 0, 0, 0, 0 },
+    { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
+    { "1/K", 1.0, 0.0, 0, 0, 0, -1, 0 },
+    { "rad", 1.0, 0.0, 0, 0, 0, 0, 1 },
+};
+
+static const gf_display_unit display_units[] = {
+    { "deg", "rad", 57.29577951308232, 0.0 },
+};
+
+/* ---- parameter checks ---------------------------------------------------- */
+
+static int check_value(unsigned vr, double v, gf_msg *msg)
+{
+    const char *name = vars[vr].name;
+    switch (vr) {
+    case SGM_XI:
+        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the damping ratio must be >= 0", name, v);
+        break;
+    case SGM_OMEGA_H:
+        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the mesh frequency must be > 0", name, v);
+        break;
+    case SGM_B:
+        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the half backlash must be >= 0", name, v);
+        break;
+    case SGM_B_C:
+    case SGM_MODULE:
+        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g mm is invalid: it must be > 0", name, v);
+        break;
+    case SGM_Z1:
+    case SGM_Z2:
+        if (v < 1.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: a gear needs at least 1 tooth", name, v);
+        break;
+    case SGM_ALPHA:
+        if (v <= 0.0 || v >= M_PI / 2)
+            return gf_msg_set(msg, GF_ERROR, "%s = %g rad is invalid: the pressure angle must lie in (0, pi/2)", name, v);
+        break;
+    case SGM_RTOL:
+        if (v <= 0.0 || v >= 1.0)
+            return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the relative tolerance must lie in (0, 1)", name, v);
+        if (v < 1e-15)
+            return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: below 1e-15 it is under double precision", name, v);
+        break;
+    case SGM_ATOL:
+        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the absolute tolerance must be >= 0", name, v);
+        break;
+    case SGM_X_MAX:
+        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the bound must be > 0", name, v);
+        break;
+    case SGM_GAMMA:
+        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g 1/K is invalid: the expansion coefficient must be >= 0", name, v);
+        break;
+    default:
+        break;
+    }
+    return GF_OK;
+}
+
+/* ---- derived quantities ---------------------------------------------------- */
+
+static int prepare(gf_data *dd, gf_msg *msg)
+{
+    const double *p = dd->val;
+    const double db = gf_thermal_backlash_reduction(p[SGM_DT], p[SGM_GAMMA], p[SGM_MODULE],
+                                                    p[SGM_Z1], p[SGM_Z2], p[SGM_ALPHA]);
+    const double b_eff = p[SGM_B] - db / (2.0 * p[SGM_B_C]);
+    if (!(b_eff >= 0.0))
+        return gf_msg_set(msg, GF_ERROR,
+                          "thermal interference: the thermal expansion closed the backlash at dT = %g K "
+                          "(Delta_b1 = %.6g mm exceeds the nominal backlash 2*b*b_c = %.6g mm), "
+                          "giving b' = b_eff = %.6g < 0",
+                          p[SGM_DT], db, 2.0 * p[SGM_B] * p[SGM_B_C], b_eff);
+    if (b_eff != dd->d[D_B_EFF]) {
+        /* The contact surfaces moved: re-select the region of the current state. */
+        dd->d[D_B_EFF] = b_eff;
+        dd->d[D_MODE] = gf_dead_zone_region(dd->y[Y_X], dd->y[Y_V], b_eff);
+    }
+    dd->val[SGM_B_EFF] = b_eff;
+    dd->val[SGM_DELTA_B] = db;
+    return GF_OK;
+}
+
+static void init_state(gf_data *dd)
+{
+    const double *p = dd->val;
+    double *y = dd->y, *d = dd->d;
+    y[Y_X] = p[SGM_X0];
+    y[Y_V] = p[SGM_V0];
+    y[Y_W1X] = 1.0; y[Y_W1V] = 0.0;
+    y[Y_W2X] = 0.0; y[Y_W2V] = 1.0;
+    d[D_MODE] = gf_dead_zone_region(y[Y_X], y[Y_V], d[D_B_EFF]);
+    d[D_H] = 0.0;
+    d[D_STEPS] = d[D_REJECTED] = d[D_EVENTS] = 0.0;
+    d[D_UNBOUNDED] = 0.0;
+    d[D_LYAP1] = d[D_LYAP2] = 0.0;
+}
+
+/* ---- right-hand side and switching ----------------------------------------- */
+
+typedef struct {
+    double s1, s2, s3, two_xi, F_m, F_h_w2, w, cphi, sphi, b;
+    int mode;
+} mesh_ctx;
+
+static void rhs(void *vc, double t, const double *y, double *f, double *J)
+{
+    const mesh_ctx *c = (const mesh_ctx *)vc;
+    const double th = c->w * t;
+    const double co = cos(th), si = sin(th);
+    const double k = gf_stiffness_series3(co, c->s1, c->s2, c->s3);
+    const double force = c->F_m + c->F_h_w2 * (si * c->cphi + co * c->sphi);
+    const double fp = gf_dead_zone_branch(c->mode, y[Y_X], c->b);
+    f[Y_X] = y[Y_V];
+    f[Y_V] = force - c->two_xi * y[Y_V] - k * fp;
+    if (J) {
+        J[0] = 0.0;
+        J[1] = 1.0;
+        J[2] = (c->mode != GF_SEPARATED) ? -k : 0.0;
+        J[3] = -c->two_xi;
+    }
+}
+
+/* g > 0 inside the current region: g[0] for the upper surface x = b',
+ * g[1] for the lower surface x = -b'. */
+static void switching(void *vc, double t, const double *y, double *g)
+{
+    const mesh_ctx *c = (const mesh_ctx *)vc;
+    const double x = y[Y_X];
+    (void)t;
+    switch (c->mode) {
+    case GF_DRIVE_SIDE: g[0] = x - c->b; g[1] = 1.0; break;
+    case GF_BACK_SIDE: g[0] = 1.0; g[1] = -x - c->b; break;
+    default: g[0] = c->b - x; g[1] = x + c->b; break;
+    }
+}
+
+static void on_switch(void *vc, double t, const double *y, size_t which)
+{
+    mesh_ctx *c = (mesh_ctx *)vc;
+    (void)t; (void)y;
+    if (c->mode == GF_SEPARATED)
+        c->mode = (which == 0) ? GF_DRIVE_SIDE : GF_BACK_SIDE;
+    else
+        c->mode = GF_SEPARATED;
+}
+
+static void resync(void *vc, double t, const double *y)
+{
+    mesh_ctx *c = (mesh_ctx *)vc;
+    (void)t;
+    c->mode = gf_dead_zone_region(y[Y_X], y[Y_V], c->b);
+}
+
+static int do_step(gf_data *dd, double t_end, gf_msg *msg)
+{
+    const double *p = dd->val;
+    double *d = dd->d;
+    if (d[D_UNBOUNDED] != 0.0)
+        return gf_msg_set(msg, GF_DISCARD,
+                          "the motion became unbounded (|x| > x_max = %g) at t = %.17g; "
+                          "reset the FMU or restore an earlier FMU state", p[SGM_X_MAX], dd->time);
+
+    mesh_ctx c;
+    c.s1 = p[SGM_S];
+    c.s2 = p[SGM_S2];
+    c.s3 = p[SGM_S3];
+    c.two_xi = 2.0 * p[SGM_XI];
+    c.F_m = p[SGM_F_M];
+    c.w = p[SGM_OMEGA_H];
+    c.F_h_w2 = p[SGM_F_H] * c.w * c.w;
+    c.cphi = cos(p[SGM_PHI_H]);
+    c.sphi = sin(p[SGM_PHI_H]);
+    c.b = d[D_B_EFF];
+    /* Without backlash f'(x) = x is smooth: one region, no switching. */
+    c.mode = (c.b > 0.0) ? (int)d[D_MODE] : GF_DRIVE_SIDE;
+
+    gf_ode ode;
+    ode.n = 2;
+    ode.n_tan = 2;
+    ode.n_g = (c.b > 0.0) ? 2 : 0;
+    ode.ctx = &c;
+    ode.rhs = rhs;
+    ode.switching = switching;
+    ode.on_switch = on_switch;
+    ode.resync = resync;
+    ode.rtol = p[SGM_RTOL];
+    ode.atol = p[SGM_ATOL];
+    ode.h_max = fmin(2.0 * M_PI / c.w, 2.0 * M_PI) / 8.0;
+    ode.y_max = p[SGM_X_MAX];
+
+    gf_ode_stats st;
+    st.h = d[D_H];
+    st.lyap[0] = d[D_LYAP1];
+    st.lyap[1] = d[D_LYAP2];
+    st.n_steps = d[D_STEPS];
+    st.n_rejected = d[D_REJECTED];
+    st.n_events = d[D_EVENTS];
+
+    const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, &st, msg);
+
+    if (c.b > 0.0) d[D_MODE] = c.mode;
+    else d[D_MODE] = gf_dead_zone_region(dd->y[Y_X], dd->y[Y_V], 0.0);
+    d[D_H] = st.h;
+    d[D_LYAP1] = st.lyap[0];
+    d[D_LYAP2] = st.lyap[1];
+    d[D_STEPS] = st.n_steps;
+    d[D_REJECTED] = st.n_rejected;
+    d[D_EVENTS] = st.n_events;
+    if (rc == GF_DISCARD && fabs(dd->y[Y_X]) > p[SGM_X_MAX]) d[D_UNBOUNDED] = 1.0;
+    return rc;
+}
+
+static void outputs(gf_data *dd)
+{
+    const double *p = dd->val, *y = dd->y, *d = dd->d;
+    double *o = dd->val;
+    const double b = d[D_B_EFF];
+    const double th = p[SGM_OMEGA_H] * dd->time;
+    const double k = gf_stiffness_series3(cos(th), p[SGM_S], p[SGM_S2], p[SGM_S3]);
+    o[SGM_X] = y[Y_X];
+    o[SGM_V] = y[Y_V];
+    o[SGM_MESH_FORCE] = k * gf_dead_zone(y[Y_X], b);
+    o[SGM_CONTACT] = (b > 0.0) ? d[D_MODE] : gf_dead_zone_region(y[Y_X], y[Y_V], 0.0);
+    o[SGM_LYAP_SUM] = d[D_LYAP1];
+    o[SGM_LYAP_SUM2] = d[D_LYAP2];
+    o[SGM_N_STEPS] = d[D_STEPS];
+    o[SGM_N_EVENTS] = d[D_EVENTS];
+}
+
+static const gf_model spur_gear_mesh = {
+    "SpurGearMesh",
+    "SpurGearMesh",
+    "{3f6d2b8e-4a1c-4e57-9b0d-7c2e5a9f1d43}",
+    "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
+    "and thermal backlash (eq. 27), integrated by DOP853 with contact-event location",
+    "1.0.0",
+    vars, SGM_N_VARS,
+    units, sizeof units / sizeof units[0],
+    display_units, sizeof display_units / sizeof display_units[0],
+    N_Y, N_D,
+    check_value,
+    prepare,
+    init_state,
+    do_step,
+    outputs,
+};
+
+const gf_model *gf_model_definition(void)
+{
+    return &spur_gear_mesh;
+}

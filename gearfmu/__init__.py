@@ -1,0 +1,16 @@
+"""gearfmu: spur-gear dynamics with thermal backlash as FMI 2.0 FMUs, and their analysis.
+
+The equations of motion live once, in C (``fmu_src/``); Python builds the
+FMUs, drives them through fmpy and analyses the results.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from .build import build_fmu, fmu_path
+
+try:
+    __version__ = version("gearfmu")
+except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
+    __version__ = "0.0.0"
+
+__all__ = ["__version__", "build_fmu", "fmu_path"]

@@ -1,0 +1,236 @@
+"""Compile the C sources in ``fmu_src/`` and pack FMI 2.0 Co-Simulation FMUs.
+
+Each FMU holds ``modelDescription.xml`` (written from the model's C variable
+table by a small generator program, so names, value references and start
+values have one source of truth), the platform binary and ``sources/`` with
+every C file, its headers and ``buildDescription.xml``, so that any FMI tool
+can rebuild the binary. The FMI 2.0 headers are taken from the installed
+fmpy package at build time and are *not* shipped in ``sources/``.
+
+Built FMUs are cached by a hash of their sources and compiler settings:
+:func:`fmu_path` builds on first use and rebuilds only when a source changed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import fmpy
+
+__all__ = [
+    "MODELS",
+    "BuildError",
+    "BuildResult",
+    "build_fmu",
+    "cache_dir",
+    "compile_flags",
+    "fmi_headers",
+    "fmu_path",
+    "model_sources",
+    "source_dir",
+]
+
+#: The FMUs this package builds, each with ``fmu_src/<name>/buildDescription.xml``.
+MODELS: tuple[str, ...] = ("SpurGearMesh",)
+
+_WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
+
+
+class BuildError(RuntimeError):
+    """Compiling or packing an FMU failed."""
+
+
+@dataclass(frozen=True)
+class BuildResult:
+    """Outcome of :func:`build_fmu`.
+
+    Attributes
+    ----------
+    path : Path
+        The written ``.fmu`` archive.
+    warnings : str
+        Everything the compiler wrote to stderr (empty for a clean build).
+    """
+
+    path: Path
+    warnings: str
+
+
+def source_dir() -> Path:
+    """Return the directory with the C sources.
+
+    In an installed package the sources ship inside it (``gearfmu/fmu_src``);
+    in a source checkout they are the repository's ``fmu_src/``.
+    """
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "fmu_src", here.parent / "fmu_src"):
+        if (candidate / "model.h").is_file():
+            return candidate
+    raise BuildError(f"C sources not found next to {here}")
+
+
+def fmi_headers() -> Path:
+    """Return the directory of the FMI 2.0 headers shipped with fmpy."""
+    path = Path(fmpy.__file__).resolve().parent / "c-code"
+    if not (path / "fmi2Functions.h").is_file():
+        raise BuildError(f"fmi2Functions.h not found in {path}")
+    return path
+
+
+def model_sources(model: str) -> list[str]:
+    """Return the C files of ``model`` as listed in its ``buildDescription.xml``."""
+    if model not in MODELS:
+        raise BuildError(f"unknown model {model!r}; known: {', '.join(MODELS)}")
+    bd = source_dir() / model / "buildDescription.xml"
+    root = ET.parse(bd).getroot()
+    files = [e.get("name", "") for e in root.iter("SourceFile")]
+    if not files:
+        raise BuildError(f"{bd} lists no SourceFile")
+    return files
+
+
+def _headers() -> list[Path]:
+    return sorted(source_dir().glob("*.h"))
+
+
+def compile_flags() -> list[str]:
+    """Return the compiler flags used for the FMU binaries."""
+    return ["-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden", *_WARNING_FLAGS]
+
+
+def _compiler() -> str:
+    return os.environ.get("CC", "cc")
+
+
+def _source_hash(model: str) -> str:
+    h = hashlib.sha256()
+    src = source_dir()
+    files = [src / f for f in model_sources(model)] + _headers()
+    files += [src / model / "buildDescription.xml", src / "tools" / "gen_model_description.c"]
+    for f in files:
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    h.update(" ".join([_compiler(), *compile_flags(), fmpy.platform]).encode())
+    h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
+    return h.hexdigest()
+
+
+def cache_dir() -> Path:
+    """Return the FMU cache directory (``$GEARFMU_CACHE`` or ``~/.cache/gearfmu``)."""
+    env = os.environ.get("GEARFMU_CACHE")
+    if env:
+        return Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "gearfmu"
+
+
+def _run(cmd: list[str], cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    try:
+        res = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, check=False)
+    except FileNotFoundError as exc:
+        raise BuildError(f"cannot run {cmd[0]!r}: {exc}. Install a C compiler (gcc) or set CC.") from exc
+    if res.returncode != 0:
+        raise BuildError(f"command failed ({res.returncode}): {' '.join(cmd)}\n{res.stdout}{res.stderr}")
+    return res
+
+
+def _model_description(model: str, work: Path) -> tuple[str, str]:
+    """Compile and run the generator; return (XML text, compiler stderr)."""
+    src = source_dir()
+    exe = work / "gen_model_description"
+    cfiles = [f for f in model_sources(model) if f != "fmi2_layer.c"]
+    cmd = [_compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, f"-I{src}", "-o", str(exe),
+           str(src / "tools" / "gen_model_description.c"), *[str(src / f) for f in cfiles], "-lm"]
+    res = _run(cmd)
+    xml = _run([str(exe), *model_sources(model)]).stdout
+    return xml, res.stderr
+
+
+def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = ".") -> BuildResult:
+    """Compile ``model`` and write ``<out_dir>/<model>.fmu``.
+
+    Parameters
+    ----------
+    model : str
+        One of :data:`MODELS`.
+    out_dir : path-like
+        Directory for the archive (created if missing).
+
+    Returns
+    -------
+    BuildResult
+        Path of the archive and the compiler's diagnostics.
+
+    Raises
+    ------
+    BuildError
+        If the compiler is missing or a compilation fails.
+    """
+    src = source_dir()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    sources = model_sources(model)
+    with tempfile.TemporaryDirectory(prefix="gearfmu-build-") as tmp:
+        work = Path(tmp)
+        xml, warn_gen = _model_description(model, work)
+        libname = model + fmpy.sharedLibraryExtension
+        lib = work / libname
+        cmd = [_compiler(), *compile_flags(), f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
+               *[str(src / f) for f in sources], "-lm"]
+        res = _run(cmd)
+        target = out / f"{model}.fmu"
+        partial = out / f".{model}.fmu.{os.getpid()}.part"
+        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
+            z.writestr("modelDescription.xml", xml)
+            z.write(lib, f"binaries/{fmpy.platform}/{libname}")
+            for f in sources:
+                z.write(src / f, f"sources/{f}")
+            for h in _headers():
+                z.write(h, f"sources/{h.name}")
+            z.write(src / model / "buildDescription.xml", "sources/buildDescription.xml")
+        os.replace(partial, target)
+    return BuildResult(target, (warn_gen + res.stderr).strip())
+
+
+def fmu_path(model: str = "SpurGearMesh") -> Path:
+    """Return the path of a ready-built FMU, building it on first use.
+
+    The FMU is cached under :func:`cache_dir` by a hash of its sources, the
+    compiler and its flags, so it is rebuilt only when one of them changed.
+    Safe to call from several processes at once (the archive is written to a
+    temporary name and renamed into place).
+
+    Parameters
+    ----------
+    model : str
+        One of :data:`MODELS`.
+
+    Returns
+    -------
+    Path
+        The ``.fmu`` archive.
+    """
+    digest = _source_hash(model)[:16]
+    folder = cache_dir() / f"{model}-{digest}"
+    target = folder / f"{model}.fmu"
+    if target.is_file():
+        return target
+    folder.mkdir(parents=True, exist_ok=True)
+    result = build_fmu(model, folder)
+    if result.warnings:
+        print(result.warnings, file=sys.stderr)
+    return result.path
+
+
+def clear_cache() -> None:
+    """Delete every cached FMU."""
+    shutil.rmtree(cache_dir(), ignore_errors=True)
