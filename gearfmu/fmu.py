@@ -1,0 +1,346 @@
+"""A thin, fast runner over fmpy's ``FMU2Slave`` for the gearfmu FMUs.
+
+The FMU is extracted once and instantiated once per :class:`GearFMU`;
+:meth:`GearFMU.setup` resets it between runs. The hot path (``doStep`` and
+reading outputs) calls the FMI functions through ctypes prototypes bound once,
+with preallocated value-reference and value arrays, so a sweep pays the FMI
+call and nothing else.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import difflib
+import shutil
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from types import TracebackType
+
+import numpy as np
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+
+from .build import fmu_path
+
+__all__ = ["FMUError", "GearFMU", "UnboundedMotion"]
+
+_STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
+_OK, _WARNING, _DISCARD = 0, 1, 2
+
+
+class FMUError(RuntimeError):
+    """An FMI call returned fmi2Error (or worse).
+
+    Attributes
+    ----------
+    function : str
+        The FMI function that failed.
+    status : int
+        Its fmi2Status.
+    messages : list of str
+        What the FMU logged during the call.
+    """
+
+    def __init__(self, function: str, status: int, messages: list[str]):
+        self.function = function
+        self.status = status
+        self.messages = messages
+        label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
+        text = "; ".join(messages) if messages else "no message"
+        super().__init__(f"{function} returned fmi2{label}: {text}")
+
+
+class UnboundedMotion(FMUError):
+    """``doStep`` returned fmi2Discard: the motion left the bound ``x_max``."""
+
+
+def _libc_alloc() -> tuple[object, object]:
+    from fmpy import calloc, free
+
+    return fmi2CallbackAllocateMemoryTYPE(calloc), fmi2CallbackFreeMemoryTYPE(free)
+
+
+class GearFMU:
+    """One instance of a gearfmu FMU, reusable across many runs.
+
+    Parameters
+    ----------
+    path : path-like, optional
+        The ``.fmu`` archive; by default :func:`gearfmu.fmu_path` of ``model``.
+    model : str
+        Model name used when ``path`` is not given.
+    instance_name : str
+        FMI instance name (appears in log messages).
+
+    Examples
+    --------
+    >>> with GearFMU() as fmu:                      # doctest: +SKIP
+    ...     fmu.setup({"s": 0.3, "dT": 50.0})
+    ...     fmu.advance(2 * np.pi)
+    ...     x, v = fmu.get(["x", "v"])
+    """
+
+    def __init__(
+        self,
+        path: str | Path | None = None,
+        model: str = "SpurGearMesh",
+        instance_name: str = "gearfmu",
+    ) -> None:
+        self.path = Path(path) if path is not None else fmu_path(model)
+        self._unzipdir = extract(str(self.path))
+        self.model_description = read_model_description(self._unzipdir)
+        self.variables = {v.name: v for v in self.model_description.modelVariables}
+        self.messages: list[str] = []
+        self._call_messages: list[str] = []
+
+        self._callbacks = fmi2CallbackFunctions()
+        self._logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks.logger = self._logger
+        self._callbacks.allocateMemory, self._callbacks.freeMemory = _libc_alloc()
+        try:
+            from fmpy.logging import addLoggerProxy
+
+            addLoggerProxy(ctypes.byref(self._callbacks))
+        except Exception:  # pragma: no cover - the proxy only formats varargs
+            pass
+
+        cs = self.model_description.coSimulation
+        self._slave = FMU2Slave(
+            guid=self.model_description.guid,
+            unzipDirectory=self._unzipdir,
+            modelIdentifier=cs.modelIdentifier,
+            instanceName=instance_name,
+        )
+        self._slave.instantiate(callbacks=self._callbacks)
+        self._bind()
+        self.time = 0.0
+        self._initialized = False
+        self._used = False
+
+    # -- low level -------------------------------------------------------------
+
+    def _log(self, env: object, name: bytes, status: int, category: bytes, message: bytes) -> None:
+        text = message.decode("utf-8", "replace")
+        self._call_messages.append(text)
+        self.messages.append(text)
+        del self.messages[:-100]
+
+    def _bind(self) -> None:
+        dll = self._slave.dll
+        c_uint_p = ctypes.POINTER(ctypes.c_uint)
+        c_double_p = ctypes.POINTER(ctypes.c_double)
+        self._doStep = dll.fmi2DoStep
+        self._doStep.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+        self._doStep.restype = ctypes.c_int
+        self._getReal = dll.fmi2GetReal
+        self._getReal.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, c_double_p]
+        self._getReal.restype = ctypes.c_int
+        self._setReal = dll.fmi2SetReal
+        self._setReal.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, c_double_p]
+        self._setReal.restype = ctypes.c_int
+        self._component = self._slave.component
+
+    def _check(self, function: str, status: int) -> int:
+        if status > _DISCARD:
+            raise FMUError(function, status, list(self._call_messages))
+        if status == _DISCARD:
+            raise UnboundedMotion(function, status, list(self._call_messages))
+        return status
+
+    def _call(self, function: str, *args: object) -> None:
+        self._call_messages.clear()
+        try:
+            getattr(self._slave, function)(*args)
+        except Exception as exc:
+            status = getattr(exc, "status", 3)
+            raise FMUError(function, status, list(self._call_messages)) from None
+
+    def variable(self, name: str) -> object:
+        """Return fmpy's ``ScalarVariable`` called ``name``.
+
+        Raises
+        ------
+        KeyError
+            With the closest names when ``name`` is unknown.
+        """
+        try:
+            return self.variables[name]
+        except KeyError:
+            close = difflib.get_close_matches(name, self.variables, n=3)
+            hint = f"; did you mean {', '.join(close)}?" if close else ""
+            raise KeyError(f"{self.model_description.modelName} has no variable {name!r}{hint}") from None
+
+    # -- set up ----------------------------------------------------------------
+
+    def start_values(self) -> dict[str, float]:
+        """Return the start values of all parameters and inputs."""
+        out: dict[str, float] = {}
+        for v in self.model_description.modelVariables:
+            if v.causality in ("parameter", "input") and v.start is not None:
+                out[v.name] = float(v.start)
+        return out
+
+    def set(self, values: Mapping[str, float]) -> None:
+        """Set parameters (before initialization) or inputs (any time).
+
+        Raises
+        ------
+        KeyError
+            Unknown name.
+        FMUError
+            The FMU rejected a value (its message names variable and value).
+        """
+        for name, value in values.items():
+            v = self.variable(name)
+            if v.type == "Real":
+                self._call("setReal", [v.valueReference], [float(value)])
+            elif v.type == "Integer":
+                if float(value) != int(value):
+                    raise ValueError(f"{name} is an Integer variable; {value!r} is not an integer")
+                self._call("setInteger", [v.valueReference], [int(value)])
+            elif v.type == "Boolean":
+                self._call("setBoolean", [v.valueReference], [bool(value)])
+            else:  # pragma: no cover - no String variables in gearfmu models
+                raise TypeError(f"cannot set {v.type} variable {name}")
+
+    def setup(self, params: Mapping[str, float] | None = None, start_time: float = 0.0) -> None:
+        """Reset the instance, apply ``params`` and initialize at ``start_time``.
+
+        Parameters
+        ----------
+        params : mapping, optional
+            Parameter and input values by name; the others keep their start values.
+        start_time : float
+            Dimensionless start time.
+        """
+        if self._used:
+            self._call("reset")
+        self._used = True
+        self._initialized = False
+        self._call("setupExperiment", None, start_time)
+        self.set(params or {})
+        self._call("enterInitializationMode")
+        self._call("exitInitializationMode")
+        self._initialized = True
+        self.time = float(start_time)
+
+    # -- hot path --------------------------------------------------------------
+
+    def reader(self, names: Iterable[str]) -> tuple[object, np.ndarray]:
+        """Prepare a fast reader of Real variables.
+
+        Returns
+        -------
+        read : callable
+            ``read()`` refreshes and returns ``values``.
+        values : ndarray
+            The array that ``read`` fills (a view on the ctypes buffer).
+        """
+        names = list(names)
+        vrs = (ctypes.c_uint * len(names))(*[self.variable(n).valueReference for n in names])
+        buf = (ctypes.c_double * len(names))()
+        values = np.frombuffer(buf, dtype=np.float64)
+        n = len(names)
+        get, comp = self._getReal, self._component
+
+        def read() -> np.ndarray:
+            status = get(comp, vrs, n, buf)
+            if status > _WARNING:
+                self._check("fmi2GetReal", status)
+            return values
+
+        return read, values
+
+    def get(self, names: Iterable[str]) -> np.ndarray:
+        """Return the current values of Real/Integer variables as floats."""
+        out = []
+        for name in names:
+            v = self.variable(name)
+            self._call_messages.clear()
+            if v.type == "Real":
+                out.append(self._slave.getReal([v.valueReference])[0])
+            elif v.type == "Integer":
+                out.append(float(self._slave.getInteger([v.valueReference])[0]))
+            else:
+                out.append(float(self._slave.getBoolean([v.valueReference])[0]))
+        return np.asarray(out, dtype=float)
+
+    def advance(self, h: float) -> None:
+        """Advance the FMU by one communication step of size ``h`` (one doStep).
+
+        Raises
+        ------
+        UnboundedMotion
+            The motion left ``|x| <= x_max`` (fmi2Discard).
+        FMUError
+            Any other failure.
+        """
+        self._call_messages.clear()
+        t_end = self.time + h
+        status = self._doStep(self._component, self.time, h, 1)
+        if status != _OK:
+            self._check("fmi2DoStep", status)
+        self.time = t_end
+
+    def advance_to(self, t_end: float) -> None:
+        """Advance to ``t_end`` in one doStep (the FMU integrates internally)."""
+        self.advance(t_end - self.time)
+
+    # -- FMU state ---------------------------------------------------------------
+
+    def save_state(self) -> bytes:
+        """Return the serialized FMU state (portable bytes)."""
+        self._call_messages.clear()
+        state = self._slave.getFMUstate()
+        try:
+            return self._slave.serializeFMUstate(state)
+        finally:
+            self._slave.freeFMUstate(state)
+
+    def restore_state(self, blob: bytes) -> None:
+        """Restore a state written by :meth:`save_state` (of this model)."""
+        self._call_messages.clear()
+        try:
+            state = self._slave.deSerializeFMUstate(blob)
+        except Exception as exc:
+            raise FMUError("fmi2DeSerializeFMUstate", getattr(exc, "status", 3),
+                           list(self._call_messages)) from None
+        try:
+            self._slave.setFMUstate(state)
+        finally:
+            self._slave.freeFMUstate(state)
+        self.time = float(self._slave.getReal([0])[0])
+        self._initialized = self._used = True
+
+    # -- lifetime ----------------------------------------------------------------
+
+    def close(self) -> None:
+        """Free the instance and delete the extracted files."""
+        slave = getattr(self, "_slave", None)
+        if slave is not None:
+            try:
+                slave.terminate()
+            except Exception:
+                pass
+            slave.freeInstance()
+            self._slave = None  # type: ignore[assignment]
+        shutil.rmtree(self._unzipdir, ignore_errors=True)
+
+    def __enter__(self) -> GearFMU:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
+
+    def __del__(self) -> None:  # pragma: no cover - best effort
+        try:
+            self.close()
+        except Exception:
+            pass

@@ -1,0 +1,180 @@
+"""Run the gear-mesh FMU: time histories and stroboscopic Poincaré samples.
+
+System definition (the FMU and a parameter mapping) is kept apart from the
+analysis: these functions return plain numpy arrays.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .fmu import GearFMU
+
+__all__ = ["Result", "forcing_period", "poincare", "simulate"]
+
+_TRACE = ("x", "v", "mesh_force", "contact")
+
+
+@dataclass
+class Result:
+    """A sampled time history of one run.
+
+    Attributes
+    ----------
+    t, x, v, mesh_force, contact : ndarray
+        Samples at the communication points (``contact`` as float: +1, 0, -1).
+    params : dict
+        Every parameter and input value of the run.
+    b_eff : float
+        The effective half backlash b' of the run (an FMU output).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    mesh_force: np.ndarray
+    contact: np.ndarray
+    params: dict[str, float] = field(default_factory=dict)
+    b_eff: float = float("nan")
+
+    @property
+    def omega_h(self) -> float:
+        """Mesh frequency of the run."""
+        return float(self.params.get("omega_h", 1.0))
+
+
+def forcing_period(params: Mapping[str, float]) -> float:
+    """Return the forcing period 2π/omega_h."""
+    return 2.0 * np.pi / float(params.get("omega_h", 1.0))
+
+
+def _full_params(fmu: GearFMU, params: Mapping[str, float] | None) -> dict[str, float]:
+    full = fmu.start_values()
+    for name, value in (params or {}).items():
+        fmu.variable(name)  # unknown names fail early, with a hint
+        full[name] = float(value)
+    return full
+
+
+def simulate(
+    params: Mapping[str, float] | None = None,
+    t_end: float | None = None,
+    dt: float | None = None,
+    t_start: float = 0.0,
+    fmu: GearFMU | None = None,
+) -> Result:
+    """Simulate one run and return its time history.
+
+    Parameters
+    ----------
+    params : mapping, optional
+        Parameter values by name (the others keep the FMU's start values).
+    t_end : float, optional
+        End of the run (dimensionless time); default 200 forcing periods.
+    dt : float, optional
+        Communication (sampling) interval; default 1/64 of a forcing period.
+    t_start : float
+        Samples before ``t_start`` are integrated but not returned (transient).
+    fmu : GearFMU, optional
+        An instance to reuse (it is reset); by default a new one is made.
+
+    Returns
+    -------
+    Result
+        Samples from ``t_start`` to ``t_end``.
+    """
+    own = fmu is None
+    g = GearFMU() if fmu is None else fmu
+    try:
+        full = _full_params(g, params)
+        period = forcing_period(full)
+        t_end = 200 * period if t_end is None else float(t_end)
+        dt = period / 64 if dt is None else float(dt)
+        if not dt > 0:
+            raise ValueError(f"dt = {dt} must be > 0")
+        if not t_end > t_start >= 0:
+            raise ValueError(f"need 0 <= t_start < t_end, got t_start = {t_start}, t_end = {t_end}")
+        g.setup(params)
+        if t_start > 0:
+            g.advance_to(t_start)
+        n = int(np.floor((t_end - t_start) / dt * (1 + 1e-12))) + 1
+        times = t_start + dt * np.arange(n)
+        out = np.empty((n, len(_TRACE)))
+        read, _ = g.reader(_TRACE[:3])
+        out[0, :3] = read()
+        out[0, 3] = g.get(["contact"])[0]
+        for i in range(1, n):
+            g.advance_to(times[i])
+            out[i, :3] = read()
+            out[i, 3] = g.get(["contact"])[0]
+        b_eff = float(g.get(["b_eff"])[0])
+        return Result(times, out[:, 0], out[:, 1], out[:, 2], out[:, 3], full, b_eff)
+    finally:
+        if own:
+            g.close()
+
+
+def poincare(
+    params: Mapping[str, float] | None = None,
+    transient: int = 1000,
+    record: int = 256,
+    x0: tuple[float, float] | None = None,
+    fmu: GearFMU | None = None,
+    lyapunov: bool = False,
+) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
+    """Return stroboscopic samples (x, v) at t = k·2π/omega_h.
+
+    The transient is integrated in one doStep; then one doStep per forcing
+    period records ``record`` points.
+
+    Parameters
+    ----------
+    params : mapping, optional
+        Parameter values by name.
+    transient : int
+        Forcing periods integrated before recording.
+    record : int
+        Number of recorded section points.
+    x0 : (float, float), optional
+        Initial state (x, v); overrides ``params['x0']``, ``params['v0']``.
+    fmu : GearFMU, optional
+        An instance to reuse.
+    lyapunov : bool
+        Also return the two Lyapunov exponents over the recorded window.
+
+    Returns
+    -------
+    points : ndarray, shape (record, 2)
+        The section points (x, v).
+    exponents : ndarray, shape (2,)
+        Only when ``lyapunov``: (λ1, λ2) per unit time over the recorded window.
+    """
+    if transient < 0 or record < 1:
+        raise ValueError(f"need transient >= 0 and record >= 1, got {transient}, {record}")
+    own = fmu is None
+    g = GearFMU() if fmu is None else fmu
+    try:
+        p = dict(params or {})
+        if x0 is not None:
+            p["x0"], p["v0"] = float(x0[0]), float(x0[1])
+        full = _full_params(g, p)
+        period = forcing_period(full)
+        g.setup(p)
+        if transient:
+            g.advance_to(transient * period)
+        read, _ = g.reader(("x", "v", "lyap_sum", "lyap_sum2"))
+        start = read().copy()
+        pts = np.empty((record, 2))
+        for k in range(record):
+            g.advance_to((transient + k + 1) * period)
+            pts[k] = read()[:2]
+        if not lyapunov:
+            return pts
+        end = read()
+        return pts, (end[2:] - start[2:]) / (record * period)
+    finally:
+        if own:
+            g.close()

@@ -1,0 +1,72 @@
+"""An independent reference of SpurGearMesh for tests only.
+
+Eq. (27) of the paper with the thermal backlash of eqs. (6)-(8), written
+again from the paper (not from the C code) and integrated by scipy's DOP853
+at rtol = atol = 1e-12. Integration stops at every crossing of x = +-b'
+(terminal events) and restarts there, so no scipy step straddles a kink.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+
+def effective_half_backlash(p: dict) -> float:
+    """b' = b - Delta_b1 / (2 b_c), Delta_b1 from eq. (6)."""
+    e = p["dT"] * p["gamma"]
+    m = p["module"]
+    delta_b1 = e * (1 + e) * m * np.pi + m * e * (p["z1"] + p["z2"]) * np.sin(p["alpha"]) / 2
+    return p["b"] - delta_b1 / (2 * p["b_c"])
+
+
+def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float = 1e-12) -> np.ndarray:
+    """Return x, v at ``times`` (starting at times[0] from x0, v0)."""
+    b = effective_half_backlash(p)
+    w = p["omega_h"]
+    s1, s2, s3 = p["s"], p.get("s2", 0.0), p.get("s3", 0.0)
+
+    def rhs(t, y, region):
+        x, v = y
+        fp = {1: x - b, 0: 0.0, -1: x + b}[region]
+        k = 1 + s1 * np.cos(w * t) + s2 * np.cos(2 * w * t) + s3 * np.cos(3 * w * t)
+        force = p["F_m"] + p["F_h"] * w**2 * np.sin(w * t + p["phi_h"])
+        return [v, force - 2 * p["xi"] * v - k * fp]
+
+    def region_of(x, v):
+        if x > b or (x == b and v > 0):
+            return 1
+        if x < -b or (x == -b and v < 0):
+            return -1
+        return 0
+
+    def surface(sign: int, direction: int):
+        def g(t, y, region):
+            return y[0] - sign * b
+
+        g.terminal = True
+        g.direction = direction
+        return g
+
+    # The exit surfaces of each region, crossed only in the outward direction,
+    # so that a restart on a surface does not stop at once.
+    exits = {
+        0: [(surface(+1, +1), 1), (surface(-1, -1), -1)],
+        1: [(surface(+1, -1), 0)],
+        -1: [(surface(-1, +1), 0)],
+    }
+    y = np.array([p["x0"], p["v0"]], dtype=float)
+    t = float(times[0])
+    region = region_of(*y)
+    out = [y.copy()]
+    for t1 in times[1:]:
+        while t < t1:
+            events = [g for g, _ in exits[region]]
+            sol = solve_ivp(rhs, (t, t1), y, method="DOP853", rtol=rtol, atol=atol,
+                            events=events, args=(region,))
+            t, y = float(sol.t[-1]), sol.y[:, -1]
+            if sol.status == 1:
+                k = min((i for i, e in enumerate(sol.t_events) if len(e)), key=lambda i: sol.t_events[i][0])
+                region = exits[region][k][1]
+        out.append(y.copy())
+    return np.array(out)
