@@ -244,7 +244,7 @@ static fmi2Status get_values(fmi2Component comp, const char *fn, const fmi2Value
     if (check_vrs(c, fn, vr, nvr, out, type) != fmi2OK) return fmi2Error;
     if (c->state == ST_INIT) preview_outputs(c);
     for (size_t i = 0; i < nvr; ++i)
-        out[i] = (vr[i] == 0 && c->m->vars[0].causality == GF_INDEPENDENT) ? c->data.time : c->data.val[vr[i]];
+        out[i] = (c->m->vars[vr[i]].causality == GF_INDEPENDENT) ? c->data.time : c->data.val[vr[i]];
     return fmi2OK;
 }
 

@@ -25,8 +25,6 @@ enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_LYAP1
     { name, type, GF_OUTPUT, GF_DISCRETE, 0.0, NULL, NULL, desc }
 
 static const gf_variable vars[SGM_N_VARS] = {
-    { "time", R, GF_INDEPENDENT, GF_CONTINUOUS, 0.0, NULL, NULL,
-      "Dimensionless time t = omega_0 * physical time" },
     PAR("s", R, 0.1, NULL, NULL, "Time-varying stiffness coefficient k_a/k_m (first harmonic)"),
     PAR("s2", R, 0.0, NULL, NULL, "Second stiffness harmonic amplitude k_2/k_m"),
     PAR("s3", R, 0.0, NULL, NULL, "Third stiffness harmonic amplitude k_3/k_m"),

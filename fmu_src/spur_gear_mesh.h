@@ -6,7 +6,9 @@
  *   k(t) = 1 + s cos(w t) + s2 cos(2 w t) + s3 cos(3 w t),   w = omega_h
  *   b'   = b - Delta_b1(dT) / (2 b_c)
  *
- * Value references (the index in the variable table) are fixed here.
+ * Value references (the index in the variable table) are fixed here. There
+ * is no `time` variable: FMI 2.0 makes the independent variable optional, and
+ * masters get the time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
  */
 #ifndef GEARFMU_SPUR_GEAR_MESH_H
 #define GEARFMU_SPUR_GEAR_MESH_H
@@ -14,8 +16,7 @@
 #include "model.h"
 
 enum {
-    SGM_TIME = 0,
-    SGM_S, SGM_S2, SGM_S3, SGM_XI, SGM_F_M, SGM_F_H, SGM_OMEGA_H, SGM_PHI_H,
+    SGM_S = 0, SGM_S2, SGM_S3, SGM_XI, SGM_F_M, SGM_F_H, SGM_OMEGA_H, SGM_PHI_H,
     SGM_B, SGM_MODULE, SGM_Z1, SGM_Z2, SGM_ALPHA, SGM_GAMMA, SGM_B_C,
     SGM_X0, SGM_V0, SGM_RTOL, SGM_ATOL, SGM_X_MAX,
     SGM_DT,

@@ -285,8 +285,28 @@ class GearFMU:
         t_end = self.time + h
         status = self._doStep(self._component, self.time, h, 1)
         if status != _OK:
+            if status == _DISCARD:  # the FMU stopped at its last successful time
+                self.time = self.fmu_time()
             self._check("fmi2DoStep", status)
         self.time = t_end
+
+    def fmu_time(self) -> float:
+        """Return the FMU's own time: fmi2GetRealStatus(fmi2LastSuccessfulTime)."""
+        value = ctypes.c_double()
+        f = self._slave.dll.fmi2GetRealStatus
+        f.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_double)]
+        f.restype = ctypes.c_int
+        self._check("fmi2GetRealStatus", f(self._component, 2, ctypes.byref(value)))
+        return float(value.value)
+
+    def terminated(self) -> bool:
+        """Return fmi2GetBooleanStatus(fmi2Terminated): the FMU ended the run (unbounded motion)."""
+        value = ctypes.c_int()
+        f = self._slave.dll.fmi2GetBooleanStatus
+        f.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_int)]
+        f.restype = ctypes.c_int
+        self._check("fmi2GetBooleanStatus", f(self._component, 3, ctypes.byref(value)))
+        return bool(value.value)
 
     def advance_to(self, t_end: float) -> None:
         """Advance to ``t_end`` in one doStep (the FMU integrates internally)."""
@@ -315,7 +335,7 @@ class GearFMU:
             self._slave.setFMUstate(state)
         finally:
             self._slave.freeFMUstate(state)
-        self.time = float(self._slave.getReal([0])[0])
+        self.time = self.fmu_time()
         self._initialized = self._used = True
 
     # -- lifetime ----------------------------------------------------------------

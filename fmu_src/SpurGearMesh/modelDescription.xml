@@ -1,0 +1,212 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="SpurGearMesh"
+  guid="{3f6d2b8e-4a1c-4e57-9b0d-7c2e5a9f1d43}"
+  description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated by DOP853 with contact-event location"
+  version="1.0.0"
+  generationTool="gearfmu"
+  variableNamingConvention="flat"
+  numberOfEventIndicators="0">
+
+  <CoSimulation
+    modelIdentifier="SpurGearMesh"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="false"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false">
+    <SourceFiles>
+      <File name="fmi2_layer.c"/>
+      <File name="fmu_state.c"/>
+      <File name="gf_common.c"/>
+      <File name="integrator.c"/>
+      <File name="gear_physics.c"/>
+      <File name="spur_gear_mesh.c"/>
+    </SourceFiles>
+  </CoSimulation>
+
+  <UnitDefinitions>
+    <Unit name="mm">
+      <BaseUnit m="1" factor="0.001"/>
+    </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
+    <Unit name="1/K">
+      <BaseUnit K="-1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+  </UnitDefinitions>
+
+  <LogCategories>
+    <Category name="logStatusError" description="Errors: rejected calls and values"/>
+    <Category name="logStatusDiscard" description="Discarded steps (unbounded motion)"/>
+    <Category name="logStatusWarning" description="Warnings"/>
+    <Category name="logCalls" description="Every FMI call (debug logging)"/>
+  </LogCategories>
+
+  <DefaultExperiment startTime="0" stopTime="62.83185307179586" stepSize="0.12566370614359174"/>
+
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable name="s" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Time-varying stiffness coefficient k_a/k_m (first harmonic)">
+      <Real start="0.1"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable name="s2" valueReference="1" causality="parameter" variability="fixed" initial="exact" description="Second stiffness harmonic amplitude k_2/k_m">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable name="s3" valueReference="2" causality="parameter" variability="fixed" initial="exact" description="Third stiffness harmonic amplitude k_3/k_m">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable name="xi" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Mesh damping ratio">
+      <Real start="0.05"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable name="F_m" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Dimensionless mean load">
+      <Real start="0.1"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable name="F_h" valueReference="5" causality="parameter" variability="fixed" initial="exact" description="Dimensionless transmission-error amplitude">
+      <Real start="0.05"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable name="omega_h" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Dimensionless mesh frequency omega_h/omega_0">
+      <Real start="1"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable name="phi_h" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Phase of the error excitation relative to the stiffness">
+      <Real unit="rad" displayUnit="deg" start="0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable name="b" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="Dimensionless nominal half backlash (cold)">
+      <Real start="0.5"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable name="module" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="Gear module m">
+      <Real unit="mm" start="5"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable name="z1" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Number of teeth of the driving gear">
+      <Integer start="20"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable name="z2" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Number of teeth of the driven gear">
+      <Integer start="40"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable name="alpha" valueReference="12" causality="parameter" variability="fixed" initial="exact" description="Pressure angle">
+      <Real unit="rad" displayUnit="deg" start="0.3490658503988659"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable name="gamma" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Linear thermal expansion coefficient of the gears">
+      <Real unit="1/K" start="1.2e-05"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable name="b_c" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="Displacement length scale b_c (nominal backlash 2 b b_c)">
+      <Real unit="mm" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable name="x0" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Initial dimensionless transmission error">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable name="v0" valueReference="16" causality="parameter" variability="fixed" initial="exact" description="Initial dimensionless velocity">
+      <Real start="0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable name="rtol" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Relative tolerance of the internal DOP853 integrator">
+      <Real start="1e-09"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable name="atol" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="Absolute tolerance of the internal DOP853 integrator">
+      <Real start="1e-12"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable name="x_max" valueReference="19" causality="parameter" variability="fixed" initial="exact" description="Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)">
+      <Real start="1e+03"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable name="dT" valueReference="20" causality="input" variability="continuous" description="Gear temperature rise Delta T_1">
+      <Real unit="K" start="5e+01"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable name="x" valueReference="21" causality="output" variability="continuous" initial="calculated" description="Dimensionless dynamic transmission error">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable name="v" valueReference="22" causality="output" variability="continuous" initial="calculated" description="Dimensionless velocity dx/dt">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable name="b_eff" valueReference="23" causality="output" variability="continuous" initial="calculated" description="Effective dimensionless half backlash b' = b - Delta_b1/(2 b_c)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable name="delta_b" valueReference="24" causality="output" variability="continuous" initial="calculated" description="Thermal reduction of backlash Delta_b1 (eq. 6)">
+      <Real unit="mm"/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable name="mesh_force" valueReference="25" causality="output" variability="continuous" initial="calculated" description="Dimensionless elastic mesh force k(t) f'(x)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable name="contact" valueReference="26" causality="output" variability="discrete" initial="calculated" description="Contact: +1 drive side, 0 separated, -1 back side">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable name="lyap_sum" valueReference="27" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the first tangent vector since the start">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable name="lyap_sum2" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the second (Gram-Schmidt) tangent vector">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable name="n_steps" valueReference="29" causality="output" variability="discrete" initial="calculated" description="Accepted integrator steps since the start">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable name="n_events" valueReference="30" causality="output" variability="discrete" initial="calculated" description="Located contact switchings since the start">
+      <Real/>
+    </ScalarVariable>
+  </ModelVariables>
+
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+      <Unknown index="28"/>
+      <Unknown index="29"/>
+      <Unknown index="30"/>
+      <Unknown index="31"/>
+    </InitialUnknowns>
+  </ModelStructure>
+
+</fmiModelDescription>

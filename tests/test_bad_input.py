@@ -1,0 +1,144 @@
+"""Invalid values and out-of-sequence calls: fmi2Error with a clear message, nothing lost
+(acceptance 5 of issue 2)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gearfmu.fmu import FMUError, GearFMU
+
+PERIOD = 2 * np.pi
+
+INVALID = [
+    ("xi", -0.01),
+    ("omega_h", 0.0),
+    ("omega_h", -1.0),
+    ("b", -0.1),
+    ("b_c", 0.0),
+    ("module", 0.0),
+    ("module", -5.0),
+    ("rtol", 0.0),
+    ("rtol", -1e-9),
+    ("z1", 0),
+    ("z2", -3),
+]
+
+
+@pytest.mark.parametrize(("name", "value"), INVALID)
+def test_invalid_parameter_is_rejected_naming_variable_and_value(gear, name, value):
+    with pytest.raises(FMUError) as info:
+        gear.setup({name: value})
+    text = str(info.value)
+    assert f"{name} = {value:g}" in text
+    assert "fmi2Error" in text
+
+
+@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf])
+@pytest.mark.parametrize("name", ["s", "xi", "F_m", "F_h", "phi_h", "x0", "v0", "dT", "gamma", "atol"])
+def test_non_finite_values_are_rejected_everywhere(gear, name, value):
+    with pytest.raises(FMUError) as info:
+        gear.setup({name: value})
+    assert name in str(info.value) and ("nan" in str(info.value) or "inf" in str(info.value))
+
+
+def test_thermal_interference_at_initialization(gear):
+    with pytest.raises(FMUError) as info:
+        gear.setup({"dT": 400.0})
+    text = str(info.value)
+    assert "closed the backlash" in text and "b_eff = " in text and "dT = 400" in text
+
+
+def test_thermal_interference_in_step_mode_keeps_the_old_value(gear):
+    gear.setup({"dT": 50.0})
+    gear.advance(PERIOD)
+    before = gear.get(["b_eff", "x"])
+    with pytest.raises(FMUError) as info:
+        gear.set({"dT": 400.0})
+    assert "closed the backlash" in str(info.value) and "not applied" in str(info.value)
+    assert np.array_equal(gear.get(["b_eff", "x"]), before)
+    gear.advance(PERIOD)  # continues normally
+
+
+def test_zero_effective_backlash_is_valid(gear):
+    gear.setup({"b": 0.0, "dT": 0.0, "x0": 0.2})
+    assert gear.get(["b_eff"])[0] == 0.0
+    gear.advance(10 * PERIOD)
+    assert np.isfinite(gear.get(["x"])[0])
+
+
+@pytest.mark.parametrize("h", [0.0, -1.0, math.nan, math.inf])
+def test_doStep_with_bad_step_size(gear, h):
+    gear.setup({})
+    with pytest.raises(FMUError) as info:
+        gear.advance(h)
+    assert "communicationStepSize" in str(info.value)
+    gear.time = 0.0
+    gear.advance(PERIOD)  # nothing was lost
+
+
+def test_doStep_communication_point_must_match(gear):
+    gear.setup({})
+    gear.advance(1.0)
+    gear.time = 1.5  # the master lost track
+    with pytest.raises(FMUError) as info:
+        gear.advance(1.0)
+    assert "does not match the FMU time" in str(info.value)
+    gear.time = 1.0
+    gear.advance(1.0)
+
+
+def test_doStep_before_initialization(fmu_file):
+    with GearFMU(fmu_file) as g:
+        with pytest.raises(FMUError) as info:
+            g.advance(1.0)
+        assert "not allowed in state 'instantiated'" in str(info.value)
+
+
+def test_fixed_parameter_cannot_be_set_after_initialization(gear):
+    gear.setup({})
+    with pytest.raises(FMUError) as info:
+        gear.set({"s": 0.2})
+    assert "fixed parameter" in str(info.value)
+    with pytest.raises(FMUError) as info:
+        gear.set({"x": 0.2})
+    assert "not a parameter or an input" in str(info.value)
+
+
+def test_rejected_calls_lose_nothing(gear, fmu_file):
+    """A run with rejected calls sprinkled in equals a clean run bit for bit."""
+    with GearFMU(fmu_file) as clean:
+        clean.setup({"s": 0.5, "dT": 60.0})
+        for k in range(1, 21):
+            clean.advance_to(k * PERIOD)
+        expected = clean.get(["x", "v", "lyap_sum"])
+    gear.setup({"s": 0.5, "dT": 60.0})
+    for k in range(1, 21):
+        for bad in ({"dT": math.nan}, {"dT": 1e4}, {"xi": 0.3}):
+            with pytest.raises(FMUError):
+                gear.set(bad)
+        with pytest.raises(FMUError):
+            gear.advance(-1.0)
+        gear.advance_to(k * PERIOD)
+    assert np.array_equal(gear.get(["x", "v", "lyap_sum"]), expected)
+
+
+def test_unknown_variable_name_gives_a_hint(gear):
+    with pytest.raises(KeyError) as info:
+        gear.setup({"omega": 1.0})
+    assert "omega_h" in str(info.value)
+
+
+def test_unbounded_motion_is_discarded(gear):
+    from gearfmu.fmu import UnboundedMotion
+
+    # damped Mathieu equation inside its first instability tongue
+    gear.setup({"b": 0.0, "dT": 0.0, "omega_h": 2.0, "s": 0.5, "F_h": 0.0, "F_m": 0.0, "x0": 0.01,
+                "x_max": 100.0})
+    with pytest.raises(UnboundedMotion) as info:
+        gear.advance(5000.0)
+    assert "unbounded" in str(info.value)
+    assert gear.terminated()
+    assert 0 < gear.time < 5000.0
+    with pytest.raises(UnboundedMotion):
+        gear.advance(1.0)

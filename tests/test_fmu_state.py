@@ -1,0 +1,113 @@
+"""FMU state get/set and serialization (acceptance 4 of issue 2)."""
+
+import struct
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+
+from gearfmu.fmu import FMUError
+
+PERIOD = 2 * np.pi
+OUT = ["x", "v", "lyap_sum", "lyap_sum2", "mesh_force", "b_eff", "n_steps"]
+
+
+def test_capability_flags(fmu_file):
+    cs = read_model_description(str(fmu_file)).coSimulation
+    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+
+
+def run(gear, n):
+    rows = []
+    for _ in range(n):
+        gear.advance(PERIOD)
+        rows.append(gear.get(OUT))
+    return np.array(rows)
+
+
+def test_get_set_state_continues_bit_identically(gear):
+    gear.setup({"s": 0.6, "dT": 42.0})
+    run(gear, 30)
+    slave = gear._slave
+    state = slave.getFMUstate()
+    t = gear.time
+    first = run(gear, 20)
+    slave.setFMUstate(state)
+    gear.time = t
+    again = run(gear, 20)
+    slave.freeFMUstate(state)
+    assert np.array_equal(first, again)
+
+
+def test_serialize_round_trip_continues_bit_identically(gear, fmu_file):
+    from gearfmu.fmu import GearFMU
+
+    gear.setup({"s": 0.75, "dT": 50.0, "x0": 0.3})
+    run(gear, 40)
+    blob = gear.save_state()
+    first = run(gear, 25)
+    # into a fresh instance of the same FMU
+    with GearFMU(fmu_file, instance_name="other") as other:
+        other.restore_state(blob)
+        assert other.time == pytest.approx(40 * PERIOD)
+        again = run(other, 25)
+    assert np.array_equal(first, again)
+    # and back into the original, after it moved on
+    gear.restore_state(blob)
+    assert np.array_equal(run(gear, 25), first)
+
+
+def test_blob_is_versioned_and_explicit(gear):
+    gear.setup({})
+    blob = gear.save_state()
+    assert blob[:8] == b"GEARFMU\0"
+    version, size = struct.unpack_from("<II", blob, 8)
+    assert version == 1 and size == len(blob)
+    assert b"{3f6d2b8e" in blob[16:56]
+
+
+def corrupt(blob, i):
+    b = bytearray(blob)
+    b[i] ^= 0x5A
+    return bytes(b)
+
+
+BAD = {
+    "truncated": lambda b: b[:-1],
+    "truncated header": lambda b: b[:20],
+    "empty": lambda b: b"",
+    "foreign": lambda b: b"PK\x03\x04" + bytes(200),
+    "bad magic": lambda b: corrupt(b, 0),
+    "other version": lambda b: b[:8] + struct.pack("<I", 99) + b[12:],
+    "flipped value byte": lambda b: corrupt(b, 200),
+    "flipped checksum": lambda b: corrupt(b, len(b) - 1),
+    "other guid": lambda b: b[:17] + b"0" + b[18:],
+    "appended": lambda b: b + b"\0",
+}
+
+EXPECT = {
+    "truncated": "truncated",
+    "truncated header": "truncated",
+    "empty": "truncated",
+    "foreign": "magic",
+    "bad magic": "magic",
+    "other version": "version",
+    "flipped value byte": "corrupted",
+    "flipped checksum": "corrupted",
+    "other guid": "belongs to model",
+    "appended": "bytes",
+}
+
+
+@pytest.mark.parametrize("kind", list(BAD))
+def test_bad_blob_is_rejected_with_a_message_and_loses_nothing(gear, kind):
+    gear.setup({"s": 0.3})
+    run(gear, 5)
+    blob = gear.save_state()
+    reference = run(gear, 3)
+    gear.restore_state(blob)
+    with pytest.raises(FMUError) as info:
+        gear.restore_state(BAD[kind](blob))
+    assert EXPECT[kind] in str(info.value)
+    # the instance is untouched and continues exactly as before
+    assert np.array_equal(run(gear, 3), reference)
