@@ -1,0 +1,46 @@
+"""The C core under AddressSanitizer and UBSan (acceptance 5 of issue 2).
+
+tests/c/fmi_harness.c calls every FMI function with bad arguments, out of
+sequence and with truncated, corrupted and random serialized states. Any
+memory error, leak or undefined behaviour aborts the run.
+"""
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from gearfmu.build import fmi_headers, model_sources, source_dir
+
+HERE = Path(__file__).parent
+
+
+def compiler():
+    return os.environ.get("CC", "cc")
+
+
+@pytest.fixture(scope="module")
+def harness(tmp_path_factory):
+    if shutil.which(compiler()) is None:
+        pytest.skip("no C compiler")
+    exe = tmp_path_factory.mktemp("c") / "fmi_harness"
+    src = source_dir()
+    cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+           f"-I{src}", f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / "fmi_harness.c"),
+           *[str(src / f) for f in model_sources("SpurGearMesh")], "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    return exe
+
+
+def test_fmi_functions_are_sanitizer_clean(harness):
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1:abort_on_error=0",
+               UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    res = subprocess.run([str(harness)], capture_output=True, text=True, env=env, timeout=300)
+    report = res.stdout + res.stderr
+    assert res.returncode == 0, report
+    assert "runtime error" not in report and "Sanitizer" not in report, report
+    assert ", 0 failed" in res.stdout
