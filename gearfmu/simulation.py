@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fmu import GearFMU
+from .fmu import GearFMU, UnboundedMotion
 
-__all__ = ["Result", "forcing_period", "poincare", "simulate"]
+__all__ = ["Result", "SectionRun", "forcing_period", "poincare", "section_run", "simulate"]
 
 _TRACE = ("x", "v", "mesh_force", "contact")
 
@@ -117,15 +117,69 @@ def simulate(
             g.close()
 
 
+@dataclass
+class SectionRun:
+    """Raw outcome of one stroboscopic run (see :func:`section_run`).
+
+    Attributes
+    ----------
+    points : ndarray, shape (m, 2)
+        Section points (x, v); m < record if the motion became unbounded.
+    exponents : ndarray, shape (2,)
+        (λ1, λ2) per unit time over the recorded window (NaN if unbounded).
+    final : ndarray, shape (2,)
+        The state (x, v) at the end of the run.
+    unbounded : bool
+        The FMU left ``|x| <= x_max``.
+    """
+
+    points: np.ndarray
+    exponents: np.ndarray
+    final: np.ndarray
+    unbounded: bool
+
+
+def section_run(fmu: GearFMU, params: Mapping[str, float], transient: int, record: int) -> SectionRun:
+    """Run ``transient`` forcing periods in one doStep, then record ``record`` section points.
+
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance (it is reset).
+    params : mapping
+        Parameter values by name.
+    transient, record : int
+        Forcing periods before and during recording.
+    """
+    if transient < 0 or record < 1:
+        raise ValueError(f"need transient >= 0 and record >= 1, got {transient}, {record}")
+    full = _full_params(fmu, params)
+    period = forcing_period(full)
+    fmu.setup(params)
+    read, _ = fmu.reader(("x", "v", "lyap_sum", "lyap_sum2"))
+    pts = np.empty((record, 2))
+    try:
+        if transient:
+            fmu.advance_to(transient * period)
+        start = read().copy()
+        for k in range(record):
+            fmu.advance_to((transient + k + 1) * period)
+            pts[k] = read()[:2]
+    except UnboundedMotion:
+        done = max(0, int(round(fmu.time / period)) - transient)
+        return SectionRun(pts[: min(done, record)], np.full(2, np.nan), read()[:2].copy(), True)
+    end = read()
+    return SectionRun(pts, (end[2:] - start[2:]) / (record * period), end[:2].copy(), False)
+
+
 def poincare(
     params: Mapping[str, float] | None = None,
     transient: int = 1000,
     record: int = 256,
     x0: tuple[float, float] | None = None,
     fmu: GearFMU | None = None,
-    lyapunov: bool = False,
-) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
-    """Return stroboscopic samples (x, v) at t = k·2π/omega_h.
+) -> np.ndarray:
+    """Return stroboscopic samples (x, v) at t = k·2π/omega_h after a transient.
 
     The transient is integrated in one doStep; then one doStep per forcing
     period records ``record`` points.
@@ -142,39 +196,19 @@ def poincare(
         Initial state (x, v); overrides ``params['x0']``, ``params['v0']``.
     fmu : GearFMU, optional
         An instance to reuse.
-    lyapunov : bool
-        Also return the two Lyapunov exponents over the recorded window.
 
     Returns
     -------
-    points : ndarray, shape (record, 2)
-        The section points (x, v).
-    exponents : ndarray, shape (2,)
-        Only when ``lyapunov``: (λ1, λ2) per unit time over the recorded window.
+    ndarray, shape (record, 2)
+        The section points (x, v); fewer rows if the motion became unbounded.
     """
-    if transient < 0 or record < 1:
-        raise ValueError(f"need transient >= 0 and record >= 1, got {transient}, {record}")
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
     try:
         p = dict(params or {})
         if x0 is not None:
             p["x0"], p["v0"] = float(x0[0]), float(x0[1])
-        full = _full_params(g, p)
-        period = forcing_period(full)
-        g.setup(p)
-        if transient:
-            g.advance_to(transient * period)
-        read, _ = g.reader(("x", "v", "lyap_sum", "lyap_sum2"))
-        start = read().copy()
-        pts = np.empty((record, 2))
-        for k in range(record):
-            g.advance_to((transient + k + 1) * period)
-            pts[k] = read()[:2]
-        if not lyapunov:
-            return pts
-        end = read()
-        return pts, (end[2:] - start[2:]) / (record * period)
+        return section_run(g, p, transient, record).points
     finally:
         if own:
             g.close()

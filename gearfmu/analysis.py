@@ -1,0 +1,222 @@
+"""Motion classification, period detection and spectra.
+
+Classification rules (documented in README.md as well):
+
+* **unbounded** — the FMU left ``|x| <= x_max`` (doStep returned fmi2Discard).
+* **periodic, period n** — n is the smallest n <= ``max_period`` for which the
+  recorded Poincaré points repeat: ``|P[k+n] - P[k]| <= tol`` for every k,
+  with ``tol = ptol * max(1, size)`` and ``size`` the largest extent (x or v)
+  of the recorded section points. Repetition is checked before the exponent:
+  a converged periodic orbit has ``-xi <= lambda_max < 0`` (since
+  ``lambda_1 + lambda_2 = -2 xi``), and ``lambda_max = -xi`` exactly when its
+  Floquet multipliers are complex.
+* **chaotic** — no repetition and ``lambda_max > chaos_margin``.
+* **quasi-periodic** — no repetition and ``|lambda_max| <= chaos_margin``.
+* **periodic, period None** — no repetition within ``max_period`` but
+  ``lambda_max < -chaos_margin``: a stable orbit of longer period, or one that
+  has not settled within the transient.
+
+A repeating orbit with ``lambda_max > chaos_margin`` is an *unstable* invariant
+orbit (e.g. x = 0 of the undriven Mathieu equation, which the trajectory never
+leaves without a perturbation); :func:`gearfmu.classify` then restarts from a
+perturbed state and classifies that trajectory instead.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["MOTIONS", "Motion", "classify", "detect_period", "label", "spectrum"]
+
+#: The motion labels, in the order of their integer codes in sweep files.
+MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded")
+
+DEFAULT_PTOL = 1e-6
+DEFAULT_CHAOS_MARGIN = 2e-3
+DEFAULT_MAX_PERIOD = 64
+
+
+@dataclass
+class Motion:
+    """The classified motion of one run.
+
+    Attributes
+    ----------
+    motion : str
+        One of :data:`MOTIONS`.
+    period : int or None
+        The period in forcing periods (periodic motion only).
+    lambda_max : float
+        Largest Lyapunov exponent per unit time over the recorded window.
+    lambda_2 : float
+        Second exponent over the same window (``lambda_max + lambda_2 = -2 xi``).
+    points : ndarray, shape (record, 2)
+        The recorded Poincaré section points (x, v); fewer if unbounded.
+    params : dict
+        The parameters of the run.
+    """
+
+    motion: str
+    period: int | None
+    lambda_max: float
+    lambda_2: float = float("nan")
+    points: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
+    params: dict[str, float] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, object]:
+        """Return the JSON-friendly summary (motion, period, lambda_max, lambda_2)."""
+        return {"motion": self.motion, "period": self.period,
+                "lambda_max": float(self.lambda_max), "lambda_2": float(self.lambda_2)}
+
+    def __str__(self) -> str:
+        kind = f"period-{self.period}" if self.motion == "periodic" and self.period else self.motion
+        return f"{kind} (lambda_max = {self.lambda_max:.6g})"
+
+
+def detect_period(points: np.ndarray, max_period: int = DEFAULT_MAX_PERIOD,
+                  ptol: float = DEFAULT_PTOL) -> int | None:
+    """Return the smallest n for which the section points repeat, or None.
+
+    Parameters
+    ----------
+    points : ndarray, shape (m, d)
+        Consecutive stroboscopic samples.
+    max_period : int
+        Largest period tried (at most m // 2).
+    ptol : float
+        Relative tolerance; absolute ``ptol * max(1, extent of the points)``.
+    """
+    p = np.asarray(points, dtype=float)
+    if p.ndim == 1:
+        p = p[:, None]
+    m = len(p)
+    if m < 2 or not np.all(np.isfinite(p)):
+        return None
+    size = float(np.max(np.ptp(p, axis=0)))
+    tol = ptol * max(1.0, size)
+    for n in range(1, min(max_period, m // 2) + 1):
+        if np.max(np.abs(p[n:] - p[:-n])) <= tol:
+            return n
+    return None
+
+
+def label(points: np.ndarray, lambda_max: float, unbounded: bool = False,
+          max_period: int = DEFAULT_MAX_PERIOD, ptol: float = DEFAULT_PTOL,
+          chaos_margin: float = DEFAULT_CHAOS_MARGIN) -> tuple[str, int | None]:
+    """Apply the classification rules of this module to section points and an exponent.
+
+    Returns
+    -------
+    motion : str
+    period : int or None
+    """
+    if unbounded:
+        return "unbounded", None
+    n = detect_period(points, max_period, ptol)
+    if n is not None:
+        return "periodic", n
+    if lambda_max > chaos_margin:
+        return "chaotic", None
+    if lambda_max >= -chaos_margin:
+        return "quasi-periodic", None
+    return "periodic", None
+
+
+def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """FFT amplitude spectrum of x(t).
+
+    Parameters
+    ----------
+    result : Result
+        A time history from :func:`gearfmu.simulate` (uniform samples); best
+        over a whole number of forcing periods.
+    detrend : bool
+        Remove the mean before the transform.
+
+    Returns
+    -------
+    frequency : ndarray
+        Frequencies in units of the mesh frequency omega_h.
+    amplitude : ndarray
+        Single-sided amplitude (same unit as x).
+    """
+    t = np.asarray(result.t, dtype=float)
+    x = np.asarray(result.x, dtype=float)
+    if len(t) < 4:
+        raise ValueError("spectrum needs at least 4 samples")
+    dt = float(np.mean(np.diff(t)))
+    y = x - x.mean() if detrend else x
+    n = len(y)
+    amp = np.abs(np.fft.rfft(y)) * 2.0 / n
+    amp[0] /= 2.0
+    freq = np.fft.rfftfreq(n, dt) * 2.0 * np.pi / float(result.omega_h)
+    return freq, amp
+
+
+def classify(
+    params: Mapping[str, float] | None = None,
+    transient: int = 1000,
+    record: int = 256,
+    x0: tuple[float, float] | None = None,
+    fmu: object | None = None,
+    max_period: int = DEFAULT_MAX_PERIOD,
+    ptol: float = DEFAULT_PTOL,
+    chaos_margin: float = DEFAULT_CHAOS_MARGIN,
+) -> Motion:
+    """Run the FMU and classify the motion (rules in the module docstring).
+
+    Parameters
+    ----------
+    params : mapping, optional
+        Parameter values by name.
+    transient, record : int
+        Forcing periods discarded, then recorded on the Poincaré section.
+    x0 : (float, float), optional
+        Initial state (x, v); overrides ``params['x0']``, ``params['v0']``.
+    fmu : GearFMU, optional
+        An instance to reuse.
+    max_period, ptol, chaos_margin
+        Classification settings (see :func:`label`).
+
+    Returns
+    -------
+    Motion
+    """
+    from .fmu import GearFMU
+    from .simulation import section_run
+
+    own = fmu is None
+    g = GearFMU() if fmu is None else fmu
+    try:
+        p = dict(params or {})
+        if x0 is not None:
+            p["x0"], p["v0"] = float(x0[0]), float(x0[1])
+        run = section_run(g, p, transient, record)
+        motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol,
+                               chaos_margin)
+        if motion == "periodic" and period is not None and run.exponents[0] > chaos_margin:
+            # An unstable invariant orbit: leave it by a small perturbation.
+            x, v = run.final
+            p["x0"], p["v0"] = x + 1e-6 * max(1.0, abs(x)), v
+            run = section_run(g, p, transient, record)
+            motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol,
+                                   chaos_margin)
+        full = g.start_values()
+        full.update({k: float(val) for k, val in p.items()})
+        return Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, full)
+    finally:
+        if own:
+            g.close()
+
+
+def motion_code(motion: str) -> int:
+    """Integer code of a motion label (index in :data:`MOTIONS`)."""
+    return MOTIONS.index(motion)
+
+
+def unbounded_motion(params: Mapping[str, float], points: np.ndarray) -> Motion:
+    """The Motion of a run that left the bound."""
+    return Motion("unbounded", None, float("nan"), float("nan"), points, dict(params))
