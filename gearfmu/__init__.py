@@ -6,11 +6,28 @@ FMUs, drives them through fmpy and analyses the results.
 
 from importlib.metadata import PackageNotFoundError, version
 
+from .analysis import Motion, classify, spectrum
 from .build import build_fmu, fmu_path
+from .simulation import Result, poincare, simulate
+from .sweep import MapResult, SweepResult, map2d, sweep
 
 try:
     __version__ = version("gearfmu")
 except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
     __version__ = "0.0.0"
 
-__all__ = ["__version__", "build_fmu", "fmu_path"]
+__all__ = [
+    "MapResult",
+    "Motion",
+    "Result",
+    "SweepResult",
+    "__version__",
+    "build_fmu",
+    "classify",
+    "fmu_path",
+    "map2d",
+    "poincare",
+    "simulate",
+    "spectrum",
+    "sweep",
+]

@@ -217,6 +217,3 @@ def motion_code(motion: str) -> int:
     return MOTIONS.index(motion)
 
 
-def unbounded_motion(params: Mapping[str, float], points: np.ndarray) -> Motion:
-    """The Motion of a run that left the bound."""
-    return Motion("unbounded", None, float("nan"), float("nan"), points, dict(params))

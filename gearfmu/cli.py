@@ -69,6 +69,89 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256) -> None:
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
+    p.add_argument("--transient", type=int, default=transient,
+                   help=f"forcing periods discarded per run (default {transient})")
+    p.add_argument("--record", type=int, default=record,
+                   help=f"forcing periods recorded on the Poincaré section (default {record})")
+
+
+def _add_parallel_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--jobs", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDR",
+                   help="Dask distributed scheduler address, e.g. tcp://host:8786 (pip install '.[distributed]')")
+    p.add_argument("--resume", action="store_true", help="finish an interrupted run in --out")
+    p.add_argument("--out", required=True, help="output directory")
+
+
+def _cmd_classify(args: argparse.Namespace) -> int:
+    from .analysis import classify
+
+    m = classify(parse_assignments(args.set), transient=args.transient, record=args.record)
+    if args.json:
+        print(json.dumps(m.as_dict()))
+    else:
+        print(m)
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .plots import bifurcation_figure
+    from .sweep import sweep
+
+    values = np.linspace(args.start, args.stop, args.num)
+    res = sweep(args.param, values, parse_assignments(args.set), transient=args.transient, record=args.record,
+                follow=args.follow, starts=args.starts, jobs=args.jobs, scheduler=args.scheduler, out=args.out,
+                resume=args.resume)
+    fig = bifurcation_figure(res)
+    fig.savefig(Path(args.out) / "bifurcation.png", dpi=130)
+    for iv in res.intervals():
+        kind = f"period-{iv.period}" if iv.period else iv.motion
+        print(f"{iv.start:10.5g} .. {iv.stop:<10.5g} {kind}")
+    print(Path(args.out) / "sweep.npz")
+    return 0
+
+
+def _cmd_map(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .plots import lle_map_figure
+    from .sweep import map2d
+
+    xs = np.linspace(args.xstart, args.xstop, args.xnum)
+    ys = np.linspace(args.ystart, args.ystop, args.ynum)
+    res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), transient=args.transient,
+                record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume)
+    lle_map_figure(res).savefig(Path(args.out) / "lle_map.png", dpi=130)
+    print(Path(args.out) / "map.npz")
+    return 0
+
+
+def _cmd_panel(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .analysis import classify
+    from .plots import panel_figure
+    from .simulation import forcing_period, simulate
+
+    params = parse_assignments(args.set)
+    motion = classify(params, transient=args.transient, record=args.record)
+    period = forcing_period(motion.params)
+    res = simulate(params, t_start=args.transient * period, t_end=(args.transient + args.periods) * period,
+                   dt=period / 64)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    panel_figure(res, motion.points, motion).savefig(out / "panel.png", dpi=130)
+    np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
+             poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
+    print(motion)
+    print(out / "panel.png")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of the ``gearfmu`` command."""
     from . import __version__
@@ -92,13 +175,67 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--samples", type=int, default=64, help="samples per forcing period (default 64)")
     s.add_argument("--out", default="out", help="output directory (default out)")
     s.set_defaults(func=_cmd_simulate)
+
+    c = sub.add_parser("classify", help="classify the motion of one parameter set",
+                       description="Run SpurGearMesh and classify its motion: periodic (with period), "
+                                   "quasi-periodic, chaotic or unbounded, with the largest Lyapunov exponent.")
+    _add_run_options(c)
+    c.add_argument("--json", action="store_true", help="print one JSON object (motion, period, lambda_max, lambda_2)")
+    c.set_defaults(func=_cmd_classify)
+
+    w = sub.add_parser("sweep", help="bifurcation diagram and LLE over one parameter",
+                       description="Sweep PARAM over linspace(START, STOP, NUM); writes DIR/sweep.npz, "
+                                   "DIR/intervals.csv and DIR/bifurcation.png.")
+    w.add_argument("param")
+    w.add_argument("start", type=float)
+    w.add_argument("stop", type=float)
+    w.add_argument("--num", type=int, default=200, help="number of values (default 200)")
+    w.add_argument("--follow", action="store_true", help="carry the final state to the next value")
+    w.add_argument("--starts", type=int, default=None, help="initial states per value (coexisting attractors)")
+    _add_run_options(w)
+    _add_parallel_options(w)
+    w.set_defaults(func=_cmd_sweep)
+
+    m = sub.add_parser("map", help="2-D LLE map over two parameters",
+                       description="LLE over PX x PY grid; writes DIR/map.npz and DIR/lle_map.png. "
+                                   "Example: gearfmu map dT 20 200 --num 46 s 0 0.8 --num 41 --out DIR")
+    m.add_argument("px")
+    m.add_argument("xstart", type=float)
+    m.add_argument("xstop", type=float)
+    m.add_argument("--num", dest="xnum", type=int, default=21,
+                   help="grid size of PX (after its range) and, given again after PY's range, of PY (default 21)")
+    m.add_argument("--ynum", type=int, default=None, help=argparse.SUPPRESS)
+    m.add_argument("py")
+    m.add_argument("ystart", type=float)
+    m.add_argument("ystop", type=float)
+    _add_run_options(m)
+    _add_parallel_options(m)
+    m.set_defaults(func=_cmd_map)
+
+    q = sub.add_parser("panel", help="time history, phase portrait, FFT and Poincaré section",
+                       description="Four-panel dynamic characteristics of one parameter set; writes "
+                                   "DIR/panel.png and DIR/panel.npz.")
+    _add_run_options(q)
+    q.add_argument("--periods", type=int, default=40, help="forcing periods in the time history (default 40)")
+    q.add_argument("--out", required=True, help="output directory")
+    q.set_defaults(func=_cmd_panel)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``gearfmu`` command line."""
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["map"]:
+        # `map PX a b --num N PY c d --num M`: the second --num is PY's grid size
+        hits = [i for i, a in enumerate(argv) if a == "--num" or a.startswith("--num=")]
+        if len(hits) > 2:
+            parser.error("map: give --num at most twice (PX grid, then PY grid)")
+        if len(hits) == 2:
+            argv[hits[1]] = argv[hits[1]].replace("--num", "--ynum", 1)
     args = parser.parse_args(argv)
+    if getattr(args, "command", None) == "map" and args.ynum is None:
+        args.ynum = args.xnum
     try:
         return int(args.func(args) or 0)
     except argparse.ArgumentTypeError as exc:
