@@ -131,8 +131,9 @@ def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarr
     Parameters
     ----------
     result : Result
-        A time history from :func:`gearfmu.simulate` (uniform samples); best
-        over a whole number of forcing periods.
+        A time history from :func:`gearfmu.simulate` (uniform samples). The
+        transform uses the longest whole number of forcing periods in it, so
+        the harmonics of omega_h fall on frequency bins (no leakage).
     detrend : bool
         Remove the mean before the transform.
 
@@ -148,6 +149,12 @@ def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarr
     if len(t) < 4:
         raise ValueError("spectrum needs at least 4 samples")
     dt = float(np.mean(np.diff(t)))
+    period = 2.0 * np.pi / float(result.omega_h)
+    whole = int(np.floor((t[-1] - t[0] + 0.5 * dt) / period))
+    if whole >= 1:
+        keep = int(round(whole * period / dt))
+        if 4 <= keep <= len(x):
+            x = x[:keep]
     y = x - x.mean() if detrend else x
     n = len(y)
     amp = np.abs(np.fft.rfft(y)) * 2.0 / n

@@ -240,7 +240,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except argparse.ArgumentTypeError as exc:
         parser.error(str(exc))
-    except (KeyError, ValueError) as exc:
+    except (KeyError, ValueError, FileExistsError) as exc:
+        print(f"gearfmu: error: {exc}", file=sys.stderr)
+        return 2
+    except RuntimeError as exc:  # FMUError, BuildError: the message says what was rejected
         print(f"gearfmu: error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -370,9 +370,12 @@ def _run_chunks(
                unit="value", desc=config.get("kind", "sweep"), dynamic_ncols=True)
     pending: dict[Any, int] = {}
     waiting = list(todo)
+    # Bound the work in flight: results stream to disk as they finish and memory
+    # stays flat however long the sweep (the serial executor runs one at a time).
+    inflight = 1 if isinstance(ex, _Serial) else 2 * (len(ex.client.nthreads()) if use_dask else jobs)
     try:
         while waiting or pending:
-            for i in [i for i in waiting if ready(i)]:
+            for i in [i for i in waiting if ready(i)][: max(0, inflight - len(pending))]:
                 spec = dict(specs[i])
                 a = spec.pop("after", None)
                 if a is not None:

@@ -1,0 +1,50 @@
+"""The gearfmu command line (issue 3)."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+
+def run(*args, check=True):
+    res = subprocess.run([sys.executable, "-m", "gearfmu", *args], capture_output=True, text=True, timeout=600)
+    if check:
+        assert res.returncode == 0, res.stdout + res.stderr
+    return res
+
+
+@pytest.mark.parametrize("command", ["build", "simulate", "classify", "sweep", "map", "panel"])
+def test_help(command):
+    assert "usage: gearfmu" in run(command, "--help").stdout
+
+
+def test_classify_json():
+    out = json.loads(run("classify", "--set", "s=0.39", "--set", "dT=50", "--json").stdout)
+    assert set(out) >= {"motion", "period", "lambda_max"} and out["motion"] == "periodic"
+
+
+def test_bad_set_is_a_clear_error():
+    res = run("classify", "--set", "s", check=False)
+    assert res.returncode == 2 and "NAME=VALUE" in res.stderr
+    res = run("classify", "--set", "omega=1", check=False)
+    assert res.returncode == 2 and "omega_h" in res.stderr
+    res = run("classify", "--set", "xi=-1", check=False)
+    assert res.returncode == 2 and "xi = -1" in res.stderr
+
+
+def test_sweep_map_panel_write_their_files(tmp_path):
+    run("sweep", "s", "0", "0.8", "--num", "9", "--set", "dT=50", "--out", str(tmp_path / "sw"),
+        "--transient", "100", "--record", "16", "--starts", "2")
+    for f in ("sweep.npz", "intervals.csv", "bifurcation.png"):
+        assert (tmp_path / "sw" / f).stat().st_size > 0
+    run("map", "dT", "20", "200", "--num", "3", "s", "0", "0.8", "--num", "2", "--out", str(tmp_path / "m"),
+        "--transient", "50", "--record", "8")
+    with np.load(tmp_path / "m" / "map.npz") as z:
+        assert z["lambda_max"].shape == (2, 3)
+    assert (tmp_path / "m" / "lle_map.png").stat().st_size > 0
+    run("panel", "--set", "s=0.6", "--set", "dT=20", "--out", str(tmp_path / "p"), "--transient", "200")
+    assert (tmp_path / "p" / "panel.png").stat().st_size > 0
+    with np.load(tmp_path / "p" / "panel.npz") as z:
+        assert json.loads(str(z["motion"]))["motion"] == "chaotic"

@@ -1,0 +1,122 @@
+"""Sweeps and maps: executors, follow/starts, chunked storage and resume after SIGKILL (issue 3)."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import gearfmu
+from gearfmu.sweep import SweepResult, default_starts
+
+VALUES = np.linspace(0.3, 0.8, 20)
+OPTS = {"transient": 300, "record": 64}
+
+
+def same(a: SweepResult, b: SweepResult) -> bool:
+    return (np.array_equal(a.poincare_x, b.poincare_x, equal_nan=True)
+            and np.array_equal(a.poincare_v, b.poincare_v, equal_nan=True)
+            and np.array_equal(a.lambda_max, b.lambda_max, equal_nan=True)
+            and np.array_equal(a.period, b.period) and np.array_equal(a.motion, b.motion))
+
+
+@pytest.fixture(scope="module")
+def serial():
+    return gearfmu.sweep("s", VALUES, {"dT": 20.0}, jobs=1, starts=2, **OPTS)
+
+
+def test_shapes_and_metadata(serial):
+    assert serial.poincare_x.shape == (20, 2, 64)
+    assert serial.lambda_max.shape == serial.period.shape == serial.motion.shape == (20, 2)
+    md = serial.metadata
+    assert md["param"] == "s" and md["parameters"]["dT"] == 20.0 and len(md["fmu_sha256"]) == 64
+    assert {"gearfmu", "fmpy"} <= set(md)
+    assert np.array_equal(serial.starts, default_starts(2))
+
+
+def test_two_jobs_equal_one(serial):
+    assert same(serial, gearfmu.sweep("s", VALUES, {"dT": 20.0}, jobs=2, starts=2, **OPTS))
+
+
+def test_dask_local_cluster_equals_local_run(serial):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                                  dashboard_address=None) as cluster, distributed.Client(cluster) as client:
+        res = gearfmu.sweep("s", VALUES, {"dT": 20.0}, starts=2, scheduler=client.scheduler.address, **OPTS)
+    assert same(serial, res)
+
+
+def test_follow_carries_the_state():
+    v = [0.6, 0.6, 0.6]
+    res = gearfmu.sweep("s", v, {"dT": 42.0}, follow=True, jobs=1, **OPTS)
+    fresh = gearfmu.sweep("s", v, {"dT": 42.0}, follow=False, jobs=1, **OPTS)
+    assert np.array_equal(fresh.poincare_x[0], fresh.poincare_x[1])  # same start, same run
+    assert not np.array_equal(res.poincare_x[0], res.poincare_x[1])  # continued from the end of the first
+
+
+def test_intervals_merge_labels(serial):
+    ivs = serial.intervals()
+    assert ivs[0].start == VALUES[0] and ivs[-1].stop == VALUES[-1]
+    for a, b in zip(ivs, ivs[1:], strict=False):
+        assert (a.motion, a.period) != (b.motion, b.period)
+
+
+def test_map2d_shapes():
+    m = gearfmu.map2d("dT", [20.0, 100.0, 180.0], "s", [0.1, 0.6], jobs=1, **OPTS)
+    assert m.lambda_max.shape == (2, 3) and m.motion.shape == (2, 3)
+    assert np.all(m.lambda_max[0] < 0)  # s = 0.1 is periodic at every temperature
+
+
+def cli(*args, **kw):
+    return subprocess.Popen([sys.executable, "-m", "gearfmu", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
+SWEEP = ["sweep", "s", "0.3", "0.8", "--num", "64", "--set", "dT=50", "--transient", "1000", "--record", "128",
+         "--jobs", "1"]
+
+
+def test_resume_after_sigkill_equals_uninterrupted_run(tmp_path):
+    full, cut = tmp_path / "full", tmp_path / "cut"
+    p = cli(*SWEEP, "--out", str(full))
+    assert p.wait(timeout=300) == 0, p.stderr.read()
+
+    p = cli(*SWEEP, "--out", str(cut), start_new_session=True)
+    chunks = cut / "chunks"
+    deadline = time.time() + 120
+    while time.time() < deadline and len(list(chunks.glob("chunk_*.npz"))) < 2:
+        time.sleep(0.01)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    done = len(list(chunks.glob("chunk_*.npz")))
+    assert 2 <= done < 8, "the kill should land mid-run"
+    assert not (cut / "sweep.npz").exists()
+
+    again = cli(*SWEEP, "--out", str(cut))
+    assert again.wait(timeout=300) != 0  # without --resume the directory is refused
+    p = cli(*SWEEP, "--out", str(cut), "--resume")
+    assert p.wait(timeout=300) == 0, p.stderr.read()
+    for name in ("sweep.npz", "intervals.csv", "bifurcation.png"):
+        assert (cut / name).read_bytes() == (full / name).read_bytes(), name
+
+
+def test_resume_refuses_other_settings(tmp_path):
+    gearfmu.sweep("s", [0.1, 0.2], {"dT": 50.0}, jobs=1, out=tmp_path, transient=10, record=4)
+    with pytest.raises(ValueError, match="other settings"):
+        gearfmu.sweep("s", [0.1, 0.2], {"dT": 60.0}, jobs=1, out=tmp_path, transient=10, record=4, resume=True)
+    with pytest.raises(FileExistsError):
+        gearfmu.sweep("s", [0.1, 0.2], {"dT": 50.0}, jobs=1, out=tmp_path, transient=10, record=4)
+
+
+def test_sweep_files(tmp_path):
+    res = gearfmu.sweep("s", [0.1, 0.2, 0.3], {"dT": 50.0}, jobs=1, out=tmp_path, transient=50, record=8)
+    loaded = SweepResult.load(tmp_path / "sweep.npz")
+    assert same(res, loaded) and loaded.metadata == res.metadata
+    with np.load(tmp_path / "sweep.npz") as z:
+        assert {"values", "poincare_x", "poincare_v", "lambda_max", "period", "motion", "metadata"} <= set(z.files)
+    rows = Path(tmp_path / "intervals.csv").read_text().splitlines()
+    assert rows[0] == "start,stop,motion,period" and rows[1].endswith("periodic,1")
