@@ -4,12 +4,13 @@
  * renormalised tangent vectors. See integrator.h.
  *
  * Event location. After every accepted step each switching function is
- * sampled on the cubic Hermite interpolant of the base state; the first
- * sample interval in which a function goes from > 0 to <= 0 brackets the
- * event. The root of the interpolated function starts a Newton iteration in
- * which every iterate is a fresh DOP853 step from the step start, so the
- * integration stops on the switching surface to ~1e-13 and no step ever
- * straddles a kink of the right-hand side. The model then changes its mode.
+ * sampled on the cheap cubic Hermite interpolant of the base state. Only when
+ * that suggests a crossing (a function going from > 0 to <= 0) is the
+ * 7th-order DOP853 continuous extension built (three more stages); the first
+ * root on it is located by the Illinois method to ~1e-15 in the step fraction,
+ * the step is cut there, the state at the event is taken from the continuous
+ * extension (accurate to the local error of the step) and the model changes
+ * its mode. So no step ever straddles a kink of the right-hand side.
  */
 #include "integrator.h"
 
@@ -57,9 +58,21 @@ static const double E5[12] = {
     -0.4957589496572502, 1.6643771824549864, -0.35032884874997366,
     0.3341791187130175, 0.08192320648511571, -0.022355307863886294};
 
+/* Dense-output extension (Hairer's contd8): three extra stages and the
+ * coefficients of the 7th-order continuous extension. */
+static const double C_EXTRA[3] = {0.1, 0.2, 0.7777777777777778};
+static const double A_EXTRA[3][15] = {
+    {0.056167502283047954, 0.0, 0.0, 0.0, 0.0, 0.0, 0.25350021021662483, -0.2462390374708025, -0.12419142326381637, 0.15329179827876568, 0.00820105229563469, 0.007567897660545699, -0.008298, 0.0, 0.0},
+    {0.03183464816350214, 0.0, 0.0, 0.0, 0.0, 0.028300909672366776, 0.053541988307438566, -0.05492374857139099, 0.0, 0.0, -0.00010834732869724932, 0.0003825710908356584, -0.00034046500868740456, 0.1413124436746325, 0.0},
+    {-0.42889630158379194, 0.0, 0.0, 0.0, 0.0, -4.697621415361164, 7.683421196062599, 4.06898981839711, 0.3567271874552811, 0.0, 0.0, 0.0, -0.0013990241651590145, 2.9475147891527724, -9.15095847217987}};
+static const double D_DENSE[4][16] = {
+    {-8.428938276109013, 0.0, 0.0, 0.0, 0.0, 0.5667149535193777, -3.0689499459498917, 2.38466765651207, 2.117034582445028, -0.871391583777973, 2.2404374302607883, 0.6315787787694688, -0.08899033645133331, 18.148505520854727, -9.194632392478356, -4.436036387594894},
+    {10.427508642579134, 0.0, 0.0, 0.0, 0.0, 242.28349177525817, 165.20045171727028, -374.5467547226902, -22.113666853125306, 7.733432668472264, -30.674084731089398, -9.332130526430229, 15.697238121770845, -31.139403219565178, -9.35292435884448, 35.81684148639408},
+    {19.985053242002433, 0.0, 0.0, 0.0, 0.0, -387.0373087493518, -189.17813819516758, 527.8081592054236, -11.57390253995963, 6.8812326946963, -1.0006050966910838, 0.7777137798053443, -2.778205752353508, -60.19669523126412, 84.32040550667716, 11.99229113618279},
+    {-25.69393346270375, 0.0, 0.0, 0.0, 0.0, -154.18974869023643, -231.5293791760455, 357.6391179106141, 93.40532418362432, -37.45832313645163, 104.0996495089623, 29.8402934266605, -43.53345659001114, 96.32455395918828, -39.17726167561544, -149.72683625798564}};
+
 #define N_STAGES 12
 #define N_SAMPLES 4          /* event sampling intervals per step */
-#define MAX_NEWTON 4         /* event refinement iterations */
 #define SAFETY 0.9
 #define MIN_FACTOR 0.2
 #define MAX_FACTOR 10.0
@@ -92,7 +105,7 @@ static void eval(const ode_ctx *c, double t, const double *y, double *f)
  * Writes ynew, K[1..12] (K[12] = f(t + h, ynew)) and returns the scaled
  * error norm (< 1: acceptable). */
 static double dop853_step(const ode_ctx *c, double t, const double *y, double h,
-                          double K[N_STAGES + 1][GF_ODE_MAX_Y], double *ynew)
+                          double K[N_STAGES + 4][GF_ODE_MAX_Y], double *ynew)
 {
     const size_t N = c->N;
     double ytmp[GF_ODE_MAX_Y];
@@ -165,42 +178,65 @@ static double hermite(double th, double h, double y0, double f0, double y1, doub
          + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * f1;
 }
 
-static double hermite_dtheta(double th, double h, double y0, double f0, double y1, double f1)
-{
-    const double t2 = th * th;
-    return (6 * t2 - 6 * th) * y0 + (3 * t2 - 4 * th + 1) * h * f0
-         + (-6 * t2 + 6 * th) * y1 + (3 * t2 - 2 * th) * h * f1;
-}
-
+/* The interpolants of one accepted step: cubic Hermite (cheap, for detection)
+ * and, once built, the 7th-order continuous extension F[0..6]. */
 typedef struct {
     double t, h;
     const double *y0, *f0, *y1, *f1;
+    int dense;
+    double F[7][GF_ODE_MAX_Y];
 } step_interp;
+
+/* Build the continuous extension from the stages K[0..12] (3 more stages). */
+static void dense_build(const ode_ctx *c, step_interp *s, double K[N_STAGES + 4][GF_ODE_MAX_Y])
+{
+    const size_t N = c->N;
+    const double h = s->h;
+    double ytmp[GF_ODE_MAX_Y];
+    for (size_t e = 0; e < 3; ++e) {
+        const size_t st = N_STAGES + 1 + e; /* 13, 14, 15 */
+        for (size_t i = 0; i < N; ++i) {
+            double acc = 0.0;
+            for (size_t j = 0; j < st; ++j) acc += A_EXTRA[e][j] * K[j][i];
+            ytmp[i] = s->y0[i] + h * acc;
+        }
+        eval(c, s->t + C_EXTRA[e] * h, ytmp, K[st]);
+    }
+    for (size_t i = 0; i < N; ++i) {
+        const double dy = s->y1[i] - s->y0[i];
+        s->F[0][i] = dy;
+        s->F[1][i] = h * K[0][i] - dy;
+        s->F[2][i] = 2.0 * dy - h * (K[N_STAGES][i] + K[0][i]);
+        for (size_t r = 0; r < 4; ++r) {
+            double acc = 0.0;
+            for (size_t j = 0; j < N_STAGES + 4; ++j) acc += D_DENSE[r][j] * K[j][i];
+            s->F[3 + r][i] = h * acc;
+        }
+    }
+    s->dense = 1;
+}
+
+/* State components [0, m) at theta on the best interpolant available. */
+static void interp(const step_interp *s, double th, size_t m, double *out)
+{
+    if (s->dense) {
+        const double u = 1.0 - th;
+        for (size_t i = 0; i < m; ++i) {
+            const double (*F)[GF_ODE_MAX_Y] = s->F;
+            out[i] = s->y0[i] + th * (F[0][i] + u * (F[1][i] + th * (F[2][i] + u * (F[3][i]
+                     + th * (F[4][i] + u * (F[5][i] + th * F[6][i]))))));
+        }
+    } else {
+        for (size_t i = 0; i < m; ++i) out[i] = hermite(th, s->h, s->y0[i], s->f0[i], s->y1[i], s->f1[i]);
+    }
+}
 
 /* Switching functions at theta on the interpolant. */
 static void g_interp(const ode_ctx *c, const step_interp *s, double th, double *g)
 {
     double yb[GF_ODE_MAX_N];
-    for (size_t i = 0; i < c->n; ++i)
-        yb[i] = hermite(th, s->h, s->y0[i], s->f0[i], s->y1[i], s->f1[i]);
+    interp(s, th, c->n, yb);
     c->o->switching(c->o->ctx, s->t + th * s->h, yb, g);
-}
-
-/* d g_k / d theta on the interpolant, by central difference (g is cheap). */
-static double dg_interp(const ode_ctx *c, const step_interp *s, double th, size_t k)
-{
-    double ya[GF_ODE_MAX_N], yb[GF_ODE_MAX_N], ga[GF_ODE_MAX_G], gb[GF_ODE_MAX_G];
-    double dy[GF_ODE_MAX_N];
-    const double eps = 1e-6;
-    for (size_t i = 0; i < c->n; ++i) {
-        const double yi = hermite(th, s->h, s->y0[i], s->f0[i], s->y1[i], s->f1[i]);
-        dy[i] = hermite_dtheta(th, s->h, s->y0[i], s->f0[i], s->y1[i], s->f1[i]);
-        ya[i] = yi - eps * dy[i];
-        yb[i] = yi + eps * dy[i];
-    }
-    c->o->switching(c->o->ctx, s->t + (th - eps) * s->h, ya, ga);
-    c->o->switching(c->o->ctx, s->t + (th + eps) * s->h, yb, gb);
-    return (gb[k] - ga[k]) / (2.0 * eps);
 }
 
 /* Root of g_k on the interpolant in [a, b] with g(a) > 0 >= g(b) (Illinois). */
@@ -209,7 +245,7 @@ static double root_interp(const ode_ctx *c, const step_interp *s, size_t k,
 {
     double g[GF_ODE_MAX_G];
     int side = 0;
-    for (int it = 0; it < 60 && b - a > 1e-15; ++it) {
+    for (int it = 0; it < 100 && b - a > 1e-15; ++it) {
         double m = (a * gb - b * ga) / (gb - ga);
         if (!(m > a && m < b)) m = 0.5 * (a + b);
         g_interp(c, s, m, g);
@@ -225,6 +261,33 @@ static double root_interp(const ode_ctx *c, const step_interp *s, size_t k,
         }
     }
     return b; /* the side where g <= 0 */
+}
+
+/* First crossing (> 0 to <= 0) of any switching function on the interpolant;
+ * returns theta in (0, 1] or 2 when there is none. */
+static double first_crossing(const ode_ctx *c, const step_interp *s, const double *g0, const double *g1,
+                             size_t *which)
+{
+    const gf_ode *o = c->o;
+    double gprev[GF_ODE_MAX_G], g[GF_ODE_MAX_G];
+    double theta = 2.0;
+    memcpy(gprev, g0, o->n_g * sizeof(double));
+    for (int k = 1; k <= N_SAMPLES && theta > 1.0; ++k) {
+        const double th = (double)k / N_SAMPLES;
+        if (k == N_SAMPLES) memcpy(g, g1, o->n_g * sizeof(double));
+        else g_interp(c, s, th, g);
+        for (size_t i = 0; i < o->n_g; ++i) {
+            if (gprev[i] > 0.0 && g[i] <= 0.0) {
+                const double r = root_interp(c, s, i, th - 1.0 / N_SAMPLES, gprev[i], th, g[i]);
+                if (r < theta) {
+                    theta = r;
+                    *which = i;
+                }
+            }
+        }
+        memcpy(gprev, g, o->n_g * sizeof(double));
+    }
+    return theta;
 }
 
 /* Modified Gram-Schmidt on the tangent vectors; the same linear map is
@@ -277,9 +340,9 @@ int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
                      gf_ode_stats *st, gf_msg *msg)
 {
     ode_ctx c;
-    double K[N_STAGES + 1][GF_ODE_MAX_Y];
+    double K[N_STAGES + 4][GF_ODE_MAX_Y];
     double ynew[GF_ODE_MAX_Y], yev[GF_ODE_MAX_Y], f0[GF_ODE_MAX_Y];
-    double g0[GF_ODE_MAX_G], g[GF_ODE_MAX_G];
+    double g0[GF_ODE_MAX_G];
     const double gtol_resync = 1e-8;
     int null_events = 0;
 
@@ -339,72 +402,36 @@ int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
         if (rejected) factor = fmin(1.0, factor);
         const double h_next = h * factor;
 
-        /* Event detection on the interpolant of the accepted step. */
-        size_t which = 0;
-        double theta = 2.0;
+        /* Event detection on the interpolants of the accepted step. */
         if (o->n_g) {
-            double f1[GF_ODE_MAX_Y];
+            double f1[GF_ODE_MAX_Y], g1[GF_ODE_MAX_G];
+            size_t which = 0;
             memcpy(f1, K[N_STAGES], c.N * sizeof(double));
-            step_interp si = { *t, h, y, f0, ynew, f1 };
-            double gprev[GF_ODE_MAX_G];
-            memcpy(gprev, g0, o->n_g * sizeof(double));
-            for (int s = 1; s <= N_SAMPLES && theta > 1.0; ++s) {
-                const double th = (double)s / N_SAMPLES;
-                if (s == N_SAMPLES)
-                    o->switching(o->ctx, *t + h, ynew, g);
-                else
-                    g_interp(&c, &si, th, g);
-                for (size_t k = 0; k < o->n_g; ++k) {
-                    if (gprev[k] > 0.0 && g[k] <= 0.0) {
-                        const double r = root_interp(&c, &si, k, th - 1.0 / N_SAMPLES, gprev[k], th, g[k]);
-                        if (r < theta) {
-                            theta = r;
-                            which = k;
-                        }
-                    }
-                }
-                memcpy(gprev, g, o->n_g * sizeof(double));
+            step_interp si;
+            si.t = *t; si.h = h; si.y0 = y; si.f0 = f0; si.y1 = ynew; si.f1 = f1; si.dense = 0;
+            o->switching(o->ctx, *t + h, ynew, g1);
+            double theta = first_crossing(&c, &si, g0, g1, &which);
+            if (theta <= 1.0) {
+                dense_build(&c, &si, K);
+                theta = first_crossing(&c, &si, g0, g1, &which);
             }
             if (theta <= 1.0) {
-                /* Newton on the true solution: each iterate a fresh step from t. */
-                double he = theta * h;
-                if (he < min_step) {
-                    he = 0.0;
-                } else {
-                    for (int it = 0; it < MAX_NEWTON; ++it) {
-                        memcpy(K[0], f0, c.N * sizeof(double));
-                        dop853_step(&c, *t, y, he, K, yev);
-                        o->switching(o->ctx, *t + he, yev, g);
-                        const double gk = g[which];
-                        if (fabs(gk) <= 1e-13 * (1.0 + fabs(yev[0]))) break;
-                        const double dg = dg_interp(&c, &si, he / h, which) / h;
-                        if (!(dg != 0.0) || !isfinite(dg)) break;
-                        double hn = he - gk / dg;
-                        if (!(hn > 0.0)) hn = 0.5 * he;
-                        if (hn > h) hn = h;
-                        if (fabs(hn - he) <= 4.0 * DBL_EPSILON * fmax(fabs(*t), 1.0)) break;
-                        he = hn;
-                        if (it == MAX_NEWTON - 1) {
-                            memcpy(K[0], f0, c.N * sizeof(double));
-                            dop853_step(&c, *t, y, he, K, yev);
-                        }
-                    }
-                }
-                if (he > 0.0) {
+                const double he = theta * h;
+                if (he >= min_step) {
+                    interp(&si, theta, c.N, yev);
                     *t += he;
                     memcpy(y, yev, c.N * sizeof(double));
+                    orthonormalize(&c, y, K[1], st); /* K[1]: scratch */
+                    o->on_switch(o->ctx, *t, y, which);
                     null_events = 0;
                 } else if (++null_events > 8) {
                     return gf_msg_set(msg, GF_ERROR,
                                       "integrator: repeated switching without progress at t = %.17g", *t);
+                } else {
+                    o->resync(o->ctx, *t, y);
                 }
                 st->n_steps += 1.0;
                 st->n_events += 1.0;
-                if (he > 0.0) orthonormalize(&c, y, K[1], st); /* K[1]: scratch */
-                if (null_events)
-                    o->resync(o->ctx, *t, y);
-                else
-                    o->on_switch(o->ctx, *t, y, which);
                 eval(&c, *t, y, f0);
                 h = h_next;
                 st->h = h_next;

@@ -17,6 +17,7 @@ import hashlib
 import io
 import json
 import os
+import sys
 import tempfile
 import zipfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -33,6 +34,7 @@ from .build import fmu_path
 __all__ = ["Interval", "MapResult", "SweepResult", "default_starts", "map2d", "sweep"]
 
 CHUNK = 8  # values per chunk
+_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 # ---------------------------------------------------------------------------- results
@@ -361,7 +363,20 @@ def _run_chunks(
     elif jobs > 1 and len(todo) > 1:
         import multiprocessing as mp
 
-        ex = ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=mp.get_context("spawn"))
+        # Workers are single-threaded FMU loops: keep BLAS thread pools (which
+        # spin and steal the cores) out of them unless the user asked for them.
+        saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+        for k in _THREAD_VARS:
+            os.environ.setdefault(k, "1")
+        try:
+            # fork starts workers in milliseconds; spawn elsewhere (and where fork is unavailable)
+            method = "fork" if sys.platform.startswith("linux") else "spawn"
+            ex = ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=mp.get_context(method))
+            ex.submit(int).result()  # start the workers with this environment
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
         fmu_arg = str(fmu_file)
     else:
         ex = _Serial()

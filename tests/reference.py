@@ -70,3 +70,54 @@ def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float
                 region = exits[region][k][1]
         out.append(y.copy())
     return np.array(out)
+
+
+def variational_orbit(p: dict, t_end: float, rtol: float = 1e-9, atol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
+    """The same job as the FMU in pure Python: state + two tangent vectors, stopping at every contact switch.
+
+    Integrates x, v and two tangent vectors (w' = J w) to ``t_end`` with DOP853,
+    restarting at each crossing of x = +-b' (terminal events), and
+    re-orthonormalises the tangent vectors (Gram-Schmidt) at every restart.
+    Returns the final state and the accumulated ln-stretches (sum_1, sum_2).
+    Used by the benchmark (gearfmu.bench) as the pure-Python baseline.
+    """
+    b = effective_half_backlash(p)
+    w = p["omega_h"]
+    two_xi = 2 * p["xi"]
+
+    def rhs(t, y, region):
+        x, v = y[0], y[1]
+        k = 1 + p["s"] * np.cos(w * t)
+        fp = {1: x - b, 0: 0.0, -1: x + b}[region]
+        c = k if region else 0.0
+        force = p["F_m"] + p["F_h"] * w**2 * np.sin(w * t + p["phi_h"])
+        return [v, force - two_xi * v - k * fp, y[3], -c * y[2] - two_xi * y[3], y[5], -c * y[4] - two_xi * y[5]]
+
+    def surface(sign, direction):
+        def g(t, y, region):
+            return y[0] - sign * b
+
+        g.terminal = True
+        g.direction = direction
+        return g
+
+    exits = {0: [(surface(1, 1), 1), (surface(-1, -1), -1)], 1: [(surface(1, -1), 0)], -1: [(surface(-1, 1), 0)]}
+    x0, v0 = p["x0"], p["v0"]
+    region = 1 if x0 > b else (-1 if x0 < -b else 0)
+    y = np.array([x0, v0, 1.0, 0.0, 0.0, 1.0])
+    t, sums = 0.0, np.zeros(2)
+    while t < t_end:
+        sol = solve_ivp(rhs, (t, t_end), y, method="DOP853", rtol=rtol, atol=atol,
+                        events=[g for g, _ in exits[region]], args=(region,))
+        t, y = float(sol.t[-1]), sol.y[:, -1].copy()
+        if sol.status == 1:
+            k = min((i for i, e in enumerate(sol.t_events) if len(e)), key=lambda i: sol.t_events[i][0])
+            region = exits[region][k][1]
+        w1, w2 = y[2:4], y[4:6]
+        n1 = np.linalg.norm(w1)
+        w1 = w1 / n1
+        w2 = w2 - (w2 @ w1) * w1
+        n2 = np.linalg.norm(w2)
+        sums += np.log([n1, n2])
+        y[2:4], y[4:6] = w1, w2 / n2
+    return y[:2], sums

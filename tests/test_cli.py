@@ -48,3 +48,10 @@ def test_sweep_map_panel_write_their_files(tmp_path):
     assert (tmp_path / "p" / "panel.png").stat().st_size > 0
     with np.load(tmp_path / "p" / "panel.npz") as z:
         assert json.loads(str(z["motion"]))["motion"] == "chaotic"
+
+
+def test_benchmark_runs():
+    res = subprocess.run([sys.executable, "-m", "gearfmu.bench", "--values", "4", "--transient", "20", "--record",
+                          "10", "--scipy-values", "1"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert "a/b = " in res.stdout and "FMU and direct C give the same exponents: True" in res.stdout

@@ -1,0 +1,60 @@
+/*
+ * bench_direct.c -- the model and integrator called directly, without the FMI
+ * layer. Benchmark baseline only (gearfmu.bench): same sources and flags as the
+ * FMU binary, so the ratio FMU/direct measures the cost of FMI and fmpy.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "model.h"
+
+#if defined(__GNUC__)
+#define BENCH_EXPORT __attribute__((visibility("default")))
+#else
+#define BENCH_EXPORT
+#endif
+
+static long find(const gf_model *m, const char *name)
+{
+    for (size_t i = 0; i < m->n_vars; ++i)
+        if (strcmp(m->vars[i].name, name) == 0) return (long)i;
+    return -1;
+}
+
+/* Sweep parameter `param` over n values; each run integrates `transient`
+ * forcing periods in one step, then `record` periods one by one. Writes the
+ * largest Lyapunov exponent of each run into lle. Returns 0 on success. */
+BENCH_EXPORT int gf_bench_sweep(const char *param, const double *values, int n, double dT, int transient,
+                                int record, double *lle)
+{
+    const gf_model *m = gf_model_definition();
+    const long ip = find(m, param), idt = find(m, "dT"), iw = find(m, "omega_h"), il = find(m, "lyap_sum");
+    if (ip < 0 || idt < 0 || iw < 0 || il < 0) return 1;
+    double *buf = calloc(m->n_vars + m->n_y + m->n_d, sizeof(double));
+    if (!buf) return 2;
+    char text[512];
+    gf_msg msg = { text, sizeof text };
+    gf_data d = { buf, buf + m->n_vars, buf + m->n_vars + m->n_y, 0.0 };
+    int rc = 0;
+    for (int k = 0; k < n && rc == 0; ++k) {
+        memset(buf, 0, (m->n_vars + m->n_y + m->n_d) * sizeof(double));
+        for (size_t i = 0; i < m->n_vars; ++i) buf[i] = m->vars[i].start;
+        buf[ip] = values[k];
+        buf[idt] = dT;
+        d.time = 0.0;
+        if (m->prepare(&d, &msg) != GF_OK) { rc = 3; break; }
+        m->init_state(&d);
+        const double T = 2.0 * 3.14159265358979323846 / buf[iw];
+        if (m->do_step(&d, transient * T, &msg) != GF_OK) { rc = 4; break; }
+        m->outputs(&d);
+        const double l0 = buf[il];
+        for (int j = 1; j <= record; ++j) {
+            if (m->do_step(&d, (transient + j) * T, &msg) != GF_OK) { rc = 4; break; }
+            m->outputs(&d);
+        }
+        lle[k] = (buf[il] - l0) / (record * T);
+    }
+    free(buf);
+    return rc;
+}
