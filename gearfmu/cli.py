@@ -34,6 +34,14 @@ def parse_assignments(items: Sequence[str] | None) -> dict[str, float]:
     return out
 
 
+def _pyplot():  # noqa: ANN202 - imported lazily: `gearfmu build` needs no matplotlib
+    import matplotlib.pyplot as plt
+
+    from . import plots  # noqa: F401 - selects the Agg backend
+
+    return plt
+
+
 def _cmd_build(args: argparse.Namespace) -> int:
     from .build import MODELS, build_fmu
 
@@ -47,6 +55,7 @@ def _cmd_build(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    plt = _pyplot()
     from .plots import time_history_figure
     from .simulation import forcing_period, simulate
 
@@ -64,6 +73,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
                header=header, comments="")
     fig = time_history_figure(res)
     fig.savefig(out / "time_history.png", dpi=120)
+    plt.close(fig)
     (out / "params.json").write_text(json.dumps(res.params, indent=1, sort_keys=True))
     print(out / "time_history.png")
     return 0
@@ -97,6 +107,7 @@ def _cmd_classify(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    plt = _pyplot()
     import numpy as np
 
     from .plots import bifurcation_figure
@@ -108,6 +119,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
                 resume=args.resume)
     fig = bifurcation_figure(res)
     fig.savefig(Path(args.out) / "bifurcation.png", dpi=130)
+    plt.close(fig)
     for iv in res.intervals():
         kind = f"period-{iv.period}" if iv.period else iv.motion
         print(f"{iv.start:10.5g} .. {iv.stop:<10.5g} {kind}")
@@ -116,6 +128,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_map(args: argparse.Namespace) -> int:
+    plt = _pyplot()
     import numpy as np
 
     from .plots import lle_map_figure
@@ -125,12 +138,15 @@ def _cmd_map(args: argparse.Namespace) -> int:
     ys = np.linspace(args.ystart, args.ystop, args.ynum)
     res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), transient=args.transient,
                 record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume)
-    lle_map_figure(res).savefig(Path(args.out) / "lle_map.png", dpi=130)
+    fig = lle_map_figure(res)
+    fig.savefig(Path(args.out) / "lle_map.png", dpi=130)
+    plt.close(fig)
     print(Path(args.out) / "map.npz")
     return 0
 
 
 def _cmd_panel(args: argparse.Namespace) -> int:
+    plt = _pyplot()
     import numpy as np
 
     from .analysis import classify
@@ -144,7 +160,9 @@ def _cmd_panel(args: argparse.Namespace) -> int:
                    dt=period / 64)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    panel_figure(res, motion.points, motion).savefig(out / "panel.png", dpi=130)
+    fig = panel_figure(res, motion.points, motion)
+    fig.savefig(out / "panel.png", dpi=130)
+    plt.close(fig)
     np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
              poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
     print(motion)

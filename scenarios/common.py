@@ -1,0 +1,232 @@
+"""Shared machinery of the paper scenarios: options, runs, files and the side-by-side tables.
+
+Every choice the paper leaves open is an option here and is written into each
+scenario's metadata: the initial state (--x0, --v0), whether a sweep carries
+the state from value to value (--follow, --down), the phase of the error
+excitation (--phi-h), the number of starts of the multi-start diagram
+(--starts), the gear geometry and length scale behind Delta_b1 (--set), and
+the resolution (--num, --transient, --record; --quick for a fast pass).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+import gearfmu
+from gearfmu.cli import parse_assignments
+from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
+from gearfmu.simulation import forcing_period
+from gearfmu.sweep import SweepResult, default_starts
+
+# ---- the paper's claims (Tables 1-3 and the panel figures), as printed in the paper
+
+PAPER_TABLE1 = [  # s = 0.6, dT sweep
+    (0, 26, "period-2"), (26, 50, "period-4"), (50, 80, "period-2"), (80, 80, "chaotic"), (80, 200, "period-2")]
+PAPER_TABLE2 = [  # dT = 50, s sweep
+    (0.0, 0.386, "period-1"), (0.386, 0.4, "period-3"), (0.4, 0.464, "period-2"), (0.464, 0.47, "period-4"),
+    (0.47, 0.5, "chaotic"), (0.5, 0.6, "period-2"), (0.6, 0.8, "chaotic")]
+PAPER_TABLE3 = [  # dT = 50, xi sweep
+    (0.0, 0.03, "chaotic"), (0.03, 0.148, "period-2"), (0.148, 0.2, "period-1")]
+PAPER_FIG4 = [(20, 200, "period-1")]  # s = 0.1: "keeps a single-fold periodic motion"
+
+
+def kind(motion: str, period: int | None) -> str:
+    """'period-n' for periodic motion with a detected period, else the motion label."""
+    return f"period-{period}" if motion == "periodic" and period else motion
+
+
+def parser(description: str, quick_num: int = 60, full_num: int = 400) -> argparse.ArgumentParser:
+    """Return the parser with the options every scenario shares."""
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--quick", action="store_true", help="reduced resolution (minutes on 2 cores)")
+    p.add_argument("--num", type=int, default=None, help=f"sweep values (default {full_num}; quick {quick_num})")
+    p.add_argument("--transient", type=int, default=None, help="transient periods (default 1000; quick 600)")
+    p.add_argument("--record", type=int, default=None, help="recorded periods (default 256; quick 128)")
+    p.add_argument("--starts", type=int, default=None, help="starts of the multi-start diagram (default 6; quick 4)")
+    p.add_argument("--x0", type=float, default=0.0, help="initial x of the single-start run (default 0)")
+    p.add_argument("--v0", type=float, default=0.0, help="initial v of the single-start run (default 0)")
+    p.add_argument("--phi-h", type=float, default=0.0, help="phase of the error excitation in rad (default 0)")
+    p.add_argument("--follow", action="store_true", help="carry the state from value to value")
+    p.add_argument("--down", action="store_true", help="sweep downwards (with --follow: the other branch)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="any other parameter (repeatable)")
+    p.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
+    p.set_defaults(quick_num=quick_num, full_num=full_num)
+    return p
+
+
+def resolve(args: argparse.Namespace) -> argparse.Namespace:
+    """Fill resolution defaults from --quick."""
+    q = args.quick
+    args.num = args.num or (args.quick_num if q else args.full_num)
+    args.transient = args.transient if args.transient is not None else (600 if q else 1000)
+    args.record = args.record or (128 if q else 256)
+    args.starts = args.starts or (4 if q else 6)
+    return args
+
+
+def base_params(args: argparse.Namespace, **fixed: float) -> dict[str, float]:
+    """Return the scenario's fixed parameters with the command-line choices applied."""
+    params = dict(fixed)
+    params["phi_h"] = args.phi_h
+    params.update(parse_assignments(args.set))
+    return params
+
+
+def choices(args: argparse.Namespace) -> dict[str, object]:
+    """Every open choice, for the metadata."""
+    keys = ("quick", "num", "transient", "record", "starts", "x0", "v0", "phi_h", "follow", "down", "set")
+    return {k: getattr(args, k) for k in keys}
+
+
+def out_dir(args: argparse.Namespace) -> Path:
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def save(fig: plt.Figure, path: Path, dpi: int = 100) -> None:
+    """Write a figure and release it."""
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
+def _single(res: SweepResult) -> SweepResult:
+    return SweepResult(res.param, res.values, res.starts[:1], res.poincare_x[:, :1], res.poincare_v[:, :1],
+                       res.lambda_max[:, :1], res.lambda_2[:, :1], res.period[:, :1], res.motion[:, :1],
+                       res.metadata)
+
+
+def print_table(title: str, ours: Sequence[tuple[float, float, str]],
+                paper: Sequence[tuple[float, float, str]] | None) -> None:
+    """Print our motion intervals beside the paper's."""
+    print(f"\n{title}")
+    width = 34
+    print(f"  {'ours':{width}s}  paper")
+    rows = max(len(ours), len(paper or []))
+    for i in range(rows):
+        a = f"{ours[i][0]:8.4g} .. {ours[i][1]:<8.4g} {ours[i][2]}" if i < len(ours) else ""
+        b = f"{paper[i][0]:g} .. {paper[i][1]:g} {paper[i][2]}" if paper and i < len(paper) else ""
+        print(f"  {a:{width}s}  {b}")
+
+
+def sweep_scenario(name: str, param: str, lo: float, hi: float, fixed: dict[str, float],
+                   args: argparse.Namespace, paper: Sequence[tuple[float, float, str]] | None,
+                   axis_label: str, title: str) -> SweepResult:
+    """Run a single- and multi-start sweep; write PNGs, CSVs and metadata; print the table."""
+    out = out_dir(args)
+    values = np.linspace(lo, hi, args.num)
+    if args.down:
+        values = values[::-1]
+    starts = default_starts(args.starts, args.x0, args.v0)
+    t0 = time.perf_counter()
+    res = gearfmu.sweep(param, values, fixed, transient=args.transient, record=args.record, follow=args.follow,
+                        starts=starts, jobs=args.jobs, progress=None)
+    if args.down:  # store in increasing order
+        order = np.argsort(res.values)
+        res = SweepResult(res.param, res.values[order], res.starts, res.poincare_x[order], res.poincare_v[order],
+                          res.lambda_max[order], res.lambda_2[order], res.period[order], res.motion[order],
+                          res.metadata)
+    seconds = time.perf_counter() - t0
+    single = _single(res)
+    save(bifurcation_figure(single, title=f"{title} — start ({args.x0:g}, {args.v0:g})", label=axis_label),
+         out / f"{name}.png")
+    save(bifurcation_figure(res, title=f"{title} — {len(starts)} starts", label=axis_label),
+         out / f"{name}_multistart.png")
+    with open(out / f"{name}.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow([param, "start", "x0", "v0", "motion", "period", "lambda_max", "lambda_2"])
+        for i, v in enumerate(res.values):
+            for j in range(len(starts)):
+                w.writerow([repr(float(v)), j, starts[j, 0], starts[j, 1], res.motion[i, j],
+                            int(res.period[i, j]) or "", repr(float(res.lambda_max[i, j])),
+                            repr(float(res.lambda_2[i, j]))])
+    ours = [(iv.start, iv.stop, kind(iv.motion, iv.period)) for iv in res.intervals(0)]
+    with open(out / f"{name}_intervals.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["start", "stop", "motion"])
+        w.writerows(ours)
+    meta = {"scenario": name, "param": param, "range": [lo, hi], "fixed": fixed, "choices": choices(args),
+            "seconds": round(seconds, 2), "sweep": res.metadata}
+    (out / f"{name}.json").write_text(json.dumps(meta, indent=1, sort_keys=True))
+    print_table(f"{title}: motion intervals of start 0 ({args.num} values)", ours, paper)
+    counts = {kind(m, int(p) or None): 0 for m, p in zip(res.motion.ravel(), res.period.ravel(), strict=True)}
+    for m, p in zip(res.motion.ravel(), res.period.ravel(), strict=True):
+        counts[kind(m, int(p) or None)] += 1
+    print(f"  all {len(starts)} starts: " + ", ".join(f"{k} x{v}" for k, v in sorted(counts.items())))
+    return res
+
+
+def panel_scenario(name: str, cases: Sequence[tuple[str, dict[str, float], str | None]],
+                   args: argparse.Namespace) -> list[gearfmu.Motion]:
+    """Four-panel figures for each case; writes PNG, time-history CSV and Poincaré CSV."""
+    out = out_dir(args)
+    motions = []
+    print(f"\n{name}: dynamic characteristics (start ({args.x0:g}, {args.v0:g}))")
+    print(f"  {'case':18s} {'ours':28s} paper")
+    for tag, params, claim in cases:
+        p = dict(params, x0=args.x0, v0=args.v0)
+        m = gearfmu.classify(p, transient=args.transient, record=args.record)
+        period = forcing_period(m.params)
+        res = gearfmu.simulate(p, t_start=args.transient * period, t_end=(args.transient + 40) * period,
+                               dt=period / 64)
+        save(panel_figure(res, m.points, m), out / f"{name}_{tag}.png", dpi=90)
+        np.savetxt(out / f"{name}_{tag}_time.csv", np.column_stack([res.t, res.x, res.v, res.mesh_force]),
+                   delimiter=",", header="t,x,v,mesh_force", comments="")
+        np.savetxt(out / f"{name}_{tag}_poincare.csv", m.points, delimiter=",", header="x,v", comments="")
+        (out / f"{name}_{tag}.json").write_text(json.dumps(
+            {"scenario": name, "case": tag, "params": m.params, "motion": m.as_dict(), "choices": choices(args),
+             "paper": claim}, indent=1, sort_keys=True))
+        print(f"  {tag:18s} {str(m):28s} {claim or ''}")
+        motions.append(m)
+    return motions
+
+
+def map_scenario(name: str, args: argparse.Namespace, fixed: dict[str, float], nx: int, ny: int) -> None:
+    """LLE map over (dT, s)."""
+    out = out_dir(args)
+    t0 = time.perf_counter()
+    res = gearfmu.map2d("dT", np.linspace(20, 200, nx), "s", np.linspace(0.0, 0.8, ny), dict(fixed, x0=args.x0,
+                        v0=args.v0), transient=args.transient, record=args.record, jobs=args.jobs, progress=None)
+    seconds = time.perf_counter() - t0
+    save(lle_map_figure(res, title="Largest Lyapunov exponent over (dT, s)"), out / f"{name}.png")
+    res.save(out / f"{name}.npz")
+    with open(out / f"{name}.csv", "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["dT", "s", "lambda_max", "motion", "period"])
+        for iy, s in enumerate(res.yvalues):
+            for ix, dT in enumerate(res.xvalues):
+                w.writerow([repr(float(dT)), repr(float(s)), repr(float(res.lambda_max[iy, ix])),
+                            res.motion[iy, ix], int(res.period[iy, ix]) or ""])
+    (out / f"{name}.json").write_text(json.dumps({"scenario": name, "fixed": fixed, "choices": choices(args),
+                                                  "grid": [nx, ny], "seconds": round(seconds, 2),
+                                                  "map": res.metadata}, indent=1, sort_keys=True))
+    low, high = res.yvalues < 0.4, res.yvalues > 0.4
+    lam = res.lambda_max
+    print(f"\n{name}: LLE over dT 20..200 x s 0..0.8 ({nx} x {ny})")
+    print(f"  s < 0.4: max LLE {np.nanmax(lam[low]):+.4f}, positive at {int(np.sum(lam[low] > 2e-3))} of "
+          f"{lam[low].size} points   (paper: negative everywhere)")
+    print(f"  s > 0.4: max LLE {np.nanmax(lam[high]):+.4f}, positive at {int(np.sum(lam[high] > 2e-3))} of "
+          f"{lam[high].size} points   (paper: varies with temperature)")
+
+
+def run(main_fn, argv: Sequence[str] | None = None) -> int:  # noqa: ANN001 - the scenario's main
+    """Run a scenario's main with friendly errors."""
+    try:
+        main_fn(argv)
+    except (ValueError, KeyError, RuntimeError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+__all__ = ["base_params", "map_scenario", "panel_scenario", "parser", "resolve", "sweep_scenario"]

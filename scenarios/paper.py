@@ -1,0 +1,52 @@
+"""Reproduce every figure and table of the paper: runs all scenarios into one directory.
+
+    python scenarios/paper.py --quick --out out      # minutes on 2 cores (the README's main job)
+    python scenarios/paper.py --out out              # the paper's resolution
+
+Options after the known ones (--quick, --out, --jobs and the scenario choices
+such as --phi-h, --x0, --v0, --follow, --set) are passed to every scenario.
+"""
+
+import argparse
+import importlib
+import sys
+import time
+from pathlib import Path
+
+from tqdm.auto import tqdm
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+SCENARIOS = [
+    "fig04_temperature_s01",
+    "fig05_panel_s01_dT50",
+    "fig06_temperature_s06",
+    "fig07_09_panels_s06",
+    "fig10_stiffness_sweep",
+    "fig11_15_panels",
+    "fig16_lle_map",
+    "fig17_damping_sweep",
+    "fig18_20_panels",
+]
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--quick", action="store_true")
+    p.add_argument("--only", action="append", help="run only these scenarios (repeatable)")
+    args, rest = p.parse_known_args(argv)
+    names = args.only or SCENARIOS
+    extra = (["--quick"] if args.quick else []) + ["--out", args.out] + rest
+    t0 = time.perf_counter()
+    for name in tqdm(names, desc="paper", unit="scenario", disable=None):
+        module = importlib.import_module(name)
+        t = time.perf_counter()
+        module.main(extra)
+        print(f"  [{name}: {time.perf_counter() - t:.1f} s]")
+    print(f"\nall scenarios in {time.perf_counter() - t0:.1f} s; figures and data in {Path(args.out).resolve()}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

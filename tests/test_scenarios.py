@@ -1,0 +1,82 @@
+"""Reduced runs of every paper scenario: the files they write and a few well-converged labels (issue 4)."""
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+SMALL = ["--quick", "--num", "5", "--transient", "150", "--record", "24", "--starts", "2", "--jobs", "1"]
+
+
+def run(name, out, *extra):
+    res = subprocess.run([sys.executable, str(SCENARIOS / f"{name}.py"), "--out", str(out), *extra],
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stdout + res.stderr
+    return res.stdout
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+SWEEPS = ["fig04_temperature_s01", "fig06_temperature_s06", "fig10_stiffness_sweep", "fig17_damping_sweep"]
+
+
+@pytest.mark.parametrize("name", SWEEPS)
+def test_sweep_scenario_files(name, tmp_path):
+    out = run(name, tmp_path, *SMALL)
+    assert "paper" in out and "ours" in out  # the side-by-side table
+    for suffix in (".png", "_multistart.png", ".csv", "_intervals.csv", ".json"):
+        assert (tmp_path / f"{name}{suffix}").stat().st_size > 0, suffix
+    meta = json.loads((tmp_path / f"{name}.json").read_text())
+    assert {"x0", "v0", "phi_h", "follow", "starts"} <= set(meta["choices"])
+    assert len(rows(tmp_path / f"{name}.csv")) == 5 * 2
+
+
+PANELS = {"fig05_panel_s01_dT50": 1, "fig07_09_panels_s06": 3, "fig11_15_panels": 5, "fig18_20_panels": 3}
+
+
+@pytest.mark.parametrize("name", list(PANELS))
+def test_panel_scenario_files(name, tmp_path):
+    out = run(name, tmp_path, "--quick", "--transient", "150", "--record", "24")
+    pngs = sorted(tmp_path.glob("*.png"))
+    assert len(pngs) == PANELS[name] and all(p.stat().st_size > 0 for p in pngs)
+    assert len(list(tmp_path.glob("*_poincare.csv"))) == PANELS[name]
+    assert "paper" in out
+
+
+def test_map_scenario_files(tmp_path):
+    run("fig16_lle_map", tmp_path, "--quick", "--nx", "3", "--ny", "3", "--transient", "100", "--record", "16")
+    assert (tmp_path / "fig16_lle_map.png").stat().st_size > 0
+    assert len(rows(tmp_path / "fig16_lle_map.csv")) == 9
+
+
+def test_fig04_s01_stays_period_one_across_temperature(tmp_path):
+    run("fig04_temperature_s01", tmp_path, "--num", "10", "--transient", "400", "--record", "64", "--starts", "1")
+    labels = {(r["motion"], r["period"]) for r in rows(tmp_path / "fig04_temperature_s01.csv")}
+    assert labels == {("periodic", "1")}  # as the paper's Fig. 4 says
+
+
+def test_converged_labels_of_panel_points(tmp_path):
+    # points whose labels survive a 4x longer transient at rtol 1e-11 (scenarios/convergence_check.py)
+    run("fig07_09_panels_s06", tmp_path, "--transient", "1000", "--record", "128")
+    chaotic = json.loads((tmp_path / "fig07_09_s0.6_dT20.json").read_text())["motion"]
+    assert chaotic["motion"] == "chaotic" and chaotic["lambda_max"] > 0.01
+    run("fig18_20_panels", tmp_path, "--transient", "1000", "--record", "128")
+    high = json.loads((tmp_path / "fig18_20_xi0.18_dT50.json").read_text())["motion"]
+    assert (high["motion"], high["period"]) == ("periodic", 1)  # paper Fig. 20: period-1
+    assert high["lambda_max"] == pytest.approx(-0.18, abs=1e-3)
+
+
+def test_paper_driver_runs_selected_scenarios(tmp_path):
+    res = subprocess.run([sys.executable, str(SCENARIOS / "paper.py"), "--quick", "--out", str(tmp_path), "--only",
+                          "fig05_panel_s01_dT50", "--transient", "100", "--record", "16"],
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    assert "all scenarios in" in res.stdout
+    assert (tmp_path / "fig05_s0.1_dT50.png").is_file()
