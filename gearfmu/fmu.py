@@ -55,6 +55,10 @@ class FMUError(RuntimeError):
         text = "; ".join(messages) if messages else "no message"
         super().__init__(f"{function} returned fmi2{label}: {text}")
 
+    def __reduce__(self) -> tuple[type, tuple[str, int, list[str]]]:
+        # picklable, so that worker processes hand it back to the master intact
+        return (type(self), (self.function, self.status, self.messages))
+
 
 class UnboundedMotion(FMUError):
     """``doStep`` returned fmi2Discard: the motion left the bound ``x_max``."""

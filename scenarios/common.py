@@ -60,6 +60,8 @@ def parser(description: str, quick_num: int = 60, full_num: int = 400) -> argpar
     p.add_argument("--down", action="store_true", help="sweep downwards (with --follow: the other branch)")
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="any other parameter (repeatable)")
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--range", nargs=2, type=float, metavar=("LO", "HI"), default=None,
+                   help="sweep range instead of the paper's (e.g. to stay below thermal interference)")
     p.set_defaults(quick_num=quick_num, full_num=full_num)
     return p
 
@@ -84,7 +86,7 @@ def base_params(args: argparse.Namespace, **fixed: float) -> dict[str, float]:
 
 def choices(args: argparse.Namespace) -> dict[str, object]:
     """Every open choice, for the metadata."""
-    keys = ("quick", "num", "transient", "record", "starts", "x0", "v0", "phi_h", "follow", "down", "set")
+    keys = ("quick", "num", "transient", "record", "starts", "x0", "v0", "phi_h", "follow", "down", "set", "range")
     return {k: getattr(args, k) for k in keys}
 
 
@@ -124,6 +126,8 @@ def sweep_scenario(name: str, param: str, lo: float, hi: float, fixed: dict[str,
                    axis_label: str, title: str) -> SweepResult:
     """Run a single- and multi-start sweep; write PNGs, CSVs and metadata; print the table."""
     out = out_dir(args)
+    if args.range:
+        lo, hi = args.range
     values = np.linspace(lo, hi, args.num)
     if args.down:
         values = values[::-1]

@@ -120,3 +120,16 @@ def test_sweep_files(tmp_path):
         assert {"values", "poincare_x", "poincare_v", "lambda_max", "period", "motion", "metadata"} <= set(z.files)
     rows = Path(tmp_path / "intervals.csv").read_text().splitlines()
     assert rows[0] == "start,stop,motion,period" and rows[1].endswith("periodic,1")
+
+
+def test_fmu_errors_cross_process_boundaries():
+    import pickle
+
+    from gearfmu.fmu import FMUError
+
+    err = FMUError("fmi2SetReal", 3, ["xi = -1 is invalid"])
+    back = pickle.loads(pickle.dumps(err))
+    assert isinstance(back, FMUError) and back.messages == err.messages and str(back) == str(err)
+    # thermal interference inside a worker comes back as the FMU's message
+    with pytest.raises(FMUError, match="closed the backlash"):
+        gearfmu.sweep("s", np.linspace(0.1, 0.5, 20), {"b_c": 0.1, "dT": 150.0}, jobs=2, transient=5, record=4)
