@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import difflib
+import os
 import shutil
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -97,22 +98,21 @@ class GearFMU:
         instance_name: str = "gearfmu",
     ) -> None:
         self.path = Path(path) if path is not None else fmu_path(model)
+        self._pid = os.getpid()  # a forked child must not free or delete its parent's instance
         self._unzipdir = extract(str(self.path))
         self.model_description = read_model_description(self._unzipdir)
         self.variables = {v.name: v for v in self.model_description.modelVariables}
         self.messages: list[str] = []
         self._call_messages: list[str] = []
 
+        # Each instance gets its own logger callback. fmpy's logger proxy (which formats
+        # printf-style varargs) keeps one global target per process, so messages of
+        # several instances would all reach the last one; gearfmu FMUs never pass
+        # varargs and never put '%' in a message, so the proxy is not needed.
         self._callbacks = fmi2CallbackFunctions()
         self._logger = fmi2CallbackLoggerTYPE(self._log)
         self._callbacks.logger = self._logger
         self._callbacks.allocateMemory, self._callbacks.freeMemory = _libc_alloc()
-        try:
-            from fmpy.logging import addLoggerProxy
-
-            addLoggerProxy(ctypes.byref(self._callbacks))
-        except Exception:  # pragma: no cover - the proxy only formats varargs
-            pass
 
         cs = self.model_description.coSimulation
         self._slave = FMU2Slave(
@@ -346,6 +346,8 @@ class GearFMU:
 
     def close(self) -> None:
         """Free the instance and delete the extracted files."""
+        if getattr(self, "_pid", None) != os.getpid():
+            return
         slave = getattr(self, "_slave", None)
         if slave is not None:
             try:

@@ -176,6 +176,10 @@ _WORKER_FMUS: dict[str, Any] = {}  # per worker process: FMU sha256 -> GearFMU
 def _worker_fmu(fmu: str | bytes) -> Any:
     from .fmu import GearFMU
 
+    if _WORKER_FMUS.get("pid") != os.getpid():  # inherited through fork: start a cache of our own
+        _WORKER_FMUS.clear()
+        _WORKER_FMUS["pid"] = os.getpid()
+
     if isinstance(fmu, bytes):
         key = hashlib.sha256(fmu).hexdigest()
         if key not in _WORKER_FMUS:

@@ -142,3 +142,13 @@ def test_unbounded_motion_is_discarded(gear):
     assert 0 < gear.time < 5000.0
     with pytest.raises(UnboundedMotion):
         gear.advance(1.0)
+
+
+def test_messages_reach_the_instance_that_logged_them(fmu_file):
+    with GearFMU(fmu_file, instance_name="a") as a, GearFMU(fmu_file, instance_name="b") as b:
+        with pytest.raises(FMUError, match="xi = -1"):
+            a.setup({"xi": -1.0})
+        with pytest.raises(FMUError, match="b = -2"):
+            b.setup({"b": -2.0})
+        assert not any("b = -2" in m for m in a.messages)
+        assert not any("xi = -1" in m for m in b.messages)
