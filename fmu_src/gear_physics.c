@@ -44,3 +44,24 @@ double gf_stiffness_series3(double c, double s1, double s2, double s3)
     const double c3 = (4.0 * c * c - 3.0) * c; /* cos 3th */
     return 1.0 + s1 * c + s2 * c2 + s3 * c3;
 }
+
+void gf_spur_geometry_of(double module, double z1, double z2, double alpha, double ha, gf_spur_geometry *g)
+{
+    const double ca = cos(alpha), sa = sin(alpha);
+    g->r1 = 0.5 * module * z1;
+    g->r2 = 0.5 * module * z2;
+    g->rb1 = g->r1 * ca;
+    g->rb2 = g->r2 * ca;
+    g->ra1 = g->r1 + ha * module;
+    g->ra2 = g->r2 + ha * module;
+    g->g_f = sqrt(g->ra1 * g->ra1 - g->rb1 * g->rb1) - g->r1 * sa;
+    g->g_a = sqrt(g->ra2 * g->ra2 - g->rb2 * g->rb2) - g->r2 * sa;
+    g->p_b = M_PI * module * ca;
+    g->eps_alpha = (g->g_a + g->g_f) / g->p_b;
+}
+
+double gf_mean_sliding_distance(const gf_spur_geometry *g)
+{
+    const double L = g->g_a + g->g_f;
+    return L > 0.0 ? (g->g_a * g->g_a + g->g_f * g->g_f) / (2.0 * L) : 0.0;
+}

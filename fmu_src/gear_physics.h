@@ -31,4 +31,22 @@ double gf_dead_zone(double x, double b);
  * c = cos(th) by the Chebyshev identities (one cosine per call). */
 double gf_stiffness_series3(double c, double s1, double s2, double s3);
 
+
+/* Involute spur-pair geometry (standard gears, no profile shift). Lengths in
+ * the unit of `module`. */
+typedef struct {
+    double r1, r2;     /* pitch radii */
+    double rb1, rb2;   /* base radii */
+    double ra1, ra2;   /* tip radii (addendum ha * module) */
+    double g_a, g_f;   /* approach and recess lengths of the path of contact */
+    double p_b;        /* base pitch */
+    double eps_alpha;  /* transverse contact ratio (g_a + g_f) / p_b */
+} gf_spur_geometry;
+
+void gf_spur_geometry_of(double module, double z1, double z2, double alpha, double ha, gf_spur_geometry *g);
+
+/* Mean distance of the contact point from the pitch point over the path of
+ * contact (for uniform motion along it): (g_a^2 + g_f^2) / (2 (g_a + g_f)). */
+double gf_mean_sliding_distance(const gf_spur_geometry *g);
+
 #endif /* GEARFMU_GEAR_PHYSICS_H */

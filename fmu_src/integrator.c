@@ -327,7 +327,7 @@ static int check_state(const ode_ctx *c, double t, const double *y, gf_msg *msg)
                               "integrator: state component %zu is not finite (%g) at t = %.17g",
                               i, y[i], t);
     }
-    for (size_t i = 0; i < c->n; ++i) {
+    for (size_t i = c->o->bound_first; i < c->o->bound_first + c->o->bound_count && i < c->n; ++i) {
         if (fabs(y[i]) > c->o->y_max)
             return gf_msg_set(msg, GF_DISCARD,
                               "integrator: |state component %zu| = %g exceeds the bound %g at t = %.17g "

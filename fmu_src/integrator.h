@@ -41,7 +41,8 @@ typedef struct {
 
     double rtol, atol;
     double h_max;  /* largest step (> 0) */
-    double y_max;  /* |y[i]| of the base state beyond this: GF_DISCARD */
+    double y_max;  /* |y[i]| beyond this, for i in the bounded range: GF_DISCARD */
+    size_t bound_first, bound_count; /* the bounded base components */
 } gf_ode;
 
 typedef struct {

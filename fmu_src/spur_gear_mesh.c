@@ -254,6 +254,8 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     ode.atol = p[SGM_ATOL];
     ode.h_max = fmin(2.0 * M_PI / c.w, 2.0 * M_PI) / 8.0;
     ode.y_max = p[SGM_X_MAX];
+    ode.bound_first = 0;
+    ode.bound_count = 2;
 
     gf_ode_stats st;
     st.h = d[D_H];

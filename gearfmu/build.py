@@ -40,7 +40,7 @@ __all__ = [
 ]
 
 #: The FMUs this package builds, each with ``fmu_src/<name>/buildDescription.xml``.
-MODELS: tuple[str, ...] = ("SpurGearMesh",)
+MODELS: tuple[str, ...] = ("SpurGearMesh", "SpurGearPair", "GearThermal", "DriveTorques")
 
 _WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
 

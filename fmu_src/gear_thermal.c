@@ -1,0 +1,73 @@
+/*
+ * gear_thermal.c -- GearThermal: lumped thermal model of the gear bodies.
+ *
+ *   C_th dT' = P_loss - hA dT
+ *
+ * With P_loss held over a communication step (as a co-simulation master
+ * does), the exact solution dT(t+h) = dT_inf + (dT - dT_inf) exp(-h hA/C_th),
+ * dT_inf = P_loss/hA, is used: no integrator error at any step size.
+ */
+#include <math.h>
+
+#include "model.h"
+
+enum { V_C_TH, V_HA, V_DT_0, V_P_LOSS, V_DT, V_Q_OUT, N_VARS };
+enum { Y_DT, N_Y };
+
+static const gf_variable vars[N_VARS] = {
+    { "C_th", GF_REAL, GF_PARAMETER, GF_FIXED, 3000.0, "J/K", NULL, "Heat capacity of the gear bodies" },
+    { "hA", GF_REAL, GF_PARAMETER, GF_FIXED, 5.0, "W/K", NULL, "Convective conductance to ambient (h times area)" },
+    { "dT_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "K", NULL, "Initial temperature rise above ambient" },
+    { "P_loss", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat input (mesh power loss)" },
+    { "dT", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "K", NULL, "Temperature rise of the gear bodies" },
+    { "Q_out", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat flow to ambient hA dT" },
+};
+
+static const gf_unit units[] = {
+    { "J/K", 1.0, 0.0, 2, 1, -2, -1, 0 },
+    { "W/K", 1.0, 0.0, 2, 1, -3, -1, 0 },
+    { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
+    { "W", 1.0, 0.0, 2, 1, -3, 0, 0 },
+};
+
+static int check_value(unsigned vr, double v, gf_msg *msg)
+{
+    if ((vr == V_C_TH || vr == V_HA) && !(v > 0.0))
+        return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be > 0", vars[vr].name, v);
+    return GF_OK;
+}
+
+static int prepare(gf_data *dd, gf_msg *msg)
+{
+    (void)dd;
+    (void)msg;
+    return GF_OK;
+}
+
+static void init_state(gf_data *dd) { dd->y[Y_DT] = dd->val[V_DT_0]; }
+
+static int do_step(gf_data *dd, double t_end, gf_msg *msg)
+{
+    const double *p = dd->val;
+    const double h = t_end - dd->time;
+    const double dT_inf = p[V_P_LOSS] / p[V_HA];
+    (void)msg;
+    dd->y[Y_DT] = dT_inf + (dd->y[Y_DT] - dT_inf) * exp(-h * p[V_HA] / p[V_C_TH]);
+    dd->time = t_end;
+    return GF_OK;
+}
+
+static void outputs(gf_data *dd)
+{
+    dd->val[V_DT] = dd->y[Y_DT];
+    dd->val[V_Q_OUT] = dd->val[V_HA] * dd->y[Y_DT];
+}
+
+static const gf_model gear_thermal = {
+    "GearThermal", "GearThermal", "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}",
+    "Lumped thermal model of the gear bodies: heat capacity, convection to ambient, mesh power loss as input",
+    "1.0.0", vars, N_VARS, units, sizeof units / sizeof units[0], NULL, 0, N_Y, 0,
+    check_value, prepare, init_state, do_step, outputs,
+};
+
+const gf_model *gf_model_definition(void) { return &gear_thermal; }

@@ -1,0 +1,376 @@
+/* spur_gear_pair.c -- the SpurGearPair model. See spur_gear_pair.h. */
+#include "spur_gear_pair.h"
+
+#include <math.h>
+
+#include "gear_physics.h"
+#include "integrator.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+/* The relative displacement q = r_b1 phi_1 - r_b2 phi_2 is integrated as a
+ * state of its own (in units of LSCALE), so that error control acts on the
+ * micrometre-sized mesh deflection and not on the large absolute angles. */
+#define LSCALE 1e-4
+#define N_HARM 5
+
+enum { Y_PHI1, Y_W1, Y_Q, Y_QD, N_Y };
+enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_ME, D_C, D_RB1, D_RB2, D_SBAR, N_D };
+
+#define R GF_REAL
+#define I GF_INTEGER
+#define PAR(name, type, start, unit, dunit, desc) \
+    { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc }
+#define INP(name, start, unit, desc) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc }
+#define OUT(name, type, var, unit, desc) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc }
+
+static const gf_variable vars[SGP_N_VARS] = {
+    PAR("I_1", R, 0.0015, "kg.m2", NULL, "Moment of inertia of the pinion (driving gear)"),
+    PAR("I_2", R, 0.025, "kg.m2", NULL, "Moment of inertia of the wheel (driven gear)"),
+    PAR("module", R, 0.005, "m", "mm", "Gear module"),
+    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the pinion"),
+    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the wheel"),
+    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle"),
+    PAR("ha", R, 1.0, NULL, NULL, "Addendum coefficient (tip radius r + ha*module)"),
+    PAR("k_m", R, 4e8, "N/m", NULL, "Mean mesh stiffness"),
+    PAR("s_1", R, 0.1, NULL, NULL, "Stiffness harmonic 1 relative to k_m"),
+    PAR("s_2", R, 0.0, NULL, NULL, "Stiffness harmonic 2 relative to k_m"),
+    PAR("s_3", R, 0.0, NULL, NULL, "Stiffness harmonic 3 relative to k_m"),
+    PAR("s_4", R, 0.0, NULL, NULL, "Stiffness harmonic 4 relative to k_m"),
+    PAR("s_5", R, 0.0, NULL, NULL, "Stiffness harmonic 5 relative to k_m"),
+    PAR("psi_1", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 1"),
+    PAR("psi_2", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 2"),
+    PAR("psi_3", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 3"),
+    PAR("psi_4", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 4"),
+    PAR("psi_5", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 5"),
+    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio (c_h = 2 xi sqrt(k_m m_e))"),
+    PAR("backlash", R, 2e-4, "m", "mm", "Nominal (cold) backlash 2b on the line of action"),
+    PAR("e_a", R, 1e-5, "m", "mm", "Amplitude of the static transmission error"),
+    PAR("psi_e", R, 0.0, "rad", "deg", "Phase of the static transmission error"),
+    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient"),
+    PAR("mu", R, 0.05, NULL, NULL, "Sliding friction coefficient of the mesh (power loss model)"),
+    PAR("w_1_0", R, 0.0, "rad/s", NULL, "Initial pinion speed"),
+    PAR("w_2_0", R, 0.0, "rad/s", NULL, "Initial wheel speed"),
+    PAR("dte_0", R, 0.0, "m", "mm", "Initial dynamic transmission error"),
+    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator"),
+    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)"),
+    PAR("x_max", R, 0.01, "m", "mm", "Bound on |q|: beyond it doStep returns fmi2Discard"),
+    INP("tau_1", 0.0, "N.m", "Driving torque on the pinion"),
+    INP("tau_2", 0.0, "N.m", "Load torque on the wheel"),
+    INP("dT", 0.0, "K", "Gear temperature rise"),
+    OUT("phi_1", R, GF_CONTINUOUS, "rad", "Pinion rotation angle"),
+    OUT("w_1", R, GF_CONTINUOUS, "rad/s", "Pinion speed"),
+    OUT("phi_2", R, GF_CONTINUOUS, "rad", "Wheel rotation angle"),
+    OUT("w_2", R, GF_CONTINUOUS, "rad/s", "Wheel speed"),
+    OUT("dte", R, GF_CONTINUOUS, "m", "Dynamic transmission error x = r_b1 phi_1 - r_b2 phi_2 - e"),
+    OUT("F_mesh", R, GF_CONTINUOUS, "N", "Mesh force (elastic + damping) on the line of action"),
+    OUT("contact", I, GF_DISCRETE, NULL, "Contact: +1 drive side, 0 separated, -1 back side"),
+    OUT("P_loss", R, GF_CONTINUOUS, "W", "Mesh power loss mu |F_el| (|w_1| + |w_2|) s_mean"),
+    OUT("b_eff", R, GF_CONTINUOUS, "m", "Effective half backlash b' = backlash/2 - Delta_b1/2"),
+    OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)"),
+    OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)"),
+    OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start"),
+    OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start"),
+};
+
+#undef R
+#undef I
+#undef PAR
+#undef INP
+#undef OUT
+
+static const gf_unit units[] = {
+    { "m", 1.0, 0.0, 1, 0, 0, 0, 0 },
+    { "kg.m2", 1.0, 0.0, 2, 1, 0, 0, 0 },
+    { "N/m", 1.0, 0.0, 0, 1, -2, 0, 0 },
+    { "N", 1.0, 0.0, 1, 1, -2, 0, 0 },
+    { "N.m", 1.0, 0.0, 2, 1, -2, 0, 0 },
+    { "W", 1.0, 0.0, 2, 1, -3, 0, 0 },
+    { "rad", 1.0, 0.0, 0, 0, 0, 0, 1 },
+    { "rad/s", 1.0, 0.0, 0, 0, -1, 0, 1 },
+    { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
+    { "1/K", 1.0, 0.0, 0, 0, 0, -1, 0 },
+};
+
+static const gf_display_unit display_units[] = {
+    { "mm", "m", 1000.0, 0.0 },
+    { "deg", "rad", 57.29577951308232, 0.0 },
+};
+
+static int check_value(unsigned vr, double v, gf_msg *msg)
+{
+    const char *name = vars[vr].name;
+    switch (vr) {
+    case SGP_I_1: case SGP_I_2: case SGP_MODULE: case SGP_K_M: case SGP_X_MAX:
+        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be > 0", name, v);
+        break;
+    case SGP_Z1: case SGP_Z2:
+        if (v < 1.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: a gear needs at least 1 tooth", name, v);
+        break;
+    case SGP_ALPHA:
+        if (v <= 0.0 || v >= M_PI / 2)
+            return gf_msg_set(msg, GF_ERROR, "%s = %g rad is invalid: the pressure angle must lie in (0, pi/2)", name, v);
+        break;
+    case SGP_HA: case SGP_XI: case SGP_BACKLASH: case SGP_E_A: case SGP_GAMMA: case SGP_MU: case SGP_ATOL:
+        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be >= 0", name, v);
+        break;
+    case SGP_RTOL:
+        if (v < 1e-15 || v >= 1.0)
+            return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the relative tolerance must lie in [1e-15, 1)", name, v);
+        break;
+    default:
+        break;
+    }
+    return GF_OK;
+}
+
+static int prepare(gf_data *dd, gf_msg *msg)
+{
+    const double *p = dd->val;
+    gf_spur_geometry g;
+    gf_spur_geometry_of(p[SGP_MODULE], p[SGP_Z1], p[SGP_Z2], p[SGP_ALPHA], p[SGP_HA], &g);
+    const double db = gf_thermal_backlash_reduction(p[SGP_DT], p[SGP_GAMMA], p[SGP_MODULE], p[SGP_Z1], p[SGP_Z2],
+                                                    p[SGP_ALPHA]);
+    const double b_eff = 0.5 * p[SGP_BACKLASH] - 0.5 * db;
+    if (!(b_eff >= 0.0))
+        return gf_msg_set(msg, GF_ERROR,
+                          "thermal interference: the thermal expansion closed the backlash at dT = %g K "
+                          "(Delta_b1 = %.6g m exceeds the nominal backlash %.6g m), giving b' = b_eff = %.6g m < 0",
+                          p[SGP_DT], db, p[SGP_BACKLASH], b_eff);
+    const double I1 = p[SGP_I_1], I2 = p[SGP_I_2];
+    const double m_e = I1 * I2 / (I1 * g.rb2 * g.rb2 + I2 * g.rb1 * g.rb1);
+    double *d = dd->d;
+    if (b_eff != d[D_B_EFF]) {
+        d[D_B_EFF] = b_eff;
+        const double phi1 = dd->y[Y_PHI1], w1 = dd->y[Y_W1];
+        const double th = p[SGP_Z1] * phi1 + p[SGP_PSI_E];
+        const double x = LSCALE * dd->y[Y_Q] - p[SGP_E_A] * cos(th);
+        const double xd = LSCALE * dd->y[Y_QD] + p[SGP_E_A] * p[SGP_Z1] * w1 * sin(th);
+        d[D_MODE] = gf_dead_zone_region(x, xd, b_eff);
+    }
+    d[D_ME] = m_e;
+    d[D_C] = 2.0 * p[SGP_XI] * sqrt(p[SGP_K_M] * m_e);
+    d[D_RB1] = g.rb1;
+    d[D_RB2] = g.rb2;
+    d[D_SBAR] = gf_mean_sliding_distance(&g);
+    dd->val[SGP_B_EFF] = b_eff;
+    dd->val[SGP_DELTA_B] = db;
+    return GF_OK;
+}
+
+static void init_state(gf_data *dd)
+{
+    const double *p = dd->val;
+    double *y = dd->y, *d = dd->d;
+    const double rb1 = d[D_RB1], rb2 = d[D_RB2];
+    const double e0 = p[SGP_E_A] * cos(p[SGP_PSI_E]);
+    y[Y_PHI1] = 0.0;
+    y[Y_W1] = p[SGP_W_1_0];
+    y[Y_Q] = (p[SGP_DTE_0] + e0) / LSCALE;
+    y[Y_QD] = (rb1 * p[SGP_W_1_0] - rb2 * p[SGP_W_2_0]) / LSCALE;
+    const double xd = LSCALE * y[Y_QD] + p[SGP_E_A] * p[SGP_Z1] * p[SGP_W_1_0] * sin(p[SGP_PSI_E]);
+    d[D_MODE] = gf_dead_zone_region(p[SGP_DTE_0], xd, d[D_B_EFF]);
+    d[D_H] = d[D_STEPS] = d[D_REJECTED] = d[D_EVENTS] = d[D_UNBOUNDED] = 0.0;
+}
+
+typedef struct {
+    double I1, I2, rb1, rb2, z1, km, c, e_a, psi_e, b, tau1, tau2;
+    double s[N_HARM], cpsi[N_HARM], spsi[N_HARM];
+    int mode;
+} pair_ctx;
+
+/* k(theta)/k_m - 1 for the mesh phase theta = z1 phi_1. */
+static double harmonics(const pair_ctx *c, double theta)
+{
+    const double c1 = cos(theta), s1 = sin(theta);
+    double ci = c1, si = s1, sum = 0.0;
+    for (int i = 0; i < N_HARM; ++i) {
+        sum += c->s[i] * (ci * c->cpsi[i] - si * c->spsi[i]); /* cos(i th + psi_i) */
+        const double cn = ci * c1 - si * s1, sn = si * c1 + ci * s1;
+        ci = cn;
+        si = sn;
+    }
+    return sum;
+}
+
+typedef struct {
+    double x, xd, k, f_el, F;
+} mesh_state;
+
+static void mesh(const pair_ctx *c, const double *y, mesh_state *m)
+{
+    const double th = c->z1 * y[Y_PHI1];
+    const double te = th + c->psi_e;
+    const double e = c->e_a * cos(te), ed = -c->e_a * c->z1 * y[Y_W1] * sin(te);
+    m->x = LSCALE * y[Y_Q] - e;
+    m->xd = LSCALE * y[Y_QD] - ed;
+    m->k = c->km * (1.0 + harmonics(c, th));
+    m->f_el = m->k * gf_dead_zone_branch(c->mode, m->x, c->b);
+    m->F = c->c * m->xd + m->f_el;
+}
+
+static void rhs(void *vc, double t, const double *y, double *f, double *J)
+{
+    const pair_ctx *c = (const pair_ctx *)vc;
+    mesh_state m;
+    (void)t;
+    (void)J; /* no tangent vectors for this model */
+    mesh(c, y, &m);
+    const double w1d = (c->tau1 - c->rb1 * m.F) / c->I1;
+    const double w2d = (c->rb2 * m.F - c->tau2) / c->I2;
+    f[Y_PHI1] = y[Y_W1];
+    f[Y_W1] = w1d;
+    f[Y_Q] = y[Y_QD];
+    f[Y_QD] = (c->rb1 * w1d - c->rb2 * w2d) / LSCALE;
+}
+
+static void switching(void *vc, double t, const double *y, double *g)
+{
+    const pair_ctx *c = (const pair_ctx *)vc;
+    const double x = LSCALE * y[Y_Q] - c->e_a * cos(c->z1 * y[Y_PHI1] + c->psi_e);
+    (void)t;
+    switch (c->mode) {
+    case GF_DRIVE_SIDE: g[0] = (x - c->b) / LSCALE; g[1] = 1.0; break;
+    case GF_BACK_SIDE: g[0] = 1.0; g[1] = (-x - c->b) / LSCALE; break;
+    default: g[0] = (c->b - x) / LSCALE; g[1] = (x + c->b) / LSCALE; break;
+    }
+}
+
+static void on_switch(void *vc, double t, const double *y, size_t which)
+{
+    pair_ctx *c = (pair_ctx *)vc;
+    (void)t; (void)y;
+    if (c->mode == GF_SEPARATED) c->mode = (which == 0) ? GF_DRIVE_SIDE : GF_BACK_SIDE;
+    else c->mode = GF_SEPARATED;
+}
+
+static void resync(void *vc, double t, const double *y)
+{
+    pair_ctx *c = (pair_ctx *)vc;
+    mesh_state m;
+    (void)t;
+    mesh(c, y, &m);
+    c->mode = gf_dead_zone_region(m.x, m.xd, c->b);
+}
+
+static void make_ctx(const gf_data *dd, pair_ctx *c)
+{
+    const double *p = dd->val, *d = dd->d;
+    c->I1 = p[SGP_I_1];
+    c->I2 = p[SGP_I_2];
+    c->rb1 = d[D_RB1];
+    c->rb2 = d[D_RB2];
+    c->z1 = p[SGP_Z1];
+    c->km = p[SGP_K_M];
+    c->c = d[D_C];
+    c->e_a = p[SGP_E_A];
+    c->psi_e = p[SGP_PSI_E];
+    c->b = d[D_B_EFF];
+    c->tau1 = p[SGP_TAU_1];
+    c->tau2 = p[SGP_TAU_2];
+    for (int i = 0; i < N_HARM; ++i) {
+        c->s[i] = p[SGP_S_1 + i];
+        c->cpsi[i] = cos(p[SGP_PSI_1 + i]);
+        c->spsi[i] = sin(p[SGP_PSI_1 + i]);
+    }
+    c->mode = (c->b > 0.0) ? (int)d[D_MODE] : GF_DRIVE_SIDE;
+}
+
+static int do_step(gf_data *dd, double t_end, gf_msg *msg)
+{
+    const double *p = dd->val;
+    double *d = dd->d;
+    if (d[D_UNBOUNDED] != 0.0)
+        return gf_msg_set(msg, GF_DISCARD, "the mesh deflection became unbounded (|q| > x_max = %g m) at t = %.17g; "
+                          "reset the FMU or restore an earlier FMU state", p[SGP_X_MAX], dd->time);
+    pair_ctx c;
+    make_ctx(dd, &c);
+    const double w0 = sqrt(p[SGP_K_M] / d[D_ME]);
+    const double wm = p[SGP_Z1] * fabs(dd->y[Y_W1]);
+    double h_max = 2.0 * M_PI / w0;
+    if (wm > 0.0 && 2.0 * M_PI / wm < h_max) h_max = 2.0 * M_PI / wm;
+
+    gf_ode ode;
+    ode.n = N_Y;
+    ode.n_tan = 0;
+    ode.n_g = (c.b > 0.0) ? 2 : 0;
+    ode.ctx = &c;
+    ode.rhs = rhs;
+    ode.switching = switching;
+    ode.on_switch = on_switch;
+    ode.resync = resync;
+    ode.rtol = p[SGP_RTOL];
+    ode.atol = p[SGP_ATOL];
+    ode.h_max = h_max / 8.0;
+    ode.y_max = p[SGP_X_MAX] / LSCALE;
+    ode.bound_first = Y_Q;
+    ode.bound_count = 1;
+
+    gf_ode_stats st;
+    st.h = d[D_H];
+    st.n_steps = d[D_STEPS];
+    st.n_rejected = d[D_REJECTED];
+    st.n_events = d[D_EVENTS];
+    const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, &st, msg);
+    if (c.b > 0.0) {
+        d[D_MODE] = c.mode;
+    } else {
+        mesh_state m;
+        mesh(&c, dd->y, &m);
+        d[D_MODE] = gf_dead_zone_region(m.x, m.xd, 0.0);
+    }
+    d[D_H] = st.h;
+    d[D_STEPS] = st.n_steps;
+    d[D_REJECTED] = st.n_rejected;
+    d[D_EVENTS] = st.n_events;
+    if (rc == GF_DISCARD && fabs(LSCALE * dd->y[Y_Q]) > p[SGP_X_MAX]) d[D_UNBOUNDED] = 1.0;
+    return rc;
+}
+
+static void outputs(gf_data *dd)
+{
+    const double *y = dd->y, *d = dd->d;
+    double *o = dd->val;
+    pair_ctx c;
+    make_ctx(dd, &c);
+    mesh_state m;
+    c.mode = (c.b > 0.0) ? (int)d[D_MODE] : GF_DRIVE_SIDE;
+    mesh(&c, y, &m);
+    const double q = LSCALE * y[Y_Q], qd = LSCALE * y[Y_QD];
+    o[SGP_PHI_1] = y[Y_PHI1];
+    o[SGP_W_1] = y[Y_W1];
+    o[SGP_PHI_2] = (c.rb1 * y[Y_PHI1] - q) / c.rb2;
+    o[SGP_W_2] = (c.rb1 * y[Y_W1] - qd) / c.rb2;
+    o[SGP_DTE] = m.x;
+    o[SGP_F_MESH] = m.F;
+    o[SGP_CONTACT] = (c.b > 0.0) ? d[D_MODE] : gf_dead_zone_region(m.x, m.xd, 0.0);
+    o[SGP_P_LOSS] = o[SGP_MU] * fabs(m.f_el) * (fabs(o[SGP_W_1]) + fabs(o[SGP_W_2])) * d[D_SBAR];
+    o[SGP_K_MESH] = m.k;
+    o[SGP_N_STEPS] = d[D_STEPS];
+    o[SGP_N_EVENTS] = d[D_EVENTS];
+}
+
+static const gf_model spur_gear_pair = {
+    "SpurGearPair",
+    "SpurGearPair",
+    "{9b1c7e52-3d04-4f6a-a8e1-5c2d7b9e0f18}",
+    "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness and "
+    "transmission error following the pinion angle, thermal backlash and mesh power loss",
+    "1.0.0",
+    vars, SGP_N_VARS,
+    units, sizeof units / sizeof units[0],
+    display_units, sizeof display_units / sizeof display_units[0],
+    N_Y, N_D,
+    check_value,
+    prepare,
+    init_state,
+    do_step,
+    outputs,
+};
+
+const gf_model *gf_model_definition(void)
+{
+    return &spur_gear_pair;
+}

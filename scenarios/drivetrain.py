@@ -1,0 +1,124 @@
+"""Drivetrain co-simulation with two-way thermal coupling.
+
+    python scenarios/drivetrain.py --out DIR [--quick]
+
+Motor (DC-motor torque-speed line, ramped in over 0.5 s) -> SpurGearPair -> load (torque ~ speed^2),
+with GearThermal closing the loop: the mesh power loss P_loss heats the gears, dT reduces the backlash.
+The system runs through gearfmu.cosim (fmpy) and, from the SSP package gearfmu writes
+(DIR/drivetrain.ssp), through OSP libcosim; both results are compared.
+
+The thermal time scale is accelerated (C_th = 2 J/K, hA = 0.2 W/K: tau = 10 s, steady rise ~100 K)
+so that a run of tens of seconds shows the whole heating; real gearboxes take tens of minutes.
+"""
+
+import argparse
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from gearfmu import fmu_path  # noqa: E402
+from gearfmu.cosim import Component, Connection, System, run, run_libcosim, write_ssp  # noqa: E402
+
+RECORD = {"gear": ["w_1", "w_2", "dte", "F_mesh", "P_loss", "b_eff", "contact"], "thermal": ["dT"]}
+
+
+def drivetrain(thermal: dict[str, float] | None = None) -> System:
+    """Return the example system (motor/load, gear pair, thermal model)."""
+    return System(
+        [Component("motor", fmu_path("DriveTorques"),
+                   {"tau_stall": 120.0, "w_noload": 160.0, "t_ramp": 0.5, "tau_load_0": 2.0, "c_load": 0.01}),
+         Component("gear", fmu_path("SpurGearPair"), {"mu": 0.06}),
+         Component("thermal", fmu_path("GearThermal"), thermal or {"C_th": 2.0, "hA": 0.2})],
+        [Connection("motor", "tau_1", "gear", "tau_1"), Connection("motor", "tau_2", "gear", "tau_2"),
+         Connection("gear", "w_1", "motor", "w_1"), Connection("gear", "w_2", "motor", "w_2"),
+         Connection("gear", "P_loss", "thermal", "P_loss"), Connection("thermal", "dT", "gear", "dT")])
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--quick", action="store_true", help="10 s instead of 40 s")
+    p.add_argument("--t-end", type=float, default=None)
+    p.add_argument("--step", type=float, default=5e-4, help="communication step in s (default 5e-4)")
+    args = p.parse_args(argv)
+    t_end = args.t_end or (10.0 if args.quick else 40.0)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    system = drivetrain()
+    a = run(system, t_end, args.step, RECORD)
+    ssp = write_ssp(system, out / "drivetrain.ssp", "drivetrain", stop_time=t_end)
+    b = run_libcosim(ssp, t_end, args.step, RECORD)
+    n = min(len(a["time"]), len(b["time"]))
+    diff = {k: float(np.max(np.abs(a[k][:n] - b[k][:n]))) for k in a if k != "time"}
+    t = a["time"]
+    fig, axs = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    axs[0].plot(t, a["gear.w_1"], label="w_1 (fmpy)")
+    axs[0].plot(t, a["gear.w_2"], label="w_2 (fmpy)")
+    axs[0].plot(b["time"], b["gear.w_1"], "k:", lw=1, label="w_1 (libcosim)")
+    axs[0].set_ylabel("speed (rad/s)")
+    axs[0].legend(fontsize=8)
+    axs[1].plot(t, a["gear.dte"] * 1e6, lw=0.4)
+    axs[1].plot(t, a["gear.b_eff"] * 1e6, "r", lw=1, label="b' (half backlash)")
+    axs[1].plot(t, -a["gear.b_eff"] * 1e6, "r", lw=1)
+    axs[1].set_ylabel("DTE (um)")
+    axs[1].legend(fontsize=8)
+    axs[2].plot(t, a["gear.F_mesh"], lw=0.4)
+    axs[2].set_ylabel("mesh force (N)")
+    axs[3].plot(t, a["thermal.dT"], label="dT (fmpy)")
+    axs[3].plot(b["time"], b["thermal.dT"], "k:", label="dT (libcosim)")
+    axs[3].set_ylabel("dT (K)")
+    axs[3].set_xlabel("time (s)")
+    axs[3].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "drivetrain.png", dpi=100)
+    plt.close(fig)
+    # zoom on the start, where the gears close the backlash and lose contact
+    z = t < 0.05
+    fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    ax[0].plot(t[z] * 1e3, a["gear.dte"][z] * 1e6, ".-", ms=2)
+    ax[0].plot(t[z] * 1e3, a["gear.b_eff"][z] * 1e6, "r")
+    ax[0].plot(t[z] * 1e3, -a["gear.b_eff"][z] * 1e6, "r")
+    ax[0].set_ylabel("DTE (um)")
+    ax[1].step(t[z] * 1e3, a["gear.contact"][z], where="post")
+    ax[1].set_yticks([-1, 0, 1], ["back", "free", "drive"])
+    ax[1].set_xlabel("time (ms)")
+    fig.suptitle("Start-up: the backlash closes, the teeth separate and re-engage")
+    fig.tight_layout()
+    fig.savefig(out / "drivetrain_zoom.png", dpi=100)
+    plt.close(fig)
+    # effect of heating: compare the first and last seconds of steady running
+    def window(t0, t1):
+        m = (t >= t0) & (t < t1)
+        f = a["gear.F_mesh"][m] - a["gear.F_mesh"][m].mean()
+        spec = np.abs(np.fft.rfft(f)) * 2 / m.sum()
+        freq = np.fft.rfftfreq(m.sum(), args.step)
+        mesh_hz = 20 * a["gear.w_1"][m].mean() / (2 * np.pi)
+        k = int(np.argmin(np.abs(freq - mesh_hz)))
+        return {"t": [t0, t1], "dT": float(a["thermal.dT"][m].mean()),
+                "b_eff_um": float(a["gear.b_eff"][m].mean() * 1e6),
+                "F_mean": float(a["gear.F_mesh"][m].mean()), "F_mesh_harmonic_N": float(spec[k]),
+                "mesh_Hz": float(mesh_hz), "separated_fraction": float(np.mean(a["gear.contact"][m] != 1))}
+
+    early, late = window(1.0, 2.0), window(t_end - 1.0, t_end)
+    summary = {"t_end": t_end, "step": args.step, "max_abs_difference_fmpy_vs_libcosim": diff,
+               "early": early, "late": late}
+    (out / "drivetrain.json").write_text(json.dumps(summary, indent=1))
+    np.savetxt(out / "drivetrain.csv", np.column_stack([t] + [a[k] for k in a if k != "time"]), delimiter=",",
+               header=",".join(["time"] + [k for k in a if k != "time"]), comments="")
+    print(f"drivetrain: {t_end:g} s at {args.step:g} s steps; fmpy master vs libcosim, max |difference|:")
+    for k, v in diff.items():
+        print(f"  {k:16s} {v:.3g}")
+    for name, w in (("early", early), ("late", late)):
+        print(f"  {name:5s} t = {w['t'][0]:g}-{w['t'][1]:g} s: dT = {w['dT']:.1f} K, b' = {w['b_eff_um']:.1f} um, "
+              f"mean F = {w['F_mean']:.0f} N, mesh-frequency F amplitude = {w['F_mesh_harmonic_N']:.1f} N "
+              f"at {w['mesh_Hz']:.0f} Hz, separated {100 * w['separated_fraction']:.1f} %")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

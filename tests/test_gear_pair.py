@@ -1,0 +1,169 @@
+"""SpurGearPair, GearThermal, DriveTorques, mesh stiffness and the drivetrain (issue 5)."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from fmpy.validation import validate_fmu
+
+from gearfmu.build import MODELS, build_fmu
+from gearfmu.fmu import GearFMU
+from gearfmu.stiffness import GearPair, mesh_groups, mesh_stiffness
+
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
+
+
+@pytest.fixture(scope="module")
+def fmus(tmp_path_factory):
+    out = tmp_path_factory.mktemp("all")
+    return {m: build_fmu(m, out) for m in MODELS}
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_fmu_builds_clean_and_validates(fmus, model):
+    res = fmus[model]
+    assert res.warnings == ""
+    assert validate_fmu(str(res.path)) == []
+    exe = Path(sys.executable).with_name("fmutool")
+    if exe.exists():
+        out = subprocess.run([str(exe), "-input", str(res.path), "-check"], capture_output=True, text=True)
+        assert out.returncode == 0 and "No semantic error" in out.stdout + out.stderr and "ERROR" not in out.stdout
+
+
+# ---- mesh stiffness -----------------------------------------------------------------------------
+
+
+def textbook_contact_ratio(m, z1, z2, alpha, ha=1.0):
+    r1, r2 = m * z1 / 2, m * z2 / 2
+    ra1, ra2 = r1 + ha * m, r2 + ha * m
+    rb1, rb2 = r1 * np.cos(alpha), r2 * np.cos(alpha)
+    path = np.sqrt(ra1**2 - rb1**2) + np.sqrt(ra2**2 - rb2**2) - (r1 + r2) * np.sin(alpha)
+    return path / (np.pi * m * np.cos(alpha))
+
+
+@pytest.mark.parametrize(("m", "z1", "z2"), [(0.005, 20, 40), (0.003, 25, 31), (0.002, 30, 90)])
+def test_contact_ratio_and_tooth_zones(m, z1, z2):
+    pair = GearPair(module=m, z1=z1, z2=z2)
+    ms = mesh_stiffness(pair, samples=400)
+    eps = textbook_contact_ratio(m, z1, z2, np.deg2rad(20))
+    assert ms.contact_ratio == pytest.approx(eps, rel=1e-12)
+    # double-tooth zones cover (eps - 1) of the mesh cycle
+    k = ms.k
+    two = k > 0.5 * (k.min() + k.max())
+    assert two.mean() == pytest.approx(eps - 1, abs=2.0 / 400 + 1e-9)
+
+
+def test_mean_stiffness_against_iso_6336():
+    ms = mesh_stiffness(GearPair())
+    # ISO 6336-1: c_gamma_alpha ~ 20 N/(mm um) for standard steel spur gears; +-30 %
+    assert 14.0 <= ms.per_face_width <= 26.0
+    assert ms.per_face_width == pytest.approx(ms.k_m / 0.02 * 1e-9)
+
+
+def test_fourier_series_reconstructs_the_curve():
+    # all harmonics of an odd number of samples: the series is exact (checks amplitudes and phases)
+    full = mesh_stiffness(GearPair(), samples=361, harmonics=180)
+    assert np.max(np.abs(full.series(full.theta) - full.k)) / full.k_m < 1e-10
+    # a step-like curve: 40 harmonics leave only the ringing at the zone jumps
+    ms = mesh_stiffness(GearPair(), samples=720, harmonics=40)
+    rms = np.sqrt(np.mean((ms.series(ms.theta) - ms.k) ** 2)) / ms.k_m
+    assert rms < 0.03
+
+
+def test_mesh_stiffness_scenario(tmp_path):
+    res = subprocess.run([sys.executable, str(SCENARIOS / "mesh_stiffness.py"), "--out", str(tmp_path)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "k_m = " in res.stdout and "contact ratio = " in res.stdout and "harmonic 5" in res.stdout
+    assert (tmp_path / "mesh_stiffness.png").stat().st_size > 0
+
+
+# ---- SpurGearPair ---------------------------------------------------------------------------------
+
+
+def test_constant_speed_pair_matches_spur_gear_mesh(fmus):
+    """SpurGearPair at (practically) constant pinion speed vs SpurGearMesh with the eq. (26) groups."""
+    ms = mesh_stiffness(GearPair())
+    I1, I2, bc = 1e12, 0.025, 2e-4
+    pair = GearPair()
+    rb1, rb2 = pair.radii(pair.z1)["rb"], pair.radii(pair.z2)["rb"]
+    m_e = I1 * I2 / (I1 * rb2**2 + I2 * rb1**2)
+    w0 = np.sqrt(ms.k_m / m_e)
+    w1 = 0.9 * w0 / pair.z1  # omega_h = 0.9
+    tau2, e_a, psi_e, s1 = 0.1 * rb2 * ms.k_m * bc, 0.05 * bc, 0.4, float(ms.amplitudes[0])
+    groups = mesh_groups(ms, I1, I2, w1, bc, tau_2=tau2, e_a=e_a, xi=0.05)
+    pp = {"I_1": I1, "I_2": I2, "k_m": ms.k_m, "s_1": s1, "xi": 0.05, "backlash": 2 * 0.5 * bc, "e_a": e_a,
+          "psi_e": psi_e, "w_1_0": w1, "w_2_0": w1 * rb1 / rb2, "tau_1": tau2 * rb1 / rb2, "tau_2": tau2,
+          "dT": 50.0, "rtol": 1e-11, "atol": 1e-14, "mu": 0.0}
+    mp = {"s": groups["s"], "xi": groups["xi"], "F_m": groups["F_m"], "F_h": groups["F_h"],
+          "omega_h": groups["omega_h"], "phi_h": psi_e + np.pi / 2, "b": 0.5, "module": 5.0, "b_c": bc * 1e3,
+          "dT": 50.0, "x0": 0.0, "v0": e_a * pair.z1 * w1 * np.sin(psi_e) / (bc * w0), "rtol": 1e-11, "atol": 1e-14}
+    assert groups["omega_0"] == pytest.approx(w0)
+    with GearFMU(fmus["SpurGearPair"].path) as gp, GearFMU(fmus["SpurGearMesh"].path) as gm:
+        gp.setup(pp)
+        gm.setup(mp)
+        assert gp.get(["b_eff"])[0] / bc == pytest.approx(gm.get(["b_eff"])[0], rel=1e-12)
+        worst = 0.0
+        period = 2 * np.pi / groups["omega_h"]
+        for k in range(1, 61):
+            gm.advance_to(k * period / 4)
+            gp.advance_to(k * period / 4 / w0)
+            worst = max(worst, abs(gp.get(["dte"])[0] / bc - gm.get(["x"])[0]))
+        assert gm.get(["n_events"])[0] > 0  # contact switches happened
+    assert worst < 1e-6
+
+
+def test_energy_balance_without_losses(fmus):
+    """xi = mu = e_a = 0, no load, constant stiffness: work of tau_1 = kinetic + mesh-spring energy."""
+    tau1 = 5.0
+    p = {"xi": 0.0, "mu": 0.0, "e_a": 0.0, "tau_1": tau1, "tau_2": 0.0, "s_1": 0.0, "rtol": 1e-11, "atol": 1e-14}
+    with GearFMU(fmus["SpurGearPair"].path) as g:
+        g.setup(p)
+        I1, I2 = 0.0015, 0.025
+        worst = 0.0
+        for k in range(1, 201):
+            g.advance_to(k * 1e-3)
+            phi1, w1, w2, dte, b, km = g.get(["phi_1", "w_1", "w_2", "dte", "b_eff", "k_mesh"])
+            deflection = max(abs(dte) - b, 0.0)
+            energy = 0.5 * I1 * w1**2 + 0.5 * I2 * w2**2 + 0.5 * km * deflection**2
+            work = tau1 * phi1
+            worst = max(worst, abs(work - energy) / max(work, 1e-12))
+        assert g.get(["n_events"])[0] >= 1  # it closed the backlash and impacted
+    assert worst < 1e-7
+
+
+def test_pair_rejects_thermal_interference_and_bad_values(fmus):
+    from gearfmu.fmu import FMUError
+
+    with GearFMU(fmus["SpurGearPair"].path) as g:
+        with pytest.raises(FMUError, match="closed the backlash"):
+            g.setup({"dT": 500.0})
+        with pytest.raises(FMUError, match="I_1 = 0"):
+            g.setup({"I_1": 0.0})
+
+
+def test_thermal_model_is_exact_for_held_power(fmus):
+    with GearFMU(fmus["GearThermal"].path) as g:
+        g.setup({"C_th": 100.0, "hA": 2.0})
+        g.set({"P_loss": 50.0})
+        for k in range(1, 11):
+            g.advance_to(10.0 * k)
+        assert g.get(["dT"])[0] == pytest.approx(25.0 * (1 - np.exp(-100.0 * 2.0 / 100.0)), rel=1e-12)
+
+
+def test_drivetrain_fmpy_and_libcosim_agree(tmp_path):
+    pytest.importorskip("libcosimpy")
+    res = subprocess.run([sys.executable, str(SCENARIOS / "drivetrain.py"), "--out", str(tmp_path), "--t-end", "4",
+                          "--step", "1e-3"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stdout + res.stderr
+    import json
+
+    summary = json.loads((tmp_path / "drivetrain.json").read_text())
+    diff = summary["max_abs_difference_fmpy_vs_libcosim"]
+    assert diff["gear.w_1"] < 1e-6 and diff["gear.w_2"] < 1e-6 and diff["thermal.dT"] < 1e-6
+    assert summary["late"]["dT"] > summary["early"]["dT"] > 0  # the loss heats the gears
+    assert summary["late"]["b_eff_um"] < summary["early"]["b_eff_um"]  # and the backlash shrinks
+    for f in ("drivetrain.png", "drivetrain_zoom.png", "drivetrain.ssp"):
+        assert (tmp_path / f).stat().st_size > 0
