@@ -24,16 +24,24 @@ import numpy as np  # noqa: E402
 from gearfmu import fmu_path  # noqa: E402
 from gearfmu.cosim import Component, Connection, System, run, run_libcosim, write_ssp  # noqa: E402
 
+CASES = {
+    # loaded drive at 130 rad/s: mesh frequency ~415 Hz, far below the mesh resonance; permanent contact
+    "loaded": {"motor": {"tau_stall": 120.0, "w_noload": 160.0, "t_ramp": 0.5, "tau_load_0": 2.0, "c_load": 0.01},
+               "thermal": {"C_th": 2.0, "hA": 0.2}},
+    # light load at ~1450 rad/s: the mesh frequency z1*w_1 is near the mesh resonance (omega_h ~ 1 of the
+    # paper); the teeth lose contact and rattle in the backlash
+    "rattle": {"motor": {"tau_stall": 40.0, "w_noload": 1800.0, "t_ramp": 0.5, "tau_load_0": 0.5, "c_load": 2.7e-5},
+               "thermal": {"C_th": 20.0, "hA": 2.0}},
+}
 RECORD = {"gear": ["w_1", "w_2", "dte", "F_mesh", "P_loss", "b_eff", "contact"], "thermal": ["dT"]}
 
 
-def drivetrain(thermal: dict[str, float] | None = None) -> System:
-    """Return the example system (motor/load, gear pair, thermal model)."""
+def drivetrain(case: str = "loaded") -> System:
+    """Return the example system (motor/load, gear pair, thermal model) of one case."""
     return System(
-        [Component("motor", fmu_path("DriveTorques"),
-                   {"tau_stall": 120.0, "w_noload": 160.0, "t_ramp": 0.5, "tau_load_0": 2.0, "c_load": 0.01}),
+        [Component("motor", fmu_path("DriveTorques"), dict(CASES[case]["motor"])),
          Component("gear", fmu_path("SpurGearPair"), {"mu": 0.06}),
-         Component("thermal", fmu_path("GearThermal"), thermal or {"C_th": 2.0, "hA": 0.2})],
+         Component("thermal", fmu_path("GearThermal"), dict(CASES[case]["thermal"]))],
         [Connection("motor", "tau_1", "gear", "tau_1"), Connection("motor", "tau_2", "gear", "tau_2"),
          Connection("gear", "w_1", "motor", "w_1"), Connection("gear", "w_2", "motor", "w_2"),
          Connection("gear", "P_loss", "thermal", "P_loss"), Connection("thermal", "dT", "gear", "dT")])
@@ -45,13 +53,14 @@ def main(argv=None):
     p.add_argument("--quick", action="store_true", help="10 s instead of 40 s")
     p.add_argument("--t-end", type=float, default=None)
     p.add_argument("--step", type=float, default=5e-4, help="communication step in s (default 5e-4)")
+    p.add_argument("--case", choices=sorted(CASES), default="loaded", help="operating point (default loaded)")
     args = p.parse_args(argv)
     t_end = args.t_end or (10.0 if args.quick else 40.0)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    system = drivetrain()
+    system = drivetrain(args.case)
     a = run(system, t_end, args.step, RECORD)
-    ssp = write_ssp(system, out / "drivetrain.ssp", "drivetrain", stop_time=t_end)
+    ssp = write_ssp(system, out / f"drivetrain_{args.case}.ssp", "drivetrain", stop_time=t_end)
     b = run_libcosim(ssp, t_end, args.step, RECORD)
     n = min(len(a["time"]), len(b["time"]))
     diff = {k: float(np.max(np.abs(a[k][:n] - b[k][:n]))) for k in a if k != "time"}
@@ -75,21 +84,23 @@ def main(argv=None):
     axs[3].set_xlabel("time (s)")
     axs[3].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "drivetrain.png", dpi=100)
+    fig.savefig(out / f"drivetrain_{args.case}.png", dpi=100)
     plt.close(fig)
-    # zoom on the start, where the gears close the backlash and lose contact
-    z = t < 0.05
+    # zoom: the first contact loss after start-up (or the start, where the backlash closes)
+    lost = np.nonzero((a["gear.contact"] != 1) & (t > 0.05))[0]
+    t0 = t[lost[0]] - 0.002 if len(lost) else 0.0
+    z = (t >= t0) & (t < t0 + 0.02)
     fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
-    ax[0].plot(t[z] * 1e3, a["gear.dte"][z] * 1e6, ".-", ms=2)
-    ax[0].plot(t[z] * 1e3, a["gear.b_eff"][z] * 1e6, "r")
-    ax[0].plot(t[z] * 1e3, -a["gear.b_eff"][z] * 1e6, "r")
-    ax[0].set_ylabel("DTE (um)")
+    ax[0].plot(t[z] * 1e3, (a["gear.dte"][z] - a["gear.b_eff"][z]) * 1e6, ".-", ms=2, lw=0.6)
+    ax[0].axhline(0.0, color="r", lw=1)
+    ax[0].set_ylabel("x - b' (um); < 0: separated")
     ax[1].step(t[z] * 1e3, a["gear.contact"][z], where="post")
     ax[1].set_yticks([-1, 0, 1], ["back", "free", "drive"])
     ax[1].set_xlabel("time (ms)")
-    fig.suptitle("Start-up: the backlash closes, the teeth separate and re-engage")
+    fig.suptitle(f"{args.case}: " + ("teeth lose contact and rattle in the backlash" if len(lost)
+                                      else "the backlash closes at start-up; contact is never lost afterwards"))
     fig.tight_layout()
-    fig.savefig(out / "drivetrain_zoom.png", dpi=100)
+    fig.savefig(out / f"drivetrain_{args.case}_zoom.png", dpi=100)
     plt.close(fig)
     # effect of heating: compare the first and last seconds of steady running
     def window(t0, t1):
@@ -99,24 +110,36 @@ def main(argv=None):
         freq = np.fft.rfftfreq(m.sum(), args.step)
         mesh_hz = 20 * a["gear.w_1"][m].mean() / (2 * np.pi)
         k = int(np.argmin(np.abs(freq - mesh_hz)))
+        line = float(spec[k]) if mesh_hz < 0.5 / args.step else None  # above Nyquist: aliased, not reported
         return {"t": [t0, t1], "dT": float(a["thermal.dT"][m].mean()),
+                "w_1": float(a["gear.w_1"][m].mean()), "P_loss": float(a["gear.P_loss"][m].mean()),
                 "b_eff_um": float(a["gear.b_eff"][m].mean() * 1e6),
-                "F_mean": float(a["gear.F_mesh"][m].mean()), "F_mesh_harmonic_N": float(spec[k]),
+                "F_mean": float(a["gear.F_mesh"][m].mean()), "F_mesh_harmonic_N": line,
                 "mesh_Hz": float(mesh_hz), "separated_fraction": float(np.mean(a["gear.contact"][m] != 1))}
 
     early, late = window(1.0, 2.0), window(t_end - 1.0, t_end)
-    summary = {"t_end": t_end, "step": args.step, "max_abs_difference_fmpy_vs_libcosim": diff,
+    tail = (a["time"][:n] >= t_end - 1.0)
+    means = {k: [float(a[k][:n][tail].mean()), float(b[k][:n][tail].mean())]
+             for k in ("gear.w_1", "gear.w_2", "thermal.dT", "gear.P_loss")}
+    summary = {"case": args.case, "t_end": t_end, "step": args.step, "params": CASES[args.case],
+               "max_abs_difference_fmpy_vs_libcosim": diff, "last_second_means_fmpy_libcosim": means,
                "early": early, "late": late}
-    (out / "drivetrain.json").write_text(json.dumps(summary, indent=1))
-    np.savetxt(out / "drivetrain.csv", np.column_stack([t] + [a[k] for k in a if k != "time"]), delimiter=",",
-               header=",".join(["time"] + [k for k in a if k != "time"]), comments="")
-    print(f"drivetrain: {t_end:g} s at {args.step:g} s steps; fmpy master vs libcosim, max |difference|:")
+    (out / f"drivetrain_{args.case}.json").write_text(json.dumps(summary, indent=1))
+    keys = [k for k in a if k != "time"]
+    np.savetxt(out / f"drivetrain_{args.case}.csv", np.column_stack([t] + [a[k] for k in keys]), delimiter=",",
+               header=",".join(["time", *keys]), comments="")
+    print(f"drivetrain ({args.case}): {t_end:g} s at {args.step:g} s steps; fmpy master vs libcosim, "
+          "max |difference|:")
     for k, v in diff.items():
         print(f"  {k:16s} {v:.3g}")
+    print("  last-second means (fmpy, libcosim): "
+          + ", ".join(f"{k} {v[0]:.4g} / {v[1]:.4g}" for k, v in means.items()))
     for name, w in (("early", early), ("late", late)):
         print(f"  {name:5s} t = {w['t'][0]:g}-{w['t'][1]:g} s: dT = {w['dT']:.1f} K, b' = {w['b_eff_um']:.1f} um, "
-              f"mean F = {w['F_mean']:.0f} N, mesh-frequency F amplitude = {w['F_mesh_harmonic_N']:.1f} N "
-              f"at {w['mesh_Hz']:.0f} Hz, separated {100 * w['separated_fraction']:.1f} %")
+              f"mean F = {w['F_mean']:.0f} N, mesh-frequency F amplitude = "
+              + (f"{w['F_mesh_harmonic_N']:.1f} N" if w["F_mesh_harmonic_N"] is not None else "(above Nyquist)")
+              + f" at {w['mesh_Hz']:.0f} Hz, P_loss {w['P_loss']:.1f} W, "
+              f"separated {100 * w['separated_fraction']:.1f} %")
     return 0
 
 

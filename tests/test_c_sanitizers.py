@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.build import fmi_headers, model_sources, source_dir
+from gearfmu.build import MODELS, fmi_headers, model_sources, source_dir
 
 HERE = Path(__file__).parent
 
@@ -44,3 +44,22 @@ def test_fmi_functions_are_sanitizer_clean(harness):
     assert res.returncode == 0, report
     assert "runtime error" not in report and "Sanitizer" not in report, report
     assert ", 0 failed" in res.stdout
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_model_is_sanitizer_clean(model, tmp_path):
+    """The model-independent run (tests/c/fmi_generic.c) for each FMU's sources."""
+    if shutil.which(compiler()) is None:
+        pytest.skip("no C compiler")
+    src = source_dir()
+    exe = tmp_path / f"generic_{model}"
+    cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{src}", f"-I{fmi_headers()}",
+           "-o", str(exe), str(HERE / "c" / "fmi_generic.c"), *[str(src / f) for f in model_sources(model)], "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    run = subprocess.run([str(exe)], capture_output=True, text=True, env=env, timeout=300)
+    report = run.stdout + run.stderr
+    assert run.returncode == 0 and "Sanitizer" not in report and "runtime error" not in report, report
+    assert f"{model}: " in run.stdout and ", 0 failed" in run.stdout

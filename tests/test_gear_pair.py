@@ -160,10 +160,28 @@ def test_drivetrain_fmpy_and_libcosim_agree(tmp_path):
     assert res.returncode == 0, res.stdout + res.stderr
     import json
 
-    summary = json.loads((tmp_path / "drivetrain.json").read_text())
+    summary = json.loads((tmp_path / "drivetrain_loaded.json").read_text())
     diff = summary["max_abs_difference_fmpy_vs_libcosim"]
     assert diff["gear.w_1"] < 1e-6 and diff["gear.w_2"] < 1e-6 and diff["thermal.dT"] < 1e-6
     assert summary["late"]["dT"] > summary["early"]["dT"] > 0  # the loss heats the gears
     assert summary["late"]["b_eff_um"] < summary["early"]["b_eff_um"]  # and the backlash shrinks
-    for f in ("drivetrain.png", "drivetrain_zoom.png", "drivetrain.ssp"):
+    for f in ("drivetrain_loaded.png", "drivetrain_loaded_zoom.png", "drivetrain_loaded.ssp"):
         assert (tmp_path / f).stat().st_size > 0
+
+
+def test_pair_state_round_trip_and_libcosim_load(fmus):
+    with GearFMU(fmus["SpurGearPair"].path) as g:
+        g.setup({"tau_1": 20.0, "tau_2": 30.0, "w_1_0": 100.0, "w_2_0": 50.0})
+        for k in range(1, 21):
+            g.advance_to(k * 1e-3)
+        blob = g.save_state()
+        first = []
+        for k in range(21, 41):
+            g.advance_to(k * 1e-3)
+            first.append(g.get(["w_1", "w_2", "dte", "F_mesh"]))
+        g.restore_state(blob)
+        again = []
+        for k in range(21, 41):
+            g.advance_to(k * 1e-3)
+            again.append(g.get(["w_1", "w_2", "dte", "F_mesh"]))
+    assert np.array_equal(np.array(first), np.array(again))

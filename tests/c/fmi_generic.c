@@ -1,0 +1,100 @@
+/*
+ * fmi_generic.c -- a model-independent FMI robustness run for any gearfmu model
+ * (linked with one model's sources). It reads the model's own variable table:
+ * every parameter and input gets NaN and +-Inf (must be rejected), the model
+ * runs a few steps, bad doStep arguments are rejected, and serialized states
+ * are truncated and corrupted byte by byte (must be rejected). Built with
+ * AddressSanitizer and UBSan by tests/test_c_sanitizers.py.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "model.h"
+
+static int passed, failed;
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                   fmi2String message, ...)
+{
+    (void)env; (void)name; (void)status; (void)category; (void)message;
+}
+
+static fmi2CallbackFunctions callbacks = { logger, calloc, free, NULL, NULL };
+
+#define EXPECT(cond, what)                                                   \
+    do {                                                                     \
+        if (cond) ++passed;                                                  \
+        else { ++failed; fprintf(stderr, "FAILED: %s (line %d)\n", what, __LINE__); } \
+    } while (0)
+
+int main(void)
+{
+    const gf_model *m = gf_model_definition();
+    fmi2Component c = fmi2Instantiate("g", fmi2CoSimulation, m->guid, "", &callbacks, fmi2False, fmi2False);
+    EXPECT(c != NULL, "instantiate");
+    const double bad[3] = { NAN, INFINITY, -INFINITY };
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        const gf_variable *v = &m->vars[i];
+        if (v->type != GF_REAL || (v->causality != GF_PARAMETER && v->causality != GF_INPUT)) continue;
+        fmi2ValueReference vr = (fmi2ValueReference)i;
+        for (int k = 0; k < 3; ++k) EXPECT(fmi2SetReal(c, &vr, 1, &bad[k]) == fmi2Error, v->name);
+    }
+    EXPECT(fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2Error, "doStep before init");
+    EXPECT(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK, "setup");
+    EXPECT(fmi2EnterInitializationMode(c) == fmi2OK, "enter");
+    EXPECT(fmi2ExitInitializationMode(c) == fmi2OK, "exit");
+    double t = 0.0;
+    const double h = 1e-3;
+    for (int k = 0; k < 20; ++k, t += h) EXPECT(fmi2DoStep(c, t, h, fmi2False) == fmi2OK, "doStep");
+    EXPECT(fmi2DoStep(c, t + 1.0, h, fmi2False) == fmi2Error, "wrong communication point");
+    EXPECT(fmi2DoStep(c, t, -h, fmi2False) == fmi2Error, "negative step");
+    EXPECT(fmi2DoStep(c, t, NAN, fmi2False) == fmi2Error, "NaN step");
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        const gf_variable *v = &m->vars[i];
+        if (v->causality != GF_PARAMETER || v->type != GF_REAL) continue;
+        fmi2ValueReference vr = (fmi2ValueReference)i;
+        double one = 1.0;
+        EXPECT(fmi2SetReal(c, &vr, 1, &one) == fmi2Error, "fixed parameter after init");
+        break;
+    }
+    double *out = calloc(m->n_vars, sizeof(double));
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        fmi2ValueReference vr = (fmi2ValueReference)i;
+        if (m->vars[i].type == GF_REAL) EXPECT(fmi2GetReal(c, &vr, 1, out + i) == fmi2OK, "get");
+        else { fmi2Integer iv; EXPECT(fmi2GetInteger(c, &vr, 1, &iv) == fmi2OK, "get integer"); }
+    }
+    free(out);
+    fmi2FMUstate s = NULL;
+    size_t n = 0;
+    EXPECT(fmi2GetFMUstate(c, &s) == fmi2OK, "get state");
+    EXPECT(fmi2SerializedFMUstateSize(c, s, &n) == fmi2OK, "size");
+    unsigned char *blob = malloc(n), *mut = malloc(n);
+    EXPECT(fmi2SerializeFMUstate(c, s, (fmi2Byte *)blob, n) == fmi2OK, "serialize");
+    int accepted = 0;
+    for (size_t len = 0; len < n; ++len) {
+        fmi2FMUstate d = NULL;
+        if (fmi2DeSerializeFMUstate(c, (fmi2Byte *)blob, len, &d) != fmi2Error || d) ++accepted;
+    }
+    for (size_t at = 0; at < n; ++at) {
+        memcpy(mut, blob, n);
+        mut[at] ^= 0xA5;
+        fmi2FMUstate d = NULL;
+        if (fmi2DeSerializeFMUstate(c, (fmi2Byte *)mut, n, &d) != fmi2Error || d) ++accepted;
+    }
+    EXPECT(accepted == 0, "every truncated or corrupted state rejected");
+    fmi2FMUstate d = NULL;
+    EXPECT(fmi2DeSerializeFMUstate(c, (fmi2Byte *)blob, n, &d) == fmi2OK, "deserialize");
+    EXPECT(fmi2SetFMUstate(c, d) == fmi2OK, "set state");
+    EXPECT(fmi2DoStep(c, t, h, fmi2False) == fmi2OK, "continue");
+    fmi2FreeFMUstate(c, &s);
+    fmi2FreeFMUstate(c, &d);
+    free(blob);
+    free(mut);
+    EXPECT(fmi2Terminate(c) == fmi2OK, "terminate");
+    fmi2FreeInstance(c);
+    printf("%s: %d passed, %d failed\n", m->model_identifier, passed, failed);
+    return failed ? 1 : 0;
+}
