@@ -179,9 +179,10 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     b = sub.add_parser("build", help="compile the FMUs from C sources and write the .fmu archives",
-                       description="Compile FMUs from fmu_src/ and write MODEL.fmu into the output directory; "
-                                   "prints each path.")
-    b.add_argument("model", nargs="?", default="SpurGearMesh", help="model name or 'all' (default SpurGearMesh)")
+                       description="Compile the FMUs from fmu_src/ and write MODEL.fmu into the output "
+                                   "directory (all models by default); prints each path.")
+    b.add_argument("model", nargs="?", default="all",
+                   help="model name (SpurGearMesh, SpurGearPair, GearThermal, DriveTorques) or 'all' (default)")
     b.add_argument("-o", "--output", default=".", help="output directory (default: current directory)")
     b.set_defaults(func=_cmd_build)
 

@@ -60,7 +60,8 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     system = drivetrain(args.case)
     a = run(system, t_end, args.step, RECORD)
-    ssp = write_ssp(system, out / f"drivetrain_{args.case}.ssp", "drivetrain", stop_time=t_end)
+    ssp_name = "drivetrain.ssp" if args.case == "loaded" else f"drivetrain_{args.case}.ssp"
+    ssp = write_ssp(system, out / ssp_name, "drivetrain", stop_time=t_end)
     b = run_libcosim(ssp, t_end, args.step, RECORD)
     n = min(len(a["time"]), len(b["time"]))
     diff = {k: float(np.max(np.abs(a[k][:n] - b[k][:n]))) for k in a if k != "time"}

@@ -152,3 +152,18 @@ def test_messages_reach_the_instance_that_logged_them(fmu_file):
             b.setup({"b": -2.0})
         assert not any("b = -2" in m for m in a.messages)
         assert not any("xi = -1" in m for m in b.messages)
+
+
+def test_communication_time_never_drifts_from_the_master(gear):
+    """1e5 doSteps of one forcing period at master times t0 + n*h: every one accepted, no drift."""
+    gear.setup({})
+    h = 2 * np.pi
+    do_step, comp = gear._doStep, gear._component
+    for n in range(100_000):
+        assert do_step(comp, n * h, h, 1) == 0
+    master = 100_000 * h
+    fmu = gear.fmu_time()
+    assert abs(fmu - master) <= 2 * np.spacing(master)  # cp + h vs n*h: at most rounding
+    # and the FMU takes the master's next point as it is
+    assert do_step(comp, master, h, 1) == 0
+    assert gear.fmu_time() == master + h

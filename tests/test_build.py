@@ -49,8 +49,14 @@ def test_only_fmi2_symbols_are_exported(fmu_file, tmp_path):
 def test_cli_build_writes_fmu_and_prints_path(tmp_path):
     res = subprocess.run([sys.executable, "-m", "gearfmu", "build", "-o", str(tmp_path / "d")],
                          capture_output=True, text=True, check=True)
-    path = Path(res.stdout.strip().splitlines()[-1])
-    assert path == (tmp_path / "d" / f"{MODEL}.fmu").resolve() and path.is_file()
+    paths = [Path(line) for line in res.stdout.strip().splitlines()]
+    from gearfmu.build import MODELS
+
+    assert paths == [(tmp_path / "d" / f"{m}.fmu").resolve() for m in MODELS]  # all models by default
+    assert all(p.is_file() for p in paths)
+    res = subprocess.run([sys.executable, "-m", "gearfmu", "build", MODEL, "-o", str(tmp_path / "e")],
+                         capture_output=True, text=True, check=True)
+    assert Path(res.stdout.strip()) == (tmp_path / "e" / f"{MODEL}.fmu").resolve()
 
 
 def test_fmpy_validate_passes(fmu_file):

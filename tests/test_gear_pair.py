@@ -165,7 +165,7 @@ def test_drivetrain_fmpy_and_libcosim_agree(tmp_path):
     assert diff["gear.w_1"] < 1e-6 and diff["gear.w_2"] < 1e-6 and diff["thermal.dT"] < 1e-6
     assert summary["late"]["dT"] > summary["early"]["dT"] > 0  # the loss heats the gears
     assert summary["late"]["b_eff_um"] < summary["early"]["b_eff_um"]  # and the backlash shrinks
-    for f in ("drivetrain_loaded.png", "drivetrain_loaded_zoom.png", "drivetrain_loaded.ssp"):
+    for f in ("drivetrain_loaded.png", "drivetrain_loaded_zoom.png", "drivetrain.ssp"):
         assert (tmp_path / f).stat().st_size > 0
 
 
