@@ -104,7 +104,7 @@ def _headers() -> list[Path]:
 
 def compile_flags() -> list[str]:
     """Return the compiler flags used for the FMU binaries."""
-    return ["-std=c99", "-O2", "-fPIC", "-shared", "-fvisibility=hidden", *_WARNING_FLAGS]
+    return ["-std=c99", "-O3", "-fPIC", "-shared", "-fvisibility=hidden", *_WARNING_FLAGS]
 
 
 def _compiler() -> str:
