@@ -193,7 +193,6 @@ def classify(
     Motion
     """
     from .fmu import GearFMU
-    from .simulation import section_run
 
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
@@ -201,22 +200,40 @@ def classify(
         p = dict(params or {})
         if x0 is not None:
             p["x0"], p["v0"] = float(x0[0]), float(x0[1])
-        run = section_run(g, p, transient, record)
-        motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol,
-                               chaos_margin)
-        if motion == "periodic" and period is not None and run.exponents[0] > chaos_margin:
-            # An unstable invariant orbit: leave it by a small perturbation.
-            x, v = run.final
-            p["x0"], p["v0"] = x + 1e-6 * max(1.0, abs(x)), v
-            run = section_run(g, p, transient, record)
-            motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol,
-                                   chaos_margin)
+        run, motion, period = classified_run(g, p, transient, record, max_period, ptol, chaos_margin)
         full = g.start_values()
         full.update({k: float(val) for k, val in p.items()})
         return Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, full)
     finally:
         if own:
             g.close()
+
+
+def classified_run(fmu: object, params: dict[str, float], transient: int, record: int,
+                   max_period: int = DEFAULT_MAX_PERIOD, ptol: float = DEFAULT_PTOL,
+                   chaos_margin: float = DEFAULT_CHAOS_MARGIN) -> tuple[object, str, int | None]:
+    """Run one section run on ``fmu`` and label it; the worker of :func:`classify` and of sweeps.
+
+    A repeating orbit with a positive exponent is an unstable invariant orbit: the run is repeated
+    from a slightly perturbed final state (``params`` is updated in place to that start).
+
+    Returns
+    -------
+    run : SectionRun
+    motion : str
+    period : int or None
+    """
+    from .simulation import section_run
+
+    run = section_run(fmu, params, transient, record)  # type: ignore[arg-type]
+    motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol, chaos_margin)
+    if motion == "periodic" and period is not None and run.exponents[0] > chaos_margin:
+        x, v = run.final
+        params["x0"], params["v0"] = x + 1e-6 * max(1.0, abs(x)), v
+        run = section_run(fmu, params, transient, record)  # type: ignore[arg-type]
+        motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol,
+                               chaos_margin)
+    return run, motion, period
 
 
 def motion_code(motion: str) -> int:

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .analysis import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL, label
+from .analysis import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL, classified_run
 from .build import fmu_path
 
 __all__ = ["Interval", "MapResult", "SweepResult", "default_starts", "map2d", "sweep"]
@@ -197,8 +197,6 @@ def _worker_fmu(fmu: str | bytes) -> Any:
 
 def run_chunk(fmu: str | bytes, spec: dict[str, Any]) -> dict[str, np.ndarray]:
     """Run one chunk (a worker task). Returns arrays for its values and the final state."""
-    from .simulation import section_run
-
     g = _worker_fmu(fmu)
     n, record = len(spec["values"]), spec["record"]
     px = np.full((n, record), np.nan)
@@ -211,16 +209,8 @@ def run_chunk(fmu: str | bytes, spec: dict[str, Any]) -> dict[str, np.ndarray]:
         params = dict(spec["fixed"])
         params[spec["param"]] = float(value)
         params["x0"], params["v0"] = state
-        run = section_run(g, params, spec["transient"], record)
-        m, p = label(run.points, float(run.exponents[0]), run.unbounded, spec["max_period"], spec["ptol"],
-                     spec["chaos_margin"])
-        if m == "periodic" and p is not None and run.exponents[0] > spec["chaos_margin"]:
-            # an unstable invariant orbit: leave it by a small perturbation (as classify does)
-            x, v = run.final
-            params["x0"], params["v0"] = x + 1e-6 * max(1.0, abs(x)), v
-            run = section_run(g, params, spec["transient"], record)
-            m, p = label(run.points, float(run.exponents[0]), run.unbounded, spec["max_period"], spec["ptol"],
-                         spec["chaos_margin"])
+        run, m, p = classified_run(g, params, spec["transient"], record, spec["max_period"], spec["ptol"],
+                                   spec["chaos_margin"])
         k = len(run.points)
         px[i, :k], pv[i, :k] = run.points[:, 0], run.points[:, 1]
         lam[i] = run.exponents
