@@ -342,7 +342,8 @@ int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
     ode_ctx c;
     double K[N_STAGES + 4][GF_ODE_MAX_Y];
     double ynew[GF_ODE_MAX_Y], yev[GF_ODE_MAX_Y], f0[GF_ODE_MAX_Y];
-    double g0[GF_ODE_MAX_G];
+    double g0[GF_ODE_MAX_G], g1[GF_ODE_MAX_G];
+    int g0_known = 0; /* g0 already holds the switching functions at (t, y) */
     const double gtol_resync = 1e-8;
     int null_events = 0;
 
@@ -362,7 +363,8 @@ int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
     while (*t < t_end) {
         /* The state must lie inside the current mode at a step start. */
         if (o->n_g) {
-            o->switching(o->ctx, *t, y, g0);
+            if (!g0_known) o->switching(o->ctx, *t, y, g0);
+            g0_known = 0;
             for (size_t k = 0; k < o->n_g; ++k) {
                 if (g0[k] < -gtol_resync) {
                     o->resync(o->ctx, *t, y);
@@ -404,7 +406,7 @@ int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
 
         /* Event detection on the interpolants of the accepted step. */
         if (o->n_g) {
-            double f1[GF_ODE_MAX_Y], g1[GF_ODE_MAX_G];
+            double f1[GF_ODE_MAX_Y];
             size_t which = 0;
             memcpy(f1, K[N_STAGES], c.N * sizeof(double));
             step_interp si;
@@ -445,7 +447,11 @@ int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
         *t = last ? t_end : *t + h;
         memcpy(y, ynew, c.N * sizeof(double));
         memcpy(f0, K[N_STAGES], c.N * sizeof(double));
-        orthonormalize(&c, y, f0, st);
+        orthonormalize(&c, y, f0, st); /* tangent vectors only: the switching values stay valid */
+        if (o->n_g) {
+            memcpy(g0, g1, o->n_g * sizeof(double)); /* the next step starts where this one ended */
+            g0_known = 1;
+        }
         st->n_steps += 1.0;
         /* A step shortened only to land on t_end keeps the earlier proposal. */
         st->h = (last && !rejected) ? h_prop : h_next;

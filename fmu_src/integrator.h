@@ -31,7 +31,8 @@ typedef struct {
     /* f = dy/dt of the base state in the current mode; J (n x n, row major)
      * is filled when not NULL. */
     void (*rhs)(void *ctx, double t, const double *y, double *f, double *J);
-    /* g[i] > 0 while the base state is inside the current mode. */
+    /* g[i] > 0 while the base state is inside the current mode. g may depend on
+     * t and the base state only (not on the tangent vectors). */
     void (*switching)(void *ctx, double t, const double *y, double *g);
     /* g[which] crossed zero at (t, y): the model changes its mode. */
     void (*on_switch)(void *ctx, double t, const double *y, size_t which);

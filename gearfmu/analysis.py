@@ -193,13 +193,12 @@ def classify(
     Motion
     """
     from .fmu import GearFMU
+    from .simulation import with_start
 
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
     try:
-        p = dict(params or {})
-        if x0 is not None:
-            p["x0"], p["v0"] = float(x0[0]), float(x0[1])
+        p = with_start(params, x0)
         run, motion, period = classified_run(g, p, transient, record, max_period, ptol, chaos_margin)
         full = g.start_values()
         full.update({k: float(val) for k, val in p.items()})

@@ -148,6 +148,12 @@ class GearFMU:
         self._setReal = dll.fmi2SetReal
         self._setReal.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, c_double_p]
         self._setReal.restype = ctypes.c_int
+        self._getRealStatus = dll.fmi2GetRealStatus
+        self._getRealStatus.argtypes = [ctypes.c_void_p, ctypes.c_int, c_double_p]
+        self._getRealStatus.restype = ctypes.c_int
+        self._getBooleanStatus = dll.fmi2GetBooleanStatus
+        self._getBooleanStatus.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_int)]
+        self._getBooleanStatus.restype = ctypes.c_int
         self._component = self._slave.component
 
     def _check(self, function: str, status: int) -> int:
@@ -297,19 +303,13 @@ class GearFMU:
     def fmu_time(self) -> float:
         """Return the FMU's own time: fmi2GetRealStatus(fmi2LastSuccessfulTime)."""
         value = ctypes.c_double()
-        f = self._slave.dll.fmi2GetRealStatus
-        f.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_double)]
-        f.restype = ctypes.c_int
-        self._check("fmi2GetRealStatus", f(self._component, 2, ctypes.byref(value)))
+        self._check("fmi2GetRealStatus", self._getRealStatus(self._component, 2, ctypes.byref(value)))
         return float(value.value)
 
     def terminated(self) -> bool:
         """Return fmi2GetBooleanStatus(fmi2Terminated): the FMU ended the run (unbounded motion)."""
         value = ctypes.c_int()
-        f = self._slave.dll.fmi2GetBooleanStatus
-        f.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_int)]
-        f.restype = ctypes.c_int
-        self._check("fmi2GetBooleanStatus", f(self._component, 3, ctypes.byref(value)))
+        self._check("fmi2GetBooleanStatus", self._getBooleanStatus(self._component, 3, ctypes.byref(value)))
         return bool(value.value)
 
     def advance_to(self, t_end: float) -> None:

@@ -139,6 +139,14 @@ class SectionRun:
     unbounded: bool
 
 
+def with_start(params: Mapping[str, float] | None, x0: tuple[float, float] | None) -> dict[str, float]:
+    """Return a copy of ``params`` with the initial state (x, v) = ``x0`` applied, if given."""
+    p = dict(params or {})
+    if x0 is not None:
+        p["x0"], p["v0"] = float(x0[0]), float(x0[1])
+    return p
+
+
 def section_run(fmu: GearFMU, params: Mapping[str, float], transient: int, record: int) -> SectionRun:
     """Run ``transient`` forcing periods in one doStep, then record ``record`` section points.
 
@@ -205,10 +213,7 @@ def poincare(
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
     try:
-        p = dict(params or {})
-        if x0 is not None:
-            p["x0"], p["v0"] = float(x0[0]), float(x0[1])
-        return section_run(g, p, transient, record).points
+        return section_run(g, with_start(params, x0), transient, record).points
     finally:
         if own:
             g.close()

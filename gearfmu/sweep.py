@@ -418,6 +418,19 @@ def _settings(transient: int, record: int, max_period: int, ptol: float, chaos_m
             "ptol": float(ptol), "chaos_margin": float(chaos_margin)}
 
 
+def _prepare(fmu: str | os.PathLike[str] | None, fixed: Mapping[str, float],
+             swept: Sequence[str]) -> tuple[Path, dict[str, float], float, float]:
+    """Resolve the FMU and the fixed parameters of a sweep or map.
+
+    Returns the FMU file, every parameter not swept (without x0, v0), and the start state (x0, v0).
+    """
+    fmu_file = Path(fmu) if fmu is not None else fmu_path("SpurGearMesh")
+    full = _all_params(fmu_file, fixed)
+    for name in swept:
+        full.pop(name, None)
+    return fmu_file, full, full.pop("x0"), full.pop("v0")
+
+
 def _all_params(fmu_file: Path, fixed: Mapping[str, float]) -> dict[str, float]:
     from .fmu import GearFMU
 
@@ -493,11 +506,8 @@ def sweep(
     vals = np.asarray(list(values), dtype=float)
     if vals.ndim != 1 or len(vals) == 0 or not np.all(np.isfinite(vals)):
         raise ValueError("values must be a non-empty sequence of finite numbers")
-    fmu_file = Path(fmu) if fmu is not None else fmu_path("SpurGearMesh")
-    full = _all_params(fmu_file, fixed)
-    full.pop(param, None)
     st = _settings(transient, record, max_period, ptol, chaos_margin)
-    x0, v0 = full.pop("x0"), full.pop("v0")
+    fmu_file, full, x0, v0 = _prepare(fmu, fixed, [param])
     if starts is None:
         start_states = np.array([[x0, v0]])
     elif isinstance(starts, int | np.integer):
@@ -573,12 +583,8 @@ def map2d(
     ys = np.asarray(list(yvalues), dtype=float)
     if px == py:
         raise ValueError("map2d needs two different parameters")
-    fmu_file = Path(fmu) if fmu is not None else fmu_path("SpurGearMesh")
-    full = _all_params(fmu_file, fixed)
-    full.pop(px, None)
-    full.pop(py, None)
     st = _settings(transient, record, max_period, ptol, chaos_margin)
-    x0, v0 = full.pop("x0"), full.pop("v0")
+    fmu_file, full, x0, v0 = _prepare(fmu, fixed, [px, py])
     specs = []
     for iy, y in enumerate(ys):
         for c0 in range(0, len(xs), CHUNK):
