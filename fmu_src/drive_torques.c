@@ -11,17 +11,23 @@
 
 enum { V_TAU_STALL, V_W_NOLOAD, V_T_RAMP, V_TAU_LOAD_0, V_C_LOAD, V_W_1, V_W_2, V_TAU_1, V_TAU_2, N_VARS };
 
+#define NONE (-INFINITY), INFINITY
+
 static const gf_variable vars[N_VARS] = {
-    { "tau_stall", GF_REAL, GF_PARAMETER, GF_FIXED, 120.0, "N.m", NULL, "Motor stall torque" },
-    { "w_noload", GF_REAL, GF_PARAMETER, GF_FIXED, 160.0, "rad/s", NULL, "Motor no-load speed" },
-    { "t_ramp", GF_REAL, GF_PARAMETER, GF_FIXED, 0.5, "s", NULL, "Duration of the start-up ramp" },
-    { "tau_load_0", GF_REAL, GF_PARAMETER, GF_FIXED, 2.0, "N.m", NULL, "Constant part of the load torque" },
-    { "c_load", GF_REAL, GF_PARAMETER, GF_FIXED, 0.01, "N.m.s2", NULL, "Load torque per squared wheel speed" },
-    { "w_1", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Pinion (motor) speed" },
-    { "w_2", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Wheel (load) speed" },
-    { "tau_1", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Motor torque on the pinion" },
-    { "tau_2", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Load torque on the wheel" },
+    { "tau_stall", GF_REAL, GF_PARAMETER, GF_FIXED, 120.0, "N.m", NULL, "Motor stall torque", NONE, 0 },
+    { "w_noload", GF_REAL, GF_PARAMETER, GF_FIXED, 160.0, "rad/s", NULL, "Motor no-load speed",
+      0.0, INFINITY, GF_MIN_EXCL },
+    { "t_ramp", GF_REAL, GF_PARAMETER, GF_FIXED, 0.5, "s", NULL, "Duration of the start-up ramp", 0.0, INFINITY, 0 },
+    { "tau_load_0", GF_REAL, GF_PARAMETER, GF_FIXED, 2.0, "N.m", NULL, "Constant part of the load torque", NONE, 0 },
+    { "c_load", GF_REAL, GF_PARAMETER, GF_FIXED, 0.01, "N.m.s2", NULL, "Load torque per squared wheel speed",
+      0.0, INFINITY, 0 },
+    { "w_1", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Pinion (motor) speed", NONE, 0 },
+    { "w_2", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Wheel (load) speed", NONE, 0 },
+    { "tau_1", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Motor torque on the pinion", NONE, 0 },
+    { "tau_2", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Load torque on the wheel", NONE, 0 },
 };
+
+#undef NONE
 
 static const gf_unit units[] = {
     { "N.m", 1.0, 0.0, 2, 1, -2, 0, 0 },
@@ -29,24 +35,6 @@ static const gf_unit units[] = {
     { "rad/s", 1.0, 0.0, 0, 0, -1, 0, 1 },
     { "s", 1.0, 0.0, 0, 0, 1, 0, 0 },
 };
-
-static int check_value(unsigned vr, double v, gf_msg *msg)
-{
-    if (vr == V_W_NOLOAD && !(v > 0.0))
-        return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be > 0", vars[vr].name, v);
-    if ((vr == V_T_RAMP || vr == V_C_LOAD) && v < 0.0)
-        return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be >= 0", vars[vr].name, v);
-    return GF_OK;
-}
-
-static int prepare(gf_data *dd, gf_msg *msg)
-{
-    (void)dd;
-    (void)msg;
-    return GF_OK;
-}
-
-static void init_state(gf_data *dd) { (void)dd; }
 
 static int do_step(gf_data *dd, double t_end, gf_msg *msg)
 {
@@ -64,10 +52,18 @@ static void outputs(gf_data *dd)
 }
 
 static const gf_model drive_torques = {
-    "DriveTorques", "DriveTorques", "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}",
-    "Motor (ramped DC-motor line) and load (~ speed squared) torques for the drivetrain example",
-    "1.0.0", vars, N_VARS, units, sizeof units / sizeof units[0], NULL, 0, 0, 0,
-    check_value, prepare, init_state, do_step, outputs,
+    .model_name = "DriveTorques",
+    .model_identifier = "DriveTorques",
+    .guid = "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}",
+    .description = "Motor (ramped DC-motor line) and load (~ speed squared) torques for the drivetrain example",
+    .version = "1.0.0",
+    .vars = vars, .n_vars = N_VARS,
+    .units = units, .n_units = sizeof units / sizeof units[0],
+    .n_y = 0, .n_d = 0,
+    .experiment = { 0.0, 62.83185307179586, 0.12566370614359174 },
+    .tolerance_vr = -1,
+    .do_step = do_step,
+    .outputs = outputs,
 };
 
 const gf_model *gf_model_definition(void) { return &drive_torques; }

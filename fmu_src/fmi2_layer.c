@@ -146,12 +146,18 @@ static void reset_values(Instance *c)
     c->terminated = 0;
 }
 
+/* The model's prepare callback, if it has one. */
+static int model_prepare(const gf_model *m, gf_data *data, gf_msg *msg)
+{
+    return m->prepare ? m->prepare(data, msg) : GF_OK;
+}
+
 /* Outputs before initialization is complete: derived from the start values. */
 static void preview_outputs(Instance *c)
 {
     char text[MSG_SIZE];
     gf_msg msg = { text, sizeof text };
-    if (c->m->prepare(&c->data, &msg) == GF_OK) c->m->init_state(&c->data);
+    if (model_prepare(c->m, &c->data, &msg) == GF_OK && c->m->init_state) c->m->init_state(&c->data);
     c->m->outputs(&c->data);
 }
 
@@ -187,6 +193,49 @@ static int settable(const Instance *c, const gf_variable *v)
     return v->variability == GF_TUNABLE;
 }
 
+/* May variable vr be set to v in the current state, and is v admissible? */
+static fmi2Status check_value(Instance *c, const char *fn, fmi2ValueReference vr, double v, gf_type type)
+{
+    const gf_variable *var = &c->m->vars[vr];
+    if (!settable(c, var)) {
+        const char *why = var->causality == GF_PARAMETER
+            ? "it is a fixed parameter and can only be set before initialization is complete"
+            : "it is not a parameter or an input";
+        return log_status(c, fmi2Error, "%s: cannot set %s in %s: %s", fn, var->name, state_name(c->state), why);
+    }
+    if (!isfinite(v))
+        return log_status(c, fmi2Error, "%s: %s = %g is invalid: values must be finite", fn, var->name, v);
+    if (type == GF_INTEGER && (v < -2147483648.0 || v > 2147483647.0))
+        return log_status(c, fmi2Error, "%s: %s = %g is out of the Integer range", fn, var->name, v);
+    gf_msg msg = { c->msg, sizeof c->msg };
+    if (gf_check_range(var, v, &msg) != GF_OK) return log_status(c, fmi2Error, "%s: %s", fn, c->msg);
+    return fmi2OK;
+}
+
+/* In step mode new values must also be consistent as a whole (e.g. thermal
+ * interference): apply, prepare, and roll back on failure. */
+static fmi2Status apply_in_step_mode(Instance *c, const char *fn, const fmi2ValueReference vr[], size_t nvr,
+                                     const double *v)
+{
+    double old[64];
+    if (nvr > sizeof old / sizeof old[0])
+        return log_status(c, fmi2Error, "%s: at most %zu values per call in step mode", fn,
+                          sizeof old / sizeof old[0]);
+    for (size_t i = 0; i < nvr; ++i) old[i] = c->data.val[vr[i]];
+    for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
+    gf_msg msg = { c->msg, sizeof c->msg };
+    if (model_prepare(c->m, &c->data, &msg) != GF_OK) {
+        for (size_t i = nvr; i-- > 0;) c->data.val[vr[i]] = old[i];
+        char keep[MSG_SIZE];
+        gf_msg scratch = { keep, sizeof keep };
+        model_prepare(c->m, &c->data, &scratch);
+        c->m->outputs(&c->data);
+        return log_status(c, fmi2Error, "%s: %s; the value was not applied", fn, c->msg);
+    }
+    c->m->outputs(&c->data);
+    return fmi2OK;
+}
+
 static fmi2Status set_values(fmi2Component comp, const char *fn, const fmi2ValueReference vr[], size_t nvr,
                              const double *v, gf_type type)
 {
@@ -194,44 +243,10 @@ static fmi2Status set_values(fmi2Component comp, const char *fn, const fmi2Value
     Instance *c = checked(comp, fn, ST_INSTANTIATED | ST_INIT | ST_STEP, &rc);
     if (!c) return rc;
     if (check_vrs(c, fn, vr, nvr, v, type) != fmi2OK) return fmi2Error;
-    gf_msg msg = { c->msg, sizeof c->msg };
-    for (size_t i = 0; i < nvr; ++i) {
-        const gf_variable *var = &c->m->vars[vr[i]];
-        if (!settable(c, var)) {
-            const char *why = var->causality == GF_PARAMETER
-                ? "it is a fixed parameter and can only be set before initialization is complete"
-                : "it is not a parameter or an input";
-            return log_status(c, fmi2Error, "%s: cannot set %s in %s: %s", fn, var->name,
-                              state_name(c->state), why);
-        }
-        if (!isfinite(v[i]))
-            return log_status(c, fmi2Error, "%s: %s = %g is invalid: values must be finite", fn, var->name, v[i]);
-        if (type == GF_INTEGER && (v[i] < -2147483648.0 || v[i] > 2147483647.0))
-            return log_status(c, fmi2Error, "%s: %s = %g is out of the Integer range", fn, var->name, v[i]);
-        if (c->m->check_value((unsigned)vr[i], v[i], &msg) != GF_OK)
-            return log_status(c, fmi2Error, "%s: %s", fn, c->msg);
-    }
-    if (c->state != ST_STEP) {
-        for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
-        return fmi2OK;
-    }
-    /* In step mode the new values must also be consistent as a whole (e.g.
-     * thermal interference): apply, check, and roll back on failure. */
-    double old[64];
-    if (nvr > sizeof old / sizeof old[0])
-        return log_status(c, fmi2Error, "%s: at most %zu values per call in step mode", fn,
-                          sizeof old / sizeof old[0]);
-    for (size_t i = 0; i < nvr; ++i) old[i] = c->data.val[vr[i]];
+    for (size_t i = 0; i < nvr; ++i)
+        if (check_value(c, fn, vr[i], v[i], type) != fmi2OK) return fmi2Error;
+    if (c->state == ST_STEP) return apply_in_step_mode(c, fn, vr, nvr, v);
     for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
-    if (c->m->prepare(&c->data, &msg) != GF_OK) {
-        for (size_t i = nvr; i-- > 0;) c->data.val[vr[i]] = old[i];
-        char keep[MSG_SIZE];
-        gf_msg scratch = { keep, sizeof keep };
-        c->m->prepare(&c->data, &scratch);
-        c->m->outputs(&c->data);
-        return log_status(c, fmi2Error, "%s: %s; the value was not applied", fn, c->msg);
-    }
-    c->m->outputs(&c->data);
     return fmi2OK;
 }
 
@@ -350,13 +365,11 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined,
             return log_status(c, fmi2Error, "fmi2SetupExperiment: tolerance = %g is invalid: it must lie in (0, 1)",
                               tolerance);
         /* The master's tolerance becomes the relative tolerance of the integrator. */
-        for (size_t i = 0; i < c->m->n_vars; ++i) {
-            if (strcmp(c->m->vars[i].name, "rtol") == 0) {
-                gf_msg msg = { c->msg, sizeof c->msg };
-                if (c->m->check_value((unsigned)i, tolerance, &msg) != GF_OK)
-                    return log_status(c, fmi2Error, "fmi2SetupExperiment: tolerance: %s", c->msg);
-                c->data.val[i] = tolerance;
-            }
+        if (c->m->tolerance_vr >= 0) {
+            gf_msg msg = { c->msg, sizeof c->msg };
+            if (gf_check_range(&c->m->vars[c->m->tolerance_vr], tolerance, &msg) != GF_OK)
+                return log_status(c, fmi2Error, "fmi2SetupExperiment: tolerance: %s", c->msg);
+            c->data.val[c->m->tolerance_vr] = tolerance;
         }
     }
     c->start_time = startTime;
@@ -383,9 +396,9 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
     if (!c) return rc;
     gf_msg msg = { c->msg, sizeof c->msg };
     memset(c->data.y, 0, (c->m->n_y + c->m->n_d) * sizeof(double));
-    if (c->m->prepare(&c->data, &msg) != GF_OK)
+    if (model_prepare(c->m, &c->data, &msg) != GF_OK)
         return log_status(c, fmi2Error, "fmi2ExitInitializationMode: %s", c->msg);
-    c->m->init_state(&c->data);
+    if (c->m->init_state) c->m->init_state(&c->data);
     c->data.time = c->start_time;
     c->last_time = c->start_time;
     c->m->outputs(&c->data);

@@ -77,7 +77,8 @@ int gf_state_encode(const gf_state_view *s, unsigned char *buf, size_t size, gf_
     return GF_OK;
 }
 
-int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg)
+/* Magic, version, size, GUID, array sizes and checksum of a blob for s. */
+static int check_header(const gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg)
 {
     if (!buf) return gf_msg_set(msg, GF_ERROR, "serialized FMU state is NULL");
     if (size < HEADER_SIZE + 4u)
@@ -102,9 +103,37 @@ int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state belongs to model %s, not %s", guid, s->guid);
     if (get_u32(buf + 56) != s->n_vars || get_u32(buf + 60) != s->n_y || get_u32(buf + 64) != s->n_d)
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state has other array sizes than this model");
-    const uint32_t sum = get_u32(buf + need - 4);
-    if (sum != fnv1a(buf, need - 4))
+    if (get_u32(buf + need - 4) != fnv1a(buf, need - 4))
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state is corrupted (checksum mismatch)");
+    return GF_OK;
+}
+
+/* Index of the first non-finite value of a[0..n), or n. */
+static uint32_t first_non_finite(const double *a, uint32_t n)
+{
+    uint32_t i = 0;
+    while (i < n && isfinite(a[i])) ++i;
+    return i;
+}
+
+static int check_finite(const gf_state_view *s, gf_msg *msg)
+{
+    uint32_t i;
+    if (!isfinite(s->time) || !isfinite(s->start_time) || !isfinite(s->last_time) || isnan(s->stop_time))
+        return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite time");
+    if ((i = first_non_finite(s->val, s->n_vars)) < s->n_vars)
+        return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite value for variable %u", i);
+    if ((i = first_non_finite(s->y, s->n_y)) < s->n_y)
+        return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite state component %u", i);
+    if ((i = first_non_finite(s->d, s->n_d)) < s->n_d)
+        return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite discrete state %u", i);
+    return GF_OK;
+}
+
+int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg)
+{
+    const int rc = check_header(s, buf, size, msg);
+    if (rc != GF_OK) return rc;
     s->fmi_state = get_u32(buf + 68);
     s->stop_defined = get_u32(buf + 72);
     s->time = get_f64(buf + 76);
@@ -115,16 +144,5 @@ int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_
     for (uint32_t i = 0; i < s->n_vars; ++i, p += 8) s->val[i] = get_f64(p);
     for (uint32_t i = 0; i < s->n_y; ++i, p += 8) s->y[i] = get_f64(p);
     for (uint32_t i = 0; i < s->n_d; ++i, p += 8) s->d[i] = get_f64(p);
-    if (!isfinite(s->time) || !isfinite(s->start_time) || !isfinite(s->last_time) || isnan(s->stop_time))
-        return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite time");
-    for (uint32_t i = 0; i < s->n_vars; ++i)
-        if (!isfinite(s->val[i]))
-            return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite value for variable %u", i);
-    for (uint32_t i = 0; i < s->n_y; ++i)
-        if (!isfinite(s->y[i]))
-            return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite state component %u", i);
-    for (uint32_t i = 0; i < s->n_d; ++i)
-        if (!isfinite(s->d[i]))
-            return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite discrete state %u", i);
-    return GF_OK;
+    return check_finite(s, msg);
 }

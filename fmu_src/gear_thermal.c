@@ -14,14 +14,21 @@
 enum { V_C_TH, V_HA, V_DT_0, V_P_LOSS, V_DT, V_Q_OUT, N_VARS };
 enum { Y_DT, N_Y };
 
+#define NONE (-INFINITY), INFINITY
+
 static const gf_variable vars[N_VARS] = {
-    { "C_th", GF_REAL, GF_PARAMETER, GF_FIXED, 3000.0, "J/K", NULL, "Heat capacity of the gear bodies" },
-    { "hA", GF_REAL, GF_PARAMETER, GF_FIXED, 5.0, "W/K", NULL, "Convective conductance to ambient (h times area)" },
-    { "dT_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "K", NULL, "Initial temperature rise above ambient" },
-    { "P_loss", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat input (mesh power loss)" },
-    { "dT", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "K", NULL, "Temperature rise of the gear bodies" },
-    { "Q_out", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat flow to ambient hA dT" },
+    { "C_th", GF_REAL, GF_PARAMETER, GF_FIXED, 3000.0, "J/K", NULL, "Heat capacity of the gear bodies",
+      0.0, INFINITY, GF_MIN_EXCL },
+    { "hA", GF_REAL, GF_PARAMETER, GF_FIXED, 5.0, "W/K", NULL, "Convective conductance to ambient (h times area)",
+      0.0, INFINITY, GF_MIN_EXCL },
+    { "dT_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "K", NULL, "Initial temperature rise above ambient", NONE, 0 },
+    { "P_loss", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat input (mesh power loss)", NONE, 0 },
+    { "dT", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "K", NULL, "Temperature rise of the gear bodies", NONE,
+      GF_ROLE_TEMPERATURE },
+    { "Q_out", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat flow to ambient hA dT", NONE, 0 },
 };
+
+#undef NONE
 
 static const gf_unit units[] = {
     { "J/K", 1.0, 0.0, 2, 1, -2, -1, 0 },
@@ -29,20 +36,6 @@ static const gf_unit units[] = {
     { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
     { "W", 1.0, 0.0, 2, 1, -3, 0, 0 },
 };
-
-static int check_value(unsigned vr, double v, gf_msg *msg)
-{
-    if ((vr == V_C_TH || vr == V_HA) && !(v > 0.0))
-        return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be > 0", vars[vr].name, v);
-    return GF_OK;
-}
-
-static int prepare(gf_data *dd, gf_msg *msg)
-{
-    (void)dd;
-    (void)msg;
-    return GF_OK;
-}
 
 static void init_state(gf_data *dd) { dd->y[Y_DT] = dd->val[V_DT_0]; }
 
@@ -64,10 +57,20 @@ static void outputs(gf_data *dd)
 }
 
 static const gf_model gear_thermal = {
-    "GearThermal", "GearThermal", "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}",
-    "Lumped thermal model of the gear bodies: heat capacity, convection to ambient, mesh power loss as input",
-    "1.0.0", vars, N_VARS, units, sizeof units / sizeof units[0], NULL, 0, N_Y, 0,
-    check_value, prepare, init_state, do_step, outputs,
+    .model_name = "GearThermal",
+    .model_identifier = "GearThermal",
+    .guid = "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}",
+    .description = "Lumped thermal model of the gear bodies: heat capacity, convection to ambient, "
+                   "mesh power loss as input",
+    .version = "1.0.0",
+    .vars = vars, .n_vars = N_VARS,
+    .units = units, .n_units = sizeof units / sizeof units[0],
+    .n_y = N_Y, .n_d = 0,
+    .experiment = { 0.0, 62.83185307179586, 0.12566370614359174 },
+    .tolerance_vr = -1,
+    .init_state = init_state,
+    .do_step = do_step,
+    .outputs = outputs,
 };
 
 const gf_model *gf_model_definition(void) { return &gear_thermal; }

@@ -292,7 +292,7 @@ static double first_crossing(const ode_ctx *c, const step_interp *s, const doubl
 
 /* Modified Gram-Schmidt on the tangent vectors; the same linear map is
  * applied to their derivatives in f so that f stays f(t, y) (FSAL). */
-static void orthonormalize(const ode_ctx *c, double *y, double *f, gf_ode_stats *st)
+static void orthonormalize(const ode_ctx *c, double *y, double *f, double *lyap)
 {
     const size_t n = c->n;
     for (size_t j = 0; j < c->o->n_tan; ++j) {
@@ -310,7 +310,7 @@ static void orthonormalize(const ode_ctx *c, double *y, double *f, gf_ode_stats 
         for (size_t l = 0; l < n; ++l) nn += wj[l] * wj[l];
         nn = sqrt(nn);
         if (nn > 0.0 && isfinite(nn)) {
-            st->lyap[j] += log(nn);
+            lyap[j] += log(nn);
             for (size_t l = 0; l < n; ++l) {
                 wj[l] /= nn;
                 kj[l] /= nn;
@@ -336,129 +336,178 @@ static int check_state(const ode_ctx *c, double t, const double *y, gf_msg *msg)
     return GF_OK;
 }
 
-int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end,
-                     gf_ode_stats *st, gf_msg *msg)
-{
+/* The working state of one gf_ode_integrate call. */
+typedef struct {
     ode_ctx c;
+    double *t, *y, t_end;
+    double *stats, *lyap;
     double K[N_STAGES + 4][GF_ODE_MAX_Y];
-    double ynew[GF_ODE_MAX_Y], yev[GF_ODE_MAX_Y], f0[GF_ODE_MAX_Y];
+    double ynew[GF_ODE_MAX_Y], f0[GF_ODE_MAX_Y];
     double g0[GF_ODE_MAX_G], g1[GF_ODE_MAX_G];
-    int g0_known = 0; /* g0 already holds the switching functions at (t, y) */
-    const double gtol_resync = 1e-8;
-    int null_events = 0;
+    int g0_known;     /* g0 already holds the switching functions at (t, y) */
+    int null_events;  /* consecutive events without progress */
+    double h;         /* the step size to try next */
+} run_state;
 
+/* The state must lie inside the current mode at a step start: re-select the
+ * mode when a switching function is clearly negative. */
+static void ensure_mode(run_state *r)
+{
+    const gf_ode *o = r->c.o;
+    const double gtol_resync = 1e-8;
+    if (!o->n_g) return;
+    if (!r->g0_known) o->switching(o->ctx, *r->t, r->y, r->g0);
+    r->g0_known = 0;
+    for (size_t k = 0; k < o->n_g; ++k) {
+        if (r->g0[k] < -gtol_resync) {
+            if (o->resync) o->resync(o->ctx, *r->t, r->y);
+            eval(&r->c, *r->t, r->y, r->f0);
+            o->switching(o->ctx, *r->t, r->y, r->g0);
+            return;
+        }
+    }
+}
+
+/* Step-size control: try steps from *t of size *h until one is accepted.
+ * Writes the accepted size into *h and its error norm into *err. */
+static int accept_step(run_state *r, double min_step, int *last, int *rejected, double *h, double *err, gf_msg *msg)
+{
+    for (;;) {
+        if (*h < min_step && !*last)
+            return gf_msg_set(msg, GF_DISCARD, "integrator: step size %g too small at t = %.17g", *h, *r->t);
+        memcpy(r->K[0], r->f0, r->c.N * sizeof(double));
+        *err = dop853_step(&r->c, *r->t, r->y, *h, r->K, r->ynew);
+        if (*err < 1.0) return GF_OK;
+        if (!isfinite(*err)) *err = 1e10;
+        *h *= fmax(MIN_FACTOR, SAFETY * pow(*err, -1.0 / 8.0));
+        *last = 0;
+        *rejected = 1;
+        r->stats[GF_ODE_REJECTED] += 1.0;
+    }
+}
+
+/* The first crossing of a switching function within the accepted step of
+ * size h, as a step fraction in (0, 1], or 2 when there is none. The cheap
+ * Hermite interpolant detects; the continuous extension then locates. */
+static double locate_event(run_state *r, double h, step_interp *si, size_t *which)
+{
+    const gf_ode *o = r->c.o;
+    si->t = *r->t; si->h = h; si->y0 = r->y; si->f0 = r->f0; si->y1 = r->ynew; si->f1 = r->K[N_STAGES];
+    si->dense = 0;
+    o->switching(o->ctx, *r->t + h, r->ynew, r->g1);
+    double theta = first_crossing(&r->c, si, r->g0, r->g1, which);
+    if (theta <= 1.0) {
+        dense_build(&r->c, si, r->K);
+        theta = first_crossing(&r->c, si, r->g0, r->g1, which);
+    }
+    return theta;
+}
+
+/* Cut the step at the event (theta * h), take the state from the continuous
+ * extension and let the model change its mode. */
+static int commit_event(run_state *r, const step_interp *si, double theta, size_t which, double min_step,
+                        double h_next, gf_msg *msg)
+{
+    const gf_ode *o = r->c.o;
+    const double he = theta * si->h;
+    if (he >= min_step) {
+        double yev[GF_ODE_MAX_Y];
+        interp(si, theta, r->c.N, yev);
+        *r->t += he;
+        memcpy(r->y, yev, r->c.N * sizeof(double));
+        orthonormalize(&r->c, r->y, r->K[1], r->lyap); /* K[1]: scratch */
+        if (o->on_switch) o->on_switch(o->ctx, *r->t, r->y, which);
+        r->null_events = 0;
+    } else if (++r->null_events > 8) {
+        return gf_msg_set(msg, GF_ERROR, "integrator: repeated switching without progress at t = %.17g", *r->t);
+    } else if (o->resync) {
+        o->resync(o->ctx, *r->t, r->y);
+    }
+    r->stats[GF_ODE_STEPS] += 1.0;
+    r->stats[GF_ODE_EVENTS] += 1.0;
+    eval(&r->c, *r->t, r->y, r->f0);
+    r->h = h_next;
+    r->stats[GF_ODE_H] = h_next;
+    return check_state(&r->c, *r->t, r->y, msg);
+}
+
+/* Take the accepted step whole. */
+static int commit_step(run_state *r, double h, int last, double h_keep, double h_next, gf_msg *msg)
+{
+    const gf_ode *o = r->c.o;
+    *r->t = last ? r->t_end : *r->t + h;
+    memcpy(r->y, r->ynew, r->c.N * sizeof(double));
+    memcpy(r->f0, r->K[N_STAGES], r->c.N * sizeof(double));
+    orthonormalize(&r->c, r->y, r->f0, r->lyap); /* tangent vectors only: the switching values stay valid */
+    if (o->n_g) {
+        memcpy(r->g0, r->g1, o->n_g * sizeof(double)); /* the next step starts where this one ended */
+        r->g0_known = 1;
+    }
+    r->stats[GF_ODE_STEPS] += 1.0;
+    r->stats[GF_ODE_H] = h_keep;
+    r->h = h_next;
+    return check_state(&r->c, *r->t, r->y, msg);
+}
+
+/* One accepted step from *t (cut at an event if one lies inside it). Sets
+ * *done when t_end is reached. */
+static int advance(run_state *r, int *done, gf_msg *msg)
+{
+    const gf_ode *o = r->c.o;
+    ensure_mode(r);
+    const double min_step = 16.0 * DBL_EPSILON * fmax(fabs(*r->t), 1.0);
+    double h = fmin(r->h, o->h_max);
+    const double h_prop = h; /* the proposal before clipping to t_end */
+    int last = 0, rejected = 0;
+    if (*r->t + h >= r->t_end - min_step) {
+        h = r->t_end - *r->t;
+        last = 1;
+    }
+    double err = 0.0;
+    const int rc = accept_step(r, min_step, &last, &rejected, &h, &err, msg);
+    if (rc != GF_OK) return rc;
+    double factor = (err == 0.0) ? MAX_FACTOR : fmin(MAX_FACTOR, SAFETY * pow(err, -1.0 / 8.0));
+    if (rejected) factor = fmin(1.0, factor);
+    const double h_next = h * factor;
+    if (o->n_g) {
+        step_interp si;
+        size_t which = 0;
+        const double theta = locate_event(r, h, &si, &which);
+        if (theta <= 1.0) return commit_event(r, &si, theta, which, min_step, h_next, msg);
+    }
+    *done = last;
+    /* A step shortened only to land on t_end keeps the earlier proposal. */
+    return commit_step(r, h, last, (last && !rejected) ? h_prop : h_next, h_next, msg);
+}
+
+int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end, double *stats, double *lyap,
+                     gf_msg *msg)
+{
     if (o->n < 1 || o->n > GF_ODE_MAX_N || o->n_tan > GF_ODE_MAX_TAN || o->n_tan > o->n
-        || o->n_g > GF_ODE_MAX_G || !(o->rtol > 0.0) || !(o->atol >= 0.0) || !(o->h_max > 0.0))
+        || o->n_g > GF_ODE_MAX_G || !(o->rtol > 0.0) || !(o->atol >= 0.0) || !(o->h_max > 0.0)
+        || (o->n_g && !o->switching) || (o->n_tan && !lyap) || !stats)
         return gf_msg_set(msg, GF_ERROR, "integrator: invalid configuration");
     if (!(t_end > *t)) return GF_OK;
 
-    c.o = o;
-    c.n = o->n;
-    c.N = o->n * (1 + o->n_tan);
+    run_state r;
+    r.c.o = o;
+    r.c.n = o->n;
+    r.c.N = o->n * (1 + o->n_tan);
+    r.t = t;
+    r.y = y;
+    r.t_end = t_end;
+    r.stats = stats;
+    r.lyap = lyap;
+    r.g0_known = 0;
+    r.null_events = 0;
+    eval(&r.c, *t, y, r.f0);
+    r.h = stats[GF_ODE_H];
+    if (!(r.h > 0.0)) r.h = initial_step(&r.c, *t, y, r.f0);
 
-    double h = st->h;
-    eval(&c, *t, y, f0);
-    if (!(h > 0.0)) h = initial_step(&c, *t, y, f0);
-
-    while (*t < t_end) {
-        /* The state must lie inside the current mode at a step start. */
-        if (o->n_g) {
-            if (!g0_known) o->switching(o->ctx, *t, y, g0);
-            g0_known = 0;
-            for (size_t k = 0; k < o->n_g; ++k) {
-                if (g0[k] < -gtol_resync) {
-                    o->resync(o->ctx, *t, y);
-                    eval(&c, *t, y, f0);
-                    o->switching(o->ctx, *t, y, g0);
-                    break;
-                }
-            }
-        }
-
-        const double min_step = 16.0 * DBL_EPSILON * fmax(fabs(*t), 1.0);
-        h = fmin(h, o->h_max);
-        const double h_prop = h; /* the proposal before clipping to t_end */
-        int last = 0;
-        if (*t + h >= t_end - min_step) {
-            h = t_end - *t;
-            last = 1;
-        }
-
-        /* Attempt steps until one is accepted. */
-        int rejected = 0;
-        double err;
-        for (;;) {
-            if (h < min_step && !last)
-                return gf_msg_set(msg, GF_DISCARD,
-                                  "integrator: step size %g too small at t = %.17g", h, *t);
-            memcpy(K[0], f0, c.N * sizeof(double));
-            err = dop853_step(&c, *t, y, h, K, ynew);
-            if (err < 1.0) break;
-            if (!isfinite(err)) err = 1e10;
-            h *= fmax(MIN_FACTOR, SAFETY * pow(err, -1.0 / 8.0));
-            last = 0;
-            rejected = 1;
-            st->n_rejected += 1.0;
-        }
-        double factor = (err == 0.0) ? MAX_FACTOR : fmin(MAX_FACTOR, SAFETY * pow(err, -1.0 / 8.0));
-        if (rejected) factor = fmin(1.0, factor);
-        const double h_next = h * factor;
-
-        /* Event detection on the interpolants of the accepted step. */
-        if (o->n_g) {
-            double f1[GF_ODE_MAX_Y];
-            size_t which = 0;
-            memcpy(f1, K[N_STAGES], c.N * sizeof(double));
-            step_interp si;
-            si.t = *t; si.h = h; si.y0 = y; si.f0 = f0; si.y1 = ynew; si.f1 = f1; si.dense = 0;
-            o->switching(o->ctx, *t + h, ynew, g1);
-            double theta = first_crossing(&c, &si, g0, g1, &which);
-            if (theta <= 1.0) {
-                dense_build(&c, &si, K);
-                theta = first_crossing(&c, &si, g0, g1, &which);
-            }
-            if (theta <= 1.0) {
-                const double he = theta * h;
-                if (he >= min_step) {
-                    interp(&si, theta, c.N, yev);
-                    *t += he;
-                    memcpy(y, yev, c.N * sizeof(double));
-                    orthonormalize(&c, y, K[1], st); /* K[1]: scratch */
-                    o->on_switch(o->ctx, *t, y, which);
-                    null_events = 0;
-                } else if (++null_events > 8) {
-                    return gf_msg_set(msg, GF_ERROR,
-                                      "integrator: repeated switching without progress at t = %.17g", *t);
-                } else {
-                    o->resync(o->ctx, *t, y);
-                }
-                st->n_steps += 1.0;
-                st->n_events += 1.0;
-                eval(&c, *t, y, f0);
-                h = h_next;
-                st->h = h_next;
-                const int rc = check_state(&c, *t, y, msg);
-                if (rc != GF_OK) return rc;
-                continue;
-            }
-        }
-
-        /* Plain accepted step. */
-        *t = last ? t_end : *t + h;
-        memcpy(y, ynew, c.N * sizeof(double));
-        memcpy(f0, K[N_STAGES], c.N * sizeof(double));
-        orthonormalize(&c, y, f0, st); /* tangent vectors only: the switching values stay valid */
-        if (o->n_g) {
-            memcpy(g0, g1, o->n_g * sizeof(double)); /* the next step starts where this one ended */
-            g0_known = 1;
-        }
-        st->n_steps += 1.0;
-        /* A step shortened only to land on t_end keeps the earlier proposal. */
-        st->h = (last && !rejected) ? h_prop : h_next;
-        h = h_next;
-        const int rc = check_state(&c, *t, y, msg);
+    int done = 0;
+    while (*t < t_end && !done) {
+        const int rc = advance(&r, &done, msg);
         if (rc != GF_OK) return rc;
-        if (last) break;
     }
     return GF_OK;
 }

@@ -46,18 +46,24 @@ typedef struct {
     size_t bound_first, bound_count; /* the bounded base components */
 } gf_ode;
 
-typedef struct {
-    double h;           /* next step size proposal (0: choose one) */
-    double lyap[GF_ODE_MAX_TAN]; /* accumulated ln stretch of each tangent vector */
-    double n_steps;     /* accepted steps (an integer kept in a double) */
-    double n_rejected;
-    double n_events;
-} gf_ode_stats;
+/* The integrator's statistics, kept by the caller between calls (e.g. in a
+ * model's discrete state, so that they travel with the FMU state): an array
+ * of GF_ODE_N_STATS doubles indexed by these constants. */
+enum {
+    GF_ODE_H,         /* next step size proposal (0: choose one) */
+    GF_ODE_STEPS,     /* accepted steps (an integer kept in a double) */
+    GF_ODE_REJECTED,  /* rejected steps */
+    GF_ODE_EVENTS,    /* located switchings */
+    GF_ODE_N_STATS
+};
 
-/* Integrate from *t to t_end (> *t) in place. Returns GF_OK with *t == t_end,
+/* Integrate from *t to t_end (> *t) in place. stats (GF_ODE_N_STATS doubles)
+ * and lyap (the accumulated ln stretch of each tangent vector, n_tan doubles;
+ * may be NULL when n_tan == 0) are updated. Returns GF_OK with *t == t_end,
  * GF_DISCARD (bound exceeded, step size underflow) or GF_ERROR (non-finite
- * state), leaving *t and y at the last accepted point; msg explains. */
+ * state), leaving *t and y at the last accepted point; msg explains.
+ * on_switch and resync may be NULL (nothing to do). */
 int gf_ode_integrate(const gf_ode *ode, double *t, double *y, double t_end,
-                     gf_ode_stats *st, gf_msg *msg);
+                     double *stats, double *lyap, gf_msg *msg);
 
 #endif /* GEARFMU_INTEGRATOR_H */

@@ -28,6 +28,25 @@ typedef enum {
 
 typedef enum { GF_CONSTANT, GF_FIXED, GF_TUNABLE, GF_DISCRETE, GF_CONTINUOUS } gf_variability;
 
+/* Flags of a variable. The GF_*_EXCL bits make a bound strict; the GF_ROLE_*
+ * bits tell analysis tools what a variable means (they are written into
+ * modelDescription.xml as a gearfmu vendor annotation, so that Python reads
+ * them from the model description instead of spelling variable names). Where
+ * a role has several variables (the state), their order is the table order. */
+enum {
+    GF_MIN_EXCL = 1u << 0,           /* the value must be > min (else >= min) */
+    GF_MAX_EXCL = 1u << 1,           /* the value must be < max (else <= max) */
+    GF_ROLE_STATE = 1u << 2,         /* output: a component of the dynamic state */
+    GF_ROLE_INITIAL_STATE = 1u << 3, /* parameter: the start value of the state component of the same rank */
+    GF_ROLE_EXPONENT = 1u << 4,      /* output: accumulated ln stretch of a tangent vector */
+    GF_ROLE_CONTACT = 1u << 5,       /* output: contact region (+1 drive, 0 free, -1 back) */
+    GF_ROLE_FORCE = 1u << 6,         /* output: the mesh force */
+    GF_ROLE_CLEARANCE = 1u << 7,     /* output: the effective half backlash b' */
+    GF_ROLE_FREQUENCY = 1u << 8,     /* parameter: the forcing frequency w (forcing period 2 pi / w) */
+    GF_ROLE_TEMPERATURE = 1u << 9,   /* input: the temperature rise */
+    GF_ROLE_KEY = 1u << 10           /* parameter or input: named in figure titles */
+};
+
 typedef struct {
     const char *name;
     gf_type type;
@@ -37,6 +56,9 @@ typedef struct {
     const char *unit;         /* NULL: no unit */
     const char *display_unit; /* NULL: same as unit */
     const char *description;
+    double min, max;          /* admissible range of a parameter or input (-INFINITY/INFINITY: none);
+                                 checked by the FMI layer, written as min/max into modelDescription.xml */
+    unsigned flags;           /* GF_MIN_EXCL, GF_MAX_EXCL, GF_ROLE_* */
 } gf_variable;
 
 typedef struct {
@@ -62,6 +84,11 @@ typedef struct {
     double time;      /* current (communication-point) time */
 } gf_data;
 
+/* The default experiment a tool uses without options (modelDescription.xml). */
+typedef struct {
+    double start, stop, step;
+} gf_experiment;
+
 typedef struct gf_model {
     const char *model_name;
     const char *model_identifier;
@@ -79,9 +106,13 @@ typedef struct gf_model {
     size_t n_y;       /* continuous state size */
     size_t n_d;       /* discrete state size */
 
-    /* Range check of one value about to be set (NaN/Inf are refused by the
-     * FMI layer before this is called). Returns GF_OK or GF_ERROR. */
-    int (*check_value)(unsigned vr, double value, gf_msg *msg);
+    gf_experiment experiment;
+    /* The parameter that a master's fmi2SetupExperiment tolerance sets (the
+     * integrator's relative tolerance), or -1 when the model has none. */
+    long tolerance_vr;
+
+    /* Every callback but do_step and outputs may be NULL (nothing to do).
+     * Range checks are not callbacks: they are min/max in the variable table. */
 
     /* Compute derived quantities from parameters and inputs and check their
      * combination (e.g. thermal interference). Called at exit of
@@ -100,6 +131,15 @@ typedef struct gf_model {
     /* Update the output variables in data->val from the state. */
     void (*outputs)(gf_data *data);
 } gf_model;
+
+/* Range check of one value against the variable table (min/max and their
+ * strictness). Returns GF_OK, or GF_ERROR with a message naming the
+ * variable, the value and the admissible range. */
+int gf_check_range(const gf_variable *v, double value, gf_msg *msg);
+
+/* The value reference of the k-th variable (in table order) whose flags hold
+ * `role`, or -1 when there is none. */
+long gf_find_role(const gf_model *m, unsigned role, size_t k);
 
 /* Each FMU links exactly one model, which provides this function. */
 const gf_model *gf_model_definition(void);

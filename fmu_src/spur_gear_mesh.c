@@ -14,52 +14,64 @@
 enum { Y_X, Y_V, Y_W1X, Y_W1V, Y_W2X, Y_W2V, N_Y };
 /* Discrete state. */
 enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_LYAP1, D_LYAP2, N_D };
+/* d[D_H .. D_EVENTS] is the integrator's statistics array (integrator.h). */
+typedef char sgm_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H == GF_ODE_REJECTED
+                               && D_EVENTS - D_H == GF_ODE_EVENTS) ? 1 : -1];
 
 #define R GF_REAL
 #define I GF_INTEGER
-#define PAR(name, type, start, unit, dunit, desc) \
-    { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc }
-#define OUT(name, type, desc, unit) \
-    { name, type, GF_OUTPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc }
-#define DOUT(name, type, desc) \
-    { name, type, GF_OUTPUT, GF_DISCRETE, 0.0, NULL, NULL, desc }
+#define NONE (-INFINITY), INFINITY
+/* PAR(name, type, start, unit, display unit, description, min, max, flags) */
+#define PAR(name, type, start, unit, dunit, desc, ...) \
+    { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc, __VA_ARGS__ }
+#define OUT(name, type, desc, unit, flags) \
+    { name, type, GF_OUTPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, flags }
+#define DOUT(name, type, desc, flags) \
+    { name, type, GF_OUTPUT, GF_DISCRETE, 0.0, NULL, NULL, desc, NONE, flags }
 
 static const gf_variable vars[SGM_N_VARS] = {
-    PAR("s", R, 0.1, NULL, NULL, "Time-varying stiffness coefficient k_a/k_m (first harmonic)"),
-    PAR("s2", R, 0.0, NULL, NULL, "Second stiffness harmonic amplitude k_2/k_m"),
-    PAR("s3", R, 0.0, NULL, NULL, "Third stiffness harmonic amplitude k_3/k_m"),
-    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio"),
-    PAR("F_m", R, 0.1, NULL, NULL, "Dimensionless mean load"),
-    PAR("F_h", R, 0.05, NULL, NULL, "Dimensionless transmission-error amplitude"),
-    PAR("omega_h", R, 1.0, NULL, NULL, "Dimensionless mesh frequency omega_h/omega_0"),
-    PAR("phi_h", R, 0.0, "rad", "deg", "Phase of the error excitation relative to the stiffness"),
-    PAR("b", R, 0.5, NULL, NULL, "Dimensionless nominal half backlash (cold)"),
-    PAR("module", R, 5.0, "mm", NULL, "Gear module m"),
-    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the driving gear"),
-    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the driven gear"),
-    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle"),
-    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient of the gears"),
-    PAR("b_c", R, 0.2, "mm", NULL, "Displacement length scale b_c (nominal backlash 2 b b_c)"),
-    PAR("x0", R, 0.0, NULL, NULL, "Initial dimensionless transmission error"),
-    PAR("v0", R, 0.0, NULL, NULL, "Initial dimensionless velocity"),
-    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator"),
-    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the internal DOP853 integrator"),
-    PAR("x_max", R, 1e3, NULL, NULL, "Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)"),
-    { "dT", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL, "Gear temperature rise Delta T_1" },
-    OUT("x", R, "Dimensionless dynamic transmission error", NULL),
-    OUT("v", R, "Dimensionless velocity dx/dt", NULL),
-    OUT("b_eff", R, "Effective dimensionless half backlash b' = b - Delta_b1/(2 b_c)", NULL),
-    OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "mm"),
-    OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL),
-    DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side"),
-    OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start", NULL),
-    OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector", NULL),
-    DOUT("n_steps", R, "Accepted integrator steps since the start"),
-    DOUT("n_events", R, "Located contact switchings since the start"),
+    PAR("s", R, 0.1, NULL, NULL, "Time-varying stiffness coefficient k_a/k_m (first harmonic)", NONE, GF_ROLE_KEY),
+    PAR("s2", R, 0.0, NULL, NULL, "Second stiffness harmonic amplitude k_2/k_m", NONE, 0),
+    PAR("s3", R, 0.0, NULL, NULL, "Third stiffness harmonic amplitude k_3/k_m", NONE, 0),
+    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio", 0.0, INFINITY, GF_ROLE_KEY),
+    PAR("F_m", R, 0.1, NULL, NULL, "Dimensionless mean load", NONE, 0),
+    PAR("F_h", R, 0.05, NULL, NULL, "Dimensionless transmission-error amplitude", NONE, 0),
+    PAR("omega_h", R, 1.0, NULL, NULL, "Dimensionless mesh frequency omega_h/omega_0", 0.0, INFINITY,
+        GF_MIN_EXCL | GF_ROLE_FREQUENCY),
+    PAR("phi_h", R, 0.0, "rad", "deg", "Phase of the error excitation relative to the stiffness", NONE, 0),
+    PAR("b", R, 0.5, NULL, NULL, "Dimensionless nominal half backlash (cold)", 0.0, INFINITY, 0),
+    PAR("module", R, 5.0, "mm", NULL, "Gear module m", 0.0, INFINITY, GF_MIN_EXCL),
+    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the driving gear", 1.0, INFINITY, 0),
+    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the driven gear", 1.0, INFINITY, 0),
+    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle", 0.0, M_PI / 2, GF_MIN_EXCL | GF_MAX_EXCL),
+    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient of the gears", 0.0, INFINITY, 0),
+    PAR("b_c", R, 0.2, "mm", NULL, "Displacement length scale b_c (nominal backlash 2 b b_c)", 0.0, INFINITY,
+        GF_MIN_EXCL),
+    PAR("x0", R, 0.0, NULL, NULL, "Initial dimensionless transmission error", NONE, GF_ROLE_INITIAL_STATE),
+    PAR("v0", R, 0.0, NULL, NULL, "Initial dimensionless velocity", NONE, GF_ROLE_INITIAL_STATE),
+    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator", 1e-15, 1.0,
+        GF_MAX_EXCL),
+    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the internal DOP853 integrator", 0.0, INFINITY, 0),
+    PAR("x_max", R, 1e3, NULL, NULL, "Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)",
+        0.0, INFINITY, GF_MIN_EXCL),
+    { "dT", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL, "Gear temperature rise Delta T_1", NONE,
+      GF_ROLE_TEMPERATURE | GF_ROLE_KEY },
+    OUT("x", R, "Dimensionless dynamic transmission error", NULL, GF_ROLE_STATE),
+    OUT("v", R, "Dimensionless velocity dx/dt", NULL, GF_ROLE_STATE),
+    OUT("b_eff", R, "Effective dimensionless half backlash b' = b - Delta_b1/(2 b_c)", NULL, GF_ROLE_CLEARANCE),
+    OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "mm", 0),
+    OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL, GF_ROLE_FORCE),
+    DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT),
+    OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start", NULL, GF_ROLE_EXPONENT),
+    OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector", NULL,
+        GF_ROLE_EXPONENT),
+    DOUT("n_steps", R, "Accepted integrator steps since the start", 0),
+    DOUT("n_events", R, "Located contact switchings since the start", 0),
 };
 
 #undef R
 #undef I
+#undef NONE
 #undef PAR
 #undef OUT
 #undef DOUT
@@ -74,54 +86,6 @@ static const gf_unit units[] = {
 static const gf_display_unit display_units[] = {
     { "deg", "rad", 57.29577951308232, 0.0 },
 };
-
-/* ---- parameter checks ---------------------------------------------------- */
-
-static int check_value(unsigned vr, double v, gf_msg *msg)
-{
-    const char *name = vars[vr].name;
-    switch (vr) {
-    case SGM_XI:
-        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the damping ratio must be >= 0", name, v);
-        break;
-    case SGM_OMEGA_H:
-        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the mesh frequency must be > 0", name, v);
-        break;
-    case SGM_B:
-        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the half backlash must be >= 0", name, v);
-        break;
-    case SGM_B_C:
-    case SGM_MODULE:
-        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g mm is invalid: it must be > 0", name, v);
-        break;
-    case SGM_Z1:
-    case SGM_Z2:
-        if (v < 1.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: a gear needs at least 1 tooth", name, v);
-        break;
-    case SGM_ALPHA:
-        if (v <= 0.0 || v >= M_PI / 2)
-            return gf_msg_set(msg, GF_ERROR, "%s = %g rad is invalid: the pressure angle must lie in (0, pi/2)", name, v);
-        break;
-    case SGM_RTOL:
-        if (v <= 0.0 || v >= 1.0)
-            return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the relative tolerance must lie in (0, 1)", name, v);
-        if (v < 1e-15)
-            return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: below 1e-15 it is under double precision", name, v);
-        break;
-    case SGM_ATOL:
-        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the absolute tolerance must be >= 0", name, v);
-        break;
-    case SGM_X_MAX:
-        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the bound must be > 0", name, v);
-        break;
-    case SGM_GAMMA:
-        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g 1/K is invalid: the expansion coefficient must be >= 0", name, v);
-        break;
-    default:
-        break;
-    }
-    return GF_OK;
-}
 
 /* ---- derived quantities ---------------------------------------------------- */
 
@@ -257,24 +221,10 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     ode.bound_first = 0;
     ode.bound_count = 2;
 
-    gf_ode_stats st;
-    st.h = d[D_H];
-    st.lyap[0] = d[D_LYAP1];
-    st.lyap[1] = d[D_LYAP2];
-    st.n_steps = d[D_STEPS];
-    st.n_rejected = d[D_REJECTED];
-    st.n_events = d[D_EVENTS];
-
-    const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, &st, msg);
+    const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, d + D_H, d + D_LYAP1, msg);
 
     if (c.b > 0.0) d[D_MODE] = c.mode;
     else d[D_MODE] = gf_dead_zone_region(dd->y[Y_X], dd->y[Y_V], 0.0);
-    d[D_H] = st.h;
-    d[D_LYAP1] = st.lyap[0];
-    d[D_LYAP2] = st.lyap[1];
-    d[D_STEPS] = st.n_steps;
-    d[D_REJECTED] = st.n_rejected;
-    d[D_EVENTS] = st.n_events;
     if (rc == GF_DISCARD && fabs(dd->y[Y_X]) > p[SGM_X_MAX]) d[D_UNBOUNDED] = 1.0;
     return rc;
 }
@@ -297,21 +247,22 @@ static void outputs(gf_data *dd)
 }
 
 static const gf_model spur_gear_mesh = {
-    "SpurGearMesh",
-    "SpurGearMesh",
-    "{3f6d2b8e-4a1c-4e57-9b0d-7c2e5a9f1d43}",
-    "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
-    "and thermal backlash (eq. 27), integrated by DOP853 with contact-event location",
-    "1.0.0",
-    vars, SGM_N_VARS,
-    units, sizeof units / sizeof units[0],
-    display_units, sizeof display_units / sizeof display_units[0],
-    N_Y, N_D,
-    check_value,
-    prepare,
-    init_state,
-    do_step,
-    outputs,
+    .model_name = "SpurGearMesh",
+    .model_identifier = "SpurGearMesh",
+    .guid = "{3f6d2b8e-4a1c-4e57-9b0d-7c2e5a9f1d43}",
+    .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
+                   "and thermal backlash (eq. 27), integrated by DOP853 with contact-event location",
+    .version = "1.0.0",
+    .vars = vars, .n_vars = SGM_N_VARS,
+    .units = units, .n_units = sizeof units / sizeof units[0],
+    .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
+    .n_y = N_Y, .n_d = N_D,
+    .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 }, /* ten forcing periods at omega_h = 1 */
+    .tolerance_vr = SGM_RTOL,
+    .prepare = prepare,
+    .init_state = init_state,
+    .do_step = do_step,
+    .outputs = outputs,
 };
 
 const gf_model *gf_model_definition(void)

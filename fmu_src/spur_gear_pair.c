@@ -18,61 +18,69 @@
 
 enum { Y_PHI1, Y_W1, Y_Q, Y_QD, N_Y };
 enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_ME, D_C, D_RB1, D_RB2, D_SBAR, N_D };
+/* d[D_H .. D_EVENTS] is the integrator's statistics array (integrator.h). */
+typedef char sgp_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H == GF_ODE_REJECTED
+                               && D_EVENTS - D_H == GF_ODE_EVENTS) ? 1 : -1];
 
 #define R GF_REAL
 #define I GF_INTEGER
-#define PAR(name, type, start, unit, dunit, desc) \
-    { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc }
-#define INP(name, start, unit, desc) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc }
-#define OUT(name, type, var, unit, desc) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc }
+#define NONE (-INFINITY), INFINITY
+#define POS 0.0, INFINITY, GF_MIN_EXCL  /* > 0 */
+#define NONNEG 0.0, INFINITY, 0         /* >= 0 */
+#define FREE NONE, 0                    /* any finite value */
+/* PAR(name, type, start, unit, display unit, description, min, max, flags) */
+#define PAR(name, type, start, unit, dunit, desc, ...) \
+    { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc, __VA_ARGS__ }
+#define INP(name, start, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc, NONE, flags }
+#define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
 
 static const gf_variable vars[SGP_N_VARS] = {
-    PAR("I_1", R, 0.0015, "kg.m2", NULL, "Moment of inertia of the pinion (driving gear)"),
-    PAR("I_2", R, 0.025, "kg.m2", NULL, "Moment of inertia of the wheel (driven gear)"),
-    PAR("module", R, 0.005, "m", "mm", "Gear module"),
-    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the pinion"),
-    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the wheel"),
-    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle"),
-    PAR("ha", R, 1.0, NULL, NULL, "Addendum coefficient (tip radius r + ha*module)"),
-    PAR("k_m", R, 4e8, "N/m", NULL, "Mean mesh stiffness"),
-    PAR("s_1", R, 0.1, NULL, NULL, "Stiffness harmonic 1 relative to k_m"),
-    PAR("s_2", R, 0.0, NULL, NULL, "Stiffness harmonic 2 relative to k_m"),
-    PAR("s_3", R, 0.0, NULL, NULL, "Stiffness harmonic 3 relative to k_m"),
-    PAR("s_4", R, 0.0, NULL, NULL, "Stiffness harmonic 4 relative to k_m"),
-    PAR("s_5", R, 0.0, NULL, NULL, "Stiffness harmonic 5 relative to k_m"),
-    PAR("psi_1", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 1"),
-    PAR("psi_2", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 2"),
-    PAR("psi_3", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 3"),
-    PAR("psi_4", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 4"),
-    PAR("psi_5", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 5"),
-    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio (c_h = 2 xi sqrt(k_m m_e))"),
-    PAR("backlash", R, 2e-4, "m", "mm", "Nominal (cold) backlash 2b on the line of action"),
-    PAR("e_a", R, 1e-5, "m", "mm", "Amplitude of the static transmission error"),
-    PAR("psi_e", R, 0.0, "rad", "deg", "Phase of the static transmission error"),
-    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient"),
-    PAR("mu", R, 0.05, NULL, NULL, "Sliding friction coefficient of the mesh (power loss model)"),
-    PAR("w_1_0", R, 0.0, "rad/s", NULL, "Initial pinion speed"),
-    PAR("w_2_0", R, 0.0, "rad/s", NULL, "Initial wheel speed"),
-    PAR("dte_0", R, 0.0, "m", "mm", "Initial dynamic transmission error"),
-    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator"),
-    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)"),
-    PAR("x_max", R, 0.01, "m", "mm", "Bound on |q|: beyond it doStep returns fmi2Discard"),
-    INP("tau_1", 0.0, "N.m", "Driving torque on the pinion"),
-    INP("tau_2", 0.0, "N.m", "Load torque on the wheel"),
-    INP("dT", 0.0, "K", "Gear temperature rise"),
-    OUT("phi_1", R, GF_CONTINUOUS, "rad", "Pinion rotation angle"),
-    OUT("w_1", R, GF_CONTINUOUS, "rad/s", "Pinion speed"),
-    OUT("phi_2", R, GF_CONTINUOUS, "rad", "Wheel rotation angle"),
-    OUT("w_2", R, GF_CONTINUOUS, "rad/s", "Wheel speed"),
-    OUT("dte", R, GF_CONTINUOUS, "m", "Dynamic transmission error x = r_b1 phi_1 - r_b2 phi_2 - e"),
-    OUT("F_mesh", R, GF_CONTINUOUS, "N", "Mesh force (elastic + damping) on the line of action"),
-    OUT("contact", I, GF_DISCRETE, NULL, "Contact: +1 drive side, 0 separated, -1 back side"),
-    OUT("P_loss", R, GF_CONTINUOUS, "W", "Mesh power loss mu |F_el| (|w_1| + |w_2|) s_mean"),
-    OUT("b_eff", R, GF_CONTINUOUS, "m", "Effective half backlash b' = backlash/2 - Delta_b1/2"),
-    OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)"),
-    OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)"),
-    OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start"),
-    OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start"),
+    PAR("I_1", R, 0.0015, "kg.m2", NULL, "Moment of inertia of the pinion (driving gear)", POS),
+    PAR("I_2", R, 0.025, "kg.m2", NULL, "Moment of inertia of the wheel (driven gear)", POS),
+    PAR("module", R, 0.005, "m", "mm", "Gear module", POS),
+    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the pinion", 1.0, INFINITY, 0),
+    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the wheel", 1.0, INFINITY, 0),
+    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle", 0.0, M_PI / 2, GF_MIN_EXCL | GF_MAX_EXCL),
+    PAR("ha", R, 1.0, NULL, NULL, "Addendum coefficient (tip radius r + ha*module)", NONNEG),
+    PAR("k_m", R, 4e8, "N/m", NULL, "Mean mesh stiffness", POS),
+    PAR("s_1", R, 0.1, NULL, NULL, "Stiffness harmonic 1 relative to k_m", FREE),
+    PAR("s_2", R, 0.0, NULL, NULL, "Stiffness harmonic 2 relative to k_m", FREE),
+    PAR("s_3", R, 0.0, NULL, NULL, "Stiffness harmonic 3 relative to k_m", FREE),
+    PAR("s_4", R, 0.0, NULL, NULL, "Stiffness harmonic 4 relative to k_m", FREE),
+    PAR("s_5", R, 0.0, NULL, NULL, "Stiffness harmonic 5 relative to k_m", FREE),
+    PAR("psi_1", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 1", FREE),
+    PAR("psi_2", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 2", FREE),
+    PAR("psi_3", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 3", FREE),
+    PAR("psi_4", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 4", FREE),
+    PAR("psi_5", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 5", FREE),
+    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio (c_h = 2 xi sqrt(k_m m_e))", NONNEG),
+    PAR("backlash", R, 2e-4, "m", "mm", "Nominal (cold) backlash 2b on the line of action", NONNEG),
+    PAR("e_a", R, 1e-5, "m", "mm", "Amplitude of the static transmission error", NONNEG),
+    PAR("psi_e", R, 0.0, "rad", "deg", "Phase of the static transmission error", FREE),
+    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient", NONNEG),
+    PAR("mu", R, 0.05, NULL, NULL, "Sliding friction coefficient of the mesh (power loss model)", NONNEG),
+    PAR("w_1_0", R, 0.0, "rad/s", NULL, "Initial pinion speed", FREE),
+    PAR("w_2_0", R, 0.0, "rad/s", NULL, "Initial wheel speed", FREE),
+    PAR("dte_0", R, 0.0, "m", "mm", "Initial dynamic transmission error", FREE),
+    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator", 1e-15, 1.0, GF_MAX_EXCL),
+    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)", NONNEG),
+    PAR("x_max", R, 0.01, "m", "mm", "Bound on |q|: beyond it doStep returns fmi2Discard", POS),
+    INP("tau_1", 0.0, "N.m", "Driving torque on the pinion", 0),
+    INP("tau_2", 0.0, "N.m", "Load torque on the wheel", 0),
+    INP("dT", 0.0, "K", "Gear temperature rise", GF_ROLE_TEMPERATURE),
+    OUT("phi_1", R, GF_CONTINUOUS, "rad", "Pinion rotation angle", 0),
+    OUT("w_1", R, GF_CONTINUOUS, "rad/s", "Pinion speed", 0),
+    OUT("phi_2", R, GF_CONTINUOUS, "rad", "Wheel rotation angle", 0),
+    OUT("w_2", R, GF_CONTINUOUS, "rad/s", "Wheel speed", 0),
+    OUT("dte", R, GF_CONTINUOUS, "m", "Dynamic transmission error x = r_b1 phi_1 - r_b2 phi_2 - e", 0),
+    OUT("F_mesh", R, GF_CONTINUOUS, "N", "Mesh force (elastic + damping) on the line of action", GF_ROLE_FORCE),
+    OUT("contact", I, GF_DISCRETE, NULL, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT),
+    OUT("P_loss", R, GF_CONTINUOUS, "W", "Mesh power loss mu |F_el| (|w_1| + |w_2|) s_mean", 0),
+    OUT("b_eff", R, GF_CONTINUOUS, "m", "Effective half backlash b' = backlash/2 - Delta_b1/2", GF_ROLE_CLEARANCE),
+    OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)", 0),
+    OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)", 0),
+    OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start", 0),
+    OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start", 0),
 };
 
 #undef R
@@ -80,6 +88,10 @@ static const gf_variable vars[SGP_N_VARS] = {
 #undef PAR
 #undef INP
 #undef OUT
+#undef NONE
+#undef POS
+#undef NONNEG
+#undef FREE
 
 static const gf_unit units[] = {
     { "m", 1.0, 0.0, 1, 0, 0, 0, 0 },
@@ -98,33 +110,6 @@ static const gf_display_unit display_units[] = {
     { "mm", "m", 1000.0, 0.0 },
     { "deg", "rad", 57.29577951308232, 0.0 },
 };
-
-static int check_value(unsigned vr, double v, gf_msg *msg)
-{
-    const char *name = vars[vr].name;
-    switch (vr) {
-    case SGP_I_1: case SGP_I_2: case SGP_MODULE: case SGP_K_M: case SGP_X_MAX:
-        if (v <= 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be > 0", name, v);
-        break;
-    case SGP_Z1: case SGP_Z2:
-        if (v < 1.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: a gear needs at least 1 tooth", name, v);
-        break;
-    case SGP_ALPHA:
-        if (v <= 0.0 || v >= M_PI / 2)
-            return gf_msg_set(msg, GF_ERROR, "%s = %g rad is invalid: the pressure angle must lie in (0, pi/2)", name, v);
-        break;
-    case SGP_HA: case SGP_XI: case SGP_BACKLASH: case SGP_E_A: case SGP_GAMMA: case SGP_MU: case SGP_ATOL:
-        if (v < 0.0) return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be >= 0", name, v);
-        break;
-    case SGP_RTOL:
-        if (v < 1e-15 || v >= 1.0)
-            return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: the relative tolerance must lie in [1e-15, 1)", name, v);
-        break;
-    default:
-        break;
-    }
-    return GF_OK;
-}
 
 static int prepare(gf_data *dd, gf_msg *msg)
 {
@@ -308,12 +293,7 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     ode.bound_first = Y_Q;
     ode.bound_count = 1;
 
-    gf_ode_stats st;
-    st.h = d[D_H];
-    st.n_steps = d[D_STEPS];
-    st.n_rejected = d[D_REJECTED];
-    st.n_events = d[D_EVENTS];
-    const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, &st, msg);
+    const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, d + D_H, NULL, msg);
     if (c.b > 0.0) {
         d[D_MODE] = c.mode;
     } else {
@@ -321,10 +301,6 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
         mesh(&c, dd->y, &m);
         d[D_MODE] = gf_dead_zone_region(m.x, m.xd, 0.0);
     }
-    d[D_H] = st.h;
-    d[D_STEPS] = st.n_steps;
-    d[D_REJECTED] = st.n_rejected;
-    d[D_EVENTS] = st.n_events;
     if (rc == GF_DISCARD && fabs(LSCALE * dd->y[Y_Q]) > p[SGP_X_MAX]) d[D_UNBOUNDED] = 1.0;
     return rc;
 }
@@ -353,21 +329,22 @@ static void outputs(gf_data *dd)
 }
 
 static const gf_model spur_gear_pair = {
-    "SpurGearPair",
-    "SpurGearPair",
-    "{9b1c7e52-3d04-4f6a-a8e1-5c2d7b9e0f18}",
-    "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness and "
-    "transmission error following the pinion angle, thermal backlash and mesh power loss",
-    "1.0.0",
-    vars, SGP_N_VARS,
-    units, sizeof units / sizeof units[0],
-    display_units, sizeof display_units / sizeof display_units[0],
-    N_Y, N_D,
-    check_value,
-    prepare,
-    init_state,
-    do_step,
-    outputs,
+    .model_name = "SpurGearPair",
+    .model_identifier = "SpurGearPair",
+    .guid = "{9b1c7e52-3d04-4f6a-a8e1-5c2d7b9e0f18}",
+    .description = "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness "
+                   "and transmission error following the pinion angle, thermal backlash and mesh power loss",
+    .version = "1.0.0",
+    .vars = vars, .n_vars = SGP_N_VARS,
+    .units = units, .n_units = sizeof units / sizeof units[0],
+    .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
+    .n_y = N_Y, .n_d = N_D,
+    .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 },
+    .tolerance_vr = SGP_RTOL,
+    .prepare = prepare,
+    .init_state = init_state,
+    .do_step = do_step,
+    .outputs = outputs,
 };
 
 const gf_model *gf_model_definition(void)

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .build import _compiler, compile_flags, fmu_path, model_sources, source_dir
+from .build import compiler, compile_flags, fmu_path, model_sources, source_dir
 from .sweep import sweep
 
 __all__ = ["main"]
@@ -36,7 +36,7 @@ def _direct_library(work: Path) -> ctypes.CDLL:
     src = source_dir()
     lib = work / "bench_direct.so"
     files = [src / f for f in model_sources("SpurGearMesh") if f != "fmi2_layer.c"]
-    cmd = [_compiler(), *compile_flags(), f"-I{src}", "-o", str(lib), str(src / "tools" / "bench_direct.c"),
+    cmd = [compiler(), *compile_flags(), f"-I{src}", "-o", str(lib), str(src / "tools" / "bench_direct.c"),
            *map(str, files), "-lm"]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     dll = ctypes.CDLL(str(lib))

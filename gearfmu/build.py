@@ -33,6 +33,7 @@ __all__ = [
     "build_fmu",
     "cache_dir",
     "compile_flags",
+    "compiler",
     "fmi_headers",
     "fmu_path",
     "model_sources",
@@ -107,7 +108,8 @@ def compile_flags() -> list[str]:
     return ["-std=c99", "-O3", "-fPIC", "-shared", "-fvisibility=hidden", *_WARNING_FLAGS]
 
 
-def _compiler() -> str:
+def compiler() -> str:
+    """Return the C compiler command (``$CC`` or ``cc``)."""
     return os.environ.get("CC", "cc")
 
 
@@ -119,7 +121,7 @@ def _source_hash(model: str) -> str:
     for f in files:
         h.update(f.name.encode())
         h.update(f.read_bytes())
-    h.update(" ".join([_compiler(), *compile_flags(), fmpy.platform]).encode())
+    h.update(" ".join([compiler(), *compile_flags(), fmpy.platform]).encode())
     h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
     return h.hexdigest()
 
@@ -148,7 +150,7 @@ def _model_description(model: str, work: Path) -> tuple[str, str]:
     src = source_dir()
     exe = work / "gen_model_description"
     cfiles = [f for f in model_sources(model) if f != "fmi2_layer.c"]
-    cmd = [_compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, f"-I{src}", "-o", str(exe),
+    cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, f"-I{src}", "-o", str(exe),
            str(src / "tools" / "gen_model_description.c"), *[str(src / f) for f in cfiles], "-lm"]
     res = _run(cmd)
     xml = _run([str(exe), *model_sources(model)]).stdout
@@ -184,7 +186,7 @@ def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = "."
         xml, warn_gen = _model_description(model, work)
         libname = model + fmpy.sharedLibraryExtension
         lib = work / libname
-        cmd = [_compiler(), *compile_flags(), f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
+        cmd = [compiler(), *compile_flags(), f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
                *[str(src / f) for f in sources], "-lm"]
         res = _run(cmd)
         target = out / f"{model}.fmu"

@@ -5,6 +5,7 @@
       <SourceFile name="fmi2_layer.c"/>
       <SourceFile name="fmu_state.c"/>
       <SourceFile name="gf_common.c"/>
+      <SourceFile name="model.c"/>
       <SourceFile name="drive_torques.c"/>
     </SourceFileSet>
     <Library name="m"/>

@@ -5,6 +5,7 @@
       <SourceFile name="fmi2_layer.c"/>
       <SourceFile name="fmu_state.c"/>
       <SourceFile name="gf_common.c"/>
+      <SourceFile name="model.c"/>
       <SourceFile name="integrator.c"/>
       <SourceFile name="gear_physics.c"/>
       <SourceFile name="spur_gear_mesh.c"/>

@@ -24,6 +24,7 @@
       <File name="fmi2_layer.c"/>
       <File name="fmu_state.c"/>
       <File name="gf_common.c"/>
+      <File name="model.c"/>
       <File name="integrator.c"/>
       <File name="gear_physics.c"/>
       <File name="spur_gear_mesh.c"/>
@@ -55,6 +56,12 @@
 
   <DefaultExperiment startTime="0" stopTime="62.83185307179586" stepSize="0.12566370614359174"/>
 
+  <VendorAnnotations>
+    <Tool name="gearfmu">
+      <Roles state="x v" initialState="x0 v0" exponents="lyap_sum lyap_sum2" contact="contact" force="mesh_force" clearance="b_eff" frequency="omega_h" temperature="dT" key="s xi dT" tolerance="rtol"/>
+    </Tool>
+  </VendorAnnotations>
+
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable name="s" valueReference="0" causality="parameter" variability="fixed" initial="exact" description="Time-varying stiffness coefficient k_a/k_m (first harmonic)">
@@ -70,7 +77,7 @@
     </ScalarVariable>
     <!-- index 4 -->
     <ScalarVariable name="xi" valueReference="3" causality="parameter" variability="fixed" initial="exact" description="Mesh damping ratio">
-      <Real start="0.05"/>
+      <Real min="0" start="0.05"/>
     </ScalarVariable>
     <!-- index 5 -->
     <ScalarVariable name="F_m" valueReference="4" causality="parameter" variability="fixed" initial="exact" description="Dimensionless mean load">
@@ -82,7 +89,7 @@
     </ScalarVariable>
     <!-- index 7 -->
     <ScalarVariable name="omega_h" valueReference="6" causality="parameter" variability="fixed" initial="exact" description="Dimensionless mesh frequency omega_h/omega_0">
-      <Real start="1"/>
+      <Real min="0" start="1"/>
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="phi_h" valueReference="7" causality="parameter" variability="fixed" initial="exact" description="Phase of the error excitation relative to the stiffness">
@@ -90,31 +97,31 @@
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="b" valueReference="8" causality="parameter" variability="fixed" initial="exact" description="Dimensionless nominal half backlash (cold)">
-      <Real start="0.5"/>
+      <Real min="0" start="0.5"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="module" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="Gear module m">
-      <Real unit="mm" start="5"/>
+      <Real unit="mm" min="0" start="5"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="z1" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Number of teeth of the driving gear">
-      <Integer start="20"/>
+      <Integer min="1" start="20"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable name="z2" valueReference="11" causality="parameter" variability="fixed" initial="exact" description="Number of teeth of the driven gear">
-      <Integer start="40"/>
+      <Integer min="1" start="40"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable name="alpha" valueReference="12" causality="parameter" variability="fixed" initial="exact" description="Pressure angle">
-      <Real unit="rad" displayUnit="deg" start="0.3490658503988659"/>
+      <Real unit="rad" displayUnit="deg" min="0" max="1.5707963267948966" start="0.3490658503988659"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="gamma" valueReference="13" causality="parameter" variability="fixed" initial="exact" description="Linear thermal expansion coefficient of the gears">
-      <Real unit="1/K" start="1.2e-05"/>
+      <Real unit="1/K" min="0" start="1.2e-05"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="b_c" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="Displacement length scale b_c (nominal backlash 2 b b_c)">
-      <Real unit="mm" start="0.2"/>
+      <Real unit="mm" min="0" start="0.2"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="x0" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Initial dimensionless transmission error">
@@ -126,15 +133,15 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="rtol" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Relative tolerance of the internal DOP853 integrator">
-      <Real start="1e-09"/>
+      <Real min="1e-15" max="1" start="1e-09"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="atol" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="Absolute tolerance of the internal DOP853 integrator">
-      <Real start="1e-12"/>
+      <Real min="0" start="1e-12"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="x_max" valueReference="19" causality="parameter" variability="fixed" initial="exact" description="Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)">
-      <Real start="1e+03"/>
+      <Real min="0" start="1e+03"/>
     </ScalarVariable>
     <!-- index 21 -->
     <ScalarVariable name="dT" valueReference="20" causality="input" variability="continuous" description="Gear temperature rise Delta T_1">

@@ -22,14 +22,15 @@ static long find(const gf_model *m, const char *name)
     return -1;
 }
 
-/* Sweep parameter `param` over n values; each run integrates `transient`
+/* Sweep parameter `param` over n values (at temperature rise dT); each run integrates `transient`
  * forcing periods in one step, then `record` periods one by one. Writes the
  * largest Lyapunov exponent of each run into lle. Returns 0 on success. */
 BENCH_EXPORT int gf_bench_sweep(const char *param, const double *values, int n, double dT, int transient,
                                 int record, double *lle)
 {
     const gf_model *m = gf_model_definition();
-    const long ip = find(m, param), idt = find(m, "dT"), iw = find(m, "omega_h"), il = find(m, "lyap_sum");
+    const long ip = find(m, param), idt = gf_find_role(m, GF_ROLE_TEMPERATURE, 0);
+    const long iw = gf_find_role(m, GF_ROLE_FREQUENCY, 0), il = gf_find_role(m, GF_ROLE_EXPONENT, 0);
     if (ip < 0 || idt < 0 || iw < 0 || il < 0) return 1;
     double *buf = calloc(m->n_vars + m->n_y + m->n_d, sizeof(double));
     if (!buf) return 2;
@@ -43,8 +44,8 @@ BENCH_EXPORT int gf_bench_sweep(const char *param, const double *values, int n, 
         buf[ip] = values[k];
         buf[idt] = dT;
         d.time = 0.0;
-        if (m->prepare(&d, &msg) != GF_OK) { rc = 3; break; }
-        m->init_state(&d);
+        if (m->prepare && m->prepare(&d, &msg) != GF_OK) { rc = 3; break; }
+        if (m->init_state) m->init_state(&d);
         const double T = 2.0 * 3.14159265358979323846 / buf[iw];
         if (m->do_step(&d, transient * T, &msg) != GF_OK) { rc = 4; break; }
         m->outputs(&d);

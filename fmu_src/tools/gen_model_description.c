@@ -60,18 +60,25 @@ static const char *variability(gf_variability v)
     }
 }
 
-int main(int argc, char **argv)
+static void print_real_attr(const char *name, double x)
 {
-    const gf_model *m = gf_model_definition();
-    const double pi = 3.14159265358979323846;
+    printf(" %s=\"", name);
+    real(x);
+    printf("\"");
+}
 
+static void header(const gf_model *m)
+{
     printf("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     printf("<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"%s\"\n  guid=\"%s\"\n  description=\"",
            m->model_name, m->guid);
     xml_text(m->description);
     printf("\"\n  version=\"%s\"\n  generationTool=\"gearfmu\"\n  variableNamingConvention=\"flat\"\n"
            "  numberOfEventIndicators=\"0\">\n\n", m->version);
+}
 
+static void co_simulation(const gf_model *m, int n_files, char **files)
+{
     printf("  <CoSimulation\n    modelIdentifier=\"%s\"\n"
            "    canHandleVariableCommunicationStepSize=\"true\"\n"
            "    canInterpolateInputs=\"false\"\n"
@@ -82,13 +89,30 @@ int main(int argc, char **argv)
            "    canGetAndSetFMUstate=\"true\"\n"
            "    canSerializeFMUstate=\"true\"\n"
            "    providesDirectionalDerivative=\"false\">\n", m->model_identifier);
-    if (argc > 1) {
+    if (n_files > 0) {
         printf("    <SourceFiles>\n");
-        for (int i = 1; i < argc; ++i) printf("      <File name=\"%s\"/>\n", argv[i]);
+        for (int i = 0; i < n_files; ++i) printf("      <File name=\"%s\"/>\n", files[i]);
         printf("    </SourceFiles>\n");
     }
     printf("  </CoSimulation>\n\n");
+}
 
+static void display_units(const gf_model *m, const gf_unit *u)
+{
+    for (size_t j = 0; j < m->n_display_units; ++j) {
+        const gf_display_unit *du = &m->display_units[j];
+        if (strcmp(du->unit, u->name) != 0) continue;
+        printf("      <DisplayUnit name=\"");
+        xml_text(du->name);
+        printf("\"");
+        print_real_attr("factor", du->factor);
+        if (du->offset != 0.0) print_real_attr("offset", du->offset);
+        printf("/>\n");
+    }
+}
+
+static void unit_definitions(const gf_model *m)
+{
     printf("  <UnitDefinitions>\n");
     for (size_t i = 0; i < m->n_units; ++i) {
         const gf_unit *u = &m->units[i];
@@ -100,66 +124,127 @@ int main(int argc, char **argv)
         if (u->s) printf(" s=\"%d\"", u->s);
         if (u->K) printf(" K=\"%d\"", u->K);
         if (u->rad) printf(" rad=\"%d\"", u->rad);
-        if (u->factor != 1.0) { printf(" factor=\""); real(u->factor); printf("\""); }
-        if (u->offset != 0.0) { printf(" offset=\""); real(u->offset); printf("\""); }
+        if (u->factor != 1.0) print_real_attr("factor", u->factor);
+        if (u->offset != 0.0) print_real_attr("offset", u->offset);
         printf("/>\n");
-        for (size_t j = 0; j < m->n_display_units; ++j) {
-            const gf_display_unit *du = &m->display_units[j];
-            if (strcmp(du->unit, u->name) != 0) continue;
-            printf("      <DisplayUnit name=\"");
-            xml_text(du->name);
-            printf("\" factor=\"");
-            real(du->factor);
-            printf("\"");
-            if (du->offset != 0.0) { printf(" offset=\""); real(du->offset); printf("\""); }
-            printf("/>\n");
-        }
+        display_units(m, u);
         printf("    </Unit>\n");
     }
     printf("  </UnitDefinitions>\n\n");
+}
 
+static void log_categories_and_experiment(const gf_model *m)
+{
     printf("  <LogCategories>\n"
            "    <Category name=\"logStatusError\" description=\"Errors: rejected calls and values\"/>\n"
            "    <Category name=\"logStatusDiscard\" description=\"Discarded steps (unbounded motion)\"/>\n"
            "    <Category name=\"logStatusWarning\" description=\"Warnings\"/>\n"
            "    <Category name=\"logCalls\" description=\"Every FMI call (debug logging)\"/>\n"
            "  </LogCategories>\n\n");
+    printf("  <DefaultExperiment");
+    print_real_attr("startTime", m->experiment.start);
+    print_real_attr("stopTime", m->experiment.stop);
+    print_real_attr("stepSize", m->experiment.step);
+    printf("/>\n\n");
+}
 
-    printf("  <DefaultExperiment startTime=\"0\" stopTime=\"");
-    real(20.0 * pi);
-    printf("\" stepSize=\"");
-    real(2.0 * pi / 50.0);
-    printf("\"/>\n\n  <ModelVariables>\n");
+/* The space-separated names of the variables with `role`, as an attribute (none: nothing). */
+static void role_attr(const gf_model *m, const char *attr, unsigned role)
+{
+    int first = 1;
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        if (!(m->vars[i].flags & role)) continue;
+        printf(first ? " %s=\"" : " ", attr);
+        xml_text(m->vars[i].name);
+        first = 0;
+    }
+    if (!first) printf("\"");
+}
 
+/* What the variables mean to analysis tools (gearfmu reads it; other tools ignore it). */
+static void vendor_annotations(const gf_model *m)
+{
+    static const struct { const char *attr; unsigned role; } roles[] = {
+        { "state", GF_ROLE_STATE }, { "initialState", GF_ROLE_INITIAL_STATE },
+        { "exponents", GF_ROLE_EXPONENT }, { "contact", GF_ROLE_CONTACT }, { "force", GF_ROLE_FORCE },
+        { "clearance", GF_ROLE_CLEARANCE }, { "frequency", GF_ROLE_FREQUENCY },
+        { "temperature", GF_ROLE_TEMPERATURE }, { "key", GF_ROLE_KEY },
+    };
+    printf("  <VendorAnnotations>\n    <Tool name=\"gearfmu\">\n      <Roles");
+    for (size_t i = 0; i < sizeof roles / sizeof roles[0]; ++i) role_attr(m, roles[i].attr, roles[i].role);
+    if (m->tolerance_vr >= 0) {
+        printf(" tolerance=\"");
+        xml_text(m->vars[m->tolerance_vr].name);
+        printf("\"");
+    }
+    printf("/>\n    </Tool>\n  </VendorAnnotations>\n\n");
+}
+
+static void type_element(const gf_variable *v)
+{
+    const int has_start = v->causality == GF_PARAMETER || v->causality == GF_INPUT;
+    printf("      <%s", v->type == GF_REAL ? "Real" : v->type == GF_INTEGER ? "Integer" : "Boolean");
+    if (v->unit) printf(" unit=\"%s\"", v->unit);
+    if (v->display_unit) printf(" displayUnit=\"%s\"", v->display_unit);
+    if (v->type != GF_BOOLEAN && isfinite(v->min)) {
+        if (v->type == GF_REAL) print_real_attr("min", v->min);
+        else printf(" min=\"%d\"", (int)v->min);
+    }
+    if (v->type != GF_BOOLEAN && isfinite(v->max)) {
+        if (v->type == GF_REAL) print_real_attr("max", v->max);
+        else printf(" max=\"%d\"", (int)v->max);
+    }
+    if (has_start) {
+        printf(" start=\"");
+        if (v->type == GF_REAL) real(v->start);
+        else if (v->type == GF_INTEGER) printf("%d", (int)v->start);
+        else printf("%s", v->start != 0.0 ? "true" : "false");
+        printf("\"");
+    }
+    printf("/>\n");
+}
+
+static void model_variables(const gf_model *m)
+{
+    printf("  <ModelVariables>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
         const gf_variable *v = &m->vars[i];
         printf("    <!-- index %zu -->\n    <ScalarVariable name=\"", i + 1);
         xml_text(v->name);
         printf("\" valueReference=\"%zu\" causality=\"%s\" variability=\"%s\"", i, causality(v->causality),
                variability(v->variability));
-        const int has_start = v->causality == GF_PARAMETER || v->causality == GF_INPUT;
         if (v->causality == GF_PARAMETER) printf(" initial=\"exact\"");
         if (v->causality == GF_OUTPUT) printf(" initial=\"calculated\"");
         printf(" description=\"");
         xml_text(v->description);
-        printf("\">\n      <%s", v->type == GF_REAL ? "Real" : v->type == GF_INTEGER ? "Integer" : "Boolean");
-        if (v->unit) printf(" unit=\"%s\"", v->unit);
-        if (v->display_unit) printf(" displayUnit=\"%s\"", v->display_unit);
-        if (has_start) {
-            printf(" start=\"");
-            if (v->type == GF_REAL) real(v->start);
-            else if (v->type == GF_INTEGER) printf("%d", (int)v->start);
-            else printf("%s", v->start != 0.0 ? "true" : "false");
-            printf("\"");
-        }
-        printf("/>\n    </ScalarVariable>\n");
+        printf("\">\n");
+        type_element(v);
+        printf("    </ScalarVariable>\n");
     }
-    printf("  </ModelVariables>\n\n  <ModelStructure>\n    <Outputs>\n");
+    printf("  </ModelVariables>\n\n");
+}
+
+static void model_structure(const gf_model *m)
+{
+    printf("  <ModelStructure>\n    <Outputs>\n");
     for (size_t i = 0; i < m->n_vars; ++i)
         if (m->vars[i].causality == GF_OUTPUT) printf("      <Unknown index=\"%zu\"/>\n", i + 1);
     printf("    </Outputs>\n    <InitialUnknowns>\n");
     for (size_t i = 0; i < m->n_vars; ++i)
         if (m->vars[i].causality == GF_OUTPUT) printf("      <Unknown index=\"%zu\"/>\n", i + 1);
-    printf("    </InitialUnknowns>\n  </ModelStructure>\n\n</fmiModelDescription>\n");
+    printf("    </InitialUnknowns>\n  </ModelStructure>\n\n");
+}
+
+int main(int argc, char **argv)
+{
+    const gf_model *m = gf_model_definition();
+    header(m);
+    co_simulation(m, argc - 1, argv + 1);
+    unit_definitions(m);
+    log_categories_and_experiment(m);
+    vendor_annotations(m);
+    model_variables(m);
+    model_structure(m);
+    printf("</fmiModelDescription>\n");
     return 0;
 }
