@@ -480,13 +480,19 @@ static int advance(run_state *r, int *done, gf_msg *msg)
     return commit_step(r, h, last, (last && !rejected) ? h_prop : h_next, h_next, msg);
 }
 
+static int valid_config(const gf_ode *o, const double *stats, const double *lyap)
+{
+    const int sizes = o->n >= 1 && o->n <= GF_ODE_MAX_N && o->n_tan <= GF_ODE_MAX_TAN && o->n_tan <= o->n
+                      && o->n_g <= GF_ODE_MAX_G;
+    const int tolerances = o->rtol > 0.0 && o->atol >= 0.0 && o->h_max > 0.0;
+    const int arrays = o->rhs && stats && (o->n_g == 0 || o->switching) && (o->n_tan == 0 || lyap);
+    return sizes && tolerances && arrays;
+}
+
 int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end, double *stats, double *lyap,
                      gf_msg *msg)
 {
-    if (o->n < 1 || o->n > GF_ODE_MAX_N || o->n_tan > GF_ODE_MAX_TAN || o->n_tan > o->n
-        || o->n_g > GF_ODE_MAX_G || !(o->rtol > 0.0) || !(o->atol >= 0.0) || !(o->h_max > 0.0)
-        || (o->n_g && !o->switching) || (o->n_tan && !lyap) || !stats)
-        return gf_msg_set(msg, GF_ERROR, "integrator: invalid configuration");
+    if (!valid_config(o, stats, lyap)) return gf_msg_set(msg, GF_ERROR, "integrator: invalid configuration");
     if (!(t_end > *t)) return GF_OK;
 
     run_state r;

@@ -26,10 +26,17 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-__all__ = ["MOTIONS", "Motion", "classify", "detect_period", "label", "spectrum"]
+if TYPE_CHECKING:
+    from .fmu import GearFMU
+    from .run import Trajectory
+    from .simulation import Result
+
+__all__ = ["MOTIONS", "Motion", "classified_run", "classify", "detect_period", "label", "motion_label", "panel",
+           "spectrum"]
 
 #: The motion labels, in the order of their integer codes in sweep files.
 MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded")
@@ -37,6 +44,11 @@ MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded"
 DEFAULT_PTOL = 1e-6
 DEFAULT_CHAOS_MARGIN = 2e-3
 DEFAULT_MAX_PERIOD = 64
+
+
+def motion_label(motion: str, period: int | None) -> str:
+    """``"period-n"`` for periodic motion with a detected period n, else the motion label."""
+    return f"period-{period}" if motion == "periodic" and period else motion
 
 
 @dataclass
@@ -72,8 +84,7 @@ class Motion:
                 "lambda_max": float(self.lambda_max), "lambda_2": float(self.lambda_2)}
 
     def __str__(self) -> str:
-        kind = f"period-{self.period}" if self.motion == "periodic" and self.period else self.motion
-        return f"{kind} (lambda_max = {self.lambda_max:.6g})"
+        return f"{motion_label(self.motion, self.period)} (lambda_max = {self.lambda_max:.6g})"
 
 
 def detect_period(points: np.ndarray, max_period: int = DEFAULT_MAX_PERIOD,
@@ -133,14 +144,14 @@ def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarr
     result : Result
         A time history from :func:`gearfmu.simulate` (uniform samples). The
         transform uses the longest whole number of forcing periods in it, so
-        the harmonics of omega_h fall on frequency bins (no leakage).
+        the harmonics of the forcing frequency fall on frequency bins (no leakage).
     detrend : bool
         Remove the mean before the transform.
 
     Returns
     -------
     frequency : ndarray
-        Frequencies in units of the mesh frequency omega_h.
+        Frequencies in units of the forcing (mesh) frequency.
     amplitude : ndarray
         Single-sided amplitude (same unit as x).
     """
@@ -149,7 +160,7 @@ def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarr
     if len(t) < 4:
         raise ValueError("spectrum needs at least 4 samples")
     dt = float(np.mean(np.diff(t)))
-    period = 2.0 * np.pi / float(result.omega_h)
+    period = float(result.period)
     whole = int(np.floor((t[-1] - t[0] + 0.5 * dt) / period))
     if whole >= 1:
         keep = int(round(whole * period / dt))
@@ -159,7 +170,7 @@ def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarr
     n = len(y)
     amp = np.abs(np.fft.rfft(y)) * 2.0 / n
     amp[0] /= 2.0
-    freq = np.fft.rfftfreq(n, dt) * 2.0 * np.pi / float(result.omega_h)
+    freq = np.fft.rfftfreq(n, dt) * period
     return freq, amp
 
 
@@ -168,7 +179,7 @@ def classify(
     transient: int = 1000,
     record: int = 256,
     x0: tuple[float, float] | None = None,
-    fmu: object | None = None,
+    fmu: GearFMU | None = None,
     max_period: int = DEFAULT_MAX_PERIOD,
     ptol: float = DEFAULT_PTOL,
     chaos_margin: float = DEFAULT_CHAOS_MARGIN,
@@ -182,7 +193,7 @@ def classify(
     transient, record : int
         Forcing periods discarded, then recorded on the Poincaré section.
     x0 : (float, float), optional
-        Initial state (x, v); overrides ``params['x0']``, ``params['v0']``.
+        Initial state; overrides the initial-state parameters in ``params``.
     fmu : GearFMU, optional
         An instance to reuse.
     max_period, ptol, chaos_margin
@@ -193,43 +204,82 @@ def classify(
     Motion
     """
     from .fmu import GearFMU
-    from .simulation import with_start
 
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
     try:
-        p = with_start(params, x0)
+        p = g.model.with_state(params, x0)
         run, motion, period = classified_run(g, p, transient, record, max_period, ptol, chaos_margin)
-        full = g.start_values()
-        full.update({k: float(val) for k, val in p.items()})
-        return Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, full)
+        return motion_of(run, motion, period)
     finally:
         if own:
             g.close()
 
 
-def classified_run(fmu: object, params: dict[str, float], transient: int, record: int,
-                   max_period: int = DEFAULT_MAX_PERIOD, ptol: float = DEFAULT_PTOL,
-                   chaos_margin: float = DEFAULT_CHAOS_MARGIN) -> tuple[object, str, int | None]:
-    """Run one section run on ``fmu`` and label it; the worker of :func:`classify` and of sweeps.
+def panel(
+    params: Mapping[str, float] | None = None,
+    transient: int = 1000,
+    record: int = 256,
+    periods: int = 40,
+    samples: int = 64,
+    x0: tuple[float, float] | None = None,
+    fmu: GearFMU | None = None,
+) -> tuple[Result, Motion]:
+    """Classify the motion and record its time history in one run (the four-panel figure's data).
 
-    A repeating orbit with a positive exponent is an unstable invariant orbit: the run is repeated
-    from a slightly perturbed final state (``params`` is updated in place to that start).
+    After the transient, ``samples`` trace samples per period cover the first ``periods`` forcing
+    periods and the section points of the same run cover ``record`` periods.
 
     Returns
     -------
-    run : SectionRun
+    Result
+        The time history (from the end of the transient).
+    Motion
+        The classification, with the section points.
+    """
+    from .fmu import GearFMU
+    from .simulation import result_of
+
+    own = fmu is None
+    g = GearFMU() if fmu is None else fmu
+    try:
+        p = g.model.with_state(params, x0)
+        run, motion, period = classified_run(g, p, transient, record, samples=samples, trace_periods=periods)
+        return result_of(g, run), motion_of(run, motion, period)
+    finally:
+        if own:
+            g.close()
+
+
+def motion_of(run: Trajectory, motion: str, period: int | None) -> Motion:
+    """Return the :class:`Motion` of a labelled trajectory."""
+    return Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, dict(run.params))
+
+
+def classified_run(fmu: GearFMU, params: dict[str, float], transient: int, record: int,
+                   max_period: int = DEFAULT_MAX_PERIOD, ptol: float = DEFAULT_PTOL,
+                   chaos_margin: float = DEFAULT_CHAOS_MARGIN, samples: int = 0,
+                   trace_periods: int | None = None) -> tuple[Trajectory, str, int | None]:
+    """Record one trajectory on ``fmu`` and label it; the worker of :func:`classify`, the panel and sweeps.
+
+    A repeating orbit with a positive exponent is an unstable invariant orbit: the run is repeated
+    from a slightly perturbed final state (``params`` is updated in place to that start).
+    ``samples`` and ``trace_periods`` add a dense trace to the same run (:func:`gearfmu.run.record`).
+
+    Returns
+    -------
+    run : Trajectory
     motion : str
     period : int or None
     """
-    from .simulation import section_run
+    from .run import record as record_pass
 
-    run = section_run(fmu, params, transient, record)  # type: ignore[arg-type]
+    run = record_pass(fmu, params, transient, record, samples, trace_periods)
     motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol, chaos_margin)
     if motion == "periodic" and period is not None and run.exponents[0] > chaos_margin:
-        x, v = run.final
-        params["x0"], params["v0"] = x + 1e-6 * max(1.0, abs(x)), v
-        run = section_run(fmu, params, transient, record)  # type: ignore[arg-type]
+        x, *rest = run.final
+        params.update(fmu.model.with_state({}, [x + 1e-6 * max(1.0, abs(x)), *rest]))
+        run = record_pass(fmu, params, transient, record, samples, trace_periods)
         motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol,
                                chaos_margin)
     return run, motion, period
@@ -238,5 +288,3 @@ def classified_run(fmu: object, params: dict[str, float], transient: int, record
 def motion_code(motion: str) -> int:
     """Integer code of a motion label (index in :data:`MOTIONS`)."""
     return MOTIONS.index(motion)
-
-

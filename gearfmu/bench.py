@@ -1,12 +1,12 @@
 """Benchmark: forcing periods integrated per second per core, in one run.
 
-``python -m gearfmu.bench`` (from a source checkout for the scipy baseline) prints:
+``python -m gearfmu.bench`` prints:
 
 (a) the FMU through fmpy (a sweep with jobs=1),
 (b) the same C model and integrator called directly (fmu_src/tools/bench_direct.c),
 (c) scipy ``solve_ivp`` (DOP853, rtol 1e-9) doing the same job in pure Python
-    (tests/reference.py: state + two tangent vectors, restarted at every contact
-    switch found by scipy's event location, Gram-Schmidt at each restart),
+    (:func:`gearfmu.reference.variational_orbit`: state + two tangent vectors, restarted
+    at every contact switch found by scipy's event location, Gram-Schmidt at each restart),
 
 and the ratios a/b and a/c, plus the speed-up of 2 jobs over 1. All at rtol 1e-9
 with the Lyapunov tangent vectors on. Timings are wall-clock on this machine.
@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import ctypes
-import importlib.util
 import os
 import subprocess
 import sys
@@ -26,7 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .build import compiler, compile_flags, fmu_path, model_sources, source_dir
+from .build import compile_flags, compiler, fmu_path, model_sources, source_dir
+from .model import MESH
 from .sweep import sweep
 
 __all__ = ["main"]
@@ -46,17 +46,6 @@ def _direct_library(work: Path) -> ctypes.CDLL:
     return dll
 
 
-def _reference_module() -> object | None:
-    path = Path(__file__).resolve().parent.parent / "tests" / "reference.py"
-    if not path.is_file():
-        return None
-    spec = importlib.util.spec_from_file_location("gearfmu_reference", path)
-    assert spec and spec.loader
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print the table."""
     ap = argparse.ArgumentParser(prog="python -m gearfmu.bench", description=__doc__.splitlines()[0])
@@ -68,14 +57,14 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
 
     values = np.linspace(0.0, 0.8, args.values)
-    fixed = {"dT": 50.0, "rtol": 1e-9}
+    fixed = {MESH.dT: 50.0, MESH.rtol: 1e-9}
     per_value = args.transient + args.record
     periods = args.values * per_value
     fmu = fmu_path("SpurGearMesh")
     rows: list[tuple[str, float]] = []
 
     t = time.perf_counter()
-    res = sweep("s", values, fixed, transient=args.transient, record=args.record, jobs=1, fmu=fmu, progress=False)
+    res = sweep(MESH.s, values, fixed, transient=args.transient, record=args.record, jobs=1, fmu=fmu, progress=False)
     a = periods / (time.perf_counter() - t)
     rows.append(("(a) FMU through fmpy, jobs=1", a))
 
@@ -84,30 +73,27 @@ def main(argv: list[str] | None = None) -> int:
         lle = (ctypes.c_double * args.values)()
         vals = (ctypes.c_double * args.values)(*values)
         t = time.perf_counter()
-        rc = dll.gf_bench_sweep(b"s", vals, args.values, 50.0, args.transient, args.record, lle)
+        rc = dll.gf_bench_sweep(MESH.s.encode(), vals, args.values, 50.0, args.transient, args.record, lle)
         b = periods / (time.perf_counter() - t)
         if rc != 0:
             raise RuntimeError(f"bench_direct failed ({rc})")
     rows.append(("(b) C model + integrator, no FMI", b))
     same = np.allclose(np.array(lle), res.lambda_max[:, 0], rtol=0, atol=1e-12)
 
-    ref = _reference_module()
-    c = float("nan")
-    if ref is not None:
-        from .fmu import GearFMU
+    from .fmu import GearFMU
+    from .reference import variational_orbit
 
-        with GearFMU(fmu) as g:
-            p = g.start_values()
-        p.update(fixed)
-        t = time.perf_counter()
-        picks = values[np.linspace(0, len(values) - 1, args.scipy_values).astype(int)]  # spread over the sweep
-        for s in picks:
-            ref.variational_orbit(dict(p, s=float(s)), per_value * 2 * np.pi)  # type: ignore[attr-defined]
-        c = args.scipy_values * per_value / (time.perf_counter() - t)
-        rows.append(("(c) scipy solve_ivp DOP853 (Python RHS)", c))
+    with GearFMU(fmu) as g:
+        p = g.model.resolve(fixed)
+    t = time.perf_counter()
+    picks = values[np.linspace(0, len(values) - 1, args.scipy_values).astype(int)]  # spread over the sweep
+    for s in picks:
+        variational_orbit(dict(p, **{MESH.s: float(s)}), per_value * 2 * np.pi)
+    c = args.scipy_values * per_value / (time.perf_counter() - t)
+    rows.append(("(c) scipy solve_ivp DOP853 (Python RHS)", c))
 
     t = time.perf_counter()
-    sweep("s", values, fixed, transient=args.transient, record=args.record, jobs=2, fmu=fmu, progress=False)
+    sweep(MESH.s, values, fixed, transient=args.transient, record=args.record, jobs=2, fmu=fmu, progress=False)
     two = periods / (time.perf_counter() - t)
     rows.append(("(a) FMU through fmpy, jobs=2 (total)", two))
 

@@ -26,6 +26,8 @@ from pathlib import Path
 
 import fmpy
 
+from .store import atomic_write
+
 __all__ = [
     "MODELS",
     "BuildError",
@@ -189,17 +191,18 @@ def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = "."
         cmd = [compiler(), *compile_flags(), f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
                *[str(src / f) for f in sources], "-lm"]
         res = _run(cmd)
-        target = out / f"{model}.fmu"
-        partial = out / f".{model}.fmu.{os.getpid()}.part"
-        with zipfile.ZipFile(partial, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", xml)
-            z.write(lib, f"binaries/{fmpy.platform}/{libname}")
-            for f in sources:
-                z.write(src / f, f"sources/{f}")
-            for h in _headers():
-                z.write(h, f"sources/{h.name}")
-            z.write(src / model / "buildDescription.xml", "sources/buildDescription.xml")
-        os.replace(partial, target)
+
+        def pack(tmp: Path) -> None:
+            with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+                z.writestr("modelDescription.xml", xml)
+                z.write(lib, f"binaries/{fmpy.platform}/{libname}")
+                for f in sources:
+                    z.write(src / f, f"sources/{f}")
+                for h in _headers():
+                    z.write(h, f"sources/{h.name}")
+                z.write(src / model / "buildDescription.xml", "sources/buildDescription.xml")
+
+        target = atomic_write(out / f"{model}.fmu", pack)
     return BuildResult(target, (warn_gen + res.stderr).strip())
 
 

@@ -95,6 +95,24 @@ def _add_parallel_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", required=True, help="output directory")
 
 
+def _settings(args: argparse.Namespace) -> object:
+    from .execution import Settings
+
+    return Settings(transient=args.transient, record=args.record)
+
+
+def _execution(args: argparse.Namespace) -> object:
+    from .execution import Execution
+
+    return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume)
+
+
+def _save_figure(fig: object, path: Path) -> None:
+    plt = _pyplot()
+    fig.savefig(path, dpi=130)  # type: ignore[attr-defined]
+    plt.close(fig)
+
+
 def _cmd_classify(args: argparse.Namespace) -> int:
     from .analysis import classify
 
@@ -107,28 +125,23 @@ def _cmd_classify(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    plt = _pyplot()
     import numpy as np
 
+    from .analysis import motion_label
     from .plots import bifurcation_figure
     from .sweep import sweep
 
     values = np.linspace(args.start, args.stop, args.num)
-    res = sweep(args.param, values, parse_assignments(args.set), transient=args.transient, record=args.record,
-                follow=args.follow, starts=args.starts, jobs=args.jobs, scheduler=args.scheduler, out=args.out,
-                resume=args.resume)
-    fig = bifurcation_figure(res)
-    fig.savefig(Path(args.out) / "bifurcation.png", dpi=130)
-    plt.close(fig)
+    res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
+                settings=_settings(args), execution=_execution(args))
+    _save_figure(bifurcation_figure(res), Path(args.out) / "bifurcation.png")
     for iv in res.intervals():
-        kind = f"period-{iv.period}" if iv.period else iv.motion
-        print(f"{iv.start:10.5g} .. {iv.stop:<10.5g} {kind}")
+        print(f"{iv.start:10.5g} .. {iv.stop:<10.5g} {motion_label(iv.motion, iv.period)}")
     print(Path(args.out) / "sweep.npz")
     return 0
 
 
 def _cmd_map(args: argparse.Namespace) -> int:
-    plt = _pyplot()
     import numpy as np
 
     from .plots import lle_map_figure
@@ -136,33 +149,24 @@ def _cmd_map(args: argparse.Namespace) -> int:
 
     xs = np.linspace(args.xstart, args.xstop, args.xnum)
     ys = np.linspace(args.ystart, args.ystop, args.ynum)
-    res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), transient=args.transient,
-                record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume)
-    fig = lle_map_figure(res)
-    fig.savefig(Path(args.out) / "lle_map.png", dpi=130)
-    plt.close(fig)
+    res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args),
+                execution=_execution(args))
+    _save_figure(lle_map_figure(res), Path(args.out) / "lle_map.png")
     print(Path(args.out) / "map.npz")
     return 0
 
 
 def _cmd_panel(args: argparse.Namespace) -> int:
-    plt = _pyplot()
     import numpy as np
 
-    from .analysis import classify
+    from .analysis import panel
     from .plots import panel_figure
-    from .simulation import forcing_period, simulate
 
-    params = parse_assignments(args.set)
-    motion = classify(params, transient=args.transient, record=args.record)
-    period = forcing_period(motion.params)
-    res = simulate(params, t_start=args.transient * period, t_end=(args.transient + args.periods) * period,
-                   dt=period / 64)
+    res, motion = panel(parse_assignments(args.set), transient=args.transient, record=args.record,
+                        periods=args.periods)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    fig = panel_figure(res, motion.points, motion)
-    fig.savefig(out / "panel.png", dpi=130)
-    plt.close(fig)
+    _save_figure(panel_figure(res, motion.points, motion), out / "panel.png")
     np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
              poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
     print(motion)

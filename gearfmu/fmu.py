@@ -10,15 +10,14 @@ call and nothing else.
 from __future__ import annotations
 
 import ctypes
-import difflib
 import os
 import shutil
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from types import TracebackType
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import extract
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -28,6 +27,7 @@ from fmpy.fmi2 import (
 )
 
 from .build import fmu_path
+from .model import Model, Variable
 
 __all__ = ["FMUError", "GearFMU", "UnboundedMotion"]
 
@@ -36,7 +36,7 @@ _OK, _WARNING, _DISCARD = 0, 1, 2
 
 
 class FMUError(RuntimeError):
-    """An FMI call returned fmi2Error (or worse).
+    """An FMI call failed: the one error type for everything an FMU reports.
 
     Attributes
     ----------
@@ -83,12 +83,17 @@ class GearFMU:
     instance_name : str
         FMI instance name (appears in log messages).
 
+    Attributes
+    ----------
+    model : Model
+        The model description (variables, roles), read once.
+
     Examples
     --------
     >>> with GearFMU() as fmu:                      # doctest: +SKIP
     ...     fmu.setup({"s": 0.3, "dT": 50.0})
     ...     fmu.advance(2 * np.pi)
-    ...     x, v = fmu.get(["x", "v"])
+    ...     x, v = fmu.get(fmu.model.roles.state)
     """
 
     def __init__(
@@ -100,8 +105,7 @@ class GearFMU:
         self.path = Path(path) if path is not None else fmu_path(model)
         self._pid = os.getpid()  # a forked child must not free or delete its parent's instance
         self._unzipdir = extract(str(self.path))
-        self.model_description = read_model_description(self._unzipdir)
-        self.variables = {v.name: v for v in self.model_description.modelVariables}
+        self.model = Model.from_xml((Path(self._unzipdir) / "modelDescription.xml").read_bytes())
         self.messages: list[str] = []
         self._call_messages: list[str] = []
 
@@ -114,11 +118,10 @@ class GearFMU:
         self._callbacks.logger = self._logger
         self._callbacks.allocateMemory, self._callbacks.freeMemory = _libc_alloc()
 
-        cs = self.model_description.coSimulation
         self._slave = FMU2Slave(
-            guid=self.model_description.guid,
+            guid=self.model.guid,
             unzipDirectory=self._unzipdir,
-            modelIdentifier=cs.modelIdentifier,
+            modelIdentifier=self.model.identifier,
             instanceName=instance_name,
         )
         self._slave.instantiate(callbacks=self._callbacks)
@@ -145,6 +148,13 @@ class GearFMU:
         self._getReal = dll.fmi2GetReal
         self._getReal.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, c_double_p]
         self._getReal.restype = ctypes.c_int
+        c_int_p = ctypes.POINTER(ctypes.c_int)
+        self._getInteger = dll.fmi2GetInteger
+        self._getInteger.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, c_int_p]
+        self._getInteger.restype = ctypes.c_int
+        self._getBoolean = dll.fmi2GetBoolean
+        self._getBoolean.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, c_int_p]
+        self._getBoolean.restype = ctypes.c_int
         self._setReal = dll.fmi2SetReal
         self._setReal.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, c_double_p]
         self._setReal.restype = ctypes.c_int
@@ -163,38 +173,24 @@ class GearFMU:
             raise UnboundedMotion(function, status, list(self._call_messages))
         return status
 
-    def _call(self, function: str, *args: object) -> None:
+    def _call(self, function: str, *args: object) -> object:
+        """Call fmpy's wrapper of ``function``; its failure becomes an FMUError with the FMU's messages."""
         self._call_messages.clear()
         try:
-            getattr(self._slave, function)(*args)
+            return getattr(self._slave, function)(*args)
         except Exception as exc:
             status = getattr(exc, "status", 3)
             raise FMUError(function, status, list(self._call_messages)) from None
 
-    def variable(self, name: str) -> object:
-        """Return fmpy's ``ScalarVariable`` called ``name``.
-
-        Raises
-        ------
-        KeyError
-            With the closest names when ``name`` is unknown.
-        """
-        try:
-            return self.variables[name]
-        except KeyError:
-            close = difflib.get_close_matches(name, self.variables, n=3)
-            hint = f"; did you mean {', '.join(close)}?" if close else ""
-            raise KeyError(f"{self.model_description.modelName} has no variable {name!r}{hint}") from None
+    def variable(self, name: str) -> Variable:
+        """Return the model's :class:`~gearfmu.model.Variable` called ``name`` (KeyError with close matches)."""
+        return self.model.variable(name)
 
     # -- set up ----------------------------------------------------------------
 
     def start_values(self) -> dict[str, float]:
         """Return the start values of all parameters and inputs."""
-        out: dict[str, float] = {}
-        for v in self.model_description.modelVariables:
-            if v.causality in ("parameter", "input") and v.start is not None:
-                out[v.name] = float(v.start)
-        return out
+        return self.model.start_values()
 
     def set(self, values: Mapping[str, float]) -> None:
         """Set parameters (before initialization) or inputs (any time).
@@ -209,13 +205,13 @@ class GearFMU:
         for name, value in values.items():
             v = self.variable(name)
             if v.type == "Real":
-                self._call("setReal", [v.valueReference], [float(value)])
+                self._call("setReal", [v.value_reference], [float(value)])
             elif v.type == "Integer":
                 if float(value) != int(value):
                     raise ValueError(f"{name} is an Integer variable; {value!r} is not an integer")
-                self._call("setInteger", [v.valueReference], [int(value)])
+                self._call("setInteger", [v.value_reference], [int(value)])
             elif v.type == "Boolean":
-                self._call("setBoolean", [v.valueReference], [bool(value)])
+                self._call("setBoolean", [v.value_reference], [bool(value)])
             else:  # pragma: no cover - no String variables in gearfmu models
                 raise TypeError(f"cannot set {v.type} variable {name}")
 
@@ -242,44 +238,65 @@ class GearFMU:
 
     # -- hot path --------------------------------------------------------------
 
-    def reader(self, names: Iterable[str]) -> tuple[object, np.ndarray]:
-        """Prepare a fast reader of Real variables.
+    def reader(self, names: Iterable[str]) -> tuple[Callable[[], np.ndarray], np.ndarray]:
+        """Prepare a fast reader of variables of one type (all Real, all Integer or all Boolean).
+
+        The FMI function is bound once, the value references and the buffer are
+        preallocated: ``read()`` makes one C call and no Python allocation.
 
         Returns
         -------
         read : callable
             ``read()`` refreshes and returns ``values``.
         values : ndarray
-            The array that ``read`` fills (a view on the ctypes buffer).
+            The array that ``read`` fills (a view on the ctypes buffer: float64 for Real,
+            int32 for Integer and Boolean).
+
+        Raises
+        ------
+        KeyError
+            Unknown name.
+        TypeError
+            Names of different types.
         """
-        names = list(names)
-        vrs = (ctypes.c_uint * len(names))(*[self.variable(n).valueReference for n in names])
-        buf = (ctypes.c_double * len(names))()
-        values = np.frombuffer(buf, dtype=np.float64)
-        n = len(names)
-        get, comp = self._getReal, self._component
+        variables = [self.variable(n) for n in names]
+        types = {v.type for v in variables}
+        if len(types) > 1:
+            raise TypeError(f"reader: one type per reader, got {sorted(types)}")
+        kind = types.pop() if types else "Real"
+        n = len(variables)
+        vrs = (ctypes.c_uint * n)(*[v.value_reference for v in variables])
+        ctype, dtype = (ctypes.c_double, np.float64) if kind == "Real" else (ctypes.c_int, np.int32)
+        buf = (ctype * n)()
+        values = np.frombuffer(buf, dtype=dtype)
+        get = {"Real": self._getReal, "Integer": self._getInteger, "Boolean": self._getBoolean}[kind]
+        comp, name = self._component, f"fmi2Get{kind}"
 
         def read() -> np.ndarray:
             status = get(comp, vrs, n, buf)
             if status > _WARNING:
-                self._check("fmi2GetReal", status)
+                self._check(name, status)
             return values
 
         return read, values
 
     def get(self, names: Iterable[str]) -> np.ndarray:
-        """Return the current values of Real/Integer variables as floats."""
-        out = []
-        for name in names:
-            v = self.variable(name)
+        """Return the current values of Real, Integer or Boolean variables as floats.
+
+        Raises
+        ------
+        KeyError
+            Unknown name.
+        FMUError
+            The FMU refused (its messages are in the error).
+        """
+        names = list(names)
+        out = np.empty(len(names))
+        for i, name in enumerate(names):
+            read, _ = self.reader([name])
             self._call_messages.clear()
-            if v.type == "Real":
-                out.append(self._slave.getReal([v.valueReference])[0])
-            elif v.type == "Integer":
-                out.append(float(self._slave.getInteger([v.valueReference])[0]))
-            else:
-                out.append(float(self._slave.getBoolean([v.valueReference])[0]))
-        return np.asarray(out, dtype=float)
+            out[i] = read()[0]
+        return out
 
     def advance(self, h: float) -> None:
         """Advance the FMU by one communication step of size ``h`` (one doStep).
@@ -319,26 +336,32 @@ class GearFMU:
     # -- FMU state ---------------------------------------------------------------
 
     def save_state(self) -> bytes:
-        """Return the serialized FMU state (portable bytes)."""
-        self._call_messages.clear()
-        state = self._slave.getFMUstate()
+        """Return the serialized FMU state (portable bytes).
+
+        Raises
+        ------
+        FMUError
+            The FMU refused (its messages are in the error).
+        """
+        state = self._call("getFMUstate")
         try:
-            return self._slave.serializeFMUstate(state)
+            return self._call("serializeFMUstate", state)  # type: ignore[return-value]
         finally:
-            self._slave.freeFMUstate(state)
+            self._call("freeFMUstate", state)
 
     def restore_state(self, blob: bytes) -> None:
-        """Restore a state written by :meth:`save_state` (of this model)."""
-        self._call_messages.clear()
+        """Restore a state written by :meth:`save_state` (of this model).
+
+        Raises
+        ------
+        FMUError
+            A blob of another model, a corrupted one, or a refused state (with the FMU's messages).
+        """
+        state = self._call("deSerializeFMUstate", blob)
         try:
-            state = self._slave.deSerializeFMUstate(blob)
-        except Exception as exc:
-            raise FMUError("fmi2DeSerializeFMUstate", getattr(exc, "status", 3),
-                           list(self._call_messages)) from None
-        try:
-            self._slave.setFMUstate(state)
+            self._call("setFMUstate", state)
         finally:
-            self._slave.freeFMUstate(state)
+            self._call("freeFMUstate", state)
         self.time = self.fmu_time()
         self._initialized = self._used = True
 

@@ -10,7 +10,7 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import TwoSlopeNorm  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from .analysis import Motion, spectrum  # noqa: E402
+from .analysis import Motion, motion_label, spectrum  # noqa: E402
 from .simulation import Result  # noqa: E402
 from .sweep import MapResult, SweepResult  # noqa: E402
 
@@ -34,8 +34,7 @@ def time_history_figure(res: Result) -> Figure:
     for sign in (1, -1):
         ax.axhline(sign * res.b_eff, color="0.5", lw=0.8, ls="--")
     ax.set_ylabel("x (dimensionless); dashed: ±b'")
-    title = ", ".join(f"{k} = {res.params[k]:g}" for k in ("s", "xi", "dT") if k in res.params)
-    ax.set_title(f"SpurGearMesh time history ({title})")
+    ax.set_title(f"SpurGearMesh time history ({_key_text(res)})")
     axc.step(res.t, res.contact, where="post", lw=0.8, color="C3")
     axc.set_yticks([-1, 0, 1], ["back", "free", "drive"])
     axc.set_xlabel("t (dimensionless)")
@@ -43,8 +42,9 @@ def time_history_figure(res: Result) -> Figure:
     return fig
 
 
-def _motion_text(motion: str, period: int | None) -> str:
-    return f"period-{period}" if motion == "periodic" and period else motion
+def _key_text(res: Result) -> str:
+    """``"s = 0.1, xi = 0.05, dT = 50"``: the key parameters of the run's model."""
+    return ", ".join(f"{k} = {res.params[k]:g}" for k in res.roles.key if k in res.params)
 
 
 def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | None = None) -> Figure:
@@ -123,28 +123,30 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     """
     fig, axs = plt.subplots(2, 2, figsize=(10, 7.5))
     (a, b), (c, d) = axs
+    x_name = res.roles.state[0] if res.roles.state else "state"
+    v_label = f"d{x_name}/dt"
     a.plot(res.t, res.x, lw=0.7)
     a.set_xlabel("t")
-    a.set_ylabel("x")
+    a.set_ylabel(x_name)
     a.set_title("(a) time history")
     b.plot(res.x, res.v, lw=0.5, color="C0")
     b.plot(points[:, 0], points[:, 1], ".", color="C3", ms=4)
-    b.set_xlabel("x")
-    b.set_ylabel("dx/dt")
+    b.set_xlabel(x_name)
+    b.set_ylabel(v_label)
     b.set_title("(b) phase portrait, Poincaré points in red")
     freq, amp = spectrum(res)
     c.plot(freq, amp, lw=0.8)
     c.set_xlim(0, min(5.0, float(freq[-1])))
     c.set_xlabel("frequency / omega_h")
-    c.set_ylabel("amplitude of x")
+    c.set_ylabel(f"amplitude of {x_name}")
     c.set_title("(c) FFT spectrum")
     d.plot(points[:, 0], points[:, 1], ".", color="k", ms=2)
-    d.set_xlabel("x")
-    d.set_ylabel("dx/dt")
+    d.set_xlabel(x_name)
+    d.set_ylabel(v_label)
     d.set_title("(d) Poincaré section")
-    head = title or ", ".join(f"{k} = {res.params[k]:g}" for k in ("s", "xi", "dT") if k in res.params)
+    head = title or _key_text(res)
     if motion is not None:
-        head += f" — {_motion_text(motion.motion, motion.period)}, LLE = {motion.lambda_max:.4g}"
+        head += f" — {motion_label(motion.motion, motion.period)}, LLE = {motion.lambda_max:.4g}"
     fig.suptitle(head)
     fig.tight_layout()
     return fig

@@ -1,21 +1,22 @@
-"""Run the gear-mesh FMU: time histories and stroboscopic Poincaré samples.
+"""Time histories and stroboscopic Poincaré samples of a forced model.
 
 System definition (the FMU and a parameter mapping) is kept apart from the
-analysis: these functions return plain numpy arrays.
+analysis: these functions return plain numpy arrays. They work for any model
+that declares a state and a forcing frequency (:mod:`gearfmu.model`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fmu import GearFMU, UnboundedMotion
+from .fmu import GearFMU
+from .model import Model, Roles, load_model
+from .run import Trajectory, record
 
-__all__ = ["Result", "SectionRun", "forcing_period", "poincare", "section_run", "simulate"]
-
-_TRACE = ("x", "v", "mesh_force", "contact")
+__all__ = ["Result", "forcing_period", "poincare", "result_of", "simulate"]
 
 
 @dataclass
@@ -25,11 +26,16 @@ class Result:
     Attributes
     ----------
     t, x, v, mesh_force, contact : ndarray
-        Samples at the communication points (``contact`` as float: +1, 0, -1).
+        Samples at the communication points: the two state components, the force and the contact
+        (as float: +1, 0, -1).
     params : dict
         Every parameter and input value of the run.
     b_eff : float
-        The effective half backlash b' of the run (an FMU output).
+        The effective half backlash b' of the run (the model's clearance output).
+    period : float
+        The forcing period of the run.
+    roles : Roles
+        The roles of the model that ran (names of the state and the key parameters, for labels).
     """
 
     t: np.ndarray
@@ -39,24 +45,33 @@ class Result:
     contact: np.ndarray
     params: dict[str, float] = field(default_factory=dict)
     b_eff: float = float("nan")
+    period: float = 2.0 * np.pi
+    roles: Roles = field(default_factory=Roles)
 
     @property
     def omega_h(self) -> float:
-        """Mesh frequency of the run."""
-        return float(self.params.get("omega_h", 1.0))
+        """Forcing (mesh) frequency of the run, 2π/period."""
+        return 2.0 * np.pi / self.period
 
 
-def forcing_period(params: Mapping[str, float]) -> float:
-    """Return the forcing period 2π/omega_h."""
-    return 2.0 * np.pi / float(params.get("omega_h", 1.0))
+def forcing_period(params: Mapping[str, float] | None = None, model: Model | None = None) -> float:
+    """Return the forcing period 2π/w of ``params`` (default model: SpurGearMesh)."""
+    return (model or load_model()).forcing_period(params)
 
 
-def _full_params(fmu: GearFMU, params: Mapping[str, float] | None) -> dict[str, float]:
-    full = fmu.start_values()
-    for name, value in (params or {}).items():
-        fmu.variable(name)  # unknown names fail early, with a hint
-        full[name] = float(value)
-    return full
+def _clearance(fmu: GearFMU) -> float:
+    name = fmu.model.roles.clearance
+    return float(fmu.get([name])[0]) if name else float("nan")
+
+
+def result_of(fmu: GearFMU, run: Trajectory) -> Result:
+    """Return the :class:`Result` view of a trajectory's dense trace (recorded on ``fmu``)."""
+    roles = fmu.model.roles
+    tr = run.trace
+    nan = np.full(len(run.t) if run.t is not None else 0, np.nan)
+    return Result(run.t if run.t is not None else nan, tr[roles.state[0]], tr[roles.state[1]],
+                  tr.get(roles.force or "", nan), tr.get(roles.contact or "", nan).astype(float), run.params,
+                  _clearance(fmu), run.period, roles)
 
 
 def simulate(
@@ -77,20 +92,27 @@ def simulate(
     dt : float, optional
         Communication (sampling) interval; default 1/64 of a forcing period.
     t_start : float
-        Samples before ``t_start`` are integrated but not returned (transient).
+        Samples before ``t_start`` are integrated (in one doStep) but not returned (transient).
     fmu : GearFMU, optional
-        An instance to reuse (it is reset); by default a new one is made.
+        An instance to reuse (it is reset); by default a new SpurGearMesh one is made.
 
     Returns
     -------
     Result
         Samples from ``t_start`` to ``t_end``.
+
+    Raises
+    ------
+    TypeError
+        The model declares no state or no forcing frequency.
     """
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
     try:
-        full = _full_params(g, params)
-        period = forcing_period(full)
+        model = g.model
+        model.require("state", "frequency")
+        full = model.resolve(params)
+        period = model.forcing_period(full)
         t_end = 200 * period if t_end is None else float(t_end)
         dt = period / 64 if dt is None else float(dt)
         if not dt > 0:
@@ -101,83 +123,27 @@ def simulate(
         if t_start > 0:
             g.advance_to(t_start)
         n = int(np.floor((t_end - t_start) / dt * (1 + 1e-12))) + 1
-        times = t_start + dt * np.arange(n)
-        out = np.empty((n, len(_TRACE)))
-        read, _ = g.reader(_TRACE[:3])
-        out[0, :3] = read()
-        out[0, 3] = g.get(["contact"])[0]
-        for i in range(1, n):
-            g.advance_to(times[i])
-            out[i, :3] = read()
-            out[i, 3] = g.get(["contact"])[0]
-        b_eff = float(g.get(["b_eff"])[0])
-        return Result(times, out[:, 0], out[:, 1], out[:, 2], out[:, 3], full, b_eff)
+        return _sampled(g, t_start + dt * np.arange(n), full, period)
     finally:
         if own:
             g.close()
 
 
-@dataclass
-class SectionRun:
-    """Raw outcome of one stroboscopic run (see :func:`section_run`).
-
-    Attributes
-    ----------
-    points : ndarray, shape (m, 2)
-        Section points (x, v); m < record if the motion became unbounded.
-    exponents : ndarray, shape (2,)
-        (λ1, λ2) per unit time over the recorded window (NaN if unbounded).
-    final : ndarray, shape (2,)
-        The state (x, v) at the end of the run.
-    unbounded : bool
-        The FMU left ``|x| <= x_max``.
-    """
-
-    points: np.ndarray
-    exponents: np.ndarray
-    final: np.ndarray
-    unbounded: bool
-
-
-def with_start(params: Mapping[str, float] | None, x0: tuple[float, float] | None) -> dict[str, float]:
-    """Return a copy of ``params`` with the initial state (x, v) = ``x0`` applied, if given."""
-    p = dict(params or {})
-    if x0 is not None:
-        p["x0"], p["v0"] = float(x0[0]), float(x0[1])
-    return p
-
-
-def section_run(fmu: GearFMU, params: Mapping[str, float], transient: int, record: int) -> SectionRun:
-    """Run ``transient`` forcing periods in one doStep, then record ``record`` section points.
-
-    Parameters
-    ----------
-    fmu : GearFMU
-        The instance (it is reset).
-    params : mapping
-        Parameter values by name.
-    transient, record : int
-        Forcing periods before and during recording.
-    """
-    if transient < 0 or record < 1:
-        raise ValueError(f"need transient >= 0 and record >= 1, got {transient}, {record}")
-    full = _full_params(fmu, params)
-    period = forcing_period(full)
-    fmu.setup(params)
-    read, _ = fmu.reader(("x", "v", "lyap_sum", "lyap_sum2"))
-    pts = np.empty((record, 2))
-    try:
-        if transient:
-            fmu.advance_to(transient * period)
-        start = read().copy()
-        for k in range(record):
-            fmu.advance_to((transient + k + 1) * period)
-            pts[k] = read()[:2]
-    except UnboundedMotion:
-        done = max(0, int(round(fmu.time / period)) - transient)
-        return SectionRun(pts[: min(done, record)], np.full(2, np.nan), read()[:2].copy(), True)
-    end = read()
-    return SectionRun(pts, (end[2:] - start[2:]) / (record * period), end[:2].copy(), False)
+def _sampled(g: GearFMU, times: np.ndarray, full: dict[str, float], period: float) -> Result:
+    """Sample the state, force and contact at ``times`` (the FMU stands at times[0])."""
+    roles = g.model.roles
+    names: Sequence[str] = (*roles.state[:2], *((roles.force,) if roles.force else ()))
+    read, _ = g.reader(names)
+    contact = g.reader((roles.contact,))[0] if roles.contact else None
+    out = np.full((len(times), 4), np.nan)
+    k = len(names)
+    for i, t in enumerate(times):
+        if i:
+            g.advance_to(t)
+        out[i, :k] = read()
+        if contact is not None:
+            out[i, 3] = contact()[0]
+    return Result(times, out[:, 0], out[:, 1], out[:, 2], out[:, 3], full, _clearance(g), period, roles)
 
 
 def poincare(
@@ -187,7 +153,7 @@ def poincare(
     x0: tuple[float, float] | None = None,
     fmu: GearFMU | None = None,
 ) -> np.ndarray:
-    """Return stroboscopic samples (x, v) at t = k·2π/omega_h after a transient.
+    """Return stroboscopic samples of the state at t = k·T after a transient (T = 2π/w).
 
     The transient is integrated in one doStep; then one doStep per forcing
     period records ``record`` points.
@@ -201,19 +167,22 @@ def poincare(
     record : int
         Number of recorded section points.
     x0 : (float, float), optional
-        Initial state (x, v); overrides ``params['x0']``, ``params['v0']``.
+        Initial state; overrides the initial-state parameters in ``params``.
     fmu : GearFMU, optional
         An instance to reuse.
 
     Returns
     -------
     ndarray, shape (record, 2)
-        The section points (x, v); fewer rows if the motion became unbounded.
+        The section points; fewer rows if the motion became unbounded.
     """
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
     try:
-        return section_run(g, with_start(params, x0), transient, record).points
+        return _record(g, g.model.with_state(params, x0), transient, record).points
     finally:
         if own:
             g.close()
+
+
+_record = record  # the parameter `record` of poincare() shadows the function

@@ -21,6 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import quad
 
+from .model import MESH
+
 __all__ = ["GearPair", "MeshStiffness", "contact_ratio", "mesh_groups", "mesh_stiffness"]
 
 # Sainsot et al. (2004) polynomial coefficients A..F for L*, M*, P*, Q*.
@@ -226,6 +228,6 @@ def mesh_groups(ms: MeshStiffness, I1: float, I2: float, w1: float, b_c: float, 
     rb1, rb2 = g.radii(g.z1)["rb"], g.radii(g.z2)["rb"]
     m_e = I1 * I2 / (I1 * rb2**2 + I2 * rb1**2)
     w0 = float(np.sqrt(ms.k_m / m_e))
-    return {"s": float(ms.amplitudes[0]), "s2": float(ms.amplitudes[1]), "s3": float(ms.amplitudes[2]),
-            "omega_h": g.z1 * w1 / w0, "F_m": tau_2 / (rb2 * ms.k_m * b_c), "F_h": e_a / b_c, "xi": xi,
+    return {MESH.s: float(ms.amplitudes[0]), MESH.s2: float(ms.amplitudes[1]), MESH.s3: float(ms.amplitudes[2]),
+            MESH.omega_h: g.z1 * w1 / w0, MESH.F_m: tau_2 / (rb2 * ms.k_m * b_c), MESH.F_h: e_a / b_c, MESH.xi: xi,
             "omega_0": w0, "m_e": m_e}

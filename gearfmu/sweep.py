@@ -1,9 +1,9 @@
 """Parameter sweeps and 2-D maps on all local cores or a Dask cluster, streamed to disk in chunks.
 
-The unit of work is a *chunk*: a few consecutive values of the swept parameter
-for one initial state. Workers run chunks (one FMU instance per worker
-process, reused with ``reset``); the master writes every finished chunk to
-``DIR/chunks/`` atomically, so an interrupted run (even SIGKILL) resumes with
+Each is "build chunks, run, assemble": the chunks (:class:`gearfmu.execution.Chunk`)
+go to :func:`gearfmu.execution.run_chunks`, which runs them on the executor the
+:class:`~gearfmu.execution.Execution` names and streams each finished one to
+``DIR/chunks/``, so an interrupted run (even SIGKILL) resumes with
 ``resume=True`` without recomputing finished chunks, and the final files are
 byte-identical to those of an uninterrupted run. Results do not depend on the
 executor: every value starts from a fresh reset (or, with ``follow=True``, from
@@ -14,27 +14,22 @@ from __future__ import annotations
 
 import csv
 import hashlib
-import io
 import json
 import os
-import sys
-import tempfile
-import zipfile
-from collections.abc import Callable, Iterable, Mapping, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .analysis import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL, classified_run
-from .build import fmu_path
+from .execution import Chunk, ChunkResult, Execution, Settings, run_chunks, split_options
+from .model import Model, load_model
+from .store import ChunkStore, save_npz
 
 __all__ = ["Interval", "MapResult", "SweepResult", "default_starts", "map2d", "sweep"]
 
 CHUNK = 8  # values per chunk
-_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 # ---------------------------------------------------------------------------- results
@@ -108,7 +103,7 @@ class SweepResult:
                   "poincare_v": self.poincare_v, "lambda_max": self.lambda_max, "lambda_2": self.lambda_2,
                   "period": self.period, "motion": self.motion.astype("U16"),
                   "param": np.array(self.param), "metadata": np.array(json.dumps(self.metadata, sort_keys=True))}
-        _save_npz(Path(path), arrays)
+        save_npz(path, arrays)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SweepResult:
@@ -141,7 +136,7 @@ class MapResult:
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write a deterministic ``.npz``."""
-        _save_npz(Path(path), {"px": np.array(self.px), "xvalues": self.xvalues, "py": np.array(self.py),
+        save_npz(path, {"px": np.array(self.px), "xvalues": self.xvalues, "py": np.array(self.py),
                                "yvalues": self.yvalues, "lambda_max": self.lambda_max, "period": self.period,
                                "motion": self.motion.astype("U16"),
                                "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
@@ -152,122 +147,6 @@ class MapResult:
         with np.load(path, allow_pickle=False) as z:
             return cls(str(z["px"]), z["xvalues"], str(z["py"]), z["yvalues"], z["lambda_max"], z["period"],
                        z["motion"], json.loads(str(z["metadata"])))
-
-
-def _save_npz(path: Path, arrays: Mapping[str, np.ndarray]) -> None:
-    """np.savez with fixed timestamps, written to a temporary name then renamed."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.part")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-        for name, arr in arrays.items():
-            buf = io.BytesIO()
-            np.lib.format.write_array(buf, np.asarray(arr), allow_pickle=False)
-            info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
-            info.compress_type = zipfile.ZIP_DEFLATED
-            z.writestr(info, buf.getvalue())
-    os.replace(tmp, path)
-
-
-# ---------------------------------------------------------------------------- workers
-
-_WORKER_FMUS: dict[str, Any] = {}  # per worker process: FMU sha256 -> GearFMU
-
-
-def _worker_fmu(fmu: str | bytes) -> Any:
-    from .fmu import GearFMU
-
-    if _WORKER_FMUS.get("pid") != os.getpid():  # inherited through fork: start a cache of our own
-        _WORKER_FMUS.clear()
-        _WORKER_FMUS["pid"] = os.getpid()
-
-    if isinstance(fmu, bytes):
-        key = hashlib.sha256(fmu).hexdigest()
-        if key not in _WORKER_FMUS:
-            path = Path(tempfile.gettempdir()) / f"gearfmu-worker-{key[:16]}.fmu"
-            if not path.is_file():
-                part = path.with_name(f".{path.name}.{os.getpid()}.part")
-                part.write_bytes(fmu)
-                os.replace(part, path)
-            _WORKER_FMUS[key] = GearFMU(path, instance_name=f"worker-{os.getpid()}")
-        return _WORKER_FMUS[key]
-    if fmu not in _WORKER_FMUS:
-        _WORKER_FMUS[fmu] = GearFMU(fmu, instance_name=f"worker-{os.getpid()}")
-    return _WORKER_FMUS[fmu]
-
-
-def run_chunk(fmu: str | bytes, spec: dict[str, Any]) -> dict[str, np.ndarray]:
-    """Run one chunk (a worker task). Returns arrays for its values and the final state."""
-    g = _worker_fmu(fmu)
-    n, record = len(spec["values"]), spec["record"]
-    px = np.full((n, record), np.nan)
-    pv = np.full((n, record), np.nan)
-    lam = np.full((n, 2), np.nan)
-    period = np.zeros(n, dtype=np.int64)
-    motion = np.empty(n, dtype="U16")
-    state = list(spec["state"])
-    for i, value in enumerate(spec["values"]):
-        params = dict(spec["fixed"])
-        params[spec["param"]] = float(value)
-        params["x0"], params["v0"] = state
-        run, m, p = classified_run(g, params, spec["transient"], record, spec["max_period"], spec["ptol"],
-                                   spec["chaos_margin"])
-        k = len(run.points)
-        px[i, :k], pv[i, :k] = run.points[:, 0], run.points[:, 1]
-        lam[i] = run.exponents
-        period[i] = p or 0
-        motion[i] = m
-        if spec["follow"] and not run.unbounded:
-            state = [float(run.final[0]), float(run.final[1])]
-    return {"px": px, "pv": pv, "lam": lam, "period": period, "motion": motion, "final": np.array(state)}
-
-
-# ---------------------------------------------------------------------------- executors
-
-
-class _Serial:
-    def submit(self, fn: Callable[..., Any], *args: Any) -> Future[Any]:
-        f: Future[Any] = Future()
-        try:
-            f.set_result(fn(*args))
-        except BaseException as exc:  # noqa: BLE001 - handed to the caller through the future
-            f.set_exception(exc)
-        return f
-
-    def shutdown(self) -> None:
-        pass
-
-
-class _Dask:
-    def __init__(self, address: str | Any) -> None:
-        try:
-            from distributed import Client
-        except ImportError as exc:  # pragma: no cover - depends on the extra
-            raise ImportError("scheduler= needs dask.distributed: pip install 'gearfmu[distributed]'") from exc
-        self.client = address if hasattr(address, "submit") else Client(address)
-        self.own = not hasattr(address, "submit")
-
-    def submit(self, fn: Callable[..., Any], *args: Any) -> Any:
-        return self.client.submit(fn, *args, pure=False)
-
-    def shutdown(self) -> None:
-        if self.own:
-            self.client.close()
-
-
-def _wait_any(pending: set[Any], dask: bool) -> Any:
-    if dask:
-        from distributed import wait
-
-        done = wait(list(pending), return_when="FIRST_COMPLETED").done
-    else:
-        from concurrent.futures import FIRST_COMPLETED
-        from concurrent.futures import wait as cf_wait
-
-        done = cf_wait(pending, return_when=FIRST_COMPLETED).done
-    return next(iter(done))
-
-
-# ---------------------------------------------------------------------------- driver
 
 
 def default_starts(n: int, x0: float = 0.0, v0: float = 0.0) -> np.ndarray:
@@ -288,10 +167,6 @@ def default_starts(n: int, x0: float = 0.0, v0: float = 0.0) -> np.ndarray:
     return np.array(pts[:n], dtype=float)
 
 
-def _fmu_sha(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _versions() -> dict[str, str]:
     import fmpy
 
@@ -300,254 +175,139 @@ def _versions() -> dict[str, str]:
     return {"gearfmu": __version__, "fmpy": getattr(fmpy, "__version__", "?")}
 
 
-def _run_chunks(
-    specs: list[dict[str, Any]],
-    fmu_file: Path,
-    out: Path | None,
-    config: dict[str, Any],
-    resume: bool,
-    jobs: int | None,
-    scheduler: str | Any | None,
-    progress: bool | None,
-) -> list[dict[str, np.ndarray]]:
-    """Run chunk specs (respecting follow chains), storing each finished chunk under out/chunks."""
-    from tqdm.auto import tqdm
+@dataclass(frozen=True)
+class _Setup:
+    """What every sweep-like run resolves first: the FMU, its model, the fixed parameters, the start state."""
 
-    chunk_dir = None
-    if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        cfg_file = out / "run.json"
-        text = json.dumps(config, sort_keys=True, indent=1)
-        if cfg_file.is_file():
-            if not resume:
-                raise FileExistsError(f"{out} holds a run already; pass resume=True (--resume) to finish it, "
-                                      "or choose another directory")
-            if cfg_file.read_text() != text:
-                raise ValueError(f"the run in {out} has other settings; cannot resume it with these")
-        else:
-            cfg_file.write_text(text)
-        chunk_dir = out / "chunks"
-        chunk_dir.mkdir(exist_ok=True)
+    fmu_file: Path
+    model: Model
+    fixed: dict[str, float]
+    state: tuple[float, ...]
 
-    results: list[dict[str, np.ndarray] | None] = [None] * len(specs)
+    @classmethod
+    def of(cls, fmu: str | os.PathLike[str] | None, fixed: Mapping[str, float] | None,
+           swept: Sequence[str]) -> _Setup:
+        """Every parameter not swept (without the initial state), and the start state."""
+        from .build import fmu_path
 
-    def chunk_file(i: int) -> Path:
-        assert chunk_dir is not None
-        return chunk_dir / f"chunk_{i:06d}.npz"
+        path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)
+        model = load_model(path)
+        model.require("state", "frequency", "initial_state")
+        if any(name in model.roles.initial_state for name in swept):
+            raise ValueError("sweep the initial state with starts=, not as a parameter")
+        full = model.resolve(fixed)
+        state = model.initial_state(full)
+        for name in (*swept, *model.roles.initial_state):
+            full.pop(name, None)
+        return cls(path, model, full, state)
 
-    for i in range(len(specs)):
-        if chunk_dir is not None and chunk_file(i).is_file():
-            with np.load(chunk_file(i), allow_pickle=False) as z:
-                results[i] = {k: z[k] for k in z.files}
-
-    # follow chains: spec i may depend on the final state of spec specs[i]["after"]
-    def ready(i: int) -> bool:
-        a = specs[i].get("after")
-        return a is None or results[a] is not None
-
-    todo = [i for i in range(len(specs)) if results[i] is None]
-    total_values = sum(len(s["values"]) for s in specs)
-    done_values = total_values - sum(len(specs[i]["values"]) for i in todo)
-    if jobs is None:
-        jobs = os.cpu_count() or 1
-    use_dask = scheduler is not None
-    if use_dask:
-        ex: Any = _Dask(scheduler)
-        fmu_arg: Any = ex.client.scatter(fmu_file.read_bytes(), broadcast=True)
-    elif jobs > 1 and len(todo) > 1:
-        import multiprocessing as mp
-
-        # Workers are single-threaded FMU loops: keep BLAS thread pools (which
-        # spin and steal the cores) out of them unless the user asked for them.
-        saved = {k: os.environ.get(k) for k in _THREAD_VARS}
-        for k in _THREAD_VARS:
-            os.environ.setdefault(k, "1")
-        try:
-            # fork starts workers in milliseconds; spawn elsewhere (and where fork is unavailable)
-            method = "fork" if sys.platform.startswith("linux") else "spawn"
-            ex = ProcessPoolExecutor(max_workers=min(jobs, len(todo)), mp_context=mp.get_context(method))
-            ex.submit(int).result()  # start the workers with this environment
-        finally:
-            for k, v in saved.items():
-                if v is None:
-                    os.environ.pop(k, None)
-        fmu_arg = str(fmu_file)
-    else:
-        ex = _Serial()
-        fmu_arg = str(fmu_file)
-    bar = tqdm(total=total_values, initial=done_values, disable=None if progress is None else not progress,
-               unit="value", desc=config.get("kind", "sweep"), dynamic_ncols=True)
-    pending: dict[Any, int] = {}
-    waiting = list(todo)
-    # Bound the work in flight: results stream to disk as they finish and memory
-    # stays flat however long the sweep (the serial executor runs one at a time).
-    inflight = 1 if isinstance(ex, _Serial) else 2 * (len(ex.client.nthreads()) if use_dask else jobs)
-    try:
-        while waiting or pending:
-            for i in [i for i in waiting if ready(i)][: max(0, inflight - len(pending))]:
-                spec = dict(specs[i])
-                a = spec.pop("after", None)
-                if a is not None:
-                    spec["state"] = [float(s) for s in results[a]["final"]]  # type: ignore[index]
-                pending[ex.submit(run_chunk, fmu_arg, spec)] = i
-                waiting.remove(i)
-            if not pending:
-                raise RuntimeError("sweep: a chunk waits on a chunk that never ran")
-            f = _wait_any(set(pending), use_dask)
-            i = pending.pop(f)
-            res = f.result()
-            results[i] = res
-            if chunk_dir is not None:
-                _save_npz(chunk_file(i), res)
-            bar.update(len(specs[i]["values"]))
-    finally:
-        bar.close()
-        for f in pending:
-            f.cancel()
-        if isinstance(ex, ProcessPoolExecutor):
-            ex.shutdown(wait=True, cancel_futures=True)
-        else:
-            ex.shutdown()
-    return [r for r in results if r is not None]
+    @property
+    def sha(self) -> str:
+        """sha256 of the FMU archive (the metadata records it)."""
+        return hashlib.sha256(self.fmu_file.read_bytes()).hexdigest()
 
 
-def _settings(transient: int, record: int, max_period: int, ptol: float, chaos_margin: float) -> dict[str, Any]:
-    if transient < 0 or record < 2:
-        raise ValueError(f"need transient >= 0 and record >= 2, got {transient}, {record}")
-    return {"transient": int(transient), "record": int(record), "max_period": int(max_period),
-            "ptol": float(ptol), "chaos_margin": float(chaos_margin)}
+def _run(chunks: list[Chunk], setup: _Setup, execution: Execution, config: dict[str, Any]) -> list[ChunkResult]:
+    store = ChunkStore(execution.out_path, config, execution.resume) if execution.out is not None else None
+    return run_chunks(chunks, setup.fmu_file, execution, store, str(config.get("kind", "sweep")))
 
 
-def _prepare(fmu: str | os.PathLike[str] | None, fixed: Mapping[str, float],
-             swept: Sequence[str]) -> tuple[Path, dict[str, float], float, float]:
-    """Resolve the FMU and the fixed parameters of a sweep or map.
-
-    Returns the FMU file, every parameter not swept (without x0, v0), and the start state (x0, v0).
-    """
-    fmu_file = Path(fmu) if fmu is not None else fmu_path("SpurGearMesh")
-    full = _all_params(fmu_file, fixed)
-    for name in swept:
-        full.pop(name, None)
-    return fmu_file, full, full.pop("x0"), full.pop("v0")
+def _start_states(starts: int | Sequence[Sequence[float]] | None, state: tuple[float, ...]) -> np.ndarray:
+    if starts is None:
+        return np.array([state], dtype=float)
+    if isinstance(starts, int | np.integer):
+        if starts < 1:
+            raise ValueError("starts must be >= 1")
+        return default_starts(int(starts), *state)
+    return np.asarray(starts, dtype=float).reshape(-1, len(state))
 
 
-def _all_params(fmu_file: Path, fixed: Mapping[str, float]) -> dict[str, float]:
-    from .fmu import GearFMU
-
-    with GearFMU(fmu_file) as g:
-        full = g.start_values()
-        for k, v in fixed.items():
-            g.variable(k)
-            full[k] = float(v)
-    return full
+def _values(values: Iterable[float]) -> np.ndarray:
+    vals = np.asarray(list(values), dtype=float)
+    if vals.ndim != 1 or len(vals) == 0 or not np.all(np.isfinite(vals)):
+        raise ValueError("values must be a non-empty sequence of finite numbers")
+    return vals
 
 
 def sweep(
     param: str,
     values: Iterable[float],
     fixed: Mapping[str, float] | None = None,
-    transient: int = 1000,
-    record: int = 256,
+    *,
     follow: bool = False,
     starts: int | Sequence[Sequence[float]] | None = None,
-    jobs: int | None = None,
-    scheduler: str | Any | None = None,
-    out: str | os.PathLike[str] | None = None,
-    resume: bool = False,
-    progress: bool | None = None,
-    max_period: int = DEFAULT_MAX_PERIOD,
-    ptol: float = DEFAULT_PTOL,
-    chaos_margin: float = DEFAULT_CHAOS_MARGIN,
     fmu: str | os.PathLike[str] | None = None,
+    settings: Settings | None = None,
+    execution: Execution | None = None,
+    **options: Any,
 ) -> SweepResult:
     """Sweep one parameter: Poincaré points, exponents, motion and period for every value.
 
     Parameters
     ----------
     param : str
-        The swept parameter (or the input ``dT``).
+        The swept parameter (or an input such as the temperature rise).
     values : iterable of float
         Its values, in sweep order (reverse them for the downward sweep).
     fixed : mapping, optional
         Other parameter values.
-    transient, record : int
-        Forcing periods discarded, then recorded, per value.
     follow : bool
         Start each value from the final state of the previous one (continuation;
         up and down sweeps then show hysteresis). Otherwise every value starts
         from its start state.
-    starts : int or sequence of (x0, v0), optional
+    starts : int or sequence of states, optional
         Several initial states per value (coexisting attractors). An int n gives
-        :func:`default_starts` (n); default: the single start (x0, v0) of ``fixed``.
-    jobs : int, optional
-        Local worker processes (default: all cores). Results are identical to jobs=1.
-    scheduler : str or distributed.Client, optional
-        Address (``tcp://host:port``) of a Dask distributed scheduler; the FMU is
-        shipped to the workers.
-    out : path-like, optional
-        Directory: chunks stream to ``out/chunks``; ``out/sweep.npz`` and
-        ``out/intervals.csv`` are written at the end.
-    resume : bool
-        Finish an interrupted run in ``out`` (nothing done is recomputed).
-    progress : bool, optional
-        Progress bar (default: only on a terminal).
-    max_period, ptol, chaos_margin
-        Classification settings (:mod:`gearfmu.analysis`).
+        :func:`default_starts` (n); default: the single start state of ``fixed``.
     fmu : path-like, optional
         The FMU (default :func:`gearfmu.fmu_path`).
+    settings : Settings, optional
+        Transient, record and classification settings (:class:`gearfmu.execution.Settings`).
+    execution : Execution, optional
+        jobs, scheduler, out, resume, progress (:class:`gearfmu.execution.Execution`). With ``out``,
+        chunks stream to ``out/chunks``; ``out/sweep.npz`` and ``out/intervals.csv`` are written at the end.
+    **options
+        Any field of Settings or Execution by name (``transient=600, jobs=2, out="DIR"``), overriding
+        ``settings`` and ``execution``.
 
     Returns
     -------
     SweepResult
     """
-    fixed = dict(fixed or {})
-    if param in ("x0", "v0"):
-        raise ValueError("sweep the initial state with starts=, not as a parameter")
-    vals = np.asarray(list(values), dtype=float)
-    if vals.ndim != 1 or len(vals) == 0 or not np.all(np.isfinite(vals)):
-        raise ValueError("values must be a non-empty sequence of finite numbers")
-    st = _settings(transient, record, max_period, ptol, chaos_margin)
-    fmu_file, full, x0, v0 = _prepare(fmu, fixed, [param])
-    if starts is None:
-        start_states = np.array([[x0, v0]])
-    elif isinstance(starts, int | np.integer):
-        if starts < 1:
-            raise ValueError("starts must be >= 1")
-        start_states = default_starts(int(starts), x0, v0)
-    else:
-        start_states = np.asarray(starts, dtype=float).reshape(-1, 2)
-    n, s_count = len(vals), len(start_states)
-    specs: list[dict[str, Any]] = []
-    for j in range(s_count):
+    st, ex = split_options(settings, execution, options)
+    vals = _values(values)
+    setup = _Setup.of(fmu, fixed, [param])
+    start_states = _start_states(starts, setup.state)
+    chunks: list[Chunk] = []
+    for j, start in enumerate(start_states):
         prev = None
-        for c0 in range(0, n, CHUNK):
-            spec = {"param": param, "values": vals[c0:c0 + CHUNK].tolist(), "fixed": full,
-                    "state": start_states[j].tolist(), "follow": bool(follow), "start": j, "first": c0, **st}
-            if follow and prev is not None:
-                spec["after"] = prev
-            prev = len(specs)
-            specs.append(spec)
-    sha = _fmu_sha(fmu_file)
-    metadata = {"kind": "sweep", "param": param, "parameters": full, "follow": bool(follow),
-                "starts": start_states.tolist(), "settings": st, "fmu_sha256": sha, **_versions()}
-    config = dict(metadata, values=vals.tolist())
-    outp = Path(out) if out is not None else None
-    results = _run_chunks(specs, fmu_file, outp, config, resume, jobs, scheduler, progress)
+        for c0 in range(0, len(vals), CHUNK):
+            chunks.append(Chunk(len(chunks), param, tuple(vals[c0:c0 + CHUNK].tolist()), setup.fixed,
+                                tuple(start.tolist()), st, bool(follow), prev if follow else None, True, (j, c0)))
+            prev = len(chunks) - 1
+    metadata = {"kind": "sweep", "param": param, "parameters": setup.fixed, "follow": bool(follow),
+                "starts": start_states.tolist(), "settings": st.as_dict(), "fmu_sha256": setup.sha, **_versions()}
+    results = _run(chunks, setup, ex, dict(metadata, values=vals.tolist()))
+    result = _assemble_sweep(param, vals, start_states, chunks, results, st, metadata)
+    if ex.out is not None:
+        out = Path(ex.out)
+        result.save(out / "sweep.npz")
+        result.write_intervals(out / "intervals.csv")
+    return result
 
-    px = np.full((n, s_count, record), np.nan)
-    pv = np.full((n, s_count, record), np.nan)
+
+def _assemble_sweep(param: str, vals: np.ndarray, start_states: np.ndarray, chunks: list[Chunk],
+                    results: list[ChunkResult], st: Settings, metadata: dict[str, Any]) -> SweepResult:
+    n, s_count = len(vals), len(start_states)
+    pts = np.full((n, s_count, st.record, start_states.shape[1]), np.nan)
     lam = np.full((n, s_count, 2), np.nan)
     period = np.zeros((n, s_count), dtype=np.int64)
     motion = np.empty((n, s_count), dtype="U16")
-    for spec, res in zip(specs, results, strict=True):
-        sl, j = slice(spec["first"], spec["first"] + len(spec["values"])), spec["start"]
-        px[sl, j], pv[sl, j], lam[sl, j] = res["px"], res["pv"], res["lam"]
-        period[sl, j], motion[sl, j] = res["period"], res["motion"]
-    result = SweepResult(param, vals, start_states, px, pv, lam[..., 0], lam[..., 1], period, motion, metadata)
-    if outp is not None:
-        result.save(outp / "sweep.npz")
-        result.write_intervals(outp / "intervals.csv")
-    return result
+    for chunk, res in zip(chunks, results, strict=True):
+        j, c0 = chunk.slot
+        sl = slice(c0, c0 + len(chunk.values))
+        pts[sl, j], lam[sl, j], period[sl, j], motion[sl, j] = res.points, res.exponents, res.period, res.motion
+    return SweepResult(param, vals, start_states, pts[..., 0], pts[..., 1], lam[..., 0], lam[..., 1], period, motion,
+                       metadata)
 
 
 def map2d(
@@ -556,54 +316,42 @@ def map2d(
     py: str,
     yvalues: Iterable[float],
     fixed: Mapping[str, float] | None = None,
-    transient: int = 1000,
-    record: int = 256,
-    jobs: int | None = None,
-    scheduler: str | Any | None = None,
-    out: str | os.PathLike[str] | None = None,
-    resume: bool = False,
-    progress: bool | None = None,
-    max_period: int = DEFAULT_MAX_PERIOD,
-    ptol: float = DEFAULT_PTOL,
-    chaos_margin: float = DEFAULT_CHAOS_MARGIN,
+    *,
     fmu: str | os.PathLike[str] | None = None,
+    settings: Settings | None = None,
+    execution: Execution | None = None,
+    **options: Any,
 ) -> MapResult:
     """LLE and motion over the grid ``px`` × ``py`` (Fig. 16 of the paper).
 
-    Every grid point starts from (x0, v0) of ``fixed``. Parameters as for
-    :func:`sweep`; with ``out`` the result is ``out/map.npz``.
+    Every grid point starts from the start state of ``fixed``. Parameters as for
+    :func:`sweep`; with ``out`` the result is ``out/map.npz``. Workers return no section points.
 
     Returns
     -------
     MapResult
         Arrays of shape (len(yvalues), len(xvalues)).
     """
-    fixed = dict(fixed or {})
-    xs = np.asarray(list(xvalues), dtype=float)
-    ys = np.asarray(list(yvalues), dtype=float)
+    st, ex = split_options(settings, execution, options)
+    xs, ys = np.asarray(list(xvalues), dtype=float), np.asarray(list(yvalues), dtype=float)
     if px == py:
         raise ValueError("map2d needs two different parameters")
-    st = _settings(transient, record, max_period, ptol, chaos_margin)
-    fmu_file, full, x0, v0 = _prepare(fmu, fixed, [px, py])
-    specs = []
-    for iy, y in enumerate(ys):
-        for c0 in range(0, len(xs), CHUNK):
-            specs.append({"param": px, "values": xs[c0:c0 + CHUNK].tolist(), "fixed": dict(full, **{py: float(y)}),
-                          "state": [x0, v0], "follow": False, "row": iy, "first": c0, **st})
-    metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(full, x0=x0, v0=v0), "settings": st,
-                "fmu_sha256": _fmu_sha(fmu_file), **_versions()}
-    config = dict(metadata, xvalues=xs.tolist(), yvalues=ys.tolist())
-    outp = Path(out) if out is not None else None
-    results = _run_chunks(specs, fmu_file, outp, config, resume, jobs, scheduler, progress)
+    setup = _Setup.of(fmu, fixed, [px, py])
+    cells = [(iy, float(y), c0) for iy, y in enumerate(ys) for c0 in range(0, len(xs), CHUNK)]
+    chunks = [Chunk(i, px, tuple(xs[c0:c0 + CHUNK].tolist()), dict(setup.fixed, **{py: y}), setup.state, st,
+                    keep_points=False, slot=(iy, c0)) for i, (iy, y, c0) in enumerate(cells)]
+    start = dict(zip(setup.model.roles.initial_state, setup.state, strict=True))
+    metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(setup.fixed, **start), "settings": st.as_dict(),
+                "fmu_sha256": setup.sha, **_versions()}
+    results = _run(chunks, setup, ex, dict(metadata, xvalues=xs.tolist(), yvalues=ys.tolist()))
     lam = np.full((len(ys), len(xs)), np.nan)
     period = np.zeros((len(ys), len(xs)), dtype=np.int64)
     motion = np.empty((len(ys), len(xs)), dtype="U16")
-    for spec, res in zip(specs, results, strict=True):
-        sl = slice(spec["first"], spec["first"] + len(spec["values"]))
-        lam[spec["row"], sl] = res["lam"][:, 0]
-        period[spec["row"], sl] = res["period"]
-        motion[spec["row"], sl] = res["motion"]
+    for chunk, res in zip(chunks, results, strict=True):
+        iy, c0 = chunk.slot
+        sl = slice(c0, c0 + len(chunk.values))
+        lam[iy, sl], period[iy, sl], motion[iy, sl] = res.exponents[:, 0], res.period, res.motion
     result = MapResult(px, xs, py, ys, lam, period, motion, metadata)
-    if outp is not None:
-        result.save(outp / "map.npz")
+    if ex.out is not None:
+        result.save(Path(ex.out) / "map.npz")
     return result

@@ -22,9 +22,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
+from gearfmu.analysis import motion_label, panel
 from gearfmu.cli import parse_assignments
 from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
-from gearfmu.simulation import forcing_period
 from gearfmu.sweep import SweepResult, default_starts
 
 # ---- the paper's claims (Tables 1-3 and the panel figures), as printed in the paper
@@ -39,10 +39,7 @@ PAPER_TABLE3 = [  # dT = 50, xi sweep
 PAPER_FIG4 = [(20, 200, "period-1")]  # s = 0.1: "keeps a single-fold periodic motion"
 
 
-def kind(motion: str, period: int | None) -> str:
-    """'period-n' for periodic motion with a detected period, else the motion label."""
-    return f"period-{period}" if motion == "periodic" and period else motion
-
+kind = motion_label  # 'period-n' for periodic motion with a detected period, else the motion label
 
 def parser(description: str, quick_num: int = 60, full_num: int = 400) -> argparse.ArgumentParser:
     """Return the parser with the options every scenario shares."""
@@ -178,11 +175,7 @@ def panel_scenario(name: str, cases: Sequence[tuple[str, dict[str, float], str |
     print(f"\n{name}: dynamic characteristics (start ({args.x0:g}, {args.v0:g}))")
     print(f"  {'case':18s} {'ours':28s} paper")
     for tag, params, claim in cases:
-        p = dict(params, x0=args.x0, v0=args.v0)
-        m = gearfmu.classify(p, transient=args.transient, record=args.record)
-        period = forcing_period(m.params)
-        res = gearfmu.simulate(p, t_start=args.transient * period, t_end=(args.transient + 40) * period,
-                               dt=period / 64)
+        res, m = panel(params, transient=args.transient, record=args.record, periods=40, x0=(args.x0, args.v0))
         save(panel_figure(res, m.points, m), out / f"{name}_{tag}.png", dpi=90)
         np.savetxt(out / f"{name}_{tag}_time.csv", np.column_stack([res.t, res.x, res.v, res.mesh_force]),
                    delimiter=",", header="t,x,v,mesh_force", comments="")

@@ -47,24 +47,8 @@ def drivetrain(case: str = "loaded") -> System:
          Connection("gear", "P_loss", "thermal", "P_loss"), Connection("thermal", "dT", "gear", "dT")])
 
 
-def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--out", required=True)
-    p.add_argument("--quick", action="store_true", help="10 s instead of 40 s")
-    p.add_argument("--t-end", type=float, default=None)
-    p.add_argument("--step", type=float, default=5e-4, help="communication step in s (default 5e-4)")
-    p.add_argument("--case", choices=sorted(CASES), default="loaded", help="operating point (default loaded)")
-    args = p.parse_args(argv)
-    t_end = args.t_end or (10.0 if args.quick else 40.0)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    system = drivetrain(args.case)
-    a = run(system, t_end, args.step, RECORD)
-    ssp_name = "drivetrain.ssp" if args.case == "loaded" else f"drivetrain_{args.case}.ssp"
-    ssp = write_ssp(system, out / ssp_name, "drivetrain", stop_time=t_end)
-    b = run_libcosim(ssp, t_end, args.step, RECORD)
-    n = min(len(a["time"]), len(b["time"]))
-    diff = {k: float(np.max(np.abs(a[k][:n] - b[k][:n]))) for k in a if k != "time"}
+def overview_figure(a, b, out, case):
+    """Speeds, DTE with +-b', mesh force and dT over the run (fmpy master, libcosim dotted)."""
     t = a["time"]
     fig, axs = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
     axs[0].plot(t, a["gear.w_1"], label="w_1 (fmpy)")
@@ -85,9 +69,13 @@ def main(argv=None):
     axs[3].set_xlabel("time (s)")
     axs[3].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / f"drivetrain_{args.case}.png", dpi=100)
+    fig.savefig(out / f"drivetrain_{case}.png", dpi=100)
     plt.close(fig)
-    # zoom: the first contact loss after start-up (or the start, where the backlash closes)
+
+
+def zoom_figure(a, out, case):
+    """Zoom on the first contact loss after start-up (or on the start, where the backlash closes)."""
+    t = a["time"]
     lost = np.nonzero((a["gear.contact"] != 1) & (t > 0.05))[0]
     t0 = t[lost[0]] - 0.002 if len(lost) else 0.0
     z = (t >= t0) & (t < t0 + 0.02)
@@ -98,49 +86,76 @@ def main(argv=None):
     ax[1].step(t[z] * 1e3, a["gear.contact"][z], where="post")
     ax[1].set_yticks([-1, 0, 1], ["back", "free", "drive"])
     ax[1].set_xlabel("time (ms)")
-    fig.suptitle(f"{args.case}: " + ("teeth lose contact and rattle in the backlash" if len(lost)
-                                      else "the backlash closes at start-up; contact is never lost afterwards"))
+    fig.suptitle(f"{case}: " + ("teeth lose contact and rattle in the backlash" if len(lost)
+                                 else "the backlash closes at start-up; contact is never lost afterwards"))
     fig.tight_layout()
-    fig.savefig(out / f"drivetrain_{args.case}_zoom.png", dpi=100)
+    fig.savefig(out / f"drivetrain_{case}_zoom.png", dpi=100)
     plt.close(fig)
-    # effect of heating: compare the first and last seconds of steady running
-    def window(t0, t1):
-        m = (t >= t0) & (t < t1)
-        f = a["gear.F_mesh"][m] - a["gear.F_mesh"][m].mean()
-        spec = np.abs(np.fft.rfft(f)) * 2 / m.sum()
-        freq = np.fft.rfftfreq(m.sum(), args.step)
-        mesh_hz = 20 * a["gear.w_1"][m].mean() / (2 * np.pi)
-        k = int(np.argmin(np.abs(freq - mesh_hz)))
-        line = float(spec[k]) if mesh_hz < 0.5 / args.step else None  # above Nyquist: aliased, not reported
-        return {"t": [t0, t1], "dT": float(a["thermal.dT"][m].mean()),
-                "w_1": float(a["gear.w_1"][m].mean()), "P_loss": float(a["gear.P_loss"][m].mean()),
-                "b_eff_um": float(a["gear.b_eff"][m].mean() * 1e6),
-                "F_mean": float(a["gear.F_mesh"][m].mean()), "F_mesh_harmonic_N": line,
-                "mesh_Hz": float(mesh_hz), "separated_fraction": float(np.mean(a["gear.contact"][m] != 1))}
 
-    early, late = window(1.0, 2.0), window(t_end - 1.0, t_end)
-    tail = (a["time"][:n] >= t_end - 1.0)
-    means = {k: [float(a[k][:n][tail].mean()), float(b[k][:n][tail].mean())]
-             for k in ("gear.w_1", "gear.w_2", "thermal.dT", "gear.P_loss")}
-    summary = {"case": args.case, "t_end": t_end, "step": args.step, "params": CASES[args.case],
-               "max_abs_difference_fmpy_vs_libcosim": diff, "last_second_means_fmpy_libcosim": means,
-               "early": early, "late": late}
-    (out / f"drivetrain_{args.case}.json").write_text(json.dumps(summary, indent=1))
-    keys = [k for k in a if k != "time"]
-    np.savetxt(out / f"drivetrain_{args.case}.csv", np.column_stack([t] + [a[k] for k in keys]), delimiter=",",
-               header=",".join(["time", *keys]), comments="")
-    print(f"drivetrain ({args.case}): {t_end:g} s at {args.step:g} s steps; fmpy master vs libcosim, "
-          "max |difference|:")
+
+def heating_window(a, t0, t1, step):
+    """Means and the mesh-frequency force line over [t0, t1) (the effect of heating)."""
+    t = a["time"]
+    m = (t >= t0) & (t < t1)
+    f = a["gear.F_mesh"][m] - a["gear.F_mesh"][m].mean()
+    spec = np.abs(np.fft.rfft(f)) * 2 / m.sum()
+    freq = np.fft.rfftfreq(m.sum(), step)
+    mesh_hz = 20 * a["gear.w_1"][m].mean() / (2 * np.pi)
+    k = int(np.argmin(np.abs(freq - mesh_hz)))
+    line = float(spec[k]) if mesh_hz < 0.5 / step else None  # above Nyquist: aliased, not reported
+    return {"t": [t0, t1], "dT": float(a["thermal.dT"][m].mean()),
+            "w_1": float(a["gear.w_1"][m].mean()), "P_loss": float(a["gear.P_loss"][m].mean()),
+            "b_eff_um": float(a["gear.b_eff"][m].mean() * 1e6),
+            "F_mean": float(a["gear.F_mesh"][m].mean()), "F_mesh_harmonic_N": line,
+            "mesh_Hz": float(mesh_hz), "separated_fraction": float(np.mean(a["gear.contact"][m] != 1))}
+
+
+def print_summary(case, t_end, step, diff, means, windows):
+    print(f"drivetrain ({case}): {t_end:g} s at {step:g} s steps; fmpy master vs libcosim, max |difference|:")
     for k, v in diff.items():
         print(f"  {k:16s} {v:.3g}")
     print("  last-second means (fmpy, libcosim): "
           + ", ".join(f"{k} {v[0]:.4g} / {v[1]:.4g}" for k, v in means.items()))
-    for name, w in (("early", early), ("late", late)):
+    for name, w in windows.items():
         print(f"  {name:5s} t = {w['t'][0]:g}-{w['t'][1]:g} s: dT = {w['dT']:.1f} K, b' = {w['b_eff_um']:.1f} um, "
               f"mean F = {w['F_mean']:.0f} N, mesh-frequency F amplitude = "
               + (f"{w['F_mesh_harmonic_N']:.1f} N" if w["F_mesh_harmonic_N"] is not None else "(above Nyquist)")
               + f" at {w['mesh_Hz']:.0f} Hz, P_loss {w['P_loss']:.1f} W, "
               f"separated {100 * w['separated_fraction']:.1f} %")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--quick", action="store_true", help="10 s instead of 40 s")
+    p.add_argument("--t-end", type=float, default=None)
+    p.add_argument("--step", type=float, default=5e-4, help="communication step in s (default 5e-4)")
+    p.add_argument("--case", choices=sorted(CASES), default="loaded", help="operating point (default loaded)")
+    args = p.parse_args(argv)
+    t_end = args.t_end or (10.0 if args.quick else 40.0)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    system = drivetrain(args.case)
+    a = run(system, t_end, args.step, RECORD)
+    ssp_name = "drivetrain.ssp" if args.case == "loaded" else f"drivetrain_{args.case}.ssp"
+    ssp = write_ssp(system, out / ssp_name, "drivetrain", stop_time=t_end)
+    b = run_libcosim(ssp, t_end, args.step, RECORD)
+    n = min(len(a["time"]), len(b["time"]))
+    diff = {k: float(np.max(np.abs(a[k][:n] - b[k][:n]))) for k in a if k != "time"}
+    overview_figure(a, b, out, args.case)
+    zoom_figure(a, out, args.case)
+    windows = {"early": heating_window(a, 1.0, 2.0, args.step),
+               "late": heating_window(a, t_end - 1.0, t_end, args.step)}
+    tail = (a["time"][:n] >= t_end - 1.0)
+    means = {k: [float(a[k][:n][tail].mean()), float(b[k][:n][tail].mean())]
+             for k in ("gear.w_1", "gear.w_2", "thermal.dT", "gear.P_loss")}
+    summary = {"case": args.case, "t_end": t_end, "step": args.step, "params": CASES[args.case],
+               "max_abs_difference_fmpy_vs_libcosim": diff, "last_second_means_fmpy_libcosim": means, **windows}
+    (out / f"drivetrain_{args.case}.json").write_text(json.dumps(summary, indent=1))
+    keys = [k for k in a if k != "time"]
+    np.savetxt(out / f"drivetrain_{args.case}.csv", np.column_stack([a["time"]] + [a[k] for k in keys]),
+               delimiter=",", header=",".join(["time", *keys]), comments="")
+    print_summary(args.case, t_end, args.step, diff, means, windows)
     return 0
 
 

@@ -2,7 +2,8 @@
 
 import numpy as np
 import pytest
-from reference import effective_half_backlash, reference_orbit
+
+from gearfmu.reference import effective_half_backlash, reference_orbit
 
 CASES = {
     "defaults": {},

@@ -180,20 +180,22 @@ static void vendor_annotations(const gf_model *m)
     printf("/>\n    </Tool>\n  </VendorAnnotations>\n\n");
 }
 
+/* min or max of a Real or Integer variable, where the table sets one. */
+static void bound_attr(const char *name, double x, gf_type type)
+{
+    if (type == GF_BOOLEAN || !isfinite(x)) return;
+    if (type == GF_REAL) print_real_attr(name, x);
+    else printf(" %s=\"%d\"", name, (int)x);
+}
+
 static void type_element(const gf_variable *v)
 {
     const int has_start = v->causality == GF_PARAMETER || v->causality == GF_INPUT;
     printf("      <%s", v->type == GF_REAL ? "Real" : v->type == GF_INTEGER ? "Integer" : "Boolean");
     if (v->unit) printf(" unit=\"%s\"", v->unit);
     if (v->display_unit) printf(" displayUnit=\"%s\"", v->display_unit);
-    if (v->type != GF_BOOLEAN && isfinite(v->min)) {
-        if (v->type == GF_REAL) print_real_attr("min", v->min);
-        else printf(" min=\"%d\"", (int)v->min);
-    }
-    if (v->type != GF_BOOLEAN && isfinite(v->max)) {
-        if (v->type == GF_REAL) print_real_attr("max", v->max);
-        else printf(" max=\"%d\"", (int)v->max);
-    }
+    bound_attr("min", v->min, v->type);
+    bound_attr("max", v->max, v->type);
     if (has_start) {
         printf(" start=\"");
         if (v->type == GF_REAL) real(v->start);

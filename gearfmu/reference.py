@@ -1,9 +1,12 @@
-"""An independent reference of SpurGearMesh for tests only.
+"""An independent scipy reference of SpurGearMesh: the tests' cross-check and the benchmark's baseline.
 
 Eq. (27) of the paper with the thermal backlash of eqs. (6)-(8), written
 again from the paper (not from the C code) and integrated by scipy's DOP853
-at rtol = atol = 1e-12. Integration stops at every crossing of x = +-b'
-(terminal events) and restarts there, so no scipy step straddles a kink.
+(rtol = atol = 1e-12 for the accuracy tests). Integration stops at every
+crossing of x = +-b' (terminal events) and restarts there, so no scipy step
+straddles a kink. No analysis path of gearfmu uses it: the equations of
+motion that gearfmu runs live once, in C. Parameters are a full mapping of
+SpurGearMesh's parameter values (e.g. ``GearFMU().start_values()`` updated).
 """
 
 from __future__ import annotations
@@ -11,27 +14,31 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from .model import MESH as M
+
+__all__ = ["effective_half_backlash", "reference_orbit", "variational_orbit"]
+
 
 def effective_half_backlash(p: dict) -> float:
-    """b' = b - Delta_b1 / (2 b_c), Delta_b1 from eq. (6)."""
-    e = p["dT"] * p["gamma"]
-    m = p["module"]
-    delta_b1 = e * (1 + e) * m * np.pi + m * e * (p["z1"] + p["z2"]) * np.sin(p["alpha"]) / 2
-    return p["b"] - delta_b1 / (2 * p["b_c"])
+    """Return b' = b - Delta_b1 / (2 b_c), Delta_b1 from eq. (6)."""
+    e = p[M.dT] * p[M.gamma]
+    m = p[M.module]
+    delta_b1 = e * (1 + e) * m * np.pi + m * e * (p[M.z1] + p[M.z2]) * np.sin(p[M.alpha]) / 2
+    return p[M.b] - delta_b1 / (2 * p[M.b_c])
 
 
 def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float = 1e-12) -> np.ndarray:
     """Return x, v at ``times`` (starting at times[0] from x0, v0)."""
     b = effective_half_backlash(p)
-    w = p["omega_h"]
-    s1, s2, s3 = p["s"], p.get("s2", 0.0), p.get("s3", 0.0)
+    w = p[M.omega_h]
+    s1, s2, s3 = p[M.s], p.get(M.s2, 0.0), p.get(M.s3, 0.0)
 
     def rhs(t, y, region):
         x, v = y
         fp = {1: x - b, 0: 0.0, -1: x + b}[region]
         k = 1 + s1 * np.cos(w * t) + s2 * np.cos(2 * w * t) + s3 * np.cos(3 * w * t)
-        force = p["F_m"] + p["F_h"] * w**2 * np.sin(w * t + p["phi_h"])
-        return [v, force - 2 * p["xi"] * v - k * fp]
+        force = p[M.F_m] + p[M.F_h] * w**2 * np.sin(w * t + p[M.phi_h])
+        return [v, force - 2 * p[M.xi] * v - k * fp]
 
     def region_of(x, v):
         if x > b or (x == b and v > 0):
@@ -55,7 +62,7 @@ def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float
         1: [(surface(+1, -1), 0)],
         -1: [(surface(-1, +1), 0)],
     }
-    y = np.array([p["x0"], p["v0"]], dtype=float)
+    y = np.array([p[M.x0], p[M.v0]], dtype=float)
     t = float(times[0])
     region = region_of(*y)
     out = [y.copy()]
@@ -73,7 +80,7 @@ def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float
 
 
 def variational_orbit(p: dict, t_end: float, rtol: float = 1e-9, atol: float = 1e-12) -> tuple[np.ndarray, np.ndarray]:
-    """The same job as the FMU in pure Python: state + two tangent vectors, stopping at every contact switch.
+    """Do the FMU's job in pure Python: state + two tangent vectors, stopping at every contact switch.
 
     Integrates x, v and two tangent vectors (w' = J w) to ``t_end`` with DOP853,
     restarting at each crossing of x = +-b' (terminal events), and
@@ -82,15 +89,15 @@ def variational_orbit(p: dict, t_end: float, rtol: float = 1e-9, atol: float = 1
     Used by the benchmark (gearfmu.bench) as the pure-Python baseline.
     """
     b = effective_half_backlash(p)
-    w = p["omega_h"]
-    two_xi = 2 * p["xi"]
+    w = p[M.omega_h]
+    two_xi = 2 * p[M.xi]
 
     def rhs(t, y, region):
         x, v = y[0], y[1]
-        k = 1 + p["s"] * np.cos(w * t)
+        k = 1 + p[M.s] * np.cos(w * t)
         fp = {1: x - b, 0: 0.0, -1: x + b}[region]
         c = k if region else 0.0
-        force = p["F_m"] + p["F_h"] * w**2 * np.sin(w * t + p["phi_h"])
+        force = p[M.F_m] + p[M.F_h] * w**2 * np.sin(w * t + p[M.phi_h])
         return [v, force - two_xi * v - k * fp, y[3], -c * y[2] - two_xi * y[3], y[5], -c * y[4] - two_xi * y[5]]
 
     def surface(sign, direction):
@@ -102,7 +109,7 @@ def variational_orbit(p: dict, t_end: float, rtol: float = 1e-9, atol: float = 1
         return g
 
     exits = {0: [(surface(1, 1), 1), (surface(-1, -1), -1)], 1: [(surface(1, -1), 0)], -1: [(surface(-1, 1), 0)]}
-    x0, v0 = p["x0"], p["v0"]
+    x0, v0 = p[M.x0], p[M.v0]
     region = 1 if x0 > b else (-1 if x0 < -b else 0)
     y = np.array([x0, v0, 1.0, 0.0, 0.0, 1.0])
     t, sums = 0.0, np.zeros(2)

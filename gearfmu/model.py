@@ -1,0 +1,310 @@
+"""The model layer: what an FMU is, read once from its model description.
+
+A :class:`Model` holds every variable (value reference, type, causality,
+unit, start value, admissible range) and the *roles* that the C variable table
+declares and the generator writes into ``modelDescription.xml`` as a gearfmu
+vendor annotation: which outputs are the state, the Lyapunov sums and the
+contact, which parameter is the forcing frequency, which parameters set the
+initial state, and so on. Analysis code asks the model for these roles and
+never spells a variable name; this module is the only place in the package
+that does (:data:`MESH`, for the code that is about SpurGearMesh by nature).
+
+System definition stays apart from analysis: a model and a parameter mapping
+go in, plain arrays come out (:mod:`gearfmu.run`).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import xml.etree.ElementTree as ET
+import zipfile
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+__all__ = ["MESH", "Model", "Roles", "Variable", "load_model"]
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One scalar variable of a model description.
+
+    Attributes
+    ----------
+    name : str
+    value_reference : int
+    type : str
+        ``"Real"``, ``"Integer"`` or ``"Boolean"``.
+    causality, variability : str
+        As in FMI 2.0 (``"parameter"``, ``"input"``, ``"output"``, ...).
+    start : float or None
+        Start value (parameters and inputs).
+    unit, display_unit : str or None
+    min, max : float
+        Admissible range (``-inf``/``inf`` where the model sets none).
+    description : str
+    """
+
+    name: str
+    value_reference: int
+    type: str
+    causality: str
+    variability: str
+    start: float | None = None
+    unit: str | None = None
+    display_unit: str | None = None
+    min: float = -math.inf
+    max: float = math.inf
+    description: str = ""
+
+    @property
+    def settable(self) -> bool:
+        """True for parameters and inputs."""
+        return self.causality in ("parameter", "input")
+
+
+@dataclass(frozen=True)
+class Roles:
+    """What the variables of a model mean to analysis (names; empty where a model has no such variable).
+
+    Attributes
+    ----------
+    state : tuple of str
+        Outputs holding the dynamic state, in order (SpurGearMesh: x, v).
+    initial_state : tuple of str
+        Parameters setting the initial state, in the same order.
+    exponents : tuple of str
+        Outputs accumulating the ln stretch of the tangent vectors (Lyapunov sums).
+    contact, force, clearance : str or None
+        Contact-region output (+1 drive, 0 free, -1 back), mesh-force output, effective half backlash output.
+    frequency : str or None
+        The forcing-frequency parameter w: the forcing period is 2π/w.
+    temperature : str or None
+        The temperature-rise input (or, for a thermal model, output).
+    tolerance : str or None
+        The parameter a master's tolerance sets.
+    key : tuple of str
+        Parameters and inputs named in figure titles.
+    """
+
+    state: tuple[str, ...] = ()
+    initial_state: tuple[str, ...] = ()
+    exponents: tuple[str, ...] = ()
+    contact: str | None = None
+    force: str | None = None
+    clearance: str | None = None
+    frequency: str | None = None
+    temperature: str | None = None
+    tolerance: str | None = None
+    key: tuple[str, ...] = ()
+
+
+_ROLE_ATTRS = {  # annotation attribute -> (Roles field, several names)
+    "state": ("state", True), "initialState": ("initial_state", True), "exponents": ("exponents", True),
+    "contact": ("contact", False), "force": ("force", False), "clearance": ("clearance", False),
+    "frequency": ("frequency", False), "temperature": ("temperature", False), "tolerance": ("tolerance", False),
+    "key": ("key", True),
+}
+
+
+@dataclass(frozen=True)
+class Model:
+    """A model read from its ``modelDescription.xml``.
+
+    Attributes
+    ----------
+    name, identifier, guid : str
+        Model name, co-simulation model identifier, GUID.
+    variables : dict
+        :class:`Variable` by name, in value-reference order.
+    roles : Roles
+    experiment : (float, float, float)
+        The default experiment (start, stop, step).
+    """
+
+    name: str
+    identifier: str
+    guid: str
+    variables: Mapping[str, Variable]
+    roles: Roles = field(default_factory=Roles)
+    experiment: tuple[float, float, float] = (0.0, 1.0, 0.01)
+
+    # -- reading -------------------------------------------------------------------
+
+    @classmethod
+    def from_xml(cls, text: str | bytes) -> Model:
+        """Parse a model description (the text of ``modelDescription.xml``)."""
+        root = ET.fromstring(text)
+        cs = root.find("CoSimulation")
+        variables = {}
+        for sv in root.iter("ScalarVariable"):
+            var = _variable(sv)
+            variables[var.name] = var
+        ex = root.find("DefaultExperiment")
+        experiment = (0.0, 1.0, 0.01) if ex is None else (
+            float(ex.get("startTime", 0.0)), float(ex.get("stopTime", 1.0)), float(ex.get("stepSize", 0.01)))
+        return cls(root.get("modelName", ""), cs.get("modelIdentifier", "") if cs is not None else "",
+                   root.get("guid", ""), variables, _roles(root), experiment)
+
+    @classmethod
+    def from_fmu(cls, path: str | os.PathLike[str]) -> Model:
+        """Read the model description inside an ``.fmu`` archive."""
+        with zipfile.ZipFile(path) as z:
+            return cls.from_xml(z.read("modelDescription.xml"))
+
+    # -- variables -------------------------------------------------------------------
+
+    def variable(self, name: str) -> Variable:
+        """Return the variable called ``name``.
+
+        Raises
+        ------
+        KeyError
+            With the closest names when ``name`` is unknown.
+        """
+        try:
+            return self.variables[name]
+        except KeyError:
+            close = difflib.get_close_matches(name, self.variables, n=3)
+            hint = f"; did you mean {', '.join(close)}?" if close else ""
+            raise KeyError(f"{self.name} has no variable {name!r}{hint}") from None
+
+    def start_values(self) -> dict[str, float]:
+        """Return the start values of all parameters and inputs."""
+        return {v.name: float(v.start) for v in self.variables.values() if v.settable and v.start is not None}
+
+    def check_names(self, names: Sequence[str] | Mapping[str, object]) -> None:
+        """Raise KeyError (with close matches) for the first name that is not a variable."""
+        for name in names:
+            self.variable(name)
+
+    def resolve(self, overrides: Mapping[str, float] | None = None) -> dict[str, float]:
+        """Return every parameter and input value: the start values with ``overrides`` applied.
+
+        Nothing is instantiated; unknown names raise KeyError with the closest names.
+        """
+        full = self.start_values()
+        for name, value in (overrides or {}).items():
+            self.variable(name)
+            full[name] = float(value)
+        return full
+
+    # -- roles -------------------------------------------------------------------------
+
+    def require(self, *roles: str) -> None:
+        """Raise TypeError unless the model declares every role in ``roles`` (``Roles`` field names)."""
+        missing = [r for r in roles if not getattr(self.roles, r)]
+        if missing:
+            raise TypeError(f"{self.name} declares no {', '.join(missing)} (see its modelDescription.xml "
+                            "vendor annotation); this analysis needs a model that does, e.g. SpurGearMesh")
+
+    def forcing_period(self, params: Mapping[str, float] | None = None) -> float:
+        """Return the forcing period 2π/w for ``params`` (w: the frequency role; start value if not given)."""
+        self.require("frequency")
+        name = self.roles.frequency
+        assert name is not None
+        w = (params or {}).get(name)
+        return 2.0 * math.pi / float(self.variables[name].start if w is None else w)
+
+    def with_state(self, params: Mapping[str, float] | None, state: Sequence[float] | None) -> dict[str, float]:
+        """Return a copy of ``params`` with the initial state set to ``state`` (if given)."""
+        p = dict(params or {})
+        if state is not None:
+            self.require("initial_state")
+            if len(state) != len(self.roles.initial_state):
+                raise ValueError(f"{self.name}: a state has {len(self.roles.initial_state)} components "
+                                 f"({', '.join(self.roles.initial_state)}), got {len(state)}")
+            p.update({name: float(x) for name, x in zip(self.roles.initial_state, state, strict=True)})
+        return p
+
+    def initial_state(self, params: Mapping[str, float]) -> tuple[float, ...]:
+        """Return the initial state that ``params`` (resolved) sets."""
+        return tuple(float(params[name]) for name in self.roles.initial_state)
+
+    def key_values(self, params: Mapping[str, float]) -> list[tuple[str, float]]:
+        """Return the key parameters (figure titles) present in ``params``, in table order."""
+        return [(k, float(params[k])) for k in self.roles.key if k in params]
+
+
+def _number(text: str | None) -> float | None:
+    if text is None:
+        return None
+    if text in ("true", "false"):
+        return 1.0 if text == "true" else 0.0
+    return float(text)
+
+
+def _variable(sv: ET.Element) -> Variable:
+    typ = next(child for child in sv if child.tag in ("Real", "Integer", "Boolean", "String", "Enumeration"))
+    lo, hi = _number(typ.get("min")), _number(typ.get("max"))
+    return Variable(
+        name=sv.get("name", ""), value_reference=int(sv.get("valueReference", "0")), type=typ.tag,
+        causality=sv.get("causality", "local"), variability=sv.get("variability", "continuous"),
+        start=_number(typ.get("start")), unit=typ.get("unit"), display_unit=typ.get("displayUnit"),
+        min=-math.inf if lo is None else lo, max=math.inf if hi is None else hi,
+        description=sv.get("description", ""))
+
+
+def _roles(root: ET.Element) -> Roles:
+    el = root.find("VendorAnnotations/Tool[@name='gearfmu']/Roles")
+    if el is None:
+        return Roles()
+    values: dict[str, object] = {}
+    for attr, (name, several) in _ROLE_ATTRS.items():
+        text = el.get(attr)
+        if text is not None:
+            values[name] = tuple(text.split()) if several else text
+    return Roles(**values)  # type: ignore[arg-type]
+
+
+@lru_cache(maxsize=32)
+def _cached(path: str, mtime: float) -> Model:
+    return Model.from_fmu(path)
+
+
+def load_model(fmu: str | os.PathLike[str] | None = None) -> Model:
+    """Return the :class:`Model` of an FMU: a path to an ``.fmu``, or None for SpurGearMesh (built on first use).
+
+    Models are cached per file (and its modification time).
+    """
+    from .build import fmu_path
+
+    path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)
+    return _cached(str(path), path.stat().st_mtime)
+
+
+@dataclass(frozen=True)
+class _MeshNames:
+    """SpurGearMesh's variable names, for the code that is about SpurGearMesh by nature.
+
+    The eq. (26) groups of :func:`gearfmu.stiffness.mesh_groups`, the benchmark's job and the
+    independent scipy reference (:mod:`gearfmu.reference`) use these; a test checks every one
+    against the built FMU.
+    """
+
+    s: str = "s"
+    s2: str = "s2"
+    s3: str = "s3"
+    xi: str = "xi"
+    F_m: str = "F_m"  # noqa: N815 - the paper's symbol
+    F_h: str = "F_h"  # noqa: N815
+    omega_h: str = "omega_h"
+    phi_h: str = "phi_h"
+    b: str = "b"
+    module: str = "module"
+    z1: str = "z1"
+    z2: str = "z2"
+    alpha: str = "alpha"
+    gamma: str = "gamma"
+    b_c: str = "b_c"
+    x0: str = "x0"
+    v0: str = "v0"
+    rtol: str = "rtol"
+    dT: str = "dT"  # noqa: N815
+
+
+#: The variable names of SpurGearMesh (``MESH.s == "s"``).
+MESH = _MeshNames()

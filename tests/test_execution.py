@@ -1,0 +1,63 @@
+"""gearfmu.execution: Settings/Execution objects, typed chunks, executors, the scheduling loop."""
+
+import numpy as np
+import pytest
+
+from gearfmu.execution import (
+    Chunk,
+    ChunkResult,
+    Execution,
+    Settings,
+    make_executor,
+    run_chunk,
+    run_chunks,
+    split_options,
+)
+
+
+def test_settings_validate_and_serialize():
+    assert Settings().as_dict() == {"transient": 1000, "record": 256, "max_period": 64, "ptol": 1e-6,
+                                    "chaos_margin": 2e-3}
+    with pytest.raises(ValueError, match="record >= 2"):
+        Settings(record=1)
+
+
+def test_split_options_overrides_and_names_the_valid_ones():
+    s, e = split_options(Settings(transient=5), Execution(jobs=3), {"record": 9, "out": "D"})
+    assert (s.transient, s.record, e.jobs, e.out) == (5, 9, 3, "D")
+    with pytest.raises(TypeError, match="unknown option.*valid: .*jobs"):
+        split_options(None, None, {"job": 2})
+
+
+def test_chunk_result_round_trip():
+    r = ChunkResult(np.zeros((2, 3, 2)), np.ones((2, 2)), np.array([1, 0]), np.array(["periodic", "chaotic"]),
+                    np.array([0.1, 0.2]))
+    back = ChunkResult.from_arrays(r.arrays())
+    assert all(np.array_equal(getattr(r, k), getattr(back, k)) for k in r.arrays())
+
+
+def test_executor_choice():
+    assert type(make_executor(1, None, 10)).__name__ == "_Serial"
+    assert type(make_executor(4, None, 1)).__name__ == "_Serial"
+    pool = make_executor(2, None, 10)
+    try:
+        assert type(pool).__name__ == "_Pool" and pool.capacity == 4
+    finally:
+        pool.shutdown()
+
+
+def test_follow_chain_starts_from_the_predecessor(fmu_file, defaults):
+    fixed = {k: v for k, v in defaults.items() if k not in ("s", "x0", "v0")}
+    st = Settings(transient=50, record=4)
+    a = Chunk(0, "s", (0.3, 0.31), fixed, (0.0, 0.0), st, follow=True, slot=(0, 0))
+    b = Chunk(1, "s", (0.32,), fixed, (9.0, 9.0), st, follow=True, after=0, slot=(0, 2))
+    res = run_chunks([a, b], fmu_file, Execution(jobs=1, progress=False), None, "test")
+    direct = run_chunk(str(fmu_file), Chunk(1, "s", (0.32,), fixed, tuple(res[0].final), st, follow=True))
+    assert np.array_equal(res[1].points, direct.points)
+
+
+def test_map_chunks_ship_no_points(fmu_file, defaults):
+    fixed = {k: v for k, v in defaults.items() if k not in ("s", "x0", "v0")}
+    res = run_chunk(str(fmu_file), Chunk(0, "s", (0.3,), fixed, (0.0, 0.0), Settings(transient=20, record=8),
+                                         keep_points=False))
+    assert res.points.shape == (1, 0, 2) and np.isfinite(res.exponents).all()
