@@ -91,8 +91,8 @@ class GearFMU:
     Examples
     --------
     >>> with GearFMU() as fmu:                      # doctest: +SKIP
-    ...     fmu.setup({"s": 0.3, "dT": 50.0})
-    ...     fmu.advance(2 * np.pi)
+    ...     fmu.setup(fmu.model.with_state(None, (0.1, 0.0)))    # start values, initial state (0.1, 0)
+    ...     fmu.advance(fmu.model.forcing_period())
     ...     x, v = fmu.get(fmu.model.roles.state)
     """
 
