@@ -126,6 +126,7 @@ class GearFMU:
         )
         self._slave.instantiate(callbacks=self._callbacks)
         self._bind()
+        self._single: dict[str, Callable[[], np.ndarray]] = {}  # get()'s one-variable readers, bound once
         self.time = 0.0
         self._initialized = False
         self._used = False
@@ -293,7 +294,9 @@ class GearFMU:
         names = list(names)
         out = np.empty(len(names))
         for i, name in enumerate(names):
-            read, _ = self.reader([name])
+            read = self._single.get(name)
+            if read is None:
+                read = self._single[name] = self.reader([name])[0]
             self._call_messages.clear()
             out[i] = read()[0]
         return out
