@@ -71,8 +71,8 @@ class Trajectory:
         return "both" if drive and back else "drive" if drive else "back" if back else "none"
 
 
-class _Readers:
-    """Pre-bound readers of one FMU: state + exponents, contact, trace reals."""
+class Readers:
+    """Pre-bound readers of one FMU: state + exponents (``main``), contact, state + force (``trace``)."""
 
     def __init__(self, fmu: GearFMU) -> None:
         roles = fmu.model.roles
@@ -84,6 +84,7 @@ class _Readers:
         self.trace, _ = fmu.reader(self.trace_names)
 
     def contact_value(self) -> int:
+        """Return the contact output now (0 for a model without one)."""
         return int(self.contact()[0]) if self.contact is not None else 0
 
 
@@ -120,16 +121,15 @@ def record(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, rec
         raise ValueError(f"need transient >= 0, record >= 1 and samples >= 0, got {transient}, {record}, {samples}")
     full = model.resolve(params)
     period = model.forcing_period(full)
-    n_trace = (record if trace_periods is None else int(trace_periods)) if samples else 0
+    traced = (record if trace_periods is None else int(trace_periods)) if samples else 0
     fmu.setup(params)
-    rd = _Readers(fmu)
-    return _Pass(fmu, rd, full, period, transient, record, samples, n_trace).run()
+    return _Pass(fmu, Readers(fmu), full, period, transient, record, samples, traced).run()
 
 
 class _Pass:
     """The loop of :func:`record` (state kept here so that each piece stays small)."""
 
-    def __init__(self, fmu: GearFMU, rd: _Readers, params: dict[str, float], period: float, transient: int,
+    def __init__(self, fmu: GearFMU, rd: Readers, params: dict[str, float], period: float, transient: int,
                  record: int, samples: int, trace_periods: int) -> None:
         self.fmu, self.rd, self.params, self.period = fmu, rd, params, period
         self.transient, self.record, self.samples, self.trace_periods = transient, record, samples, trace_periods
@@ -137,7 +137,7 @@ class _Pass:
         self.points = np.empty((record, d))
         self.contacts = np.zeros(record, dtype=np.int8)
         n = trace_periods * samples + 1 if samples else 0
-        self.t = period * transient + (period / samples) * np.arange(n) if samples else None
+        self.t = period * transient + (period / samples) * np.arange(n) if samples else np.empty(0)
         self.trace_real = np.empty((n, len(rd.trace_names)))
         self.trace_contact = np.zeros(n, dtype=np.int8)
         self.end = np.full(d + rd.n_exp, np.nan)
@@ -190,7 +190,7 @@ class _Pass:
         trace: dict[str, np.ndarray] = {}
         t = None
         if self.samples:
-            t = self.t[:n_trace] if self.t is not None else None
+            t = self.t[:n_trace]
             for j, name in enumerate(self.rd.trace_names):
                 trace[name] = self.trace_real[:n_trace, j].copy()
             contact = self.fmu.model.roles.contact

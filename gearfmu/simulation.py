@@ -7,14 +7,15 @@ that declares a state and a forcing frequency (:mod:`gearfmu.model`).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .fmu import GearFMU
 from .model import Model, Roles, load_model
-from .run import Trajectory, record
+from .run import Readers, Trajectory
+from .run import record as record_pass
 
 __all__ = ["Result", "forcing_period", "poincare", "result_of", "simulate"]
 
@@ -131,19 +132,16 @@ def simulate(
 
 def _sampled(g: GearFMU, times: np.ndarray, full: dict[str, float], period: float) -> Result:
     """Sample the state, force and contact at ``times`` (the FMU stands at times[0])."""
-    roles = g.model.roles
-    names: Sequence[str] = (*roles.state[:2], *((roles.force,) if roles.force else ()))
-    read, _ = g.reader(names)
-    contact = g.reader((roles.contact,))[0] if roles.contact else None
+    rd = Readers(g)
     out = np.full((len(times), 4), np.nan)
-    k = len(names)
+    k = len(rd.trace_names)
     for i, t in enumerate(times):
         if i:
             g.advance_to(t)
-        out[i, :k] = read()
-        if contact is not None:
-            out[i, 3] = contact()[0]
-    return Result(times, out[:, 0], out[:, 1], out[:, 2], out[:, 3], full, _clearance(g), period, roles)
+        out[i, :k] = rd.trace()
+        if rd.contact is not None:
+            out[i, 3] = rd.contact_value()
+    return Result(times, out[:, 0], out[:, 1], out[:, 2], out[:, 3], full, _clearance(g), period, g.model.roles)
 
 
 def poincare(
@@ -179,10 +177,8 @@ def poincare(
     own = fmu is None
     g = GearFMU() if fmu is None else fmu
     try:
-        return _record(g, g.model.with_state(params, x0), transient, record).points
+        return record_pass(g, g.model.with_state(params, x0), transient, record).points
     finally:
         if own:
             g.close()
 
-
-_record = record  # the parameter `record` of poincare() shadows the function

@@ -37,7 +37,12 @@ def test_dense_trace_and_sections_come_from_one_run(gear):
     assert np.array_equal(x[32::32], run.points[:4, 0])
     assert np.array_equal(run.trace["v"][32::32], run.points[:4, 1])
     assert set(run.trace) == {"x", "v", "mesh_force", "contact"}
-    assert run.flanks in ("drive", "back", "both", "none")
+    assert run.flanks == "drive" and set(run.trace["contact"]) == {0, 1}  # separates, never hits the back flank
+
+
+def test_flanks_without_backlash_are_both(gear):
+    run = record(gear, {"b": 0.0, "dT": 0.0, "s": 0.0}, transient=100, record=4, samples=32, trace_periods=2)
+    assert run.flanks == "both"
 
 
 def test_trace_may_outlast_the_section_record(gear):
