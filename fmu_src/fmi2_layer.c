@@ -281,6 +281,34 @@ fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean loggingOn, size_t
     return fmi2OK;
 }
 
+/* The instance and its arrays, with the master's memory functions (copied from tmp); NULL when out of memory. */
+static Instance *allocate_instance(Instance *tmp, const gf_model *m, const char *instance_name)
+{
+    Instance *c = (Instance *)mem_alloc(tmp, 1, sizeof(Instance));
+    if (!c) {
+        log_status(tmp, fmi2Error, "fmi2Instantiate: out of memory");
+        return NULL;
+    }
+    memcpy(c, tmp, sizeof *tmp);
+    c->m = m;
+    c->name = (char *)mem_alloc(c, strlen(instance_name) + 1, 1);
+    c->buf = (double *)mem_alloc(c, buf_len(m), sizeof(double));
+    c->data.work = m->work_size ? mem_alloc(c, 1, m->work_size) : NULL;
+    if (!c->name || !c->buf || (m->work_size && !c->data.work)) {
+        log_status(tmp, fmi2Error, "fmi2Instantiate: out of memory");
+        mem_free(c, c->data.work);
+        mem_free(c, c->buf);
+        mem_free(c, c->name);
+        mem_free(c, c);
+        return NULL;
+    }
+    strcpy(c->name, instance_name);
+    c->data.val = c->buf;
+    c->data.y = c->buf + m->n_vars;
+    c->data.d = c->data.y + m->n_y;
+    return c;
+}
+
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                               fmi2String fmuResourceLocation, const fmi2CallbackFunctions *functions,
                               fmi2Boolean visible, fmi2Boolean loggingOn)
@@ -313,26 +341,8 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                    fmuGUID ? fmuGUID : "(null)", m->guid);
         return NULL;
     }
-    Instance *c = (Instance *)mem_alloc(&tmp, 1, sizeof(Instance));
-    if (!c) {
-        log_status(&tmp, fmi2Error, "fmi2Instantiate: out of memory");
-        return NULL;
-    }
-    memcpy(c, &tmp, sizeof tmp);
-    c->m = m;
-    c->name = (char *)mem_alloc(c, strlen(instanceName) + 1, 1);
-    c->buf = (double *)mem_alloc(c, buf_len(m), sizeof(double));
-    if (!c->name || !c->buf) {
-        log_status(&tmp, fmi2Error, "fmi2Instantiate: out of memory");
-        mem_free(c, c->buf);
-        mem_free(c, c->name);
-        mem_free(c, c);
-        return NULL;
-    }
-    strcpy(c->name, instanceName);
-    c->data.val = c->buf;
-    c->data.y = c->buf + m->n_vars;
-    c->data.d = c->data.y + m->n_y;
+    Instance *c = allocate_instance(&tmp, m, instanceName);
+    if (!c) return NULL;
     c->logging = loggingOn ? 1 : 0;
     c->state = ST_INSTANTIATED;
     reset_values(c);
@@ -344,6 +354,7 @@ void fmi2FreeInstance(fmi2Component comp)
     Instance *c = (Instance *)comp;
     if (!c || c->tag != INSTANCE_TAG) return;
     c->tag = 0;
+    mem_free(c, c->data.work);
     mem_free(c, c->buf);
     mem_free(c, c->name);
     mem_free(c, c);
@@ -525,6 +536,18 @@ static void snapshot_store(const Instance *c, Snapshot *s)
     s->terminated = c->terminated;
 }
 
+static void snapshot_load(Instance *c, const Snapshot *s)
+{
+    memcpy(c->buf, s->buf, buf_len(c->m) * sizeof(double));
+    c->data.time = s->time;
+    c->start_time = s->start_time;
+    c->stop_time = s->stop_time;
+    c->last_time = s->last_time;
+    c->stop_defined = s->stop_defined;
+    c->state = s->state;
+    c->terminated = s->terminated;
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
 {
     fmi2Status rc;
@@ -558,14 +581,28 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
     const Snapshot *s = (const Snapshot *)FMUstate;
     if (!s || s->tag != SNAPSHOT_TAG || s->m != c->m)
         return log_status(c, fmi2Error, "fmi2SetFMUstate: FMUstate is not a state of this FMU");
-    memcpy(c->buf, s->buf, buf_len(c->m) * sizeof(double));
-    c->data.time = s->time;
-    c->start_time = s->start_time;
-    c->stop_time = s->stop_time;
-    c->last_time = s->last_time;
-    c->stop_defined = s->stop_defined;
-    c->state = s->state;
-    c->terminated = s->terminated;
+    /* Derived data (the model's work memory) is not part of a state: prepare rebuilds it from the
+     * restored values. Should that fail, the instance keeps what it had. */
+    Snapshot keep;
+    memset(&keep, 0, sizeof keep);
+    if (s->state & (ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR)) {
+        keep.buf = (double *)mem_alloc(c, buf_len(c->m), sizeof(double));
+        if (!keep.buf) return log_status(c, fmi2Error, "fmi2SetFMUstate: out of memory");
+        snapshot_store(c, &keep);
+    }
+    snapshot_load(c, s);
+    if (keep.buf) {
+        gf_msg msg = { c->msg, sizeof c->msg };
+        const int ok = model_prepare(c->m, &c->data, &msg) == GF_OK;
+        if (!ok) {
+            char text[MSG_SIZE];
+            gf_msg scratch = { text, sizeof text };
+            snapshot_load(c, &keep);
+            if (c->state & (ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR)) model_prepare(c->m, &c->data, &scratch);
+        }
+        mem_free(c, keep.buf);
+        if (!ok) return log_status(c, fmi2Error, "fmi2SetFMUstate: %s; the state was not restored", c->msg);
+    }
     return fmi2OK;
 }
 

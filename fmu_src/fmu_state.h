@@ -22,7 +22,7 @@
 
 #include "gf_common.h"
 
-#define GF_STATE_VERSION 1u
+#define GF_STATE_VERSION 2u
 #define GF_STATE_GUID_LEN 40
 
 typedef struct {

@@ -76,12 +76,14 @@ typedef struct {
 } gf_display_unit;
 
 /* Per-instance data handed to every callback. All arrays are owned by the FMI
- * layer; val, y and d are serialized with the FMU state, scratch is not. */
+ * layer; val, y and d are serialized with the FMU state, work is not. */
 typedef struct {
     double *val;      /* variable values indexed by value reference */
     double *y;        /* continuous state (n_y doubles) */
     double *d;        /* discrete and integrator state (n_d doubles) */
     double time;      /* current (communication-point) time */
+    void *work;       /* work_size zeroed bytes for derived data (e.g. integrator tables): never
+                         serialized, so whatever lives here must be rebuilt by prepare from val */
 } gf_data;
 
 /* The default experiment a tool uses without options (modelDescription.xml). */
@@ -105,6 +107,7 @@ typedef struct gf_model {
 
     size_t n_y;       /* continuous state size */
     size_t n_d;       /* discrete state size */
+    size_t work_size; /* bytes of per-instance work memory (0: none) */
 
     gf_experiment experiment;
     /* The parameter that a master's fmi2SetupExperiment tolerance sets (the

@@ -2,9 +2,11 @@
 #include "spur_gear_mesh.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "gear_physics.h"
 #include "integrator.h"
+#include "semi_analytic.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -13,7 +15,10 @@
 /* Continuous state: x, v, then two tangent vectors (w1, w2). */
 enum { Y_X, Y_V, Y_W1X, Y_W1V, Y_W2X, Y_W2V, N_Y };
 /* Discrete state. */
-enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_LYAP1, D_LYAP2, N_D };
+enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_LYAP1, D_LYAP2, D_SURFACE, N_D };
+/* D_MODE is the contact region; D_SURFACE (semi-analytic integrator) is +1/-1
+ * when a switching left the state exactly on the surface x = +b'/-b'. */
+enum { METHOD_SEMI_ANALYTIC = 0, METHOD_DOP853 = 1 };
 /* d[D_H .. D_EVENTS] is the integrator's statistics array (integrator.h). */
 typedef char sgm_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H == GF_ODE_REJECTED
                                && D_EVENTS - D_H == GF_ODE_EVENTS) ? 1 : -1];
@@ -49,9 +54,10 @@ static const gf_variable vars[SGM_N_VARS] = {
         GF_MIN_EXCL),
     PAR("x0", R, 0.0, NULL, NULL, "Initial dimensionless transmission error", NONE, GF_ROLE_INITIAL_STATE),
     PAR("v0", R, 0.0, NULL, NULL, "Initial dimensionless velocity", NONE, GF_ROLE_INITIAL_STATE),
-    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator", 1e-15, 1.0,
+    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the DOP853 integrator (method = 1)", 1e-15, 1.0,
         GF_MAX_EXCL),
-    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the internal DOP853 integrator", 0.0, INFINITY, 0),
+    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the DOP853 integrator (method = 1)", 0.0, INFINITY,
+        0),
     PAR("x_max", R, 1e3, NULL, NULL, "Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)",
         0.0, INFINITY, GF_MIN_EXCL),
     { "dT", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL, "Gear temperature rise Delta T_1", NONE,
@@ -65,8 +71,11 @@ static const gf_variable vars[SGM_N_VARS] = {
     OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start", NULL, GF_ROLE_EXPONENT),
     OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector", NULL,
         GF_ROLE_EXPONENT),
-    DOUT("n_steps", R, "Accepted integrator steps since the start", 0),
+    DOUT("n_steps", R, "Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) "
+         "since the start", 0),
     DOUT("n_events", R, "Located contact switchings since the start", 0),
+    PAR("method", I, 0.0, NULL, NULL, "Integrator: 0 semi-analytic (exact linear maps between contact switchings), "
+        "1 DOP853 with contact-event location", 0.0, 1.0, 0),
 };
 
 #undef R
@@ -89,6 +98,25 @@ static const gf_display_unit display_units[] = {
 
 /* ---- derived quantities ---------------------------------------------------- */
 
+/* Eq. (27) as the semi-analytic integrator's system: kappa = k(t), F = F_m + F_h w^2 sin(w t + phi_h). */
+static int prepare_tables(gf_data *dd, gf_msg *msg)
+{
+    const double *p = dd->val;
+    const double w = p[SGM_OMEGA_H], amp = p[SGM_F_H] * w * w;
+    gf_sa_system sys;
+    memset(&sys, 0, sizeof sys);
+    sys.zeta = p[SGM_XI];
+    sys.w = w;
+    sys.kc[0] = 1.0;
+    sys.kc[1] = p[SGM_S];
+    sys.kc[2] = p[SGM_S2];
+    sys.kc[3] = p[SGM_S3];
+    sys.fc[0] = p[SGM_F_M];
+    sys.fc[1] = amp * sin(p[SGM_PHI_H]);
+    sys.fs[1] = amp * cos(p[SGM_PHI_H]);
+    return gf_sa_prepare((gf_sa_tables *)dd->work, &sys, msg);
+}
+
 static int prepare(gf_data *dd, gf_msg *msg)
 {
     const double *p = dd->val;
@@ -105,10 +133,11 @@ static int prepare(gf_data *dd, gf_msg *msg)
         /* The contact surfaces moved: re-select the region of the current state. */
         dd->d[D_B_EFF] = b_eff;
         dd->d[D_MODE] = gf_dead_zone_region(dd->y[Y_X], dd->y[Y_V], b_eff);
+        dd->d[D_SURFACE] = 0.0;
     }
     dd->val[SGM_B_EFF] = b_eff;
     dd->val[SGM_DELTA_B] = db;
-    return GF_OK;
+    return (p[SGM_METHOD] == METHOD_SEMI_ANALYTIC) ? prepare_tables(dd, msg) : GF_OK;
 }
 
 static void init_state(gf_data *dd)
@@ -124,6 +153,7 @@ static void init_state(gf_data *dd)
     d[D_STEPS] = d[D_REJECTED] = d[D_EVENTS] = 0.0;
     d[D_UNBOUNDED] = 0.0;
     d[D_LYAP1] = d[D_LYAP2] = 0.0;
+    d[D_SURFACE] = 0.0;
 }
 
 /* ---- right-hand side and switching ----------------------------------------- */
@@ -182,15 +212,11 @@ static void resync(void *vc, double t, const double *y)
     c->mode = gf_dead_zone_region(y[Y_X], y[Y_V], c->b);
 }
 
-static int do_step(gf_data *dd, double t_end, gf_msg *msg)
+/* DOP853 with contact-event location (method = 1). */
+static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
 {
     const double *p = dd->val;
     double *d = dd->d;
-    if (d[D_UNBOUNDED] != 0.0)
-        return gf_msg_set(msg, GF_DISCARD,
-                          "the motion became unbounded (|x| > x_max = %g) at t = %.17g; "
-                          "reset the FMU or restore an earlier FMU state", p[SGM_X_MAX], dd->time);
-
     mesh_ctx c;
     c.s1 = p[SGM_S];
     c.s2 = p[SGM_S2];
@@ -229,6 +255,42 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     return rc;
 }
 
+/* The semi-analytic integrator (method = 0). */
+static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
+{
+    const double *p = dd->val;
+    double *y = dd->y, *d = dd->d;
+    gf_sa_state s = { dd->time, y[Y_X], y[Y_V], { y[Y_W1X], y[Y_W1V], y[Y_W2X], y[Y_W2V] },
+                      (int)d[D_MODE], (int)d[D_SURFACE] };
+    gf_sa_counts n = { d[D_STEPS], d[D_EVENTS], { d[D_LYAP1], d[D_LYAP2] } };
+    const int rc = gf_sa_advance((const gf_sa_tables *)dd->work, &s, t_end, d[D_B_EFF], p[SGM_X_MAX], &n, msg);
+    if (rc == GF_ERROR) return rc;
+    dd->time = s.t;
+    y[Y_X] = s.x;
+    y[Y_V] = s.v;
+    y[Y_W1X] = s.w[0]; y[Y_W1V] = s.w[1];
+    y[Y_W2X] = s.w[2]; y[Y_W2V] = s.w[3];
+    d[D_MODE] = s.region;
+    d[D_SURFACE] = s.surface;
+    d[D_STEPS] = n.pieces;
+    d[D_EVENTS] = n.events;
+    d[D_LYAP1] = n.lyap[0];
+    d[D_LYAP2] = n.lyap[1];
+    d[D_H] = ((const gf_sa_tables *)dd->work)->h;
+    if (rc == GF_DISCARD) d[D_UNBOUNDED] = 1.0;
+    return rc;
+}
+
+static int do_step(gf_data *dd, double t_end, gf_msg *msg)
+{
+    if (dd->d[D_UNBOUNDED] != 0.0)
+        return gf_msg_set(msg, GF_DISCARD,
+                          "the motion became unbounded (|x| > x_max = %g) at t = %.17g; "
+                          "reset the FMU or restore an earlier FMU state", dd->val[SGM_X_MAX], dd->time);
+    return (dd->val[SGM_METHOD] == METHOD_SEMI_ANALYTIC) ? do_step_semi_analytic(dd, t_end, msg)
+                                                          : do_step_dop853(dd, t_end, msg);
+}
+
 static void outputs(gf_data *dd)
 {
     const double *p = dd->val, *y = dd->y, *d = dd->d;
@@ -249,14 +311,16 @@ static void outputs(gf_data *dd)
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
-    .guid = "{3f6d2b8e-4a1c-4e57-9b0d-7c2e5a9f1d43}",
+    .guid = "{fbbaa4e9-8b08-49d0-844a-66e8c51910ad}",
     .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
-                   "and thermal backlash (eq. 27), integrated by DOP853 with contact-event location",
-    .version = "1.0.0",
+                   "and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between "
+                   "contact switchings) or by DOP853 with contact-event location",
+    .version = "1.1.0",
     .vars = vars, .n_vars = SGM_N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
     .n_y = N_Y, .n_d = N_D,
+    .work_size = sizeof(gf_sa_tables),
     .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 }, /* ten forcing periods at omega_h = 1 */
     .tolerance_vr = SGM_RTOL,
     .prepare = prepare,

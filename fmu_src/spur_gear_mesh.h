@@ -6,7 +6,12 @@
  *   k(t) = 1 + s cos(w t) + s2 cos(2 w t) + s3 cos(3 w t),   w = omega_h
  *   b'   = b - Delta_b1(dT) / (2 b_c)
  *
- * Value references (the index in the variable table) are fixed here. There
+ * Two integrators: method = 0 (default) the semi-analytic one (exact linear
+ * maps between contact switchings, semi_analytic.h), method = 1 DOP853 with
+ * contact-event location (integrator.h), for cross-checks.
+ *
+ * Value references (the index in the variable table) are fixed here; `method`
+ * came last so that the earlier ones kept theirs. There
  * is no `time` variable: FMI 2.0 makes the independent variable optional, and
  * masters get the time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
  */
@@ -22,6 +27,7 @@ enum {
     SGM_DT,
     SGM_X, SGM_V, SGM_B_EFF, SGM_DELTA_B, SGM_MESH_FORCE, SGM_CONTACT,
     SGM_LYAP_SUM, SGM_LYAP_SUM2, SGM_N_STEPS, SGM_N_EVENTS,
+    SGM_METHOD,
     SGM_N_VARS
 };
 

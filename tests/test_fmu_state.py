@@ -62,8 +62,8 @@ def test_blob_is_versioned_and_explicit(gear):
     blob = gear.save_state()
     assert blob[:8] == b"GEARFMU\0"
     version, size = struct.unpack_from("<II", blob, 8)
-    assert version == 1 and size == len(blob)
-    assert b"{3f6d2b8e" in blob[16:56]
+    assert version == 2 and size == len(blob)
+    assert b"{fbbaa4e9" in blob[16:56]
 
 
 def corrupt(blob, i):

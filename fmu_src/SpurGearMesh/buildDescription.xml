@@ -7,6 +7,7 @@
       <SourceFile name="gf_common.c"/>
       <SourceFile name="model.c"/>
       <SourceFile name="integrator.c"/>
+      <SourceFile name="semi_analytic.c"/>
       <SourceFile name="gear_physics.c"/>
       <SourceFile name="spur_gear_mesh.c"/>
     </SourceFileSet>

@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SpurGearMesh"
-  guid="{3f6d2b8e-4a1c-4e57-9b0d-7c2e5a9f1d43}"
-  description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated by DOP853 with contact-event location"
-  version="1.0.0"
+  guid="{fbbaa4e9-8b08-49d0-844a-66e8c51910ad}"
+  description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
+  version="1.1.0"
   generationTool="gearfmu"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
@@ -26,6 +26,7 @@
       <File name="gf_common.c"/>
       <File name="model.c"/>
       <File name="integrator.c"/>
+      <File name="semi_analytic.c"/>
       <File name="gear_physics.c"/>
       <File name="spur_gear_mesh.c"/>
     </SourceFiles>
@@ -132,11 +133,11 @@
       <Real start="0"/>
     </ScalarVariable>
     <!-- index 18 -->
-    <ScalarVariable name="rtol" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Relative tolerance of the internal DOP853 integrator">
+    <ScalarVariable name="rtol" valueReference="17" causality="parameter" variability="fixed" initial="exact" description="Relative tolerance of the DOP853 integrator (method = 1)">
       <Real min="1e-15" max="1" start="1e-09"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="atol" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="Absolute tolerance of the internal DOP853 integrator">
+    <ScalarVariable name="atol" valueReference="18" causality="parameter" variability="fixed" initial="exact" description="Absolute tolerance of the DOP853 integrator (method = 1)">
       <Real min="0" start="1e-12"/>
     </ScalarVariable>
     <!-- index 20 -->
@@ -180,12 +181,16 @@
       <Real/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="n_steps" valueReference="29" causality="output" variability="discrete" initial="calculated" description="Accepted integrator steps since the start">
+    <ScalarVariable name="n_steps" valueReference="29" causality="output" variability="discrete" initial="calculated" description="Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) since the start">
       <Real/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="n_events" valueReference="30" causality="output" variability="discrete" initial="calculated" description="Located contact switchings since the start">
       <Real/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable name="method" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="Integrator: 0 semi-analytic (exact linear maps between contact switchings), 1 DOP853 with contact-event location">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
   </ModelVariables>
 

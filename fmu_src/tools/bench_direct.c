@@ -22,6 +22,34 @@ static long find(const gf_model *m, const char *name)
     return -1;
 }
 
+/* One run: start values, param = value, dT; `transient` periods in one step, then `record` one by one.
+ * Returns the largest Lyapunov exponent over the recording in *lle, 0 on success. */
+static int one_run(const gf_model *m, gf_data *d, long ip, double value, long idt, double dT, int transient,
+                   int record, double *lle)
+{
+    const long iw = gf_find_role(m, GF_ROLE_FREQUENCY, 0), il = gf_find_role(m, GF_ROLE_EXPONENT, 0);
+    char text[512];
+    gf_msg msg = { text, sizeof text };
+    if (iw < 0 || il < 0) return 1;
+    memset(d->val, 0, (m->n_vars + m->n_y + m->n_d) * sizeof(double)); /* val | y | d are one block */
+    for (size_t i = 0; i < m->n_vars; ++i) d->val[i] = m->vars[i].start;
+    d->val[ip] = value;
+    d->val[idt] = dT;
+    d->time = 0.0;
+    if (m->prepare && m->prepare(d, &msg) != GF_OK) return 3;
+    if (m->init_state) m->init_state(d);
+    const double T = 2.0 * 3.14159265358979323846 / d->val[iw];
+    if (m->do_step(d, transient * T, &msg) != GF_OK) return 4;
+    m->outputs(d);
+    const double l0 = d->val[il];
+    for (int j = 1; j <= record; ++j) {
+        if (m->do_step(d, (transient + j) * T, &msg) != GF_OK) return 4;
+        m->outputs(d);
+    }
+    *lle = (d->val[il] - l0) / (record * T);
+    return 0;
+}
+
 /* Sweep parameter `param` over n values (at temperature rise dT); each run integrates `transient`
  * forcing periods in one step, then `record` periods one by one. Writes the
  * largest Lyapunov exponent of each run into lle. Returns 0 on success. */
@@ -30,32 +58,13 @@ BENCH_EXPORT int gf_bench_sweep(const char *param, const double *values, int n, 
 {
     const gf_model *m = gf_model_definition();
     const long ip = find(m, param), idt = gf_find_role(m, GF_ROLE_TEMPERATURE, 0);
-    const long iw = gf_find_role(m, GF_ROLE_FREQUENCY, 0), il = gf_find_role(m, GF_ROLE_EXPONENT, 0);
-    if (ip < 0 || idt < 0 || iw < 0 || il < 0) return 1;
+    if (ip < 0 || idt < 0) return 1;
     double *buf = calloc(m->n_vars + m->n_y + m->n_d, sizeof(double));
-    if (!buf) return 2;
-    char text[512];
-    gf_msg msg = { text, sizeof text };
-    gf_data d = { buf, buf + m->n_vars, buf + m->n_vars + m->n_y, 0.0 };
-    int rc = 0;
-    for (int k = 0; k < n && rc == 0; ++k) {
-        memset(buf, 0, (m->n_vars + m->n_y + m->n_d) * sizeof(double));
-        for (size_t i = 0; i < m->n_vars; ++i) buf[i] = m->vars[i].start;
-        buf[ip] = values[k];
-        buf[idt] = dT;
-        d.time = 0.0;
-        if (m->prepare && m->prepare(&d, &msg) != GF_OK) { rc = 3; break; }
-        if (m->init_state) m->init_state(&d);
-        const double T = 2.0 * 3.14159265358979323846 / buf[iw];
-        if (m->do_step(&d, transient * T, &msg) != GF_OK) { rc = 4; break; }
-        m->outputs(&d);
-        const double l0 = buf[il];
-        for (int j = 1; j <= record; ++j) {
-            if (m->do_step(&d, (transient + j) * T, &msg) != GF_OK) { rc = 4; break; }
-            m->outputs(&d);
-        }
-        lle[k] = (buf[il] - l0) / (record * T);
-    }
+    void *work = m->work_size ? calloc(1, m->work_size) : NULL;
+    int rc = (!buf || (m->work_size && !work)) ? 2 : 0;
+    gf_data d = { buf, buf + m->n_vars, buf + m->n_vars + m->n_y, 0.0, work };
+    for (int k = 0; k < n && rc == 0; ++k) rc = one_run(m, &d, ip, values[k], idt, dT, transient, record, lle + k);
+    free(work);
     free(buf);
     return rc;
 }

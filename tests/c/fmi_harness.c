@@ -22,7 +22,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 
 static fmi2CallbackFunctions callbacks = { logger, calloc, free, NULL, NULL };
 
-#define GUID "{3f6d2b8e-4a1c-4e57-9b0d-7c2e5a9f1d43}"
+#define GUID "{fbbaa4e9-8b08-49d0-844a-66e8c51910ad}"
 enum { VR_S = 0, VR_XI = 3, VR_OMEGA = 6, VR_B = 8, VR_Z1 = 10, VR_RTOL = 17, VR_XMAX = 19, VR_DT = 20, VR_X = 21 };
 
 #define EXPECT(cond, what)                                                   \
