@@ -1,15 +1,21 @@
-"""Benchmark: forcing periods integrated per second per core, in one run.
+"""Benchmark: forcing periods integrated per second per core, every path in one run.
 
-``python -m gearfmu.bench`` prints:
+``python -m gearfmu.bench`` prints, for the same SpurGearMesh sweep (``--values`` values of ``s``, each
+``--transient`` periods in one doStep and then ``--record`` periods one by one, Lyapunov tangent vectors on):
 
-(a) the FMU through fmpy (a sweep with jobs=1),
-(b) the same C model and integrator called directly (fmu_src/tools/bench_direct.c),
+(a) the FMU through fmpy (a sweep with jobs=1; semi-analytic integrator, the default ``method = 0``),
+(b) the same C model and integrator called directly (fmu_src/tools/bench_direct.c, same compiler flags),
 (c) scipy ``solve_ivp`` (DOP853, rtol 1e-9) doing the same job in pure Python
-    (:func:`gearfmu.reference.variational_orbit`: state + two tangent vectors, restarted
-    at every contact switch found by scipy's event location, Gram-Schmidt at each restart),
+    (:func:`gearfmu.reference.variational_orbit`: state + two tangent vectors, restarted at every contact
+    switch found by scipy's event location, Gram-Schmidt at each restart),
+(d) the FMU with ``method = 1`` (DOP853 with event location, rtol 1e-9),
 
-and the ratios a/b and a/c, plus the speed-up of 2 jobs over 1. All at rtol 1e-9
-with the Lyapunov tangent vectors on. Timings are wall-clock on this machine.
+the ratios a/b, a/c and a/d, the share of (a)'s time spent outside the model and integrator (FMI layer,
+fmpy, Python), the speed-up of 2 jobs over 1, and (e) SpurGearPair (DOP853, no tangent vectors) through
+fmpy in mesh periods per second. Timings are wall-clock on this machine; (a), (b), (d), (e) and jobs=2 are
+repeated ``--repeat`` times, interleaved, and the best of each is reported (the machine's noise only ever
+slows a run down). (c) and (d) run on values spread over the sweep (their rates are per period, so they
+compare directly).
 """
 
 from __future__ import annotations
@@ -17,19 +23,25 @@ from __future__ import annotations
 import argparse
 import ctypes
 import os
+import platform
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from .build import compile_flags, compiler, fmu_path, model_sources, source_dir
-from .model import MESH
+from .model import MESH, PAIR
 from .sweep import sweep
 
 __all__ = ["main"]
+
+#: SpurGearPair job of row (e): light load near the mesh resonance (teeth separate and rattle), 0.05 s.
+PAIR_JOB = {PAIR.w_1_0: 1450.0, PAIR.w_2_0: 725.0, PAIR.tau_1: 10.0, PAIR.tau_2: 20.0}
+PAIR_T, PAIR_STEP = 0.05, 1e-4
 
 
 def _direct_library(work: Path) -> ctypes.CDLL:
@@ -46,6 +58,29 @@ def _direct_library(work: Path) -> ctypes.CDLL:
     return dll
 
 
+def _spread(values: np.ndarray, n: int) -> np.ndarray:
+    return values[np.linspace(0, len(values) - 1, max(1, min(n, len(values)))).astype(int)]
+
+
+def _timed(fn: Callable[[], object]) -> float:
+    t = time.perf_counter()
+    fn()
+    return time.perf_counter() - t
+
+
+def _pair_periods(fmu: Path) -> float:
+    """Run the SpurGearPair job; return the mesh periods it covered."""
+    from .fmu import GearFMU
+
+    with GearFMU(fmu) as g:
+        g.setup(PAIR_JOB)
+        for _ in range(round(PAIR_T / PAIR_STEP)):
+            g.advance(PAIR_STEP)
+        phi = g.get([PAIR.phi_1])[0]
+        z1 = g.model.resolve(None)[PAIR.z1]
+    return float(z1 * phi / (2 * np.pi))
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print the table."""
     ap = argparse.ArgumentParser(prog="python -m gearfmu.bench", description=__doc__.splitlines()[0])
@@ -54,6 +89,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--record", type=int, default=200, help="recorded periods per value (default 200)")
     ap.add_argument("--scipy-values", type=int, default=3,
                     help="values (spread over the sweep) run through scipy (default 3)")
+    ap.add_argument("--dop853-values", type=int, default=20,
+                    help="values (spread over the sweep) run with method = 1 (default 20)")
+    ap.add_argument("--repeat", type=int, default=3, help="repetitions of the fast paths, best reported (default 3)")
     args = ap.parse_args(argv)
 
     values = np.linspace(0.0, 0.8, args.values)
@@ -61,48 +99,61 @@ def main(argv: list[str] | None = None) -> int:
     per_value = args.transient + args.record
     periods = args.values * per_value
     fmu = fmu_path("SpurGearMesh")
-    rows: list[tuple[str, float]] = []
-
-    t = time.perf_counter()
-    res = sweep(MESH.s, values, fixed, transient=args.transient, record=args.record, jobs=1, fmu=fmu, progress=False)
-    a = periods / (time.perf_counter() - t)
-    rows.append(("(a) FMU through fmpy, jobs=1", a))
+    pair = fmu_path("SpurGearPair")
+    run = dict(transient=args.transient, record=args.record, fmu=fmu, progress=False)
+    dop_values = _spread(values, args.dop853_values)
 
     with tempfile.TemporaryDirectory() as tmp:
         dll = _direct_library(Path(tmp))
         lle = (ctypes.c_double * args.values)()
         vals = (ctypes.c_double * args.values)(*values)
-        t = time.perf_counter()
-        rc = dll.gf_bench_sweep(MESH.s.encode(), vals, args.values, 50.0, args.transient, args.record, lle)
-        b = periods / (time.perf_counter() - t)
-        if rc != 0:
-            raise RuntimeError(f"bench_direct failed ({rc})")
-    rows.append(("(b) C model + integrator, no FMI", b))
-    same = np.allclose(np.array(lle), res.lambda_max[:, 0], rtol=0, atol=1e-12)
+
+        def direct() -> None:
+            if dll.gf_bench_sweep(MESH.s.encode(), vals, args.values, 50.0, args.transient, args.record, lle):
+                raise RuntimeError("bench_direct failed")
+
+        res = sweep(MESH.s, values, fixed, jobs=1, **run)  # warm-up: builds, extracts, loads everything once
+        best: dict[str, float] = {}
+        mesh_periods = _pair_periods(pair)
+        jobs: dict[str, tuple[Callable[[], object], float]] = {
+            "fmu": (lambda: sweep(MESH.s, values, fixed, jobs=1, **run), periods),
+            "direct": (direct, periods),
+            "dop853": (lambda: sweep(MESH.s, dop_values, {**fixed, MESH.method: 1}, jobs=1, **run),
+                       len(dop_values) * per_value),
+            "two jobs": (lambda: sweep(MESH.s, values, fixed, jobs=2, **run), periods),
+            "pair": (lambda: _pair_periods(pair), mesh_periods),
+        }
+        for _ in range(max(1, args.repeat)):
+            for key, (fn, work) in jobs.items():
+                best[key] = max(best.get(key, 0.0), work / _timed(fn))
+        same = np.allclose(np.array(lle), res.lambda_max[:, 0], rtol=0, atol=1e-12)
 
     from .fmu import GearFMU
     from .reference import variational_orbit
 
     with GearFMU(fmu) as g:
         p = g.model.resolve(fixed)
-    t = time.perf_counter()
-    picks = values[np.linspace(0, len(values) - 1, args.scipy_values).astype(int)]  # spread over the sweep
-    for s in picks:
-        variational_orbit(dict(p, **{MESH.s: float(s)}), per_value * 2 * np.pi)
-    c = args.scipy_values * per_value / (time.perf_counter() - t)
-    rows.append(("(c) scipy solve_ivp DOP853 (Python RHS)", c))
+    picks = _spread(values, args.scipy_values)
+    c = len(picks) * per_value / _timed(
+        lambda: [variational_orbit(dict(p, **{MESH.s: float(s)}), per_value * 2 * np.pi) for s in picks])
 
-    t = time.perf_counter()
-    sweep(MESH.s, values, fixed, transient=args.transient, record=args.record, jobs=2, fmu=fmu, progress=False)
-    two = periods / (time.perf_counter() - t)
-    rows.append(("(a) FMU through fmpy, jobs=2 (total)", two))
-
+    a, b, d, two = best["fmu"], best["direct"], best["dop853"], best["two jobs"]
+    rows = [("(a) FMU through fmpy, jobs=1 (semi-analytic)", a),
+            ("(b) C model + integrator, no FMI", b),
+            ("(c) scipy solve_ivp DOP853 (Python RHS)", c),
+            ("(d) FMU through fmpy, method=1 (DOP853)", d),
+            ("(a) FMU through fmpy, jobs=2 (total)", two)]
     print(f"SpurGearMesh benchmark: {args.values} values x ({args.transient} + {args.record}) periods, "
-          f"rtol 1e-9, LLE on; {os.cpu_count()} cores; Python {sys.version.split()[0]}")
-    print(f"{'path':44s} {'periods/s':>12s}")
+          f"rtol 1e-9, LLE on; best of {args.repeat}; {os.cpu_count()} cores, {platform.machine()}, "
+          f"{platform.processor() or platform.system()}; Python {sys.version.split()[0]}")
+    print(f"{'path':48s} {'periods/s':>12s}")
     for name, speed in rows:
-        print(f"{name:44s} {speed:12.0f}")
-    print(f"a/b = {a / b:.3f}   a/c = {a / c:.0f}   2 jobs / 1 job = {two / a:.2f}")
+        print(f"{name:48s} {speed:12.0f}")
+    print(f"a/b = {a / b:.3f}   a/c = {a / c:.0f}   a/d = {a / d:.1f}   2 jobs / 1 job = {two / a:.2f}")
+    print(f"share of (a)'s time outside the model and integrator: {100 * max(0.0, 1 - a / b):.0f} %")
+    print(f"(e) SpurGearPair through fmpy (DOP853): {best['pair']:.0f} mesh periods/s "
+          f"({mesh_periods:.0f} mesh periods in {PAIR_T} s at w_1 = {PAIR_JOB[PAIR.w_1_0]:g} rad/s, "
+          f"doSteps of {PAIR_STEP:g} s)")
     print(f"FMU and direct C give the same exponents: {same}")
     return 0
 

@@ -40,6 +40,7 @@ __all__ = [
     "fmu_path",
     "model_sources",
     "source_dir",
+    "strobe_library",
 ]
 
 #: The FMUs this package builds, each with ``fmu_src/<name>/buildDescription.xml``.
@@ -234,6 +235,33 @@ def fmu_path(model: str = "SpurGearMesh") -> Path:
     if result.warnings:
         print(result.warnings, file=sys.stderr)
     return result.path
+
+
+def strobe_library() -> Path:
+    """Return the master-side C recording loop (``fmu_src/tools/strobe.c``) as a shared library.
+
+    Built on first use into :func:`cache_dir` (by a hash of its source and the compiler settings), like
+    the FMUs. :class:`gearfmu.fmu.Sampler` calls the FMU's FMI functions from it.
+
+    Raises
+    ------
+    BuildError
+        No compiler, or the compilation failed.
+    """
+    src = source_dir() / "tools" / "strobe.c"
+    h = hashlib.sha256(src.read_bytes())
+    h.update(" ".join([compiler(), *compile_flags(), fmpy.platform]).encode())
+    h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
+    folder = cache_dir() / f"strobe-{h.hexdigest()[:16]}"
+    target = folder / f"gearfmu_strobe{fmpy.sharedLibraryExtension}"
+    if target.is_file():
+        return target
+    folder.mkdir(parents=True, exist_ok=True)
+
+    def compile_to(tmp: Path) -> None:
+        _run([compiler(), *compile_flags(), f"-I{fmi_headers()}", "-o", str(tmp), str(src)])
+
+    return atomic_write(target, compile_to)
 
 
 def clear_cache() -> None:

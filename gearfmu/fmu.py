@@ -10,9 +10,10 @@ call and nothing else.
 from __future__ import annotations
 
 import ctypes
+import functools
 import os
 import shutil
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 
@@ -29,7 +30,7 @@ from fmpy.fmi2 import (
 from .build import fmu_path
 from .model import Model, Variable
 
-__all__ = ["FMUError", "GearFMU", "UnboundedMotion"]
+__all__ = ["FMUError", "GearFMU", "Sampler", "UnboundedMotion"]
 
 _STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 _OK, _WARNING, _DISCARD = 0, 1, 2
@@ -127,6 +128,8 @@ class GearFMU:
         self._slave.instantiate(callbacks=self._callbacks)
         self._bind()
         self._single: dict[str, Callable[[], np.ndarray]] = {}  # get()'s one-variable readers, bound once
+        self._readers: dict[tuple[str, ...], tuple[Callable[[], np.ndarray], np.ndarray]] = {}
+        self._samplers: dict[tuple[tuple[str, ...], tuple[str, ...]], Sampler] = {}
         self.time = 0.0
         self._initialized = False
         self._used = False
@@ -165,6 +168,14 @@ class GearFMU:
         self._getBooleanStatus = dll.fmi2GetBooleanStatus
         self._getBooleanStatus.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.POINTER(ctypes.c_int)]
         self._getBooleanStatus.restype = ctypes.c_int
+        self._reset, self._enterInit, self._exitInit = (dll[f] for f in (
+            "fmi2Reset", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode"))
+        for f in (self._reset, self._enterInit, self._exitInit):
+            f.argtypes, f.restype = [ctypes.c_void_p], ctypes.c_int
+        self._setupExperiment = dll["fmi2SetupExperiment"]
+        self._setupExperiment.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_double, ctypes.c_double,
+                                          ctypes.c_int, ctypes.c_double]
+        self._setupExperiment.restype = ctypes.c_int
         self._component = self._slave.component
 
     def _check(self, function: str, status: int) -> int:
@@ -173,6 +184,12 @@ class GearFMU:
         if status == _DISCARD:
             raise UnboundedMotion(function, status, list(self._call_messages))
         return status
+
+    def _raw_call(self, function: str, status: int) -> None:
+        """Check the status of a call through a bound prototype (messages cleared by the caller's setup)."""
+        if status > _WARNING:
+            raise FMUError(function, status, list(self._call_messages))
+        self._call_messages.clear()
 
     def _call(self, function: str, *args: object) -> object:
         """Call fmpy's wrapper of ``function``; its failure becomes an FMUError with the FMU's messages."""
@@ -203,10 +220,11 @@ class GearFMU:
         FMUError
             The FMU rejected a value (its message names variable and value).
         """
+        reals: list[tuple[int, float]] = []
         for name, value in values.items():
             v = self.variable(name)
             if v.type == "Real":
-                self._call("setReal", [v.value_reference], [float(value)])
+                reals.append((v.value_reference, float(value)))
             elif v.type == "Integer":
                 if float(value) != int(value):
                     raise ValueError(f"{name} is an Integer variable; {value!r} is not an integer")
@@ -215,6 +233,14 @@ class GearFMU:
                 self._call("setBoolean", [v.value_reference], [bool(value)])
             else:  # pragma: no cover - no String variables in gearfmu models
                 raise TypeError(f"cannot set {v.type} variable {name}")
+        if reals:  # one fmi2SetReal for all of them, through the prototype bound once
+            n = len(reals)
+            vrs = (ctypes.c_uint * n)(*[vr for vr, _ in reals])
+            vals = (ctypes.c_double * n)(*[x for _, x in reals])
+            self._call_messages.clear()
+            status = self._setReal(self._component, vrs, n, vals)
+            if status > _WARNING:
+                raise FMUError("fmi2SetReal", status, list(self._call_messages))
 
     def setup(self, params: Mapping[str, float] | None = None, start_time: float = 0.0) -> None:
         """Reset the instance, apply ``params`` and initialize at ``start_time``.
@@ -226,14 +252,18 @@ class GearFMU:
         start_time : float
             Dimensionless start time.
         """
+        comp = self._component
+        self._call_messages.clear()
         if self._used:
-            self._call("reset")
+            self._raw_call("fmi2Reset", self._reset(comp))
         self._used = True
         self._initialized = False
-        self._call("setupExperiment", None, start_time)
-        self.set(params or {})
-        self._call("enterInitializationMode")
-        self._call("exitInitializationMode")
+        self._raw_call("fmi2SetupExperiment", self._setupExperiment(comp, 0, 0.0, float(start_time), 0, 0.0))
+        # after instantiation or reset every variable holds its start value: set only the others
+        start = self.model._starts
+        self.set({k: v for k, v in (params or {}).items() if start.get(k) != v})
+        self._raw_call("fmi2EnterInitializationMode", self._enterInit(comp))
+        self._raw_call("fmi2ExitInitializationMode", self._exitInit(comp))
         self._initialized = True
         self.time = float(start_time)
 
@@ -243,7 +273,8 @@ class GearFMU:
         """Prepare a fast reader of variables of one type (all Real, all Integer or all Boolean).
 
         The FMI function is bound once, the value references and the buffer are
-        preallocated: ``read()`` makes one C call and no Python allocation.
+        preallocated: ``read()`` makes one C call and no Python allocation. Readers are made once per
+        tuple of names and reused (so ``values`` is shared: copy what must be kept).
 
         Returns
         -------
@@ -260,7 +291,11 @@ class GearFMU:
         TypeError
             Names of different types.
         """
-        variables = [self.variable(n) for n in names]
+        key = tuple(names)
+        made = self._readers.get(key)
+        if made is not None:
+            return made
+        variables = [self.variable(n) for n in key]
         types = {v.type for v in variables}
         if len(types) > 1:
             raise TypeError(f"reader: one type per reader, got {sorted(types)}")
@@ -279,7 +314,16 @@ class GearFMU:
                 self._check(name, status)
             return values
 
+        self._readers[key] = (read, values)
         return read, values
+
+    def sampler(self, real: Sequence[str], integer: Sequence[str] = ()) -> Sampler:
+        """Return the :class:`Sampler` of these variables (made once per set of names, then reused)."""
+        key = (tuple(real), tuple(integer))
+        found = self._samplers.get(key)
+        if found is None:
+            found = self._samplers[key] = Sampler(self, *key)
+        return found
 
     def get(self, names: Iterable[str]) -> np.ndarray:
         """Return the current values of Real, Integer or Boolean variables as floats.
@@ -396,3 +440,132 @@ class GearFMU:
             self.close()
         except Exception:
             pass
+
+
+class Sampler:
+    """The recording hot loop: ``count`` doSteps of one size, reading fixed variables after each.
+
+    At a few hundred thousand forcing periods per second the FMU's work per period is about a
+    microsecond, as much as one Python ctypes call. So by default the loop runs in C
+    (``fmu_src/tools/strobe.c``, built on first use by :func:`gearfmu.build.strobe_library`): one ctypes
+    call per recording window, which calls the FMU's own ``fmi2DoStep``/``fmi2GetReal``/``fmi2GetInteger``
+    (their addresses taken from the FMU binary fmpy loaded), writing straight into preallocated NumPy
+    arrays. Where no C compiler is at hand (a prebuilt FMU on a bare machine) the same loop runs in
+    Python through ctypes function objects without argument conversion (``native=False`` forces it).
+    Both make exactly the same FMI calls with the same arguments. Made by :meth:`GearFMU.sampler`.
+
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance (initialized before the sampler is called).
+    real, integer : sequence of str
+        The Real and the Integer variables read after every step.
+    native : bool, optional
+        Use the C loop (default: when it can be built).
+    """
+
+    def __init__(self, fmu: GearFMU, real: Sequence[str], integer: Sequence[str] = (),
+                 native: bool | None = None) -> None:
+        for name, kind in [*((n, "Real") for n in real), *((n, "Integer") for n in integer)]:
+            if fmu.variable(name).type != kind:
+                raise TypeError(f"sampler: {name} is not a {kind} variable")
+        dll = fmu._slave.dll
+        self._fmu = fmu
+        self._n_real, self._n_int = len(real), len(integer)
+        # dll[name] gives a new function object: no argtypes of fmpy's or ours apply to it
+        self._do_step, self._get_real, self._get_int = (dll[f] for f in ("fmi2DoStep", "fmi2GetReal",
+                                                                        "fmi2GetInteger"))
+        for f in (self._do_step, self._get_real, self._get_int):
+            f.restype = ctypes.c_int
+        self._vr_real = (ctypes.c_uint * max(1, len(real)))(*[fmu.variable(n).value_reference for n in real])
+        self._vr_int = (ctypes.c_uint * max(1, len(integer)))(*[fmu.variable(n).value_reference for n in integer])
+        self._strobe = _strobe_function() if native is None or native else None
+        if native and self._strobe is None:
+            raise RuntimeError("sampler: the C recording loop is not available (no C compiler?)")
+        self.native = self._strobe is not None
+        self._addresses = [ctypes.cast(f, ctypes.c_void_p).value for f in
+                           (self._do_step, self._get_real, self._get_int)]
+
+    def __call__(self, step: float, count: int) -> tuple[np.ndarray, np.ndarray, int]:
+        """Advance ``count`` steps of size ``step`` from the FMU's time; read the variables after each.
+
+        Returns
+        -------
+        real : ndarray, shape (count, n_real)
+        integer : ndarray of int32, shape (count, n_integer)
+        done : int
+            Steps completed (== count).
+
+        Raises
+        ------
+        UnboundedMotion
+            A doStep returned fmi2Discard; ``exc.done``, ``exc.real`` and ``exc.integer`` hold what was recorded.
+        FMUError
+            Any other failure.
+        """
+        fmu = self._fmu
+        real = np.empty((count, self._n_real))
+        integer = np.zeros((count, self._n_int), dtype=np.int32)
+        fmu._call_messages.clear()
+        t0 = fmu.time
+        loop = self._native_loop if self._strobe is not None else self._python_loop
+        done, status, failed = loop(t0, step, count, real, integer)
+        fmu.time = t0 + done * step
+        if status == _DISCARD and failed == "fmi2DoStep":
+            fmu.time = fmu.fmu_time()
+            exc = UnboundedMotion(failed, status, list(fmu._call_messages))
+            exc.done, exc.real, exc.integer = done, real, integer  # type: ignore[attr-defined]
+            raise exc
+        if status > _WARNING:
+            raise FMUError(failed, status, list(fmu._call_messages))
+        return real, integer, done
+
+    def _native_loop(self, t0: float, step: float, count: int, real: np.ndarray,
+                     integer: np.ndarray) -> tuple[int, int, str]:
+        status, which = ctypes.c_int(), ctypes.c_int()
+        done = self._strobe(*self._addresses, self._fmu._component, t0, step, count,  # type: ignore[misc]
+                            self._vr_real, self._n_real, real.ctypes.data,
+                            self._vr_int, self._n_int, integer.ctypes.data, ctypes.byref(status),
+                            ctypes.byref(which))
+        return done, status.value, ("fmi2DoStep", "fmi2GetReal/fmi2GetInteger")[which.value]
+
+    def _python_loop(self, t0: float, step: float, count: int, real: np.ndarray,
+                     integer: np.ndarray) -> tuple[int, int, str]:
+        comp = ctypes.c_void_p(self._fmu._component)
+        t, h, yes = ctypes.c_double(), ctypes.c_double(step), ctypes.c_int(1)
+        n_real, n_int = ctypes.c_size_t(self._n_real), ctypes.c_size_t(self._n_int)
+        row_real, row_int = ctypes.c_void_p(), ctypes.c_void_p()
+        base_real, stride_real = real.ctypes.data, real.strides[0]
+        base_int, stride_int = integer.ctypes.data, integer.strides[0]
+        do_step, get_real, get_int, vr_real, vr_int = (self._do_step, self._get_real, self._get_int,
+                                                        self._vr_real, self._vr_int)
+        with_int = self._n_int > 0
+        for k in range(count):
+            t.value = t0 + k * step
+            status = do_step(comp, t, h, yes)
+            if status > _WARNING:
+                return k, status, "fmi2DoStep"
+            row_real.value = base_real + k * stride_real
+            status = get_real(comp, vr_real, n_real, row_real)
+            if with_int and status <= _WARNING:
+                row_int.value = base_int + k * stride_int
+                status = get_int(comp, vr_int, n_int, row_int)
+            if status > _WARNING:
+                return k, status, "fmi2GetReal/fmi2GetInteger"
+        return count, _OK, ""
+
+
+@functools.lru_cache(maxsize=1)
+def _strobe_function() -> Callable[..., int] | None:
+    """Return the C recording loop of :class:`Sampler`, or None where it cannot be built."""
+    from .build import BuildError, strobe_library
+
+    try:
+        lib = ctypes.CDLL(str(strobe_library()))
+    except (BuildError, OSError):
+        return None
+    f = lib.gf_strobe
+    vp, d, sz, ip = ctypes.c_void_p, ctypes.c_double, ctypes.c_size_t, ctypes.POINTER(ctypes.c_int)
+    f.argtypes = [vp, vp, vp, vp, d, d, ctypes.c_int, vp, sz, vp, vp, sz, vp, ip, ip]
+    f.restype = ctypes.c_int
+    return f

@@ -16,6 +16,7 @@ go in, plain arrays come out (:mod:`gearfmu.run`).
 from __future__ import annotations
 
 import difflib
+import functools
 import math
 import os
 import xml.etree.ElementTree as ET
@@ -173,7 +174,11 @@ class Model:
             raise KeyError(f"{self.name} has no variable {name!r}{hint}") from None
 
     def start_values(self) -> dict[str, float]:
-        """Return the start values of all parameters and inputs."""
+        """Return the start values of all parameters and inputs (a new dict each call)."""
+        return dict(self._starts)
+
+    @functools.cached_property
+    def _starts(self) -> dict[str, float]:
         return {v.name: float(v.start) for v in self.variables.values() if v.settable and v.start is not None}
 
     def check_names(self, names: Sequence[str] | Mapping[str, object]) -> None:
@@ -303,8 +308,25 @@ class _MeshNames:
     x0: str = "x0"
     v0: str = "v0"
     rtol: str = "rtol"
+    method: str = "method"
     dT: str = "dT"  # noqa: N815
 
 
 #: The variable names of SpurGearMesh (``MESH.s == "s"``).
 MESH = _MeshNames()
+
+
+@dataclass(frozen=True)
+class _PairNames:
+    """SpurGearPair's variable names used by the benchmark's job (checked against the FMU by a test)."""
+
+    w_1_0: str = "w_1_0"
+    w_2_0: str = "w_2_0"
+    tau_1: str = "tau_1"
+    tau_2: str = "tau_2"
+    phi_1: str = "phi_1"
+    z1: str = "z1"
+
+
+#: The variable names of SpurGearPair the benchmark uses.
+PAIR = _PairNames()

@@ -164,6 +164,21 @@ class _Pass:
             if k == self.record - 1:
                 self.end = v.copy()
 
+    def _strobe(self, start: np.ndarray) -> Trajectory:
+        """Without a trace: the section points through the fmu's :class:`~gearfmu.fmu.Sampler` (the hot loop)."""
+        roles, d, T = self.fmu.model.roles, self.rd.d, self.period
+        sampler = self.fmu.sampler((*roles.state, *roles.exponents), (roles.contact,) if roles.contact else ())
+        try:
+            real, ints, _ = sampler(T, self.record)
+        except UnboundedMotion as exc:
+            m = exc.done  # type: ignore[attr-defined]
+            contacts = exc.integer[:m, 0] if roles.contact else np.zeros(m)  # type: ignore[attr-defined]
+            return self._result(exc.real[:m, :d], np.full(self.rd.n_exp, np.nan),  # type: ignore[attr-defined]
+                                contacts.astype(np.int8), self.rd.main()[:d].copy(), True, 0)
+        contacts = ints[:, 0].astype(np.int8) if roles.contact else np.zeros(self.record, dtype=np.int8)
+        exps = (real[-1, d:] - start[d:]) / (self.record * T)
+        return self._result(real[:, :d], exps, contacts, real[-1, :d].copy(), False, 0)
+
     def run(self) -> Trajectory:
         fmu, T, d = self.fmu, self.period, self.rd.d
         done = 0
@@ -171,6 +186,8 @@ class _Pass:
             if self.transient:
                 fmu.advance_to(self.transient * T)
             start = self.rd.main().copy()
+            if not self.samples:
+                return self._strobe(start)
             if self.samples:
                 self._sample(0)
             for k in range(max(self.record, self.trace_periods)):

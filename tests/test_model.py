@@ -9,7 +9,7 @@ import pytest
 import gearfmu
 from gearfmu.build import MODELS, fmu_path
 from gearfmu.fmu import GearFMU
-from gearfmu.model import MESH, Model, load_model
+from gearfmu.model import MESH, PAIR, Model, load_model
 
 PACKAGE = Path(gearfmu.__file__).parent
 
@@ -85,9 +85,10 @@ def test_analysis_on_a_model_without_state_says_so():
 
 
 def test_mesh_names_exist(models):
-    names = models["SpurGearMesh"].variables
-    for field in MESH.__dataclass_fields__:
-        assert getattr(MESH, field) in names
+    for model, table in (("SpurGearMesh", MESH), ("SpurGearPair", PAIR)):
+        names = models[model].variables
+        for field in table.__dataclass_fields__:
+            assert getattr(table, field) in names
 
 
 def _string_constants(tree: ast.AST):
