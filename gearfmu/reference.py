@@ -27,8 +27,13 @@ def effective_half_backlash(p: dict) -> float:
     return p[M.b] - delta_b1 / (2 * p[M.b_c])
 
 
-def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float = 1e-12) -> np.ndarray:
-    """Return x, v at ``times`` (starting at times[0] from x0, v0)."""
+def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float = 1e-12,
+                    max_step: float = np.inf) -> np.ndarray:
+    """Return x, v at ``times`` (starting at times[0] from x0, v0).
+
+    scipy looks for a switching only as a sign change between step ends: ``max_step`` bounds how short
+    an excursion across a contact surface it can still see.
+    """
     b = effective_half_backlash(p)
     w = p[M.omega_h]
     s1, s2, s3 = p[M.s], p.get(M.s2, 0.0), p.get(M.s3, 0.0)
@@ -70,7 +75,7 @@ def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float
         while t < t1:
             events = [g for g, _ in exits[region]]
             sol = solve_ivp(rhs, (t, t1), y, method="DOP853", rtol=rtol, atol=atol,
-                            events=events, args=(region,))
+                            events=events, args=(region,), max_step=max_step)
             t, y = float(sol.t[-1]), sol.y[:, -1]
             if sol.status == 1:
                 k = min((i for i, e in enumerate(sol.t_events) if len(e)), key=lambda i: sol.t_events[i][0])
