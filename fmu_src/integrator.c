@@ -101,44 +101,72 @@ static void eval(const ode_ctx *c, double t, const double *y, double *f)
     }
 }
 
+/* The nonzero coefficients of each stage row of A (stages 1..11) and of the
+ * weights, so that the stage sums skip the zeros of the tableau. */
+static const unsigned char A_NZ[12][10] = {
+    {0}, {1, 0}, {2, 0, 1}, {2, 0, 2}, {3, 0, 2, 3}, {3, 0, 3, 4}, {4, 0, 3, 4, 5}, {5, 0, 3, 4, 5, 6},
+    {6, 0, 3, 4, 5, 6, 7}, {7, 0, 3, 4, 5, 6, 7, 8}, {8, 0, 3, 4, 5, 6, 7, 8, 9},
+    {9, 0, 3, 4, 5, 6, 7, 8, 9, 10}};
+static const unsigned char W_NZ[8] = {0, 5, 6, 7, 8, 9, 10, 11}; /* B, E3, E5: all but 1..4 */
+#define W_COUNT 8
+
+/* err^(-1/8) without pow (the step-size factor of an 8th-order method). */
+static double inv_eighth_root(double err) { return 1.0 / sqrt(sqrt(sqrt(err))); }
+
 /* One DOP853 step of size h from (t, y) with K[0] = f(t, y) given.
- * Writes ynew, K[1..12] (K[12] = f(t + h, ynew)) and returns the scaled
- * error norm (< 1: acceptable). */
-static double dop853_step(const ode_ctx *c, double t, const double *y, double h,
-                          double K[N_STAGES + 4][GF_ODE_MAX_Y], double *ynew)
+ * K has N_STAGES + 4 rows. Writes ynew, K[1..12] (K[12] = f(t + h, ynew)) and returns the scaled
+ * error norm (< 1: acceptable). N is the full dimension: dop853_step calls
+ * this with constant N for the usual sizes, so that the compiler specialises
+ * (unrolls and vectorises) the stage sums for each. */
+static inline double dop853_step_n(const ode_ctx *c, double t, const double *y, double h,
+                                   double (*K)[GF_ODE_MAX_Y], double *ynew, const size_t N)
 {
-    const size_t N = c->N;
     double ytmp[GF_ODE_MAX_Y];
+    double acc[GF_ODE_MAX_Y], a5[GF_ODE_MAX_Y], a3[GF_ODE_MAX_Y];
+    /* Stage sums over the nonzero coefficients, the component loop innermost (it vectorizes); each
+     * component still sums its terms in stage order. */
     for (size_t s = 1; s < N_STAGES; ++s) {
-        for (size_t i = 0; i < N; ++i) {
-            double acc = 0.0;
-            for (size_t j = 0; j < s; ++j) acc += A[s][j] * K[j][i];
-            ytmp[i] = y[i] + h * acc;
+        const unsigned char *nz = A_NZ[s];
+        for (size_t i = 0; i < N; ++i) acc[i] = 0.0;
+        for (size_t q = 1; q <= nz[0]; ++q) {
+            const double a = A[s][nz[q]], *k = K[nz[q]];
+            for (size_t i = 0; i < N; ++i) acc[i] += a * k[i];
         }
+        for (size_t i = 0; i < N; ++i) ytmp[i] = y[i] + h * acc[i];
         eval(c, t + C[s] * h, ytmp, K[s]);
     }
-    for (size_t i = 0; i < N; ++i) {
-        double acc = 0.0;
-        for (size_t j = 0; j < N_STAGES; ++j) acc += B[j] * K[j][i];
-        ynew[i] = y[i] + h * acc;
+    for (size_t i = 0; i < N; ++i) acc[i] = a5[i] = a3[i] = 0.0;
+    for (size_t q = 0; q < W_COUNT; ++q) {
+        const size_t j = W_NZ[q];
+        const double b = B[j], e5j = E5[j], e3j = E3[j], *k = K[j];
+        for (size_t i = 0; i < N; ++i) {
+            acc[i] += b * k[i];
+            a5[i] += e5j * k[i];
+            a3[i] += e3j * k[i];
+        }
     }
+    for (size_t i = 0; i < N; ++i) ynew[i] = y[i] + h * acc[i];
     eval(c, t + h, ynew, K[N_STAGES]);
 
     double e5 = 0.0, e3 = 0.0;
     for (size_t i = 0; i < N; ++i) {
-        double a5 = 0.0, a3 = 0.0;
-        for (size_t j = 0; j < N_STAGES; ++j) {
-            a5 += E5[j] * K[j][i];
-            a3 += E3[j] * K[j][i];
-        }
         const double sc = c->o->atol + c->o->rtol * fmax(fabs(y[i]), fabs(ynew[i]));
-        a5 /= sc;
-        a3 /= sc;
-        e5 += a5 * a5;
-        e3 += a3 * a3;
+        const double r5 = a5[i] / sc, r3 = a3[i] / sc;
+        e5 += r5 * r5;
+        e3 += r3 * r3;
     }
     if (e5 == 0.0 && e3 == 0.0) return 0.0;
     return fabs(h) * e5 / sqrt((e5 + 0.01 * e3) * (double)N);
+}
+
+static double dop853_step(const ode_ctx *c, double t, const double *y, double h,
+                          double (*K)[GF_ODE_MAX_Y], double *ynew)
+{
+    switch (c->N) {
+    case 4: return dop853_step_n(c, t, y, h, K, ynew, 4);   /* SpurGearPair */
+    case 6: return dop853_step_n(c, t, y, h, K, ynew, 6);   /* SpurGearMesh with two tangent vectors */
+    default: return dop853_step_n(c, t, y, h, K, ynew, c->N);
+    }
 }
 
 static double rms_scaled(const ode_ctx *c, const double *a, const double *y)
@@ -188,7 +216,7 @@ typedef struct {
 } step_interp;
 
 /* Build the continuous extension from the stages K[0..12] (3 more stages). */
-static void dense_build(const ode_ctx *c, step_interp *s, double K[N_STAGES + 4][GF_ODE_MAX_Y])
+static void dense_build(const ode_ctx *c, step_interp *s, double (*K)[GF_ODE_MAX_Y])
 {
     const size_t N = c->N;
     const double h = s->h;
@@ -379,7 +407,7 @@ static int accept_step(run_state *r, double min_step, int *last, int *rejected, 
         *err = dop853_step(&r->c, *r->t, r->y, *h, r->K, r->ynew);
         if (*err < 1.0) return GF_OK;
         if (!isfinite(*err)) *err = 1e10;
-        *h *= fmax(MIN_FACTOR, SAFETY * pow(*err, -1.0 / 8.0));
+        *h *= fmax(MIN_FACTOR, SAFETY * inv_eighth_root(*err));
         *last = 0;
         *rejected = 1;
         r->stats[GF_ODE_REJECTED] += 1.0;
@@ -420,8 +448,13 @@ static int commit_event(run_state *r, const step_interp *si, double theta, size_
         r->null_events = 0;
     } else if (++r->null_events > 8) {
         return gf_msg_set(msg, GF_ERROR, "integrator: repeated switching without progress at t = %.17g", *r->t);
+    } else if (r->null_events <= 2 && o->on_switch) {
+        /* The crossing lies within rounding of the step start (the state is on the surface, moving
+         * out): switch here. Re-selecting the mode from the state would keep the side it is on by
+         * 1e-18 and find the same crossing again. */
+        o->on_switch(o->ctx, *r->t, r->y, which);
     } else if (o->resync) {
-        o->resync(o->ctx, *r->t, r->y);
+        o->resync(o->ctx, *r->t, r->y); /* a tangency: let the state decide */
     }
     r->stats[GF_ODE_STEPS] += 1.0;
     r->stats[GF_ODE_EVENTS] += 1.0;
@@ -466,7 +499,7 @@ static int advance(run_state *r, int *done, gf_msg *msg)
     double err = 0.0;
     const int rc = accept_step(r, min_step, &last, &rejected, &h, &err, msg);
     if (rc != GF_OK) return rc;
-    double factor = (err == 0.0) ? MAX_FACTOR : fmin(MAX_FACTOR, SAFETY * pow(err, -1.0 / 8.0));
+    double factor = (err == 0.0) ? MAX_FACTOR : fmin(MAX_FACTOR, SAFETY * inv_eighth_root(err));
     if (rejected) factor = fmin(1.0, factor);
     const double h_next = h * factor;
     if (o->n_g) {

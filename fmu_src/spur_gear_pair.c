@@ -111,6 +111,29 @@ static const gf_display_unit display_units[] = {
     { "deg", "rad", 57.29577951308232, 0.0 },
 };
 
+/* Derived data in the instance's work memory: cos and sin of the fixed phases (recomputed only when
+ * they change; prepare runs on every input change in step mode). */
+typedef struct {
+    int valid;
+    double psi[N_HARM + 1];            /* the phases they were computed for: psi_1..psi_5, psi_e */
+    double cpsi[N_HARM + 1], spsi[N_HARM + 1];
+} pair_phases;
+
+static void prepare_phases(gf_data *dd)
+{
+    pair_phases *w = (pair_phases *)dd->work;
+    const double *p = dd->val;
+    for (int i = 0; i <= N_HARM; ++i) {
+        const double psi = (i < N_HARM) ? p[SGP_PSI_1 + i] : p[SGP_PSI_E];
+        if (!w->valid || w->psi[i] != psi) {
+            w->psi[i] = psi;
+            w->cpsi[i] = cos(psi);
+            w->spsi[i] = sin(psi);
+        }
+    }
+    w->valid = 1;
+}
+
 static int prepare(gf_data *dd, gf_msg *msg)
 {
     const double *p = dd->val;
@@ -142,6 +165,7 @@ static int prepare(gf_data *dd, gf_msg *msg)
     d[D_SBAR] = gf_mean_sliding_distance(&g);
     dd->val[SGP_B_EFF] = b_eff;
     dd->val[SGP_DELTA_B] = db;
+    prepare_phases(dd);
     return GF_OK;
 }
 
@@ -162,16 +186,62 @@ static void init_state(gf_data *dd)
 
 typedef struct {
     double I1, I2, rb1, rb2, z1, km, c, e_a, psi_e, b, tau1, tau2;
+    double inv_I1, inv_I2;              /* 1/I1, 1/I2: no division per stage */
+    double cpe, spe;                    /* cos, sin of psi_e */
     double s[N_HARM], cpsi[N_HARM], spsi[N_HARM];
+    int n_harm;                         /* harmonics up to the last nonzero one */
     int mode;
+    /* The mesh phase th = z1 phi_1 at a reference angle (by libm), from which the stages' phases
+     * follow by angle addition: one sin/cos per step instead of four per stage. */
+    int ref_valid;
+    double ref_phi, ref_c, ref_s;
+    /* x at the state of the last right-hand side (the step end, FSAL), for switching there */
+    int last_valid;
+    double last_phi, last_q, last_x;
 } pair_ctx;
 
-/* k(theta)/k_m - 1 for the mesh phase theta = z1 phi_1. */
-static double harmonics(const pair_ctx *c, double theta)
+#define PHASE_REUSE 0.3 /* largest |th - th_ref| computed by angle addition (a step spans <= ~0.3) */
+
+/* cos and sin of d for |d| <= PHASE_REUSE (Taylor to d^11 and d^12: error < 3e-17), in d^4 steps
+ * (short dependency chains). */
+static void small_sincos(double d, double *c, double *s)
 {
-    const double c1 = cos(theta), s1 = sin(theta);
+    const double d2 = d * d, d4 = d2 * d2;
+    /* sin d / d = (1 - d^2/3!) + d^4 (1/5! - d^2/7!) + d^8 (1/9! - d^2/11!) */
+    const double s0 = 1.0 - d2 * (1.0 / 6.0), s1 = 1.0 / 120.0 - d2 * (1.0 / 5040.0);
+    const double s2 = 1.0 / 362880.0 - d2 * (1.0 / 39916800.0);
+    /* cos d = (1 - d^2/2!) + d^4 (1/4! - d^2/6!) + d^8 (1/8! - d^2/10!) + d^12/12! */
+    const double c0 = 1.0 - 0.5 * d2, c1 = 1.0 / 24.0 - d2 * (1.0 / 720.0);
+    const double c2 = 1.0 / 40320.0 - d2 * (1.0 / 3628800.0), c3 = 1.0 / 479001600.0;
+    *s = d * (s0 + d4 * (s1 + d4 * s2));
+    *c = c0 + d4 * (c1 + d4 * (c2 + d4 * c3));
+}
+
+/* cos and sin of the mesh phase th = z1 phi_1. */
+static void mesh_phase(pair_ctx *c, double phi1, double *co, double *si)
+{
+    const double d = c->z1 * (phi1 - c->ref_phi);
+    if (!c->ref_valid || !(fabs(d) <= PHASE_REUSE)) {
+        const double th = c->z1 * phi1;
+        c->ref_phi = phi1;
+        c->ref_c = cos(th);
+        c->ref_s = sin(th);
+        c->ref_valid = 1;
+        *co = c->ref_c;
+        *si = c->ref_s;
+        return;
+    }
+    double cd, sd;
+    small_sincos(d, &cd, &sd);
+    *co = c->ref_c * cd - c->ref_s * sd;
+    *si = c->ref_s * cd + c->ref_c * sd;
+}
+
+/* k(theta)/k_m - 1 from c1 = cos(theta), s1 = sin(theta). */
+static double harmonics(const pair_ctx *c, double c1, double s1)
+{
     double ci = c1, si = s1, sum = 0.0;
-    for (int i = 0; i < N_HARM; ++i) {
+    for (int i = 0; i < c->n_harm; ++i) {
         sum += c->s[i] * (ci * c->cpsi[i] - si * c->spsi[i]); /* cos(i th + psi_i) */
         const double cn = ci * c1 - si * s1, sn = si * c1 + ci * s1;
         ci = cn;
@@ -184,42 +254,62 @@ typedef struct {
     double x, xd, k, f_el, F;
 } mesh_state;
 
-static void mesh(const pair_ctx *c, const double *y, mesh_state *m)
+/* Transmission error e = e_a cos(th + psi_e) and its rate, from cos/sin of th. */
+static void transmission_error(const pair_ctx *c, double co, double si, double w1, double *e, double *ed)
 {
-    const double th = c->z1 * y[Y_PHI1];
-    const double te = th + c->psi_e;
-    const double e = c->e_a * cos(te), ed = -c->e_a * c->z1 * y[Y_W1] * sin(te);
+    const double ce = co * c->cpe - si * c->spe, se = si * c->cpe + co * c->spe;
+    *e = c->e_a * ce;
+    *ed = -c->e_a * c->z1 * w1 * se;
+}
+
+static void mesh(pair_ctx *c, const double *y, mesh_state *m)
+{
+    double co, si, e, ed;
+    mesh_phase(c, y[Y_PHI1], &co, &si);
+    transmission_error(c, co, si, y[Y_W1], &e, &ed);
     m->x = LSCALE * y[Y_Q] - e;
     m->xd = LSCALE * y[Y_QD] - ed;
-    m->k = c->km * (1.0 + harmonics(c, th));
-    m->f_el = m->k * gf_dead_zone_branch(c->mode, m->x, c->b);
+    m->k = c->km * (1.0 + harmonics(c, co, si));
+    m->f_el = m->k * (c->mode > 0 ? m->x - c->b : c->mode < 0 ? m->x + c->b : 0.0); /* gf_dead_zone_branch */
     m->F = c->c * m->xd + m->f_el;
 }
 
 static void rhs(void *vc, double t, const double *y, double *f, double *J)
 {
-    const pair_ctx *c = (const pair_ctx *)vc;
+    pair_ctx *c = (pair_ctx *)vc;
     mesh_state m;
     (void)t;
     (void)J; /* no tangent vectors for this model */
     mesh(c, y, &m);
-    const double w1d = (c->tau1 - c->rb1 * m.F) / c->I1;
-    const double w2d = (c->rb2 * m.F - c->tau2) / c->I2;
+    c->last_valid = 1;
+    c->last_phi = y[Y_PHI1];
+    c->last_q = y[Y_Q];
+    c->last_x = m.x;
+    const double w1d = (c->tau1 - c->rb1 * m.F) * c->inv_I1;
+    const double w2d = (c->rb2 * m.F - c->tau2) * c->inv_I2;
     f[Y_PHI1] = y[Y_W1];
     f[Y_W1] = w1d;
     f[Y_Q] = y[Y_QD];
-    f[Y_QD] = (c->rb1 * w1d - c->rb2 * w2d) / LSCALE;
+    f[Y_QD] = (c->rb1 * w1d - c->rb2 * w2d) * (1.0 / LSCALE);
 }
 
 static void switching(void *vc, double t, const double *y, double *g)
 {
-    const pair_ctx *c = (const pair_ctx *)vc;
-    const double x = LSCALE * y[Y_Q] - c->e_a * cos(c->z1 * y[Y_PHI1] + c->psi_e);
+    pair_ctx *c = (pair_ctx *)vc;
+    double x;
     (void)t;
+    if (c->last_valid && y[Y_PHI1] == c->last_phi && y[Y_Q] == c->last_q) {
+        x = c->last_x; /* x depends on phi_1 and q only */
+    } else {
+        double co, si, e, ed;
+        mesh_phase(c, y[Y_PHI1], &co, &si);
+        transmission_error(c, co, si, y[Y_W1], &e, &ed);
+        x = LSCALE * y[Y_Q] - e;
+    }
     switch (c->mode) {
-    case GF_DRIVE_SIDE: g[0] = (x - c->b) / LSCALE; g[1] = 1.0; break;
-    case GF_BACK_SIDE: g[0] = 1.0; g[1] = (-x - c->b) / LSCALE; break;
-    default: g[0] = (c->b - x) / LSCALE; g[1] = (x + c->b) / LSCALE; break;
+    case GF_DRIVE_SIDE: g[0] = (x - c->b) * (1.0 / LSCALE); g[1] = 1.0; break;
+    case GF_BACK_SIDE: g[0] = 1.0; g[1] = (-x - c->b) * (1.0 / LSCALE); break;
+    default: g[0] = (c->b - x) * (1.0 / LSCALE); g[1] = (x + c->b) * (1.0 / LSCALE); break;
     }
 }
 
@@ -245,22 +335,33 @@ static void make_ctx(const gf_data *dd, pair_ctx *c)
     const double *p = dd->val, *d = dd->d;
     c->I1 = p[SGP_I_1];
     c->I2 = p[SGP_I_2];
+    c->inv_I1 = 1.0 / c->I1;
+    c->inv_I2 = 1.0 / c->I2;
     c->rb1 = d[D_RB1];
     c->rb2 = d[D_RB2];
     c->z1 = p[SGP_Z1];
     c->km = p[SGP_K_M];
     c->c = d[D_C];
     c->e_a = p[SGP_E_A];
+    const pair_phases *w = (const pair_phases *)dd->work;
     c->psi_e = p[SGP_PSI_E];
+    c->cpe = w->cpsi[N_HARM];
+    c->spe = w->spsi[N_HARM];
     c->b = d[D_B_EFF];
     c->tau1 = p[SGP_TAU_1];
     c->tau2 = p[SGP_TAU_2];
+    c->n_harm = 0;
     for (int i = 0; i < N_HARM; ++i) {
         c->s[i] = p[SGP_S_1 + i];
-        c->cpsi[i] = cos(p[SGP_PSI_1 + i]);
-        c->spsi[i] = sin(p[SGP_PSI_1 + i]);
+        c->cpsi[i] = w->cpsi[i];
+        c->spsi[i] = w->spsi[i];
+        if (c->s[i] != 0.0) c->n_harm = i + 1;
     }
     c->mode = (c->b > 0.0) ? (int)d[D_MODE] : GF_DRIVE_SIDE;
+    c->ref_valid = 0;
+    c->ref_phi = c->ref_c = c->ref_s = 0.0;
+    c->last_valid = 0;
+    c->last_phi = c->last_q = c->last_x = 0.0;
 }
 
 static int do_step(gf_data *dd, double t_end, gf_msg *msg)
@@ -339,6 +440,7 @@ static const gf_model spur_gear_pair = {
     .units = units, .n_units = sizeof units / sizeof units[0],
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
     .n_y = N_Y, .n_d = N_D,
+    .work_size = sizeof(pair_phases),
     .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 },
     .tolerance_vr = SGP_RTOL,
     .prepare = prepare,

@@ -21,6 +21,7 @@ compare directly).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import ctypes
 import os
 import platform
@@ -34,14 +35,15 @@ from pathlib import Path
 import numpy as np
 
 from .build import compile_flags, compiler, fmu_path, model_sources, source_dir
+from .fmu import GearFMU
 from .model import MESH, PAIR
 from .sweep import sweep
 
 __all__ = ["main"]
 
-#: SpurGearPair job of row (e): light load near the mesh resonance (teeth separate and rattle), 0.05 s.
+#: SpurGearPair job of row (e): light load near the mesh resonance (teeth separate and rattle), 0.5 s.
 PAIR_JOB = {PAIR.w_1_0: 1450.0, PAIR.w_2_0: 725.0, PAIR.tau_1: 10.0, PAIR.tau_2: 20.0}
-PAIR_T, PAIR_STEP = 0.05, 1e-4
+PAIR_T, PAIR_STEP = 0.5, 1e-4
 
 
 def _direct_library(work: Path) -> ctypes.CDLL:
@@ -68,23 +70,20 @@ def _timed(fn: Callable[[], object]) -> float:
     return time.perf_counter() - t
 
 
-def _pair_periods(fmu: Path) -> float:
-    """Run the SpurGearPair job; return the mesh periods it covered."""
-    from .fmu import GearFMU
+def _pair_periods(g: GearFMU) -> float:
+    """Run the SpurGearPair job on an open instance; return the mesh periods it covered.
 
-    with GearFMU(fmu) as g:
-        g.setup(PAIR_JOB)
-        for _ in range(round(PAIR_T / PAIR_STEP)):
-            g.advance(PAIR_STEP)
-        phi = g.get([PAIR.phi_1])[0]
-        z1 = g.model.resolve(None)[PAIR.z1]
-    return float(z1 * phi / (2 * np.pi))
+    doSteps of PAIR_STEP through the C recording loop, reading phi_1 after each (a master's exchange).
+    """
+    g.setup(PAIR_JOB)
+    real, _, _ = g.sampler([PAIR.phi_1])(PAIR_STEP, round(PAIR_T / PAIR_STEP))
+    return float(g.model.resolve(None)[PAIR.z1] * real[-1, 0] / (2 * np.pi))
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the benchmark and print the table."""
     ap = argparse.ArgumentParser(prog="python -m gearfmu.bench", description=__doc__.splitlines()[0])
-    ap.add_argument("--values", type=int, default=200, help="sweep values (default 200)")
+    ap.add_argument("--values", type=int, default=1000, help="sweep values (default 1000)")
     ap.add_argument("--transient", type=int, default=1000, help="transient periods per value (default 1000)")
     ap.add_argument("--record", type=int, default=200, help="recorded periods per value (default 200)")
     ap.add_argument("--scipy-values", type=int, default=3,
@@ -92,6 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dop853-values", type=int, default=20,
                     help="values (spread over the sweep) run with method = 1 (default 20)")
     ap.add_argument("--repeat", type=int, default=3, help="repetitions of the fast paths, best reported (default 3)")
+    ap.add_argument("--baseline-pair", type=Path, default=None, metavar="FMU",
+                    help="another SpurGearPair.fmu (e.g. built from an earlier commit) timed on row (e)'s job")
     args = ap.parse_args(argv)
 
     values = np.linspace(0.0, 0.8, args.values)
@@ -103,7 +104,7 @@ def main(argv: list[str] | None = None) -> int:
     run = dict(transient=args.transient, record=args.record, fmu=fmu, progress=False)
     dop_values = _spread(values, args.dop853_values)
 
-    with tempfile.TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp, contextlib.ExitStack() as stack:
         dll = _direct_library(Path(tmp))
         lle = (ctypes.c_double * args.values)()
         vals = (ctypes.c_double * args.values)(*values)
@@ -114,21 +115,24 @@ def main(argv: list[str] | None = None) -> int:
 
         res = sweep(MESH.s, values, fixed, jobs=1, **run)  # warm-up: builds, extracts, loads everything once
         best: dict[str, float] = {}
-        mesh_periods = _pair_periods(pair)
+        pair_fmu = stack.enter_context(GearFMU(pair))
+        mesh_periods = _pair_periods(pair_fmu)
         jobs: dict[str, tuple[Callable[[], object], float]] = {
             "fmu": (lambda: sweep(MESH.s, values, fixed, jobs=1, **run), periods),
             "direct": (direct, periods),
             "dop853": (lambda: sweep(MESH.s, dop_values, {**fixed, MESH.method: 1}, jobs=1, **run),
                        len(dop_values) * per_value),
             "two jobs": (lambda: sweep(MESH.s, values, fixed, jobs=2, **run), periods),
-            "pair": (lambda: _pair_periods(pair), mesh_periods),
+            "pair": (lambda: _pair_periods(pair_fmu), mesh_periods),
         }
+        if args.baseline_pair:
+            base_fmu = stack.enter_context(GearFMU(args.baseline_pair))
+            jobs["baseline pair"] = (lambda: _pair_periods(base_fmu), _pair_periods(base_fmu))
         for _ in range(max(1, args.repeat)):
             for key, (fn, work) in jobs.items():
                 best[key] = max(best.get(key, 0.0), work / _timed(fn))
         same = np.allclose(np.array(lle), res.lambda_max[:, 0], rtol=0, atol=1e-12)
 
-    from .fmu import GearFMU
     from .reference import variational_orbit
 
     with GearFMU(fmu) as g:
@@ -151,9 +155,12 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:48s} {speed:12.0f}")
     print(f"a/b = {a / b:.3f}   a/c = {a / c:.0f}   a/d = {a / d:.1f}   2 jobs / 1 job = {two / a:.2f}")
     print(f"share of (a)'s time outside the model and integrator: {100 * max(0.0, 1 - a / b):.0f} %")
-    print(f"(e) SpurGearPair through fmpy (DOP853): {best['pair']:.0f} mesh periods/s "
+    print(f"(e) SpurGearPair FMU (DOP853), doSteps from the C loop: {best['pair']:.0f} mesh periods/s "
           f"({mesh_periods:.0f} mesh periods in {PAIR_T} s at w_1 = {PAIR_JOB[PAIR.w_1_0]:g} rad/s, "
           f"doSteps of {PAIR_STEP:g} s)")
+    if args.baseline_pair:
+        print(f"    {args.baseline_pair}: {best['baseline pair']:.0f} mesh periods/s; "
+              f"this one is {best['pair'] / best['baseline pair']:.2f}x as fast")
     print(f"FMU and direct C give the same exponents: {same}")
     return 0
 
