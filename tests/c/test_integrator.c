@@ -10,7 +10,9 @@
  *   3. event location on known roots at tight tolerance: free fall reaching
  *      y = 0 at t = sqrt(2), exponential growth reaching 2 at t = ln 2, and a
  *      root in the first quarter of a step (found by the sampling);
- *   4. bookkeeping: statistics, landing exactly on t_end, NULL callbacks.
+ *   4. bookkeeping: statistics, landing exactly on t_end, NULL callbacks;
+ *   5. a crossing within rounding of the step start (the state 1 ulp inside
+ *      its mode, moving out): it switches there instead of re-detecting it.
  *
  * Built and run by tests/test_integrator.py (with AddressSanitizer and UBSan).
  * Prints "N passed, M failed".
@@ -231,12 +233,40 @@ static void test_bookkeeping(void)
     EXPECT(gf_ode_integrate(&o, &t, y, t + 1.0, stats, NULL, &msg) == GF_ERROR, "tangent vectors need lyap");
 }
 
+/* ---- 5. a crossing at the step start ------------------------------------------- */
+
+/* Re-select the mode from the state, as the gear models do: the side it is on. */
+static void resync_side(void *ctx, double t, const double *y)
+{
+    problem *p = (problem *)ctx;
+    (void)t;
+    p->sign = (y[0] - p->level >= 0.0) ? 1 : -1;
+}
+
+static void test_crossing_at_step_start(void)
+{
+    char text[256];
+    gf_msg msg = { text, sizeof text };
+    problem p = { 0, 1.0, 1, 0, 0.0, { 0.0, 0.0 } };
+    gf_ode o = make_ode(&p, 2, 1, 1e-10, 1e-12, 0.5);
+    o.resync = resync_side;
+    /* x'' = -x through x = 1 at speed -1: from one ulp above the level, the crossing is 2e-16 away */
+    const double x0 = nextafter(1.0, 2.0);
+    double t = 0.0, y[2] = { x0, -1.0 }, stats[GF_ODE_N_STATS] = { 0 };
+    const int rc = gf_ode_integrate(&o, &t, y, 1.0, stats, NULL, &msg);
+    EXPECT(rc == GF_OK && t == 1.0, "integrates on (rc %d: %s)", rc, rc == GF_OK ? "" : text);
+    EXPECT(p.events == 1 && p.sign == -1, "one switching, at the start (events %d)", p.events);
+    const double x = x0 * cos(1.0) - sin(1.0), v = -x0 * sin(1.0) - cos(1.0);
+    EXPECT(fabs(y[0] - x) < 1e-9 && fabs(y[1] - v) < 1e-9, "x(1) = %.17g (exact %.17g)", y[0], x);
+}
+
 int main(void)
 {
     test_order_of_convergence();
     test_dense_output();
     test_known_roots();
     test_bookkeeping();
+    test_crossing_at_step_start();
     printf("%d passed, %d failed\n", passed, failed);
     return failed != 0;
 }
