@@ -288,6 +288,8 @@ typedef struct {
     double u, v;      /* the state at tau (region coordinate) */
     double w[4];      /* the tangent vectors at tau */
     int events_here;
+    int orthonormal;  /* Gram-Schmidt ran at the current point */
+    double stretch[2];/* stretch factors not yet in cnt->lyap */
     gf_sa_counts *cnt;
 } sa_run;
 
@@ -493,7 +495,9 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
     }
 }
 
-static void gram_schmidt(double *w, double *lyap)
+/* Gram-Schmidt on the two tangent vectors; their stretch factors are multiplied into stretch[] and the
+ * logarithms taken only when a product nears the range of a double (and at the end: flush_stretch). */
+static void gram_schmidt(double *w, double *stretch, double *lyap)
 {
     const double n1 = sqrt(w[0] * w[0] + w[1] * w[1]);
     w[0] /= n1;
@@ -504,8 +508,21 @@ static void gram_schmidt(double *w, double *lyap)
     const double n2 = sqrt(w[2] * w[2] + w[3] * w[3]);
     w[2] /= n2;
     w[3] /= n2;
-    lyap[0] += log(n1);
-    lyap[1] += log(n2);
+    stretch[0] *= n1;
+    stretch[1] *= n2;
+    for (int i = 0; i < 2; ++i)
+        if (!(stretch[i] > 1e-200 && stretch[i] < 1e200)) {
+            lyap[i] += log(stretch[i]);
+            stretch[i] = 1.0;
+        }
+}
+
+static void flush_stretch(double *stretch, double *lyap)
+{
+    for (int i = 0; i < 2; ++i) {
+        lyap[i] += log(stretch[i]);
+        stretch[i] = 1.0;
+    }
 }
 
 int gf_sa_region(double x, double v, double b)
@@ -568,6 +585,7 @@ static void begin(sa_run *R, const gf_sa_tables *tb, const gf_sa_state *s, doubl
     R->b = b;
     R->switching = b > 0.0;
     R->cnt = counts;
+    R->stretch[0] = R->stretch[1] = 1.0;
     start_region(R, s);
     locate(R, s->t);
     R->u = s->x - R->r * (R->switching ? b : 0.0);
@@ -591,7 +609,8 @@ static void next_grid_point(sa_run *R)
 {
     ++R->k;
     R->tau = 0.0;
-    if ((R->k % R->tb->n_sub) == 0) gram_schmidt(R->w, R->cnt->lyap);
+    R->orthonormal = (R->k % R->tb->n_sub) == 0;
+    if (R->orthonormal) gram_schmidt(R->w, R->stretch, R->cnt->lyap);
     R->al = R->u;
     R->be = R->v;
     memcpy(R->wv, R->w, sizeof R->w);
@@ -607,6 +626,7 @@ static int run_to(sa_run *R, double t_end, double x_max, double *t_reached, gf_m
         const int full = t_next <= t_end + snap;
         const double tau_b = full ? 1.0 : (t_end - (double)R->k * h) / h;
         R->events_here = 0;
+        R->orthonormal = 0;
         const int rc = advance_within(R, fmax(tau_b, R->tau), msg);
         if (rc != GF_OK) return rc;
         const double x = x_of(R);
@@ -640,7 +660,8 @@ int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b
     double t_reached = s->t;
     const int rc = run_to(&R, t_end, x_max, &t_reached, msg);
     if (rc == GF_ERROR) return rc;
-    gram_schmidt(R.w, counts->lyap);
+    if (!R.orthonormal) gram_schmidt(R.w, R.stretch, counts->lyap); /* at the end of every doStep */
+    flush_stretch(R.stretch, counts->lyap);
     s->t = t_reached;
     s->x = x_of(&R);
     s->v = R.v;

@@ -41,9 +41,9 @@ from .sweep import sweep
 
 __all__ = ["main"]
 
-#: SpurGearPair job of row (e): light load near the mesh resonance (teeth separate and rattle), 0.5 s.
+#: SpurGearPair job of row (e): light load near the mesh resonance (teeth separate and rattle), 2 s.
 PAIR_JOB = {PAIR.w_1_0: 1450.0, PAIR.w_2_0: 725.0, PAIR.tau_1: 10.0, PAIR.tau_2: 20.0}
-PAIR_T, PAIR_STEP = 0.5, 1e-4
+PAIR_T, PAIR_STEP = 2.0, 1e-4
 
 
 def _direct_library(work: Path) -> ctypes.CDLL:
@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="values (spread over the sweep) run through scipy (default 3)")
     ap.add_argument("--dop853-values", type=int, default=20,
                     help="values (spread over the sweep) run with method = 1 (default 20)")
-    ap.add_argument("--repeat", type=int, default=3, help="repetitions of the fast paths, best reported (default 3)")
+    ap.add_argument("--repeat", type=int, default=5, help="repetitions of the fast paths, best reported (default 5)")
     ap.add_argument("--baseline-pair", type=Path, default=None, metavar="FMU",
                     help="another SpurGearPair.fmu (e.g. built from an earlier commit) timed on row (e)'s job")
     args = ap.parse_args(argv)
