@@ -1,7 +1,7 @@
 """Convergence check for the reproduction report.
 
-Classifies the paper's panel points at the default settings and again with a 4x longer
-transient, twice the record and rtol 1e-11.
+Classifies the paper's panel points at the default settings (the semi-analytic integrator) and again
+with the other integrator (DOP853, method = 1, rtol 1e-11), a 4x longer transient and twice the record.
 
     python scenarios/convergence_check.py --out DIR [--quick]
 
@@ -44,13 +44,13 @@ def main(argv=None):
     fine = (4 * base[0], 2 * base[1])
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    print(f"{'point':8s} {'params':28s} {'default':>26s} {'fine (rtol 1e-11)':>26s}  paper")
+    print(f"{'point':8s} {'params':28s} {'default':>26s} {'fine (DOP853 1e-11)':>26s}  paper")
     with open(out / "convergence_check.csv", "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["point", "params", "motion", "lambda_max", "motion_fine", "lambda_max_fine", "paper"])
         for name, params, claim in POINTS:
             a = gearfmu.classify(params, transient=base[0], record=base[1])
-            b = gearfmu.classify(dict(params, rtol=1e-11, atol=1e-14), transient=fine[0], record=fine[1])
+            b = gearfmu.classify(dict(params, method=1, rtol=1e-11, atol=1e-14), transient=fine[0], record=fine[1])
             ka, kb = kind(a.motion, a.period), kind(b.motion, b.period)
             text = ", ".join(f"{k}={v:g}" for k, v in params.items())
             print(f"{name:8s} {text:28s} {ka:>14s} {a.lambda_max:+.5f} {kb:>14s} {b.lambda_max:+.5f}  {claim}")
