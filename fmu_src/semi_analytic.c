@@ -655,6 +655,9 @@ int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b
     if (!tb->valid) return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: tables not prepared");
     if (!(t_end > s->t))
         return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: t_end = %.17g <= t = %.17g", t_end, s->t);
+    if (!(fabs(s->t) / tb->h < 0x1p52 && fabs(t_end) / tb->h < 0x1p52)) /* sub-interval indices stay exact */
+        return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: t = %.17g is too far from 0 for its grid of "
+                          "%.17g-long sub-intervals", fmax(fabs(s->t), fabs(t_end)), tb->h);
     sa_run R;
     begin(&R, tb, s, b, counts);
     double t_reached = s->t;

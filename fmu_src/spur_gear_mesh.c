@@ -229,7 +229,7 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     c.sphi = sin(p[SGM_PHI_H]);
     c.b = d[D_B_EFF];
     /* Without backlash f'(x) = x is smooth: one region, no switching. */
-    c.mode = (c.b > 0.0) ? (int)d[D_MODE] : GF_DRIVE_SIDE;
+    c.mode = (c.b > 0.0) ? (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0) : GF_DRIVE_SIDE; /* by sign: see do_step_semi_analytic */
 
     gf_ode ode;
     ode.n = 2;
@@ -260,8 +260,9 @@ static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
 {
     const double *p = dd->val;
     double *y = dd->y, *d = dd->d;
+    /* region and surface by sign: a restored state is finite but need not hold small integers there */
     gf_sa_state s = { dd->time, y[Y_X], y[Y_V], { y[Y_W1X], y[Y_W1V], y[Y_W2X], y[Y_W2V] },
-                      (int)d[D_MODE], (int)d[D_SURFACE] };
+                      (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0), (d[D_SURFACE] > 0.0) - (d[D_SURFACE] < 0.0) };
     gf_sa_counts n = { d[D_STEPS], d[D_EVENTS], { d[D_LYAP1], d[D_LYAP2] } };
     const int rc = gf_sa_advance((const gf_sa_tables *)dd->work, &s, t_end, d[D_B_EFF], p[SGM_X_MAX], &n, msg);
     if (rc == GF_ERROR) return rc;

@@ -357,7 +357,7 @@ static void make_ctx(const gf_data *dd, pair_ctx *c)
         c->spsi[i] = w->spsi[i];
         if (c->s[i] != 0.0) c->n_harm = i + 1;
     }
-    c->mode = (c->b > 0.0) ? (int)d[D_MODE] : GF_DRIVE_SIDE;
+    c->mode = (c->b > 0.0) ? (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0) : GF_DRIVE_SIDE; /* by sign (a restored state) */
     c->ref_valid = 0;
     c->ref_phi = c->ref_c = c->ref_s = 0.0;
     c->last_valid = 0;
@@ -413,7 +413,7 @@ static void outputs(gf_data *dd)
     pair_ctx c;
     make_ctx(dd, &c);
     mesh_state m;
-    c.mode = (c.b > 0.0) ? (int)d[D_MODE] : GF_DRIVE_SIDE;
+    c.mode = (c.b > 0.0) ? (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0) : GF_DRIVE_SIDE;
     mesh(&c, y, &m);
     const double q = LSCALE * y[Y_Q], qd = LSCALE * y[Y_QD];
     o[SGP_PHI_1] = y[Y_PHI1];
