@@ -164,7 +164,7 @@ static double dop853_step(const ode_ctx *c, double t, const double *y, double h,
 {
     switch (c->N) {
     case 4: return dop853_step_n(c, t, y, h, K, ynew, 4);   /* SpurGearPair */
-    case 6: return dop853_step_n(c, t, y, h, K, ynew, 6);   /* SpurGearMesh with two tangent vectors */
+    case 10: return dop853_step_n(c, t, y, h, K, ynew, 10); /* SpurGearMesh: 2 Lyapunov vectors + the STM */
     default: return dop853_step_n(c, t, y, h, K, ynew, c->N);
     }
 }
@@ -323,7 +323,7 @@ static double first_crossing(const ode_ctx *c, const step_interp *s, const doubl
 static void orthonormalize(const ode_ctx *c, double *y, double *f, double *lyap)
 {
     const size_t n = c->n;
-    for (size_t j = 0; j < c->o->n_tan; ++j) {
+    for (size_t j = 0; j < c->o->n_gs; ++j) {
         double *wj = y + n + j * n, *kj = f + n + j * n;
         for (size_t i = 0; i < j; ++i) {
             const double *wi = y + n + i * n, *ki = f + n + i * n;
@@ -482,6 +482,45 @@ static int commit_step(run_state *r, double h, int last, double h_keep, double h
     return check_state(&r->c, *r->t, r->y, msg);
 }
 
+/* Merge the extremes of the tracked component over the accepted step up to theta (its end, or an event)
+ * into o->extremes: the value there and, when the component's derivative changes sign over the whole step,
+ * the turning point, by golden section on the continuous extension (to ~1e-9 in theta, so the extreme
+ * value is exact to rounding). */
+static void track_extremes(run_state *r, double h, step_interp *si, double theta)
+{
+    const gf_ode *o = r->c.o;
+    if (o->extreme_index < 0) return;
+    const size_t i = (size_t)o->extreme_index;
+    double *ex = o->extremes, yb[GF_ODE_MAX_Y];
+    if (si->h != h) { /* no event search ran: set up the interpolant of this step */
+        si->t = *r->t; si->h = h; si->y0 = r->y; si->f0 = r->f0; si->y1 = r->ynew; si->f1 = r->K[N_STAGES];
+        si->dense = 0;
+    }
+    const double d0 = r->f0[i], d1 = r->K[N_STAGES][i];
+    if ((d0 > 0.0 && d1 < 0.0) || (d0 < 0.0 && d1 > 0.0)) {
+        if (!si->dense) dense_build(&r->c, si, r->K);
+        const double sgn = d0 > 0.0 ? -1.0 : 1.0; /* minimise sgn * y_i: a maximum when it was rising */
+        const double g = 0.6180339887498949;
+        double a = 0.0, b = 1.0, x1 = b - g * (b - a), x2 = a + g * (b - a), f1, f2;
+        interp(si, x1, r->c.n, yb); f1 = sgn * yb[i];
+        interp(si, x2, r->c.n, yb); f2 = sgn * yb[i];
+        for (int it = 0; it < 45; ++it) {
+            if (f1 < f2) { b = x2; x2 = x1; f2 = f1; x1 = b - g * (b - a); interp(si, x1, r->c.n, yb); f1 = sgn * yb[i]; }
+            else { a = x1; x1 = x2; f1 = f2; x2 = a + g * (b - a); interp(si, x2, r->c.n, yb); f2 = sgn * yb[i]; }
+        }
+        const double tm = 0.5 * (a + b);
+        if (tm <= theta) {
+            interp(si, tm, r->c.n, yb);
+            ex[0] = fmin(ex[0], yb[i]);
+            ex[1] = fmax(ex[1], yb[i]);
+        }
+    }
+    if (theta < 1.0) interp(si, theta, r->c.n, yb);
+    const double ye = (theta < 1.0) ? yb[i] : r->ynew[i];
+    ex[0] = fmin(ex[0], ye);
+    ex[1] = fmax(ex[1], ye);
+}
+
 /* One accepted step from *t (cut at an event if one lies inside it). Sets
  * *done when t_end is reached. */
 static int advance(run_state *r, int *done, gf_msg *msg)
@@ -502,24 +541,35 @@ static int advance(run_state *r, int *done, gf_msg *msg)
     double factor = (err == 0.0) ? MAX_FACTOR : fmin(MAX_FACTOR, SAFETY * inv_eighth_root(err));
     if (rejected) factor = fmin(1.0, factor);
     const double h_next = h * factor;
+    step_interp si;
+    si.dense = 0;
+    si.h = 0.0;
     if (o->n_g) {
-        step_interp si;
         size_t which = 0;
         const double theta = locate_event(r, h, &si, &which);
-        if (theta <= 1.0) return commit_event(r, &si, theta, which, min_step, h_next, msg);
+        if (theta <= 1.0) {
+            track_extremes(r, h, &si, theta);
+            return commit_event(r, &si, theta, which, min_step, h_next, msg);
+        }
     }
+    track_extremes(r, h, &si, 1.0);
     *done = last;
     /* A step shortened only to land on t_end keeps the earlier proposal. */
     return commit_step(r, h, last, (last && !rejected) ? h_prop : h_next, h_next, msg);
 }
 
+static int valid_sizes(const gf_ode *o)
+{
+    return o->n >= 1 && o->n <= GF_ODE_MAX_N && o->n_tan <= GF_ODE_MAX_TAN && o->n_gs <= o->n_tan
+           && o->n_gs <= o->n && o->n_g <= GF_ODE_MAX_G;
+}
+
 static int valid_config(const gf_ode *o, const double *stats, const double *lyap)
 {
-    const int sizes = o->n >= 1 && o->n <= GF_ODE_MAX_N && o->n_tan <= GF_ODE_MAX_TAN && o->n_tan <= o->n
-                      && o->n_g <= GF_ODE_MAX_G;
     const int tolerances = o->rtol > 0.0 && o->atol >= 0.0 && o->h_max > 0.0;
-    const int arrays = o->rhs && stats && (o->n_g == 0 || o->switching) && (o->n_tan == 0 || lyap);
-    return sizes && tolerances && arrays;
+    const int extremes = o->extreme_index < 0 || ((size_t)o->extreme_index < o->n && o->extremes);
+    const int arrays = o->rhs && stats && (o->n_g == 0 || o->switching) && (o->n_gs == 0 || lyap);
+    return valid_sizes(o) && tolerances && extremes && arrays;
 }
 
 int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end, double *stats, double *lyap,

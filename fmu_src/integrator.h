@@ -24,7 +24,7 @@
 
 typedef struct {
     size_t n;      /* base dimension, 1..GF_ODE_MAX_N */
-    size_t n_tan;  /* tangent vectors, 0..min(n, GF_ODE_MAX_TAN) */
+    size_t n_tan;  /* tangent vectors, 0..GF_ODE_MAX_TAN */
     size_t n_g;    /* switching functions, 0..GF_ODE_MAX_G */
     void *ctx;     /* handed to every callback */
 
@@ -39,6 +39,15 @@ typedef struct {
     /* The state is outside the current mode at a step start (an excursion
      * shorter than the event sampling resolved): re-select the mode. */
     void (*resync)(void *ctx, double t, const double *y);
+
+    /* The first n_gs tangent vectors are kept orthonormal (Gram-Schmidt after every step, their ln
+     * stretches accumulated in lyap[0..n_gs-1]); the others evolve freely, e.g. as the columns of a
+     * state-transition matrix. n_gs <= n. */
+    size_t n_gs;
+    /* Extremes of base component extreme_index (>= 0; -1: none) are merged into extremes[0] (min) and
+     * extremes[1] (max): the step ends, and turning points located on the continuous extension. */
+    long extreme_index;
+    double *extremes;
 
     double rtol, atol;
     double h_max;  /* largest step (> 0) */
@@ -58,8 +67,8 @@ enum {
 };
 
 /* Integrate from *t to t_end (> *t) in place. stats (GF_ODE_N_STATS doubles)
- * and lyap (the accumulated ln stretch of each tangent vector, n_tan doubles;
- * may be NULL when n_tan == 0) are updated. Returns GF_OK with *t == t_end,
+ * and lyap (the accumulated ln stretch of each orthonormalised tangent vector,
+ * n_gs doubles; may be NULL when n_gs == 0) are updated. Returns GF_OK with *t == t_end,
  * GF_DISCARD (bound exceeded, step size underflow) or GF_ERROR (non-finite
  * state), leaving *t and y at the last accepted point; msg explains.
  * on_switch and resync may be NULL (nothing to do). */

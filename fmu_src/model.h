@@ -44,7 +44,9 @@ enum {
     GF_ROLE_CLEARANCE = 1u << 7,     /* output: the effective half backlash b' */
     GF_ROLE_FREQUENCY = 1u << 8,     /* parameter: the forcing frequency w (forcing period 2 pi / w) */
     GF_ROLE_TEMPERATURE = 1u << 9,   /* input: the temperature rise */
-    GF_ROLE_KEY = 1u << 10           /* parameter or input: named in figure titles */
+    GF_ROLE_KEY = 1u << 10,          /* parameter or input: named in figure titles */
+    GF_ROLE_STM = 1u << 11,          /* output: state-transition matrix of the last doStep, row-major */
+    GF_ROLE_EXTREMES = 1u << 12      /* output: min and max of the first state component over the last doStep */
 };
 
 typedef struct {

@@ -284,9 +284,11 @@ typedef struct {
     long long k;      /* sub-interval (global index; k * h is its start time) */
     double tau;       /* position in it, in [0, 1] */
     double al, be;    /* the state as initial values of the region's basis at tau = 0 */
-    double wv[4];     /* the tangent vectors likewise */
+    double wv[8];     /* the tangent vectors likewise: 0-3 the Gram-Schmidt pair, 4-7 the columns of the
+                         state-transition matrix of this call (never renormalised) */
     double u, v;      /* the state at tau (region coordinate) */
-    double w[4];      /* the tangent vectors at tau */
+    double w[8];      /* the tangent vectors at tau */
+    double x_lo, x_hi;/* extremes of x so far */
     int events_here;
     int orthonormal;  /* Gram-Schmidt ran at the current point */
     double stretch[2];/* stretch factors not yet in cnt->lyap */
@@ -331,7 +333,7 @@ static void state_at(sa_run *R, const basis_at *e)
 {
     R->u = R->al * e->A + R->be * e->B + e->P;
     R->v = R->al * e->dA + R->be * e->dB + e->dP;
-    for (int i = 0; i < 4; i += 2) {
+    for (int i = 0; i < 8; i += 2) {
         const double wx = R->wv[i], wv = R->wv[i + 1];
         R->w[i] = e->A * wx + e->B * wv;
         R->w[i + 1] = e->dA * wx + e->dB * wv;
@@ -345,7 +347,7 @@ static void to_basis(sa_run *R, const basis_at *e)
     const double du = R->u - e->P, dv = R->v - e->dP;
     R->al = (du * e->dB - e->B * dv) / det;
     R->be = (e->A * dv - e->dA * du) / det;
-    for (int i = 0; i < 4; i += 2) {
+    for (int i = 0; i < 8; i += 2) {
         const double wx = R->w[i], wv = R->w[i + 1];
         R->wv[i] = (wx * e->dB - e->B * wv) / det;
         R->wv[i + 1] = (e->A * wv - e->dA * wx) / det;
@@ -447,19 +449,48 @@ static void cross(sa_run *R, double tau, int surf)
     R->cnt->events += 1.0;
 }
 
+/* x in the current region's coordinate shift */
+static double shift_of(const sa_run *R) { return R->r * (R->switching ? R->b : 0.0); }
+
+/* Extremes of x over [tau_a, tau_b] of the current piece (va, vb: the velocity at its ends; the end values
+ * themselves are added by the caller): a sign change of the velocity brackets a turning point, located by
+ * bracketed Newton on the derivative polynomial. */
+static void turning_point(sa_run *R, double tau_a, double tau_b, double va, double vb)
+{
+    if (!((va > 0.0 && vb < 0.0) || (va < 0.0 && vb > 0.0))) return;
+    const gf_sa_tables *tb = R->tb;
+    const gf_sa_poly *p = poly_of(R);
+    const int deg = tb->deg;
+    double q[GF_SA_NC] = { 0.0 }, d[GF_SA_NC] = { 0.0 };
+    for (int k = 0; k <= deg; ++k) q[k] = R->al * p->a[k] + R->be * p->b[k] + p->p[k];
+    const double sgn = (va > 0.0) ? 1.0 : -1.0; /* refine_root wants d(lo) > 0 >= d(hi) */
+    for (int k = 0; k < deg; ++k) d[k] = sgn * (k + 1) * q[k + 1];
+    const double tau = refine_root(d, deg - 1, tau_a, tau_b);
+    double dq;
+    const double x = horner(q, deg, tau, &dq) + shift_of(R);
+    R->x_lo = fmin(R->x_lo, x);
+    R->x_hi = fmax(R->x_hi, x);
+}
+
+static void add_extreme(sa_run *R, double x)
+{
+    R->x_lo = fmin(R->x_lo, x);
+    R->x_hi = fmax(R->x_hi, x);
+}
+
 /* Advance from R->tau to tau_b (<= 1) within the current sub-interval. */
 static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
 {
     const gf_sa_tables *tb = R->tb;
     for (;;) {
         /* the state at tau_b if no switching intervenes */
-        double ub, vb, wb[4];
+        double ub, vb, wb[8];
         basis_at e;
         if (tau_b == 1.0) {
             const double *m = map_of(R)->m;
             ub = m[0] * R->al + m[1] * R->be + m[2];
             vb = m[3] * R->al + m[4] * R->be + m[5];
-            for (int i = 0; i < 4; i += 2) {
+            for (int i = 0; i < 8; i += 2) {
                 wb[i] = m[0] * R->wv[i] + m[1] * R->wv[i + 1];
                 wb[i + 1] = m[3] * R->wv[i] + m[4] * R->wv[i + 1];
             }
@@ -467,7 +498,7 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
             eval_basis(poly_of(R), tb->deg, tb->h, tau_b, &e);
             ub = R->al * e.A + R->be * e.B + e.P;
             vb = R->al * e.dA + R->be * e.dB + e.dP;
-            for (int i = 0; i < 4; i += 2) {
+            for (int i = 0; i < 8; i += 2) {
                 wb[i] = e.A * R->wv[i] + e.B * R->wv[i + 1];
                 wb[i + 1] = e.dA * R->wv[i] + e.dB * R->wv[i + 1];
             }
@@ -480,8 +511,16 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
                                   "semi-analytic integrator: more than %d contact switchings within one "
                                   "sub-interval at t = %.17g (chattering)", GF_SA_MAX_EVENTS,
                                   ((double)R->k + root) * tb->h);
+            basis_at er;
+            eval_basis(poly_of(R), tb->deg, tb->h, root, &er);
+            turning_point(R, R->tau, root, R->v, R->al * er.dA + R->be * er.dB + er.dP);
             cross(R, root, surf);
+            add_extreme(R, R->u + shift_of(R)); /* exactly on the surface */
             continue;
+        }
+        if (tau_b > R->tau) {
+            turning_point(R, R->tau, tau_b, R->v, vb);
+            add_extreme(R, ub + shift_of(R));
         }
         if (tau_b > R->tau) {
             R->surf = 0; /* the state moved off the surface */
@@ -590,7 +629,10 @@ static void begin(sa_run *R, const gf_sa_tables *tb, const gf_sa_state *s, doubl
     locate(R, s->t);
     R->u = s->x - R->r * (R->switching ? b : 0.0);
     R->v = s->v;
-    memcpy(R->w, s->w, sizeof R->w);
+    memcpy(R->w, s->w, 4 * sizeof(double));
+    R->w[4] = 1.0; R->w[5] = 0.0; /* the state-transition matrix starts as the identity */
+    R->w[6] = 0.0; R->w[7] = 1.0;
+    R->x_lo = R->x_hi = s->x;
     if (R->tau > 0.0) {
         basis_at e;
         eval_basis(poly_of(R), tb->deg, tb->h, R->tau, &e);
@@ -630,7 +672,9 @@ static int run_to(sa_run *R, double t_end, double x_max, double *t_reached, gf_m
         const int rc = advance_within(R, fmax(tau_b, R->tau), msg);
         if (rc != GF_OK) return rc;
         const double x = x_of(R);
-        if (!isfinite(x) || !isfinite(R->v) || !isfinite(R->w[0] + R->w[1] + R->w[2] + R->w[3]))
+        double wsum = 0.0;
+        for (int i = 0; i < 8; ++i) wsum += R->w[i];
+        if (!isfinite(x) || !isfinite(R->v) || !isfinite(wsum))
             return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: non-finite state at t = %.17g",
                               full ? t_next : t_end);
         if (!full) {
@@ -668,7 +712,11 @@ int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b
     s->t = t_reached;
     s->x = x_of(&R);
     s->v = R.v;
-    memcpy(s->w, R.w, sizeof R.w);
+    memcpy(s->w, R.w, 4 * sizeof(double));
+    s->stm[0] = R.w[4]; s->stm[1] = R.w[6]; /* row-major: d x / d (x0, v0) */
+    s->stm[2] = R.w[5]; s->stm[3] = R.w[7]; /*            d v / d (x0, v0) */
+    s->x_lo = R.x_lo;
+    s->x_hi = R.x_hi;
     s->region = R.switching ? R.r : gf_sa_region(s->x, s->v, 0.0);
     s->surface = R.surf;
     return rc;

@@ -21,7 +21,8 @@
  * temperature change) moves the switching thresholds and costs nothing.
  *
  * A sub-interval without a switching costs one affine map of the state and a
- * linear map of the tangent vectors, after a rigorous no-crossing test
+ * linear map of the tangent vectors (and of the state-transition matrix, which is not
+ * renormalised), after a rigorous no-crossing test
  * (linear interpolation of the switching function plus the bound h^2/8 sup|g''|).
  * Where that test fails, the switching polynomial goes into Bernstein form:
  * no sign change proves there is no root; one sign change brackets exactly
@@ -93,6 +94,9 @@ typedef struct {
     double t, x, v;
     double w[4];         /* two tangent vectors (w[0], w[1]) and (w[2], w[3]) as (dx, dv) */
     int region, surface;
+    /* written by gf_sa_advance for the interval it integrated: */
+    double stm[4];       /* state-transition matrix d(x, v)(end) / d(x, v)(start): xx, xv, vx, vv */
+    double x_lo, x_hi;   /* extremes of x (turning points located on the polynomials) */
 } gf_sa_state;
 
 /* Statistics and the Lyapunov sums the integrator adds to. */

@@ -15,7 +15,8 @@
 /* Continuous state: x, v, then two tangent vectors (w1, w2). */
 enum { Y_X, Y_V, Y_W1X, Y_W1V, Y_W2X, Y_W2V, N_Y };
 /* Discrete state. */
-enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_LYAP1, D_LYAP2, D_SURFACE, N_D };
+enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_LYAP1, D_LYAP2, D_SURFACE,
+       D_STM, D_X_LO = D_STM + 4, D_X_HI, N_D };
 /* D_MODE is the contact region; D_SURFACE (semi-analytic integrator) is +1/-1
  * when a switching left the state exactly on the surface x = +b'/-b'. */
 enum { METHOD_SEMI_ANALYTIC = 0, METHOD_DOP853 = 1 };
@@ -76,6 +77,12 @@ static const gf_variable vars[SGM_N_VARS] = {
     DOUT("n_events", R, "Located contact switchings since the start", 0),
     PAR("method", I, 0.0, NULL, NULL, "Integrator: 0 semi-analytic (exact linear maps between contact switchings), "
         "1 DOP853 with contact-event location", 0.0, 1.0, 0),
+    DOUT("stm_xx", R, "State-transition matrix of the last doStep: dx(end)/dx(start)", GF_ROLE_STM),
+    DOUT("stm_xv", R, "State-transition matrix of the last doStep: dx(end)/dv(start)", GF_ROLE_STM),
+    DOUT("stm_vx", R, "State-transition matrix of the last doStep: dv(end)/dx(start)", GF_ROLE_STM),
+    DOUT("stm_vv", R, "State-transition matrix of the last doStep: dv(end)/dv(start)", GF_ROLE_STM),
+    DOUT("x_lo", R, "Smallest x over the last doStep (turning points located)", GF_ROLE_EXTREMES),
+    DOUT("x_hi", R, "Largest x over the last doStep (turning points located)", GF_ROLE_EXTREMES),
 };
 
 #undef R
@@ -154,6 +161,9 @@ static void init_state(gf_data *dd)
     d[D_UNBOUNDED] = 0.0;
     d[D_LYAP1] = d[D_LYAP2] = 0.0;
     d[D_SURFACE] = 0.0;
+    d[D_STM] = d[D_STM + 3] = 1.0;
+    d[D_STM + 1] = d[D_STM + 2] = 0.0;
+    d[D_X_LO] = d[D_X_HI] = y[Y_X];
 }
 
 /* ---- right-hand side and switching ----------------------------------------- */
@@ -231,9 +241,17 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     /* Without backlash f'(x) = x is smooth: one region, no switching. */
     c.mode = (c.b > 0.0) ? (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0) : GF_DRIVE_SIDE; /* by sign: see do_step_semi_analytic */
 
+    /* y and two more tangent vectors, the columns of the state-transition matrix (not renormalised) */
+    double yl[N_Y + 4];
+    memcpy(yl, dd->y, N_Y * sizeof(double));
+    yl[N_Y] = 1.0; yl[N_Y + 1] = 0.0; yl[N_Y + 2] = 0.0; yl[N_Y + 3] = 1.0;
+    double ex[2] = { dd->y[Y_X], dd->y[Y_X] };
     gf_ode ode;
     ode.n = 2;
-    ode.n_tan = 2;
+    ode.n_tan = 4;
+    ode.n_gs = 2;
+    ode.extreme_index = Y_X;
+    ode.extremes = ex;
     ode.n_g = (c.b > 0.0) ? 2 : 0;
     ode.ctx = &c;
     ode.rhs = rhs;
@@ -247,7 +265,14 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     ode.bound_first = 0;
     ode.bound_count = 2;
 
-    const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, d + D_H, d + D_LYAP1, msg);
+    const int rc = gf_ode_integrate(&ode, &dd->time, yl, t_end, d + D_H, d + D_LYAP1, msg);
+    memcpy(dd->y, yl, N_Y * sizeof(double));
+    d[D_STM] = yl[N_Y];         /* dx/dx0: first column (dx, dv) */
+    d[D_STM + 2] = yl[N_Y + 1]; /* dv/dx0 */
+    d[D_STM + 1] = yl[N_Y + 2]; /* dx/dv0: second column */
+    d[D_STM + 3] = yl[N_Y + 3]; /* dv/dv0 */
+    d[D_X_LO] = ex[0];
+    d[D_X_HI] = ex[1];
 
     if (c.b > 0.0) d[D_MODE] = c.mode;
     else d[D_MODE] = gf_dead_zone_region(dd->y[Y_X], dd->y[Y_V], 0.0);
@@ -261,8 +286,15 @@ static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
     const double *p = dd->val;
     double *y = dd->y, *d = dd->d;
     /* region and surface by sign: a restored state is finite but need not hold small integers there */
-    gf_sa_state s = { dd->time, y[Y_X], y[Y_V], { y[Y_W1X], y[Y_W1V], y[Y_W2X], y[Y_W2V] },
-                      (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0), (d[D_SURFACE] > 0.0) - (d[D_SURFACE] < 0.0) };
+    gf_sa_state s;
+    memset(&s, 0, sizeof s);
+    s.t = dd->time;
+    s.x = y[Y_X];
+    s.v = y[Y_V];
+    s.w[0] = y[Y_W1X]; s.w[1] = y[Y_W1V];
+    s.w[2] = y[Y_W2X]; s.w[3] = y[Y_W2V];
+    s.region = (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0);
+    s.surface = (d[D_SURFACE] > 0.0) - (d[D_SURFACE] < 0.0);
     gf_sa_counts n = { d[D_STEPS], d[D_EVENTS], { d[D_LYAP1], d[D_LYAP2] } };
     const int rc = gf_sa_advance((const gf_sa_tables *)dd->work, &s, t_end, d[D_B_EFF], p[SGM_X_MAX], &n, msg);
     if (rc == GF_ERROR) return rc;
@@ -278,6 +310,9 @@ static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
     d[D_LYAP1] = n.lyap[0];
     d[D_LYAP2] = n.lyap[1];
     d[D_H] = ((const gf_sa_tables *)dd->work)->h;
+    memcpy(d + D_STM, s.stm, sizeof s.stm);
+    d[D_X_LO] = s.x_lo;
+    d[D_X_HI] = s.x_hi;
     if (rc == GF_DISCARD) d[D_UNBOUNDED] = 1.0;
     return rc;
 }
@@ -307,6 +342,9 @@ static void outputs(gf_data *dd)
     o[SGM_LYAP_SUM2] = d[D_LYAP2];
     o[SGM_N_STEPS] = d[D_STEPS];
     o[SGM_N_EVENTS] = d[D_EVENTS];
+    for (int i = 0; i < 4; ++i) o[SGM_STM_XX + i] = d[D_STM + i];
+    o[SGM_X_LO] = d[D_X_LO];
+    o[SGM_X_HI] = d[D_X_HI];
 }
 
 static const gf_model spur_gear_mesh = {

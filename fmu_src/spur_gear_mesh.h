@@ -10,8 +10,9 @@
  * maps between contact switchings, semi_analytic.h), method = 1 DOP853 with
  * contact-event location (integrator.h), for cross-checks.
  *
- * Value references (the index in the variable table) are fixed here; `method`
- * came last so that the earlier ones kept theirs. There
+ * Value references (the index in the variable table) are fixed here; variables
+ * added later (method, then stm_*, x_lo, x_hi) come last so that the earlier
+ * ones keep theirs. There
  * is no `time` variable: FMI 2.0 makes the independent variable optional, and
  * masters get the time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
  */
@@ -28,6 +29,7 @@ enum {
     SGM_X, SGM_V, SGM_B_EFF, SGM_DELTA_B, SGM_MESH_FORCE, SGM_CONTACT,
     SGM_LYAP_SUM, SGM_LYAP_SUM2, SGM_N_STEPS, SGM_N_EVENTS,
     SGM_METHOD,
+    SGM_STM_XX, SGM_STM_XV, SGM_STM_VX, SGM_STM_VV, SGM_X_LO, SGM_X_HI,
     SGM_N_VARS
 };
 

@@ -381,6 +381,9 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     gf_ode ode;
     ode.n = N_Y;
     ode.n_tan = 0;
+    ode.n_gs = 0;
+    ode.extreme_index = -1;
+    ode.extremes = NULL;
     ode.n_g = (c.b > 0.0) ? 2 : 0;
     ode.ctx = &c;
     ode.rhs = rhs;

@@ -89,6 +89,11 @@ class Roles:
         The parameter a master's tolerance sets.
     key : tuple of str
         Parameters and inputs named in figure titles.
+    stm : tuple of str
+        Outputs holding the state-transition matrix of the last doStep, row-major (SpurGearMesh: stm_xx,
+        stm_xv, stm_vx, stm_vv).
+    extremes : tuple of str
+        Outputs holding the minimum and maximum of the first state component over the last doStep.
     """
 
     state: tuple[str, ...] = ()
@@ -101,13 +106,15 @@ class Roles:
     temperature: str | None = None
     tolerance: str | None = None
     key: tuple[str, ...] = ()
+    stm: tuple[str, ...] = ()
+    extremes: tuple[str, ...] = ()
 
 
 _ROLE_ATTRS = {  # annotation attribute -> (Roles field, several names)
     "state": ("state", True), "initialState": ("initial_state", True), "exponents": ("exponents", True),
     "contact": ("contact", False), "force": ("force", False), "clearance": ("clearance", False),
     "frequency": ("frequency", False), "temperature": ("temperature", False), "tolerance": ("tolerance", False),
-    "key": ("key", True),
+    "key": ("key", True), "stm": ("stm", True), "extremes": ("extremes", True),
 }
 
 

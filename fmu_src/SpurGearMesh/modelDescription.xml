@@ -59,7 +59,7 @@
 
   <VendorAnnotations>
     <Tool name="gearfmu">
-      <Roles state="x v" initialState="x0 v0" exponents="lyap_sum lyap_sum2" contact="contact" force="mesh_force" clearance="b_eff" frequency="omega_h" temperature="dT" key="s xi dT" tolerance="rtol"/>
+      <Roles state="x v" initialState="x0 v0" exponents="lyap_sum lyap_sum2" contact="contact" force="mesh_force" clearance="b_eff" frequency="omega_h" temperature="dT" key="s xi dT" stm="stm_xx stm_xv stm_vx stm_vv" extremes="x_lo x_hi" tolerance="rtol"/>
     </Tool>
   </VendorAnnotations>
 
@@ -192,6 +192,30 @@
     <ScalarVariable name="method" valueReference="31" causality="parameter" variability="fixed" initial="exact" description="Integrator: 0 semi-analytic (exact linear maps between contact switchings), 1 DOP853 with contact-event location">
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="stm_xx" valueReference="32" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dx(start)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="stm_xv" valueReference="33" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dv(start)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="stm_vx" valueReference="34" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dx(start)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="stm_vv" valueReference="35" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dv(start)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="x_lo" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Smallest x over the last doStep (turning points located)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="x_hi" valueReference="37" causality="output" variability="discrete" initial="calculated" description="Largest x over the last doStep (turning points located)">
+      <Real/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -206,6 +230,12 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="22"/>
@@ -218,6 +248,12 @@
       <Unknown index="29"/>
       <Unknown index="30"/>
       <Unknown index="31"/>
+      <Unknown index="33"/>
+      <Unknown index="34"/>
+      <Unknown index="35"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </InitialUnknowns>
   </ModelStructure>
 

@@ -169,6 +169,7 @@ static void vendor_annotations(const gf_model *m)
         { "exponents", GF_ROLE_EXPONENT }, { "contact", GF_ROLE_CONTACT }, { "force", GF_ROLE_FORCE },
         { "clearance", GF_ROLE_CLEARANCE }, { "frequency", GF_ROLE_FREQUENCY },
         { "temperature", GF_ROLE_TEMPERATURE }, { "key", GF_ROLE_KEY },
+        { "stm", GF_ROLE_STM }, { "extremes", GF_ROLE_EXTREMES },
     };
     printf("  <VendorAnnotations>\n    <Tool name=\"gearfmu\">\n      <Roles");
     for (size_t i = 0; i < sizeof roles / sizeof roles[0]; ++i) role_attr(m, roles[i].attr, roles[i].role);

@@ -85,6 +85,9 @@ static gf_ode make_ode(problem *p, size_t n, size_t n_g, double rtol, double ato
     memset(&o, 0, sizeof o);
     o.n = n;
     o.n_tan = 0;
+    o.n_gs = 0;
+    o.extreme_index = -1;
+    o.extremes = NULL;
     o.n_g = n_g;
     o.ctx = p;
     o.rhs = rhs;
@@ -230,7 +233,12 @@ static void test_bookkeeping(void)
     EXPECT(gf_ode_integrate(&o, &t, y, t + 1.0, stats, NULL, &msg) == GF_ERROR, "invalid configuration refused");
     o.n = 2;
     o.n_tan = 1;
-    EXPECT(gf_ode_integrate(&o, &t, y, t + 1.0, stats, NULL, &msg) == GF_ERROR, "tangent vectors need lyap");
+    o.n_gs = 1;
+    EXPECT(gf_ode_integrate(&o, &t, y, t + 1.0, stats, NULL, &msg) == GF_ERROR, "orthonormalised vectors need lyap");
+    o.n_gs = 0;
+    o.n_tan = 0;
+    o.extreme_index = 0;
+    EXPECT(gf_ode_integrate(&o, &t, y, t + 1.0, stats, NULL, &msg) == GF_ERROR, "extremes need an array");
 }
 
 /* ---- 5. a crossing at the step start ------------------------------------------- */
