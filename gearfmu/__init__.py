@@ -8,6 +8,7 @@ from importlib.metadata import PackageNotFoundError, version
 
 from .analysis import Motion, classify, spectrum
 from .build import build_fmu, fmu_path
+from .orbits import Bifurcation, Branch, Orbit, OrbitError, continuation, periodic_orbit
 from .simulation import Result, poincare, simulate
 from .sweep import MapResult, SweepResult, map2d, sweep
 
@@ -17,15 +18,21 @@ except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
     __version__ = "0.0.0"
 
 __all__ = [
+    "Bifurcation",
+    "Branch",
     "MapResult",
     "Motion",
+    "Orbit",
+    "OrbitError",
     "Result",
     "SweepResult",
     "__version__",
     "build_fmu",
     "classify",
+    "continuation",
     "fmu_path",
     "map2d",
+    "periodic_orbit",
     "poincare",
     "simulate",
     "spectrum",

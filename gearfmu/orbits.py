@@ -1,0 +1,629 @@
+"""Periodic orbits, their Floquet multipliers, and their continuation in a parameter, on the FMU itself.
+
+:func:`periodic_orbit` finds a fixed point of the ``period``-fold stroboscopic map P^n (the state after
+n forcing periods) by Newton shooting: the FMU integrates one doStep of n·T from the guess and reports the
+state-transition matrix of that doStep (``stm_*``, from its tangent dynamics, saltation matrix I), which is
+the exact Jacobian of P^n. Its eigenvalues are the orbit's Floquet multipliers; trace J = −2ξ makes
+μ1·μ2 = exp(−2ξ·nT) exactly, so a Neimark–Sacker bifurcation (|μ| = 1 with μ complex) cannot occur for ξ > 0.
+
+:func:`continuation` follows an orbit in any parameter of the FMU by pseudo-arclength continuation
+(Keller 1977; the predictor–corrector in Allgower & Georg, *Introduction to Numerical Continuation Methods*,
+SIAM 2003, ch. 2), passing folds, and locates bifurcations on the branch by sign changes of test functions
+(Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., Springer 2004, §10.2): det(M + I) for a
+period doubling (μ = −1), det(M − I) for a fold (μ = +1), μ1μ2 − 1 for a Neimark–Sacker pair, and the
+distances of the orbit's extremes of x to ±b' for a **grazing** bifurcation, where the orbit gains or loses
+contact with a flank (the non-smooth bifurcation of impact oscillators: di Bernardo, Budd, Champneys &
+Kowalczyk, *Piecewise-smooth Dynamical Systems*, Springer 2008, ch. 4). Each is located by bisection on the
+arclength to |Δparam| ≤ 1e-7.
+
+Everything the FMU describes through roles (state, initial state, frequency, clearance, stm, extremes) is
+read from its model description; plain arrays out, as in scipy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .fmu import FMUError, GearFMU
+
+__all__ = ["Bifurcation", "Branch", "Orbit", "OrbitError", "continuation", "periodic_orbit"]
+
+
+class OrbitError(RuntimeError):
+    """Newton shooting or continuation failed; the message says why and what was tried."""
+
+
+@dataclass
+class Orbit:
+    """A periodic orbit of the stroboscopic map.
+
+    Attributes
+    ----------
+    period : int
+        n: the orbit closes after n forcing periods.
+    points : ndarray, shape (n, d)
+        Its section points (the state at t = k·T, k = 0..n-1, from the fixed point).
+    multipliers : ndarray of complex, shape (d,)
+        Floquet multipliers of the n-fold map, largest modulus first.
+    stable : bool
+        All multipliers inside the unit circle.
+    exponents : ndarray, shape (d,)
+        ln|μ| / (n·T), the Lyapunov exponents of the orbit.
+    impacts : str
+        Flanks touched over the orbit: ``"none"``, ``"drive"``, ``"back"`` or ``"both"``.
+    grazing : float
+        Distance of the nearest extreme of x over the orbit to ±b' (0: the orbit grazes a surface).
+    extremes : tuple of float
+        (min x, max x) over the orbit.
+    params : dict
+        Every parameter of the run (the initial state set to the fixed point).
+    iterations : int
+        Newton iterations used.
+    residual : float
+        |P^n(z) − z| at the fixed point.
+    """
+
+    period: int
+    points: np.ndarray
+    multipliers: np.ndarray
+    stable: bool
+    exponents: np.ndarray
+    impacts: str
+    grazing: float
+    extremes: tuple[float, float]
+    params: dict[str, float]
+    iterations: int
+    residual: float
+
+    @property
+    def state(self) -> np.ndarray:
+        """The fixed point (the first section point)."""
+        return self.points[0]
+
+
+class _Shooter:
+    """The n-fold stroboscopic map of one FMU and its Jacobian (one doStep each)."""
+
+    def __init__(self, fmu: GearFMU, params: Mapping[str, float] | None, period: int) -> None:
+        model = fmu.model
+        model.require("state", "initial_state", "frequency", "stm", "extremes")
+        if period < 1:
+            raise ValueError(f"period must be >= 1, got {period}")
+        self.fmu, self.model, self.n = fmu, model, int(period)
+        self.params = model.resolve(params)
+        self.T = model.forcing_period(self.params)
+        roles = model.roles
+        self.state_names = roles.state
+        self.stm_names, self.extreme_names, self.clearance = roles.stm, roles.extremes, roles.clearance
+
+    def with_params(self, values: Mapping[str, float]) -> dict[str, float]:
+        p = dict(self.params)
+        p.update(values)
+        return p
+
+    def flow(self, z: np.ndarray, params: Mapping[str, float] | None = None, periods: int | None = None
+             ) -> tuple[np.ndarray, np.ndarray, tuple[float, float], float]:
+        """State after ``periods`` (default n) forcing periods from z at t = 0; its STM, extremes, b'."""
+        p = self.model.with_state(dict(params if params is not None else self.params), [float(x) for x in z])
+        T = self.model.forcing_period(p)
+        self.fmu.setup(p)
+        try:
+            self.fmu.advance((periods or self.n) * T)
+        except FMUError as exc:
+            raise OrbitError(f"the orbit from {list(map(float, z))} left the FMU's bound or failed: {exc}") from None
+        state = self.fmu.get(self.state_names)
+        stm = self.fmu.get(self.stm_names).reshape(len(z), len(z))
+        lo, hi = self.fmu.get(self.extreme_names)
+        b = float(self.fmu.get([self.clearance])[0]) if self.clearance else 0.0
+        return state, stm, (float(lo), float(hi)), b
+
+
+def _impacts(lo: float, hi: float, b: float) -> str:
+    drive, back = hi > b, lo < -b
+    return "both" if drive and back else "drive" if drive else "back" if back else "none"
+
+
+def _grazing(lo: float, hi: float, b: float) -> float:
+    return float(min(abs(hi - b), abs(lo + b), abs(lo - b), abs(hi + b)))
+
+
+def _newton(sh: _Shooter, z: np.ndarray, params: Mapping[str, float], tol: float, max_iter: int
+            ) -> tuple[np.ndarray, int, float]:
+    """Damped Newton on P^n(z) − z = 0 at fixed parameters."""
+    res_norm = math.inf
+    for it in range(1, max_iter + 1):
+        pz, M, _, _ = sh.flow(z, params)
+        r = pz - z
+        res_norm = float(np.max(np.abs(r)))
+        if res_norm <= tol * max(1.0, float(np.max(np.abs(z)))):
+            return z, it - 1, res_norm
+        A = M - np.eye(len(z))
+        if abs(np.linalg.det(A)) < 1e-14 * max(1.0, float(np.max(np.abs(M))) ** 2):
+            raise OrbitError(f"singular Jacobian at z = {z.tolist()}: a Floquet multiplier is at mu = +1 "
+                             f"(a fold of the orbit); multipliers {np.linalg.eigvals(M).tolist()}")
+        dz = np.linalg.solve(A, -r)
+        lam = 1.0
+        for _ in range(12):  # halve the step while the residual does not decrease
+            try:
+                pz2 = sh.flow(z + lam * dz, params)[0]
+            except OrbitError:
+                lam *= 0.5
+                continue
+            if float(np.max(np.abs(pz2 - (z + lam * dz)))) < res_norm or lam < 1e-3:
+                break
+            lam *= 0.5
+        z = z + lam * dz
+    raise OrbitError(f"Newton shooting did not converge after {max_iter} iterations (residual {res_norm:.3g}, "
+                     f"tol {tol:g}); tried damped steps from the guess; give a better guess (e.g. a state on "
+                     f"the attractor) or another period")
+
+
+def _orbit(sh: _Shooter, z: np.ndarray, params: dict[str, float], iterations: int, residual: float) -> Orbit:
+    """Section points, multipliers, impacts of the converged fixed point z."""
+    _, M, _, _ = sh.flow(z, params)
+    mu = np.linalg.eigvals(M).astype(complex)
+    mu = mu[np.argsort(-np.abs(mu))]
+    pts = [np.array(z, dtype=float)]
+    lo, hi, b = math.inf, -math.inf, 0.0
+    cur = np.array(z, dtype=float)
+    for _ in range(sh.n):
+        cur, _, (l1, h1), b = sh.flow(cur, params, periods=1)
+        lo, hi = min(lo, l1), max(hi, h1)
+        pts.append(cur)
+    T = sh.model.forcing_period(params)
+    exps = np.log(np.abs(mu)) / (sh.n * T)
+    full = sh.model.with_state(dict(params), [float(x) for x in z])
+    return Orbit(sh.n, np.array(pts[:-1]), mu, bool(np.all(np.abs(mu) < 1.0)), exps, _impacts(lo, hi, b),
+                 _grazing(lo, hi, b), (lo, hi), full, iterations, residual)
+
+
+def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, guess: object = None,
+                   tol: float = 1e-10, *, fmu: GearFMU | str | Path | None = None, max_iter: int = 40,
+                   transient: int = 500) -> Orbit:
+    """Find a periodic orbit by Newton shooting on the ``period``-fold stroboscopic map.
+
+    Parameters
+    ----------
+    params : mapping, optional
+        Parameter and input values (the others keep their start values).
+    period : int
+        n: the orbit's period in forcing periods.
+    guess : sequence of float, optional
+        A state near the orbit's section point; None: the state after ``transient`` periods from the
+        initial state in ``params``.
+    tol : float
+        Convergence: |P^n(z) − z| <= tol·max(1, |z|).
+    fmu : GearFMU or path, optional
+        The FMU (an open instance is reused; default: the built SpurGearMesh).
+    max_iter : int
+        Newton iterations before giving up.
+    transient : int
+        Forcing periods simulated for the default guess.
+
+    Returns
+    -------
+    Orbit
+
+    Raises
+    ------
+    OrbitError
+        No convergence, a singular Jacobian (μ = +1), or the orbit leaving the FMU's bound; the message says
+        what was tried.
+    """
+    own = not isinstance(fmu, GearFMU)
+    g = GearFMU(fmu) if own else fmu
+    try:
+        sh = _Shooter(g, params, period)
+        if guess is None:
+            z0 = np.array([float(sh.params[n]) for n in g.model.roles.initial_state])
+            z = sh.flow(z0, sh.params, periods=transient)[0]
+        else:
+            z = np.asarray(guess, dtype=float)
+        z, it, res = _newton(sh, z, sh.params, tol, max_iter)
+        return _orbit(sh, z, sh.params, it, res)
+    finally:
+        if own:
+            g.close()
+
+
+# ------------------------------------------------------------------------------------------- continuation
+
+KINDS = ("period-doubling", "fold", "neimark-sacker", "grazing")
+
+
+@dataclass
+class Bifurcation:
+    """A bifurcation located on a branch.
+
+    Attributes
+    ----------
+    kind : str
+        ``"period-doubling"`` (μ = −1), ``"fold"`` (μ = +1), ``"neimark-sacker"`` (complex |μ| = 1) or
+        ``"grazing"`` (an extreme of x reaches ±b': a flank contact is gained or lost).
+    value : float
+        The parameter value.
+    point : ndarray
+        The orbit's section point there.
+    multipliers : ndarray of complex
+        The Floquet multipliers there.
+    detail : str
+        What changes (e.g. ``"impacts drive -> both"``).
+    """
+
+    kind: str
+    value: float
+    point: np.ndarray
+    multipliers: np.ndarray
+    detail: str = ""
+
+
+@dataclass
+class Branch:
+    """A continued branch of periodic orbits.
+
+    Attributes
+    ----------
+    param : str
+        The continuation parameter.
+    period : int
+        The orbits' period n.
+    values : ndarray, shape (m,)
+    points : ndarray, shape (m, n, d)
+        Section points of each orbit.
+    multipliers : ndarray of complex, shape (m, d)
+    stable : ndarray of bool, shape (m,)
+    impacts : ndarray of str, shape (m,)
+    extremes : ndarray, shape (m, 2)
+        Min and max of x over each orbit.
+    bifurcations : list of Bifurcation
+    children : list of Branch
+        Branches switched to at period doublings (``switch=True``).
+    params : dict
+        The fixed parameters.
+    """
+
+    param: str
+    period: int
+    values: np.ndarray
+    points: np.ndarray
+    multipliers: np.ndarray
+    stable: np.ndarray
+    impacts: np.ndarray
+    extremes: np.ndarray
+    bifurcations: list[Bifurcation] = field(default_factory=list)
+    children: list[Branch] = field(default_factory=list)
+    params: dict[str, float] = field(default_factory=dict)
+
+    def all_bifurcations(self) -> list[tuple[int, Bifurcation]]:
+        """Every bifurcation of this branch and its children, with the period of its branch."""
+        out = [(self.period, b) for b in self.bifurcations]
+        for c in self.children:
+            out += c.all_bifurcations()
+        return out
+
+
+@dataclass
+class _Point:
+    """One corrected point of the branch: y = (z, p), its Jacobian data and test functions."""
+
+    y: np.ndarray
+    M: np.ndarray
+    dp_dparam: np.ndarray
+    lo: float
+    hi: float
+    b: float
+
+    @property
+    def z(self) -> np.ndarray:
+        return self.y[:-1]
+
+    @property
+    def p(self) -> float:
+        return float(self.y[-1])
+
+    def tests(self) -> dict[str, float]:
+        d = len(self.z)
+        eye = np.eye(d)
+        mu = np.linalg.eigvals(self.M)
+        # |mu| - 1 of a complex pair; undefined (NaN) while the multipliers are real
+        ns = float(np.sqrt(np.prod(np.abs(mu))) - 1.0) if np.any(np.abs(mu.imag) > 1e-12) else math.nan
+        return {"period-doubling": float(np.linalg.det(self.M + eye)),
+                "fold": float(np.linalg.det(self.M - eye)),
+                "neimark-sacker": ns,
+                "grazing drive": self.hi - self.b, "grazing free": self.lo - self.b,
+                "grazing back": self.lo + self.b, "grazing back free": self.hi + self.b}
+
+
+class _Continuer:
+    def __init__(self, sh: _Shooter, param: str, tol: float) -> None:
+        if param not in sh.params:
+            raise KeyError(f"{param!r} is not a parameter of {sh.model.name}")
+        self.sh, self.param, self.tol = sh, param, tol
+
+    def evaluate(self, y: np.ndarray) -> tuple[np.ndarray, _Point]:
+        """Residual P^n(z; p) − z and the point's data (dP/dp by central differences)."""
+        z, p = y[:-1], float(y[-1])
+        pz, M, (lo, hi), b = self.sh.flow(z, self.sh.with_params({self.param: p}))
+        dp = 1e-6 * max(1.0, abs(p))
+        fp = self.sh.flow(z, self.sh.with_params({self.param: p + dp}))[0]
+        fm = self.sh.flow(z, self.sh.with_params({self.param: p - dp}))[0]
+        return pz - z, _Point(y.copy(), M, (fp - fm) / (2 * dp), lo, hi, b)
+
+    def tangent(self, pt: _Point, prev: np.ndarray | None) -> np.ndarray:
+        d = len(pt.z)
+        J = np.hstack([pt.M - np.eye(d), pt.dp_dparam[:, None]])
+        t = np.linalg.svd(J)[2][-1]  # the null vector of the d x (d+1) Jacobian
+        if prev is not None and float(t @ prev) < 0:
+            t = -t
+        return t / np.linalg.norm(t)
+
+    def correct(self, y0: np.ndarray, t0: np.ndarray, sigma: float, max_iter: int = 12) -> _Point | None:
+        """Newton on [P(z;p) − z, t0·(y − y0) − sigma] = 0 from the predictor y0 + sigma t0."""
+        y = y0 + sigma * t0
+        d = len(y) - 1
+        for _ in range(max_iter):
+            try:
+                r, pt = self.evaluate(y)
+            except OrbitError:
+                return None
+            g = np.append(r, float(t0 @ (y - y0)) - sigma)
+            if np.max(np.abs(g)) <= self.tol * max(1.0, float(np.max(np.abs(y)))):
+                return pt
+            J = np.vstack([np.hstack([pt.M - np.eye(d), pt.dp_dparam[:, None]]), t0])
+            try:
+                y = y - np.linalg.solve(J, g)
+            except np.linalg.LinAlgError:
+                return None
+        return None
+
+
+def _locate(c: _Continuer, a: _Point, ta: np.ndarray, sigma: float, key: str, fa: float) -> _Point:
+    """Bisection on the arclength from a (tangent ta) to the zero of test function ``key``."""
+    lo, hi = 0.0, sigma
+    best = a
+    p_lo, p_hi = a.p, None
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        pt = c.correct(a.y, ta, mid)
+        if pt is None:
+            break
+        best = pt
+        if (pt.tests()[key] > 0) == (fa > 0):
+            lo, p_lo = mid, pt.p
+        else:
+            hi, p_hi = mid, pt.p
+        if p_hi is not None and abs(p_hi - p_lo) <= 1e-7 and hi - lo <= 1e-6:
+            break
+    return best
+
+
+def _bifurcations(c: _Continuer, a: _Point, ta: np.ndarray, b: _Point, sigma: float) -> list[Bifurcation]:
+    fa, fb = a.tests(), b.tests()
+    found = []
+    for key, va in fa.items():
+        vb = fb[key]
+        if math.isnan(va) or math.isnan(vb) or va == 0.0 or (va > 0) == (vb > 0):
+            continue
+        pt = _locate(c, a, ta, sigma, key, va)
+        mu = np.linalg.eigvals(pt.M).astype(complex)
+        kind = "grazing" if key.startswith("grazing") else key
+        detail = ""
+        if kind == "grazing":
+            before, after = _impacts(a.lo, a.hi, a.b), _impacts(b.lo, b.hi, b.b)
+            free_a, free_b = a.lo < a.b and a.hi > -a.b, b.lo < b.b and b.hi > -b.b
+            detail = (f"impacts {before} -> {after}" if before != after
+                      else f"free flight {'gained' if free_b and not free_a else 'lost'} ({key})")
+        found.append(Bifurcation(kind, pt.p, pt.z.copy(), mu[np.argsort(-np.abs(mu))], detail))
+    return sorted(found, key=lambda f: f.value)
+
+
+def _record(branch: dict[str, list], pt: _Point, sh: _Shooter, param: str) -> None:
+    p = sh.with_params({param: pt.p})
+    pts = [pt.z.copy()]
+    cur = pt.z.copy()
+    for _ in range(sh.n - 1):
+        cur = sh.flow(cur, p, periods=1)[0]
+        pts.append(cur)
+    mu = np.linalg.eigvals(pt.M).astype(complex)
+    branch["values"].append(pt.p)
+    branch["points"].append(np.array(pts))
+    branch["multipliers"].append(mu[np.argsort(-np.abs(mu))])
+    branch["extremes"].append((pt.lo, pt.hi))
+    branch["impacts"].append(_impacts(pt.lo, pt.hi, pt.b))
+
+
+def continuation(param: str, start: float, stop: float, params: Mapping[str, float] | None = None,
+                 period: int = 1, guess: object = None, step: float | None = None, max_points: int = 2000,
+                 switch: bool = False, out: str | Path | None = None, *, fmu: GearFMU | str | Path | None = None,
+                 tol: float = 1e-10, max_step: float | None = None) -> Branch:
+    """Continue a periodic orbit in ``param`` from ``start`` to ``stop`` (pseudo-arclength, passes folds).
+
+    Method: predictor along the branch's tangent (the null vector of [M − I, ∂P/∂p], M the FMU's
+    state-transition matrix over n periods, ∂P/∂p by central differences with δ = 1e-6·max(1, |p|)), Newton
+    corrector on the pseudo-arclength system to ``tol``; step control: the arclength step starts at
+    ``step`` (default |stop − start|/200), grows ×1.4 after a step whose corrector converged at once, halves on
+    a failed one, stays within [1e-9, ``max_step``] (default |stop − start|/50). Between consecutive points
+    the test functions (see the module docstring) are checked for sign changes; each change is located by
+    bisection on the arclength until |Δparam| ≤ 1e-7.
+
+    Parameters
+    ----------
+    param : str
+        Any parameter of the FMU (s, dT, xi, omega_h, F_m, F_h, phi_h, b_c, ...).
+    start, stop : float
+        The range; the continuation stops when the parameter leaves it (or after ``max_points``).
+    params : mapping, optional
+        The other parameters.
+    period : int
+        n of the orbit.
+    guess : sequence of float, optional
+        A state near the orbit at ``start`` (default: a transient from the initial state).
+    step : float, optional
+        Initial arclength step.
+    max_points : int
+        Most points on the branch.
+    switch : bool
+        At a period doubling also continue the doubled branch (period 2n), as a child branch.
+    out : path, optional
+        Write ``branch.npz`` and ``bifurcations.csv`` there.
+    fmu : GearFMU or path, optional
+        The FMU (default: the built SpurGearMesh).
+    tol : float
+        Newton tolerance (shooting and corrector).
+    max_step : float, optional
+        Largest arclength step.
+
+    Returns
+    -------
+    Branch
+
+    Raises
+    ------
+    OrbitError
+        No orbit at ``start``.
+    """
+    own = not isinstance(fmu, GearFMU)
+    g = GearFMU(fmu) if own else fmu
+    try:
+        branch = _continue(g, param, float(start), float(stop), params, period, guess, step, max_points, switch,
+                           tol, max_step)
+    finally:
+        if own:
+            g.close()
+    if out is not None:
+        save_branch(branch, out)
+    return branch
+
+
+def _next_point(c: _Continuer, a: _Point, t: np.ndarray, ds: float) -> tuple[_Point | None, float, int]:
+    """Corrected point one arclength step ds from a (halving ds until the corrector converges)."""
+    tries = 0
+    while ds >= 1e-9:
+        tries += 1
+        b = c.correct(a.y, t, ds)
+        if b is not None:
+            return b, ds, tries
+        ds *= 0.5
+    return None, ds, tries
+
+
+@dataclass
+class _Run:
+    """What one continuation needs besides the current point."""
+
+    g: GearFMU
+    sh: _Shooter
+    c: _Continuer
+    param: str
+    lo: float
+    hi: float
+    stop: float
+    base: dict[str, float]
+    switch: bool
+    options: tuple[float | None, int, float, float | None]  # step, max_points, tol, max_step
+
+
+def _handle_bifurcations(run: _Run, found: list[Bifurcation], bifs: list[Bifurcation], children: list[Branch]) -> None:
+    for f in found:
+        if not run.lo - 1e-9 <= f.value <= run.hi + 1e-9:
+            continue
+        bifs.append(f)
+        if run.switch and f.kind == "period-doubling":
+            step, max_points, tol, max_step = run.options
+            child = _switch(run.g, run.sh, run.param, f, run.stop, run.base, run.sh.n, step, max_points, tol,
+                            max_step)
+            if child is not None:
+                children.append(child)
+
+
+def _continue(g: GearFMU, param: str, start: float, stop: float, params: Mapping[str, float] | None, period: int,
+              guess: object, step: float | None, max_points: int, switch: bool, tol: float,
+              max_step: float | None) -> Branch:
+    base = dict(params or {})
+    base[param] = start
+    orbit = periodic_orbit(base, period, guess, tol, fmu=g)
+    sh = _Shooter(g, base, period)
+    c = _Continuer(sh, param, tol)
+    span = abs(stop - start)
+    ds = step or span / 200.0
+    ds_max = max_step or span / 50.0
+    run = _Run(g, sh, c, param, min(start, stop), max(start, stop), stop, base, switch,
+               (step, max_points, tol, max_step))
+    _, a = c.evaluate(np.append(orbit.state, start))
+    t = c.tangent(a, np.append(np.zeros(len(orbit.state)), 1.0 if stop >= start else -1.0))
+    rec: dict[str, list] = {"values": [], "points": [], "multipliers": [], "extremes": [], "impacts": []}
+    _record(rec, a, sh, param)
+    bifs: list[Bifurcation] = []
+    children: list[Branch] = []
+    while len(rec["values"]) < max_points:
+        b, ds, tries = _next_point(c, a, t, ds)
+        if b is None:
+            break
+        _handle_bifurcations(run, _bifurcations(c, a, t, b, ds), bifs, children)
+        t = c.tangent(b, t)
+        a = b
+        _record(rec, a, sh, param)
+        if not (run.lo - 1e-12 <= a.p <= run.hi + 1e-12):
+            break
+        if tries == 1:
+            ds = min(ds_max, ds * 1.4)
+    mult = np.array(rec["multipliers"])
+    return Branch(param, period, np.array(rec["values"]), np.array(rec["points"]), mult,
+                  np.all(np.abs(mult) < 1.0, axis=1), np.array(rec["impacts"]), np.array(rec["extremes"]),
+                  bifs, children, sh.params)
+
+
+def _switch(g: GearFMU, sh: _Shooter, param: str, f: Bifurcation, stop: float, base: dict[str, float],
+            period: int, step: float | None, max_points: int, tol: float, max_step: float | None) -> Branch | None:
+    """Start the period-2n branch at a period doubling: a guess off the PD point along μ = −1's eigenvector."""
+    _, M, _, _ = sh.flow(f.point, sh.with_params({param: f.value}))
+    w, v = np.linalg.eig(M)
+    e = np.real(v[:, int(np.argmin(np.abs(w + 1.0)))])
+    direction = 1.0 if stop >= f.value else -1.0
+    for dp in (1e-4, 1e-3, 1e-2):
+        p1 = f.value + direction * dp * max(1.0, abs(f.value))
+        for eps in (1e-2, 3e-2, 1e-1):
+            try:
+                o = periodic_orbit({**base, param: p1}, 2 * period, f.point + eps * e, tol, fmu=g)
+            except OrbitError:
+                continue
+            if float(np.max(np.abs(o.points[0] - o.points[period]))) > 1e-6:  # truly doubled
+                return _continue(g, param, p1, stop, base, 2 * period, o.state, step, max_points, False, tol,
+                                 max_step)
+    return None
+
+
+def save_branch(branch: Branch, out: str | Path) -> Path:
+    """Write ``branch.npz`` (every array, children as ``child<k>_*``) and ``bifurcations.csv`` into ``out``."""
+    import csv
+
+    from .store import save_npz
+
+    d = Path(out)
+    d.mkdir(parents=True, exist_ok=True)
+    arrays: dict[str, np.ndarray] = {}
+
+    def put(prefix: str, b: Branch) -> None:
+        arrays.update({f"{prefix}values": b.values, f"{prefix}points": b.points,
+                       f"{prefix}multipliers": b.multipliers, f"{prefix}stable": b.stable,
+                       f"{prefix}impacts": b.impacts.astype("U8"), f"{prefix}extremes": b.extremes,
+                       f"{prefix}period": np.array(b.period)})
+        for k, ch in enumerate(b.children):
+            put(f"{prefix}child{k}_", ch)
+
+    put("", branch)
+    arrays["param"] = np.array(branch.param)
+    save_npz(d / "branch.npz", arrays)
+    with open(d / "bifurcations.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["period", "kind", "value", "x", "v", "mu1_re", "mu1_im", "mu2_re", "mu2_im", "detail"])
+        for n, f in branch.all_bifurcations():
+            mu = f.multipliers
+            w.writerow([n, f.kind, repr(f.value), *map(repr, f.point[:2]), repr(mu[0].real), repr(mu[0].imag),
+                        repr(mu[-1].real), repr(mu[-1].imag), f.detail])
+    return d
