@@ -221,7 +221,8 @@ def run_chunk(fmu: str | bytes, chunk: Chunk) -> ChunkResult:
     motion = np.empty(n, dtype="U16")
     state = list(chunk.state)
     for i, value in enumerate(chunk.values):
-        params = g.model.with_state({**chunk.fixed, chunk.param: float(value)}, state)
+        params = g.model.with_state(dict(chunk.fixed), state)
+        params[chunk.param] = float(value)  # the swept value wins (basins sweep a component of the initial state)
         run, m, p = classified_run(g, params, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin)
         if rec:
             points[i, : len(run.points)] = run.points

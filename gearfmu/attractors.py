@@ -1,0 +1,401 @@
+"""Coexisting attractors: basins of attraction over a grid of initial states, and a census over a parameter.
+
+:func:`basins` runs every initial state of an (x, v) grid to its attractor (the same workers, process pool,
+Dask, streamed chunks and resume as :func:`gearfmu.sweep`), then identifies the attractors across the grid:
+periodic orbits are the same when their cycles of section points agree up to a cyclic shift; chaotic (and
+other aperiodic) sets are the same when most section points of one lie close to the other's. Each attractor
+gets its flank contacts (from the FMU's x_lo/x_hi over its orbit) and its basin fraction.
+
+:func:`census` does the same for the starts of a multi-start sweep at every value of a parameter: the
+distinct attractors at each value with their basin fractions — the honest replacement of a single-start
+bifurcation diagram (the approach of DynamicalSystems.jl's ``basins_fractions`` / ``continuation`` of
+attractors, here on the FMU).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .execution import Chunk, Execution, Settings, split_options
+from .fmu import FMUError, GearFMU
+from .model import load_model
+from .store import save_npz
+from .sweep import CHUNK, SweepResult, _run, _Setup, _versions, sweep
+
+__all__ = ["Attractor", "Basins", "Census", "basins", "census", "identify"]
+
+CYCLE_TOL = 1e-5   # relative: two periodic cycles are one attractor when their points agree to this
+CLOUD_EPS = 0.03   # relative to the cloud's extent: a section point "lies on" another cloud within this
+CLOUD_SHARE = 0.5  # share of points that must lie on a cloud for two aperiodic sets to be one attractor
+
+
+@dataclass
+class Attractor:
+    """One attractor found from several initial states.
+
+    Attributes
+    ----------
+    id : int
+        Its label in :attr:`Basins.labels` (or within one census value).
+    motion : str
+        ``"periodic"``, ``"chaotic"``, ``"quasi-periodic"`` or ``"unbounded"``.
+    period : int
+        Period of a periodic attractor (0 otherwise).
+    points : ndarray, shape (k, d)
+        Its section points: the cycle (periodic) or the cloud of one run (aperiodic).
+    lambda_max : float
+        Mean largest Lyapunov exponent of its runs.
+    impacts : str
+        Flanks touched: ``"none"``, ``"drive"``, ``"back"``, ``"both"`` (``""`` for unbounded).
+    fraction : float
+        Share of the initial states that reach it.
+    """
+
+    id: int
+    motion: str
+    period: int
+    points: np.ndarray
+    lambda_max: float
+    impacts: str
+    fraction: float
+
+    @property
+    def label(self) -> str:
+        """A short text: e.g. ``"P2, both flanks, 37 %"``."""
+        kind = f"P{self.period}" if self.motion == "periodic" and self.period else self.motion
+        flanks = f", {self.impacts} flank{'s' if self.impacts == 'both' else ''}" if self.impacts else ""
+        return f"{kind}{flanks}, {100 * self.fraction:.0f} %"
+
+
+def _canonical_cycle(pts: np.ndarray, p: int) -> np.ndarray:
+    cyc = pts[-p:]
+    k = int(np.argmin(cyc[:, 0]))
+    return np.roll(cyc, -k, axis=0)
+
+
+def identify(points: np.ndarray, motion: np.ndarray, period: np.ndarray, lambda_max: np.ndarray
+             ) -> tuple[np.ndarray, list[dict[str, Any]]]:
+    """Group runs into attractors.
+
+    Parameters
+    ----------
+    points : ndarray, shape (N, record, d)
+        Section points of each run (NaN where it became unbounded).
+    motion, period, lambda_max : ndarray, shape (N,)
+        Labels and exponents of each run (:mod:`gearfmu.analysis`).
+
+    Returns
+    -------
+    labels : ndarray of int, shape (N,)
+    groups : list of dict
+        Per attractor: ``motion``, ``period``, ``points``, ``lambda_max`` (mean), ``count``.
+    """
+    finite = points[np.all(np.isfinite(points), axis=(1, 2))]
+    scale = max(1.0, float(np.max(np.ptp(finite.reshape(-1, finite.shape[-1]), axis=0)))) if len(finite) else 1.0
+    labels = np.full(len(points), -1, dtype=np.int64)
+    groups: list[dict[str, Any]] = []
+    for i in range(len(points)):
+        labels[i] = _assign(groups, points[i], str(motion[i]), int(period[i]), float(lambda_max[i]), scale)
+    for g in groups:
+        g["lambda_max"] = float(np.mean(g.pop("lams"))) if g["lams"] else float("nan")
+    return labels, groups
+
+
+def _assign(groups: list[dict[str, Any]], pts: np.ndarray, motion: str, p: int, lam: float, scale: float) -> int:
+    from scipy.spatial import cKDTree
+
+    if motion == "unbounded" or not np.all(np.isfinite(pts)):
+        key: Any = ("unbounded",)
+        for k, g in enumerate(groups):
+            if g["key"] == key:
+                g["count"] += 1
+                return k
+        groups.append({"key": key, "motion": "unbounded", "period": 0, "points": np.empty((0, pts.shape[-1])),
+                       "lams": [], "count": 1})
+        return len(groups) - 1
+    if motion == "periodic" and p > 0:
+        cyc = _canonical_cycle(pts, p)
+        for k, g in enumerate(groups):
+            same = g["motion"] == "periodic" and g["period"] == p
+            if same and np.max(np.abs(g["points"] - cyc)) <= CYCLE_TOL * scale:
+                g["count"] += 1
+                g["lams"].append(lam)
+                return k
+        groups.append({"key": ("periodic", p), "motion": "periodic", "period": p, "points": cyc, "lams": [lam],
+                       "count": 1})
+        return len(groups) - 1
+    for k, g in enumerate(groups):
+        if g["motion"] != motion or g["period"] > 0:  # aperiodic sets of the same kind only
+            continue
+        ref = g["points"]
+        eps = CLOUD_EPS * max(float(np.max(np.ptp(ref, axis=0))), 1e-3 * scale)
+        share = float(np.mean(cKDTree(ref).query(pts, k=1)[0] <= eps))
+        if share >= CLOUD_SHARE:
+            g["count"] += 1
+            g["lams"].append(lam)
+            return k
+    groups.append({"key": (motion, len(groups)), "motion": motion, "period": 0, "points": pts.copy(),
+                   "lams": [lam], "count": 1})
+    return len(groups) - 1
+
+
+def _flanks(fmu: GearFMU, params: Mapping[str, float], state: np.ndarray, periods: int) -> str:
+    """Flanks an attractor touches: x_lo/x_hi of each forcing period from one of its states."""
+    model = fmu.model
+    roles = model.roles
+    if not roles.extremes or not roles.clearance:
+        return ""
+    p = model.with_state(dict(params), [float(x) for x in state])
+    T = model.forcing_period(p)
+    try:
+        fmu.setup(p)
+        real, _, _ = fmu.sampler([*roles.extremes, roles.clearance])(T, max(1, periods))
+    except FMUError:
+        return ""
+    lo, hi, b = float(np.min(real[:, 0])), float(np.max(real[:, 1])), float(real[-1, 2])
+    drive, back = hi > b, lo < -b
+    return "both" if drive and back else "drive" if drive else "back" if back else "none"
+
+
+def _attractors(groups: list[dict[str, Any]], total: int, fmu: GearFMU, params: Mapping[str, float],
+                record: int) -> list[Attractor]:
+    out = []
+    for k, g in enumerate(groups):
+        pts = g["points"]
+        impacts = "" if g["motion"] == "unbounded" else _flanks(fmu, params, pts[0], max(g["period"], record))
+        out.append(Attractor(k, g["motion"], g["period"], pts, g["lambda_max"], impacts, g["count"] / total))
+    return out
+
+
+# ------------------------------------------------------------------------------------------------- basins
+
+
+@dataclass
+class Basins:
+    """Basins of attraction over a grid of initial states.
+
+    Attributes
+    ----------
+    labels : ndarray of int, shape (nv, nx)
+        Attractor id of each initial state (rows: v, columns: x).
+    attractors : list of Attractor
+    x, v : ndarray
+        The grid axes (values of the initial-state parameters).
+    params : dict
+        The other parameters.
+    metadata : dict
+    """
+
+    labels: np.ndarray
+    attractors: list[Attractor]
+    x: np.ndarray
+    v: np.ndarray
+    params: dict[str, float]
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def save(self, out: str | os.PathLike[str]) -> Path:
+        """Write ``basins.npz`` and ``attractors.csv`` into ``out``."""
+        d = Path(out)
+        d.mkdir(parents=True, exist_ok=True)
+        save_npz(d / "basins.npz", {"labels": self.labels, "x": self.x, "v": self.v,
+                                     "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
+        _write_attractors(d / "attractors.csv", [(None, a) for a in self.attractors])
+        return d
+
+
+def _write_attractors(path: Path, rows: Sequence[tuple[float | None, Attractor]]) -> None:
+    import csv
+
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["value", "id", "motion", "period", "fraction", "impacts", "lambda_max", "x", "v"])
+        for value, a in rows:
+            x, v = (repr(float(a.points[0, 0])), repr(float(a.points[0, 1]))) if len(a.points) else ("", "")
+            w.writerow(["" if value is None else repr(value), a.id, a.motion, a.period, repr(a.fraction),
+                        a.impacts, repr(a.lambda_max), x, v])
+
+
+def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (-1.5, 1.5),
+           v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), transient: int = 500,
+           record: int = 64, jobs: int | None = None, scheduler: Any = None, out: str | os.PathLike[str] | None = None,
+           resume: bool = False, *, fmu: str | os.PathLike[str] | None = None, progress: bool | None = None,
+           settings: Settings | None = None) -> Basins:
+    """Run a grid of initial states to their attractors and identify the attractors across the grid.
+
+    Parameters
+    ----------
+    params : mapping, optional
+        The model's parameters (the others keep their start values).
+    x, v : (float, float)
+        Ranges of the initial state (x0, v0).
+    num : int or (int, int)
+        Grid points (nx, nv).
+    transient, record : int
+        Forcing periods before recording, and recorded section points, per initial state.
+    jobs, scheduler, out, resume, progress
+        As for :func:`gearfmu.sweep` (process pool, Dask, streamed chunks in ``out/chunks``, resume).
+    fmu : path, optional
+        The FMU (default: the built SpurGearMesh).
+    settings : Settings, optional
+        Classification settings (transient/record given here win).
+
+    Returns
+    -------
+    Basins
+        With ``out``: also ``out/basins.npz`` and ``out/attractors.csv``.
+    """
+    nx, nv = (num, num) if isinstance(num, int) else num
+    xs, vs = np.linspace(x[0], x[1], int(nx)), np.linspace(v[0], v[1], int(nv))
+    st, ex = split_options(settings, None, dict(transient=transient, record=record, jobs=jobs,
+                                                   scheduler=scheduler, out=out, resume=resume, progress=progress))
+    from .build import fmu_path
+
+    path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)
+    model = load_model(path)
+    model.require("state", "frequency", "initial_state")
+    full = model.resolve(params)
+    px, pv = model.roles.initial_state
+    fixed = {k: val for k, val in full.items() if k not in (px, pv)}
+    setup = _Setup(path, model, fixed, model.initial_state(full))
+    chunks = [Chunk(i, px, tuple(xs[c0:c0 + CHUNK].tolist()), fixed, (float(xs[c0]), float(vv)), st,
+                    keep_points=True, slot=(iv, c0))
+              for i, (iv, vv, c0) in enumerate((iv, vv, c0) for iv, vv in enumerate(vs)
+                                                for c0 in range(0, len(xs), CHUNK))]
+    metadata = {"kind": "basins", "parameters": fixed, "x": [float(x[0]), float(x[1]), int(nx)],
+                "v": [float(v[0]), float(v[1]), int(nv)], "settings": st.as_dict(), "fmu_sha256": setup.sha,
+                **_versions()}
+    results = _run(chunks, setup, ex, metadata)
+    d = len(model.roles.state)
+    pts = np.full((len(vs), len(xs), st.record, d), np.nan)
+    lam = np.full((len(vs), len(xs)), np.nan)
+    per = np.zeros((len(vs), len(xs)), dtype=np.int64)
+    mot = np.empty((len(vs), len(xs)), dtype="U16")
+    for chunk, res in zip(chunks, results, strict=True):
+        iv, c0 = chunk.slot
+        sl = slice(c0, c0 + len(chunk.values))
+        pts[iv, sl], lam[iv, sl], per[iv, sl], mot[iv, sl] = res.points, res.exponents[:, 0], res.period, res.motion
+    labels, groups = identify(pts.reshape(-1, st.record, d), mot.ravel(), per.ravel(), lam.ravel())
+    with GearFMU(path) as g:
+        attractors = _attractors(groups, labels.size, g, fixed, st.record)
+    result = Basins(labels.reshape(len(vs), len(xs)), attractors, xs, vs, fixed, metadata)
+    if ex.out is not None:
+        result.save(ex.out)
+    return result
+
+
+# ------------------------------------------------------------------------------------------------- census
+
+
+@dataclass
+class Census:
+    """The attractors found at every value of a parameter.
+
+    Attributes
+    ----------
+    param : str
+    values : ndarray, shape (n,)
+    attractors : list of list of Attractor
+        Per value, its distinct attractors (ids are global: the same id at neighbouring values is the same
+        attractor continued, matched by type and nearest section points).
+    labels : ndarray of int, shape (n, S)
+        The (global) attractor id reached from each start.
+    sweep : SweepResult
+        The multi-start sweep underneath (section points of every start).
+    """
+
+    param: str
+    values: np.ndarray
+    attractors: list[list[Attractor]]
+    labels: np.ndarray
+    sweep: SweepResult
+
+    def save(self, out: str | os.PathLike[str]) -> Path:
+        """Write ``census.npz`` (labels, fractions per id) and ``attractors.csv``."""
+        d = Path(out)
+        d.mkdir(parents=True, exist_ok=True)
+        ids = sorted({a.id for row in self.attractors for a in row})
+        frac = np.zeros((len(self.values), len(ids)))
+        for i, row in enumerate(self.attractors):
+            for a in row:
+                frac[i, ids.index(a.id)] = a.fraction
+        save_npz(d / "census.npz", {"param": np.array(self.param), "values": self.values, "labels": self.labels,
+                                     "ids": np.array(ids), "fractions": frac,
+                                     "metadata": np.array(json.dumps(self.sweep.metadata, sort_keys=True))})
+        _write_attractors(d / "attractors.csv",
+                          [(float(val), a) for val, row in zip(self.values, self.attractors, strict=True) for a in row])
+        return d
+
+
+def _match(prev: list[Attractor], cur: list[dict[str, Any]], next_id: int) -> tuple[list[int], int]:
+    """Global ids for the groups at this value: the previous value's attractor of the same kind nearest to it."""
+    ids = []
+    used: set[int] = set()
+    for g in cur:
+        best, dist = None, np.inf
+        for a in prev:
+            if a.id in used or a.motion != g["motion"] or a.period != g["period"] or not len(a.points):
+                continue
+            dd = float(np.min(np.abs(a.points[:, 0, None] - g["points"][None, :, 0]))) if len(g["points"]) else 0.0
+            if dd < dist:
+                best, dist = a.id, dd
+        if best is None:
+            best, next_id = next_id, next_id + 1
+        used.add(best)
+        ids.append(best)
+    return ids, next_id
+
+
+def census(param: str, values: Sequence[float], params: Mapping[str, float] | None = None,
+           starts: int | Sequence[Sequence[float]] = 16, *, fmu: str | os.PathLike[str] | None = None,
+           settings: Settings | None = None, execution: Execution | None = None, **options: Any) -> Census:
+    """Find the distinct attractors at every value of ``param`` reached from ``starts``, with basin fractions.
+
+    Parameters
+    ----------
+    param : str
+        The parameter.
+    values : sequence of float
+        Its values.
+    params : mapping, optional
+        The other parameters.
+    starts : int or sequence of (x0, v0)
+        Initial states: a number (:func:`gearfmu.sweep.default_starts`) or a list.
+    fmu, settings, execution, **options
+        As for :func:`gearfmu.sweep` (transient, record, jobs, scheduler, out, resume, progress, ...).
+
+    Returns
+    -------
+    Census
+        With ``out``: also ``out/census.npz`` and ``out/attractors.csv`` (and the sweep's files).
+    """
+    res = sweep(param, values, params, starts=starts, fmu=fmu, settings=settings, execution=execution, **options)
+    st, ex = split_options(settings, execution, dict(options))
+    n, S = res.poincare_x.shape[:2]
+    path = Path(fmu) if fmu is not None else None
+    rows: list[list[Attractor]] = []
+    labels = np.zeros((n, S), dtype=np.int64)
+    next_id = 0
+    prev: list[Attractor] = []
+    with GearFMU(path) as g:
+        for i in range(n):
+            pts = np.stack([res.poincare_x[i], res.poincare_v[i]], axis=-1)
+            lab, groups = identify(pts, res.motion[i], res.period[i], res.lambda_max[i])
+            fixed = {**(res.metadata.get("parameters") or {}), param: float(res.values[i])}
+            attrs = _attractors(groups, S, g, fixed, st.record)
+            ids, next_id = _match(prev, groups, next_id)
+            for a, gid in zip(attrs, ids, strict=True):
+                a.id = gid
+            labels[i] = [ids[k] for k in lab]
+            rows.append(attrs)
+            prev = attrs
+    result = Census(param, res.values, rows, labels, res)
+    if ex.out is not None:
+        result.save(ex.out)
+    return result
