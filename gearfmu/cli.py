@@ -174,6 +174,144 @@ def _cmd_panel(args: argparse.Namespace) -> int:
     return 0
 
 
+def _guess(text: str | None) -> list[float] | None:
+    if not text:
+        return None
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--guess expects X,V, got {text!r}") from None
+    if len(values) != 2:
+        raise argparse.ArgumentTypeError(f"--guess expects two numbers X,V, got {text!r}")
+    return values
+
+
+def _complex_pairs(mu: object) -> list[list[float]]:
+    import numpy as np
+
+    return [[float(m.real), float(m.imag)] for m in np.asarray(mu, dtype=complex)]
+
+
+def _cmd_orbit(args: argparse.Namespace) -> int:
+    from .orbits import periodic_orbit
+
+    o = periodic_orbit(parse_assignments(args.set), period=args.period, guess=_guess(args.guess))
+    if args.json:
+        print(json.dumps({"period": o.period, "points": o.points.tolist(), "multipliers": _complex_pairs(o.multipliers),
+                          "stable": o.stable, "impacts": o.impacts, "grazing": o.grazing}))
+        return 0
+    print(f"period-{o.period} orbit ({'stable' if o.stable else 'unstable'}), impacts: {o.impacts}, "
+          f"nearest extreme {o.grazing:.3g} from a contact surface")
+    for k, pt in enumerate(o.points):
+        print(f"  section point {k}: x = {pt[0]:.12g}, v = {pt[1]:.12g}")
+    for m, e in zip(o.multipliers, o.exponents, strict=True):
+        print(f"  multiplier {m.real:+.10f} {m.imag:+.10f}i  |mu| = {abs(m):.10f}  exponent {e:+.6f}")
+    return 0
+
+
+def _cmd_continue(args: argparse.Namespace) -> int:
+    from .orbits import continuation
+    from .plots import continuation_figure
+    from .sweep import SweepResult
+
+    out = Path(args.out)
+    branch = continuation(args.param, args.start, args.stop, parse_assignments(args.set), period=args.period,
+                          guess=_guess(args.guess), switch=args.switch, out=out)
+    overlay = SweepResult.load(args.overlay) if args.overlay else None
+    _save_figure(continuation_figure(branch, overlay), out / "continuation.png")
+    bifs = [{"kind": f.kind, "value": f.value, "point": f.point.tolist(), "multipliers": _complex_pairs(f.multipliers),
+             "period": n, "detail": f.detail} for n, f in branch.all_bifurcations()]
+    if args.json:
+        print(json.dumps({"bifurcations": bifs}))
+        return 0
+    for b in bifs:
+        print(f"{b['kind']:16s} {args.param} = {b['value']:.9g}  (period-{b['period']} branch) {b['detail']}")
+    print(out / "continuation.png")
+    return 0
+
+
+def _cmd_basins(args: argparse.Namespace) -> int:
+    from .attractors import basins
+    from .plots import basins_figure
+
+    num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
+    res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, transient=args.transient,
+                 record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume)
+    _save_figure(basins_figure(res), Path(args.out) / "basins.png")
+    for a in res.attractors:
+        print(f"attractor {a.id}: {a.label} (lambda_max {a.lambda_max:+.4f})")
+    print(Path(args.out) / "basins.png")
+    return 0
+
+
+def _cmd_census(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from .attractors import census
+    from .plots import census_figure
+
+    values = np.linspace(args.start, args.stop, args.num)
+    res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
+                 execution=_execution(args))
+    _save_figure(census_figure(res), Path(args.out) / "census.png")
+    for v, row in zip(res.values, res.attractors, strict=True):
+        print(f"{v:10.5g}  " + "; ".join(f"#{a.id} {a.label}" for a in row))
+    print(Path(args.out) / "census.png")
+    return 0
+
+
+def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
+    o = sub.add_parser("orbit", help="periodic orbit by Newton shooting, with its Floquet multipliers",
+                       description="Find a periodic orbit of SpurGearMesh (Newton shooting with the FMU's "
+                                   "state-transition matrix) and print its section points and multipliers.")
+    o.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
+    o.add_argument("--period", type=int, default=1, help="period in forcing periods (default 1)")
+    o.add_argument("--guess", metavar="X,V", help="a state near the orbit (default: after a transient)")
+    o.add_argument("--json", action="store_true",
+                   help="print {period, points, multipliers [[re, im], ...], stable, impacts, grazing}")
+    o.set_defaults(func=_cmd_orbit)
+
+    c = sub.add_parser("continue", help="continue a periodic orbit in a parameter; locate its bifurcations",
+                       description="Pseudo-arclength continuation of a periodic orbit from START to STOP; writes "
+                                   "DIR/branch.npz, DIR/bifurcations.csv and DIR/continuation.png.")
+    c.add_argument("param")
+    c.add_argument("start", type=float)
+    c.add_argument("stop", type=float)
+    c.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
+    c.add_argument("--period", type=int, default=1, help="period of the orbit (default 1)")
+    c.add_argument("--guess", metavar="X,V", help="a state near the orbit at START")
+    c.add_argument("--switch", action="store_true", help="follow the doubled branch at a period doubling")
+    c.add_argument("--overlay", metavar="DIR/sweep.npz",
+                   help="a sweep to draw underneath (gearfmu sweep ... --out DIR)")
+    c.add_argument("--out", required=True, help="output directory")
+    c.add_argument("--json", action="store_true",
+                   help="print {bifurcations: [{kind, value, point, multipliers}, ...]}")
+    c.set_defaults(func=_cmd_continue)
+
+    b = sub.add_parser("basins", help="basins of attraction over a grid of initial states",
+                       description="Run a grid of initial states to their attractors; writes DIR/basins.npz, "
+                                   "DIR/attractors.csv and DIR/basins.png.")
+    b.add_argument("--x", nargs=2, type=float, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of x0")
+    b.add_argument("--v", nargs=2, type=float, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of v0")
+    b.add_argument("--num", nargs="+", type=int, default=[100], metavar="N",
+                   help="grid points: N (square) or NX NV (default 100)")
+    _add_run_options(b, transient=500, record=64)
+    _add_parallel_options(b)
+    b.set_defaults(func=_cmd_basins)
+
+    n = sub.add_parser("census", help="the attractors at every value of a parameter, with basin fractions",
+                       description="Multi-start sweep over linspace(START, STOP, NUM), attractors identified at "
+                                   "every value; writes DIR/census.npz, DIR/attractors.csv and DIR/census.png.")
+    n.add_argument("param")
+    n.add_argument("start", type=float)
+    n.add_argument("stop", type=float)
+    n.add_argument("--num", type=int, default=51, help="number of values (default 51)")
+    n.add_argument("--starts", type=int, default=16, help="initial states per value (default 16)")
+    _add_run_options(n, transient=500, record=64)
+    _add_parallel_options(n)
+    n.set_defaults(func=_cmd_census)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of the ``gearfmu`` command."""
     from . import __version__
@@ -242,6 +380,7 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--periods", type=int, default=40, help="forcing periods in the time history (default 40)")
     q.add_argument("--out", required=True, help="output directory")
     q.set_defaults(func=_cmd_panel)
+    _add_attractor_commands(sub)
     return p
 
 

@@ -206,6 +206,13 @@ class Model:
 
     # -- roles -------------------------------------------------------------------------
 
+    def axis_label(self, name: str) -> str:
+        """Return an axis label for a variable: its symbol and unit, e.g. ``"ΔT (K)"``, ``"ξ"``."""
+        symbol = SYMBOLS.get(name, name)
+        var = self.variables.get(name)
+        unit = var.unit if var is not None else None  # the values plotted are in the unit, not the display unit
+        return f"{symbol} ({unit})" if unit else symbol
+
     def require(self, *roles: str) -> None:
         """Raise TypeError unless the model declares every role in ``roles`` (``Roles`` field names)."""
         missing = [r for r in roles if not getattr(self.roles, r)]
@@ -321,6 +328,11 @@ class _MeshNames:
 
 #: The variable names of SpurGearMesh (``MESH.s == "s"``).
 MESH = _MeshNames()
+
+#: Symbols of the paper for axis labels (:meth:`Model.axis_label`); names not listed are shown as they are.
+SYMBOLS = {"xi": "ξ", "omega_h": "ω_h", "phi_h": "φ_h", "dT": "ΔT", "s": "s", "s2": "s₂", "s3": "s₃",
+           "F_m": "F_m", "F_h": "F_h", "b": "b", "b_c": "b_c", "x0": "x₀", "v0": "v₀", "x": "x", "v": "v",
+           "b_eff": "b'"}
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,8 @@ from .analysis import Motion, motion_label, spectrum  # noqa: E402
 from .simulation import Result  # noqa: E402
 from .sweep import MapResult, SweepResult  # noqa: E402
 
-__all__ = ["bifurcation_figure", "lle_map_figure", "panel_figure", "time_history_figure"]
+__all__ = ["basins_figure", "bifurcation_figure", "census_figure", "continuation_figure", "lle_map_figure",
+           "panel_figure", "time_history_figure"]
 
 
 def time_history_figure(res: Result) -> Figure:
@@ -148,5 +149,135 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     if motion is not None:
         head += f" — {motion_label(motion.motion, motion.period)}, LLE = {motion.lambda_max:.4g}"
     fig.suptitle(head)
+    fig.tight_layout()
+    return fig
+
+
+# ------------------------------------------------------------------------------------- attractors, orbits
+
+_BIF_STYLE = {"period-doubling": ("v", "C3"), "fold": ("s", "C1"), "neimark-sacker": ("o", "C4"),
+              "grazing": ("D", "C2")}
+
+
+def _label_of(name: str, model: object | None) -> str:
+    from .model import load_model
+
+    m = model if model is not None else load_model()
+    return m.axis_label(name)  # type: ignore[attr-defined]
+
+
+def _branch_lines(ax: object, br: object, color: str) -> None:
+    """Section-point x of a branch: stable solid, unstable dashed (one line per point of the cycle)."""
+    vals, pts, stable = br.values, br.points, br.stable  # type: ignore[attr-defined]
+    for k in range(pts.shape[1]):
+        y = pts[:, k, 0]
+        for flag, style in ((True, "-"), (False, "--")):
+            yy = np.where(stable == flag, y, np.nan)
+            # join the segments where stability changes
+            for i in range(1, len(yy)):
+                if np.isnan(yy[i]) and not np.isnan(yy[i - 1]) and stable[i] != flag:
+                    yy[i] = y[i]
+            ax.plot(vals, yy, style, color=color, lw=1.3,  # type: ignore[attr-defined]
+                    label=(f"period {br.period} ({'stable' if flag else 'unstable'})"  # type: ignore[attr-defined]
+                           if k == 0 else None))
+
+
+def continuation_figure(branch: object, overlay: SweepResult | None = None, model: object | None = None,
+                        title: str | None = None) -> Figure:
+    """Continued branches (stable solid, unstable dashed), bifurcations marked, brute-force points underneath.
+
+    Parameters
+    ----------
+    branch : gearfmu.orbits.Branch
+        The branch (its children are drawn too).
+    overlay : SweepResult, optional
+        A sweep over the same parameter, drawn as grey dots.
+    model : gearfmu.model.Model, optional
+        For symbols and units (default: SpurGearMesh's).
+    title : str, optional
+        Figure title.
+    """
+    fig, (ax, axm) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, height_ratios=[3, 1.4])
+    if overlay is not None:
+        xs = np.repeat(overlay.values, overlay.poincare_x.shape[1] * overlay.poincare_x.shape[2])
+        ys = overlay.poincare_x.ravel()
+        ok = np.isfinite(ys)
+        ax.plot(xs[ok], ys[ok], ".", ms=1.0, color="0.65", rasterized=True, label="simulation (sweep)")
+    branches, k = [branch], 0
+    while k < len(branches):  # the branch and its children, breadth first
+        branches += branches[k].children  # type: ignore[attr-defined]
+        k += 1
+    for i, b in enumerate(branches):
+        _branch_lines(ax, b, f"C{i if i < 3 else i + 1}")
+        axm.plot(b.values, np.max(np.abs(b.multipliers), axis=1), color=f"C{i if i < 3 else i + 1}", lw=1.1)  # type: ignore[attr-defined]
+    seen = set()
+    for _, f in branch.all_bifurcations():  # type: ignore[attr-defined]
+        marker, color = _BIF_STYLE.get(f.kind, ("x", "k"))
+        ax.plot([f.value], [f.point[0]], marker, color=color, mec="k", ms=7, zorder=5,
+                label=f.kind if f.kind not in seen else None)
+        seen.add(f.kind)
+    axm.axhline(1.0, color="0.4", lw=0.8)
+    axm.set_ylabel("max |μ|")
+    ax.set_ylabel(f"{_label_of('x', model)} on the Poincaré section")
+    axm.set_xlabel(_label_of(branch.param, model))  # type: ignore[attr-defined]
+    ax.legend(fontsize=7, loc="best")
+    ax.set_title(title or f"Continuation of the period-{branch.period} orbit in "  # type: ignore[attr-defined]
+                 f"{_label_of(branch.param, model)}")  # type: ignore[attr-defined]
+    fig.tight_layout()
+    return fig
+
+
+def basins_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
+    """Basins of attraction: one colour per attractor, its section points marked, legend with its fraction."""
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Patch
+
+    attractors = res.attractors  # type: ignore[attr-defined]
+    colors = [plt.get_cmap("tab10")(k % 10) for k in range(max(1, len(attractors)))]
+    fig, ax = plt.subplots(figsize=(7.5, 6))
+    x, v = res.x, res.v  # type: ignore[attr-defined]
+    ax.imshow(res.labels, origin="lower", aspect="auto", cmap=ListedColormap(colors),  # type: ignore[attr-defined]
+              vmin=-0.5, vmax=len(colors) - 0.5, extent=(x[0], x[-1], v[0], v[-1]), interpolation="nearest")
+    for a in attractors:
+        if len(a.points):
+            ax.plot(a.points[:, 0], a.points[:, 1], "o", ms=4, mfc="w", mec="k")
+    ax.legend(handles=[Patch(color=colors[a.id], label=a.label) for a in attractors], fontsize=8, loc="upper right")
+    ax.set_xlabel(f"initial {_label_of('x', model)}")
+    ax.set_ylabel(f"initial {_label_of('v', model)}")
+    ax.set_title(title or "Basins of attraction (white dots: the attractors' section points)")
+    fig.tight_layout()
+    return fig
+
+
+def census_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
+    """Stacked basin fractions of the attractors over the parameter, and the diagram coloured by attractor."""
+    values, rows = res.values, res.attractors  # type: ignore[attr-defined]
+    ids = sorted({a.id for row in rows for a in row})
+    frac = np.zeros((len(ids), len(values)))
+    names: dict[int, str] = {}
+    for i, row in enumerate(rows):
+        for a in row:
+            frac[ids.index(a.id), i] = a.fraction
+            names.setdefault(a.id, a.label.rsplit(",", 1)[0])
+    colors = [plt.get_cmap("tab20")(k % 20) for k in range(len(ids))]
+    fig, (ax, axd) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    ax.stackplot(values, frac, colors=colors, labels=[f"#{i}: {names[i]}" for i in ids])
+    ax.set_ylim(0, 1)
+    ax.set_ylabel("basin fraction")
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    sw = res.sweep  # type: ignore[attr-defined]
+    for j, gid in enumerate(ids):
+        xs, ys = [], []
+        for i in range(len(values)):
+            starts = np.nonzero(res.labels[i] == gid)[0]  # type: ignore[attr-defined]
+            if len(starts):
+                pts = sw.poincare_x[i, starts[0]]
+                xs.append(np.full(len(pts), values[i]))
+                ys.append(pts)
+        if xs:
+            axd.plot(np.concatenate(xs), np.concatenate(ys), ".", ms=1.5, color=colors[j], rasterized=True)
+    axd.set_ylabel(f"{_label_of('x', model)} on the Poincaré section")
+    axd.set_xlabel(_label_of(res.param, model))  # type: ignore[attr-defined]
+    ax.set_title(title or f"Attractors over {_label_of(res.param, model)} ({sw.starts.shape[0]} starts per value)")  # type: ignore[attr-defined]
     fig.tight_layout()
     return fig

@@ -57,3 +57,39 @@ def test_benchmark_runs():
     assert res.returncode == 0, res.stderr
     assert "a/b = " in res.stdout and "a/d = " in res.stdout and "(e) SpurGearPair" in res.stdout
     assert "FMU and direct C give the same exponents: True" in res.stdout
+
+
+def test_orbit_command_json():
+    res = subprocess.run([sys.executable, "-m", "gearfmu", "orbit", "--set", "s=0.5", "--set", "dT=50", "--json"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    o = json.loads(res.stdout)
+    assert o["period"] == 1 and o["stable"] and o["impacts"] == "drive" and len(o["multipliers"]) == 2
+    assert abs(complex(*o["multipliers"][0]) * complex(*o["multipliers"][1]) - np.exp(-0.1 * 2 * np.pi)) < 1e-9
+
+
+def test_orbit_command_failure_is_one_line():
+    res = subprocess.run([sys.executable, "-m", "gearfmu", "orbit", "--set", "s=2.5", "--set", "x_max=10"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode != 0 and "Traceback" not in res.stderr and "left the FMU's bound" in res.stderr
+
+
+def test_continue_basins_census_commands(tmp_path):
+    run = [sys.executable, "-m", "gearfmu"]
+    res = subprocess.run([*run, "continue", "s", "0.1", "0.8", "--set", "dT=50", "--switch", "--out",
+                          str(tmp_path / "c"), "--json"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    kinds = [b["kind"] for b in json.loads(res.stdout)["bifurcations"]]
+    assert "period-doubling" in kinds
+    for f in ("branch.npz", "bifurcations.csv", "continuation.png"):
+        assert (tmp_path / "c" / f).is_file()
+    res = subprocess.run([*run, "basins", "--set", "s=0.6", "--set", "dT=50", "--num", "8", "6", "--transient", "300",
+                          "--record", "32", "--jobs", "1", "--out", str(tmp_path / "b")],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "attractor 0" in res.stdout and (tmp_path / "b" / "basins.png").is_file()
+    res = subprocess.run([*run, "census", "s", "0.5", "0.6", "--num", "3", "--set", "dT=50", "--starts", "4",
+                          "--transient", "300", "--record", "32", "--jobs", "1", "--out", str(tmp_path / "n")],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert (tmp_path / "n" / "census.png").is_file() and (tmp_path / "n" / "census.npz").is_file()
