@@ -70,7 +70,8 @@ class Attractor:
     def label(self) -> str:
         """A short text: e.g. ``"P2, both flanks, 37 %"``."""
         kind = f"P{self.period}" if self.motion == "periodic" and self.period else self.motion
-        flanks = f", {self.impacts} flank{'s' if self.impacts == 'both' else ''}" if self.impacts else ""
+        noun = "flanks" if self.impacts == "both" else "flank"
+        flanks = f", {self.impacts} {noun}" if self.impacts else ""
         return f"{kind}{flanks}, {100 * self.fraction:.0f} %"
 
 
@@ -204,7 +205,7 @@ class Basins:
         """Write ``basins.npz`` and ``attractors.csv`` into ``out``."""
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
-        save_npz(d / "basins.npz", {"labels": self.labels, "x": self.x, "v": self.v,
+        save_npz(d / "basins.npz", {"labels": self.labels, "x_axis": self.x, "v_axis": self.v,
                                      "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
         _write_attractors(d / "attractors.csv", [(None, a) for a in self.attractors])
         return d
@@ -215,7 +216,7 @@ def _write_attractors(path: Path, rows: Sequence[tuple[float | None, Attractor]]
 
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["value", "id", "motion", "period", "fraction", "impacts", "lambda_max", "x", "v"])
+        w.writerow(["value", "id", "motion", "period", "fraction", "impacts", "lambda_max", "section_x", "section_v"])
         for value, a in rows:
             x, v = (repr(float(a.points[0, 0])), repr(float(a.points[0, 1]))) if len(a.points) else ("", "")
             w.writerow(["" if value is None else repr(value), a.id, a.motion, a.period, repr(a.fraction),
@@ -268,8 +269,8 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
                     keep_points=True, slot=(iv, c0))
               for i, (iv, vv, c0) in enumerate((iv, vv, c0) for iv, vv in enumerate(vs)
                                                 for c0 in range(0, len(xs), CHUNK))]
-    metadata = {"kind": "basins", "parameters": fixed, "x": [float(x[0]), float(x[1]), int(nx)],
-                "v": [float(v[0]), float(v[1]), int(nv)], "settings": st.as_dict(), "fmu_sha256": setup.sha,
+    metadata = {"kind": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), int(nx)],
+                "v_range": [float(v[0]), float(v[1]), int(nv)], "settings": st.as_dict(), "fmu_sha256": setup.sha,
                 **_versions()}
     results = _run(chunks, setup, ex, metadata)
     d = len(model.roles.state)

@@ -91,6 +91,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dop853-values", type=int, default=20,
                     help="values (spread over the sweep) run with method = 1 (default 20)")
     ap.add_argument("--repeat", type=int, default=5, help="repetitions of the fast paths, best reported (default 5)")
+    ap.add_argument("--basins", type=int, default=100, metavar="N",
+                    help="grid of the timed basins run (N x N initial states, 2 jobs; 0: skip; default 100)")
     ap.add_argument("--baseline-pair", type=Path, default=None, metavar="FMU",
                     help="another SpurGearPair.fmu (e.g. built from an earlier commit) timed on row (e)'s job")
     args = ap.parse_args(argv)
@@ -162,7 +164,29 @@ def main(argv: list[str] | None = None) -> int:
         print(f"    {args.baseline_pair}: {best['baseline pair']:.0f} mesh periods/s; "
               f"this one is {best['pair'] / best['baseline pair']:.2f}x as fast")
     print(f"FMU and direct C give the same exponents: {same}")
+    _attractor_timings(args.basins)
     return 0
+
+
+def _attractor_timings(n_basins: int) -> None:
+    """Time the continuation of issue 10's acceptance (one core) and a basins grid (2 jobs)."""
+    from .attractors import basins
+    from .orbits import continuation
+
+    t = time.perf_counter()
+    branch = continuation(MESH.s, 0.1, 0.8, {MESH.dT: 50.0}, switch=True)
+    dt = time.perf_counter() - t
+    kinds = ", ".join(f"{f.kind} at {f.value:.6f}" for _, f in branch.all_bifurcations()) or "none"
+    print(f"continuation of the period-1 orbit in s from 0.1 to 0.8 (dT = 50 K, with the doubled branch): "
+          f"{dt:.2f} s on one core, {len(branch.values)} points; bifurcations: {kinds}")
+    if n_basins:
+        t = time.perf_counter()
+        res = basins({MESH.s: 0.6, MESH.dT: 50.0}, num=(n_basins, n_basins), transient=500, record=64, jobs=2,
+                     progress=False)
+        dt = time.perf_counter() - t
+        found = "; ".join(a.label for a in res.attractors)
+        print(f"basins at s = 0.6, dT = 50 K: {n_basins} x {n_basins} initial states x (500 + 64) periods in "
+              f"{dt:.1f} s on 2 jobs ({found})")
 
 
 if __name__ == "__main__":  # pragma: no cover

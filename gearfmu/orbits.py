@@ -621,7 +621,8 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
     save_npz(d / "branch.npz", arrays)
     with open(d / "bifurcations.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["period", "kind", "value", "x", "v", "mu1_re", "mu1_im", "mu2_re", "mu2_im", "detail"])
+        w.writerow(["period", "kind", "value", "section_x", "section_v", "mu1_re", "mu1_im", "mu2_re", "mu2_im",
+                    "detail"])
         for n, f in branch.all_bifurcations():
             mu = f.multipliers
             w.writerow([n, f.kind, repr(f.value), *map(repr, f.point[:2]), repr(mu[0].real), repr(mu[0].imag),

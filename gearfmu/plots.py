@@ -155,7 +155,7 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
 
 # ------------------------------------------------------------------------------------- attractors, orbits
 
-_BIF_STYLE = {"period-doubling": ("v", "C3"), "fold": ("s", "C1"), "neimark-sacker": ("o", "C4"),
+_BIF_STYLE = {"period-doubling": ("^", "C3"), "fold": ("X", "C1"), "neimark-sacker": ("o", "C4"),
               "grazing": ("D", "C2")}
 
 
@@ -164,6 +164,14 @@ def _label_of(name: str, model: object | None) -> str:
 
     m = model if model is not None else load_model()
     return m.axis_label(name)  # type: ignore[attr-defined]
+
+
+def _state_label(k: int, model: object | None) -> str:
+    """Axis label of the k-th state component (x, then v for SpurGearMesh)."""
+    from .model import load_model
+
+    m = model if model is not None else load_model()
+    return m.axis_label(m.roles.state[k])  # type: ignore[attr-defined]
 
 
 def _branch_lines(ax: object, br: object, color: str) -> None:
@@ -212,13 +220,13 @@ def continuation_figure(branch: object, overlay: SweepResult | None = None, mode
         axm.plot(b.values, np.max(np.abs(b.multipliers), axis=1), color=f"C{i if i < 3 else i + 1}", lw=1.1)  # type: ignore[attr-defined]
     seen = set()
     for _, f in branch.all_bifurcations():  # type: ignore[attr-defined]
-        marker, color = _BIF_STYLE.get(f.kind, ("x", "k"))
+        marker, color = _BIF_STYLE.get(f.kind, ("*", "k"))
         ax.plot([f.value], [f.point[0]], marker, color=color, mec="k", ms=7, zorder=5,
                 label=f.kind if f.kind not in seen else None)
         seen.add(f.kind)
     axm.axhline(1.0, color="0.4", lw=0.8)
     axm.set_ylabel("max |μ|")
-    ax.set_ylabel(f"{_label_of('x', model)} on the Poincaré section")
+    ax.set_ylabel(f"{_state_label(0, model)} on the Poincaré section")
     axm.set_xlabel(_label_of(branch.param, model))  # type: ignore[attr-defined]
     ax.legend(fontsize=7, loc="best")
     ax.set_title(title or f"Continuation of the period-{branch.period} orbit in "  # type: ignore[attr-defined]
@@ -242,8 +250,8 @@ def basins_figure(res: object, model: object | None = None, title: str | None = 
         if len(a.points):
             ax.plot(a.points[:, 0], a.points[:, 1], "o", ms=4, mfc="w", mec="k")
     ax.legend(handles=[Patch(color=colors[a.id], label=a.label) for a in attractors], fontsize=8, loc="upper right")
-    ax.set_xlabel(f"initial {_label_of('x', model)}")
-    ax.set_ylabel(f"initial {_label_of('v', model)}")
+    ax.set_xlabel(f"initial {_state_label(0, model)}")
+    ax.set_ylabel(f"initial {_state_label(1, model)}")
     ax.set_title(title or "Basins of attraction (white dots: the attractors' section points)")
     fig.tight_layout()
     return fig
@@ -276,7 +284,7 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
                 ys.append(pts)
         if xs:
             axd.plot(np.concatenate(xs), np.concatenate(ys), ".", ms=1.5, color=colors[j], rasterized=True)
-    axd.set_ylabel(f"{_label_of('x', model)} on the Poincaré section")
+    axd.set_ylabel(f"{_state_label(0, model)} on the Poincaré section")
     axd.set_xlabel(_label_of(res.param, model))  # type: ignore[attr-defined]
     ax.set_title(title or f"Attractors over {_label_of(res.param, model)} ({sw.starts.shape[0]} starts per value)")  # type: ignore[attr-defined]
     fig.tight_layout()

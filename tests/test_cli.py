@@ -52,7 +52,7 @@ def test_sweep_map_panel_write_their_files(tmp_path):
 
 def test_benchmark_runs():
     res = subprocess.run([sys.executable, "-m", "gearfmu.bench", "--values", "4", "--transient", "20", "--record",
-                          "10", "--scipy-values", "1", "--dop853-values", "2", "--repeat", "1"],
+                          "10", "--scipy-values", "1", "--dop853-values", "2", "--repeat", "1", "--basins", "6"],
                          capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     assert "a/b = " in res.stdout and "a/d = " in res.stdout and "(e) SpurGearPair" in res.stdout

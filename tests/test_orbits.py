@@ -66,12 +66,20 @@ def test_paper_branch_and_its_bifurcations_are_confirmed_by_simulation(gear):
     _check_determinants(br)
     assert br.values[0] == pytest.approx(0.1) and br.values[-1] >= 0.8
     assert br.bifurcations, "the period-1 orbit of the paper's case doubles before s = 0.8"
-    for b in br.bifurcations:
-        for side, expect in ((-3e-3, 1), (+3e-3, 2)):
-            if b.kind != "period-doubling":
-                continue
-            m = gearfmu.classify({"s": b.value + side}, transient=3000, record=128, fmu=gear)
-            assert m.motion == "periodic" and m.period == expect, (b, side, m)
+    for b in br.bifurcations:  # every reported bifurcation, confirmed on both sides by simulation
+        assert b.kind in ("period-doubling", "grazing"), b
+        if b.kind == "period-doubling":
+            for side, expect in ((-3e-3, 1), (+3e-3, 2)):
+                m = gearfmu.classify({"s": b.value + side}, transient=3000, record=128, fmu=gear)
+                assert m.motion == "periodic" and m.period == expect, (b, side, m)
+        else:  # the orbit's contacts change: free flight or a flank, seen in a simulation of it
+            seen = []
+            for side in (-1e-4, 1e-4):
+                o = periodic_orbit({"s": b.value + side}, fmu=gear)
+                gear.setup(o.params)
+                gear.advance(20 * 2 * np.pi)
+                seen.append((o.impacts, gear.get(["n_events"])[0] > 0))
+            assert seen[0] != seen[1], (b, seen)
     pd = [b for b in br.bifurcations if b.kind == "period-doubling"][0]
     assert np.min(np.abs(pd.multipliers + 1)) < 1e-5
     assert br.children and br.children[0].period == 2  # switched to the doubled branch
