@@ -140,6 +140,7 @@ static void finish_piece(gf_sa_tables *tb, int kind, int j)
     const int deg = tb->deg;
     const double *c[3] = { p->a, p->b, p->p };
     double *bern[3] = { p->ba, p->bb, p->bp };
+    double *dcoef[3] = { p->da, p->db, p->dp };
     for (int f = 0; f < 3; ++f) {
         double *cf = (double *)c[f];
         for (int k = deg + 1; k <= GF_SA_MAX_DEG; ++k) cf[k] = 0.0;
@@ -154,6 +155,7 @@ static void finish_piece(gf_sa_tables *tb, int kind, int j)
         /* sup |u''| <= sum k (k-1) |c_k| / h^2; 1 + 1e-12 covers the rounding of the sum */
         mp->d2[f] = d2 / (tb->h * tb->h) * (1.0 + 1e-12);
         to_bernstein(tb, cf, deg, bern[f]);
+        for (int k = 0; k < GF_SA_NC; ++k) dcoef[f][k] = (k < deg) ? (k + 1) * cf[k + 1] : 0.0;
     }
 }
 
@@ -428,13 +430,13 @@ static int find_switch(const sa_run *R, double tau_b, double ub, double *root, i
     return found;
 }
 
-/* Cross the contact surface `surf` at tau: change region, put the state exactly on the surface. */
-static void cross(sa_run *R, double tau, int surf)
+/* Cross the contact surface `surf` at tau (e: the current region's basis there): change region, put the
+ * state exactly on the surface. */
+static void cross(sa_run *R, double tau, int surf, const basis_at *e_old)
 {
     const gf_sa_tables *tb = R->tb;
     basis_at e;
-    eval_basis(poly_of(R), tb->deg, tb->h, tau, &e);
-    state_at(R, &e);
+    state_at(R, e_old);
     if (R->r != 0) { /* leave contact: x = surf * b, free coordinate u = x */
         R->r = 0;
         R->u = surf * R->b;
@@ -461,13 +463,26 @@ static void turning_point(sa_run *R, double tau_a, double tau_b, double va, doub
     const gf_sa_tables *tb = R->tb;
     const gf_sa_poly *p = poly_of(R);
     const int deg = tb->deg;
-    double q[GF_SA_NC] = { 0.0 }, d[GF_SA_NC] = { 0.0 };
-    for (int k = 0; k <= deg; ++k) q[k] = R->al * p->a[k] + R->be * p->b[k] + p->p[k];
-    const double sgn = (va > 0.0) ? 1.0 : -1.0; /* refine_root wants d(lo) > 0 >= d(hi) */
-    for (int k = 0; k < deg; ++k) d[k] = sgn * (k + 1) * q[k + 1];
-    const double tau = refine_root(d, deg - 1, tau_a, tau_b);
-    double dq;
-    const double x = horner(q, deg, tau, &dq) + shift_of(R);
+    double d[GF_SA_NC] = { 0.0 };
+    for (int k = 0; k < deg; ++k) d[k] = R->al * p->da[k] + R->be * p->db[k] + p->dp[k];
+    /* The extreme value is insensitive to the location to first order (x' = 0 there), so Newton from the
+     * secant of the velocity, safeguarded by the bracket, stops once a step is <= 1e-6 (quadratic
+     * convergence: the location is then good to ~1e-12 and the value exact to rounding). */
+    double lo = tau_a, hi = tau_b, tau = tau_a + (tau_b - tau_a) * va / (va - vb);
+    for (int it = 0; it < 8; ++it) {
+        double dd;
+        const double f = horner(d, deg - 1, tau, &dd);
+        if ((f > 0.0) == (va > 0.0)) lo = tau;
+        else hi = tau;
+        double tn = (dd != 0.0) ? tau - f / dd : 0.5 * (lo + hi);
+        if (!(tn > lo && tn < hi)) tn = 0.5 * (lo + hi);
+        const double step = fabs(tn - tau);
+        tau = tn;
+        if (step <= 1e-6) break; /* the next step would be ~1e-12: the value is exact to rounding */
+    }
+    basis_at e;
+    eval_basis(p, deg, tb->h, tau, &e);
+    const double x = R->al * e.A + R->be * e.B + e.P + shift_of(R);
     R->x_lo = fmin(R->x_lo, x);
     R->x_hi = fmax(R->x_hi, x);
 }
@@ -514,7 +529,7 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
             basis_at er;
             eval_basis(poly_of(R), tb->deg, tb->h, root, &er);
             turning_point(R, R->tau, root, R->v, R->al * er.dA + R->be * er.dB + er.dP);
-            cross(R, root, surf);
+            cross(R, root, surf, &er);
             add_extreme(R, R->u + shift_of(R)); /* exactly on the surface */
             continue;
         }

@@ -69,6 +69,7 @@ typedef struct {
 typedef struct {
     double a[GF_SA_NC], b[GF_SA_NC], p[GF_SA_NC];    /* Taylor coefficients */
     double ba[GF_SA_NC], bb[GF_SA_NC], bp[GF_SA_NC]; /* Bernstein coefficients */
+    double da[GF_SA_NC], db[GF_SA_NC], dp[GF_SA_NC]; /* Taylor coefficients of d/dtau */
 } gf_sa_poly;
 
 /* Region kinds. */

@@ -258,7 +258,11 @@ def basins_figure(res: object, model: object | None = None, title: str | None = 
 
 
 def census_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
-    """Stacked basin fractions of the attractors over the parameter, and the diagram coloured by attractor."""
+    """Census figure: stacked basin fractions and the bifurcation diagram by attractor.
+
+    The stack has one band per attractor, coloured by its type (P1, P2, chaotic, ...); the diagram below
+    colours the section points by attractor identity.
+    """
     values, rows = res.values, res.attractors  # type: ignore[attr-defined]
     ids = sorted({a.id for row in rows for a in row})
     frac = np.zeros((len(ids), len(values)))
@@ -267,9 +271,12 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
         for a in row:
             frac[ids.index(a.id), i] = a.fraction
             names.setdefault(a.id, a.label.rsplit(",", 1)[0])
-    colors = [plt.get_cmap("tab20")(k % 20) for k in range(len(ids))]
+    colors = [plt.get_cmap("tab20")(k % 20) for k in range(len(ids))]  # by identity (the diagram)
+    kinds = list(dict.fromkeys(names[i].split(",")[0] for i in ids))  # by type (the stack): P1, P2, chaotic ...
+    kind_color = {k: plt.get_cmap("tab10")(j % 10) for j, k in enumerate(kinds)}
     fig, (ax, axd) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    ax.stackplot(values, frac, colors=colors, labels=[f"#{i}: {names[i]}" for i in ids])
+    ax.stackplot(values, frac, colors=[kind_color[names[i].split(",")[0]] for i in ids], edgecolor="w", lw=0.6,
+                 labels=[f"#{i}: {names[i]}" for i in ids])
     ax.set_ylim(0, 1)
     ax.set_ylabel("basin fraction")
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
