@@ -50,6 +50,7 @@ def test_mathieu_period_doubling_at_the_tongue_edge(gear):
     br = continuation("s", 0.0, 0.4, MATHIEU, guess=[0.0, 0.0], fmu=gear)
     pds = [b for b in br.bifurcations if b.kind == "period-doubling"]
     assert len(pds) == 1 and abs(pds[0].value - s_ref) < 1e-6
+    _check_determinants(br, omega_h=2.0)
     assert abs(s_ref - 4 * XI) < 0.01  # near s = 4 xi, as the damped Mathieu tongue says
 
 
