@@ -27,7 +27,7 @@ from .execution import Chunk, Execution, Settings, split_options
 from .fmu import FMUError, GearFMU
 from .model import load_model
 from .store import save_npz
-from .sweep import CHUNK, SweepResult, _run, _Setup, _versions, sweep
+from .sweep import SweepResult, _run, _Setup, _versions, chunk_size, sweep
 
 __all__ = ["Attractor", "Basins", "Census", "basins", "census", "identify"]
 
@@ -265,10 +265,11 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     px, pv = model.roles.initial_state
     fixed = {k: val for k, val in full.items() if k not in (px, pv)}
     setup = _Setup(path, model, fixed, model.initial_state(full))
-    chunks = [Chunk(i, px, tuple(xs[c0:c0 + CHUNK].tolist()), fixed, (float(xs[c0]), float(vv)), st,
+    size = min(len(xs), chunk_size(len(xs) * len(vs)))  # within one row of the grid
+    chunks = [Chunk(i, px, tuple(xs[c0:c0 + size].tolist()), fixed, (float(xs[c0]), float(vv)), st,
                     keep_points=True, slot=(iv, c0))
               for i, (iv, vv, c0) in enumerate((iv, vv, c0) for iv, vv in enumerate(vs)
-                                                for c0 in range(0, len(xs), CHUNK))]
+                                                for c0 in range(0, len(xs), size))]
     metadata = {"kind": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), int(nx)],
                 "v_range": [float(v[0]), float(v[1]), int(nv)], "settings": st.as_dict(), "fmu_sha256": setup.sha,
                 **_versions()}

@@ -29,7 +29,18 @@ from .store import ChunkStore, save_npz
 
 __all__ = ["Interval", "MapResult", "SweepResult", "default_starts", "map2d", "sweep"]
 
-CHUNK = 8  # values per chunk
+CHUNK = 8  # fewest values per chunk
+
+
+def chunk_size(n: int) -> int:
+    """Values per chunk for a run over n values: n/32, within [8, 64].
+
+    A chunk must be long enough that a worker's per-task cost (pickling, scheduling) stays small beside
+    its integration (~1.3 ms per value at the benchmark's settings), and short enough to balance the
+    workers and to keep a resumed run's lost work small. It depends on n only (never on jobs), so a
+    resumed run finds the same chunks.
+    """
+    return int(min(64, max(CHUNK, n // 32)))
 
 
 # ---------------------------------------------------------------------------- results
@@ -278,10 +289,11 @@ def sweep(
     setup = _Setup.of(fmu, fixed, [param])
     start_states = _start_states(starts, setup.state)
     chunks: list[Chunk] = []
+    size = chunk_size(len(vals))
     for j, start in enumerate(start_states):
         prev = None
-        for c0 in range(0, len(vals), CHUNK):
-            chunks.append(Chunk(len(chunks), param, tuple(vals[c0:c0 + CHUNK].tolist()), setup.fixed,
+        for c0 in range(0, len(vals), size):
+            chunks.append(Chunk(len(chunks), param, tuple(vals[c0:c0 + size].tolist()), setup.fixed,
                                 tuple(start.tolist()), st, bool(follow), prev if follow else None, True, (j, c0)))
             prev = len(chunks) - 1
     metadata = {"kind": "sweep", "param": param, "parameters": setup.fixed, "follow": bool(follow),
@@ -337,8 +349,9 @@ def map2d(
     if px == py:
         raise ValueError("map2d needs two different parameters")
     setup = _Setup.of(fmu, fixed, [px, py])
-    cells = [(iy, float(y), c0) for iy, y in enumerate(ys) for c0 in range(0, len(xs), CHUNK)]
-    chunks = [Chunk(i, px, tuple(xs[c0:c0 + CHUNK].tolist()), dict(setup.fixed, **{py: y}), setup.state, st,
+    size = min(len(xs), chunk_size(len(xs) * len(ys)))  # within one row of the map
+    cells = [(iy, float(y), c0) for iy, y in enumerate(ys) for c0 in range(0, len(xs), size)]
+    chunks = [Chunk(i, px, tuple(xs[c0:c0 + size].tolist()), dict(setup.fixed, **{py: y}), setup.state, st,
                     keep_points=False, slot=(iy, c0)) for i, (iy, y, c0) in enumerate(cells)]
     start = dict(zip(setup.model.roles.initial_state, setup.state, strict=True))
     metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(setup.fixed, **start), "settings": st.as_dict(),
