@@ -105,17 +105,35 @@ def _single(res: SweepResult) -> SweepResult:
                        res.metadata)
 
 
+def _share(ours: Sequence[tuple[float, float, str]], lo: float, hi: float, step: float) -> dict[str, float]:
+    """Share of the grid values in [lo, hi] that each of our labels takes."""
+    weights: dict[str, float] = {}
+    for a, b, label in ours:
+        w = min(b, hi) - max(a, lo)
+        if w >= -1e-12:
+            weights[label] = weights.get(label, 0.0) + w + step
+    total = sum(weights.values())
+    return {k: v / total for k, v in sorted(weights.items(), key=lambda kv: -kv[1])} if total else {}
+
+
 def print_table(title: str, ours: Sequence[tuple[float, float, str]],
                 paper: Sequence[tuple[float, float, str]] | None) -> None:
-    """Print our motion intervals beside the paper's."""
+    """Print the comparison row by row: each of the paper's intervals with what we find over the same range."""
     print(f"\n{title}")
-    width = 34
-    print(f"  {'ours':{width}s}  paper")
-    rows = max(len(ours), len(paper or []))
-    for i in range(rows):
-        a = f"{ours[i][0]:8.4g} .. {ours[i][1]:<8.4g} {ours[i][2]}" if i < len(ours) else ""
-        b = f"{paper[i][0]:g} .. {paper[i][1]:g} {paper[i][2]}" if paper and i < len(paper) else ""
-        print(f"  {a:{width}s}  {b}")
+    if not paper:
+        for a, b, label in ours:
+            print(f"  {a:8.4g} .. {b:<8.4g} {label}")
+        return
+    gaps = [ours[i + 1][0] - ours[i][1] for i in range(len(ours) - 1)]
+    step = min([g for g in gaps if g > 0], default=0.0)
+    print(f"  {'paper':30s}  ours over the same range (share of the values)")
+    for a, b, claim in paper:
+        share = _share(ours, a, b, step)
+        text = ", ".join(f"{k} {100 * v:.0f} %" for k, v in list(share.items())[:4]) or "(outside our range)"
+        if len(share) > 4:
+            text += f", {len(share) - 4} more"
+        print(f"  {f'{a:g} .. {b:g} {claim}':30s}  {text}")
+    print(f"  our intervals: {len(ours)} (all in the _intervals.csv file)")
 
 
 def sweep_scenario(name: str, param: str, lo: float, hi: float, fixed: dict[str, float],

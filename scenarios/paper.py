@@ -30,12 +30,33 @@ SCENARIOS = [
 ]
 
 
+def _epilog() -> str:
+    """Return the help epilog: the scenarios (first docstring line) and the options passed on to each."""
+    from common import parser
+
+    lines = ["scenarios (run in this order; --only picks some):"]
+    for name in SCENARIOS:
+        doc = (importlib.import_module(name).__doc__ or "").strip().splitlines()
+        lines.append(f"  {name:24s} {doc[0] if doc else ''}")
+    lines.append("")
+    lines.append("options passed on to every scenario (see `python scenarios/<name>.py --help`):")
+    shared = parser("")
+    for action in shared._actions:
+        if action.option_strings and action.dest not in ("help", "out", "quick"):
+            lines.append(f"  {', '.join(action.option_strings):16s} {action.help or ''}")
+    return "\n".join(lines)
+
+
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--out", required=True)
-    p.add_argument("--quick", action="store_true")
-    p.add_argument("--only", action="append", help="run only these scenarios (repeatable)")
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0], epilog=_epilog(),
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", required=True, help="output directory for every figure and data file")
+    p.add_argument("--quick", action="store_true", help="reduced resolution (the README's main job)")
+    p.add_argument("--only", action="append", metavar="SCENARIO", help="run only these scenarios (repeatable)")
     args, rest = p.parse_known_args(argv)
+    unknown = [n for n in (args.only or []) if n not in SCENARIOS]
+    if unknown:
+        p.error(f"unknown scenario(s) {', '.join(unknown)}; choose from {', '.join(SCENARIOS)}")
     names = args.only or SCENARIOS
     extra = (["--quick"] if args.quick else []) + ["--out", args.out] + rest
     t0 = time.perf_counter()
