@@ -226,6 +226,11 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         return 0
     for b in bifs:
         print(f"{b['kind']:16s} {args.param} = {b['value']:.9g}  (period-{b['period']} branch) {b['detail']}")
+    for br in [branch, *branch.children]:
+        impacts = ", ".join(sorted(set(str(i) for i in br.impacts)))
+        print(f"period-{br.period} branch: {len(br.values)} orbits over {args.param} = {br.values.min():.6g} .. "
+              f"{br.values.max():.6g}, {100 * br.stable.mean():.0f} % stable, flanks touched: {impacts}, "
+              f"x between {br.extremes[:, 0].min():.4f} and {br.extremes[:, 1].max():.4f}")
     print(out / "continuation.png")
     return 0
 
