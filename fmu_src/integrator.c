@@ -464,6 +464,23 @@ static int commit_event(run_state *r, const step_interp *si, double theta, size_
     return check_state(&r->c, *r->t, r->y, msg);
 }
 
+/* Keep the free tangent vectors (and their derivatives, FSAL) within [2^-500, 2^500] (see gf_ode.free_exp2). */
+static void rescale_free(const ode_ctx *c, double *y, double *f)
+{
+    const gf_ode *o = c->o;
+    if (o->n_gs >= o->n_tan) return;
+    const size_t first = c->n * (1 + o->n_gs), last = c->n * (1 + o->n_tan);
+    double big = 0.0;
+    for (size_t i = first; i < last; ++i) big = fmax(big, fabs(y[i]));
+    const int shift = (big > 0x1p500) ? -500 : (big > 0.0 && big < 0x1p-500) ? 500 : 0;
+    if (!shift) return;
+    for (size_t i = first; i < last; ++i) {
+        y[i] = ldexp(y[i], shift);
+        f[i] = ldexp(f[i], shift);
+    }
+    *o->free_exp2 -= shift;
+}
+
 /* Take the accepted step whole. */
 static int commit_step(run_state *r, double h, int last, double h_keep, double h_next, gf_msg *msg)
 {
@@ -472,6 +489,7 @@ static int commit_step(run_state *r, double h, int last, double h_keep, double h
     memcpy(r->y, r->ynew, r->c.N * sizeof(double));
     memcpy(r->f0, r->K[N_STAGES], r->c.N * sizeof(double));
     orthonormalize(&r->c, r->y, r->f0, r->lyap); /* tangent vectors only: the switching values stay valid */
+    rescale_free(&r->c, r->y, r->f0);
     if (o->n_g) {
         memcpy(r->g0, r->g1, o->n_g * sizeof(double)); /* the next step starts where this one ended */
         r->g0_known = 1;
@@ -567,7 +585,8 @@ static int valid_sizes(const gf_ode *o)
 static int valid_config(const gf_ode *o, const double *stats, const double *lyap)
 {
     const int tolerances = o->rtol > 0.0 && o->atol >= 0.0 && o->h_max > 0.0;
-    const int extremes = o->extreme_index < 0 || ((size_t)o->extreme_index < o->n && o->extremes);
+    const int extremes = (o->extreme_index < 0 || ((size_t)o->extreme_index < o->n && o->extremes))
+                         && (o->n_gs >= o->n_tan || o->free_exp2);
     const int arrays = o->rhs && stats && (o->n_g == 0 || o->switching) && (o->n_gs == 0 || lyap);
     return valid_sizes(o) && tolerances && extremes && arrays;
 }

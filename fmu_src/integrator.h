@@ -44,6 +44,9 @@ typedef struct {
      * stretches accumulated in lyap[0..n_gs-1]); the others evolve freely, e.g. as the columns of a
      * state-transition matrix. n_gs <= n. */
     size_t n_gs;
+    /* The free tangent vectors (n_gs..n_tan-1) are kept within [2^-500, 2^500] by powers of two; their
+     * true value is y * 2^(*free_exp2). May be NULL only when there are none. */
+    int *free_exp2;
     /* Extremes of base component extreme_index (>= 0; -1: none) are merged into extremes[0] (min) and
      * extremes[1] (max): the step ends, and turning points located on the continuous extension. */
     long extreme_index;

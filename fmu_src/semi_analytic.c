@@ -293,6 +293,7 @@ typedef struct {
     double x_lo, x_hi;/* extremes of x so far */
     int events_here;
     int orthonormal;  /* Gram-Schmidt ran at the current point */
+    int stm_exp;      /* the state-transition matrix is w[4..7] * 2^stm_exp (kept in range over long steps) */
     double stretch[2];/* stretch factors not yet in cnt->lyap */
     gf_sa_counts *cnt;
 } sa_run;
@@ -661,6 +662,25 @@ static void begin(sa_run *R, const gf_sa_tables *tb, const gf_sa_state *s, doubl
 
 static double x_of(const sa_run *R) { return R->u + R->r * (R->switching ? R->b : 0.0); }
 
+/* Scale the four entries of the state-transition matrix by a power of two when they leave [2^-500, 2^500],
+ * so that its growth (e^(lambda t) on a chaotic orbit) or decay never overflows within a long doStep. */
+static void keep_in_range(double *m, int *exp2)
+{
+    double big = 0.0;
+    for (int i = 0; i < 4; ++i) big = fmax(big, fabs(m[i]));
+    const int shift = (big > 0x1p500) ? -500 : (big > 0.0 && big < 0x1p-500) ? 500 : 0;
+    if (!shift) return;
+    for (int i = 0; i < 4; ++i) m[i] = ldexp(m[i], shift);
+    *exp2 -= shift;
+}
+
+/* The state-transition matrix entry m * 2^exp2, saturated at the largest finite double. */
+static double stm_value(double m, int exp2)
+{
+    const double v = ldexp(m, exp2);
+    return isfinite(v) ? v : copysign(DBL_MAX, m);
+}
+
 /* Start sub-interval k + 1 at its grid point (Gram-Schmidt at a period boundary). */
 static void next_grid_point(sa_run *R)
 {
@@ -668,6 +688,7 @@ static void next_grid_point(sa_run *R)
     R->tau = 0.0;
     R->orthonormal = (R->k % R->tb->n_sub) == 0;
     if (R->orthonormal) gram_schmidt(R->w, R->stretch, R->cnt->lyap);
+    keep_in_range(R->w + 4, &R->stm_exp);
     R->al = R->u;
     R->be = R->v;
     memcpy(R->wv, R->w, sizeof R->w);
@@ -728,8 +749,8 @@ int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b
     s->x = x_of(&R);
     s->v = R.v;
     memcpy(s->w, R.w, 4 * sizeof(double));
-    s->stm[0] = R.w[4]; s->stm[1] = R.w[6]; /* row-major: d x / d (x0, v0) */
-    s->stm[2] = R.w[5]; s->stm[3] = R.w[7]; /*            d v / d (x0, v0) */
+    s->stm[0] = stm_value(R.w[4], R.stm_exp); s->stm[1] = stm_value(R.w[6], R.stm_exp); /* d x / d (x0, v0) */
+    s->stm[2] = stm_value(R.w[5], R.stm_exp); s->stm[3] = stm_value(R.w[7], R.stm_exp); /* d v / d (x0, v0) */
     s->x_lo = R.x_lo;
     s->x_hi = R.x_hi;
     s->region = R.switching ? R.r : gf_sa_region(s->x, s->v, 0.0);

@@ -1,6 +1,7 @@
 /* spur_gear_mesh.c -- the SpurGearMesh model. See spur_gear_mesh.h. */
 #include "spur_gear_mesh.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -250,6 +251,8 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     ode.n = 2;
     ode.n_tan = 4;
     ode.n_gs = 2;
+    int stm_exp = 0;
+    ode.free_exp2 = &stm_exp;
     ode.extreme_index = Y_X;
     ode.extremes = ex;
     ode.n_g = (c.b > 0.0) ? 2 : 0;
@@ -267,10 +270,11 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
 
     const int rc = gf_ode_integrate(&ode, &dd->time, yl, t_end, d + D_H, d + D_LYAP1, msg);
     memcpy(dd->y, yl, N_Y * sizeof(double));
-    d[D_STM] = yl[N_Y];         /* dx/dx0: first column (dx, dv) */
-    d[D_STM + 2] = yl[N_Y + 1]; /* dv/dx0 */
-    d[D_STM + 1] = yl[N_Y + 2]; /* dx/dv0: second column */
-    d[D_STM + 3] = yl[N_Y + 3]; /* dv/dv0 */
+    static const int slot[4] = { D_STM, D_STM + 2, D_STM + 1, D_STM + 3 }; /* columns (dx, dv)/dx0, /dv0 */
+    for (int i = 0; i < 4; ++i) {
+        const double v = ldexp(yl[N_Y + i], stm_exp);
+        d[slot[i]] = isfinite(v) ? v : copysign(DBL_MAX, yl[N_Y + i]); /* saturated beyond the double range */
+    }
     d[D_X_LO] = ex[0];
     d[D_X_HI] = ex[1];
 

@@ -382,6 +382,7 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     ode.n = N_Y;
     ode.n_tan = 0;
     ode.n_gs = 0;
+    ode.free_exp2 = NULL;
     ode.extreme_index = -1;
     ode.extremes = NULL;
     ode.n_g = (c.b > 0.0) ? 2 : 0;

@@ -76,3 +76,14 @@ def test_methods_agree_on_the_extremes(gear):
         gear.advance(T)
         out.append(gear.get(["x_lo", "x_hi"]))
     assert np.max(np.abs(out[0] - out[1])) < 1e-9
+
+
+@pytest.mark.parametrize("method", list(METHODS))
+def test_a_long_chaotic_step_keeps_its_stm_finite(gear, method):
+    """e^(lambda t) on a chaotic orbit over 4000 periods leaves the double range; the FMU must not fail."""
+    gear.setup({"s": 0.6, "dT": 20.0, **METHODS[method]})  # chaotic (Fig. 7's point)
+    gear.advance(4000 * T)
+    assert np.all(np.isfinite(gear.get(STM)))
+    gear.advance(T)
+    M = gear.get(STM).reshape(2, 2)
+    assert np.linalg.det(M) == pytest.approx(np.exp(-0.1 * T), rel=1e-9)

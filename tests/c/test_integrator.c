@@ -86,6 +86,7 @@ static gf_ode make_ode(problem *p, size_t n, size_t n_g, double rtol, double ato
     o.n = n;
     o.n_tan = 0;
     o.n_gs = 0;
+    o.free_exp2 = NULL;
     o.extreme_index = -1;
     o.extremes = NULL;
     o.n_g = n_g;

@@ -1,0 +1,138 @@
+"""Which unstated choices, if any, reproduce each row of the paper's Tables 1-3 (issue 11).
+
+    python scenarios/choices_scan.py --out DIR [--quick]
+
+For each table the sweep is run as an attractor census (gearfmu.census) from a documented start set — a
+4 x 4 grid over [-1.5, 1.5]^2 plus four states beyond either flank, (±0.8, 0) and (±0.8, ∓0.5) — at the
+default choices and with one unstated choice changed at a time (the stated parameters F_m, xi, F_h, b, omega_h
+are never changed):
+
+* the thermal scale b_c (nominal backlash 2·b·b_c = b_c mm for b = 0.5): 0.1, 0.2 (default), 0.4, 0.8, 1.6 mm;
+* the excitation phase phi_h: 0 (default), pi/2, pi, 3pi/2;
+* the transient: 1000 (default) and 4000 periods;
+* for Table 3 only, the s behind it: 0.1, 0.3, 0.45, 0.6 (default), 0.8.
+
+A row is scored by the share of its parameter values at which an attractor of the claimed kind exists from
+any start ("any start" is what a paper's single diagram could have shown). Prints, for every table, rows x
+choices as percentages and writes DIR/choices_scan.csv and DIR/choices_scan.json.
+"""
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from common import PAPER_TABLE1, PAPER_TABLE2, PAPER_TABLE3  # noqa: E402
+
+import gearfmu  # noqa: E402
+from gearfmu.attractors import census  # noqa: E402
+
+STARTS = [(x, v) for x in np.linspace(-1.5, 1.5, 4) for v in np.linspace(-1.5, 1.5, 4)] + [
+    (0.8, 0.0), (0.8, -0.5), (-0.8, 0.0), (-0.8, 0.5)]
+
+TABLES = {  # name: (param, paper rows, our range, fixed)
+    "Table 1 (Fig. 6)": ("dT", PAPER_TABLE1, (20.0, 200.0), {"s": 0.6}),
+    "Table 2 (Fig. 10)": ("s", PAPER_TABLE2, (0.0, 0.8), {"dT": 50.0}),
+    "Table 3 (Fig. 17)": ("xi", PAPER_TABLE3, (0.005, 0.2), {"dT": 50.0, "s": 0.6}),
+}
+
+
+def variants(table: str) -> dict[str, tuple[dict[str, float], int]]:
+    """Choice name -> (parameter overrides, transient)."""
+    out: dict[str, tuple[dict[str, float], int]] = {"default": ({}, 1000)}
+    for bc in (0.1, 0.4, 0.8, 1.6):
+        out[f"b_c = {bc:g} mm"] = ({"b_c": bc}, 1000)
+    for k, name in ((1, "pi/2"), (2, "pi"), (3, "3pi/2")):
+        out[f"phi_h = {name}"] = ({"phi_h": k * math.pi / 2}, 1000)
+    out["transient 4000"] = ({}, 4000)
+    if table.startswith("Table 3"):
+        for s in (0.1, 0.3, 0.45, 0.8):
+            out[f"s = {s:g}"] = ({"s": s}, 1000)
+    return out
+
+
+def interference_limit(fixed: dict[str, float]) -> float:
+    """Largest dT (in 1 K steps up to 200) with b' >= 0 for these parameters."""
+    for dT in range(200, 0, -1):
+        try:
+            if gearfmu.simulate({**fixed, "dT": float(dT)}, t_end=1e-3).b_eff >= 0.0:
+                return float(dT)
+        except RuntimeError:
+            continue
+    return 0.0
+
+
+def matches(attractor, claim: str) -> bool:
+    if claim == "chaotic":
+        return attractor.motion == "chaotic"
+    n = int(claim.split("-")[1])
+    return attractor.motion == "periodic" and attractor.period == n
+
+
+def score(rows, values, attractors):
+    """Share of the values of each row with an attractor of the claimed kind (None: row outside the range)."""
+    out = []
+    for a, b, claim in rows:
+        idx = [i for i, v in enumerate(values) if a - 1e-12 <= v <= b + 1e-12]
+        if not idx:
+            nearest = int(np.argmin(np.abs(values - a)))
+            idx = [nearest] if abs(values[nearest] - a) <= (values[1] - values[0]) else []
+        out.append(None if not idx else float(np.mean([any(matches(t, claim) for t in attractors[i]) for i in idx])))
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--quick", action="store_true", help="31 values per sweep, record 64 (default 61, 128)")
+    p.add_argument("--jobs", type=int, default=None)
+    args = p.parse_args(argv)
+    num, record = (31, 64) if args.quick else (61, 128)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = {}
+    t0 = time.perf_counter()
+    for table, (param, rows, (lo, hi), fixed) in TABLES.items():
+        results[table] = {}
+        for name, (over, transient) in variants(table).items():
+            params = {**fixed, **over}
+            top = min(hi, interference_limit(params)) if param == "dT" else hi
+            values = np.linspace(lo, top, num)
+            c = census(param, values, params, starts=STARTS, transient=transient, record=record, jobs=args.jobs,
+                       progress=False)
+            results[table][name] = {"range": [lo, top], "shares": score(rows, c.values, c.attractors)}
+        print(f"\n{table}: share of each row's values with an attractor of the claimed kind (any of {len(STARTS)} "
+              f"starts)")
+        names = list(results[table])
+        print("  " + f"{'paper row':24s}" + "".join(f"{n:>15s}" for n in names))
+        for i, (a, b, claim) in enumerate(rows):
+            cells = [results[table][n]["shares"][i] for n in names]
+            print("  " + f"{f'{a:g}..{b:g} {claim}':24s}"
+                  + "".join(f"{'-' if c is None else f'{100 * c:.0f} %':>15s}" for c in cells))
+        means = {n: np.mean([c for c in results[table][n]["shares"] if c is not None]) for n in names}
+        best = max(means, key=means.get)
+        print("  mean over the rows: " + ", ".join(f"{n} {100 * m:.0f} %" for n, m in means.items()))
+        print(f"  best: {best} ({100 * means[best]:.0f} %)")
+    with open(out / "choices_scan.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["table", "choice", "row", "claim", "share", "range_lo", "range_hi"])
+        for table, by_choice in results.items():
+            rows = TABLES[table][1]
+            for name, r in by_choice.items():
+                for (a, b, claim), share in zip(rows, r["shares"], strict=True):
+                    w.writerow([table, name, f"{a:g}..{b:g}", claim, "" if share is None else repr(share), *r["range"]])
+    (out / "choices_scan.json").write_text(json.dumps({"starts": STARTS, "num": num, "record": record,
+                                                       "results": results}, indent=1))
+    print(f"\nchoices scan in {time.perf_counter() - t0:.0f} s; {out / 'choices_scan.csv'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
