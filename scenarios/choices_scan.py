@@ -93,8 +93,11 @@ def main(argv=None):
     p.add_argument("--out", required=True)
     p.add_argument("--quick", action="store_true", help="31 values per sweep, record 64 (default 61, 128)")
     p.add_argument("--jobs", type=int, default=None)
+    p.add_argument("--num", type=int, default=None, help="values per sweep (overrides --quick's)")
+    p.add_argument("--transient", type=int, default=None, help="transient of the default runs (1000)")
     args = p.parse_args(argv)
     num, record = (31, 64) if args.quick else (61, 128)
+    num = args.num or num
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     results = {}
@@ -102,6 +105,8 @@ def main(argv=None):
     for table, (param, rows, (lo, hi), fixed) in TABLES.items():
         results[table] = {}
         for name, (over, transient) in variants(table).items():
+            if args.transient is not None:
+                transient = args.transient * (4 if transient > 1000 else 1)
             params = {**fixed, **over}
             top = min(hi, interference_limit(params)) if param == "dT" else hi
             values = np.linspace(lo, top, num)

@@ -80,3 +80,15 @@ def test_paper_driver_runs_selected_scenarios(tmp_path):
     assert res.returncode == 0, res.stderr
     assert "all scenarios in" in res.stdout
     assert (tmp_path / "fig05_s0.1_dT50.png").is_file()
+
+
+def test_choices_scan_and_panel_attractors(tmp_path):
+    out = run("choices_scan", tmp_path, "--quick", "--num", "4", "--transient", "100", "--jobs", "1")
+    assert "Table 3 (Fig. 17)" in out and "best:" in out
+    table = rows(tmp_path / "choices_scan.csv")
+    assert {r["choice"] for r in table} >= {"default", "b_c = 1.6 mm", "phi_h = pi/2", "s = 0.8"}
+    out = run("panel_attractors", tmp_path, "--transient", "200", "--record", "32", "--jobs", "1")
+    assert "Fig 20" in out
+    att = rows(tmp_path / "panel_attractors.csv")
+    fig5 = [r for r in att if r["figure"] == "Fig 5"]
+    assert abs(sum(float(r["fraction"]) for r in fig5) - 1.0) < 1e-9

@@ -1,0 +1,68 @@
+"""Every coexisting attractor at the paper's panel points (Figs 5, 7-9, 11-15, 18-20), with basin fractions.
+
+    python scenarios/panel_attractors.py --out DIR [--transient N] [--record N]
+
+At each point the documented start set of scenarios/choices_scan.py (a 4 x 4 grid over [-1.5, 1.5]^2 and
+four states beyond either flank) is run to its attractors (gearfmu.census at the single value); prints, per
+point, the paper's claim and every attractor found with its share of the starts, the flanks it touches and
+its largest Lyapunov exponent; writes DIR/panel_attractors.csv.
+"""
+
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from choices_scan import STARTS  # noqa: E402
+
+from gearfmu.attractors import census  # noqa: E402
+
+POINTS = [  # figure, parameters, the paper's claim
+    ("Fig 5", {"s": 0.1, "dT": 50.0}, "period-1"),
+    ("Fig 7", {"s": 0.6, "dT": 20.0}, "period-2"),
+    ("Fig 8", {"s": 0.6, "dT": 42.0}, "period-4"),
+    ("Fig 9", {"s": 0.6, "dT": 120.0}, "period-2"),
+    ("Fig 11", {"s": 0.2, "dT": 50.0}, "period-1"),
+    ("Fig 12", {"s": 0.39, "dT": 50.0}, "period-3"),
+    ("Fig 13", {"s": 0.45, "dT": 50.0}, "period-2"),
+    ("Fig 14", {"s": 0.56, "dT": 50.0}, "period-2"),
+    ("Fig 15", {"s": 0.75, "dT": 50.0}, "chaotic"),
+    ("Fig 18", {"xi": 0.01, "dT": 50.0, "s": 0.6}, "chaotic"),
+    ("Fig 19", {"xi": 0.08, "dT": 50.0, "s": 0.6}, "period-2"),
+    ("Fig 20", {"xi": 0.18, "dT": 50.0, "s": 0.6}, "period-1"),
+]
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True)
+    p.add_argument("--transient", type=int, default=1000)
+    p.add_argument("--record", type=int, default=128)
+    p.add_argument("--jobs", type=int, default=None)
+    args = p.parse_args(argv)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    print(f"every attractor from {len(STARTS)} starts (transient {args.transient}, record {args.record})")
+    for name, params, claim in POINTS:
+        swept = next(iter(params))
+        fixed = {k: v for k, v in params.items() if k != swept}
+        c = census(swept, [params[swept]], fixed, starts=STARTS, transient=args.transient, record=args.record,
+                   jobs=args.jobs, progress=False)
+        found = sorted(c.attractors[0], key=lambda a: -a.fraction)
+        text = "; ".join(f"{a.label} (LLE {a.lambda_max:+.3f})" for a in found)
+        where = ", ".join(f"{k}={v:g}" for k, v in params.items())
+        print(f"  {name:7s} {where:26s} paper {claim:9s} ours: {text}")
+        for a in found:
+            rows.append([name, where, claim, a.motion, a.period, repr(a.fraction), a.impacts, repr(a.lambda_max)])
+    with open(out / "panel_attractors.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["figure", "parameters", "paper", "motion", "period", "fraction", "impacts", "lambda_max"])
+        w.writerows(rows)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
