@@ -92,3 +92,9 @@ def test_choices_scan_and_panel_attractors(tmp_path):
     att = rows(tmp_path / "panel_attractors.csv")
     fig5 = [r for r in att if r["figure"] == "Fig 5"]
     assert abs(sum(float(r["fraction"]) for r in fig5) - 1.0) < 1e-9
+
+
+def test_continuation_overlays(tmp_path):
+    out = run("continuation_overlays", tmp_path, "--quick", "--jobs", "1")
+    assert "period-doubling at s = 0.7908" in out and "period-doubling at xi = 0.1288" in out
+    assert (tmp_path / "fig17_s0.8.png").is_file()
