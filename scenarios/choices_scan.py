@@ -14,7 +14,8 @@ are never changed):
 
 A row is scored by the share of its parameter values at which an attractor of the claimed kind exists from
 any start ("any start" is what a paper's single diagram could have shown). Prints, for every table, rows x
-choices as percentages and writes DIR/choices_scan.csv and DIR/choices_scan.json.
+choices as percentages and writes DIR/choices_scan.csv and DIR/choices_scan.json, and for the default
+choices every attractor over each sweep with its basin fraction (DIR/table<k>_census.png, DIR/table<k>_census/).
 """
 
 import argparse
@@ -25,6 +26,7 @@ import sys
 import time
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -33,6 +35,7 @@ from common import PAPER_TABLE1, PAPER_TABLE2, PAPER_TABLE3  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.attractors import census  # noqa: E402
+from gearfmu.plots import census_figure  # noqa: E402
 
 STARTS = [(x, v) for x in np.linspace(-1.5, 1.5, 4) for v in np.linspace(-1.5, 1.5, 4)] + [
     (0.8, 0.0), (0.8, -0.5), (-0.8, 0.0), (-0.8, 0.5)]
@@ -113,6 +116,12 @@ def main(argv=None):
             c = census(param, values, params, starts=STARTS, transient=transient, record=record, jobs=args.jobs,
                        progress=False)
             results[table][name] = {"range": [lo, top], "shares": score(rows, c.values, c.attractors)}
+            if name == "default":  # every attractor over the sweep, with basin fractions
+                slug = table.split(" (")[0].lower().replace(" ", "")
+                c.save(out / f"{slug}_census")
+                fig = census_figure(c, title=f"{table} at the default choices: attractors from {len(STARTS)} starts")
+                fig.savefig(out / f"{slug}_census.png", dpi=110)
+                plt.close(fig)
         print(f"\n{table}: share of each row's values with an attractor of the claimed kind (any of {len(STARTS)} "
               f"starts)")
         names = list(results[table])
