@@ -91,6 +91,54 @@ def score(rows, values, attractors):
     return out
 
 
+def run_table(table: str, out: Path, num: int, record: int, transient: int | None, jobs: int | None) -> dict:
+    """Census of one table's sweep for every choice; the default one's attractors saved with a figure."""
+    param, rows, (lo, hi), fixed = TABLES[table]
+    results = {}
+    for name, (over, default_transient) in variants(table).items():
+        params = {**fixed, **over}
+        top = min(hi, interference_limit(params)) if param == "dT" else hi
+        trans = default_transient if transient is None else transient * (4 if default_transient > 1000 else 1)
+        c = census(param, np.linspace(lo, top, num), params, starts=STARTS, transient=trans, record=record,
+                   jobs=jobs, progress=False)
+        results[name] = {"range": [lo, top], "shares": score(rows, c.values, c.attractors)}
+        if name == "default":  # every attractor over the sweep, with basin fractions
+            slug = table.split(" (")[0].lower().replace(" ", "")
+            c.save(out / f"{slug}_census")
+            fig = census_figure(c, title=f"{table} at the default choices: attractors from {len(STARTS)} starts")
+            fig.savefig(out / f"{slug}_census.png", dpi=110)
+            plt.close(fig)
+    return results
+
+
+def print_table(table: str, results: dict) -> None:
+    rows = TABLES[table][1]
+    print(f"\n{table}: share of each row's values with an attractor of the claimed kind (any of {len(STARTS)} "
+          f"starts)")
+    names = list(results)
+    print("  " + f"{'paper row':24s}" + "".join(f"{n:>15s}" for n in names))
+    for i, (a, b, claim) in enumerate(rows):
+        cells = [results[n]["shares"][i] for n in names]
+        print("  " + f"{f'{a:g}..{b:g} {claim}':24s}"
+              + "".join(f"{'-' if c is None else f'{100 * c:.0f} %':>15s}" for c in cells))
+    means = {n: np.mean([c for c in results[n]["shares"] if c is not None]) for n in names}
+    best = max(means, key=means.get)
+    print("  mean over the rows: " + ", ".join(f"{n} {100 * m:.0f} %" for n, m in means.items()))
+    print(f"  best: {best} ({100 * means[best]:.0f} %)")
+
+
+def write_files(out: Path, results: dict, num: int, record: int) -> None:
+    with open(out / "choices_scan.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["table", "choice", "row", "claim", "share", "range_lo", "range_hi"])
+        for table, by_choice in results.items():
+            for name, r in by_choice.items():
+                for (a, b, claim), share in zip(TABLES[table][1], r["shares"], strict=True):
+                    w.writerow([table, name, f"{a:g}..{b:g}", claim, "" if share is None else repr(share), *r["range"]])
+    (out / "choices_scan.json").write_text(json.dumps({"starts": STARTS, "num": num, "record": record,
+                                                       "results": results}, indent=1))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--out", required=True)
@@ -103,47 +151,12 @@ def main(argv=None):
     num = args.num or num
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    results = {}
     t0 = time.perf_counter()
-    for table, (param, rows, (lo, hi), fixed) in TABLES.items():
-        results[table] = {}
-        for name, (over, transient) in variants(table).items():
-            if args.transient is not None:
-                transient = args.transient * (4 if transient > 1000 else 1)
-            params = {**fixed, **over}
-            top = min(hi, interference_limit(params)) if param == "dT" else hi
-            values = np.linspace(lo, top, num)
-            c = census(param, values, params, starts=STARTS, transient=transient, record=record, jobs=args.jobs,
-                       progress=False)
-            results[table][name] = {"range": [lo, top], "shares": score(rows, c.values, c.attractors)}
-            if name == "default":  # every attractor over the sweep, with basin fractions
-                slug = table.split(" (")[0].lower().replace(" ", "")
-                c.save(out / f"{slug}_census")
-                fig = census_figure(c, title=f"{table} at the default choices: attractors from {len(STARTS)} starts")
-                fig.savefig(out / f"{slug}_census.png", dpi=110)
-                plt.close(fig)
-        print(f"\n{table}: share of each row's values with an attractor of the claimed kind (any of {len(STARTS)} "
-              f"starts)")
-        names = list(results[table])
-        print("  " + f"{'paper row':24s}" + "".join(f"{n:>15s}" for n in names))
-        for i, (a, b, claim) in enumerate(rows):
-            cells = [results[table][n]["shares"][i] for n in names]
-            print("  " + f"{f'{a:g}..{b:g} {claim}':24s}"
-                  + "".join(f"{'-' if c is None else f'{100 * c:.0f} %':>15s}" for c in cells))
-        means = {n: np.mean([c for c in results[table][n]["shares"] if c is not None]) for n in names}
-        best = max(means, key=means.get)
-        print("  mean over the rows: " + ", ".join(f"{n} {100 * m:.0f} %" for n, m in means.items()))
-        print(f"  best: {best} ({100 * means[best]:.0f} %)")
-    with open(out / "choices_scan.csv", "w", newline="") as fh:
-        w = csv.writer(fh)
-        w.writerow(["table", "choice", "row", "claim", "share", "range_lo", "range_hi"])
-        for table, by_choice in results.items():
-            rows = TABLES[table][1]
-            for name, r in by_choice.items():
-                for (a, b, claim), share in zip(rows, r["shares"], strict=True):
-                    w.writerow([table, name, f"{a:g}..{b:g}", claim, "" if share is None else repr(share), *r["range"]])
-    (out / "choices_scan.json").write_text(json.dumps({"starts": STARTS, "num": num, "record": record,
-                                                       "results": results}, indent=1))
+    results = {}
+    for table in TABLES:
+        results[table] = run_table(table, out, num, record, args.transient, args.jobs)
+        print_table(table, results[table])
+    write_files(out, results, num, record)
     print(f"\nchoices scan in {time.perf_counter() - t0:.0f} s; {out / 'choices_scan.csv'}")
     return 0
 
