@@ -266,11 +266,15 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
     values, rows = res.values, res.attractors  # type: ignore[attr-defined]
     ids = sorted({a.id for row in rows for a in row})
     frac = np.zeros((len(ids), len(values)))
-    names: dict[int, str] = {}
+    kind_of: dict[int, str] = {}
+    flanks: dict[int, list[str]] = {}
     for i, row in enumerate(rows):
         for a in row:
             frac[ids.index(a.id), i] = a.fraction
-            names.setdefault(a.id, a.label.rsplit(",", 1)[0])
+            kind_of.setdefault(a.id, a.label.split(",")[0])
+            if a.impacts and a.impacts not in flanks.setdefault(a.id, []):
+                flanks[a.id].append(a.impacts)
+    names = {i: kind_of[i] + (f", {'/'.join(flanks[i])} flank(s)" if flanks.get(i) else "") for i in ids}
     colors = [plt.get_cmap("tab20")(k % 20) for k in range(len(ids))]  # by identity (the diagram)
     kinds = list(dict.fromkeys(names[i].split(",")[0] for i in ids))  # by type (the stack): P1, P2, chaotic ...
     kind_color = {k: plt.get_cmap("tab10")(j % 10) for j, k in enumerate(kinds)}
