@@ -257,15 +257,9 @@ def basins_figure(res: object, model: object | None = None, title: str | None = 
     return fig
 
 
-def census_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
-    """Census figure: stacked basin fractions and the bifurcation diagram by attractor.
-
-    The stack has one band per attractor, coloured by its type (P1, P2, chaotic, ...); the diagram below
-    colours the section points by attractor identity.
-    """
-    values, rows = res.values, res.attractors  # type: ignore[attr-defined]
-    ids = sorted({a.id for row in rows for a in row})
-    frac = np.zeros((len(ids), len(values)))
+def _census_fractions(rows: list, ids: list[int], n: int) -> tuple[np.ndarray, dict[int, str]]:
+    """Basin fraction of every attractor id at every value, and its legend name (type and flank sets)."""
+    frac = np.zeros((len(ids), n))
     kind_of: dict[int, str] = {}
     flanks: dict[int, list[str]] = {}
     for i, row in enumerate(rows):
@@ -274,7 +268,34 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
             kind_of.setdefault(a.id, a.label.split(",")[0])
             if a.impacts and a.impacts not in flanks.setdefault(a.id, []):
                 flanks[a.id].append(a.impacts)
-    names = {i: kind_of[i] + (f", {'/'.join(flanks[i])} flank(s)" if flanks.get(i) else "") for i in ids}
+    return frac, {i: kind_of[i] + (f", {'/'.join(flanks[i])} flank(s)" if flanks.get(i) else "") for i in ids}
+
+
+def _census_diagram(ax: object, res: object, ids: list[int], colors: list) -> None:
+    """Section points of one start per attractor and value, coloured by attractor identity."""
+    sw, values = res.sweep, res.values  # type: ignore[attr-defined]
+    for j, gid in enumerate(ids):
+        xs, ys = [], []
+        for i in range(len(values)):
+            starts = np.nonzero(res.labels[i] == gid)[0]  # type: ignore[attr-defined]
+            if len(starts):
+                pts = sw.poincare_x[i, starts[0]]
+                xs.append(np.full(len(pts), values[i]))
+                ys.append(pts)
+        if xs:
+            ax.plot(np.concatenate(xs), np.concatenate(ys), ".", ms=1.5, color=colors[j],  # type: ignore[attr-defined]
+                    rasterized=True)
+
+
+def census_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
+    """Census figure: stacked basin fractions and the bifurcation diagram by attractor.
+
+    The stack has one band per attractor, coloured by its type (P1, P2, chaotic, ...); the diagram below
+    colours the section points by attractor identity.
+    """
+    values, rows = res.values, res.attractors  # type: ignore[attr-defined]
+    ids = sorted({a.id for row in rows for a in row})
+    frac, names = _census_fractions(rows, ids, len(values))
     colors = [plt.get_cmap("tab20")(k % 20) for k in range(len(ids))]  # by identity (the diagram)
     kinds = list(dict.fromkeys(names[i].split(",")[0] for i in ids))  # by type (the stack): P1, P2, chaotic ...
     kind_color = {k: plt.get_cmap("tab10")(j % 10) for j, k in enumerate(kinds)}
@@ -285,16 +306,7 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
     ax.set_ylabel("basin fraction")
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
     sw = res.sweep  # type: ignore[attr-defined]
-    for j, gid in enumerate(ids):
-        xs, ys = [], []
-        for i in range(len(values)):
-            starts = np.nonzero(res.labels[i] == gid)[0]  # type: ignore[attr-defined]
-            if len(starts):
-                pts = sw.poincare_x[i, starts[0]]
-                xs.append(np.full(len(pts), values[i]))
-                ys.append(pts)
-        if xs:
-            axd.plot(np.concatenate(xs), np.concatenate(ys), ".", ms=1.5, color=colors[j], rasterized=True)
+    _census_diagram(axd, res, ids, colors)
     axd.set_ylabel(f"{_state_label(0, model)} on the Poincaré section")
     axd.set_xlabel(_label_of(res.param, model))  # type: ignore[attr-defined]
     ax.set_title(title or f"Attractors over {_label_of(res.param, model)} ({sw.starts.shape[0]} starts per value)")  # type: ignore[attr-defined]
