@@ -34,6 +34,8 @@ typedef enum {
 #define SNAPSHOT_TAG 0x47534e50u  /* "GSNP" */
 #define MSG_SIZE 1024
 
+typedef struct Snapshot Snapshot;
+
 typedef struct {
     unsigned tag;
     const gf_model *m;
@@ -49,18 +51,22 @@ typedef struct {
     double start_time, stop_time, last_time;
     int stop_defined;
     int terminated;         /* the model ended the simulation (fmi2Discard) */
+    Snapshot *states;       /* FMU states of this instance not yet freed (fmi2FreeInstance frees them) */
     char msg[MSG_SIZE];
 } Instance;
 
-typedef struct {
+struct Snapshot {
     unsigned tag;
     const gf_model *m;
     double *buf;
     double time, start_time, stop_time, last_time;
     int stop_defined, state, terminated;
-} Snapshot;
+    Snapshot *next;         /* in the instance's list of live states */
+};
 
 /* ---- helpers ------------------------------------------------------------- */
+
+static void free_snapshot(Instance *c, Snapshot *s);
 
 static size_t buf_len(const gf_model *m) { return m->n_vars + m->n_y + m->n_d; }
 
@@ -354,6 +360,7 @@ void fmi2FreeInstance(fmi2Component comp)
     Instance *c = (Instance *)comp;
     if (!c || c->tag != INSTANCE_TAG) return;
     c->tag = 0;
+    while (c->states) free_snapshot(c, c->states); /* FMI 2.0: the instance frees the states it made */
     mem_free(c, c->data.work);
     mem_free(c, c->buf);
     mem_free(c, c->name);
@@ -548,6 +555,31 @@ static void snapshot_load(Instance *c, const Snapshot *s)
     c->terminated = s->terminated;
 }
 
+/* A new FMU state of this instance, on its list of live states (NULL: out of memory). */
+static Snapshot *new_snapshot(Instance *c)
+{
+    Snapshot *s = (Snapshot *)mem_alloc(c, 1, sizeof(Snapshot));
+    if (!s) return NULL;
+    s->tag = SNAPSHOT_TAG;
+    s->m = c->m;
+    s->buf = NULL;
+    s->next = c->states;
+    c->states = s;
+    return s;
+}
+
+static void free_snapshot(Instance *c, Snapshot *s)
+{
+    for (Snapshot **p = &c->states; *p; p = &(*p)->next)
+        if (*p == s) {
+            *p = s->next;
+            break;
+        }
+    s->tag = 0;
+    mem_free(c, s->buf);
+    mem_free(c, s);
+}
+
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
 {
     fmi2Status rc;
@@ -558,15 +590,13 @@ fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
     if (s && (s->tag != SNAPSHOT_TAG || s->m != c->m))
         return log_status(c, fmi2Error, "fmi2GetFMUstate: *FMUstate is not a state of this FMU");
     if (!s) {
-        s = (Snapshot *)mem_alloc(c, 1, sizeof(Snapshot));
+        s = new_snapshot(c);
         if (!s) return log_status(c, fmi2Error, "fmi2GetFMUstate: out of memory");
         s->buf = (double *)mem_alloc(c, buf_len(c->m), sizeof(double));
         if (!s->buf) {
-            mem_free(c, s);
+            free_snapshot(c, s);
             return log_status(c, fmi2Error, "fmi2GetFMUstate: out of memory");
         }
-        s->tag = SNAPSHOT_TAG;
-        s->m = c->m;
     }
     snapshot_store(c, s);
     *FMUstate = s;
@@ -616,9 +646,7 @@ fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *FMUstate)
     if (!s) return fmi2OK;
     if (s->tag != SNAPSHOT_TAG || s->m != c->m)
         return log_status(c, fmi2Error, "fmi2FreeFMUstate: *FMUstate is not a state of this FMU");
-    s->tag = 0;
-    mem_free(c, s->buf);
-    mem_free(c, s);
+    free_snapshot(c, s);
     *FMUstate = NULL;
     return fmi2OK;
 }
@@ -707,13 +735,11 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte serialized
         return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: *FMUstate is not a state of this FMU");
     }
     if (!s) {
-        s = (Snapshot *)mem_alloc(c, 1, sizeof(Snapshot));
+        s = new_snapshot(c);
         if (!s) {
             mem_free(c, tmp);
             return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: out of memory");
         }
-        s->tag = SNAPSHOT_TAG;
-        s->m = m;
     } else {
         mem_free(c, s->buf);
     }

@@ -198,6 +198,25 @@ static void states(void)
     fmi2FreeInstance(c);
 }
 
+/* FMU states the master never frees are freed by fmi2FreeInstance (LeakSanitizer checks). */
+static void forgotten_states(void)
+{
+    fmi2Component c = make();
+    fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
+    fmi2EnterInitializationMode(c);
+    fmi2ExitInitializationMode(c);
+    fmi2FMUstate a = NULL, b = NULL, d = NULL;
+    EXPECT(fmi2GetFMUstate(c, &a) == fmi2OK && fmi2GetFMUstate(c, &b) == fmi2OK, "two states");
+    size_t n = 0;
+    fmi2SerializedFMUstateSize(c, a, &n);
+    char *blob = malloc(n);
+    EXPECT(blob && fmi2SerializeFMUstate(c, a, (fmi2Byte *)blob, n) == fmi2OK, "serialize");
+    EXPECT(fmi2DeSerializeFMUstate(c, (fmi2Byte *)blob, n, &d) == fmi2OK, "deserialize into a new state");
+    EXPECT(fmi2FreeFMUstate(c, &b) == fmi2OK, "free one of them");
+    free(blob);
+    fmi2FreeInstance(c); /* a and d are still live: the instance frees them */
+}
+
 static void unbounded(void)
 {
     fmi2Component c = make();
@@ -224,6 +243,7 @@ int main(void)
     values();
     states();
     unbounded();
+    forgotten_states();
     EXPECT(logged > 20, "errors were logged");
     printf("%d passed, %d failed\n", passed, failed);
     return failed ? 1 : 0;
