@@ -808,14 +808,17 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint, fm
         return log_status(c, fmi2Error, "fmi2DoStep: currentCommunicationPoint = %g is not finite", cp);
     if (!isfinite(h) || !(h > 0.0))
         return log_status(c, fmi2Error, "fmi2DoStep: communicationStepSize = %g is invalid: it must be finite and > 0", h);
-    /* Masters compute communication points as t0 + n*h; accept rounding and
-     * adopt the master's time so that the two never drift apart. */
-    const double tol = 1e3 * DBL_EPSILON * fmax(fmax(fabs(t), fabs(h)), 1.0);
+    /* Masters compute communication points as t0 + n*h; accept rounding (relative to the time, not to
+     * the step size) and adopt the master's time so that the two never drift apart. */
+    const double tol = 1e3 * DBL_EPSILON * fmax(fabs(t), 1.0);
     if (fabs(cp - t) > tol)
         return log_status(c, fmi2Error,
                           "fmi2DoStep: currentCommunicationPoint = %.17g does not match the FMU time %.17g",
                           cp, t);
     const double t_end = cp + h;
+    if (!isfinite(t_end))
+        return log_status(c, fmi2Error, "fmi2DoStep: the step to currentCommunicationPoint + communicationStepSize "
+                          "= %.17g + %.17g overflows", cp, h);
     if (c->stop_defined && t_end > c->stop_time + tol)
         return log_status(c, fmi2Error, "fmi2DoStep: step to %.17g passes stopTime = %.17g", t_end, c->stop_time);
     c->data.time = cp;

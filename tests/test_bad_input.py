@@ -167,3 +167,20 @@ def test_communication_time_never_drifts_from_the_master(gear):
     # and the FMU takes the master's next point as it is
     assert do_step(comp, master, h, 1) == 0
     assert gear.fmu_time() == master + h
+
+
+def test_overflowing_step_is_refused_and_the_instance_stays_usable(gear):
+    gear.setup({}, start_time=1e308)
+    comp, do_step = gear._component, gear._doStep
+    assert do_step(comp, 1e308, 1e308, 1) == 3  # t_end = +inf
+    assert any("overflows" in m for m in gear.messages)
+    assert gear.fmu_time() == 1e308  # nothing changed ...
+    gear.set({"dT": 60.0})  # ... and the instance is still in step mode (an input may be set)
+
+
+def test_communication_point_tolerance_does_not_grow_with_the_step(gear):
+    gear.setup({})
+    comp, do_step = gear._component, gear._doStep
+    assert do_step(comp, 0.2, 1e12, 1) == 3  # 0.2 is not the FMU's time 0, however long the step
+    assert any("does not match" in m for m in gear.messages)
+    assert do_step(comp, 0.0, 1.0, 1) == 0
