@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -265,6 +266,37 @@ def _cmd_census(args: argparse.Namespace) -> int:
     return 0
 
 
+def _range_text(lo: float, hi: float) -> str:
+    import math
+
+    if math.isinf(lo) and math.isinf(hi):
+        return "any"
+    if math.isinf(hi):
+        return f">= {lo:g}"
+    if math.isinf(lo):
+        return f"<= {hi:g}"
+    return f"[{lo:g}, {hi:g}]"
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from .build import MODELS, fmu_path
+    from .model import load_model
+
+    if args.model not in MODELS:
+        raise ValueError(f"unknown model {args.model!r}; choose from {', '.join(MODELS)}")
+    m = load_model(fmu_path(args.model))
+    print(f"{m.name}: {len(m.variables)} variables (value reference, name, causality, type, unit, start, range; "
+          "ranges are modelDescription.xml's min/max, some of them strict, which the FMU's messages say)")
+    for v in sorted(m.variables.values(), key=lambda v: v.value_reference):
+        unit = v.unit or "-"
+        if v.display_unit and v.display_unit != v.unit:
+            unit += f" (shown in {v.display_unit})"
+        start = "" if v.start is None else f"{v.start:g}"
+        print(f"  {v.value_reference:3d} {v.name:12s} {v.causality:10s} {v.type:8s} {unit:18s} {start:>12s}  "
+              f"{_range_text(v.min, v.max):16s} {v.description}")
+    return 0
+
+
 def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     o = sub.add_parser("orbit", help="periodic orbit by Newton shooting, with its Floquet multipliers",
                        description="Find a periodic orbit of SpurGearMesh (Newton shooting with the FMU's "
@@ -386,6 +418,11 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--out", required=True, help="output directory")
     q.set_defaults(func=_cmd_panel)
     _add_attractor_commands(sub)
+    i = sub.add_parser("info", help="list a model's variables: causality, unit, start value, admissible range",
+                       description="Print every variable of MODEL (default SpurGearMesh) with its value reference, "
+                                   "causality, type, unit, start value and admissible range.")
+    i.add_argument("model", nargs="?", default="SpurGearMesh", help="model name (default SpurGearMesh)")
+    i.set_defaults(func=_cmd_info)
     return p
 
 
@@ -405,6 +442,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         args.ynum = args.xnum
     try:
         return int(args.func(args) or 0)
+    except BrokenPipeError:  # e.g. `gearfmu info | head`: the reader went away
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - stays open until exit, so the final flush is silent
+        return 0
     except argparse.ArgumentTypeError as exc:
         parser.error(str(exc))
     except (KeyError, ValueError, FileExistsError) as exc:

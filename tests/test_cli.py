@@ -93,3 +93,18 @@ def test_continue_basins_census_commands(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     assert (tmp_path / "n" / "census.png").is_file() and (tmp_path / "n" / "census.npz").is_file()
+
+
+def test_info_lists_every_variable():
+    res = subprocess.run([sys.executable, "-m", "gearfmu", "info"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    lines = [ln.split() for ln in res.stdout.splitlines()[1:]]
+    names = {ln[1] for ln in lines}
+    assert {"s", "xi", "dT", "x", "method", "stm_xx", "x_hi"} <= names
+    alpha = next(ln for ln in res.stdout.splitlines() if " alpha " in ln)
+    assert "rad (shown in deg)" in alpha and "parameter" in alpha
+    xi = next(ln for ln in res.stdout.splitlines() if " xi " in ln)
+    assert ">= 0" in xi
+    res = subprocess.run([sys.executable, "-m", "gearfmu", "info", "NoSuchModel"], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 2 and "Traceback" not in res.stderr and "SpurGearPair" in res.stderr
