@@ -59,7 +59,7 @@ static const gf_variable vars[SGM_N_VARS] = {
     PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the DOP853 integrator (method = 1)", 1e-15, 1.0,
         GF_MAX_EXCL),
     PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the DOP853 integrator (method = 1)", 0.0, INFINITY,
-        0),
+        GF_MIN_EXCL), /* > 0: with atol = 0 a zero state component makes the error norm 0/0 */
     PAR("x_max", R, 1e3, NULL, NULL, "Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)",
         0.0, INFINITY, GF_MIN_EXCL),
     { "dT", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL, "Gear temperature rise Delta T_1", NONE,

@@ -63,7 +63,7 @@ static const gf_variable vars[SGP_N_VARS] = {
     PAR("w_2_0", R, 0.0, "rad/s", NULL, "Initial wheel speed", FREE),
     PAR("dte_0", R, 0.0, "m", "mm", "Initial dynamic transmission error", FREE),
     PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator", 1e-15, 1.0, GF_MAX_EXCL),
-    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)", NONNEG),
+    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)", POS),
     PAR("x_max", R, 0.01, "m", "mm", "Bound on |q|: beyond it doStep returns fmi2Discard", POS),
     INP("tau_1", 0.0, "N.m", "Driving torque on the pinion", 0),
     INP("tau_2", 0.0, "N.m", "Load torque on the wheel", 0),

@@ -184,3 +184,11 @@ def test_communication_point_tolerance_does_not_grow_with_the_step(gear):
     assert do_step(comp, 0.2, 1e12, 1) == 3  # 0.2 is not the FMU's time 0, however long the step
     assert any("does not match" in m for m in gear.messages)
     assert do_step(comp, 0.0, 1.0, 1) == 0
+
+
+@pytest.mark.parametrize("model", ["SpurGearMesh", "SpurGearPair"])
+def test_zero_absolute_tolerance_is_refused_at_set_time(model):
+    from gearfmu.fmu import FMUError, GearFMU
+
+    with GearFMU(model=model) as g, pytest.raises(FMUError, match="atol = 0 is invalid"):
+        g.setup({"atol": 0.0, "method": 1} if model == "SpurGearMesh" else {"atol": 0.0})
