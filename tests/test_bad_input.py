@@ -192,3 +192,27 @@ def test_zero_absolute_tolerance_is_refused_at_set_time(model):
 
     with GearFMU(model=model) as g, pytest.raises(FMUError, match="atol = 0 is invalid"):
         g.setup({"atol": 0.0, "method": 1} if model == "SpurGearMesh" else {"atol": 0.0})
+
+
+@pytest.mark.parametrize("method", [0, 1])
+@pytest.mark.parametrize("b", [1e-12, 1e-9])
+def test_tiny_backlash_runs(gear, method, b):
+    gear.setup({"b": b, "dT": 0.0, "s": 0.3, "method": method})
+    gear.advance(200 * 2 * np.pi)
+    assert np.isfinite(gear.get(["x"])[0]) and gear.get(["n_events"])[0] > 100
+
+
+def test_a_sweep_up_to_the_interference_limit_runs(fmu_file):
+    import gearfmu
+
+    lo, hi = 200.0, 300.0  # b' > 0 at lo, thermal interference at hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        try:
+            ok = gearfmu.simulate({"dT": mid}, t_end=1e-3).b_eff >= 0
+        except RuntimeError:
+            ok = False
+        lo, hi = (mid, hi) if ok else (lo, mid)
+    values = lo - np.array([1e-2, 1e-5, 1e-8, 0.0])  # b' down to ~1e-13
+    res = gearfmu.sweep("dT", values, transient=100, record=16, jobs=1, fmu=fmu_file, progress=False)
+    assert not np.any(res.motion == "unbounded") and np.all(np.isfinite(res.lambda_max))
