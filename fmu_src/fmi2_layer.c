@@ -48,6 +48,7 @@ typedef struct {
     int state;
     gf_data data;
     double *buf;            /* val | y | d */
+    double *undo;           /* buf before the current doStep or input change (rolled back on non-finite outputs) */
     double start_time, stop_time, last_time;
     int stop_defined;
     int terminated;         /* the model ended the simulation (fmi2Discard) */
@@ -158,6 +159,15 @@ static int model_prepare(const gf_model *m, gf_data *data, gf_msg *msg)
     return m->prepare ? m->prepare(data, msg) : GF_OK;
 }
 
+/* The value reference of the first output that is not finite, or -1. Finite inputs can still overflow
+ * an output (a torque from a speed of 1e300): that is refused, never reported as fmi2OK. */
+static long nonfinite_output(const Instance *c)
+{
+    for (size_t i = 0; i < c->m->n_vars; ++i)
+        if (c->m->vars[i].causality == GF_OUTPUT && !isfinite(c->data.val[i])) return (long)i;
+    return -1;
+}
+
 /* Outputs before initialization is complete: derived from the start values. */
 static void preview_outputs(Instance *c)
 {
@@ -230,7 +240,18 @@ static fmi2Status apply_in_step_mode(Instance *c, const char *fn, const fmi2Valu
     for (size_t i = 0; i < nvr; ++i) old[i] = c->data.val[vr[i]];
     for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
     gf_msg msg = { c->msg, sizeof c->msg };
-    if (model_prepare(c->m, &c->data, &msg) != GF_OK) {
+    memcpy(c->undo, c->buf, buf_len(c->m) * sizeof(double));
+    int ok = model_prepare(c->m, &c->data, &msg) == GF_OK;
+    if (ok) {
+        c->m->outputs(&c->data);
+        const long bad = nonfinite_output(c);
+        if (bad >= 0) {
+            ok = 0;
+            gf_msg_set(&msg, GF_ERROR, "output %s would be %g (not finite)", c->m->vars[bad].name, c->data.val[bad]);
+            memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
+        }
+    }
+    if (!ok) {
         for (size_t i = nvr; i-- > 0;) c->data.val[vr[i]] = old[i];
         char keep[MSG_SIZE];
         gf_msg scratch = { keep, sizeof keep };
@@ -299,10 +320,12 @@ static Instance *allocate_instance(Instance *tmp, const gf_model *m, const char 
     c->m = m;
     c->name = (char *)mem_alloc(c, strlen(instance_name) + 1, 1);
     c->buf = (double *)mem_alloc(c, buf_len(m), sizeof(double));
+    c->undo = (double *)mem_alloc(c, buf_len(m), sizeof(double));
     c->data.work = m->work_size ? mem_alloc(c, 1, m->work_size) : NULL;
-    if (!c->name || !c->buf || (m->work_size && !c->data.work)) {
+    if (!c->name || !c->buf || !c->undo || (m->work_size && !c->data.work)) {
         log_status(tmp, fmi2Error, "fmi2Instantiate: out of memory");
         mem_free(c, c->data.work);
+        mem_free(c, c->undo);
         mem_free(c, c->buf);
         mem_free(c, c->name);
         mem_free(c, c);
@@ -362,6 +385,7 @@ void fmi2FreeInstance(fmi2Component comp)
     c->tag = 0;
     while (c->states) free_snapshot(c, c->states); /* FMI 2.0: the instance frees the states it made */
     mem_free(c, c->data.work);
+    mem_free(c, c->undo);
     mem_free(c, c->buf);
     mem_free(c, c->name);
     mem_free(c, c);
@@ -821,11 +845,24 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint, fm
                           "= %.17g + %.17g overflows", cp, h);
     if (c->stop_defined && t_end > c->stop_time + tol)
         return log_status(c, fmi2Error, "fmi2DoStep: step to %.17g passes stopTime = %.17g", t_end, c->stop_time);
+    memcpy(c->undo, c->buf, buf_len(c->m) * sizeof(double));
+    const double last = c->last_time;
     c->data.time = cp;
     gf_msg msg = { c->msg, sizeof c->msg };
     const int res = c->m->do_step(&c->data, t_end, &msg);
     c->last_time = c->data.time;
     c->m->outputs(&c->data);
+    const long bad = (res == GF_ERROR) ? -1 : nonfinite_output(c);
+    if (bad >= 0) { /* roll back: the step is not taken, the instance stays in step mode */
+        char text[MSG_SIZE];
+        snprintf(text, sizeof text, "%s", c->m->vars[bad].name);
+        const double value = c->data.val[bad], reached = c->data.time;
+        memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
+        c->data.time = t;
+        c->last_time = last;
+        return log_status(c, fmi2Error, "fmi2DoStep: output %s = %g is not finite at t = %.17g; the step from "
+                          "%.17g was not taken", text, value, reached, t);
+    }
     if (res == GF_OK) {
         c->data.time = t_end;
         c->last_time = t_end;

@@ -216,3 +216,31 @@ def test_a_sweep_up_to_the_interference_limit_runs(fmu_file):
     values = lo - np.array([1e-2, 1e-5, 1e-8, 0.0])  # b' down to ~1e-13
     res = gearfmu.sweep("dT", values, transient=100, record=16, jobs=1, fmu=fmu_file, progress=False)
     assert not np.any(res.motion == "unbounded") and np.all(np.isfinite(res.lambda_max))
+
+
+def test_an_input_that_overflows_an_output_is_refused():
+    from gearfmu.fmu import FMUError, GearFMU
+
+    with GearFMU(model="DriveTorques") as g:
+        g.setup({})
+        g.advance(0.1)
+        with pytest.raises(FMUError, match="tau_2 would be inf"):
+            g.set({"w_2": 1e300})  # tau_2 = c_load w_2 |w_2| overflows
+        g.set({"w_2": 10.0})  # the instance is still usable
+        g.advance(0.1)
+        assert np.all(np.isfinite(g.get(["tau_1", "tau_2"])))
+
+
+def test_a_step_that_overflows_an_output_is_not_taken():
+    from gearfmu.fmu import FMUError, GearFMU
+
+    with GearFMU(model="GearThermal") as g:
+        g.setup({"hA": 1e-300, "C_th": 1e-300})
+        g.set({"P_loss": 1e300})
+        before = g.fmu_time()
+        with pytest.raises(FMUError, match="is not finite"):
+            g.advance(1.0)
+        assert g.fmu_time() == before  # rolled back
+        g.set({"P_loss": 10.0})
+        g.advance(1.0)  # and still usable
+        assert np.isfinite(g.get(["dT"])[0])
