@@ -260,6 +260,24 @@ class _Serial:
         pass
 
 
+def _orphan_watch(parent: int) -> None:
+    """Pool worker initializer: exit as soon as the process that started the pool is gone.
+
+    A SIGKILLed master cannot tell its workers to stop, and they would run on (re-parented) forever. A
+    daemon thread checks the parent every 0.5 s; FMU calls release the GIL, so it fires mid-doStep too.
+    """
+    import threading
+    import time
+
+    def watch() -> None:
+        while True:
+            time.sleep(0.5)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="gearfmu-orphan-watch", daemon=True).start()
+
+
 class _Pool(_Serial):
     """A local process pool (fork on Linux), workers without BLAS threads."""
 
@@ -274,7 +292,8 @@ class _Pool(_Serial):
         try:
             # fork starts workers in milliseconds; spawn elsewhere (and where fork is unavailable)
             method = "fork" if sys.platform.startswith("linux") else "spawn"
-            self.pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method))
+            self.pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context(method),
+                                            initializer=_orphan_watch, initargs=(os.getpid(),))
             self.pool.submit(int).result()  # start the workers with this environment
         finally:
             for k, v in saved.items():

@@ -1,5 +1,8 @@
 """gearfmu.execution: Settings/Execution objects, typed chunks, executors, the scheduling loop."""
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -61,3 +64,40 @@ def test_map_chunks_ship_no_points(fmu_file, defaults):
     res = run_chunk(str(fmu_file), Chunk(0, "s", (0.3,), fixed, (0.0, 0.0), Settings(transient=20, record=8),
                                          keep_points=False))
     assert res.points.shape == (1, 0, 2) and np.isfinite(res.exponents).all()
+
+
+def _proc_stat(pid: int) -> list[str] | None:
+    """Fields of /proc/PID/stat after the command name (state first), or None when it is gone."""
+    try:
+        return (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_workers_exit_when_the_master_is_killed(tmp_path):
+    import signal
+    import subprocess
+    import time
+
+    script = tmp_path / "run.py"
+    script.write_text("import numpy as np, gearfmu\n"
+                      "gearfmu.sweep('s', np.linspace(0, 0.8, 4000), {}, transient=3000, record=200, jobs=2,"
+                      " progress=False)\n")
+    master = subprocess.Popen([sys.executable, str(script)])
+    workers: list[int] = []
+    for _ in range(150):  # wait for the pool's two workers
+        time.sleep(0.1)
+        workers = [int(d.name) for d in Path("/proc").iterdir()
+                   if d.name.isdigit() and (st := _proc_stat(int(d.name))) and int(st[1]) == master.pid]
+        if len(workers) >= 2:
+            break
+    assert len(workers) >= 2, "the pool did not start"
+    master.send_signal(signal.SIGKILL)
+    master.wait()
+    deadline = time.time() + 10
+    alive = workers
+    while alive and time.time() < deadline:
+        time.sleep(0.2)
+        alive = [w for w in workers if (st := _proc_stat(w)) is not None and st[0] != "Z"]
+    assert not alive, f"workers {alive} outlived their master"
