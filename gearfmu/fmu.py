@@ -13,6 +13,7 @@ import ctypes
 import functools
 import os
 import shutil
+import threading
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
@@ -64,6 +65,12 @@ class FMUError(RuntimeError):
 
 class UnboundedMotion(FMUError):
     """``doStep`` returned fmi2Discard: the motion left the bound ``x_max``."""
+
+
+#: fmpy's FMU2Slave changes the process's working directory while it loads a binary and changes it back;
+#: two threads doing that at once can leave the process inside another instance's unzip folder, which that
+#: instance deletes when it closes. Loading is serialised and the working directory restored.
+_LOAD_LOCK = threading.Lock()
 
 
 def _libc_alloc() -> tuple[object, object]:
@@ -119,12 +126,17 @@ class GearFMU:
         self._callbacks.logger = self._logger
         self._callbacks.allocateMemory, self._callbacks.freeMemory = _libc_alloc()
 
-        self._slave = FMU2Slave(
-            guid=self.model.guid,
-            unzipDirectory=self._unzipdir,
-            modelIdentifier=self.model.identifier,
-            instanceName=instance_name,
-        )
+        with _LOAD_LOCK:  # fmpy chdirs the whole process into the binary's folder while it loads it
+            cwd = os.getcwd()
+            try:
+                self._slave = FMU2Slave(
+                    guid=self.model.guid,
+                    unzipDirectory=self._unzipdir,
+                    modelIdentifier=self.model.identifier,
+                    instanceName=instance_name,
+                )
+            finally:
+                os.chdir(cwd)
         self._slave.instantiate(callbacks=self._callbacks)
         self._bind()
         self._single: dict[str, Callable[[], np.ndarray]] = {}  # get()'s one-variable readers, bound once

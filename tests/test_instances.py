@@ -46,3 +46,28 @@ def test_four_threads_equal_serial_runs(fmu_file):
         threaded = list(pool.map(lambda p: alone(fmu_file, p, 200), CASES))
     for s, t in zip(serial, threaded, strict=True):
         assert np.array_equal(s, t)
+
+
+def test_instances_made_in_threads_leave_the_working_directory_alone(fmu_file):
+    import os
+    import sys
+
+    cwd = os.getcwd()
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)  # switch threads often, so that loads interleave
+
+    def make_and_close(_):
+        for _ in range(10):
+            with GearFMU(fmu_file) as g:
+                g.setup({})
+
+    try:
+        with ThreadPoolExecutor(max_workers=8) as pool:
+            list(pool.map(make_and_close, range(8)))
+        now = os.getcwd()  # fmpy changes it while it loads a binary; afterwards it must be back
+    except FileNotFoundError:
+        now = "(deleted: the process was left inside a removed unzip folder)"
+    finally:
+        sys.setswitchinterval(interval)
+        os.chdir(cwd)
+    assert now == cwd
