@@ -35,6 +35,25 @@ def parse_assignments(items: Sequence[str] | None) -> dict[str, float]:
     return out
 
 
+def _at_least(low: int) -> object:
+    """Return an argparse type for integers >= low (argparse names the option in its error)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"{value} is too small: it must be >= {low}")
+        return value
+
+    parse.__name__ = f"integer >= {low}"
+    return parse
+
+
+POSITIVE, NONNEGATIVE = _at_least(1), _at_least(0)
+
+
 def _pyplot():  # noqa: ANN202 - imported lazily: `gearfmu build` needs no matplotlib
     import matplotlib.pyplot as plt
 
@@ -82,14 +101,14 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
 def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
-    p.add_argument("--transient", type=int, default=transient,
+    p.add_argument("--transient", type=NONNEGATIVE, default=transient,
                    help=f"forcing periods discarded per run (default {transient})")
-    p.add_argument("--record", type=int, default=record,
+    p.add_argument("--record", type=POSITIVE, default=record,
                    help=f"forcing periods recorded on the Poincaré section (default {record})")
 
 
 def _add_parallel_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--jobs", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--jobs", type=POSITIVE, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", default=None, metavar="ADDR",
                    help="Dask distributed scheduler address, e.g. tcp://host:8786 (pip install '.[distributed]')")
     p.add_argument("--resume", action="store_true", help="finish an interrupted run in --out")
@@ -302,7 +321,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                        description="Find a periodic orbit of SpurGearMesh (Newton shooting with the FMU's "
                                    "state-transition matrix) and print its section points and multipliers.")
     o.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
-    o.add_argument("--period", type=int, default=1, help="period in forcing periods (default 1)")
+    o.add_argument("--period", type=POSITIVE, default=1, help="period in forcing periods (default 1)")
     o.add_argument("--guess", metavar="X,V", help="a state near the orbit (default: after a transient)")
     o.add_argument("--json", action="store_true",
                    help="print {period, points, multipliers [[re, im], ...], stable, impacts, grazing}")
@@ -315,7 +334,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     c.add_argument("start", type=float)
     c.add_argument("stop", type=float)
     c.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
-    c.add_argument("--period", type=int, default=1, help="period of the orbit (default 1)")
+    c.add_argument("--period", type=POSITIVE, default=1, help="period of the orbit (default 1)")
     c.add_argument("--guess", metavar="X,V", help="a state near the orbit at START")
     c.add_argument("--switch", action="store_true", help="follow the doubled branch at a period doubling")
     c.add_argument("--overlay", metavar="DIR/sweep.npz",
@@ -330,7 +349,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                                    "DIR/attractors.csv and DIR/basins.png.")
     b.add_argument("--x", nargs=2, type=float, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of x0")
     b.add_argument("--v", nargs=2, type=float, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of v0")
-    b.add_argument("--num", nargs="+", type=int, default=[100], metavar="N",
+    b.add_argument("--num", nargs="+", type=POSITIVE, default=[100], metavar="N",
                    help="grid points: N (square) or NX NV (default 100)")
     _add_run_options(b, transient=500, record=64)
     _add_parallel_options(b)
@@ -342,8 +361,8 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     n.add_argument("param")
     n.add_argument("start", type=float)
     n.add_argument("stop", type=float)
-    n.add_argument("--num", type=int, default=51, help="number of values (default 51)")
-    n.add_argument("--starts", type=int, default=16, help="initial states per value (default 16)")
+    n.add_argument("--num", type=POSITIVE, default=51, help="number of values (default 51)")
+    n.add_argument("--starts", type=POSITIVE, default=16, help="initial states per value (default 16)")
     _add_run_options(n, transient=500, record=64)
     _add_parallel_options(n)
     n.set_defaults(func=_cmd_census)
@@ -368,9 +387,9 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("simulate", help="simulate one run and plot its time history",
                        description="Simulate SpurGearMesh and write time_history.png/.csv and params.json.")
     s.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
-    s.add_argument("--transient", type=int, default=200, help="forcing periods skipped (default 200)")
-    s.add_argument("--periods", type=int, default=20, help="forcing periods recorded (default 20)")
-    s.add_argument("--samples", type=int, default=64, help="samples per forcing period (default 64)")
+    s.add_argument("--transient", type=NONNEGATIVE, default=200, help="forcing periods skipped (default 200)")
+    s.add_argument("--periods", type=POSITIVE, default=20, help="forcing periods recorded (default 20)")
+    s.add_argument("--samples", type=POSITIVE, default=64, help="samples per forcing period (default 64)")
     s.add_argument("--out", default="out", help="output directory (default out)")
     s.set_defaults(func=_cmd_simulate)
 
@@ -387,9 +406,9 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("param")
     w.add_argument("start", type=float)
     w.add_argument("stop", type=float)
-    w.add_argument("--num", type=int, default=200, help="number of values (default 200)")
+    w.add_argument("--num", type=POSITIVE, default=200, help="number of values (default 200)")
     w.add_argument("--follow", action="store_true", help="carry the final state to the next value")
-    w.add_argument("--starts", type=int, default=None, help="initial states per value (coexisting attractors)")
+    w.add_argument("--starts", type=POSITIVE, default=None, help="initial states per value (coexisting attractors)")
     _add_run_options(w)
     _add_parallel_options(w)
     w.set_defaults(func=_cmd_sweep)
@@ -400,9 +419,9 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("px")
     m.add_argument("xstart", type=float)
     m.add_argument("xstop", type=float)
-    m.add_argument("--num", dest="xnum", type=int, default=21,
+    m.add_argument("--num", dest="xnum", type=POSITIVE, default=21,
                    help="grid size of PX (after its range) and, given again after PY's range, of PY (default 21)")
-    m.add_argument("--ynum", type=int, default=None, help=argparse.SUPPRESS)
+    m.add_argument("--ynum", type=POSITIVE, default=None, help=argparse.SUPPRESS)
     m.add_argument("py")
     m.add_argument("ystart", type=float)
     m.add_argument("ystop", type=float)
@@ -414,7 +433,7 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Four-panel dynamic characteristics of one parameter set; writes "
                                    "DIR/panel.png and DIR/panel.npz.")
     _add_run_options(q)
-    q.add_argument("--periods", type=int, default=40, help="forcing periods in the time history (default 40)")
+    q.add_argument("--periods", type=POSITIVE, default=40, help="forcing periods in the time history (default 40)")
     q.add_argument("--out", required=True, help="output directory")
     q.set_defaults(func=_cmd_panel)
     _add_attractor_commands(sub)
@@ -450,6 +469,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (KeyError, ValueError, FileExistsError) as exc:
         print(f"gearfmu: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # an unwritable or invalid --out, a missing file
+        where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+        print(f"gearfmu: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return 1
     except RuntimeError as exc:  # FMUError, BuildError: the message says what was rejected
         print(f"gearfmu: error: {exc}", file=sys.stderr)
         return 2

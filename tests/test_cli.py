@@ -108,3 +108,18 @@ def test_info_lists_every_variable():
     res = subprocess.run([sys.executable, "-m", "gearfmu", "info", "NoSuchModel"], capture_output=True, text=True,
                          timeout=300)
     assert res.returncode == 2 and "Traceback" not in res.stderr and "SpurGearPair" in res.stderr
+
+
+@pytest.mark.parametrize("args, code, words", [
+    (["sweep", "s", "0", "1", "--jobs", "0", "--num", "3", "--out", "OUT"], 2, "--jobs"),
+    (["sweep", "s", "0", "1", "--num", "-3", "--out", "OUT"], 2, "--num"),
+    (["simulate", "--samples", "0", "--out", "OUT"], 2, "--samples"),
+    (["basins", "--num", "0", "--out", "OUT"], 2, "--num"),
+    (["orbit", "--period", "0"], 2, "--period"),
+    (["sweep", "s", "0", "1", "--num", "3", "--out", "/proc/no/such/dir"], 1, "/proc/no/such/dir"),
+])
+def test_user_errors_are_one_line_without_traceback(tmp_path, args, code, words):
+    args = [str(tmp_path / "out") if a == "OUT" else a for a in args]
+    res = subprocess.run([sys.executable, "-m", "gearfmu", *args], capture_output=True, text=True, timeout=300)
+    assert res.returncode == code, res.stderr
+    assert "Traceback" not in res.stderr and words in res.stderr.strip().splitlines()[-1]
