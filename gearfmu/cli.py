@@ -459,6 +459,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if getattr(args, "command", None) == "map" and args.ynum is None:
         args.ynum = args.xnum
+    return _run(parser, args)
+
+
+def _run(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
+    """Run the chosen command; user errors become one line on stderr (exit 2, or 1 for OS errors)."""
     try:
         return int(args.func(args) or 0)
     except BrokenPipeError:  # e.g. `gearfmu info | head`: the reader went away

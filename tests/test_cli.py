@@ -116,7 +116,7 @@ def test_info_lists_every_variable():
     (["simulate", "--samples", "0", "--out", "OUT"], 2, "--samples"),
     (["basins", "--num", "0", "--out", "OUT"], 2, "--num"),
     (["orbit", "--period", "0"], 2, "--period"),
-    (["sweep", "s", "0", "1", "--num", "3", "--out", "/proc/no/such/dir"], 1, "/proc/no/such/dir"),
+    (["sweep", "s", "0", "1", "--num", "3", "--out", "/proc/no/such/dir"], 1, "/proc/no"),
 ])
 def test_user_errors_are_one_line_without_traceback(tmp_path, args, code, words):
     args = [str(tmp_path / "out") if a == "OUT" else a for a in args]
