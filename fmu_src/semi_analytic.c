@@ -643,7 +643,7 @@ static void begin(sa_run *R, const gf_sa_tables *tb, const gf_sa_state *s, doubl
     R->stretch[0] = R->stretch[1] = 1.0;
     start_region(R, s);
     locate(R, s->t);
-    R->u = s->x - R->r * (R->switching ? b : 0.0);
+    R->u = s->x - shift_of(R);
     R->v = s->v;
     memcpy(R->w, s->w, 4 * sizeof(double));
     R->w[4] = 1.0; R->w[5] = 0.0; /* the state-transition matrix starts as the identity */
@@ -660,7 +660,7 @@ static void begin(sa_run *R, const gf_sa_tables *tb, const gf_sa_state *s, doubl
     }
 }
 
-static double x_of(const sa_run *R) { return R->u + R->r * (R->switching ? R->b : 0.0); }
+static double x_of(const sa_run *R) { return R->u + shift_of(R); }
 
 /* Scale the four entries of the state-transition matrix by a power of two when they leave [2^-500, 2^500],
  * so that its growth (e^(lambda t) on a chaotic orbit) or decay never overflows within a long doStep. */

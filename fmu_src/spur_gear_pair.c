@@ -185,7 +185,7 @@ static void init_state(gf_data *dd)
 }
 
 typedef struct {
-    double I1, I2, rb1, rb2, z1, km, c, e_a, psi_e, b, tau1, tau2;
+    double I1, I2, rb1, rb2, z1, km, c, e_a, b, tau1, tau2;
     double inv_I1, inv_I2;              /* 1/I1, 1/I2: no division per stage */
     double cpe, spe;                    /* cos, sin of psi_e */
     double s[N_HARM], cpsi[N_HARM], spsi[N_HARM];
@@ -344,7 +344,6 @@ static void make_ctx(const gf_data *dd, pair_ctx *c)
     c->c = d[D_C];
     c->e_a = p[SGP_E_A];
     const pair_phases *w = (const pair_phases *)dd->work;
-    c->psi_e = p[SGP_PSI_E];
     c->cpe = w->cpsi[N_HARM];
     c->spe = w->spsi[N_HARM];
     c->b = d[D_B_EFF];

@@ -233,9 +233,6 @@ def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, g
 
 # ------------------------------------------------------------------------------------------- continuation
 
-KINDS = ("period-doubling", "fold", "neimark-sacker", "grazing")
-
-
 @dataclass
 class Bifurcation:
     """A bifurcation located on a branch.

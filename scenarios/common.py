@@ -38,6 +38,22 @@ PAPER_TABLE3 = [  # dT = 50, xi sweep
     (0.0, 0.03, "chaotic"), (0.03, 0.148, "period-2"), (0.148, 0.2, "period-1")]
 PAPER_FIG4 = [(20, 200, "period-1")]  # s = 0.1: "keeps a single-fold periodic motion"
 
+#: The paper's panel points (Figs 5, 7-9, 11-15, 18-20): figure, parameters, the paper's claim.
+PANEL_POINTS = [
+    ("Fig 5", {"s": 0.1, "dT": 50.0}, "period-1"),
+    ("Fig 7", {"s": 0.6, "dT": 20.0}, "period-2"),
+    ("Fig 8", {"s": 0.6, "dT": 42.0}, "period-4"),
+    ("Fig 9", {"s": 0.6, "dT": 120.0}, "period-2"),
+    ("Fig 11", {"s": 0.2, "dT": 50.0}, "period-1"),
+    ("Fig 12", {"s": 0.39, "dT": 50.0}, "period-3"),
+    ("Fig 13", {"s": 0.45, "dT": 50.0}, "period-2"),
+    ("Fig 14", {"s": 0.56, "dT": 50.0}, "period-2"),
+    ("Fig 15", {"s": 0.75, "dT": 50.0}, "chaotic"),
+    ("Fig 18", {"xi": 0.01, "dT": 50.0, "s": 0.6}, "chaotic"),
+    ("Fig 19", {"xi": 0.08, "dT": 50.0, "s": 0.6}, "period-2"),
+    ("Fig 20", {"xi": 0.18, "dT": 50.0, "s": 0.6}, "period-1"),
+]
+
 
 kind = motion_label  # 'period-n' for periodic motion with a detected period, else the motion label
 

@@ -16,23 +16,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from choices_scan import STARTS  # noqa: E402
+from common import PANEL_POINTS as POINTS  # noqa: E402
 
 from gearfmu.attractors import census  # noqa: E402
-
-POINTS = [  # figure, parameters, the paper's claim
-    ("Fig 5", {"s": 0.1, "dT": 50.0}, "period-1"),
-    ("Fig 7", {"s": 0.6, "dT": 20.0}, "period-2"),
-    ("Fig 8", {"s": 0.6, "dT": 42.0}, "period-4"),
-    ("Fig 9", {"s": 0.6, "dT": 120.0}, "period-2"),
-    ("Fig 11", {"s": 0.2, "dT": 50.0}, "period-1"),
-    ("Fig 12", {"s": 0.39, "dT": 50.0}, "period-3"),
-    ("Fig 13", {"s": 0.45, "dT": 50.0}, "period-2"),
-    ("Fig 14", {"s": 0.56, "dT": 50.0}, "period-2"),
-    ("Fig 15", {"s": 0.75, "dT": 50.0}, "chaotic"),
-    ("Fig 18", {"xi": 0.01, "dT": 50.0, "s": 0.6}, "chaotic"),
-    ("Fig 19", {"xi": 0.08, "dT": 50.0, "s": 0.6}, "period-2"),
-    ("Fig 20", {"xi": 0.18, "dT": 50.0, "s": 0.6}, "period-1"),
-]
 
 
 def main(argv=None):
