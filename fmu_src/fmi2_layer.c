@@ -474,6 +474,17 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
     return get_values(c, "fmi2GetReal", vr, nvr, value, GF_REAL);
 }
 
+/* A double as an fmi2Integer without undefined behaviour: rounded toward zero, saturated at the type's
+ * range, NaN as 0. Values are integral and in range by construction (set-time and restore-time checks);
+ * this is the last line of defence. */
+static fmi2Integer to_integer(double x)
+{
+    if (!(x == x)) return 0;
+    if (x >= 2147483647.0) return (fmi2Integer)2147483647;
+    if (x <= -2147483648.0) return (fmi2Integer)(-2147483647 - 1);
+    return (fmi2Integer)x;
+}
+
 fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[])
 {
     double tmp[64];
@@ -482,7 +493,7 @@ fmi2Status fmi2GetInteger(fmi2Component comp, const fmi2ValueReference vr[], siz
         const fmi2Status rc = get_values(comp, "fmi2GetInteger", vr ? vr + done : NULL, n,
                                          value ? (void *)tmp : NULL, GF_INTEGER);
         if (rc != fmi2OK) return rc;
-        for (size_t i = 0; i < n; ++i) value[done + i] = (fmi2Integer)tmp[i];
+        for (size_t i = 0; i < n; ++i) value[done + i] = to_integer(tmp[i]);
         if (n == 0) break;
     }
     return fmi2OK;
@@ -656,6 +667,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
         }
         mem_free(c, keep.buf);
         if (!ok) return log_status(c, fmi2Error, "fmi2SetFMUstate: %s; the state was not restored", c->msg);
+        if (c->state & (ST_STEP | ST_TERMINATED | ST_ERROR)) c->m->outputs(&c->data); /* from the state, never stored */
     }
     return fmi2OK;
 }
@@ -724,6 +736,39 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate FMUstate, fmi2
     return fmi2OK;
 }
 
+/* One restored variable value: an integer of its type, and in its declared range (parameters, inputs). */
+static int check_restored_value(const gf_variable *var, double x, gf_msg *msg)
+{
+    if (var->type == GF_INTEGER && (x != floor(x) || x < -2147483648.0 || x > 2147483647.0))
+        return gf_msg_set(msg, GF_ERROR, "Integer variable %s = %g is not an Integer", var->name, x);
+    if (var->type == GF_BOOLEAN && x != 0.0 && x != 1.0)
+        return gf_msg_set(msg, GF_ERROR, "Boolean variable %s = %g is not 0 or 1", var->name, x);
+    if (var->causality == GF_PARAMETER || var->causality == GF_INPUT) return gf_check_range(var, x, msg);
+    return GF_OK;
+}
+
+/* A decoded state is well formed (magic, sizes, GUID, checksum, finite numbers); is it also admissible?
+ * Integer and Boolean variables hold integers of their type, parameters and inputs lie in their declared
+ * ranges, and the model accepts its discrete state. Derived values (b_eff, work
+ * tables) are recomputed by prepare when the state is set. */
+static int check_restored(const gf_model *m, const gf_state_view *v, gf_msg *msg)
+{
+    if (v->fmi_state != ST_INSTANTIATED && v->fmi_state != ST_INIT && v->fmi_state != ST_STEP
+        && v->fmi_state != ST_TERMINATED && v->fmi_state != ST_ERROR)
+        return gf_msg_set(msg, GF_ERROR, "invalid FMI state code %u", (unsigned)v->fmi_state);
+    if (v->stop_defined > 3u) return gf_msg_set(msg, GF_ERROR, "invalid flags %u", (unsigned)v->stop_defined);
+    for (size_t i = 0; i < m->n_vars; ++i)
+        if (check_restored_value(&m->vars[i], v->val[i], msg) != GF_OK) return GF_ERROR;
+    if (!m->check_state) return GF_OK;
+    gf_data d;
+    d.val = v->val;
+    d.y = v->y;
+    d.d = v->d;
+    d.time = v->time;
+    d.work = NULL;
+    return m->check_state(&d, msg);
+}
+
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte serializedState[], size_t size,
                                    fmi2FMUstate *FMUstate)
 {
@@ -747,11 +792,9 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte serialized
         mem_free(c, tmp);
         return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: %s", c->msg);
     }
-    if (v.fmi_state != ST_INSTANTIATED && v.fmi_state != ST_INIT && v.fmi_state != ST_STEP
-        && v.fmi_state != ST_TERMINATED && v.fmi_state != ST_ERROR) {
+    if (check_restored(m, &v, &msg) != GF_OK) {
         mem_free(c, tmp);
-        return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: invalid FMI state code %u",
-                          (unsigned)v.fmi_state);
+        return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: serialized FMU state refused: %s", c->msg);
     }
     Snapshot *s = (Snapshot *)*FMUstate;
     if (s && (s->tag != SNAPSHOT_TAG || s->m != m)) {
@@ -868,6 +911,8 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint, fm
         c->last_time = t_end;
         return fmi2OK;
     }
+    if (res == GF_INCOMPLETE) /* stopped at the work limit: the master may continue from last_time */
+        return log_status(c, fmi2Discard, "fmi2DoStep: %s", c->msg);
     if (res == GF_DISCARD) {
         c->terminated = 1;
         return log_status(c, fmi2Discard, "fmi2DoStep: %s", c->msg);

@@ -14,6 +14,15 @@ double gf_thermal_backlash_reduction(double dT, double gamma, double module,
     return e * (1.0 + e) * module * M_PI + module * e * (z1 + z2) * sin(alpha) / 2.0;
 }
 
+double gf_thermal_limit(double backlash, double gamma, double module, double z1, double z2, double alpha)
+{
+    if (!(gamma > 0.0)) return INFINITY;
+    /* pi e^2 + c e - backlash / module = 0 for the strain e = dT gamma */
+    const double c = M_PI + (z1 + z2) * sin(alpha) / 2.0, q = backlash / module;
+    const double e = 2.0 * q / (c + sqrt(c * c + 4.0 * M_PI * q)); /* the positive root, without cancellation */
+    return e / gamma;
+}
+
 double gf_dead_zone_branch(int region, double x, double b)
 {
     if (region > 0) return x - b;

@@ -16,6 +16,10 @@ enum { GF_BACK_SIDE = -1, GF_SEPARATED = 0, GF_DRIVE_SIDE = 1 };
 double gf_thermal_backlash_reduction(double dT, double gamma, double module,
                                      double z1, double z2, double alpha);
 
+/* The temperature rise at which Delta_b1 equals `backlash` (same length unit as module): the largest
+ * admissible dT of the gear, the positive root of eq. (6) in dT. INFINITY when gamma == 0. */
+double gf_thermal_limit(double backlash, double gamma, double module, double z1, double z2, double alpha);
+
 /* Elastic deflection in a contact region (the branch of f' in eq. 8):
  * x - b (drive side), 0 (separated), x + b (back side). */
 double gf_dead_zone_branch(int region, double x, double b);

@@ -5,8 +5,11 @@
 
 #include <stddef.h>
 
-/* Status codes of model and integrator calls. */
-enum { GF_OK = 0, GF_DISCARD = 1, GF_ERROR = 2 };
+/* Status codes of model and integrator calls. GF_INCOMPLETE: the call stopped
+ * early at its work limit (max_steps_per_call) with a valid state at the time
+ * reached; the caller may continue from there (the FMI layer answers
+ * fmi2Discard without asking the master to terminate). */
+enum { GF_OK = 0, GF_DISCARD = 1, GF_ERROR = 2, GF_INCOMPLETE = 3 };
 
 /* A message buffer that callees write their diagnostics into. */
 typedef struct {

@@ -195,7 +195,11 @@ static double initial_step(const ode_ctx *c, double t, const double *y, const do
         h1 = fmax(1e-6, h0 * 1e-3);
     else
         h1 = pow(0.01 / fmax(d1, d2), 1.0 / 8.0);
-    return fmin(fmin(100.0 * h0, h1), c->o->h_max);
+    /* The heuristic can propose a step below what the step-size control may use (a state near zero
+     * with a huge derivative: tau_1 = 1e6 on a gear at rest); start above that floor and let the control
+     * reject down if it must (it grows a step by at most MAX_FACTOR, so too small costs steps, not success). */
+    const double floor_h = 1024.0 * 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0);
+    return fmin(fmax(fmin(100.0 * h0, h1), floor_h), c->o->h_max);
 }
 
 /* Cubic Hermite interpolation of base component i at theta in [0, 1]. */
@@ -612,8 +616,14 @@ int gf_ode_integrate(const gf_ode *o, double *t, double *y, double t_end, double
     r.h = stats[GF_ODE_H];
     if (!(r.h > 0.0)) r.h = initial_step(&r.c, *t, y, r.f0);
 
+    const double work0 = stats[GF_ODE_STEPS] + stats[GF_ODE_REJECTED];
     int done = 0;
     while (*t < t_end && !done) {
+        if (o->max_steps > 0.0 && stats[GF_ODE_STEPS] + stats[GF_ODE_REJECTED] - work0 >= o->max_steps)
+            return gf_msg_set(msg, GF_INCOMPLETE,
+                              "work limit reached: max_steps_per_call = %.0f steps taken, stopped at t = %.17g "
+                              "short of %.17g; continue from there with another doStep, or raise "
+                              "max_steps_per_call", o->max_steps, *t, t_end);
         const int rc = advance(&r, &done, msg);
         if (rc != GF_OK) return rc;
     }

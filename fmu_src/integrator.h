@@ -54,6 +54,8 @@ typedef struct {
 
     double rtol, atol;
     double h_max;  /* largest step (> 0) */
+    double max_steps; /* most steps (accepted and rejected) one call may take; <= 0: no limit. Beyond it
+                         the call returns GF_INCOMPLETE at the last accepted point */
     double y_max;  /* |y[i]| beyond this, for i in the bounded range: GF_DISCARD */
     size_t bound_first, bound_count; /* the bounded base components */
 } gf_ode;

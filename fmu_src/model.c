@@ -16,6 +16,24 @@ int gf_check_range(const gf_variable *v, double value, gf_msg *msg)
                       unit, rel, bound, sep, unit, v->description);
 }
 
+int gf_check_sign_code(const char *what, double d, gf_msg *msg)
+{
+    if (d == -1.0 || d == 0.0 || d == 1.0) return GF_OK;
+    return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be -1, 0 or 1", what, d);
+}
+
+int gf_check_counter(const char *what, double d, gf_msg *msg)
+{
+    if (d >= 0.0 && d <= 0x1p53 && d == floor(d)) return GF_OK;
+    return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be a whole number in [0, 2^53]", what, d);
+}
+
+int gf_check_nonnegative(const char *what, double d, int strict, gf_msg *msg)
+{
+    if (strict ? d > 0.0 : d >= 0.0) return GF_OK;
+    return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be %s 0", what, d, strict ? ">" : ">=");
+}
+
 long gf_find_role(const gf_model *m, unsigned role, size_t k)
 {
     for (size_t i = 0; i < m->n_vars; ++i) {

@@ -125,6 +125,13 @@ typedef struct gf_model {
      * FMU state is restored. Returns GF_OK or GF_ERROR. */
     int (*prepare)(gf_data *data, gf_msg *msg);
 
+    /* Check the continuous and discrete state of an FMU state restored from bytes
+     * (fmi2DeSerializeFMUstate): every field in its range (region codes, counters,
+     * step sizes), so that no crafted blob reaches the integrator. The FMI layer has
+     * already checked the variable values against the table. Returns GF_OK, or
+     * GF_ERROR with a message naming the field and its value. */
+    int (*check_state)(const gf_data *data, gf_msg *msg);
+
     /* Set the continuous and discrete state from the start parameters.
      * Called once at exit of initialization mode, after prepare. */
     void (*init_state)(gf_data *data);
@@ -141,6 +148,12 @@ typedef struct gf_model {
  * strictness). Returns GF_OK, or GF_ERROR with a message naming the
  * variable, the value and the admissible range. */
 int gf_check_range(const gf_variable *v, double value, gf_msg *msg);
+
+/* Checks for a model's check_state: d is in {-1, 0, +1}; d is a counter (an integer in
+ * [0, 2^53]); d >= 0 (or > 0 when strict). GF_OK, or GF_ERROR naming `what`. */
+int gf_check_sign_code(const char *what, double d, gf_msg *msg);
+int gf_check_counter(const char *what, double d, gf_msg *msg);
+int gf_check_nonnegative(const char *what, double d, int strict, gf_msg *msg);
 
 /* The value reference of the k-th variable (in table order) whose flags hold
  * `role`, or -1 when there is none. */

@@ -699,6 +699,7 @@ static int run_to(sa_run *R, double t_end, double x_max, double *t_reached, gf_m
 {
     const double h = R->tb->h;
     const double snap = 8.0 * DBL_EPSILON * fmax(fabs(t_end), h);
+    const double pieces0 = R->cnt->pieces, limit = R->cnt->max_pieces;
     for (;;) {
         const double t_next = (double)(R->k + 1) * h;
         const int full = t_next <= t_end + snap;
@@ -726,6 +727,11 @@ static int run_to(sa_run *R, double t_end, double x_max, double *t_reached, gf_m
             *t_reached = t_end;
             return GF_OK;
         }
+        if (limit > 0.0 && R->cnt->pieces - pieces0 >= limit)
+            return gf_msg_set(msg, GF_INCOMPLETE,
+                              "work limit reached: max_steps_per_call = %.0f pieces integrated, stopped at "
+                              "t = %.17g short of %.17g; continue from there with another doStep, or raise "
+                              "max_steps_per_call", limit, t_next, t_end);
     }
 }
 

@@ -105,6 +105,8 @@ typedef struct {
     double pieces;       /* integrated pieces (sub-intervals, or parts of them) */
     double events;       /* located switchings */
     double lyap[2];      /* accumulated ln stretch of the two Gram-Schmidt tangent vectors */
+    double max_pieces;   /* in: most pieces one call may integrate (<= 0: no limit); beyond it the call
+                            returns GF_INCOMPLETE at the grid point reached */
 } gf_sa_counts;
 
 /* Build the tables for `sys` unless they were built for the same system.

@@ -25,6 +25,10 @@ enum { METHOD_SEMI_ANALYTIC = 0, METHOD_DOP853 = 1 };
 typedef char sgm_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H == GF_ODE_REJECTED
                                && D_EVENTS - D_H == GF_ODE_EVENTS) ? 1 : -1];
 
+/* Default work limit of one doStep (max_steps_per_call): about 10 s of work on the 2-core EPYC VM it was
+ * measured on (`python -m gearfmu.bench --work-limit`); DOP853 (method = 1) takes 0.8-1.4 us a step, the semi-analytic integrator ~0.08 us a piece. */
+#define MAX_STEPS_DEFAULT 7e6
+
 #define R GF_REAL
 #define I GF_INTEGER
 #define NONE (-INFINITY), INFINITY
@@ -84,6 +88,10 @@ static const gf_variable vars[SGM_N_VARS] = {
     DOUT("stm_vv", R, "State-transition matrix of the last doStep: dv(end)/dv(start)", GF_ROLE_STM),
     DOUT("x_lo", R, "Smallest x over the last doStep (turning points located)", GF_ROLE_EXTREMES),
     DOUT("x_hi", R, "Largest x over the last doStep (turning points located)", GF_ROLE_EXTREMES),
+    { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,
+      "Work limit of one doStep: integrator steps (method = 1) or sub-interval pieces (method = 0) beyond "
+      "which it stops and returns fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0,
+      0 },
 };
 
 #undef R
@@ -135,8 +143,10 @@ static int prepare(gf_data *dd, gf_msg *msg)
         return gf_msg_set(msg, GF_ERROR,
                           "thermal interference: the thermal expansion closed the backlash at dT = %g K "
                           "(Delta_b1 = %.6g mm exceeds the nominal backlash 2*b*b_c = %.6g mm), "
-                          "giving b' = b_eff = %.6g < 0",
-                          p[SGM_DT], db, 2.0 * p[SGM_B] * p[SGM_B_C], b_eff);
+                          "giving b' = b_eff = %.6g < 0; the largest admissible dT for this gear is %.6g K",
+                          p[SGM_DT], db, 2.0 * p[SGM_B] * p[SGM_B_C], b_eff,
+                          gf_thermal_limit(2.0 * p[SGM_B] * p[SGM_B_C], p[SGM_GAMMA], p[SGM_MODULE], p[SGM_Z1],
+                                           p[SGM_Z2], p[SGM_ALPHA]));
     if (b_eff != dd->d[D_B_EFF]) {
         /* The contact surfaces moved: re-select the region of the current state. */
         dd->d[D_B_EFF] = b_eff;
@@ -146,6 +156,24 @@ static int prepare(gf_data *dd, gf_msg *msg)
     dd->val[SGM_B_EFF] = b_eff;
     dd->val[SGM_DELTA_B] = db;
     return (p[SGM_METHOD] == METHOD_SEMI_ANALYTIC) ? prepare_tables(dd, msg) : GF_OK;
+}
+
+/* A restored state: every discrete field in its range (values and finiteness are checked by the layer). */
+static int check_state(const gf_data *dd, gf_msg *msg)
+{
+    const double *d = dd->d;
+    int rc = gf_check_sign_code("contact region", d[D_MODE], msg);
+    if (rc == GF_OK) rc = gf_check_sign_code("contact surface", d[D_SURFACE], msg);
+    if (rc == GF_OK) rc = gf_check_nonnegative("step size", d[D_H], 0, msg);
+    if (rc == GF_OK) rc = gf_check_counter("n_steps", d[D_STEPS], msg);
+    if (rc == GF_OK) rc = gf_check_counter("rejected steps", d[D_REJECTED], msg);
+    if (rc == GF_OK) rc = gf_check_counter("n_events", d[D_EVENTS], msg);
+    if (rc == GF_OK && d[D_UNBOUNDED] != 0.0 && d[D_UNBOUNDED] != 1.0)
+        rc = gf_msg_set(msg, GF_ERROR, "unbounded flag = %g is invalid: it must be 0 or 1", d[D_UNBOUNDED]);
+    if (rc == GF_OK) rc = gf_check_nonnegative("b_eff", d[D_B_EFF], 0, msg);
+    if (rc == GF_OK && !(d[D_X_LO] <= d[D_X_HI]))
+        rc = gf_msg_set(msg, GF_ERROR, "x_lo = %g > x_hi = %g is invalid", d[D_X_LO], d[D_X_HI]);
+    return rc;
 }
 
 static void init_state(gf_data *dd)
@@ -265,6 +293,7 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     ode.atol = p[SGM_ATOL];
     ode.h_max = fmin(2.0 * M_PI / c.w, 2.0 * M_PI) / 8.0;
     ode.y_max = p[SGM_X_MAX];
+    ode.max_steps = p[SGM_MAX_STEPS];
     ode.bound_first = 0;
     ode.bound_count = 2;
 
@@ -299,7 +328,7 @@ static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
     s.w[2] = y[Y_W2X]; s.w[3] = y[Y_W2V];
     s.region = (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0);
     s.surface = (d[D_SURFACE] > 0.0) - (d[D_SURFACE] < 0.0);
-    gf_sa_counts n = { d[D_STEPS], d[D_EVENTS], { d[D_LYAP1], d[D_LYAP2] } };
+    gf_sa_counts n = { d[D_STEPS], d[D_EVENTS], { d[D_LYAP1], d[D_LYAP2] }, p[SGM_MAX_STEPS] };
     const int rc = gf_sa_advance((const gf_sa_tables *)dd->work, &s, t_end, d[D_B_EFF], p[SGM_X_MAX], &n, msg);
     if (rc == GF_ERROR) return rc;
     dd->time = s.t;
@@ -354,11 +383,11 @@ static void outputs(gf_data *dd)
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
-    .guid = "{fbbaa4e9-8b08-49d0-844a-66e8c51910ad}",
+    .guid = "{dca796c6-a97b-4dc7-ac2a-9055cb94a635}",
     .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
                    "and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between "
                    "contact switchings) or by DOP853 with contact-event location",
-    .version = "1.1.0",
+    .version = "1.2.0",
     .vars = vars, .n_vars = SGM_N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
@@ -367,6 +396,7 @@ static const gf_model spur_gear_mesh = {
     .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 }, /* ten forcing periods at omega_h = 1 */
     .tolerance_vr = SGM_RTOL,
     .prepare = prepare,
+    .check_state = check_state,
     .init_state = init_state,
     .do_step = do_step,
     .outputs = outputs,

@@ -22,6 +22,10 @@ enum { D_MODE, D_H, D_STEPS, D_REJECTED, D_EVENTS, D_UNBOUNDED, D_B_EFF, D_ME, D
 typedef char sgp_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H == GF_ODE_REJECTED
                                && D_EVENTS - D_H == GF_ODE_EVENTS) ? 1 : -1];
 
+/* Default work limit of one doStep (max_steps_per_call): about 10 s of work on the 2-core EPYC VM it was
+ * measured on (`python -m gearfmu.bench --work-limit`); DOP853 takes ~0.4 us a step. */
+#define MAX_STEPS_DEFAULT 2e7
+
 #define R GF_REAL
 #define I GF_INTEGER
 #define NONE (-INFINITY), INFINITY
@@ -81,6 +85,9 @@ static const gf_variable vars[SGP_N_VARS] = {
     OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)", 0),
     OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start", 0),
     OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start", 0),
+    { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,
+      "Work limit of one doStep: integrator steps (accepted and rejected) beyond which it stops and returns "
+      "fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0, 0 },
 };
 
 #undef R
@@ -145,8 +152,11 @@ static int prepare(gf_data *dd, gf_msg *msg)
     if (!(b_eff >= 0.0))
         return gf_msg_set(msg, GF_ERROR,
                           "thermal interference: the thermal expansion closed the backlash at dT = %g K "
-                          "(Delta_b1 = %.6g m exceeds the nominal backlash %.6g m), giving b' = b_eff = %.6g m < 0",
-                          p[SGP_DT], db, p[SGP_BACKLASH], b_eff);
+                          "(Delta_b1 = %.6g m exceeds the nominal backlash %.6g m), giving b' = b_eff = %.6g m < 0; "
+                          "the largest admissible dT for this gear is %.6g K",
+                          p[SGP_DT], db, p[SGP_BACKLASH], b_eff,
+                          gf_thermal_limit(p[SGP_BACKLASH], p[SGP_GAMMA], p[SGP_MODULE], p[SGP_Z1], p[SGP_Z2],
+                                           p[SGP_ALPHA]));
     const double I1 = p[SGP_I_1], I2 = p[SGP_I_2];
     const double m_e = I1 * I2 / (I1 * g.rb2 * g.rb2 + I2 * g.rb1 * g.rb1);
     double *d = dd->d;
@@ -167,6 +177,21 @@ static int prepare(gf_data *dd, gf_msg *msg)
     dd->val[SGP_DELTA_B] = db;
     prepare_phases(dd);
     return GF_OK;
+}
+
+/* A restored state: every discrete field in its range (the derived ones are recomputed by prepare). */
+static int check_state(const gf_data *dd, gf_msg *msg)
+{
+    const double *d = dd->d;
+    int rc = gf_check_sign_code("contact region", d[D_MODE], msg);
+    if (rc == GF_OK) rc = gf_check_nonnegative("step size", d[D_H], 0, msg);
+    if (rc == GF_OK) rc = gf_check_counter("n_steps", d[D_STEPS], msg);
+    if (rc == GF_OK) rc = gf_check_counter("rejected steps", d[D_REJECTED], msg);
+    if (rc == GF_OK) rc = gf_check_counter("n_events", d[D_EVENTS], msg);
+    if (rc == GF_OK && d[D_UNBOUNDED] != 0.0 && d[D_UNBOUNDED] != 1.0)
+        rc = gf_msg_set(msg, GF_ERROR, "unbounded flag = %g is invalid: it must be 0 or 1", d[D_UNBOUNDED]);
+    if (rc == GF_OK) rc = gf_check_nonnegative("b_eff", d[D_B_EFF], 0, msg);
+    return rc;
 }
 
 static void init_state(gf_data *dd)
@@ -394,6 +419,7 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     ode.atol = p[SGP_ATOL];
     ode.h_max = h_max / 8.0;
     ode.y_max = p[SGP_X_MAX] / LSCALE;
+    ode.max_steps = p[SGP_MAX_STEPS];
     ode.bound_first = Y_Q;
     ode.bound_count = 1;
 
@@ -435,10 +461,10 @@ static void outputs(gf_data *dd)
 static const gf_model spur_gear_pair = {
     .model_name = "SpurGearPair",
     .model_identifier = "SpurGearPair",
-    .guid = "{9b1c7e52-3d04-4f6a-a8e1-5c2d7b9e0f18}",
+    .guid = "{a063730e-8e7c-4a50-80e7-991b38d1557d}",
     .description = "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness "
                    "and transmission error following the pinion angle, thermal backlash and mesh power loss",
-    .version = "1.0.0",
+    .version = "1.1.0",
     .vars = vars, .n_vars = SGP_N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
@@ -447,6 +473,7 @@ static const gf_model spur_gear_pair = {
     .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 },
     .tolerance_vr = SGP_RTOL,
     .prepare = prepare,
+    .check_state = check_state,
     .init_state = init_state,
     .do_step = do_step,
     .outputs = outputs,

@@ -95,7 +95,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="grid of the timed basins run (N x N initial states, 2 jobs; 0: skip; default 100)")
     ap.add_argument("--baseline-pair", type=Path, default=None, metavar="FMU",
                     help="another SpurGearPair.fmu (e.g. built from an earlier commit) timed on row (e)'s job")
+    ap.add_argument("--work-limit", action="store_true",
+                    help="only time doSteps that run into the default max_steps_per_call (about 10 s each)")
     args = ap.parse_args(argv)
+    if args.work_limit:
+        return _work_limit_timings()
 
     values = np.linspace(0.0, 0.8, args.values)
     fixed = {MESH.dT: 50.0, MESH.rtol: 1e-9}
@@ -165,6 +169,36 @@ def main(argv: list[str] | None = None) -> int:
               f"this one is {best['pair'] / best['baseline pair']:.2f}x as fast")
     print(f"FMU and direct C give the same exponents: {same}")
     _attractor_timings(args.basins)
+    return 0
+
+
+#: doSteps far beyond any sweep's: (model, parameters, step size).
+WORK_LIMIT_JOBS = (
+    ("SpurGearMesh", {MESH.method: 0}, 1e9),
+    ("SpurGearMesh", {MESH.method: 1}, 1e9),
+    ("SpurGearMesh", {MESH.method: 1, MESH.xi: 1000.0}, 1e4),
+    ("SpurGearPair", {}, 1e9),
+)
+
+
+def _work_limit_timings() -> int:
+    """Time one doStep that stops at the default work limit, per model and integrator."""
+    from .fmu import WorkLimitReached
+
+    print(f"doSteps stopped by the default max_steps_per_call; {os.cpu_count()} cores, {platform.machine()}, "
+          f"{platform.processor() or platform.system()}")
+    for model, params, h in WORK_LIMIT_JOBS:
+        with GearFMU(fmu_path(model)) as g:
+            g.setup(params)
+            limit = g.start_values()[(MESH if model == "SpurGearMesh" else PAIR).max_steps]
+            start = time.perf_counter()
+            try:
+                g.advance(h)
+                outcome = "no limit reached"
+            except WorkLimitReached:
+                outcome = f"stopped at t = {g.time:.6g}"
+            seconds = time.perf_counter() - start
+        print(f"{model:13s} {str(params):28s} doStep({h:g}): {seconds:5.1f} s for {limit:.3g} steps, {outcome}")
     return 0
 
 

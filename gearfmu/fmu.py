@@ -31,7 +31,7 @@ from fmpy.fmi2 import (
 from .build import fmu_path
 from .model import Model, Variable
 
-__all__ = ["FMUError", "GearFMU", "Sampler", "UnboundedMotion"]
+__all__ = ["FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached"]
 
 _STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 _OK, _WARNING, _DISCARD = 0, 1, 2
@@ -65,6 +65,14 @@ class FMUError(RuntimeError):
 
 class UnboundedMotion(FMUError):
     """``doStep`` returned fmi2Discard: the motion left the bound ``x_max``."""
+
+
+class WorkLimitReached(FMUError):
+    """``doStep`` returned fmi2Discard at its work limit ``max_steps_per_call``.
+
+    The FMU stopped at a valid state at :meth:`GearFMU.fmu_time` (fmi2LastSuccessfulTime) without asking to
+    terminate; another ``advance`` continues from there.
+    """
 
 
 #: fmpy's FMU2Slave changes the process's working directory while it loads a binary and changes it back;
@@ -364,6 +372,9 @@ class GearFMU:
         ------
         UnboundedMotion
             The motion left ``|x| <= x_max`` (fmi2Discard).
+        WorkLimitReached
+            The step needed more than ``max_steps_per_call`` integrator steps (fmi2Discard); ``self.time`` is
+            where it stopped.
         FMUError
             Any other failure.
         """
@@ -372,7 +383,10 @@ class GearFMU:
         status = self._doStep(self._component, self.time, h, 1)
         if status != _OK:
             if status == _DISCARD:  # the FMU stopped at its last successful time
+                messages = list(self._call_messages)
                 self.time = self.fmu_time()
+                if not self.terminated():
+                    raise WorkLimitReached("fmi2DoStep", status, messages)
             self._check("fmi2DoStep", status)
         self.time = t_end
 

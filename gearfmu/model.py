@@ -200,7 +200,13 @@ class Model:
         """
         full = self.start_values()
         for name, value in (overrides or {}).items():
-            self.variable(name)
+            if name not in full:  # a typo (the closest names first) or an output
+                try:
+                    self.variable(name)
+                    why = f"{name!r} is an output of {self.name}, not a parameter or input"
+                except KeyError as exc:
+                    why = str(exc.args[0])
+                raise KeyError(f"{why}; valid names: {', '.join(sorted(full))}") from None
             full[name] = float(value)
         return full
 
@@ -323,6 +329,7 @@ class _MeshNames:
     v0: str = "v0"
     rtol: str = "rtol"
     method: str = "method"
+    max_steps: str = "max_steps_per_call"
     dT: str = "dT"  # noqa: N815
 
 
@@ -345,6 +352,7 @@ class _PairNames:
     tau_2: str = "tau_2"
     phi_1: str = "phi_1"
     z1: str = "z1"
+    max_steps: str = "max_steps_per_call"
 
 
 #: The variable names of SpurGearPair the benchmark uses.

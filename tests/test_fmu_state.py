@@ -63,7 +63,7 @@ def test_blob_is_versioned_and_explicit(gear):
     assert blob[:8] == b"GEARFMU\0"
     version, size = struct.unpack_from("<II", blob, 8)
     assert version == 2 and size == len(blob)
-    assert b"{fbbaa4e9" in blob[16:56]
+    assert gear.model.guid.encode() in blob[16:56]
 
 
 def corrupt(blob, i):

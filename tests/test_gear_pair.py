@@ -144,6 +144,15 @@ def test_pair_rejects_thermal_interference_and_bad_values(fmus):
             g.setup({"I_1": 0.0})
 
 
+def test_huge_torque_from_rest_starts(fmus):
+    """Issue 12, item 4: tau_1 = 1e6 at rest made the first step estimate fall below the smallest step
+    (fmi2Discard at t = 0). It starts; with a bound wide enough for the deflection it runs."""
+    with GearFMU(fmus["SpurGearPair"].path) as g:
+        g.setup({"tau_1": 1e6, "x_max": 1.0})
+        g.advance(1e-3)
+        assert g.get(["n_steps"])[0] > 10 and abs(g.get(["dte"])[0]) > 1e-3
+
+
 def test_thermal_model_is_exact_for_held_power(fmus):
     with GearFMU(fmus["GearThermal"].path) as g:
         g.setup({"C_th": 100.0, "hA": 2.0})

@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SpurGearMesh"
-  guid="{fbbaa4e9-8b08-49d0-844a-66e8c51910ad}"
+  guid="{dca796c6-a97b-4dc7-ac2a-9055cb94a635}"
   description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
-  version="1.1.0"
+  version="1.2.0"
   generationTool="gearfmu"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
@@ -215,6 +215,10 @@
     <!-- index 38 -->
     <ScalarVariable name="x_hi" valueReference="37" causality="output" variability="discrete" initial="calculated" description="Largest x over the last doStep (turning points located)">
       <Real/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable name="max_steps_per_call" valueReference="38" causality="parameter" variability="tunable" initial="exact" description="Work limit of one doStep: integrator steps (method = 1) or sub-interval pieces (method = 0) beyond which it stops and returns fmi2Discard at the time reached (fmi2LastSuccessfulTime)">
+      <Integer min="1" max="2147483647" start="7000000"/>
     </ScalarVariable>
   </ModelVariables>
 

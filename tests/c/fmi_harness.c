@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "model.h"
 
 static int passed, failed, logged;
 
@@ -22,7 +23,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 
 static fmi2CallbackFunctions callbacks = { logger, calloc, free, NULL, NULL };
 
-#define GUID "{fbbaa4e9-8b08-49d0-844a-66e8c51910ad}"
+#define GUID (gf_model_definition()->guid) /* the model linked in */
 enum { VR_S = 0, VR_XI = 3, VR_OMEGA = 6, VR_B = 8, VR_Z1 = 10, VR_RTOL = 17, VR_XMAX = 19, VR_DT = 20, VR_X = 21 };
 
 #define EXPECT(cond, what)                                                   \
