@@ -227,7 +227,7 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
            v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), transient: int = 500,
            record: int = 64, jobs: int | None = None, scheduler: Any = None, out: str | os.PathLike[str] | None = None,
            resume: bool = False, *, fmu: str | os.PathLike[str] | None = None, progress: bool | None = None,
-           settings: Settings | None = None) -> Basins:
+           settings: Settings | None = None, force: bool = False) -> Basins:
     """Run a grid of initial states to their attractors and identify the attractors across the grid.
 
     Parameters
@@ -240,8 +240,8 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
         Grid points (nx, nv).
     transient, record : int
         Forcing periods before recording, and recorded section points, per initial state.
-    jobs, scheduler, out, resume, progress
-        As for :func:`gearfmu.sweep` (process pool, Dask, streamed chunks in ``out/chunks``, resume).
+    jobs, scheduler, out, resume, progress, force
+        As for :func:`gearfmu.sweep` (process pool, Dask, streamed chunks in ``out/chunks``, resume, replace).
     fmu : path, optional
         The FMU (default: the built SpurGearMesh).
     settings : Settings, optional
@@ -255,7 +255,8 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     nx, nv = (num, num) if isinstance(num, int) else num
     xs, vs = np.linspace(x[0], x[1], int(nx)), np.linspace(v[0], v[1], int(nv))
     st, ex = split_options(settings, None, dict(transient=transient, record=record, jobs=jobs,
-                                                   scheduler=scheduler, out=out, resume=resume, progress=progress))
+                                                   scheduler=scheduler, out=out, resume=resume, progress=progress,
+                                                   force=force))
     from .build import fmu_path
 
     path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)

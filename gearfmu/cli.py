@@ -83,8 +83,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     period = forcing_period(params)
     res = simulate(params, t_end=(args.transient + args.periods) * period, t_start=args.transient * period,
                    dt=period / args.samples)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _out_dir(args.out)
     data = out / "time_history.csv"
     header = "t,x,v,mesh_force,contact"
     import numpy as np
@@ -112,6 +111,7 @@ def _add_parallel_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scheduler", default=None, metavar="ADDR",
                    help="Dask distributed scheduler address, e.g. tcp://host:8786 (pip install '.[distributed]')")
     p.add_argument("--resume", action="store_true", help="finish an interrupted run in --out")
+    p.add_argument("--force", action="store_true", help="replace a run already in --out")
     p.add_argument("--out", required=True, help="output directory")
 
 
@@ -121,10 +121,24 @@ def _settings(args: argparse.Namespace) -> object:
     return Settings(transient=args.transient, record=args.record)
 
 
+def _out_dir(text: str) -> Path:
+    """Return the --out directory, created now: an unusable one fails before anything is computed."""
+    import errno
+
+    out = Path(text)
+    if out.exists() and not out.is_dir():
+        raise NotADirectoryError(errno.ENOTDIR, "--out is not a directory", str(out))
+    out.mkdir(parents=True, exist_ok=True)
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise PermissionError(errno.EACCES, "--out is not writable", str(out))
+    return out
+
+
 def _execution(args: argparse.Namespace) -> object:
     from .execution import Execution
 
-    return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume)
+    _out_dir(args.out)
+    return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume, force=args.force)
 
 
 def _save_figure(fig: object, path: Path) -> None:
@@ -144,6 +158,13 @@ def _cmd_classify(args: argparse.Namespace) -> int:
     return 0
 
 
+def _report_invalid(count: int, message: str, total: int) -> None:
+    """One line on stderr when some values were refused by the FMU (they are recorded, the rest ran)."""
+    if count:
+        print(f"gearfmu: {count} of {total} values invalid, recorded as 'invalid'; the first: {message}",
+              file=sys.stderr)
+
+
 def _cmd_sweep(args: argparse.Namespace) -> int:
     import numpy as np
 
@@ -157,6 +178,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     _save_figure(bifurcation_figure(res), Path(args.out) / "bifurcation.png")
     for iv in res.intervals():
         print(f"{iv.start:10.5g} .. {iv.stop:<10.5g} {motion_label(iv.motion, iv.period)}")
+    _report_invalid(*res.invalid(), len(values))
     print(Path(args.out) / "sweep.npz")
     return 0
 
@@ -172,6 +194,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
     res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args),
                 execution=_execution(args))
     _save_figure(lle_map_figure(res), Path(args.out) / "lle_map.png")
+    _report_invalid(*res.invalid(), len(xs) * len(ys))
     print(Path(args.out) / "map.npz")
     return 0
 
@@ -184,8 +207,7 @@ def _cmd_panel(args: argparse.Namespace) -> int:
 
     res, motion = panel(parse_assignments(args.set), transient=args.transient, record=args.record,
                         periods=args.periods)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _out_dir(args.out)
     _save_figure(panel_figure(res, motion.points, motion), out / "panel.png")
     np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
              poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
@@ -234,7 +256,7 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     from .plots import continuation_figure
     from .sweep import SweepResult
 
-    out = Path(args.out)
+    out = _out_dir(args.out)
     branch = continuation(args.param, args.start, args.stop, parse_assignments(args.set), period=args.period,
                           guess=_guess(args.guess), switch=args.switch, out=out)
     overlay = SweepResult.load(args.overlay) if args.overlay else None
@@ -260,8 +282,10 @@ def _cmd_basins(args: argparse.Namespace) -> int:
     from .plots import basins_figure
 
     num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
+    _out_dir(args.out)
     res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, transient=args.transient,
-                 record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume)
+                 record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume,
+                 force=args.force)
     _save_figure(basins_figure(res), Path(args.out) / "basins.png")
     for a in res.attractors:
         print(f"attractor {a.id}: {a.label} (lambda_max {a.lambda_max:+.4f})")
@@ -471,7 +495,14 @@ def _run(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
         return 0
     except argparse.ArgumentTypeError as exc:
         parser.error(str(exc))
-    except (KeyError, ValueError, FileExistsError) as exc:
+    except KeyboardInterrupt:
+        hint = " — rerun with --resume to finish" if getattr(args, "resume", None) is not None else ""
+        print(f"gearfmu: interrupted{hint}", file=sys.stderr)
+        return 130
+    except KeyError as exc:  # str() of a KeyError quotes its message
+        print(f"gearfmu: error: {exc.args[0] if exc.args else exc}", file=sys.stderr)
+        return 2
+    except (ValueError, FileExistsError) as exc:
         print(f"gearfmu: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:  # an unwritable or invalid --out, a missing file

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .analysis import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL, classified_run
+from .fmu import FMUError
 from .store import ChunkStore, atomic_write
 
 __all__ = ["Chunk", "ChunkResult", "Execution", "Settings", "make_executor", "run_chunk", "run_chunks",
@@ -84,6 +85,8 @@ class Execution:
         Finish an interrupted run in ``out`` (nothing finished is recomputed).
     progress : bool, optional
         Progress bar (default: only on a terminal).
+    force : bool
+        Replace a run already in ``out`` (its settings and chunks are deleted first).
     """
 
     jobs: int | None = None
@@ -91,6 +94,7 @@ class Execution:
     out: str | os.PathLike[str] | None = None
     resume: bool = False
     progress: bool | None = None
+    force: bool = False
 
     @property
     def out_path(self) -> Path | None:
@@ -166,8 +170,11 @@ class ChunkResult:
     period : ndarray (n,) of int
         Period for periodic motion, 0 otherwise.
     motion : ndarray (n,) of str
+        ``"invalid"`` where the FMU refused the parameter set (e.g. thermal interference).
     final : ndarray (d,)
         The state the chunk ended in (the start of a following chunk).
+    message : ndarray (n,) of str
+        Why a value is invalid (the FMU's message); empty for the others.
     """
 
     points: np.ndarray
@@ -175,6 +182,7 @@ class ChunkResult:
     period: np.ndarray
     motion: np.ndarray
     final: np.ndarray
+    message: np.ndarray
 
     def arrays(self) -> dict[str, np.ndarray]:
         """Return the arrays as stored in a chunk file."""
@@ -219,11 +227,17 @@ def run_chunk(fmu: str | bytes, chunk: Chunk) -> ChunkResult:
     lam = np.full((n, 2), np.nan)
     period = np.zeros(n, dtype=np.int64)
     motion = np.empty(n, dtype="U16")
+    messages = [""] * n
     state = list(chunk.state)
     for i, value in enumerate(chunk.values):
         params = g.model.with_state(dict(chunk.fixed), state)
         params[chunk.param] = float(value)  # the swept value wins (basins sweep a component of the initial state)
-        run, m, p = classified_run(g, params, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin)
+        try:
+            run, m, p = classified_run(g, params, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin)
+        except FMUError as exc:  # this value only (e.g. thermal interference): recorded, the rest runs
+            motion[i] = "invalid"
+            messages[i] = exc.messages[-1] if exc.messages else str(exc)
+            continue
         if rec:
             points[i, : len(run.points)] = run.points
         lam[i] = run.exponents
@@ -231,7 +245,7 @@ def run_chunk(fmu: str | bytes, chunk: Chunk) -> ChunkResult:
         motion[i] = m
         if chunk.follow and not run.unbounded:
             state = [float(x) for x in run.final]
-    return ChunkResult(points, lam, period, motion, np.array(state))
+    return ChunkResult(points, lam, period, motion, np.array(state), np.array(messages, dtype=str))
 
 
 # ---------------------------------------------------------------------------- executors
@@ -256,7 +270,7 @@ class _Serial:
     def fmu_arg(self, fmu_file: Path) -> Any:
         return str(fmu_file)
 
-    def shutdown(self) -> None:
+    def shutdown(self, wait: bool = True) -> None:
         pass
 
 
@@ -266,8 +280,11 @@ def _orphan_watch(parent: int) -> None:
     A SIGKILLed master cannot tell its workers to stop, and they would run on (re-parented) forever. A
     daemon thread checks the parent every 0.5 s; FMU calls release the GIL, so it fires mid-doStep too.
     """
+    import signal
     import threading
     import time
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the master's to handle (it reports once)
 
     def watch() -> None:
         while True:
@@ -307,8 +324,16 @@ class _Pool(_Serial):
     def wait_any(self, pending: Sequence[Any]) -> Any:
         return next(iter(cf_wait(set(pending), return_when=FIRST_COMPLETED).done))
 
-    def shutdown(self) -> None:
-        self.pool.shutdown(wait=True, cancel_futures=True)
+    def shutdown(self, wait: bool = True) -> None:
+        # wait=False after a failure or Ctrl-C: running chunks are abandoned, and the workers exit by
+        # themselves once this process is gone (_orphan_watch)
+        if not wait:  # abandon the running chunks now (a stored run resumes from the finished ones)
+            for proc in list((getattr(self.pool, "_processes", None) or {}).values()):
+                proc.terminate()
+        self.pool.shutdown(wait=wait, cancel_futures=True)
+
+
+DASK_CONNECT_TIMEOUT = 5.0  # seconds: an unreachable scheduler fails fast, naming its address
 
 
 class _Dask(_Serial):
@@ -320,7 +345,16 @@ class _Dask(_Serial):
         except ImportError as exc:  # pragma: no cover - depends on the extra
             raise ImportError("scheduler= needs dask.distributed: pip install 'gearfmu[distributed]'") from exc
         self.own = not hasattr(address, "submit")
-        self.client = Client(address) if self.own else address
+        if self.own:
+            try:
+                self.client = Client(address, timeout=DASK_CONNECT_TIMEOUT)
+            except ValueError as exc:
+                raise ValueError(f"invalid Dask scheduler address {address!r}: {exc}") from None
+            except (OSError, TimeoutError) as exc:
+                raise ConnectionError(f"cannot reach the Dask scheduler at {address} within "
+                                      f"{DASK_CONNECT_TIMEOUT:g} s ({exc})") from None
+        else:
+            self.client = address
         self.capacity = 2 * len(self.client.nthreads())
 
     def submit(self, fn: Callable[..., Any], *args: Any) -> Any:
@@ -334,7 +368,7 @@ class _Dask(_Serial):
     def fmu_arg(self, fmu_file: Path) -> Any:
         return self.client.scatter(fmu_file.read_bytes(), broadcast=True)
 
-    def shutdown(self) -> None:
+    def shutdown(self, wait: bool = True) -> None:
         if self.own:
             self.client.close()
 
@@ -391,13 +425,14 @@ def run_chunks(chunks: Sequence[Chunk], fmu_file: Path, execution: Execution, st
     """
     from tqdm.auto import tqdm
 
-    results = [None if store is None else _stored(store, c.index) for c in chunks]
+    results = [None if store is None else _stored(store, c) for c in chunks]
     sched = _Schedule(chunks, results)
     total = sum(len(c.values) for c in chunks)
     done = total - sum(len(chunks[i].values) for i in sched.waiting)
     ex = make_executor(execution.jobs, execution.scheduler, len(sched.waiting))
     bar = tqdm(total=total, initial=done, disable=None if execution.progress is None else not execution.progress,
                unit="value", desc=desc, dynamic_ncols=True)
+    finished = False
     try:
         fmu_arg = ex.fmu_arg(fmu_file)
         while sched.waiting or sched.pending:
@@ -410,16 +445,27 @@ def run_chunks(chunks: Sequence[Chunk], fmu_file: Path, execution: Execution, st
             i = sched.pending.pop(f)
             results[i] = f.result()
             if store is not None:
-                store.save(i, results[i].arrays())  # type: ignore[union-attr]
+                store.save(i, results[i].arrays(), chunks[i].values)  # type: ignore[union-attr]
             bar.update(len(chunks[i].values))
+        finished = True
     finally:
         bar.close()
         for f in sched.pending:
             f.cancel()
-        ex.shutdown()
+        ex.shutdown(wait=finished)
     return [r for r in results if r is not None]
 
 
-def _stored(store: ChunkStore, index: int) -> ChunkResult | None:
-    arrays = store.load(index)
-    return None if arrays is None else ChunkResult.from_arrays(arrays)
+def _stored(store: ChunkStore, chunk: Chunk) -> ChunkResult | None:
+    """Return the stored result of ``chunk`` if a usable one exists (else None: it is recomputed)."""
+    arrays = store.load(chunk.index, chunk.values)
+    if arrays is None:
+        return None
+    n = len(chunk.values)
+    try:
+        res = ChunkResult.from_arrays(arrays)
+    except (KeyError, TypeError):
+        return store.reject(chunk.index, "incomplete (arrays missing)")
+    if any(len(a) != n for a in (res.points, res.exponents, res.period, res.motion, res.message)):
+        return store.reject(chunk.index, f"inconsistent (arrays not of its {n} values)")
+    return res

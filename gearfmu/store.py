@@ -7,17 +7,20 @@ carry fixed timestamps: the same arrays give the same bytes.
 
 from __future__ import annotations
 
+import hashlib
 import io
 import json
 import os
+import sys
 import zipfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-__all__ = ["ChunkStore", "atomic_write", "load_npz", "save_npz"]
+__all__ = ["ChunkStore", "NoRunError", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
+           "settings_difference"]
 
 
 def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) -> Path:
@@ -59,8 +62,46 @@ def load_npz(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
         return {k: z[k] for k in z.files}
 
 
+class NoRunError(ValueError):
+    """``--resume`` on a directory that holds no run (no ``run.json``)."""
+
+
+class SettingsMismatch(ValueError):
+    """``--resume`` with other settings than the run in the directory; the message names them."""
+
+
+def _describe(value: Any) -> str:
+    text = json.dumps(value, sort_keys=True)
+    return text if len(text) <= 40 else f"{text[:37]}..."
+
+
+def settings_difference(old: Mapping[str, Any], new: Mapping[str, Any]) -> list[str]:
+    """Name every setting that differs between two run configurations, e.g. ``transient (1000 -> 500)``."""
+    out = []
+    for key in sorted(set(old) | set(new)):
+        if key not in new:
+            out.append(f"{key} (only in the stored run)")
+        elif key not in old:
+            out.append(f"{key} (not in the stored run)")
+        elif old[key] != new[key]:
+            if isinstance(old[key], dict) and isinstance(new[key], dict):
+                out.extend(f"{key}.{d}" for d in settings_difference(old[key], new[key]))
+            else:
+                out.append(f"{key} ({_describe(old[key])} -> {_describe(new[key])})")
+    return out
+
+
+def _report(line: str) -> None:
+    print(f"gearfmu: {line}", file=sys.stderr)
+
+
 class ChunkStore:
     """The directory of one resumable run: ``run.json`` (its settings) and ``chunks/chunk_NNNNNN.npz``.
+
+    Every chunk file records the run it belongs to (``_run``: a hash of ``run.json``), its index and its
+    swept values; on resume a chunk that is damaged, truncated or from another run is reported on one line
+    and recomputed, never used. ``run.json`` is written with the first finished chunk, so a run that fails
+    before computing anything (bad settings, an unreachable scheduler) leaves no run behind.
 
     Parameters
     ----------
@@ -70,40 +111,94 @@ class ChunkStore:
         The run's settings; written to ``run.json`` on a new run, compared with it on resume.
     resume : bool
         Continue the run already in ``out`` (its finished chunks are loaded, not recomputed).
+    force : bool
+        Replace a run already in ``out`` (its run.json and chunks are deleted).
+    report : callable, optional
+        Receives one line per chunk that cannot be used (default: printed to stderr).
 
     Raises
     ------
     FileExistsError
-        ``out`` holds a run and ``resume`` is False.
-    ValueError
-        ``resume`` with other settings than the run in ``out``.
+        ``out`` holds a run and neither ``resume`` nor ``force`` is given.
+    NoRunError
+        ``resume`` on a directory without a run.
+    SettingsMismatch
+        ``resume`` with other settings than the run in ``out`` (the message names them).
     """
 
-    def __init__(self, out: str | os.PathLike[str], config: Mapping[str, Any], resume: bool) -> None:
+    def __init__(self, out: str | os.PathLike[str], config: Mapping[str, Any], resume: bool,
+                 force: bool = False, report: Callable[[str], None] = _report) -> None:
         self.out = Path(out)
-        self.out.mkdir(parents=True, exist_ok=True)
+        self.report = report
         cfg_file = self.out / "run.json"
-        text = json.dumps(config, sort_keys=True, indent=1)
+        self._text = json.dumps(config, sort_keys=True, indent=1)
+        self.run_hash = hashlib.sha256(self._text.encode()).hexdigest()[:32]
+        self.chunk_dir = self.out / "chunks"
+        if cfg_file.is_file() and force:
+            for f in self.chunk_dir.glob("chunk_*.npz"):
+                f.unlink()
+            cfg_file.unlink()
         if cfg_file.is_file():
             if not resume:
-                raise FileExistsError(f"{self.out} holds a run already; pass resume=True (--resume) to finish it, "
-                                      "or choose another directory")
-            if cfg_file.read_text() != text:
-                raise ValueError(f"the run in {self.out} has other settings; cannot resume it with these")
+                raise FileExistsError(f"{self.out} holds a run already; pass --resume (resume=True) to finish it, "
+                                      "--force (force=True) to replace it, or choose another directory")
+            try:
+                old = json.loads(cfg_file.read_text())
+            except ValueError:
+                raise SettingsMismatch(f"{cfg_file} is damaged (not JSON); pass --force to replace the run") from None
+            diff = settings_difference(old, json.loads(self._text))
+            if diff:
+                raise SettingsMismatch(f"the run in {self.out} has other settings: {'; '.join(diff)}; resume it "
+                                       "with its own settings, or pass --force to replace it")
+            self._written = True
+        elif resume:
+            raise NoRunError(f"{self.out} holds no run to resume (no run.json); run without --resume")
         else:
-            atomic_write(cfg_file, lambda tmp: tmp.write_text(text))
-        self.chunk_dir = self.out / "chunks"
-        self.chunk_dir.mkdir(exist_ok=True)
+            self._written = False
 
     def path(self, index: int) -> Path:
         """Return the file of chunk ``index``."""
         return self.chunk_dir / f"chunk_{index:06d}.npz"
 
-    def load(self, index: int) -> dict[str, np.ndarray] | None:
-        """Return the stored arrays of chunk ``index``, or None when it has not finished."""
-        f = self.path(index)
-        return load_npz(f) if f.is_file() else None
+    def load(self, index: int, values: Sequence[float] | None = None) -> dict[str, np.ndarray] | None:
+        """Return the stored arrays of chunk ``index`` (without the record fields), or None.
 
-    def save(self, index: int, arrays: Mapping[str, np.ndarray]) -> None:
-        """Store chunk ``index`` (atomically)."""
-        save_npz(self.path(index), arrays)
+        None when it has not finished, and also, with a one-line report, when the file is damaged,
+        truncated, or belongs to another run, another chunk or other values: the caller recomputes it.
+        """
+        f = self.path(index)
+        if not f.is_file():
+            return None
+        try:
+            arrays = load_npz(f)
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as exc:
+            return self.reject(index, f"damaged or truncated ({type(exc).__name__})")
+        why = self._foreign(arrays, index, values)
+        if why:
+            return self.reject(index, why)
+        return {k: v for k, v in arrays.items() if not k.startswith("_")}
+
+    def reject(self, index: int, why: str) -> None:
+        """Report chunk ``index`` as unusable (it is recomputed and overwritten)."""
+        self.report(f"{self.path(index).name} in {self.chunk_dir} is {why}; recomputing it")
+        return None
+
+    def _foreign(self, arrays: Mapping[str, np.ndarray], index: int, values: Sequence[float] | None) -> str:
+        if "_run" not in arrays or "_index" not in arrays:
+            return "not a chunk of a gearfmu run (no run record)"
+        if str(arrays["_run"]) != self.run_hash:
+            return f"from another run (run {str(arrays['_run'])[:12]}, this run {self.run_hash[:12]})"
+        if int(arrays["_index"]) != index:
+            return f"chunk {int(arrays['_index'])} of this run, not chunk {index}"
+        if values is not None and not np.array_equal(arrays.get("_values"), np.asarray(values, dtype=float)):
+            return "for other values than this chunk's"
+        return ""
+
+    def save(self, index: int, arrays: Mapping[str, np.ndarray], values: Sequence[float] = ()) -> None:
+        """Store chunk ``index`` with its run record (atomically); the first save also writes run.json."""
+        if not self._written:  # atomic_write creates the directories
+            atomic_write(self.out / "run.json", lambda tmp: tmp.write_text(self._text))
+            self._written = True
+        record = {"_run": np.array(self.run_hash), "_index": np.array(index, dtype=np.int64),
+                  "_values": np.asarray(values, dtype=float)}
+        save_npz(self.path(index), {**arrays, **record})

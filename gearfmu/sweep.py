@@ -75,8 +75,12 @@ class SweepResult:
     period : ndarray (n, S) of int
         Period for periodic motion, 0 otherwise.
     motion : ndarray (n, S) of str
+        ``"invalid"`` where the FMU refused the parameter set (see ``message``).
     metadata : dict
         Every parameter value, the settings, the FMU's sha256, versions.
+    message : ndarray (n, S) of str
+        Why a value is invalid (the FMU's message, e.g. thermal interference and the largest admissible
+        dT); empty elsewhere.
     """
 
     param: str
@@ -89,6 +93,11 @@ class SweepResult:
     period: np.ndarray
     motion: np.ndarray
     metadata: dict[str, Any] = field(default_factory=dict)
+    message: np.ndarray = field(default_factory=lambda: np.empty((0, 0), dtype="U1"))
+
+    def invalid(self, start: int = 0) -> tuple[int, str]:
+        """Return how many values of ``start`` are invalid and the first one's message (``""`` if none)."""
+        return _invalid_summary(self.motion[:, start], self.message[:, start] if self.message.size else None)
 
     def intervals(self, start: int = 0) -> list[Interval]:
         """Merge consecutive values with the same (motion, period) for one start.
@@ -112,7 +121,7 @@ class SweepResult:
         """Write a deterministic ``.npz`` (same content, same bytes)."""
         arrays = {"values": self.values, "starts": self.starts, "poincare_x": self.poincare_x,
                   "poincare_v": self.poincare_v, "lambda_max": self.lambda_max, "lambda_2": self.lambda_2,
-                  "period": self.period, "motion": self.motion.astype("U16"),
+                  "period": self.period, "motion": self.motion.astype("U16"), "message": self.message,
                   "param": np.array(self.param), "metadata": np.array(json.dumps(self.metadata, sort_keys=True))}
         save_npz(path, arrays)
 
@@ -120,8 +129,10 @@ class SweepResult:
     def load(cls, path: str | os.PathLike[str]) -> SweepResult:
         """Read a file written by :meth:`save`."""
         with np.load(path, allow_pickle=False) as z:
+            message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
             return cls(str(z["param"]), z["values"], z["starts"], z["poincare_x"], z["poincare_v"],
-                       z["lambda_max"], z["lambda_2"], z["period"], z["motion"], json.loads(str(z["metadata"])))
+                       z["lambda_max"], z["lambda_2"], z["period"], z["motion"], json.loads(str(z["metadata"])),
+                       message)
 
     def write_intervals(self, path: str | os.PathLike[str], start: int = 0) -> None:
         """Write ``intervals.csv`` (start, stop, motion, period)."""
@@ -144,20 +155,32 @@ class MapResult:
     period: np.ndarray
     motion: np.ndarray
     metadata: dict[str, Any] = field(default_factory=dict)
+    message: np.ndarray = field(default_factory=lambda: np.empty((0, 0), dtype="U1"))
+
+    def invalid(self) -> tuple[int, str]:
+        """Return how many grid points are invalid and the first one's message (``""`` if none)."""
+        return _invalid_summary(self.motion.ravel(), self.message.ravel() if self.message.size else None)
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write a deterministic ``.npz``."""
         save_npz(path, {"px": np.array(self.px), "xvalues": self.xvalues, "py": np.array(self.py),
                                "yvalues": self.yvalues, "lambda_max": self.lambda_max, "period": self.period,
-                               "motion": self.motion.astype("U16"),
+                               "motion": self.motion.astype("U16"), "message": self.message,
                                "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MapResult:
         """Read a file written by :meth:`save`."""
         with np.load(path, allow_pickle=False) as z:
+            message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
             return cls(str(z["px"]), z["xvalues"], str(z["py"]), z["yvalues"], z["lambda_max"], z["period"],
-                       z["motion"], json.loads(str(z["metadata"])))
+                       z["motion"], json.loads(str(z["metadata"])), message)
+
+
+def _invalid_summary(motion: np.ndarray, message: np.ndarray | None) -> tuple[int, str]:
+    bad = np.flatnonzero(motion == "invalid")
+    first = str(message[bad[0]]) if len(bad) and message is not None else ""
+    return len(bad), first
 
 
 def default_starts(n: int, x0: float = 0.0, v0: float = 0.0) -> np.ndarray:
@@ -206,6 +229,7 @@ class _Setup:
         model.require("state", "frequency", "initial_state")
         if any(name in model.roles.initial_state for name in swept):
             raise ValueError("sweep the initial state with starts=, not as a parameter")
+        model.resolve({name: 0.0 for name in swept})  # a swept name must be a parameter or input (KeyError)
         full = model.resolve(fixed)
         state = model.initial_state(full)
         for name in (*swept, *model.roles.initial_state):
@@ -218,8 +242,41 @@ class _Setup:
         return hashlib.sha256(self.fmu_file.read_bytes()).hexdigest()
 
 
+def preflight(fmu_file: Path, chunks: Sequence[Chunk]) -> None:
+    """Check every value of a run against the FMU's declared ranges before anything is written.
+
+    Each parameter's smallest and largest value (fixed or swept) is set on a fresh instance; the FMU's own
+    range check answers (it knows strict bounds, e.g. ``omega_h > 0``). Combinations (thermal interference)
+    are not checked here: such a point is recorded as ``"invalid"`` and the run goes on.
+
+    Raises
+    ------
+    ValueError
+        A value outside its variable's range, or a fractional value of an Integer variable.
+    KeyError
+        An unknown name.
+    """
+    from .fmu import FMUError, GearFMU
+
+    span: dict[str, list[float]] = {}
+    for chunk in chunks:
+        for name, value in (*chunk.fixed.items(), *((chunk.param, v) for v in chunk.values)):
+            lo_hi = span.setdefault(name, [float(value), float(value)])
+            lo_hi[0], lo_hi[1] = min(lo_hi[0], float(value)), max(lo_hi[1], float(value))
+    with GearFMU(fmu_file, instance_name="preflight") as g:
+        for name, (lo, hi) in span.items():
+            for value in {lo, hi}:
+                try:
+                    g.set({name: value})
+                except FMUError as exc:
+                    text = exc.messages[-1] if exc.messages else str(exc)
+                    raise ValueError(text.split(": ", 1)[-1]) from None
+
+
 def _run(chunks: list[Chunk], setup: _Setup, execution: Execution, config: dict[str, Any]) -> list[ChunkResult]:
-    store = ChunkStore(execution.out_path, config, execution.resume) if execution.out is not None else None
+    preflight(setup.fmu_file, chunks)
+    store = (ChunkStore(execution.out_path, config, execution.resume, execution.force)
+             if execution.out is not None else None)
     return run_chunks(chunks, setup.fmu_file, execution, store, str(config.get("kind", "sweep")))
 
 
@@ -314,12 +371,15 @@ def _assemble_sweep(param: str, vals: np.ndarray, start_states: np.ndarray, chun
     lam = np.full((n, s_count, 2), np.nan)
     period = np.zeros((n, s_count), dtype=np.int64)
     motion = np.empty((n, s_count), dtype="U16")
+    message: list[list[str]] = [[""] * s_count for _ in range(n)]
     for chunk, res in zip(chunks, results, strict=True):
         j, c0 = chunk.slot
         sl = slice(c0, c0 + len(chunk.values))
         pts[sl, j], lam[sl, j], period[sl, j], motion[sl, j] = res.points, res.exponents, res.period, res.motion
+        for k, text in enumerate(res.message):
+            message[c0 + k][j] = str(text)
     return SweepResult(param, vals, start_states, pts[..., 0], pts[..., 1], lam[..., 0], lam[..., 1], period, motion,
-                       metadata)
+                       metadata, np.array(message, dtype=str).reshape(n, s_count))
 
 
 def map2d(
@@ -360,11 +420,14 @@ def map2d(
     lam = np.full((len(ys), len(xs)), np.nan)
     period = np.zeros((len(ys), len(xs)), dtype=np.int64)
     motion = np.empty((len(ys), len(xs)), dtype="U16")
+    message: list[list[str]] = [[""] * len(xs) for _ in ys]
     for chunk, res in zip(chunks, results, strict=True):
         iy, c0 = chunk.slot
         sl = slice(c0, c0 + len(chunk.values))
         lam[iy, sl], period[iy, sl], motion[iy, sl] = res.exponents[:, 0], res.period, res.motion
-    result = MapResult(px, xs, py, ys, lam, period, motion, metadata)
+        message[iy][c0:c0 + len(chunk.values)] = [str(t) for t in res.message]
+    result = MapResult(px, xs, py, ys, lam, period, motion, metadata,
+                       np.array(message, dtype=str).reshape(len(ys), len(xs)))
     if ex.out is not None:
         result.save(Path(ex.out) / "map.npz")
     return result

@@ -1,8 +1,10 @@
 """The gearfmu command line (issue 3)."""
 
 import json
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -110,16 +112,95 @@ def test_info_lists_every_variable():
     assert res.returncode == 2 and "Traceback" not in res.stderr and "SpurGearPair" in res.stderr
 
 
-@pytest.mark.parametrize("args, code, words", [
+QUICK = ["--transient", "5", "--record", "4", "--jobs", "1"]
+
+#: Every user error of issue 12's CLI list: (arguments, exit code, words of the one stderr line).
+#: OUT is a fresh directory, RUN one that holds a finished run (s 0..1, 3 values, QUICK), FILE a plain file.
+CLI_ERRORS = [
     (["sweep", "s", "0", "1", "--jobs", "0", "--num", "3", "--out", "OUT"], 2, "--jobs"),
+    (["sweep", "s", "0", "1", "--jobs", "-2", "--num", "3", "--out", "OUT"], 2, "--jobs"),
     (["sweep", "s", "0", "1", "--num", "-3", "--out", "OUT"], 2, "--num"),
     (["simulate", "--samples", "0", "--out", "OUT"], 2, "--samples"),
     (["basins", "--num", "0", "--out", "OUT"], 2, "--num"),
     (["orbit", "--period", "0"], 2, "--period"),
     (["sweep", "s", "0", "1", "--num", "3", "--out", "/proc/no/such/dir"], 1, "/proc/no"),
-])
-def test_user_errors_are_one_line_without_traceback(tmp_path, args, code, words):
-    args = [str(tmp_path / "out") if a == "OUT" else a for a in args]
+    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "FILE"], 1, "--out is not a directory"),
+    (["simulate", "--out", "FILE"], 1, "--out is not a directory"),
+    (["sweep", "s", "0", "1", "--num", "3", "--out", "OUT", "--scheduler", "tcp://127.0.0.1:9"], 1,
+     "cannot reach the Dask scheduler at tcp://127.0.0.1:9"),
+    (["sweep", "s", "0", "1", "--num", "3", "--out", "OUT", "--scheduler", "nosuch"], 2,
+     "invalid Dask scheduler address 'nosuch'"),
+    (["classify", "--set", "nosuch=1"], 2, "valid names: F_h, F_m, alpha"),
+    (["sweep", "nosuch", "0", "1", "--num", "3", "--out", "OUT"], 2, "valid names:"),
+    (["classify", "--set", "x=1"], 2, "'x' is an output of SpurGearMesh"),
+    (["sweep", "s", "0", "1", "--num", "3", "--set", "xi=-1", "--out", "OUT"], 2, "xi = -1 is invalid"),
+    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "OUT", "--resume"], 2, "holds no run to resume"),
+    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN"], 2, "holds a run already"),
+    (["sweep", "s", "0", "2", "--num", "3", *QUICK, "--out", "RUN", "--resume"], 2,
+     "other settings: values"),
+    (["sweep", "s", "0", "1", "--num", "3", "--transient", "7", "--record", "4", "--jobs", "1", "--out", "RUN",
+      "--resume"], 2, "settings.transient (5 -> 7)"),
+]
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("finished") / "run"
+    run("sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", str(out))
+    return out
+
+
+@pytest.mark.parametrize("args, code, words", CLI_ERRORS, ids=[" ".join(c[0][:1] + [c[2]]) for c in CLI_ERRORS])
+def test_user_errors_are_one_line_without_traceback(tmp_path, finished_run, args, code, words):
+    (tmp_path / "file").write_text("not a directory")
+    where = {"OUT": str(tmp_path / "out"), "RUN": str(finished_run), "FILE": str(tmp_path / "file")}
+    args = [where.get(a, a) for a in args]
+    start = time.monotonic()
     res = subprocess.run([sys.executable, "-m", "gearfmu", *args], capture_output=True, text=True, timeout=300)
     assert res.returncode == code, res.stderr
-    assert "Traceback" not in res.stderr and words in res.stderr.strip().splitlines()[-1]
+    assert "Traceback" not in res.stderr and "Traceback" not in res.stdout
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 or (code == 2 and lines[0].startswith("usage:")), res.stderr  # argparse adds usage
+    assert words in lines[-1], lines[-1]
+    assert time.monotonic() - start < 60  # an unreachable scheduler fails fast
+    assert not (tmp_path / "out" / "run.json").exists()  # a failed start writes no run
+
+
+def test_force_replaces_a_run(tmp_path):
+    args = ["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", str(tmp_path)]
+    run(*args)
+    res = run(*args[:-2], "--transient", "6", "--out", str(tmp_path), "--force")
+    assert '"transient": 6' in (tmp_path / "run.json").read_text()
+    assert "Traceback" not in res.stderr
+
+
+def test_ctrl_c_says_how_to_finish(tmp_path):
+    """SIGINT mid-sweep: one line, exit 130, no worker left behind; --resume then finishes the run."""
+    args = ["sweep", "s", "0.3", "0.8", "--num", "64", "--transient", "20000", "--record", "16", "--jobs", "2",
+            "--out", str(tmp_path)]
+    # SIGINT is ignored in processes started in the background by a shell (and inherited): restore it
+    p = subprocess.Popen([sys.executable, "-m", "gearfmu", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.time() + 120
+    while time.time() < deadline and not list(tmp_path.glob("chunks/chunk_*.npz")):
+        time.sleep(0.05)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    assert err.strip() == "gearfmu: interrupted — rerun with --resume to finish"
+    assert not (tmp_path / "sweep.npz").exists()
+    time.sleep(1.0)
+    left = subprocess.run(["pgrep", "-f", str(tmp_path)], capture_output=True, text=True).stdout.split()
+    assert not left, "worker processes left behind"
+    run(*args, "--resume")
+    assert (tmp_path / "sweep.npz").is_file()
+
+
+def test_paper_only_unknown_name_is_one_line(tmp_path):
+    from pathlib import Path
+
+    paper = Path(__file__).resolve().parent.parent / "scenarios" / "paper.py"
+    res = subprocess.run([sys.executable, str(paper), "--out", str(tmp_path), "--only", "nosuch"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2 and "Traceback" not in res.stderr
+    assert "nosuch" in res.stderr.strip().splitlines()[-1]

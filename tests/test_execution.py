@@ -34,7 +34,7 @@ def test_split_options_overrides_and_names_the_valid_ones():
 
 def test_chunk_result_round_trip():
     r = ChunkResult(np.zeros((2, 3, 2)), np.ones((2, 2)), np.array([1, 0]), np.array(["periodic", "chaotic"]),
-                    np.array([0.1, 0.2]))
+                    np.array([0.1, 0.2]), np.array(["", ""]))
     back = ChunkResult.from_arrays(r.arrays())
     assert all(np.array_equal(getattr(r, k), getattr(back, k)) for k in r.arrays())
 

@@ -5,7 +5,15 @@ import os
 import numpy as np
 import pytest
 
-from gearfmu.store import ChunkStore, atomic_write, load_npz, save_npz
+from gearfmu.store import (
+    ChunkStore,
+    NoRunError,
+    SettingsMismatch,
+    atomic_write,
+    load_npz,
+    save_npz,
+    settings_difference,
+)
 
 
 def test_save_npz_is_deterministic(tmp_path):
@@ -42,3 +50,63 @@ def test_chunk_store_new_resume_and_mismatch(tmp_path):
     again = ChunkStore(tmp_path / "run", {"kind": "sweep", "n": 1}, resume=True)
     assert np.array_equal(again.load(0)["period"], [1, 2]) and again.load(1) is None
     assert sorted(os.listdir(tmp_path / "run" / "chunks")) == ["chunk_000000.npz"]
+
+
+CONFIG = {"kind": "sweep", "transient": 100, "values": [0.1, 0.2]}
+
+
+def stored_run(tmp_path):
+    store = ChunkStore(tmp_path / "run", CONFIG, resume=False)
+    for i in range(3):
+        store.save(i, {"period": np.array([i, i])}, values=(0.1 * i, 0.1 * i + 0.05))
+    return store
+
+
+def reopen(tmp_path, reports):
+    return ChunkStore(tmp_path / "run", CONFIG, resume=True, report=reports.append)
+
+
+def test_damaged_truncated_and_foreign_chunks_are_reported_and_not_used(tmp_path):
+    """Issue 12, item 7: a chunk file is used only if it is whole and of this run, chunk and values."""
+    store = stored_run(tmp_path)
+    # truncated
+    f0 = store.path(0)
+    f0.write_bytes(f0.read_bytes()[:-20])
+    # foreign: chunk 1 of a run with other settings, copied in
+    other = ChunkStore(tmp_path / "other", dict(CONFIG, transient=5), resume=False)
+    other.save(1, {"period": np.array([7, 7])}, values=(0.1, 0.15))
+    store.path(1).write_bytes(other.path(1).read_bytes())
+    # garbage
+    (store.chunk_dir / "chunk_000003.npz").write_bytes(b"not a zip at all")
+    reports: list[str] = []
+    again = reopen(tmp_path, reports)
+    assert again.load(0, (0.0, 0.05)) is None and again.load(1, (0.1, 0.15)) is None
+    assert again.load(3, ()) is None
+    assert np.array_equal(again.load(2, (0.2, 0.25))["period"], [2, 2])
+    assert len(reports) == 3 and all("\n" not in r and "recomputing" in r for r in reports)
+    assert "truncated" in reports[0] and "another run" in reports[1] and "chunk_000003" in reports[2]
+    # the right file but asked for other values, or moved to another index
+    assert again.load(2, (0.3, 0.35)) is None and "other values" in reports[-1]
+    store.path(2).rename(store.path(4))
+    assert again.load(4) is None and "chunk 2 of this run" in reports[-1]
+
+
+def test_run_json_waits_for_the_first_chunk_and_resume_needs_a_run(tmp_path):
+    """Issue 12, item 8: nothing computed, nothing written; --resume on an empty directory is refused."""
+    ChunkStore(tmp_path / "run", CONFIG, resume=False)
+    assert not (tmp_path / "run" / "run.json").exists()
+    with pytest.raises(NoRunError, match="holds no run"):
+        ChunkStore(tmp_path / "empty", CONFIG, resume=True)
+
+
+def test_other_settings_are_named_and_force_replaces(tmp_path):
+    stored_run(tmp_path)
+    with pytest.raises(SettingsMismatch) as info:
+        ChunkStore(tmp_path / "run", dict(CONFIG, transient=500, record=8), resume=True)
+    text = str(info.value)
+    assert "transient (100 -> 500)" in text and "record (not in the stored run)" in text and "values" not in text
+    with pytest.raises(FileExistsError, match="--force"):
+        ChunkStore(tmp_path / "run", dict(CONFIG, transient=500), resume=False)
+    new = ChunkStore(tmp_path / "run", dict(CONFIG, transient=500), resume=False, force=True)
+    assert not list(new.chunk_dir.iterdir()) and not (tmp_path / "run" / "run.json").exists()
+    assert settings_difference({"a": {"b": 1}}, {"a": {"b": 2}}) == ["a.b (1 -> 2)"]

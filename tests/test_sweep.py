@@ -112,6 +112,38 @@ def test_resume_refuses_other_settings(tmp_path):
         gearfmu.sweep("s", [0.1, 0.2], {"dT": 50.0}, jobs=1, out=tmp_path, transient=10, record=4)
 
 
+def test_resume_recomputes_damaged_and_foreign_chunks(tmp_path):
+    """Issue 12, item 7: on --resume a truncated or foreign chunk is named on one line and recomputed."""
+    args = dict(jobs=1, transient=20, record=8, progress=False)
+    values = np.linspace(0.1, 0.6, 24)  # 3 chunks of 8
+    full = gearfmu.sweep("s", values, {"dT": 50.0}, out=tmp_path / "full", **args)
+    run = tmp_path / "full" / "chunks"
+    other = gearfmu.sweep("s", values, {"dT": 80.0}, out=tmp_path / "other", **args)
+    assert not same(full, other)
+    (run / "chunk_000000.npz").write_bytes((run / "chunk_000000.npz").read_bytes()[:100])
+    (run / "chunk_000002.npz").write_bytes((tmp_path / "other" / "chunks" / "chunk_000002.npz").read_bytes())
+    cmd = [sys.executable, "-m", "gearfmu", "sweep", "s", "0.1", "0.6", "--num", "24", "--set", "dT=50",
+           "--transient", "20", "--record", "8", "--jobs", "1", "--out", str(tmp_path / "full"), "--resume"]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    lines = [ln for ln in res.stderr.splitlines() if "recomputing" in ln]
+    assert len(lines) == 2 and "chunk_000000.npz" in lines[0] and "chunk_000002.npz" in lines[1]
+    assert "truncated" in lines[0] and "another run" in lines[1] and "Traceback" not in res.stderr
+    assert same(SweepResult.load(tmp_path / "full" / "sweep.npz"), full)
+
+
+def test_bad_settings_write_nothing(tmp_path):
+    """Issue 12, item 8: a value outside its range is refused before run.json or a chunk exists."""
+    out = tmp_path / "run"
+    with pytest.raises(ValueError, match="xi = -1 is invalid"):
+        gearfmu.sweep("s", [0.1, 0.2], {"xi": -1.0}, jobs=1, out=out, transient=10, record=4)
+    with pytest.raises(ValueError, match="omega_h = 0 is invalid"):
+        gearfmu.sweep("omega_h", [0.0, 1.0], jobs=1, out=out, transient=10, record=4)
+    with pytest.raises(KeyError, match="valid names: .*omega_h"):
+        gearfmu.sweep("s", [0.1, 0.2], {"nosuch": 1.0}, jobs=1, out=out, transient=10, record=4)
+    assert not (out / "run.json").exists() and not list(out.glob("chunks/*"))
+
+
 def test_sweep_files(tmp_path):
     res = gearfmu.sweep("s", [0.1, 0.2, 0.3], {"dT": 50.0}, jobs=1, out=tmp_path, transient=50, record=8)
     loaded = SweepResult.load(tmp_path / "sweep.npz")
@@ -130,6 +162,40 @@ def test_fmu_errors_cross_process_boundaries():
     err = FMUError("fmi2SetReal", 3, ["xi = -1 is invalid"])
     back = pickle.loads(pickle.dumps(err))
     assert isinstance(back, FMUError) and back.messages == err.messages and str(back) == str(err)
-    # thermal interference inside a worker comes back as the FMU's message
-    with pytest.raises(FMUError, match="closed the backlash"):
-        gearfmu.sweep("s", np.linspace(0.1, 0.5, 20), {"b_c": 0.1, "dT": 150.0}, jobs=2, transient=5, record=4)
+    # thermal interference inside a worker comes back as the FMU's message, recorded per value
+    res = gearfmu.sweep("s", np.linspace(0.1, 0.5, 20), {"b_c": 0.1, "dT": 150.0}, jobs=2, transient=5, record=4)
+    assert set(res.motion[:, 0]) == {"invalid"}
+    assert "closed the backlash" in res.message[0, 0]
+
+
+def thermal_limit(b: float = 0.5, b_c: float = 0.2, gamma: float = 1.2e-5, m: float = 5.0, z: int = 60,
+                  alpha: float = np.radians(20)) -> float:
+    """Independent root of eq. (6): the dT at which the thermal reduction equals the backlash 2 b b_c."""
+    from scipy.optimize import brentq
+
+    def excess(dt: float) -> float:
+        e = dt * gamma
+        return e * (1 + e) * m * np.pi + m * e * z * np.sin(alpha) / 2 - 2 * b * b_c
+
+    return brentq(excess, 0.0, 1e4, xtol=1e-12)
+
+
+def test_invalid_points_are_recorded_and_the_sweep_goes_on(tmp_path):
+    """Issue 12, item 9: dT beyond the interference limit is 'invalid' with its message; the rest runs."""
+    limit = thermal_limit()
+    assert 240 < limit < 260
+    values = np.linspace(200.0, 300.0, 11)
+    res = gearfmu.sweep("dT", values, jobs=2, transient=20, record=8, out=tmp_path / "run")
+    bad = values > limit
+    assert np.array_equal(res.motion[:, 0] == "invalid", bad)
+    assert all(m not in ("", "invalid") for m in res.motion[~bad, 0])
+    count, first = res.invalid()
+    assert count == bad.sum()
+    assert "thermal interference" in first and "dT = 250 K" in first
+    assert f"largest admissible dT for this gear is {limit:.6g} K" in first
+    assert np.all(np.isnan(res.lambda_max[bad, 0])) and np.all(np.isfinite(res.lambda_max[~bad, 0]))
+    # the file keeps them, and the intervals name them
+    again = gearfmu.SweepResult.load(tmp_path / "run" / "sweep.npz")
+    assert np.array_equal(again.message, res.message)
+    assert res.intervals()[-1].motion == "invalid"
+    assert "invalid" in (tmp_path / "run" / "intervals.csv").read_text()
