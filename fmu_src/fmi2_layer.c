@@ -30,6 +30,7 @@ typedef enum {
 } fmu_state;
 
 #define ANY_STATE (ST_INSTANTIATED | ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR)
+#define PREPARED_STATES (ST_STEP | ST_TERMINATED | ST_ERROR) /* past exitInitializationMode */
 #define INSTANCE_TAG 0x47464d55u  /* "GFMU" */
 #define SNAPSHOT_TAG 0x47534e50u  /* "GSNP" */
 #define MSG_SIZE 1024
@@ -284,7 +285,19 @@ static fmi2Status get_values(fmi2Component comp, const char *fn, const fmi2Value
     Instance *c = checked(comp, fn, ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR, &rc);
     if (!c) return rc;
     if (check_vrs(c, fn, vr, nvr, out, type) != fmi2OK) return fmi2Error;
-    if (c->state == ST_INIT) preview_outputs(c);
+    if (c->state == ST_INIT) {
+        memcpy(c->undo, c->buf, buf_len(c->m) * sizeof(double));
+        preview_outputs(c);
+        const long bad = nonfinite_output(c);
+        if (bad >= 0) { /* these parameters overflow an output: refused, and nothing kept of the preview */
+            char name[MSG_SIZE];
+            snprintf(name, sizeof name, "%s", c->m->vars[bad].name);
+            const double value = c->data.val[bad];
+            memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
+            return log_status(c, fmi2Error, "%s: output %s would be %g (not finite) with these parameters",
+                              fn, name, value);
+        }
+    }
     for (size_t i = 0; i < nvr; ++i)
         out[i] = (c->m->vars[vr[i]].causality == GF_INDEPENDENT) ? c->data.time : c->data.val[vr[i]];
     return fmi2OK;
@@ -437,13 +450,27 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
     Instance *c = checked(comp, "fmi2ExitInitializationMode", ST_INIT, &rc);
     if (!c) return rc;
     gf_msg msg = { c->msg, sizeof c->msg };
+    memcpy(c->undo, c->buf, buf_len(c->m) * sizeof(double)); /* a refused exit changes nothing */
     memset(c->data.y, 0, (c->m->n_y + c->m->n_d) * sizeof(double));
-    if (model_prepare(c->m, &c->data, &msg) != GF_OK)
+    if (model_prepare(c->m, &c->data, &msg) != GF_OK) {
+        memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
         return log_status(c, fmi2Error, "fmi2ExitInitializationMode: %s", c->msg);
+    }
     if (c->m->init_state) c->m->init_state(&c->data);
+    const double time = c->data.time;
     c->data.time = c->start_time;
-    c->last_time = c->start_time;
     c->m->outputs(&c->data);
+    const long bad = nonfinite_output(c);
+    if (bad >= 0) { /* finite parameters that overflow an output: refused, the instance stays in initialization */
+        char name[MSG_SIZE];
+        snprintf(name, sizeof name, "%s", c->m->vars[bad].name);
+        const double value = c->data.val[bad];
+        memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
+        c->data.time = time;
+        return log_status(c, fmi2Error, "fmi2ExitInitializationMode: output %s would be %g (not finite) with "
+                          "these parameters", name, value);
+    }
+    c->last_time = c->start_time;
     c->state = ST_STEP;
     return fmi2OK;
 }
@@ -647,10 +674,11 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
     if (!s || s->tag != SNAPSHOT_TAG || s->m != c->m)
         return log_status(c, fmi2Error, "fmi2SetFMUstate: FMUstate is not a state of this FMU");
     /* Derived data (the model's work memory) is not part of a state: prepare rebuilds it from the
-     * restored values. Should that fail, the instance keeps what it had. */
+     * restored values of a state past initialization (before it, exitInitializationMode prepares, and
+     * a restored state stays the bytes it was). Should that fail, the instance keeps what it had. */
     Snapshot keep;
     memset(&keep, 0, sizeof keep);
-    if (s->state & (ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR)) {
+    if (s->state & PREPARED_STATES) {
         keep.buf = (double *)mem_alloc(c, buf_len(c->m), sizeof(double));
         if (!keep.buf) return log_status(c, fmi2Error, "fmi2SetFMUstate: out of memory");
         snapshot_store(c, &keep);
@@ -658,16 +686,22 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
     snapshot_load(c, s);
     if (keep.buf) {
         gf_msg msg = { c->msg, sizeof c->msg };
-        const int ok = model_prepare(c->m, &c->data, &msg) == GF_OK;
+        int ok = model_prepare(c->m, &c->data, &msg) == GF_OK;
+        if (ok) {
+            c->m->outputs(&c->data); /* from the state, never from the blob */
+            const long bad = nonfinite_output(c);
+            if (bad >= 0)
+                ok = gf_msg_set(&msg, GF_ERROR, "output %s would be %g (not finite)", c->m->vars[bad].name,
+                                c->data.val[bad]) == GF_OK;
+        }
         if (!ok) {
             char text[MSG_SIZE];
             gf_msg scratch = { text, sizeof text };
             snapshot_load(c, &keep);
-            if (c->state & (ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR)) model_prepare(c->m, &c->data, &scratch);
+            if (c->state & PREPARED_STATES) model_prepare(c->m, &c->data, &scratch);
         }
         mem_free(c, keep.buf);
         if (!ok) return log_status(c, fmi2Error, "fmi2SetFMUstate: %s; the state was not restored", c->msg);
-        if (c->state & (ST_STEP | ST_TERMINATED | ST_ERROR)) c->m->outputs(&c->data); /* from the state, never stored */
     }
     return fmi2OK;
 }

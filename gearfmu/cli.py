@@ -75,7 +75,6 @@ def _cmd_build(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    plt = _pyplot()
     from .plots import time_history_figure
     from .simulation import forcing_period, simulate
 
@@ -90,11 +89,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     np.savetxt(data, np.column_stack([res.t, res.x, res.v, res.mesh_force, res.contact]), delimiter=",",
                header=header, comments="")
-    fig = time_history_figure(res)
-    fig.savefig(out / "time_history.png", dpi=120)
-    plt.close(fig)
+    figure = _save_figure(time_history_figure(res), out / "time_history.png", args)
     (out / "params.json").write_text(json.dumps(res.params, indent=1, sort_keys=True))
-    print(out / "time_history.png")
+    print(figure)
     return 0
 
 
@@ -141,10 +138,18 @@ def _execution(args: argparse.Namespace) -> object:
     return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume, force=args.force)
 
 
-def _save_figure(fig: object, path: Path) -> None:
+def _add_figure_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--format", choices=("png", "pdf", "svg"), default="png", help="figure file format (default png)")
+    p.add_argument("--dpi", type=POSITIVE, default=130, help="figure resolution, dots per inch (default 130)")
+
+
+def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
+    """Write ``fig`` as ``path`` with the suffix of ``--format``, at ``--dpi``; return the file written."""
     plt = _pyplot()
-    fig.savefig(path, dpi=130)  # type: ignore[attr-defined]
+    target = path.with_suffix(f".{args.format}")
+    fig.savefig(target, dpi=args.dpi)  # type: ignore[attr-defined]
     plt.close(fig)
+    return target
 
 
 def _cmd_classify(args: argparse.Namespace) -> int:
@@ -168,16 +173,14 @@ def _report_invalid(count: int, message: str, total: int) -> None:
 def _cmd_sweep(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from .analysis import motion_label
     from .plots import bifurcation_figure
     from .sweep import sweep
 
     values = np.linspace(args.start, args.stop, args.num)
     res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
                 settings=_settings(args), execution=_execution(args))
-    _save_figure(bifurcation_figure(res), Path(args.out) / "bifurcation.png")
-    for iv in res.intervals():
-        print(f"{iv.start:10.5g} .. {iv.stop:<10.5g} {motion_label(iv.motion, iv.period)}")
+    _save_figure(bifurcation_figure(res), Path(args.out) / "bifurcation.png", args)
+    print(res.intervals())
     _report_invalid(*res.invalid(), len(values))
     print(Path(args.out) / "sweep.npz")
     return 0
@@ -193,7 +196,7 @@ def _cmd_map(args: argparse.Namespace) -> int:
     ys = np.linspace(args.ystart, args.ystop, args.ynum)
     res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args),
                 execution=_execution(args))
-    _save_figure(lle_map_figure(res), Path(args.out) / "lle_map.png")
+    _save_figure(lle_map_figure(res), Path(args.out) / "lle_map.png", args)
     _report_invalid(*res.invalid(), len(xs) * len(ys))
     print(Path(args.out) / "map.npz")
     return 0
@@ -208,7 +211,7 @@ def _cmd_panel(args: argparse.Namespace) -> int:
     res, motion = panel(parse_assignments(args.set), transient=args.transient, record=args.record,
                         periods=args.periods)
     out = _out_dir(args.out)
-    _save_figure(panel_figure(res, motion.points, motion), out / "panel.png")
+    _save_figure(panel_figure(res, motion.points, motion), out / "panel.png", args)
     np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
              poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
     print(motion)
@@ -260,7 +263,7 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     branch = continuation(args.param, args.start, args.stop, parse_assignments(args.set), period=args.period,
                           guess=_guess(args.guess), switch=args.switch, out=out)
     overlay = SweepResult.load(args.overlay) if args.overlay else None
-    _save_figure(continuation_figure(branch, overlay), out / "continuation.png")
+    _save_figure(continuation_figure(branch, overlay), out / "continuation.png", args)
     bifs = [{"kind": f.kind, "value": f.value, "point": f.point.tolist(), "multipliers": _complex_pairs(f.multipliers),
              "period": n, "detail": f.detail} for n, f in branch.all_bifurcations()]
     if args.json:
@@ -286,10 +289,10 @@ def _cmd_basins(args: argparse.Namespace) -> int:
     res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, transient=args.transient,
                  record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume,
                  force=args.force)
-    _save_figure(basins_figure(res), Path(args.out) / "basins.png")
+    figure = _save_figure(basins_figure(res), Path(args.out) / "basins.png", args)
     for a in res.attractors:
         print(f"attractor {a.id}: {a.label} (lambda_max {a.lambda_max:+.4f})")
-    print(Path(args.out) / "basins.png")
+    print(figure)
     return 0
 
 
@@ -302,10 +305,10 @@ def _cmd_census(args: argparse.Namespace) -> int:
     values = np.linspace(args.start, args.stop, args.num)
     res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
                  execution=_execution(args))
-    _save_figure(census_figure(res), Path(args.out) / "census.png")
+    figure = _save_figure(census_figure(res), Path(args.out) / "census.png", args)
     for v, row in zip(res.values, res.attractors, strict=True):
         print(f"{v:10.5g}  " + "; ".join(f"#{a.id} {a.label}" for a in row))
-    print(Path(args.out) / "census.png")
+    print(figure)
     return 0
 
 
@@ -366,6 +369,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--out", required=True, help="output directory")
     c.add_argument("--json", action="store_true",
                    help="print {bifurcations: [{kind, value, point, multipliers}, ...]}")
+    _add_figure_options(c)
     c.set_defaults(func=_cmd_continue)
 
     b = sub.add_parser("basins", help="basins of attraction over a grid of initial states",
@@ -377,6 +381,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                    help="grid points: N (square) or NX NV (default 100)")
     _add_run_options(b, transient=500, record=64)
     _add_parallel_options(b)
+    _add_figure_options(b)
     b.set_defaults(func=_cmd_basins)
 
     n = sub.add_parser("census", help="the attractors at every value of a parameter, with basin fractions",
@@ -389,6 +394,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     n.add_argument("--starts", type=POSITIVE, default=16, help="initial states per value (default 16)")
     _add_run_options(n, transient=500, record=64)
     _add_parallel_options(n)
+    _add_figure_options(n)
     n.set_defaults(func=_cmd_census)
 
 
@@ -415,6 +421,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--periods", type=POSITIVE, default=20, help="forcing periods recorded (default 20)")
     s.add_argument("--samples", type=POSITIVE, default=64, help="samples per forcing period (default 64)")
     s.add_argument("--out", default="out", help="output directory (default out)")
+    _add_figure_options(s)
     s.set_defaults(func=_cmd_simulate)
 
     c = sub.add_parser("classify", help="classify the motion of one parameter set",
@@ -435,6 +442,7 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--starts", type=POSITIVE, default=None, help="initial states per value (coexisting attractors)")
     _add_run_options(w)
     _add_parallel_options(w)
+    _add_figure_options(w)
     w.set_defaults(func=_cmd_sweep)
 
     m = sub.add_parser("map", help="2-D LLE map over two parameters",
@@ -451,6 +459,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("ystop", type=float)
     _add_run_options(m)
     _add_parallel_options(m)
+    _add_figure_options(m)
     m.set_defaults(func=_cmd_map)
 
     q = sub.add_parser("panel", help="time history, phase portrait, FFT and Poincaré section",
@@ -459,6 +468,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run_options(q)
     q.add_argument("--periods", type=POSITIVE, default=40, help="forcing periods in the time history (default 40)")
     q.add_argument("--out", required=True, help="output directory")
+    _add_figure_options(q)
     q.set_defaults(func=_cmd_panel)
     _add_attractor_commands(sub)
     i = sub.add_parser("info", help="list a model's variables: causality, unit, start value, admissible range",

@@ -2,20 +2,24 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
+
 import matplotlib
 
 matplotlib.use("Agg")  # figures are written to files; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.colors import TwoSlopeNorm  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from .analysis import Motion, motion_label, spectrum  # noqa: E402
+from .model import SYMBOLS, Model, load_model  # noqa: E402
 from .simulation import Result  # noqa: E402
 from .sweep import MapResult, SweepResult  # noqa: E402
 
-__all__ = ["basins_figure", "bifurcation_figure", "census_figure", "continuation_figure", "lle_map_figure",
-           "panel_figure", "time_history_figure"]
+__all__ = ["basins_figure", "bifurcation_figure", "census_figure", "context", "continuation_figure",
+           "lle_map_figure", "panel_figure", "time_history_figure"]
 
 
 def time_history_figure(res: Result) -> Figure:
@@ -35,7 +39,7 @@ def time_history_figure(res: Result) -> Figure:
     for sign in (1, -1):
         ax.axhline(sign * res.b_eff, color="0.5", lw=0.8, ls="--")
     ax.set_ylabel("x (dimensionless); dashed: ±b'")
-    ax.set_title(f"SpurGearMesh time history ({_key_text(res)})")
+    ax.set_title(f"Time history ({_key_text(res)})")
     axc.step(res.t, res.contact, where="post", lw=0.8, color="C3")
     axc.set_yticks([-1, 0, 1], ["back", "free", "drive"])
     axc.set_xlabel("t (dimensionless)")
@@ -44,8 +48,46 @@ def time_history_figure(res: Result) -> Figure:
 
 
 def _key_text(res: Result) -> str:
-    """``"s = 0.1, xi = 0.05, dT = 50"``: the key parameters of the run's model."""
-    return ", ".join(f"{k} = {res.params[k]:g}" for k in res.roles.key if k in res.params)
+    """``"s = 0.1, ξ = 0.05, ΔT = 50 K"``: the key and the changed parameters of the run's model."""
+    return context(res.params)
+
+
+def context(params: Mapping[str, float], exclude: Iterable[str] = (), model: Model | None = None) -> str:
+    """Return the fixed parameters of a figure as its title shows them: ``"s = 0.1, ξ = 0.05, ΔT = 50 K"``.
+
+    The model's key parameters (role ``key``) and every parameter whose value differs from its start value,
+    with the paper's symbols and units; ``exclude`` (the swept or mapped names) left out.
+    """
+    m = model if model is not None else load_model()
+    skip = set(exclude) | set(m.roles.initial_state)
+    starts = m.start_values()
+    names = [k for k in m.roles.key if k in params]
+    names += sorted(k for k, v in params.items() if k in starts and k not in names and v != starts[k])
+    parts = []
+    for k in names:
+        if k in skip:
+            continue
+        var = m.variables.get(k)
+        unit = f" {var.unit}" if var is not None and var.unit else ""
+        parts.append(f"{SYMBOLS.get(k, k)} = {params[k]:g}{unit}")
+    return ", ".join(parts)
+
+
+def _fixed_scale(ax: Axes, points: np.ndarray, portrait: tuple[np.ndarray, np.ndarray]) -> None:
+    """Limits for a Poincaré section: at least 10 % of the phase portrait's extent around the points.
+
+    A periodic orbit's points coincide to integrator rounding (1e-10); autoscaling would blow that noise up
+    to the whole panel. The window grows with the points' own spread (quasi-periodic, chaotic sections).
+    """
+    finite = points[np.all(np.isfinite(points), axis=1)]
+    if len(finite) == 0:
+        return
+    for k, (setter, series) in enumerate(((ax.set_xlim, portrait[0]), (ax.set_ylim, portrait[1]))):
+        lo, hi = float(finite[:, k].min()), float(finite[:, k].max())
+        extent = float(np.ptp(series)) if len(series) else 0.0
+        half = max(0.55 * (hi - lo), 0.05 * extent, 1e-6 * max(1.0, abs(lo), abs(hi)))
+        mid = 0.5 * (lo + hi)
+        setter(mid - half, mid + half)
 
 
 def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | None = None) -> Figure:
@@ -74,13 +116,19 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
         ax.plot(xs[ok], ys[ok], ".", ms=1.2, color=c, alpha=0.8 if n_starts == 1 else 0.5, rasterized=True)
         axl.plot(res.values, res.lambda_max[:, j], "-", lw=0.9, color="C0" if n_starts == 1 else c,
                  label=None if n_starts == 1 else f"start {j}: ({res.starts[j, 0]:.2g}, {res.starts[j, 1]:.2g})")
-    ax.set_ylabel("x on the Poincaré section")
+    ax.set_ylabel(f"{_state_label(0, None)} on the Poincaré section")
     axl.axhline(0.0, color="0.4", lw=0.8)
-    axl.set_ylabel("largest Lyapunov exponent")
-    axl.set_xlabel(label or res.param)
+    axl.set_ylabel("largest Lyapunov exponent λ₁")
+    axl.set_xlabel(label or _label_of(res.param, None))
     if n_starts > 1:
         axl.legend(fontsize=7, ncol=2, loc="best")
-    ax.set_title(title or f"Bifurcation diagram over {res.param}")
+    bad = res.motion[:, 0] == "invalid"
+    if bad.any():
+        axl.plot(res.values[bad], np.zeros(int(bad.sum())), marker="X", ls="none", color="C3", ms=4, label="invalid")
+        axl.legend(fontsize=7, loc="best")
+    fixed = context(res.metadata.get("parameters", {}), exclude=[res.param])
+    ax.set_title(title or f"Bifurcation diagram over {SYMBOLS.get(res.param, res.param)}"
+                 + (f" ({fixed})" if fixed else ""))
     fig.tight_layout()
     return fig
 
@@ -94,14 +142,16 @@ def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
     norm = TwoSlopeNorm(vcenter=0.0, vmin=min(lo, -1e-6), vmax=max(hi, 1e-6))
     mesh = ax.pcolormesh(res.xvalues, res.yvalues, lam, cmap="RdBu_r", norm=norm, shading="nearest")
     fig.colorbar(mesh, ax=ax, label="largest Lyapunov exponent")
-    unb = res.motion == "unbounded"
-    if unb.any():
-        yy, xx = np.nonzero(unb)
-        ax.plot(res.xvalues[xx], res.yvalues[yy], "kx", ms=3, label="unbounded")
-        ax.legend(loc="upper right", fontsize=8)
-    ax.set_xlabel(res.px)
-    ax.set_ylabel(res.py)
-    ax.set_title(title or f"Largest Lyapunov exponent over ({res.px}, {res.py})")
+    for kind, style in (("unbounded", "kx"), ("invalid", "C3+")):
+        yy, xx = np.nonzero(res.motion == kind)
+        if len(xx):
+            ax.plot(res.xvalues[xx], res.yvalues[yy], style, ms=3, label=kind)
+            ax.legend(loc="upper right", fontsize=8)
+    ax.set_xlabel(_label_of(res.px, None))
+    ax.set_ylabel(_label_of(res.py, None))
+    fixed = context(res.metadata.get("parameters", {}), exclude=[res.px, res.py])
+    ax.set_title(title or f"Largest Lyapunov exponent over ({SYMBOLS.get(res.px, res.px)}, "
+                 f"{SYMBOLS.get(res.py, res.py)})" + (f"\n{fixed}" if fixed else ""))
     fig.tight_layout()
     return fig
 
@@ -127,7 +177,7 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     x_name = res.roles.state[0] if res.roles.state else "state"
     v_label = f"d{x_name}/dt"
     a.plot(res.t, res.x, lw=0.7)
-    a.set_xlabel("t")
+    a.set_xlabel("t (dimensionless)")
     a.set_ylabel(x_name)
     a.set_title("(a) time history")
     b.plot(res.x, res.v, lw=0.5, color="C0")
@@ -138,10 +188,11 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     freq, amp = spectrum(res)
     c.plot(freq, amp, lw=0.8)
     c.set_xlim(0, min(5.0, float(freq[-1])))
-    c.set_xlabel("frequency / omega_h")
+    c.set_xlabel("frequency / ω_h")
     c.set_ylabel(f"amplitude of {x_name}")
     c.set_title("(c) FFT spectrum")
     d.plot(points[:, 0], points[:, 1], ".", color="k", ms=2)
+    _fixed_scale(d, points, (res.x, res.v))
     d.set_xlabel(x_name)
     d.set_ylabel(v_label)
     d.set_title("(d) Poincaré section")

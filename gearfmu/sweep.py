@@ -27,7 +27,7 @@ from .execution import Chunk, ChunkResult, Execution, Settings, run_chunks, spli
 from .model import Model, load_model
 from .store import ChunkStore, save_npz
 
-__all__ = ["Interval", "MapResult", "SweepResult", "default_starts", "map2d", "sweep"]
+__all__ = ["Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "map2d", "sweep"]
 
 CHUNK = 8  # fewest values per chunk
 
@@ -54,6 +54,23 @@ class Interval:
     stop: float
     motion: str
     period: int | None
+
+    def __str__(self) -> str:
+        from .analysis import motion_label
+
+        return f"{self.start:10.5g} .. {self.stop:<10.5g} {motion_label(self.motion, self.period)}"
+
+
+class Intervals(list[Interval]):
+    """The intervals of a sweep (a list of :class:`Interval`) that prints as a table."""
+
+    def __init__(self, items: Iterable[Interval] = (), param: str = "value") -> None:
+        super().__init__(items)
+        self.param = param
+
+    def __str__(self) -> str:
+        head = f"{self.param + ' from':>10s}    {'to':<10s} motion"
+        return "\n".join([head, *(str(iv) for iv in self)])
 
 
 @dataclass
@@ -99,15 +116,16 @@ class SweepResult:
         """Return how many values of ``start`` are invalid and the first one's message (``""`` if none)."""
         return _invalid_summary(self.motion[:, start], self.message[:, start] if self.message.size else None)
 
-    def intervals(self, start: int = 0) -> list[Interval]:
+    def intervals(self, start: int = 0) -> Intervals:
         """Merge consecutive values with the same (motion, period) for one start.
 
         Returns
         -------
-        list of Interval
-            ``start``/``stop`` are the first and last swept values of each run.
+        Intervals
+            A list of :class:`Interval` (``start``/``stop`` are the first and last swept values of each run)
+            that prints as a table.
         """
-        out: list[Interval] = []
+        out = Intervals(param=self.param)
         for i, v in enumerate(self.values):
             m = str(self.motion[i, start])
             p = int(self.period[i, start]) or None

@@ -244,3 +244,16 @@ def test_a_step_that_overflows_an_output_is_not_taken():
         g.set({"P_loss": 10.0})
         g.advance(1.0)  # and still usable
         assert np.isfinite(g.get(["dT"])[0])
+
+
+def test_parameters_that_overflow_an_output_are_refused_at_initialization():
+    """Found by the fuzzer (issue 12, item 6): hA dT_0 = inf was an fmi2OK initialization whose own FMU state
+    could not be restored (a non-finite output in the blob). Refused now, and the instance is reusable."""
+    from gearfmu.fmu import FMUError, GearFMU
+
+    with GearFMU(model="GearThermal") as g:
+        with pytest.raises(FMUError, match="output Q_out would be inf"):
+            g.setup({"hA": 1e300, "dT_0": 1e300})
+        g.setup({"hA": 5.0, "dT_0": 1.0})
+        g.restore_state(g.save_state())
+        g.advance(1.0)

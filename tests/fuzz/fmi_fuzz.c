@@ -1,0 +1,391 @@
+/*
+ * fmi_fuzz.c -- libFuzzer harness for one gearfmu model (linked with its sources, see tests/fuzz/README.md).
+ *
+ * Each input is a program: its bytes choose FMI calls (set/get of any value reference, the
+ * initialization calls, doStep with chosen or arbitrary communication points and step sizes, reset,
+ * terminate, FMU state get/set/free, serialization round trips, and mutated or crafted state blobs
+ * with a recomputed checksum), and their arguments (interesting doubles or raw bit patterns).
+ * Built with -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all, so that any memory error,
+ * leak or undefined behaviour stops the run. Oracles checked here (abort() on violation):
+ *
+ *  1. a rejected call changes nothing: the instance's serialized state is the same bytes after a call
+ *     that returned fmi2Error (doStep may instead leave the instance in its error state);
+ *  2. after an OK doStep the FMU time (fmi2LastSuccessfulTime) is exactly cp + h;
+ *  3. a state restored from its own serialization continues bit-identically (the same doStep from the
+ *     live snapshot and from its deserialized copy gives the same status and the same bytes);
+ *  4. no logged message is empty, and no call returns fmi2Error or fmi2Discard without one.
+ *
+ * The work limit max_steps_per_call is held at or below FUZZ_MAX_STEPS so that no input runs for long
+ * (the default bounds a call to seconds, far beyond a fuzzer's per-input budget).
+ */
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "model.h"
+
+#define FUZZ_MAX_STEPS 20000.0
+#define STATE_CODE_OFFSET 68 /* fmu_state.h: the FMI state code in a blob */
+#define STATE_ERROR 16u      /* fmi2_layer.c: ST_ERROR */
+#define FIRST_DOUBLE 76u      /* fmu_state.h: time, start, stop, last time, then the values */
+
+typedef struct {
+    const uint8_t *p;
+    size_t n;
+} input;
+
+static unsigned messages_in_call;
+static char last_message[512]; /* shown when an oracle fails */
+
+static void log_message(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
+                        fmi2String message, ...)
+{
+    (void)env; (void)name; (void)status; (void)category;
+    if (!message || !message[0]) {
+        fprintf(stderr, "oracle 4: empty log message\n");
+        abort();
+    }
+    ++messages_in_call;
+    snprintf(last_message, sizeof last_message, "%s", message);
+}
+
+static fmi2CallbackFunctions callbacks = { log_message, calloc, free, NULL, NULL };
+
+static uint8_t byte(input *in)
+{
+    if (in->n == 0) return 0;
+    --in->n;
+    return *in->p++;
+}
+
+static uint32_t u32(input *in)
+{
+    uint32_t v = 0;
+    for (int i = 0; i < 4; ++i) v |= (uint32_t)byte(in) << (8 * i);
+    return v;
+}
+
+static double real(input *in)
+{
+    static const double table[] = { 0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 1e-12, 1e-300, 1e300, DBL_MAX, -DBL_MAX,
+                                    DBL_MIN, 5e-324, 6.283185307179586, 50.0, 265.0, 1e9, -1e9, 0.1, 1e-6 };
+    const uint8_t sel = byte(in);
+    if (sel < 200) return table[sel % (sizeof table / sizeof table[0])];
+    if (sel < 210) return (sel & 1 ? NAN : INFINITY) * (sel & 2 ? -1.0 : 1.0);
+    const uint64_t lo = u32(in);
+    const uint64_t bits = lo | ((uint64_t)u32(in) << 32);
+    double x;
+    memcpy(&x, &bits, sizeof x);
+    return x;
+}
+
+static uint32_t fnv1a(const unsigned char *p, size_t n)
+{
+    uint32_t h = 2166136261u;
+    for (size_t i = 0; i < n; ++i) {
+        h ^= p[i];
+        h *= 16777619u;
+    }
+    return h;
+}
+
+/* ---- the instance and its observable state ------------------------------------------------ */
+
+typedef struct {
+    fmi2Component c;
+    const gf_model *m;
+    long max_steps_vr;
+    double time; /* the master's idea of the communication point */
+    fmi2FMUstate saved[3];
+    unsigned char *a, *b; /* scratch blobs */
+    size_t blob_size;
+} fuzz_ctx;
+
+/* Serialize the live instance into buf (fmi2GetFMUstate into a temporary, then serialize it). */
+static int snapshot_bytes(fuzz_ctx *f, unsigned char *buf)
+{
+    fmi2FMUstate s = NULL;
+    size_t n = 0;
+    if (fmi2GetFMUstate(f->c, &s) != fmi2OK) return 0;
+    int ok = fmi2SerializedFMUstateSize(f->c, s, &n) == fmi2OK && n == f->blob_size
+             && fmi2SerializeFMUstate(f->c, s, (fmi2Byte *)buf, n) == fmi2OK;
+    fmi2FreeFMUstate(f->c, &s);
+    return ok;
+}
+
+static void check_status(fmi2Status st, const char *what)
+{
+    if ((st == fmi2Error || st == fmi2Discard) && messages_in_call == 0) {
+        fprintf(stderr, "oracle 4: %s returned %d without a message\n", what, (int)st);
+        abort();
+    }
+}
+
+/* Oracle 1 around a call: the same bytes after fmi2Error (or the error state, where allowed). */
+static void expect_unchanged(fuzz_ctx *f, int have_before, fmi2Status st, int error_state_ok, const char *what)
+{
+    if (st != fmi2Error || !have_before) return;
+    if (!snapshot_bytes(f, f->b)) return;
+    if (memcmp(f->a, f->b, f->blob_size) == 0) return;
+    if (error_state_ok && f->b[STATE_CODE_OFFSET] == STATE_ERROR) return;
+    size_t i = 0;
+    while (f->a[i] == f->b[i]) ++i;
+    fprintf(stderr, "oracle 1: %s returned fmi2Error but changed the instance (first at byte %zu)\n", what, i);
+    abort();
+}
+
+/* ---- operations ------------------------------------------------------------------------------ */
+
+static fmi2Status op_set(fuzz_ctx *f, input *in)
+{
+    const fmi2ValueReference vr = (fmi2ValueReference)(byte(in) % (f->m->n_vars + 2)); /* some invalid */
+    const uint8_t kind = byte(in) % 3;
+    if (kind == 0) {
+        const fmi2Real v = real(in);
+        return fmi2SetReal(f->c, &vr, 1, &v);
+    }
+    if (kind == 1) {
+        fmi2Integer v = (fmi2Integer)u32(in);
+        if ((long)vr == f->max_steps_vr && (v < 1 || v > (fmi2Integer)FUZZ_MAX_STEPS)) v = (fmi2Integer)FUZZ_MAX_STEPS;
+        return fmi2SetInteger(f->c, &vr, 1, &v);
+    }
+    const fmi2Boolean v = (fmi2Boolean)(byte(in) % 3);
+    return fmi2SetBoolean(f->c, &vr, 1, &v);
+}
+
+static void op_get(fuzz_ctx *f, input *in)
+{
+    const fmi2ValueReference vr = (fmi2ValueReference)(byte(in) % (f->m->n_vars + 2));
+    fmi2Real r;
+    fmi2Integer i;
+    fmi2Boolean b;
+    check_status(fmi2GetReal(f->c, &vr, 1, &r), "fmi2GetReal");
+    messages_in_call = 0;
+    check_status(fmi2GetInteger(f->c, &vr, 1, &i), "fmi2GetInteger");
+    messages_in_call = 0;
+    check_status(fmi2GetBoolean(f->c, &vr, 1, &b), "fmi2GetBoolean");
+}
+
+static double step_size(input *in)
+{
+    const uint8_t sel = byte(in);
+    if (sel < 128) return 0.05 * (double)(1 + sel % 40); /* ordinary steps, up to 2 */
+    if (sel < 192) return ldexp(1.0, (int)(sel % 64) - 40); /* tiny to large powers of two */
+    return real(in);
+}
+
+/* doStep, with oracles 1 and 2. */
+static fmi2Status op_step(fuzz_ctx *f, input *in, int have_before)
+{
+    const uint8_t how = byte(in);
+    double cp = f->time;
+    if (how >= 240) cp = real(in);                    /* an arbitrary communication point */
+    else if (how >= 224) cp = nextafter(cp, INFINITY); /* off by one ulp: must be accepted */
+    const double h = step_size(in);
+    const fmi2Status st = fmi2DoStep(f->c, cp, h, fmi2True);
+    if (st == fmi2OK) {
+        fmi2Real t = NAN;
+        if (fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) != fmi2OK || t != cp + h) {
+            fprintf(stderr, "oracle 2: doStep(%.17g, %.17g) OK but the time is %.17g\n", cp, h, t);
+            abort();
+        }
+        f->time = cp + h;
+    } else if (st == fmi2Discard) {
+        fmi2Real t = NAN;
+        if (fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) == fmi2OK) f->time = t;
+    }
+    expect_unchanged(f, have_before, st, 1, "fmi2DoStep");
+    return st;
+}
+
+/* Oracle 3: the same doStep from a live snapshot and from its deserialized copy. */
+static void op_round_trip(fuzz_ctx *f, input *in)
+{
+    fmi2FMUstate live = NULL, copy = NULL;
+    size_t n = 0;
+    if (fmi2GetFMUstate(f->c, &live) != fmi2OK) return;
+    if (fmi2SerializedFMUstateSize(f->c, live, &n) != fmi2OK || n != f->blob_size
+        || fmi2SerializeFMUstate(f->c, live, (fmi2Byte *)f->a, n) != fmi2OK
+        || fmi2DeSerializeFMUstate(f->c, (const fmi2Byte *)f->a, n, &copy) != fmi2OK) {
+        fprintf(stderr, "oracle 3: the instance's own state does not serialize and deserialize: %s\n",
+                last_message);
+        abort();
+    }
+    const double t0 = f->time, h = step_size(in);
+    const fmi2Status s1 = fmi2DoStep(f->c, t0, h, fmi2False);
+    const int got1 = snapshot_bytes(f, f->a);
+    const int restored = fmi2SetFMUstate(f->c, copy) == fmi2OK;
+    if (!restored && f->a[STATE_CODE_OFFSET] != STATE_ERROR) {
+        fprintf(stderr, "oracle 3: a state's own serialization was refused by fmi2SetFMUstate\n");
+        abort();
+    }
+    if (restored) {
+        const fmi2Status s2 = fmi2DoStep(f->c, t0, h, fmi2False);
+        const int got2 = snapshot_bytes(f, f->b);
+        if (s1 != s2 || got1 != got2 || (got1 && memcmp(f->a, f->b, f->blob_size) != 0)) {
+            fprintf(stderr, "oracle 3: doStep(%.17g, %.17g) from a restored serialization differs (status %d/%d",
+                    t0, h, (int)s1, (int)s2);
+            for (size_t i = 0; got1 && got2 && i < f->blob_size; ++i)
+                if (f->a[i] != f->b[i]) { fprintf(stderr, ", first at byte %zu", i); break; }
+            fprintf(stderr, ")\n");
+            abort();
+        }
+    }
+    fmi2SetFMUstate(f->c, live);
+    f->time = t0;
+    fmi2FreeFMUstate(f->c, &live);
+    fmi2FreeFMUstate(f->c, &copy);
+}
+
+/* A mutated (random bytes) or crafted (one double rewritten, checksum recomputed) blob. */
+static fmi2Status op_blob(fuzz_ctx *f, input *in, int have_before)
+{
+    if (!have_before) return fmi2OK;
+    memcpy(f->b, f->a, f->blob_size);
+    const uint8_t how = byte(in);
+    if (how & 1) { /* crafted: one double (a time, a value, a state component) rewritten */
+        const size_t k = (size_t)u32(in) % ((f->blob_size - 4u - FIRST_DOUBLE) / 8u);
+        const double v = real(in);
+        memcpy(f->b + FIRST_DOUBLE + 8u * k, &v, sizeof v); /* the blob is little-endian, as this host */
+    } else {
+        for (int i = 0, m = 1 + byte(in) % 4; i < m; ++i) {
+            const size_t at = u32(in) % f->blob_size;
+            f->b[at] ^= (unsigned char)(1u + byte(in));
+        }
+    }
+    if (how & 2) {
+        const uint32_t h = fnv1a(f->b, f->blob_size - 4u);
+        for (int i = 0; i < 4; ++i) f->b[f->blob_size - 4u + (size_t)i] = (unsigned char)(h >> (8 * i));
+    }
+    fmi2FMUstate s = NULL;
+    messages_in_call = 0;
+    fmi2Status st = fmi2DeSerializeFMUstate(f->c, (const fmi2Byte *)f->b, f->blob_size, &s);
+    check_status(st, "fmi2DeSerializeFMUstate");
+    expect_unchanged(f, have_before, st, 0, "fmi2DeSerializeFMUstate");
+    if (st != fmi2OK) return st;
+    messages_in_call = 0;
+    st = fmi2SetFMUstate(f->c, s);
+    check_status(st, "fmi2SetFMUstate");
+    expect_unchanged(f, have_before, st, 0, "fmi2SetFMUstate");
+    if (st == fmi2OK) {
+        fmi2Real t = 0.0;
+        if (fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) == fmi2OK) f->time = t;
+    }
+    fmi2FreeFMUstate(f->c, &s);
+    return st;
+}
+
+static fmi2Status op_saved(fuzz_ctx *f, input *in)
+{
+    const uint8_t sel = byte(in);
+    fmi2FMUstate *slot = &f->saved[sel % 3];
+    const uint8_t what = (uint8_t)(sel / 3) % 3;
+    if (what == 0) return fmi2GetFMUstate(f->c, slot);
+    if (what == 1) return fmi2FreeFMUstate(f->c, slot);
+    if (!*slot) return fmi2OK;
+    const fmi2Status st = fmi2SetFMUstate(f->c, *slot);
+    fmi2Real t = 0.0;
+    if (st == fmi2OK && fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) == fmi2OK) f->time = t;
+    return st;
+}
+
+static const char *lifecycle_name[6] = { "fmi2SetupExperiment", "fmi2EnterInitializationMode",
+                                         "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "status" };
+
+static fmi2Status op_lifecycle(fuzz_ctx *f, input *in, const char **what)
+{
+    const uint8_t which = byte(in) % 6;
+    *what = lifecycle_name[which];
+    switch (which) {
+    case 0: {
+        const double start = (byte(in) & 1) ? real(in) : 0.0; /* read in this order (one statement each) */
+        const fmi2Boolean has_stop = (fmi2Boolean)(byte(in) & 1);
+        const double stop = has_stop ? real(in) : 0.0;
+        const fmi2Boolean has_tol = (fmi2Boolean)(byte(in) & 1);
+        const double tol = real(in);
+        const fmi2Status st = fmi2SetupExperiment(f->c, has_tol, tol, start, has_stop, stop);
+        if (st == fmi2OK) f->time = start;
+        return st;
+    }
+    case 1: return fmi2EnterInitializationMode(f->c);
+    case 2: return fmi2ExitInitializationMode(f->c);
+    case 3: return fmi2Terminate(f->c);
+    case 4: {
+        const fmi2Status st = fmi2Reset(f->c);
+        if (st == fmi2OK) {
+            f->time = 0.0;
+            if (f->max_steps_vr >= 0) {
+                const fmi2ValueReference vr = (fmi2ValueReference)f->max_steps_vr;
+                const fmi2Integer lim = (fmi2Integer)FUZZ_MAX_STEPS;
+                fmi2SetInteger(f->c, &vr, 1, &lim);
+            }
+        }
+        return st;
+    }
+    default: {
+        fmi2Status s;
+        fmi2Real r;
+        fmi2Boolean b;
+        fmi2GetStatus(f->c, fmi2DoStepStatus, &s);
+        fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &r);
+        return fmi2GetBooleanStatus(f->c, fmi2Terminated, &b);
+    }
+    }
+}
+
+static void run_op(fuzz_ctx *f, input *in)
+{
+    const uint8_t op = byte(in) % 8;
+    const int have_before = snapshot_bytes(f, f->a);
+    messages_in_call = 0;
+    fmi2Status st = fmi2OK;
+    const char *what = "op";
+    switch (op) {
+    case 0: case 1: st = op_set(f, in); what = "fmi2Set*"; break;
+    case 2: op_get(f, in); return;
+    case 3: case 4: op_step(f, in, have_before); return;
+    case 5: op_round_trip(f, in); return;
+    case 6: op_blob(f, in, have_before); return;
+    default:
+        if (byte(in) & 1) { st = op_saved(f, in); what = "FMU state"; }
+        else st = op_lifecycle(f, in, &what);
+        break;
+    }
+    check_status(st, what);
+    expect_unchanged(f, have_before, st, 0, what);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fuzz_ctx f;
+    memset(&f, 0, sizeof f);
+    f.m = gf_model_definition();
+    f.c = fmi2Instantiate("fuzz", fmi2CoSimulation, f.m->guid, "", &callbacks, fmi2False, fmi2False);
+    if (!f.c) abort();
+    f.max_steps_vr = -1;
+    for (size_t i = 0; i < f.m->n_vars; ++i)
+        if (strcmp(f.m->vars[i].name, "max_steps_per_call") == 0) f.max_steps_vr = (long)i;
+    if (f.max_steps_vr >= 0) {
+        const fmi2ValueReference vr = (fmi2ValueReference)f.max_steps_vr;
+        const fmi2Integer lim = (fmi2Integer)FUZZ_MAX_STEPS;
+        fmi2SetInteger(f.c, &vr, 1, &lim);
+    }
+    fmi2FMUstate s = NULL;
+    fmi2GetFMUstate(f.c, &s);
+    fmi2SerializedFMUstateSize(f.c, s, &f.blob_size);
+    fmi2FreeFMUstate(f.c, &s);
+    f.a = malloc(f.blob_size);
+    f.b = malloc(f.blob_size);
+    if (!f.a || !f.b) abort();
+    input in = { data, size };
+    for (int k = 0; k < 64 && in.n > 0; ++k) run_op(&f, &in);
+    /* states the input never freed are freed by fmi2FreeInstance (LeakSanitizer checks it) */
+    fmi2FreeInstance(f.c);
+    free(f.a);
+    free(f.b);
+    return 0;
+}
