@@ -29,6 +29,12 @@ static const gf_variable vars[N_VARS] = {
 
 #undef NONE
 
+/* <ModelStructure>: direct feedthrough, each torque from its own speed. */
+static const gf_dependency dependencies[] = {
+    { "tau_1", "w_1", "tau_stall w_noload t_ramp w_1" },
+    { "tau_2", "w_2", "tau_load_0 c_load w_2" },
+};
+
 static const gf_unit units[] = {
     { "N.m", 1.0, 0.0, 2, 1, -2, 0, 0 },
     { "N.m.s2", 1.0, 0.0, 2, 1, 0, 0, 0 },
@@ -60,7 +66,8 @@ static const gf_model drive_torques = {
     .vars = vars, .n_vars = N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = 0, .n_d = 0,
-    .experiment = { 0.0, 62.83185307179586, 0.12566370614359174 },
+    .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
+    .experiment = { 0.0, 2.0, 1e-3 }, /* the start-up ramp (t_ramp = 0.5 s) and after it */
     .tolerance_vr = -1,
     .do_step = do_step,
     .outputs = outputs,

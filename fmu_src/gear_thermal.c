@@ -30,6 +30,12 @@ static const gf_variable vars[N_VARS] = {
 
 #undef NONE
 
+/* <ModelStructure>: both outputs follow the state; P_loss enters its derivative only. */
+static const gf_dependency dependencies[] = {
+    { "dT", NULL, "dT_0" },
+    { "Q_out", NULL, "hA dT_0" },
+};
+
 static const gf_unit units[] = {
     { "J/K", 1.0, 0.0, 2, 1, -2, -1, 0 },
     { "W/K", 1.0, 0.0, 2, 1, -3, -1, 0 },
@@ -66,7 +72,8 @@ static const gf_model gear_thermal = {
     .vars = vars, .n_vars = N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = N_Y, .n_d = 0,
-    .experiment = { 0.0, 62.83185307179586, 0.12566370614359174 },
+    .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
+    .experiment = { 0.0, 3000.0, 1.0 }, /* five time constants C_th/hA = 600 s at the defaults */
     .tolerance_vr = -1,
     .init_state = init_state,
     .do_step = do_step,

@@ -88,6 +88,16 @@ typedef struct {
                          serialized, so whatever lives here must be rebuilt by prepare from val */
 } gf_data;
 
+/* What an output depends on, for <ModelStructure> in modelDescription.xml: space-separated variable
+ * names. `inputs`: the inputs it reads directly in step mode (direct feedthrough; a state output reads
+ * none). `initial`: the parameters and inputs its value after initialization is computed from. An
+ * output without an entry depends on nothing (a counter, an accumulated exponent). */
+typedef struct {
+    const char *output;
+    const char *inputs;
+    const char *initial;
+} gf_dependency;
+
 /* The default experiment a tool uses without options (modelDescription.xml). */
 typedef struct {
     double start, stop, step;
@@ -110,6 +120,9 @@ typedef struct gf_model {
     size_t n_y;       /* continuous state size */
     size_t n_d;       /* discrete state size */
     size_t work_size; /* bytes of per-instance work memory (0: none) */
+
+    const gf_dependency *dependencies;
+    size_t n_dependencies;
 
     gf_experiment experiment;
     /* The parameter that a master's fmi2SetupExperiment tolerance sets (the

@@ -101,6 +101,20 @@ static const gf_variable vars[SGM_N_VARS] = {
 #undef OUT
 #undef DOUT
 
+/* <ModelStructure>: b' and everything computed from it read dT directly; the state does not. */
+#define BEFF_FROM "b b_c module z1 z2 alpha gamma dT"
+static const gf_dependency dependencies[] = {
+    { "x", NULL, "x0" },
+    { "v", NULL, "v0" },
+    { "b_eff", "dT", BEFF_FROM },
+    { "delta_b", "dT", "module z1 z2 alpha gamma dT" },
+    { "mesh_force", "dT", "s s2 s3 omega_h x0 " BEFF_FROM },
+    { "contact", "dT", "x0 v0 " BEFF_FROM },
+    { "x_lo", NULL, "x0" },
+    { "x_hi", NULL, "x0" },
+};
+#undef BEFF_FROM
+
 static const gf_unit units[] = {
     { "mm", 0.001, 0.0, 1, 0, 0, 0, 0 },
     { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
@@ -393,6 +407,7 @@ static const gf_model spur_gear_mesh = {
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
     .n_y = N_Y, .n_d = N_D,
     .work_size = sizeof(gf_sa_tables),
+    .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
     .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 }, /* ten forcing periods at omega_h = 1 */
     .tolerance_vr = SGM_RTOL,
     .prepare = prepare,

@@ -100,6 +100,26 @@ static const gf_variable vars[SGP_N_VARS] = {
 #undef NONNEG
 #undef FREE
 
+/* <ModelStructure>: the mesh force, contact, loss and b' read dT directly (through b'); the torques
+ * enter the accelerations only, so no output reads tau_1 or tau_2 directly. */
+#define BEFF_FROM "backlash gamma module z1 z2 alpha dT"
+#define MESH_FROM "I_1 I_2 module z1 z2 alpha k_m s_1 s_2 s_3 s_4 s_5 psi_1 psi_2 psi_3 psi_4 psi_5 xi e_a psi_e " \
+                  "w_1_0 w_2_0 dte_0 backlash gamma dT"
+static const gf_dependency dependencies[] = {
+    { "w_1", NULL, "w_1_0" },
+    { "phi_2", NULL, "module z1 z2 alpha dte_0 e_a psi_e" },
+    { "w_2", NULL, "module z1 z2 alpha w_1_0 w_2_0" },
+    { "dte", NULL, "dte_0 e_a psi_e" },
+    { "F_mesh", "dT", MESH_FROM },
+    { "contact", "dT", "module z1 z2 alpha dte_0 w_1_0 w_2_0 e_a psi_e " BEFF_FROM },
+    { "P_loss", "dT", "mu ha " MESH_FROM },
+    { "b_eff", "dT", BEFF_FROM },
+    { "delta_b", "dT", "gamma module z1 z2 alpha dT" },
+    { "k_mesh", NULL, "k_m z1 s_1 s_2 s_3 s_4 s_5 psi_1 psi_2 psi_3 psi_4 psi_5" },
+};
+#undef BEFF_FROM
+#undef MESH_FROM
+
 static const gf_unit units[] = {
     { "m", 1.0, 0.0, 1, 0, 0, 0, 0 },
     { "kg.m2", 1.0, 0.0, 2, 1, 0, 0, 0 },
@@ -470,7 +490,9 @@ static const gf_model spur_gear_pair = {
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
     .n_y = N_Y, .n_d = N_D,
     .work_size = sizeof(pair_phases),
-    .experiment = { 0.0, 20.0 * M_PI, 2.0 * M_PI / 50.0 },
+    .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
+    /* 0.1 s in steps of 0.1 ms: ten steps per mesh period up to a pinion speed of 300 rad/s (z1 = 20) */
+    .experiment = { 0.0, 0.1, 1e-4 },
     .tolerance_vr = SGP_RTOL,
     .prepare = prepare,
     .check_state = check_state,

@@ -224,40 +224,40 @@
 
   <ModelStructure>
     <Outputs>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
+      <Unknown index="22" dependencies="" dependenciesKind=""/>
+      <Unknown index="23" dependencies="" dependenciesKind=""/>
+      <Unknown index="24" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="25" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="26" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="27" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="28" dependencies="" dependenciesKind=""/>
+      <Unknown index="29" dependencies="" dependenciesKind=""/>
+      <Unknown index="30" dependencies="" dependenciesKind=""/>
+      <Unknown index="31" dependencies="" dependenciesKind=""/>
+      <Unknown index="33" dependencies="" dependenciesKind=""/>
+      <Unknown index="34" dependencies="" dependenciesKind=""/>
+      <Unknown index="35" dependencies="" dependenciesKind=""/>
+      <Unknown index="36" dependencies="" dependenciesKind=""/>
+      <Unknown index="37" dependencies="" dependenciesKind=""/>
+      <Unknown index="38" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="22"/>
-      <Unknown index="23"/>
-      <Unknown index="24"/>
-      <Unknown index="25"/>
-      <Unknown index="26"/>
-      <Unknown index="27"/>
-      <Unknown index="28"/>
-      <Unknown index="29"/>
-      <Unknown index="30"/>
-      <Unknown index="31"/>
-      <Unknown index="33"/>
-      <Unknown index="34"/>
-      <Unknown index="35"/>
-      <Unknown index="36"/>
-      <Unknown index="37"/>
-      <Unknown index="38"/>
+      <Unknown index="22" dependencies="16" dependenciesKind="dependent"/>
+      <Unknown index="23" dependencies="17" dependenciesKind="dependent"/>
+      <Unknown index="24" dependencies="9 10 11 12 13 14 15 21" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="10 11 12 13 14 21" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="26" dependencies="1 2 3 7 9 10 11 12 13 14 15 16 21" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="27" dependencies="9 10 11 12 13 14 15 16 17 21" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="28" dependencies="" dependenciesKind=""/>
+      <Unknown index="29" dependencies="" dependenciesKind=""/>
+      <Unknown index="30" dependencies="" dependenciesKind=""/>
+      <Unknown index="31" dependencies="" dependenciesKind=""/>
+      <Unknown index="33" dependencies="" dependenciesKind=""/>
+      <Unknown index="34" dependencies="" dependenciesKind=""/>
+      <Unknown index="35" dependencies="" dependenciesKind=""/>
+      <Unknown index="36" dependencies="" dependenciesKind=""/>
+      <Unknown index="37" dependencies="16" dependenciesKind="dependent"/>
+      <Unknown index="38" dependencies="16" dependenciesKind="dependent"/>
     </InitialUnknowns>
   </ModelStructure>
 

@@ -227,15 +227,82 @@ static void model_variables(const gf_model *m)
     printf("  </ModelVariables>\n\n");
 }
 
+/* The dependency entry of output `name`, or NULL (it depends on nothing). */
+static const gf_dependency *dependency_of(const gf_model *m, const char *name)
+{
+    for (size_t k = 0; k < m->n_dependencies; ++k)
+        if (strcmp(m->dependencies[k].output, name) == 0) return &m->dependencies[k];
+    return NULL;
+}
+
+/* The index (1-based) of variable `name` of length len; exits on an unknown name or a wrong causality. */
+static size_t index_of(const gf_model *m, const char *name, size_t len, int inputs_only)
+{
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        const gf_variable *v = &m->vars[i];
+        if (strlen(v->name) != len || strncmp(v->name, name, len) != 0) continue;
+        const int ok = inputs_only ? v->causality == GF_INPUT
+                                   : (v->causality == GF_INPUT || v->causality == GF_PARAMETER);
+        if (!ok) break;
+        return i + 1;
+    }
+    fprintf(stderr, "gen_model_description: dependency '%.*s' is not %s of %s\n", (int)len, name,
+            inputs_only ? "an input" : "a parameter or input", m->model_name);
+    exit(2);
+}
+
+/* One <Unknown> with its dependencies (names in `list`; NULL: none), in increasing index order. */
+static void unknown(const gf_model *m, size_t index, const char *list, int inputs_only)
+{
+    size_t idx[64], n = 0;
+    for (const char *p = list ? list : ""; *p;) {
+        while (*p == ' ') ++p;
+        const size_t len = strcspn(p, " ");
+        if (len == 0) break;
+        if (n == 64) { fprintf(stderr, "gen_model_description: too many dependencies\n"); exit(2); }
+        const size_t i = index_of(m, p, len, inputs_only);
+        size_t k = n++;
+        for (; k > 0 && idx[k - 1] > i; --k) idx[k] = idx[k - 1]; /* insertion sort */
+        idx[k] = i;
+        p += len;
+    }
+    printf("      <Unknown index=\"%zu\" dependencies=\"", index);
+    for (size_t k = 0; k < n; ++k) printf(k ? " %zu" : "%zu", idx[k]);
+    printf("\" dependenciesKind=\"");
+    for (size_t k = 0; k < n; ++k) printf(k ? " dependent" : "dependent");
+    printf("\"/>\n");
+}
+
 static void model_structure(const gf_model *m)
 {
     printf("  <ModelStructure>\n    <Outputs>\n");
-    for (size_t i = 0; i < m->n_vars; ++i)
-        if (m->vars[i].causality == GF_OUTPUT) printf("      <Unknown index=\"%zu\"/>\n", i + 1);
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        if (m->vars[i].causality != GF_OUTPUT) continue;
+        const gf_dependency *d = dependency_of(m, m->vars[i].name);
+        unknown(m, i + 1, d ? d->inputs : NULL, 1);
+    }
     printf("    </Outputs>\n    <InitialUnknowns>\n");
-    for (size_t i = 0; i < m->n_vars; ++i)
-        if (m->vars[i].causality == GF_OUTPUT) printf("      <Unknown index=\"%zu\"/>\n", i + 1);
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        if (m->vars[i].causality != GF_OUTPUT) continue;
+        const gf_dependency *d = dependency_of(m, m->vars[i].name);
+        unknown(m, i + 1, d ? d->initial : NULL, 0);
+    }
     printf("    </InitialUnknowns>\n  </ModelStructure>\n\n");
+}
+
+/* Every dependency entry names an output (a typo must not pass silently). */
+static void check_dependencies(const gf_model *m)
+{
+    for (size_t k = 0; k < m->n_dependencies; ++k) {
+        const char *name = m->dependencies[k].output;
+        size_t i = 0;
+        while (i < m->n_vars && (strcmp(m->vars[i].name, name) != 0 || m->vars[i].causality != GF_OUTPUT)) ++i;
+        if (i == m->n_vars) {
+            fprintf(stderr, "gen_model_description: dependency entry '%s' is not an output of %s\n", name,
+                    m->model_name);
+            exit(2);
+        }
+    }
 }
 
 int main(int argc, char **argv)
@@ -247,6 +314,7 @@ int main(int argc, char **argv)
     log_categories_and_experiment(m);
     vendor_annotations(m);
     model_variables(m);
+    check_dependencies(m);
     model_structure(m);
     printf("</fmiModelDescription>\n");
     return 0;
