@@ -2,11 +2,16 @@
 
 A :class:`System` names its components (FMU + parameter values) and its
 connections (output -> input). :func:`run` is a fixed-step master driving every
-FMU with fmpy (Jacobi scheme: all inputs are set from the outputs of the last
-communication point, then every FMU steps). :func:`write_ssp` writes the same
-system as an SSP 1.0 package (``SystemStructure.ssd`` + ``resources/*.fmu``,
-parameters as inline parameter sets), and :func:`run_libcosim` runs that
-package in OSP's libcosim (``libcosimpy``), an independent engine.
+FMU with fmpy. At each communication point it exchanges the values either in the
+order the FMUs' declared ``<ModelStructure>`` dependencies give (``"gauss-seidel"``,
+the default: an output that feeds an input through, e.g. DriveTorques' torque from
+its speed, is read only after that input was set, so no value is a step old), or
+all at once (``"jacobi"``: every output read, then every input set — what libcosim
+and fmpy's SSP simulation do). :func:`write_ssp` writes the same system as an SSP 1.0
+package (``SystemStructure.ssd`` + ``resources/*.fmu``, parameters as inline
+parameter sets, OMSimulator's fixed-step master annotation), :func:`run_libcosim`
+runs it in OSP's libcosim (``libcosimpy``, the ``[cosim]`` extra) and
+:func:`run_fmpy_ssp` in fmpy's own SSP simulation.
 """
 
 from __future__ import annotations
@@ -22,7 +27,11 @@ import numpy as np
 
 from .fmu import GearFMU
 
-__all__ = ["Component", "Connection", "System", "run", "run_libcosim", "write_ssp"]
+__all__ = ["SCHEMES", "Component", "Connection", "System", "exchange_order", "run", "run_fmpy_ssp", "run_libcosim",
+           "write_ssp"]
+
+#: The coupling schemes of :func:`run`.
+SCHEMES = ("gauss-seidel", "jacobi")
 
 
 @dataclass
@@ -59,7 +68,53 @@ class System:
         raise KeyError(f"no component {name!r}; have {[c.name for c in self.components]}")
 
 
-def run(system: System, t_end: float, step: float, record: Mapping[str, Sequence[str]]) -> dict[str, np.ndarray]:
+def _feedthrough(fmu: Path) -> dict[str, set[str]]:
+    """Return the inputs each output of ``fmu`` reads directly (its declared <ModelStructure> dependencies)."""
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu))
+    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
+    out: dict[str, set[str]] = {}
+    for u in md.outputs:
+        deps = u.dependencies
+        # no dependencies attribute: FMI 2.0 says the output may depend on every input
+        out[u.variable.name] = inputs if deps is None else {d.name for d in deps}
+    return out
+
+
+def exchange_order(system: System) -> list[Connection]:
+    """Return the connections in an order in which every output is read after the inputs it feeds through.
+
+    Raises
+    ------
+    ValueError
+        The feedthrough forms a loop (an algebraic loop: no order exists; use ``scheme="jacobi"``).
+    """
+    through = {c.name: _feedthrough(c.fmu) for c in system.components}
+    feeds = {id(c): [d for d in system.connections if d.dst == c.src and d.in_var in through[c.src][c.out_var]]
+             for c in system.connections}
+    order: list[Connection] = []
+    state: dict[int, int] = {}  # 1: being visited, 2: placed
+
+    def visit(c: Connection, path: list[Connection]) -> None:
+        if state.get(id(c)) == 2:
+            return
+        if state.get(id(c)) == 1:
+            loop = " -> ".join(f"{d.src}.{d.out_var}" for d in [*path, c])
+            raise ValueError(f"algebraic loop through direct feedthrough: {loop}; use scheme='jacobi'")
+        state[id(c)] = 1
+        for d in feeds[id(c)]:
+            visit(d, [*path, c])
+        state[id(c)] = 2
+        order.append(c)
+
+    for c in system.connections:
+        visit(c, [])
+    return order
+
+
+def run(system: System, t_end: float, step: float, record: Mapping[str, Sequence[str]],
+        scheme: str = "gauss-seidel") -> dict[str, np.ndarray]:
     """Run ``system`` to ``t_end`` with communication step ``step``.
 
     Parameters
@@ -70,12 +125,24 @@ def run(system: System, t_end: float, step: float, record: Mapping[str, Sequence
         End time and communication step (s).
     record : mapping
         ``{component: [variables]}`` to record at every communication point.
+    scheme : {"gauss-seidel", "jacobi"}
+        How values are exchanged at a communication point: in dependency order (each output read after
+        the inputs it depends on were set: direct feedthrough sees the same point's values), or all outputs
+        read before any input is set (a feedthrough value is then one step old).
 
     Returns
     -------
     dict
         ``"time"`` and ``"component.variable"`` arrays (n_steps + 1 samples).
+
+    Raises
+    ------
+    ValueError
+        An unknown scheme, or an algebraic loop with ``"gauss-seidel"``.
     """
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme must be one of {', '.join(SCHEMES)}, not {scheme!r}")
+    order = exchange_order(system) if scheme == "gauss-seidel" else list(system.connections)
     fmus = {c.name: GearFMU(c.fmu, instance_name=c.name) for c in system.components}
     try:
         for c in system.components:
@@ -93,8 +160,12 @@ def run(system: System, t_end: float, step: float, record: Mapping[str, Sequence
                     out[f"{comp}.{name}"][k] = value
 
         def exchange() -> None:
-            values = [fmus[c.src].get([c.out_var])[0] for c in system.connections]
-            for c, v in zip(system.connections, values, strict=True):
+            if scheme == "gauss-seidel":  # in order: a feedthrough output is read after its inputs are set
+                for c in order:
+                    fmus[c.dst].set({c.in_var: fmus[c.src].get([c.out_var])[0]})
+                return
+            values = [fmus[c.src].get([c.out_var])[0] for c in order]
+            for c, v in zip(order, values, strict=True):
                 fmus[c.dst].set({c.in_var: v})
 
         exchange()
@@ -114,13 +185,31 @@ _NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
+    "oms": "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd",
 }
 
 
-def write_ssp(system: System, path: str | Path, name: str = "system", stop_time: float | None = None) -> Path:
+def _oms_annotation(parent: ET.Element, info: dict[str, str], master: dict[str, str] | None = None) -> None:
+    """Add OMSimulator's vendor annotation to ``parent``, as OMSimulator's SSP export writes it.
+
+    ssd:Annotations / ssc:Annotation type="org.openmodelica" / oms:Annotations / oms:SimulationInformation
+    (``info`` as its attributes) [/ oms:FixedStepMaster (``master``)].
+    """
+    ssd, ssc, oms = (f"{{{_NS[k]}}}" for k in ("ssd", "ssc", "oms"))
+    annotations = ET.SubElement(parent, f"{ssd}Annotations")
+    annotation = ET.SubElement(annotations, f"{ssc}Annotation", {"type": "org.openmodelica"})
+    sim = ET.SubElement(ET.SubElement(annotation, f"{oms}Annotations"), f"{oms}SimulationInformation", info)
+    if master is not None:
+        ET.SubElement(sim, f"{oms}FixedStepMaster", master)
+
+
+def write_ssp(system: System, path: str | Path, name: str = "system", stop_time: float | None = None,
+              step: float = 1e-3, tolerance: float = 1e-4) -> Path:
     """Write ``system`` as an SSP 1.0 package (a zip with SystemStructure.ssd and resources/).
 
-    Parameter values travel as an inline ``ssv:ParameterSet`` per component.
+    Parameter values travel as an inline ``ssv:ParameterSet`` per component. The system carries
+    OMSimulator's fixed-step master annotation (``step``, ``tolerance``) and the default experiment its
+    result-file annotation, so that OMSimulator knows the system type; other engines ignore both.
     """
     from fmpy import read_model_description
 
@@ -156,10 +245,14 @@ def write_ssp(system: System, path: str | Path, name: str = "system", stop_time:
     for c in system.connections:
         ET.SubElement(connections, f"{ssd}Connection", {"startElement": c.src, "startConnector": c.out_var,
                                                         "endElement": c.dst, "endConnector": c.in_var})
+    tol = repr(float(tolerance))
+    _oms_annotation(sysel, {}, {"description": "oms-ma", "stepSize": repr(float(step)), "absoluteTolerance": tol,
+                                "relativeTolerance": tol})
     attrs = {"startTime": "0"}
     if stop_time is not None:
         attrs["stopTime"] = repr(float(stop_time))
-    ET.SubElement(root, f"{ssd}DefaultExperiment", attrs)
+    experiment = ET.SubElement(root, f"{ssd}DefaultExperiment", attrs)
+    _oms_annotation(experiment, {"resultFile": f"{name}_res.mat", "loggingInterval": "0", "bufferSize": "1"})
     ET.indent(root)
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -167,6 +260,37 @@ def write_ssp(system: System, path: str | Path, name: str = "system", stop_time:
         z.writestr("SystemStructure.ssd", ET.tostring(root, encoding="unicode", xml_declaration=True))
         for comp in system.components:
             z.write(comp.fmu, f"resources/{comp.fmu.name}")
+    return out
+
+
+def run_fmpy_ssp(ssp: str | Path, t_end: float, step: float,
+                 record: Mapping[str, Sequence[str]]) -> dict[str, np.ndarray]:
+    """Run an SSP package in fmpy's own SSP simulation (``fmpy.ssp.simulation.simulate_ssp``).
+
+    fmpy applies only a parameter set handed to it, with names prefixed by the component; the components'
+    inline parameter bindings of the package are gathered into one here. fmpy exchanges values after every
+    step (all at once, like ``scheme="jacobi"``), starting from inputs of 0.
+
+    Returns
+    -------
+    dict
+        ``"time"`` (the communication points after each step, from ``step``) and ``"component.variable"``.
+    """
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import Parameter, ParameterSet, find_components, read_ssd
+
+    combined = ParameterSet(name="bindings")
+    for comp in find_components(read_ssd(str(ssp)).system):
+        for binding in comp.parameterBindings:
+            for pset in binding.parameterValues or []:
+                for par in pset.parameters:
+                    combined.parameters.append(Parameter(name=f"{comp.name}.{par.name}", type=par.type,
+                                                         value=par.value))
+    res = simulate_ssp(str(ssp), stop_time=t_end, step_size=step, parameter_set=combined)
+    out: dict[str, np.ndarray] = {"time": np.asarray(res["time"]) + step}
+    for comp, names in record.items():
+        for name in names:
+            out[f"{comp}.{name}"] = np.asarray(res[f"{comp}.{name}"], dtype=float)
     return out
 
 

@@ -4,8 +4,12 @@
 
 Motor (DC-motor torque-speed line, ramped in over 0.5 s) -> SpurGearPair -> load (torque ~ speed^2),
 with GearThermal closing the loop: the mesh power loss P_loss heats the gears, dT reduces the backlash.
-The system runs through gearfmu.cosim (fmpy) and, from the SSP package gearfmu writes
-(DIR/drivetrain.ssp), through OSP libcosim; both results are compared.
+The system runs through gearfmu.cosim (fmpy) with both exchange schemes (dependency-ordered "gauss-seidel", the
+default, and "jacobi"), and from the SSP package gearfmu writes (DIR/drivetrain.ssp) through OSP libcosim (with
+the [cosim] extra; without it the scenario says so and skips it) and fmpy's own SSP simulation. The agreement of
+every engine with gearfmu's master under each scheme is reported as it is: libcosim and fmpy's SSP simulation
+exchange all values at once, so they agree with "jacobi" and differ from "gauss-seidel" by the coupling error
+(scenarios/coupling_study.py measures it against the step); fmpy's SSP simulation also starts its inputs at 0.
 
 The thermal time scale is accelerated (C_th = 2 J/K, hA = 0.2 W/K: tau = 10 s, steady rise ~100 K)
 so that a run of tens of seconds shows the whole heating; real gearboxes take tens of minutes.
@@ -22,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from gearfmu import fmu_path  # noqa: E402
-from gearfmu.cosim import Component, Connection, System, run, run_libcosim, write_ssp  # noqa: E402
+from gearfmu.cosim import Component, Connection, System, run, run_fmpy_ssp, run_libcosim, write_ssp  # noqa: E402
 
 CASES = {
     # loaded drive at 130 rad/s: mesh frequency ~415 Hz, far below the mesh resonance; permanent contact
@@ -48,11 +52,11 @@ def drivetrain(case: str = "loaded") -> System:
 
 
 def overview_figure(a, b, out, case):
-    """Speeds, DTE with +-b', mesh force and dT over the run (fmpy master, libcosim dotted)."""
+    """Speeds, DTE with +-b', mesh force and dT over the run (gearfmu's master, libcosim dotted)."""
     t = a["time"]
     fig, axs = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
-    axs[0].plot(t, a["gear.w_1"], label="w_1 (fmpy)")
-    axs[0].plot(t, a["gear.w_2"], label="w_2 (fmpy)")
+    axs[0].plot(t, a["gear.w_1"], label="w_1 (gearfmu)")
+    axs[0].plot(t, a["gear.w_2"], label="w_2 (gearfmu)")
     axs[0].plot(b["time"], b["gear.w_1"], "k:", lw=1, label="w_1 (libcosim)")
     axs[0].set_ylabel("speed (rad/s)")
     axs[0].legend(fontsize=8)
@@ -63,7 +67,7 @@ def overview_figure(a, b, out, case):
     axs[1].legend(fontsize=8)
     axs[2].plot(t, a["gear.F_mesh"], lw=0.4)
     axs[2].set_ylabel("mesh force (N)")
-    axs[3].plot(t, a["thermal.dT"], label="dT (fmpy)")
+    axs[3].plot(t, a["thermal.dT"], label="dT (gearfmu)")
     axs[3].plot(b["time"], b["thermal.dT"], "k:", label="dT (libcosim)")
     axs[3].set_ylabel("dT (K)")
     axs[3].set_xlabel("time (s)")
@@ -110,12 +114,39 @@ def heating_window(a, t0, t1, step):
             "mesh_Hz": float(mesh_hz), "separated_fraction": float(np.mean(a["gear.contact"][m] != 1))}
 
 
-def print_summary(case, t_end, step, diff, means, windows):
-    print(f"drivetrain ({case}): {t_end:g} s at {step:g} s steps; fmpy master vs libcosim, max |difference|:")
-    for k, v in diff.items():
-        print(f"  {k:16s} {v:.3g}")
-    print("  last-second means (fmpy, libcosim): "
-          + ", ".join(f"{k} {v[0]:.4g} / {v[1]:.4g}" for k, v in means.items()))
+def max_difference(a, b):
+    """Largest |a - b| per recorded variable, on the communication points both have (matched by time)."""
+    ta, tb = np.round(a["time"] / 1e-9).astype(np.int64), np.round(b["time"] / 1e-9).astype(np.int64)
+    common, ia, ib = np.intersect1d(ta, tb, return_indices=True)
+    return {k: float(np.max(np.abs(a[k][ia] - b[k][ib]))) for k in a if k != "time" and k in b}
+
+
+def engines(system, ssp, t_end, step):
+    """Every engine's run: gearfmu's master with both schemes, libcosim (when installed), fmpy's SSP simulation."""
+    runs = {"gearfmu gauss-seidel": run(system, t_end, step, RECORD, scheme="gauss-seidel"),
+            "gearfmu jacobi": run(system, t_end, step, RECORD, scheme="jacobi")}
+    try:
+        import libcosimpy  # noqa: F401
+    except ImportError:
+        print("libcosimpy is not installed (pip install '.[cosim]'): the libcosim run is skipped")
+    else:
+        runs["libcosim"] = run_libcosim(ssp, t_end, step, RECORD)
+    runs["fmpy ssp"] = run_fmpy_ssp(ssp, t_end, step, RECORD)
+    return runs
+
+
+def agreement(runs):
+    """Max |difference| of each other engine from gearfmu's master, per scheme."""
+    return {f"{other} vs gearfmu {scheme}": max_difference(runs[other], runs[f"gearfmu {scheme}"])
+            for other in runs if not other.startswith("gearfmu") for scheme in ("jacobi", "gauss-seidel")}
+
+
+def print_summary(case, t_end, step, agree, means, windows):
+    print(f"drivetrain ({case}): {t_end:g} s at {step:g} s steps; max |difference| between engines:")
+    for pair, diff in agree.items():
+        print(f"  {pair:40s} " + ", ".join(f"{k} {diff[k]:.3g}" for k in ("gear.w_1", "gear.w_2", "thermal.dT")))
+    print("  last-second means (gauss-seidel, jacobi): "
+          + ", ".join(f"{k} {v[0]:.5g} / {v[1]:.5g}" for k, v in means.items()))
     for name, w in windows.items():
         print(f"  {name:5s} t = {w['t'][0]:g}-{w['t'][1]:g} s: dT = {w['dT']:.1f} K, b' = {w['b_eff_um']:.1f} um, "
               f"mean F = {w['F_mean']:.0f} N, mesh-frequency F amplitude = "
@@ -136,26 +167,26 @@ def main(argv=None):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     system = drivetrain(args.case)
-    a = run(system, t_end, args.step, RECORD)
     ssp_name = "drivetrain.ssp" if args.case == "loaded" else f"drivetrain_{args.case}.ssp"
-    ssp = write_ssp(system, out / ssp_name, "drivetrain", stop_time=t_end)
-    b = run_libcosim(ssp, t_end, args.step, RECORD)
-    n = min(len(a["time"]), len(b["time"]))
-    diff = {k: float(np.max(np.abs(a[k][:n] - b[k][:n]))) for k in a if k != "time"}
-    overview_figure(a, b, out, args.case)
+    ssp = write_ssp(system, out / ssp_name, "drivetrain", stop_time=t_end, step=args.step)
+    runs = engines(system, ssp, t_end, args.step)
+    a, b = runs["gearfmu gauss-seidel"], runs["gearfmu jacobi"]
+    agree = agreement(runs)
+    overview_figure(a, runs.get("libcosim", b), out, args.case)
     zoom_figure(a, out, args.case)
     windows = {"early": heating_window(a, 1.0, 2.0, args.step),
                "late": heating_window(a, t_end - 1.0, t_end, args.step)}
-    tail = (a["time"][:n] >= t_end - 1.0)
-    means = {k: [float(a[k][:n][tail].mean()), float(b[k][:n][tail].mean())]
+    tail = a["time"] >= t_end - 1.0
+    means = {k: [float(a[k][tail].mean()), float(b[k][tail].mean())]
              for k in ("gear.w_1", "gear.w_2", "thermal.dT", "gear.P_loss")}
     summary = {"case": args.case, "t_end": t_end, "step": args.step, "params": CASES[args.case],
-               "max_abs_difference_fmpy_vs_libcosim": diff, "last_second_means_fmpy_libcosim": means, **windows}
+               "engines": sorted(runs), "max_abs_difference": agree, "last_second_means_gauss_seidel_jacobi": means,
+               **windows}
     (out / f"drivetrain_{args.case}.json").write_text(json.dumps(summary, indent=1))
     keys = [k for k in a if k != "time"]
     np.savetxt(out / f"drivetrain_{args.case}.csv", np.column_stack([a["time"]] + [a[k] for k in keys]),
                delimiter=",", header=",".join(["time", *keys]), comments="")
-    print_summary(args.case, t_end, args.step, diff, means, windows)
+    print_summary(args.case, t_end, args.step, agree, means, windows)
     return 0
 
 

@@ -170,8 +170,12 @@ def test_drivetrain_fmpy_and_libcosim_agree(tmp_path):
     import json
 
     summary = json.loads((tmp_path / "drivetrain_loaded.json").read_text())
-    diff = summary["max_abs_difference_fmpy_vs_libcosim"]
-    assert diff["gear.w_1"] < 1e-6 and diff["gear.w_2"] < 1e-6 and diff["thermal.dT"] < 1e-6
+    diff = summary["max_abs_difference"]
+    same = diff["libcosim vs gearfmu jacobi"]  # the same coupling: the same numbers
+    assert same["gear.w_1"] < 1e-6 and same["gear.w_2"] < 1e-6 and same["thermal.dT"] < 1e-6
+    # the dependency-ordered exchange differs by the coupling error, which is larger than the engines' noise
+    assert diff["libcosim vs gearfmu gauss-seidel"]["gear.w_1"] > 100 * same["gear.w_1"]
+    assert diff["fmpy ssp vs gearfmu jacobi"]["gear.w_1"] < 1.0  # fmpy's SSP master starts its inputs at 0
     assert summary["late"]["dT"] > summary["early"]["dT"] > 0  # the loss heats the gears
     assert summary["late"]["b_eff_um"] < summary["early"]["b_eff_um"]  # and the backlash shrinks
     for f in ("drivetrain_loaded.png", "drivetrain_loaded_zoom.png", "drivetrain.ssp"):
