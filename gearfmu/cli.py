@@ -11,8 +11,17 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import NoReturn
 
-__all__ = ["main", "parse_assignments"]
+__all__ = ["OneLineParser", "main", "parse_assignments"]
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr (exit 2), pointing at ``--help``."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``PROG: error: MESSAGE (see PROG --help)`` and exit with status 2."""
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def parse_assignments(items: Sequence[str] | None) -> dict[str, float]:
@@ -402,7 +411,7 @@ def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of the ``gearfmu`` command."""
     from . import __version__
 
-    p = argparse.ArgumentParser(prog="gearfmu", description=__doc__.splitlines()[0] if __doc__ else None)
+    p = OneLineParser(prog="gearfmu", description=__doc__.splitlines()[0] if __doc__ else None)
     p.add_argument("--version", action="version", version=f"gearfmu {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 

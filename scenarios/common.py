@@ -23,7 +23,7 @@ import numpy as np
 
 import gearfmu
 from gearfmu.analysis import motion_label, panel
-from gearfmu.cli import parse_assignments
+from gearfmu.cli import OneLineParser, parse_assignments
 from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
 from gearfmu.sweep import SweepResult, default_starts
 
@@ -59,7 +59,7 @@ kind = motion_label  # 'period-n' for periodic motion with a detected period, el
 
 def parser(description: str, quick_num: int = 60, full_num: int = 400) -> argparse.ArgumentParser:
     """Return the parser with the options every scenario shares."""
-    p = argparse.ArgumentParser(description=description)
+    p = OneLineParser(description=description)
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--quick", action="store_true", help="reduced resolution (minutes on 2 cores)")
     p.add_argument("--num", type=int, default=None, help=f"sweep values (default {full_num}; quick {quick_num})")

@@ -15,6 +15,8 @@ from pathlib import Path
 
 from tqdm.auto import tqdm
 
+from gearfmu.cli import OneLineParser
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 SCENARIOS = [
@@ -48,7 +50,7 @@ def _epilog() -> str:
 
 
 def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0], epilog=_epilog(),
+    p = OneLineParser(description=__doc__.splitlines()[0], epilog=_epilog(),
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", required=True, help="output directory for every figure and data file")
     p.add_argument("--quick", action="store_true", help="reduced resolution (the README's main job)")

@@ -160,8 +160,8 @@ def test_user_errors_are_one_line_without_traceback(tmp_path, finished_run, args
     assert res.returncode == code, res.stderr
     assert "Traceback" not in res.stderr and "Traceback" not in res.stdout
     lines = res.stderr.strip().splitlines()
-    assert len(lines) == 1 or (code == 2 and lines[0].startswith("usage:")), res.stderr  # argparse adds usage
-    assert words in lines[-1], lines[-1]
+    assert len(lines) == 1, res.stderr  # one line, usage errors too (no argparse usage block)
+    assert words in lines[0], lines[0]
     assert time.monotonic() - start < 60  # an unreachable scheduler fails fast
     assert not (tmp_path / "out" / "run.json").exists()  # a failed start writes no run
 
@@ -203,4 +203,4 @@ def test_paper_only_unknown_name_is_one_line(tmp_path):
     res = subprocess.run([sys.executable, str(paper), "--out", str(tmp_path), "--only", "nosuch"],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 2 and "Traceback" not in res.stderr
-    assert "nosuch" in res.stderr.strip().splitlines()[-1]
+    assert len(res.stderr.strip().splitlines()) == 1 and "nosuch" in res.stderr
