@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "gf_engine.h" /* renames the fmi2* functions in an FMI 3.0 build */
 #include "fmu_state.h"
 #include "model.h"
 

@@ -1,11 +1,15 @@
-"""Compile the C sources in ``fmu_src/`` and pack FMI 2.0 Co-Simulation FMUs.
+"""Compile the C sources in ``fmu_src/`` and pack FMI 2.0 (default) or FMI 3.0 Co-Simulation FMUs.
 
 Each FMU holds ``modelDescription.xml`` (written from the model's C variable
 table by a small generator program, so names, value references and start
 values have one source of truth), the platform binary and ``sources/`` with
 every C file, its headers and ``buildDescription.xml``, so that any FMI tool
 can rebuild the binary. The FMI 2.0 headers are taken from the installed
-fmpy package at build time and are *not* shipped in ``sources/``.
+fmpy package at build time and are *not* shipped in ``sources/`` of an FMI 2.0
+FMU. An FMI 3.0 FMU (``fmi=3``) adds ``fmi3_layer.c``, a thin layer over the
+same FMI 2.0 layer compiled with ``GF_FMI2_ENGINE`` (its functions renamed ``gf2_fmi2*``, one instance
+machinery for both versions); its ``sources/`` carry the FMI 2.0 headers that
+layer needs, since an FMI 3.0 importer supplies only its own.
 
 Built FMUs are cached by a hash of their sources and compiler settings:
 :func:`fmu_path` builds on first use and rebuilds only when a source changed.
@@ -116,16 +120,36 @@ def compiler() -> str:
     return os.environ.get("CC", "cc")
 
 
-def _source_hash(model: str) -> str:
+#: Preprocessor definitions of an FMI 3.0 build: the FMI 2.0 layer becomes its engine (fmu_src/gf_engine.h).
+FMI3_DEFINES = {"GF_FMI2_ENGINE": "1"}
+_FMI2_HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
+
+
+def _check_fmi(fmi: int) -> int:
+    if fmi not in (2, 3):
+        raise BuildError(f"fmi must be 2 or 3, not {fmi!r}")
+    return fmi
+
+
+def _sources(model: str, fmi: int) -> list[str]:
+    """Return the C files of ``model`` for an FMI ``fmi`` binary."""
+    files = model_sources(model)
+    return [*files, "fmi3_layer.c"] if _check_fmi(fmi) == 3 else files
+
+
+def _source_hash(model: str, fmi: int = 2) -> str:
     h = hashlib.sha256()
     src = source_dir()
-    files = [src / f for f in model_sources(model)] + _headers()
+    h.update(f"fmi{fmi}".encode())
+    files = [src / f for f in _sources(model, fmi)] + _headers()
     files += [src / model / "buildDescription.xml", src / "tools" / "gen_model_description.c"]
     for f in files:
         h.update(f.name.encode())
         h.update(f.read_bytes())
     h.update(" ".join([compiler(), *compile_flags(), fmpy.platform]).encode())
     h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
+    if fmi == 3:
+        h.update((fmi_headers() / "fmi3FunctionTypes.h").read_bytes())
     return h.hexdigest()
 
 
@@ -148,7 +172,7 @@ def _run(cmd: list[str], cwd: Path | None = None) -> subprocess.CompletedProcess
     return res
 
 
-def _model_description(model: str, work: Path) -> tuple[str, str]:
+def _model_description(model: str, work: Path, fmi: int = 2) -> tuple[str, str]:
     """Compile and run the generator; return (XML text, compiler stderr)."""
     src = source_dir()
     exe = work / "gen_model_description"
@@ -156,11 +180,28 @@ def _model_description(model: str, work: Path) -> tuple[str, str]:
     cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, f"-I{src}", "-o", str(exe),
            str(src / "tools" / "gen_model_description.c"), *[str(src / f) for f in cfiles], "-lm"]
     res = _run(cmd)
-    xml = _run([str(exe), *model_sources(model)]).stdout
+    xml = _run([str(exe), *(["--fmi3"] if fmi == 3 else model_sources(model))]).stdout
     return xml, res.stderr
 
 
-def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = ".") -> BuildResult:
+def _build_description3(model: str) -> str:
+    """Return ``sources/buildDescription.xml`` of an FMI 3.0 source FMU (the FMI 2.0 layer as its engine)."""
+    root = ET.Element("fmiBuildDescription", {"fmiVersion": "3.0"})
+    conf = ET.SubElement(root, "BuildConfiguration", {
+        "modelIdentifier": model,
+        "description": f"{model} as FMI 3.0 from C99 sources: fmi3_layer.c over the FMI 2.0 layer (renamed gf2_fmi2*); "
+                       "the FMI 2.0 headers it needs are in sources/, the FMI 3.0 ones come from the importing tool"})
+    files = ET.SubElement(conf, "SourceFileSet", {"language": "C99"})
+    for f in _sources(model, 3):
+        ET.SubElement(files, "SourceFile", {"name": f})
+    for name, value in FMI3_DEFINES.items():
+        ET.SubElement(files, "PreprocessorDefinition", {"name": name, "value": value})
+    ET.SubElement(conf, "Library", {"name": "m"})
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
+
+
+def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = ".", fmi: int = 2) -> BuildResult:
     """Compile ``model`` and write ``<out_dir>/<model>.fmu``.
 
     Parameters
@@ -169,6 +210,8 @@ def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = "."
         One of :data:`MODELS`.
     out_dir : path-like
         Directory for the archive (created if missing).
+    fmi : {2, 3}
+        The FMI version of the archive (the same C core either way).
 
     Returns
     -------
@@ -183,31 +226,38 @@ def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = "."
     src = source_dir()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    sources = model_sources(model)
+    sources = _sources(model, fmi)
+    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()] if fmi == 3 else []
     with tempfile.TemporaryDirectory(prefix="gearfmu-build-") as tmp:
         work = Path(tmp)
-        xml, warn_gen = _model_description(model, work)
+        xml, warn_gen = _model_description(model, work, fmi)
         libname = model + fmpy.sharedLibraryExtension
         lib = work / libname
-        cmd = [compiler(), *compile_flags(), f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
+        cmd = [compiler(), *compile_flags(), *defines, f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
                *[str(src / f) for f in sources], "-lm"]
         res = _run(cmd)
+        platform = fmpy.platform_tuple if fmi == 3 else fmpy.platform
 
         def pack(tmp: Path) -> None:
             with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
                 z.writestr("modelDescription.xml", xml)
-                z.write(lib, f"binaries/{fmpy.platform}/{libname}")
+                z.write(lib, f"binaries/{platform}/{libname}")
                 for f in sources:
                     z.write(src / f, f"sources/{f}")
                 for h in _headers():
                     z.write(h, f"sources/{h.name}")
-                z.write(src / model / "buildDescription.xml", "sources/buildDescription.xml")
+                if fmi == 3:
+                    for h in _FMI2_HEADERS:
+                        z.write(fmi_headers() / h, f"sources/{h}")
+                    z.writestr("sources/buildDescription.xml", _build_description3(model))
+                else:
+                    z.write(src / model / "buildDescription.xml", "sources/buildDescription.xml")
 
         target = atomic_write(out / f"{model}.fmu", pack)
     return BuildResult(target, (warn_gen + res.stderr).strip())
 
 
-def fmu_path(model: str = "SpurGearMesh") -> Path:
+def fmu_path(model: str = "SpurGearMesh", fmi: int = 2) -> Path:
     """Return the path of a ready-built FMU, building it on first use.
 
     The FMU is cached under :func:`cache_dir` by a hash of its sources, the
@@ -219,19 +269,21 @@ def fmu_path(model: str = "SpurGearMesh") -> Path:
     ----------
     model : str
         One of :data:`MODELS`.
+    fmi : {2, 3}
+        FMI version.
 
     Returns
     -------
     Path
         The ``.fmu`` archive.
     """
-    digest = _source_hash(model)[:16]
-    folder = cache_dir() / f"{model}-{digest}"
+    digest = _source_hash(model, _check_fmi(fmi))[:16]
+    folder = cache_dir() / (f"{model}-{digest}" if fmi == 2 else f"{model}-fmi3-{digest}")
     target = folder / f"{model}.fmu"
     if target.is_file():
         return target
     folder.mkdir(parents=True, exist_ok=True)
-    result = build_fmu(model, folder)
+    result = build_fmu(model, folder, fmi)
     if result.warnings:
         print(result.warnings, file=sys.stderr)
     return result.path

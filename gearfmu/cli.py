@@ -76,7 +76,7 @@ def _cmd_build(args: argparse.Namespace) -> int:
 
     models = MODELS if args.model == "all" else (args.model,)
     for model in models:
-        result = build_fmu(model, args.output)
+        result = build_fmu(model, args.output, fmi=args.fmi)
         if result.warnings:
             print(result.warnings, file=sys.stderr)
         print(result.path.resolve())
@@ -421,6 +421,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("model", nargs="?", default="all",
                    help="model name (SpurGearMesh, SpurGearPair, GearThermal, DriveTorques) or 'all' (default)")
     b.add_argument("-o", "--output", default=".", help="output directory (default: current directory)")
+    b.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version of the archives (default 2)")
     b.set_defaults(func=_cmd_build)
 
     s = sub.add_parser("simulate", help="simulate one run and plot its time history",

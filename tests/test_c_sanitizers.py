@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.build import MODELS, fmi_headers, model_sources, source_dir
+from gearfmu.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
 
 HERE = Path(__file__).parent
 
@@ -63,3 +63,24 @@ def test_every_model_is_sanitizer_clean(model, tmp_path):
     report = run.stdout + run.stderr
     assert run.returncode == 0 and "Sanitizer" not in report and "runtime error" not in report, report
     assert f"{model}: " in run.stdout and ", 0 failed" in run.stdout
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fmi3_layer_is_sanitizer_clean(model, tmp_path):
+    """Issue 13, item 5: every fmi3* function of each model (tests/c/fmi3_harness.c), ASan + UBSan."""
+    if shutil.which(compiler()) is None:
+        pytest.skip("no C compiler")
+    src = source_dir()
+    exe = tmp_path / f"fmi3_{model}"
+    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()]
+    cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
+           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, f"-I{src}",
+           f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / "fmi3_harness.c"),
+           *[str(src / f) for f in model_sources(model)], str(src / "fmi3_layer.c"), "-lm"]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    run = subprocess.run([str(exe)], capture_output=True, text=True, env=env, timeout=300)
+    report = run.stdout + run.stderr
+    assert run.returncode == 0 and "Sanitizer" not in report and "runtime error" not in report, report
+    assert f"{model} fmi3: " in run.stdout and ", 0 failed" in run.stdout

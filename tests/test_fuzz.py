@@ -1,6 +1,8 @@
 """A bounded libFuzzer run of every model (issue 12, item 6): tests/fuzz/fmi_fuzz.c under ASan/UBSan.
 
-Each model runs for ``GEARFMU_FUZZ_SECONDS`` (default 20) from the committed seed corpus, with the harness's
+Each model runs through its FMI 2.0 layer for ``GEARFMU_FUZZ_SECONDS`` (default 20) and through its FMI 3.0
+layer (issue 13, item 5: the same harness built with GF_FUZZ_FMI3) for half that, from the committed seed
+corpus, with the harness's
 oracles (a rejected call changes nothing, an OK doStep lands on cp + h, a state restored from its own
 serialization continues bit-identically, no empty message). Skipped, with the reason, where clang or its
 libFuzzer runtime is missing. tests/fuzz/README.md says how to run it for longer.
@@ -15,21 +17,23 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.build import MODELS, fmi_headers, model_sources, source_dir
+from gearfmu.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
 
 FUZZ = Path(__file__).parent / "fuzz"
 SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "20"))
 
 
-def build(model: str, out: Path) -> Path:
+def build(model: str, out: Path, fmi: int = 2) -> Path:
     clang = shutil.which(os.environ.get("GEARFMU_FUZZ_CC", "clang"))
     if clang is None:
         pytest.skip("clang not found: the fuzz run needs clang with libFuzzer (Debian: clang libclang-rt-14-dev)")
-    exe = out / f"fuzz_{model}"
+    exe = out / f"fuzz_{model}_fmi{fmi}"
     src = source_dir()
+    files = [*model_sources(model), *(["fmi3_layer.c"] if fmi == 3 else [])]
+    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()] + ["-DGF_FUZZ_FMI3"] if fmi == 3 else []
     cmd = [clang, "-std=c99", "-g", "-O1", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
-           "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{src}", f"-I{fmi_headers()}", "-o", str(exe),
-           str(FUZZ / "fmi_fuzz.c"), *[str(src / f) for f in model_sources(model)], "-lm"]
+           "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, f"-I{src}", f"-I{fmi_headers()}", "-o", str(exe),
+           str(FUZZ / "fmi_fuzz.c"), *[str(src / f) for f in files], "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0 and "fuzzer" in res.stderr and "cannot find" in res.stderr:
         pytest.skip(f"clang has no libFuzzer runtime: {res.stderr.strip().splitlines()[-1]}")
@@ -37,15 +41,17 @@ def build(model: str, out: Path) -> Path:
     return exe
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("model", MODELS)
-def test_bounded_fuzz_run(model, tmp_path):
-    exe = build(model, tmp_path)
+def test_bounded_fuzz_run(model, fmi, tmp_path):
+    exe = build(model, tmp_path, fmi)
+    seconds = SECONDS if fmi == 2 else max(1, SECONDS // 2)
     corpus = tmp_path / "corpus"  # new inputs go here; the committed seeds are only read
     corpus.mkdir()
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1")
-    res = subprocess.run([str(exe), f"-max_total_time={SECONDS}", "-timeout=10", "-rss_limit_mb=2048",
+    res = subprocess.run([str(exe), f"-max_total_time={seconds}", "-timeout=10", "-rss_limit_mb=2048",
                           f"-artifact_prefix={tmp_path}/", str(corpus), str(FUZZ / "corpus")],
-                         capture_output=True, text=True, env=env, timeout=SECONDS + 300)
+                         capture_output=True, text=True, env=env, timeout=seconds + 300)
     report = res.stderr[-6000:]
     assert res.returncode == 0, report
     assert "Done" in res.stderr and "oracle" not in res.stderr and "runtime error" not in res.stderr, report

@@ -60,6 +60,8 @@ static const char *variability(gf_variability v)
     }
 }
 
+static void start_value(const gf_variable *v);
+
 static void print_real_attr(const char *name, double x)
 {
     printf(" %s=\"", name);
@@ -67,14 +69,28 @@ static void print_real_attr(const char *name, double x)
     printf("\"");
 }
 
-static void header(const gf_model *m)
+static void header(const gf_model *m, int v3)
 {
     printf("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    printf("<fmiModelDescription\n  fmiVersion=\"2.0\"\n  modelName=\"%s\"\n  guid=\"%s\"\n  description=\"",
-           m->model_name, m->guid);
+    printf("<fmiModelDescription\n  fmiVersion=\"%s\"\n  modelName=\"%s\"\n  %s=\"%s\"\n  description=\"",
+           v3 ? "3.0" : "2.0", m->model_name, v3 ? "instantiationToken" : "guid", m->guid);
     xml_text(m->description);
-    printf("\"\n  version=\"%s\"\n  generationTool=\"gearfmu\"\n  variableNamingConvention=\"flat\"\n"
-           "  numberOfEventIndicators=\"0\">\n\n", m->version);
+    printf("\"\n  version=\"%s\"\n  generationTool=\"gearfmu\"\n  variableNamingConvention=\"flat\"%s>\n\n",
+           m->version, v3 ? "" : "\n  numberOfEventIndicators=\"0\"");
+}
+
+static void co_simulation3(const gf_model *m)
+{
+    printf("  <CoSimulation\n    modelIdentifier=\"%s\"\n"
+           "    canHandleVariableCommunicationStepSize=\"true\"\n"
+           "    canGetAndSetFMUState=\"true\"\n"
+           "    canSerializeFMUState=\"true\"\n"
+           "    providesDirectionalDerivatives=\"false\"\n"
+           "    providesAdjointDerivatives=\"false\"\n"
+           "    hasEventMode=\"false\"\n"
+           "    maxOutputDerivativeOrder=\"0\"\n"
+           "    providesIntermediateUpdate=\"false\"\n"
+           "    canReturnEarlyAfterIntermediateUpdate=\"false\"/>\n\n", m->model_identifier);
 }
 
 static void co_simulation(const gf_model *m, int n_files, char **files)
@@ -162,7 +178,7 @@ static void role_attr(const gf_model *m, const char *attr, unsigned role)
 }
 
 /* What the variables mean to analysis tools (gearfmu reads it; other tools ignore it). */
-static void vendor_annotations(const gf_model *m)
+static void vendor_annotations(const gf_model *m, int v3)
 {
     static const struct { const char *attr; unsigned role; } roles[] = {
         { "state", GF_ROLE_STATE }, { "initialState", GF_ROLE_INITIAL_STATE },
@@ -171,14 +187,15 @@ static void vendor_annotations(const gf_model *m)
         { "temperature", GF_ROLE_TEMPERATURE }, { "key", GF_ROLE_KEY },
         { "stm", GF_ROLE_STM }, { "extremes", GF_ROLE_EXTREMES },
     };
-    printf("  <VendorAnnotations>\n    <Tool name=\"gearfmu\">\n      <Roles");
+    printf(v3 ? "  <Annotations>\n    <Annotation type=\"gearfmu\">\n      <Roles"
+              : "  <VendorAnnotations>\n    <Tool name=\"gearfmu\">\n      <Roles");
     for (size_t i = 0; i < sizeof roles / sizeof roles[0]; ++i) role_attr(m, roles[i].attr, roles[i].role);
     if (m->tolerance_vr >= 0) {
         printf(" tolerance=\"");
         xml_text(m->vars[m->tolerance_vr].name);
         printf("\"");
     }
-    printf("/>\n    </Tool>\n  </VendorAnnotations>\n\n");
+    printf(v3 ? "/>\n    </Annotation>\n  </Annotations>\n\n" : "/>\n    </Tool>\n  </VendorAnnotations>\n\n");
 }
 
 /* min or max of a Real or Integer variable, where the table sets one. */
@@ -197,13 +214,7 @@ static void type_element(const gf_variable *v)
     if (v->display_unit) printf(" displayUnit=\"%s\"", v->display_unit);
     bound_attr("min", v->min, v->type);
     bound_attr("max", v->max, v->type);
-    if (has_start) {
-        printf(" start=\"");
-        if (v->type == GF_REAL) real(v->start);
-        else if (v->type == GF_INTEGER) printf("%d", (int)v->start);
-        else printf("%s", v->start != 0.0 ? "true" : "false");
-        printf("\"");
-    }
+    if (has_start) start_value(v);
     printf("/>\n");
 }
 
@@ -224,6 +235,41 @@ static void model_variables(const gf_model *m)
         type_element(v);
         printf("    </ScalarVariable>\n");
     }
+    printf("  </ModelVariables>\n\n");
+}
+
+static void start_value(const gf_variable *v)
+{
+    printf(" start=\"");
+    if (v->type == GF_REAL) real(v->start);
+    else if (v->type == GF_INTEGER) printf("%d", (int)v->start);
+    else printf("%s", v->start != 0.0 ? "true" : "false");
+    printf("\"");
+}
+
+/* FMI 3.0: one element per variable (Float64, Int32, Boolean), and the independent variable time with the
+ * value reference after the model table's (the FMI 3.0 layer answers it). */
+static void model_variables3(const gf_model *m)
+{
+    printf("  <ModelVariables>\n");
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        const gf_variable *v = &m->vars[i];
+        printf("    <%s name=\"", v->type == GF_REAL ? "Float64" : v->type == GF_INTEGER ? "Int32" : "Boolean");
+        xml_text(v->name);
+        printf("\" valueReference=\"%zu\" description=\"", i);
+        xml_text(v->description);
+        printf("\" causality=\"%s\" variability=\"%s\"", causality(v->causality), variability(v->variability));
+        if (v->causality == GF_PARAMETER) printf(" initial=\"exact\"");
+        if (v->causality == GF_OUTPUT) printf(" initial=\"calculated\"");
+        if (v->causality == GF_PARAMETER || v->causality == GF_INPUT) start_value(v);
+        if (v->unit) printf(" unit=\"%s\"", v->unit);
+        if (v->display_unit) printf(" displayUnit=\"%s\"", v->display_unit);
+        bound_attr("min", v->min, v->type);
+        bound_attr("max", v->max, v->type);
+        printf("/>\n");
+    }
+    printf("    <Float64 name=\"time\" valueReference=\"%zu\" description=\"Simulation time\" "
+           "causality=\"independent\" variability=\"continuous\"/>\n", m->n_vars);
     printf("  </ModelVariables>\n\n");
 }
 
@@ -251,8 +297,15 @@ static size_t index_of(const gf_model *m, const char *name, size_t len, int inpu
     exit(2);
 }
 
-/* One <Unknown> with its dependencies (names in `list`; NULL: none), in increasing index order. */
-static void unknown(const gf_model *m, size_t index, const char *list, int inputs_only)
+/* The output format: FMI 2.0 (<Unknown index=...>, 1-based indices) or FMI 3.0 (<Output valueReference=...>). */
+typedef struct {
+    int v3;
+} format;
+
+/* One unknown with its dependencies (names in `list`; NULL: none), in increasing order: FMI 2.0 names
+ * variables by 1-based index, FMI 3.0 by value reference (index - 1). */
+static void unknown(const gf_model *m, const char *element, const format *f, size_t index, const char *list,
+                    int inputs_only)
 {
     size_t idx[64], n = 0;
     for (const char *p = list ? list : ""; *p;) {
@@ -266,28 +319,29 @@ static void unknown(const gf_model *m, size_t index, const char *list, int input
         idx[k] = i;
         p += len;
     }
-    printf("      <Unknown index=\"%zu\" dependencies=\"", index);
-    for (size_t k = 0; k < n; ++k) printf(k ? " %zu" : "%zu", idx[k]);
+    const size_t base = f->v3 ? 1 : 0;
+    printf("      <%s %s=\"%zu\" dependencies=\"", element, f->v3 ? "valueReference" : "index", index - base);
+    for (size_t k = 0; k < n; ++k) printf(k ? " %zu" : "%zu", idx[k] - base);
     printf("\" dependenciesKind=\"");
     for (size_t k = 0; k < n; ++k) printf(k ? " dependent" : "dependent");
     printf("\"/>\n");
 }
 
-static void model_structure(const gf_model *m)
+static void model_structure(const gf_model *m, const format *f)
 {
-    printf("  <ModelStructure>\n    <Outputs>\n");
+    printf(f->v3 ? "  <ModelStructure>\n" : "  <ModelStructure>\n    <Outputs>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
         if (m->vars[i].causality != GF_OUTPUT) continue;
         const gf_dependency *d = dependency_of(m, m->vars[i].name);
-        unknown(m, i + 1, d ? d->inputs : NULL, 1);
+        unknown(m, f->v3 ? "Output" : "Unknown", f, i + 1, d ? d->inputs : NULL, 1);
     }
-    printf("    </Outputs>\n    <InitialUnknowns>\n");
+    if (!f->v3) printf("    </Outputs>\n    <InitialUnknowns>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
         if (m->vars[i].causality != GF_OUTPUT) continue;
         const gf_dependency *d = dependency_of(m, m->vars[i].name);
-        unknown(m, i + 1, d ? d->initial : NULL, 0);
+        unknown(m, f->v3 ? "InitialUnknown" : "Unknown", f, i + 1, d ? d->initial : NULL, 0);
     }
-    printf("    </InitialUnknowns>\n  </ModelStructure>\n\n");
+    printf(f->v3 ? "  </ModelStructure>\n\n" : "    </InitialUnknowns>\n  </ModelStructure>\n\n");
 }
 
 /* Every dependency entry names an output (a typo must not pass silently). */
@@ -305,17 +359,22 @@ static void check_dependencies(const gf_model *m)
     }
 }
 
+/* usage: gen_model_description [--fmi3] SOURCE.c... (FMI 2.0 lists the sources in <SourceFiles>) */
 int main(int argc, char **argv)
 {
     const gf_model *m = gf_model_definition();
-    header(m);
-    co_simulation(m, argc - 1, argv + 1);
+    const format f = { argc > 1 && strcmp(argv[1], "--fmi3") == 0 };
+    header(m, f.v3);
+    if (f.v3) co_simulation3(m);
+    else co_simulation(m, argc - 1, argv + 1);
     unit_definitions(m);
     log_categories_and_experiment(m);
-    vendor_annotations(m);
-    model_variables(m);
+    if (!f.v3) vendor_annotations(m, 0);
+    if (f.v3) model_variables3(m);
+    else model_variables(m);
     check_dependencies(m);
-    model_structure(m);
+    model_structure(m, &f);
+    if (f.v3) vendor_annotations(m, 1); /* FMI 3.0: <Annotations> close the description */
     printf("</fmiModelDescription>\n");
     return 0;
 }

@@ -1,5 +1,6 @@
 /*
- * fmi_fuzz.c -- libFuzzer harness for one gearfmu model (linked with its sources, see tests/fuzz/README.md).
+ * fmi_fuzz.c -- libFuzzer harness for one gearfmu model (linked with its sources, see tests/fuzz/README.md),
+ * through its FMI 2.0 layer or, built with GF_FUZZ_FMI3, its FMI 3.0 layer (fmi_api.h).
  *
  * Each input is a program: its bytes choose FMI calls (set/get of any value reference, the
  * initialization calls, doStep with chosen or arbitrary communication points and step sizes, reset,
@@ -9,11 +10,11 @@
  * leak or undefined behaviour stops the run. Oracles checked here (abort() on violation):
  *
  *  1. a rejected call changes nothing: the instance's serialized state is the same bytes after a call
- *     that returned fmi2Error (doStep may instead leave the instance in its error state);
+ *     that returned API_ERROR (doStep may instead leave the instance in its error state);
  *  2. after an OK doStep the FMU time (fmi2LastSuccessfulTime) is exactly cp + h;
  *  3. a state restored from its own serialization continues bit-identically (the same doStep from the
  *     live snapshot and from its deserialized copy gives the same status and the same bytes);
- *  4. no logged message is empty, and no call returns fmi2Error or fmi2Discard without one.
+ *  4. no logged message is empty, and no call returns API_ERROR or API_DISCARD without one.
  *
  * The work limit max_steps_per_call is held at or below FUZZ_MAX_STEPS so that no input runs for long
  * (the default bounds a call to seconds, far beyond a fuzzer's per-input budget).
@@ -25,7 +26,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fmi2Functions.h"
+#include "fmi_api.h" /* FMI 2.0 calls, or FMI 3.0 with GF_FUZZ_FMI3 */
 #include "model.h"
 
 #define FUZZ_MAX_STEPS 20000.0
@@ -41,10 +42,8 @@ typedef struct {
 static unsigned messages_in_call;
 static char last_message[512]; /* shown when an oracle fails */
 
-static void log_message(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
-                        fmi2String message, ...)
+static void note_message(const char *message)
 {
-    (void)env; (void)name; (void)status; (void)category;
     if (!message || !message[0]) {
         fprintf(stderr, "oracle 4: empty log message\n");
         abort();
@@ -52,8 +51,6 @@ static void log_message(fmi2ComponentEnvironment env, fmi2String name, fmi2Statu
     ++messages_in_call;
     snprintf(last_message, sizeof last_message, "%s", message);
 }
-
-static fmi2CallbackFunctions callbacks = { log_message, calloc, free, NULL, NULL };
 
 static uint8_t byte(input *in)
 {
@@ -96,11 +93,11 @@ static uint32_t fnv1a(const unsigned char *p, size_t n)
 /* ---- the instance and its observable state ------------------------------------------------ */
 
 typedef struct {
-    fmi2Component c;
+    api_instance c;
     const gf_model *m;
     long max_steps_vr;
     double time; /* the master's idea of the communication point */
-    fmi2FMUstate saved[3];
+    void *saved[3];
     unsigned char *a, *b; /* scratch blobs */
     size_t blob_size;
 } fuzz_ctx;
@@ -108,66 +105,66 @@ typedef struct {
 /* Serialize the live instance into buf (fmi2GetFMUstate into a temporary, then serialize it). */
 static int snapshot_bytes(fuzz_ctx *f, unsigned char *buf)
 {
-    fmi2FMUstate s = NULL;
+    void *s = NULL;
     size_t n = 0;
-    if (fmi2GetFMUstate(f->c, &s) != fmi2OK) return 0;
-    int ok = fmi2SerializedFMUstateSize(f->c, s, &n) == fmi2OK && n == f->blob_size
-             && fmi2SerializeFMUstate(f->c, s, (fmi2Byte *)buf, n) == fmi2OK;
-    fmi2FreeFMUstate(f->c, &s);
+    if (api_get_state(f->c, &s) != API_OK) return 0;
+    int ok = api_state_size(f->c, s, &n) == API_OK && n == f->blob_size
+             && api_serialize(f->c, s, (unsigned char *)buf, n) == API_OK;
+    api_free_state(f->c, &s);
     return ok;
 }
 
-static void check_status(fmi2Status st, const char *what)
+static void check_status(int st, const char *what)
 {
-    if ((st == fmi2Error || st == fmi2Discard) && messages_in_call == 0) {
+    if ((st == API_ERROR || st == API_DISCARD) && messages_in_call == 0) {
         fprintf(stderr, "oracle 4: %s returned %d without a message\n", what, (int)st);
         abort();
     }
 }
 
-/* Oracle 1 around a call: the same bytes after fmi2Error (or the error state, where allowed). */
-static void expect_unchanged(fuzz_ctx *f, int have_before, fmi2Status st, int error_state_ok, const char *what)
+/* Oracle 1 around a call: the same bytes after API_ERROR (or the error state, where allowed). */
+static void expect_unchanged(fuzz_ctx *f, int have_before, int st, int error_state_ok, const char *what)
 {
-    if (st != fmi2Error || !have_before) return;
+    if (st != API_ERROR || !have_before) return;
     if (!snapshot_bytes(f, f->b)) return;
     if (memcmp(f->a, f->b, f->blob_size) == 0) return;
     if (error_state_ok && f->b[STATE_CODE_OFFSET] == STATE_ERROR) return;
     size_t i = 0;
     while (f->a[i] == f->b[i]) ++i;
-    fprintf(stderr, "oracle 1: %s returned fmi2Error but changed the instance (first at byte %zu)\n", what, i);
+    fprintf(stderr, "oracle 1: %s returned API_ERROR but changed the instance (first at byte %zu)\n", what, i);
     abort();
 }
 
 /* ---- operations ------------------------------------------------------------------------------ */
 
-static fmi2Status op_set(fuzz_ctx *f, input *in)
+static int op_set(fuzz_ctx *f, input *in)
 {
-    const fmi2ValueReference vr = (fmi2ValueReference)(byte(in) % (f->m->n_vars + 2)); /* some invalid */
+    const unsigned vr = (unsigned)(byte(in) % (f->m->n_vars + 2)); /* some invalid */
     const uint8_t kind = byte(in) % 3;
     if (kind == 0) {
-        const fmi2Real v = real(in);
-        return fmi2SetReal(f->c, &vr, 1, &v);
+        const double v = real(in);
+        return api_set_real(f->c, &vr, 1, &v);
     }
     if (kind == 1) {
-        fmi2Integer v = (fmi2Integer)u32(in);
-        if ((long)vr == f->max_steps_vr && (v < 1 || v > (fmi2Integer)FUZZ_MAX_STEPS)) v = (fmi2Integer)FUZZ_MAX_STEPS;
-        return fmi2SetInteger(f->c, &vr, 1, &v);
+        int v = (int)u32(in);
+        if ((long)vr == f->max_steps_vr && (v < 1 || v > (int)FUZZ_MAX_STEPS)) v = (int)FUZZ_MAX_STEPS;
+        return api_set_integer(f->c, &vr, 1, &v);
     }
-    const fmi2Boolean v = (fmi2Boolean)(byte(in) % 3);
-    return fmi2SetBoolean(f->c, &vr, 1, &v);
+    const int v = (int)(byte(in) % 3);
+    return api_set_boolean(f->c, &vr, 1, &v);
 }
 
 static void op_get(fuzz_ctx *f, input *in)
 {
-    const fmi2ValueReference vr = (fmi2ValueReference)(byte(in) % (f->m->n_vars + 2));
-    fmi2Real r;
-    fmi2Integer i;
-    fmi2Boolean b;
-    check_status(fmi2GetReal(f->c, &vr, 1, &r), "fmi2GetReal");
+    const unsigned vr = (unsigned)(byte(in) % (f->m->n_vars + 2));
+    double r;
+    int i;
+    int b;
+    check_status(api_get_real(f->c, &vr, 1, &r), "fmi2GetReal");
     messages_in_call = 0;
-    check_status(fmi2GetInteger(f->c, &vr, 1, &i), "fmi2GetInteger");
+    check_status(api_get_integer(f->c, &vr, 1, &i), "fmi2GetInteger");
     messages_in_call = 0;
-    check_status(fmi2GetBoolean(f->c, &vr, 1, &b), "fmi2GetBoolean");
+    check_status(api_get_boolean(f->c, &vr, 1, &b), "fmi2GetBoolean");
 }
 
 static double step_size(input *in)
@@ -179,24 +176,24 @@ static double step_size(input *in)
 }
 
 /* doStep, with oracles 1 and 2. */
-static fmi2Status op_step(fuzz_ctx *f, input *in, int have_before)
+static int op_step(fuzz_ctx *f, input *in, int have_before)
 {
     const uint8_t how = byte(in);
     double cp = f->time;
     if (how >= 240) cp = real(in);                    /* an arbitrary communication point */
     else if (how >= 224) cp = nextafter(cp, INFINITY); /* off by one ulp: must be accepted */
     const double h = step_size(in);
-    const fmi2Status st = fmi2DoStep(f->c, cp, h, fmi2True);
-    if (st == fmi2OK) {
-        fmi2Real t = NAN;
-        if (fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) != fmi2OK || t != cp + h) {
+    const int st = api_do_step(f->c, cp, h, 1);
+    if (st == API_OK) {
+        double t = NAN;
+        if (api_last_time(f->c, &t) != API_OK || t != cp + h) {
             fprintf(stderr, "oracle 2: doStep(%.17g, %.17g) OK but the time is %.17g\n", cp, h, t);
             abort();
         }
         f->time = cp + h;
-    } else if (st == fmi2Discard) {
-        fmi2Real t = NAN;
-        if (fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) == fmi2OK) f->time = t;
+    } else if (st == API_DISCARD) {
+        double t = NAN;
+        if (api_last_time(f->c, &t) == API_OK) f->time = t;
     }
     expect_unchanged(f, have_before, st, 1, "fmi2DoStep");
     return st;
@@ -205,26 +202,26 @@ static fmi2Status op_step(fuzz_ctx *f, input *in, int have_before)
 /* Oracle 3: the same doStep from a live snapshot and from its deserialized copy. */
 static void op_round_trip(fuzz_ctx *f, input *in)
 {
-    fmi2FMUstate live = NULL, copy = NULL;
+    void *live = NULL, *copy = NULL;
     size_t n = 0;
-    if (fmi2GetFMUstate(f->c, &live) != fmi2OK) return;
-    if (fmi2SerializedFMUstateSize(f->c, live, &n) != fmi2OK || n != f->blob_size
-        || fmi2SerializeFMUstate(f->c, live, (fmi2Byte *)f->a, n) != fmi2OK
-        || fmi2DeSerializeFMUstate(f->c, (const fmi2Byte *)f->a, n, &copy) != fmi2OK) {
+    if (api_get_state(f->c, &live) != API_OK) return;
+    if (api_state_size(f->c, live, &n) != API_OK || n != f->blob_size
+        || api_serialize(f->c, live, (unsigned char *)f->a, n) != API_OK
+        || api_deserialize(f->c, (const unsigned char *)f->a, n, &copy) != API_OK) {
         fprintf(stderr, "oracle 3: the instance's own state does not serialize and deserialize: %s\n",
                 last_message);
         abort();
     }
     const double t0 = f->time, h = step_size(in);
-    const fmi2Status s1 = fmi2DoStep(f->c, t0, h, fmi2False);
+    const int s1 = api_do_step(f->c, t0, h, 0);
     const int got1 = snapshot_bytes(f, f->a);
-    const int restored = fmi2SetFMUstate(f->c, copy) == fmi2OK;
+    const int restored = api_set_state(f->c, copy) == API_OK;
     if (!restored && f->a[STATE_CODE_OFFSET] != STATE_ERROR) {
         fprintf(stderr, "oracle 3: a state's own serialization was refused by fmi2SetFMUstate\n");
         abort();
     }
     if (restored) {
-        const fmi2Status s2 = fmi2DoStep(f->c, t0, h, fmi2False);
+        const int s2 = api_do_step(f->c, t0, h, 0);
         const int got2 = snapshot_bytes(f, f->b);
         if (s1 != s2 || got1 != got2 || (got1 && memcmp(f->a, f->b, f->blob_size) != 0)) {
             fprintf(stderr, "oracle 3: doStep(%.17g, %.17g) from a restored serialization differs (status %d/%d",
@@ -235,16 +232,16 @@ static void op_round_trip(fuzz_ctx *f, input *in)
             abort();
         }
     }
-    fmi2SetFMUstate(f->c, live);
+    api_set_state(f->c, live);
     f->time = t0;
-    fmi2FreeFMUstate(f->c, &live);
-    fmi2FreeFMUstate(f->c, &copy);
+    api_free_state(f->c, &live);
+    api_free_state(f->c, &copy);
 }
 
 /* A mutated (random bytes) or crafted (one double rewritten, checksum recomputed) blob. */
-static fmi2Status op_blob(fuzz_ctx *f, input *in, int have_before)
+static int op_blob(fuzz_ctx *f, input *in, int have_before)
 {
-    if (!have_before) return fmi2OK;
+    if (!have_before) return API_OK;
     memcpy(f->b, f->a, f->blob_size);
     const uint8_t how = byte(in);
     if (how & 1) { /* crafted: one double (a time, a value, a state component) rewritten */
@@ -261,78 +258,76 @@ static fmi2Status op_blob(fuzz_ctx *f, input *in, int have_before)
         const uint32_t h = fnv1a(f->b, f->blob_size - 4u);
         for (int i = 0; i < 4; ++i) f->b[f->blob_size - 4u + (size_t)i] = (unsigned char)(h >> (8 * i));
     }
-    fmi2FMUstate s = NULL;
+    void *s = NULL;
     messages_in_call = 0;
-    fmi2Status st = fmi2DeSerializeFMUstate(f->c, (const fmi2Byte *)f->b, f->blob_size, &s);
+    int st = api_deserialize(f->c, (const unsigned char *)f->b, f->blob_size, &s);
     check_status(st, "fmi2DeSerializeFMUstate");
     expect_unchanged(f, have_before, st, 0, "fmi2DeSerializeFMUstate");
-    if (st != fmi2OK) return st;
+    if (st != API_OK) return st;
     messages_in_call = 0;
-    st = fmi2SetFMUstate(f->c, s);
+    st = api_set_state(f->c, s);
     check_status(st, "fmi2SetFMUstate");
     expect_unchanged(f, have_before, st, 0, "fmi2SetFMUstate");
-    if (st == fmi2OK) {
-        fmi2Real t = 0.0;
-        if (fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) == fmi2OK) f->time = t;
+    if (st == API_OK) {
+        double t = 0.0;
+        if (api_last_time(f->c, &t) == API_OK) f->time = t;
     }
-    fmi2FreeFMUstate(f->c, &s);
+    api_free_state(f->c, &s);
     return st;
 }
 
-static fmi2Status op_saved(fuzz_ctx *f, input *in)
+static int op_saved(fuzz_ctx *f, input *in)
 {
     const uint8_t sel = byte(in);
-    fmi2FMUstate *slot = &f->saved[sel % 3];
+    void **slot = &f->saved[sel % 3];
     const uint8_t what = (uint8_t)(sel / 3) % 3;
-    if (what == 0) return fmi2GetFMUstate(f->c, slot);
-    if (what == 1) return fmi2FreeFMUstate(f->c, slot);
-    if (!*slot) return fmi2OK;
-    const fmi2Status st = fmi2SetFMUstate(f->c, *slot);
-    fmi2Real t = 0.0;
-    if (st == fmi2OK && fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &t) == fmi2OK) f->time = t;
+    if (what == 0) return api_get_state(f->c, slot);
+    if (what == 1) return api_free_state(f->c, slot);
+    if (!*slot) return API_OK;
+    const int st = api_set_state(f->c, *slot);
+    double t = 0.0;
+    if (st == API_OK && api_last_time(f->c, &t) == API_OK) f->time = t;
     return st;
 }
 
 static const char *lifecycle_name[6] = { "fmi2SetupExperiment", "fmi2EnterInitializationMode",
                                          "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "status" };
 
-static fmi2Status op_lifecycle(fuzz_ctx *f, input *in, const char **what)
+static int op_lifecycle(fuzz_ctx *f, input *in, const char **what)
 {
     const uint8_t which = byte(in) % 6;
     *what = lifecycle_name[which];
     switch (which) {
     case 0: {
         const double start = (byte(in) & 1) ? real(in) : 0.0; /* read in this order (one statement each) */
-        const fmi2Boolean has_stop = (fmi2Boolean)(byte(in) & 1);
+        const int has_stop = (int)(byte(in) & 1);
         const double stop = has_stop ? real(in) : 0.0;
-        const fmi2Boolean has_tol = (fmi2Boolean)(byte(in) & 1);
+        const int has_tol = (int)(byte(in) & 1);
         const double tol = real(in);
-        const fmi2Status st = fmi2SetupExperiment(f->c, has_tol, tol, start, has_stop, stop);
-        if (st == fmi2OK) f->time = start;
+        const int st = api_setup(f->c, has_tol, tol, start, has_stop, stop);
+        if (st == API_OK) f->time = start;
         return st;
     }
-    case 1: return fmi2EnterInitializationMode(f->c);
-    case 2: return fmi2ExitInitializationMode(f->c);
-    case 3: return fmi2Terminate(f->c);
+    case 1: return api_enter(f->c);
+    case 2: return api_exit(f->c);
+    case 3: return api_terminate(f->c);
     case 4: {
-        const fmi2Status st = fmi2Reset(f->c);
-        if (st == fmi2OK) {
+        const int st = api_reset(f->c);
+        if (st == API_OK) {
             f->time = 0.0;
             if (f->max_steps_vr >= 0) {
-                const fmi2ValueReference vr = (fmi2ValueReference)f->max_steps_vr;
-                const fmi2Integer lim = (fmi2Integer)FUZZ_MAX_STEPS;
-                fmi2SetInteger(f->c, &vr, 1, &lim);
+                const unsigned vr = (unsigned)f->max_steps_vr;
+                const int lim = (int)FUZZ_MAX_STEPS;
+                api_set_integer(f->c, &vr, 1, &lim);
             }
         }
         return st;
     }
     default: {
-        fmi2Status s;
-        fmi2Real r;
-        fmi2Boolean b;
-        fmi2GetStatus(f->c, fmi2DoStepStatus, &s);
-        fmi2GetRealStatus(f->c, fmi2LastSuccessfulTime, &r);
-        return fmi2GetBooleanStatus(f->c, fmi2Terminated, &b);
+        double r;
+        int b;
+        api_last_time(f->c, &r);
+        return api_terminated(f->c, &b);
     }
     }
 }
@@ -342,7 +337,7 @@ static void run_op(fuzz_ctx *f, input *in)
     const uint8_t op = byte(in) % 8;
     const int have_before = snapshot_bytes(f, f->a);
     messages_in_call = 0;
-    fmi2Status st = fmi2OK;
+    int st = API_OK;
     const char *what = "op";
     switch (op) {
     case 0: case 1: st = op_set(f, in); what = "fmi2Set*"; break;
@@ -364,27 +359,27 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_ctx f;
     memset(&f, 0, sizeof f);
     f.m = gf_model_definition();
-    f.c = fmi2Instantiate("fuzz", fmi2CoSimulation, f.m->guid, "", &callbacks, fmi2False, fmi2False);
+    f.c = api_instantiate(f.m->guid);
     if (!f.c) abort();
     f.max_steps_vr = -1;
     for (size_t i = 0; i < f.m->n_vars; ++i)
         if (strcmp(f.m->vars[i].name, "max_steps_per_call") == 0) f.max_steps_vr = (long)i;
     if (f.max_steps_vr >= 0) {
-        const fmi2ValueReference vr = (fmi2ValueReference)f.max_steps_vr;
-        const fmi2Integer lim = (fmi2Integer)FUZZ_MAX_STEPS;
-        fmi2SetInteger(f.c, &vr, 1, &lim);
+        const unsigned vr = (unsigned)f.max_steps_vr;
+        const int lim = (int)FUZZ_MAX_STEPS;
+        api_set_integer(f.c, &vr, 1, &lim);
     }
-    fmi2FMUstate s = NULL;
-    fmi2GetFMUstate(f.c, &s);
-    fmi2SerializedFMUstateSize(f.c, s, &f.blob_size);
-    fmi2FreeFMUstate(f.c, &s);
+    void *s = NULL;
+    api_get_state(f.c, &s);
+    api_state_size(f.c, s, &f.blob_size);
+    api_free_state(f.c, &s);
     f.a = malloc(f.blob_size);
     f.b = malloc(f.blob_size);
     if (!f.a || !f.b) abort();
     input in = { data, size };
     for (int k = 0; k < 64 && in.n > 0; ++k) run_op(&f, &in);
     /* states the input never freed are freed by fmi2FreeInstance (LeakSanitizer checks it) */
-    fmi2FreeInstance(f.c);
+    api_free(f.c);
     free(f.a);
     free(f.b);
     return 0;

@@ -1,0 +1,152 @@
+/*
+ * fmi3_harness.c -- the FMI 3.0 layer of one model under AddressSanitizer and UBSan (tests/test_c_sanitizers.py).
+ *
+ * Every fmi3* function is called: with a NULL instance, out of sequence, with bad arguments, through a full
+ * lifecycle with FMU-state get/set/serialize, and every function the layer does not provide (each must answer
+ * fmi3Error with a message, never crash). Linked with the model's sources, fmi3_layer.c and the FMI 2.0 layer
+ * built as its engine (GF_FMI2_ENGINE).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi3Functions.h"
+#include "model.h"
+
+static int passed, failed, logged;
+
+#define EXPECT(cond, what)                                                                    \
+    do {                                                                                      \
+        if (cond) ++passed;                                                                   \
+        else { ++failed; fprintf(stderr, "FAILED: %s (line %d)\n", what, __LINE__); }        \
+    } while (0)
+
+static void log_message(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message)
+{
+    (void)env; (void)status; (void)category;
+    if (message && message[0]) ++logged;
+}
+
+static fmi3Instance make(void)
+{
+    return fmi3InstantiateCoSimulation("h", gf_model_definition()->guid, "", false, false, false, false, NULL, 0,
+                                       NULL, log_message, NULL);
+}
+
+static void null_instance(void)
+{
+    const fmi3ValueReference vr = 0;
+    double x = 0.0;
+    bool b;
+    EXPECT(fmi3EnterInitializationMode(NULL, false, 0, 0, false, 0) == fmi3Error, "NULL instance");
+    EXPECT(fmi3GetFloat64(NULL, &vr, 1, &x, 1) == fmi3Error, "NULL get");
+    EXPECT(fmi3DoStep(NULL, 0, 1, false, &b, &b, &b, &x) == fmi3Error, "NULL doStep");
+    EXPECT(fmi3EnterEventMode(NULL) == fmi3Error, "NULL event mode");
+    fmi3FreeInstance(NULL);
+    EXPECT(fmi3InstantiateCoSimulation("h", "{wrong}", "", false, false, false, false, NULL, 0, NULL, log_message,
+                                       NULL) == NULL, "bad token");
+    EXPECT(fmi3InstantiateCoSimulation("h", gf_model_definition()->guid, "", false, false, true, false, NULL, 0, NULL,
+                                       log_message, NULL) == NULL, "event mode refused");
+    EXPECT(fmi3InstantiateModelExchange("h", "", "", false, false, NULL, log_message) == NULL, "no ME");
+    EXPECT(fmi3InstantiateScheduledExecution("h", "", "", false, false, NULL, log_message, NULL, NULL, NULL) == NULL,
+           "no SE");
+}
+
+static void not_provided(fmi3Instance c)
+{
+    bool b;
+    double x;
+    size_t n;
+    fmi3ValueReference vr = 0;
+    fmi3Int32 order = 1;
+    fmi3UInt64 u;
+    fmi3IntervalQualifier q;
+    fmi3DependencyKind k;
+    int before = logged;
+    EXPECT(fmi3EnterEventMode(c) == fmi3Error && fmi3EnterStepMode(c) == fmi3Error, "event/step mode");
+    EXPECT(fmi3EnterConfigurationMode(c) == fmi3Error && fmi3ExitConfigurationMode(c) == fmi3Error, "configuration");
+    EXPECT(fmi3EvaluateDiscreteStates(c) == fmi3Error && fmi3EnterContinuousTimeMode(c) == fmi3Error, "discrete");
+    EXPECT(fmi3UpdateDiscreteStates(c, &b, &b, &b, &b, &b, &x) == fmi3Error, "update discrete states");
+    EXPECT(fmi3GetNumberOfVariableDependencies(c, 0, &n) == fmi3Error, "dependencies");
+    EXPECT(fmi3GetVariableDependencies(c, 0, &n, &vr, &n, &k, 1) == fmi3Error, "variable dependencies");
+    EXPECT(fmi3GetDirectionalDerivative(c, &vr, 1, &vr, 1, &x, 1, &x, 1) == fmi3Error, "directional");
+    EXPECT(fmi3GetAdjointDerivative(c, &vr, 1, &vr, 1, &x, 1, &x, 1) == fmi3Error, "adjoint");
+    EXPECT(fmi3GetOutputDerivatives(c, &vr, 1, &order, &x, 1) == fmi3Error, "output derivatives");
+    EXPECT(fmi3GetOutputDerivatives(c, &vr, 0, &order, &x, 0) == fmi3OK, "no output derivatives asked");
+    EXPECT(fmi3GetIntervalDecimal(c, &vr, 1, &x, &q) == fmi3Error && fmi3GetIntervalFraction(c, &vr, 1, &u, &u, &q)
+           == fmi3Error, "intervals");
+    EXPECT(fmi3GetShiftDecimal(c, &vr, 1, &x) == fmi3Error && fmi3GetShiftFraction(c, &vr, 1, &u, &u) == fmi3Error,
+           "shifts");
+    EXPECT(fmi3SetIntervalDecimal(c, &vr, 1, &x) == fmi3Error && fmi3SetIntervalFraction(c, &vr, 1, &u, &u)
+           == fmi3Error && fmi3SetShiftDecimal(c, &vr, 1, &x) == fmi3Error
+           && fmi3SetShiftFraction(c, &vr, 1, &u, &u) == fmi3Error, "set clocks");
+    EXPECT(fmi3CompletedIntegratorStep(c, false, &b, &b) == fmi3Error && fmi3SetTime(c, 0) == fmi3Error
+           && fmi3SetContinuousStates(c, &x, 1) == fmi3Error && fmi3GetContinuousStateDerivatives(c, &x, 1)
+           == fmi3Error && fmi3GetEventIndicators(c, &x, 1) == fmi3Error && fmi3GetContinuousStates(c, &x, 1)
+           == fmi3Error && fmi3GetNominalsOfContinuousStates(c, &x, 1) == fmi3Error
+           && fmi3GetNumberOfEventIndicators(c, &n) == fmi3Error && fmi3GetNumberOfContinuousStates(c, &n)
+           == fmi3Error && fmi3ActivateModelPartition(c, 0, 0) == fmi3Error, "model exchange");
+    EXPECT(logged > before + 20, "every refusal logged");
+}
+
+static void other_types(fmi3Instance c)
+{
+    const fmi3ValueReference vr = 0;
+    fmi3Float32 f = 0; fmi3Int8 i8 = 0; fmi3UInt8 u8 = 0; fmi3Int16 i16 = 0; fmi3UInt16 u16 = 0;
+    fmi3UInt32 u32 = 0; fmi3Int64 i64 = 0; fmi3UInt64 u64 = 0; fmi3String s = "x"; fmi3Binary bin = NULL;
+    fmi3Clock clk = false;
+    size_t sz = 0;
+    EXPECT(fmi3GetFloat32(c, &vr, 1, &f, 1) == fmi3Error && fmi3SetFloat32(c, &vr, 1, &f, 1) == fmi3Error, "Float32");
+    EXPECT(fmi3GetInt8(c, &vr, 1, &i8, 1) == fmi3Error && fmi3SetUInt8(c, &vr, 1, &u8, 1) == fmi3Error, "8 bit");
+    EXPECT(fmi3GetInt16(c, &vr, 1, &i16, 1) == fmi3Error && fmi3SetUInt16(c, &vr, 1, &u16, 1) == fmi3Error, "16");
+    EXPECT(fmi3GetUInt32(c, &vr, 1, &u32, 1) == fmi3Error && fmi3SetInt64(c, &vr, 1, &i64, 1) == fmi3Error, "32/64");
+    EXPECT(fmi3GetUInt64(c, &vr, 1, &u64, 1) == fmi3Error && fmi3SetString(c, &vr, 1, &s, 1) == fmi3Error, "str");
+    EXPECT(fmi3GetBinary(c, &vr, 1, &sz, &bin, 1) == fmi3Error && fmi3SetClock(c, &vr, 1, &clk) == fmi3Error, "bin");
+    EXPECT(fmi3GetFloat32(c, &vr, 0, &f, 0) == fmi3OK, "no value asked");
+}
+
+static void lifecycle(void)
+{
+    fmi3Instance c = make();
+    EXPECT(c != NULL, "instantiate");
+    if (!c) return;
+    const fmi3ValueReference time_vr = (fmi3ValueReference)gf_model_definition()->n_vars, vr0 = 0;
+    double x = 0.0, t = -1.0, v2[2];
+    bool ev, term, early;
+    EXPECT(fmi3DoStep(c, 0, 1, false, &ev, &term, &early, &t) == fmi3Error, "doStep before init");
+    EXPECT(fmi3GetFloat64(c, &vr0, 1, v2, 2) == fmi3Error, "nValues mismatch");
+    EXPECT(fmi3SetFloat64(c, &time_vr, 1, &x, 1) == fmi3Error, "time is not settable");
+    EXPECT(fmi3EnterInitializationMode(c, true, 1e-8, 0.5, false, 0) == fmi3OK, "enter init");
+    EXPECT(fmi3GetFloat64(c, &time_vr, 1, &t, 1) == fmi3OK && t == 0.5, "time in init");
+    EXPECT(fmi3ExitInitializationMode(c) == fmi3OK, "exit init");
+    EXPECT(fmi3DoStep(c, 0.5, 1.0, false, NULL, &term, &early, &t) == fmi3Error, "NULL out flag");
+    EXPECT(fmi3DoStep(c, 0.5, 1.0, false, &ev, &term, &early, &t) == fmi3OK && t == 1.5 && !ev && !term, "step");
+    fmi3FMUState s = NULL, back = NULL;
+    size_t n = 0;
+    EXPECT(fmi3GetFMUState(c, &s) == fmi3OK && fmi3SerializedFMUStateSize(c, s, &n) == fmi3OK, "state");
+    unsigned char *blob = malloc(n);
+    EXPECT(blob && fmi3SerializeFMUState(c, s, blob, n) == fmi3OK, "serialize");
+    EXPECT(fmi3DeserializeFMUState(c, blob, n / 2, &back) == fmi3Error, "truncated blob refused");
+    EXPECT(fmi3DeserializeFMUState(c, blob, n, &back) == fmi3OK, "deserialize");
+    EXPECT(fmi3DoStep(c, 1.5, 1.0, false, &ev, &term, &early, &t) == fmi3OK, "step on");
+    EXPECT(fmi3SetFMUState(c, back) == fmi3OK && fmi3GetFloat64(c, &time_vr, 1, &t, 1) == fmi3OK && t == 1.5,
+           "restored time");
+    EXPECT(fmi3FreeFMUState(c, &s) == fmi3OK && fmi3FreeFMUState(c, &back) == fmi3OK, "free states");
+    free(blob);
+    not_provided(c);
+    other_types(c);
+    EXPECT(fmi3SetDebugLogging(c, true, 0, NULL) == fmi3OK, "debug logging");
+    EXPECT(fmi3Terminate(c) == fmi3OK && fmi3Reset(c) == fmi3OK, "terminate, reset");
+    fmi3FMUState leak = NULL;
+    fmi3GetFMUState(c, &leak); /* never freed by the master: fmi3FreeInstance frees it (LeakSanitizer) */
+    fmi3FreeInstance(c);
+}
+
+int main(void)
+{
+    null_instance();
+    lifecycle();
+    printf("%s fmi3: %d passed, %d failed\n", gf_model_definition()->model_name, passed, failed);
+    return failed ? 1 : 0;
+}
