@@ -16,6 +16,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifndef GF_FMI2_ENGINE
+#error "fmi3_layer.c runs on the FMI 2.0 layer renamed: build both with GF_FMI2_ENGINE defined (gearfmu/build.py)"
+#endif
+
 #include "fmi2Functions.h"
 #include "gf_engine.h" /* with GF_FMI2_ENGINE: gf2_fmi2*, the engine, not this FMU's interface */
 #include "fmi3Functions.h"

@@ -35,7 +35,7 @@ static double get_f64(const unsigned char *p)
     return x;
 }
 
-static uint32_t fnv1a(const unsigned char *p, size_t n)
+uint32_t gf_state_checksum(const unsigned char *p, size_t n)
 {
     uint32_t h = 2166136261u;
     for (size_t i = 0; i < n; ++i) {
@@ -73,7 +73,7 @@ int gf_state_encode(const gf_state_view *s, unsigned char *buf, size_t size, gf_
     for (uint32_t i = 0; i < s->n_vars; ++i, p += 8) put_f64(p, s->val[i]);
     for (uint32_t i = 0; i < s->n_y; ++i, p += 8) put_f64(p, s->y[i]);
     for (uint32_t i = 0; i < s->n_d; ++i, p += 8) put_f64(p, s->d[i]);
-    put_u32(p, fnv1a(buf, need - 4));
+    put_u32(p, gf_state_checksum(buf, need - 4));
     return GF_OK;
 }
 
@@ -103,7 +103,7 @@ static int check_header(const gf_state_view *s, const unsigned char *buf, size_t
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state belongs to model %s, not %s", guid, s->guid);
     if (get_u32(buf + 56) != s->n_vars || get_u32(buf + 60) != s->n_y || get_u32(buf + 64) != s->n_d)
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state has other array sizes than this model");
-    if (get_u32(buf + need - 4) != fnv1a(buf, need - 4))
+    if (get_u32(buf + need - 4) != gf_state_checksum(buf, need - 4))
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state is corrupted (checksum mismatch)");
     return GF_OK;
 }

@@ -34,6 +34,9 @@ typedef struct {
     double *val, *y, *d;  /* arrays of n_vars, n_y, n_d */
 } gf_state_view;
 
+/* The FNV-1a checksum a blob ends with, of its first n bytes (tools that craft blobs recompute it). */
+uint32_t gf_state_checksum(const unsigned char *p, size_t n);
+
 /* Bytes needed to encode a state with these sizes. */
 size_t gf_state_size(uint32_t n_vars, uint32_t n_y, uint32_t n_d);
 

@@ -34,6 +34,19 @@ int gf_check_nonnegative(const char *what, double d, int strict, gf_msg *msg)
     return gf_msg_set(msg, GF_ERROR, "%s = %g is invalid: it must be %s 0", what, d, strict ? ">" : ">=");
 }
 
+int gf_check_contact_state(double region, const double *stats, double unbounded, double b_eff, gf_msg *msg)
+{
+    int rc = gf_check_sign_code("contact region", region, msg);
+    if (rc == GF_OK) rc = gf_check_nonnegative("step size", stats[0], 0, msg);
+    if (rc == GF_OK) rc = gf_check_counter("n_steps", stats[1], msg);
+    if (rc == GF_OK) rc = gf_check_counter("rejected steps", stats[2], msg);
+    if (rc == GF_OK) rc = gf_check_counter("n_events", stats[3], msg);
+    if (rc == GF_OK && unbounded != 0.0 && unbounded != 1.0)
+        rc = gf_msg_set(msg, GF_ERROR, "unbounded flag = %g is invalid: it must be 0 or 1", unbounded);
+    if (rc == GF_OK) rc = gf_check_nonnegative("b_eff", b_eff, 0, msg);
+    return rc;
+}
+
 long gf_find_role(const gf_model *m, unsigned role, size_t k)
 {
     for (size_t i = 0; i < m->n_vars; ++i) {

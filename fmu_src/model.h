@@ -168,6 +168,11 @@ int gf_check_sign_code(const char *what, double d, gf_msg *msg);
 int gf_check_counter(const char *what, double d, gf_msg *msg);
 int gf_check_nonnegative(const char *what, double d, int strict, gf_msg *msg);
 
+/* The fields every contact model keeps in its discrete state: the contact region (a sign code), the
+ * integrator statistics (step size, accepted and rejected steps, events: GF_ODE_H .. GF_ODE_EVENTS of
+ * integrator.h, in that order from `stats`), the unbounded flag (0 or 1) and b_eff (>= 0). */
+int gf_check_contact_state(double region, const double *stats, double unbounded, double b_eff, gf_msg *msg);
+
 /* The value reference of the k-th variable (in table order) whose flags hold
  * `role`, or -1 when there is none. */
 long gf_find_role(const gf_model *m, unsigned role, size_t k);

@@ -203,15 +203,7 @@ static int prepare(gf_data *dd, gf_msg *msg)
 static int check_state(const gf_data *dd, gf_msg *msg)
 {
     const double *d = dd->d;
-    int rc = gf_check_sign_code("contact region", d[D_MODE], msg);
-    if (rc == GF_OK) rc = gf_check_nonnegative("step size", d[D_H], 0, msg);
-    if (rc == GF_OK) rc = gf_check_counter("n_steps", d[D_STEPS], msg);
-    if (rc == GF_OK) rc = gf_check_counter("rejected steps", d[D_REJECTED], msg);
-    if (rc == GF_OK) rc = gf_check_counter("n_events", d[D_EVENTS], msg);
-    if (rc == GF_OK && d[D_UNBOUNDED] != 0.0 && d[D_UNBOUNDED] != 1.0)
-        rc = gf_msg_set(msg, GF_ERROR, "unbounded flag = %g is invalid: it must be 0 or 1", d[D_UNBOUNDED]);
-    if (rc == GF_OK) rc = gf_check_nonnegative("b_eff", d[D_B_EFF], 0, msg);
-    return rc;
+    return gf_check_contact_state(d[D_MODE], d + D_H, d[D_UNBOUNDED], d[D_B_EFF], msg);
 }
 
 static void init_state(gf_data *dd)

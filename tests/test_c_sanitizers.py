@@ -46,41 +46,36 @@ def test_fmi_functions_are_sanitizer_clean(harness):
     assert ", 0 failed" in res.stdout
 
 
-@pytest.mark.parametrize("model", MODELS)
-def test_every_model_is_sanitizer_clean(model, tmp_path):
-    """The model-independent run (tests/c/fmi_generic.c) for each FMU's sources."""
+def sanitized_run(harness: str, model: str, tmp_path: Path, fmi: int = 2) -> str:
+    """Build ``tests/c/<harness>`` with the model's sources (and the FMI 3.0 layer) under ASan/UBSan, run it,
+    and return its stdout after checking that it ran clean."""
     if shutil.which(compiler()) is None:
         pytest.skip("no C compiler")
     src = source_dir()
-    exe = tmp_path / f"generic_{model}"
+    exe = tmp_path / f"{Path(harness).stem}_{model}"
+    files = [*model_sources(model), *(["fmi3_layer.c"] if fmi == 3 else [])]
+    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()] if fmi == 3 else []
     cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
-           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{src}", f"-I{fmi_headers()}",
-           "-o", str(exe), str(HERE / "c" / "fmi_generic.c"), *[str(src / f) for f in model_sources(model)], "-lm"]
+           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, f"-I{src}",
+           f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / harness), *[str(src / f) for f in files], "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
     run = subprocess.run([str(exe)], capture_output=True, text=True, env=env, timeout=300)
     report = run.stdout + run.stderr
     assert run.returncode == 0 and "Sanitizer" not in report and "runtime error" not in report, report
-    assert f"{model}: " in run.stdout and ", 0 failed" in run.stdout
+    return run.stdout
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_every_model_is_sanitizer_clean(model, tmp_path):
+    """The model-independent run (tests/c/fmi_generic.c) for each FMU's sources."""
+    out = sanitized_run("fmi_generic.c", model, tmp_path)
+    assert f"{model}: " in out and ", 0 failed" in out
 
 
 @pytest.mark.parametrize("model", MODELS)
 def test_fmi3_layer_is_sanitizer_clean(model, tmp_path):
     """Issue 13, item 5: every fmi3* function of each model (tests/c/fmi3_harness.c), ASan + UBSan."""
-    if shutil.which(compiler()) is None:
-        pytest.skip("no C compiler")
-    src = source_dir()
-    exe = tmp_path / f"fmi3_{model}"
-    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()]
-    cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
-           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, f"-I{src}",
-           f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / "fmi3_harness.c"),
-           *[str(src / f) for f in model_sources(model)], str(src / "fmi3_layer.c"), "-lm"]
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    assert res.returncode == 0, res.stderr
-    env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
-    run = subprocess.run([str(exe)], capture_output=True, text=True, env=env, timeout=300)
-    report = run.stdout + run.stderr
-    assert run.returncode == 0 and "Sanitizer" not in report and "runtime error" not in report, report
-    assert f"{model} fmi3: " in run.stdout and ", 0 failed" in run.stdout
+    out = sanitized_run("fmi3_harness.c", model, tmp_path, fmi=3)
+    assert f"{model} fmi3: " in out and ", 0 failed" in out

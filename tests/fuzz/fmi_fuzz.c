@@ -27,6 +27,7 @@
 #include <string.h>
 
 #include "fmi_api.h" /* FMI 2.0 calls, or FMI 3.0 with GF_FUZZ_FMI3 */
+#include "fmu_state.h"
 #include "model.h"
 
 #define FUZZ_MAX_STEPS 20000.0
@@ -78,16 +79,6 @@ static double real(input *in)
     double x;
     memcpy(&x, &bits, sizeof x);
     return x;
-}
-
-static uint32_t fnv1a(const unsigned char *p, size_t n)
-{
-    uint32_t h = 2166136261u;
-    for (size_t i = 0; i < n; ++i) {
-        h ^= p[i];
-        h *= 16777619u;
-    }
-    return h;
 }
 
 /* ---- the instance and its observable state ------------------------------------------------ */
@@ -255,7 +246,7 @@ static int op_blob(fuzz_ctx *f, input *in, int have_before)
         }
     }
     if (how & 2) {
-        const uint32_t h = fnv1a(f->b, f->blob_size - 4u);
+        const uint32_t h = gf_state_checksum(f->b, f->blob_size - 4u);
         for (int i = 0; i < 4; ++i) f->b[f->blob_size - 4u + (size_t)i] = (unsigned char)(h >> (8 * i));
     }
     void *s = NULL;
