@@ -170,6 +170,14 @@ static long nonfinite_output(const Instance *c)
     return -1;
 }
 
+/* GF_OK when every output is finite, else GF_ERROR with "output NAME would be VALUE (not finite)". */
+static int outputs_finite(const Instance *c, gf_msg *msg)
+{
+    const long bad = nonfinite_output(c);
+    if (bad < 0) return GF_OK;
+    return gf_msg_set(msg, GF_ERROR, "output %s would be %g (not finite)", c->m->vars[bad].name, c->data.val[bad]);
+}
+
 /* Outputs before initialization is complete: derived from the start values. */
 static void preview_outputs(Instance *c)
 {
@@ -211,8 +219,20 @@ static int settable(const Instance *c, const gf_variable *v)
     return v->variability == GF_TUNABLE;
 }
 
+/* A value set or restored for variable var: an integer of its type, and in its declared range (parameters,
+ * inputs). */
+static int check_admissible(const gf_variable *var, double x, gf_msg *msg)
+{
+    if (var->type == GF_INTEGER && (x != floor(x) || x < -2147483648.0 || x > 2147483647.0))
+        return gf_msg_set(msg, GF_ERROR, "Integer variable %s = %g is not an Integer", var->name, x);
+    if (var->type == GF_BOOLEAN && x != 0.0 && x != 1.0)
+        return gf_msg_set(msg, GF_ERROR, "Boolean variable %s = %g is not 0 or 1", var->name, x);
+    if (var->causality == GF_PARAMETER || var->causality == GF_INPUT) return gf_check_range(var, x, msg);
+    return GF_OK;
+}
+
 /* May variable vr be set to v in the current state, and is v admissible? */
-static fmi2Status check_value(Instance *c, const char *fn, fmi2ValueReference vr, double v, gf_type type)
+static fmi2Status check_value(Instance *c, const char *fn, fmi2ValueReference vr, double v)
 {
     const gf_variable *var = &c->m->vars[vr];
     if (!settable(c, var)) {
@@ -223,10 +243,8 @@ static fmi2Status check_value(Instance *c, const char *fn, fmi2ValueReference vr
     }
     if (!isfinite(v))
         return log_status(c, fmi2Error, "%s: %s = %g is invalid: values must be finite", fn, var->name, v);
-    if (type == GF_INTEGER && (v < -2147483648.0 || v > 2147483647.0))
-        return log_status(c, fmi2Error, "%s: %s = %g is out of the Integer range", fn, var->name, v);
     gf_msg msg = { c->msg, sizeof c->msg };
-    if (gf_check_range(var, v, &msg) != GF_OK) return log_status(c, fmi2Error, "%s: %s", fn, c->msg);
+    if (check_admissible(var, v, &msg) != GF_OK) return log_status(c, fmi2Error, "%s: %s", fn, c->msg);
     return fmi2OK;
 }
 
@@ -246,12 +264,8 @@ static fmi2Status apply_in_step_mode(Instance *c, const char *fn, const fmi2Valu
     int ok = model_prepare(c->m, &c->data, &msg) == GF_OK;
     if (ok) {
         c->m->outputs(&c->data);
-        const long bad = nonfinite_output(c);
-        if (bad >= 0) {
-            ok = 0;
-            gf_msg_set(&msg, GF_ERROR, "output %s would be %g (not finite)", c->m->vars[bad].name, c->data.val[bad]);
-            memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
-        }
+        ok = outputs_finite(c, &msg) == GF_OK;
+        if (!ok) memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
     }
     if (!ok) {
         for (size_t i = nvr; i-- > 0;) c->data.val[vr[i]] = old[i];
@@ -273,7 +287,7 @@ static fmi2Status set_values(fmi2Component comp, const char *fn, const fmi2Value
     if (!c) return rc;
     if (check_vrs(c, fn, vr, nvr, v, type) != fmi2OK) return fmi2Error;
     for (size_t i = 0; i < nvr; ++i)
-        if (check_value(c, fn, vr[i], v[i], type) != fmi2OK) return fmi2Error;
+        if (check_value(c, fn, vr[i], v[i]) != fmi2OK) return fmi2Error;
     if (c->state == ST_STEP) return apply_in_step_mode(c, fn, vr, nvr, v);
     for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
     return fmi2OK;
@@ -289,14 +303,10 @@ static fmi2Status get_values(fmi2Component comp, const char *fn, const fmi2Value
     if (c->state == ST_INIT) {
         memcpy(c->undo, c->buf, buf_len(c->m) * sizeof(double));
         preview_outputs(c);
-        const long bad = nonfinite_output(c);
-        if (bad >= 0) { /* these parameters overflow an output: refused, and nothing kept of the preview */
-            char name[MSG_SIZE];
-            snprintf(name, sizeof name, "%s", c->m->vars[bad].name);
-            const double value = c->data.val[bad];
+        gf_msg msg = { c->msg, sizeof c->msg };
+        if (outputs_finite(c, &msg) != GF_OK) { /* these parameters overflow an output: nothing kept */
             memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
-            return log_status(c, fmi2Error, "%s: output %s would be %g (not finite) with these parameters",
-                              fn, name, value);
+            return log_status(c, fmi2Error, "%s: %s with these parameters", fn, c->msg);
         }
     }
     for (size_t i = 0; i < nvr; ++i)
@@ -461,15 +471,10 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
     const double time = c->data.time;
     c->data.time = c->start_time;
     c->m->outputs(&c->data);
-    const long bad = nonfinite_output(c);
-    if (bad >= 0) { /* finite parameters that overflow an output: refused, the instance stays in initialization */
-        char name[MSG_SIZE];
-        snprintf(name, sizeof name, "%s", c->m->vars[bad].name);
-        const double value = c->data.val[bad];
+    if (outputs_finite(c, &msg) != GF_OK) { /* parameters that overflow an output: still in initialization */
         memcpy(c->buf, c->undo, buf_len(c->m) * sizeof(double));
         c->data.time = time;
-        return log_status(c, fmi2Error, "fmi2ExitInitializationMode: output %s would be %g (not finite) with "
-                          "these parameters", name, value);
+        return log_status(c, fmi2Error, "fmi2ExitInitializationMode: %s with these parameters", c->msg);
     }
     c->last_time = c->start_time;
     c->state = ST_STEP;
@@ -690,10 +695,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate FMUstate)
         int ok = model_prepare(c->m, &c->data, &msg) == GF_OK;
         if (ok) {
             c->m->outputs(&c->data); /* from the state, never from the blob */
-            const long bad = nonfinite_output(c);
-            if (bad >= 0)
-                ok = gf_msg_set(&msg, GF_ERROR, "output %s would be %g (not finite)", c->m->vars[bad].name,
-                                c->data.val[bad]) == GF_OK;
+            ok = outputs_finite(c, &msg) == GF_OK;
         }
         if (!ok) {
             char text[MSG_SIZE];
@@ -771,17 +773,6 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate FMUstate, fmi2
     return fmi2OK;
 }
 
-/* One restored variable value: an integer of its type, and in its declared range (parameters, inputs). */
-static int check_restored_value(const gf_variable *var, double x, gf_msg *msg)
-{
-    if (var->type == GF_INTEGER && (x != floor(x) || x < -2147483648.0 || x > 2147483647.0))
-        return gf_msg_set(msg, GF_ERROR, "Integer variable %s = %g is not an Integer", var->name, x);
-    if (var->type == GF_BOOLEAN && x != 0.0 && x != 1.0)
-        return gf_msg_set(msg, GF_ERROR, "Boolean variable %s = %g is not 0 or 1", var->name, x);
-    if (var->causality == GF_PARAMETER || var->causality == GF_INPUT) return gf_check_range(var, x, msg);
-    return GF_OK;
-}
-
 /* A decoded state is well formed (magic, sizes, GUID, checksum, finite numbers); is it also admissible?
  * Integer and Boolean variables hold integers of their type, parameters and inputs lie in their declared
  * ranges, and the model accepts its discrete state. Derived values (b_eff, work
@@ -793,7 +784,7 @@ static int check_restored(const gf_model *m, const gf_state_view *v, gf_msg *msg
         return gf_msg_set(msg, GF_ERROR, "invalid FMI state code %u", (unsigned)v->fmi_state);
     if (v->stop_defined > 3u) return gf_msg_set(msg, GF_ERROR, "invalid flags %u", (unsigned)v->stop_defined);
     for (size_t i = 0; i < m->n_vars; ++i)
-        if (check_restored_value(&m->vars[i], v->val[i], msg) != GF_OK) return GF_ERROR;
+        if (check_admissible(&m->vars[i], v->val[i], msg) != GF_OK) return GF_ERROR;
     if (!m->check_state) return GF_OK;
     gf_data d;
     d.val = v->val;

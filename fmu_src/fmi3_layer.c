@@ -226,14 +226,23 @@ static fmi3Status scalars(const Fmi3 *w, const char *fn, size_t nvr, size_t nVal
     return say(w, fmi3Error, text);
 }
 
+/* Does vr[0..n) name the independent variable (value reference n_vars, which the engine does not know)? */
+static int names_time(const Fmi3 *w, const fmi3ValueReference vr[], size_t n)
+{
+    for (size_t i = 0; vr && i < n; ++i)
+        if (vr[i] == (fmi3ValueReference)w->m->n_vars) return 1;
+    return 0;
+}
+
 fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                           fmi3Float64 values[], size_t nValues)
 {
     Fmi3 *w = unwrap(instance);
     if (!w) return fmi3Error;
     if (scalars(w, "fmi3GetFloat64", nValueReferences, nValues) != fmi3OK) return fmi3Error;
+    if (!values || !names_time(w, valueReferences, nValueReferences)) /* the engine checks everything */
+        return (fmi3Status)gf2_fmi2GetReal(w->inner, valueReferences, nValueReferences, values);
     for (size_t i = 0; i < nValueReferences; ++i) {
-        if (!valueReferences || !values) return (fmi3Status)gf2_fmi2GetReal(w->inner, valueReferences, 1, values);
         if (valueReferences[i] == (fmi3ValueReference)w->m->n_vars) {
             values[i] = now(w);
             continue;
@@ -250,9 +259,8 @@ fmi3Status fmi3SetFloat64(fmi3Instance instance, const fmi3ValueReference valueR
     Fmi3 *w = unwrap(instance);
     if (!w) return fmi3Error;
     if (scalars(w, "fmi3SetFloat64", nValueReferences, nValues) != fmi3OK) return fmi3Error;
-    for (size_t i = 0; valueReferences && i < nValueReferences; ++i)
-        if (valueReferences[i] == (fmi3ValueReference)w->m->n_vars)
-            return say(w, fmi3Error, "fmi3SetFloat64: time (the independent variable) cannot be set");
+    if (names_time(w, valueReferences, nValueReferences))
+        return say(w, fmi3Error, "fmi3SetFloat64: time (the independent variable) cannot be set");
     return (fmi3Status)gf2_fmi2SetReal(w->inner, valueReferences, nValueReferences, values);
 }
 
@@ -274,18 +282,20 @@ fmi3Status fmi3SetInt32(fmi3Instance instance, const fmi3ValueReference valueRef
     return (fmi3Status)gf2_fmi2SetInteger(w->inner, valueReferences, nValueReferences, (const fmi2Integer *)values);
 }
 
+/* fmi3Boolean is bool, fmi2Boolean int: one value at a time through the engine. Without values to convert
+ * (none asked, or a NULL array) the engine's own checks answer. */
 fmi3Status fmi3GetBoolean(fmi3Instance instance, const fmi3ValueReference valueReferences[], size_t nValueReferences,
                           fmi3Boolean values[], size_t nValues)
 {
     Fmi3 *w = unwrap(instance);
     if (!w) return fmi3Error;
     if (scalars(w, "fmi3GetBoolean", nValueReferences, nValues) != fmi3OK) return fmi3Error;
-    for (size_t i = 0; i < nValueReferences || i == 0; ++i) {
-        fmi2Boolean b = fmi2False;
-        const fmi2Status s = gf2_fmi2GetBoolean(w->inner, valueReferences ? valueReferences + i : NULL,
-                                                nValueReferences ? 1 : 0, values ? &b : NULL);
+    fmi2Boolean b = fmi2False;
+    if (nValueReferences == 0 || !valueReferences || !values)
+        return (fmi3Status)gf2_fmi2GetBoolean(w->inner, valueReferences, nValueReferences, values ? &b : NULL);
+    for (size_t i = 0; i < nValueReferences; ++i) {
+        const fmi2Status s = gf2_fmi2GetBoolean(w->inner, valueReferences + i, 1, &b);
         if (s > fmi2Warning) return (fmi3Status)s;
-        if (nValueReferences == 0) break;
         values[i] = b != fmi2False;
     }
     return fmi3OK;
@@ -297,11 +307,13 @@ fmi3Status fmi3SetBoolean(fmi3Instance instance, const fmi3ValueReference valueR
     Fmi3 *w = unwrap(instance);
     if (!w) return fmi3Error;
     if (scalars(w, "fmi3SetBoolean", nValueReferences, nValues) != fmi3OK) return fmi3Error;
-    for (size_t i = 0; i < nValueReferences || i == 0; ++i) {
-        const fmi2Boolean b = (values && nValueReferences && values[i]) ? fmi2True : fmi2False;
-        const fmi2Status s = gf2_fmi2SetBoolean(w->inner, valueReferences ? valueReferences + i : NULL,
-                                                nValueReferences ? 1 : 0, values ? &b : NULL);
-        if (s > fmi2Warning || nValueReferences == 0) return (fmi3Status)s;
+    fmi2Boolean b = fmi2False;
+    if (nValueReferences == 0 || !valueReferences || !values)
+        return (fmi3Status)gf2_fmi2SetBoolean(w->inner, valueReferences, nValueReferences, values ? &b : NULL);
+    for (size_t i = 0; i < nValueReferences; ++i) {
+        b = values[i] ? fmi2True : fmi2False;
+        const fmi2Status s = gf2_fmi2SetBoolean(w->inner, valueReferences + i, 1, &b);
+        if (s > fmi2Warning) return (fmi3Status)s;
     }
     return fmi3OK;
 }

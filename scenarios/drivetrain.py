@@ -117,7 +117,7 @@ def heating_window(a, t0, t1, step):
 def max_difference(a, b):
     """Largest |a - b| per recorded variable, on the communication points both have (matched by time)."""
     ta, tb = np.round(a["time"] / 1e-9).astype(np.int64), np.round(b["time"] / 1e-9).astype(np.int64)
-    common, ia, ib = np.intersect1d(ta, tb, return_indices=True)
+    _, ia, ib = np.intersect1d(ta, tb, return_indices=True)
     return {k: float(np.max(np.abs(a[k][ia] - b[k][ib]))) for k in a if k != "time" and k in b}
 
 

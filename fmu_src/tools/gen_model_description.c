@@ -297,14 +297,9 @@ static size_t index_of(const gf_model *m, const char *name, size_t len, int inpu
     exit(2);
 }
 
-/* The output format: FMI 2.0 (<Unknown index=...>, 1-based indices) or FMI 3.0 (<Output valueReference=...>). */
-typedef struct {
-    int v3;
-} format;
-
 /* One unknown with its dependencies (names in `list`; NULL: none), in increasing order: FMI 2.0 names
  * variables by 1-based index, FMI 3.0 by value reference (index - 1). */
-static void unknown(const gf_model *m, const char *element, const format *f, size_t index, const char *list,
+static void unknown(const gf_model *m, const char *element, int v3, size_t index, const char *list,
                     int inputs_only)
 {
     size_t idx[64], n = 0;
@@ -319,29 +314,29 @@ static void unknown(const gf_model *m, const char *element, const format *f, siz
         idx[k] = i;
         p += len;
     }
-    const size_t base = f->v3 ? 1 : 0;
-    printf("      <%s %s=\"%zu\" dependencies=\"", element, f->v3 ? "valueReference" : "index", index - base);
+    const size_t base = v3 ? 1 : 0;
+    printf("      <%s %s=\"%zu\" dependencies=\"", element, v3 ? "valueReference" : "index", index - base);
     for (size_t k = 0; k < n; ++k) printf(k ? " %zu" : "%zu", idx[k] - base);
     printf("\" dependenciesKind=\"");
     for (size_t k = 0; k < n; ++k) printf(k ? " dependent" : "dependent");
     printf("\"/>\n");
 }
 
-static void model_structure(const gf_model *m, const format *f)
+static void model_structure(const gf_model *m, int v3)
 {
-    printf(f->v3 ? "  <ModelStructure>\n" : "  <ModelStructure>\n    <Outputs>\n");
+    printf(v3 ? "  <ModelStructure>\n" : "  <ModelStructure>\n    <Outputs>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
         if (m->vars[i].causality != GF_OUTPUT) continue;
         const gf_dependency *d = dependency_of(m, m->vars[i].name);
-        unknown(m, f->v3 ? "Output" : "Unknown", f, i + 1, d ? d->inputs : NULL, 1);
+        unknown(m, v3 ? "Output" : "Unknown", v3, i + 1, d ? d->inputs : NULL, 1);
     }
-    if (!f->v3) printf("    </Outputs>\n    <InitialUnknowns>\n");
+    if (!v3) printf("    </Outputs>\n    <InitialUnknowns>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
         if (m->vars[i].causality != GF_OUTPUT) continue;
         const gf_dependency *d = dependency_of(m, m->vars[i].name);
-        unknown(m, f->v3 ? "InitialUnknown" : "Unknown", f, i + 1, d ? d->initial : NULL, 0);
+        unknown(m, v3 ? "InitialUnknown" : "Unknown", v3, i + 1, d ? d->initial : NULL, 0);
     }
-    printf(f->v3 ? "  </ModelStructure>\n\n" : "    </InitialUnknowns>\n  </ModelStructure>\n\n");
+    printf(v3 ? "  </ModelStructure>\n\n" : "    </InitialUnknowns>\n  </ModelStructure>\n\n");
 }
 
 /* Every dependency entry names an output (a typo must not pass silently). */
@@ -363,18 +358,18 @@ static void check_dependencies(const gf_model *m)
 int main(int argc, char **argv)
 {
     const gf_model *m = gf_model_definition();
-    const format f = { argc > 1 && strcmp(argv[1], "--fmi3") == 0 };
-    header(m, f.v3);
-    if (f.v3) co_simulation3(m);
+    const int v3 = argc > 1 && strcmp(argv[1], "--fmi3") == 0;
+    header(m, v3);
+    if (v3) co_simulation3(m);
     else co_simulation(m, argc - 1, argv + 1);
     unit_definitions(m);
     log_categories_and_experiment(m);
-    if (!f.v3) vendor_annotations(m, 0);
-    if (f.v3) model_variables3(m);
+    if (!v3) vendor_annotations(m, 0);
+    if (v3) model_variables3(m);
     else model_variables(m);
     check_dependencies(m);
-    model_structure(m, &f);
-    if (f.v3) vendor_annotations(m, 1); /* FMI 3.0: <Annotations> close the description */
+    model_structure(m, v3);
+    if (v3) vendor_annotations(m, 1); /* FMI 3.0: <Annotations> close the description */
     printf("</fmiModelDescription>\n");
     return 0;
 }
