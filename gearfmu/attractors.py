@@ -28,6 +28,7 @@ from .fmu import FMUError, GearFMU
 from .model import load_model
 from .store import save_npz
 from .sweep import SweepResult, _run, _Setup, _versions, chunk_size, sweep
+from .validation import check_result_size, grid_bytes
 
 __all__ = ["Attractor", "Basins", "Census", "basins", "census", "identify"]
 
@@ -227,7 +228,7 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
            v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), transient: int = 500,
            record: int = 64, jobs: int | None = None, scheduler: Any = None, out: str | os.PathLike[str] | None = None,
            resume: bool = False, *, fmu: str | os.PathLike[str] | None = None, progress: bool | None = None,
-           settings: Settings | None = None, force: bool = False) -> Basins:
+           settings: Settings | None = None, force: bool = False, allow_large: bool = False) -> Basins:
     """Run a grid of initial states to their attractors and identify the attractors across the grid.
 
     Parameters
@@ -240,8 +241,9 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
         Grid points (nx, nv).
     transient, record : int
         Forcing periods before recording, and recorded section points, per initial state.
-    jobs, scheduler, out, resume, progress, force
-        As for :func:`gearfmu.sweep` (process pool, Dask, streamed chunks in ``out/chunks``, resume, replace).
+    jobs, scheduler, out, resume, progress, force, allow_large
+        As for :func:`gearfmu.sweep` (process pool, Dask, streamed chunks in ``out/chunks``, resume, replace,
+        a grid over the memory budget).
     fmu : path, optional
         The FMU (default: the built SpurGearMesh).
     settings : Settings, optional
@@ -252,11 +254,15 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     Basins
         With ``out``: also ``out/basins.npz`` and ``out/attractors.csv``.
     """
-    nx, nv = (num, num) if isinstance(num, int) else num
-    xs, vs = np.linspace(x[0], x[1], int(nx)), np.linspace(v[0], v[1], int(nv))
+    nx, nv = (num, num) if isinstance(num, int | np.integer) else num
+    if int(nx) < 1 or int(nv) < 1:
+        raise ValueError(f"num = {num} is invalid: a basin grid needs at least 1 x 1 points")
     st, ex = split_options(settings, None, dict(transient=transient, record=record, jobs=jobs,
                                                    scheduler=scheduler, out=out, resume=resume, progress=progress,
-                                                   force=force))
+                                                   force=force, allow_large=allow_large))
+    check_result_size(grid_bytes(int(nx) * int(nv), st.record), f"a basin grid of {nx} x {nv} initial states",
+                      ex.allow_large)
+    xs, vs = np.linspace(x[0], x[1], int(nx)), np.linspace(v[0], v[1], int(nv))
     from .build import fmu_path
 
     path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)

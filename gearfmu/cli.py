@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from collections.abc import Sequence
@@ -44,8 +45,8 @@ def parse_assignments(items: Sequence[str] | None) -> dict[str, float]:
     return out
 
 
-def _at_least(low: int) -> object:
-    """Return an argparse type for integers >= low (argparse names the option in its error)."""
+def _integer(low: int, high: int | None = None) -> object:
+    """Return an argparse type for integers in [low, high] (argparse names the option in its error)."""
 
     def parse(text: str) -> int:
         try:
@@ -54,13 +55,33 @@ def _at_least(low: int) -> object:
             raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
         if value < low:
             raise argparse.ArgumentTypeError(f"{value} is too small: it must be >= {low}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"{value} is too large: it must be <= {high}")
         return value
 
-    parse.__name__ = f"integer >= {low}"
+    parse.__name__ = f"integer >= {low}" if high is None else f"integer in [{low}, {high}]"
     return parse
 
 
-POSITIVE, NONNEGATIVE = _at_least(1), _at_least(0)
+def _finite(text: str) -> float:
+    """Parse a finite number (an argparse type)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+_finite.__name__ = "finite number"
+
+#: Largest figure resolution (dots per inch): 1200 dpi prints any of the figures at 10+ inches.
+MAX_DPI = 1200
+#: Largest period of a periodic orbit (forcing periods): what the classification detects (its max_period).
+MAX_ORBIT_PERIOD = 64
+
+POSITIVE, NONNEGATIVE = _integer(1), _integer(0)
 
 
 def _pyplot():  # noqa: ANN202 - imported lazily: `gearfmu build` needs no matplotlib
@@ -86,12 +107,16 @@ def _cmd_build(args: argparse.Namespace) -> int:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .plots import time_history_figure
     from .simulation import forcing_period, simulate
+    from .validation import check_result_size
 
-    params = parse_assignments(args.set)
+    out = check_out(args.out)
+    check_result_size(args.periods * args.samples * 5 * 8, f"a time history of {args.periods} x {args.samples} "
+                      "samples")
+    params = _parameters(args)
     period = forcing_period(params)
     res = simulate(params, t_end=(args.transient + args.periods) * period, t_start=args.transient * period,
                    dt=period / args.samples)
-    out = _out_dir(args.out)
+    out.mkdir(parents=True, exist_ok=True)
     data = out / "time_history.csv"
     header = "t,x,v,mesh_force,contact"
     import numpy as np
@@ -112,13 +137,28 @@ def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: 
                    help=f"forcing periods recorded on the Poincaré section (default {record})")
 
 
+#: The --resume/--force contract, in every run command's --help and in the README.
+RUN_DIRECTORY_HELP = (
+    "--out DIR holds one run: its settings (run.json), its finished chunks (chunks/) and its result files. "
+    "A second run into the same DIR is refused unless one of these is given: --resume finishes the run in "
+    "DIR (same settings; finished chunks are not recomputed); --force replaces it, deleting nothing until "
+    "the new run's first chunk is written (a refused or failed start leaves DIR as it was). --resume and "
+    "--force exclude each other.")
+
+
 def _add_parallel_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--jobs", type=POSITIVE, default=None, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", default=None, metavar="ADDR",
-                   help="Dask distributed scheduler address, e.g. tcp://host:8786 (pip install '.[distributed]')")
-    p.add_argument("--resume", action="store_true", help="finish an interrupted run in --out")
-    p.add_argument("--force", action="store_true", help="replace a run already in --out")
-    p.add_argument("--out", required=True, help="output directory")
+                   help="Dask distributed scheduler address, e.g. tcp://host:8786 "
+                        "(needs pip install 'gearfmu[distributed]')")
+    again = p.add_mutually_exclusive_group()
+    again.add_argument("--resume", action="store_true", help="finish the interrupted run in --out")
+    again.add_argument("--force", action="store_true",
+                       help="replace the run in --out (kept until the new run's first chunk is written)")
+    p.add_argument("--allow-large", action="store_true",
+                   help="run a grid whose result arrays exceed the 2 GiB memory budget")
+    p.add_argument("--out", required=True, help="output directory (see below)")
+    p.epilog = RUN_DIRECTORY_HELP
 
 
 def _settings(args: argparse.Namespace) -> object:
@@ -127,29 +167,59 @@ def _settings(args: argparse.Namespace) -> object:
     return Settings(transient=args.transient, record=args.record)
 
 
-def _out_dir(text: str) -> Path:
-    """Return the --out directory, created now: an unusable one fails before anything is computed."""
-    import errno
+def check_out(text: str) -> Path:
+    """Return the --out directory, checked now and created only when the first file is written."""
+    from .validation import check_out as check
 
-    out = Path(text)
-    if out.exists() and not out.is_dir():
-        raise NotADirectoryError(errno.ENOTDIR, "--out is not a directory", str(out))
-    out.mkdir(parents=True, exist_ok=True)
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise PermissionError(errno.EACCES, "--out is not writable", str(out))
-    return out
+    return check(text)
+
+
+def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = None) -> dict[str, float]:
+    """Return the --set values, checked before anything runs (:func:`gearfmu.validation.check_values`).
+
+    Without ``grid`` (one parameter set) the FMU is also initialized with them, which refuses
+    combinations such as thermal interference. A name in ``grid`` (swept) may not be set as well.
+    """
+    from .validation import check_values
+
+    params = parse_assignments(args.set)
+    for name in grid or {}:
+        if name in params:
+            raise ValueError(f"{name} is swept and also fixed (--set {name}={params[name]:g}): drop one of them")
+    check_values({**params, **(grid or {})}, initialize=not grid)
+    return params
 
 
 def _execution(args: argparse.Namespace) -> object:
     from .execution import Execution
 
-    _out_dir(args.out)
-    return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume, force=args.force)
+    check_out(args.out)
+    if args.scheduler is not None:
+        _require_distributed()
+    return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume, force=args.force,
+                     allow_large=args.allow_large)
+
+
+def _require_distributed() -> None:
+    """Refuse --scheduler where dask.distributed is not installed, naming the extra."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        raise ImportError("--scheduler needs dask.distributed, which is not installed: "
+                          "pip install 'gearfmu[distributed]'") from None
+
+
+def _grid_size(args: argparse.Namespace, points: int, keep_points: bool, what: str) -> None:
+    """Refuse a grid over the memory budget before its values are made (:func:`check_result_size`)."""
+    from .validation import check_result_size, grid_bytes
+
+    check_result_size(grid_bytes(points, args.record, keep_points), what, args.allow_large)
 
 
 def _add_figure_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--format", choices=("png", "pdf", "svg"), default="png", help="figure file format (default png)")
-    p.add_argument("--dpi", type=POSITIVE, default=130, help="figure resolution, dots per inch (default 130)")
+    p.add_argument("--dpi", type=_integer(1, MAX_DPI), default=130,
+                   help=f"figure resolution, dots per inch (default 130, at most {MAX_DPI})")
 
 
 def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
@@ -164,7 +234,8 @@ def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
 def _cmd_classify(args: argparse.Namespace) -> int:
     from .analysis import classify
 
-    m = classify(parse_assignments(args.set), transient=args.transient, record=args.record)
+    _grid_size(argparse.Namespace(record=args.record, allow_large=False), 1, True, "a run")
+    m = classify(_parameters(args), transient=args.transient, record=args.record)
     if args.json:
         print(json.dumps(m.as_dict()))
     else:
@@ -180,14 +251,15 @@ def _report_invalid(count: int, message: str, total: int) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    import numpy as np
 
     from .plots import bifurcation_figure
     from .sweep import sweep
 
-    values = np.linspace(args.start, args.stop, args.num)
+    ex = _execution(args)
+    _grid_size(args, args.num * (args.starts or 1), True, f"a sweep of {args.num} values x {args.starts or 1} starts")
+    values = _grid_values(args.start, args.stop, args.num)
     res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
-                settings=_settings(args), execution=_execution(args))
+                settings=_settings(args), execution=ex)
     _save_figure(bifurcation_figure(res), Path(args.out) / "bifurcation.png", args)
     print(res.intervals())
     _report_invalid(*res.invalid(), len(values))
@@ -195,16 +267,23 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _grid_values(start: float, stop: float, num: int) -> object:
+    """``linspace(start, stop, num)`` as the user typed it (:func:`gearfmu.sweep.grid`)."""
+    from .sweep import grid
+
+    return grid(start, stop, num)
+
+
 def _cmd_map(args: argparse.Namespace) -> int:
-    import numpy as np
 
     from .plots import lle_map_figure
     from .sweep import map2d
 
-    xs = np.linspace(args.xstart, args.xstop, args.xnum)
-    ys = np.linspace(args.ystart, args.ystop, args.ynum)
-    res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args),
-                execution=_execution(args))
+    ex = _execution(args)
+    _grid_size(args, args.xnum * args.ynum, False, f"a map of {args.xnum} x {args.ynum} values")
+    xs = _grid_values(args.xstart, args.xstop, args.xnum)
+    ys = _grid_values(args.ystart, args.ystop, args.ynum)
+    res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args), execution=ex)
     _save_figure(lle_map_figure(res), Path(args.out) / "lle_map.png", args)
     _report_invalid(*res.invalid(), len(xs) * len(ys))
     print(Path(args.out) / "map.npz")
@@ -216,10 +295,12 @@ def _cmd_panel(args: argparse.Namespace) -> int:
 
     from .analysis import panel
     from .plots import panel_figure
+    from .validation import check_result_size, grid_bytes
 
-    res, motion = panel(parse_assignments(args.set), transient=args.transient, record=args.record,
-                        periods=args.periods)
-    out = _out_dir(args.out)
+    out = check_out(args.out)
+    check_result_size(grid_bytes(1, args.record) + args.periods * 64 * 5 * 8, "a panel")
+    res, motion = panel(_parameters(args), transient=args.transient, record=args.record, periods=args.periods)
+    out.mkdir(parents=True, exist_ok=True)
     _save_figure(panel_figure(res, motion.points, motion), out / "panel.png", args)
     np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
              poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
@@ -235,8 +316,8 @@ def _guess(text: str | None) -> list[float] | None:
         values = [float(x) for x in text.split(",")]
     except ValueError:
         raise argparse.ArgumentTypeError(f"--guess expects X,V, got {text!r}") from None
-    if len(values) != 2:
-        raise argparse.ArgumentTypeError(f"--guess expects two numbers X,V, got {text!r}")
+    if len(values) != 2 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"--guess expects two finite numbers X,V, got {text!r}")
     return values
 
 
@@ -249,7 +330,7 @@ def _complex_pairs(mu: object) -> list[list[float]]:
 def _cmd_orbit(args: argparse.Namespace) -> int:
     from .orbits import periodic_orbit
 
-    o = periodic_orbit(parse_assignments(args.set), period=args.period, guess=_guess(args.guess))
+    o = periodic_orbit(_parameters(args), period=args.period, guess=_guess(args.guess))
     if args.json:
         print(json.dumps({"period": o.period, "points": o.points.tolist(), "multipliers": _complex_pairs(o.multipliers),
                           "stable": o.stable, "impacts": o.impacts, "grazing": o.grazing}))
@@ -266,12 +347,13 @@ def _cmd_orbit(args: argparse.Namespace) -> int:
 def _cmd_continue(args: argparse.Namespace) -> int:
     from .orbits import continuation
     from .plots import continuation_figure
-    from .sweep import SweepResult
 
-    out = _out_dir(args.out)
-    branch = continuation(args.param, args.start, args.stop, parse_assignments(args.set), period=args.period,
-                          guess=_guess(args.guess), switch=args.switch, out=out)
-    overlay = SweepResult.load(args.overlay) if args.overlay else None
+    out = check_out(args.out)
+    overlay = _overlay(args.overlay, args.param)
+    params = _parameters(args, {args.param: [args.start, args.stop]})
+    guess = _guess(args.guess)
+    branch = continuation(args.param, args.start, args.stop, params, period=args.period, guess=guess,
+                          switch=args.switch, out=out)
     _save_figure(continuation_figure(branch, overlay), out / "continuation.png", args)
     bifs = [{"kind": f.kind, "value": f.value, "point": f.point.tolist(), "multipliers": _complex_pairs(f.multipliers),
              "period": n, "detail": f.detail} for n, f in branch.all_bifurcations()]
@@ -289,15 +371,35 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     return 0
 
 
+def _overlay(path: str | None, param: str) -> object:
+    """Load the --overlay sweep before anything is computed; it must sweep the continued parameter."""
+    from .sweep import SweepResult
+
+    if not path:
+        return None
+    try:
+        overlay = SweepResult.load(path)
+    except FileNotFoundError:
+        raise FileNotFoundError(2, "--overlay: no such file", path) from None
+    except (OSError, ValueError, KeyError) as exc:
+        raise ValueError(f"--overlay {path} is not a sweep.npz written by gearfmu sweep ({exc})") from None
+    if overlay.param != param:
+        raise ValueError(f"--overlay {path} sweeps {overlay.param}, the continuation {param}: overlay a sweep of "
+                         f"{param}")
+    return overlay
+
+
 def _cmd_basins(args: argparse.Namespace) -> int:
     from .attractors import basins
     from .plots import basins_figure
 
+    if len(args.num) > 2:
+        raise argparse.ArgumentTypeError(f"argument --num: give N or NX NV, not {len(args.num)} numbers")
     num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
-    _out_dir(args.out)
+    _execution(args)
     res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, transient=args.transient,
                  record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume,
-                 force=args.force)
+                 force=args.force, allow_large=args.allow_large)
     figure = _save_figure(basins_figure(res), Path(args.out) / "basins.png", args)
     for a in res.attractors:
         print(f"attractor {a.id}: {a.label} (lambda_max {a.lambda_max:+.4f})")
@@ -306,14 +408,15 @@ def _cmd_basins(args: argparse.Namespace) -> int:
 
 
 def _cmd_census(args: argparse.Namespace) -> int:
-    import numpy as np
 
     from .attractors import census
     from .plots import census_figure
 
-    values = np.linspace(args.start, args.stop, args.num)
+    ex = _execution(args)
+    _grid_size(args, args.num * args.starts, True, f"a census of {args.num} values x {args.starts} starts")
+    values = _grid_values(args.start, args.stop, args.num)
     res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
-                 execution=_execution(args))
+                 execution=ex)
     figure = _save_figure(census_figure(res), Path(args.out) / "census.png", args)
     for v, row in zip(res.values, res.attractors, strict=True):
         print(f"{v:10.5g}  " + "; ".join(f"#{a.id} {a.label}" for a in row))
@@ -357,7 +460,8 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                        description="Find a periodic orbit of SpurGearMesh (Newton shooting with the FMU's "
                                    "state-transition matrix) and print its section points and multipliers.")
     o.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
-    o.add_argument("--period", type=POSITIVE, default=1, help="period in forcing periods (default 1)")
+    o.add_argument("--period", type=_integer(1, MAX_ORBIT_PERIOD), default=1,
+                   help=f"period in forcing periods (default 1, at most {MAX_ORBIT_PERIOD})")
     o.add_argument("--guess", metavar="X,V", help="a state near the orbit (default: after a transient)")
     o.add_argument("--json", action="store_true",
                    help="print {period, points, multipliers [[re, im], ...], stable, impacts, grazing}")
@@ -367,10 +471,11 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                        description="Pseudo-arclength continuation of a periodic orbit from START to STOP; writes "
                                    "DIR/branch.npz, DIR/bifurcations.csv and DIR/continuation.png.")
     c.add_argument("param")
-    c.add_argument("start", type=float)
-    c.add_argument("stop", type=float)
+    c.add_argument("start", type=_finite)
+    c.add_argument("stop", type=_finite)
     c.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
-    c.add_argument("--period", type=POSITIVE, default=1, help="period of the orbit (default 1)")
+    c.add_argument("--period", type=_integer(1, MAX_ORBIT_PERIOD), default=1,
+                   help=f"period of the orbit (default 1, at most {MAX_ORBIT_PERIOD})")
     c.add_argument("--guess", metavar="X,V", help="a state near the orbit at START")
     c.add_argument("--switch", action="store_true", help="follow the doubled branch at a period doubling")
     c.add_argument("--overlay", metavar="DIR/sweep.npz",
@@ -384,8 +489,8 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     b = sub.add_parser("basins", help="basins of attraction over a grid of initial states",
                        description="Run a grid of initial states to their attractors; writes DIR/basins.npz, "
                                    "DIR/attractors.csv and DIR/basins.png.")
-    b.add_argument("--x", nargs=2, type=float, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of x0")
-    b.add_argument("--v", nargs=2, type=float, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of v0")
+    b.add_argument("--x", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of x0")
+    b.add_argument("--v", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of v0")
     b.add_argument("--num", nargs="+", type=POSITIVE, default=[100], metavar="N",
                    help="grid points: N (square) or NX NV (default 100)")
     _add_run_options(b, transient=500, record=64)
@@ -397,8 +502,8 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                        description="Multi-start sweep over linspace(START, STOP, NUM), attractors identified at "
                                    "every value; writes DIR/census.npz, DIR/attractors.csv and DIR/census.png.")
     n.add_argument("param")
-    n.add_argument("start", type=float)
-    n.add_argument("stop", type=float)
+    n.add_argument("start", type=_finite)
+    n.add_argument("stop", type=_finite)
     n.add_argument("--num", type=POSITIVE, default=51, help="number of values (default 51)")
     n.add_argument("--starts", type=POSITIVE, default=16, help="initial states per value (default 16)")
     _add_run_options(n, transient=500, record=64)
@@ -446,8 +551,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Sweep PARAM over linspace(START, STOP, NUM); writes DIR/sweep.npz, "
                                    "DIR/intervals.csv and DIR/bifurcation.png.")
     w.add_argument("param")
-    w.add_argument("start", type=float)
-    w.add_argument("stop", type=float)
+    w.add_argument("start", type=_finite)
+    w.add_argument("stop", type=_finite)
     w.add_argument("--num", type=POSITIVE, default=200, help="number of values (default 200)")
     w.add_argument("--follow", action="store_true", help="carry the final state to the next value")
     w.add_argument("--starts", type=POSITIVE, default=None, help="initial states per value (coexisting attractors)")
@@ -460,14 +565,14 @@ def build_parser() -> argparse.ArgumentParser:
                        description="LLE over PX x PY grid; writes DIR/map.npz and DIR/lle_map.png. "
                                    "Example: gearfmu map dT 20 200 --num 46 s 0 0.8 --num 41 --out DIR")
     m.add_argument("px")
-    m.add_argument("xstart", type=float)
-    m.add_argument("xstop", type=float)
+    m.add_argument("xstart", type=_finite)
+    m.add_argument("xstop", type=_finite)
     m.add_argument("--num", dest="xnum", type=POSITIVE, default=21,
                    help="grid size of PX (after its range) and, given again after PY's range, of PY (default 21)")
     m.add_argument("--ynum", type=POSITIVE, default=None, help=argparse.SUPPRESS)
     m.add_argument("py")
-    m.add_argument("ystart", type=float)
-    m.add_argument("ystop", type=float)
+    m.add_argument("ystart", type=_finite)
+    m.add_argument("ystop", type=_finite)
     _add_run_options(m)
     _add_parallel_options(m)
     _add_figure_options(m)
@@ -509,6 +614,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     """Run the chosen command; user errors become one line on stderr (exit 2, or 1 for OS errors)."""
+    from .execution import WorkerLost
+
     try:
         return int(args.func(args) or 0)
     except BrokenPipeError:  # e.g. `gearfmu info | head`: the reader went away
@@ -520,6 +627,12 @@ def _run(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
         hint = " — rerun with --resume to finish" if getattr(args, "resume", None) is not None else ""
         print(f"gearfmu: interrupted{hint}", file=sys.stderr)
         return 130
+    except ImportError as exc:  # a missing extra: the message names it
+        print(f"gearfmu: error: {exc}", file=sys.stderr)
+        return 1
+    except WorkerLost as exc:
+        print(f"gearfmu: error: {exc}", file=sys.stderr)
+        return 1
     except KeyError as exc:  # str() of a KeyError quotes its message
         print(f"gearfmu: error: {exc.args[0] if exc.args else exc}", file=sys.stderr)
         return 2

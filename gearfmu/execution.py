@@ -32,10 +32,14 @@ from .analysis import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL, cl
 from .fmu import FMUError
 from .store import ChunkStore, atomic_write
 
-__all__ = ["Chunk", "ChunkResult", "Execution", "Settings", "make_executor", "run_chunk", "run_chunks",
+__all__ = ["Chunk", "ChunkResult", "Execution", "Settings", "WorkerLost", "make_executor", "run_chunk", "run_chunks",
            "split_options"]
 
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+class WorkerLost(RuntimeError):
+    """A worker process died under a run (killed, out of memory); the finished chunks are kept."""
 
 
 @dataclass(frozen=True)
@@ -86,7 +90,10 @@ class Execution:
     progress : bool, optional
         Progress bar (default: only on a terminal).
     force : bool
-        Replace a run already in ``out`` (its settings and chunks are deleted first).
+        Replace a run already in ``out``. Nothing of the old run is deleted before the new run's first
+        chunk is written (:class:`~gearfmu.store.ChunkStore`). Excludes ``resume``.
+    allow_large : bool
+        Run a grid whose result arrays exceed :data:`gearfmu.validation.MEMORY_BUDGET` (refused otherwise).
     """
 
     jobs: int | None = None
@@ -95,6 +102,14 @@ class Execution:
     resume: bool = False
     progress: bool | None = None
     force: bool = False
+    allow_large: bool = False
+
+    def __post_init__(self) -> None:
+        if self.resume and self.force:
+            raise ValueError("--resume and --force exclude each other: --resume finishes the run in the "
+                             "directory, --force replaces it")
+        if self.jobs is not None and int(self.jobs) < 1:
+            raise ValueError(f"jobs = {self.jobs} is invalid: it must be >= 1")
 
     @property
     def out_path(self) -> Path | None:
@@ -443,7 +458,7 @@ def run_chunks(chunks: Sequence[Chunk], fmu_file: Path, execution: Execution, st
                 raise RuntimeError("sweep: a chunk waits on a chunk that never ran")
             f = ex.wait_any(list(sched.pending))
             i = sched.pending.pop(f)
-            results[i] = f.result()
+            results[i] = _result(f, store)
             if store is not None:
                 store.save(i, results[i].arrays(), chunks[i].values)  # type: ignore[union-attr]
             bar.update(len(chunks[i].values))
@@ -454,6 +469,20 @@ def run_chunks(chunks: Sequence[Chunk], fmu_file: Path, execution: Execution, st
             f.cancel()
         ex.shutdown(wait=finished)
     return [r for r in results if r is not None]
+
+
+def _result(f: Future[Any], store: ChunkStore | None) -> ChunkResult:
+    """Return the result of a finished task; a dead worker (broken pool, Dask KilledWorker) is :class:`WorkerLost`."""
+    from concurrent.futures.process import BrokenProcessPool
+
+    try:
+        return f.result()
+    except BaseException as exc:
+        if not (isinstance(exc, BrokenProcessPool) or type(exc).__name__ == "KilledWorker"):
+            raise
+        kept = (f"the finished chunks are kept in {store.chunk_dir} — rerun with --resume (resume=True) to finish"
+                if store is not None else "nothing was stored (no out directory)")
+        raise WorkerLost(f"a worker process died during the run (killed, or out of memory?); {kept}") from None
 
 
 def _stored(store: ChunkStore, chunk: Chunk) -> ChunkResult | None:

@@ -227,12 +227,21 @@ class Model:
                             "vendor annotation); this analysis needs a model that does, e.g. SpurGearMesh")
 
     def forcing_period(self, params: Mapping[str, float] | None = None) -> float:
-        """Return the forcing period 2π/w for ``params`` (w: the frequency role; start value if not given)."""
+        """Return the forcing period 2π/w for ``params`` (w: the frequency role; start value if not given).
+
+        Raises
+        ------
+        ValueError
+            w is not finite and positive (the period would be undefined).
+        """
         self.require("frequency")
         name = self.roles.frequency
         assert name is not None
         w = (params or {}).get(name)
-        return 2.0 * math.pi / float(self.variables[name].start if w is None else w)
+        w = float(self.variables[name].start if w is None else w)
+        if not (math.isfinite(w) and w > 0):
+            raise ValueError(f"{name} = {w:g} is invalid: the forcing period 2π/{name} needs a finite {name} > 0")
+        return 2.0 * math.pi / w
 
     def with_state(self, params: Mapping[str, float] | None, state: Sequence[float] | None) -> dict[str, float]:
         """Return a copy of ``params`` with the initial state set to ``state`` (if given)."""

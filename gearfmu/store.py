@@ -11,6 +11,7 @@ import hashlib
 import io
 import json
 import os
+import shutil
 import sys
 import zipfile
 from collections.abc import Callable, Mapping, Sequence
@@ -19,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["ChunkStore", "NoRunError", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
+__all__ = ["RESULT_FILES", "ChunkStore", "NoRunError", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
            "settings_difference"]
 
 
@@ -95,24 +96,36 @@ def _report(line: str) -> None:
     print(f"gearfmu: {line}", file=sys.stderr)
 
 
+#: What a run leaves in its directory besides ``run.json`` and ``chunks/``: the result files of every command
+#: that writes a run (a replaced run's are moved away with it, so that no stale result stays beside the new one).
+RESULT_FILES = ("sweep.npz", "intervals.csv", "map.npz", "basins.npz", "census.npz", "attractors.csv",
+                *(f"{stem}.{ext}" for stem in ("bifurcation", "lle_map", "basins", "census")
+                  for ext in ("png", "pdf", "svg")))
+
+
 class ChunkStore:
     """The directory of one resumable run: ``run.json`` (its settings) and ``chunks/chunk_NNNNNN.npz``.
 
     Every chunk file records the run it belongs to (``_run``: a hash of ``run.json``), its index and its
     swept values; on resume a chunk that is damaged, truncated or from another run is reported on one line
     and recomputed, never used. ``run.json`` is written with the first finished chunk, so a run that fails
-    before computing anything (bad settings, an unreachable scheduler) leaves no run behind.
+    before computing anything (bad settings, an unreachable scheduler) leaves the directory as it was.
+
+    Replacing a run (``force``) deletes nothing up front: the old run stays whole until the new run's first
+    chunk has been computed and written (beside it, in a hidden staging directory). Only then are the old
+    ``run.json``, ``chunks/`` and result files (:data:`RESULT_FILES`) moved aside, the new run renamed into
+    place, and the old one deleted; a failure during that exchange puts the old run back.
 
     Parameters
     ----------
     out : path-like
-        The run directory (created).
+        The run directory (created with the first chunk).
     config : dict
         The run's settings; written to ``run.json`` on a new run, compared with it on resume.
     resume : bool
         Continue the run already in ``out`` (its finished chunks are loaded, not recomputed).
     force : bool
-        Replace a run already in ``out`` (its run.json and chunks are deleted).
+        Replace a run already in ``out`` once the new run's first chunk is written. Excludes ``resume``.
     report : callable, optional
         Receives one line per chunk that cannot be used (default: printed to stderr).
 
@@ -123,38 +136,37 @@ class ChunkStore:
     NoRunError
         ``resume`` on a directory without a run.
     SettingsMismatch
-        ``resume`` with other settings than the run in ``out`` (the message names them).
+        ``resume`` with other settings than the run in ``out`` (the message names them), or a ``run.json``
+        that is not a JSON object.
+    ValueError
+        ``resume`` and ``force`` together.
     """
 
     def __init__(self, out: str | os.PathLike[str], config: Mapping[str, Any], resume: bool,
                  force: bool = False, report: Callable[[str], None] = _report) -> None:
+        if resume and force:
+            raise ValueError("--resume and --force exclude each other: --resume finishes the run in the "
+                             "directory, --force replaces it")
         self.out = Path(out)
         self.report = report
         cfg_file = self.out / "run.json"
         self._text = json.dumps(config, sort_keys=True, indent=1)
         self.run_hash = hashlib.sha256(self._text.encode()).hexdigest()[:32]
         self.chunk_dir = self.out / "chunks"
-        if cfg_file.is_file() and force:
-            for f in self.chunk_dir.glob("chunk_*.npz"):
-                f.unlink()
-            cfg_file.unlink()
-        if cfg_file.is_file():
-            if not resume:
-                raise FileExistsError(f"{self.out} holds a run already; pass --resume (resume=True) to finish it, "
-                                      "--force (force=True) to replace it, or choose another directory")
-            try:
-                old = json.loads(cfg_file.read_text())
-            except ValueError:
-                raise SettingsMismatch(f"{cfg_file} is damaged (not JSON); pass --force to replace the run") from None
-            diff = settings_difference(old, json.loads(self._text))
-            if diff:
-                raise SettingsMismatch(f"the run in {self.out} has other settings: {'; '.join(diff)}; resume it "
-                                       "with its own settings, or pass --force to replace it")
-            self._written = True
-        elif resume:
-            raise NoRunError(f"{self.out} holds no run to resume (no run.json); run without --resume")
-        else:
-            self._written = False
+        self._replacing = force and cfg_file.is_file()
+        self._written = False
+        if self._replacing or not cfg_file.is_file():
+            if resume:
+                raise NoRunError(f"{self.out} holds no run to resume (no run.json); run without --resume")
+            return
+        if not resume:
+            raise FileExistsError(f"{self.out} holds a run already; pass --resume (resume=True) to finish it, "
+                                  "--force (force=True) to replace it, or choose another directory")
+        diff = settings_difference(_stored_config(cfg_file), json.loads(self._text))
+        if diff:
+            raise SettingsMismatch(f"the run in {self.out} has other settings: {'; '.join(diff)}; resume it "
+                                   "with its own settings, or pass --force to replace it")
+        self._written = True
 
     def path(self, index: int) -> Path:
         """Return the file of chunk ``index``."""
@@ -167,7 +179,7 @@ class ChunkStore:
         truncated, or belongs to another run, another chunk or other values: the caller recomputes it.
         """
         f = self.path(index)
-        if not f.is_file():
+        if self._replacing or not f.is_file():  # a replaced run's chunks are never used
             return None
         try:
             arrays = load_npz(f)
@@ -195,10 +207,65 @@ class ChunkStore:
         return ""
 
     def save(self, index: int, arrays: Mapping[str, np.ndarray], values: Sequence[float] = ()) -> None:
-        """Store chunk ``index`` with its run record (atomically); the first save also writes run.json."""
-        if not self._written:  # atomic_write creates the directories
-            atomic_write(self.out / "run.json", lambda tmp: tmp.write_text(self._text))
-            self._written = True
+        """Store chunk ``index`` with its run record (atomically); the first save also writes run.json.
+
+        The first save of a replacing run writes into a staging directory and then exchanges the runs
+        (see the class docstring).
+        """
         record = {"_run": np.array(self.run_hash), "_index": np.array(index, dtype=np.int64),
                   "_values": np.asarray(values, dtype=float)}
-        save_npz(self.path(index), {**arrays, **record})
+        if self._written:
+            save_npz(self.path(index), {**arrays, **record})
+            return
+        if not self._replacing:  # atomic_write creates the directories
+            atomic_write(self.out / "run.json", lambda tmp: tmp.write_text(self._text))
+            save_npz(self.path(index), {**arrays, **record})
+        else:
+            stage = self.out / f".gearfmu-new-run.{os.getpid()}"
+            try:
+                atomic_write(stage / "run.json", lambda tmp: tmp.write_text(self._text))
+                save_npz(stage / "chunks" / self.path(index).name, {**arrays, **record})
+                _exchange(self.out, stage)
+            finally:
+                shutil.rmtree(stage, ignore_errors=True)
+            self._replacing = False
+        self._written = True
+
+
+def _stored_config(cfg_file: Path) -> dict[str, Any]:
+    """Return the settings stored in ``run.json``, refusing one that is damaged or not a JSON object."""
+    try:
+        old = json.loads(cfg_file.read_text())
+    except (ValueError, UnicodeDecodeError):
+        raise SettingsMismatch(f"{cfg_file} is damaged (not JSON); pass --force to replace the run") from None
+    if not isinstance(old, dict):
+        raise SettingsMismatch(f"{cfg_file} is not a gearfmu run (JSON {type(old).__name__}, not an object); "
+                               "pass --force to replace it") from None
+    return old
+
+
+def _exchange(out: Path, stage: Path) -> None:
+    """Move the run in ``out`` aside, move the staged run (run.json, chunks/) into place, delete the old one.
+
+    A failure before the new run is in place moves the old one back.
+    """
+    old = out / f".gearfmu-old-run.{os.getpid()}"
+    old.mkdir()
+    names = ["run.json", "chunks", *RESULT_FILES]
+    moved: list[str] = []
+    try:
+        for name in names:
+            if (out / name).exists():
+                os.replace(out / name, old / name)
+                moved.append(name)
+        os.replace(stage / "chunks", out / "chunks")
+        os.replace(stage / "run.json", out / "run.json")
+    except BaseException:
+        for name in ("run.json", "chunks"):
+            if name in moved and (out / name).exists():
+                shutil.rmtree(out / name) if (out / name).is_dir() else (out / name).unlink()
+        for name in moved:
+            os.replace(old / name, out / name)
+        old.rmdir()
+        raise
+    shutil.rmtree(old, ignore_errors=True)

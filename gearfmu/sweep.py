@@ -26,8 +26,9 @@ import numpy as np
 from .execution import Chunk, ChunkResult, Execution, Settings, run_chunks, split_options
 from .model import Model, load_model
 from .store import ChunkStore, save_npz
+from .validation import check_result_size, check_values, grid_bytes
 
-__all__ = ["Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "map2d", "sweep"]
+__all__ = ["Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "grid", "map2d", "sweep"]
 
 CHUNK = 8  # fewest values per chunk
 
@@ -248,6 +249,10 @@ class _Setup:
         if any(name in model.roles.initial_state for name in swept):
             raise ValueError("sweep the initial state with starts=, not as a parameter")
         model.resolve({name: 0.0 for name in swept})  # a swept name must be a parameter or input (KeyError)
+        for name in swept:
+            if name in (fixed or {}):
+                raise ValueError(f"{name} is swept and also fixed ({name} = {fixed[name]:g}, e.g. by --set): "  # type: ignore[index]
+                                 "drop one of them")
         full = model.resolve(fixed)
         state = model.initial_state(full)
         for name in (*swept, *model.roles.initial_state):
@@ -261,11 +266,10 @@ class _Setup:
 
 
 def preflight(fmu_file: Path, chunks: Sequence[Chunk]) -> None:
-    """Check every value of a run against the FMU's declared ranges before anything is written.
+    """Check every value of a run (fixed or swept) before anything is written (:func:`gearfmu.validation.check_values`).
 
-    Each parameter's smallest and largest value (fixed or swept) is set on a fresh instance; the FMU's own
-    range check answers (it knows strict bounds, e.g. ``omega_h > 0``). Combinations (thermal interference)
-    are not checked here: such a point is recorded as ``"invalid"`` and the run goes on.
+    Combinations (thermal interference) are not checked here: such a point is recorded as ``"invalid"``
+    and the run goes on.
 
     Raises
     ------
@@ -274,21 +278,11 @@ def preflight(fmu_file: Path, chunks: Sequence[Chunk]) -> None:
     KeyError
         An unknown name.
     """
-    from .fmu import FMUError, GearFMU
-
-    span: dict[str, list[float]] = {}
+    values: dict[str, list[float]] = {}
     for chunk in chunks:
         for name, value in (*chunk.fixed.items(), *((chunk.param, v) for v in chunk.values)):
-            lo_hi = span.setdefault(name, [float(value), float(value)])
-            lo_hi[0], lo_hi[1] = min(lo_hi[0], float(value)), max(lo_hi[1], float(value))
-    with GearFMU(fmu_file, instance_name="preflight") as g:
-        for name, (lo, hi) in span.items():
-            for value in {lo, hi}:
-                try:
-                    g.set({name: value})
-                except FMUError as exc:
-                    text = exc.messages[-1] if exc.messages else str(exc)
-                    raise ValueError(text.split(": ", 1)[-1]) from None
+            values.setdefault(name, []).append(float(value))
+    check_values(values, fmu_file)
 
 
 def _run(chunks: list[Chunk], setup: _Setup, execution: Execution, config: dict[str, Any]) -> list[ChunkResult]:
@@ -306,6 +300,15 @@ def _start_states(starts: int | Sequence[Sequence[float]] | None, state: tuple[f
             raise ValueError("starts must be >= 1")
         return default_starts(int(starts), *state)
     return np.asarray(starts, dtype=float).reshape(-1, len(state))
+
+
+def grid(start: float, stop: float, num: int, digits: int = 12) -> np.ndarray:
+    """Return ``linspace(start, stop, num)`` rounded to ``digits`` significant digits.
+
+    ``linspace(0, 1, 101)[67]`` is 0.6699999999999999; rounded it is 0.67, the value a user means. The
+    rounded values are the ones that run and are written, so what a file says is exactly what ran.
+    """
+    return np.array([float(f"{v:.{digits}g}") for v in np.linspace(start, stop, int(num))])
 
 
 def _values(values: Iterable[float]) -> np.ndarray:
@@ -363,6 +366,8 @@ def sweep(
     vals = _values(values)
     setup = _Setup.of(fmu, fixed, [param])
     start_states = _start_states(starts, setup.state)
+    check_result_size(grid_bytes(len(vals) * len(start_states), st.record), f"a sweep of {len(vals)} values x "
+                      f"{len(start_states)} starts", ex.allow_large)
     chunks: list[Chunk] = []
     size = chunk_size(len(vals))
     for j, start in enumerate(start_states):
@@ -426,6 +431,8 @@ def map2d(
     xs, ys = np.asarray(list(xvalues), dtype=float), np.asarray(list(yvalues), dtype=float)
     if px == py:
         raise ValueError("map2d needs two different parameters")
+    check_result_size(grid_bytes(len(xs) * len(ys), st.record, keep_points=False),
+                      f"a map of {len(xs)} x {len(ys)} values", ex.allow_large)
     setup = _Setup.of(fmu, fixed, [px, py])
     size = min(len(xs), chunk_size(len(xs) * len(ys)))  # within one row of the map
     cells = [(iy, float(y), c0) for iy, y in enumerate(ys) for c0 in range(0, len(xs), size)]

@@ -107,6 +107,53 @@ def test_other_settings_are_named_and_force_replaces(tmp_path):
     assert "transient (100 -> 500)" in text and "record (not in the stored run)" in text and "values" not in text
     with pytest.raises(FileExistsError, match="--force"):
         ChunkStore(tmp_path / "run", dict(CONFIG, transient=500), resume=False)
-    new = ChunkStore(tmp_path / "run", dict(CONFIG, transient=500), resume=False, force=True)
-    assert not list(new.chunk_dir.iterdir()) and not (tmp_path / "run" / "run.json").exists()
+    assert settings_difference({"a": {"b": 1}}, {"a": {"b": 2}}) == ["a.b (1 -> 2)"]
+
+
+def test_force_deletes_nothing_before_the_new_runs_first_chunk(tmp_path):
+    """Issue 19, item 1: the old run (settings, chunks, result files) stays whole until a new chunk is written."""
+    stored_run(tmp_path)
+    run = tmp_path / "run"
+    (run / "sweep.npz").write_bytes(b"old result")
+    (run / "bifurcation.png").write_bytes(b"old figure")
+    (run / "notes.txt").write_text("the user's own file")
+    before = {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()}
+    new = ChunkStore(run, dict(CONFIG, transient=500), resume=False, force=True)
+    assert all(new.load(i) is None for i in range(3))  # the old chunks are not used, nor reported
+    assert {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()} == before
+    new.save(1, {"period": np.array([7])}, [0.5])
+    names = sorted(str(p.relative_to(run)) for p in run.rglob("*"))
+    assert names == ["chunks", "chunks/chunk_000001.npz", "notes.txt", "run.json"]  # no stale result, no staging
+    assert '"transient": 500' in (run / "run.json").read_text()
+    again = ChunkStore(run, dict(CONFIG, transient=500), resume=True)
+    assert list(again.load(1, [0.5])["period"]) == [7]
+    with pytest.raises(ValueError, match="exclude each other"):
+        ChunkStore(run, CONFIG, resume=True, force=True)
+
+
+def test_a_failed_exchange_puts_the_old_run_back(tmp_path, monkeypatch):
+    stored_run(tmp_path)
+    run = tmp_path / "run"
+    (run / "sweep.npz").write_bytes(b"old result")
+    before = {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()}
+    real = os.replace
+
+    def failing(src, dst):
+        if str(src).endswith("run.json") and ".gearfmu-new-run" in str(src):
+            raise OSError("disk gone")
+        return real(src, dst)
+
+    monkeypatch.setattr(os, "replace", failing)
+    new = ChunkStore(run, dict(CONFIG, transient=500), resume=False, force=True)
+    with pytest.raises(OSError, match="disk gone"):
+        new.save(0, {"period": np.array([7])}, [0.0])
+    monkeypatch.undo()
+    assert {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()} == before
+    assert sorted(p.name for p in run.iterdir()) == ["chunks", "run.json", "sweep.npz"]
+
+
+def test_a_run_json_that_is_not_an_object_is_refused(tmp_path):
+    (tmp_path / "run.json").write_text("[1, 2]")
+    with pytest.raises(SettingsMismatch, match="not a gearfmu run"):
+        ChunkStore(tmp_path, CONFIG, resume=True)
     assert settings_difference({"a": {"b": 1}}, {"a": {"b": 2}}) == ["a.b (1 -> 2)"]
