@@ -257,6 +257,9 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     nx, nv = (num, num) if isinstance(num, int | np.integer) else num
     if int(nx) < 1 or int(nv) < 1:
         raise ValueError(f"num = {num} is invalid: a basin grid needs at least 1 x 1 points")
+    for name, (lo, hi) in (("x", x), ("v", v)):
+        if not lo < hi:
+            raise ValueError(f"--{name} {lo:g} {hi:g} is an empty range: give LO < HI")
     st, ex = split_options(settings, None, dict(transient=transient, record=record, jobs=jobs,
                                                    scheduler=scheduler, out=out, resume=resume, progress=progress,
                                                    force=force, allow_large=allow_large))
@@ -270,6 +273,10 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     model.require("state", "frequency", "initial_state")
     full = model.resolve(params)
     px, pv = model.roles.initial_state
+    for name in (px, pv):
+        if name in (params or {}):
+            raise ValueError(f"{name} is swept and also fixed ({name} = {full[name]:g}, e.g. by --set): the basin "
+                             "grid sets the initial state; drop it")
     fixed = {k: val for k, val in full.items() if k not in (px, pv)}
     setup = _Setup(path, model, fixed, model.initial_state(full))
     size = min(len(xs), chunk_size(len(xs) * len(vs)))  # within one row of the grid

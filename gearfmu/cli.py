@@ -107,11 +107,7 @@ def _cmd_build(args: argparse.Namespace) -> int:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .plots import time_history_figure
     from .simulation import forcing_period, simulate
-    from .validation import check_result_size
-
     out = check_out(args.out)
-    check_result_size(args.periods * args.samples * 5 * 8, f"a time history of {args.periods} x {args.samples} "
-                      "samples")
     params = _parameters(args)
     period = forcing_period(params)
     res = simulate(params, t_end=(args.transient + args.periods) * period, t_start=args.transient * period,
@@ -234,7 +230,6 @@ def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
 def _cmd_classify(args: argparse.Namespace) -> int:
     from .analysis import classify
 
-    _grid_size(argparse.Namespace(record=args.record, allow_large=False), 1, True, "a run")
     m = classify(_parameters(args), transient=args.transient, record=args.record)
     if args.json:
         print(json.dumps(m.as_dict()))
@@ -295,10 +290,7 @@ def _cmd_panel(args: argparse.Namespace) -> int:
 
     from .analysis import panel
     from .plots import panel_figure
-    from .validation import check_result_size, grid_bytes
-
     out = check_out(args.out)
-    check_result_size(grid_bytes(1, args.record) + args.periods * 64 * 5 * 8, "a panel")
     res, motion = panel(_parameters(args), transient=args.transient, record=args.record, periods=args.periods)
     out.mkdir(parents=True, exist_ok=True)
     _save_figure(panel_figure(res, motion.points, motion), out / "panel.png", args)
@@ -394,7 +386,7 @@ def _cmd_basins(args: argparse.Namespace) -> int:
     from .plots import basins_figure
 
     if len(args.num) > 2:
-        raise argparse.ArgumentTypeError(f"argument --num: give N or NX NV, not {len(args.num)} numbers")
+        raise ValueError(f"basins --num takes N (a square grid) or NX NV, not {len(args.num)} numbers")
     num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
     _execution(args)
     res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, transient=args.transient,

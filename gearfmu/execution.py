@@ -31,6 +31,7 @@ import numpy as np
 from .analysis import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL, classified_run
 from .fmu import FMUError
 from .store import ChunkStore, atomic_write
+from .validation import check_result_size, grid_bytes
 
 __all__ = ["Chunk", "ChunkResult", "Execution", "Settings", "WorkerLost", "make_executor", "run_chunk", "run_chunks",
            "split_options"]
@@ -65,6 +66,7 @@ class Settings:
     def __post_init__(self) -> None:
         if self.transient < 0 or self.record < 2:
             raise ValueError(f"need transient >= 0 and record >= 2, got {self.transient}, {self.record}")
+        check_result_size(grid_bytes(1, self.record), f"one run of {self.record} section points")
 
     def as_dict(self) -> dict[str, Any]:
         """Return the settings as written into run.json and result metadata."""

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .fmu import GearFMU, UnboundedMotion
+from .validation import check_result_size, grid_bytes
 
 __all__ = ["Trajectory", "record"]
 
@@ -111,7 +112,8 @@ def record(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, rec
     Raises
     ------
     ValueError
-        ``transient < 0``, ``record < 1``, ``samples < 0``.
+        ``transient < 0``, ``record < 1``, ``samples < 0``, or arrays over the memory budget
+        (:func:`gearfmu.validation.check_result_size`).
     TypeError
         The model declares no state or no forcing frequency.
     """
@@ -122,6 +124,8 @@ def record(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, rec
     full = model.resolve(params)
     period = model.forcing_period(full)
     traced = (record if trace_periods is None else int(trace_periods)) if samples else 0
+    check_result_size(grid_bytes(1, record, dim=len(model.roles.state)) + samples * traced * 8 * 4,
+                      f"a run of {record} section points and {samples * traced} trace samples")
     fmu.setup(params)
     return _Pass(fmu, Readers(fmu), full, period, transient, record, samples, traced).run()
 

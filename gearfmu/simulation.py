@@ -16,6 +16,7 @@ from .fmu import GearFMU
 from .model import Model, Roles, load_model
 from .run import Readers, Trajectory
 from .run import record as record_pass
+from .validation import check_result_size
 
 __all__ = ["Result", "forcing_period", "poincare", "result_of", "simulate"]
 
@@ -124,6 +125,7 @@ def simulate(
         if t_start > 0:
             g.advance_to(t_start)
         n = int(np.floor((t_end - t_start) / dt * (1 + 1e-12))) + 1
+        check_result_size(n * 5 * 8, f"a time history of {n} samples")
         return _sampled(g, t_start + dt * np.arange(n), full, period)
     finally:
         if own:

@@ -1,6 +1,7 @@
 """The gearfmu command line (issue 3)."""
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -140,7 +141,44 @@ CLI_ERRORS = [
      "other settings: values"),
     (["sweep", "s", "0", "1", "--num", "3", "--transient", "7", "--record", "4", "--jobs", "1", "--out", "RUN",
       "--resume"], 2, "settings.transient (5 -> 7)"),
+    # issue 19, item 1: a refused start leaves the directory as it was (RUN unchanged, OUT not created)
+    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN", "--resume", "--force"], 2,
+     "argument --force: not allowed with argument --resume"),
+    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN", "--force", "--scheduler", "tcp://127.0.0.1:9"], 1,
+     "cannot reach the Dask scheduler"),
+    (["NODASK", "sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN", "--force", "--scheduler",
+      "tcp://127.0.0.1:9"], 1, "pip install 'gearfmu[distributed]'"),
+    (["NODASK", "census", "s", "0", "1", "--num", "3", *QUICK, "--out", "OUT", "--scheduler", "tcp://127.0.0.1:9"],
+     1, "pip install 'gearfmu[distributed]'"),
+    (["sweep", "s", "0", "2", "--num", "3", *QUICK, "--out", "RUN", "--force", "--set", "xi=-1"], 2, "xi = -1"),
+    # issue 19, item 2
+    (["classify", "--set", "omega_h=0"], 2, "omega_h = 0 is invalid"),
+    (["simulate", "--set", "omega_h=0", "--out", "OUT"], 2, "omega_h = 0 is invalid"),
+    (["panel", "--set", "omega_h=0", "--out", "OUT"], 2, "omega_h = 0 is invalid"),
+    (["orbit", "--set", "omega_h=0"], 2, "omega_h = 0 is invalid"),
+    (["continue", "s", "0.1", "0.2", "--set", "omega_h=0", "--out", "OUT"], 2, "omega_h = 0 is invalid"),
+    (["continue", "omega_h", "0", "1", "--out", "OUT"], 2, "omega_h = 0 is invalid"),
+    (["simulate", "--set", "dT=400", "--out", "OUT"], 2, "largest admissible dT"),
+    (["simulate", "--dpi", "100000", "--out", "OUT"], 2, "--dpi: 100000 is too large: it must be <= 1200"),
+    (["sweep", "s", "0", "1", "--num", "100000000", "--out", "OUT"], 2, "pass --allow-large"),
+    (["map", "s", "0", "1", "--num", "20000", "dT", "20", "30", "--num", "20000", "--out", "OUT"], 2,
+     "pass --allow-large"),
+    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "LIST", "--resume"], 2, "not a gearfmu run"),
+    (["basins", "--num", "5", "6", "7", "--out", "OUT"], 2, "--num takes N (a square grid) or NX NV, not 3"),
+    (["sweep", "s", "0", "1", "--num", "3", "--out", ""], 2, "--out is empty"),
+    (["continue", "s", "0.1", "0.8", "--set", "dT=50", "--overlay", "MISSING", "--out", "OUT"], 1,
+     "--overlay: no such file"),
+    (["continue", "dT", "20", "30", "--overlay", "RUN/sweep.npz", "--out", "OUT"], 2,
+     "sweeps s, the continuation dT"),
+    (["sweep", "s", "0", "1", "--num", "3", "--set", "s=0.3", "--out", "OUT"], 2, "s is swept and also fixed"),
+    (["census", "s", "0", "1", "--num", "3", "--set", "s=0.3", "--out", "OUT"], 2, "s is swept and also fixed"),
+    (["basins", "--num", "3", "--set", "x0=0.3", "--out", "OUT"], 2, "x0 is swept and also fixed"),
+    (["sweep", "s", "nan", "1", "--num", "3", "--out", "OUT"], 2, "'nan' is not a finite number"),
+    (["orbit", "--guess", "nan,0"], 2, "two finite numbers"),
 ]
+
+#: Hides dask from the import system: what a plain ``pip install .`` has.
+NO_DASK = "import sys; sys.modules['distributed'] = None; from gearfmu.cli import main; sys.exit(main(sys.argv[1:]))"
 
 
 @pytest.fixture(scope="module")
@@ -153,17 +191,64 @@ def finished_run(tmp_path_factory):
 @pytest.mark.parametrize("args, code, words", CLI_ERRORS, ids=[" ".join(c[0][:1] + [c[2]]) for c in CLI_ERRORS])
 def test_user_errors_are_one_line_without_traceback(tmp_path, finished_run, args, code, words):
     (tmp_path / "file").write_text("not a directory")
-    where = {"OUT": str(tmp_path / "out"), "RUN": str(finished_run), "FILE": str(tmp_path / "file")}
+    (tmp_path / "list").mkdir()
+    (tmp_path / "list" / "run.json").write_text("[1, 2, 3]")
+    where = {"OUT": str(tmp_path / "out"), "RUN": str(finished_run), "FILE": str(tmp_path / "file"),
+             "LIST": str(tmp_path / "list"), "MISSING": str(tmp_path / "missing.npz"),
+             "RUN/sweep.npz": str(finished_run / "sweep.npz")}
     args = [where.get(a, a) for a in args]
+    before = snapshot(finished_run)
+    command = [sys.executable, "-c", NO_DASK, *args[1:]] if args[0] == "NODASK" else [sys.executable, "-m",
+                                                                                       "gearfmu", *args]
     start = time.monotonic()
-    res = subprocess.run([sys.executable, "-m", "gearfmu", *args], capture_output=True, text=True, timeout=300)
+    res = subprocess.run(command, capture_output=True, text=True, timeout=300)
     assert res.returncode == code, res.stderr
     assert "Traceback" not in res.stderr and "Traceback" not in res.stdout
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1, res.stderr  # one line, usage errors too (no argparse usage block)
     assert words in lines[0], lines[0]
     assert time.monotonic() - start < 60  # an unreachable scheduler fails fast
-    assert not (tmp_path / "out" / "run.json").exists()  # a failed start writes no run
+    assert not (tmp_path / "out").exists()  # a failed start writes no run and makes no directory
+    assert snapshot(finished_run) == before  # nor touches the run that is there
+
+
+def snapshot(directory):
+    return {str(p.relative_to(directory)): p.read_bytes() for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def test_force_keeps_the_old_run_until_the_new_one_has_a_chunk(tmp_path):
+    """Issue 19, item 1: --force on a finished run deletes nothing up front, and replaces every result file."""
+    args = ["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", str(tmp_path)]
+    run(*args)
+    (tmp_path / "notes.txt").write_text("mine")
+    old = snapshot(tmp_path)
+    res = run(*args, "--force", "--resume", check=False)
+    assert res.returncode == 2 and snapshot(tmp_path) == old
+    run(*args, "--force")  # same settings: recomputed, the same results
+    new = snapshot(tmp_path)
+    assert set(new) == set(old) and new["sweep.npz"] == old["sweep.npz"] and new["notes.txt"] == b"mine"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".gearfmu")]
+
+
+def test_a_killed_worker_is_one_line_and_resume_finishes(tmp_path):
+    """Issue 19, item 2: a pool worker killed mid-run (as the OOM killer would) stops the run with one line."""
+    args = ["sweep", "s", "0.3", "0.8", "--num", "64", "--transient", "20000", "--record", "16", "--jobs", "2",
+            "--out", str(tmp_path)]
+    p = subprocess.Popen([sys.executable, "-m", "gearfmu", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list(tmp_path.glob("chunks/chunk_*.npz")):
+        time.sleep(0.05)
+    workers = subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True, text=True).stdout.split()
+    assert workers, "no worker processes"
+    os.kill(int(workers[0]), signal.SIGKILL)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 1, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "a worker process died" in lines[0] and "--resume" in lines[0], err
+    assert list(tmp_path.glob("chunks/chunk_*.npz"))  # the finished chunks survive
+    run(*args, "--resume")
+    assert (tmp_path / "sweep.npz").is_file()
 
 
 def test_force_replaces_a_run(tmp_path):
