@@ -27,7 +27,7 @@ from .execution import Chunk, Execution, Settings, split_options
 from .fmu import FMUError, GearFMU
 from .model import load_model
 from .store import save_npz
-from .sweep import SweepResult, _run, _Setup, _versions, chunk_size, sweep
+from .sweep import SweepResult, _run, _Setup, _versions, chunk_size, grid, sweep
 from .validation import check_result_size, grid_bytes
 
 __all__ = ["Attractor", "Basins", "Census", "basins", "census", "identify"]
@@ -265,7 +265,7 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
                                                    force=force, allow_large=allow_large))
     check_result_size(grid_bytes(int(nx) * int(nv), st.record), f"a basin grid of {nx} x {nv} initial states",
                       ex.allow_large)
-    xs, vs = np.linspace(x[0], x[1], int(nx)), np.linspace(v[0], v[1], int(nv))
+    xs, vs = grid(x[0], x[1], int(nx)), grid(v[0], v[1], int(nv))
     from .build import fmu_path
 
     path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)

@@ -345,10 +345,11 @@ class _MeshNames:
 #: The variable names of SpurGearMesh (``MESH.s == "s"``).
 MESH = _MeshNames()
 
-#: Symbols of the paper for axis labels (:meth:`Model.axis_label`); names not listed are shown as they are.
-SYMBOLS = {"xi": "ξ", "omega_h": "ω_h", "phi_h": "φ_h", "dT": "ΔT", "s": "s", "s2": "s₂", "s3": "s₃",
-           "F_m": "F_m", "F_h": "F_h", "b": "b", "b_c": "b_c", "x0": "x₀", "v0": "v₀", "x": "x", "v": "v",
-           "b_eff": "b'"}
+#: Symbols of the paper for axis labels and titles (:meth:`Model.axis_label`), subscripts as matplotlib mathtext;
+#: names not listed are shown as they are.
+SYMBOLS = {"xi": "ξ", "omega_h": r"$\omega_h$", "phi_h": r"$\varphi_h$", "dT": "ΔT", "s": "s", "s2": "s₂",
+           "s3": "s₃", "F_m": "$F_m$", "F_h": "$F_h$", "b": "b", "b_c": "$b_c$", "x0": "x₀", "v0": "v₀", "x": "x",
+           "v": "v", "b_eff": "b'", "z1": "$z_1$", "z2": "$z_2$", "alpha": "α", "gamma": "γ", "module": "m"}
 
 
 @dataclass(frozen=True)

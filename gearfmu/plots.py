@@ -19,7 +19,7 @@ from .simulation import Result  # noqa: E402
 from .sweep import MapResult, SweepResult  # noqa: E402
 
 __all__ = ["basins_figure", "bifurcation_figure", "census_figure", "context", "continuation_figure",
-           "lle_map_figure", "panel_figure", "time_history_figure"]
+           "distinct_colors", "lle_map_figure", "panel_figure", "set_title", "time_history_figure", "wrap_title"]
 
 
 def time_history_figure(res: Result) -> Figure:
@@ -37,9 +37,11 @@ def time_history_figure(res: Result) -> Figure:
     fig, (ax, axc) = plt.subplots(2, 1, figsize=(8, 5), sharex=True, height_ratios=[3, 1])
     ax.plot(res.t, res.x, lw=0.9, color="C0")
     for sign in (1, -1):
-        ax.axhline(sign * res.b_eff, color="0.5", lw=0.8, ls="--")
-    ax.set_ylabel("x (dimensionless); dashed: ±b'")
-    ax.set_title(f"Time history ({_key_text(res)})")
+        ax.axhline(sign * res.b_eff, color="0.5", lw=0.8, ls="--",
+                   label=f"±b' = ±{res.b_eff:.4g}" if sign > 0 else None)
+    ax.set_ylabel("x (dimensionless)")
+    ax.legend(fontsize=8, loc="best")
+    set_title(ax, "Time history", _key_text(res))
     axc.step(res.t, res.contact, where="post", lw=0.8, color="C3")
     axc.set_yticks([-1, 0, 1], ["back", "free", "drive"])
     axc.set_xlabel("t (dimensionless)")
@@ -71,6 +73,41 @@ def context(params: Mapping[str, float], exclude: Iterable[str] = (), model: Mod
         unit = f" {var.unit}" if var is not None and var.unit else ""
         parts.append(f"{SYMBOLS.get(k, k)} = {params[k]:g}{unit}")
     return ", ".join(parts)
+
+
+def wrap_title(fig: Figure, parts: Iterable[str], fontsize: float) -> str:
+    """Join title parts (a heading, then ``"name = value"`` items) into lines that fit the figure's width.
+
+    Lines break between parts, never inside one; the first part (the heading) starts its own line.
+    """
+    parts = [p for p in parts if p]
+    width = max(20, int(fig.get_figwidth() * 72 / (0.58 * fontsize)))  # characters per line, generously
+    lines: list[str] = []
+    for i, part in enumerate(parts):
+        if i <= 1 or len(lines[-1]) + 2 + len(_plain(part)) > width:
+            lines.append(part)
+        else:
+            lines[-1] += ", " + part
+    return "\n".join(lines)
+
+
+def _plain(text: str) -> str:
+    """Return the characters a title part shows (mathtext markup takes no room)."""
+    return text.replace("$", "").replace("\\omega", "w").replace("\\varphi", "p")
+
+
+def set_title(ax: Axes, head: str, fixed: str = "", suptitle: bool = False) -> None:
+    """Title ``head`` with the parameter line ``fixed`` (from :func:`context`) wrapped to the figure's width."""
+    from matplotlib.font_manager import FontProperties
+
+    fig = ax.figure
+    size = FontProperties(size=matplotlib.rcParams["figure.titlesize" if suptitle else "axes.titlesize"])
+    text = wrap_title(fig, [head, *fixed.split(", ")] if fixed else [head],  # type: ignore[arg-type]
+                      size.get_size_in_points())
+    if suptitle:
+        fig.suptitle(text)  # type: ignore[union-attr]
+    else:
+        ax.set_title(text)
 
 
 def _fixed_scale(ax: Axes, points: np.ndarray, portrait: tuple[np.ndarray, np.ndarray]) -> None:
@@ -127,8 +164,7 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
         axl.plot(res.values[bad], np.zeros(int(bad.sum())), marker="X", ls="none", color="C3", ms=4, label="invalid")
         axl.legend(fontsize=7, loc="best")
     fixed = context(res.metadata.get("parameters", {}), exclude=[res.param])
-    ax.set_title(title or f"Bifurcation diagram over {SYMBOLS.get(res.param, res.param)}"
-                 + (f" ({fixed})" if fixed else ""))
+    set_title(ax, title or f"Bifurcation diagram over {SYMBOLS.get(res.param, res.param)}", fixed)
     fig.tight_layout()
     return fig
 
@@ -150,8 +186,8 @@ def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
     ax.set_xlabel(_label_of(res.px, None))
     ax.set_ylabel(_label_of(res.py, None))
     fixed = context(res.metadata.get("parameters", {}), exclude=[res.px, res.py])
-    ax.set_title(title or f"Largest Lyapunov exponent over ({SYMBOLS.get(res.px, res.px)}, "
-                 f"{SYMBOLS.get(res.py, res.py)})" + (f"\n{fixed}" if fixed else ""))
+    set_title(ax, title or f"Largest Lyapunov exponent over ({SYMBOLS.get(res.px, res.px)}, "
+              f"{SYMBOLS.get(res.py, res.py)})", fixed)
     fig.tight_layout()
     return fig
 
@@ -188,7 +224,7 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     freq, amp = spectrum(res)
     c.plot(freq, amp, lw=0.8)
     c.set_xlim(0, min(5.0, float(freq[-1])))
-    c.set_xlabel("frequency / ω_h")
+    c.set_xlabel(f"frequency / {SYMBOLS['omega_h']}")
     c.set_ylabel(f"amplitude of {x_name}")
     c.set_title("(c) FFT spectrum")
     d.plot(points[:, 0], points[:, 1], ".", color="k", ms=2)
@@ -196,10 +232,10 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     d.set_xlabel(x_name)
     d.set_ylabel(v_label)
     d.set_title("(d) Poincaré section")
-    head = title or _key_text(res)
+    head = title or "Dynamic characteristics"
     if motion is not None:
         head += f" — {motion_label(motion.motion, motion.period)}, LLE = {motion.lambda_max:.4g}"
-    fig.suptitle(head)
+    set_title(a, head, _key_text(res), suptitle=True)
     fig.tight_layout()
     return fig
 
@@ -280,8 +316,9 @@ def continuation_figure(branch: object, overlay: SweepResult | None = None, mode
     ax.set_ylabel(f"{_state_label(0, model)} on the Poincaré section")
     axm.set_xlabel(_label_of(branch.param, model))  # type: ignore[attr-defined]
     ax.legend(fontsize=7, loc="best")
-    ax.set_title(title or f"Continuation of the period-{branch.period} orbit in "  # type: ignore[attr-defined]
-                 f"{_label_of(branch.param, model)}")  # type: ignore[attr-defined]
+    set_title(ax, title or f"Continuation of the period-{branch.period} orbit in "  # type: ignore[attr-defined]
+              f"{_label_of(branch.param, model)}",  # type: ignore[attr-defined]
+              context(branch.params, exclude=[branch.param], model=model))  # type: ignore[attr-defined, arg-type]
     fig.tight_layout()
     return fig
 
@@ -292,7 +329,7 @@ def basins_figure(res: object, model: object | None = None, title: str | None = 
     from matplotlib.patches import Patch
 
     attractors = res.attractors  # type: ignore[attr-defined]
-    colors = [plt.get_cmap("tab10")(k % 10) for k in range(max(1, len(attractors)))]
+    colors = distinct_colors(max(1, len(attractors)))
     fig, ax = plt.subplots(figsize=(7.5, 6))
     x, v = res.x, res.v  # type: ignore[attr-defined]
     ax.imshow(res.labels, origin="lower", aspect="auto", cmap=ListedColormap(colors),  # type: ignore[attr-defined]
@@ -303,7 +340,8 @@ def basins_figure(res: object, model: object | None = None, title: str | None = 
     ax.legend(handles=[Patch(color=colors[a.id], label=a.label) for a in attractors], fontsize=8, loc="upper right")
     ax.set_xlabel(f"initial {_state_label(0, model)}")
     ax.set_ylabel(f"initial {_state_label(1, model)}")
-    ax.set_title(title or "Basins of attraction (white dots: the attractors' section points)")
+    set_title(ax, title or "Basins of attraction (white dots: the attractors' section points)",
+              context(res.params, model=model))  # type: ignore[attr-defined, arg-type]
     fig.tight_layout()
     return fig
 
@@ -338,6 +376,20 @@ def _census_diagram(ax: object, res: object, ids: list[int], colors: list) -> No
                     rasterized=True)
 
 
+def distinct_colors(n: int) -> list[tuple[float, float, float, float]]:
+    """Return ``n`` different colours: tab10, then tab20's light shades, tab20b, tab20c, then evenly spaced hues."""
+    base: list[tuple[float, float, float, float]] = []
+    for name in ("tab10", "tab20", "tab20b", "tab20c"):
+        for c in plt.get_cmap(name).colors:  # type: ignore[attr-defined]
+            rgba = tuple(float(x) for x in (*c, 1.0))[:4]
+            if rgba not in base:
+                base.append(rgba)  # type: ignore[arg-type]
+    if n <= len(base):
+        return base[:n]
+    hsv = plt.get_cmap("hsv")
+    return base + [tuple(float(x) for x in hsv(k / (n - len(base) + 1))) for k in range(n - len(base))]  # type: ignore[misc]
+
+
 def census_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
     """Census figure: stacked basin fractions and the bifurcation diagram by attractor.
 
@@ -347,12 +399,9 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
     values, rows = res.values, res.attractors  # type: ignore[attr-defined]
     ids = sorted({a.id for row in rows for a in row})
     frac, names = _census_fractions(rows, ids, len(values))
-    colors = [plt.get_cmap("tab20")(k % 20) for k in range(len(ids))]  # by identity (the diagram)
-    kinds = list(dict.fromkeys(names[i].split(",")[0] for i in ids))  # by type (the stack): P1, P2, chaotic ...
-    kind_color = {k: plt.get_cmap("tab10")(j % 10) for j, k in enumerate(kinds)}
+    colors = distinct_colors(len(ids))  # one per attractor id, in the stack and the diagram alike
     fig, (ax, axd) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    ax.stackplot(values, frac, colors=[kind_color[names[i].split(",")[0]] for i in ids], edgecolor="w", lw=0.6,
-                 labels=[f"#{i}: {names[i]}" for i in ids])
+    ax.stackplot(values, frac, colors=colors, edgecolor="w", lw=0.6, labels=[f"#{i}: {names[i]}" for i in ids])
     ax.set_ylim(0, 1)
     ax.set_ylabel("basin fraction")
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
@@ -360,6 +409,7 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
     _census_diagram(axd, res, ids, colors)
     axd.set_ylabel(f"{_state_label(0, model)} on the Poincaré section")
     axd.set_xlabel(_label_of(res.param, model))  # type: ignore[attr-defined]
-    ax.set_title(title or f"Attractors over {_label_of(res.param, model)} ({sw.starts.shape[0]} starts per value)")  # type: ignore[attr-defined]
+    set_title(ax, title or f"Attractors over {_label_of(res.param, model)} ({sw.starts.shape[0]} starts per value)",  # type: ignore[attr-defined]
+              context(sw.metadata.get("parameters", {}), exclude=[res.param], model=model))  # type: ignore[attr-defined, arg-type]
     fig.tight_layout()
     return fig

@@ -25,7 +25,7 @@ import gearfmu
 from gearfmu.analysis import motion_label, panel
 from gearfmu.cli import OneLineParser, parse_assignments
 from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
-from gearfmu.sweep import SweepResult, default_starts
+from gearfmu.sweep import SweepResult, default_starts, grid
 
 # ---- the paper's claims (Tables 1-3 and the panel figures), as printed in the paper
 
@@ -159,7 +159,7 @@ def sweep_scenario(name: str, param: str, lo: float, hi: float, fixed: dict[str,
     out = out_dir(args)
     if args.range:
         lo, hi = args.range
-    values = np.linspace(lo, hi, args.num)
+    values = grid(lo, hi, args.num)
     if args.down:
         values = values[::-1]
     starts = default_starts(args.starts, args.x0, args.v0)
@@ -226,7 +226,7 @@ def map_scenario(name: str, args: argparse.Namespace, fixed: dict[str, float], n
     """LLE map over (dT, s)."""
     out = out_dir(args)
     t0 = time.perf_counter()
-    res = gearfmu.map2d("dT", np.linspace(20, 200, nx), "s", np.linspace(0.0, 0.8, ny), dict(fixed, x0=args.x0,
+    res = gearfmu.map2d("dT", grid(20, 200, nx), "s", grid(0.0, 0.8, ny), dict(fixed, x0=args.x0,
                         v0=args.v0), transient=args.transient, record=args.record, jobs=args.jobs, progress=None)
     seconds = time.perf_counter() - t0
     save(lle_map_figure(res, title="Largest Lyapunov exponent over (dT, s)"), out / f"{name}.png")

@@ -51,13 +51,19 @@ def drivetrain(case: str = "loaded") -> System:
          Connection("gear", "P_loss", "thermal", "P_loss"), Connection("thermal", "dT", "gear", "dT")])
 
 
-def overview_figure(a, b, out, case):
-    """Speeds, DTE with +-b', mesh force and dT over the run (gearfmu's master, libcosim dotted)."""
+def dotted_run(runs):
+    """Return the name and run drawn dotted beside gearfmu's master: libcosim where it ran, else the Jacobi master."""
+    name = "libcosim" if "libcosim" in runs else "gearfmu jacobi"
+    return name, runs[name]
+
+
+def overview_figure(a, b, other, out, case):
+    """Speeds, DTE with +-b', mesh force and dT over the run (gearfmu's master; ``other``, the run ``b``, dotted)."""
     t = a["time"]
     fig, axs = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
     axs[0].plot(t, a["gear.w_1"], label="w_1 (gearfmu)")
     axs[0].plot(t, a["gear.w_2"], label="w_2 (gearfmu)")
-    axs[0].plot(b["time"], b["gear.w_1"], "k:", lw=1, label="w_1 (libcosim)")
+    axs[0].plot(b["time"], b["gear.w_1"], "k:", lw=1, label=f"w_1 ({other})")
     axs[0].set_ylabel("speed (rad/s)")
     axs[0].legend(fontsize=8)
     axs[1].plot(t, a["gear.dte"] * 1e6, lw=0.4)
@@ -68,7 +74,7 @@ def overview_figure(a, b, out, case):
     axs[2].plot(t, a["gear.F_mesh"], lw=0.4)
     axs[2].set_ylabel("mesh force (N)")
     axs[3].plot(t, a["thermal.dT"], label="dT (gearfmu)")
-    axs[3].plot(b["time"], b["thermal.dT"], "k:", label="dT (libcosim)")
+    axs[3].plot(b["time"], b["thermal.dT"], "k:", label=f"dT ({other})")
     axs[3].set_ylabel("dT (K)")
     axs[3].set_xlabel("time (s)")
     axs[3].legend(fontsize=8)
@@ -172,7 +178,8 @@ def main(argv=None):
     runs = engines(system, ssp, t_end, args.step)
     a, b = runs["gearfmu gauss-seidel"], runs["gearfmu jacobi"]
     agree = agreement(runs)
-    overview_figure(a, runs.get("libcosim", b), out, args.case)
+    other, dotted = dotted_run(runs)
+    overview_figure(a, dotted, other, out, args.case)
     zoom_figure(a, out, args.case)
     windows = {"early": heating_window(a, 1.0, 2.0, args.step),
                "late": heating_window(a, t_end - 1.0, t_end, args.step)}

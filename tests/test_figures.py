@@ -19,7 +19,7 @@ def test_bifurcation_figure_names_the_fixed_parameters_with_units_and_symbols():
     fig = bifurcation_figure(res)
     top, bottom = fig.axes
     title = top.get_title()
-    assert "ΔT" in title and "s = 0.1" in title and "ξ = 0.08" in title and "F_h = 0.07" in title
+    assert "ΔT" in title and "s = 0.1" in title and "ξ = 0.08" in title and "$F_h$ = 0.07" in title
     assert "ΔT =" not in title  # the swept parameter is not a fixed one
     assert bottom.get_xlabel() == "ΔT (K)" and "λ" in bottom.get_ylabel()
 
@@ -69,3 +69,110 @@ def test_cli_format_and_dpi(tmp_path):
     assert res.returncode == 0, res.stderr
     assert (tmp_path / "p" / "time_history.pdf").read_bytes()[:4] == b"%PDF"
     assert res.stdout.strip().endswith("time_history.pdf")
+
+
+# ---------------------------------------------------------------------------- issue 19, item 3
+
+EIGHT = {"s": 0.3, "xi": 0.07, "dT": 60.0, "F_m": 0.12, "F_h": 0.06, "b": 0.45, "omega_h": 1.1, "phi_h": 0.2,
+         "s2": 0.01}
+
+
+def _inside(fig, text):
+    fig.canvas.draw()
+    box = text.get_window_extent(fig.canvas.get_renderer())
+    frame = fig.bbox
+    return box.x0 >= frame.x0 - 0.5 and box.x1 <= frame.x1 + 0.5 and box.y1 <= frame.y1 + 0.5
+
+
+def test_titles_with_eight_changed_parameters_fit_the_figure():
+    from gearfmu.plots import time_history_figure
+
+    res = gearfmu.simulate(EIGHT, t_end=20.0)
+    fig = time_history_figure(res)
+    assert _inside(fig, fig.axes[0].title) and "ΔT = 60 K" in fig.axes[0].get_title()
+    sw = gearfmu.sweep("s", [0.2, 0.3], {k: v for k, v in EIGHT.items() if k != "s"}, **QUICK)
+    fig = bifurcation_figure(sw)
+    assert _inside(fig, fig.axes[0].title)
+    title = fig.axes[0].get_title()
+    assert r"$\omega_h$ = 1.1" in title and "omega_h" not in title.replace(r"\omega_h", "")
+    res, motion = panel(EIGHT, transient=20, record=8, periods=4)
+    fig = panel_figure(res, motion.points, motion)
+    assert _inside(fig, fig._suptitle) and fig.axes[2].get_xlabel() == r"frequency / $\omega_h$"
+
+
+def test_time_history_writes_the_backlash_value():
+    from gearfmu.plots import time_history_figure
+
+    res = gearfmu.simulate({"dT": 50.0}, t_end=10.0)
+    labels = [t.get_text() for t in time_history_figure(res).axes[0].get_legend().get_texts()]
+    assert labels == [f"±b' = ±{res.b_eff:.4g}"] and labels[0].startswith("±b' = ±0.399")
+
+
+def test_continuation_basins_census_titles_name_the_parameters():
+    from gearfmu.attractors import basins, census
+    from gearfmu.orbits import continuation
+    from gearfmu.plots import basins_figure, census_figure, continuation_figure
+
+    branch = continuation("s", 0.1, 0.12, {"dT": 60.0, "xi": 0.07})
+    title = continuation_figure(branch).axes[0].get_title()
+    assert "ΔT = 60 K" in title and "ξ = 0.07" in title and "s =" not in title
+    b = basins({"s": 0.2, "dT": 60.0}, num=(3, 2), transient=20, record=8, jobs=1, progress=False)
+    assert "ΔT = 60 K" in basins_figure(b).axes[0].get_title()
+    c = census("s", [0.2, 0.3], {"dT": 60.0}, starts=2, **dict(QUICK, transient=20))
+    title = census_figure(c).axes[0].get_title()
+    assert "ΔT = 60 K" in title and "s =" not in title
+
+
+def test_census_legend_gives_every_attractor_its_own_colour():
+    from types import SimpleNamespace
+
+    from gearfmu.attractors import Attractor
+    from gearfmu.plots import census_figure, distinct_colors
+
+    rows = [[Attractor(k, "periodic", 1, np.zeros((1, 2)), -0.05, "drive", 1 / 30) for k in range(30)]]
+    sweep = SimpleNamespace(poincare_x=np.zeros((1, 30, 1)), starts=np.zeros((30, 2)), metadata={"parameters": {}})
+    res = SimpleNamespace(values=np.array([0.5]), attractors=rows, labels=np.arange(30)[None, :], sweep=sweep,
+                          param="s")
+    handles = census_figure(res).axes[0].get_legend().legend_handles
+    colours = [tuple(np.round(h.get_facecolor(), 6)) for h in handles]
+    assert len(handles) == 30 and len(set(colours)) == 30  # P1 x 30: the same type, 30 colours
+    assert len(set(distinct_colors(200))) == 200
+
+
+def test_a_scenario_figure_shows_the_values_set_on_its_command_line(monkeypatch, tmp_path):
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scenarios"))
+    import common
+
+    titles = []
+    monkeypatch.setattr(common, "save", lambda fig, path, dpi=100: titles.append(fig.axes[0].get_title()))
+    args = common.resolve(common.parser("test").parse_args(
+        ["--out", str(tmp_path), "--quick", "--num", "2", "--transient", "5", "--record", "8", "--starts", "1",
+         "--jobs", "1", "--set", "module=4"]))
+    common.sweep_scenario("t", "s", 0.1, 0.2, common.base_params(args, dT=50.0), args, None, "s", "Stiffness")
+    assert titles and all("m = 4 mm" in t and "ΔT = 50 K" in t for t in titles)
+
+
+def test_grid_values_are_the_values_a_user_types(tmp_path):
+    from gearfmu.sweep import grid
+
+    assert grid(0, 1, 101)[67] == 0.67 and list(grid(0.6, 0.7, 11))[5:8] == [0.65, 0.66, 0.67]
+    cmd = [sys.executable, "-m", "gearfmu", "sweep", "s", "0.6", "0.7", "--num", "11", "--transient", "5",
+           "--record", "8", "--jobs", "1", "--out", str(tmp_path)]
+    assert subprocess.run(cmd, capture_output=True, text=True, timeout=300).returncode == 0
+    text = (tmp_path / "intervals.csv").read_text()
+    assert "99999" not in text and "00000" not in text
+    assert list(gearfmu.SweepResult.load(tmp_path / "sweep.npz").values)[5:8] == [0.65, 0.66, 0.67]
+
+
+def test_drivetrain_names_the_run_it_draws():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scenarios"))
+    import drivetrain
+
+    assert drivetrain.dotted_run({"gearfmu jacobi": 1, "libcosim": 2}) == ("libcosim", 2)
+    assert drivetrain.dotted_run({"gearfmu jacobi": 1, "fmpy ssp": 3}) == ("gearfmu jacobi", 1)
