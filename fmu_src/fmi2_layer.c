@@ -55,8 +55,15 @@ typedef struct {
     int stop_defined;
     int terminated;         /* the model ended the simulation (fmi2Discard) */
     Snapshot *states;       /* FMU states of this instance not yet freed (fmi2FreeInstance frees them) */
+    int tol_source;         /* where the tolerance parameter's value comes from: TOL_START, TOL_MASTER, TOL_USER */
+    double master_tol;      /* the master's tolerance (fmi2SetupExperiment), if tol_source was TOL_MASTER */
     char msg[MSG_SIZE];
 } Instance;
+
+/* Who set the tolerance parameter (the model's tolerance_vr): a value the user set with fmi2SetReal wins
+ * over the master's fmi2SetupExperiment tolerance, before or after it; the master's applies where the user
+ * set none. */
+enum { TOL_START = 0, TOL_MASTER = 1, TOL_USER = 2 };
 
 struct Snapshot {
     unsigned tag;
@@ -153,6 +160,8 @@ static void reset_values(Instance *c)
     c->stop_time = INFINITY;
     c->stop_defined = 0;
     c->terminated = 0;
+    c->tol_source = TOL_START;
+    c->master_tol = 0.0;
 }
 
 /* The model's prepare callback, if it has one. */
@@ -300,7 +309,10 @@ static fmi2Status set_values(fmi2Component comp, const char *fn, const fmi2Value
     for (size_t i = 0; i < nvr; ++i)
         if (check_value(c, fn, vr[i], v[i]) != fmi2OK) return fmi2Error;
     if (c->state == ST_STEP) return apply_in_step_mode(c, fn, vr, nvr, v);
-    for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = v[i];
+    for (size_t i = 0; i < nvr; ++i) {
+        c->data.val[vr[i]] = v[i];
+        if (c->m->tolerance_vr >= 0 && vr[i] == (fmi2ValueReference)c->m->tolerance_vr) c->tol_source = TOL_USER;
+    }
     return fmi2OK;
 }
 
@@ -441,12 +453,16 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined,
         if (!(tolerance > 0.0 && tolerance < 1.0))
             return log_status(c, fmi2Error, "fmi2SetupExperiment: tolerance = %g is invalid: it must lie in (0, 1)",
                               tolerance);
-        /* The master's tolerance becomes the relative tolerance of the integrator. */
+        /* The master's tolerance becomes the relative tolerance of the integrator, unless the user set one. */
         if (c->m->tolerance_vr >= 0) {
             gf_msg msg = { c->msg, sizeof c->msg };
             if (gf_check_range(&c->m->vars[c->m->tolerance_vr], tolerance, &msg) != GF_OK)
                 return log_status(c, fmi2Error, "fmi2SetupExperiment: tolerance: %s", c->msg);
-            c->data.val[c->m->tolerance_vr] = tolerance;
+            c->master_tol = tolerance;
+            if (c->tol_source != TOL_USER) {
+                c->data.val[c->m->tolerance_vr] = tolerance;
+                c->tol_source = TOL_MASTER;
+            }
         }
     }
     c->start_time = startTime;
@@ -464,6 +480,24 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component comp)
     if (!c) return rc;
     c->state = ST_INIT;
     return fmi2OK;
+}
+
+/* With logging on: which tolerance the integrator uses, and why (logCalls). */
+static void log_tolerance(Instance *c)
+{
+    if (c->m->tolerance_vr < 0 || !c->logging) return;
+    const gf_variable *v = &c->m->vars[c->m->tolerance_vr];
+    const double value = c->data.val[c->m->tolerance_vr];
+    if (c->tol_source == TOL_USER && c->master_tol > 0.0)
+        log_status(c, fmi2OK, "%s = %g, set by the user (the master's tolerance %g is not used)", v->name, value,
+                   c->master_tol);
+    else if (c->tol_source == TOL_USER)
+        log_status(c, fmi2OK, "%s = %g, set by the user", v->name, value);
+    else if (c->tol_source == TOL_MASTER)
+        log_status(c, fmi2OK, "%s = %g, the master's tolerance (fmi2SetupExperiment)", v->name, value);
+    else
+        log_status(c, fmi2OK, "%s = %g, its start value (no tolerance set by the master or the user)", v->name,
+                   value);
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
@@ -491,6 +525,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
     }
     c->last_time = c->start_time;
     c->state = ST_STEP;
+    log_tolerance(c);
     return fmi2OK;
 }
 

@@ -98,6 +98,8 @@ class GearFMU:
         Model name used when ``path`` is not given.
     instance_name : str
         FMI instance name (appears in log messages).
+    logging : bool
+        Instantiate with logging on: the FMU's informational messages (``logCalls``) reach ``messages`` too.
 
     Attributes
     ----------
@@ -117,6 +119,7 @@ class GearFMU:
         path: str | Path | None = None,
         model: str = "SpurGearMesh",
         instance_name: str = "gearfmu",
+        logging: bool = False,
     ) -> None:
         self.path = Path(path) if path is not None else fmu_path(model)
         self._pid = os.getpid()  # a forked child must not free or delete its parent's instance
@@ -145,7 +148,7 @@ class GearFMU:
                 )
             finally:
                 os.chdir(cwd)
-        self._slave.instantiate(callbacks=self._callbacks)
+        self._slave.instantiate(loggingOn=logging, callbacks=self._callbacks)
         self._bind()
         self._single: dict[str, Callable[[], np.ndarray]] = {}  # get()'s one-variable readers, bound once
         self._readers: dict[tuple[str, ...], tuple[Callable[[], np.ndarray], np.ndarray]] = {}
