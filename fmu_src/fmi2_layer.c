@@ -790,6 +790,22 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate FMUstate,
     return fmi2OK;
 }
 
+/* The model's part of a state view: identity, releases and array sizes. */
+static gf_state_view model_state_view(const gf_model *m)
+{
+    gf_state_view v;
+    memset(&v, 0, sizeof v);
+    v.guid = m->guid;
+    v.model_name = m->model_name;
+    v.version = m->version;
+    v.releases = m->releases;
+    v.n_releases = m->n_releases;
+    v.n_vars = (uint32_t)m->n_vars;
+    v.n_y = (uint32_t)m->n_y;
+    v.n_d = (uint32_t)m->n_d;
+    return v;
+}
+
 fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate FMUstate, fmi2Byte serializedState[],
                                  size_t size)
 {
@@ -801,11 +817,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate FMUstate, fmi2
         return log_status(c, fmi2Error, "fmi2SerializeFMUstate: FMUstate is not a state of this FMU");
     if (!serializedState) return log_status(c, fmi2Error, "fmi2SerializeFMUstate: serializedState is NULL");
     const gf_model *m = c->m;
-    gf_state_view v;
-    v.guid = m->guid;
-    v.n_vars = (uint32_t)m->n_vars;
-    v.n_y = (uint32_t)m->n_y;
-    v.n_d = (uint32_t)m->n_d;
+    gf_state_view v = model_state_view(m);
     v.fmi_state = (uint32_t)s->state;
     v.stop_defined = (uint32_t)s->stop_defined | ((uint32_t)s->terminated << 1);
     v.time = s->time;
@@ -853,11 +865,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte serialized
     const gf_model *m = c->m;
     double *tmp = (double *)mem_alloc(c, buf_len(m), sizeof(double));
     if (!tmp) return log_status(c, fmi2Error, "fmi2DeSerializeFMUstate: out of memory");
-    gf_state_view v;
-    v.guid = m->guid;
-    v.n_vars = (uint32_t)m->n_vars;
-    v.n_y = (uint32_t)m->n_y;
-    v.n_d = (uint32_t)m->n_d;
+    gf_state_view v = model_state_view(m);
     v.val = tmp;
     v.y = tmp + m->n_vars;
     v.d = v.y + m->n_y;

@@ -77,6 +77,21 @@ int gf_state_encode(const gf_state_view *s, unsigned char *buf, size_t size, gf_
     return GF_OK;
 }
 
+/* A blob of another GUID: GF_OK where it is an earlier release of this model whose states restore here. */
+static int check_release(const gf_state_view *s, const char *guid, gf_msg *msg)
+{
+    for (size_t i = 0; i < s->n_releases; ++i) {
+        const gf_release *r = &s->releases[i];
+        if (strncmp(guid, r->guid, GF_STATE_GUID_LEN - 1) != 0) continue;
+        if (!r->change) return GF_OK;
+        return gf_msg_set(msg, GF_ERROR,
+                          "serialized FMU state was saved by %s %s; this FMU is %s %s, which cannot restore it: %s",
+                          s->model_name, r->version, s->model_name, s->version, r->change);
+    }
+    return gf_msg_set(msg, GF_ERROR, "serialized FMU state belongs to model %s, not %s (%s %s)", guid, s->guid,
+                      s->model_name, s->version);
+}
+
 /* Magic, version, size, GUID, array sizes and checksum of a blob for s. */
 static int check_header(const gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg)
 {
@@ -90,17 +105,17 @@ static int check_header(const gf_state_view *s, const unsigned char *buf, size_t
     if (version != GF_STATE_VERSION)
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state has format version %u, this FMU reads %u",
                           version, GF_STATE_VERSION);
+    char guid[GF_STATE_GUID_LEN];
+    memcpy(guid, buf + 16, GF_STATE_GUID_LEN);
+    guid[GF_STATE_GUID_LEN - 1] = 0;
+    if (strncmp(guid, s->guid, GF_STATE_GUID_LEN - 1) != 0 && check_release(s, guid, msg) != GF_OK)
+        return GF_ERROR;
     const size_t need = gf_state_size(s->n_vars, s->n_y, s->n_d);
     const uint32_t declared = get_u32(buf + 12);
     if (declared != size || size != need)
         return gf_msg_set(msg, GF_ERROR,
                           "serialized FMU state has %zu bytes (header says %u), this model needs %zu: "
                           "truncated or from another model", size, declared, need);
-    char guid[GF_STATE_GUID_LEN];
-    memcpy(guid, buf + 16, GF_STATE_GUID_LEN);
-    guid[GF_STATE_GUID_LEN - 1] = 0;
-    if (strncmp(guid, s->guid, GF_STATE_GUID_LEN - 1) != 0)
-        return gf_msg_set(msg, GF_ERROR, "serialized FMU state belongs to model %s, not %s", guid, s->guid);
     if (get_u32(buf + 56) != s->n_vars || get_u32(buf + 60) != s->n_y || get_u32(buf + 64) != s->n_d)
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state has other array sizes than this model");
     if (get_u32(buf + need - 4) != gf_state_checksum(buf, need - 4))

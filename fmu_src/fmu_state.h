@@ -25,8 +25,18 @@
 #define GF_STATE_VERSION 2u
 #define GF_STATE_GUID_LEN 40
 
+/* An earlier release of a model, whose blobs an FMU may meet: its GUID and version, and whether a blob it
+ * wrote restores here (`change` NULL) or what changed that makes it not restore. */
+typedef struct {
+    const char *guid, *version;
+    const char *change; /* NULL: its states restore in this version; else why they do not */
+} gf_release;
+
 typedef struct {
     const char *guid;
+    const char *model_name, *version;   /* for messages about blobs of other releases */
+    const gf_release *releases;         /* earlier releases of this model, n_releases of them */
+    size_t n_releases;
     uint32_t n_vars, n_y, n_d;
     uint32_t fmi_state;
     uint32_t stop_defined; /* flags: bit 0 stop time defined, bit 1 terminated */
@@ -44,8 +54,10 @@ size_t gf_state_size(uint32_t n_vars, uint32_t n_y, uint32_t n_d);
 int gf_state_encode(const gf_state_view *s, unsigned char *buf, size_t size, gf_msg *msg);
 
 /* Decode and validate: the sizes and guid in `s` are what the caller expects;
- * the arrays in `s` receive the values. Any mismatch, truncation, corruption
- * or non-finite value gives GF_ERROR and leaves the outputs unspecified. */
+ * the arrays in `s` receive the values. A blob of an earlier release listed in
+ * `s->releases` restores when its change is NULL and is refused, naming both
+ * versions, otherwise. Any mismatch, truncation, corruption or non-finite value
+ * gives GF_ERROR and leaves the outputs unspecified. */
 int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg);
 
 #endif /* GEARFMU_FMU_STATE_H */

@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include "fmu_state.h"
 #include "gf_common.h"
 
 typedef enum { GF_REAL, GF_INTEGER, GF_BOOLEAN } gf_type;
@@ -109,6 +110,10 @@ typedef struct gf_model {
     const char *guid;
     const char *description;
     const char *version;
+    /* Earlier releases of this model (GUID, version, and whether their FMU states restore here): a model's
+     * GUID and version change whenever its model description changes (CHANGELOG.md). */
+    const gf_release *releases;
+    size_t n_releases;
 
     const gf_variable *vars;
     size_t n_vars;

@@ -51,12 +51,12 @@ static const gf_variable vars[SGM_N_VARS] = {
         GF_MIN_EXCL | GF_ROLE_FREQUENCY),
     PAR("phi_h", R, 0.0, "rad", "deg", "Phase of the error excitation relative to the stiffness", NONE, 0),
     PAR("b", R, 0.5, NULL, NULL, "Dimensionless nominal half backlash (cold)", 0.0, INFINITY, 0),
-    PAR("module", R, 5.0, "mm", NULL, "Gear module m", 0.0, INFINITY, GF_MIN_EXCL),
+    PAR("module", R, 0.005, "m", "mm", "Gear module m", 0.0, INFINITY, GF_MIN_EXCL),
     PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the driving gear", 1.0, INFINITY, 0),
     PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the driven gear", 1.0, INFINITY, 0),
     PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle", 0.0, M_PI / 2, GF_MIN_EXCL | GF_MAX_EXCL),
     PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient of the gears", 0.0, INFINITY, 0),
-    PAR("b_c", R, 0.2, "mm", NULL, "Displacement length scale b_c (nominal backlash 2 b b_c)", 0.0, INFINITY,
+    PAR("b_c", R, 2e-4, "m", "mm", "Displacement length scale b_c (nominal backlash 2 b b_c)", 0.0, INFINITY,
         GF_MIN_EXCL),
     PAR("x0", R, 0.0, NULL, NULL, "Initial dimensionless transmission error", NONE, GF_ROLE_INITIAL_STATE),
     PAR("v0", R, 0.0, NULL, NULL, "Initial dimensionless velocity", NONE, GF_ROLE_INITIAL_STATE),
@@ -71,7 +71,7 @@ static const gf_variable vars[SGM_N_VARS] = {
     OUT("x", R, "Dimensionless dynamic transmission error", NULL, GF_ROLE_STATE),
     OUT("v", R, "Dimensionless velocity dx/dt", NULL, GF_ROLE_STATE),
     OUT("b_eff", R, "Effective dimensionless half backlash b' = b - Delta_b1/(2 b_c)", NULL, GF_ROLE_CLEARANCE),
-    OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "mm", 0),
+    OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "m", 0),
     OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL, GF_ROLE_FORCE),
     DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT),
     OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start", NULL, GF_ROLE_EXPONENT),
@@ -116,13 +116,14 @@ static const gf_dependency dependencies[] = {
 #undef BEFF_FROM
 
 static const gf_unit units[] = {
-    { "mm", 0.001, 0.0, 1, 0, 0, 0, 0 },
+    { "m", 1.0, 0.0, 1, 0, 0, 0, 0 },
     { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
     { "1/K", 1.0, 0.0, 0, 0, 0, -1, 0 },
     { "rad", 1.0, 0.0, 0, 0, 0, 0, 1 },
 };
 
 static const gf_display_unit display_units[] = {
+    { "mm", "m", 1000.0, 0.0 },
     { "deg", "rad", 57.29577951308232, 0.0 },
 };
 
@@ -158,7 +159,7 @@ static int prepare(gf_data *dd, gf_msg *msg)
                           "thermal interference: the thermal expansion closed the backlash at dT = %g K "
                           "(Delta_b1 = %.6g mm exceeds the nominal backlash 2*b*b_c = %.6g mm), "
                           "giving b' = b_eff = %.6g < 0; the largest admissible dT for this gear is %.6g K",
-                          p[SGM_DT], db, 2.0 * p[SGM_B] * p[SGM_B_C], b_eff,
+                          p[SGM_DT], 1e3 * db, 2e3 * p[SGM_B] * p[SGM_B_C], b_eff,
                           gf_thermal_limit(2.0 * p[SGM_B] * p[SGM_B_C], p[SGM_GAMMA], p[SGM_MODULE], p[SGM_Z1],
                                            p[SGM_Z2], p[SGM_ALPHA]));
     if (b_eff != dd->d[D_B_EFF]) {
@@ -387,14 +388,21 @@ static void outputs(gf_data *dd)
     o[SGM_X_HI] = d[D_X_HI];
 }
 
+/* Earlier releases (CHANGELOG.md). */
+static const gf_release releases[] = {
+    { "{dca796c6-a97b-4dc7-ac2a-9055cb94a635}", "1.2.0",
+      "module, b_c and delta_b are in m since 2.0.0 (they were in mm)" },
+};
+
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
-    .guid = "{dca796c6-a97b-4dc7-ac2a-9055cb94a635}",
+    .guid = "{5f0c2b7e-3d41-4c8a-9e6b-71a2d4c0e913}",
     .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
                    "and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between "
                    "contact switchings) or by DOP853 with contact-event location",
-    .version = "1.2.0",
+    .version = "2.0.0",
+    .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGM_N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],

@@ -375,13 +375,19 @@ static void outputs(gf_data *dd)
     o[SGP_N_EVENTS] = d[D_EVENTS];
 }
 
+/* Earlier releases (CHANGELOG.md): 1.2.0 changed behaviour (the tolerance rule), not the state. */
+static const gf_release releases[] = {
+    { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL },
+};
+
 static const gf_model spur_gear_pair = {
     .model_name = "SpurGearPair",
     .model_identifier = "SpurGearPair",
-    .guid = "{a063730e-8e7c-4a50-80e7-991b38d1557d}",
+    .guid = "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}",
     .description = "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness "
                    "and transmission error following the pinion angle, thermal backlash and mesh power loss",
-    .version = "1.1.0",
+    .version = "1.2.0",
+    .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGP_N_VARS,
     .units = gf_mesh_units, .n_units = sizeof gf_mesh_units / sizeof gf_mesh_units[0],
     .display_units = gf_mesh_display_units,

@@ -10,6 +10,7 @@ from .analysis import Motion, classify, spectrum
 from .build import build_fmu, fmu_path
 from .orbits import Bifurcation, Branch, Orbit, OrbitError, continuation, periodic_orbit
 from .simulation import Result, poincare, simulate
+from .stiffness import GearPair, GearParameters, gear_parameters
 from .sweep import MapResult, SweepResult, map2d, sweep
 
 try:
@@ -20,6 +21,8 @@ except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
 __all__ = [
     "Bifurcation",
     "Branch",
+    "GearPair",
+    "GearParameters",
     "MapResult",
     "Motion",
     "Orbit",
@@ -31,6 +34,7 @@ __all__ = [
     "classify",
     "continuation",
     "fmu_path",
+    "gear_parameters",
     "map2d",
     "periodic_orbit",
     "poincare",

@@ -224,6 +224,20 @@ def _write_attractors(path: Path, rows: Sequence[tuple[float | None, Attractor]]
                         a.impacts, repr(a.lambda_max), x, v])
 
 
+def _initial_states(x: tuple[float, float], v: tuple[float, float], num: int | tuple[int, int], record: int,
+                    allow_large: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Return the grid of initial x0 and v0 values, refusing an empty range or a grid over the memory budget."""
+    nx, nv = (num, num) if isinstance(num, int | np.integer) else num
+    if int(nx) < 1 or int(nv) < 1:
+        raise ValueError(f"num = {num} is invalid: a basin grid needs at least 1 x 1 points")
+    for option, (lo, hi) in (("--x", x), ("--v", v)):
+        if not lo < hi:
+            raise ValueError(f"{option} {lo:g} {hi:g} is an empty range: give LO < HI")
+    check_result_size(grid_bytes(int(nx) * int(nv), record), f"a basin grid of {nx} x {nv} initial states",
+                      allow_large)
+    return grid(x[0], x[1], int(nx)), grid(v[0], v[1], int(nv))
+
+
 def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (-1.5, 1.5),
            v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), transient: int = 500,
            record: int = 64, jobs: int | None = None, scheduler: Any = None, out: str | os.PathLike[str] | None = None,
@@ -254,18 +268,11 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     Basins
         With ``out``: also ``out/basins.npz`` and ``out/attractors.csv``.
     """
-    nx, nv = (num, num) if isinstance(num, int | np.integer) else num
-    if int(nx) < 1 or int(nv) < 1:
-        raise ValueError(f"num = {num} is invalid: a basin grid needs at least 1 x 1 points")
-    for name, (lo, hi) in (("x", x), ("v", v)):
-        if not lo < hi:
-            raise ValueError(f"--{name} {lo:g} {hi:g} is an empty range: give LO < HI")
     st, ex = split_options(settings, None, dict(transient=transient, record=record, jobs=jobs,
                                                    scheduler=scheduler, out=out, resume=resume, progress=progress,
                                                    force=force, allow_large=allow_large))
-    check_result_size(grid_bytes(int(nx) * int(nv), st.record), f"a basin grid of {nx} x {nv} initial states",
-                      ex.allow_large)
-    xs, vs = grid(x[0], x[1], int(nx)), grid(v[0], v[1], int(nv))
+    xs, vs = _initial_states(x, v, num, st.record, ex.allow_large)
+    nx, nv = len(xs), len(vs)
     from .build import fmu_path
 
     path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)

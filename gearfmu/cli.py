@@ -429,21 +429,39 @@ def _range_text(lo: float, hi: float) -> str:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from .build import MODELS, fmu_path
-    from .model import load_model
+    import zipfile
+    from xml.etree import ElementTree
 
-    if args.model not in MODELS:
-        raise ValueError(f"unknown model {args.model!r}; choose from {', '.join(MODELS)}")
-    m = load_model(fmu_path(args.model))
-    print(f"{m.name}: {len(m.variables)} variables (value reference, name, causality, type, unit, start, range; "
-          "ranges are modelDescription.xml's min/max, some of them strict, which the FMU's messages say)")
+    from .build import MODELS, fmu_path
+    from .model import Model, load_model
+
+    target = Path(args.model)
+    if target.suffix == ".fmu" or target.is_file():
+        try:
+            m = Model.from_fmu(target)
+        except (OSError, KeyError, ValueError, zipfile.BadZipFile, ElementTree.ParseError) as exc:  # not there, not
+            # a zip, no or a broken modelDescription.xml
+            raise ValueError(f"{target} is not a readable FMU ({exc})") from None
+    elif args.model in MODELS:
+        m = load_model(fmu_path(args.model))
+    else:
+        raise ValueError(f"unknown model {args.model!r}; choose from {', '.join(MODELS)}, or give a PATH.fmu")
+    version = f" {m.version}" if m.version else ""
+    print(f"{m.name}{version}: {len(m.variables)} variables (value reference, name, causality, type, unit, start, "
+          "range; ranges are modelDescription.xml's min/max, some of them strict, which the FMU's messages say)")
+    rows = []
     for v in sorted(m.variables.values(), key=lambda v: v.value_reference):
         unit = v.unit or "-"
         if v.display_unit and v.display_unit != v.unit:
             unit += f" (shown in {v.display_unit})"
         start = "" if v.start is None else f"{v.start:g}"
-        print(f"  {v.value_reference:3d} {v.name:12s} {v.causality:10s} {v.type:8s} {unit:18s} {start:>12s}  "
-              f"{_range_text(v.min, v.max):16s} {v.description}")
+        rows.append((str(v.value_reference), v.name, v.causality, v.type, unit, start, _range_text(v.min, v.max),
+                     v.description))
+    widths = [max(len(r[k]) for r in rows) for k in range(7)]
+    for r in rows:
+        cells = [r[0].rjust(widths[0]), *(c.ljust(w) for c, w in zip(r[1:5], widths[1:5], strict=True)),
+                 r[5].rjust(widths[5]), r[6].ljust(widths[6])]
+        print("  " + " ".join(cells) + "  " + r[7])
     return 0
 
 
@@ -580,9 +598,10 @@ def build_parser() -> argparse.ArgumentParser:
     q.set_defaults(func=_cmd_panel)
     _add_attractor_commands(sub)
     i = sub.add_parser("info", help="list a model's variables: causality, unit, start value, admissible range",
-                       description="Print every variable of MODEL (default SpurGearMesh) with its value reference, "
-                                   "causality, type, unit, start value and admissible range.")
-    i.add_argument("model", nargs="?", default="SpurGearMesh", help="model name (default SpurGearMesh)")
+                       description="Print every variable of MODEL (default SpurGearMesh) or of any FMU file with "
+                                   "its value reference, causality, type, unit, start value and admissible range.")
+    i.add_argument("model", nargs="?", default="SpurGearMesh",
+                   help="model name (default SpurGearMesh) or the path of any .fmu")
     i.set_defaults(func=_cmd_info)
     return p
 

@@ -25,13 +25,14 @@ import zipfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from .fmu import GearFMU
 
 __all__ = ["SCHEMES", "Component", "Connection", "System", "exchange_order", "run", "run_fmpy_ssp", "run_libcosim",
-           "write_ssp"]
+           "ssp_parameter_set", "write_ssp"]
 
 #: The coupling schemes of :func:`run`.
 SCHEMES = ("gauss-seidel", "jacobi", "sequential")
@@ -306,6 +307,26 @@ def write_ssp(system: System, path: str | Path, name: str = "system", stop_time:
     return out
 
 
+def ssp_parameter_set(ssp: str | Path) -> Any:
+    """Return the package's parameter bindings as the one ``parameter_set`` fmpy's SSP simulation applies.
+
+    ``fmpy.ssp.simulation.simulate_ssp`` reads a package's ``.ssv`` and inline bindings but applies only a
+    ``parameter_set`` argument (names prefixed by the component): without this, a package runs at the FMUs'
+    start values. ``simulate_ssp(path, stop_time=..., step_size=..., parameter_set=ssp_parameter_set(path))``
+    runs it with its values.
+    """
+    from fmpy.ssp.ssd import Parameter, ParameterSet, find_components, read_ssd
+
+    combined = ParameterSet(name="bindings")
+    for comp in find_components(read_ssd(str(ssp)).system):
+        for binding in comp.parameterBindings:
+            for pset in binding.parameterValues or []:
+                for par in pset.parameters:
+                    combined.parameters.append(Parameter(name=f"{comp.name}.{par.name}", type=par.type,
+                                                         value=par.value))
+    return combined
+
+
 def run_fmpy_ssp(ssp: str | Path, t_end: float, step: float,
                  record: Mapping[str, Sequence[str]]) -> dict[str, np.ndarray]:
     """Run an SSP package in fmpy's own SSP simulation (``fmpy.ssp.simulation.simulate_ssp``).
@@ -320,16 +341,8 @@ def run_fmpy_ssp(ssp: str | Path, t_end: float, step: float,
         ``"time"`` (the communication points after each step, from ``step``) and ``"component.variable"``.
     """
     from fmpy.ssp.simulation import simulate_ssp
-    from fmpy.ssp.ssd import Parameter, ParameterSet, find_components, read_ssd
 
-    combined = ParameterSet(name="bindings")
-    for comp in find_components(read_ssd(str(ssp)).system):
-        for binding in comp.parameterBindings:
-            for pset in binding.parameterValues or []:
-                for par in pset.parameters:
-                    combined.parameters.append(Parameter(name=f"{comp.name}.{par.name}", type=par.type,
-                                                         value=par.value))
-    res = simulate_ssp(str(ssp), stop_time=t_end, step_size=step, parameter_set=combined)
+    res = simulate_ssp(str(ssp), stop_time=t_end, step_size=step, parameter_set=ssp_parameter_set(ssp))
     out: dict[str, np.ndarray] = {"time": np.asarray(res["time"]) + step}
     for comp, names in record.items():
         for name in names:

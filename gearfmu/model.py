@@ -131,6 +131,10 @@ class Model:
     roles : Roles
     experiment : (float, float, float)
         The default experiment (start, stop, step).
+    display_units : dict
+        ``(factor, offset)`` of each display unit by name: a value in its unit shows as ``factor * value + offset``.
+    version : str
+        The model's version (``modelDescription.xml``'s ``version``).
     """
 
     name: str
@@ -139,6 +143,8 @@ class Model:
     variables: Mapping[str, Variable]
     roles: Roles = field(default_factory=Roles)
     experiment: tuple[float, float, float] = (0.0, 1.0, 0.01)
+    display_units: Mapping[str, tuple[float, float]] = field(default_factory=dict)
+    version: str = ""
 
     # -- reading -------------------------------------------------------------------
 
@@ -154,8 +160,10 @@ class Model:
         ex = root.find("DefaultExperiment")
         experiment = (0.0, 1.0, 0.01) if ex is None else (
             float(ex.get("startTime", 0.0)), float(ex.get("stopTime", 1.0)), float(ex.get("stepSize", 0.01)))
+        shown = {d.get("name", ""): (float(d.get("factor", 1.0)), float(d.get("offset", 0.0)))
+                 for d in root.iterfind("UnitDefinitions/Unit/DisplayUnit")}
         return cls(root.get("modelName", ""), cs.get("modelIdentifier", "") if cs is not None else "",
-                   root.get("guid", ""), variables, _roles(root), experiment)
+                   root.get("guid", ""), variables, _roles(root), experiment, shown, root.get("version", ""))
 
     @classmethod
     def from_fmu(cls, path: str | os.PathLike[str]) -> Model:
@@ -211,6 +219,19 @@ class Model:
         return full
 
     # -- roles -------------------------------------------------------------------------
+
+    def displayed(self, name: str, value: float) -> tuple[float, str | None]:
+        """Return ``value`` of variable ``name`` in its display unit, and that unit (e.g. ``(5.0, "mm")``).
+
+        Variables without a display unit keep their unit (None when they have none).
+        """
+        var = self.variables.get(name)
+        if var is None:
+            return float(value), None
+        if var.display_unit and var.display_unit in self.display_units:
+            factor, offset = self.display_units[var.display_unit]
+            return factor * float(value) + offset, var.display_unit
+        return float(value), var.unit
 
     def axis_label(self, name: str) -> str:
         """Return an axis label for a variable: its symbol and unit, e.g. ``"ΔT (K)"``, ``"ξ"``."""

@@ -58,7 +58,8 @@ def context(params: Mapping[str, float], exclude: Iterable[str] = (), model: Mod
     """Return the fixed parameters of a figure as its title shows them: ``"s = 0.1, ξ = 0.05, ΔT = 50 K"``.
 
     The model's key parameters (role ``key``) and every parameter whose value differs from its start value,
-    with the paper's symbols and units; ``exclude`` (the swept or mapped names) left out.
+    with the paper's symbols, in their display units (``m = 4 mm``, ``α = 20 deg``); ``exclude`` (the swept or
+    mapped names) left out.
     """
     m = model if model is not None else load_model()
     skip = set(exclude) | set(m.roles.initial_state)
@@ -69,9 +70,8 @@ def context(params: Mapping[str, float], exclude: Iterable[str] = (), model: Mod
     for k in names:
         if k in skip:
             continue
-        var = m.variables.get(k)
-        unit = f" {var.unit}" if var is not None and var.unit else ""
-        parts.append(f"{SYMBOLS.get(k, k)} = {params[k]:g}{unit}")
+        value, unit = m.displayed(k, params[k])
+        parts.append(f"{SYMBOLS.get(k, k)} = {value:.6g}{f' {unit}' if unit else ''}")
     return ", ".join(parts)
 
 
@@ -224,7 +224,7 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     freq, amp = spectrum(res)
     c.plot(freq, amp, lw=0.8)
     c.set_xlim(0, min(5.0, float(freq[-1])))
-    c.set_xlabel(f"frequency / {SYMBOLS['omega_h']}")
+    c.set_xlabel(f"frequency / {SYMBOLS.get(res.roles.frequency or '', 'ω')}")
     c.set_ylabel(f"amplitude of {x_name}")
     c.set_title("(c) FFT spectrum")
     d.plot(points[:, 0], points[:, 1], ".", color="k", ms=2)

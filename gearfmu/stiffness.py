@@ -8,7 +8,8 @@ deflection of Sainsot, Velex & Duverger (2004). A tooth pair's stiffness is the
 series combination of its ten contributions; the mesh stiffness is the sum over
 the pairs in contact, over one mesh cycle (single- and double-tooth zones from
 the contact ratio). Its Fourier series (eq. 3) gives k_m and the harmonics, and
-:func:`mesh_groups` gives the dimensionless groups of eq. (26) for SpurGearMesh.
+:func:`gear_parameters` turns a gear at an operating point into SpurGearMesh parameters (eq. 26) and
+the scales back to SI.
 
 Simplification, as in those references: the tooth is integrated from the base
 circle; the part between root and base circle enters through the foundation term.
@@ -23,7 +24,8 @@ from scipy.integrate import quad
 
 from .model import MESH
 
-__all__ = ["GearPair", "MeshStiffness", "contact_ratio", "mesh_groups", "mesh_stiffness"]
+__all__ = ["GearPair", "GearParameters", "MeshStiffness", "Scales", "contact_ratio", "gear_parameters",
+           "mesh_stiffness"]
 
 # Sainsot et al. (2004) polynomial coefficients A..F for L*, M*, P*, Q*.
 _SAINSOT = {
@@ -197,37 +199,133 @@ def mesh_stiffness(pair: GearPair | None = None, samples: int = 360, harmonics: 
     return MeshStiffness(theta, k, float(c[0].real), amps, phases, float(contact_ratio(g)), g)
 
 
-def mesh_groups(ms: MeshStiffness, I1: float, I2: float, w1: float, b_c: float, tau_2: float = 0.0,  # noqa: N803 - the paper's names
-                e_a: float = 0.0, xi: float = 0.05) -> dict[str, float]:
-    """Dimensionless groups of eq. (26) for SpurGearMesh at constant pinion speed ``w1``.
+@dataclass(frozen=True)
+class Scales:
+    """What turns SpurGearMesh's dimensionless quantities back into SI (eq. 26).
+
+    Attributes
+    ----------
+    omega_0 : float
+        Natural frequency sqrt(k_m / m_e) (rad/s): time t = t̄ / omega_0.
+    m_e : float
+        Equivalent mass on the line of action (kg).
+    b_c : float
+        Length scale (m): transmission error x = x̄ · b_c, velocity = v̄ · b_c · omega_0.
+    k_m : float
+        Mean mesh stiffness (N/m): mesh force = k_m · b_c · (dimensionless force).
+    """
+
+    omega_0: float
+    m_e: float
+    b_c: float
+    k_m: float
+
+    def time(self, t: float | np.ndarray) -> float | np.ndarray:
+        """Seconds of dimensionless time ``t``."""
+        return t / self.omega_0
+
+    def length(self, x: float | np.ndarray) -> float | np.ndarray:
+        """Metres of a dimensionless length (x, b')."""
+        return x * self.b_c
+
+    def force(self, f: float | np.ndarray) -> float | np.ndarray:
+        """Newtons of a dimensionless force (mesh_force)."""
+        return f * self.k_m * self.b_c
+
+
+@dataclass(frozen=True)
+class GearParameters:
+    """A real gear at an operating point, as SpurGearMesh parameters (and as the equivalent SpurGearPair).
+
+    Attributes
+    ----------
+    params : dict
+        SpurGearMesh parameters, accepted by the FMU as they are (``gearfmu.classify(gp.params)``).
+    scales : Scales
+        omega_0, m_e, b_c, k_m: the way back to SI.
+    pair : dict
+        The same model as SpurGearPair parameters and constant inputs, starting in the same state: its
+        relative motion is SpurGearMesh's in SI wherever the pinion's speed stays constant.
+    dropped : dict
+        What SpurGearMesh cannot represent: the phases of stiffness harmonics 2 and 3 relative to the first
+        (``psi_2``, ``psi_3``, rad; SpurGearMesh's k(t) has none) and harmonics 4 and 5 (``s_4``, ``s_5``).
+        Neither ``params`` nor ``pair`` carries them.
+    """
+
+    params: dict[str, float]
+    scales: Scales
+    pair: dict[str, float]
+    dropped: dict[str, float]
+
+
+def gear_parameters(pair: GearPair, I1: float, I2: float, speed: float, torque: float, b_c: float,  # noqa: N803
+                    error: float = 0.0, *, backlash: float = 2e-4, xi: float = 0.05, gamma: float = 1.2e-5,
+                    error_phase: float = 0.0, stiffness: MeshStiffness | None = None) -> GearParameters:
+    """Return the SpurGearMesh parameters of a real gear pair at an operating point (eq. 26).
+
+    The pinion turns at ``speed`` and the wheel carries the load ``torque``; the pinion's driving torque
+    balances it (speed constant on average). SpurGearMesh assumes a constant mesh frequency z1·speed: its
+    solution equals SpurGearPair's relative motion exactly for a pinion of infinite inertia, and closely
+    wherever the speed fluctuation is small.
 
     Parameters
     ----------
-    ms : MeshStiffness
-        The mesh stiffness (k_m and harmonics).
+    pair : GearPair
+        The gear geometry and material (SI).
     I1, I2 : float
-        Moments of inertia (kg m²).
-    w1 : float
-        Pinion speed (rad/s); the mesh frequency is z1·w1.
-    b_c : float
-        Length scale (m).
-    tau_2 : float
+        Moments of inertia of pinion and wheel (kg m²).
+    speed : float
+        Pinion speed (rad/s), > 0.
+    torque : float
         Load torque on the wheel (N m).
-    e_a : float
-        Static transmission-error amplitude (m).
+    b_c : float
+        Length scale of the dimensionless deflection (m), > 0.
+    error : float
+        Amplitude of the static transmission error e_a (m).
+    backlash : float
+        Nominal (cold) backlash 2b on the line of action (m).
     xi : float
-        Damping ratio.
+        Mesh damping ratio.
+    gamma : float
+        Linear thermal expansion coefficient (1/K).
+    error_phase : float
+        Phase psi_e of the transmission error e = e_a cos(z1 phi_1 + psi_e) (rad).
+    stiffness : MeshStiffness, optional
+        The mesh stiffness of ``pair`` (default: :func:`mesh_stiffness` of it).
 
     Returns
     -------
-    dict
-        ``s``, ``s2``, ``s3``, ``omega_h``, ``F_m``, ``F_h``, ``xi``, ``b`` per unit backlash scale, plus
-        ``omega_0`` (rad/s) and ``m_e`` (kg) — SpurGearMesh parameters, with dimensionless time ω0·t.
+    GearParameters
+
+    Raises
+    ------
+    ValueError
+        A non-positive inertia, speed or length scale.
     """
-    g = ms.pair
-    rb1, rb2 = g.radii(g.z1)["rb"], g.radii(g.z2)["rb"]
-    m_e = I1 * I2 / (I1 * rb2**2 + I2 * rb1**2)
+    for name, value in (("I1", I1), ("I2", I2), ("speed", speed), ("b_c", b_c)):
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} = {value!r} is invalid: it must be > 0")
+    ms = stiffness if stiffness is not None else mesh_stiffness(pair)
+    rb1, rb2 = pair.radii(pair.z1)["rb"], pair.radii(pair.z2)["rb"]
+    m_e = float(I1 * I2 / (I1 * rb2**2 + I2 * rb1**2))
     w0 = float(np.sqrt(ms.k_m / m_e))
-    return {MESH.s: float(ms.amplitudes[0]), MESH.s2: float(ms.amplitudes[1]), MESH.s3: float(ms.amplitudes[2]),
-            MESH.omega_h: g.z1 * w1 / w0, MESH.F_m: tau_2 / (rb2 * ms.k_m * b_c), MESH.F_h: e_a / b_c, MESH.xi: xi,
-            "omega_0": w0, "m_e": m_e}
+    amps, phases = ms.amplitudes, ms.phases
+    params = {MESH.s: float(amps[0]), MESH.s2: float(amps[1]), MESH.s3: float(amps[2]), MESH.xi: float(xi),
+              MESH.F_m: float(torque / (rb2 * ms.k_m * b_c)), MESH.F_h: error / b_c, MESH.omega_h: pair.z1 * speed / w0,
+              MESH.b: backlash / (2 * b_c),
+              MESH.module: pair.module, MESH.z1: float(pair.z1), MESH.z2: float(pair.z2), MESH.alpha: pair.alpha,
+              MESH.gamma: gamma, MESH.b_c: b_c}
+    # Time starts where the first stiffness harmonic peaks (SpurGearMesh's k(t) = 1 + s cos(omega_h t) + ...):
+    # the mesh phase z1 phi_1 is shifted by psi_1, and the error's phase with it.
+    psi_e = float(error_phase - phases[0])
+    params[MESH.phi_h] = psi_e + np.pi / 2  # -e'' = e_a Omega^2 cos(Omega t + psi_e) = ... sin(... + pi/2)
+    params[MESH.x0] = 0.0
+    params[MESH.v0] = float(error * pair.z1 * speed * np.sin(psi_e) / (b_c * w0))  # nominal speeds: x' = -e'
+    pair_params = {"I_1": I1, "I_2": I2, "module": pair.module, "z1": float(pair.z1), "z2": float(pair.z2),
+                   "alpha": pair.alpha, "k_m": ms.k_m, "xi": xi, "backlash": backlash, "e_a": error, "psi_e": psi_e,
+                   "gamma": gamma, "w_1_0": speed, "w_2_0": speed * rb1 / rb2, "tau_1": torque * rb1 / rb2,
+                   "tau_2": torque, "s_1": float(amps[0]), "s_2": float(amps[1]), "s_3": float(amps[2]),
+                   "s_4": 0.0, "s_5": 0.0}
+    dropped = {"psi_2": float(phases[1] - 2 * phases[0]), "psi_3": float(phases[2] - 3 * phases[0]),
+               "s_4": float(amps[3]) if len(amps) > 3 else 0.0, "s_5": float(amps[4]) if len(amps) > 4 else 0.0}
+    return GearParameters(params, Scales(w0, m_e, b_c, ms.k_m), pair_params, dropped)

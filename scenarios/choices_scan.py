@@ -51,7 +51,7 @@ def variants(table: str) -> dict[str, tuple[dict[str, float], int]]:
     """Choice name -> (parameter overrides, transient)."""
     out: dict[str, tuple[dict[str, float], int]] = {"default": ({}, 1000)}
     for bc in (0.1, 0.4, 0.8, 1.6):
-        out[f"b_c = {bc:g} mm"] = ({"b_c": bc}, 1000)
+        out[f"b_c = {bc:g} mm"] = ({"b_c": bc * 1e-3}, 1000)  # b_c is in m (SI, SpurGearMesh 2.0.0)
     for k, name in ((1, "pi/2"), (2, "pi"), (3, "3pi/2")):
         out[f"phi_h = {name}"] = ({"phi_h": k * math.pi / 2}, 1000)
     out["transient 4000"] = ({}, 4000)

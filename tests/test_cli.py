@@ -289,3 +289,21 @@ def test_paper_only_unknown_name_is_one_line(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 2 and "Traceback" not in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1 and "nosuch" in res.stderr
+
+
+def test_info_reads_any_fmu_file_in_aligned_columns(tmp_path):
+    """Issue 19, item 6: `gearfmu info PATH.fmu` for any FMU; columns fit the longest name."""
+    from gearfmu.build import build_fmu
+
+    path = build_fmu("SpurGearPair", tmp_path).path
+    res = run("info", str(path))
+    head, *rows = res.stdout.splitlines()
+    assert head.startswith("SpurGearPair 1.2.0: 47 variables")
+    assert any(" max_steps_per_call " in r for r in rows)
+    starts = {r.index(" parameter ") if " parameter " in r else r.index(" input ") if " input " in r
+              else r.index(" output ") for r in rows}
+    assert len(starts) == 1  # the causality column starts at one place on every row
+    module = next(r for r in rows if " module " in r)
+    assert "m (shown in mm)" in module and "0.005" in module
+    bad = run("info", str(tmp_path / "nothing.fmu"), check=False)
+    assert bad.returncode == 2 and "is not a readable FMU" in bad.stderr and "Traceback" not in bad.stderr

@@ -14,7 +14,16 @@ import pytest
 from lxml import etree
 
 from gearfmu.build import fmu_path
-from gearfmu.cosim import Component, Connection, System, exchange_order, run, run_fmpy_ssp, write_ssp
+from gearfmu.cosim import (
+    Component,
+    Connection,
+    System,
+    exchange_order,
+    run,
+    run_fmpy_ssp,
+    ssp_parameter_set,
+    write_ssp,
+)
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 sys.path.insert(0, str(SCENARIOS))
@@ -92,6 +101,15 @@ def test_drivetrain_ssp_runs_in_fmpys_ssp_simulation(tmp_path):
     k = np.rint(res["time"][:900] / 1e-3).astype(int)  # the same communication points
     assert np.allclose(ours["time"][k], res["time"][:900], rtol=0, atol=1e-9)
     assert np.max(np.abs(res["gear.w_1"][:900] - ours["gear.w_1"][k])) < 0.5  # fmpy starts its inputs at 0
+
+
+def test_the_parameter_set_for_fmpys_ssp_simulation_holds_every_binding(tmp_path):
+    """Issue 19, item 6: what to hand fmpy's simulate_ssp, which ignores a package's own bindings."""
+    system = drivetrain("rattle")
+    ssp = write_ssp(system, tmp_path / "rattle.ssp", "drivetrain", stop_time=1.0, step=1e-3)
+    values = {p.name: p.value for p in ssp_parameter_set(ssp).parameters}
+    expected = {f"{c.name}.{k}" for c in system.components for k in c.params}
+    assert expected and expected <= set(values)
 
 
 def test_coupling_study_quick(tmp_path):

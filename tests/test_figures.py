@@ -150,7 +150,7 @@ def test_a_scenario_figure_shows_the_values_set_on_its_command_line(monkeypatch,
     monkeypatch.setattr(common, "save", lambda fig, path, dpi=100: titles.append(fig.axes[0].get_title()))
     args = common.resolve(common.parser("test").parse_args(
         ["--out", str(tmp_path), "--quick", "--num", "2", "--transient", "5", "--record", "8", "--starts", "1",
-         "--jobs", "1", "--set", "module=4"]))
+         "--jobs", "1", "--set", "module=0.004"]))
     common.sweep_scenario("t", "s", 0.1, 0.2, common.base_params(args, dT=50.0), args, None, "s", "Stiffness")
     assert titles and all("m = 4 mm" in t and "ΔT = 50 K" in t for t in titles)
 

@@ -111,3 +111,45 @@ def test_bad_blob_is_rejected_with_a_message_and_loses_nothing(gear, kind):
     assert EXPECT[kind] in str(info.value)
     # the instance is untouched and continues exactly as before
     assert np.array_equal(run(gear, 3), reference)
+
+
+# ---- states saved by earlier releases (issue 19, item 7) -----------------------------------------------
+
+DATA = __import__("pathlib").Path(__file__).resolve().parent / "data"
+
+
+def test_a_state_of_an_incompatible_earlier_release_is_refused_naming_both_versions(gear):
+    """SpurGearMesh 2.0.0 put module, b_c and delta_b into m: a 1.2.0 blob (mm values) must not restore."""
+    blob = (DATA / "SpurGearMesh-1.2.0.state").read_bytes()  # written by the 1.2.0 build (tests/data/README.md)
+    gear.setup({"s": 0.3})
+    run(gear, 2)
+    reference = gear.save_state()
+    with pytest.raises(FMUError) as info:
+        gear.restore_state(blob)
+    text = str(info.value)
+    assert "saved by SpurGearMesh 1.2.0" in text and "this FMU is SpurGearMesh 2.0.0" in text
+    assert "in m since 2.0.0" in text
+    assert gear.save_state() == reference  # nothing lost
+
+
+def test_a_state_of_a_compatible_earlier_release_restores_and_continues():
+    """SpurGearPair 1.2.0 changed behaviour (the tolerance rule), not its state: a 1.1.0 blob restores."""
+    import json
+
+    from gearfmu.build import fmu_path
+    from gearfmu.fmu import GearFMU
+
+    saved = json.loads((DATA / "SpurGearPair-1.1.0.json").read_text())
+    with GearFMU(fmu_path("SpurGearPair")) as g:
+        assert g.model.version == "1.2.0"
+        g.setup(saved["params"])
+        g.restore_state((DATA / "SpurGearPair-1.1.0.state").read_bytes())
+        names = list(saved["outputs"])
+        assert g.time == saved["time"] and list(g.get(names)) == list(saved["outputs"].values())
+        g.advance(1e-4)
+        assert list(g.get(names)) == pytest.approx(list(saved["after_step_1e-4"].values()), rel=1e-12, abs=1e-15)
+
+
+def test_a_state_of_another_model_names_this_model_and_version(gear):
+    with pytest.raises(FMUError, match=r"belongs to model \{a063730e.* \(SpurGearMesh 2\.0\.0\)"):
+        gear.restore_state((DATA / "SpurGearPair-1.1.0.state").read_bytes())

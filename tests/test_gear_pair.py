@@ -8,9 +8,10 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
+import gearfmu
 from gearfmu.build import MODELS, build_fmu
 from gearfmu.fmu import GearFMU
-from gearfmu.stiffness import GearPair, mesh_groups, mesh_stiffness
+from gearfmu.stiffness import GearPair, mesh_stiffness
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
@@ -83,36 +84,50 @@ def test_mesh_stiffness_scenario(tmp_path):
 # ---- SpurGearPair ---------------------------------------------------------------------------------
 
 
-def test_constant_speed_pair_matches_spur_gear_mesh(fmus):
-    """SpurGearPair at (practically) constant pinion speed vs SpurGearMesh with the eq. (26) groups."""
+def _deflection_difference(fmus, gp, periods=15, rise=50.0):
+    """Largest |dte/b_c - x| of SpurGearPair (gp.pair) and SpurGearMesh (gp.params), sampled 4 times a period."""
+    tight = {"rtol": 1e-11, "atol": 1e-14}
+    with GearFMU(fmus["SpurGearPair"].path) as pair, GearFMU(fmus["SpurGearMesh"].path) as mesh:
+        pair.setup({**gp.pair, **tight, "mu": 0.0, "dT": rise})
+        mesh.setup({**gp.params, **tight, "dT": rise})  # accepted as it is
+        bc, w0 = gp.scales.b_c, gp.scales.omega_0
+        assert gp.scales.length(mesh.get(["b_eff"])[0]) == pytest.approx(pair.get(["b_eff"])[0], rel=1e-12)
+        period = 2 * np.pi / gp.params["omega_h"]
+        worst, amplitude = 0.0, 0.0
+        for k in range(1, 4 * periods + 1):
+            mesh.advance_to(k * period / 4)
+            pair.advance_to(gp.scales.time(k * period / 4))
+            x = mesh.get(["x"])[0]
+            worst, amplitude = max(worst, abs(pair.get(["dte"])[0] / bc - x)), max(amplitude, abs(x))
+        events = mesh.get(["n_events"])[0]
+    return worst, amplitude, events, w0
+
+
+def test_gear_parameters_make_spur_gear_mesh_equal_to_the_pair(fmus):
+    """Issue 19, item 4: one call from a real gear to SpurGearMesh; at constant pinion speed (I1 -> inf) both
+    FMUs give the same dimensionless deflection, contact changes included."""
     ms = mesh_stiffness(GearPair())
-    I1, I2, bc = 1e12, 0.025, 2e-4
     pair = GearPair()
-    rb1, rb2 = pair.radii(pair.z1)["rb"], pair.radii(pair.z2)["rb"]
-    m_e = I1 * I2 / (I1 * rb2**2 + I2 * rb1**2)
-    w0 = np.sqrt(ms.k_m / m_e)
-    w1 = 0.9 * w0 / pair.z1  # omega_h = 0.9
-    tau2, e_a, psi_e, s1 = 0.1 * rb2 * ms.k_m * bc, 0.05 * bc, 0.4, float(ms.amplitudes[0])
-    groups = mesh_groups(ms, I1, I2, w1, bc, tau_2=tau2, e_a=e_a, xi=0.05)
-    pp = {"I_1": I1, "I_2": I2, "k_m": ms.k_m, "s_1": s1, "xi": 0.05, "backlash": 2 * 0.5 * bc, "e_a": e_a,
-          "psi_e": psi_e, "w_1_0": w1, "w_2_0": w1 * rb1 / rb2, "tau_1": tau2 * rb1 / rb2, "tau_2": tau2,
-          "dT": 50.0, "rtol": 1e-11, "atol": 1e-14, "mu": 0.0}
-    mp = {"s": groups["s"], "xi": groups["xi"], "F_m": groups["F_m"], "F_h": groups["F_h"],
-          "omega_h": groups["omega_h"], "phi_h": psi_e + np.pi / 2, "b": 0.5, "module": 5.0, "b_c": bc * 1e3,
-          "dT": 50.0, "x0": 0.0, "v0": e_a * pair.z1 * w1 * np.sin(psi_e) / (bc * w0), "rtol": 1e-11, "atol": 1e-14}
-    assert groups["omega_0"] == pytest.approx(w0)
-    with GearFMU(fmus["SpurGearPair"].path) as gp, GearFMU(fmus["SpurGearMesh"].path) as gm:
-        gp.setup(pp)
-        gm.setup(mp)
-        assert gp.get(["b_eff"])[0] / bc == pytest.approx(gm.get(["b_eff"])[0], rel=1e-12)
-        worst = 0.0
-        period = 2 * np.pi / groups["omega_h"]
-        for k in range(1, 61):
-            gm.advance_to(k * period / 4)
-            gp.advance_to(k * period / 4 / w0)
-            worst = max(worst, abs(gp.get(["dte"])[0] / bc - gm.get(["x"])[0]))
-        assert gm.get(["n_events"])[0] > 0  # contact switches happened
+    I1, I2, bc = 1e12, 0.025, 2e-4
+    rb2 = pair.radii(pair.z2)["rb"]
+    m_e = I2 / rb2**2  # I1 -> inf
+    speed = 0.9 * np.sqrt(ms.k_m / m_e) / pair.z1  # omega_h = 0.9
+    gp = gearfmu.gear_parameters(pair, I1=I1, I2=I2, speed=speed, torque=0.1 * rb2 * ms.k_m * bc, b_c=bc,
+                                 error=0.05 * bc, error_phase=0.4, stiffness=ms)
+    assert gp.params["omega_h"] == pytest.approx(0.9, rel=1e-9) and gp.params["F_m"] == pytest.approx(0.1)
+    assert gp.params["F_h"] == pytest.approx(0.05) and gp.params["b"] == pytest.approx(0.5)
+    assert set(gp.params) <= set(GearFMU(fmus["SpurGearMesh"].path).start_values())
+    worst, _, events, _ = _deflection_difference(fmus, gp)
+    assert events > 0  # contact switches happened
     assert worst < 1e-6
+
+
+def test_gear_parameters_at_a_real_operating_point(fmus):
+    """The paper's gear with real inertias: the pinion's speed varies a little, the deflections stay close."""
+    gp = gearfmu.gear_parameters(GearPair(), I1=0.0015, I2=0.025, speed=130.0, torque=80.0, b_c=1e-4, error=1e-5)
+    assert gp.dropped["s_4"] > 0 and {"psi_2", "psi_3", "s_5"} <= set(gp.dropped)
+    worst, amplitude, _, _ = _deflection_difference(fmus, gp, periods=10)
+    assert worst < 0.02 * amplitude
 
 
 def test_energy_balance_without_losses(fmus):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.sweep import SweepResult, default_starts
+from gearfmu.sweep import SweepResult, default_starts, grid
 
 VALUES = np.linspace(0.3, 0.8, 20)
 OPTS = {"transient": 300, "record": 64}
@@ -115,7 +115,7 @@ def test_resume_refuses_other_settings(tmp_path):
 def test_resume_recomputes_damaged_and_foreign_chunks(tmp_path):
     """Issue 12, item 7: on --resume a truncated or foreign chunk is named on one line and recomputed."""
     args = dict(jobs=1, transient=20, record=8, progress=False)
-    values = np.linspace(0.1, 0.6, 24)  # 3 chunks of 8
+    values = grid(0.1, 0.6, 24)  # 3 chunks of 8, the values the CLI runs
     full = gearfmu.sweep("s", values, {"dT": 50.0}, out=tmp_path / "full", **args)
     run = tmp_path / "full" / "chunks"
     other = gearfmu.sweep("s", values, {"dT": 80.0}, out=tmp_path / "other", **args)
@@ -163,7 +163,7 @@ def test_fmu_errors_cross_process_boundaries():
     back = pickle.loads(pickle.dumps(err))
     assert isinstance(back, FMUError) and back.messages == err.messages and str(back) == str(err)
     # thermal interference inside a worker comes back as the FMU's message, recorded per value
-    res = gearfmu.sweep("s", np.linspace(0.1, 0.5, 20), {"b_c": 0.1, "dT": 150.0}, jobs=2, transient=5, record=4)
+    res = gearfmu.sweep("s", np.linspace(0.1, 0.5, 20), {"b_c": 1e-4, "dT": 150.0}, jobs=2, transient=5, record=4)
     assert set(res.motion[:, 0]) == {"invalid"}
     assert "closed the backlash" in res.message[0, 0]
 

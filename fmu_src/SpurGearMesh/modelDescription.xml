@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SpurGearMesh"
-  guid="{dca796c6-a97b-4dc7-ac2a-9055cb94a635}"
+  guid="{5f0c2b7e-3d41-4c8a-9e6b-71a2d4c0e913}"
   description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
-  version="1.2.0"
+  version="2.0.0"
   generationTool="gearfmu"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
@@ -33,8 +33,9 @@
   </CoSimulation>
 
   <UnitDefinitions>
-    <Unit name="mm">
-      <BaseUnit m="1" factor="0.001"/>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1e+03"/>
     </Unit>
     <Unit name="K">
       <BaseUnit K="1"/>
@@ -102,7 +103,7 @@
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="module" valueReference="9" causality="parameter" variability="fixed" initial="exact" description="Gear module m">
-      <Real unit="mm" min="0" start="5"/>
+      <Real unit="m" displayUnit="mm" min="0" start="0.005"/>
     </ScalarVariable>
     <!-- index 11 -->
     <ScalarVariable name="z1" valueReference="10" causality="parameter" variability="fixed" initial="exact" description="Number of teeth of the driving gear">
@@ -122,7 +123,7 @@
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="b_c" valueReference="14" causality="parameter" variability="fixed" initial="exact" description="Displacement length scale b_c (nominal backlash 2 b b_c)">
-      <Real unit="mm" min="0" start="0.2"/>
+      <Real unit="m" displayUnit="mm" min="0" start="0.0002"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="x0" valueReference="15" causality="parameter" variability="fixed" initial="exact" description="Initial dimensionless transmission error">
@@ -162,7 +163,7 @@
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="delta_b" valueReference="24" causality="output" variability="continuous" initial="calculated" description="Thermal reduction of backlash Delta_b1 (eq. 6)">
-      <Real unit="mm"/>
+      <Real unit="m"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="mesh_force" valueReference="25" causality="output" variability="continuous" initial="calculated" description="Dimensionless elastic mesh force k(t) f'(x)">
