@@ -213,3 +213,14 @@ def test_pair_state_round_trip_and_libcosim_load(fmus):
             g.advance_to(k * 1e-3)
             again.append(g.get(["w_1", "w_2", "dte", "F_mesh"]))
     assert np.array_equal(np.array(first), np.array(again))
+
+
+def test_the_readme_your_own_gear_example_runs_as_written(capsys):
+    """README, "Your own gear": the code runs and prints what its comments say."""
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    block = text.split("### Your own gear", 1)[1].split("```python", 1)[1].split("```", 1)[0]
+    exec(compile(block, "README.md", "exec"), {})  # noqa: S102 - our own README
+    out = capsys.readouterr().out
+    assert "period-1 (lambda_max = -0.0499" in out and "20 .. 120        period-1" in out
