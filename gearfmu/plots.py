@@ -213,6 +213,11 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     x_name = res.roles.state[0] if res.roles.state else "state"
     v_label = f"d{x_name}/dt"
     a.plot(res.t, res.x, lw=0.7)
+    if np.isfinite(res.b_eff):
+        for sign in (1, -1):
+            a.axhline(sign * res.b_eff, color="0.5", lw=0.7, ls="--",
+                      label=f"±b' = ±{res.b_eff:.4g}" if sign > 0 else None)
+        a.legend(fontsize=7, loc="best")
     a.set_xlabel("t (dimensionless)")
     a.set_ylabel(x_name)
     a.set_title("(a) time history")

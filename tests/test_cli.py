@@ -23,6 +23,13 @@ def test_help(command):
     assert "usage: gearfmu" in run(command, "--help").stdout
 
 
+@pytest.mark.parametrize("command", ["sweep", "map", "basins", "census"])
+def test_help_says_what_resume_and_force_do(command):
+    text = " ".join(run(command, "--help").stdout.split())
+    assert "--resume finishes the run in DIR" in text and "--force replaces it, deleting nothing until the new " \
+        "run's first chunk is written" in text and "--resume and --force exclude each other" in text
+
+
 def test_classify_json():
     out = json.loads(run("classify", "--set", "s=0.39", "--set", "dT=50", "--json").stdout)
     assert set(out) >= {"motion", "period", "lambda_max"} and out["motion"] == "periodic"

@@ -106,6 +106,9 @@ def test_time_history_writes_the_backlash_value():
     res = gearfmu.simulate({"dT": 50.0}, t_end=10.0)
     labels = [t.get_text() for t in time_history_figure(res).axes[0].get_legend().get_texts()]
     assert labels == [f"±b' = ±{res.b_eff:.4g}"] and labels[0].startswith("±b' = ±0.399")
+    res, motion = panel({"dT": 50.0}, transient=20, record=8, periods=4)
+    labels = [t.get_text() for t in panel_figure(res, motion.points, motion).axes[0].get_legend().get_texts()]
+    assert labels == [f"±b' = ±{res.b_eff:.4g}"]
 
 
 def test_continuation_basins_census_titles_name_the_parameters():
