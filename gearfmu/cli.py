@@ -107,6 +107,8 @@ def _cmd_build(args: argparse.Namespace) -> int:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .plots import time_history_figure
     from .simulation import forcing_period, simulate
+    from .validation import check_out
+
     out = check_out(args.out)
     params = _parameters(args)
     period = forcing_period(params)
@@ -163,13 +165,6 @@ def _settings(args: argparse.Namespace) -> object:
     return Settings(transient=args.transient, record=args.record)
 
 
-def check_out(text: str) -> Path:
-    """Return the --out directory, checked now and created only when the first file is written."""
-    from .validation import check_out as check
-
-    return check(text)
-
-
 def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = None) -> dict[str, float]:
     """Return the --set values, checked before anything runs (:func:`gearfmu.validation.check_values`).
 
@@ -188,6 +183,7 @@ def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = 
 
 def _execution(args: argparse.Namespace) -> object:
     from .execution import Execution
+    from .validation import check_out
 
     check_out(args.out)
     if args.scheduler is not None:
@@ -246,13 +242,12 @@ def _report_invalid(count: int, message: str, total: int) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-
     from .plots import bifurcation_figure
-    from .sweep import sweep
+    from .sweep import grid, sweep
 
     ex = _execution(args)
     _grid_size(args, args.num * (args.starts or 1), True, f"a sweep of {args.num} values x {args.starts or 1} starts")
-    values = _grid_values(args.start, args.stop, args.num)
+    values = grid(args.start, args.stop, args.num)
     res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
                 settings=_settings(args), execution=ex)
     _save_figure(bifurcation_figure(res), Path(args.out) / "bifurcation.png", args)
@@ -262,22 +257,14 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-def _grid_values(start: float, stop: float, num: int) -> object:
-    """``linspace(start, stop, num)`` as the user typed it (:func:`gearfmu.sweep.grid`)."""
-    from .sweep import grid
-
-    return grid(start, stop, num)
-
-
 def _cmd_map(args: argparse.Namespace) -> int:
-
     from .plots import lle_map_figure
-    from .sweep import map2d
+    from .sweep import grid, map2d
 
     ex = _execution(args)
     _grid_size(args, args.xnum * args.ynum, False, f"a map of {args.xnum} x {args.ynum} values")
-    xs = _grid_values(args.xstart, args.xstop, args.xnum)
-    ys = _grid_values(args.ystart, args.ystop, args.ynum)
+    xs = grid(args.xstart, args.xstop, args.xnum)
+    ys = grid(args.ystart, args.ystop, args.ynum)
     res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args), execution=ex)
     _save_figure(lle_map_figure(res), Path(args.out) / "lle_map.png", args)
     _report_invalid(*res.invalid(), len(xs) * len(ys))
@@ -290,6 +277,8 @@ def _cmd_panel(args: argparse.Namespace) -> int:
 
     from .analysis import panel
     from .plots import panel_figure
+    from .validation import check_out
+
     out = check_out(args.out)
     res, motion = panel(_parameters(args), transient=args.transient, record=args.record, periods=args.periods)
     out.mkdir(parents=True, exist_ok=True)
@@ -339,6 +328,7 @@ def _cmd_orbit(args: argparse.Namespace) -> int:
 def _cmd_continue(args: argparse.Namespace) -> int:
     from .orbits import continuation
     from .plots import continuation_figure
+    from .validation import check_out
 
     out = check_out(args.out)
     overlay = _overlay(args.overlay, args.param)
@@ -400,13 +390,13 @@ def _cmd_basins(args: argparse.Namespace) -> int:
 
 
 def _cmd_census(args: argparse.Namespace) -> int:
-
     from .attractors import census
     from .plots import census_figure
+    from .sweep import grid
 
     ex = _execution(args)
     _grid_size(args, args.num * args.starts, True, f"a census of {args.num} values x {args.starts} starts")
-    values = _grid_values(args.start, args.stop, args.num)
+    values = grid(args.start, args.stop, args.num)
     res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
                  execution=ex)
     figure = _save_figure(census_figure(res), Path(args.out) / "census.png", args)
