@@ -17,6 +17,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import os
+import re
 import sys
 import tempfile
 from collections.abc import Callable, Mapping, Sequence
@@ -112,6 +113,8 @@ class Execution:
                              "directory, --force replaces it")
         if self.jobs is not None and int(self.jobs) < 1:
             raise ValueError(f"jobs = {self.jobs} is invalid: it must be >= 1")
+        if isinstance(self.scheduler, str):
+            _check_address(self.scheduler)
 
     @property
     def out_path(self) -> Path | None:
@@ -353,6 +356,18 @@ class _Pool(_Serial):
 DASK_CONNECT_TIMEOUT = 5.0  # seconds: an unreachable scheduler fails fast, naming its address
 
 
+_HOST = r"(?:\[[0-9a-fA-F:.]+\]|[A-Za-z0-9_.-]+)"
+#: What a Dask scheduler address looks like: ``tcp://HOST[:PORT]`` (any scheme) or ``HOST:PORT``.
+_ADDRESS = re.compile(rf"^(?:[a-z][a-z0-9+]*://{_HOST}(?::\d{{1,5}})?|{_HOST}:\d{{1,5}})$")
+
+
+def _check_address(address: Any) -> None:
+    """Refuse what cannot be a scheduler address before dask sees it (dask's own failures on such text vary)."""
+    if not _ADDRESS.match(str(address)):
+        raise ValueError(f"invalid Dask scheduler address {str(address)!r}: give tcp://HOST:PORT "
+                         "(e.g. tcp://127.0.0.1:8786)")
+
+
 class _Dask(_Serial):
     """An existing Dask distributed cluster (by address or Client)."""
 
@@ -363,6 +378,7 @@ class _Dask(_Serial):
             raise ImportError("scheduler= needs dask.distributed: pip install 'gearfmu[distributed]'") from exc
         self.own = not hasattr(address, "submit")
         if self.own:
+            _check_address(address)
             try:
                 self.client = Client(address, timeout=DASK_CONNECT_TIMEOUT)
             except ValueError as exc:
@@ -370,6 +386,9 @@ class _Dask(_Serial):
             except (OSError, TimeoutError) as exc:
                 raise ConnectionError(f"cannot reach the Dask scheduler at {address} within "
                                       f"{DASK_CONNECT_TIMEOUT:g} s ({exc})") from None
+            except Exception as exc:  # noqa: BLE001 - dask's own failures (e.g. its IO loop not starting)
+                raise ConnectionError(f"cannot start a Dask client for {address}: "
+                                      f"{type(exc).__name__} {exc}".rstrip()) from None
         else:
             self.client = address
         self.capacity = 2 * len(self.client.nthreads())

@@ -375,16 +375,32 @@ SYMBOLS = {"xi": "ξ", "omega_h": r"$\omega_h$", "phi_h": r"$\varphi_h$", "dT": 
 
 @dataclass(frozen=True)
 class _PairNames:
-    """SpurGearPair's variable names used by the benchmark's job (checked against the FMU by a test)."""
+    """SpurGearPair's variable names used by the benchmark's job and :func:`gearfmu.gear_parameters`.
 
+    Checked against the FMU by a test.
+    """
+
+    I_1: str = "I_1"  # noqa: N815 - the FMU's names
+    I_2: str = "I_2"  # noqa: N815
+    module: str = "module"
+    z1: str = "z1"
+    z2: str = "z2"
+    alpha: str = "alpha"
+    k_m: str = "k_m"
+    xi: str = "xi"
+    backlash: str = "backlash"
+    e_a: str = "e_a"
+    psi_e: str = "psi_e"
+    gamma: str = "gamma"
     w_1_0: str = "w_1_0"
     w_2_0: str = "w_2_0"
     tau_1: str = "tau_1"
     tau_2: str = "tau_2"
     phi_1: str = "phi_1"
-    z1: str = "z1"
     max_steps: str = "max_steps_per_call"
+    harmonics: tuple[str, ...] = ("s_1", "s_2", "s_3", "s_4", "s_5")
+    phases: tuple[str, ...] = ("psi_1", "psi_2", "psi_3", "psi_4", "psi_5")
 
 
-#: The variable names of SpurGearPair the benchmark uses.
+#: The variable names of SpurGearPair the benchmark and gear_parameters use.
 PAIR = _PairNames()

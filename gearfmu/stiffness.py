@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import quad
 
-from .model import MESH
+from .model import MESH, PAIR
 
 __all__ = ["GearPair", "GearParameters", "MeshStiffness", "Scales", "contact_ratio", "gear_parameters",
            "mesh_stiffness"]
@@ -302,7 +302,7 @@ def gear_parameters(pair: GearPair, I1: float, I2: float, speed: float, torque: 
     ValueError
         A non-positive inertia, speed or length scale.
     """
-    for name, value in (("I1", I1), ("I2", I2), ("speed", speed), ("b_c", b_c)):
+    for name, value in (("I1", I1), ("I2", I2), ("speed", speed), (MESH.b_c, b_c)):
         if not (np.isfinite(value) and value > 0):
             raise ValueError(f"{name} = {value!r} is invalid: it must be > 0")
     ms = stiffness if stiffness is not None else mesh_stiffness(pair)
@@ -321,11 +321,14 @@ def gear_parameters(pair: GearPair, I1: float, I2: float, speed: float, torque: 
     params[MESH.phi_h] = psi_e + np.pi / 2  # -e'' = e_a Omega^2 cos(Omega t + psi_e) = ... sin(... + pi/2)
     params[MESH.x0] = 0.0
     params[MESH.v0] = float(error * pair.z1 * speed * np.sin(psi_e) / (b_c * w0))  # nominal speeds: x' = -e'
-    pair_params = {"I_1": I1, "I_2": I2, "module": pair.module, "z1": float(pair.z1), "z2": float(pair.z2),
-                   "alpha": pair.alpha, "k_m": ms.k_m, "xi": xi, "backlash": backlash, "e_a": error, "psi_e": psi_e,
-                   "gamma": gamma, "w_1_0": speed, "w_2_0": speed * rb1 / rb2, "tau_1": torque * rb1 / rb2,
-                   "tau_2": torque, "s_1": float(amps[0]), "s_2": float(amps[1]), "s_3": float(amps[2]),
-                   "s_4": 0.0, "s_5": 0.0}
-    dropped = {"psi_2": float(phases[1] - 2 * phases[0]), "psi_3": float(phases[2] - 3 * phases[0]),
-               "s_4": float(amps[3]) if len(amps) > 3 else 0.0, "s_5": float(amps[4]) if len(amps) > 4 else 0.0}
+    P = PAIR
+    pair_params = {P.I_1: I1, P.I_2: I2, P.module: pair.module, P.z1: float(pair.z1), P.z2: float(pair.z2),
+                   P.alpha: pair.alpha, P.k_m: ms.k_m, P.xi: xi, P.backlash: backlash, P.e_a: error, P.psi_e: psi_e,
+                   P.gamma: gamma, P.w_1_0: speed, P.w_2_0: speed * rb1 / rb2, P.tau_1: torque * rb1 / rb2,
+                   P.tau_2: torque}
+    # SpurGearMesh's stiffness: three harmonics, each at phase 0 (the first by the choice of time origin)
+    amp = [float(a) for a in amps[:5]] + [0.0] * (5 - min(5, len(amps)))
+    pair_params.update({name: (amp[i] if i < 3 else 0.0) for i, name in enumerate(P.harmonics)})
+    dropped = {P.phases[1]: float(phases[1] - 2 * phases[0]), P.phases[2]: float(phases[2] - 3 * phases[0]),
+               P.harmonics[3]: amp[3], P.harmonics[4]: amp[4]}
     return GearParameters(params, Scales(w0, m_e, b_c, ms.k_m), pair_params, dropped)

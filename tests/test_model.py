@@ -88,7 +88,8 @@ def test_mesh_names_exist(models):
     for model, table in (("SpurGearMesh", MESH), ("SpurGearPair", PAIR)):
         names = models[model].variables
         for field in table.__dataclass_fields__:
-            assert getattr(table, field) in names
+            value = getattr(table, field)
+            assert set(value if isinstance(value, tuple) else [value]) <= set(names), field
 
 
 def _string_constants(tree: ast.AST):
