@@ -26,6 +26,7 @@ from gearfmu.analysis import motion_label, panel
 from gearfmu.cli import OneLineParser, parse_assignments
 from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
 from gearfmu.sweep import SweepResult, default_starts, grid
+from gearfmu.validation import check_out
 
 # ---- the paper's claims (Tables 1-3 and the panel figures), as printed in the paper
 
@@ -104,9 +105,11 @@ def choices(args: argparse.Namespace) -> dict[str, object]:
 
 
 def out_dir(args: argparse.Namespace) -> Path:
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    return out
+    """Return --out, checked but not created.
+
+    It is created once there is something to write into it: a refused start leaves the file system as it was.
+    """
+    return check_out(args.out)
 
 
 def save(fig: plt.Figure, path: Path, dpi: int = 100) -> None:
@@ -172,6 +175,7 @@ def sweep_scenario(name: str, param: str, lo: float, hi: float, fixed: dict[str,
                           res.lambda_max[order], res.lambda_2[order], res.period[order], res.motion[order],
                           res.metadata)
     seconds = time.perf_counter() - t0
+    out.mkdir(parents=True, exist_ok=True)
     single = _single(res)
     save(bifurcation_figure(single, title=f"{title} — start ({args.x0:g}, {args.v0:g})", label=axis_label),
          out / f"{name}.png")
@@ -210,6 +214,7 @@ def panel_scenario(name: str, cases: Sequence[tuple[str, dict[str, float], str |
     print(f"  {'case':18s} {'ours':28s} paper")
     for tag, params, claim in cases:
         res, m = panel(params, transient=args.transient, record=args.record, periods=40, x0=(args.x0, args.v0))
+        out.mkdir(parents=True, exist_ok=True)
         save(panel_figure(res, m.points, m), out / f"{name}_{tag}.png", dpi=90)
         np.savetxt(out / f"{name}_{tag}_time.csv", np.column_stack([res.t, res.x, res.v, res.mesh_force]),
                    delimiter=",", header="t,x,v,mesh_force", comments="")
@@ -229,6 +234,7 @@ def map_scenario(name: str, args: argparse.Namespace, fixed: dict[str, float], n
     res = gearfmu.map2d("dT", grid(20, 200, nx), "s", grid(0.0, 0.8, ny), dict(fixed, x0=args.x0,
                         v0=args.v0), transient=args.transient, record=args.record, jobs=args.jobs, progress=None)
     seconds = time.perf_counter() - t0
+    out.mkdir(parents=True, exist_ok=True)
     save(lle_map_figure(res, title="Largest Lyapunov exponent over (dT, s)"), out / f"{name}.png")
     res.save(out / f"{name}.npz")
     with open(out / f"{name}.csv", "w", newline="") as f:

@@ -18,6 +18,7 @@ from tqdm.auto import tqdm
 from gearfmu.cli import OneLineParser
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from common import parser, run  # noqa: E402 - the scenarios' shared module, found through the path above
 
 SCENARIOS = [
     "fig04_temperature_s01",
@@ -34,8 +35,6 @@ SCENARIOS = [
 
 def _epilog() -> str:
     """Return the help epilog: the scenarios (first docstring line) and the options passed on to each."""
-    from common import parser
-
     lines = ["scenarios (run in this order; --only picks some):"]
     for name in SCENARIOS:
         doc = (importlib.import_module(name).__doc__ or "").strip().splitlines()
@@ -72,4 +71,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run(main))

@@ -84,3 +84,16 @@ def test_simulate_returns_plain_arrays():
     assert res.params["s"] == 0.2 and 0 < res.b_eff < 0.5
     with pytest.raises(KeyError, match="omega_h"):
         gearfmu.simulate({"omega": 1.0})
+
+
+def test_the_readme_classify_example_prints_what_it_says():
+    """README, "Python": the exponent written beside the classify example is what it prints (issue 19, item 6)."""
+    import re
+    from pathlib import Path
+
+    import gearfmu
+
+    text = (Path(__file__).resolve().parent.parent / "README.md").read_text()
+    said = re.search(r'gearfmu\.classify\(\{"s": 0\.6, "dT": 20\.0\}\).*\nprint\(m\)\s+# (.+)\.\.\.\)', text)
+    assert said, "the README's classify example moved"
+    assert str(gearfmu.classify({"s": 0.6, "dT": 20.0})).startswith(said.group(1))

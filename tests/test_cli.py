@@ -314,3 +314,28 @@ def test_info_reads_any_fmu_file_in_aligned_columns(tmp_path):
     assert "m (shown in mm)" in module and "0.005" in module
     bad = run("info", str(tmp_path / "nothing.fmu"), check=False)
     assert bad.returncode == 2 and "is not a readable FMU" in bad.stderr and "Traceback" not in bad.stderr
+
+
+RUN_COMMANDS = {
+    "map": ["map", "s", "0.1", "0.3", "--num", "2", "dT", "20", "40", "--num", "2"],
+    "basins": ["basins", "--num", "3", "2", "--set", "s=0.2"],
+    "census": ["census", "s", "0.2", "0.3", "--num", "2", "--starts", "2"],
+}
+
+
+@pytest.mark.parametrize("command", list(RUN_COMMANDS))
+def test_force_keeps_every_run_commands_old_run_until_the_new_one_has_a_chunk(tmp_path, command, capsys):
+    """Issue 19, item 1 for map, basins and census: a refused --force changes nothing; a good one replaces all."""
+    from gearfmu import cli
+
+    out = tmp_path / "run"
+    base = [*RUN_COMMANDS[command], "--transient", "5", "--record", "8", "--jobs", "1", "--out", str(out)]
+    assert cli.main(base) == 0
+    old = snapshot(out)
+    assert cli.main([*base, "--force", "--set", "xi=-1"]) == 2 and snapshot(out) == old
+    assert cli.main([*base, "--force", "--scheduler", "tcp://127.0.0.1:9"]) == 1 and snapshot(out) == old
+    replaced = [*RUN_COMMANDS[command], "--transient", "6", "--record", "8", "--jobs", "1", "--out", str(out)]
+    assert cli.main([*replaced, "--force"]) == 0
+    assert '"transient": 6' in (out / "run.json").read_text() and set(snapshot(out)) == set(old)
+    assert not [p for p in out.iterdir() if p.name.startswith(".gearfmu")]
+    capsys.readouterr()

@@ -98,3 +98,13 @@ def test_continuation_overlays(tmp_path):
     out = run("continuation_overlays", tmp_path, "--quick", "--jobs", "1")
     assert "period-doubling at s = 0.7908" in out and "period-doubling at xi = 0.1288" in out
     assert (tmp_path / "fig17_s0.8.png").is_file()
+
+
+def test_a_refused_scenario_start_is_one_line_and_creates_nothing(tmp_path):
+    """Issue 19, item 1: a scenario run refused before it computes leaves the file system as it was."""
+    out = tmp_path / "new"
+    res = subprocess.run([sys.executable, str(SCENARIOS / "paper.py"), "--only", "fig10_stiffness_sweep", "--quick",
+                          "--set", "xi=-1", "--out", str(out)], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 2 and "Traceback" not in res.stderr, res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1 and "xi = -1" in res.stderr
+    assert not out.exists()
