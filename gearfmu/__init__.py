@@ -1,4 +1,4 @@
-"""gearfmu: spur-gear dynamics with thermal backlash as FMI 2.0 FMUs, and their analysis.
+"""gearfmu: spur-gear dynamics with thermal backlash as FMI 2.0 and 3.0 FMUs, and their analysis.
 
 The equations of motion live once, in C (``fmu_src/``); Python builds the
 FMUs, drives them through fmpy and analyses the results.
@@ -7,6 +7,7 @@ FMUs, drives them through fmpy and analyses the results.
 from importlib.metadata import PackageNotFoundError, version
 
 from .analysis import Motion, classify, spectrum
+from .attractors import Attractor, Basins, Census, basins, census
 from .build import build_fmu, fmu_path
 from .orbits import Bifurcation, Branch, Orbit, OrbitError, continuation, periodic_orbit
 from .simulation import Result, poincare, simulate
@@ -19,8 +20,11 @@ except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
     __version__ = "0.0.0"
 
 __all__ = [
+    "Attractor",
+    "Basins",
     "Bifurcation",
     "Branch",
+    "Census",
     "GearPair",
     "GearParameters",
     "MapResult",
@@ -30,7 +34,9 @@ __all__ = [
     "Result",
     "SweepResult",
     "__version__",
+    "basins",
     "build_fmu",
+    "census",
     "classify",
     "continuation",
     "fmu_path",

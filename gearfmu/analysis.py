@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from .fmu import GearFMU
+    from .fmu import FMULike, GearFMU
     from .run import Trajectory
     from .simulation import Result
 
@@ -179,7 +179,7 @@ def classify(
     transient: int = 1000,
     record: int = 256,
     x0: tuple[float, float] | None = None,
-    fmu: GearFMU | None = None,
+    fmu: FMULike = None,
     max_period: int = DEFAULT_MAX_PERIOD,
     ptol: float = DEFAULT_PTOL,
     chaos_margin: float = DEFAULT_CHAOS_MARGIN,
@@ -194,8 +194,8 @@ def classify(
         Forcing periods discarded, then recorded on the Poincaré section.
     x0 : (float, float), optional
         Initial state; overrides the initial-state parameters in ``params``.
-    fmu : GearFMU, optional
-        An instance to reuse.
+    fmu : GearFMU, model name or FMU path, optional
+        An instance to reuse, or the FMU of a new one (default SpurGearMesh; :func:`gearfmu.fmu.fmu_file`).
     max_period, ptol, chaos_margin
         Classification settings (see :func:`label`).
 
@@ -203,17 +203,12 @@ def classify(
     -------
     Motion
     """
-    from .fmu import GearFMU
+    from .fmu import instance
 
-    own = fmu is None
-    g = GearFMU() if fmu is None else fmu
-    try:
+    with instance(fmu) as g:
         p = g.model.with_state(params, x0)
         run, motion, period = classified_run(g, p, transient, record, max_period, ptol, chaos_margin)
         return motion_of(run, motion, period)
-    finally:
-        if own:
-            g.close()
 
 
 def panel(
@@ -223,7 +218,7 @@ def panel(
     periods: int = 40,
     samples: int = 64,
     x0: tuple[float, float] | None = None,
-    fmu: GearFMU | None = None,
+    fmu: FMULike = None,
 ) -> tuple[Result, Motion]:
     """Classify the motion and record its time history in one run (the four-panel figure's data).
 
@@ -237,18 +232,13 @@ def panel(
     Motion
         The classification, with the section points.
     """
-    from .fmu import GearFMU
+    from .fmu import instance
     from .simulation import result_of
 
-    own = fmu is None
-    g = GearFMU() if fmu is None else fmu
-    try:
+    with instance(fmu) as g:
         p = g.model.with_state(params, x0)
         run, motion, period = classified_run(g, p, transient, record, samples=samples, trace_periods=periods)
         return result_of(g, run), motion_of(run, motion, period)
-    finally:
-        if own:
-            g.close()
 
 
 def motion_of(run: Trajectory, motion: str, period: int | None) -> Motion:
@@ -256,14 +246,15 @@ def motion_of(run: Trajectory, motion: str, period: int | None) -> Motion:
     return Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, dict(run.params))
 
 
-def classified_run(fmu: GearFMU, params: dict[str, float], transient: int, record: int,
+def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, record: int,
                    max_period: int = DEFAULT_MAX_PERIOD, ptol: float = DEFAULT_PTOL,
                    chaos_margin: float = DEFAULT_CHAOS_MARGIN, samples: int = 0,
                    trace_periods: int | None = None) -> tuple[Trajectory, str, int | None]:
     """Record one trajectory on ``fmu`` and label it; the worker of :func:`classify`, the panel and sweeps.
 
     A repeating orbit with a positive exponent is an unstable invariant orbit: the run is repeated
-    from a slightly perturbed final state (``params`` is updated in place to that start).
+    from a slightly perturbed final state (the returned trajectory's ``params`` say so; ``params`` itself is
+    left as it is).
     ``samples`` and ``trace_periods`` add a dense trace to the same run (:func:`gearfmu.run.record`).
 
     Returns
@@ -278,8 +269,8 @@ def classified_run(fmu: GearFMU, params: dict[str, float], transient: int, recor
     motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol, chaos_margin)
     if motion == "periodic" and period is not None and run.exponents[0] > chaos_margin:
         x, *rest = run.final
-        params.update(fmu.model.with_state({}, [x + 1e-6 * max(1.0, abs(x)), *rest]))
-        run = record_pass(fmu, params, transient, record, samples, trace_periods)
+        perturbed = {**params, **fmu.model.with_state({}, [x + 1e-6 * max(1.0, abs(x)), *rest])}
+        run = record_pass(fmu, perturbed, transient, record, samples, trace_periods)
         motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol,
                                chaos_margin)
     return run, motion, period

@@ -24,8 +24,9 @@ from typing import Any
 import numpy as np
 
 from .execution import Chunk, Execution, Settings, split_options
-from .fmu import FMUError, GearFMU
+from .fmu import FMUError, FMULike, GearFMU, fmu_file
 from .model import load_model
+from .run import flank_name
 from .store import save_npz
 from .sweep import SweepResult, _run, _Setup, _versions, chunk_size, grid, sweep
 from .validation import check_result_size, grid_bytes
@@ -162,8 +163,7 @@ def _flanks(fmu: GearFMU, params: Mapping[str, float], state: np.ndarray, period
     except FMUError:
         return ""
     lo, hi, b = float(np.min(real[:, 0])), float(np.max(real[:, 1])), float(real[-1, 2])
-    drive, back = hi > b, lo < -b
-    return "both" if drive and back else "drive" if drive else "back" if back else "none"
+    return flank_name(hi > b, lo < -b)
 
 
 def _attractors(groups: list[dict[str, Any]], total: int, fmu: GearFMU, params: Mapping[str, float],
@@ -241,7 +241,7 @@ def _initial_states(x: tuple[float, float], v: tuple[float, float], num: int | t
 def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (-1.5, 1.5),
            v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), transient: int = 500,
            record: int = 64, jobs: int | None = None, scheduler: Any = None, out: str | os.PathLike[str] | None = None,
-           resume: bool = False, *, fmu: str | os.PathLike[str] | None = None, progress: bool | None = None,
+           resume: bool = False, *, fmu: FMULike = None, progress: bool | None = None,
            settings: Settings | None = None, force: bool = False, allow_large: bool = False) -> Basins:
     """Run a grid of initial states to their attractors and identify the attractors across the grid.
 
@@ -258,8 +258,8 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     jobs, scheduler, out, resume, progress, force, allow_large
         As for :func:`gearfmu.sweep` (process pool, Dask, streamed chunks in ``out/chunks``, resume, replace,
         a grid over the memory budget).
-    fmu : path, optional
-        The FMU (default: the built SpurGearMesh).
+    fmu : model name, FMU path or GearFMU, optional
+        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmu.fmu_file`).
     settings : Settings, optional
         Classification settings (transient/record given here win).
 
@@ -273,9 +273,7 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
                                                    force=force, allow_large=allow_large))
     xs, vs = _initial_states(x, v, num, st.record, ex.allow_large)
     nx, nv = len(xs), len(vs)
-    from .build import fmu_path
-
-    path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)
+    path = fmu_file(fmu)
     model = load_model(path)
     model.require("state", "frequency", "initial_state")
     full = model.resolve(params)
@@ -376,7 +374,7 @@ def _match(prev: list[Attractor], cur: list[dict[str, Any]], next_id: int) -> tu
 
 
 def census(param: str, values: Sequence[float], params: Mapping[str, float] | None = None,
-           starts: int | Sequence[Sequence[float]] = 16, *, fmu: str | os.PathLike[str] | None = None,
+           starts: int | Sequence[Sequence[float]] = 16, *, fmu: FMULike = None,
            settings: Settings | None = None, execution: Execution | None = None, **options: Any) -> Census:
     """Find the distinct attractors at every value of ``param`` reached from ``starts``, with basin fractions.
 
@@ -401,7 +399,7 @@ def census(param: str, values: Sequence[float], params: Mapping[str, float] | No
     res = sweep(param, values, params, starts=starts, fmu=fmu, settings=settings, execution=execution, **options)
     st, ex = split_options(settings, execution, dict(options))
     n, S = res.poincare_x.shape[:2]
-    path = Path(fmu) if fmu is not None else None
+    path = fmu_file(fmu)
     rows: list[list[Attractor]] = []
     labels = np.zeros((n, S), dtype=np.int64)
     next_id = 0

@@ -9,12 +9,13 @@ call and nothing else.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import functools
 import os
 import shutil
 import threading
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 
@@ -31,7 +32,7 @@ from fmpy.fmi2 import (
 from .build import fmu_path
 from .model import Model, Variable
 
-__all__ = ["FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached"]
+__all__ = ["FMULike", "FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached", "fmu_file", "instance"]
 
 _STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 _OK, _WARNING, _DISCARD = 0, 1, 2
@@ -484,6 +485,47 @@ class GearFMU:
             self.close()
         except Exception:
             pass
+
+
+#: What an analysis accepts as its FMU: a model name (``"SpurGearMesh"``), the path of an ``.fmu``, an open
+#: :class:`GearFMU` (reused, left open), or None (SpurGearMesh, built on first use).
+FMULike = GearFMU | str | os.PathLike[str] | None
+
+
+def fmu_file(fmu: FMULike = None) -> Path:
+    """Return the ``.fmu`` archive that ``fmu`` names (the one place where an analysis's ``fmu=`` is resolved).
+
+    Raises
+    ------
+    ValueError
+        A name that is neither one of :data:`gearfmu.build.MODELS` nor an existing file.
+    """
+    from .build import MODELS
+
+    if isinstance(fmu, GearFMU):
+        return fmu.path
+    if fmu is None:
+        return fmu_path("SpurGearMesh")
+    text = os.fspath(fmu)
+    if text in MODELS:
+        return fmu_path(text)
+    path = Path(text)
+    if not path.is_file():
+        raise ValueError(f"fmu = {text!r} is neither a model ({', '.join(MODELS)}) nor an FMU file")
+    return path
+
+
+@contextlib.contextmanager
+def instance(fmu: FMULike = None, instance_name: str = "gearfmu") -> Iterator[GearFMU]:
+    """Yield an instance for ``fmu``: the :class:`GearFMU` given (left open), or a new one, closed afterwards."""
+    if isinstance(fmu, GearFMU):
+        yield fmu
+        return
+    g = GearFMU(fmu_file(fmu), instance_name=instance_name)
+    try:
+        yield g
+    finally:
+        g.close()
 
 
 class Sampler:

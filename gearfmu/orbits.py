@@ -29,7 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .fmu import FMUError, GearFMU
+from .fmu import FMUError, FMULike, GearFMU, instance
+from .run import flank_name
 
 __all__ = ["Bifurcation", "Branch", "Orbit", "OrbitError", "continuation", "periodic_orbit"]
 
@@ -124,8 +125,7 @@ class _Shooter:
 
 
 def _impacts(lo: float, hi: float, b: float) -> str:
-    drive, back = hi > b, lo < -b
-    return "both" if drive and back else "drive" if drive else "back" if back else "none"
+    return flank_name(hi > b, lo < -b)
 
 
 def _grazing(lo: float, hi: float, b: float) -> float:
@@ -183,7 +183,7 @@ def _orbit(sh: _Shooter, z: np.ndarray, params: dict[str, float], iterations: in
 
 
 def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, guess: object = None,
-                   tol: float = 1e-10, *, fmu: GearFMU | str | Path | None = None, max_iter: int = 40,
+                   tol: float = 1e-10, *, fmu: FMULike = None, max_iter: int = 40,
                    transient: int = 500) -> Orbit:
     """Find a periodic orbit by Newton shooting on the ``period``-fold stroboscopic map.
 
@@ -215,9 +215,7 @@ def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, g
         No convergence, a singular Jacobian (μ = +1), or the orbit leaving the FMU's bound; the message says
         what was tried.
     """
-    own = not isinstance(fmu, GearFMU)
-    g = GearFMU(fmu) if own else fmu
-    try:
+    with instance(fmu) as g:
         sh = _Shooter(g, params, period)
         if guess is None:
             z0 = np.array([float(sh.params[n]) for n in g.model.roles.initial_state])
@@ -226,9 +224,6 @@ def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, g
             z = np.asarray(guess, dtype=float)
         z, it, res = _newton(sh, z, sh.params, tol, max_iter)
         return _orbit(sh, z, sh.params, it, res)
-    finally:
-        if own:
-            g.close()
 
 
 # ------------------------------------------------------------------------------------------- continuation
@@ -436,7 +431,7 @@ def _record(branch: dict[str, list], pt: _Point, sh: _Shooter, param: str) -> No
 
 def continuation(param: str, start: float, stop: float, params: Mapping[str, float] | None = None,
                  period: int = 1, guess: object = None, step: float | None = None, max_points: int = 2000,
-                 switch: bool = False, out: str | Path | None = None, *, fmu: GearFMU | str | Path | None = None,
+                 switch: bool = False, out: str | Path | None = None, *, fmu: FMULike = None,
                  tol: float = 1e-10, max_step: float | None = None) -> Branch:
     """Continue a periodic orbit in ``param`` from ``start`` to ``stop`` (pseudo-arclength, passes folds).
 
@@ -484,14 +479,9 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
     OrbitError
         No orbit at ``start``.
     """
-    own = not isinstance(fmu, GearFMU)
-    g = GearFMU(fmu) if own else fmu
-    try:
+    with instance(fmu) as g:
         branch = _continue(g, param, float(start), float(stop), params, period, guess, step, max_points, switch,
                            tol, max_step)
-    finally:
-        if own:
-            g.close()
     if out is not None:
         save_branch(branch, out)
     return branch

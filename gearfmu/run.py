@@ -68,8 +68,12 @@ class Trajectory:
         for name in self.trace:
             if self.trace[name].dtype.kind == "i":
                 seen |= set(np.unique(self.trace[name]).tolist())
-        drive, back = 1 in seen, -1 in seen
-        return "both" if drive and back else "drive" if drive else "back" if back else "none"
+        return flank_name(1 in seen, -1 in seen)
+
+
+def flank_name(drive: bool, back: bool) -> str:
+    """Name the flanks touched: ``"both"``, ``"drive"``, ``"back"`` or ``"none"``."""
+    return "both" if drive and back else "drive" if drive else "back" if back else "none"
 
 
 class Readers:

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fmu import GearFMU
+from .fmu import FMULike, GearFMU, instance
 from .model import Model, Roles, load_model
 from .run import Readers, Trajectory
 from .run import record as record_pass
@@ -81,7 +81,7 @@ def simulate(
     t_end: float | None = None,
     dt: float | None = None,
     t_start: float = 0.0,
-    fmu: GearFMU | None = None,
+    fmu: FMULike = None,
 ) -> Result:
     """Simulate one run and return its time history.
 
@@ -95,8 +95,9 @@ def simulate(
         Communication (sampling) interval; default 1/64 of a forcing period.
     t_start : float
         Samples before ``t_start`` are integrated (in one doStep) but not returned (transient).
-    fmu : GearFMU, optional
-        An instance to reuse (it is reset); by default a new SpurGearMesh one is made.
+    fmu : GearFMU, model name or FMU path, optional
+        An instance to reuse (it is reset), or the FMU of a new one (default SpurGearMesh;
+        :func:`gearfmu.fmu.fmu_file`).
 
     Returns
     -------
@@ -108,9 +109,7 @@ def simulate(
     TypeError
         The model declares no state or no forcing frequency.
     """
-    own = fmu is None
-    g = GearFMU() if fmu is None else fmu
-    try:
+    with instance(fmu) as g:
         model = g.model
         model.require("state", "frequency")
         full = model.resolve(params)
@@ -127,9 +126,6 @@ def simulate(
         n = int(np.floor((t_end - t_start) / dt * (1 + 1e-12))) + 1
         check_result_size(n * 5 * 8, f"a time history of {n} samples")
         return _sampled(g, t_start + dt * np.arange(n), full, period)
-    finally:
-        if own:
-            g.close()
 
 
 def _sampled(g: GearFMU, times: np.ndarray, full: dict[str, float], period: float) -> Result:
@@ -151,7 +147,7 @@ def poincare(
     transient: int = 1000,
     record: int = 256,
     x0: tuple[float, float] | None = None,
-    fmu: GearFMU | None = None,
+    fmu: FMULike = None,
 ) -> np.ndarray:
     """Return stroboscopic samples of the state at t = k·T after a transient (T = 2π/w).
 
@@ -168,19 +164,14 @@ def poincare(
         Number of recorded section points.
     x0 : (float, float), optional
         Initial state; overrides the initial-state parameters in ``params``.
-    fmu : GearFMU, optional
-        An instance to reuse.
+    fmu : GearFMU, model name or FMU path, optional
+        An instance to reuse, or the FMU of a new one (default SpurGearMesh).
 
     Returns
     -------
     ndarray, shape (record, 2)
         The section points; fewer rows if the motion became unbounded.
     """
-    own = fmu is None
-    g = GearFMU() if fmu is None else fmu
-    try:
+    with instance(fmu) as g:
         return record_pass(g, g.model.with_state(params, x0), transient, record).points
-    finally:
-        if own:
-            g.close()
 

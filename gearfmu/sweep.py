@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from .execution import Chunk, ChunkResult, Execution, Settings, run_chunks, split_options
+from .fmu import FMULike
 from .model import Model, load_model
 from .store import ChunkStore, save_npz
 from .validation import check_result_size, check_values, grid_bytes
@@ -238,12 +239,12 @@ class _Setup:
     state: tuple[float, ...]
 
     @classmethod
-    def of(cls, fmu: str | os.PathLike[str] | None, fixed: Mapping[str, float] | None,
+    def of(cls, fmu: FMULike, fixed: Mapping[str, float] | None,
            swept: Sequence[str]) -> _Setup:
         """Every parameter not swept (without the initial state), and the start state."""
-        from .build import fmu_path
+        from .fmu import fmu_file
 
-        path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)
+        path = fmu_file(fmu)
         model = load_model(path)
         model.require("state", "frequency", "initial_state")
         if any(name in model.roles.initial_state for name in swept):
@@ -325,7 +326,7 @@ def sweep(
     *,
     follow: bool = False,
     starts: int | Sequence[Sequence[float]] | None = None,
-    fmu: str | os.PathLike[str] | None = None,
+    fmu: FMULike = None,
     settings: Settings | None = None,
     execution: Execution | None = None,
     **options: Any,
@@ -347,8 +348,8 @@ def sweep(
     starts : int or sequence of states, optional
         Several initial states per value (coexisting attractors). An int n gives
         :func:`default_starts` (n); default: the single start state of ``fixed``.
-    fmu : path-like, optional
-        The FMU (default :func:`gearfmu.fmu_path`).
+    fmu : model name, FMU path or GearFMU, optional
+        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmu.fmu_file`).
     settings : Settings, optional
         Transient, record and classification settings (:class:`gearfmu.execution.Settings`).
     execution : Execution, optional
@@ -412,7 +413,7 @@ def map2d(
     yvalues: Iterable[float],
     fixed: Mapping[str, float] | None = None,
     *,
-    fmu: str | os.PathLike[str] | None = None,
+    fmu: FMULike = None,
     settings: Settings | None = None,
     execution: Execution | None = None,
     **options: Any,

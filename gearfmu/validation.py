@@ -16,6 +16,10 @@ import os
 import tempfile
 from collections.abc import Iterable, Mapping
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .fmu import FMULike
 
 __all__ = ["MEMORY_BUDGET", "check_out", "check_result_size", "check_values", "grid_bytes", "values_span"]
 
@@ -35,7 +39,7 @@ def values_span(values: Mapping[str, float | Iterable[float]]) -> dict[str, tupl
     return span
 
 
-def check_values(values: Mapping[str, float | Iterable[float]], fmu: str | os.PathLike[str] | None = None,
+def check_values(values: Mapping[str, float | Iterable[float]], fmu: FMULike = None,
                  initialize: bool = False) -> None:
     """Refuse, before anything runs, every value the FMU refuses or that leaves a derived quantity undefined.
 
@@ -48,8 +52,8 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: str | os.Pa
     ----------
     values : mapping
         A value, or the values of a grid, by variable name.
-    fmu : path-like, optional
-        The FMU (default SpurGearMesh).
+    fmu : model name, FMU path or GearFMU, optional
+        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmu.fmu_file`).
     initialize : bool
         Initialize with the values (each name must have one value).
 
@@ -60,11 +64,10 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: str | os.Pa
     ValueError
         A refused value; the message names the variable and the value.
     """
-    from .build import fmu_path
-    from .fmu import FMUError, GearFMU
+    from .fmu import FMUError, GearFMU, fmu_file
     from .model import load_model
 
-    path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)
+    path = fmu_file(fmu)
     model = load_model(path)
     span = values_span(values)
     model.resolve({name: lo for name, (lo, _) in span.items()})  # unknown names and outputs: KeyError
