@@ -348,7 +348,7 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         impacts = ", ".join(sorted(set(str(i) for i in br.impacts)))
         print(f"period-{br.period} branch: {len(br.values)} orbits over {args.param} = {br.values.min():.6g} .. "
               f"{br.values.max():.6g}, {100 * br.stable.mean():.0f} % stable, flanks touched: {impacts}, "
-              f"x between {br.extremes[:, 0].min():.4f} and {br.extremes[:, 1].max():.4f}")
+              f"x between {br.extremes[:, 0].min():.4f} and {br.extremes[:, 1].max():.4f}; stopped: {br.stopped}")
     print(out / "continuation.png")
     return 0
 

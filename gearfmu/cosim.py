@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from .fmu import GearFMU
+from .model import load_model
 
 __all__ = ["SCHEMES", "Component", "Connection", "System", "exchange_order", "run", "run_fmpy_ssp", "run_libcosim",
            "ssp_parameter_set", "write_ssp"]
@@ -81,16 +82,10 @@ class System:
 
 def _feedthrough(fmu: Path) -> dict[str, set[str]]:
     """Return the inputs each output of ``fmu`` reads directly (its declared <ModelStructure> dependencies)."""
-    from fmpy import read_model_description
-
-    md = read_model_description(str(fmu))
-    inputs = {v.name for v in md.modelVariables if v.causality == "input"}
-    out: dict[str, set[str]] = {}
-    for u in md.outputs:
-        deps = u.dependencies
-        # no dependencies attribute: FMI 2.0 says the output may depend on every input
-        out[u.variable.name] = inputs if deps is None else {d.name for d in deps}
-    return out
+    model = load_model(fmu)
+    inputs = {v.name for v in model.variables.values() if v.causality == "input"}
+    # no dependencies attribute: FMI 2.0 says the output may depend on every input
+    return {name: inputs if deps is None else set(deps) for name, deps in model.output_dependencies.items()}
 
 
 def exchange_order(system: System) -> list[Connection]:
@@ -255,8 +250,6 @@ def write_ssp(system: System, path: str | Path, name: str = "system", stop_time:
     OMSimulator's fixed-step master annotation (``step``, ``tolerance``) and the default experiment its
     result-file annotation, so that OMSimulator knows the system type; other engines ignore both.
     """
-    from fmpy import read_model_description
-
     for prefix, uri in _NS.items():
         ET.register_namespace(prefix, uri)
     ssd, ssc, ssv = (f"{{{_NS[k]}}}" for k in ("ssd", "ssc", "ssv"))
@@ -264,16 +257,16 @@ def write_ssp(system: System, path: str | Path, name: str = "system", stop_time:
     sysel = ET.SubElement(root, f"{ssd}System", {"name": name})
     elements = ET.SubElement(sysel, f"{ssd}Elements")
     for comp in system.components:
-        md = read_model_description(str(comp.fmu))
+        variables = load_model(comp.fmu).variables
         el = ET.SubElement(elements, f"{ssd}Component", {"name": comp.name, "source": f"resources/{comp.fmu.name}",
                                                           "type": "application/x-fmu-sharedlibrary"})
         conns = ET.SubElement(el, f"{ssd}Connectors")
-        for v in md.modelVariables:
+        for v in variables.values():
             if v.causality in ("input", "output"):
                 c = ET.SubElement(conns, f"{ssd}Connector", {"name": v.name, "kind": v.causality})
                 ET.SubElement(c, f"{ssc}{'Real' if v.type == 'Real' else 'Integer'}")
         if comp.params:
-            types = {v.name: v.type for v in md.modelVariables}
+            types = {v.name: v.type for v in variables.values()}
             binds = ET.SubElement(el, f"{ssd}ParameterBindings")
             bind = ET.SubElement(binds, f"{ssd}ParameterBinding")
             values = ET.SubElement(bind, f"{ssd}ParameterValues")

@@ -135,6 +135,9 @@ class Model:
         ``(factor, offset)`` of each display unit by name: a value in its unit shows as ``factor * value + offset``.
     version : str
         The model's version (``modelDescription.xml``'s ``version``).
+    output_dependencies : dict
+        For each output, the variables it depends on as ``<ModelStructure>`` declares them (names), or None
+        where it declares none (FMI 2.0: then it may depend on every input and state).
     """
 
     name: str
@@ -145,6 +148,7 @@ class Model:
     experiment: tuple[float, float, float] = (0.0, 1.0, 0.01)
     display_units: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     version: str = ""
+    output_dependencies: Mapping[str, tuple[str, ...] | None] = field(default_factory=dict)
 
     # -- reading -------------------------------------------------------------------
 
@@ -163,7 +167,8 @@ class Model:
         shown = {d.get("name", ""): (float(d.get("factor", 1.0)), float(d.get("offset", 0.0)))
                  for d in root.iterfind("UnitDefinitions/Unit/DisplayUnit")}
         return cls(root.get("modelName", ""), cs.get("modelIdentifier", "") if cs is not None else "",
-                   root.get("guid", ""), variables, _roles(root), experiment, shown, root.get("version", ""))
+                   root.get("guid", ""), variables, _roles(root), experiment, shown, root.get("version", ""),
+                   _output_dependencies(root, list(variables)))
 
     @classmethod
     def from_fmu(cls, path: str | os.PathLike[str]) -> Model:
@@ -301,6 +306,16 @@ def _variable(sv: ET.Element) -> Variable:
         start=_number(typ.get("start")), unit=typ.get("unit"), display_unit=typ.get("displayUnit"),
         min=-math.inf if lo is None else lo, max=math.inf if hi is None else hi,
         description=sv.get("description", ""))
+
+
+def _output_dependencies(root: ET.Element, names: list[str]) -> dict[str, tuple[str, ...] | None]:
+    """``<ModelStructure><Outputs>``: each output's dependencies by name (indices are 1-based, document order)."""
+    out: dict[str, tuple[str, ...] | None] = {}
+    for u in root.iterfind("ModelStructure/Outputs/Unknown"):
+        deps = u.get("dependencies")
+        out[names[int(u.get("index", "0")) - 1]] = (None if deps is None else
+                                                    tuple(names[int(i) - 1] for i in deps.split()))
+    return out
 
 
 def _roles(root: ET.Element) -> Roles:

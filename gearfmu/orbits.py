@@ -277,6 +277,10 @@ class Branch:
         Branches switched to at period doublings (``switch=True``).
     params : dict
         The fixed parameters.
+    stopped : str
+        Why the continuation ended: ``"end of range"`` (it passed the range's end), ``"max points"``
+        (``max_points`` orbits), or ``"corrector failed at <param> = <value>"`` (no orbit within the smallest
+        arclength step: a fold it could not turn, a grazing, the orbit leaving the FMU's bound).
     """
 
     param: str
@@ -290,6 +294,7 @@ class Branch:
     bifurcations: list[Bifurcation] = field(default_factory=list)
     children: list[Branch] = field(default_factory=list)
     params: dict[str, float] = field(default_factory=dict)
+    stopped: str = ""
 
     def all_bifurcations(self) -> list[tuple[int, Bifurcation]]:
         """Every bifurcation of this branch and its children, with the period of its branch."""
@@ -547,22 +552,25 @@ def _continue(g: GearFMU, param: str, start: float, stop: float, params: Mapping
     _record(rec, a, sh, param)
     bifs: list[Bifurcation] = []
     children: list[Branch] = []
+    stopped = "max points"
     while len(rec["values"]) < max_points:
         b, ds, tries = _next_point(c, a, t, ds)
         if b is None:
+            stopped = f"corrector failed at {param} = {a.p:.9g}"
             break
         _handle_bifurcations(run, _bifurcations(c, a, t, b, ds), bifs, children)
         t = c.tangent(b, t)
         a = b
         _record(rec, a, sh, param)
         if not (run.lo - 1e-12 <= a.p <= run.hi + 1e-12):
+            stopped = "end of range"
             break
         if tries == 1:
             ds = min(ds_max, ds * 1.4)
     mult = np.array(rec["multipliers"])
     return Branch(param, period, np.array(rec["values"]), np.array(rec["points"]), mult,
                   np.all(np.abs(mult) < 1.0, axis=1), np.array(rec["impacts"]), np.array(rec["extremes"]),
-                  bifs, children, sh.params)
+                  bifs, children, sh.params, stopped)
 
 
 def _switch(g: GearFMU, sh: _Shooter, param: str, f: Bifurcation, stop: float, base: dict[str, float],

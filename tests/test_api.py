@@ -57,3 +57,10 @@ def test_classified_run_leaves_its_callers_parameters_alone():
         run, _, _ = classified_run(g, params, 0, 16)
     assert params == before
     assert run.params["x0"] != before["x0"]  # the repeated run's start
+
+
+def test_a_branch_says_why_it_stopped():
+    full = gearfmu.continuation("s", 0.1, 0.2, {"dT": 50.0})
+    assert full.stopped == "end of range" and full.values.max() >= 0.2 - 1e-9
+    short = gearfmu.continuation("s", 0.1, 0.8, {"dT": 50.0}, max_points=5)
+    assert short.stopped == "max points" and len(short.values) == 5

@@ -128,3 +128,18 @@ def test_package_imports_nothing_from_tests():
                 assert not (node.module or "").startswith(("tests", "reference", "conftest")), (path, node.module)
             if isinstance(node, ast.Import):
                 assert not any(a.name.startswith(("tests", "conftest")) for a in node.names), path
+
+
+def test_output_dependencies_read_as_fmpy_reads_them():
+    """gearfmu.model reads <ModelStructure> itself (cosim uses no second reader): the same as fmpy, every model."""
+    from fmpy import read_model_description
+
+    from gearfmu.build import MODELS
+    from gearfmu.model import load_model
+
+    for name in MODELS:
+        path = gearfmu.fmu_path(name)
+        md = read_model_description(str(path))
+        theirs = {u.variable.name: None if u.dependencies is None else tuple(d.name for d in u.dependencies)
+                  for u in md.outputs}
+        assert dict(load_model(path).output_dependencies) == theirs, name
