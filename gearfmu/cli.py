@@ -116,7 +116,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
                    dt=period / args.samples)
     out.mkdir(parents=True, exist_ok=True)
     data = out / "time_history.csv"
-    header = "t,x,v,mesh_force,contact"
+    roles = res.roles  # the columns are named by the model that ran
+    header = ",".join(["t", *roles.state, roles.force or "force", roles.contact or "contact"])
     import numpy as np
 
     np.savetxt(data, np.column_stack([res.t, res.x, res.v, res.mesh_force, res.contact]), delimiter=",",
