@@ -117,7 +117,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     data = out / "time_history.csv"
     roles = res.roles  # the columns are named by the model that ran
-    header = ",".join(["t", *roles.state, roles.force or "force", roles.contact or "contact"])
+    header = ",".join(["t", *roles.state, roles.force or "force", roles.contact or "region"])
     import numpy as np
 
     np.savetxt(data, np.column_stack([res.t, res.x, res.v, res.mesh_force, res.contact]), delimiter=",",
