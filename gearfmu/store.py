@@ -153,6 +153,7 @@ class ChunkStore:
         self._text = json.dumps(config, sort_keys=True, indent=1)
         self.run_hash = hashlib.sha256(self._text.encode()).hexdigest()[:32]
         self.chunk_dir = self.out / "chunks"
+        _recover_exchange(self.out, report)
         self._replacing = force and cfg_file.is_file()
         self._written = False
         if self._replacing or not cfg_file.is_file():
@@ -242,6 +243,36 @@ def _stored_config(cfg_file: Path) -> dict[str, Any]:
         raise SettingsMismatch(f"{cfg_file} is not a gearfmu run (JSON {type(old).__name__}, not an object); "
                                "pass --force to replace it") from None
     return old
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process
+        return True
+    return True
+
+
+def _recover_exchange(out: Path, report: Callable[[str], None]) -> None:
+    """Finish or undo an exchange of runs that a killed process left half done (see :func:`_exchange`).
+
+    Its folders carry the pid of the process that made them: an old run moved aside while no run.json is in
+    place goes back; one whose replacement is in place is deleted; a staging folder is deleted.
+    """
+    if not out.is_dir():
+        return
+    for folder in sorted(out.glob(".gearfmu-*-run.*")):
+        kind, _, pid = folder.name.rpartition(".")
+        if not pid.isdigit() or _pid_alive(int(pid)):
+            continue
+        if kind == ".gearfmu-old-run" and not (out / "run.json").exists():
+            for item in folder.iterdir():
+                if not (out / item.name).exists():
+                    os.replace(item, out / item.name)
+            report(f"{out}: put back the run that an interrupted --force had moved aside")
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 def _exchange(out: Path, stage: Path) -> None:

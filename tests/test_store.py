@@ -157,3 +157,21 @@ def test_a_run_json_that_is_not_an_object_is_refused(tmp_path):
     with pytest.raises(SettingsMismatch, match="not a gearfmu run"):
         ChunkStore(tmp_path, CONFIG, resume=True)
     assert settings_difference({"a": {"b": 1}}, {"a": {"b": 2}}) == ["a.b (1 -> 2)"]
+
+
+def test_an_exchange_cut_short_by_a_kill_is_undone_on_the_next_open(tmp_path):
+    """A SIGKILL between the exchange's renames leaves the old run aside: the next open puts it back."""
+    stored_run(tmp_path)
+    run = tmp_path / "run"
+    before = {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()}
+    dead = 2**22 + 12345  # beyond pid_max here: no such process
+    aside = run / f".gearfmu-old-run.{dead}"
+    aside.mkdir()
+    for name in ("run.json", "chunks"):
+        os.replace(run / name, aside / name)  # what a kill right after moving the old run aside leaves
+    (run / f".gearfmu-new-run.{dead}").mkdir()  # and its staging folder
+    reports = []
+    again = ChunkStore(run, CONFIG, resume=True, report=reports.append)
+    assert {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()} == before
+    assert sorted(p.name for p in run.iterdir()) == ["chunks", "run.json"]
+    assert len(reports) == 1 and "put back" in reports[0] and again.load(0, (0.0, 0.05)) is not None
