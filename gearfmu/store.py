@@ -268,9 +268,11 @@ def _recover_exchange(out: Path, report: Callable[[str], None]) -> None:
         if not pid.isdigit() or _pid_alive(int(pid)):
             continue
         if kind == ".gearfmu-old-run" and not (out / "run.json").exists():
-            for item in folder.iterdir():
-                if not (out / item.name).exists():
-                    os.replace(item, out / item.name)
+            for item in folder.iterdir():  # run.json, chunks/, result files: the new run's half is dropped
+                target = out / item.name
+                if target.is_dir():
+                    shutil.rmtree(target)
+                os.replace(item, target)
             report(f"{out}: put back the run that an interrupted --force had moved aside")
         shutil.rmtree(folder, ignore_errors=True)
 

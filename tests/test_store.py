@@ -170,6 +170,8 @@ def test_an_exchange_cut_short_by_a_kill_is_undone_on_the_next_open(tmp_path):
     for name in ("run.json", "chunks"):
         os.replace(run / name, aside / name)  # what a kill right after moving the old run aside leaves
     (run / f".gearfmu-new-run.{dead}").mkdir()  # and its staging folder
+    (run / "chunks").mkdir()  # the new run's chunks were already in place, its run.json not yet
+    (run / "chunks" / "chunk_000000.npz").write_bytes(b"the new run's first chunk")
     reports = []
     again = ChunkStore(run, CONFIG, resume=True, report=reports.append)
     assert {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()} == before
