@@ -56,7 +56,7 @@ typedef struct {
     int terminated;         /* the model ended the simulation (fmi2Discard) */
     Snapshot *states;       /* FMU states of this instance not yet freed (fmi2FreeInstance frees them) */
     int tol_source;         /* where the tolerance parameter's value comes from: TOL_START, TOL_MASTER, TOL_USER */
-    double master_tol;      /* the master's tolerance (fmi2SetupExperiment), if tol_source was TOL_MASTER */
+    double master_tol;      /* the master's tolerance (fmi2SetupExperiment; FMI 3.0 passes it there too), 0 if none */
     char msg[MSG_SIZE];
 } Instance;
 
@@ -494,7 +494,7 @@ static void log_tolerance(Instance *c)
     else if (c->tol_source == TOL_USER)
         log_status(c, fmi2OK, "%s = %g, set by the user", v->name, value);
     else if (c->tol_source == TOL_MASTER)
-        log_status(c, fmi2OK, "%s = %g, the master's tolerance (fmi2SetupExperiment)", v->name, value);
+        log_status(c, fmi2OK, "%s = %g, the master's tolerance", v->name, value);
     else
         log_status(c, fmi2OK, "%s = %g, its start value (no tolerance set by the master or the user)", v->name,
                    value);

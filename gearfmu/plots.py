@@ -36,17 +36,23 @@ def time_history_figure(res: Result) -> Figure:
     """
     fig, (ax, axc) = plt.subplots(2, 1, figsize=(8, 5), sharex=True, height_ratios=[3, 1])
     ax.plot(res.t, res.x, lw=0.9, color="C0")
-    for sign in (1, -1):
-        ax.axhline(sign * res.b_eff, color="0.5", lw=0.8, ls="--",
-                   label=f"±b' = ±{res.b_eff:.4g}" if sign > 0 else None)
+    _backlash_band(ax, res.b_eff, lw=0.8, fontsize=8)
     ax.set_ylabel("x (dimensionless)")
-    ax.legend(fontsize=8, loc="best")
     set_title(ax, "Time history", _key_text(res))
     axc.step(res.t, res.contact, where="post", lw=0.8, color="C3")
     axc.set_yticks([-1, 0, 1], ["back", "free", "drive"])
     axc.set_xlabel("t (dimensionless)")
     fig.tight_layout()
     return fig
+
+
+def _backlash_band(ax: Axes, b_eff: float, lw: float, fontsize: float) -> None:
+    """Dashed lines at ±b', labelled with its value (nothing for a model without a clearance)."""
+    if not np.isfinite(b_eff):
+        return
+    for sign in (1, -1):
+        ax.axhline(sign * b_eff, color="0.5", lw=lw, ls="--", label=f"±b' = ±{b_eff:.4g}" if sign > 0 else None)
+    ax.legend(fontsize=fontsize, loc="best")
 
 
 def _key_text(res: Result) -> str:
@@ -213,11 +219,7 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
     x_name = res.roles.state[0] if res.roles.state else "state"
     v_label = f"d{x_name}/dt"
     a.plot(res.t, res.x, lw=0.7)
-    if np.isfinite(res.b_eff):
-        for sign in (1, -1):
-            a.axhline(sign * res.b_eff, color="0.5", lw=0.7, ls="--",
-                      label=f"±b' = ±{res.b_eff:.4g}" if sign > 0 else None)
-        a.legend(fontsize=7, loc="best")
+    _backlash_band(a, res.b_eff, lw=0.7, fontsize=7)
     a.set_xlabel("t (dimensionless)")
     a.set_ylabel(x_name)
     a.set_title("(a) time history")

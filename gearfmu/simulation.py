@@ -120,11 +120,11 @@ def simulate(
             raise ValueError(f"dt = {dt} must be > 0")
         if not t_end > t_start >= 0:
             raise ValueError(f"need 0 <= t_start < t_end, got t_start = {t_start}, t_end = {t_end}")
+        n = int(np.floor((t_end - t_start) / dt * (1 + 1e-12))) + 1
+        check_result_size(n * 5 * 8, f"a time history of {n} samples")  # before any work
         g.setup(params)
         if t_start > 0:
             g.advance_to(t_start)
-        n = int(np.floor((t_end - t_start) / dt * (1 + 1e-12))) + 1
-        check_result_size(n * 5 * 8, f"a time history of {n} samples")
         return _sampled(g, t_start + dt * np.arange(n), full, period)
 
 

@@ -279,11 +279,13 @@ def preflight(fmu_file: Path, chunks: Sequence[Chunk]) -> None:
     KeyError
         An unknown name.
     """
-    values: dict[str, list[float]] = {}
+    span: dict[str, tuple[float, float]] = {}  # each name's smallest and largest value, kept as the chunks pass
     for chunk in chunks:
         for name, value in (*chunk.fixed.items(), *((chunk.param, v) for v in chunk.values)):
-            values.setdefault(name, []).append(float(value))
-    check_values(values, fmu_file)
+            v = float(value)
+            lo, hi = span.get(name, (v, v))
+            span[name] = (v, v) if v != v else (min(lo, v), max(hi, v))  # a NaN, once seen, stays (min(nan, v))
+    check_values(span, fmu_file)
 
 
 def _run(chunks: list[Chunk], setup: _Setup, execution: Execution, config: dict[str, Any]) -> list[ChunkResult]:

@@ -72,23 +72,18 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: FMULike = N
     span = values_span(values)
     model.resolve({name: lo for name, (lo, _) in span.items()})  # unknown names and outputs: KeyError
     with GearFMU(path, instance_name="preflight") as g:
-        for name, (lo, hi) in span.items():
-            for value in dict.fromkeys((lo, hi)):
-                try:
+        try:
+            for name, (lo, hi) in span.items():
+                for value in dict.fromkeys((lo, hi)):
                     g.set({name: value})
-                except FMUError as exc:
-                    text = exc.messages[-1] if exc.messages else str(exc)
-                    raise ValueError(text.split(": ", 1)[-1]) from None
-        if model.roles.frequency in span:
-            lo, hi = span[model.roles.frequency]
-            for w in (lo, hi):
-                model.forcing_period({model.roles.frequency: w})
-        if initialize:
-            try:
+            if model.roles.frequency in span:
+                for w in span[model.roles.frequency]:
+                    model.forcing_period({model.roles.frequency: w})
+            if initialize:
                 g.setup({name: lo for name, (lo, _) in span.items()})
-            except FMUError as exc:
-                text = exc.messages[-1] if exc.messages else str(exc)
-                raise ValueError(text.split(": ", 1)[-1]) from None
+        except FMUError as exc:  # the FMU's own message names the variable and the value
+            text = exc.messages[-1] if exc.messages else str(exc)
+            raise ValueError(text.split(": ", 1)[-1]) from None
 
 
 def check_out(text: str | os.PathLike[str], option: str = "--out") -> Path:
