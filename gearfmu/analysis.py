@@ -30,6 +30,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
+
 if TYPE_CHECKING:
     from .fmu import FMULike, GearFMU
     from .run import Trajectory
@@ -40,10 +42,6 @@ __all__ = ["MOTIONS", "Motion", "classified_run", "classify", "detect_period", "
 
 #: The motion labels, in the order of their integer codes in sweep files.
 MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded")
-
-DEFAULT_PTOL = 1e-6
-DEFAULT_CHAOS_MARGIN = 2e-3
-DEFAULT_MAX_PERIOD = 64
 
 
 def motion_label(motion: str, period: int | None) -> str:

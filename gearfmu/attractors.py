@@ -1,7 +1,8 @@
 """Coexisting attractors: basins of attraction over a grid of initial states, and a census over a parameter.
 
-:func:`basins` runs every initial state of an (x, v) grid to its attractor (the same workers, process pool,
-Dask, streamed chunks and resume as :func:`gearfmu.sweep`), then identifies the attractors across the grid:
+:func:`basins` runs every initial state of an (x0, v0) grid to its attractor (the classify worker on the
+grid engine, :func:`gearfmu.engine.run_grid`: process pool, Dask, streamed chunks and resume as for a
+sweep), then identifies the attractors across the grid:
 periodic orbits are the same when their cycles of section points agree up to a cyclic shift; chaotic (and
 other aperiodic) sets are the same when most section points of one lie close to the other's. Each attractor
 gets its flank contacts (from the FMU's x_lo/x_hi over its orbit) and its basin fraction.
@@ -17,19 +18,22 @@ from __future__ import annotations
 import json
 import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .execution import Chunk, Execution, Settings, split_options
+from .engine import Axis, Grid, GridResult, run_grid
+from .execution import Execution
 from .fmu import FMUError, FMULike, GearFMU, fmu_file
 from .model import load_model
 from .run import flank_name
+from .settings import Settings, split_options
 from .store import save_npz
-from .sweep import SweepResult, _run, _Setup, _versions, chunk_size, grid, sweep
+from .sweep import SweepResult, grid, sweep
 from .validation import check_result_size, grid_bytes
+from .workers import TANGENTS_ALL, Classify
 
 __all__ = ["Attractor", "Basins", "Census", "basins", "census", "identify"]
 
@@ -156,6 +160,8 @@ def _flanks(fmu: GearFMU, params: Mapping[str, float], state: np.ndarray, period
     if not roles.extremes or not roles.clearance:
         return ""
     p = model.with_state(dict(params), [float(x) for x in state])
+    if roles.tangents:  # the extremes are computed with every tangent
+        p[roles.tangents] = TANGENTS_ALL
     T = model.forcing_period(p)
     try:
         fmu.setup(p)
@@ -188,25 +194,41 @@ class Basins:
     labels : ndarray of int, shape (nv, nx)
         Attractor id of each initial state (rows: v, columns: x).
     attractors : list of Attractor
-    x, v : ndarray
-        The grid axes (values of the initial-state parameters).
+    grid : GridResult
+        The engine's result underneath: axes (v0, x0), the classify worker's fields per initial state.
     params : dict
         The other parameters.
+    x, v : ndarray
+        The grid axes (values of the initial-state parameters).
     metadata : dict
     """
 
     labels: np.ndarray
     attractors: list[Attractor]
-    x: np.ndarray
-    v: np.ndarray
+    grid: GridResult
     params: dict[str, float]
-    metadata: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def x(self) -> np.ndarray:
+        """The x0 axis (values of the first initial-state parameter)."""
+        return self.grid.axes[1].values[:, 0]
+
+    @property
+    def v(self) -> np.ndarray:
+        """The v0 axis (values of the second initial-state parameter)."""
+        return self.grid.axes[0].values[:, 0]
+
+    @property
+    def metadata(self) -> dict[str, Any]:
+        """The provenance (every parameter value, the settings, the FMU's sha256, versions)."""
+        return self.grid.metadata
 
     def save(self, out: str | os.PathLike[str]) -> Path:
         """Write ``basins.npz`` and ``attractors.csv`` into ``out``."""
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
-        save_npz(d / "basins.npz", {"labels": self.labels, "x_axis": self.x, "v_axis": self.v,
+        save_npz(d / "basins.npz", {"labels": self.labels, "x_axis": np.ascontiguousarray(self.x),
+                                     "v_axis": np.ascontiguousarray(self.v),
                                      "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
         _write_attractors(d / "attractors.csv", [(None, a) for a in self.attractors])
         return d
@@ -272,7 +294,6 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
                                                    scheduler=scheduler, out=out, resume=resume, progress=progress,
                                                    force=force, allow_large=allow_large))
     xs, vs = _initial_states(x, v, num, st.record, ex.allow_large)
-    nx, nv = len(xs), len(vs)
     path = fmu_file(fmu)
     model = load_model(path)
     model.require("state", "frequency", "initial_state")
@@ -283,32 +304,26 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
             raise ValueError(f"{name} is swept and also fixed ({name} = {full[name]:g}, e.g. by --set): the basin "
                              "grid sets the initial state; drop it")
     fixed = {k: val for k, val in full.items() if k not in (px, pv)}
-    setup = _Setup(path, model, fixed, model.initial_state(full))
-    size = min(len(xs), chunk_size(len(xs) * len(vs)))  # within one row of the grid
-    chunks = [Chunk(i, px, tuple(xs[c0:c0 + size].tolist()), fixed, (float(xs[c0]), float(vv)), st,
-                    keep_points=True, slot=(iv, c0))
-              for i, (iv, vv, c0) in enumerate((iv, vv, c0) for iv, vv in enumerate(vs)
-                                                for c0 in range(0, len(xs), size))]
-    metadata = {"kind": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), int(nx)],
-                "v_range": [float(v[0]), float(v[1]), int(nv)], "settings": st.as_dict(), "fmu_sha256": setup.sha,
-                **_versions()}
-    results = _run(chunks, setup, ex, metadata)
-    d = len(model.roles.state)
-    pts = np.full((len(vs), len(xs), st.record, d), np.nan)
-    lam = np.full((len(vs), len(xs)), np.nan)
-    per = np.zeros((len(vs), len(xs)), dtype=np.int64)
-    mot = np.empty((len(vs), len(xs)), dtype="U16")
-    for chunk, res in zip(chunks, results, strict=True):
-        iv, c0 = chunk.slot
-        sl = slice(c0, c0 + len(chunk.values))
-        pts[iv, sl], lam[iv, sl], per[iv, sl], mot[iv, sl] = res.points, res.exponents[:, 0], res.period, res.motion
-    labels, groups = identify(pts.reshape(-1, st.record, d), mot.ravel(), per.ravel(), lam.ravel())
+    metadata = {"kind": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), len(xs)],
+                "v_range": [float(v[0]), float(v[1]), len(vs)], "settings": st.as_dict()}
+    res = run_grid(Grid((Axis.of(pv, vs), Axis.of(px, xs))), Classify(points=True), fixed, fmu=path, settings=st,
+                   execution=ex, metadata=metadata)
+    pts = _section_points(res, model.roles.state)
+    labels, groups = identify(pts.reshape(-1, *pts.shape[2:]), res.fields["motion"].ravel(),
+                              res.fields["period"].ravel(), res.fields["exponents"][..., 0].ravel())
     with GearFMU(path) as g:
         attractors = _attractors(groups, labels.size, g, fixed, st.record)
-    result = Basins(labels.reshape(len(vs), len(xs)), attractors, xs, vs, fixed, metadata)
+    result = Basins(labels.reshape(len(vs), len(xs)), attractors, res, fixed)
     if ex.out is not None:
         result.save(ex.out)
     return result
+
+
+def _section_points(res: GridResult, state: tuple[str, ...]) -> np.ndarray:
+    """Return the section points of every grid point, shape (grid shape, record, d)."""
+    from .workers import section_field
+
+    return np.stack([res.fields[section_field(n)] for n in state], axis=-1)
 
 
 # ------------------------------------------------------------------------------------------------- census
@@ -398,15 +413,16 @@ def census(param: str, values: Sequence[float], params: Mapping[str, float] | No
     """
     res = sweep(param, values, params, starts=starts, fmu=fmu, settings=settings, execution=execution, **options)
     st, ex = split_options(settings, execution, dict(options))
-    n, S = res.poincare_x.shape[:2]
+    n, S = res.motion.shape
     path = fmu_file(fmu)
+    section = res.section()
     rows: list[list[Attractor]] = []
     labels = np.zeros((n, S), dtype=np.int64)
     next_id = 0
     prev: list[Attractor] = []
     with GearFMU(path) as g:
         for i in range(n):
-            pts = np.stack([res.poincare_x[i], res.poincare_v[i]], axis=-1)
+            pts = section[i]
             lab, groups = identify(pts, res.motion[i], res.period[i], res.lambda_max[i])
             fixed = {**(res.metadata.get("parameters") or {}), param: float(res.values[i])}
             attrs = _attractors(groups, S, g, fixed, st.record)

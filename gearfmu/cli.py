@@ -161,7 +161,7 @@ def _add_parallel_options(p: argparse.ArgumentParser) -> None:
 
 
 def _settings(args: argparse.Namespace) -> object:
-    from .execution import Settings
+    from .settings import Settings
 
     return Settings(transient=args.transient, record=args.record)
 

@@ -1,78 +1,35 @@
-"""Typed sweep plumbing: settings, chunks, executors and the scheduling loop.
+"""Where the work of a grid runs: the Execution object, the executors (serial, local processes, Dask) and their workers.
 
-The unit of work is a :class:`Chunk`: a few consecutive values of one swept
-parameter for one initial state. A worker runs it on its own FMU instance
-(one per worker process, reused with ``reset``) and returns a
-:class:`ChunkResult`. :func:`run_chunks` keeps a bounded number of chunks in
-flight on the executor from :func:`make_executor` (serial, a local process pool
-or a Dask cluster), honours follow chains (a chunk that starts from the final
-state of another), streams every finished chunk to a
-:class:`~gearfmu.store.ChunkStore` and shows progress. Results do not depend on
-the executor: every value starts from a fresh reset or from an exact final
-state.
+:func:`make_executor` returns the executor an :class:`Execution` names: serial, a local process pool (fork on
+Linux, workers without BLAS threads, which exit when their master dies) or an existing Dask cluster. Each
+worker process keeps one FMU instance per FMU (:func:`worker_fmu`), reused with ``reset`` from task to task.
+:func:`task_result` turns a dead worker into :class:`WorkerLost`. The engine (:mod:`gearfmu.engine`) schedules
+the chunks of a grid on them; nothing here knows an analysis.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import hashlib
 import os
 import re
 import sys
 import tempfile
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor
 from concurrent.futures import wait as cf_wait
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from .analysis import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL, classified_run
-from .fmu import FMUError
 from .store import ChunkStore, atomic_write
-from .validation import check_result_size, grid_bytes
 
-__all__ = ["Chunk", "ChunkResult", "Execution", "Settings", "WorkerLost", "make_executor", "run_chunk", "run_chunks",
-           "split_options"]
+__all__ = ["Execution", "WorkerLost", "make_executor", "task_result", "worker_fmu"]
 
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 class WorkerLost(RuntimeError):
     """A worker process died under a run (killed, out of memory); the finished chunks are kept."""
-
-
-@dataclass(frozen=True)
-class Settings:
-    """How each value is run and classified (the same for every value of a sweep, map, basin grid ...).
-
-    Attributes
-    ----------
-    transient : int
-        Forcing periods discarded per run (integrated in one doStep).
-    record : int
-        Forcing periods recorded on the Poincaré section.
-    max_period, ptol, chaos_margin
-        Classification settings (:mod:`gearfmu.analysis`).
-    """
-
-    transient: int = 1000
-    record: int = 256
-    max_period: int = DEFAULT_MAX_PERIOD
-    ptol: float = DEFAULT_PTOL
-    chaos_margin: float = DEFAULT_CHAOS_MARGIN
-
-    def __post_init__(self) -> None:
-        if self.transient < 0 or self.record < 2:
-            raise ValueError(f"need transient >= 0 and record >= 2, got {self.transient}, {self.record}")
-        check_result_size(grid_bytes(1, self.record), f"one run of {self.record} section points")
-
-    def as_dict(self) -> dict[str, Any]:
-        """Return the settings as written into run.json and result metadata."""
-        return {"transient": int(self.transient), "record": int(self.record), "max_period": int(self.max_period),
-                "ptol": float(self.ptol), "chaos_margin": float(self.chaos_margin)}
 
 
 @dataclass(frozen=True)
@@ -122,104 +79,12 @@ class Execution:
         return Path(self.out) if self.out is not None else None
 
 
-def split_options(settings: Settings | None, execution: Execution | None,
-                  options: Mapping[str, Any]) -> tuple[Settings, Execution]:
-    """Build the Settings and Execution of a call from objects and/or keyword options.
-
-    ``options`` may name any field of either (``transient=``, ``jobs=``, ``out=`` ...); they override
-    the given objects. An unknown option is a TypeError that lists the valid ones.
-    """
-    s_fields = {f.name for f in dataclasses.fields(Settings)}
-    e_fields = {f.name for f in dataclasses.fields(Execution)}
-    unknown = set(options) - s_fields - e_fields
-    if unknown:
-        raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}; valid: "
-                        f"{', '.join(sorted(s_fields | e_fields))}")
-    s = dataclasses.replace(settings or Settings(), **{k: v for k, v in options.items() if k in s_fields})
-    e = dataclasses.replace(execution or Execution(), **{k: v for k, v in options.items() if k in e_fields})
-    return s, e
-
-
-@dataclass(frozen=True)
-class Chunk:
-    """One unit of work: ``values`` of ``param`` in order, all other parameters ``fixed``.
-
-    Attributes
-    ----------
-    index : int
-        Position in the run (the chunk file's number).
-    param : str
-        The swept parameter.
-    values : tuple of float
-    fixed : dict
-        Every other parameter (without the initial state).
-    state : tuple of float
-        Initial state of the first value.
-    settings : Settings
-    follow : bool
-        Start each value from the final state of the previous one.
-    after : int, optional
-        Index of the chunk whose final state this one starts from (a follow chain).
-    keep_points : bool
-        Return the section points (maps only need exponents and labels).
-    slot : tuple of int
-        Where the results go in the assembled arrays (e.g. (start, first value) or (row, first value)).
-    """
-
-    index: int
-    param: str
-    values: tuple[float, ...]
-    fixed: Mapping[str, float]
-    state: tuple[float, ...]
-    settings: Settings
-    follow: bool = False
-    after: int | None = None
-    keep_points: bool = True
-    slot: tuple[int, ...] = ()
-
-
-@dataclass(frozen=True)
-class ChunkResult:
-    """The outcome of a chunk of n values.
-
-    Attributes
-    ----------
-    points : ndarray (n, record, d)
-        Section points (NaN where a run became unbounded; record = 0 without ``keep_points``).
-    exponents : ndarray (n, 2)
-    period : ndarray (n,) of int
-        Period for periodic motion, 0 otherwise.
-    motion : ndarray (n,) of str
-        ``"invalid"`` where the FMU refused the parameter set (e.g. thermal interference).
-    final : ndarray (d,)
-        The state the chunk ended in (the start of a following chunk).
-    message : ndarray (n,) of str
-        Why a value is invalid (the FMU's message); empty for the others.
-    """
-
-    points: np.ndarray
-    exponents: np.ndarray
-    period: np.ndarray
-    motion: np.ndarray
-    final: np.ndarray
-    message: np.ndarray
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        """Return the arrays as stored in a chunk file."""
-        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
-
-    @classmethod
-    def from_arrays(cls, arrays: Mapping[str, np.ndarray]) -> ChunkResult:
-        """Read back what :meth:`arrays` wrote."""
-        return cls(**{f.name: arrays[f.name] for f in dataclasses.fields(cls)})
-
-
 # ---------------------------------------------------------------------------- workers
 
 _WORKER_FMUS: dict[str, Any] = {}  # per worker process: FMU path or sha256 -> GearFMU
 
 
-def _worker_fmu(fmu: str | bytes) -> Any:
+def worker_fmu(fmu: str | bytes) -> Any:
     """Return this process's instance of ``fmu`` (a path, or the archive's bytes shipped by Dask)."""
     from .fmu import GearFMU
 
@@ -235,37 +100,6 @@ def _worker_fmu(fmu: str | bytes) -> Any:
                 atomic_write(path, lambda tmp: tmp.write_bytes(fmu))
         _WORKER_FMUS[key] = GearFMU(path, instance_name=f"worker-{os.getpid()}")
     return _WORKER_FMUS[key]
-
-
-def run_chunk(fmu: str | bytes, chunk: Chunk) -> ChunkResult:
-    """Run one chunk (a worker task)."""
-    g = _worker_fmu(fmu)
-    st = chunk.settings
-    n, d = len(chunk.values), len(chunk.state)
-    rec = st.record if chunk.keep_points else 0
-    points = np.full((n, rec, d), np.nan)
-    lam = np.full((n, 2), np.nan)
-    period = np.zeros(n, dtype=np.int64)
-    motion = np.empty(n, dtype="U16")
-    messages = [""] * n
-    state = list(chunk.state)
-    for i, value in enumerate(chunk.values):
-        params = g.model.with_state(dict(chunk.fixed), state)
-        params[chunk.param] = float(value)  # the swept value wins (basins sweep a component of the initial state)
-        try:
-            run, m, p = classified_run(g, params, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin)
-        except FMUError as exc:  # this value only (e.g. thermal interference): recorded, the rest runs
-            motion[i] = "invalid"
-            messages[i] = exc.messages[-1] if exc.messages else str(exc)
-            continue
-        if rec:
-            points[i, : len(run.points)] = run.points
-        lam[i] = run.exponents
-        period[i] = p or 0
-        motion[i] = m
-        if chunk.follow and not run.unbounded:
-            state = [float(x) for x in run.final]
-    return ChunkResult(points, lam, period, motion, np.array(state), np.array(messages, dtype=str))
 
 
 # ---------------------------------------------------------------------------- executors
@@ -423,76 +257,7 @@ def make_executor(jobs: int | None, scheduler: Any, tasks: int) -> _Serial:
     return _Serial()
 
 
-# ---------------------------------------------------------------------------- scheduling
-
-
-@dataclass
-class _Schedule:
-    """Which chunks are done, waiting or in flight."""
-
-    chunks: Sequence[Chunk]
-    results: list[ChunkResult | None]
-    pending: dict[Any, int] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        self.waiting = [c.index for c in self.chunks if self.results[c.index] is None]
-
-    def ready(self, limit: int) -> list[Chunk]:
-        """Return up to ``limit`` waiting chunks whose follow predecessor has finished."""
-        out = [self.chunks[i] for i in self.waiting
-               if self.chunks[i].after is None or self.results[self.chunks[i].after] is not None]
-        return out[: max(0, limit)]
-
-    def start_of(self, chunk: Chunk) -> Chunk:
-        """Return the chunk with its start state taken from its predecessor's final state."""
-        if chunk.after is None:
-            return chunk
-        prev = self.results[chunk.after]
-        assert prev is not None
-        return dataclasses.replace(chunk, state=tuple(float(s) for s in prev.final), after=None)
-
-
-def run_chunks(chunks: Sequence[Chunk], fmu_file: Path, execution: Execution, store: ChunkStore | None,
-               desc: str) -> list[ChunkResult]:
-    """Run ``chunks`` (``chunks[i].index == i``) and return their results in order.
-
-    Finished chunks found in ``store`` are not recomputed; every chunk that finishes is saved there
-    at once.
-    """
-    from tqdm.auto import tqdm
-
-    results = [None if store is None else _stored(store, c) for c in chunks]
-    sched = _Schedule(chunks, results)
-    total = sum(len(c.values) for c in chunks)
-    done = total - sum(len(chunks[i].values) for i in sched.waiting)
-    ex = make_executor(execution.jobs, execution.scheduler, len(sched.waiting))
-    bar = tqdm(total=total, initial=done, disable=None if execution.progress is None else not execution.progress,
-               unit="value", desc=desc, dynamic_ncols=True)
-    finished = False
-    try:
-        fmu_arg = ex.fmu_arg(fmu_file)
-        while sched.waiting or sched.pending:
-            for chunk in sched.ready(ex.capacity - len(sched.pending)):
-                sched.pending[ex.submit(run_chunk, fmu_arg, sched.start_of(chunk))] = chunk.index
-                sched.waiting.remove(chunk.index)
-            if not sched.pending:
-                raise RuntimeError("sweep: a chunk waits on a chunk that never ran")
-            f = ex.wait_any(list(sched.pending))
-            i = sched.pending.pop(f)
-            results[i] = _result(f, store)
-            if store is not None:
-                store.save(i, results[i].arrays(), chunks[i].values)  # type: ignore[union-attr]
-            bar.update(len(chunks[i].values))
-        finished = True
-    finally:
-        bar.close()
-        for f in sched.pending:
-            f.cancel()
-        ex.shutdown(wait=finished)
-    return [r for r in results if r is not None]
-
-
-def _result(f: Future[Any], store: ChunkStore | None) -> ChunkResult:
+def task_result(f: Future[Any], store: ChunkStore | None) -> Any:
     """Return the result of a finished task; a dead worker (broken pool, Dask KilledWorker) is :class:`WorkerLost`."""
     from concurrent.futures.process import BrokenProcessPool
 
@@ -504,18 +269,3 @@ def _result(f: Future[Any], store: ChunkStore | None) -> ChunkResult:
         kept = (f"the finished chunks are kept in {store.chunk_dir} — rerun with --resume (resume=True) to finish"
                 if store is not None else "nothing was stored (no out directory)")
         raise WorkerLost(f"a worker process died during the run (killed, or out of memory?); {kept}") from None
-
-
-def _stored(store: ChunkStore, chunk: Chunk) -> ChunkResult | None:
-    """Return the stored result of ``chunk`` if a usable one exists (else None: it is recomputed)."""
-    arrays = store.load(chunk.index, chunk.values)
-    if arrays is None:
-        return None
-    n = len(chunk.values)
-    try:
-        res = ChunkResult.from_arrays(arrays)
-    except (KeyError, TypeError):
-        return store.reject(chunk.index, "incomplete (arrays missing)")
-    if any(len(a) != n for a in (res.points, res.exponents, res.period, res.motion, res.message)):
-        return store.reject(chunk.index, f"inconsistent (arrays not of its {n} values)")
-    return res

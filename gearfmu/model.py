@@ -94,6 +94,9 @@ class Roles:
         stm_xv, stm_vx, stm_vv).
     extremes : tuple of str
         Outputs holding the minimum and maximum of the first state component over the last doStep.
+    tangents : str or None
+        The parameter choosing what the FMU integrates beside the state (0: nothing, 1: the Lyapunov
+        vectors, 2: also the state-transition matrix and the extremes).
     """
 
     state: tuple[str, ...] = ()
@@ -108,13 +111,14 @@ class Roles:
     key: tuple[str, ...] = ()
     stm: tuple[str, ...] = ()
     extremes: tuple[str, ...] = ()
+    tangents: str | None = None
 
 
 _ROLE_ATTRS = {  # annotation attribute -> (Roles field, several names)
     "state": ("state", True), "initialState": ("initial_state", True), "exponents": ("exponents", True),
     "contact": ("contact", False), "force": ("force", False), "clearance": ("clearance", False),
     "frequency": ("frequency", False), "temperature": ("temperature", False), "tolerance": ("tolerance", False),
-    "key": ("key", True), "stm": ("stm", True), "extremes": ("extremes", True),
+    "key": ("key", True), "stm": ("stm", True), "extremes": ("extremes", True), "tangents": ("tangents", False),
 }
 
 

@@ -1,48 +1,36 @@
-"""Parameter sweeps and 2-D maps on all local cores or a Dask cluster, streamed to disk in chunks.
+"""Parameter sweeps and 2-D maps: the classify worker over a grid on the engine (:mod:`gearfmu.engine`).
 
-Each is "build chunks, run, assemble": the chunks (:class:`gearfmu.execution.Chunk`)
-go to :func:`gearfmu.execution.run_chunks`, which runs them on the executor the
-:class:`~gearfmu.execution.Execution` names and streams each finished one to
-``DIR/chunks/``, so an interrupted run (even SIGKILL) resumes with
-``resume=True`` without recomputing finished chunks, and the final files are
-byte-identical to those of an uninterrupted run. Results do not depend on the
-executor: every value starts from a fresh reset (or, with ``follow=True``, from
-the exact final state of the previous value).
+A sweep is the grid (starts) x (values) and a map the grid (py) x (px), run by
+:func:`gearfmu.engine.run_grid` with the :class:`gearfmu.workers.Classify` worker on the executor the
+:class:`~gearfmu.execution.Execution` names, chunks streamed to ``DIR/chunks/``, so an interrupted run (even
+SIGKILL) resumes with ``resume=True`` without recomputing finished chunks, and the final files are
+byte-identical to those of an uninterrupted run. :class:`SweepResult` and :class:`MapResult` are views over
+the engine's :class:`~gearfmu.engine.GridResult` with the names of the paper's quantities. Results do not
+depend on the executor: every value starts from a fresh reset (or, with ``follow=True``, from the exact final
+state of the previous value).
 """
 
 from __future__ import annotations
 
 import csv
-import hashlib
 import json
 import os
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from .execution import Chunk, ChunkResult, Execution, Settings, run_chunks, split_options
-from .fmu import FMULike
+from .engine import Axis, Grid, GridResult, run_grid
+from .execution import Execution
+from .fmu import FMULike, fmu_file
 from .model import Model, load_model
-from .store import ChunkStore, save_npz
-from .validation import check_result_size, check_values, grid_bytes
+from .settings import Settings, split_options
+from .store import save_npz
+from .validation import check_result_size, grid_bytes
+from .workers import Classify, section_field
 
 __all__ = ["Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "grid", "map2d", "sweep"]
-
-CHUNK = 8  # fewest values per chunk
-
-
-def chunk_size(n: int) -> int:
-    """Values per chunk for a run over n values: n/32, within [8, 64].
-
-    A chunk must be long enough that a worker's per-task cost (pickling, scheduling) stays small beside
-    its integration (~1.3 ms per value at the benchmark's settings), and short enough to balance the
-    workers and to keep a resumed run's lost work small. It depends on n only (never on jobs), so a
-    resumed run finds the same chunks.
-    """
-    return int(min(64, max(CHUNK, n // 32)))
 
 
 # ---------------------------------------------------------------------------- results
@@ -75,21 +63,24 @@ class Intervals(list[Interval]):
         return "\n".join([head, *(str(iv) for iv in self)])
 
 
-@dataclass
 class SweepResult:
-    """Everything a sweep computed, as plain arrays.
+    """Everything a sweep computed, as plain arrays: a view over its :class:`~gearfmu.engine.GridResult`.
 
     Shapes: ``n`` values, ``S`` starts, ``record`` section points.
 
     Attributes
     ----------
+    grid : GridResult
+        The engine's result: axes (starts, values), fields ``exponents``, ``period``, ``motion`` and
+        ``section_<state>`` (shape (S, n, ...)), messages, metadata.
     param : str
         The swept parameter.
     values : ndarray (n,)
-    starts : ndarray (S, 2)
-        Initial states (x0, v0) of the starts.
+    starts : ndarray (S, d)
+        Initial states of the starts.
     poincare_x, poincare_v : ndarray (n, S, record)
-        Section points (NaN where a run became unbounded).
+        Section points of the first and second state variable (NaN where a run became unbounded);
+        :meth:`section` gives those of any state variable.
     lambda_max, lambda_2 : ndarray (n, S)
     period : ndarray (n, S) of int
         Period for periodic motion, 0 otherwise.
@@ -102,17 +93,89 @@ class SweepResult:
         dT); empty elsewhere.
     """
 
-    param: str
-    values: np.ndarray
-    starts: np.ndarray
-    poincare_x: np.ndarray
-    poincare_v: np.ndarray
-    lambda_max: np.ndarray
-    lambda_2: np.ndarray
-    period: np.ndarray
-    motion: np.ndarray
-    metadata: dict[str, Any] = field(default_factory=dict)
-    message: np.ndarray = field(default_factory=lambda: np.empty((0, 0), dtype="U1"))
+    def __init__(self, grid: GridResult) -> None:
+        self.grid = grid
+
+    def _t(self, name: str) -> np.ndarray:
+        return np.swapaxes(self.grid.fields[name], 0, 1)
+
+    @property
+    def state(self) -> tuple[str, ...]:
+        """The state variables, in order (their section points are ``section(name)``)."""
+        prefix = section_field("")
+        return tuple(k[len(prefix):] for k in self.grid.fields if k.startswith(prefix))
+
+    @property
+    def param(self) -> str:
+        """The swept parameter."""
+        return self.grid.axes[1].names[0]
+
+    @property
+    def values(self) -> np.ndarray:
+        """The swept values, shape (n,)."""
+        return self.grid.axes[1].values[:, 0]
+
+    @property
+    def starts(self) -> np.ndarray:
+        """The initial states of the starts, shape (S, d)."""
+        return self.grid.axes[0].values
+
+    def section(self, name: str | None = None) -> np.ndarray:
+        """Section points of one state variable, (n, S, record), or of all of them, (n, S, record, d)."""
+        if name is not None:
+            return self._t(section_field(name))
+        return np.stack([self._t(section_field(n)) for n in self.state], axis=-1)
+
+    @property
+    def poincare_x(self) -> np.ndarray:
+        """Section points of the first state variable, shape (n, S, record)."""
+        return self.section(self.state[0])
+
+    @property
+    def poincare_v(self) -> np.ndarray:
+        """Section points of the second state variable, shape (n, S, record)."""
+        return self.section(self.state[1])
+
+    @property
+    def lambda_max(self) -> np.ndarray:
+        """The largest Lyapunov exponent of each point."""
+        return self._t("exponents")[..., 0]
+
+    @property
+    def lambda_2(self) -> np.ndarray:
+        """The second Lyapunov exponent, shape (n, S)."""
+        return self._t("exponents")[..., 1]
+
+    @property
+    def period(self) -> np.ndarray:
+        """The period of each point (0 where not periodic)."""
+        return self._t("period")
+
+    @property
+    def motion(self) -> np.ndarray:
+        """The motion label of each point (``"invalid"`` where the FMU refused it)."""
+        return self._t("motion")
+
+    @property
+    def metadata(self) -> dict[str, Any]:
+        """The provenance (every parameter value, the settings, the FMU's sha256, versions)."""
+        return self.grid.metadata
+
+    @property
+    def message(self) -> np.ndarray:
+        """Why a point is invalid (empty where it is valid)."""
+        return np.swapaxes(self.grid.message, 0, 1)
+
+    def take(self, values: Sequence[int] | slice | None = None, starts: Sequence[int] | slice | None = None
+             ) -> SweepResult:
+        """Return a sweep of some of the values and starts (index arrays or slices, in the order given)."""
+        iv = slice(None) if values is None else values
+        js = slice(None) if starts is None else starts
+        g = self.grid
+        ax_s = Axis(g.axes[0].names, g.axes[0].values[js])
+        ax_v = Axis(g.axes[1].names, g.axes[1].values[iv])
+        fields = {k: a[js][:, iv] for k, a in g.fields.items()}
+        return SweepResult(GridResult((ax_s, ax_v), fields, g.message[js][:, iv], g.metadata))
 
     def invalid(self, start: int = 0) -> tuple[int, str]:
         """Return how many values of ``start`` are invalid and the first one's message (``""`` if none)."""
@@ -128,9 +191,10 @@ class SweepResult:
             that prints as a table.
         """
         out = Intervals(param=self.param)
+        motion, period = self.motion, self.period
         for i, v in enumerate(self.values):
-            m = str(self.motion[i, start])
-            p = int(self.period[i, start]) or None
+            m = str(motion[i, start])
+            p = int(period[i, start]) or None
             if out and out[-1].motion == m and out[-1].period == p:
                 out[-1] = Interval(out[-1].start, float(v), m, p)
             else:
@@ -139,9 +203,10 @@ class SweepResult:
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write a deterministic ``.npz`` (same content, same bytes)."""
-        arrays = {"values": self.values, "starts": self.starts, "poincare_x": self.poincare_x,
-                  "poincare_v": self.poincare_v, "lambda_max": self.lambda_max, "lambda_2": self.lambda_2,
-                  "period": self.period, "motion": self.motion.astype("U16"), "message": self.message,
+        c = np.ascontiguousarray
+        arrays = {"values": c(self.values), "starts": c(self.starts), "poincare_x": c(self.poincare_x),
+                  "poincare_v": c(self.poincare_v), "lambda_max": c(self.lambda_max), "lambda_2": c(self.lambda_2),
+                  "period": c(self.period), "motion": c(self.motion.astype("U16")), "message": c(self.message),
                   "param": np.array(self.param), "metadata": np.array(json.dumps(self.metadata, sort_keys=True))}
         save_npz(path, arrays)
 
@@ -149,10 +214,17 @@ class SweepResult:
     def load(cls, path: str | os.PathLike[str]) -> SweepResult:
         """Read a file written by :meth:`save`."""
         with np.load(path, allow_pickle=False) as z:
+            metadata = json.loads(str(z["metadata"]))
             message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
-            return cls(str(z["param"]), z["values"], z["starts"], z["poincare_x"], z["poincare_v"],
-                       z["lambda_max"], z["lambda_2"], z["period"], z["motion"], json.loads(str(z["metadata"])),
-                       message)
+            state = tuple(k.split("_", 1)[1] for k in ("poincare_x", "poincare_v"))  # as the file names them
+            starts = z["starts"]
+            names = tuple(f"{n}0" for n in state)[: starts.shape[1]]
+            fields = {"exponents": np.stack([z["lambda_max"], z["lambda_2"]], axis=-1).swapaxes(0, 1),
+                      "period": z["period"].T, "motion": z["motion"].T,
+                      section_field(state[0]): z["poincare_x"].swapaxes(0, 1),
+                      section_field(state[1]): z["poincare_v"].swapaxes(0, 1)}
+            axes = (Axis(names, starts), Axis((str(z["param"]),), z["values"].reshape(-1, 1)))
+            return cls(GridResult(axes, fields, message.T, metadata))
 
     def write_intervals(self, path: str | os.PathLike[str], start: int = 0) -> None:
         """Write ``intervals.csv`` (start, stop, motion, period)."""
@@ -163,19 +235,66 @@ class SweepResult:
                 w.writerow([repr(iv.start), repr(iv.stop), iv.motion, iv.period or ""])
 
 
-@dataclass
 class MapResult:
-    """An LLE / motion map over a parameter grid (shapes (ny, nx))."""
+    """An LLE / motion map over a parameter grid (shapes (ny, nx)): a view over its GridResult.
 
-    px: str
-    xvalues: np.ndarray
-    py: str
-    yvalues: np.ndarray
-    lambda_max: np.ndarray
-    period: np.ndarray
-    motion: np.ndarray
-    metadata: dict[str, Any] = field(default_factory=dict)
-    message: np.ndarray = field(default_factory=lambda: np.empty((0, 0), dtype="U1"))
+    Attributes
+    ----------
+    grid : GridResult
+        Axes (py, px); fields ``exponents``, ``period``, ``motion``.
+    px, py : str
+    xvalues, yvalues : ndarray
+    lambda_max, period, motion, message : ndarray (ny, nx)
+    metadata : dict
+    """
+
+    def __init__(self, grid: GridResult) -> None:
+        self.grid = grid
+
+    @property
+    def px(self) -> str:
+        """The parameter along the map's x axis."""
+        return self.grid.axes[1].names[0]
+
+    @property
+    def py(self) -> str:
+        """The parameter along the map's y axis."""
+        return self.grid.axes[0].names[0]
+
+    @property
+    def xvalues(self) -> np.ndarray:
+        """Its values along x, shape (nx,)."""
+        return self.grid.axes[1].values[:, 0]
+
+    @property
+    def yvalues(self) -> np.ndarray:
+        """Its values along y, shape (ny,)."""
+        return self.grid.axes[0].values[:, 0]
+
+    @property
+    def lambda_max(self) -> np.ndarray:
+        """The largest Lyapunov exponent of each point."""
+        return self.grid.fields["exponents"][..., 0]
+
+    @property
+    def period(self) -> np.ndarray:
+        """The period of each point (0 where not periodic)."""
+        return self.grid.fields["period"]
+
+    @property
+    def motion(self) -> np.ndarray:
+        """The motion label of each point (``"invalid"`` where the FMU refused it)."""
+        return self.grid.fields["motion"]
+
+    @property
+    def message(self) -> np.ndarray:
+        """Why a point is invalid (empty where it is valid)."""
+        return self.grid.message
+
+    @property
+    def metadata(self) -> dict[str, Any]:
+        """The provenance (every parameter value, the settings, the FMU's sha256, versions)."""
+        return self.grid.metadata
 
     def invalid(self) -> tuple[int, str]:
         """Return how many grid points are invalid and the first one's message (``""`` if none)."""
@@ -183,18 +302,22 @@ class MapResult:
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write a deterministic ``.npz``."""
-        save_npz(path, {"px": np.array(self.px), "xvalues": self.xvalues, "py": np.array(self.py),
-                               "yvalues": self.yvalues, "lambda_max": self.lambda_max, "period": self.period,
-                               "motion": self.motion.astype("U16"), "message": self.message,
-                               "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
+        c = np.ascontiguousarray
+        save_npz(path, {"px": np.array(self.px), "xvalues": c(self.xvalues), "py": np.array(self.py),
+                        "yvalues": c(self.yvalues), "lambda_max": c(self.lambda_max), "period": c(self.period),
+                        "motion": c(self.motion.astype("U16")), "message": c(self.message),
+                        "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MapResult:
         """Read a file written by :meth:`save`."""
         with np.load(path, allow_pickle=False) as z:
             message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
-            return cls(str(z["px"]), z["xvalues"], str(z["py"]), z["yvalues"], z["lambda_max"], z["period"],
-                       z["motion"], json.loads(str(z["metadata"])), message)
+            lam = z["lambda_max"]
+            fields = {"exponents": np.stack([lam, np.full_like(lam, np.nan)], axis=-1), "period": z["period"],
+                      "motion": z["motion"]}
+            axes = (Axis.of(str(z["py"]), z["yvalues"]), Axis.of(str(z["px"]), z["xvalues"]))
+            return cls(GridResult(axes, fields, message, json.loads(str(z["metadata"]))))
 
 
 def _invalid_summary(motion: np.ndarray, message: np.ndarray | None) -> tuple[int, str]:
@@ -203,11 +326,14 @@ def _invalid_summary(motion: np.ndarray, message: np.ndarray | None) -> tuple[in
     return len(bad), first
 
 
-def default_starts(n: int, x0: float = 0.0, v0: float = 0.0) -> np.ndarray:
-    """Return ``n`` initial states: (x0, v0) first, then a Halton set over [-1.5, 1.5]^2.
+def default_starts(n: int, *state: float) -> np.ndarray:
+    """Return ``n`` initial states: ``state`` (default (0, 0)) first, then a Halton set over [-1.5, 1.5]^d.
 
-    Deterministic, so that multi-start runs are reproducible.
+    d is the number of components of ``state`` (bases 2, 3, 5, ... per component). Deterministic, so that
+    multi-start runs are reproducible.
     """
+    first = tuple(float(x) for x in state) or (0.0, 0.0)
+    bases = (2, 3, 5, 7, 11, 13, 17, 19)[: len(first)]
 
     def halton(i: int, base: int) -> float:
         f, r = 1.0, 0.0
@@ -217,82 +343,27 @@ def default_starts(n: int, x0: float = 0.0, v0: float = 0.0) -> np.ndarray:
             i //= base
         return r
 
-    pts = [(x0, v0)] + [(-1.5 + 3 * halton(i, 2), -1.5 + 3 * halton(i, 3)) for i in range(1, n)]
+    pts = [first] + [tuple(-1.5 + 3 * halton(i, b) for b in bases) for i in range(1, n)]
     return np.array(pts[:n], dtype=float)
 
 
-def _versions() -> dict[str, str]:
-    import fmpy
-
-    from . import __version__
-
-    return {"gearfmu": __version__, "fmpy": getattr(fmpy, "__version__", "?")}
-
-
-@dataclass(frozen=True)
-class _Setup:
-    """What every sweep-like run resolves first: the FMU, its model, the fixed parameters, the start state."""
-
-    fmu_file: Path
-    model: Model
-    fixed: dict[str, float]
-    state: tuple[float, ...]
-
-    @classmethod
-    def of(cls, fmu: FMULike, fixed: Mapping[str, float] | None,
-           swept: Sequence[str]) -> _Setup:
-        """Every parameter not swept (without the initial state), and the start state."""
-        from .fmu import fmu_file
-
-        path = fmu_file(fmu)
-        model = load_model(path)
-        model.require("state", "frequency", "initial_state")
-        if any(name in model.roles.initial_state for name in swept):
-            raise ValueError("sweep the initial state with starts=, not as a parameter")
-        model.resolve({name: 0.0 for name in swept})  # a swept name must be a parameter or input (KeyError)
-        for name in swept:
-            if name in (fixed or {}):
-                raise ValueError(f"{name} is swept and also fixed ({name} = {fixed[name]:g}, e.g. by --set): "  # type: ignore[index]
-                                 "drop one of them")
-        full = model.resolve(fixed)
-        state = model.initial_state(full)
-        for name in (*swept, *model.roles.initial_state):
-            full.pop(name, None)
-        return cls(path, model, full, state)
-
-    @property
-    def sha(self) -> str:
-        """sha256 of the FMU archive (the metadata records it)."""
-        return hashlib.sha256(self.fmu_file.read_bytes()).hexdigest()
-
-
-def preflight(fmu_file: Path, chunks: Sequence[Chunk]) -> None:
-    """Check every value of a run (fixed or swept) before anything is written (:func:`gearfmu.validation.check_values`).
-
-    Combinations (thermal interference) are not checked here: such a point is recorded as ``"invalid"``
-    and the run goes on.
-
-    Raises
-    ------
-    ValueError
-        A value outside its variable's range, or a fractional value of an Integer variable.
-    KeyError
-        An unknown name.
-    """
-    span: dict[str, tuple[float, float]] = {}  # each name's smallest and largest value, kept as the chunks pass
-    for chunk in chunks:
-        for name, value in (*chunk.fixed.items(), *((chunk.param, v) for v in chunk.values)):
-            v = float(value)
-            lo, hi = span.get(name, (v, v))
-            span[name] = (v, v) if v != v else (min(lo, v), max(hi, v))  # a NaN, once seen, stays (min(nan, v))
-    check_values(span, fmu_file)
-
-
-def _run(chunks: list[Chunk], setup: _Setup, execution: Execution, config: dict[str, Any]) -> list[ChunkResult]:
-    preflight(setup.fmu_file, chunks)
-    store = (ChunkStore(execution.out_path, config, execution.resume, execution.force)
-             if execution.out is not None else None)
-    return run_chunks(chunks, setup.fmu_file, execution, store, str(config.get("kind", "sweep")))
+def _setup(fmu: FMULike, fixed: Mapping[str, float] | None, swept: Sequence[str]
+           ) -> tuple[Model, dict[str, float], tuple[float, ...]]:
+    """Return the model, every parameter not swept (without the initial state), and the start state."""
+    model = load_model(fmu_file(fmu))
+    model.require("state", "frequency", "initial_state")
+    if any(name in model.roles.initial_state for name in swept):
+        raise ValueError("sweep the initial state with starts=, not as a parameter")
+    model.resolve({name: 0.0 for name in swept})  # a swept name must be a parameter or input (KeyError)
+    for name in swept:
+        if name in (fixed or {}):
+            raise ValueError(f"{name} is swept and also fixed ({name} = {fixed[name]:g}, e.g. by --set): "  # type: ignore[index]
+                             "drop one of them")
+    full = model.resolve(fixed)
+    state = model.initial_state(full)
+    for name in (*swept, *model.roles.initial_state):
+        full.pop(name, None)
+    return model, full, state
 
 
 def _start_states(starts: int | Sequence[Sequence[float]] | None, state: tuple[float, ...]) -> np.ndarray:
@@ -353,7 +424,7 @@ def sweep(
     fmu : model name, FMU path or GearFMU, optional
         The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmu.fmu_file`).
     settings : Settings, optional
-        Transient, record and classification settings (:class:`gearfmu.execution.Settings`).
+        Transient, record and classification settings (:class:`gearfmu.settings.Settings`).
     execution : Execution, optional
         jobs, scheduler, out, resume, progress (:class:`gearfmu.execution.Execution`). With ``out``,
         chunks stream to ``out/chunks``; ``out/sweep.npz`` and ``out/intervals.csv`` are written at the end.
@@ -367,45 +438,20 @@ def sweep(
     """
     st, ex = split_options(settings, execution, options)
     vals = _values(values)
-    setup = _Setup.of(fmu, fixed, [param])
-    start_states = _start_states(starts, setup.state)
-    check_result_size(grid_bytes(len(vals) * len(start_states), st.record), f"a sweep of {len(vals)} values x "
-                      f"{len(start_states)} starts", ex.allow_large)
-    chunks: list[Chunk] = []
-    size = chunk_size(len(vals))
-    for j, start in enumerate(start_states):
-        prev = None
-        for c0 in range(0, len(vals), size):
-            chunks.append(Chunk(len(chunks), param, tuple(vals[c0:c0 + size].tolist()), setup.fixed,
-                                tuple(start.tolist()), st, bool(follow), prev if follow else None, True, (j, c0)))
-            prev = len(chunks) - 1
-    metadata = {"kind": "sweep", "param": param, "parameters": setup.fixed, "follow": bool(follow),
-                "starts": start_states.tolist(), "settings": st.as_dict(), "fmu_sha256": setup.sha, **_versions()}
-    results = _run(chunks, setup, ex, dict(metadata, values=vals.tolist()))
-    result = _assemble_sweep(param, vals, start_states, chunks, results, st, metadata)
+    model, fixed, state = _setup(fmu, fixed, [param])
+    start_states = _start_states(starts, state)
+    check_result_size(grid_bytes(len(vals) * len(start_states), st.record, dim=len(state)),
+                      f"a sweep of {len(vals)} values x {len(start_states)} starts", ex.allow_large)
+    metadata = {"kind": "sweep", "param": param, "parameters": fixed, "follow": bool(follow),
+                "starts": start_states.tolist(), "settings": st.as_dict()}
+    g = Grid((Axis(model.roles.initial_state, start_states), Axis.of(param, vals)), follow=bool(follow))
+    res = run_grid(g, Classify(points=True), fixed, fmu=fmu_file(fmu), settings=st, execution=ex,
+                   metadata=metadata)
+    result = SweepResult(res)
     if ex.out is not None:
-        out = Path(ex.out)
-        result.save(out / "sweep.npz")
-        result.write_intervals(out / "intervals.csv")
+        result.save(ex.out_path / "sweep.npz")  # type: ignore[operator]
+        result.write_intervals(ex.out_path / "intervals.csv")  # type: ignore[operator]
     return result
-
-
-def _assemble_sweep(param: str, vals: np.ndarray, start_states: np.ndarray, chunks: list[Chunk],
-                    results: list[ChunkResult], st: Settings, metadata: dict[str, Any]) -> SweepResult:
-    n, s_count = len(vals), len(start_states)
-    pts = np.full((n, s_count, st.record, start_states.shape[1]), np.nan)
-    lam = np.full((n, s_count, 2), np.nan)
-    period = np.zeros((n, s_count), dtype=np.int64)
-    motion = np.empty((n, s_count), dtype="U16")
-    message: list[list[str]] = [[""] * s_count for _ in range(n)]
-    for chunk, res in zip(chunks, results, strict=True):
-        j, c0 = chunk.slot
-        sl = slice(c0, c0 + len(chunk.values))
-        pts[sl, j], lam[sl, j], period[sl, j], motion[sl, j] = res.points, res.exponents, res.period, res.motion
-        for k, text in enumerate(res.message):
-            message[c0 + k][j] = str(text)
-    return SweepResult(param, vals, start_states, pts[..., 0], pts[..., 1], lam[..., 0], lam[..., 1], period, motion,
-                       metadata, np.array(message, dtype=str).reshape(n, s_count))
 
 
 def map2d(
@@ -431,31 +477,18 @@ def map2d(
         Arrays of shape (len(yvalues), len(xvalues)).
     """
     st, ex = split_options(settings, execution, options)
-    xs, ys = np.asarray(list(xvalues), dtype=float), np.asarray(list(yvalues), dtype=float)
+    xs, ys = _values(xvalues), _values(yvalues)
     if px == py:
         raise ValueError("map2d needs two different parameters")
     check_result_size(grid_bytes(len(xs) * len(ys), st.record, keep_points=False),
                       f"a map of {len(xs)} x {len(ys)} values", ex.allow_large)
-    setup = _Setup.of(fmu, fixed, [px, py])
-    size = min(len(xs), chunk_size(len(xs) * len(ys)))  # within one row of the map
-    cells = [(iy, float(y), c0) for iy, y in enumerate(ys) for c0 in range(0, len(xs), size)]
-    chunks = [Chunk(i, px, tuple(xs[c0:c0 + size].tolist()), dict(setup.fixed, **{py: y}), setup.state, st,
-                    keep_points=False, slot=(iy, c0)) for i, (iy, y, c0) in enumerate(cells)]
-    start = dict(zip(setup.model.roles.initial_state, setup.state, strict=True))
-    metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(setup.fixed, **start), "settings": st.as_dict(),
-                "fmu_sha256": setup.sha, **_versions()}
-    results = _run(chunks, setup, ex, dict(metadata, xvalues=xs.tolist(), yvalues=ys.tolist()))
-    lam = np.full((len(ys), len(xs)), np.nan)
-    period = np.zeros((len(ys), len(xs)), dtype=np.int64)
-    motion = np.empty((len(ys), len(xs)), dtype="U16")
-    message: list[list[str]] = [[""] * len(xs) for _ in ys]
-    for chunk, res in zip(chunks, results, strict=True):
-        iy, c0 = chunk.slot
-        sl = slice(c0, c0 + len(chunk.values))
-        lam[iy, sl], period[iy, sl], motion[iy, sl] = res.exponents[:, 0], res.period, res.motion
-        message[iy][c0:c0 + len(chunk.values)] = [str(t) for t in res.message]
-    result = MapResult(px, xs, py, ys, lam, period, motion, metadata,
-                       np.array(message, dtype=str).reshape(len(ys), len(xs)))
+    model, fixed, state = _setup(fmu, fixed, [px, py])
+    start = dict(zip(model.roles.initial_state, state, strict=True))
+    metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(fixed, **start), "settings": st.as_dict()}
+    g = Grid((Axis.of(py, ys), Axis.of(px, xs)))
+    res = run_grid(g, Classify(points=False), dict(fixed, **start), fmu=fmu_file(fmu), settings=st,
+                   execution=ex, metadata=metadata)
+    result = MapResult(res)
     if ex.out is not None:
-        result.save(Path(ex.out) / "map.npz")
+        result.save(ex.out_path / "map.npz")  # type: ignore[operator]
     return result

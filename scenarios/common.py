@@ -119,9 +119,7 @@ def save(fig: plt.Figure, path: Path, dpi: int = 100) -> None:
 
 
 def _single(res: SweepResult) -> SweepResult:
-    return SweepResult(res.param, res.values, res.starts[:1], res.poincare_x[:, :1], res.poincare_v[:, :1],
-                       res.lambda_max[:, :1], res.lambda_2[:, :1], res.period[:, :1], res.motion[:, :1],
-                       res.metadata)
+    return res.take(starts=[0])
 
 
 def _share(ours: Sequence[tuple[float, float, str]], lo: float, hi: float, step: float) -> dict[str, float]:
@@ -171,9 +169,7 @@ def sweep_scenario(name: str, param: str, lo: float, hi: float, fixed: dict[str,
                         starts=starts, jobs=args.jobs, progress=None)
     if args.down:  # store in increasing order
         order = np.argsort(res.values)
-        res = SweepResult(res.param, res.values[order], res.starts, res.poincare_x[order], res.poincare_v[order],
-                          res.lambda_max[order], res.lambda_2[order], res.period[order], res.motion[order],
-                          res.metadata)
+        res = res.take(values=order)
     seconds = time.perf_counter() - t0
     out.mkdir(parents=True, exist_ok=True)
     single = _single(res)

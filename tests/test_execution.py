@@ -1,4 +1,5 @@
-"""gearfmu.execution: Settings/Execution objects, typed chunks, executors, the scheduling loop."""
+"""gearfmu.settings, gearfmu.execution and gearfmu.engine: Settings/Execution objects, typed chunks, executors,
+the scheduling loop."""
 
 import sys
 from pathlib import Path
@@ -6,16 +7,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gearfmu.execution import (
-    Chunk,
-    ChunkResult,
-    Execution,
-    Settings,
-    make_executor,
-    run_chunk,
-    run_chunks,
-    split_options,
-)
+from gearfmu.engine import Chunk, run_chunk, run_chunks
+from gearfmu.execution import Execution, make_executor
+from gearfmu.model import load_model
+from gearfmu.settings import Settings, split_options
+from gearfmu.store import ChunkStore
+from gearfmu.workers import Classify
 
 
 def test_settings_validate_and_serialize():
@@ -32,11 +29,21 @@ def test_split_options_overrides_and_names_the_valid_ones():
         split_options(None, None, {"job": 2})
 
 
-def test_chunk_result_round_trip():
-    r = ChunkResult(np.zeros((2, 3, 2)), np.ones((2, 2)), np.array([1, 0]), np.array(["periodic", "chaotic"]),
-                    np.array([0.1, 0.2]), np.array(["", ""]))
-    back = ChunkResult.from_arrays(r.arrays())
-    assert all(np.array_equal(getattr(r, k), getattr(back, k)) for k in r.arrays())
+def test_chunk_result_round_trip(tmp_path, fmu_file, defaults):
+    st = Settings(transient=20, record=4)
+    chunk = _chunk(fmu_file, defaults, 0, (0.3, 0.31), (0.0, 0.0), st)
+    r = run_chunk(str(fmu_file), chunk)
+    store = ChunkStore(tmp_path, {"kind": "test"}, False, False)
+    store.save(0, r, chunk.values)
+    back = ChunkStore(tmp_path, {"kind": "test"}, True, False).load(0, chunk.values)
+    assert back is not None and all(np.array_equal(r[k], back[k]) for k in r)
+
+
+def _chunk(fmu_file, defaults, index, values, state, st, points=True, **kw):
+    fixed = {k: v for k, v in defaults.items() if k != "s"}
+    worker = Classify(points=points)
+    return Chunk(index, ("s",), tuple((v,) for v in values), fixed, worker, st,
+                 worker.fields(load_model(fmu_file), st), state=state, **kw)
 
 
 def test_executor_choice():
@@ -50,20 +57,19 @@ def test_executor_choice():
 
 
 def test_follow_chain_starts_from_the_predecessor(fmu_file, defaults):
-    fixed = {k: v for k, v in defaults.items() if k not in ("s", "x0", "v0")}
     st = Settings(transient=50, record=4)
-    a = Chunk(0, "s", (0.3, 0.31), fixed, (0.0, 0.0), st, follow=True, slot=(0, 0))
-    b = Chunk(1, "s", (0.32,), fixed, (9.0, 9.0), st, follow=True, after=0, slot=(0, 2))
+    a = _chunk(fmu_file, defaults, 0, (0.3, 0.31), (0.0, 0.0), st, follow=True, slot=(0, 0))
+    b = _chunk(fmu_file, defaults, 1, (0.32,), (9.0, 9.0), st, follow=True, after=0, slot=(0, 2))
     res = run_chunks([a, b], fmu_file, Execution(jobs=1, progress=False), None, "test")
-    direct = run_chunk(str(fmu_file), Chunk(1, "s", (0.32,), fixed, tuple(res[0].final), st, follow=True))
-    assert np.array_equal(res[1].points, direct.points)
+    direct = run_chunk(str(fmu_file), _chunk(fmu_file, defaults, 1, (0.32,), tuple(res[0]["final"]), st,
+                                             follow=True))
+    assert np.array_equal(res[1]["section_x"], direct["section_x"])
 
 
 def test_map_chunks_ship_no_points(fmu_file, defaults):
-    fixed = {k: v for k, v in defaults.items() if k not in ("s", "x0", "v0")}
-    res = run_chunk(str(fmu_file), Chunk(0, "s", (0.3,), fixed, (0.0, 0.0), Settings(transient=20, record=8),
-                                         keep_points=False))
-    assert res.points.shape == (1, 0, 2) and np.isfinite(res.exponents).all()
+    res = run_chunk(str(fmu_file), _chunk(fmu_file, defaults, 0, (0.3,), (0.0, 0.0),
+                                          Settings(transient=20, record=8), points=False))
+    assert not any(k.startswith("section_") for k in res) and np.isfinite(res["exponents"]).all()
 
 
 def _proc_stat(pid: int) -> list[str] | None:

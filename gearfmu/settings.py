@@ -1,0 +1,71 @@
+"""The one settings object of the analyses, and how a call's keyword options split into it and Execution.
+
+:class:`Settings` says how each grid point is run and labelled (transient, record, classification
+tolerances); :class:`gearfmu.execution.Execution` says where the points run and where they are stored. Every
+analysis takes both (``settings=``, ``execution=``) and any of their fields by name as a keyword option.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from .execution import Execution
+from .validation import check_result_size, grid_bytes
+
+__all__ = ["DEFAULT_CHAOS_MARGIN", "DEFAULT_MAX_PERIOD", "DEFAULT_PTOL", "Settings", "split_options"]
+
+DEFAULT_PTOL = 1e-6
+DEFAULT_CHAOS_MARGIN = 2e-3
+DEFAULT_MAX_PERIOD = 64
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How each value is run and classified (the same for every value of a sweep, map, basin grid ...).
+
+    Attributes
+    ----------
+    transient : int
+        Forcing periods discarded per run (integrated in one doStep).
+    record : int
+        Forcing periods recorded on the Poincaré section.
+    max_period, ptol, chaos_margin
+        Classification settings (:mod:`gearfmu.analysis`).
+    """
+
+    transient: int = 1000
+    record: int = 256
+    max_period: int = DEFAULT_MAX_PERIOD
+    ptol: float = DEFAULT_PTOL
+    chaos_margin: float = DEFAULT_CHAOS_MARGIN
+
+    def __post_init__(self) -> None:
+        if self.transient < 0 or self.record < 2:
+            raise ValueError(f"need transient >= 0 and record >= 2, got {self.transient}, {self.record}")
+        check_result_size(grid_bytes(1, self.record), f"one run of {self.record} section points")
+
+    def as_dict(self) -> dict[str, Any]:
+        """Return the settings as written into run.json and result metadata."""
+        return {"transient": int(self.transient), "record": int(self.record), "max_period": int(self.max_period),
+                "ptol": float(self.ptol), "chaos_margin": float(self.chaos_margin)}
+
+
+def split_options(settings: Settings | None, execution: Execution | None,
+                  options: Mapping[str, Any]) -> tuple[Settings, Execution]:
+    """Build the Settings and Execution of a call from objects and/or keyword options.
+
+    ``options`` may name any field of either (``transient=``, ``jobs=``, ``out=`` ...); they override
+    the given objects. An unknown option is a TypeError that lists the valid ones.
+    """
+    s_fields = {f.name for f in dataclasses.fields(Settings)}
+    e_fields = {f.name for f in dataclasses.fields(Execution)}
+    unknown = set(options) - s_fields - e_fields
+    if unknown:
+        raise TypeError(f"unknown option(s) {', '.join(sorted(unknown))}; valid: "
+                        f"{', '.join(sorted(s_fields | e_fields))}")
+    s = dataclasses.replace(settings or Settings(), **{k: v for k, v in options.items() if k in s_fields})
+    e = dataclasses.replace(execution or Execution(), **{k: v for k, v in options.items() if k in e_fields})
+    return s, e

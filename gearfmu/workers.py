@@ -1,0 +1,75 @@
+"""The workers the analyses run on the grid engine (:mod:`gearfmu.engine`).
+
+:class:`Classify` records one trajectory at a grid point and labels it (motion, period, Lyapunov exponents,
+and, where asked for, the section points, one field per state variable named after it): the worker of
+:func:`gearfmu.sweep`, :func:`gearfmu.map2d` (without points), :func:`gearfmu.basins` and
+:func:`gearfmu.census` (whose attractors are identified from the points afterwards). It asks the FMU for
+only what it reads: where the model has a ``tangents`` parameter, the Lyapunov vectors without the
+state-transition matrix and extremes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .analysis import classified_run
+from .engine import Field
+from .fmu import GearFMU
+from .model import Model
+from .settings import Settings
+
+__all__ = ["Classify", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "section_field"]
+
+#: The ``tangents`` setting of a worker that reads the Lyapunov sums but not the state-transition matrix.
+TANGENTS_EXPONENTS = 1
+#: The ``tangents`` setting that computes everything (the Lyapunov vectors, the state-transition matrix and
+#: the extremes of x): the model's default.
+TANGENTS_ALL = 2
+
+
+def section_field(name: str) -> str:
+    """Return the field of the section points of state variable ``name`` (e.g. ``section_x``)."""
+    return f"section_{name}"
+
+
+@dataclass(frozen=True)
+class Classify:
+    """Label the motion at a grid point (:func:`gearfmu.analysis.classified_run`).
+
+    Parameters
+    ----------
+    points : bool
+        Return the section points (maps need only exponents and labels).
+    """
+
+    points: bool = True
+
+    def fields(self, model: Model, settings: Settings) -> dict[str, Field]:
+        """exponents, period, motion (``"invalid"`` where the FMU refused the point), and section points."""
+        out = {"exponents": Field((len(model.roles.exponents),), "f8", np.nan), "period": Field((), "i8", 0),
+               "motion": Field((), "U16", "invalid")}
+        if self.points:
+            out.update({section_field(n): Field((settings.record,), "f8", np.nan) for n in model.roles.state})
+        return out
+
+    def options(self, model: Model) -> dict[str, float]:
+        """Only the Lyapunov vectors, where the model can leave out the rest."""
+        return {model.roles.tangents: TANGENTS_EXPONENTS} if model.roles.tangents else {}
+
+    def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
+                 ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
+        """Record and label one trajectory; its fields and final state (None if it became unbounded)."""
+        st = settings
+        run, motion, period = classified_run(fmu, params, st.transient, st.record, st.max_period, st.ptol,
+                                             st.chaos_margin)
+        out: dict[str, Any] = {"exponents": run.exponents, "period": period or 0, "motion": motion}
+        if self.points:
+            for j, name in enumerate(fmu.model.roles.state):
+                col = np.full(st.record, np.nan)
+                col[: len(run.points)] = run.points[:, j]
+                out[section_field(name)] = col
+        return out, (None if run.unbounded else run.final)
