@@ -307,7 +307,7 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
     metadata = {"kind": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), len(xs)],
                 "v_range": [float(v[0]), float(v[1]), len(vs)], "settings": st.as_dict()}
     res = run_grid(Grid((Axis.of(pv, vs), Axis.of(px, xs))), Classify(points=True), fixed, fmu=path, settings=st,
-                   execution=ex, metadata=metadata)
+                   execution=ex, metadata=metadata, config={})
     pts = _section_points(res, model.roles.state)
     labels, groups = identify(pts.reshape(-1, *pts.shape[2:]), res.fields["motion"].ravel(),
                               res.fields["period"].ravel(), res.fields["exponents"][..., 0].ravel())

@@ -412,8 +412,8 @@ def preflight(fmu: Path, params: Mapping[str, float], grid: Grid) -> None:
 
 
 def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None, *, fmu: FMULike = None,
-             settings: Any = None, execution: Execution | None = None, metadata: Mapping[str, Any] | None = None
-             ) -> GridResult:
+             settings: Any = None, execution: Execution | None = None, metadata: Mapping[str, Any] | None = None,
+             config: Mapping[str, Any] | None = None) -> GridResult:
     """Run ``worker`` at every point of ``grid``.
 
     Parameters
@@ -432,6 +432,9 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
         jobs, scheduler, out, resume, force, progress.
     metadata : mapping, optional
         The analysis's provenance; the engine adds the FMU's sha256, the versions and the worker's options.
+    config : mapping, optional
+        What ``run.json`` records beside the metadata, so that a resumed run is recognised and a changed one
+        named (default: every axis's names and values).
 
     Returns
     -------
@@ -458,7 +461,8 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
         meta["parameters"] = {**meta["parameters"], **{k: v for k, v in options.items()
                                                        if k in meta["parameters"]}}
     meta.update({"fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest(), **versions()})
-    config = dict(meta, axes=[[list(a.names), a.values.tolist()] for a in grid.axes])
+    extra = config if config is not None else {"axes": [[list(a.names), a.values.tolist()] for a in grid.axes]}
+    config = dict(meta, **extra)
     store = ChunkStore(ex.out_path, config, ex.resume, ex.force) if ex.out is not None else None
     results = run_chunks(chunks, path, ex, store, str(meta.get("kind", "grid")))
     return _assemble(grid, chunks, results, fields, meta)

@@ -446,7 +446,7 @@ def sweep(
                 "starts": start_states.tolist(), "settings": st.as_dict()}
     g = Grid((Axis(model.roles.initial_state, start_states), Axis.of(param, vals)), follow=bool(follow))
     res = run_grid(g, Classify(points=True), fixed, fmu=fmu_file(fmu), settings=st, execution=ex,
-                   metadata=metadata)
+                   metadata=metadata, config={"values": vals.tolist()})
     result = SweepResult(res)
     if ex.out is not None:
         result.save(ex.out_path / "sweep.npz")  # type: ignore[operator]
@@ -487,7 +487,7 @@ def map2d(
     metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(fixed, **start), "settings": st.as_dict()}
     g = Grid((Axis.of(py, ys), Axis.of(px, xs)))
     res = run_grid(g, Classify(points=False), dict(fixed, **start), fmu=fmu_file(fmu), settings=st,
-                   execution=ex, metadata=metadata)
+                   execution=ex, metadata=metadata, config={"xvalues": xs.tolist(), "yvalues": ys.tolist()})
     result = MapResult(res)
     if ex.out is not None:
         result.save(ex.out_path / "map.npz")  # type: ignore[operator]
