@@ -174,8 +174,11 @@ static int model_prepare(const gf_model *m, gf_data *data, gf_msg *msg)
  * an output (a torque from a speed of 1e300): that is refused, never reported as fmi2OK. */
 static long nonfinite_output(const Instance *c)
 {
-    for (size_t i = 0; i < c->m->n_vars; ++i)
-        if (c->m->vars[i].causality == GF_OUTPUT && !isfinite(c->data.val[i])) return (long)i;
+    for (size_t i = 0; i < c->m->n_vars; ++i) {
+        const gf_variable *v = &c->m->vars[i];
+        const double x = c->data.val[i];
+        if (v->causality == GF_OUTPUT && !isfinite(x) && !(isnan(x) && (v->flags & GF_NAN_WHEN_OFF))) return (long)i;
+    }
     return -1;
 }
 
@@ -791,6 +794,13 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate FMUstate,
 }
 
 /* The model's part of a state view: identity, releases and array sizes. */
+/* gf_state_view's nan_ok: an output that reads NaN when its computation is switched off. */
+static int nan_when_off(const void *ctx, uint32_t i)
+{
+    const gf_model *m = (const gf_model *)ctx;
+    return i < m->n_vars && (m->vars[i].flags & GF_NAN_WHEN_OFF) && m->vars[i].causality == GF_OUTPUT;
+}
+
 static gf_state_view model_state_view(const gf_model *m)
 {
     gf_state_view v;
@@ -803,6 +813,8 @@ static gf_state_view model_state_view(const gf_model *m)
     v.n_vars = (uint32_t)m->n_vars;
     v.n_y = (uint32_t)m->n_y;
     v.n_d = (uint32_t)m->n_d;
+    v.nan_ok = nan_when_off;
+    v.nan_ctx = m;
     return v;
 }
 

@@ -136,8 +136,9 @@ static int check_finite(const gf_state_view *s, gf_msg *msg)
     uint32_t i;
     if (!isfinite(s->time) || !isfinite(s->start_time) || !isfinite(s->last_time) || isnan(s->stop_time))
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite time");
-    if ((i = first_non_finite(s->val, s->n_vars)) < s->n_vars)
-        return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite value for variable %u", i);
+    for (i = 0; i < s->n_vars; ++i)
+        if (!isfinite(s->val[i]) && !(isnan(s->val[i]) && s->nan_ok && s->nan_ok(s->nan_ctx, i)))
+            return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite value for variable %u", i);
     if ((i = first_non_finite(s->y, s->n_y)) < s->n_y)
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state holds a non-finite state component %u", i);
     if ((i = first_non_finite(s->d, s->n_d)) < s->n_d)

@@ -42,6 +42,10 @@ typedef struct {
     uint32_t stop_defined; /* flags: bit 0 stop time defined, bit 1 terminated */
     double time, start_time, stop_time, last_time;
     double *val, *y, *d;  /* arrays of n_vars, n_y, n_d */
+    /* Values that may be NaN (an output not computed under the instance's settings; recomputed from the state
+     * when the state is set): nan_ok(nan_ctx, i) is nonzero for such a variable i. NULL: none may. */
+    int (*nan_ok)(const void *nan_ctx, uint32_t i);
+    const void *nan_ctx;
 } gf_state_view;
 
 /* The FNV-1a checksum a blob ends with, of its first n bytes (tools that craft blobs recompute it). */

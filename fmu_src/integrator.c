@@ -163,8 +163,10 @@ static double dop853_step(const ode_ctx *c, double t, const double *y, double h,
                           double (*K)[GF_ODE_MAX_Y], double *ynew)
 {
     switch (c->N) {
+    case 2: return dop853_step_n(c, t, y, h, K, ynew, 2);   /* SpurGearMesh, tangents = 0 */
     case 4: return dop853_step_n(c, t, y, h, K, ynew, 4);   /* SpurGearPair */
-    case 10: return dop853_step_n(c, t, y, h, K, ynew, 10); /* SpurGearMesh: 2 Lyapunov vectors + the STM */
+    case 6: return dop853_step_n(c, t, y, h, K, ynew, 6);   /* SpurGearMesh, tangents = 1 */
+    case 10: return dop853_step_n(c, t, y, h, K, ynew, 10); /* SpurGearMesh: 2 Lyapunov vectors + the STM (tangents = 2) */
     default: return dop853_step_n(c, t, y, h, K, ynew, c->N);
     }
 }

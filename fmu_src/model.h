@@ -47,7 +47,11 @@ enum {
     GF_ROLE_TEMPERATURE = 1u << 9,   /* input: the temperature rise */
     GF_ROLE_KEY = 1u << 10,          /* parameter or input: named in figure titles */
     GF_ROLE_STM = 1u << 11,          /* output: state-transition matrix of the last doStep, row-major */
-    GF_ROLE_EXTREMES = 1u << 12      /* output: min and max of the first state component over the last doStep */
+    GF_ROLE_EXTREMES = 1u << 12,     /* output: min and max of the first state component over the last doStep */
+    GF_ROLE_TANGENTS = 1u << 13,     /* parameter: what is integrated beside the state (0 nothing, 1 the Lyapunov
+                                        vectors, 2 also the state-transition matrix and the extremes) */
+    GF_NAN_WHEN_OFF = 1u << 14       /* output: reads NaN where the tangents parameter left it out (exempt from the
+                                        non-finite checks of outputs and of serialized states) */
 };
 
 typedef struct {

@@ -284,6 +284,7 @@ typedef struct {
     int switching;
     int r, surf;      /* region, surface the state is on */
     long long k;      /* sub-interval (global index; k * h is its start time) */
+    int j;            /* its index within the forcing period, k mod n_sub (kept with k: no division per lookup) */
     double tau;       /* position in it, in [0, 1] */
     double al, be;    /* the state as initial values of the region's basis at tau = 0 */
     double wv[8];     /* the tangent vectors likewise: 0-3 the Gram-Schmidt pair, 4-7 the columns of the
@@ -294,6 +295,8 @@ typedef struct {
     int events_here;
     int orthonormal;  /* Gram-Schmidt ran at the current point */
     int stm_exp;      /* the state-transition matrix is w[4..7] * 2^stm_exp (kept in range over long steps) */
+    int n_w;          /* entries of w integrated: 0, 4 (the Gram-Schmidt pair) or 8 (also the matrix) */
+    int extremes;     /* track x_lo, x_hi */
     double stretch[2];/* stretch factors not yet in cnt->lyap */
     gf_sa_counts *cnt;
 } sa_run;
@@ -306,14 +309,18 @@ static int kind_of(int r) { return r != 0 ? GF_SA_CONTACT : GF_SA_FREE; }
 
 static const gf_sa_poly *poly_of(const sa_run *R)
 {
-    const int j = (int)(((R->k % R->tb->n_sub) + R->tb->n_sub) % R->tb->n_sub);
-    return &R->tb->poly[kind_of(R->r)][j];
+    return &R->tb->poly[kind_of(R->r)][R->j];
 }
 
 static const gf_sa_map *map_of(const sa_run *R)
 {
-    const int j = (int)(((R->k % R->tb->n_sub) + R->tb->n_sub) % R->tb->n_sub);
-    return &R->tb->map[kind_of(R->r)][j];
+    return &R->tb->map[kind_of(R->r)][R->j];
+}
+
+/* k mod n_sub in [0, n_sub) (k may be negative). */
+static int index_in_period(long long k, int n_sub)
+{
+    return (int)(((k % n_sub) + n_sub) % n_sub);
 }
 
 static void eval_basis(const gf_sa_poly *p, int deg, double h, double tau, basis_at *e)
@@ -336,7 +343,7 @@ static void state_at(sa_run *R, const basis_at *e)
 {
     R->u = R->al * e->A + R->be * e->B + e->P;
     R->v = R->al * e->dA + R->be * e->dB + e->dP;
-    for (int i = 0; i < 8; i += 2) {
+    for (int i = 0; i < R->n_w; i += 2) {
         const double wx = R->wv[i], wv = R->wv[i + 1];
         R->w[i] = e->A * wx + e->B * wv;
         R->w[i + 1] = e->dA * wx + e->dB * wv;
@@ -350,7 +357,7 @@ static void to_basis(sa_run *R, const basis_at *e)
     const double du = R->u - e->P, dv = R->v - e->dP;
     R->al = (du * e->dB - e->B * dv) / det;
     R->be = (e->A * dv - e->dA * du) / det;
-    for (int i = 0; i < 8; i += 2) {
+    for (int i = 0; i < R->n_w; i += 2) {
         const double wx = R->w[i], wv = R->w[i + 1];
         R->wv[i] = (wx * e->dB - e->B * wv) / det;
         R->wv[i + 1] = (e->A * wv - e->dA * wx) / det;
@@ -460,7 +467,7 @@ static double shift_of(const sa_run *R) { return R->r * (R->switching ? R->b : 0
  * bracketed Newton on the derivative polynomial. */
 static void turning_point(sa_run *R, double tau_a, double tau_b, double va, double vb)
 {
-    if (!((va > 0.0 && vb < 0.0) || (va < 0.0 && vb > 0.0))) return;
+    if (!R->extremes || !((va > 0.0 && vb < 0.0) || (va < 0.0 && vb > 0.0))) return;
     const gf_sa_tables *tb = R->tb;
     const gf_sa_poly *p = poly_of(R);
     const int deg = tb->deg;
@@ -490,6 +497,7 @@ static void turning_point(sa_run *R, double tau_a, double tau_b, double va, doub
 
 static void add_extreme(sa_run *R, double x)
 {
+    if (!R->extremes) return;
     R->x_lo = fmin(R->x_lo, x);
     R->x_hi = fmax(R->x_hi, x);
 }
@@ -500,13 +508,13 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
     const gf_sa_tables *tb = R->tb;
     for (;;) {
         /* the state at tau_b if no switching intervenes */
-        double ub, vb, wb[8];
+        double ub, vb, wb[8] = { 0.0 };
         basis_at e;
         if (tau_b == 1.0) {
             const double *m = map_of(R)->m;
             ub = m[0] * R->al + m[1] * R->be + m[2];
             vb = m[3] * R->al + m[4] * R->be + m[5];
-            for (int i = 0; i < 8; i += 2) {
+            for (int i = 0; i < R->n_w; i += 2) {
                 wb[i] = m[0] * R->wv[i] + m[1] * R->wv[i + 1];
                 wb[i + 1] = m[3] * R->wv[i] + m[4] * R->wv[i + 1];
             }
@@ -514,7 +522,7 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
             eval_basis(poly_of(R), tb->deg, tb->h, tau_b, &e);
             ub = R->al * e.A + R->be * e.B + e.P;
             vb = R->al * e.dA + R->be * e.dB + e.dP;
-            for (int i = 0; i < 8; i += 2) {
+            for (int i = 0; i < R->n_w; i += 2) {
                 wb[i] = e.A * R->wv[i] + e.B * R->wv[i + 1];
                 wb[i + 1] = e.dA * R->wv[i] + e.dB * R->wv[i + 1];
             }
@@ -544,7 +552,7 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
         }
         R->u = ub;
         R->v = vb;
-        memcpy(R->w, wb, sizeof wb);
+        memcpy(R->w, wb, (size_t)R->n_w * sizeof(double));
         R->tau = tau_b;
         return GF_OK;
     }
@@ -621,6 +629,7 @@ static void locate(sa_run *R, double t)
     const double kr = floor(t / h + 0.5);
     if (fabs(t - kr * h) <= snap) {
         R->k = (long long)kr;
+        R->j = index_in_period(R->k, R->tb->n_sub);
         R->tau = 0.0;
         return;
     }
@@ -629,6 +638,7 @@ static void locate(sa_run *R, double t)
     if (tau >= 1.0) { kf += 1.0; tau = 0.0; }
     if (tau < 0.0) tau = 0.0;
     R->k = (long long)kf;
+    R->j = index_in_period(R->k, R->tb->n_sub);
     R->tau = tau;
 }
 
@@ -640,6 +650,8 @@ static void begin(sa_run *R, const gf_sa_tables *tb, const gf_sa_state *s, doubl
     R->b = b;
     R->switching = b > 0.0;
     R->cnt = counts;
+    R->n_w = s->tangents <= 0 ? 0 : s->tangents == 1 ? 4 : 8;
+    R->extremes = s->tangents >= 2;
     R->stretch[0] = R->stretch[1] = 1.0;
     start_region(R, s);
     locate(R, s->t);
@@ -685,10 +697,11 @@ static double stm_value(double m, int exp2)
 static void next_grid_point(sa_run *R)
 {
     ++R->k;
+    R->j = (R->j + 1 == R->tb->n_sub) ? 0 : R->j + 1;
     R->tau = 0.0;
-    R->orthonormal = (R->k % R->tb->n_sub) == 0;
-    if (R->orthonormal) gram_schmidt(R->w, R->stretch, R->cnt->lyap);
-    keep_in_range(R->w + 4, &R->stm_exp);
+    R->orthonormal = R->j == 0;
+    if (R->orthonormal && R->n_w >= 4) gram_schmidt(R->w, R->stretch, R->cnt->lyap);
+    if (R->n_w == 8) keep_in_range(R->w + 4, &R->stm_exp);
     R->al = R->u;
     R->be = R->v;
     memcpy(R->wv, R->w, sizeof R->w);
@@ -710,7 +723,7 @@ static int run_to(sa_run *R, double t_end, double x_max, double *t_reached, gf_m
         if (rc != GF_OK) return rc;
         const double x = x_of(R);
         double wsum = 0.0;
-        for (int i = 0; i < 8; ++i) wsum += R->w[i];
+        for (int i = 0; i < R->n_w; ++i) wsum += R->w[i];
         if (!isfinite(x) || !isfinite(R->v) || !isfinite(wsum))
             return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: non-finite state at t = %.17g",
                               full ? t_next : t_end);
@@ -749,8 +762,10 @@ int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b
     double t_reached = s->t;
     const int rc = run_to(&R, t_end, x_max, &t_reached, msg);
     if (rc == GF_ERROR) return rc;
-    if (!R.orthonormal) gram_schmidt(R.w, R.stretch, counts->lyap); /* at the end of every doStep */
-    flush_stretch(R.stretch, counts->lyap);
+    if (R.n_w >= 4) {
+        if (!R.orthonormal) gram_schmidt(R.w, R.stretch, counts->lyap); /* at the end of every doStep */
+        flush_stretch(R.stretch, counts->lyap);
+    }
     s->t = t_reached;
     s->x = x_of(&R);
     s->v = R.v;

@@ -95,7 +95,10 @@ typedef struct {
     double t, x, v;
     double w[4];         /* two tangent vectors (w[0], w[1]) and (w[2], w[3]) as (dx, dv) */
     int region, surface;
-    /* written by gf_sa_advance for the interval it integrated: */
+    int tangents;        /* in: what is integrated beside the state: 0 nothing, 1 the two tangent vectors
+                            (Gram-Schmidt, Lyapunov sums), 2 also the state-transition matrix and the extremes;
+                            x and v are the same bit for bit for every value */
+    /* written by gf_sa_advance for the interval it integrated (stm and extremes with tangents = 2): */
     double stm[4];       /* state-transition matrix d(x, v)(end) / d(x, v)(start): xx, xv, vx, vv */
     double x_lo, x_hi;   /* extremes of x (turning points located on the polynomials) */
 } gf_sa_state;

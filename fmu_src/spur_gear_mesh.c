@@ -39,6 +39,10 @@ typedef char sgm_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H
     { name, type, GF_OUTPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, flags }
 #define DOUT(name, type, desc, flags) \
     { name, type, GF_OUTPUT, GF_DISCRETE, 0.0, NULL, NULL, desc, NONE, flags }
+/* What each tangents setting computes (the `tangents` parameter). */
+enum { TANGENTS_NONE = 0, TANGENTS_LYAPUNOV = 1, TANGENTS_ALL = 2 };
+#define OFF_BELOW_1 " (NaN with tangents = 0)"
+#define OFF_BELOW_2 " (NaN with tangents < 2)"
 
 static const gf_variable vars[SGM_N_VARS] = {
     PAR("s", R, 0.1, NULL, NULL, "Time-varying stiffness coefficient k_a/k_m (first harmonic)", NONE, GF_ROLE_KEY),
@@ -74,24 +78,32 @@ static const gf_variable vars[SGM_N_VARS] = {
     OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "m", 0),
     OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL, GF_ROLE_FORCE),
     DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT),
-    OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start", NULL, GF_ROLE_EXPONENT),
-    OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector", NULL,
-        GF_ROLE_EXPONENT),
+    OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start" OFF_BELOW_1, NULL,
+        GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF),
+    OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector" OFF_BELOW_1, NULL,
+        GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF),
     DOUT("n_steps", R, "Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) "
          "since the start", 0),
     DOUT("n_events", R, "Located contact switchings since the start", 0),
     PAR("method", I, 0.0, NULL, NULL, "Integrator: 0 semi-analytic (exact linear maps between contact switchings), "
         "1 DOP853 with contact-event location", 0.0, 1.0, 0),
-    DOUT("stm_xx", R, "State-transition matrix of the last doStep: dx(end)/dx(start)", GF_ROLE_STM),
-    DOUT("stm_xv", R, "State-transition matrix of the last doStep: dx(end)/dv(start)", GF_ROLE_STM),
-    DOUT("stm_vx", R, "State-transition matrix of the last doStep: dv(end)/dx(start)", GF_ROLE_STM),
-    DOUT("stm_vv", R, "State-transition matrix of the last doStep: dv(end)/dv(start)", GF_ROLE_STM),
-    DOUT("x_lo", R, "Smallest x over the last doStep (turning points located)", GF_ROLE_EXTREMES),
-    DOUT("x_hi", R, "Largest x over the last doStep (turning points located)", GF_ROLE_EXTREMES),
+    DOUT("stm_xx", R, "State-transition matrix of the last doStep: dx(end)/dx(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
+    DOUT("stm_xv", R, "State-transition matrix of the last doStep: dx(end)/dv(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
+    DOUT("stm_vx", R, "State-transition matrix of the last doStep: dv(end)/dx(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
+    DOUT("stm_vv", R, "State-transition matrix of the last doStep: dv(end)/dv(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
+    DOUT("x_lo", R, "Smallest x over the last doStep (turning points located)" OFF_BELOW_2,
+         GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF),
+    DOUT("x_hi", R, "Largest x over the last doStep (turning points located)" OFF_BELOW_2,
+         GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF),
     { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,
       "Work limit of one doStep: integrator steps (method = 1) or sub-interval pieces (method = 0) beyond "
       "which it stops and returns fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0,
       0 },
+    PAR("tangents", I, 2.0, NULL, NULL, "What is integrated beside x and v: 0 nothing, 1 the two Lyapunov tangent "
+        "vectors (lyap_sum, lyap_sum2), 2 also the state-transition matrix and the extremes of x (stm_*, x_lo, "
+        "x_hi); the outputs left out read NaN. With method = 0 x and v are the same bit for bit for every value; "
+        "DOP853 (method = 1) controls its step by the integrated tangents too, so its steps differ",
+        0.0, 2.0, GF_ROLE_TANGENTS),
 };
 
 #undef R
@@ -100,6 +112,8 @@ static const gf_variable vars[SGM_N_VARS] = {
 #undef PAR
 #undef OUT
 #undef DOUT
+#undef OFF_BELOW_1
+#undef OFF_BELOW_2
 
 /* <ModelStructure>: b' and everything computed from it read dT directly; the state does not. */
 #define BEFF_FROM "b b_c module z1 z2 alpha gamma dT"
@@ -283,13 +297,14 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     memcpy(yl, dd->y, N_Y * sizeof(double));
     yl[N_Y] = 1.0; yl[N_Y + 1] = 0.0; yl[N_Y + 2] = 0.0; yl[N_Y + 3] = 1.0;
     double ex[2] = { dd->y[Y_X], dd->y[Y_X] };
+    const int tangents = (int)p[SGM_TANGENTS];
     gf_ode ode;
     ode.n = 2;
-    ode.n_tan = 4;
-    ode.n_gs = 2;
+    ode.n_tan = (tangents == TANGENTS_ALL) ? 4 : (tangents == TANGENTS_LYAPUNOV) ? 2 : 0;
+    ode.n_gs = (tangents == TANGENTS_NONE) ? 0 : 2;
     int stm_exp = 0;
     ode.free_exp2 = &stm_exp;
-    ode.extreme_index = Y_X;
+    ode.extreme_index = (tangents == TANGENTS_ALL) ? Y_X : -1;
     ode.extremes = ex;
     ode.n_g = (c.b > 0.0) ? 2 : 0;
     ode.ctx = &c;
@@ -308,12 +323,14 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     const int rc = gf_ode_integrate(&ode, &dd->time, yl, t_end, d + D_H, d + D_LYAP1, msg);
     memcpy(dd->y, yl, N_Y * sizeof(double));
     static const int slot[4] = { D_STM, D_STM + 2, D_STM + 1, D_STM + 3 }; /* columns (dx, dv)/dx0, /dv0 */
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < 4 && tangents == TANGENTS_ALL; ++i) {
         const double v = ldexp(yl[N_Y + i], stm_exp);
         d[slot[i]] = isfinite(v) ? v : copysign(DBL_MAX, yl[N_Y + i]); /* saturated beyond the double range */
     }
-    d[D_X_LO] = ex[0];
-    d[D_X_HI] = ex[1];
+    if (tangents == TANGENTS_ALL) {
+        d[D_X_LO] = ex[0];
+        d[D_X_HI] = ex[1];
+    }
 
     if (c.b > 0.0) d[D_MODE] = c.mode;
     else d[D_MODE] = gf_dead_zone_region(dd->y[Y_X], dd->y[Y_V], 0.0);
@@ -336,6 +353,7 @@ static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
     s.w[2] = y[Y_W2X]; s.w[3] = y[Y_W2V];
     s.region = (d[D_MODE] > 0.0) - (d[D_MODE] < 0.0);
     s.surface = (d[D_SURFACE] > 0.0) - (d[D_SURFACE] < 0.0);
+    s.tangents = (int)p[SGM_TANGENTS];
     gf_sa_counts n = { d[D_STEPS], d[D_EVENTS], { d[D_LYAP1], d[D_LYAP2] }, p[SGM_MAX_STEPS] };
     const int rc = gf_sa_advance((const gf_sa_tables *)dd->work, &s, t_end, d[D_B_EFF], p[SGM_X_MAX], &n, msg);
     if (rc == GF_ERROR) return rc;
@@ -351,9 +369,11 @@ static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
     d[D_LYAP1] = n.lyap[0];
     d[D_LYAP2] = n.lyap[1];
     d[D_H] = ((const gf_sa_tables *)dd->work)->h;
-    memcpy(d + D_STM, s.stm, sizeof s.stm);
-    d[D_X_LO] = s.x_lo;
-    d[D_X_HI] = s.x_hi;
+    if (s.tangents == TANGENTS_ALL) {
+        memcpy(d + D_STM, s.stm, sizeof s.stm);
+        d[D_X_LO] = s.x_lo;
+        d[D_X_HI] = s.x_hi;
+    }
     if (rc == GF_DISCARD) d[D_UNBOUNDED] = 1.0;
     return rc;
 }
@@ -379,29 +399,33 @@ static void outputs(gf_data *dd)
     o[SGM_V] = y[Y_V];
     o[SGM_MESH_FORCE] = k * gf_dead_zone(y[Y_X], b);
     o[SGM_CONTACT] = (b > 0.0) ? d[D_MODE] : gf_dead_zone_region(y[Y_X], y[Y_V], 0.0);
-    o[SGM_LYAP_SUM] = d[D_LYAP1];
-    o[SGM_LYAP_SUM2] = d[D_LYAP2];
+    const int tangents = (int)p[SGM_TANGENTS];
+    const double off = NAN; /* outputs the tangents setting leaves out */
+    o[SGM_LYAP_SUM] = (tangents >= TANGENTS_LYAPUNOV) ? d[D_LYAP1] : off;
+    o[SGM_LYAP_SUM2] = (tangents >= TANGENTS_LYAPUNOV) ? d[D_LYAP2] : off;
     o[SGM_N_STEPS] = d[D_STEPS];
     o[SGM_N_EVENTS] = d[D_EVENTS];
-    for (int i = 0; i < 4; ++i) o[SGM_STM_XX + i] = d[D_STM + i];
-    o[SGM_X_LO] = d[D_X_LO];
-    o[SGM_X_HI] = d[D_X_HI];
+    for (int i = 0; i < 4; ++i) o[SGM_STM_XX + i] = (tangents == TANGENTS_ALL) ? d[D_STM + i] : off;
+    o[SGM_X_LO] = (tangents == TANGENTS_ALL) ? d[D_X_LO] : off;
+    o[SGM_X_HI] = (tangents == TANGENTS_ALL) ? d[D_X_HI] : off;
 }
 
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
     { "{dca796c6-a97b-4dc7-ac2a-9055cb94a635}", "1.2.0",
       "module, b_c and delta_b are in m since 2.0.0 (they were in mm)" },
+    { "{5f0c2b7e-3d41-4c8a-9e6b-71a2d4c0e913}", "2.0.0",
+      "2.1.0 added the parameter tangents (a state holds one more variable)" },
 };
 
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
-    .guid = "{5f0c2b7e-3d41-4c8a-9e6b-71a2d4c0e913}",
+    .guid = "{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}",
     .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
                    "and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between "
                    "contact switchings) or by DOP853 with contact-event location",
-    .version = "2.0.0",
+    .version = "2.1.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGM_N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],

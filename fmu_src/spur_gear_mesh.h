@@ -11,7 +11,7 @@
  * contact-event location (integrator.h), for cross-checks.
  *
  * Value references (the index in the variable table) are fixed here; variables
- * added later (method, then stm_*, x_lo, x_hi) come last so that the earlier
+ * added later (method, then stm_*, x_lo, x_hi, max_steps_per_call, tangents) come last so that the earlier
  * ones keep theirs. There
  * is no `time` variable: FMI 2.0 makes the independent variable optional, and
  * masters get the time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
@@ -31,6 +31,7 @@ enum {
     SGM_METHOD,
     SGM_STM_XX, SGM_STM_XV, SGM_STM_VX, SGM_STM_VV, SGM_X_LO, SGM_X_HI,
     SGM_MAX_STEPS,
+    SGM_TANGENTS,
     SGM_N_VARS
 };
 

@@ -3,8 +3,11 @@
 ``python -m gearfmu.bench`` prints, for the same SpurGearMesh sweep (``--values`` values of ``s``, each
 ``--transient`` periods in one doStep and then ``--record`` periods one by one, Lyapunov tangent vectors on):
 
-(a) the FMU through fmpy (a sweep with jobs=1; semi-analytic integrator, the default ``method = 0``),
-(b) the same C model and integrator called directly (fmu_src/tools/bench_direct.c, same compiler flags),
+(a) the FMU through fmpy (a sweep with jobs=1; semi-analytic integrator, the default ``method = 0``; the
+    classify worker asks for the Lyapunov vectors only, ``tangents = 1``),
+(a0) the same grid with the section-points worker (no tangent vectors, ``tangents = 0``),
+(b) the same C model and integrator called directly (fmu_src/tools/bench_direct.c, same compiler flags;
+    tangents = 1, and (b0) tangents = 0),
 (c) scipy ``solve_ivp`` (DOP853, rtol 1e-9) doing the same job in pure Python
     (:func:`gearfmu.reference.variational_orbit`: state + two tangent vectors, restarted at every contact
     switch found by scipy's event location, Gram-Schmidt at each restart),
@@ -12,10 +15,11 @@
 
 the ratios a/b, a/c and a/d, the share of (a)'s time spent outside the model and integrator (FMI layer,
 fmpy, Python), the speed-up of 2 jobs over 1, and (e) SpurGearPair (DOP853, no tangent vectors) through
-fmpy in mesh periods per second. Timings are wall-clock on this machine; (a), (b), (d), (e) and jobs=2 are
-repeated ``--repeat`` times, interleaved, and the best of each is reported (the machine's noise only ever
-slows a run down). (c) and (d) run on values spread over the sweep (their rates are per period, so they
-compare directly).
+fmpy in mesh periods per second. With ``--baseline-mesh OLD.fmu`` (SpurGearMesh built from an earlier commit)
+row (a) is also run on OLD.fmu, and (a) and (a0) are given as ratios to it. Timings are wall-clock on this
+machine; every row but (c) is repeated ``--repeat`` times, interleaved, and the best of each is reported
+(the machine's noise only ever slows a run down). (c) and (d) run on values spread over the sweep (their
+rates are per period, so they compare directly).
 """
 
 from __future__ import annotations
@@ -35,9 +39,12 @@ from pathlib import Path
 import numpy as np
 
 from .build import compile_flags, compiler, fmu_path, model_sources, source_dir
+from .engine import Axis, Grid, run_grid
 from .fmu import GearFMU
 from .model import MESH, PAIR
+from .settings import Settings
 from .sweep import sweep
+from .workers import Sections
 
 __all__ = ["main"]
 
@@ -55,7 +62,7 @@ def _direct_library(work: Path) -> ctypes.CDLL:
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     dll = ctypes.CDLL(str(lib))
     dll.gf_bench_sweep.argtypes = [ctypes.c_char_p, ctypes.POINTER(ctypes.c_double), ctypes.c_int, ctypes.c_double,
-                                   ctypes.c_int, ctypes.c_int, ctypes.POINTER(ctypes.c_double)]
+                                   ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.POINTER(ctypes.c_double)]
     dll.gf_bench_sweep.restype = ctypes.c_int
     return dll
 
@@ -90,9 +97,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="values (spread over the sweep) run through scipy (default 3)")
     ap.add_argument("--dop853-values", type=int, default=20,
                     help="values (spread over the sweep) run with method = 1 (default 20)")
-    ap.add_argument("--repeat", type=int, default=5, help="repetitions of the fast paths, best reported (default 5)")
-    ap.add_argument("--basins", type=int, default=100, metavar="N",
-                    help="grid of the timed basins run (N x N initial states, 2 jobs; 0: skip; default 100)")
+    ap.add_argument("--repeat", type=int, default=3, help="repetitions of the fast paths, best reported (default 3)")
+    ap.add_argument("--basins", type=int, default=200, metavar="N",
+                    help="grid of the timed basins run (N x N initial states, 2 jobs; 0: skip; default 200)")
+    ap.add_argument("--baseline-mesh", type=Path, default=None, metavar="FMU",
+                    help="another SpurGearMesh.fmu (e.g. built from an earlier commit) timed on row (a)'s job")
     ap.add_argument("--baseline-pair", type=Path, default=None, metavar="FMU",
                     help="another SpurGearPair.fmu (e.g. built from an earlier commit) timed on row (e)'s job")
     ap.add_argument("--work-limit", action="store_true",
@@ -106,39 +115,25 @@ def main(argv: list[str] | None = None) -> int:
     per_value = args.transient + args.record
     periods = args.values * per_value
     fmu = fmu_path("SpurGearMesh")
-    pair = fmu_path("SpurGearPair")
-    run = dict(transient=args.transient, record=args.record, fmu=fmu, progress=False)
-    dop_values = _spread(values, args.dop853_values)
-
+    run = dict(transient=args.transient, record=args.record, progress=False)
     with tempfile.TemporaryDirectory() as tmp, contextlib.ExitStack() as stack:
         dll = _direct_library(Path(tmp))
         lle = (ctypes.c_double * args.values)()
         vals = (ctypes.c_double * args.values)(*values)
 
-        def direct() -> None:
-            if dll.gf_bench_sweep(MESH.s.encode(), vals, args.values, 50.0, args.transient, args.record, lle):
+        def direct(tangents: int) -> None:
+            if dll.gf_bench_sweep(MESH.s.encode(), vals, args.values, 50.0, tangents, args.transient, args.record,
+                                  lle):
                 raise RuntimeError("bench_direct failed")
 
-        res = sweep(MESH.s, values, fixed, jobs=1, **run)  # warm-up: builds, extracts, loads everything once
+        res = sweep(MESH.s, values, fixed, jobs=1, fmu=fmu, **run)  # warm-up: builds, extracts, loads everything
+        jobs = _jobs(args, stack, values, fixed, run, direct)
         best: dict[str, float] = {}
-        pair_fmu = stack.enter_context(GearFMU(pair))
-        mesh_periods = _pair_periods(pair_fmu)
-        jobs: dict[str, tuple[Callable[[], object], float]] = {
-            "fmu": (lambda: sweep(MESH.s, values, fixed, jobs=1, **run), periods),
-            "direct": (direct, periods),
-            "dop853": (lambda: sweep(MESH.s, dop_values, {**fixed, MESH.method: 1}, jobs=1, **run),
-                       len(dop_values) * per_value),
-            "two jobs": (lambda: sweep(MESH.s, values, fixed, jobs=2, **run), periods),
-            "pair": (lambda: _pair_periods(pair_fmu), mesh_periods),
-        }
-        if args.baseline_pair:
-            base_fmu = stack.enter_context(GearFMU(args.baseline_pair))
-            jobs["baseline pair"] = (lambda: _pair_periods(base_fmu), _pair_periods(base_fmu))
         for _ in range(max(1, args.repeat)):
             for key, (fn, work) in jobs.items():
                 best[key] = max(best.get(key, 0.0), work / _timed(fn))
+        direct(1)
         same = np.allclose(np.array(lle), res.lambda_max[:, 0], rtol=0, atol=1e-12)
-
     from .reference import variational_orbit
 
     with GearFMU(fmu) as g:
@@ -146,30 +141,76 @@ def main(argv: list[str] | None = None) -> int:
     picks = _spread(values, args.scipy_values)
     c = len(picks) * per_value / _timed(
         lambda: [variational_orbit(dict(p, **{MESH.s: float(s)}), per_value * 2 * np.pi) for s in picks])
-
-    a, b, d, two = best["fmu"], best["direct"], best["dop853"], best["two jobs"]
-    rows = [("(a) FMU through fmpy, jobs=1 (semi-analytic)", a),
-            ("(b) C model + integrator, no FMI", b),
-            ("(c) scipy solve_ivp DOP853 (Python RHS)", c),
-            ("(d) FMU through fmpy, method=1 (DOP853)", d),
-            ("(a) FMU through fmpy, jobs=2 (total)", two)]
     print(f"SpurGearMesh benchmark: {args.values} values x ({args.transient} + {args.record}) periods, "
-          f"rtol 1e-9, LLE on; best of {args.repeat}; {os.cpu_count()} cores, {platform.machine()}, "
-          f"{platform.processor() or platform.system()}; Python {sys.version.split()[0]}")
-    print(f"{'path':48s} {'periods/s':>12s}")
-    for name, speed in rows:
-        print(f"{name:48s} {speed:12.0f}")
-    print(f"a/b = {a / b:.3f}   a/c = {a / c:.0f}   a/d = {a / d:.1f}   2 jobs / 1 job = {two / a:.2f}")
-    print(f"share of (a)'s time outside the model and integrator: {100 * max(0.0, 1 - a / b):.0f} %")
-    print(f"(e) SpurGearPair FMU (DOP853), doSteps from the C loop: {best['pair']:.0f} mesh periods/s "
-          f"({mesh_periods:.0f} mesh periods in {PAIR_T} s at w_1 = {PAIR_JOB[PAIR.w_1_0]:g} rad/s, "
-          f"doSteps of {PAIR_STEP:g} s)")
-    if args.baseline_pair:
-        print(f"    {args.baseline_pair}: {best['baseline pair']:.0f} mesh periods/s; "
-              f"this one is {best['pair'] / best['baseline pair']:.2f}x as fast")
+          f"rtol 1e-9; best of {args.repeat}; {os.cpu_count()} cores, {platform.machine()}, "
+          f"{platform.processor() or platform.system()}; Python {sys.version.split()[0]}; {periods} periods a row")
+    _print_rows(best, c, args)
     print(f"FMU and direct C give the same exponents: {same}")
     _attractor_timings(args.basins)
     return 0
+
+
+def _jobs(args: argparse.Namespace, stack: contextlib.ExitStack, values: np.ndarray, fixed: dict[str, float],
+          run: dict[str, object], direct: Callable[[int], None]) -> dict[str, tuple[Callable[[], object], float]]:
+    """Return the timed jobs by key: (function, work in periods or mesh periods)."""
+    per_value = args.transient + args.record
+    periods = len(values) * per_value
+    fmu = fmu_path("SpurGearMesh")
+    dop_values = _spread(values, args.dop853_values)
+    pair_fmu = stack.enter_context(GearFMU(fmu_path("SpurGearPair")))
+    mesh_periods = _pair_periods(pair_fmu)
+    sections = Grid((Axis.of(MESH.s, values),))
+    st = Settings(transient=args.transient, record=args.record)
+    jobs: dict[str, tuple[Callable[[], object], float]] = {
+        "fmu": (lambda: sweep(MESH.s, values, fixed, jobs=1, fmu=fmu, **run), periods),
+        "sections": (lambda: run_grid(sections, Sections(), fixed, fmu=fmu, settings=st,
+                                      execution=_serial()), periods),
+        "direct": (lambda: direct(1), periods),
+        "direct0": (lambda: direct(0), periods),
+        "dop853": (lambda: sweep(MESH.s, dop_values, {**fixed, MESH.method: 1}, jobs=1, fmu=fmu, **run),
+                   len(dop_values) * per_value),
+        "two jobs": (lambda: sweep(MESH.s, values, fixed, jobs=2, fmu=fmu, **run), periods),
+        "pair": (lambda: _pair_periods(pair_fmu), mesh_periods),
+    }
+    if args.baseline_mesh:
+        jobs["baseline fmu"] = (lambda: sweep(MESH.s, values, fixed, jobs=1, fmu=args.baseline_mesh, **run),
+                                periods)
+    if args.baseline_pair:
+        base_fmu = stack.enter_context(GearFMU(args.baseline_pair))
+        jobs["baseline pair"] = (lambda: _pair_periods(base_fmu), _pair_periods(base_fmu))
+    return jobs
+
+
+def _serial() -> object:
+    from .execution import Execution
+
+    return Execution(jobs=1, progress=False)
+
+
+def _print_rows(best: dict[str, float], c: float, args: argparse.Namespace) -> None:
+    a, b, d, two = best["fmu"], best["direct"], best["dop853"], best["two jobs"]
+    rows = [("(a) FMU through fmpy, jobs=1 (semi-analytic, tangents=1)", a),
+            ("(a0) sweep without tangents (section points, tangents=0)", best["sections"]),
+            ("(b) C model + integrator, no FMI (tangents=1)", b),
+            ("(b0) C model + integrator, no FMI (tangents=0)", best["direct0"]),
+            ("(c) scipy solve_ivp DOP853 (Python RHS)", c),
+            ("(d) FMU through fmpy, method=1 (DOP853)", d),
+            ("(a) FMU through fmpy, jobs=2 (total)", two)]
+    if "baseline fmu" in best:
+        rows.append((f"(a) on {args.baseline_mesh.name} (--baseline-mesh)", best["baseline fmu"]))
+    print(f"{'path':58s} {'periods/s':>12s}")
+    for name, speed in rows:
+        print(f"{name:58s} {speed:12.0f}")
+    print(f"a/b = {a / b:.3f}   a/c = {a / c:.0f}   a/d = {a / d:.1f}   2 jobs / 1 job = {two / a:.2f}")
+    if "baseline fmu" in best:
+        base = best["baseline fmu"]
+        print(f"against {args.baseline_mesh}: (a) {a / base:.2f}x, (a0) {best['sections'] / base:.2f}x its row (a)")
+    print(f"share of (a)'s time outside the model and integrator: {100 * max(0.0, 1 - a / b):.0f} %")
+    print(f"(e) SpurGearPair FMU (DOP853), doSteps from the C loop: {best['pair']:.0f} mesh periods/s "
+          f"(in {PAIR_T} s at w_1 = {PAIR_JOB[PAIR.w_1_0]:g} rad/s, doSteps of {PAIR_STEP:g} s)")
+    if args.baseline_pair:
+        print(f"    {args.baseline_pair}: {best['baseline pair']:.0f} mesh periods/s; "
+              f"this one is {best['pair'] / best['baseline pair']:.2f}x as fast")
 
 
 #: doSteps far beyond any sweep's: (model, parameters, step size).
@@ -203,7 +244,7 @@ def _work_limit_timings() -> int:
 
 
 def _attractor_timings(n_basins: int) -> None:
-    """Time the continuation of issue 10's acceptance (one core) and a basins grid (2 jobs)."""
+    """Time the continuation of the period-1 orbit (one core) and a basins grid (2 jobs)."""
     from .attractors import basins
     from .orbits import continuation
 

@@ -304,7 +304,8 @@ def strobe_library() -> Path:
     src = source_dir() / "tools" / "strobe.c"
     h = hashlib.sha256(src.read_bytes())
     h.update(" ".join([compiler(), *compile_flags(), fmpy.platform]).encode())
-    h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
+    for header in ("fmi2FunctionTypes.h", "fmi3FunctionTypes.h"):
+        h.update((fmi_headers() / header).read_bytes())
     folder = cache_dir() / f"strobe-{h.hexdigest()[:16]}"
     target = folder / f"gearfmu_strobe{fmpy.sharedLibraryExtension}"
     if target.is_file():

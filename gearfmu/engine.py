@@ -456,16 +456,21 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
         model.require("initial_state")
     chunks = _chunks(grid, worker, full, model.roles.initial_state, settings, fields)
     preflight(path, full, grid)
-    meta = dict(metadata or {})
-    if options and isinstance(meta.get("parameters"), dict):
-        meta["parameters"] = {**meta["parameters"], **{k: v for k, v in options.items()
-                                                       if k in meta["parameters"]}}
-    meta.update({"fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest(), **versions()})
+    meta = _provenance(metadata, options, path)
     extra = config if config is not None else {"axes": [[list(a.names), a.values.tolist()] for a in grid.axes]}
     config = dict(meta, **extra)
     store = ChunkStore(ex.out_path, config, ex.resume, ex.force) if ex.out is not None else None
     results = run_chunks(chunks, path, ex, store, str(meta.get("kind", "grid")))
     return _assemble(grid, chunks, results, fields, meta)
+
+
+def _provenance(metadata: Mapping[str, Any] | None, options: Mapping[str, float], path: Path) -> dict[str, Any]:
+    """Return the analysis's metadata with the worker's options in its parameters, the FMU's sha256, versions."""
+    meta = dict(metadata or {})
+    if options and isinstance(meta.get("parameters"), dict):
+        meta["parameters"] = {**meta["parameters"], **{k: v for k, v in options.items() if k in meta["parameters"]}}
+    meta.update({"fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest(), **versions()})
+    return meta
 
 
 def _assemble(grid: Grid, chunks: Sequence[Chunk], results: Sequence[Mapping[str, np.ndarray]],

@@ -1,4 +1,4 @@
-"""A thin, fast runner over fmpy's ``FMU2Slave`` for the gearfmu FMUs.
+"""A thin, fast runner over fmpy's ``FMU2Slave`` and ``FMU3Slave`` for the gearfmu FMUs (FMI 2.0 and 3.0).
 
 The FMU is extracted once and instantiated once per :class:`GearFMU`;
 :meth:`GearFMU.setup` resets it between runs. The hot path (``doStep`` and
@@ -28,6 +28,7 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.fmi3 import FMU3Slave
 
 from .build import fmu_path
 from .model import Model, Variable
@@ -57,7 +58,8 @@ class FMUError(RuntimeError):
         self.messages = messages
         label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
         text = "; ".join(messages) if messages else "no message"
-        super().__init__(f"{function} returned fmi2{label}: {text}")
+        prefix = "fmi3" if function.startswith("fmi3") else "fmi2"
+        super().__init__(f"{function} returned {prefix}{label}: {text}")
 
     def __reduce__(self) -> tuple[type, tuple[str, int, list[str]]]:
         # picklable, so that worker processes hand it back to the master intact
@@ -138,10 +140,13 @@ class GearFMU:
         self._callbacks.logger = self._logger
         self._callbacks.allocateMemory, self._callbacks.freeMemory = _libc_alloc()
 
+        #: The FMI version of the FMU (2 or 3): the same calls, each through its own standard's functions.
+        self.fmi = 3 if self.model.fmi_version.startswith("3") else 2
+        self._fn = f"fmi{self.fmi}"
         with _LOAD_LOCK:  # fmpy chdirs the whole process into the binary's folder while it loads it
             cwd = os.getcwd()
             try:
-                self._slave = FMU2Slave(
+                self._slave = (FMU3Slave if self.fmi == 3 else FMU2Slave)(
                     guid=self.model.guid,
                     unzipDirectory=self._unzipdir,
                     modelIdentifier=self.model.identifier,
@@ -149,8 +154,13 @@ class GearFMU:
                 )
             finally:
                 os.chdir(cwd)
-        self._slave.instantiate(loggingOn=logging, callbacks=self._callbacks)
-        self._bind()
+        self._last_time, self._stopped = 0.0, False  # FMI 3.0: what the last fmi3DoStep reported
+        if self.fmi == 3:
+            self._slave.instantiate(loggingOn=logging, logMessage=self._log3)
+            self._bind3()
+        else:
+            self._slave.instantiate(loggingOn=logging, callbacks=self._callbacks)
+            self._bind()
         self._single: dict[str, Callable[[], np.ndarray]] = {}  # get()'s one-variable readers, bound once
         self._readers: dict[tuple[str, ...], tuple[Callable[[], np.ndarray], np.ndarray]] = {}
         self._samplers: dict[tuple[tuple[str, ...], tuple[str, ...]], Sampler] = {}
@@ -165,6 +175,48 @@ class GearFMU:
         self._call_messages.append(text)
         self.messages.append(text)
         del self.messages[:-100]
+
+    def _log3(self, env: object, status: int, category: bytes, message: bytes) -> None:
+        self._log(env, b"", status, category, message)
+
+    def _bind3(self) -> None:
+        """Bind the FMI 3.0 functions behind the same prototypes as :meth:`_bind` (nValues = nValueReferences)."""
+        dll = self._slave.dll
+        c_uint_p, c_double_p, c_bool_p = (ctypes.POINTER(t) for t in (ctypes.c_uint, ctypes.c_double, ctypes.c_bool))
+        arrays = {"Float64": c_double_p, "Int32": ctypes.POINTER(ctypes.c_int), "Boolean": c_bool_p}
+
+        def values_call(name: str) -> Callable[..., int]:
+            f = dll[name]
+            f.argtypes = [ctypes.c_void_p, c_uint_p, ctypes.c_size_t, arrays[name[7:]], ctypes.c_size_t]
+            f.restype = ctypes.c_int
+            return lambda comp, vrs, n, buf: f(comp, vrs, n, buf, n)
+
+        self._getReal, self._getInteger, self._getBoolean = (values_call(f"fmi3Get{t}") for t in arrays)
+        self._setReal = values_call("fmi3SetFloat64")
+        step = dll.fmi3DoStep
+        step.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_bool, c_bool_p, c_bool_p,
+                         c_bool_p, c_double_p]
+        step.restype = ctypes.c_int
+        flags = [ctypes.c_bool() for _ in range(3)]
+        last = ctypes.c_double()
+
+        def do_step(comp: int, t: float, h: float, no_set: int) -> int:
+            status = step(comp, t, h, bool(no_set), *(ctypes.byref(f) for f in flags), ctypes.byref(last))
+            self._last_time, self._stopped = float(last.value), bool(flags[1].value)
+            if status <= _WARNING and (flags[1].value or flags[2].value):  # terminate or early return: a discard
+                status = _DISCARD
+            return int(status)
+
+        self._doStep = do_step
+        self._reset, self._exitInit = dll.fmi3Reset, dll.fmi3ExitInitializationMode
+        for f in (self._reset, self._exitInit):
+            f.argtypes, f.restype = [ctypes.c_void_p], ctypes.c_int
+        enter = dll.fmi3EnterInitializationMode
+        enter.argtypes = [ctypes.c_void_p, ctypes.c_bool, ctypes.c_double, ctypes.c_double, ctypes.c_bool,
+                          ctypes.c_double]
+        enter.restype = ctypes.c_int
+        self._enterInit3 = enter
+        self._component = self._slave.component
 
     def _bind(self) -> None:
         dll = self._slave.dll
@@ -222,7 +274,8 @@ class GearFMU:
             return getattr(self._slave, function)(*args)
         except Exception as exc:
             status = getattr(exc, "status", 3)
-            raise FMUError(function, status, list(self._call_messages)) from None
+            name = function if self.fmi == 2 else f"fmi3{function[0].upper()}{function[1:]}"
+            raise FMUError(name, status, list(self._call_messages)) from None
 
     def variable(self, name: str) -> Variable:
         """Return the model's :class:`~gearfmu.model.Variable` called ``name`` (KeyError with close matches)."""
@@ -252,7 +305,7 @@ class GearFMU:
             elif v.type == "Integer":
                 if float(value) != int(value):
                     raise ValueError(f"{name} is an Integer variable; {value!r} is not an integer")
-                self._call("setInteger", [v.value_reference], [int(value)])
+                self._call("setInt32" if self.fmi == 3 else "setInteger", [v.value_reference], [int(value)])
             elif v.type == "Boolean":
                 self._call("setBoolean", [v.value_reference], [bool(value)])
             else:  # pragma: no cover - no String variables in gearfmu models
@@ -264,7 +317,8 @@ class GearFMU:
             self._call_messages.clear()
             status = self._setReal(self._component, vrs, n, vals)
             if status > _WARNING:
-                raise FMUError("fmi2SetReal", status, list(self._call_messages))
+                raise FMUError(f"{self._fn}Set{'Float64' if self.fmi == 3 else 'Real'}", status,
+                               list(self._call_messages))
 
     def set_derivatives(self, values: Mapping[str, float], order: int = 1) -> None:
         """Set time derivatives of Real inputs for the next step (``fmi2SetRealInputDerivatives``).
@@ -279,6 +333,8 @@ class GearFMU:
             The FMU refused (not an input, an order it does not interpolate, no input interpolation).
         """
         vrs = [self.variable(name).value_reference for name in values]
+        if self.fmi == 3:
+            raise FMUError("fmi3SetRealInputDerivatives", 3, ["FMI 3.0 Co-Simulation has no input derivatives"])
         self._call("setRealInputDerivatives", vrs, [order] * len(vrs), [float(x) for x in values.values()])
 
     def setup(self, params: Mapping[str, float] | None = None, start_time: float = 0.0) -> None:
@@ -293,16 +349,23 @@ class GearFMU:
         """
         comp = self._component
         self._call_messages.clear()
+        fn = self._fn
         if self._used:
-            self._raw_call("fmi2Reset", self._reset(comp))
+            self._raw_call(f"{fn}Reset", self._reset(comp))
         self._used = True
         self._initialized = False
-        self._raw_call("fmi2SetupExperiment", self._setupExperiment(comp, 0, 0.0, float(start_time), 0, 0.0))
+        if self.fmi == 2:
+            self._raw_call("fmi2SetupExperiment", self._setupExperiment(comp, 0, 0.0, float(start_time), 0, 0.0))
         # after instantiation or reset every variable holds its start value: set only the others
         start = self.model._starts
         self.set({k: v for k, v in (params or {}).items() if start.get(k) != v})
-        self._raw_call("fmi2EnterInitializationMode", self._enterInit(comp))
-        self._raw_call("fmi2ExitInitializationMode", self._exitInit(comp))
+        if self.fmi == 3:
+            self._raw_call("fmi3EnterInitializationMode", self._enterInit3(comp, False, 0.0, float(start_time), False,
+                                                                           0.0))
+        else:
+            self._raw_call("fmi2EnterInitializationMode", self._enterInit(comp))
+        self._raw_call(f"{fn}ExitInitializationMode", self._exitInit(comp))
+        self._last_time, self._stopped = float(start_time), False
         self._initialized = True
         self.time = float(start_time)
 
@@ -342,10 +405,13 @@ class GearFMU:
         n = len(variables)
         vrs = (ctypes.c_uint * n)(*[v.value_reference for v in variables])
         ctype, dtype = (ctypes.c_double, np.float64) if kind == "Real" else (ctypes.c_int, np.int32)
+        if kind == "Boolean" and self.fmi == 3:
+            ctype, dtype = ctypes.c_bool, np.bool_
         buf = (ctype * n)()
         values = np.frombuffer(buf, dtype=dtype)
         get = {"Real": self._getReal, "Integer": self._getInteger, "Boolean": self._getBoolean}[kind]
-        comp, name = self._component, f"fmi2Get{kind}"
+        fmi3_names = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
+        comp, name = self._component, f"{self._fn}Get{fmi3_names[kind] if self.fmi == 3 else kind}"
 
         def read() -> np.ndarray:
             status = get(comp, vrs, n, buf)
@@ -401,22 +467,33 @@ class GearFMU:
         t_end = self.time + h
         status = self._doStep(self._component, self.time, h, 1)
         if status != _OK:
+            fn = f"{self._fn}DoStep"
             if status == _DISCARD:  # the FMU stopped at its last successful time
                 messages = list(self._call_messages)
                 self.time = self.fmu_time()
                 if not self.terminated():
-                    raise WorkLimitReached("fmi2DoStep", status, messages)
-            self._check("fmi2DoStep", status)
+                    raise WorkLimitReached(fn, status, messages)
+            self._check(fn, status)
         self.time = t_end
 
     def fmu_time(self) -> float:
-        """Return the FMU's own time: fmi2GetRealStatus(fmi2LastSuccessfulTime)."""
+        """Return the FMU's own time: fmi2GetRealStatus(fmi2LastSuccessfulTime), or FMI 3.0's lastSuccessfulTime.
+
+        Under FMI 3.0 it is what the last fmi3DoStep reported (the standard has no time query).
+        """
+        if self.fmi == 3:
+            return self._last_time
         value = ctypes.c_double()
         self._check("fmi2GetRealStatus", self._getRealStatus(self._component, 2, ctypes.byref(value)))
         return float(value.value)
 
     def terminated(self) -> bool:
-        """Return fmi2GetBooleanStatus(fmi2Terminated): the FMU ended the run (unbounded motion)."""
+        """Return whether the FMU ended the run (unbounded motion).
+
+        fmi2GetBooleanStatus(fmi2Terminated); under FMI 3.0 the last fmi3DoStep's terminateSimulation.
+        """
+        if self.fmi == 3:
+            return self._stopped
         value = ctypes.c_int()
         self._check("fmi2GetBooleanStatus", self._getBooleanStatus(self._component, 3, ctypes.byref(value)))
         return bool(value.value)
@@ -435,11 +512,12 @@ class GearFMU:
         FMUError
             The FMU refused (its messages are in the error).
         """
-        state = self._call("getFMUstate")
+        case = "FMUState" if self.fmi == 3 else "FMUstate"
+        state = self._call(f"get{case}")
         try:
-            return self._call("serializeFMUstate", state)  # type: ignore[return-value]
+            return bytes(self._call(f"serialize{case}", state))  # type: ignore[arg-type]
         finally:
-            self._call("freeFMUstate", state)
+            self._call(f"free{case}", state)
 
     def restore_state(self, blob: bytes) -> None:
         """Restore a state written by :meth:`save_state` (of this model).
@@ -449,11 +527,14 @@ class GearFMU:
         FMUError
             A blob of another model, a corrupted one, or a refused state (with the FMU's messages).
         """
-        state = self._call("deSerializeFMUstate", blob)
+        case = "FMUState" if self.fmi == 3 else "FMUstate"
+        state = self._call("deserializeFMUState" if self.fmi == 3 else "deSerializeFMUstate", blob)
         try:
-            self._call("setFMUstate", state)
+            self._call(f"set{case}", state)
         finally:
-            self._call("freeFMUstate", state)
+            self._call(f"free{case}", state)
+        if self.fmi == 3:  # FMI 3.0 has no time query: the blob's header holds it (fmu_src/fmu_state.h)
+            self._last_time, self._stopped = _blob_time(blob), False
         self.time = self.fmu_time()
         self._initialized = self._used = True
 
@@ -485,6 +566,13 @@ class GearFMU:
             self.close()
         except Exception:
             pass
+
+
+def _blob_time(blob: bytes) -> float:
+    """Return the time recorded in a gearfmu FMU state (the layout of fmu_src/fmu_state.h: a double at byte 76)."""
+    import struct
+
+    return float(struct.unpack_from("<d", blob, 76)[0])
 
 
 #: What an analysis accepts as its FMU: a model name (``"SpurGearMesh"``), the path of an ``.fmu``, an open
@@ -535,10 +623,10 @@ class Sampler:
     microsecond, as much as one Python ctypes call. So by default the loop runs in C
     (``fmu_src/tools/strobe.c``, built on first use by :func:`gearfmu.build.strobe_library`): one ctypes
     call per recording window, which calls the FMU's own ``fmi2DoStep``/``fmi2GetReal``/``fmi2GetInteger``
-    (their addresses taken from the FMU binary fmpy loaded), writing straight into preallocated NumPy
-    arrays. Where no C compiler is at hand (a prebuilt FMU on a bare machine) the same loop runs in
-    Python through ctypes function objects without argument conversion (``native=False`` forces it).
-    Both make exactly the same FMI calls with the same arguments. Made by :meth:`GearFMU.sampler`.
+    (FMI 3.0: ``fmi3DoStep``/``fmi3GetFloat64``/``fmi3GetInt32``; their addresses taken from the FMU binary
+    fmpy loaded), writing straight into preallocated NumPy arrays. Where no C compiler is at hand (a prebuilt
+    FMU on a bare machine) the same loop runs in Python through ctypes (``native=False`` forces it). Both
+    make exactly the same FMI calls with the same arguments. Made by :meth:`GearFMU.sampler`.
 
     Parameters
     ----------
@@ -558,19 +646,20 @@ class Sampler:
         dll = fmu._slave.dll
         self._fmu = fmu
         self._n_real, self._n_int = len(real), len(integer)
+        names = (("fmi3DoStep", "fmi3GetFloat64", "fmi3GetInt32") if fmu.fmi == 3 else
+                 ("fmi2DoStep", "fmi2GetReal", "fmi2GetInteger"))
+        self._names = (names[0], f"{names[1]}/{names[2]}")
         # dll[name] gives a new function object: no argtypes of fmpy's or ours apply to it
-        self._do_step, self._get_real, self._get_int = (dll[f] for f in ("fmi2DoStep", "fmi2GetReal",
-                                                                        "fmi2GetInteger"))
-        for f in (self._do_step, self._get_real, self._get_int):
+        functions = [dll[f] for f in names]
+        for f in functions:
             f.restype = ctypes.c_int
         self._vr_real = (ctypes.c_uint * max(1, len(real)))(*[fmu.variable(n).value_reference for n in real])
         self._vr_int = (ctypes.c_uint * max(1, len(integer)))(*[fmu.variable(n).value_reference for n in integer])
-        self._strobe = _strobe_function() if native is None or native else None
+        self._strobe = _strobe_function(fmu.fmi) if native is None or native else None
         if native and self._strobe is None:
             raise RuntimeError("sampler: the C recording loop is not available (no C compiler?)")
         self.native = self._strobe is not None
-        self._addresses = [ctypes.cast(f, ctypes.c_void_p).value for f in
-                           (self._do_step, self._get_real, self._get_int)]
+        self._addresses = [ctypes.cast(f, ctypes.c_void_p).value for f in functions]
 
     def __call__(self, step: float, count: int) -> tuple[np.ndarray, np.ndarray, int]:
         """Advance ``count`` steps of size ``step`` from the FMU's time; read the variables after each.
@@ -597,61 +686,63 @@ class Sampler:
         loop = self._native_loop if self._strobe is not None else self._python_loop
         done, status, failed = loop(t0, step, count, real, integer)
         fmu.time = t0 + done * step
-        if status == _DISCARD and failed == "fmi2DoStep":
+        if status == _DISCARD and failed == self._names[0]:
             fmu.time = fmu.fmu_time()
             exc = UnboundedMotion(failed, status, list(fmu._call_messages))
             exc.done, exc.real, exc.integer = done, real, integer  # type: ignore[attr-defined]
             raise exc
         if status > _WARNING:
             raise FMUError(failed, status, list(fmu._call_messages))
+        if done and self._fmu.fmi == 3:
+            fmu._last_time = fmu.time
         return real, integer, done
 
     def _native_loop(self, t0: float, step: float, count: int, real: np.ndarray,
                      integer: np.ndarray) -> tuple[int, int, str]:
         status, which = ctypes.c_int(), ctypes.c_int()
-        done = self._strobe(*self._addresses, self._fmu._component, t0, step, count,  # type: ignore[misc]
-                            self._vr_real, self._n_real, real.ctypes.data,
-                            self._vr_int, self._n_int, integer.ctypes.data, ctypes.byref(status),
-                            ctypes.byref(which))
-        return done, status.value, ("fmi2DoStep", "fmi2GetReal/fmi2GetInteger")[which.value]
+        args = [*self._addresses, self._fmu._component, t0, step, count, self._vr_real, self._n_real,
+                real.ctypes.data, self._vr_int, self._n_int, integer.ctypes.data, ctypes.byref(status),
+                ctypes.byref(which)]
+        last = ctypes.c_double(t0)
+        if self._fmu.fmi == 3:
+            args.append(ctypes.byref(last))
+        done = self._strobe(*args)  # type: ignore[misc]
+        if self._fmu.fmi == 3 and done < count:
+            self._fmu._last_time = float(last.value)
+            self._fmu._stopped = True if status.value == _DISCARD else self._fmu._stopped
+        return done, status.value, self._names[which.value]
 
     def _python_loop(self, t0: float, step: float, count: int, real: np.ndarray,
                      integer: np.ndarray) -> tuple[int, int, str]:
-        comp = ctypes.c_void_p(self._fmu._component)
-        t, h, yes = ctypes.c_double(), ctypes.c_double(step), ctypes.c_int(1)
-        n_real, n_int = ctypes.c_size_t(self._n_real), ctypes.c_size_t(self._n_int)
-        row_real, row_int = ctypes.c_void_p(), ctypes.c_void_p()
-        base_real, stride_real = real.ctypes.data, real.strides[0]
-        base_int, stride_int = integer.ctypes.data, integer.strides[0]
-        do_step, get_real, get_int, vr_real, vr_int = (self._do_step, self._get_real, self._get_int,
-                                                        self._vr_real, self._vr_int)
-        with_int = self._n_int > 0
+        fmu = self._fmu
+        get_real, get_int = fmu._getReal, fmu._getInteger
+        comp = fmu._component
+        n_real, n_int = self._n_real, self._n_int
+        p_real, p_int = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)
         for k in range(count):
-            t.value = t0 + k * step
-            status = do_step(comp, t, h, yes)
+            status = fmu._doStep(comp, t0 + k * step, step, 1)
             if status > _WARNING:
-                return k, status, "fmi2DoStep"
-            row_real.value = base_real + k * stride_real
-            status = get_real(comp, vr_real, n_real, row_real)
-            if with_int and status <= _WARNING:
-                row_int.value = base_int + k * stride_int
-                status = get_int(comp, vr_int, n_int, row_int)
+                return k, status, self._names[0]
+            status = get_real(comp, self._vr_real, n_real, real[k].ctypes.data_as(p_real))
+            if n_int and status <= _WARNING:
+                status = get_int(comp, self._vr_int, n_int, integer[k].ctypes.data_as(p_int))
             if status > _WARNING:
-                return k, status, "fmi2GetReal/fmi2GetInteger"
+                return k, status, self._names[1]
         return count, _OK, ""
 
 
-@functools.lru_cache(maxsize=1)
-def _strobe_function() -> Callable[..., int] | None:
-    """Return the C recording loop of :class:`Sampler`, or None where it cannot be built."""
+@functools.lru_cache(maxsize=2)
+def _strobe_function(fmi: int = 2) -> Callable[..., int] | None:
+    """Return the C recording loop of :class:`Sampler` for FMI ``fmi``, or None where it cannot be built."""
     from .build import BuildError, strobe_library
 
     try:
         lib = ctypes.CDLL(str(strobe_library()))
     except (BuildError, OSError):
         return None
-    f = lib.gf_strobe
+    f = lib.gf_strobe3 if fmi == 3 else lib.gf_strobe
     vp, d, sz, ip = ctypes.c_void_p, ctypes.c_double, ctypes.c_size_t, ctypes.POINTER(ctypes.c_int)
-    f.argtypes = [vp, vp, vp, vp, d, d, ctypes.c_int, vp, sz, vp, vp, sz, vp, ip, ip]
+    f.argtypes = [vp, vp, vp, vp, d, d, ctypes.c_int, vp, sz, vp, vp, sz, vp, ip, ip,
+                  *([ctypes.POINTER(ctypes.c_double)] if fmi == 3 else [])]
     f.restype = ctypes.c_int
     return f

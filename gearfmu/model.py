@@ -153,6 +153,7 @@ class Model:
     display_units: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     version: str = ""
     output_dependencies: Mapping[str, tuple[str, ...] | None] = field(default_factory=dict)
+    fmi_version: str = "2.0"
 
     # -- reading -------------------------------------------------------------------
 
@@ -161,18 +162,22 @@ class Model:
         """Parse a model description (the text of ``modelDescription.xml``)."""
         root = ET.fromstring(text)
         cs = root.find("CoSimulation")
+        fmi3 = root.get("fmiVersion", "2.0").startswith("3")
         variables = {}
-        for sv in root.iter("ScalarVariable"):
-            var = _variable(sv)
+        listed = root.find("ModelVariables")
+        elements = (list(listed) if listed is not None else []) if fmi3 else list(root.iter("ScalarVariable"))
+        for sv in elements:
+            var = _variable3(sv) if fmi3 else _variable(sv)
             variables[var.name] = var
         ex = root.find("DefaultExperiment")
         experiment = (0.0, 1.0, 0.01) if ex is None else (
             float(ex.get("startTime", 0.0)), float(ex.get("stopTime", 1.0)), float(ex.get("stepSize", 0.01)))
         shown = {d.get("name", ""): (float(d.get("factor", 1.0)), float(d.get("offset", 0.0)))
                  for d in root.iterfind("UnitDefinitions/Unit/DisplayUnit")}
+        deps = _output_dependencies3(root, variables) if fmi3 else _output_dependencies(root, list(variables))
         return cls(root.get("modelName", ""), cs.get("modelIdentifier", "") if cs is not None else "",
-                   root.get("guid", ""), variables, _roles(root), experiment, shown, root.get("version", ""),
-                   _output_dependencies(root, list(variables)))
+                   root.get("instantiationToken" if fmi3 else "guid", ""), variables, _roles(root), experiment, shown,
+                   root.get("version", ""), deps, root.get("fmiVersion", "2.0"))
 
     @classmethod
     def from_fmu(cls, path: str | os.PathLike[str]) -> Model:
@@ -312,6 +317,34 @@ def _variable(sv: ET.Element) -> Variable:
         description=sv.get("description", ""))
 
 
+#: FMI 3.0 variable elements and the FMI 2.0 type names gearfmu uses for them.
+_FMI3_TYPES = {"Float64": "Real", "Float32": "Real", "Int32": "Integer", "Int64": "Integer", "UInt32": "Integer",
+               "Int16": "Integer", "Int8": "Integer", "UInt16": "Integer", "UInt8": "Integer", "UInt64": "Integer",
+               "Boolean": "Boolean", "String": "String", "Enumeration": "Enumeration"}
+
+
+def _variable3(el: ET.Element) -> Variable:
+    """Return an FMI 3.0 variable element (``<Float64 name=... start=...>``) as a :class:`Variable`."""
+    lo, hi = _number(el.get("min")), _number(el.get("max"))
+    return Variable(
+        name=el.get("name", ""), value_reference=int(el.get("valueReference", "0")),
+        type=_FMI3_TYPES.get(el.tag, el.tag), causality=el.get("causality", "local"),
+        variability=el.get("variability", "continuous"), start=_number(el.get("start")), unit=el.get("unit"),
+        display_unit=el.get("displayUnit"), min=-math.inf if lo is None else lo, max=math.inf if hi is None else hi,
+        description=el.get("description", ""))
+
+
+def _output_dependencies3(root: ET.Element, variables: Mapping[str, Variable]) -> dict[str, tuple[str, ...] | None]:
+    """FMI 3.0 ``<ModelStructure><Output valueReference dependencies>``: each output's dependencies by name."""
+    by_vr = {v.value_reference: name for name, v in variables.items()}
+    out: dict[str, tuple[str, ...] | None] = {}
+    for u in root.iterfind("ModelStructure/Output"):
+        deps = u.get("dependencies")
+        out[by_vr[int(u.get("valueReference", "0"))]] = (None if deps is None else
+                                                        tuple(by_vr[int(i)] for i in deps.split()))
+    return out
+
+
 def _output_dependencies(root: ET.Element, names: list[str]) -> dict[str, tuple[str, ...] | None]:
     """``<ModelStructure><Outputs>``: each output's dependencies by name (indices are 1-based, document order)."""
     out: dict[str, tuple[str, ...] | None] = {}
@@ -324,6 +357,8 @@ def _output_dependencies(root: ET.Element, names: list[str]) -> dict[str, tuple[
 
 def _roles(root: ET.Element) -> Roles:
     el = root.find("VendorAnnotations/Tool[@name='gearfmu']/Roles")
+    if el is None:  # FMI 3.0
+        el = root.find("Annotations/Annotation[@type='gearfmu']/Roles")
     if el is None:
         return Roles()
     values: dict[str, object] = {}
@@ -379,6 +414,7 @@ class _MeshNames:
     rtol: str = "rtol"
     method: str = "method"
     max_steps: str = "max_steps_per_call"
+    x_max: str = "x_max"
     dT: str = "dT"  # noqa: N815
 
 

@@ -28,8 +28,8 @@ class Result:
     Attributes
     ----------
     t, x, v, mesh_force, contact : ndarray
-        Samples at the communication points: the two state components, the force and the contact
-        (as float: +1, 0, -1).
+        Samples at the communication points: the first two state components, the force and the contact
+        (as float: +1, 0, -1; NaN for a model without a force or contact output).
     params : dict
         Every parameter and input value of the run.
     b_eff : float
@@ -38,6 +38,8 @@ class Result:
         The forcing period of the run.
     roles : Roles
         The roles of the model that ran (names of the state and the key parameters, for labels).
+    states : dict of ndarray
+        Every state variable's samples by name (a model may have more than two).
     """
 
     t: np.ndarray
@@ -49,6 +51,7 @@ class Result:
     b_eff: float = float("nan")
     period: float = 2.0 * np.pi
     roles: Roles = field(default_factory=Roles)
+    states: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def omega_h(self) -> float:
@@ -73,7 +76,7 @@ def result_of(fmu: GearFMU, run: Trajectory) -> Result:
     nan = np.full(len(run.t) if run.t is not None else 0, np.nan)
     return Result(run.t if run.t is not None else nan, tr[roles.state[0]], tr[roles.state[1]],
                   tr.get(roles.force or "", nan), tr.get(roles.contact or "", nan).astype(float), run.params,
-                  _clearance(fmu), run.period, roles)
+                  _clearance(fmu), run.period, roles, {n: tr[n] for n in roles.state})
 
 
 def simulate(
@@ -131,15 +134,19 @@ def simulate(
 def _sampled(g: GearFMU, times: np.ndarray, full: dict[str, float], period: float) -> Result:
     """Sample the state, force and contact at ``times`` (the FMU stands at times[0])."""
     rd = Readers(g)
-    out = np.full((len(times), 4), np.nan)
-    k = len(rd.trace_names)
+    roles = g.model.roles
+    out = np.full((len(times), len(rd.trace_names)), np.nan)  # the state, then the force (if any)
+    contact = np.full(len(times), np.nan)
     for i, t in enumerate(times):
         if i:
             g.advance_to(t)
-        out[i, :k] = rd.trace()
+        out[i] = rd.trace()
         if rd.contact is not None:
-            out[i, 3] = rd.contact_value()
-    return Result(times, out[:, 0], out[:, 1], out[:, 2], out[:, 3], full, _clearance(g), period, g.model.roles)
+            contact[i] = rd.contact_value()
+    d = len(roles.state)
+    force = out[:, d] if roles.force else np.full(len(times), np.nan)
+    return Result(times, out[:, 0], out[:, 1], force, contact, full, _clearance(g), period, roles,
+                  {n: out[:, j] for j, n in enumerate(roles.state)})
 
 
 def poincare(
@@ -169,8 +176,8 @@ def poincare(
 
     Returns
     -------
-    ndarray, shape (record, 2)
-        The section points; fewer rows if the motion became unbounded.
+    ndarray, shape (record, d)
+        The section points (d state components); fewer rows if the motion became unbounded.
     """
     with instance(fmu) as g:
         return record_pass(g, g.model.with_state(params, x0), transient, record).points

@@ -3,9 +3,10 @@
 :class:`Classify` records one trajectory at a grid point and labels it (motion, period, Lyapunov exponents,
 and, where asked for, the section points, one field per state variable named after it): the worker of
 :func:`gearfmu.sweep`, :func:`gearfmu.map2d` (without points), :func:`gearfmu.basins` and
-:func:`gearfmu.census` (whose attractors are identified from the points afterwards). It asks the FMU for
-only what it reads: where the model has a ``tangents`` parameter, the Lyapunov vectors without the
-state-transition matrix and extremes.
+:func:`gearfmu.census` (whose attractors are identified from the points afterwards). :class:`Sections`
+records the section points only. Each asks the FMU for only what it reads: where the model has a
+``tangents`` parameter, Classify the Lyapunov vectors without the state-transition matrix and extremes,
+Sections nothing beside the state.
 """
 
 from __future__ import annotations
@@ -22,7 +23,10 @@ from .fmu import GearFMU
 from .model import Model
 from .settings import Settings
 
-__all__ = ["Classify", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "section_field"]
+__all__ = ["Classify", "Sections", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "TANGENTS_NONE", "section_field"]
+
+#: The ``tangents`` setting of a worker that reads the state only.
+TANGENTS_NONE = 0
 
 #: The ``tangents`` setting of a worker that reads the Lyapunov sums but not the state-transition matrix.
 TANGENTS_EXPONENTS = 1
@@ -72,4 +76,30 @@ class Classify:
                 col = np.full(st.record, np.nan)
                 col[: len(run.points)] = run.points[:, j]
                 out[section_field(name)] = col
+        return out, (None if run.unbounded else run.final)
+
+
+@dataclass(frozen=True)
+class Sections:
+    """The section points only (the data of a bifurcation diagram), integrated without any tangent vector."""
+
+    def fields(self, model: Model, settings: Settings) -> dict[str, Field]:
+        """One ``section_<state>`` field per state variable."""
+        return {section_field(n): Field((settings.record,), "f8", np.nan) for n in model.roles.state}
+
+    def options(self, model: Model) -> dict[str, float]:
+        """No tangent vectors, where the model can leave them out."""
+        return {model.roles.tangents: TANGENTS_NONE} if model.roles.tangents else {}
+
+    def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
+                 ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
+        """Record the section points of one run; its final state (None if it became unbounded)."""
+        from .run import record
+
+        run = record(fmu, params, settings.transient, settings.record)
+        out: dict[str, Any] = {}
+        for j, name in enumerate(fmu.model.roles.state):
+            col = np.full(settings.record, np.nan)
+            col[: len(run.points)] = run.points[:, j]
+            out[section_field(name)] = col
         return out, (None if run.unbounded else run.final)

@@ -36,3 +36,39 @@ def gear(fmu_file):
 def defaults(fmu_file) -> dict:
     with GearFMU(fmu_file) as g:
         return g.start_values()
+
+
+def build_test_model(c_file: Path, out_dir: Path) -> Path:
+    """Build a test-only model (one C file over the product's FMI layer and integrator) into an FMI 2.0 FMU."""
+    import subprocess
+    import zipfile
+
+    import fmpy
+
+    from gearfmu.build import compile_flags, compiler, fmi_headers, source_dir
+
+    src = source_dir()
+    name = c_file.stem.title().replace("_", "")
+    core = [src / f for f in ("fmu_state.c", "gf_common.c", "model.c", "integrator.c")]
+    gen = out_dir / "gen_model_description"
+    subprocess.run([compiler(), "-std=c99", "-O0", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{src}", "-o",
+                    str(gen), str(src / "tools" / "gen_model_description.c"), *map(str, core), str(c_file), "-lm"],
+                   check=True, capture_output=True, text=True)
+    xml = subprocess.run([str(gen), "fmi2_layer.c", *(p.name for p in core), c_file.name], check=True,
+                         capture_output=True, text=True).stdout
+    lib = out_dir / (name + fmpy.sharedLibraryExtension)
+    subprocess.run([compiler(), *compile_flags(), "-Werror", f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
+                    str(src / "fmi2_layer.c"), *map(str, core), str(c_file), "-lm"],
+                   check=True, capture_output=True, text=True)
+    target = out_dir / f"{name}.fmu"
+    with zipfile.ZipFile(target, "w") as z:
+        z.writestr("modelDescription.xml", xml)
+        z.write(lib, f"binaries/{fmpy.platform}/{lib.name}")
+    return target
+
+
+@pytest.fixture(scope="session")
+def duffing_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """DuffingChain (tests/models/duffing_chain.c): a second forced model, four states, no contact."""
+    return build_test_model(Path(__file__).parent / "models" / "duffing_chain.c",
+                            tmp_path_factory.mktemp("duffing"))

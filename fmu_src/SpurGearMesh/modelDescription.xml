@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SpurGearMesh"
-  guid="{5f0c2b7e-3d41-4c8a-9e6b-71a2d4c0e913}"
+  guid="{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}"
   description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
-  version="2.0.0"
+  version="2.1.0"
   generationTool="gearfmu"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
@@ -60,7 +60,7 @@
 
   <VendorAnnotations>
     <Tool name="gearfmu">
-      <Roles state="x v" initialState="x0 v0" exponents="lyap_sum lyap_sum2" contact="contact" force="mesh_force" clearance="b_eff" frequency="omega_h" temperature="dT" key="s xi dT" stm="stm_xx stm_xv stm_vx stm_vv" extremes="x_lo x_hi" tolerance="rtol"/>
+      <Roles state="x v" initialState="x0 v0" exponents="lyap_sum lyap_sum2" contact="contact" force="mesh_force" clearance="b_eff" frequency="omega_h" temperature="dT" key="s xi dT" stm="stm_xx stm_xv stm_vx stm_vv" extremes="x_lo x_hi" tangents="tangents" tolerance="rtol"/>
     </Tool>
   </VendorAnnotations>
 
@@ -174,11 +174,11 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="lyap_sum" valueReference="27" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the first tangent vector since the start">
+    <ScalarVariable name="lyap_sum" valueReference="27" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the first tangent vector since the start (NaN with tangents = 0)">
       <Real/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="lyap_sum2" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the second (Gram-Schmidt) tangent vector">
+    <ScalarVariable name="lyap_sum2" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the second (Gram-Schmidt) tangent vector (NaN with tangents = 0)">
       <Real/>
     </ScalarVariable>
     <!-- index 30 -->
@@ -194,32 +194,36 @@
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="stm_xx" valueReference="32" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dx(start)">
+    <ScalarVariable name="stm_xx" valueReference="32" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dx(start) (NaN with tangents &lt; 2)">
       <Real/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="stm_xv" valueReference="33" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dv(start)">
+    <ScalarVariable name="stm_xv" valueReference="33" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dv(start) (NaN with tangents &lt; 2)">
       <Real/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="stm_vx" valueReference="34" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dx(start)">
+    <ScalarVariable name="stm_vx" valueReference="34" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dx(start) (NaN with tangents &lt; 2)">
       <Real/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="stm_vv" valueReference="35" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dv(start)">
+    <ScalarVariable name="stm_vv" valueReference="35" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dv(start) (NaN with tangents &lt; 2)">
       <Real/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="x_lo" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Smallest x over the last doStep (turning points located)">
+    <ScalarVariable name="x_lo" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Smallest x over the last doStep (turning points located) (NaN with tangents &lt; 2)">
       <Real/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="x_hi" valueReference="37" causality="output" variability="discrete" initial="calculated" description="Largest x over the last doStep (turning points located)">
+    <ScalarVariable name="x_hi" valueReference="37" causality="output" variability="discrete" initial="calculated" description="Largest x over the last doStep (turning points located) (NaN with tangents &lt; 2)">
       <Real/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="max_steps_per_call" valueReference="38" causality="parameter" variability="tunable" initial="exact" description="Work limit of one doStep: integrator steps (method = 1) or sub-interval pieces (method = 0) beyond which it stops and returns fmi2Discard at the time reached (fmi2LastSuccessfulTime)">
       <Integer min="1" max="2147483647" start="7000000"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable name="tangents" valueReference="39" causality="parameter" variability="fixed" initial="exact" description="What is integrated beside x and v: 0 nothing, 1 the two Lyapunov tangent vectors (lyap_sum, lyap_sum2), 2 also the state-transition matrix and the extremes of x (stm_*, x_lo, x_hi); the outputs left out read NaN. With method = 0 x and v are the same bit for bit for every value; DOP853 (method = 1) controls its step by the integrated tangents too, so its steps differ">
+      <Integer min="0" max="2" start="2"/>
     </ScalarVariable>
   </ModelVariables>
 

@@ -22,10 +22,11 @@ static long find(const gf_model *m, const char *name)
     return -1;
 }
 
-/* One run: start values, param = value, dT; `transient` periods in one step, then `record` one by one.
- * Returns the largest Lyapunov exponent over the recording in *lle, 0 on success. */
-static int one_run(const gf_model *m, gf_data *d, long ip, double value, long idt, double dT, int transient,
-                   int record, double *lle)
+/* One run: start values, param = value, dT, the tangents parameter (if the model has one and tangents >= 0);
+ * `transient` periods in one step, then `record` one by one. Returns the largest Lyapunov exponent over the
+ * recording in *lle (NaN without tangent vectors), 0 on success. */
+static int one_run(const gf_model *m, gf_data *d, long ip, double value, long idt, double dT, int tangents,
+                   int transient, int record, double *lle)
 {
     const long iw = gf_find_role(m, GF_ROLE_FREQUENCY, 0), il = gf_find_role(m, GF_ROLE_EXPONENT, 0);
     char text[512];
@@ -35,6 +36,8 @@ static int one_run(const gf_model *m, gf_data *d, long ip, double value, long id
     for (size_t i = 0; i < m->n_vars; ++i) d->val[i] = m->vars[i].start;
     d->val[ip] = value;
     d->val[idt] = dT;
+    const long itan = gf_find_role(m, GF_ROLE_TANGENTS, 0);
+    if (itan >= 0 && tangents >= 0) d->val[itan] = tangents;
     d->time = 0.0;
     if (m->prepare && m->prepare(d, &msg) != GF_OK) return 3;
     if (m->init_state) m->init_state(d);
@@ -50,11 +53,11 @@ static int one_run(const gf_model *m, gf_data *d, long ip, double value, long id
     return 0;
 }
 
-/* Sweep parameter `param` over n values (at temperature rise dT); each run integrates `transient`
- * forcing periods in one step, then `record` periods one by one. Writes the
+/* Sweep parameter `param` over n values (at temperature rise dT, with `tangents`, -1: the model's default);
+ * each run integrates `transient` forcing periods in one step, then `record` periods one by one. Writes the
  * largest Lyapunov exponent of each run into lle. Returns 0 on success. */
-BENCH_EXPORT int gf_bench_sweep(const char *param, const double *values, int n, double dT, int transient,
-                                int record, double *lle)
+BENCH_EXPORT int gf_bench_sweep(const char *param, const double *values, int n, double dT, int tangents,
+                                int transient, int record, double *lle)
 {
     const gf_model *m = gf_model_definition();
     const long ip = find(m, param), idt = gf_find_role(m, GF_ROLE_TEMPERATURE, 0);
@@ -63,7 +66,8 @@ BENCH_EXPORT int gf_bench_sweep(const char *param, const double *values, int n, 
     void *work = m->work_size ? calloc(1, m->work_size) : NULL;
     int rc = (!buf || (m->work_size && !work)) ? 2 : 0;
     gf_data d = { buf, buf + m->n_vars, buf + m->n_vars + m->n_y, 0.0, work };
-    for (int k = 0; k < n && rc == 0; ++k) rc = one_run(m, &d, ip, values[k], idt, dT, transient, record, lle + k);
+    for (int k = 0; k < n && rc == 0; ++k)
+        rc = one_run(m, &d, ip, values[k], idt, dT, tangents, transient, record, lle + k);
     free(work);
     free(buf);
     return rc;

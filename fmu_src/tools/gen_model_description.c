@@ -186,7 +186,7 @@ static void vendor_annotations(const gf_model *m, int v3)
         { "exponents", GF_ROLE_EXPONENT }, { "contact", GF_ROLE_CONTACT }, { "force", GF_ROLE_FORCE },
         { "clearance", GF_ROLE_CLEARANCE }, { "frequency", GF_ROLE_FREQUENCY },
         { "temperature", GF_ROLE_TEMPERATURE }, { "key", GF_ROLE_KEY },
-        { "stm", GF_ROLE_STM }, { "extremes", GF_ROLE_EXTREMES },
+        { "stm", GF_ROLE_STM }, { "extremes", GF_ROLE_EXTREMES }, { "tangents", GF_ROLE_TANGENTS },
     };
     printf(v3 ? "  <Annotations>\n    <Annotation type=\"gearfmu\">\n      <Roles"
               : "  <VendorAnnotations>\n    <Tool name=\"gearfmu\">\n      <Roles");

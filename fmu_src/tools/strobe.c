@@ -6,12 +6,14 @@
  * variables after each. At a few hundred thousand forcing periods per second
  * the FMU's work per step is about a microsecond, as much as one Python ctypes
  * call; so the loop runs here and calls the FMU through its own FMI 2.0
- * functions (addresses taken from the FMU's binary), exactly the calls a
- * Python loop would make, without the interpreter between them.
+ * functions (gf_strobe) or FMI 3.0 functions (gf_strobe3), addresses taken
+ * from the FMU's binary: exactly the calls a Python loop would make, without
+ * the interpreter between them.
  */
 #include <stddef.h>
 
 #include "fmi2FunctionTypes.h"
+#include "fmi3FunctionTypes.h"
 
 #if defined(_WIN32)
 #define STROBE_EXPORT __declspec(dllexport)
@@ -45,6 +47,37 @@ STROBE_EXPORT int gf_strobe(fmi2DoStepTYPE *do_step, fmi2GetRealTYPE *get_real, 
         s = get_real(comp, vr_real, n_real, real + (size_t)k * n_real);
         if (s <= fmi2Warning && n_int > 0) s = get_int(comp, vr_int, n_int, ints + (size_t)k * n_int);
         if (s > fmi2Warning) {
+            *status = (int)s;
+            *which = 1;
+            return k;
+        }
+    }
+    return count;
+}
+
+/* gf_strobe for an FMI 3.0 instance: fmi3DoStep, fmi3GetFloat64, fmi3GetInt32. A doStep that asks to
+ * terminate or returns early counts as a failed step with its status (fmi3Discard when it said OK), and
+ * *last holds its lastSuccessfulTime. */
+STROBE_EXPORT int gf_strobe3(fmi3DoStepTYPE *do_step, fmi3GetFloat64TYPE *get_real, fmi3GetInt32TYPE *get_int,
+                             fmi3Instance inst, double t0, double step, int count,
+                             const fmi3ValueReference *vr_real, size_t n_real, fmi3Float64 *real,
+                             const fmi3ValueReference *vr_int, size_t n_int, fmi3Int32 *ints,
+                             int *status, int *which, double *last)
+{
+    *status = fmi3OK;
+    *which = 0;
+    for (int k = 0; k < count; ++k) {
+        fmi3Boolean event = fmi3False, terminate = fmi3False, early = fmi3False;
+        fmi3Status s = do_step(inst, t0 + k * step, step, fmi3True, &event, &terminate, &early, last);
+        if (s <= fmi3Warning && (terminate || early)) s = fmi3Discard;
+        if (s > fmi3Warning) {
+            *status = (int)s;
+            *which = 0;
+            return k;
+        }
+        s = get_real(inst, vr_real, n_real, real + (size_t)k * n_real, n_real);
+        if (s <= fmi3Warning && n_int > 0) s = get_int(inst, vr_int, n_int, ints + (size_t)k * n_int, n_int);
+        if (s > fmi3Warning) {
             *status = (int)s;
             *which = 1;
             return k;
