@@ -17,7 +17,7 @@
 #include <string.h>
 
 #ifndef GF_FMI2_ENGINE
-#error "fmi3_layer.c runs on the FMI 2.0 layer renamed: build both with GF_FMI2_ENGINE defined (gearfmu/build.py)"
+#error "fmi3_layer.c runs on the FMI 2.0 layer renamed: build both with GF_FMI2_ENGINE defined (gearfmu/fmi/build.py)"
 #endif
 
 #include "fmi2Functions.h"

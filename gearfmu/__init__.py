@@ -1,18 +1,28 @@
 """gearfmu: spur-gear dynamics with thermal backlash as FMI 2.0 and 3.0 FMUs, and their analysis.
 
 The equations of motion live once, in C (``fmu_src/``); Python builds the
-FMUs, drives them through fmpy and analyses the results.
+FMUs, drives them through fmpy and analyses the results. The package has
+floors, each importing only those below it: :mod:`gearfmu.files` (atomic
+writes), :mod:`gearfmu.fmi` (build, run and read FMUs), :mod:`gearfmu.engine`
+(any worker over a grid, on local cores or Dask, streamed to disk),
+:mod:`gearfmu.analysis` (single runs, sweeps, maps, attractors, orbits), then
+plots, co-simulation, gear design, the CLI and the benchmark. Everything a
+user calls is here at the top.
 """
 
 from importlib.metadata import PackageNotFoundError, version
 
-from .analysis import Motion, classify, spectrum
-from .attractors import Attractor, Basins, Census, basins, census
-from .build import build_fmu, fmu_path
-from .orbits import Bifurcation, Branch, Orbit, OrbitError, continuation, periodic_orbit
-from .simulation import Result, poincare, simulate
+from .analysis.attractors import Attractor, Basins, Census, basins, census
+from .analysis.motion import Motion, classify, spectrum
+from .analysis.orbits import Bifurcation, Branch, Orbit, OrbitError, continuation, periodic_orbit
+from .analysis.settings import Settings
+from .analysis.simulation import Result, poincare, simulate
+from .analysis.sweep import MapResult, SweepResult, map2d, sweep
+from .engine import Axis, Execution, Grid, GridResult, run_grid
+from .fmi.build import build_fmu, fmu_path
+from .fmi.fmu import GearFMU
+from .fmi.model import load_model
 from .stiffness import GearPair, GearParameters, gear_parameters
-from .sweep import MapResult, SweepResult, map2d, sweep
 
 try:
     __version__ = version("gearfmu")
@@ -21,17 +31,23 @@ except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
 
 __all__ = [
     "Attractor",
+    "Axis",
     "Basins",
     "Bifurcation",
     "Branch",
     "Census",
+    "Execution",
+    "GearFMU",
     "GearPair",
     "GearParameters",
+    "Grid",
+    "GridResult",
     "MapResult",
     "Motion",
     "Orbit",
     "OrbitError",
     "Result",
+    "Settings",
     "SweepResult",
     "__version__",
     "basins",
@@ -41,9 +57,11 @@ __all__ = [
     "continuation",
     "fmu_path",
     "gear_parameters",
+    "load_model",
     "map2d",
     "periodic_orbit",
     "poincare",
+    "run_grid",
     "simulate",
     "spectrum",
     "sweep",

@@ -38,13 +38,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .build import compile_flags, compiler, fmu_path, model_sources, source_dir
-from .engine import Axis, Grid, run_grid
-from .fmu import GearFMU
-from .model import MESH, PAIR
-from .settings import Settings
-from .sweep import sweep
-from .workers import Sections
+from .analysis.settings import Settings
+from .analysis.sweep import sweep
+from .analysis.workers import Sections
+from .engine.grid import Axis, Grid, run_grid
+from .fmi.build import compile_flags, compiler, fmu_path, model_sources, source_dir
+from .fmi.fmu import GearFMU
+from .fmi.model import MESH, PAIR
 
 __all__ = ["main"]
 
@@ -182,7 +182,7 @@ def _jobs(args: argparse.Namespace, stack: contextlib.ExitStack, values: np.ndar
 
 
 def _serial() -> object:
-    from .execution import Execution
+    from .engine.execution import Execution
 
     return Execution(jobs=1, progress=False)
 
@@ -224,7 +224,7 @@ WORK_LIMIT_JOBS = (
 
 def _work_limit_timings() -> int:
     """Time one doStep that stops at the default work limit, per model and integrator."""
-    from .fmu import WorkLimitReached
+    from .fmi.fmu import WorkLimitReached
 
     print(f"doSteps stopped by the default max_steps_per_call; {os.cpu_count()} cores, {platform.machine()}, "
           f"{platform.processor() or platform.system()}")
@@ -245,8 +245,8 @@ def _work_limit_timings() -> int:
 
 def _attractor_timings(n_basins: int) -> None:
     """Time the continuation of the period-1 orbit (one core) and a basins grid (2 jobs)."""
-    from .attractors import basins
-    from .orbits import continuation
+    from .analysis.attractors import basins
+    from .analysis.orbits import continuation
 
     t = time.perf_counter()
     branch = continuation(MESH.s, 0.1, 0.8, {MESH.dT: 50.0}, switch=True)

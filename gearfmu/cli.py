@@ -93,7 +93,7 @@ def _pyplot():  # noqa: ANN202 - imported lazily: `gearfmu build` needs no matpl
 
 
 def _cmd_build(args: argparse.Namespace) -> int:
-    from .build import MODELS, build_fmu
+    from .fmi.build import MODELS, build_fmu
 
     models = MODELS if args.model == "all" else (args.model,)
     for model in models:
@@ -105,9 +105,9 @@ def _cmd_build(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .analysis.simulation import forcing_period, simulate
+    from .fmi.validation import check_out
     from .plots import time_history_figure
-    from .simulation import forcing_period, simulate
-    from .validation import check_out
 
     out = check_out(args.out)
     params = _parameters(args)
@@ -161,18 +161,18 @@ def _add_parallel_options(p: argparse.ArgumentParser) -> None:
 
 
 def _settings(args: argparse.Namespace) -> object:
-    from .settings import Settings
+    from .analysis.settings import Settings
 
     return Settings(transient=args.transient, record=args.record)
 
 
 def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = None) -> dict[str, float]:
-    """Return the --set values, checked before anything runs (:func:`gearfmu.validation.check_values`).
+    """Return the --set values, checked before anything runs (:func:`gearfmu.fmi.validation.check_values`).
 
     Without ``grid`` (one parameter set) the FMU is also initialized with them, which refuses
     combinations such as thermal interference. A name in ``grid`` (swept) may not be set as well.
     """
-    from .validation import check_values
+    from .fmi.validation import check_values
 
     params = parse_assignments(args.set)
     for name in grid or {}:
@@ -183,8 +183,8 @@ def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = 
 
 
 def _execution(args: argparse.Namespace) -> object:
-    from .execution import Execution
-    from .validation import check_out
+    from .engine.execution import Execution
+    from .fmi.validation import check_out
 
     check_out(args.out)
     if args.scheduler is not None:
@@ -204,7 +204,7 @@ def _require_distributed() -> None:
 
 def _grid_size(args: argparse.Namespace, points: int, keep_points: bool, what: str) -> None:
     """Refuse a grid over the memory budget before its values are made (:func:`check_result_size`)."""
-    from .validation import check_result_size, grid_bytes
+    from .fmi.validation import check_result_size, grid_bytes
 
     check_result_size(grid_bytes(points, args.record, keep_points), what, args.allow_large)
 
@@ -225,7 +225,7 @@ def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
 
 
 def _cmd_classify(args: argparse.Namespace) -> int:
-    from .analysis import classify
+    from .analysis.motion import classify
 
     m = classify(_parameters(args), transient=args.transient, record=args.record)
     if args.json:
@@ -243,8 +243,8 @@ def _report_invalid(count: int, message: str, total: int) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    from .analysis.sweep import grid, sweep
     from .plots import bifurcation_figure
-    from .sweep import grid, sweep
 
     ex = _execution(args)
     _grid_size(args, args.num * (args.starts or 1), True, f"a sweep of {args.num} values x {args.starts or 1} starts")
@@ -259,8 +259,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_map(args: argparse.Namespace) -> int:
+    from .analysis.sweep import grid, map2d
     from .plots import lle_map_figure
-    from .sweep import grid, map2d
 
     ex = _execution(args)
     _grid_size(args, args.xnum * args.ynum, False, f"a map of {args.xnum} x {args.ynum} values")
@@ -276,9 +276,9 @@ def _cmd_map(args: argparse.Namespace) -> int:
 def _cmd_panel(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from .analysis import panel
+    from .analysis.motion import panel
+    from .fmi.validation import check_out
     from .plots import panel_figure
-    from .validation import check_out
 
     out = check_out(args.out)
     res, motion = panel(_parameters(args), transient=args.transient, record=args.record, periods=args.periods)
@@ -310,7 +310,7 @@ def _complex_pairs(mu: object) -> list[list[float]]:
 
 
 def _cmd_orbit(args: argparse.Namespace) -> int:
-    from .orbits import periodic_orbit
+    from .analysis.orbits import periodic_orbit
 
     o = periodic_orbit(_parameters(args), period=args.period, guess=_guess(args.guess))
     if args.json:
@@ -327,9 +327,9 @@ def _cmd_orbit(args: argparse.Namespace) -> int:
 
 
 def _cmd_continue(args: argparse.Namespace) -> int:
-    from .orbits import continuation
+    from .analysis.orbits import continuation
+    from .fmi.validation import check_out
     from .plots import continuation_figure
-    from .validation import check_out
 
     out = check_out(args.out)
     overlay = _overlay(args.overlay, args.param)
@@ -356,7 +356,7 @@ def _cmd_continue(args: argparse.Namespace) -> int:
 
 def _overlay(path: str | None, param: str) -> object:
     """Load the --overlay sweep before anything is computed; it must sweep the continued parameter."""
-    from .sweep import SweepResult
+    from .analysis.sweep import SweepResult
 
     if not path:
         return None
@@ -373,7 +373,7 @@ def _overlay(path: str | None, param: str) -> object:
 
 
 def _cmd_basins(args: argparse.Namespace) -> int:
-    from .attractors import basins
+    from .analysis.attractors import basins
     from .plots import basins_figure
 
     if len(args.num) > 2:
@@ -391,9 +391,9 @@ def _cmd_basins(args: argparse.Namespace) -> int:
 
 
 def _cmd_census(args: argparse.Namespace) -> int:
-    from .attractors import census
+    from .analysis.attractors import census
+    from .analysis.sweep import grid
     from .plots import census_figure
-    from .sweep import grid
 
     ex = _execution(args)
     _grid_size(args, args.num * args.starts, True, f"a census of {args.num} values x {args.starts} starts")
@@ -423,8 +423,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
     import zipfile
     from xml.etree import ElementTree
 
-    from .build import MODELS, fmu_path
-    from .model import Model, load_model
+    from .fmi.build import MODELS, fmu_path
+    from .fmi.model import Model, load_model
 
     target = Path(args.model)
     if target.suffix == ".fmu" or target.is_file():
@@ -588,10 +588,12 @@ def build_parser() -> argparse.ArgumentParser:
     _add_figure_options(q)
     q.set_defaults(func=_cmd_panel)
     _add_attractor_commands(sub)
+    from .fmi.build import DEFAULT_MODEL
+
     i = sub.add_parser("info", help="list a model's variables: causality, unit, start value, admissible range",
                        description="Print every variable of MODEL (default SpurGearMesh) or of any FMU file with "
                                    "its value reference, causality, type, unit, start value and admissible range.")
-    i.add_argument("model", nargs="?", default="SpurGearMesh",
+    i.add_argument("model", nargs="?", default=DEFAULT_MODEL,
                    help="model name (default SpurGearMesh) or the path of any .fmu")
     i.set_defaults(func=_cmd_info)
     return p
@@ -616,7 +618,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _run(parser: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     """Run the chosen command; user errors become one line on stderr (exit 2, or 1 for OS errors)."""
-    from .execution import WorkerLost
+    from .engine.execution import WorkerLost
 
     try:
         return int(args.func(args) or 0)

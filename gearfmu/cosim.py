@@ -29,8 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from .fmu import GearFMU
-from .model import load_model
+from .fmi.fmu import GearFMU
+from .fmi.model import load_model
 
 __all__ = ["SCHEMES", "Component", "Connection", "System", "exchange_order", "run", "run_fmpy_ssp", "run_libcosim",
            "ssp_parameter_set", "write_ssp"]

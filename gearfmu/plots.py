@@ -13,10 +13,10 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.colors import TwoSlopeNorm  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from .analysis import Motion, motion_label, spectrum  # noqa: E402
-from .model import SYMBOLS, Model, load_model  # noqa: E402
-from .simulation import Result  # noqa: E402
-from .sweep import MapResult, SweepResult  # noqa: E402
+from .analysis.motion import Motion, motion_label, spectrum  # noqa: E402
+from .analysis.simulation import Result  # noqa: E402
+from .analysis.sweep import MapResult, SweepResult  # noqa: E402
+from .fmi.model import SYMBOLS, Model, load_model  # noqa: E402
 
 __all__ = ["basins_figure", "bifurcation_figure", "census_figure", "context", "continuation_figure",
            "distinct_colors", "lle_map_figure", "panel_figure", "set_title", "time_history_figure", "wrap_title"]
@@ -65,10 +65,10 @@ def context(params: Mapping[str, float], exclude: Iterable[str] = (), model: Mod
 
     The model's key parameters (role ``key``) and every parameter whose value differs from its start value,
     with the paper's symbols, in their display units (``m = 4 mm``, ``α = 20 deg``); ``exclude`` (the swept or
-    mapped names) left out.
+    mapped names) left out, and so is what only chose the work done (the tangents a worker asked for).
     """
     m = model if model is not None else load_model()
-    skip = set(exclude) | set(m.roles.initial_state)
+    skip = set(exclude) | set(m.roles.initial_state) | ({m.roles.tangents} if m.roles.tangents else set())
     starts = m.start_values()
     names = [k for k in m.roles.key if k in params]
     names += sorted(k for k, v in params.items() if k in starts and k not in names and v != starts[k])
@@ -254,7 +254,7 @@ _BIF_STYLE = {"period-doubling": ("^", "C3"), "fold": ("X", "C1"), "neimark-sack
 
 
 def _label_of(name: str, model: object | None) -> str:
-    from .model import load_model
+    from .fmi.model import load_model
 
     m = model if model is not None else load_model()
     return m.axis_label(name)  # type: ignore[attr-defined]
@@ -262,7 +262,7 @@ def _label_of(name: str, model: object | None) -> str:
 
 def _state_label(k: int, model: object | None) -> str:
     """Axis label of the k-th state component (x, then v for SpurGearMesh)."""
-    from .model import load_model
+    from .fmi.model import load_model
 
     m = model if model is not None else load_model()
     return m.axis_label(m.roles.state[k])  # type: ignore[attr-defined]
@@ -290,11 +290,11 @@ def continuation_figure(branch: object, overlay: SweepResult | None = None, mode
 
     Parameters
     ----------
-    branch : gearfmu.orbits.Branch
+    branch : gearfmu.analysis.orbits.Branch
         The branch (its children are drawn too).
     overlay : SweepResult, optional
         A sweep over the same parameter, drawn as grey dots.
-    model : gearfmu.model.Model, optional
+    model : gearfmu.fmi.model.Model, optional
         For symbols and units (default: SpurGearMesh's).
     title : str, optional
         Figure title.

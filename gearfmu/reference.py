@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from .model import MESH as M
+from .fmi.model import MESH as M
 
 __all__ = ["effective_half_backlash", "reference_orbit", "variational_orbit"]
 

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import quad
 
-from .model import MESH, PAIR
+from .fmi.model import MESH, PAIR
 
 __all__ = ["GearPair", "GearParameters", "MeshStiffness", "Scales", "contact_ratio", "gear_parameters",
            "mesh_stiffness"]

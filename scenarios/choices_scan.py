@@ -34,7 +34,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import PAPER_TABLE1, PAPER_TABLE2, PAPER_TABLE3  # noqa: E402
 
 import gearfmu  # noqa: E402
-from gearfmu.attractors import census  # noqa: E402
+from gearfmu.analysis.attractors import census  # noqa: E402
 from gearfmu.plots import census_figure  # noqa: E402
 
 STARTS = [(x, v) for x in np.linspace(-1.5, 1.5, 4) for v in np.linspace(-1.5, 1.5, 4)] + [

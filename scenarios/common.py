@@ -22,11 +22,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
-from gearfmu.analysis import motion_label, panel
+from gearfmu.analysis.motion import motion_label, panel
+from gearfmu.analysis.sweep import SweepResult, default_starts, grid
 from gearfmu.cli import OneLineParser, parse_assignments
+from gearfmu.fmi.validation import check_out
 from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
-from gearfmu.sweep import SweepResult, default_starts, grid
-from gearfmu.validation import check_out
 
 # ---- the paper's claims (Tables 1-3 and the panel figures), as printed in the paper
 

@@ -11,10 +11,10 @@ both methods and scipy with steps <= 0.002 over 5 periods from the same state, w
 
 import numpy as np
 
-from gearfmu.fmu import GearFMU
-from gearfmu.model import MESH
+from gearfmu.analysis.run import record
+from gearfmu.fmi.fmu import GearFMU
+from gearfmu.fmi.model import MESH
 from gearfmu.reference import reference_orbit
-from gearfmu.run import record
 
 T = 2 * np.pi
 TIGHT = {MESH.rtol: 1e-12, "atol": 1e-14}

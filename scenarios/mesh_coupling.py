@@ -41,9 +41,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from gearfmu.build import fmu_path  # noqa: E402
 from gearfmu.cosim import Component, Connection, System, run  # noqa: E402
-from gearfmu.fmu import FMUError, GearFMU  # noqa: E402
+from gearfmu.fmi.build import fmu_path  # noqa: E402
+from gearfmu.fmi.fmu import FMUError, GearFMU  # noqa: E402
 
 #: The gear (SpurGearPair names; the mesh shares every parameter but the initial state and the torques).
 GEAR = {"I_1": 0.0015, "I_2": 0.025, "s_1": 0.2}

@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from choices_scan import STARTS  # noqa: E402
 from common import PANEL_POINTS as POINTS  # noqa: E402
 
-from gearfmu.attractors import census  # noqa: E402
+from gearfmu.analysis.attractors import census  # noqa: E402
 
 
 def main(argv=None):

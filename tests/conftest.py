@@ -11,8 +11,8 @@ import pytest
 # Keep the FMU cache of the test session out of the user's home.
 os.environ.setdefault("GEARFMU_CACHE", tempfile.mkdtemp(prefix="gearfmu-test-cache-"))
 
-from gearfmu.build import build_fmu  # noqa: E402
-from gearfmu.fmu import GearFMU  # noqa: E402
+from gearfmu.fmi.build import build_fmu  # noqa: E402
+from gearfmu.fmi.fmu import GearFMU  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -45,7 +45,7 @@ def build_test_model(c_file: Path, out_dir: Path) -> Path:
 
     import fmpy
 
-    from gearfmu.build import compile_flags, compiler, fmi_headers, source_dir
+    from gearfmu.fmi.build import compile_flags, compiler, fmi_headers, source_dir
 
     src = source_dir()
     name = c_file.stem.title().replace("_", "")

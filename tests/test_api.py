@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu import fmu as fmu_module
-from gearfmu.analysis import classified_run
-from gearfmu.fmu import GearFMU
+from gearfmu.fmi import fmu as fmu_module
+from gearfmu.analysis.motion import classified_run
+from gearfmu.fmi.fmu import GearFMU
 
 P = {"s": 0.5, "dT": 50.0}
 QUICK = dict(transient=100, record=16)
@@ -43,7 +43,7 @@ def test_an_unknown_fmu_is_named():
 
 def test_basins_and_census_are_exported_like_the_other_analyses():
     assert {"basins", "census", "Basins", "Census", "Attractor"} <= set(gearfmu.__all__)
-    assert gearfmu.basins is gearfmu.attractors.basins and gearfmu.census is gearfmu.attractors.census
+    assert gearfmu.basins is gearfmu.analysis.attractors.basins and gearfmu.census is gearfmu.analysis.attractors.census
 
 
 def test_classified_run_leaves_its_callers_parameters_alone():

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from gearfmu.fmu import FMUError, GearFMU
+from gearfmu.fmi.fmu import FMUError, GearFMU
 
 PERIOD = 2 * np.pi
 
@@ -130,7 +130,7 @@ def test_unknown_variable_name_gives_a_hint(gear):
 
 
 def test_unbounded_motion_is_discarded(gear):
-    from gearfmu.fmu import UnboundedMotion
+    from gearfmu.fmi.fmu import UnboundedMotion
 
     # damped Mathieu equation inside its first instability tongue
     gear.setup({"b": 0.0, "dT": 0.0, "omega_h": 2.0, "s": 0.5, "F_h": 0.0, "F_m": 0.0, "x0": 0.01,
@@ -188,7 +188,7 @@ def test_communication_point_tolerance_does_not_grow_with_the_step(gear):
 
 @pytest.mark.parametrize("model", ["SpurGearMesh", "SpurGearPair"])
 def test_zero_absolute_tolerance_is_refused_at_set_time(model):
-    from gearfmu.fmu import FMUError, GearFMU
+    from gearfmu.fmi.fmu import FMUError, GearFMU
 
     with GearFMU(model=model) as g, pytest.raises(FMUError, match="atol = 0 is invalid"):
         g.setup({"atol": 0.0, "method": 1} if model == "SpurGearMesh" else {"atol": 0.0})
@@ -219,7 +219,7 @@ def test_a_sweep_up_to_the_interference_limit_runs(fmu_file):
 
 
 def test_an_input_that_overflows_an_output_is_refused():
-    from gearfmu.fmu import FMUError, GearFMU
+    from gearfmu.fmi.fmu import FMUError, GearFMU
 
     with GearFMU(model="DriveTorques") as g:
         g.setup({})
@@ -232,7 +232,7 @@ def test_an_input_that_overflows_an_output_is_refused():
 
 
 def test_a_step_that_overflows_an_output_is_not_taken():
-    from gearfmu.fmu import FMUError, GearFMU
+    from gearfmu.fmi.fmu import FMUError, GearFMU
 
     with GearFMU(model="GearThermal") as g:
         g.setup({"hA": 1e-300, "C_th": 1e-300})
@@ -249,7 +249,7 @@ def test_a_step_that_overflows_an_output_is_not_taken():
 def test_parameters_that_overflow_an_output_are_refused_at_initialization():
     """Found by the fuzzer (issue 12, item 6): hA dT_0 = inf was an fmi2OK initialization whose own FMU state
     could not be restored (a non-finite output in the blob). Refused now, and the instance is reusable."""
-    from gearfmu.fmu import FMUError, GearFMU
+    from gearfmu.fmi.fmu import FMUError, GearFMU
 
     with GearFMU(model="GearThermal") as g:
         with pytest.raises(FMUError, match="output Q_out would be inf"):

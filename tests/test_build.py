@@ -11,7 +11,7 @@ import fmpy
 import numpy as np
 import pytest
 
-from gearfmu.build import build_fmu, fmu_path, source_dir
+from gearfmu.fmi.build import build_fmu, fmu_path, source_dir
 
 MODEL = "SpurGearMesh"
 
@@ -50,7 +50,7 @@ def test_cli_build_writes_fmu_and_prints_path(tmp_path):
     res = subprocess.run([sys.executable, "-m", "gearfmu", "build", "-o", str(tmp_path / "d")],
                          capture_output=True, text=True, check=True)
     paths = [Path(line) for line in res.stdout.strip().splitlines()]
-    from gearfmu.build import MODELS
+    from gearfmu.fmi.build import MODELS
 
     assert paths == [(tmp_path / "d" / f"{m}.fmu").resolve() for m in MODELS]  # all models by default
     assert all(p.is_file() for p in paths)
@@ -105,7 +105,7 @@ def test_fmu_path_builds_once_and_caches(tmp_path, monkeypatch):
 
 
 def test_fmu_path_rebuilds_when_a_source_changes(tmp_path, monkeypatch):
-    import gearfmu.build as b
+    import gearfmu.fmi.build as b
 
     copy = tmp_path / "fmu_src"
     shutil.copytree(source_dir(), copy)
@@ -119,7 +119,7 @@ def test_fmu_path_rebuilds_when_a_source_changes(tmp_path, monkeypatch):
 
 
 def test_build_reports_a_missing_compiler(tmp_path, monkeypatch):
-    from gearfmu.build import BuildError
+    from gearfmu.fmi.build import BuildError
 
     monkeypatch.setenv("CC", "no-such-compiler-xyz")
     with pytest.raises(BuildError, match="no-such-compiler-xyz"):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
+from gearfmu.fmi.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
 
 HERE = Path(__file__).parent
 

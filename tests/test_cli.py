@@ -300,7 +300,7 @@ def test_paper_only_unknown_name_is_one_line(tmp_path):
 
 def test_info_reads_any_fmu_file_in_aligned_columns(tmp_path):
     """Issue 19, item 6: `gearfmu info PATH.fmu` for any FMU; columns fit the longest name."""
-    from gearfmu.build import build_fmu
+    from gearfmu.fmi.build import build_fmu
 
     path = build_fmu("SpurGearPair", tmp_path).path
     res = run("info", str(path))

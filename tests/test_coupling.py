@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 from lxml import etree
 
-from gearfmu.build import fmu_path
 from gearfmu.cosim import (
     Component,
     Connection,
@@ -24,6 +23,7 @@ from gearfmu.cosim import (
     ssp_parameter_set,
     write_ssp,
 )
+from gearfmu.fmi.build import fmu_path
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 sys.path.insert(0, str(SCENARIOS))

@@ -11,8 +11,8 @@ import struct
 import numpy as np
 import pytest
 
-from gearfmu.build import fmu_path
-from gearfmu.fmu import FMUError, GearFMU
+from gearfmu.fmi.build import fmu_path
+from gearfmu.fmi.fmu import FMUError, GearFMU
 
 HEADER = 108  # fmu_state.h: magic, version, size, GUID, sizes, FMI state, flags, four times
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gearfmu.fmu import GearFMU
+from gearfmu.fmi.fmu import GearFMU
 
 STEP = 0.1
 N = 400

@@ -1,5 +1,4 @@
-"""gearfmu.settings, gearfmu.execution and gearfmu.engine: Settings/Execution objects, typed chunks, executors,
-the scheduling loop."""
+"""Settings and Execution objects, typed chunks, executors, the scheduling loop (settings, execution, grid)."""
 
 import sys
 from pathlib import Path
@@ -7,12 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gearfmu.engine import Chunk, run_chunk, run_chunks
-from gearfmu.execution import Execution, make_executor
-from gearfmu.model import load_model
-from gearfmu.settings import Settings, split_options
-from gearfmu.store import ChunkStore
-from gearfmu.workers import Classify
+from gearfmu.analysis.settings import Settings, split_options
+from gearfmu.analysis.workers import Classify
+from gearfmu.engine.execution import Execution, make_executor
+from gearfmu.engine.grid import Chunk, run_chunk, run_chunks
+from gearfmu.engine.store import ChunkStore
+from gearfmu.fmi.model import load_model
 
 
 def test_settings_validate_and_serialize():

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 
 import gearfmu
-from gearfmu.analysis import panel
+from gearfmu.analysis.motion import panel
 from gearfmu.plots import bifurcation_figure, context, lle_map_figure, panel_figure
 
 QUICK = dict(transient=50, record=8, jobs=1, progress=False)
@@ -112,8 +112,8 @@ def test_time_history_writes_the_backlash_value():
 
 
 def test_continuation_basins_census_titles_name_the_parameters():
-    from gearfmu.attractors import basins, census
-    from gearfmu.orbits import continuation
+    from gearfmu.analysis.attractors import basins, census
+    from gearfmu.analysis.orbits import continuation
     from gearfmu.plots import basins_figure, census_figure, continuation_figure
 
     branch = continuation("s", 0.1, 0.12, {"dT": 60.0, "xi": 0.07})
@@ -129,7 +129,7 @@ def test_continuation_basins_census_titles_name_the_parameters():
 def test_census_legend_gives_every_attractor_its_own_colour():
     from types import SimpleNamespace
 
-    from gearfmu.attractors import Attractor
+    from gearfmu.analysis.attractors import Attractor
     from gearfmu.plots import census_figure, distinct_colors
 
     rows = [[Attractor(k, "periodic", 1, np.zeros((1, 2)), -0.05, "drive", 1 / 30) for k in range(30)]]
@@ -159,7 +159,7 @@ def test_a_scenario_figure_shows_the_values_set_on_its_command_line(monkeypatch,
 
 
 def test_grid_values_are_the_values_a_user_types(tmp_path):
-    from gearfmu.sweep import grid
+    from gearfmu.analysis.sweep import grid
 
     assert grid(0, 1, 101)[67] == 0.67 and list(grid(0.6, 0.7, 11))[5:8] == [0.65, 0.66, 0.67]
     cmd = [sys.executable, "-m", "gearfmu", "sweep", "s", "0.6", "0.7", "--num", "11", "--transient", "5",

@@ -23,7 +23,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from gearfmu.build import MODELS, build_fmu, fmu_path
+from gearfmu.fmi.build import MODELS, build_fmu, fmu_path
 
 OUTPUTS = {"SpurGearMesh": ["x", "v", "lyap_sum", "mesh_force", "contact", "stm_xx"],
            "SpurGearPair": ["w_1", "w_2", "dte", "F_mesh", "contact", "P_loss"],

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.build import build_fmu
-from gearfmu.fmu import GearFMU, Sampler, UnboundedMotion
-from gearfmu.model import MESH, load_model
+from gearfmu.fmi.build import build_fmu
+from gearfmu.fmi.fmu import GearFMU, Sampler, UnboundedMotion
+from gearfmu.fmi.model import MESH, load_model
 
 CHAOTIC = {MESH.s: 0.6, MESH.dT: 20.0}
 

@@ -1,12 +1,13 @@
 """FMU state get/set and serialization (acceptance 4 of issue 2)."""
 
+import re
 import struct
 
 import numpy as np
 import pytest
 from fmpy import read_model_description
 
-from gearfmu.fmu import FMUError
+from gearfmu.fmi.fmu import FMUError
 
 PERIOD = 2 * np.pi
 OUT = ["x", "v", "lyap_sum", "lyap_sum2", "mesh_force", "b_eff", "n_steps"]
@@ -40,7 +41,7 @@ def test_get_set_state_continues_bit_identically(gear):
 
 
 def test_serialize_round_trip_continues_bit_identically(gear, fmu_file):
-    from gearfmu.fmu import GearFMU
+    from gearfmu.fmi.fmu import GearFMU
 
     gear.setup({"s": 0.75, "dT": 50.0, "x0": 0.3})
     run(gear, 40)
@@ -127,8 +128,18 @@ def test_a_state_of_an_incompatible_earlier_release_is_refused_naming_both_versi
     with pytest.raises(FMUError) as info:
         gear.restore_state(blob)
     text = str(info.value)
-    assert "saved by SpurGearMesh 1.2.0" in text and "this FMU is SpurGearMesh 2.0.0" in text
+    assert "saved by SpurGearMesh 1.2.0" in text and f"this FMU is SpurGearMesh {gear.model.version}" in text
     assert "in m since 2.0.0" in text
+    assert gear.save_state() == reference  # nothing lost
+
+
+def test_a_state_of_2_0_0_is_refused_naming_both_versions(gear):
+    """SpurGearMesh 2.1.0 added the tangents parameter: a 2.0.0 state holds one variable less."""
+    blob = (DATA / "SpurGearMesh-2.0.0.state").read_bytes()
+    gear.setup({"s": 0.3})
+    reference = gear.save_state()
+    with pytest.raises(FMUError, match=r"saved by SpurGearMesh 2\.0\.0; this FMU is SpurGearMesh 2\.1\.0.*tangents"):
+        gear.restore_state(blob)
     assert gear.save_state() == reference  # nothing lost
 
 
@@ -136,8 +147,8 @@ def test_a_state_of_a_compatible_earlier_release_restores_and_continues():
     """SpurGearPair 1.2.0 changed behaviour (the tolerance rule), not its state: a 1.1.0 blob restores."""
     import json
 
-    from gearfmu.build import fmu_path
-    from gearfmu.fmu import GearFMU
+    from gearfmu.fmi.build import fmu_path
+    from gearfmu.fmi.fmu import GearFMU
 
     saved = json.loads((DATA / "SpurGearPair-1.1.0.json").read_text())
     with GearFMU(fmu_path("SpurGearPair")) as g:
@@ -151,5 +162,6 @@ def test_a_state_of_a_compatible_earlier_release_restores_and_continues():
 
 
 def test_a_state_of_another_model_names_this_model_and_version(gear):
-    with pytest.raises(FMUError, match=r"belongs to model \{a063730e.* \(SpurGearMesh 2\.0\.0\)"):
+    version = re.escape(gear.model.version)
+    with pytest.raises(FMUError, match=rf"belongs to model \{{a063730e.* \(SpurGearMesh {version}\)"):
         gear.restore_state((DATA / "SpurGearPair-1.1.0.state").read_bytes())

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
+from gearfmu.fmi.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
 
 FUZZ = Path(__file__).parent / "fuzz"
 SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "20"))

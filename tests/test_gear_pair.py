@@ -9,8 +9,8 @@ import pytest
 from fmpy.validation import validate_fmu
 
 import gearfmu
-from gearfmu.build import MODELS, build_fmu
-from gearfmu.fmu import GearFMU
+from gearfmu.fmi.build import MODELS, build_fmu
+from gearfmu.fmi.fmu import GearFMU
 from gearfmu.stiffness import GearPair, mesh_stiffness
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
@@ -150,7 +150,7 @@ def test_energy_balance_without_losses(fmus):
 
 
 def test_pair_rejects_thermal_interference_and_bad_values(fmus):
-    from gearfmu.fmu import FMUError
+    from gearfmu.fmi.fmu import FMUError
 
     with GearFMU(fmus["SpurGearPair"].path) as g:
         with pytest.raises(FMUError, match="closed the backlash"):

@@ -4,7 +4,7 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from gearfmu.fmu import GearFMU
+from gearfmu.fmi.fmu import GearFMU
 
 PERIOD = 2 * np.pi
 CASES = [

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.build import compiler, source_dir
+from gearfmu.fmi.build import compiler, source_dir
 
 HERE = Path(__file__).parent
 

@@ -20,8 +20,8 @@ from fmpy import read_model_description
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
-from gearfmu.build import fmu_path
-from gearfmu.fmu import FMUError, GearFMU, WorkLimitReached
+from gearfmu.fmi.build import fmu_path
+from gearfmu.fmi.fmu import FMUError, GearFMU, WorkLimitReached
 
 SCENARIO = Path(__file__).resolve().parent.parent / "scenarios" / "mesh_coupling.py"
 

@@ -1,4 +1,4 @@
-"""gearfmu.model: variables, ranges and roles read from the model description; the one place names live."""
+"""gearfmu.fmi.model: variables, ranges and roles read from the model description; the one place names live."""
 
 import ast
 import math
@@ -7,9 +7,9 @@ from pathlib import Path
 import pytest
 
 import gearfmu
-from gearfmu.build import MODELS, fmu_path
-from gearfmu.fmu import GearFMU
-from gearfmu.model import MESH, PAIR, Model, load_model
+from gearfmu.fmi.build import MODELS, fmu_path
+from gearfmu.fmi.fmu import GearFMU
+from gearfmu.fmi.model import MESH, PAIR, Model, load_model
 
 PACKAGE = Path(gearfmu.__file__).parent
 
@@ -54,7 +54,7 @@ def test_ranges_come_from_the_table(fmu_file):
 
 
 def test_range_refusal_names_variable_value_and_range(gear):
-    with pytest.raises(gearfmu.fmu.FMUError) as info:
+    with pytest.raises(gearfmu.fmi.fmu.FMUError) as info:
         gear.setup({"alpha": 2.0})
     assert "alpha = 2 rad is invalid: it must be < 1.5708 rad" in str(info.value)
 
@@ -108,7 +108,7 @@ def _string_constants(tree: ast.AST):
 def test_no_variable_name_is_spelled_outside_model_py(models):
     names = {n for m in models.values() for n in m.variables}
     offenders = []
-    for path in sorted(PACKAGE.glob("*.py")):
+    for path in sorted(PACKAGE.rglob("*.py")):
         if path.name == "model.py":
             continue
         tree = ast.parse(path.read_text())
@@ -119,7 +119,7 @@ def test_no_variable_name_is_spelled_outside_model_py(models):
 
 
 def test_package_imports_nothing_from_tests():
-    for path in sorted(PACKAGE.glob("*.py")):
+    for path in sorted(PACKAGE.rglob("*.py")):
         text = path.read_text()
         assert "spec_from_file_location" not in text and '"tests"' not in text, path  # no loading by path
         tree = ast.parse(text)
@@ -131,11 +131,11 @@ def test_package_imports_nothing_from_tests():
 
 
 def test_output_dependencies_read_as_fmpy_reads_them():
-    """gearfmu.model reads <ModelStructure> itself (cosim uses no second reader): the same as fmpy, every model."""
+    """gearfmu.fmi.model reads <ModelStructure> itself (cosim uses no second reader): the same as fmpy, every model."""
     from fmpy import read_model_description
 
-    from gearfmu.build import MODELS
-    from gearfmu.model import load_model
+    from gearfmu.fmi.build import MODELS
+    from gearfmu.fmi.model import load_model
 
     for name in MODELS:
         path = gearfmu.fmu_path(name)

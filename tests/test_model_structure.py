@@ -12,8 +12,8 @@ import math
 import pytest
 from fmpy import read_model_description
 
-from gearfmu.build import MODELS, fmu_path
-from gearfmu.fmu import FMUError, GearFMU
+from gearfmu.fmi.build import MODELS, fmu_path
+from gearfmu.fmi.fmu import FMUError, GearFMU
 
 #: Probe points per model: states in contact and moving, so that dependencies show.
 BASES = {
@@ -43,34 +43,46 @@ def perturbed(v, x: float) -> float | None:
     return None
 
 
+def _initial(g: GearFMU, base: dict, outs: list[str], knowns: list) -> dict[str, set[str]]:
+    """Outputs after initialization that change when one parameter or input is perturbed."""
+    g.setup(base)
+    ref = g.get(outs)
+    init: dict[str, set[str]] = {o: set() for o in outs}
+    for v in knowns:
+        nx = perturbed(v, base.get(v.name, v.start))
+        if nx is None:
+            continue
+        try:
+            g.setup({**base, v.name: nx})
+        except FMUError:  # e.g. thermal interference
+            continue
+        for o, a, b in zip(outs, ref, g.get(outs), strict=True):
+            if a != b:
+                init[o].add(v.name)
+    return init
+
+
+def _step(g: GearFMU, base: dict, outs: list[str], knowns: list) -> dict[str, set[str]]:
+    """Outputs in step mode that change at once when one input is perturbed (direct feedthrough)."""
+    step: dict[str, set[str]] = {o: set() for o in outs}
+    h = g.model.experiment[2]
+    for v in (v for v in knowns if v.causality == "input"):
+        g.setup(base)
+        g.advance(10 * h)
+        before = g.get(outs)
+        g.set({v.name: perturbed(v, base.get(v.name, v.start))})
+        for o, a, b in zip(outs, before, g.get(outs), strict=True):
+            if a != b:
+                step[o].add(v.name)
+    return step
+
+
 def observed(model: str, base: dict) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
     with GearFMU(fmu_path(model)) as g:
         outs = [v.name for v in g.model.variables.values() if v.causality == "output"]
         knowns = [v for v in g.model.variables.values() if v.causality in ("parameter", "input")]
-        g.setup(base)
-        ref = g.get(outs)
-        init: dict[str, set[str]] = {o: set() for o in outs}
-        for v in knowns:
-            nx = perturbed(v, base.get(v.name, v.start))
-            if nx is None:
-                continue
-            try:
-                g.setup({**base, v.name: nx})
-            except FMUError:  # e.g. thermal interference
-                continue
-            for o, a, b in zip(outs, ref, g.get(outs), strict=True):
-                if a != b:
-                    init[o].add(v.name)
-        step: dict[str, set[str]] = {o: set() for o in outs}
-        h = g.model.experiment[2]
-        for v in (v for v in knowns if v.causality == "input"):
-            g.setup(base)
-            g.advance(10 * h)
-            before = g.get(outs)
-            g.set({v.name: perturbed(v, base.get(v.name, v.start))})
-            for o, a, b in zip(outs, before, g.get(outs), strict=True):
-                if a != b:
-                    step[o].add(v.name)
+        init = _initial(g, base, outs, knowns)
+        step = _step(g, base, outs, knowns)
     return step, init
 
 

@@ -1,11 +1,11 @@
-"""gearfmu.run: one recording pass — section points, exponents, contacts and a dense trace from one run."""
+"""gearfmu.analysis.run: one recording pass — section points, exponents, contacts and a dense trace from one run."""
 
 import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis import panel
-from gearfmu.run import record
+from gearfmu.analysis.motion import panel
+from gearfmu.analysis.run import record
 
 T = 2 * np.pi
 

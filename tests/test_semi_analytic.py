@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from gearfmu.fmu import GearFMU, Sampler
+from gearfmu.analysis.run import record
+from gearfmu.fmi.fmu import GearFMU, Sampler
 from gearfmu.reference import reference_orbit
-from gearfmu.run import record
 
 T = 2 * np.pi
 TIGHT = {"rtol": 1e-12, "atol": 1e-14}  # DOP853 as the cross-check: far tighter than its default
@@ -147,7 +147,7 @@ def test_c_and_python_recording_loops_make_the_same_calls(gear):
 
 
 def test_sampler_reports_unbounded_motion_with_what_it_recorded(gear):
-    from gearfmu.fmu import UnboundedMotion
+    from gearfmu.fmi.fmu import UnboundedMotion
 
     gear.setup({"s": 2.5, "x_max": 5.0})  # parametric instability: |x| grows without bound
     with pytest.raises(UnboundedMotion) as info:
@@ -157,7 +157,7 @@ def test_sampler_reports_unbounded_motion_with_what_it_recorded(gear):
 
 
 def test_too_long_a_period_names_the_alternative(gear):
-    from gearfmu.fmu import FMUError
+    from gearfmu.fmi.fmu import FMUError
 
     with pytest.raises(FMUError, match="method = 1"):
         gear.setup({"omega_h": 0.01})

@@ -1,11 +1,11 @@
-"""gearfmu.store: atomic writes, deterministic npz, the chunk store of a resumable run."""
+"""gearfmu.engine.store: atomic writes, deterministic npz, the chunk store of a resumable run."""
 
 import os
 
 import numpy as np
 import pytest
 
-from gearfmu.store import (
+from gearfmu.engine.store import (
     ChunkStore,
     NoRunError,
     SettingsMismatch,

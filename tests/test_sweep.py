@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.sweep import SweepResult, default_starts, grid
+from gearfmu.analysis.sweep import SweepResult, default_starts, grid
 
 VALUES = np.linspace(0.3, 0.8, 20)
 OPTS = {"transient": 300, "record": 64}
@@ -157,7 +157,7 @@ def test_sweep_files(tmp_path):
 def test_fmu_errors_cross_process_boundaries():
     import pickle
 
-    from gearfmu.fmu import FMUError
+    from gearfmu.fmi.fmu import FMUError
 
     err = FMUError("fmi2SetReal", 3, ["xi = -1 is invalid"])
     back = pickle.loads(pickle.dumps(err))

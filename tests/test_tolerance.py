@@ -14,7 +14,7 @@ from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-from gearfmu.build import build_fmu, fmu_path
+from gearfmu.fmi.build import build_fmu, fmu_path
 
 
 def slave(model: str, order: str, fmi: int = 2, tmp=None):  # noqa: ANN001
@@ -69,7 +69,7 @@ def test_fmi3_tolerance_of_enter_initialization_mode(tmp_path, order, expected):
 
 
 def test_the_fmu_logs_which_tolerance_it_uses():
-    from gearfmu.fmu import GearFMU
+    from gearfmu.fmi.fmu import GearFMU
 
     with GearFMU(fmu_path("SpurGearPair"), logging=True) as g:
         g.setup({"rtol": 1e-10})

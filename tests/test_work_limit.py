@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from gearfmu.build import fmu_path
-from gearfmu.fmu import GearFMU, UnboundedMotion, WorkLimitReached
+from gearfmu.fmi.build import fmu_path
+from gearfmu.fmi.fmu import GearFMU, UnboundedMotion, WorkLimitReached
 
 LIMIT = 2000
 

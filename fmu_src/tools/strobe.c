@@ -1,7 +1,7 @@
 /*
  * strobe.c -- the master side's recording loop, in C (not part of any FMU).
  *
- * gearfmu.fmu.Sampler drives an FMU instance (loaded and instantiated by
+ * gearfmu.fmi.fmu.Sampler drives an FMU instance (loaded and instantiated by
  * fmpy) through `count` doSteps of one size, reading fixed Real and Integer
  * variables after each. At a few hundred thousand forcing periods per second
  * the FMU's work per step is about a microsecond, as much as one Python ctypes

@@ -53,17 +53,15 @@ static void null_instance(void)
            "no SE");
 }
 
-static void not_provided(fmi3Instance c)
+/* Event, step and configuration modes, dependencies and derivatives: refused. */
+static void not_provided_modes(fmi3Instance c)
 {
     bool b;
     double x;
     size_t n;
     fmi3ValueReference vr = 0;
     fmi3Int32 order = 1;
-    fmi3UInt64 u;
-    fmi3IntervalQualifier q;
     fmi3DependencyKind k;
-    int before = logged;
     EXPECT(fmi3EnterEventMode(c) == fmi3Error && fmi3EnterStepMode(c) == fmi3Error, "event/step mode");
     EXPECT(fmi3EnterConfigurationMode(c) == fmi3Error && fmi3ExitConfigurationMode(c) == fmi3Error, "configuration");
     EXPECT(fmi3EvaluateDiscreteStates(c) == fmi3Error && fmi3EnterContinuousTimeMode(c) == fmi3Error, "discrete");
@@ -74,19 +72,47 @@ static void not_provided(fmi3Instance c)
     EXPECT(fmi3GetAdjointDerivative(c, &vr, 1, &vr, 1, &x, 1, &x, 1) == fmi3Error, "adjoint");
     EXPECT(fmi3GetOutputDerivatives(c, &vr, 1, &order, &x, 1) == fmi3Error, "output derivatives");
     EXPECT(fmi3GetOutputDerivatives(c, &vr, 0, &order, &x, 0) == fmi3OK, "no output derivatives asked");
+}
+
+/* Clocks: refused. */
+static void not_provided_clocks(fmi3Instance c)
+{
+    double x;
+    fmi3ValueReference vr = 0;
+    fmi3UInt64 u;
+    fmi3IntervalQualifier q;
     EXPECT(fmi3GetIntervalDecimal(c, &vr, 1, &x, &q) == fmi3Error && fmi3GetIntervalFraction(c, &vr, 1, &u, &u, &q)
            == fmi3Error, "intervals");
     EXPECT(fmi3GetShiftDecimal(c, &vr, 1, &x) == fmi3Error && fmi3GetShiftFraction(c, &vr, 1, &u, &u) == fmi3Error,
            "shifts");
     EXPECT(fmi3SetIntervalDecimal(c, &vr, 1, &x) == fmi3Error && fmi3SetIntervalFraction(c, &vr, 1, &u, &u)
-           == fmi3Error && fmi3SetShiftDecimal(c, &vr, 1, &x) == fmi3Error
-           && fmi3SetShiftFraction(c, &vr, 1, &u, &u) == fmi3Error, "set clocks");
-    EXPECT(fmi3CompletedIntegratorStep(c, false, &b, &b) == fmi3Error && fmi3SetTime(c, 0) == fmi3Error
-           && fmi3SetContinuousStates(c, &x, 1) == fmi3Error && fmi3GetContinuousStateDerivatives(c, &x, 1)
-           == fmi3Error && fmi3GetEventIndicators(c, &x, 1) == fmi3Error && fmi3GetContinuousStates(c, &x, 1)
-           == fmi3Error && fmi3GetNominalsOfContinuousStates(c, &x, 1) == fmi3Error
-           && fmi3GetNumberOfEventIndicators(c, &n) == fmi3Error && fmi3GetNumberOfContinuousStates(c, &n)
-           == fmi3Error && fmi3ActivateModelPartition(c, 0, 0) == fmi3Error, "model exchange");
+           == fmi3Error, "set intervals");
+    EXPECT(fmi3SetShiftDecimal(c, &vr, 1, &x) == fmi3Error && fmi3SetShiftFraction(c, &vr, 1, &u, &u) == fmi3Error,
+           "set shifts");
+}
+
+/* The Model Exchange functions: refused by a Co-Simulation instance. */
+static void not_provided_model_exchange(fmi3Instance c)
+{
+    bool b;
+    double x;
+    size_t n;
+    EXPECT(fmi3CompletedIntegratorStep(c, false, &b, &b) == fmi3Error && fmi3SetTime(c, 0) == fmi3Error,
+           "integrator step, time");
+    EXPECT(fmi3SetContinuousStates(c, &x, 1) == fmi3Error && fmi3GetContinuousStateDerivatives(c, &x, 1)
+           == fmi3Error && fmi3GetEventIndicators(c, &x, 1) == fmi3Error, "states, derivatives, indicators");
+    EXPECT(fmi3GetContinuousStates(c, &x, 1) == fmi3Error && fmi3GetNominalsOfContinuousStates(c, &x, 1)
+           == fmi3Error, "states, nominals");
+    EXPECT(fmi3GetNumberOfEventIndicators(c, &n) == fmi3Error && fmi3GetNumberOfContinuousStates(c, &n)
+           == fmi3Error && fmi3ActivateModelPartition(c, 0, 0) == fmi3Error, "model exchange counts, partitions");
+}
+
+static void not_provided(fmi3Instance c)
+{
+    int before = logged;
+    not_provided_modes(c);
+    not_provided_clocks(c);
+    not_provided_model_exchange(c);
     EXPECT(logged > before + 20, "every refusal logged");
 }
 

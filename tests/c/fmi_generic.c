@@ -30,11 +30,9 @@ static fmi2CallbackFunctions callbacks = { logger, calloc, free, NULL, NULL };
         else { ++failed; fprintf(stderr, "FAILED: %s (line %d)\n", what, __LINE__); } \
     } while (0)
 
-int main(void)
+/* Every Real parameter and input refuses NaN and the infinities. */
+static void non_finite_refused(fmi2Component c, const gf_model *m)
 {
-    const gf_model *m = gf_model_definition();
-    fmi2Component c = fmi2Instantiate("g", fmi2CoSimulation, m->guid, "", &callbacks, fmi2False, fmi2False);
-    EXPECT(c != NULL, "instantiate");
     const double bad[3] = { NAN, INFINITY, -INFINITY };
     for (size_t i = 0; i < m->n_vars; ++i) {
         const gf_variable *v = &m->vars[i];
@@ -42,16 +40,26 @@ int main(void)
         fmi2ValueReference vr = (fmi2ValueReference)i;
         for (int k = 0; k < 3; ++k) EXPECT(fmi2SetReal(c, &vr, 1, &bad[k]) == fmi2Error, v->name);
     }
+}
+
+/* Initialization, 20 steps, and the communication points and step sizes a doStep refuses. Returns the time. */
+static double init_and_step(fmi2Component c, double h)
+{
     EXPECT(fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2Error, "doStep before init");
     EXPECT(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK, "setup");
     EXPECT(fmi2EnterInitializationMode(c) == fmi2OK, "enter");
     EXPECT(fmi2ExitInitializationMode(c) == fmi2OK, "exit");
     double t = 0.0;
-    const double h = 1e-3;
     for (int k = 0; k < 20; ++k, t += h) EXPECT(fmi2DoStep(c, t, h, fmi2False) == fmi2OK, "doStep");
     EXPECT(fmi2DoStep(c, t + 1.0, h, fmi2False) == fmi2Error, "wrong communication point");
     EXPECT(fmi2DoStep(c, t, -h, fmi2False) == fmi2Error, "negative step");
     EXPECT(fmi2DoStep(c, t, NAN, fmi2False) == fmi2Error, "NaN step");
+    return t;
+}
+
+/* The first fixed Real parameter refuses a new value after initialization. */
+static void fixed_after_init(fmi2Component c, const gf_model *m)
+{
     for (size_t i = 0; i < m->n_vars; ++i) {
         const gf_variable *v = &m->vars[i];
         if (v->causality != GF_PARAMETER || v->type != GF_REAL) continue;
@@ -60,8 +68,12 @@ int main(void)
         EXPECT(fmi2SetReal(c, &vr, 1, &one) == fmi2Error, "fixed parameter after init");
         break;
     }
-    /* input derivatives: order 1 of a Real input where the model interpolates, never order 2 or a non-finite
-     * value or a non-input (the layer's checks), then a step */
+}
+
+/* Input derivatives: order 1 of a Real input where the model interpolates, never order 2 or a non-finite
+ * value or a non-input (the layer's checks). */
+static void input_derivatives(fmi2Component c, const gf_model *m)
+{
     for (size_t i = 0; i < m->n_vars; ++i) {
         const gf_variable *v = &m->vars[i];
         fmi2ValueReference vr = (fmi2ValueReference)i;
@@ -72,8 +84,11 @@ int main(void)
         EXPECT(fmi2SetRealInputDerivatives(c, &vr, 1, &two, &dv) == fmi2Error, "order 2");
         EXPECT(fmi2SetRealInputDerivatives(c, &vr, 1, &one, &nan) == fmi2Error, "NaN derivative");
     }
-    EXPECT(fmi2DoStep(c, t, h, fmi2False) == fmi2OK, "doStep after input derivatives");
-    t += h;
+}
+
+/* Every variable reads. */
+static void get_all(fmi2Component c, const gf_model *m)
+{
     double *out = calloc(m->n_vars, sizeof(double));
     for (size_t i = 0; i < m->n_vars; ++i) {
         fmi2ValueReference vr = (fmi2ValueReference)i;
@@ -81,16 +96,16 @@ int main(void)
         else { fmi2Integer iv; EXPECT(fmi2GetInteger(c, &vr, 1, &iv) == fmi2OK, "get integer"); }
     }
     free(out);
-    fmi2FMUstate s = NULL;
-    size_t n = 0;
-    EXPECT(fmi2GetFMUstate(c, &s) == fmi2OK, "get state");
-    EXPECT(fmi2SerializedFMUstateSize(c, s, &n) == fmi2OK, "size");
-    unsigned char *blob = malloc(n), *mut = malloc(n);
-    EXPECT(fmi2SerializeFMUstate(c, s, (fmi2Byte *)blob, n) == fmi2OK, "serialize");
+}
+
+/* How many truncated or one-byte-corrupted copies of blob (n bytes) deserialize (none may). */
+static int corrupted_accepted(fmi2Component c, const unsigned char *blob, size_t n)
+{
+    unsigned char *mut = malloc(n);
     int accepted = 0;
     for (size_t len = 0; len < n; ++len) {
         fmi2FMUstate d = NULL;
-        if (fmi2DeSerializeFMUstate(c, (fmi2Byte *)blob, len, &d) != fmi2Error || d) ++accepted;
+        if (fmi2DeSerializeFMUstate(c, (const fmi2Byte *)blob, len, &d) != fmi2Error || d) ++accepted;
     }
     for (size_t at = 0; at < n; ++at) {
         memcpy(mut, blob, n);
@@ -98,7 +113,20 @@ int main(void)
         fmi2FMUstate d = NULL;
         if (fmi2DeSerializeFMUstate(c, (fmi2Byte *)mut, n, &d) != fmi2Error || d) ++accepted;
     }
-    EXPECT(accepted == 0, "every truncated or corrupted state rejected");
+    free(mut);
+    return accepted;
+}
+
+/* The state serializes, every damaged copy is refused, the whole copy restores and the run continues. */
+static void state_round_trip(fmi2Component c, double t, double h)
+{
+    fmi2FMUstate s = NULL;
+    size_t n = 0;
+    EXPECT(fmi2GetFMUstate(c, &s) == fmi2OK, "get state");
+    EXPECT(fmi2SerializedFMUstateSize(c, s, &n) == fmi2OK, "size");
+    unsigned char *blob = malloc(n);
+    EXPECT(fmi2SerializeFMUstate(c, s, (fmi2Byte *)blob, n) == fmi2OK, "serialize");
+    EXPECT(corrupted_accepted(c, blob, n) == 0, "every truncated or corrupted state rejected");
     fmi2FMUstate d = NULL;
     EXPECT(fmi2DeSerializeFMUstate(c, (fmi2Byte *)blob, n, &d) == fmi2OK, "deserialize");
     EXPECT(fmi2SetFMUstate(c, d) == fmi2OK, "set state");
@@ -106,7 +134,22 @@ int main(void)
     fmi2FreeFMUstate(c, &s);
     fmi2FreeFMUstate(c, &d);
     free(blob);
-    free(mut);
+}
+
+int main(void)
+{
+    const gf_model *m = gf_model_definition();
+    fmi2Component c = fmi2Instantiate("g", fmi2CoSimulation, m->guid, "", &callbacks, fmi2False, fmi2False);
+    EXPECT(c != NULL, "instantiate");
+    const double h = 1e-3;
+    non_finite_refused(c, m);
+    double t = init_and_step(c, h);
+    fixed_after_init(c, m);
+    input_derivatives(c, m);
+    EXPECT(fmi2DoStep(c, t, h, fmi2False) == fmi2OK, "doStep after input derivatives");
+    t += h;
+    get_all(c, m);
+    state_round_trip(c, t, h);
     EXPECT(fmi2Terminate(c) == fmi2OK, "terminate");
     fmi2FreeInstance(c);
     printf("%s: %d passed, %d failed\n", m->model_identifier, passed, failed);

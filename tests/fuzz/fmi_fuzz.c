@@ -190,6 +190,20 @@ static int op_step(fuzz_ctx *f, input *in, int have_before)
     return st;
 }
 
+/* Oracle 3's comparison: the doStep from the restored copy (status s2) against the first (s1, got1 bytes). */
+static void compare_restored(fuzz_ctx *f, double t0, double h, int s1, int got1)
+{
+    const int s2 = api_do_step(f->c, t0, h, 0);
+    const int got2 = snapshot_bytes(f, f->b);
+    if (s1 == s2 && got1 == got2 && !(got1 && memcmp(f->a, f->b, f->blob_size) != 0)) return;
+    fprintf(stderr, "oracle 3: doStep(%.17g, %.17g) from a restored serialization differs (status %d/%d",
+            t0, h, (int)s1, (int)s2);
+    for (size_t i = 0; got1 && got2 && i < f->blob_size; ++i)
+        if (f->a[i] != f->b[i]) { fprintf(stderr, ", first at byte %zu", i); break; }
+    fprintf(stderr, ")\n");
+    abort();
+}
+
 /* Oracle 3: the same doStep from a live snapshot and from its deserialized copy. */
 static void op_round_trip(fuzz_ctx *f, input *in)
 {
@@ -211,18 +225,7 @@ static void op_round_trip(fuzz_ctx *f, input *in)
         fprintf(stderr, "oracle 3: a state's own serialization was refused by fmi2SetFMUstate\n");
         abort();
     }
-    if (restored) {
-        const int s2 = api_do_step(f->c, t0, h, 0);
-        const int got2 = snapshot_bytes(f, f->b);
-        if (s1 != s2 || got1 != got2 || (got1 && memcmp(f->a, f->b, f->blob_size) != 0)) {
-            fprintf(stderr, "oracle 3: doStep(%.17g, %.17g) from a restored serialization differs (status %d/%d",
-                    t0, h, (int)s1, (int)s2);
-            for (size_t i = 0; got1 && got2 && i < f->blob_size; ++i)
-                if (f->a[i] != f->b[i]) { fprintf(stderr, ", first at byte %zu", i); break; }
-            fprintf(stderr, ")\n");
-            abort();
-        }
-    }
+    if (restored) compare_restored(f, t0, h, s1, got1);
     api_set_state(f->c, live);
     f->time = t0;
     api_free_state(f->c, &live);

@@ -1,7 +1,7 @@
 """The one settings object of the analyses, and how a call's keyword options split into it and Execution.
 
 :class:`Settings` says how each grid point is run and labelled (transient, record, classification
-tolerances); :class:`gearfmu.execution.Execution` says where the points run and where they are stored. Every
+tolerances); :class:`gearfmu.engine.execution.Execution` says where the points run and where they are stored. Every
 analysis takes both (``settings=``, ``execution=``) and any of their fields by name as a keyword option.
 """
 
@@ -12,8 +12,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .execution import Execution
-from .validation import check_result_size, grid_bytes
+from ..engine.execution import Execution
+from ..fmi.validation import check_result_size, grid_bytes
 
 __all__ = ["DEFAULT_CHAOS_MARGIN", "DEFAULT_MAX_PERIOD", "DEFAULT_PTOL", "Settings", "split_options"]
 
@@ -33,7 +33,7 @@ class Settings:
     record : int
         Forcing periods recorded on the Poincaré section.
     max_period, ptol, chaos_margin
-        Classification settings (:mod:`gearfmu.analysis`).
+        Classification settings (:mod:`gearfmu.analysis.motion`).
     """
 
     transient: int = 1000

@@ -26,16 +26,17 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
+from ..analysis.settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
 
 if TYPE_CHECKING:
-    from .fmu import FMULike, GearFMU
-    from .run import Trajectory
-    from .simulation import Result
+    from ..analysis.run import Trajectory
+    from ..analysis.settings import Settings
+    from ..analysis.simulation import Result
+    from ..fmi.fmu import FMULike, GearFMU
 
 __all__ = ["MOTIONS", "Motion", "classified_run", "classify", "detect_period", "label", "motion_label", "panel",
            "spectrum"]
@@ -172,15 +173,26 @@ def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarr
     return freq, amp
 
 
+def _settings(settings: Settings | None, options: Mapping[str, Any], what: str) -> Settings:
+    """Return the Settings of a single-run analysis from ``settings`` and Settings fields by name."""
+    import dataclasses
+
+    from ..analysis.settings import Settings
+
+    names = {f.name for f in dataclasses.fields(Settings)}
+    unknown = set(options) - names
+    if unknown:
+        raise TypeError(f"{what}: unknown option(s) {', '.join(sorted(unknown))}; valid: {', '.join(sorted(names))}")
+    return dataclasses.replace(settings or Settings(), **options)
+
+
 def classify(
     params: Mapping[str, float] | None = None,
-    transient: int = 1000,
-    record: int = 256,
-    x0: tuple[float, float] | None = None,
+    *,
+    x0: tuple[float, ...] | None = None,
     fmu: FMULike = None,
-    max_period: int = DEFAULT_MAX_PERIOD,
-    ptol: float = DEFAULT_PTOL,
-    chaos_margin: float = DEFAULT_CHAOS_MARGIN,
+    settings: Settings | None = None,
+    **options: Any,
 ) -> Motion:
     """Run the FMU and classify the motion (rules in the module docstring).
 
@@ -188,40 +200,44 @@ def classify(
     ----------
     params : mapping, optional
         Parameter values by name.
-    transient, record : int
-        Forcing periods discarded, then recorded on the Poincaré section.
-    x0 : (float, float), optional
+    x0 : tuple of float, optional
         Initial state; overrides the initial-state parameters in ``params``.
     fmu : GearFMU, model name or FMU path, optional
-        An instance to reuse, or the FMU of a new one (default SpurGearMesh; :func:`gearfmu.fmu.fmu_file`).
-    max_period, ptol, chaos_margin
-        Classification settings (see :func:`label`).
+        An instance to reuse, or the FMU of a new one (default SpurGearMesh; :func:`gearfmu.fmi.fmu.fmu_file`).
+    settings : Settings, optional
+        Transient, record and classification settings (:class:`gearfmu.analysis.settings.Settings`).
+    **options
+        Any field of Settings by name (``transient=300, record=64, max_period=..., ptol=..., chaos_margin=...``),
+        overriding ``settings``.
 
     Returns
     -------
     Motion
     """
-    from .fmu import instance
+    from ..fmi.fmu import instance
 
+    st = _settings(settings, options, "classify")
     with instance(fmu) as g:
         p = g.model.with_state(params, x0)
-        run, motion, period = classified_run(g, p, transient, record, max_period, ptol, chaos_margin)
+        run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin)
         return motion_of(run, motion, period)
 
 
 def panel(
     params: Mapping[str, float] | None = None,
-    transient: int = 1000,
-    record: int = 256,
+    *,
     periods: int = 40,
     samples: int = 64,
-    x0: tuple[float, float] | None = None,
+    x0: tuple[float, ...] | None = None,
     fmu: FMULike = None,
+    settings: Settings | None = None,
+    **options: Any,
 ) -> tuple[Result, Motion]:
     """Classify the motion and record its time history in one run (the four-panel figure's data).
 
     After the transient, ``samples`` trace samples per period cover the first ``periods`` forcing
-    periods and the section points of the same run cover ``record`` periods.
+    periods and the section points of the same run cover ``record`` periods. ``x0``, ``fmu``,
+    ``settings`` and ``**options`` as for :func:`classify`.
 
     Returns
     -------
@@ -230,12 +246,14 @@ def panel(
     Motion
         The classification, with the section points.
     """
-    from .fmu import instance
-    from .simulation import result_of
+    from ..analysis.simulation import result_of
+    from ..fmi.fmu import instance
 
+    st = _settings(settings, options, "panel")
     with instance(fmu) as g:
         p = g.model.with_state(params, x0)
-        run, motion, period = classified_run(g, p, transient, record, samples=samples, trace_periods=periods)
+        run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin,
+                                             samples=samples, trace_periods=periods)
         return result_of(g, run), motion_of(run, motion, period)
 
 
@@ -253,7 +271,7 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
     A repeating orbit with a positive exponent is an unstable invariant orbit: the run is repeated
     from a slightly perturbed final state (the returned trajectory's ``params`` say so; ``params`` itself is
     left as it is).
-    ``samples`` and ``trace_periods`` add a dense trace to the same run (:func:`gearfmu.run.record`).
+    ``samples`` and ``trace_periods`` add a dense trace to the same run (:func:`gearfmu.analysis.run.record`).
 
     Returns
     -------
@@ -261,7 +279,7 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
     motion : str
     period : int or None
     """
-    from .run import record as record_pass
+    from ..analysis.run import record as record_pass
 
     run = record_pass(fmu, params, transient, record, samples, trace_periods)
     motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol, chaos_margin)

@@ -30,8 +30,8 @@ from fmpy.fmi2 import (
 )
 from fmpy.fmi3 import FMU3Slave
 
-from .build import fmu_path
-from .model import Model, Variable
+from ..fmi.build import DEFAULT_MODEL, fmu_path
+from ..fmi.model import Model, Variable
 
 __all__ = ["FMULike", "FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached", "fmu_file", "instance"]
 
@@ -120,7 +120,7 @@ class GearFMU:
     def __init__(
         self,
         path: str | Path | None = None,
-        model: str = "SpurGearMesh",
+        model: str = DEFAULT_MODEL,
         instance_name: str = "gearfmu",
         logging: bool = False,
     ) -> None:
@@ -278,7 +278,7 @@ class GearFMU:
             raise FMUError(name, status, list(self._call_messages)) from None
 
     def variable(self, name: str) -> Variable:
-        """Return the model's :class:`~gearfmu.model.Variable` called ``name`` (KeyError with close matches)."""
+        """Return the model's :class:`~gearfmu.fmi.model.Variable` called ``name`` (KeyError with close matches)."""
         return self.model.variable(name)
 
     # -- set up ----------------------------------------------------------------
@@ -586,14 +586,14 @@ def fmu_file(fmu: FMULike = None) -> Path:
     Raises
     ------
     ValueError
-        A name that is neither one of :data:`gearfmu.build.MODELS` nor an existing file.
+        A name that is neither one of :data:`gearfmu.fmi.build.MODELS` nor an existing file.
     """
-    from .build import MODELS
+    from ..fmi.build import MODELS
 
     if isinstance(fmu, GearFMU):
         return fmu.path
     if fmu is None:
-        return fmu_path("SpurGearMesh")
+        return fmu_path(DEFAULT_MODEL)
     text = os.fspath(fmu)
     if text in MODELS:
         return fmu_path(text)
@@ -621,7 +621,7 @@ class Sampler:
 
     At a few hundred thousand forcing periods per second the FMU's work per period is about a
     microsecond, as much as one Python ctypes call. So by default the loop runs in C
-    (``fmu_src/tools/strobe.c``, built on first use by :func:`gearfmu.build.strobe_library`): one ctypes
+    (``fmu_src/tools/strobe.c``, built on first use by :func:`gearfmu.fmi.build.strobe_library`): one ctypes
     call per recording window, which calls the FMU's own ``fmi2DoStep``/``fmi2GetReal``/``fmi2GetInteger``
     (FMI 3.0: ``fmi3DoStep``/``fmi3GetFloat64``/``fmi3GetInt32``; their addresses taken from the FMU binary
     fmpy loaded), writing straight into preallocated NumPy arrays. Where no C compiler is at hand (a prebuilt
@@ -734,7 +734,7 @@ class Sampler:
 @functools.lru_cache(maxsize=2)
 def _strobe_function(fmi: int = 2) -> Callable[..., int] | None:
     """Return the C recording loop of :class:`Sampler` for FMI ``fmi``, or None where it cannot be built."""
-    from .build import BuildError, strobe_library
+    from ..fmi.build import BuildError, strobe_library
 
     try:
         lib = ctypes.CDLL(str(strobe_library()))

@@ -1,11 +1,11 @@
-"""Parameter sweeps and 2-D maps: the classify worker over a grid on the engine (:mod:`gearfmu.engine`).
+"""Parameter sweeps and 2-D maps: the classify worker over a grid on the engine (:mod:`gearfmu.engine.grid`).
 
 A sweep is the grid (starts) x (values) and a map the grid (py) x (px), run by
-:func:`gearfmu.engine.run_grid` with the :class:`gearfmu.workers.Classify` worker on the executor the
-:class:`~gearfmu.execution.Execution` names, chunks streamed to ``DIR/chunks/``, so an interrupted run (even
+:func:`gearfmu.engine.grid.run_grid` with the :class:`gearfmu.analysis.workers.Classify` worker on the executor the
+:class:`~gearfmu.engine.execution.Execution` names, chunks streamed to ``DIR/chunks/``, so an interrupted run (even
 SIGKILL) resumes with ``resume=True`` without recomputing finished chunks, and the final files are
 byte-identical to those of an uninterrupted run. :class:`SweepResult` and :class:`MapResult` are views over
-the engine's :class:`~gearfmu.engine.GridResult` with the names of the paper's quantities. Results do not
+the engine's :class:`~gearfmu.engine.grid.GridResult` with the names of the paper's quantities. Results do not
 depend on the executor: every value starts from a fresh reset (or, with ``follow=True``, from the exact final
 state of the previous value).
 """
@@ -21,14 +21,14 @@ from typing import Any
 
 import numpy as np
 
-from .engine import Axis, Grid, GridResult, run_grid
-from .execution import Execution
-from .fmu import FMULike, fmu_file
-from .model import Model, load_model
-from .settings import Settings, split_options
-from .store import save_npz
-from .validation import check_result_size, grid_bytes
-from .workers import Classify, section_field
+from ..analysis.settings import Settings, split_options
+from ..analysis.workers import Classify, section_field
+from ..engine.execution import Execution
+from ..engine.grid import Axis, Grid, GridResult, run_grid
+from ..files import save_npz
+from ..fmi.fmu import FMULike, fmu_file
+from ..fmi.model import Model, load_model
+from ..fmi.validation import check_result_size, grid_bytes
 
 __all__ = ["Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "grid", "map2d", "sweep"]
 
@@ -46,7 +46,7 @@ class Interval:
     period: int | None
 
     def __str__(self) -> str:
-        from .analysis import motion_label
+        from ..analysis.motion import motion_label
 
         return f"{self.start:10.5g} .. {self.stop:<10.5g} {motion_label(self.motion, self.period)}"
 
@@ -64,7 +64,7 @@ class Intervals(list[Interval]):
 
 
 class SweepResult:
-    """Everything a sweep computed, as plain arrays: a view over its :class:`~gearfmu.engine.GridResult`.
+    """Everything a sweep computed, as plain arrays: a view over its :class:`~gearfmu.engine.grid.GridResult`.
 
     Shapes: ``n`` values, ``S`` starts, ``record`` section points.
 
@@ -385,6 +385,21 @@ def grid(start: float, stop: float, num: int, digits: int = 12) -> np.ndarray:
     return np.array([float(f"{v:.{digits}g}") for v in np.linspace(start, stop, int(num))])
 
 
+def _deprecated_fixed(params: Mapping[str, float] | None, options: dict[str, Any], what: str
+                      ) -> Mapping[str, float] | None:
+    """Take the old keyword ``fixed=`` out of ``options`` (with a DeprecationWarning) as ``params``."""
+    if "fixed" not in options:
+        return params
+    import warnings
+
+    warnings.warn(f"{what}(fixed=...) is deprecated: pass params=... (the same mapping)", DeprecationWarning,
+                  stacklevel=3)
+    fixed = options.pop("fixed")
+    if params is not None:
+        raise TypeError(f"{what}: give params= or the deprecated fixed=, not both")
+    return fixed
+
+
 def _values(values: Iterable[float]) -> np.ndarray:
     vals = np.asarray(list(values), dtype=float)
     if vals.ndim != 1 or len(vals) == 0 or not np.all(np.isfinite(vals)):
@@ -395,7 +410,7 @@ def _values(values: Iterable[float]) -> np.ndarray:
 def sweep(
     param: str,
     values: Iterable[float],
-    fixed: Mapping[str, float] | None = None,
+    params: Mapping[str, float] | None = None,
     *,
     follow: bool = False,
     starts: int | Sequence[Sequence[float]] | None = None,
@@ -412,21 +427,21 @@ def sweep(
         The swept parameter (or an input such as the temperature rise).
     values : iterable of float
         Its values, in sweep order (reverse them for the downward sweep).
-    fixed : mapping, optional
-        Other parameter values.
+    params : mapping, optional
+        Other parameter values (``fixed=`` is a deprecated alias).
     follow : bool
         Start each value from the final state of the previous one (continuation;
         up and down sweeps then show hysteresis). Otherwise every value starts
         from its start state.
     starts : int or sequence of states, optional
         Several initial states per value (coexisting attractors). An int n gives
-        :func:`default_starts` (n); default: the single start state of ``fixed``.
+        :func:`default_starts` (n); default: the single start state of ``params``.
     fmu : model name, FMU path or GearFMU, optional
-        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmu.fmu_file`).
+        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmi.fmu.fmu_file`).
     settings : Settings, optional
-        Transient, record and classification settings (:class:`gearfmu.settings.Settings`).
+        Transient, record and classification settings (:class:`gearfmu.analysis.settings.Settings`).
     execution : Execution, optional
-        jobs, scheduler, out, resume, progress (:class:`gearfmu.execution.Execution`). With ``out``,
+        jobs, scheduler, out, resume, progress (:class:`gearfmu.engine.execution.Execution`). With ``out``,
         chunks stream to ``out/chunks``; ``out/sweep.npz`` and ``out/intervals.csv`` are written at the end.
     **options
         Any field of Settings or Execution by name (``transient=600, jobs=2, out="DIR"``), overriding
@@ -436,9 +451,10 @@ def sweep(
     -------
     SweepResult
     """
+    params = _deprecated_fixed(params, options, "sweep")
     st, ex = split_options(settings, execution, options)
     vals = _values(values)
-    model, fixed, state = _setup(fmu, fixed, [param])
+    model, fixed, state = _setup(fmu, params, [param])
     start_states = _start_states(starts, state)
     check_result_size(grid_bytes(len(vals) * len(start_states), st.record, dim=len(state)),
                       f"a sweep of {len(vals)} values x {len(start_states)} starts", ex.allow_large)
@@ -459,7 +475,7 @@ def map2d(
     xvalues: Iterable[float],
     py: str,
     yvalues: Iterable[float],
-    fixed: Mapping[str, float] | None = None,
+    params: Mapping[str, float] | None = None,
     *,
     fmu: FMULike = None,
     settings: Settings | None = None,
@@ -468,7 +484,7 @@ def map2d(
 ) -> MapResult:
     """LLE and motion over the grid ``px`` × ``py`` (Fig. 16 of the paper).
 
-    Every grid point starts from the start state of ``fixed``. Parameters as for
+    Every grid point starts from the start state of ``params``. Parameters as for
     :func:`sweep`; with ``out`` the result is ``out/map.npz``. Workers return no section points.
 
     Returns
@@ -476,13 +492,14 @@ def map2d(
     MapResult
         Arrays of shape (len(yvalues), len(xvalues)).
     """
+    params = _deprecated_fixed(params, options, "map2d")
     st, ex = split_options(settings, execution, options)
     xs, ys = _values(xvalues), _values(yvalues)
     if px == py:
         raise ValueError("map2d needs two different parameters")
     check_result_size(grid_bytes(len(xs) * len(ys), st.record, keep_points=False),
                       f"a map of {len(xs)} x {len(ys)} values", ex.allow_large)
-    model, fixed, state = _setup(fmu, fixed, [px, py])
+    model, fixed, state = _setup(fmu, params, [px, py])
     start = dict(zip(model.roles.initial_state, state, strict=True))
     metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(fixed, **start), "settings": st.as_dict()}
     g = Grid((Axis.of(py, ys), Axis.of(px, xs)))

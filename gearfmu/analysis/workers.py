@@ -1,4 +1,4 @@
-"""The workers the analyses run on the grid engine (:mod:`gearfmu.engine`).
+"""The workers the analyses run on the grid engine (:mod:`gearfmu.engine.grid`).
 
 :class:`Classify` records one trajectory at a grid point and labels it (motion, period, Lyapunov exponents,
 and, where asked for, the section points, one field per state variable named after it): the worker of
@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
-from .analysis import classified_run
-from .engine import Field
-from .fmu import GearFMU
-from .model import Model
-from .settings import Settings
+from ..analysis.motion import classified_run
+from ..analysis.settings import Settings
+from ..engine.grid import Field
+from ..fmi.fmu import GearFMU
+from ..fmi.model import Model
 
 __all__ = ["Classify", "Sections", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "TANGENTS_NONE", "section_field"]
 
@@ -42,7 +42,7 @@ def section_field(name: str) -> str:
 
 @dataclass(frozen=True)
 class Classify:
-    """Label the motion at a grid point (:func:`gearfmu.analysis.classified_run`).
+    """Label the motion at a grid point (:func:`gearfmu.analysis.motion.classified_run`).
 
     Parameters
     ----------
@@ -94,7 +94,7 @@ class Sections:
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record the section points of one run; its final state (None if it became unbounded)."""
-        from .run import record
+        from ..analysis.run import record
 
         run = record(fmu, params, settings.transient, settings.record)
         out: dict[str, Any] = {}

@@ -2,7 +2,7 @@
 
 System definition (the FMU and a parameter mapping) is kept apart from the
 analysis: these functions return plain numpy arrays. They work for any model
-that declares a state and a forcing frequency (:mod:`gearfmu.model`).
+that declares a state and a forcing frequency (:mod:`gearfmu.fmi.model`).
 """
 
 from __future__ import annotations
@@ -12,11 +12,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fmu import FMULike, GearFMU, instance
-from .model import Model, Roles, load_model
-from .run import Readers, Trajectory
-from .run import record as record_pass
-from .validation import check_result_size
+from ..analysis.run import Readers, Trajectory
+from ..analysis.run import record as record_pass
+from ..fmi.fmu import FMULike, GearFMU, instance
+from ..fmi.model import Model, Roles, load_model
+from ..fmi.validation import check_result_size
 
 __all__ = ["Result", "forcing_period", "poincare", "result_of", "simulate"]
 
@@ -100,7 +100,7 @@ def simulate(
         Samples before ``t_start`` are integrated (in one doStep) but not returned (transient).
     fmu : GearFMU, model name or FMU path, optional
         An instance to reuse (it is reset), or the FMU of a new one (default SpurGearMesh;
-        :func:`gearfmu.fmu.fmu_file`).
+        :func:`gearfmu.fmi.fmu.fmu_file`).
 
     Returns
     -------

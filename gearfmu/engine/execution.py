@@ -3,7 +3,7 @@
 :func:`make_executor` returns the executor an :class:`Execution` names: serial, a local process pool (fork on
 Linux, workers without BLAS threads, which exit when their master dies) or an existing Dask cluster. Each
 worker process keeps one FMU instance per FMU (:func:`worker_fmu`), reused with ``reset`` from task to task.
-:func:`task_result` turns a dead worker into :class:`WorkerLost`. The engine (:mod:`gearfmu.engine`) schedules
+:func:`task_result` turns a dead worker into :class:`WorkerLost`. The engine (:mod:`gearfmu.engine.grid`) schedules
 the chunks of a grid on them; nothing here knows an analysis.
 """
 
@@ -21,7 +21,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .store import ChunkStore, atomic_write
+from ..engine.store import ChunkStore
+from ..files import atomic_write
 
 __all__ = ["Execution", "WorkerLost", "make_executor", "task_result", "worker_fmu"]
 
@@ -51,9 +52,9 @@ class Execution:
         Progress bar (default: only on a terminal).
     force : bool
         Replace a run already in ``out``. Nothing of the old run is deleted before the new run's first
-        chunk is written (:class:`~gearfmu.store.ChunkStore`). Excludes ``resume``.
+        chunk is written (:class:`~gearfmu.engine.store.ChunkStore`). Excludes ``resume``.
     allow_large : bool
-        Run a grid whose result arrays exceed :data:`gearfmu.validation.MEMORY_BUDGET` (refused otherwise).
+        Run a grid whose result arrays exceed :data:`gearfmu.fmi.validation.MEMORY_BUDGET` (refused otherwise).
     """
 
     jobs: int | None = None
@@ -86,7 +87,7 @@ _WORKER_FMUS: dict[str, Any] = {}  # per worker process: FMU path or sha256 -> G
 
 def worker_fmu(fmu: str | bytes) -> Any:
     """Return this process's instance of ``fmu`` (a path, or the archive's bytes shipped by Dask)."""
-    from .fmu import GearFMU
+    from ..fmi.fmu import GearFMU
 
     if _WORKER_FMUS.get("pid") != os.getpid():  # inherited through fork: start a cache of our own
         _WORKER_FMUS.clear()

@@ -9,7 +9,7 @@ from two integrations. :func:`gearfmu.classify`, the panel figure, sweeps and
 maps all build on it; nothing integrates twice.
 
 Works for any model that declares a state and a forcing frequency in its model
-description (:class:`gearfmu.model.Roles`); SpurGearMesh today.
+description (:class:`gearfmu.fmi.model.Roles`); SpurGearMesh today.
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fmu import GearFMU, UnboundedMotion
-from .validation import check_result_size, grid_bytes
+from ..fmi.fmu import GearFMU, UnboundedMotion
+from ..fmi.validation import check_result_size, grid_bytes
 
 __all__ = ["Trajectory", "record"]
 
@@ -117,7 +117,7 @@ def record(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, rec
     ------
     ValueError
         ``transient < 0``, ``record < 1``, ``samples < 0``, or arrays over the memory budget
-        (:func:`gearfmu.validation.check_result_size`).
+        (:func:`gearfmu.fmi.validation.check_result_size`).
     TypeError
         The model declares no state or no forcing frequency.
     """
@@ -173,7 +173,7 @@ class _Pass:
                 self.end = v.copy()
 
     def _strobe(self, start: np.ndarray) -> Trajectory:
-        """Without a trace: the section points through the fmu's :class:`~gearfmu.fmu.Sampler` (the hot loop)."""
+        """Without a trace: the section points through the fmu's :class:`~gearfmu.fmi.fmu.Sampler` (the hot loop)."""
         roles, d, T = self.fmu.model.roles, self.rd.d, self.period
         sampler = self.fmu.sampler((*roles.state, *roles.exponents), (roles.contact,) if roles.contact else ())
         try:

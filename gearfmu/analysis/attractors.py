@@ -1,7 +1,7 @@
 """Coexisting attractors: basins of attraction over a grid of initial states, and a census over a parameter.
 
 :func:`basins` runs every initial state of an (x0, v0) grid to its attractor (the classify worker on the
-grid engine, :func:`gearfmu.engine.run_grid`: process pool, Dask, streamed chunks and resume as for a
+grid engine, :func:`gearfmu.engine.grid.run_grid`: process pool, Dask, streamed chunks and resume as for a
 sweep), then identifies the attractors across the grid:
 periodic orbits are the same when their cycles of section points agree up to a cyclic shift; chaotic (and
 other aperiodic) sets are the same when most section points of one lie close to the other's. Each attractor
@@ -24,18 +24,18 @@ from typing import Any
 
 import numpy as np
 
-from .engine import Axis, Grid, GridResult, run_grid
-from .execution import Execution
-from .fmu import FMUError, FMULike, GearFMU, fmu_file
-from .model import load_model
-from .run import flank_name
-from .settings import Settings, split_options
-from .store import save_npz
-from .sweep import SweepResult, grid, sweep
-from .validation import check_result_size, grid_bytes
-from .workers import TANGENTS_ALL, Classify
+from ..analysis.run import flank_name
+from ..analysis.settings import Settings, split_options
+from ..analysis.sweep import SweepResult, grid, sweep
+from ..analysis.workers import TANGENTS_ALL, Classify
+from ..engine.execution import Execution
+from ..engine.grid import Axis, Grid, GridResult, run_grid
+from ..files import save_npz
+from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
+from ..fmi.model import load_model
+from ..fmi.validation import check_result_size, grid_bytes
 
-__all__ = ["Attractor", "Basins", "Census", "basins", "census", "identify"]
+__all__ = ["BASINS_RECORD", "BASINS_TRANSIENT", "Attractor", "Basins", "Census", "basins", "census", "identify"]
 
 CYCLE_TOL = 1e-5   # relative: two periodic cycles are one attractor when their points agree to this
 CLOUD_EPS = 0.03   # relative to the cloud's extent: a section point "lies on" another cloud within this
@@ -96,7 +96,7 @@ def identify(points: np.ndarray, motion: np.ndarray, period: np.ndarray, lambda_
     points : ndarray, shape (N, record, d)
         Section points of each run (NaN where it became unbounded).
     motion, period, lambda_max : ndarray, shape (N,)
-        Labels and exponents of each run (:mod:`gearfmu.analysis`).
+        Labels and exponents of each run (:mod:`gearfmu.analysis.motion`).
 
     Returns
     -------
@@ -260,11 +260,14 @@ def _initial_states(x: tuple[float, float], v: tuple[float, float], num: int | t
     return grid(x[0], x[1], int(nx)), grid(v[0], v[1], int(nv))
 
 
-def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (-1.5, 1.5),
-           v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), transient: int = 500,
-           record: int = 64, jobs: int | None = None, scheduler: Any = None, out: str | os.PathLike[str] | None = None,
-           resume: bool = False, *, fmu: FMULike = None, progress: bool | None = None,
-           settings: Settings | None = None, force: bool = False, allow_large: bool = False) -> Basins:
+#: Transient and record of a basin grid unless ``settings`` or options say otherwise (shorter than a sweep's:
+#: a basin grid has many more points).
+BASINS_TRANSIENT, BASINS_RECORD = 500, 64
+
+
+def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] = (-1.5, 1.5),
+           v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), fmu: FMULike = None,
+           settings: Settings | None = None, execution: Execution | None = None, **options: Any) -> Basins:
     """Run a grid of initial states to their attractors and identify the attractors across the grid.
 
     Parameters
@@ -275,24 +278,23 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
         Ranges of the initial state (x0, v0).
     num : int or (int, int)
         Grid points (nx, nv).
-    transient, record : int
-        Forcing periods before recording, and recorded section points, per initial state.
-    jobs, scheduler, out, resume, progress, force, allow_large
-        As for :func:`gearfmu.sweep` (process pool, Dask, streamed chunks in ``out/chunks``, resume, replace,
-        a grid over the memory budget).
     fmu : model name, FMU path or GearFMU, optional
-        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmu.fmu_file`).
+        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmi.fmu.fmu_file`).
     settings : Settings, optional
-        Classification settings (transient/record given here win).
+        Transient, record and classification settings (default: transient 500, record 64).
+    execution : Execution, optional
+        jobs, scheduler, out, resume, progress, force, allow_large (as for :func:`gearfmu.sweep`).
+    **options
+        Any field of Settings or Execution by name (``transient=``, ``jobs=``, ``out=`` ...).
 
     Returns
     -------
     Basins
         With ``out``: also ``out/basins.npz`` and ``out/attractors.csv``.
     """
-    st, ex = split_options(settings, None, dict(transient=transient, record=record, jobs=jobs,
-                                                   scheduler=scheduler, out=out, resume=resume, progress=progress,
-                                                   force=force, allow_large=allow_large))
+    if settings is None:
+        settings = Settings(transient=BASINS_TRANSIENT, record=BASINS_RECORD)
+    st, ex = split_options(settings, execution, options)
     xs, vs = _initial_states(x, v, num, st.record, ex.allow_large)
     path = fmu_file(fmu)
     model = load_model(path)
@@ -321,7 +323,7 @@ def basins(params: Mapping[str, float] | None = None, x: tuple[float, float] = (
 
 def _section_points(res: GridResult, state: tuple[str, ...]) -> np.ndarray:
     """Return the section points of every grid point, shape (grid shape, record, d)."""
-    from .workers import section_field
+    from ..analysis.workers import section_field
 
     return np.stack([res.fields[section_field(n)] for n in state], axis=-1)
 
@@ -402,7 +404,7 @@ def census(param: str, values: Sequence[float], params: Mapping[str, float] | No
     params : mapping, optional
         The other parameters.
     starts : int or sequence of (x0, v0)
-        Initial states: a number (:func:`gearfmu.sweep.default_starts`) or a list.
+        Initial states: a number (:func:`gearfmu.analysis.sweep.default_starts`) or a list.
     fmu, settings, execution, **options
         As for :func:`gearfmu.sweep` (transient, record, jobs, scheduler, out, resume, progress, ...).
 

@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .fmu import FMUError, FMULike, GearFMU, instance
-from .run import flank_name
+from ..analysis.run import flank_name
+from ..fmi.fmu import FMUError, FMULike, GearFMU, instance
 
 __all__ = ["Bifurcation", "Branch", "Orbit", "OrbitError", "continuation", "periodic_orbit"]
 
@@ -597,7 +597,7 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
     """Write ``branch.npz`` (every array, children as ``child<k>_*``) and ``bifurcations.csv`` into ``out``."""
     import csv
 
-    from .store import save_npz
+    from ..files import save_npz
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)

@@ -1,14 +1,12 @@
-"""Files that survive a kill: atomic writes, deterministic ``.npz``, and the chunk store of a resumable run.
+"""The chunk store of a resumable run: every finished chunk on disk at once, a run never lost.
 
-Everything is written to a temporary name beside its target and renamed into
-place, so a reader (or a resumed run) sees a whole file or none. ``.npz`` files
-carry fixed timestamps: the same arrays give the same bytes.
+Written with :mod:`gearfmu.files` (atomic renames, deterministic ``.npz``), so a reader or a resumed run sees a
+whole file or none.
 """
 
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import os
 import shutil
@@ -20,47 +18,10 @@ from typing import Any
 
 import numpy as np
 
+from ..files import atomic_write, load_npz, save_npz
+
 __all__ = ["RESULT_FILES", "ChunkStore", "NoRunError", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
            "settings_difference"]
-
-
-def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) -> Path:
-    """Call ``write(tmp)`` for a temporary file beside ``path``, then rename it to ``path``.
-
-    Safe against concurrent writers of the same content (each has its own temporary name) and against a
-    kill at any moment (the target is either the old file or the whole new one).
-    """
-    target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = target.with_name(f".{target.name}.{os.getpid()}.part")
-    try:
-        write(tmp)
-        os.replace(tmp, target)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return target
-
-
-def save_npz(path: str | os.PathLike[str], arrays: Mapping[str, np.ndarray]) -> Path:
-    """np.savez with fixed timestamps (deterministic bytes), written atomically."""
-
-    def write(tmp: Path) -> None:
-        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-            for name, arr in arrays.items():
-                buf = io.BytesIO()
-                np.lib.format.write_array(buf, np.asarray(arr), allow_pickle=False)
-                info = zipfile.ZipInfo(f"{name}.npy", date_time=(1980, 1, 1, 0, 0, 0))
-                info.compress_type = zipfile.ZIP_DEFLATED
-                z.writestr(info, buf.getvalue())
-
-    return atomic_write(path, write)
-
-
-def load_npz(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
-    """Read every array of an ``.npz`` (no pickles)."""
-    with np.load(path, allow_pickle=False) as z:
-        return {k: z[k] for k in z.files}
 
 
 class NoRunError(ValueError):

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .fmu import FMULike
+    from ..fmi.fmu import FMULike
 
 __all__ = ["MEMORY_BUDGET", "check_out", "check_result_size", "check_values", "grid_bytes", "values_span"]
 
@@ -53,7 +53,7 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: FMULike = N
     values : mapping
         A value, or the values of a grid, by variable name.
     fmu : model name, FMU path or GearFMU, optional
-        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmu.fmu_file`).
+        The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmi.fmu.fmu_file`).
     initialize : bool
         Initialize with the values (each name must have one value).
 
@@ -64,8 +64,8 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: FMULike = N
     ValueError
         A refused value; the message names the variable and the value.
     """
-    from .fmu import FMUError, GearFMU, fmu_file
-    from .model import load_model
+    from ..fmi.fmu import FMUError, GearFMU, fmu_file
+    from ..fmi.model import load_model
 
     path = fmu_file(fmu)
     model = load_model(path)

@@ -30,9 +30,10 @@ from pathlib import Path
 
 import fmpy
 
-from .store import atomic_write
+from ..files import atomic_write
 
 __all__ = [
+    "DEFAULT_MODEL",
     "MODELS",
     "BuildError",
     "BuildResult",
@@ -48,7 +49,10 @@ __all__ = [
 ]
 
 #: The FMUs this package builds, each with ``fmu_src/<name>/buildDescription.xml``.
-MODELS: tuple[str, ...] = ("SpurGearMesh", "SpurGearPair", "GearThermal", "DriveTorques", "SpurGearMeshCoupling",
+#: The model every analysis uses when no FMU is given.
+DEFAULT_MODEL = "SpurGearMesh"
+
+MODELS: tuple[str, ...] = (DEFAULT_MODEL, "SpurGearPair", "GearThermal", "DriveTorques", "SpurGearMeshCoupling",
                             "Inertia")
 
 _WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
@@ -80,11 +84,11 @@ def source_dir() -> Path:
     In an installed package the sources ship inside it (``gearfmu/fmu_src``);
     in a source checkout they are the repository's ``fmu_src/``.
     """
-    here = Path(__file__).resolve().parent
-    for candidate in (here / "fmu_src", here.parent / "fmu_src"):
+    package = Path(__file__).resolve().parent.parent  # gearfmu/
+    for candidate in (package / "fmu_src", package.parent / "fmu_src"):
         if (candidate / "model.h").is_file():
             return candidate
-    raise BuildError(f"C sources not found next to {here}")
+    raise BuildError(f"C sources not found in or next to {package}")
 
 
 def fmi_headers() -> Path:
@@ -202,7 +206,7 @@ def _build_description3(model: str) -> str:
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
 
 
-def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = ".", fmi: int = 2) -> BuildResult:
+def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".", fmi: int = 2) -> BuildResult:
     """Compile ``model`` and write ``<out_dir>/<model>.fmu``.
 
     Parameters
@@ -258,7 +262,7 @@ def build_fmu(model: str = "SpurGearMesh", out_dir: str | os.PathLike[str] = "."
     return BuildResult(target, (warn_gen + res.stderr).strip())
 
 
-def fmu_path(model: str = "SpurGearMesh", fmi: int = 2) -> Path:
+def fmu_path(model: str = DEFAULT_MODEL, fmi: int = 2) -> Path:
     """Return the path of a ready-built FMU, building it on first use.
 
     The FMU is cached under :func:`cache_dir` by a hash of its sources, the
@@ -294,7 +298,7 @@ def strobe_library() -> Path:
     """Return the master-side C recording loop (``fmu_src/tools/strobe.c``) as a shared library.
 
     Built on first use into :func:`cache_dir` (by a hash of its source and the compiler settings), like
-    the FMUs. :class:`gearfmu.fmu.Sampler` calls the FMU's FMI functions from it.
+    the FMUs. :class:`gearfmu.fmi.fmu.Sampler` calls the FMU's FMI functions from it.
 
     Raises
     ------

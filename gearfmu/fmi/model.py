@@ -10,7 +10,7 @@ never spells a variable name; this module is the only place in the package
 that does (:data:`MESH`, for the code that is about SpurGearMesh by nature).
 
 System definition stays apart from analysis: a model and a parameter mapping
-go in, plain arrays come out (:mod:`gearfmu.run`).
+go in, plain arrays come out (:mod:`gearfmu.analysis.run`).
 """
 
 from __future__ import annotations
@@ -379,9 +379,9 @@ def load_model(fmu: str | os.PathLike[str] | None = None) -> Model:
 
     Models are cached per file (and its modification time).
     """
-    from .build import fmu_path
+    from ..fmi.build import DEFAULT_MODEL, fmu_path
 
-    path = fmu_path("SpurGearMesh") if fmu is None else Path(fmu)
+    path = fmu_path(DEFAULT_MODEL) if fmu is None else Path(fmu)
     return _cached(str(path), path.stat().st_mtime)
 
 

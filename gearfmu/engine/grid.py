@@ -3,7 +3,7 @@
 A :class:`Grid` is a product of :class:`Axis` objects, each setting one model parameter (``s``), or several
 at once (the components of an initial state, ``(x0, v0)``): (s), (dT, s), (x0) x (v0) at a fixed s, the
 starts x (s) of a census. :func:`run_grid` cuts the grid into :class:`Chunk` objects (consecutive points
-along the last axis), runs them on the executor that the :class:`~gearfmu.execution.Execution` names
+along the last axis), runs them on the executor that the :class:`~gearfmu.engine.execution.Execution` names
 (serial, a process pool, Dask), streams every finished chunk to ``out/chunks`` (so an interrupted run
 resumes with ``resume=True`` without recomputing finished chunks), shows progress, records the points the
 FMU refuses as invalid with its message, and assembles one :class:`GridResult`: named axes, per-point
@@ -28,11 +28,12 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from .execution import Execution, make_executor, task_result, worker_fmu
-from .fmu import FMUError, FMULike, GearFMU, fmu_file
-from .model import Model, load_model
-from .store import ChunkStore, save_npz
-from .validation import check_values
+from ..engine.execution import Execution, make_executor, task_result, worker_fmu
+from ..engine.store import ChunkStore
+from ..files import save_npz
+from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
+from ..fmi.model import Model, load_model
+from ..fmi.validation import check_values
 
 __all__ = ["Axis", "Chunk", "Field", "Grid", "GridResult", "Worker", "chunk_size", "run_chunk", "run_grid",
            "versions"]
@@ -55,7 +56,7 @@ def versions() -> dict[str, str]:
     """Return the versions a result records (gearfmu, fmpy)."""
     import fmpy
 
-    from . import __version__
+    from .. import __version__
 
     return {"gearfmu": __version__, "fmpy": getattr(fmpy, "__version__", "?")}
 
@@ -160,7 +161,7 @@ class Worker(Protocol):
         """Run one point: return its fields and its final state.
 
         The final state is what a ``follow`` grid starts the next point from (None where there is none, e.g.
-        unbounded motion). An :class:`~gearfmu.fmu.FMUError` makes the point invalid (its message is kept)
+        unbounded motion). An :class:`~gearfmu.fmi.fmu.FMUError` makes the point invalid (its message is kept)
         and the grid goes on.
         """
 
@@ -398,7 +399,7 @@ def _stored(store: ChunkStore, chunk: Chunk) -> dict[str, np.ndarray] | None:
 def preflight(fmu: Path, params: Mapping[str, float], grid: Grid) -> None:
     """Check every value of a run (fixed or on an axis) before anything is written.
 
-    The checks are :func:`gearfmu.validation.check_values`.
+    The checks are :func:`gearfmu.fmi.validation.check_values`.
 
     Combinations (thermal interference) are not checked here: such a point is recorded as invalid and the
     run goes on.
@@ -425,9 +426,9 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     params : mapping, optional
         The other parameters (start values for the rest); an axis variable may not be one of them.
     fmu : model name, FMU path or GearFMU, optional
-        The FMU (default SpurGearMesh; :func:`gearfmu.fmu.fmu_file`).
+        The FMU (default SpurGearMesh; :func:`gearfmu.fmi.fmu.fmu_file`).
     settings : object
-        Handed to the worker (the analyses' :class:`gearfmu.settings.Settings`).
+        Handed to the worker (the analyses' :class:`gearfmu.analysis.settings.Settings`).
     execution : Execution, optional
         jobs, scheduler, out, resume, force, progress.
     metadata : mapping, optional
