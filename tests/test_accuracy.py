@@ -1,4 +1,4 @@
-"""SpurGearMesh against an independent scipy reference (acceptance 2 of issue 2)."""
+"""SpurGearMesh against an independent scipy reference."""
 
 import numpy as np
 import pytest

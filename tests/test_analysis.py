@@ -1,4 +1,4 @@
-"""Classification, period detection and spectra on real FMU runs (issue 3)."""
+"""Classification, period detection and spectra on real FMU runs."""
 
 import numpy as np
 import pytest
@@ -87,7 +87,7 @@ def test_simulate_returns_plain_arrays():
 
 
 def test_the_readme_classify_example_prints_what_it_says():
-    """README, "Python": the exponent written beside the classify example is what it prints (issue 19, item 6)."""
+    """README, "Python": the exponent written beside the classify example is what it prints."""
     import re
     from pathlib import Path
 

@@ -1,4 +1,4 @@
-"""One way to name the FMU in every analysis: a model name, an FMU path or an open GearFMU (issue 20, item 2)."""
+"""One way to name the FMU in every analysis: a model name, an FMU path or an open GearFMU."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.fmi import fmu as fmu_module
 from gearfmu.analysis.motion import classified_run
+from gearfmu.fmi import fmu as fmu_module
 from gearfmu.fmi.fmu import GearFMU
 
 P = {"s": 0.5, "dT": 50.0}

@@ -1,5 +1,4 @@
-"""Invalid values and out-of-sequence calls: fmi2Error with a clear message, nothing lost
-(acceptance 5 of issue 2)."""
+"""Invalid values and out-of-sequence calls: fmi2Error with a clear message, nothing lost."""
 
 import math
 
@@ -247,7 +246,7 @@ def test_a_step_that_overflows_an_output_is_not_taken():
 
 
 def test_parameters_that_overflow_an_output_are_refused_at_initialization():
-    """Found by the fuzzer (issue 12, item 6): hA dT_0 = inf was an fmi2OK initialization whose own FMU state
+    """Found by the fuzzer: hA dT_0 = inf was an fmi2OK initialization whose own FMU state
     could not be restored (a non-finite output in the blob). Refused now, and the instance is reusable."""
     from gearfmu.fmi.fmu import FMUError, GearFMU
 

@@ -1,4 +1,4 @@
-"""Building, packaging and the source-FMU path (acceptance 1 of issue 2)."""
+"""Building, packaging and the source-FMU path."""
 
 import os
 import shutil

@@ -1,4 +1,4 @@
-"""The C core under AddressSanitizer and UBSan (acceptance 5 of issue 2).
+"""The C core under AddressSanitizer and UBSan.
 
 tests/c/fmi_harness.c calls every FMI function with bad arguments, out of
 sequence and with truncated, corrupted and random serialized states. Any
@@ -76,6 +76,6 @@ def test_every_model_is_sanitizer_clean(model, tmp_path):
 
 @pytest.mark.parametrize("model", MODELS)
 def test_fmi3_layer_is_sanitizer_clean(model, tmp_path):
-    """Issue 13, item 5: every fmi3* function of each model (tests/c/fmi3_harness.c), ASan + UBSan."""
+    """Every fmi3* function of each model (tests/c/fmi3_harness.c), ASan + UBSan."""
     out = sanitized_run("fmi3_harness.c", model, tmp_path, fmi=3)
     assert f"{model} fmi3: " in out and ", 0 failed" in out

@@ -1,4 +1,4 @@
-"""The gearfmu command line (issue 3)."""
+"""The gearfmu command line."""
 
 import json
 import os
@@ -122,7 +122,7 @@ def test_info_lists_every_variable():
 
 QUICK = ["--transient", "5", "--record", "4", "--jobs", "1"]
 
-#: Every user error of issue 12's CLI list: (arguments, exit code, words of the one stderr line).
+#: Every user error of the CLI's list: (arguments, exit code, words of the one stderr line).
 #: OUT is a fresh directory, RUN one that holds a finished run (s 0..1, 3 values, QUICK), FILE a plain file.
 CLI_ERRORS = [
     (["sweep", "s", "0", "1", "--jobs", "0", "--num", "3", "--out", "OUT"], 2, "--jobs"),
@@ -148,7 +148,7 @@ CLI_ERRORS = [
      "other settings: values"),
     (["sweep", "s", "0", "1", "--num", "3", "--transient", "7", "--record", "4", "--jobs", "1", "--out", "RUN",
       "--resume"], 2, "settings.transient (5 -> 7)"),
-    # issue 19, item 1: a refused start leaves the directory as it was (RUN unchanged, OUT not created)
+    # a refused start leaves the directory as it was (RUN unchanged, OUT not created)
     (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN", "--resume", "--force"], 2,
      "argument --force: not allowed with argument --resume"),
     (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN", "--force", "--scheduler", "tcp://127.0.0.1:9"], 1,
@@ -158,7 +158,7 @@ CLI_ERRORS = [
     (["NODASK", "census", "s", "0", "1", "--num", "3", *QUICK, "--out", "OUT", "--scheduler", "tcp://127.0.0.1:9"],
      1, "pip install 'gearfmu[distributed]'"),
     (["sweep", "s", "0", "2", "--num", "3", *QUICK, "--out", "RUN", "--force", "--set", "xi=-1"], 2, "xi = -1"),
-    # issue 19, item 2
+    #
     (["classify", "--set", "omega_h=0"], 2, "omega_h = 0 is invalid"),
     (["simulate", "--set", "omega_h=0", "--out", "OUT"], 2, "omega_h = 0 is invalid"),
     (["panel", "--set", "omega_h=0", "--out", "OUT"], 2, "omega_h = 0 is invalid"),
@@ -224,7 +224,7 @@ def snapshot(directory):
 
 
 def test_force_keeps_the_old_run_until_the_new_one_has_a_chunk(tmp_path):
-    """Issue 19, item 1: --force on a finished run deletes nothing up front, and replaces every result file."""
+    """--force on a finished run deletes nothing up front, and replaces every result file."""
     args = ["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", str(tmp_path)]
     run(*args)
     (tmp_path / "notes.txt").write_text("mine")
@@ -238,7 +238,7 @@ def test_force_keeps_the_old_run_until_the_new_one_has_a_chunk(tmp_path):
 
 
 def test_a_killed_worker_is_one_line_and_resume_finishes(tmp_path):
-    """Issue 19, item 2: a pool worker killed mid-run (as the OOM killer would) stops the run with one line."""
+    """A pool worker killed mid-run (as the OOM killer would) stops the run with one line."""
     args = ["sweep", "s", "0.3", "0.8", "--num", "64", "--transient", "20000", "--record", "16", "--jobs", "2",
             "--out", str(tmp_path)]
     p = subprocess.Popen([sys.executable, "-m", "gearfmu", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -299,7 +299,7 @@ def test_paper_only_unknown_name_is_one_line(tmp_path):
 
 
 def test_info_reads_any_fmu_file_in_aligned_columns(tmp_path):
-    """Issue 19, item 6: `gearfmu info PATH.fmu` for any FMU; columns fit the longest name."""
+    """`gearfmu info PATH.fmu` for any FMU; columns fit the longest name."""
     from gearfmu.fmi.build import build_fmu
 
     path = build_fmu("SpurGearPair", tmp_path).path
@@ -325,7 +325,7 @@ RUN_COMMANDS = {
 
 @pytest.mark.parametrize("command", list(RUN_COMMANDS))
 def test_force_keeps_every_run_commands_old_run_until_the_new_one_has_a_chunk(tmp_path, command, capsys):
-    """Issue 19, item 1 for map, basins and census: a refused --force changes nothing; a good one replaces all."""
+    """Map, basins and census: a refused --force changes nothing; a good one replaces all."""
     from gearfmu import cli
 
     out = tmp_path / "run"

@@ -1,4 +1,4 @@
-"""Every command, every option, every kind of bad value (issue 19, item 2): a clear end, never a traceback.
+"""Every command, every option, every kind of bad value: a clear end, never a traceback.
 
 The cases are generated from the parser itself: for each value-taking option and positional argument of
 each command, a wrong-type, NaN, negative, zero and huge value replaces the one in a small, fast baseline

@@ -1,4 +1,4 @@
-"""Issue 13, items 3 and 4: dependency-ordered coupling, and the drivetrain SSP for every engine."""
+"""Dependency-ordered coupling, and the drivetrain SSP for every engine."""
 
 from __future__ import annotations
 
@@ -104,7 +104,7 @@ def test_drivetrain_ssp_runs_in_fmpys_ssp_simulation(tmp_path):
 
 
 def test_the_parameter_set_for_fmpys_ssp_simulation_holds_every_binding(tmp_path):
-    """Issue 19, item 6: what to hand fmpy's simulate_ssp, which ignores a package's own bindings."""
+    """What to hand fmpy's simulate_ssp, which ignores a package's own bindings."""
     system = drivetrain("rattle")
     ssp = write_ssp(system, tmp_path / "rattle.ssp", "drivetrain", stop_time=1.0, step=1e-3)
     values = {p.name: p.value for p in ssp_parameter_set(ssp).parameters}

@@ -1,4 +1,4 @@
-"""Issue 12, item 1: a crafted FMU state (valid checksum, out-of-range fields) is refused, naming the field.
+"""A crafted FMU state (valid checksum, out-of-range fields) is refused, naming the field.
 
 Each blob below is a real serialization with one field rewritten and its FNV-1a checksum recomputed, so the
 integrity check passes and only validation can stop it. The instance that refuses it keeps running.

@@ -1,4 +1,4 @@
-"""Other FMI engines run the FMU (acceptance 7 of issue 2): OSP libcosim and fmutool -check."""
+"""Other FMI engines run the FMU: OSP libcosim and fmutool -check."""
 
 import shutil
 import subprocess

@@ -1,4 +1,4 @@
-"""Issue 12, item 12: figures carry their context; --format and --dpi; panel (d) at a fixed scale; tables."""
+"""Figures carry their context; --format and --dpi; panel (d) at a fixed scale; tables."""
 
 from __future__ import annotations
 
@@ -71,7 +71,7 @@ def test_cli_format_and_dpi(tmp_path):
     assert res.stdout.strip().endswith("time_history.pdf")
 
 
-# ---------------------------------------------------------------------------- issue 19, item 3
+# ---------------------------------------------------------------------------- titles: every fixed parameter
 
 EIGHT = {"s": 0.3, "xi": 0.07, "dT": 60.0, "F_m": 0.12, "F_h": 0.06, "b": 0.45, "omega_h": 1.1, "phi_h": 0.2,
          "s2": 0.01}

@@ -1,4 +1,4 @@
-"""Issue 13, item 5: FMI 3.0 Co-Simulation FMUs from the same C core (``gearfmu build --fmi 3``).
+"""FMI 3.0 Co-Simulation FMUs from the same C core (``gearfmu build --fmi 3``).
 
 Every model validates (fmpy, fmutool), runs in fmpy with results bit-identical to its FMI 2.0 FMU, declares
 its dependencies and its own default experiment, rebuilds from its sources, and shares the FMU-state blob

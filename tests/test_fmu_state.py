@@ -1,4 +1,4 @@
-"""FMU state get/set and serialization (acceptance 4 of issue 2)."""
+"""FMU state get/set and serialization."""
 
 import re
 import struct
@@ -114,7 +114,7 @@ def test_bad_blob_is_rejected_with_a_message_and_loses_nothing(gear, kind):
     assert np.array_equal(run(gear, 3), reference)
 
 
-# ---- states saved by earlier releases (issue 19, item 7) -----------------------------------------------
+# ---- states saved by earlier releases -----------------------------------------------
 
 DATA = __import__("pathlib").Path(__file__).resolve().parent / "data"
 

@@ -1,7 +1,7 @@
-"""A bounded libFuzzer run of every model (issue 12, item 6): tests/fuzz/fmi_fuzz.c under ASan/UBSan.
+"""A bounded libFuzzer run of every model: tests/fuzz/fmi_fuzz.c under ASan/UBSan.
 
 Each model runs through its FMI 2.0 layer for ``GEARFMU_FUZZ_SECONDS`` (default 20) and through its FMI 3.0
-layer (issue 13, item 5: the same harness built with GF_FUZZ_FMI3) for half that, from the committed seed
+layer for half that, from the committed seed
 corpus, with the harness's
 oracles (a rejected call changes nothing, an OK doStep lands on cp + h, a state restored from its own
 serialization continues bit-identically, no empty message). Skipped, with the reason, where clang or its

@@ -1,4 +1,4 @@
-"""SpurGearPair, GearThermal, DriveTorques, mesh stiffness and the drivetrain (issue 5)."""
+"""SpurGearPair, GearThermal, DriveTorques, mesh stiffness and the drivetrain."""
 
 import subprocess
 import sys
@@ -104,7 +104,7 @@ def _deflection_difference(fmus, gp, periods=15, rise=50.0):
 
 
 def test_gear_parameters_make_spur_gear_mesh_equal_to_the_pair(fmus):
-    """Issue 19, item 4: one call from a real gear to SpurGearMesh; at constant pinion speed (I1 -> inf) both
+    """One call from a real gear to SpurGearMesh; at constant pinion speed (I1 -> inf) both
     FMUs give the same dimensionless deflection, contact changes included."""
     ms = mesh_stiffness(GearPair())
     pair = GearPair()
@@ -160,7 +160,7 @@ def test_pair_rejects_thermal_interference_and_bad_values(fmus):
 
 
 def test_huge_torque_from_rest_starts(fmus):
-    """Issue 12, item 4: tau_1 = 1e6 at rest made the first step estimate fall below the smallest step
+    """Tau_1 = 1e6 at rest made the first step estimate fall below the smallest step
     (fmi2Discard at t = 0). It starts; with a bound wide enough for the deflection it runs."""
     with GearFMU(fmus["SpurGearPair"].path) as g:
         g.setup({"tau_1": 1e6, "x_max": 1.0})

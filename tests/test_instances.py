@@ -1,4 +1,4 @@
-"""Independent instances: interleaved and in threads (acceptance 6 of issue 2)."""
+"""Independent instances: interleaved and in threads."""
 
 from concurrent.futures import ThreadPoolExecutor
 

@@ -1,4 +1,4 @@
-"""Lyapunov outputs lyap_sum / lyap_sum2 against analytic facts (acceptance 3 of issue 2)."""
+"""Lyapunov outputs lyap_sum / lyap_sum2 against analytic facts."""
 
 import numpy as np
 import pytest

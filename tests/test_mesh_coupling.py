@@ -1,4 +1,4 @@
-"""Issue 13, item 6: SpurGearMeshCoupling (shaft angles and speeds in, step-averaged torques out) and Inertia.
+"""SpurGearMeshCoupling (shaft angles and speeds in, step-averaged torques out) and Inertia.
 
 The averaged force is checked against an independent scipy quadrature of the mesh law written here from the
 paper's formulas (involute base radii, eq. (6) backlash, dead zone, stiffness harmonic, transmission error); the

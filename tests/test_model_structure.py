@@ -1,4 +1,4 @@
-"""Issue 13, items 1 and 2: declared <ModelStructure> dependencies and each model's own DefaultExperiment.
+"""Declared <ModelStructure> dependencies and each model's own DefaultExperiment.
 
 The declarations come from the C dependency tables. Here they are checked against the FMUs themselves: every
 dependency seen by perturbing one parameter or input (at initialization) or one input (in step mode, without a

@@ -1,4 +1,4 @@
-"""Reduced runs of every paper scenario: the files they write and a few well-converged labels (issue 4)."""
+"""Reduced runs of every paper scenario: the files they write and a few well-converged labels."""
 
 import csv
 import json
@@ -101,7 +101,7 @@ def test_continuation_overlays(tmp_path):
 
 
 def test_a_refused_scenario_start_is_one_line_and_creates_nothing(tmp_path):
-    """Issue 19, item 1: a scenario run refused before it computes leaves the file system as it was."""
+    """A scenario run refused before it computes leaves the file system as it was."""
     out = tmp_path / "new"
     res = subprocess.run([sys.executable, str(SCENARIOS / "paper.py"), "--only", "fig10_stiffness_sweep", "--quick",
                           "--set", "xi=-1", "--out", str(out)], capture_output=True, text=True, timeout=300)

@@ -67,7 +67,7 @@ def reopen(tmp_path, reports):
 
 
 def test_damaged_truncated_and_foreign_chunks_are_reported_and_not_used(tmp_path):
-    """Issue 12, item 7: a chunk file is used only if it is whole and of this run, chunk and values."""
+    """A chunk file is used only if it is whole and of this run, chunk and values."""
     store = stored_run(tmp_path)
     # truncated
     f0 = store.path(0)
@@ -92,7 +92,7 @@ def test_damaged_truncated_and_foreign_chunks_are_reported_and_not_used(tmp_path
 
 
 def test_run_json_waits_for_the_first_chunk_and_resume_needs_a_run(tmp_path):
-    """Issue 12, item 8: nothing computed, nothing written; --resume on an empty directory is refused."""
+    """Nothing computed, nothing written; --resume on an empty directory is refused."""
     ChunkStore(tmp_path / "run", CONFIG, resume=False)
     assert not (tmp_path / "run" / "run.json").exists()
     with pytest.raises(NoRunError, match="holds no run"):
@@ -111,7 +111,7 @@ def test_other_settings_are_named_and_force_replaces(tmp_path):
 
 
 def test_force_deletes_nothing_before_the_new_runs_first_chunk(tmp_path):
-    """Issue 19, item 1: the old run (settings, chunks, result files) stays whole until a new chunk is written."""
+    """The old run (settings, chunks, result files) stays whole until a new chunk is written."""
     stored_run(tmp_path)
     run = tmp_path / "run"
     (run / "sweep.npz").write_bytes(b"old result")

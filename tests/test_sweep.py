@@ -1,4 +1,4 @@
-"""Sweeps and maps: executors, follow/starts, chunked storage and resume after SIGKILL (issue 3)."""
+"""Sweeps and maps: executors, follow/starts, chunked storage and resume after SIGKILL."""
 
 import os
 import signal
@@ -113,7 +113,7 @@ def test_resume_refuses_other_settings(tmp_path):
 
 
 def test_resume_recomputes_damaged_and_foreign_chunks(tmp_path):
-    """Issue 12, item 7: on --resume a truncated or foreign chunk is named on one line and recomputed."""
+    """On --resume a truncated or foreign chunk is named on one line and recomputed."""
     args = dict(jobs=1, transient=20, record=8, progress=False)
     values = grid(0.1, 0.6, 24)  # 3 chunks of 8, the values the CLI runs
     full = gearfmu.sweep("s", values, {"dT": 50.0}, out=tmp_path / "full", **args)
@@ -133,7 +133,7 @@ def test_resume_recomputes_damaged_and_foreign_chunks(tmp_path):
 
 
 def test_bad_settings_write_nothing(tmp_path):
-    """Issue 12, item 8: a value outside its range is refused before run.json or a chunk exists."""
+    """A value outside its range is refused before run.json or a chunk exists."""
     out = tmp_path / "run"
     with pytest.raises(ValueError, match="xi = -1 is invalid"):
         gearfmu.sweep("s", [0.1, 0.2], {"xi": -1.0}, jobs=1, out=out, transient=10, record=4)
@@ -181,7 +181,7 @@ def thermal_limit(b: float = 0.5, b_c: float = 0.2, gamma: float = 1.2e-5, m: fl
 
 
 def test_invalid_points_are_recorded_and_the_sweep_goes_on(tmp_path):
-    """Issue 12, item 9: dT beyond the interference limit is 'invalid' with its message; the rest runs."""
+    """DT beyond the interference limit is 'invalid' with its message; the rest runs."""
     limit = thermal_limit()
     assert 240 < limit < 260
     values = np.linspace(200.0, 300.0, 11)

@@ -1,4 +1,4 @@
-"""The tolerance a master passes and the one a user sets (issue 19, item 5).
+"""The tolerance a master passes and the one a user sets.
 
 FMI 2.0 leaves it to the FMU what it makes of fmi2SetupExperiment's tolerance (FMI 3.0: of
 fmi3EnterInitializationMode's). gearfmu's rule: a value of the tolerance parameter (``rtol``) set by the

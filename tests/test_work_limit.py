@@ -1,4 +1,4 @@
-"""Issue 12, item 2: one doStep never runs unbounded — ``max_steps_per_call`` stops it with fmi2Discard.
+"""One doStep never runs unbounded — ``max_steps_per_call`` stops it with fmi2Discard.
 
 The limit is set low here so that the tests are quick; the default (about 10 s of work, measured by
 ``python -m gearfmu.bench --work-limit``) is only checked to be far above any sweep's doStep.
