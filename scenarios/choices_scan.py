@@ -1,4 +1,4 @@
-"""Which unstated choices, if any, reproduce each row of the paper's Tables 1-3 (issue 11).
+"""Which unstated choices, if any, reproduce each row of the paper's Tables 1-3.
 
     python scenarios/choices_scan.py --out DIR [--quick]
 
