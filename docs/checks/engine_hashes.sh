@@ -2,7 +2,9 @@
 # Hash the outputs of classify, sweep, map, basins, census and continue on the README's examples (at a
 # reduced resolution), so that a refactoring can show they are unchanged: run it before and after and diff.
 # The arrays of each .npz are hashed one by one and the metadata without fmu_sha256 and versions (an FMU
-# rebuilt from changed sources has another sha256); CSV and JSON outputs are hashed as they are.
+# rebuilt from changed sources has another sha256) and without the parameter `tangents` (SpurGearMesh 2.1.0
+# added it: it records what the worker asked the FMU to integrate, not a physical parameter); CSV and JSON
+# outputs are hashed as they are.
 # Usage: bash docs/checks/engine_hashes.sh OUTDIR > hashes.txt
 set -euo pipefail
 out=${1:?give an output directory}
@@ -32,6 +34,8 @@ for f in sorted(root.rglob("*")):
                     m = json.loads(str(a))
                     for drop in ("fmu_sha256", "gearfmu", "fmpy"):
                         m.pop(drop, None)
+                    if isinstance(m.get("parameters"), dict):
+                        m["parameters"].pop("tangents", None)
                     data = json.dumps(m, sort_keys=True).encode()
                 else:
                     data = a.dtype.str.encode() + str(a.shape).encode() + a.tobytes()
