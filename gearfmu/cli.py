@@ -120,7 +120,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     header = ",".join(["t", *roles.state, roles.force or "force", roles.contact or "region"])
     import numpy as np
 
-    np.savetxt(data, np.column_stack([res.t, res.x, res.v, res.mesh_force, res.contact]), delimiter=",",
+    states = [res.states[n] for n in roles.state] if res.states else [res.x, res.v]  # every state variable
+    np.savetxt(data, np.column_stack([res.t, *states, res.mesh_force, res.contact]), delimiter=",",
                header=header, comments="")
     figure = _save_figure(time_history_figure(res), out / "time_history.png", args)
     (out / "params.json").write_text(json.dumps(res.params, indent=1, sort_keys=True))
