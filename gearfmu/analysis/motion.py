@@ -42,7 +42,7 @@ __all__ = ["MOTIONS", "Motion", "classified_run", "classify", "detect_period", "
            "spectrum"]
 
 #: The motion labels, in the order of their integer codes in sweep files.
-MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded")
+MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded", "transient")
 
 
 def motion_label(motion: str, period: int | None) -> str:
@@ -68,6 +68,14 @@ class Motion:
         The recorded Poincaré section points (x, v); fewer if unbounded.
     params : dict
         The parameters of the run.
+    settled : bool or None
+        With ``settle`` (:mod:`gearfmu.analysis.settle`): whether two consecutive windows agreed; None without.
+    transient : int or None
+        With ``settle``: the forcing periods integrated before the window the label was read from.
+    spread : float
+        With ``settle``: |λ_max| change between the last two windows (NaN otherwise).
+    guess : str
+        With ``settle``: the last window's own label (what a ``"transient"`` run looked like).
     """
 
     motion: str
@@ -76,14 +84,25 @@ class Motion:
     lambda_2: float = float("nan")
     points: np.ndarray = field(default_factory=lambda: np.empty((0, 2)))
     params: dict[str, float] = field(default_factory=dict)
+    settled: bool | None = None
+    transient: int | None = None
+    spread: float = float("nan")
+    guess: str = ""
 
     def as_dict(self) -> dict[str, object]:
-        """Return the JSON-friendly summary (motion, period, lambda_max, lambda_2)."""
-        return {"motion": self.motion, "period": self.period,
-                "lambda_max": float(self.lambda_max), "lambda_2": float(self.lambda_2)}
+        """Return the JSON-friendly summary (with settle also settled, transient, spread and guess)."""
+        out: dict[str, object] = {"motion": self.motion, "period": self.period,
+                                  "lambda_max": float(self.lambda_max), "lambda_2": float(self.lambda_2)}
+        if self.settled is not None:
+            out.update(settled=bool(self.settled), transient=self.transient, spread=float(self.spread),
+                       guess=self.guess)
+        return out
 
     def __str__(self) -> str:
-        return f"{motion_label(self.motion, self.period)} (lambda_max = {self.lambda_max:.6g})"
+        text = f"{motion_label(self.motion, self.period)} (lambda_max = {self.lambda_max:.6g})"
+        if self.settled is False:
+            text += f"; not settled by {self.transient} periods, looked {self.guess}"
+        return text
 
 
 def detect_period(points: np.ndarray, max_period: int = DEFAULT_MAX_PERIOD,
@@ -219,6 +238,13 @@ def classify(
     st = _settings(settings, options, "classify")
     with instance(fmu) as g:
         p = g.model.with_state(params, x0)
+        if st.settle:
+            from .settle import settled_run
+
+            sr = settled_run(g, p, st)
+            m = motion_of(sr.run, sr.motion, sr.period)
+            m.settled, m.transient, m.spread, m.guess = sr.settled, sr.transient, sr.spread, sr.guess
+            return m
         run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin)
         return motion_of(run, motion, period)
 

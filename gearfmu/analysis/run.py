@@ -22,7 +22,7 @@ import numpy as np
 from ..fmi.fmu import GearFMU, UnboundedMotion
 from ..fmi.validation import check_result_size, grid_bytes
 
-__all__ = ["Trajectory", "record"]
+__all__ = ["Trajectory", "record", "window"]
 
 
 @dataclass
@@ -132,6 +132,26 @@ def record(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, rec
                       f"a run of {record} section points and {samples * traced} trace samples")
     fmu.setup(params)
     return _Pass(fmu, Readers(fmu), full, period, transient, record, samples, traced).run()
+
+
+def window(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, record: int) -> Trajectory:
+    """Continue the run on ``fmu`` (started by :func:`record`) to ``transient`` forcing periods, then record a window.
+
+    The trajectory is not restarted: the window's section points lie at t = (transient + k + 1)·T of the same
+    run, and its exponents are taken over the window alone.
+
+    Raises
+    ------
+    ValueError
+        The run is already past ``transient`` periods, or ``record < 1``.
+    """
+    model = fmu.model
+    full = model.resolve(params)
+    period = model.forcing_period(full)
+    if record < 1 or not transient * period > fmu.time:
+        raise ValueError(f"window: need record >= 1 and a run before {transient} periods, got record = {record} at "
+                         f"t = {fmu.time:g}")
+    return _Pass(fmu, Readers(fmu), full, period, transient, record, 0, 0).run()
 
 
 class _Pass:

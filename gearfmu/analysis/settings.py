@@ -15,11 +15,16 @@ from typing import Any
 from ..engine.execution import Execution
 from ..fmi.validation import check_result_size, grid_bytes
 
-__all__ = ["DEFAULT_CHAOS_MARGIN", "DEFAULT_MAX_PERIOD", "DEFAULT_PTOL", "Settings", "split_options"]
+__all__ = ["DEFAULT_CHAOS_MARGIN", "DEFAULT_MAX_PERIOD", "DEFAULT_PTOL", "DEFAULT_SETTLE_APERIODIC",
+           "DEFAULT_SETTLE_CAP", "Settings", "split_options"]
 
 DEFAULT_PTOL = 1e-6
 DEFAULT_CHAOS_MARGIN = 2e-3
 DEFAULT_MAX_PERIOD = 64
+#: Most forcing periods a settled label may integrate before its last record window (:mod:`gearfmu.analysis.settle`).
+DEFAULT_SETTLE_CAP = 16000
+#: Fewest forcing periods before the last window of a settled chaotic or quasi-periodic label.
+DEFAULT_SETTLE_APERIODIC = 10000
 
 
 @dataclass(frozen=True)
@@ -34,6 +39,15 @@ class Settings:
         Forcing periods recorded on the Poincaré section.
     max_period, ptol, chaos_margin
         Classification settings (:mod:`gearfmu.analysis.motion`).
+    settle : bool
+        Give a label only once the run has settled (:func:`gearfmu.analysis.settle.settled_run`): the transient
+        doubles until two consecutive record windows agree; a run that has not settled by ``settle_cap`` periods
+        is labelled ``"transient"``. Off by default (for now).
+    settle_cap : int
+        The most periods integrated before the last window of a settled label.
+    settle_aperiodic : int
+        The fewest periods integrated before the last window of a settled chaotic or quasi-periodic label (a
+        long chaotic transient agrees with itself window after window).
     """
 
     transient: int = 1000
@@ -41,16 +55,24 @@ class Settings:
     max_period: int = DEFAULT_MAX_PERIOD
     ptol: float = DEFAULT_PTOL
     chaos_margin: float = DEFAULT_CHAOS_MARGIN
+    settle: bool = False
+    settle_cap: int = DEFAULT_SETTLE_CAP
+    settle_aperiodic: int = DEFAULT_SETTLE_APERIODIC
 
     def __post_init__(self) -> None:
         if self.transient < 0 or self.record < 2:
             raise ValueError(f"need transient >= 0 and record >= 2, got {self.transient}, {self.record}")
+        if self.settle and self.settle_cap < self.transient:
+            raise ValueError(f"settle_cap = {self.settle_cap} is below transient = {self.transient}")
         check_result_size(grid_bytes(1, self.record), f"one run of {self.record} section points")
 
     def as_dict(self) -> dict[str, Any]:
-        """Return the settings as written into run.json and result metadata."""
-        return {"transient": int(self.transient), "record": int(self.record), "max_period": int(self.max_period),
-                "ptol": float(self.ptol), "chaos_margin": float(self.chaos_margin)}
+        """Return the settings as written into run.json and result metadata (settle only where it is on)."""
+        out = {"transient": int(self.transient), "record": int(self.record), "max_period": int(self.max_period),
+               "ptol": float(self.ptol), "chaos_margin": float(self.chaos_margin)}
+        if self.settle:
+            out.update(settle=True, settle_cap=int(self.settle_cap), settle_aperiodic=int(self.settle_aperiodic))
+        return out
 
 
 def split_options(settings: Settings | None, execution: Execution | None,

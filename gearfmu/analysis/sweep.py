@@ -166,6 +166,11 @@ class SweepResult:
         """Why a point is invalid (empty where it is valid)."""
         return np.swapaxes(self.grid.message, 0, 1)
 
+    @property
+    def settled(self) -> np.ndarray | None:
+        """With ``settle``: whether each point's label settled, shape (n, S); None without."""
+        return self._t("settled") if "settled" in self.grid.fields else None
+
     def take(self, values: Sequence[int] | slice | None = None, starts: Sequence[int] | slice | None = None
              ) -> SweepResult:
         """Return a sweep of some of the values and starts (index arrays or slices, in the order given)."""

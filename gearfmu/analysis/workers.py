@@ -58,6 +58,9 @@ class Classify:
                "motion": Field((), "U16", "invalid")}
         if self.points:
             out.update({section_field(n): Field((settings.record,), "f8", np.nan) for n in model.roles.state})
+        if settings.settle:  # the settled label's own fields (gearfmu.analysis.settle)
+            out.update(settled=Field((), "?", False), transient=Field((), "i8", 0), spread=Field((), "f8", np.nan),
+                       guess=Field((), "U16", ""))
         return out
 
     def options(self, model: Model) -> dict[str, float]:
@@ -68,9 +71,17 @@ class Classify:
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record and label one trajectory; its fields and final state (None if it became unbounded)."""
         st = settings
-        run, motion, period = classified_run(fmu, params, st.transient, st.record, st.max_period, st.ptol,
-                                             st.chaos_margin)
-        out: dict[str, Any] = {"exponents": run.exponents, "period": period or 0, "motion": motion}
+        out: dict[str, Any] = {}
+        if st.settle:
+            from .settle import settled_run
+
+            sr = settled_run(fmu, params, st)
+            run, motion, period = sr.run, sr.motion, sr.period
+            out.update(settled=sr.settled, transient=sr.transient, spread=sr.spread, guess=sr.guess)
+        else:
+            run, motion, period = classified_run(fmu, params, st.transient, st.record, st.max_period, st.ptol,
+                                                 st.chaos_margin)
+        out.update(exponents=run.exponents, period=period or 0, motion=motion)
         if self.points:
             for j, name in enumerate(fmu.model.roles.state):
                 col = np.full(st.record, np.nan)

@@ -1,0 +1,65 @@
+"""Settled labels: a label only once two consecutive record windows agree, never from a transient."""
+
+import numpy as np
+import pytest
+
+import gearfmu
+from gearfmu.analysis.settle import cycles_agree
+from gearfmu.fmi.model import MESH
+
+TRANSIENT_CHAOS = {MESH.xi: 0.01, MESH.dT: 50.0, MESH.s: 0.6}  # Fig. 18's point: chaotic for ~2000 periods, then P1
+ROBUST_CHAOS = {MESH.dT: 20.0, MESH.s: 0.6}                    # Fig. 7's point: chaotic for good
+
+
+def test_a_chaotic_transient_is_labelled_by_its_final_attractor():
+    plain = gearfmu.classify(TRANSIENT_CHAOS, transient=1000, record=256)
+    assert plain.motion == "chaotic"  # what one window after the usual transient says
+    m = gearfmu.classify(TRANSIENT_CHAOS, transient=1000, record=256, settle=True)
+    assert (m.motion, m.period, m.settled) == ("periodic", 1, True)
+    assert m.lambda_max == pytest.approx(-0.01, abs=1e-3) and m.transient >= 2000
+
+
+def test_below_the_cap_a_run_that_has_not_settled_is_transient_never_chaotic():
+    m = gearfmu.classify(TRANSIENT_CHAOS, transient=1000, record=256, settle=True, settle_cap=1500)
+    assert (m.motion, m.settled, m.guess) == ("transient", False, "chaotic")
+    assert "not settled by 1000 periods, looked chaotic" in str(m)
+    robust = gearfmu.classify(ROBUST_CHAOS, transient=1000, record=256, settle=True, settle_cap=4000)
+    assert robust.motion == "transient"  # chaos needs settle_aperiodic periods before it is a fact
+
+
+def test_a_robust_chaotic_attractor_stays_chaotic():
+    m = gearfmu.classify(ROBUST_CHAOS, transient=1000, record=256, settle=True)
+    assert (m.motion, m.settled) == ("chaotic", True) and m.transient >= 10000
+    assert m.lambda_max > 0.01 and m.spread < 0.01
+    assert m.as_dict()["settled"] is True and set(m.as_dict()) >= {"transient", "spread", "guess"}
+
+
+def test_a_periodic_orbit_settles_in_the_second_window():
+    m = gearfmu.classify({MESH.s: 0.39, MESH.dT: 50.0}, transient=1000, record=64, settle=True)
+    assert (m.motion, m.period, m.settled, m.transient) == ("periodic", 1, True, 2000)
+
+
+def test_without_settle_nothing_changes():
+    m = gearfmu.classify({MESH.s: 0.39, MESH.dT: 50.0}, transient=300, record=32)
+    assert m.settled is None and set(m.as_dict()) == {"motion", "period", "lambda_max", "lambda_2"}
+    assert "settle" not in gearfmu.Settings().as_dict()
+
+
+def test_a_sweep_carries_the_settled_fields():
+    res = gearfmu.sweep(MESH.s, [0.39, 0.6], {MESH.dT: 20.0}, transient=1000, record=64, settle=True,
+                        settle_cap=4000, jobs=1, progress=False)
+    assert res.settled is not None and res.settled.shape == (2, 1)
+    assert list(res.motion[:, 0]) == ["periodic", "transient"] and list(res.settled[:, 0]) == [True, False]
+    assert res.metadata["settings"]["settle"] is True
+    assert "settled" in res.grid.fields and res.grid.fields["guess"][0, 1] == "chaotic"
+
+
+def test_cycles_agree_up_to_a_cyclic_shift():
+    a = np.array([[0.1, 0.0], [0.5, 0.2], [0.1, 0.0], [0.5, 0.2]])
+    b = np.roll(a, 1, axis=0)
+    assert cycles_agree(a, b, 2, 1e-9) and not cycles_agree(a, b + 1e-3, 2, 1e-9)
+
+
+def test_settings_refuse_a_cap_below_the_transient():
+    with pytest.raises(ValueError, match="settle_cap"):
+        gearfmu.Settings(transient=2000, settle=True, settle_cap=1000)
