@@ -91,7 +91,8 @@ def score(rows, values, attractors):
     return out
 
 
-def run_table(table: str, out: Path, num: int, record: int, transient: int | None, jobs: int | None) -> dict:
+def run_table(table: str, out: Path, num: int, record: int, transient: int | None, jobs: int | None,
+              settle: bool = False) -> dict:
     """Census of one table's sweep for every choice; the default one's attractors saved with a figure."""
     param, rows, (lo, hi), fixed = TABLES[table]
     results = {}
@@ -100,8 +101,9 @@ def run_table(table: str, out: Path, num: int, record: int, transient: int | Non
         top = min(hi, interference_limit(params)) if param == "dT" else hi
         trans = default_transient if transient is None else transient * (4 if default_transient > 1000 else 1)
         c = census(param, np.linspace(lo, top, num), params, starts=STARTS, transient=trans, record=record,
-                   jobs=jobs, progress=False)
-        results[name] = {"range": [lo, top], "shares": score(rows, c.values, c.attractors)}
+                   jobs=jobs, progress=False, settle=settle)
+        unsettled = int(sum(a.fraction * len(STARTS) for row in c.attractors for a in row if a.motion == "transient"))
+        results[name] = {"range": [lo, top], "shares": score(rows, c.values, c.attractors), "transient": unsettled}
         if name == "default":  # every attractor over the sweep, with basin fractions
             slug = table.split(" (")[0].lower().replace(" ", "")
             c.save(out / f"{slug}_census")
@@ -124,6 +126,9 @@ def print_table(table: str, results: dict) -> None:
     means = {n: np.mean([c for c in results[n]["shares"] if c is not None]) for n in names}
     best = max(means, key=means.get)
     print("  mean over the rows: " + ", ".join(f"{n} {100 * m:.0f} %" for n, m in means.items()))
+    unsettled = {n: r.get("transient", 0) for n, r in results.items() if r.get("transient")}
+    if unsettled:  # runs not settled by the cap: in no share, counted here
+        print("  runs not settled (left out of the shares): " + ", ".join(f"{n} {k}" for n, k in unsettled.items()))
     print(f"  best: {best} ({100 * means[best]:.0f} %)")
 
 
@@ -146,6 +151,8 @@ def main(argv=None):
     p.add_argument("--jobs", type=int, default=None)
     p.add_argument("--num", type=int, default=None, help="values per sweep (overrides --quick's)")
     p.add_argument("--transient", type=int, default=None, help="transient of the default runs (1000)")
+    p.add_argument("--settle", action="store_true",
+                   help="settled labels (gearfmu.analysis.settle; chaos only after 10 000 periods)")
     args = p.parse_args(argv)
     num, record = (31, 64) if args.quick else (61, 128)
     num = args.num or num
@@ -154,7 +161,7 @@ def main(argv=None):
     t0 = time.perf_counter()
     results = {}
     for table in TABLES:
-        results[table] = run_table(table, out, num, record, args.transient, args.jobs)
+        results[table] = run_table(table, out, num, record, args.transient, args.jobs, args.settle)
         print_table(table, results[table])
     write_files(out, results, num, record)
     print(f"\nchoices scan in {time.perf_counter() - t0:.0f} s; {out / 'choices_scan.csv'}")

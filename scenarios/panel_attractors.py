@@ -1,11 +1,14 @@
 """Every coexisting attractor at the paper's panel points (Figs 5, 7-9, 11-15, 18-20), with basin fractions.
 
-    python scenarios/panel_attractors.py --out DIR [--transient N] [--record N]
+    python scenarios/panel_attractors.py --out DIR [--transient N] [--record N] [--settle] [--grid N]
 
 At each point the documented start set of scenarios/choices_scan.py (a 4 x 4 grid over [-1.5, 1.5]^2 and
-four states beyond either flank) is run to its attractors (gearfmu.census at the single value); prints, per
-point, the paper's claim and every attractor found with its share of the starts, the flanks it touches and
-its largest Lyapunov exponent; writes DIR/panel_attractors.csv.
+four states beyond either flank), or with --grid N an N x N grid of starts over [-1.5, 1.5]^2, is run to its
+attractors (gearfmu.census at the single value); prints, per point, the paper's claim and every attractor found
+with its share of the starts, the flanks it touches and its largest Lyapunov exponent; writes
+DIR/panel_attractors.csv. With --settle every label is a settled one (gearfmu.analysis.settle: the transient
+doubles until two windows agree; chaos only after 10 000 periods; "transient" where a run has not settled by
+16 000), and runs still transient are counted apart.
 """
 
 import argparse
@@ -15,10 +18,12 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import numpy as np  # noqa: E402
 from choices_scan import STARTS  # noqa: E402
 from common import PANEL_POINTS as POINTS  # noqa: E402
 
 from gearfmu.analysis.attractors import census  # noqa: E402
+from gearfmu.analysis.sweep import grid  # noqa: E402
 
 
 def main(argv=None):
@@ -27,16 +32,21 @@ def main(argv=None):
     p.add_argument("--transient", type=int, default=1000)
     p.add_argument("--record", type=int, default=128)
     p.add_argument("--jobs", type=int, default=None)
+    p.add_argument("--settle", action="store_true", help="settled labels (transient doubling to 16 000 periods)")
+    p.add_argument("--grid", type=int, default=0, metavar="N", help="an N x N grid of starts instead of the 20")
     args = p.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
-    print(f"every attractor from {len(STARTS)} starts (transient {args.transient}, record {args.record})")
+    starts = STARTS if not args.grid else [(x, v) for v in grid(-1.5, 1.5, args.grid) for x in grid(-1.5, 1.5,
+                                                                                                       args.grid)]
+    print(f"every attractor from {len(starts)} starts (transient {args.transient}, record {args.record}"
+          f"{', settled labels' if args.settle else ''})")
     for name, params, claim in POINTS:
         swept = next(iter(params))
         fixed = {k: v for k, v in params.items() if k != swept}
-        c = census(swept, [params[swept]], fixed, starts=STARTS, transient=args.transient, record=args.record,
-                   jobs=args.jobs, progress=False)
+        c = census(swept, [params[swept]], fixed, starts=np.array(starts, dtype=float), transient=args.transient,
+                   record=args.record, jobs=args.jobs, progress=False, settle=args.settle)
         found = sorted(c.attractors[0], key=lambda a: -a.fraction)
         text = "; ".join(f"{a.label} (LLE {a.lambda_max:+.3f})" for a in found)
         where = ", ".join(f"{k}={v:g}" for k, v in params.items())
