@@ -129,12 +129,22 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256) -> None:
+def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256,
+                     settle: bool = True) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
     p.add_argument("--transient", type=NONNEGATIVE, default=transient,
                    help=f"forcing periods discarded per run (default {transient})")
     p.add_argument("--record", type=POSITIVE, default=record,
                    help=f"forcing periods recorded on the Poincaré section (default {record})")
+    if settle:
+        from .analysis.settings import DEFAULT_SETTLE_CAP
+
+        p.add_argument("--settle", action="store_true",
+                       help="settled labels: continue each run, doubling the transient, until two record windows "
+                            "agree (chaos only after 10 000 periods); 'transient' where not settled by the cap")
+        p.add_argument("--settle-cap", type=POSITIVE, default=DEFAULT_SETTLE_CAP,
+                       help=f"most forcing periods before the last window of a settled label "
+                            f"(default {DEFAULT_SETTLE_CAP})")
 
 
 #: The --resume/--force contract, in every run command's --help and in the README.
@@ -164,7 +174,8 @@ def _add_parallel_options(p: argparse.ArgumentParser) -> None:
 def _settings(args: argparse.Namespace) -> object:
     from .analysis.settings import Settings
 
-    return Settings(transient=args.transient, record=args.record)
+    return Settings(transient=args.transient, record=args.record, settle=getattr(args, "settle", False),
+                    settle_cap=getattr(args, "settle_cap", Settings.settle_cap))
 
 
 def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = None) -> dict[str, float]:
@@ -228,7 +239,7 @@ def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
 def _cmd_classify(args: argparse.Namespace) -> int:
     from .analysis.motion import classify
 
-    m = classify(_parameters(args), transient=args.transient, record=args.record)
+    m = classify(_parameters(args), settings=_settings(args))
     if args.json:
         print(json.dumps(m.as_dict()))
     else:
@@ -381,9 +392,9 @@ def _cmd_basins(args: argparse.Namespace) -> int:
         raise ValueError(f"basins --num takes N (a square grid) or NX NV, not {len(args.num)} numbers")
     num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
     _execution(args)
-    res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, transient=args.transient,
-                 record=args.record, jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume,
-                 force=args.force, allow_large=args.allow_large)
+    res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, settings=_settings(args),
+                 jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume, force=args.force,
+                 allow_large=args.allow_large)
     figure = _save_figure(basins_figure(res), Path(args.out) / "basins.png", args)
     for a in res.attractors:
         print(f"attractor {a.id}: {a.label} (lambda_max {a.lambda_max:+.4f})")
@@ -583,7 +594,7 @@ def build_parser() -> argparse.ArgumentParser:
     q = sub.add_parser("panel", help="time history, phase portrait, FFT and Poincaré section",
                        description="Four-panel dynamic characteristics of one parameter set; writes "
                                    "DIR/panel.png and DIR/panel.npz.")
-    _add_run_options(q)
+    _add_run_options(q, settle=False)  # the panel's time history and sections are one run: not a settled one
     q.add_argument("--periods", type=POSITIVE, default=40, help="forcing periods in the time history (default 40)")
     q.add_argument("--out", required=True, help="output directory")
     _add_figure_options(q)

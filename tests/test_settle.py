@@ -54,6 +54,29 @@ def test_a_sweep_carries_the_settled_fields():
     assert "settled" in res.grid.fields and res.grid.fields["guess"][0, 1] == "chaotic"
 
 
+def test_a_settled_sweep_saves_and_loads_its_fields(tmp_path):
+    res = gearfmu.sweep(MESH.s, [0.39], {MESH.dT: 50.0}, transient=100, record=16, settle=True, jobs=1,
+                        progress=False, out=tmp_path / "run")
+    back = gearfmu.SweepResult.load(tmp_path / "run" / "sweep.npz")
+    assert back.settled is not None and np.array_equal(back.settled, res.settled)
+    assert np.array_equal(back.grid.fields["transient"], res.grid.fields["transient"])
+
+
+def test_the_cli_gives_settled_labels(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-m", "gearfmu", "classify", "--set", "s=0.6", "--set", "xi=0.01", "--settle", "--json"]
+    out = json.loads(subprocess.run(cmd, capture_output=True, text=True, check=True).stdout)
+    assert (out["motion"], out["period"], out["settled"]) == ("periodic", 1, True)
+
+
+def test_panel_refuses_settle_instead_of_ignoring_it():
+    with pytest.raises(ValueError, match="panel: settle is not supported"):
+        gearfmu.analysis.motion.panel({MESH.s: 0.39}, settle=True)
+
+
 def test_cycles_agree_up_to_a_cyclic_shift():
     a = np.array([[0.1, 0.0], [0.5, 0.2], [0.1, 0.0], [0.5, 0.2]])
     b = np.roll(a, 1, axis=0)

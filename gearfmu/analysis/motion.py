@@ -276,6 +276,9 @@ def panel(
     from ..fmi.fmu import instance
 
     st = _settings(settings, options, "panel")
+    if st.settle:
+        raise ValueError("panel: settle is not supported (its time history and section points come from one "
+                         "run); classify(settle=True) says after how many periods a run settles")
     with instance(fmu) as g:
         p = g.model.with_state(params, x0)
         run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin,

@@ -30,7 +30,11 @@ from ..fmi.fmu import FMULike, fmu_file
 from ..fmi.model import Model, load_model
 from ..fmi.validation import check_result_size, grid_bytes
 
-__all__ = ["Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "grid", "map2d", "sweep"]
+__all__ = ["SETTLED_FIELDS", "Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "grid", "map2d",
+           "sweep"]
+
+#: The per-point fields of a settled label, saved with a sweep where it has them.
+SETTLED_FIELDS = ("settled", "transient", "spread", "guess")
 
 
 # ---------------------------------------------------------------------------- results
@@ -213,6 +217,9 @@ class SweepResult:
                   "poincare_v": c(self.poincare_v), "lambda_max": c(self.lambda_max), "lambda_2": c(self.lambda_2),
                   "period": c(self.period), "motion": c(self.motion.astype("U16")), "message": c(self.message),
                   "param": np.array(self.param), "metadata": np.array(json.dumps(self.metadata, sort_keys=True))}
+        for name in SETTLED_FIELDS:  # a settled sweep's own fields (gearfmu.analysis.settle)
+            if name in self.grid.fields:
+                arrays[name] = c(self._t(name))
         save_npz(path, arrays)
 
     @classmethod
@@ -228,6 +235,7 @@ class SweepResult:
                       "period": z["period"].T, "motion": z["motion"].T,
                       section_field(state[0]): z["poincare_x"].swapaxes(0, 1),
                       section_field(state[1]): z["poincare_v"].swapaxes(0, 1)}
+            fields.update({k: z[k].swapaxes(0, 1) for k in SETTLED_FIELDS if k in z.files})
             axes = (Axis(names, starts), Axis((str(z["param"]),), z["values"].reshape(-1, 1)))
             return cls(GridResult(axes, fields, message.T, metadata))
 
