@@ -30,6 +30,7 @@ SCENARIOS = [
     "fig16_lle_map",
     "fig17_damping_sweep",
     "fig18_20_panels",
+    "routes",
 ]
 
 
