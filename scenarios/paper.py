@@ -31,6 +31,7 @@ SCENARIOS = [
     "fig17_damping_sweep",
     "fig18_20_panels",
     "routes",
+    "branches",
 ]
 
 
