@@ -24,16 +24,17 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.run import flank_name
-from ..analysis.settings import Settings, split_options
-from ..analysis.sweep import SweepResult, grid, sweep
-from ..analysis.workers import TANGENTS_ALL, Classify
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, run_grid
 from ..files import save_npz
 from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
 from ..fmi.model import load_model
 from ..fmi.validation import check_result_size, grid_bytes
+from .motion import canonical_cycle
+from .run import flank_name
+from .settings import Settings, split_options
+from .sweep import SweepResult, grid, sweep
+from .workers import TANGENTS_ALL, Classify
 
 __all__ = ["BASINS_RECORD", "BASINS_TRANSIENT", "Attractor", "Basins", "Census", "basins", "census", "identify"]
 
@@ -81,12 +82,6 @@ class Attractor:
         return f"{kind}{flanks}, {100 * self.fraction:.0f} %"
 
 
-def _canonical_cycle(pts: np.ndarray, p: int) -> np.ndarray:
-    cyc = pts[-p:]
-    k = int(np.argmin(cyc[:, 0]))
-    return np.roll(cyc, -k, axis=0)
-
-
 def identify(points: np.ndarray, motion: np.ndarray, period: np.ndarray, lambda_max: np.ndarray
              ) -> tuple[np.ndarray, list[dict[str, Any]]]:
     """Group runs into attractors.
@@ -128,7 +123,7 @@ def _assign(groups: list[dict[str, Any]], pts: np.ndarray, motion: str, p: int, 
                        "lams": [], "count": 1})
         return len(groups) - 1
     if motion == "periodic" and p > 0:
-        cyc = _canonical_cycle(pts, p)
+        cyc = canonical_cycle(pts, p)
         for k, g in enumerate(groups):
             same = g["motion"] == "periodic" and g["period"] == p
             if same and np.max(np.abs(g["points"] - cyc)) <= CYCLE_TOL * scale:
@@ -323,7 +318,7 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
 
 def _section_points(res: GridResult, state: tuple[str, ...]) -> np.ndarray:
     """Return the section points of every grid point, shape (grid shape, record, d)."""
-    from ..analysis.workers import section_field
+    from .workers import section_field
 
     return np.stack([res.fields[section_field(n)] for n in state], axis=-1)
 

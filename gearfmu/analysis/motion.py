@@ -30,16 +30,16 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..analysis.settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
+from .settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
 
 if TYPE_CHECKING:
-    from ..analysis.run import Trajectory
-    from ..analysis.settings import Settings
-    from ..analysis.simulation import Result
     from ..fmi.fmu import FMULike, GearFMU
+    from .run import Trajectory
+    from .settings import Settings
+    from .simulation import Result
 
-__all__ = ["MOTIONS", "Motion", "classified_run", "classify", "detect_period", "label", "motion_label", "panel",
-           "spectrum"]
+__all__ = ["MOTIONS", "Motion", "canonical_cycle", "classified_run", "classify", "detect_period", "label",
+           "motion_label", "panel", "spectrum"]
 
 #: The motion labels, in the order of their integer codes in sweep files.
 MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded", "transient")
@@ -132,6 +132,16 @@ def detect_period(points: np.ndarray, max_period: int = DEFAULT_MAX_PERIOD,
     return None
 
 
+def canonical_cycle(points: np.ndarray, period: int) -> np.ndarray:
+    """Return the last ``period`` section points, rolled to start at the smallest first component.
+
+    Two windows (or two runs) on the same periodic orbit give the same canonical cycle up to rounding,
+    whichever point of the cycle they happened to start at.
+    """
+    cyc = np.asarray(points)[-period:]
+    return np.roll(cyc, -int(np.argmin(cyc[:, 0])), axis=0)
+
+
 def label(points: np.ndarray, lambda_max: float, unbounded: bool = False,
           max_period: int = DEFAULT_MAX_PERIOD, ptol: float = DEFAULT_PTOL,
           chaos_margin: float = DEFAULT_CHAOS_MARGIN) -> tuple[str, int | None]:
@@ -196,7 +206,7 @@ def _settings(settings: Settings | None, options: Mapping[str, Any], what: str) 
     """Return the Settings of a single-run analysis from ``settings`` and Settings fields by name."""
     import dataclasses
 
-    from ..analysis.settings import Settings
+    from .settings import Settings
 
     names = {f.name for f in dataclasses.fields(Settings)}
     unknown = set(options) - names
@@ -272,8 +282,8 @@ def panel(
     Motion
         The classification, with the section points.
     """
-    from ..analysis.simulation import result_of
     from ..fmi.fmu import instance
+    from .simulation import result_of
 
     st = _settings(settings, options, "panel")
     if st.settle:
@@ -308,7 +318,7 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
     motion : str
     period : int or None
     """
-    from ..analysis.run import record as record_pass
+    from .run import record as record_pass
 
     run = record_pass(fmu, params, transient, record, samples, trace_periods)
     motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol, chaos_margin)

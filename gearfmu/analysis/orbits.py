@@ -29,8 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.run import flank_name
 from ..fmi.fmu import FMUError, FMULike, GearFMU, instance
+from .run import flank_name
 
 __all__ = ["Bifurcation", "Branch", "Orbit", "OrbitError", "continuation", "periodic_orbit"]
 

@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .motion import classified_run, label
+from .motion import canonical_cycle, classified_run, label
 from .run import Trajectory, window
 
 if TYPE_CHECKING:
@@ -76,11 +76,8 @@ class SettledRun:
 
 def cycles_agree(a: np.ndarray, b: np.ndarray, period: int, ptol: float) -> bool:
     """Return whether the last ``period`` section points of two windows are one cycle (up to a cyclic shift)."""
-    ca, cb = a[-period:], b[-period:]
     scale = max(1.0, float(np.max(np.ptp(np.vstack([a, b]), axis=0))))
-    ra = np.roll(ca, -int(np.argmin(ca[:, 0])), axis=0)
-    rb = np.roll(cb, -int(np.argmin(cb[:, 0])), axis=0)
-    return bool(np.max(np.abs(ra - rb)) <= ptol * scale)
+    return bool(np.max(np.abs(canonical_cycle(a, period) - canonical_cycle(b, period))) <= ptol * scale)
 
 
 def _agree(first: tuple[Trajectory, str, int | None], second: tuple[Trajectory, str, int | None], ptol: float,

@@ -12,11 +12,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..analysis.run import Readers, Trajectory
-from ..analysis.run import record as record_pass
 from ..fmi.fmu import FMULike, GearFMU, instance
 from ..fmi.model import Model, Roles, load_model
 from ..fmi.validation import check_result_size
+from .run import Readers, Trajectory
+from .run import record as record_pass
 
 __all__ = ["Result", "forcing_period", "poincare", "result_of", "simulate"]
 

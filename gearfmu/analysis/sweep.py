@@ -21,14 +21,14 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.settings import Settings, split_options
-from ..analysis.workers import Classify, section_field
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, run_grid
 from ..files import save_npz
 from ..fmi.fmu import FMULike, fmu_file
 from ..fmi.model import Model, load_model
 from ..fmi.validation import check_result_size, grid_bytes
+from .settings import Settings, split_options
+from .workers import Classify, section_field
 
 __all__ = ["SETTLED_FIELDS", "Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "grid", "map2d",
            "sweep"]
@@ -50,7 +50,7 @@ class Interval:
     period: int | None
 
     def __str__(self) -> str:
-        from ..analysis.motion import motion_label
+        from .motion import motion_label
 
         return f"{self.start:10.5g} .. {self.stop:<10.5g} {motion_label(self.motion, self.period)}"
 

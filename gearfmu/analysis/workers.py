@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.motion import classified_run
-from ..analysis.settings import Settings
 from ..engine.grid import Field
 from ..fmi.fmu import GearFMU
 from ..fmi.model import Model
+from .motion import classified_run
+from .settings import Settings
 
 __all__ = ["Classify", "Sections", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "TANGENTS_NONE", "section_field"]
 
@@ -105,7 +105,7 @@ class Sections:
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record the section points of one run; its final state (None if it became unbounded)."""
-        from ..analysis.run import record
+        from .run import record
 
         run = record(fmu, params, settings.transient, settings.record)
         out: dict[str, Any] = {}

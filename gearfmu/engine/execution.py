@@ -21,8 +21,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..engine.store import ChunkStore
 from ..files import atomic_write
+from .store import ChunkStore
 
 __all__ = ["Execution", "WorkerLost", "make_executor", "task_result", "worker_fmu"]
 

@@ -28,12 +28,12 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from ..engine.execution import Execution, make_executor, task_result, worker_fmu
-from ..engine.store import ChunkStore
 from ..files import save_npz
 from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
 from ..fmi.model import Model, load_model
 from ..fmi.validation import check_values
+from .execution import Execution, make_executor, task_result, worker_fmu
+from .store import ChunkStore
 
 __all__ = ["Axis", "Chunk", "Field", "Grid", "GridResult", "Worker", "chunk_size", "run_chunk", "run_grid",
            "versions"]

@@ -30,8 +30,8 @@ from fmpy.fmi2 import (
 )
 from fmpy.fmi3 import FMU3Slave
 
-from ..fmi.build import DEFAULT_MODEL, fmu_path
-from ..fmi.model import Model, Variable
+from .build import DEFAULT_MODEL, fmu_path
+from .model import Model, Variable
 
 __all__ = ["FMULike", "FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached", "fmu_file", "instance"]
 
@@ -588,7 +588,7 @@ def fmu_file(fmu: FMULike = None) -> Path:
     ValueError
         A name that is neither one of :data:`gearfmu.fmi.build.MODELS` nor an existing file.
     """
-    from ..fmi.build import MODELS
+    from .build import MODELS
 
     if isinstance(fmu, GearFMU):
         return fmu.path
@@ -734,7 +734,7 @@ class Sampler:
 @functools.lru_cache(maxsize=2)
 def _strobe_function(fmi: int = 2) -> Callable[..., int] | None:
     """Return the C recording loop of :class:`Sampler` for FMI ``fmi``, or None where it cannot be built."""
-    from ..fmi.build import BuildError, strobe_library
+    from .build import BuildError, strobe_library
 
     try:
         lib = ctypes.CDLL(str(strobe_library()))

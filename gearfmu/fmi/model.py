@@ -379,7 +379,7 @@ def load_model(fmu: str | os.PathLike[str] | None = None) -> Model:
 
     Models are cached per file (and its modification time).
     """
-    from ..fmi.build import DEFAULT_MODEL, fmu_path
+    from .build import DEFAULT_MODEL, fmu_path
 
     path = fmu_path(DEFAULT_MODEL) if fmu is None else Path(fmu)
     return _cached(str(path), path.stat().st_mtime)

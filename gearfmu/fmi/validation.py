@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from ..fmi.fmu import FMULike
+    from .fmu import FMULike
 
 __all__ = ["MEMORY_BUDGET", "check_out", "check_result_size", "check_values", "grid_bytes", "values_span"]
 
@@ -64,8 +64,8 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: FMULike = N
     ValueError
         A refused value; the message names the variable and the value.
     """
-    from ..fmi.fmu import FMUError, GearFMU, fmu_file
-    from ..fmi.model import load_model
+    from .fmu import FMUError, GearFMU, fmu_file
+    from .model import load_model
 
     path = fmu_file(fmu)
     model = load_model(path)
