@@ -248,15 +248,13 @@ def classify(
     st = _settings(settings, options, "classify")
     with instance(fmu) as g:
         p = g.model.with_state(params, x0)
-        if st.settle:
-            from .settle import settled_run
+        from .settle import labelled_run
 
-            sr = settled_run(g, p, st)
-            m = motion_of(sr.run, sr.motion, sr.period)
+        sr = labelled_run(g, p, st)
+        m = motion_of(sr.run, sr.motion, sr.period)
+        if sr.settled is not None:
             m.settled, m.transient, m.spread, m.guess = sr.settled, sr.transient, sr.spread, sr.guess
-            return m
-        run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin)
-        return motion_of(run, motion, period)
+        return m
 
 
 def panel(

@@ -39,7 +39,7 @@ if TYPE_CHECKING:
     from ..fmi.fmu import GearFMU
     from .settings import Settings
 
-__all__ = ["TRANSIENT", "SettledRun", "cycles_agree", "settled_run"]
+__all__ = ["TRANSIENT", "SettledRun", "cycles_agree", "labelled_run", "settled_run"]
 
 #: The label of a run that had not settled by the cap.
 TRANSIENT = "transient"
@@ -56,7 +56,8 @@ class SettledRun:
     motion : str
         The label, or ``"transient"`` when the run had not settled by the cap.
     period : int or None
-    settled : bool
+    settled : bool or None
+        None where the run was labelled without settling (:func:`labelled_run` with ``settle`` off).
     transient : int
         Forcing periods integrated before the last window.
     spread : float
@@ -68,7 +69,7 @@ class SettledRun:
     run: Trajectory
     motion: str
     period: int | None
-    settled: bool
+    settled: bool | None
     transient: int
     spread: float
     guess: str
@@ -124,3 +125,17 @@ def settled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) -
             return SettledRun(nxt, m2, p2, True, t_next, spread, m2)
         run, motion, period, t = nxt, m2, p2, t_next
     return SettledRun(run, motion, period, True, t, spread, motion)
+
+
+def labelled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) -> SettledRun:
+    """Label one run as ``settings`` say: :func:`settled_run` with ``settle``, else one window after the transient.
+
+    The one place where classify and the grid workers choose between the two (``settled`` is None without
+    ``settle``).
+    """
+    st = settings
+    if st.settle:
+        return settled_run(fmu, params, st)
+    run, motion, period = classified_run(fmu, params, st.transient, st.record, st.max_period, st.ptol,
+                                         st.chaos_margin)
+    return SettledRun(run, motion, period, None, int(st.transient), math.nan, motion)

@@ -20,7 +20,7 @@ import numpy as np
 from ..engine.grid import Field
 from ..fmi.fmu import GearFMU
 from ..fmi.model import Model
-from .motion import classified_run
+from .run import Trajectory
 from .settings import Settings
 
 __all__ = ["Classify", "Sections", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "TANGENTS_NONE", "section_field"]
@@ -38,6 +38,16 @@ TANGENTS_ALL = 2
 def section_field(name: str) -> str:
     """Return the field of the section points of state variable ``name`` (e.g. ``section_x``)."""
     return f"section_{name}"
+
+
+def _sections(fmu: GearFMU, run: Trajectory, record: int) -> dict[str, np.ndarray]:
+    """One field of ``record`` section points per state variable (NaN past an unbounded run's end)."""
+    out = {}
+    for j, name in enumerate(fmu.model.roles.state):
+        col = np.full(record, np.nan)
+        col[: len(run.points)] = run.points[:, j]
+        out[section_field(name)] = col
+    return out
 
 
 @dataclass(frozen=True)
@@ -70,23 +80,15 @@ class Classify:
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record and label one trajectory; its fields and final state (None if it became unbounded)."""
-        st = settings
-        out: dict[str, Any] = {}
-        if st.settle:
-            from .settle import settled_run
+        from .settle import labelled_run
 
-            sr = settled_run(fmu, params, st)
-            run, motion, period = sr.run, sr.motion, sr.period
+        sr = labelled_run(fmu, params, settings)
+        run = sr.run
+        out: dict[str, Any] = {"exponents": run.exponents, "period": sr.period or 0, "motion": sr.motion}
+        if sr.settled is not None:
             out.update(settled=sr.settled, transient=sr.transient, spread=sr.spread, guess=sr.guess)
-        else:
-            run, motion, period = classified_run(fmu, params, st.transient, st.record, st.max_period, st.ptol,
-                                                 st.chaos_margin)
-        out.update(exponents=run.exponents, period=period or 0, motion=motion)
         if self.points:
-            for j, name in enumerate(fmu.model.roles.state):
-                col = np.full(st.record, np.nan)
-                col[: len(run.points)] = run.points[:, j]
-                out[section_field(name)] = col
+            out.update(_sections(fmu, run, settings.record))
         return out, (None if run.unbounded else run.final)
 
 
@@ -108,9 +110,4 @@ class Sections:
         from .run import record
 
         run = record(fmu, params, settings.transient, settings.record)
-        out: dict[str, Any] = {}
-        for j, name in enumerate(fmu.model.roles.state):
-            col = np.full(settings.record, np.nan)
-            col[: len(run.points)] = run.points[:, j]
-            out[section_field(name)] = col
-        return out, (None if run.unbounded else run.final)
+        return _sections(fmu, run, settings.record), (None if run.unbounded else run.final)
