@@ -115,7 +115,7 @@ def main(argv: list[str] | None = None) -> int:
     per_value = args.transient + args.record
     periods = args.values * per_value
     fmu = fmu_path("SpurGearMesh")
-    run = dict(transient=args.transient, record=args.record, progress=False)
+    run = dict(transient=args.transient, record=args.record, settle=False, progress=False)  # fixed work: one window
     with tempfile.TemporaryDirectory() as tmp, contextlib.ExitStack() as stack:
         dll = _direct_library(Path(tmp))
         lle = (ctypes.c_double * args.values)()
@@ -160,7 +160,7 @@ def _jobs(args: argparse.Namespace, stack: contextlib.ExitStack, values: np.ndar
     pair_fmu = stack.enter_context(GearFMU(fmu_path("SpurGearPair")))
     mesh_periods = _pair_periods(pair_fmu)
     sections = Grid((Axis.of(MESH.s, values),))
-    st = Settings(transient=args.transient, record=args.record)
+    st = Settings(transient=args.transient, record=args.record, settle=False)
     jobs: dict[str, tuple[Callable[[], object], float]] = {
         "fmu": (lambda: sweep(MESH.s, values, fixed, jobs=1, fmu=fmu, **run), periods),
         "sections": (lambda: run_grid(sections, Sections(), fixed, fmu=fmu, settings=st,
@@ -256,8 +256,8 @@ def _attractor_timings(n_basins: int) -> None:
           f"{dt:.2f} s on one core, {len(branch.values)} points; bifurcations: {kinds}")
     if n_basins:
         t = time.perf_counter()
-        res = basins({MESH.s: 0.6, MESH.dT: 50.0}, num=(n_basins, n_basins), transient=500, record=64, jobs=2,
-                     progress=False)
+        res = basins({MESH.s: 0.6, MESH.dT: 50.0}, num=(n_basins, n_basins), transient=500, record=64,
+                     settle=False, jobs=2, progress=False)
         dt = time.perf_counter() - t
         found = "; ".join(a.label for a in res.attractors)
         print(f"basins at s = 0.6, dT = 50 K: {n_basins} x {n_basins} initial states x (500 + 64) periods in "

@@ -139,9 +139,10 @@ def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: 
     if settle:
         from .analysis.settings import DEFAULT_SETTLE_CAP
 
-        p.add_argument("--settle", action="store_true",
-                       help="settled labels: continue each run, doubling the transient, until two record windows "
-                            "agree (chaos only after 10 000 periods); 'transient' where not settled by the cap")
+        p.add_argument("--settle", action=argparse.BooleanOptionalAction, default=True,
+                       help="settled labels (the default): continue each run, doubling the transient, until two "
+                            "record windows agree (chaos only after 10 000 periods); 'transient' where not settled "
+                            "by the cap. --no-settle labels from one window after the transient")
         p.add_argument("--settle-cap", type=POSITIVE, default=DEFAULT_SETTLE_CAP,
                        help=f"most forcing periods before the last window of a settled label "
                             f"(default {DEFAULT_SETTLE_CAP})")
@@ -174,7 +175,7 @@ def _add_parallel_options(p: argparse.ArgumentParser) -> None:
 def _settings(args: argparse.Namespace) -> object:
     from .analysis.settings import Settings
 
-    return Settings(transient=args.transient, record=args.record, settle=getattr(args, "settle", False),
+    return Settings(transient=args.transient, record=args.record, settle=getattr(args, "settle", True),
                     settle_cap=getattr(args, "settle_cap", Settings.settle_cap))
 
 
@@ -594,7 +595,7 @@ def build_parser() -> argparse.ArgumentParser:
     q = sub.add_parser("panel", help="time history, phase portrait, FFT and Poincaré section",
                        description="Four-panel dynamic characteristics of one parameter set; writes "
                                    "DIR/panel.png and DIR/panel.npz.")
-    _add_run_options(q, settle=False)  # the panel's time history and sections are one run: not a settled one
+    _add_run_options(q)
     q.add_argument("--periods", type=POSITIVE, default=40, help="forcing periods in the time history (default 40)")
     q.add_argument("--out", required=True, help="output directory")
     _add_figure_options(q)

@@ -53,6 +53,8 @@ def regime(motion: str, period: int) -> str | None:
         return "chaos"
     if motion == "quasi-periodic":
         return "QP"
+    if motion == "unbounded":
+        return "unbounded"
     if motion != "periodic" or not period:
         return "other Pn"
     if period in (1, 2, 4):

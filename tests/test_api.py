@@ -11,7 +11,8 @@ from gearfmu.fmi import fmu as fmu_module
 from gearfmu.fmi.fmu import GearFMU
 
 P = {"s": 0.5, "dT": 50.0}
-QUICK = dict(transient=100, record=16)
+WINDOW = dict(transient=100, record=16)
+QUICK = dict(WINDOW, settle=False)  # one window: classify and poincare read the same run
 
 
 def _ways(path):
@@ -26,7 +27,7 @@ def test_every_analysis_takes_a_name_a_path_or_an_instance(how):
         fmu = g if how == "instance" else _ways(path)[how]
         m = gearfmu.classify(P, fmu=fmu, **QUICK)
         assert (m.motion, m.period, m.lambda_max) == (reference.motion, reference.period, reference.lambda_max)
-        assert np.array_equal(gearfmu.poincare(P, fmu=fmu, **QUICK), m.points)
+        assert np.array_equal(gearfmu.poincare(P, fmu=fmu, **WINDOW), m.points)
         assert gearfmu.simulate(P, t_end=5.0, fmu=fmu).x.shape == (51,)  # 5 / (2 pi / 64) + 1
         assert gearfmu.periodic_orbit(P, fmu=fmu).period == 1
         sw = gearfmu.sweep("s", [0.4, 0.5], {"dT": 50.0}, fmu=fmu, jobs=1, progress=False, **QUICK)

@@ -8,6 +8,7 @@ import zipfile
 from pathlib import Path
 
 import fmpy
+import fmpy.validation
 import numpy as np
 import pytest
 

@@ -120,7 +120,7 @@ def test_info_lists_every_variable():
     assert res.returncode == 2 and "Traceback" not in res.stderr and "SpurGearPair" in res.stderr
 
 
-QUICK = ["--transient", "5", "--record", "4", "--jobs", "1"]
+QUICK = ["--transient", "5", "--record", "4", "--settle-cap", "40", "--jobs", "1"]  # settled, to a small cap
 
 #: Every user error of the CLI's list: (arguments, exit code, words of the one stderr line).
 #: OUT is a fresh directory, RUN one that holds a finished run (s 0..1, 3 values, QUICK), FILE a plain file.
@@ -239,8 +239,8 @@ def test_force_keeps_the_old_run_until_the_new_one_has_a_chunk(tmp_path):
 
 def test_a_killed_worker_is_one_line_and_resume_finishes(tmp_path):
     """A pool worker killed mid-run (as the OOM killer would) stops the run with one line."""
-    args = ["sweep", "s", "0.3", "0.8", "--num", "64", "--transient", "20000", "--record", "16", "--jobs", "2",
-            "--out", str(tmp_path)]
+    args = ["sweep", "s", "0.3", "0.8", "--num", "64", "--transient", "20000", "--record", "16", "--no-settle",
+            "--jobs", "2", "--out", str(tmp_path)]
     p = subprocess.Popen([sys.executable, "-m", "gearfmu", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
     deadline = time.time() + 120
@@ -268,8 +268,8 @@ def test_force_replaces_a_run(tmp_path):
 
 def test_ctrl_c_says_how_to_finish(tmp_path):
     """SIGINT mid-sweep: one line, exit 130, no worker left behind; --resume then finishes the run."""
-    args = ["sweep", "s", "0.3", "0.8", "--num", "64", "--transient", "20000", "--record", "16", "--jobs", "2",
-            "--out", str(tmp_path)]
+    args = ["sweep", "s", "0.3", "0.8", "--num", "64", "--transient", "20000", "--record", "16", "--no-settle",
+            "--jobs", "2", "--out", str(tmp_path)]
     # SIGINT is ignored in processes started in the background by a shell (and inherited): restore it
     p = subprocess.Popen([sys.executable, "-m", "gearfmu", *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))

@@ -18,7 +18,7 @@ from gearfmu import cli
 
 CAP = 60.0  # seconds per case
 BAD = {"wrong-type": "abc", "nan": "nan", "negative": "-1", "zero": "0", "huge": "1000000000000"}
-QUICK = ["--transient", "5", "--record", "8"]
+QUICK = ["--transient", "5", "--record", "8", "--settle-cap", "40"]  # settled labels, to a small cap
 
 #: A small, fast call of every command (OUT: a fresh directory per case).
 BASELINES = {

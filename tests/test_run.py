@@ -72,6 +72,6 @@ def test_bad_arguments(gear):
 
 
 def test_classify_unchanged_by_the_pass(gear):
-    m = gearfmu.classify({"s": 0.39, "dT": 50.0}, transient=300, record=64, fmu=gear)
+    m = gearfmu.classify({"s": 0.39, "dT": 50.0}, transient=300, record=64, settle=False, fmu=gear)
     run = record(gear, {"s": 0.39, "dT": 50.0}, transient=300, record=64)
     assert np.array_equal(m.points, run.points) and m.lambda_max == run.exponents[0]

@@ -33,6 +33,7 @@ from ..fmi.validation import check_result_size, grid_bytes
 from .motion import canonical_cycle
 from .run import flank_name
 from .settings import Settings, split_options
+from .settle import TRANSIENT
 from .sweep import SweepResult, grid, sweep
 from .workers import TANGENTS_ALL, Classify
 
@@ -62,7 +63,10 @@ class Attractor:
     impacts : str
         Flanks touched: ``"none"``, ``"drive"``, ``"back"``, ``"both"`` (``""`` for unbounded).
     fraction : float
-        Share of the initial states that reach it.
+        Share of the initial states that reach it (of all starts: a lower bound where some had not settled).
+    settled_fraction : float
+        Share of the starts whose runs settled (the share with unsettled runs left out); NaN for the pseudo-attractor
+        ``motion == "transient"`` that collects the runs not settled by the cap (:mod:`gearfmu.analysis.settle`).
     """
 
     id: int
@@ -72,6 +76,7 @@ class Attractor:
     lambda_max: float
     impacts: str
     fraction: float
+    settled_fraction: float = float("nan")
 
     @property
     def label(self) -> str:
@@ -170,10 +175,12 @@ def _flanks(fmu: GearFMU, params: Mapping[str, float], state: np.ndarray, period
 def _attractors(groups: list[dict[str, Any]], total: int, fmu: GearFMU, params: Mapping[str, float],
                 record: int) -> list[Attractor]:
     out = []
+    settled = total - sum(g["count"] for g in groups if g["motion"] == TRANSIENT)
     for k, g in enumerate(groups):
         pts = g["points"]
         impacts = "" if g["motion"] == "unbounded" else _flanks(fmu, params, pts[0], max(g["period"], record))
-        out.append(Attractor(k, g["motion"], g["period"], pts, g["lambda_max"], impacts, g["count"] / total))
+        share = g["count"] / settled if g["motion"] != TRANSIENT and settled else float("nan")
+        out.append(Attractor(k, g["motion"], g["period"], pts, g["lambda_max"], impacts, g["count"] / total, share))
     return out
 
 
@@ -214,6 +221,11 @@ class Basins:
         return self.grid.axes[0].values[:, 0]
 
     @property
+    def unsettled(self) -> float:
+        """Share of the initial states whose runs had not settled by the cap (in no attractor's share)."""
+        return float(sum(a.fraction for a in self.attractors if a.motion == TRANSIENT))
+
+    @property
     def metadata(self) -> dict[str, Any]:
         """The provenance (every parameter value, the settings, the FMU's sha256, versions)."""
         return self.grid.metadata
@@ -234,11 +246,12 @@ def _write_attractors(path: Path, rows: Sequence[tuple[float | None, Attractor]]
 
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["value", "id", "motion", "period", "fraction", "impacts", "lambda_max", "section_x", "section_v"])
+        w.writerow(["value", "id", "motion", "period", "fraction", "impacts", "lambda_max", "section_x", "section_v",
+                    "settled_fraction"])
         for value, a in rows:
             x, v = (repr(float(a.points[0, 0])), repr(float(a.points[0, 1]))) if len(a.points) else ("", "")
             w.writerow(["" if value is None else repr(value), a.id, a.motion, a.period, repr(a.fraction),
-                        a.impacts, repr(a.lambda_max), x, v])
+                        a.impacts, repr(a.lambda_max), x, v, repr(a.settled_fraction)])
 
 
 def _initial_states(x: tuple[float, float], v: tuple[float, float], num: int | tuple[int, int], record: int,
@@ -348,6 +361,11 @@ class Census:
     attractors: list[list[Attractor]]
     labels: np.ndarray
     sweep: SweepResult
+
+    @property
+    def unsettled(self) -> np.ndarray:
+        """Per value, the share of starts whose runs had not settled by the cap (in no attractor's share)."""
+        return np.array([sum(a.fraction for a in row if a.motion == TRANSIENT) for row in self.attractors])
 
     def save(self, out: str | os.PathLike[str]) -> Path:
         """Write ``census.npz`` (labels, fractions per id) and ``attractors.csv``."""

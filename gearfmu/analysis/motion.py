@@ -270,8 +270,10 @@ def panel(
     """Classify the motion and record its time history in one run (the four-panel figure's data).
 
     After the transient, ``samples`` trace samples per period cover the first ``periods`` forcing
-    periods and the section points of the same run cover ``record`` periods. ``x0``, ``fmu``,
-    ``settings`` and ``**options`` as for :func:`classify`.
+    periods and the section points of the same run cover ``record`` periods. With ``settle`` (the default) the
+    label is the settled one (:func:`gearfmu.analysis.settle.labelled_run`) and the panel's run is the same
+    trajectory, its transient the periods the label settled after. ``x0``, ``fmu``, ``settings`` and
+    ``**options`` as for :func:`classify`.
 
     Returns
     -------
@@ -284,14 +286,20 @@ def panel(
     from .simulation import result_of
 
     st = _settings(settings, options, "panel")
-    if st.settle:
-        raise ValueError("panel: settle is not supported (its time history and section points come from one "
-                         "run); classify(settle=True) says after how many periods a run settles")
     with instance(fmu) as g:
         p = g.model.with_state(params, x0)
-        run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol, st.chaos_margin,
-                                             samples=samples, trace_periods=periods)
-        return result_of(g, run), motion_of(run, motion, period)
+        if not st.settle:
+            run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol,
+                                                 st.chaos_margin, samples=samples, trace_periods=periods)
+            return result_of(g, run), motion_of(run, motion, period)
+        from .settle import labelled_run
+
+        sr = labelled_run(g, p, st)  # how long the run takes to settle; then the panel's window from there
+        run, _, _ = classified_run(g, p, sr.transient, st.record, st.max_period, st.ptol, st.chaos_margin,
+                                   samples=samples, trace_periods=periods)
+        m = motion_of(run, sr.motion, sr.period)
+        m.settled, m.transient, m.spread, m.guess = sr.settled, sr.transient, sr.spread, sr.guess
+        return result_of(g, run), m
 
 
 def motion_of(run: Trajectory, motion: str, period: int | None) -> Motion:

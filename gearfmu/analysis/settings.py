@@ -42,7 +42,8 @@ class Settings:
     settle : bool
         Give a label only once the run has settled (:func:`gearfmu.analysis.settle.settled_run`): the transient
         doubles until two consecutive record windows agree; a run that has not settled by ``settle_cap`` periods
-        is labelled ``"transient"``. Off by default (for now).
+        is labelled ``"transient"``. On by default; ``settle=False`` labels from one window after the transient
+        (the benchmark's fixed work, and the one-window numbers the report quotes beside the settled ones).
     settle_cap : int
         The most periods integrated before the last window of a settled label.
     settle_aperiodic : int
@@ -55,7 +56,7 @@ class Settings:
     max_period: int = DEFAULT_MAX_PERIOD
     ptol: float = DEFAULT_PTOL
     chaos_margin: float = DEFAULT_CHAOS_MARGIN
-    settle: bool = False
+    settle: bool = True
     settle_cap: int = DEFAULT_SETTLE_CAP
     settle_aperiodic: int = DEFAULT_SETTLE_APERIODIC
 

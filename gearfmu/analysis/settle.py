@@ -2,8 +2,8 @@
 
 A long chaotic transient looks chaotic in any one record window (Fig. 18's ξ = 0.01 is chaotic after the usual
 1000 periods and settles on period 1 by 2000). :func:`settled_run` therefore records a first window after the
-requested transient and then keeps integrating the *same* trajectory, doubling the transient (T, 2T, 4T, ...)
-and recording a window at each, until two consecutive windows agree:
+requested transient and then keeps integrating the *same* trajectory, doubling the transient (T, 2T, 4T, ...,
+and the cap itself as the last) and recording a window at each, until two consecutive windows agree:
 
 * both **periodic** with the same period and the same cycle of section points (up to a cyclic shift, within
   ``ptol`` relative to the points' extent);
@@ -12,7 +12,7 @@ and recording a window at each, until two consecutive windows agree:
   agrees with itself window after window, so an aperiodic label needs a long run as well;
 * **unbounded** settles at once (the motion has left the FMU's bound).
 
-A run that has not settled when the next transient would exceed ``settle_cap`` is labelled ``"transient"``, with
+A run that has not settled in the window after ``settle_cap`` periods is labelled ``"transient"``, with
 its last label kept as the guess; it is never called chaotic. The cost per point is bounded by
 ``settle_cap + record`` periods (the worst case), and a point that settles at once costs one more window than an
 unsettled label (``2 transient + record`` periods in all); a chaotic point costs at least ``settle_aperiodic +
@@ -115,9 +115,9 @@ def settled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) -
                                          st.chaos_margin)
     t, spread = int(st.transient), math.nan
     while not run.unbounded:
-        t_next = max(2 * t, t + st.record + 1)
-        if t_next > st.settle_cap:
+        if t >= st.settle_cap:
             return SettledRun(run, TRANSIENT, period, False, t, spread, motion)
+        t_next = min(max(2 * t, t + st.record + 1), st.settle_cap)  # the last window at the cap itself
         nxt = window(fmu, run.params, t_next, st.record)
         m2, p2 = label(nxt.points, float(nxt.exponents[0]), nxt.unbounded, st.max_period, st.ptol, st.chaos_margin)
         spread = abs(float(nxt.exponents[0]) - float(run.exponents[0]))
