@@ -32,6 +32,7 @@ SCENARIOS = [
     "fig18_20_panels",
     "routes",
     "branches",
+    "joint_scan",
 ]
 
 

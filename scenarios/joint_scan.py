@@ -1,0 +1,279 @@
+"""The paper's unstated choices scanned jointly: each sweep's best combination, scored cheaply first.
+
+    python scenarios/joint_scan.py --out DIR [--quick] [--budget N] [--best K] [--grid N] [--sweeps NAME ...]
+
+The paper leaves open choices that change its routes; here they vary together, never one at a time:
+
+* the thermal scale: b_c, log-uniform over [0.04, 3.2] mm (b'(50 K) from about 0.1 to 0.495 at b = 0.5);
+* the sign of the thermal term of eqs. (6)-(7): b' = b - Delta_b1/(2 b_c) (heating eats backlash, our model) or
+  b' = b + Delta_b1/(2 b_c) (read as dT -> -dT, since dT enters only through Delta_b1; its pi e^2 term does not
+  change sign, a 0.3 % difference at 200 K);
+* the excitation phase phi_h over [0, 2 pi);
+* a scale of F_h, log-uniform over [0.5, 2] (the one stated parameter varied: its non-dimensionalisation is not);
+* the second and third stiffness harmonics s2, s3 over [0, 0.1] each (the paper's k(t) has one);
+* for Table 3 only, the s behind it over [0.1, 0.8] (the paper does not state it; 0.6 is Table 1's).
+
+Stage 1 scores, per sweep, the defaults, the thermal line (the defaults with b_c alone at ``--thermal`` log-spaced
+values, each sign) and ``--budget`` combinations of a scrambled Sobol sample of the box (scipy.stats.qmc, seed 0)
+cheaply: a census at ``--cheap-num`` values from 5 starts (the rest start and
+four beyond either flank), one record window after 600 periods (``settle=False``: a screen, not a label). Its
+score is the edit distance between the route of dominant regimes and the paper's (scenarios/routes.py), then the
+largest shift of the matched transitions. Stage 2 runs the route-aware comparison of scenarios/routes.py (settled
+labels, an N x N start grid plus the rest start) at the ``--best`` combinations of stage 1. Writes
+DIR/joint_scan.json and DIR/joint_scan.csv (every combination and its scores) and prints, per sweep, the best
+combination, its route and what still differs from the paper's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np  # noqa: E402
+from common import kind, parser, print_table, resolve, save  # noqa: E402
+from routes import SWEEPS, compare, dominant, paper_route, route, shares  # noqa: E402
+
+import gearfmu  # noqa: E402
+from gearfmu.analysis.attractors import census  # noqa: E402
+from gearfmu.analysis.sweep import grid  # noqa: E402
+from gearfmu.plots import bifurcation_figure, continuation_figure  # noqa: E402
+
+#: The defaults of every choice (our reading of the paper), the first combination of each sweep.
+DEFAULTS = {"b_c_mm": 0.2, "sign": 1, "phi_h": 0.0, "F_h_scale": 1.0, "s2": 0.0, "s3": 0.0}
+F_H = 0.05  # the paper's F_h
+INTERFERENCE = "interference"  # the route's label where b' < 0 (the FMU refuses the point)
+CHEAP_STARTS = [(0.0, 0.0), (0.8, 0.0), (0.8, -0.5), (-0.8, 0.0), (-0.8, 0.5)]
+
+
+def sample(n: int, table3: bool, thermal: int = 0, seed: int = 0) -> list[dict[str, float]]:
+    """Return the defaults, the thermal line and n - 1 combinations of a scrambled Sobol sample of the box.
+
+    The thermal line is the defaults with b_c alone at ``thermal`` log-spaced values over the scale's range (the
+    thermal scale as a continuous choice, both signs of the thermal term).
+    """
+    from scipy.stats import qmc
+
+    dims = 7 if table3 else 6
+    u = qmc.Sobol(dims, scramble=True, seed=seed).random(max(1, 2 ** math.ceil(math.log2(max(n, 2)))))[: n - 1]
+    out = [dict(DEFAULTS, **({"s": 0.6} if table3 else {}))]
+    for sign in (1, -1):
+        out += [dict(out[0], b_c_mm=float(bc), sign=sign) for bc in np.geomspace(0.04, 3.2, thermal // 2)]
+    for r in u:
+        c = {"b_c_mm": float(0.04 * (3.2 / 0.04) ** r[0]), "sign": 1 if r[1] < 0.5 else -1,
+             "phi_h": float(2 * math.pi * r[2]), "F_h_scale": float(0.5 * 4.0 ** r[3]), "s2": float(0.1 * r[4]),
+             "s3": float(0.1 * r[5])}
+        if table3:
+            c["s"] = float(0.1 + 0.7 * r[6])
+        out.append(c)
+    return out
+
+
+def params_of(choice: dict[str, float], fixed: dict[str, float]) -> dict[str, float]:
+    """Return the FMU parameters of one combination (dT negated for the other sign where dT is fixed)."""
+    p = dict(fixed)
+    p.update(b_c=choice["b_c_mm"] * 1e-3, phi_h=choice["phi_h"], F_h=F_H * choice["F_h_scale"], s2=choice["s2"],
+             s3=choice["s3"])
+    if "s" in choice:
+        p["s"] = choice["s"]
+    if "dT" in p:
+        p["dT"] = choice["sign"] * p["dT"]
+    return p
+
+
+def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.ndarray, jobs: int | None,
+             **run: object) -> dict:
+    """One combination on one sweep: the census, its route of dominant regimes and the comparison."""
+    param, rows, (lo, hi), fixed = SWEEPS[name]
+    values = grid(lo, hi, num)
+    swept = values * choice["sign"] if param == "dT" else values
+    c = census(param, swept, params_of(choice, fixed), starts=starts, jobs=jobs, progress=False, **run)
+    per_value = [shares(row) for row in c.attractors]
+    invalid = np.all(c.sweep.motion == "invalid", axis=1)  # thermal interference (b' < 0): refused by the FMU
+    labels = [INTERFERENCE if bad else dominant(s) for (s, _), bad in zip(per_value, invalid, strict=True)]
+    ours = route(values, labels)
+    cmp = compare(ours, paper_route(rows), hi - lo)
+    return {"choice": choice, "route": ours, "comparison": cmp, "score": [cmp["distance"], cmp["largest_shift"]],
+            "unsettled": float(np.mean([u for _, u in per_value]))}
+
+
+#: The paper's period-doubling route of Fig. 10 / Table 2 and where its runs start: P2 from s = 0.4, P4 from 0.464,
+#: chaos from 0.47.
+CASCADE = (("P2", 0.4), ("P4", 0.464), ("chaos", 0.47))
+
+
+def cascade(ours: list[tuple[str, float, float]]) -> dict[str, float] | None:
+    """Return where a route holds the period-doubling cascade P2 → P4 (→ P>=8) → chaos as consecutive runs.
+
+    Returns the first value of each of its runs (``P2``, ``P4``, ``chaos``) and the largest shift from the paper's
+    (:data:`CASCADE`), or None where the route has no such cascade.
+    """
+    labels = [r[0] for r in ours]
+    for i in range(len(labels) - 2):
+        j = i + 2 + (labels[i + 2] == "P>=8")
+        if labels[i:i + 2] == ["P2", "P4"] and j < len(labels) and labels[j] == "chaos":
+            at = {"P2": ours[i][1], "P4": ours[i + 1][1], "chaos": ours[j][1]}
+            return {**at, "shift": max(abs(at[k] - v) for k, v in CASCADE)}
+    return None
+
+
+def thermal_onsets(combos: list[dict[str, float]], cheap: list[dict]) -> dict[str, int]:
+    """Return the thermal line's cascade onsets: per sign the smallest b_c with it, and the ``best`` one.
+
+    The screened routes are read; ``best`` is the thermal scale whose cascade lies nearest the paper's.
+    """
+    found = [(i, cascade(cheap[i]["route"])) for i in range(1, len(combos))
+             if combos[i]["s2"] == 0.0 and combos[i]["phi_h"] == 0.0 and combos[i]["F_h_scale"] == 1.0]
+    found = [(i, c) for i, c in found if c is not None]
+    out: dict[str, int] = {}
+    for sign, tag in ((1, "-"), (-1, "+")):
+        mine = [(i, c) for i, c in found if combos[i]["sign"] == sign]
+        if mine:
+            out[f"onset {tag}"] = min(mine, key=lambda ic: combos[ic[0]]["b_c_mm"])[0]
+    if found:
+        out["best"] = min(found, key=lambda ic: (ic[1]["shift"], ic[0]))[0]
+    return out
+
+
+def scan_sweep(name: str, args: argparse.Namespace, dense_starts: np.ndarray) -> dict:
+    """Run stage 1 (cheap) over the sample, stage 2 (dense, settled) at the best few.
+
+    For the s sweep stage 2 also runs at the thermal scales where the cascade of Fig. 10 appears.
+    """
+    combos = sample(args.budget, name.startswith("Table 3"), args.thermal)
+    t0 = time.perf_counter()
+    cheap = [evaluate(name, c, args.cheap_num, CHEAP_STARTS, args.jobs, transient=600, record=64, settle=False)
+             for c in combos]
+    t1 = time.perf_counter()
+    order = sorted(range(len(cheap)), key=lambda i: (cheap[i]["score"], i))
+    onsets = thermal_onsets(combos, cheap) if SWEEPS[name][0] == "s" else {}
+    best = sorted(set(order[: args.best]) | {0} | set(onsets.values()))  # the defaults always, for comparison
+    dense = {i: evaluate(name, combos[i], args.num, dense_starts, args.jobs, transient=args.transient,
+                         record=args.record) for i in best}
+    for d in dense.values():
+        d["cascade"] = cascade(d["route"])
+    t2 = time.perf_counter()
+    top = min(dense, key=lambda i: (dense[i]["score"], i))
+    return {"cheap": cheap, "dense": {str(i): d for i, d in dense.items()}, "best": top, "thermal": onsets,
+            "seconds": {"cheap": round(t1 - t0, 1), "dense": round(t2 - t1, 1)}}
+
+
+def figure_set(out: Path, name: str, choice: dict[str, float], args: argparse.Namespace) -> dict:
+    """Draw the route at one combination: bifurcation and exponent diagram, continued branches, the table.
+
+    The diagram is from the screen's five starts with settled labels, the continued period-1 branch with
+    switching is drawn over it, and the rest start's intervals are printed beside the paper's. Writes
+    DIR/joint_<tag>_bifurcation.png, DIR/joint_<tag>_continuation.png and DIR/joint_<tag>_table.csv.
+    """
+    param, rows, (lo, hi), fixed = SWEEPS[name]
+    if param != "s":
+        raise ValueError("the figure set is drawn for the s sweep (Table 2 / Fig. 10)")
+    tag = "fig10_best"
+    params = params_of(choice, fixed)
+    values = grid(lo, hi, args.fig_num)
+    sw = gearfmu.sweep(param, values, params, starts=np.array(CHEAP_STARTS), transient=args.transient,
+                       record=args.record, jobs=args.jobs, progress=False)
+    title = f"Table 2 / Fig. 10 at {_choice_text(choice)}"
+    save(bifurcation_figure(sw, title=title, label="time-varying stiffness coefficient s"),
+         out / f"joint_{tag}_bifurcation.png")
+    br = gearfmu.continuation(param, lo, hi, params, switch=True)
+    save(continuation_figure(br, sw, title=title), out / f"joint_{tag}_continuation.png")
+    ours = [(iv.start, iv.stop, kind(iv.motion, iv.period)) for iv in sw.intervals(0)]
+    print_table(f"{title}: the rest start's intervals beside the paper's Table 2", ours, rows)
+    with open(out / f"joint_{tag}_table.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["source", "start", "stop", "motion"])
+        w.writerows([("paper", a, b, c) for a, b, c in rows] + [("ours", a, b, c) for a, b, c in ours])
+    return {"bifurcations": [(n, f.kind, float(f.value)) for n, f in br.all_bifurcations()],
+            "intervals": ours}
+
+
+def _choice_text(c: dict[str, float]) -> str:
+    sign = "-" if c["sign"] > 0 else "+"
+    text = (f"b_c = {c['b_c_mm']:.3g} mm (b' = b {sign} Delta_b1/2b_c), phi_h = {c['phi_h']:.2f}, "
+            f"F_h x {c['F_h_scale']:.2f}, s2 = {c['s2']:.3f}, s3 = {c['s3']:.3f}")
+    return text + (f", s = {c['s']:.3f}" if "s" in c else "")
+
+
+def _print(name: str, r: dict) -> None:
+    d0, best = r["dense"]["0"], r["dense"][str(r["best"])]
+    text = " → ".join(f"{lab} ({a:g}–{b:g})" for lab, a, b in best["route"])
+    print(f"\n{name}: {len(r['cheap'])} combinations screened in {r['seconds']['cheap']} s, "
+          f"{len(r['dense'])} dense in {r['seconds']['dense']} s")
+    print(f"  defaults: {d0['comparison']['verdict']}")
+    for tag, i in r.get("thermal", {}).items():
+        d = r["dense"][str(i)]
+        c = d.get("cascade")
+        where = (f"P2 from {c['P2']:.3g}, P4 from {c['P4']:.3g}, chaos from {c['chaos']:.3g} (largest shift "
+                 f"{c['shift']:.3g})") if c else "no cascade in the dense census"
+        print(f"  thermal line, {tag}: b_c = {d['choice']['b_c_mm']:.3g} mm: {where}; {d['comparison']['verdict']}")
+    print(f"  best (#{r['best']}): {_choice_text(best['choice'])}\n    {best['comparison']['verdict']}; "
+          f"runs not settled {100 * best['unsettled']:.1f} %\n    route: {text}")
+
+
+def _write(out: Path, results: dict, run: dict) -> None:
+    (out / "joint_scan.json").write_text(json.dumps({**run, "results": results}, indent=1))
+    keys = list(DEFAULTS) + ["s"]
+    with open(out / "joint_scan.csv", "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["sweep", "index", *keys, "cheap_distance", "cheap_shift", "dense_distance", "dense_shift"])
+        for name, r in results.items():
+            for i, e in enumerate(r["cheap"]):
+                d = r["dense"].get(str(i))
+                w.writerow([name, i, *[e["choice"].get(k, "") for k in keys], *e["score"],
+                            *(d["score"] if d else ["", ""])])
+
+
+def _arguments(argv: list[str] | None) -> argparse.Namespace:
+    """Parse the options and fill their quick and full defaults."""
+    p = parser(__doc__.splitlines()[0], quick_num=21, full_num=61)
+    p.add_argument("--budget", type=int, default=None, help="combinations screened per sweep (default 128; quick 8)")
+    p.add_argument("--best", type=int, default=None,
+                   help="combinations run densely per sweep besides the defaults (default 2; quick 1)")
+    p.add_argument("--thermal", type=int, default=None,
+                   help="b_c values of the thermal line, both signs together (default 64; quick 4)")
+    p.add_argument("--cheap-num", type=int, default=None, help="values of the screen (default 41; quick 11)")
+    p.add_argument("--grid", type=int, default=None, help="N x N starts of the dense stage (default 16; quick 6)")
+    p.add_argument("--sweeps", nargs="+", choices=list(SWEEPS), metavar="NAME", help="some of the sweeps")
+    p.add_argument("--fig-num", type=int, default=None,
+                   help="values of the figure set at Table 2's best (default 161; quick 41; 0: none)")
+    args = resolve(p.parse_args(argv))
+    args.fig_num = args.fig_num if args.fig_num is not None else (41 if args.quick else 161)
+    q = args.quick
+    args.budget = args.budget or (8 if q else 128)
+    args.best = args.best or (1 if q else 2)
+    args.cheap_num = args.cheap_num or (11 if q else 41)
+    args.thermal = args.thermal if args.thermal is not None else (4 if q else 64)
+    args.grid = args.grid or (6 if q else 16)
+    return args
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _arguments(argv)
+    n = args.grid
+    dense_starts = np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, n) for x in grid(-1.5, 1.5, n)])
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    results = {name: scan_sweep(name, args, dense_starts) for name in (args.sweeps or SWEEPS)}
+    for name, r in results.items():
+        _print(name, r)
+    table2 = "Table 2 (Fig. 10)"
+    if table2 in results and args.fig_num:
+        r = results[table2]
+        pick = r["thermal"].get("best", r["best"])  # the thermal scale whose cascade lies nearest the paper's
+        r["figure_set"] = figure_set(out, table2, r["dense"][str(pick)]["choice"], args)
+    _write(out, results, {"budget": args.budget, "thermal": args.thermal, "best": args.best,
+                          "cheap_num": args.cheap_num, "num": args.num, "dense_starts": len(dense_starts)})
+    print(f"\njoint scan of {len(results)} sweeps in {time.perf_counter() - t0:.0f} s; {out / 'joint_scan.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
