@@ -9,8 +9,8 @@ found, upwards to the end of the range and downwards to its start (switch=True: 
 onto the doubled branch), and every fold, period doubling and grazing met on the way is listed. Beside them, a
 sweep with --follow from rest upwards, and one downwards from the last state of the upward one, show where the
 followed state jumps: a jump at different values up and down is a hysteresis loop. Writes DIR/branches.json and
-one figure per sweep (DIR/branches_<table>.png): the continued branches (stable solid, unstable dashed) over
-the two follows' section points.
+one figure per sweep (DIR/branches_<table>.png): the continued branches (stable solid, unstable dashed) and the
+two follows' section points (the hysteresis loops) over the census's section points of every start.
 """
 
 from __future__ import annotations
@@ -79,9 +79,14 @@ def follows(param: str, lo: float, hi: float, params: dict, num: int, args: obje
     return up, down
 
 
-def _plot(name: str, param: str, fams: dict, up: object, down: object, path: Path) -> None:
-    """Draw the continued branches over the two follows' section points."""
+def _plot(name: str, param: str, fams: dict, up: object, down: object, path: Path,
+          c: gearfmu.Census | None = None) -> None:
+    """Draw the continued branches over the census (every start's section points) and the two follows."""
     fig, ax = plt.subplots(figsize=(8, 5))
+    if c is not None:
+        px = c.sweep.poincare_x  # (values, starts, record)
+        ax.plot(np.repeat(c.values, px.shape[1] * px.shape[2]), px.ravel(), ".", ms=2.5, color="0.75",
+                label=f"census ({px.shape[1]} starts, settled)", zorder=0)
     for sw, colour, label in ((up, "tab:blue", "follow up (from rest)"), (down, "tab:red", "follow down")):
         xs = np.repeat(sw.values, sw.poincare_x.shape[2])
         ax.plot(xs, sw.poincare_x[:, 0, :].ravel(), ".", ms=1.5, color=colour, alpha=0.5, label=label)
@@ -114,7 +119,7 @@ def run_sweep(name: str, args: object, out: Path) -> dict:
     fams = {fid: continue_family(param, lo, hi, params, v, p, z) for fid, (v, p, z) in families(c).items()}
     up, down = follows(param, lo, hi, params, 4 * args.num, args)
     slug = name.split(" (")[0].lower().replace(" ", "").replace(".", "")
-    _plot(name, param, fams, up, down, out / f"branches_{slug}.png")
+    _plot(name, param, fams, up, down, out / f"branches_{slug}.png", c)
     record = {str(fid): {d: (b if isinstance(b, str) else _branch_record(b)) for d, b in br.items()}
               for fid, br in fams.items()}
     return {"param": param, "families": record, "follow_up": up.intervals().__str__(),
