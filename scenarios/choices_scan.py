@@ -92,7 +92,7 @@ def score(rows, values, attractors):
 
 
 def run_table(table: str, out: Path, num: int, record: int, transient: int | None, jobs: int | None,
-              settle: bool = False) -> dict:
+              settle: bool = True) -> dict:
     """Census of one table's sweep for every choice; the default one's attractors saved with a figure."""
     param, rows, (lo, hi), fixed = TABLES[table]
     results = {}
@@ -151,8 +151,9 @@ def main(argv=None):
     p.add_argument("--jobs", type=int, default=None)
     p.add_argument("--num", type=int, default=None, help="values per sweep (overrides --quick's)")
     p.add_argument("--transient", type=int, default=None, help="transient of the default runs (1000)")
-    p.add_argument("--settle", action="store_true",
-                   help="settled labels (gearfmu.analysis.settle; chaos only after 10 000 periods)")
+    p.add_argument("--settle", action=argparse.BooleanOptionalAction, default=True,
+                   help="settled labels (the default; gearfmu.analysis.settle; chaos only after 10 000 periods); "
+                        "--no-settle: one window after the transient")
     args = p.parse_args(argv)
     num, record = (31, 64) if args.quick else (61, 128)
     num = args.num or num

@@ -1,14 +1,14 @@
 """Every coexisting attractor at the paper's panel points (Figs 5, 7-9, 11-15, 18-20), with basin fractions.
 
-    python scenarios/panel_attractors.py --out DIR [--transient N] [--record N] [--settle] [--grid N]
+    python scenarios/panel_attractors.py --out DIR [--transient N] [--record N] [--no-settle] [--grid N]
 
 At each point the documented start set of scenarios/choices_scan.py (a 4 x 4 grid over [-1.5, 1.5]^2 and
 four states beyond either flank), or with --grid N an N x N grid of starts over [-1.5, 1.5]^2, is run to its
 attractors (gearfmu.census at the single value); prints, per point, the paper's claim and every attractor found
 with its share of the starts, the flanks it touches and its largest Lyapunov exponent; writes
-DIR/panel_attractors.csv. With --settle every label is a settled one (gearfmu.analysis.settle: the transient
-doubles until two windows agree; chaos only after 10 000 periods; "transient" where a run has not settled by
-16 000), and runs still transient are counted apart.
+DIR/panel_attractors.csv. Every label is a settled one (gearfmu.analysis.settle: the transient doubles until two
+windows agree; chaos only after 10 000 periods; "transient" where a run has not settled by 16 000), and runs
+still transient are counted apart; --no-settle labels from one window after the transient.
 """
 
 import argparse
@@ -32,7 +32,8 @@ def main(argv=None):
     p.add_argument("--transient", type=int, default=1000)
     p.add_argument("--record", type=int, default=128)
     p.add_argument("--jobs", type=int, default=None)
-    p.add_argument("--settle", action="store_true", help="settled labels (transient doubling to 16 000 periods)")
+    p.add_argument("--settle", action=argparse.BooleanOptionalAction, default=True,
+                   help="settled labels (the default: transient doubling to 16 000 periods); --no-settle: one window")
     p.add_argument("--grid", type=int, default=0, metavar="N", help="an N x N grid of starts instead of the 20")
     args = p.parse_args(argv)
     out = Path(args.out)

@@ -63,7 +63,9 @@ class Attractor:
     impacts : str
         Flanks touched: ``"none"``, ``"drive"``, ``"back"``, ``"both"`` (``""`` for unbounded).
     fraction : float
-        Share of the initial states that reach it (of all starts: a lower bound where some had not settled).
+        Share of the initial states that reach it, of all starts: the lower bound of its basin share where some
+        runs had not settled (they counted as not reaching it); ``fraction`` plus the unsettled share
+        (:attr:`Census.unsettled`, :attr:`Basins.unsettled`) is the upper bound (they all would).
     settled_fraction : float
         Share of the starts whose runs settled (the share with unsettled runs left out); NaN for the pseudo-attractor
         ``motion == "transient"`` that collects the runs not settled by the cap (:mod:`gearfmu.analysis.settle`).
