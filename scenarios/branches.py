@@ -8,7 +8,10 @@ a global id, matched value to value) is continued with gearfmu.continuation from
 found, upwards to the end of the range and downwards to its start (switch=True: period doublings are followed
 onto the doubled branch), and every fold, period doubling and grazing met on the way is listed. Beside them, a
 sweep with --follow from rest upwards, and one downwards from the last state of the upward one, show where the
-followed state jumps: a jump at different values up and down is a hysteresis loop. Writes DIR/branches.json and
+followed state jumps: a jump at different values up and down is a hysteresis loop. So do follows from every
+other settled attractor the census finds at either end (down from the top, up from the bottom; at most three per
+end): a follow that stays on its family past where the follow from rest jumps shows the loop the follow from
+rest cannot. Writes DIR/branches.json and
 one figure per sweep (DIR/branches_<table>.png): the continued branches (stable solid, unstable dashed) and the
 two follows' section points (the hysteresis loops) over the census's section points of every start.
 """
@@ -79,15 +82,43 @@ def follows(param: str, lo: float, hi: float, params: dict, num: int, args: obje
     return up, down
 
 
+#: The most other attractors each end of a sweep is followed from.
+MAX_OTHER_FOLLOWS = 3
+
+
+def other_follows(c: gearfmu.Census, param: str, params: dict, num: int, args: object, up: object
+                  ) -> list[tuple[str, str, object]]:
+    """Follow from every other settled attractor at either end of the range: down from the top, up from the bottom.
+
+    "Other": not the attractor the follow from rest reaches there (its section points more than 1e-3 away). A
+    follow from such a state that stays on its family past where the follow from rest jumps is a hysteresis loop
+    the follow from rest cannot show. Returns (direction, the attractor's label, the follow's SweepResult).
+    """
+    lo, hi = float(c.values[0]), float(c.values[-1])
+    out = []
+    for end, direction, values in ((-1, "down", grid(lo, hi, num)[::-1]), (0, "up", grid(lo, hi, num))):
+        reached = up.section()[end, 0, -1]  # where the follow from rest is at this end
+        others = [a for a in c.attractors[end] if a.motion in ("periodic", "chaotic", "quasi-periodic")
+                  and len(a.points) and np.min(np.linalg.norm(a.points - reached, axis=1)) > 1e-3]
+        for a in others[:MAX_OTHER_FOLLOWS]:
+            sw = gearfmu.sweep(param, values, params, follow=True, starts=[a.points[0]], transient=args.transient,
+                               record=32, jobs=1, progress=False)
+            out.append((direction, a.label, sw))
+    return out
+
+
 def _plot(name: str, param: str, fams: dict, up: object, down: object, path: Path,
-          c: gearfmu.Census | None = None) -> None:
-    """Draw the continued branches over the census (every start's section points) and the two follows."""
+          c: gearfmu.Census | None = None, others: list | None = None) -> None:
+    """Draw the continued branches over the census (every start's section points) and the follows."""
     fig, ax = plt.subplots(figsize=(8, 5))
     if c is not None:
         px = c.sweep.poincare_x  # (values, starts, record)
         ax.plot(np.repeat(c.values, px.shape[1] * px.shape[2]), px.ravel(), ".", ms=2.5, color="0.75",
                 label=f"census ({px.shape[1]} starts, settled)", zorder=0)
-    for sw, colour, label in ((up, "tab:blue", "follow up (from rest)"), (down, "tab:red", "follow down")):
+    colours = ("tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:olive")  # 2 ends x 3
+    extra = [(sw, colour, f"follow {d} from {lab}") for (d, lab, sw), colour in
+             zip(others or [], colours, strict=False)]
+    for sw, colour, label in ((up, "tab:blue", "follow up (from rest)"), (down, "tab:red", "follow down"), *extra):
         xs = np.repeat(sw.values, sw.poincare_x.shape[2])
         ax.plot(xs, sw.poincare_x[:, 0, :].ravel(), ".", ms=1.5, color=colour, alpha=0.5, label=label)
     for branches in fams.values():
@@ -118,12 +149,15 @@ def run_sweep(name: str, args: object, out: Path) -> dict:
                record=args.record, settle=True, jobs=args.jobs, progress=False)
     fams = {fid: continue_family(param, lo, hi, params, v, p, z) for fid, (v, p, z) in families(c).items()}
     up, down = follows(param, lo, hi, params, 4 * args.num, args)
+    others = other_follows(c, param, params, 4 * args.num, args, up)
     slug = name.split(" (")[0].lower().replace(" ", "").replace(".", "")
-    _plot(name, param, fams, up, down, out / f"branches_{slug}.png", c)
+    _plot(name, param, fams, up, down, out / f"branches_{slug}.png", c, others)
     record = {str(fid): {d: (b if isinstance(b, str) else _branch_record(b)) for d, b in br.items()}
               for fid, br in fams.items()}
     return {"param": param, "families": record, "follow_up": up.intervals().__str__(),
-            "follow_down": down.intervals().__str__()}
+            "follow_down": down.intervals().__str__(),
+            "follow_from_others": [{"direction": d, "from": lab, "intervals": sw.intervals().__str__()}
+                                   for d, lab, sw in others]}
 
 
 def _print(name: str, r: dict) -> None:
@@ -138,6 +172,8 @@ def _print(name: str, r: dict) -> None:
                   f"{max(b['values']):.6g} ({b['stopped']}); {kinds}")
     print("  follow up:\n    " + r["follow_up"].replace("\n", "\n    "))
     print("  follow down:\n    " + r["follow_down"].replace("\n", "\n    "))
+    for f in r.get("follow_from_others", []):
+        print(f"  follow {f['direction']} from {f['from']}:\n    " + f["intervals"].replace("\n", "\n    "))
 
 
 def main(argv: list[str] | None = None) -> int:

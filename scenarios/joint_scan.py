@@ -109,17 +109,18 @@ CASCADE = (("P2", 0.4), ("P4", 0.464), ("chaos", 0.47))
 
 
 def cascade(ours: list[tuple[str, float, float]]) -> dict[str, float] | None:
-    """Return where a route holds the period-doubling cascade P2 → P4 (→ P>=8) → chaos as consecutive runs.
+    """Return where a route holds the period-doubling cascade: consecutive runs P2 → P4 → (P>=8 or chaos).
 
-    Returns the first value of each of its runs (``P2``, ``P4``, ``chaos``) and the largest shift from the paper's
-    (:data:`CASCADE`), or None where the route has no such cascade.
+    Returns the first value of its P2 and P4 runs, of the first chaos run after them (None where the route has
+    none), and the largest shift of these from the paper's (:data:`CASCADE`); None where the route has no
+    cascade.
     """
     labels = [r[0] for r in ours]
     for i in range(len(labels) - 2):
-        j = i + 2 + (labels[i + 2] == "P>=8")
-        if labels[i:i + 2] == ["P2", "P4"] and j < len(labels) and labels[j] == "chaos":
-            at = {"P2": ours[i][1], "P4": ours[i + 1][1], "chaos": ours[j][1]}
-            return {**at, "shift": max(abs(at[k] - v) for k, v in CASCADE)}
+        if labels[i:i + 2] == ["P2", "P4"] and labels[i + 2] in ("P>=8", "chaos"):
+            chaos = next((ours[j][1] for j in range(i + 2, len(ours)) if labels[j] == "chaos"), None)
+            at = {"P2": ours[i][1], "P4": ours[i + 1][1], "chaos": chaos}
+            return {**at, "shift": max(abs(at[k] - v) for k, v in CASCADE if at[k] is not None)}
     return None
 
 
@@ -132,10 +133,10 @@ def thermal_onsets(combos: list[dict[str, float]], cheap: list[dict]) -> dict[st
              if combos[i]["s2"] == 0.0 and combos[i]["phi_h"] == 0.0 and combos[i]["F_h_scale"] == 1.0]
     found = [(i, c) for i, c in found if c is not None]
     out: dict[str, int] = {}
-    for sign, tag in ((1, "-"), (-1, "+")):
+    for sign, tag in ((1, "b' = b - Delta_b1/2b_c"), (-1, "b' = b + Delta_b1/2b_c")):
         mine = [(i, c) for i, c in found if combos[i]["sign"] == sign]
         if mine:
-            out[f"onset {tag}"] = min(mine, key=lambda ic: combos[ic[0]]["b_c_mm"])[0]
+            out[f"onset, {tag}"] = min(mine, key=lambda ic: combos[ic[0]]["b_c_mm"])[0]
     if found:
         out["best"] = min(found, key=lambda ic: (ic[1]["shift"], ic[0]))[0]
     return out
@@ -210,8 +211,9 @@ def _print(name: str, r: dict) -> None:
     for tag, i in r.get("thermal", {}).items():
         d = r["dense"][str(i)]
         c = d.get("cascade")
-        where = (f"P2 from {c['P2']:.3g}, P4 from {c['P4']:.3g}, chaos from {c['chaos']:.3g} (largest shift "
-                 f"{c['shift']:.3g})") if c else "no cascade in the dense census"
+        chaos = f"chaos from {c['chaos']:.3g}" if c and c["chaos"] is not None else "no chaos after it"
+        where = (f"P2 from {c['P2']:.3g}, P4 from {c['P4']:.3g}, {chaos} (largest shift {c['shift']:.3g})" if c
+                 else "no cascade in the dense census")
         print(f"  thermal line, {tag}: b_c = {d['choice']['b_c_mm']:.3g} mm: {where}; {d['comparison']['verdict']}")
     print(f"  best (#{r['best']}): {_choice_text(best['choice'])}\n    {best['comparison']['verdict']}; "
           f"runs not settled {100 * best['unsettled']:.1f} %\n    route: {text}")

@@ -37,8 +37,13 @@ def test_the_cascade_is_found_with_or_without_its_higher_periods():
     c = joint_scan.cascade(route)
     assert (c["P2"], c["P4"], c["chaos"]) == (0.39, 0.46, 0.47) and math.isclose(c["shift"], 0.01)
     assert joint_scan.cascade([r for r in route if r[0] != "P>=8"])["chaos"] == 0.47
+    late = joint_scan.cascade([("P2", 0.4, 0.45), ("P4", 0.46, 0.5), ("P>=8", 0.51, 0.52), ("P1", 0.53, 0.6),
+                               ("chaos", 0.61, 0.8)])
+    assert late["chaos"] == 0.61 and math.isclose(late["shift"], 0.14)  # the first chaos after the cascade
+    assert joint_scan.cascade([("P2", 0.4, 0.45), ("P4", 0.46, 0.5), ("P>=8", 0.51, 0.8)])["chaos"] is None
     assert joint_scan.cascade([("P1", 0, 0.5), ("P2", 0.5, 0.6), ("chaos", 0.6, 0.8)]) is None
     assert joint_scan.cascade([("P2", 0, 0.5), ("P4", 0.5, 0.6)]) is None
+    assert joint_scan.cascade([("P2", 0, 0.5), ("P4", 0.5, 0.6), ("P1", 0.6, 0.8), ("chaos", 0.8, 0.8)]) is None
 
 
 def test_a_small_scan_writes_its_scores_and_the_figure_set(tmp_path):
