@@ -17,8 +17,11 @@ Stage 1 scores, per sweep, the defaults, the thermal line (the defaults with b_c
 values, each sign) and ``--budget`` combinations of a scrambled Sobol sample of the box (scipy.stats.qmc, seed 0)
 cheaply: a census at ``--cheap-num`` values from 5 starts (the rest start and
 four beyond either flank), one record window after 600 periods (``settle=False``: a screen, not a label). Its
-score is the edit distance between the route of dominant regimes and the paper's (scenarios/routes.py), then the
-largest shift of the matched transitions. Stage 2 runs the route-aware comparison of scenarios/routes.py (settled
+score is, in this order: whether the FMU refused a value for another reason than thermal interference (such a
+combination ranks after every other; e.g. the semi-analytic integrator's Taylor series does not converge for some
+large s2, s3), the edit distance between the route of dominant regimes and the paper's (scenarios/routes.py;
+values where the FMU refused every start are "interference" or "refused" in the route), then the largest shift of
+the matched transitions. Stage 2 runs the route-aware comparison of scenarios/routes.py (settled
 labels, an N x N start grid plus the rest start) at the ``--best`` combinations of stage 1. Writes
 DIR/joint_scan.json and DIR/joint_scan.csv (every combination and its scores) and prints, per sweep, the best
 combination, its route and what still differs from the paper's.
@@ -49,6 +52,7 @@ from gearfmu.plots import bifurcation_figure, continuation_figure  # noqa: E402
 DEFAULTS = {"b_c_mm": 0.2, "sign": 1, "phi_h": 0.0, "F_h_scale": 1.0, "s2": 0.0, "s3": 0.0}
 F_H = 0.05  # the paper's F_h
 INTERFERENCE = "interference"  # the route's label where b' < 0 (the FMU refuses the point)
+REFUSED = "refused"  # where the FMU refuses the point for another reason (e.g. a Taylor series not converged)
 CHEAP_STARTS = [(0.0, 0.0), (0.8, 0.0), (0.8, -0.5), (-0.8, 0.0), (-0.8, 0.5)]
 
 
@@ -95,12 +99,20 @@ def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.nd
     swept = values * choice["sign"] if param == "dT" else values
     c = census(param, swept, params_of(choice, fixed), starts=starts, jobs=jobs, progress=False, **run)
     per_value = [shares(row) for row in c.attractors]
-    invalid = np.all(c.sweep.motion == "invalid", axis=1)  # thermal interference (b' < 0): refused by the FMU
-    labels = [INTERFERENCE if bad else dominant(s) for (s, _), bad in zip(per_value, invalid, strict=True)]
+    labels = [_refusal(c.sweep.grid.message[i]) or dominant(s) for i, (s, _) in enumerate(per_value)]
     ours = route(values, labels)
     cmp = compare(ours, paper_route(rows), hi - lo)
-    return {"choice": choice, "route": ours, "comparison": cmp, "score": [cmp["distance"], cmp["largest_shift"]],
+    refused = int(sum(lab == REFUSED for lab in labels))
+    return {"choice": choice, "route": ours, "comparison": cmp, "refused": refused,
+            "score": [int(refused > 0), cmp["distance"], cmp["largest_shift"]],
             "unsettled": float(np.mean([u for _, u in per_value]))}
+
+
+def _refusal(messages: np.ndarray) -> str | None:
+    """Return the route's label of a value whose every start the FMU refused (None where some ran)."""
+    if not all(str(m) for m in messages):
+        return None
+    return INTERFERENCE if all("thermal interference" in str(m) for m in messages) else REFUSED
 
 
 #: The paper's period-doubling route of Fig. 10 / Table 2 and where its runs start: P2 from s = 0.4, P4 from 0.464,
@@ -224,12 +236,13 @@ def _write(out: Path, results: dict, run: dict) -> None:
     keys = list(DEFAULTS) + ["s"]
     with open(out / "joint_scan.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["sweep", "index", *keys, "cheap_distance", "cheap_shift", "dense_distance", "dense_shift"])
+        w.writerow(["sweep", "index", *keys, "cheap_refused", "cheap_distance", "cheap_shift", "dense_refused",
+                    "dense_distance", "dense_shift"])
         for name, r in results.items():
             for i, e in enumerate(r["cheap"]):
                 d = r["dense"].get(str(i))
                 w.writerow([name, i, *[e["choice"].get(k, "") for k in keys], *e["score"],
-                            *(d["score"] if d else ["", ""])])
+                            *(d["score"] if d else ["", "", ""])])
 
 
 def _arguments(argv: list[str] | None) -> argparse.Namespace:
