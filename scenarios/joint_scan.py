@@ -99,7 +99,7 @@ def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.nd
     swept = values * choice["sign"] if param == "dT" else values
     c = census(param, swept, params_of(choice, fixed), starts=starts, jobs=jobs, progress=False, **run)
     per_value = [shares(row) for row in c.attractors]
-    labels = [_refusal(c.sweep.grid.message[i]) or dominant(s) for i, (s, _) in enumerate(per_value)]
+    labels = [_refusal(c.sweep.message[i]) or dominant(s) for i, (s, _) in enumerate(per_value)]
     ours = route(values, labels)
     cmp = compare(ours, paper_route(rows), hi - lo)
     refused = int(sum(lab == REFUSED for lab in labels))

@@ -48,7 +48,7 @@ def test_the_cascade_is_found_with_or_without_its_higher_periods():
 
 def test_a_small_scan_writes_its_scores_and_the_figure_set(tmp_path):
     args = ["--quick", "--out", str(tmp_path), "--sweeps", "Table 2 (Fig. 10)", "--budget", "2", "--thermal", "2",
-            "--cheap-num", "5", "--grid", "2", "--num", "5", "--fig-num", "5", "--jobs", "1", "--transient", "100",
+            "--cheap-num", "7", "--grid", "2", "--num", "5", "--fig-num", "5", "--jobs", "1", "--transient", "100",
             "--record", "16"]
     assert joint_scan.main(args) == 0
     out = json.loads((tmp_path / "joint_scan.json").read_text())
