@@ -21,8 +21,12 @@ score is, in this order: whether the FMU refused a value for another reason than
 combination ranks after every other; e.g. the semi-analytic integrator's Taylor series does not converge for some
 large s2, s3), the edit distance between the route of dominant regimes and the paper's (scenarios/routes.py;
 values where the FMU refused every start are "interference" or "refused" in the route), then the largest shift of
-the matched transitions. Stage 2 runs the route-aware comparison of scenarios/routes.py (settled
-labels, an N x N start grid plus the rest start) at the ``--best`` combinations of stage 1. Writes
+the matched transitions. For the s sweep (Table 2), the thermal-line values whose screen shows
+the period-doubling cascade P2 → P4 → (P>=8 or chaos) are run again with settled labels from an 8 x 8 start grid
+plus the rest start (at most ``--thermal-medium``); the smallest b_c with the cascade per sign and the one whose
+cascade lies nearest the paper's are read from them. Stage 2 runs the route-aware comparison of
+scenarios/routes.py (settled labels, an N x N start grid plus the rest start) at the defaults, the ``--best``
+combinations of stage 1 and those thermal scales. Writes
 DIR/joint_scan.json and DIR/joint_scan.csv (every combination and its scores) and prints, per sweep, the best
 combination, its route and what still differs from the paper's.
 """
@@ -136,13 +140,17 @@ def cascade(ours: list[tuple[str, float, float]]) -> dict[str, float] | None:
     return None
 
 
-def thermal_onsets(combos: list[dict[str, float]], cheap: list[dict]) -> dict[str, int]:
+def _on_thermal_line(c: dict[str, float]) -> bool:
+    return c["s2"] == 0.0 and c["phi_h"] == 0.0 and c["F_h_scale"] == 1.0 and c["s3"] == 0.0
+
+
+def thermal_onsets(combos: list[dict[str, float]], routes: dict[int, list]) -> dict[str, int]:
     """Return the thermal line's cascade onsets: per sign the smallest b_c with it, and the ``best`` one.
 
-    The screened routes are read; ``best`` is the thermal scale whose cascade lies nearest the paper's.
+    ``routes`` maps thermal-line indices to their routes; ``best`` is the thermal scale whose cascade lies
+    nearest the paper's.
     """
-    found = [(i, cascade(cheap[i]["route"])) for i in range(1, len(combos))
-             if combos[i]["s2"] == 0.0 and combos[i]["phi_h"] == 0.0 and combos[i]["F_h_scale"] == 1.0]
+    found = [(i, cascade(r)) for i, r in routes.items()]
     found = [(i, c) for i, c in found if c is not None]
     out: dict[str, int] = {}
     for sign, tag in ((1, "b' = b - Delta_b1/2b_c"), (-1, "b' = b + Delta_b1/2b_c")):
@@ -154,10 +162,29 @@ def thermal_onsets(combos: list[dict[str, float]], cheap: list[dict]) -> dict[st
     return out
 
 
+def thermal_stage(name: str, combos: list[dict[str, float]], cheap: list[dict], args: argparse.Namespace
+                  ) -> tuple[dict[int, dict], dict[str, int]]:
+    """Run the thermal-line values whose screen shows the cascade again, settled from an 8 x 8 start grid.
+
+    At most ``--thermal-medium`` of them, spread over both signs and the scale; returns their evaluations and
+    the onsets and best thermal scale read from them.
+    """
+    found = [i for i in range(1, len(combos)) if _on_thermal_line(combos[i]) and cascade(cheap[i]["route"])]
+    pick = [found[k] for k in sorted(set(np.linspace(0, len(found) - 1, args.thermal_medium).astype(int)))] \
+        if found and args.thermal_medium else []
+    starts = np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, 8) for x in grid(-1.5, 1.5, 8)])
+    medium = {i: evaluate(name, combos[i], args.num, starts, args.jobs, transient=args.transient,
+                          record=args.record) for i in pick}
+    for d in medium.values():
+        d["cascade"] = cascade(d["route"])
+    return medium, thermal_onsets(combos, {i: d["route"] for i, d in medium.items()})
+
+
 def scan_sweep(name: str, args: argparse.Namespace, dense_starts: np.ndarray) -> dict:
     """Run stage 1 (cheap) over the sample, stage 2 (dense, settled) at the best few.
 
-    For the s sweep stage 2 also runs at the thermal scales where the cascade of Fig. 10 appears.
+    For the s sweep the thermal line's screened cascades are run again with settled labels from 65 starts first
+    (:func:`thermal_stage`), and stage 2 also runs at the onsets and the best thermal scale found there.
     """
     combos = sample(args.budget, name.startswith("Table 3"), args.thermal)
     t0 = time.perf_counter()
@@ -165,16 +192,18 @@ def scan_sweep(name: str, args: argparse.Namespace, dense_starts: np.ndarray) ->
              for c in combos]
     t1 = time.perf_counter()
     order = sorted(range(len(cheap)), key=lambda i: (cheap[i]["score"], i))
-    onsets = thermal_onsets(combos, cheap) if SWEEPS[name][0] == "s" else {}
+    medium, onsets = thermal_stage(name, combos, cheap, args) if SWEEPS[name][0] == "s" else ({}, {})
+    t2 = time.perf_counter()
     best = sorted(set(order[: args.best]) | {0} | set(onsets.values()))  # the defaults always, for comparison
     dense = {i: evaluate(name, combos[i], args.num, dense_starts, args.jobs, transient=args.transient,
                          record=args.record) for i in best}
     for d in dense.values():
         d["cascade"] = cascade(d["route"])
-    t2 = time.perf_counter()
+    t3 = time.perf_counter()
     top = min(dense, key=lambda i: (dense[i]["score"], i))
-    return {"cheap": cheap, "dense": {str(i): d for i, d in dense.items()}, "best": top, "thermal": onsets,
-            "seconds": {"cheap": round(t1 - t0, 1), "dense": round(t2 - t1, 1)}}
+    return {"cheap": cheap, "medium": {str(i): d for i, d in medium.items()},
+            "dense": {str(i): d for i, d in dense.items()}, "best": top, "thermal": onsets,
+            "seconds": {"cheap": round(t1 - t0, 1), "medium": round(t2 - t1, 1), "dense": round(t3 - t2, 1)}}
 
 
 def figure_set(out: Path, name: str, choice: dict[str, float], args: argparse.Namespace) -> dict:
@@ -218,7 +247,12 @@ def _print(name: str, r: dict) -> None:
     d0, best = r["dense"]["0"], r["dense"][str(r["best"])]
     text = " → ".join(f"{lab} ({a:g}–{b:g})" for lab, a, b in best["route"])
     print(f"\n{name}: {len(r['cheap'])} combinations screened in {r['seconds']['cheap']} s, "
+          f"{len(r['medium'])} thermal-line values from 65 starts in {r['seconds']['medium']} s, "
           f"{len(r['dense'])} dense in {r['seconds']['dense']} s")
+    for i, d in r["medium"].items():
+        c = d["cascade"]
+        print(f"  thermal line #{i}: b_c = {d['choice']['b_c_mm']:.3g} mm, sign {d['choice']['sign']:+d}: "
+              + (f"cascade P2 {c['P2']:.3g}, P4 {c['P4']:.3g}, chaos {c['chaos']}" if c else "no cascade"))
     print(f"  defaults: {d0['comparison']['verdict']}")
     for tag, i in r.get("thermal", {}).items():
         d = r["dense"][str(i)]
@@ -253,6 +287,8 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
                    help="combinations run densely per sweep besides the defaults (default 2; quick 1)")
     p.add_argument("--thermal", type=int, default=None,
                    help="b_c values of the thermal line, both signs together (default 64; quick 4)")
+    p.add_argument("--thermal-medium", type=int, default=None,
+                   help="thermal-line values with a screened cascade run again from 65 starts (default 8; quick 2)")
     p.add_argument("--cheap-num", type=int, default=None, help="values of the screen (default 41; quick 11)")
     p.add_argument("--grid", type=int, default=None, help="N x N starts of the dense stage (default 16; quick 6)")
     p.add_argument("--sweeps", nargs="+", choices=list(SWEEPS), metavar="NAME", help="some of the sweeps")
@@ -265,6 +301,7 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
     args.best = args.best or (1 if q else 2)
     args.cheap_num = args.cheap_num or (11 if q else 41)
     args.thermal = args.thermal if args.thermal is not None else (4 if q else 64)
+    args.thermal_medium = args.thermal_medium if args.thermal_medium is not None else (2 if q else 8)
     args.grid = args.grid or (6 if q else 16)
     return args
 
