@@ -21,13 +21,14 @@ score is, in this order: whether the FMU refused a value for another reason than
 combination ranks after every other; e.g. the semi-analytic integrator's Taylor series does not converge for some
 large s2, s3), the edit distance between the route of dominant regimes and the paper's (scenarios/routes.py;
 values where the FMU refused every start are "interference" or "refused" in the route), then the largest shift of
-the matched transitions. For the s sweep (Table 2), the thermal-line values whose screen shows
-the period-doubling cascade P2 → P4 → (P>=8 or chaos) are run again with settled labels from an 8 x 8 start grid
-plus the rest start (at most ``--thermal-medium``); the smallest b_c with the cascade per sign and the one whose
-cascade lies nearest the paper's are read from them. Stage 2 runs the route-aware comparison of
+the matched transitions. For the s sweep (Table 2), the thermal-line values where the rest start's own route
+(what a single-start diagram shows) holds the period-doubling cascade P2 → P4 → (P>=8 or chaos) in the screen are
+run again with settled labels from an 8 x 8 start grid plus the rest start (at most ``--thermal-medium``); the
+smallest b_c with the cascade from rest per sign and the one whose cascade lies nearest the paper's are read from
+them (with the share of the starts whose own route holds a cascade). Stage 2 runs the route-aware comparison of
 scenarios/routes.py (settled labels, an N x N start grid plus the rest start) at the defaults, the ``--best``
-combinations of stage 1 and those thermal scales. Writes
-DIR/joint_scan.json and DIR/joint_scan.csv (every combination and its scores) and prints, per sweep, the best
+combinations of stage 1 and those thermal scales. Writes DIR/joint_scan.json and DIR/joint_scan.csv (every
+combination and its scores) and prints, per sweep, the best
 combination, its route and what still differs from the paper's.
 """
 
@@ -45,7 +46,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 from common import kind, parser, print_table, resolve, save  # noqa: E402
-from routes import SWEEPS, compare, dominant, paper_route, route, shares  # noqa: E402
+from routes import SWEEPS, compare, dominant, paper_route, regime, route, shares  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
@@ -107,9 +108,17 @@ def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.nd
     ours = route(values, labels)
     cmp = compare(ours, paper_route(rows), hi - lo)
     refused = int(sum(lab == REFUSED for lab in labels))
+    singles = [start_route(values, c.sweep.motion[:, j], c.sweep.period[:, j]) for j in range(len(starts))]
     return {"choice": choice, "route": ours, "comparison": cmp, "refused": refused,
             "score": [int(refused > 0), cmp["distance"], cmp["largest_shift"]],
-            "unsettled": float(np.mean([u for _, u in per_value]))}
+            "unsettled": float(np.mean([u for _, u in per_value])), "rest_route": singles[0],
+            "cascade_share": float(np.mean([cascade(r) is not None for r in singles]))}
+
+
+def start_route(values: np.ndarray, motion: np.ndarray, period: np.ndarray) -> list[tuple[str, float, float]]:
+    """Return one start's own route (its regime per value: what a single-start diagram shows)."""
+    labels = [regime(str(m), int(p)) or str(m) for m, p in zip(motion, period, strict=True)]
+    return route(values, labels)
 
 
 def _refusal(messages: np.ndarray) -> str | None:
@@ -169,15 +178,15 @@ def thermal_stage(name: str, combos: list[dict[str, float]], cheap: list[dict], 
     At most ``--thermal-medium`` of them, spread over both signs and the scale; returns their evaluations and
     the onsets and best thermal scale read from them.
     """
-    found = [i for i in range(1, len(combos)) if _on_thermal_line(combos[i]) and cascade(cheap[i]["route"])]
+    found = [i for i in range(1, len(combos)) if _on_thermal_line(combos[i]) and cascade(cheap[i]["rest_route"])]
     pick = [found[k] for k in sorted(set(np.linspace(0, len(found) - 1, args.thermal_medium).astype(int)))] \
         if found and args.thermal_medium else []
     starts = np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, 8) for x in grid(-1.5, 1.5, 8)])
     medium = {i: evaluate(name, combos[i], args.num, starts, args.jobs, transient=args.transient,
                           record=args.record) for i in pick}
     for d in medium.values():
-        d["cascade"] = cascade(d["route"])
-    return medium, thermal_onsets(combos, {i: d["route"] for i, d in medium.items()})
+        d["cascade"] = cascade(d["rest_route"])
+    return medium, thermal_onsets(combos, {i: d["rest_route"] for i, d in medium.items()})
 
 
 def scan_sweep(name: str, args: argparse.Namespace, dense_starts: np.ndarray) -> dict:
@@ -198,7 +207,7 @@ def scan_sweep(name: str, args: argparse.Namespace, dense_starts: np.ndarray) ->
     dense = {i: evaluate(name, combos[i], args.num, dense_starts, args.jobs, transient=args.transient,
                          record=args.record) for i in best}
     for d in dense.values():
-        d["cascade"] = cascade(d["route"])
+        d["cascade"] = cascade(d["rest_route"])
     t3 = time.perf_counter()
     top = min(dense, key=lambda i: (dense[i]["score"], i))
     return {"cheap": cheap, "medium": {str(i): d for i, d in medium.items()},
@@ -252,14 +261,16 @@ def _print(name: str, r: dict) -> None:
     for i, d in r["medium"].items():
         c = d["cascade"]
         print(f"  thermal line #{i}: b_c = {d['choice']['b_c_mm']:.3g} mm, sign {d['choice']['sign']:+d}: "
-              + (f"cascade P2 {c['P2']:.3g}, P4 {c['P4']:.3g}, chaos {c['chaos']}" if c else "no cascade"))
+              + (f"cascade from rest P2 {c['P2']:.3g}, P4 {c['P4']:.3g}, chaos {c['chaos']}" if c else
+                 "no cascade from rest") + f"; {100 * d['cascade_share']:.0f} % of the starts show one")
     print(f"  defaults: {d0['comparison']['verdict']}")
     for tag, i in r.get("thermal", {}).items():
         d = r["dense"][str(i)]
         c = d.get("cascade")
         chaos = f"chaos from {c['chaos']:.3g}" if c and c["chaos"] is not None else "no chaos after it"
         where = (f"P2 from {c['P2']:.3g}, P4 from {c['P4']:.3g}, {chaos} (largest shift {c['shift']:.3g})" if c
-                 else "no cascade in the dense census")
+                 else "no cascade from rest in the dense census")
+        where += f" ({100 * d['cascade_share']:.0f} % of the starts show one)"
         print(f"  thermal line, {tag}: b_c = {d['choice']['b_c_mm']:.3g} mm: {where}; {d['comparison']['verdict']}")
     print(f"  best (#{r['best']}): {_choice_text(best['choice'])}\n    {best['comparison']['verdict']}; "
           f"runs not settled {100 * best['unsettled']:.1f} %\n    route: {text}")
