@@ -218,9 +218,11 @@ def scan_sweep(name: str, args: argparse.Namespace, dense_starts: np.ndarray) ->
 def figure_set(out: Path, name: str, choice: dict[str, float], args: argparse.Namespace) -> dict:
     """Draw the route at one combination: bifurcation and exponent diagram, continued branches, the table.
 
-    The diagram is from the screen's five starts with settled labels, the continued period-1 branch with
-    switching is drawn over it, and the rest start's intervals are printed beside the paper's. Writes
-    DIR/joint_<tag>_bifurcation.png, DIR/joint_<tag>_continuation.png and DIR/joint_<tag>_table.csv.
+    The diagram is from the screen's five starts with settled labels; the continued period-1 branch with
+    switching is drawn over it, and so is the family the rest start's cascade runs on (continued upwards from
+    its first period-2 orbit, switching at its period doublings); the rest start's intervals are
+    printed beside the paper's. Writes DIR/joint_<tag>_bifurcation.png, DIR/joint_<tag>_continuation.png,
+    DIR/joint_<tag>_cascade.png (where the rest start has a cascade) and DIR/joint_<tag>_table.csv.
     """
     param, rows, (lo, hi), fixed = SWEEPS[name]
     if param != "s":
@@ -230,19 +232,30 @@ def figure_set(out: Path, name: str, choice: dict[str, float], args: argparse.Na
     values = grid(lo, hi, args.fig_num)
     sw = gearfmu.sweep(param, values, params, starts=np.array(CHEAP_STARTS), transient=args.transient,
                        record=args.record, jobs=args.jobs, progress=False)
-    title = f"Table 2 / Fig. 10 at {_choice_text(choice)}"
+    b_eff = gearfmu.simulate(params, t_end=1.0).b_eff
+    title = f"Table 2 / Fig. 10 at b_c = {choice['b_c_mm']:.3g} mm: b'(50 K) = {b_eff:.4f}"
     save(bifurcation_figure(sw, title=title, label="time-varying stiffness coefficient s"),
          out / f"joint_{tag}_bifurcation.png")
     br = gearfmu.continuation(param, lo, hi, params, switch=True)
-    save(continuation_figure(br, sw, title=title), out / f"joint_{tag}_continuation.png")
+    save(continuation_figure(br, sw, title=f"{title}: the period-1 branch"), out / f"joint_{tag}_continuation.png")
+    found = {"bifurcations": [(n, f.kind, float(f.value)) for n, f in br.all_bifurcations()], "b_eff": b_eff}
+    c = cascade(start_route(sw.values, sw.motion[:, 0], sw.period[:, 0]))
+    if c:
+        i0 = int(np.argmin(np.abs(sw.values - c["P2"])))
+        guess = sw.section()[i0, 0, -1]
+        fam = gearfmu.continuation(param, c["P2"], hi, params, period=2, guess=guess, switch=True)
+        save(continuation_figure(fam, sw, title=f"{title}: the cascade's family"),
+             out / f"joint_{tag}_cascade.png")
+        found["cascade"] = {**c, "bifurcations": [(n, f.kind, float(f.value)) for n, f in fam.all_bifurcations()]}
     ours = [(iv.start, iv.stop, kind(iv.motion, iv.period)) for iv in sw.intervals(0)]
     print_table(f"{title}: the rest start's intervals beside the paper's Table 2", ours, rows)
+    for n, kind_, value in found.get("cascade", {}).get("bifurcations", []):
+        print(f"  cascade family: {kind_} at s = {value:.6g} (period-{n} branch)")
     with open(out / f"joint_{tag}_table.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["source", "start", "stop", "motion"])
         w.writerows([("paper", a, b, c) for a, b, c in rows] + [("ours", a, b, c) for a, b, c in ours])
-    return {"bifurcations": [(n, f.kind, float(f.value)) for n, f in br.all_bifurcations()],
-            "intervals": ours}
+    return {**found, "intervals": ours}
 
 
 def _choice_text(c: dict[str, float]) -> str:
