@@ -175,12 +175,15 @@ def thermal_stage(name: str, combos: list[dict[str, float]], cheap: list[dict], 
                   ) -> tuple[dict[int, dict], dict[str, int]]:
     """Run the thermal-line values whose screen shows the cascade again, settled from an 8 x 8 start grid.
 
-    At most ``--thermal-medium`` of them, spread over both signs and the scale; returns their evaluations and
-    the onsets and best thermal scale read from them.
+    At most ``--thermal-medium`` of them, half per sign, each sign's smallest b_c first and the others spread
+    over the scale; returns their evaluations and the onsets and best thermal scale read from them.
     """
-    found = [i for i in range(1, len(combos)) if _on_thermal_line(combos[i]) and cascade(cheap[i]["rest_route"])]
-    pick = [found[k] for k in sorted(set(np.linspace(0, len(found) - 1, args.thermal_medium).astype(int)))] \
-        if found and args.thermal_medium else []
+    pick: list[int] = []
+    for sign in (1, -1):  # per sign, its smallest b_c with a screened cascade first, the rest spread over the scale
+        found = [i for i in range(1, len(combos)) if _on_thermal_line(combos[i]) and combos[i]["sign"] == sign
+                 and cascade(cheap[i]["rest_route"])]
+        n = args.thermal_medium // 2
+        pick += [found[k] for k in sorted(set(np.linspace(0, len(found) - 1, n).astype(int)))] if found and n else []
     starts = np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, 8) for x in grid(-1.5, 1.5, 8)])
     medium = {i: evaluate(name, combos[i], args.num, starts, args.jobs, transient=args.transient,
                           record=args.record) for i in pick}
