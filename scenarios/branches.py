@@ -8,10 +8,10 @@ a global id, matched value to value) is continued with gearfmu.continuation from
 found, upwards to the end of the range and downwards to its start (switch=True: period doublings are followed
 onto the doubled branch), and every fold, period doubling and grazing met on the way is listed. Beside them, a
 sweep with --follow from rest upwards, and one downwards from the last state of the upward one, show where the
-followed state jumps: a jump at different values up and down is a hysteresis loop. So do follows from every
-other settled attractor the census finds at either end (down from the top, up from the bottom; at most three per
-end): a follow that stays on its family past where the follow from rest jumps shows the loop the follow from
-rest cannot. Writes DIR/branches.json and
+followed state jumps: a jump at different values up and down is a hysteresis loop. So do follows up and down
+from every other settled attractor of the census (from the first value where it is found; at most four per
+sweep): a follow that stays on its attractor past where the follow from rest jumps shows the loop the follow
+from rest cannot. Writes DIR/branches.json and
 one figure per sweep (DIR/branches_<table>.png): the continued branches (stable solid, unstable dashed) and the
 two follows' section points (the hysteresis loops) over the census's section points of every start.
 """
@@ -82,28 +82,38 @@ def follows(param: str, lo: float, hi: float, params: dict, num: int, args: obje
     return up, down
 
 
-#: The most other attractors each end of a sweep is followed from.
-MAX_OTHER_FOLLOWS = 3
+#: The most attractors (besides the one reached from rest) followed from, per sweep.
+MAX_OTHER_FOLLOWS = 4
 
 
 def other_follows(c: gearfmu.Census, param: str, params: dict, num: int, args: object, up: object
                   ) -> list[tuple[str, str, object]]:
-    """Follow from every other settled attractor at either end of the range: down from the top, up from the bottom.
+    """Follow every other settled attractor of the census up and down from the first value where it is found.
 
-    "Other": not the attractor the follow from rest reaches there (its section points more than 1e-3 away). A
-    follow from such a state that stays on its family past where the follow from rest jumps is a hysteresis loop
-    the follow from rest cannot show. Returns (direction, the attractor's label, the follow's SweepResult).
+    "Other": a periodic, chaotic or quasi-periodic attractor (a census id) whose section points lie more than
+    1e-3 from where the follow from rest is at that value. A follow from such a state that stays on its
+    attractor past where the follow from rest jumps is a hysteresis loop the follow from rest cannot show.
+    Returns (direction, the attractor's label and value, the follow's SweepResult), at most
+    :data:`MAX_OTHER_FOLLOWS` attractors (the first found along the sweep).
     """
-    lo, hi = float(c.values[0]), float(c.values[-1])
+    full = grid(float(c.values[0]), float(c.values[-1]), num)
+    rest = up.section()[:, 0, -1]  # where the follow from rest is, per value of its grid
+    seen: set[int] = set()
     out = []
-    for end, direction, values in ((-1, "down", grid(lo, hi, num)[::-1]), (0, "up", grid(lo, hi, num))):
-        reached = up.section()[end, 0, -1]  # where the follow from rest is at this end
-        others = [a for a in c.attractors[end] if a.motion in ("periodic", "chaotic", "quasi-periodic")
-                  and len(a.points) and np.min(np.linalg.norm(a.points - reached, axis=1)) > 1e-3]
-        for a in others[:MAX_OTHER_FOLLOWS]:
-            sw = gearfmu.sweep(param, values, params, follow=True, starts=[a.points[0]], transient=args.transient,
-                               record=32, jobs=1, progress=False)
-            out.append((direction, a.label, sw))
+    for value, row in zip(c.values, c.attractors, strict=True):
+        near = rest[int(np.argmin(np.abs(up.values - value)))]
+        for a in row:
+            if a.id in seen or a.motion not in ("periodic", "chaotic", "quasi-periodic") or not len(a.points):
+                continue
+            seen.add(a.id)
+            if np.min(np.linalg.norm(a.points - near, axis=1)) <= 1e-3 or len(seen) > MAX_OTHER_FOLLOWS + 1:
+                continue
+            for direction, vals in (("up", full[full > value]), ("down", full[full < value][::-1])):
+                if len(vals):
+                    sw = gearfmu.sweep(param, np.concatenate([[value], vals]), params, follow=True,
+                                       starts=[a.points[0]], transient=args.transient, record=32, jobs=1,
+                                       progress=False)
+                    out.append((direction, f"{a.label.split(',')[0]} at {param} = {value:.4g}", sw))
     return out
 
 
@@ -115,7 +125,8 @@ def _plot(name: str, param: str, fams: dict, up: object, down: object, path: Pat
         px = c.sweep.poincare_x  # (values, starts, record)
         ax.plot(np.repeat(c.values, px.shape[1] * px.shape[2]), px.ravel(), ".", ms=2.5, color="0.75",
                 label=f"census ({px.shape[1]} starts, settled)", zorder=0)
-    colours = ("tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:olive")  # 2 ends x 3
+    colours = ("tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:pink", "tab:olive", "tab:cyan",
+               "tab:gray")  # up to 4 attractors, up and down
     extra = [(sw, colour, f"follow {d} from {lab}") for (d, lab, sw), colour in
              zip(others or [], colours, strict=False)]
     for sw, colour, label in ((up, "tab:blue", "follow up (from rest)"), (down, "tab:red", "follow down"), *extra):
