@@ -15,8 +15,9 @@ from gearfmu.fmi.model import load_model
 
 
 def test_settings_validate_and_serialize():
-    assert Settings().as_dict() == {"transient": 1000, "record": 256, "max_period": 64, "ptol": 1e-6,
-                                    "chaos_margin": 2e-3}
+    one_window = {"transient": 1000, "record": 256, "max_period": 64, "ptol": 1e-6, "chaos_margin": 2e-3}
+    assert Settings(settle=False).as_dict() == one_window
+    assert Settings().as_dict() == {**one_window, "settle": True, "settle_cap": 16000, "settle_aperiodic": 10000}
     with pytest.raises(ValueError, match="record >= 2"):
         Settings(record=1)
 
