@@ -46,7 +46,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 from common import kind, parser, print_table, resolve, save  # noqa: E402
-from routes import SWEEPS, compare, dominant, paper_route, regime, route, shares  # noqa: E402
+from routes import SWEEPS, compare, dominant, grid_starts, paper_route, regime, route, shares  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
@@ -184,7 +184,7 @@ def thermal_stage(name: str, combos: list[dict[str, float]], cheap: list[dict], 
                  and cascade(cheap[i]["rest_route"])]
         n = args.thermal_medium // 2
         pick += [found[k] for k in sorted(set(np.linspace(0, len(found) - 1, n).astype(int)))] if found and n else []
-    starts = np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, 8) for x in grid(-1.5, 1.5, 8)])
+    starts = grid_starts(8)
     medium = {i: evaluate(name, combos[i], args.num, starts, args.jobs, transient=args.transient,
                           record=args.record) for i in pick}
     for d in medium.values():
@@ -335,8 +335,7 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     args = _arguments(argv)
-    n = args.grid
-    dense_starts = np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, n) for x in grid(-1.5, 1.5, n)])
+    dense_starts = grid_starts(args.grid)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()

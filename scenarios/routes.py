@@ -45,6 +45,11 @@ COEXIST = "coexist"
 SHIFT_TOLERANCE = 0.05 / 0.8
 
 
+def grid_starts(n: int) -> np.ndarray:
+    """Return the rest start and an n x n grid of starts over [-1.5, 1.5]^2 (the region the orbits visit)."""
+    return np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, n) for x in grid(-1.5, 1.5, n)])
+
+
 def regime(motion: str, period: int) -> str | None:
     """Return the regime of one attractor (None: a run that has not settled, left out of the shares)."""
     if motion == "transient":
@@ -190,7 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--sweeps", nargs="+", choices=list(SWEEPS), metavar="NAME", help="some of the sweeps")
     args = resolve(p.parse_args(argv))
     n = args.grid or (8 if args.quick else 16)
-    starts = np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, n) for x in grid(-1.5, 1.5, n)])
+    starts = grid_starts(n)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
