@@ -100,14 +100,16 @@ def other_follows(c: gearfmu.Census, param: str, params: dict, num: int, args: o
     rest = up.section()[:, 0, -1]  # where the follow from rest is, per value of its grid
     seen: set[int] = set()
     out = []
+    followed = 0
     for value, row in zip(c.values, c.attractors, strict=True):
         near = rest[int(np.argmin(np.abs(up.values - value)))]
         for a in row:
             if a.id in seen or a.motion not in ("periodic", "chaotic", "quasi-periodic") or not len(a.points):
                 continue
             seen.add(a.id)
-            if np.min(np.linalg.norm(a.points - near, axis=1)) <= 1e-3 or len(seen) > MAX_OTHER_FOLLOWS + 1:
+            if np.min(np.linalg.norm(a.points - near, axis=1)) <= 1e-3 or followed == MAX_OTHER_FOLLOWS:
                 continue
+            followed += 1
             for direction, vals in (("up", full[full > value]), ("down", full[full < value][::-1])):
                 if len(vals):
                     sw = gearfmu.sweep(param, np.concatenate([[value], vals]), params, follow=True,
