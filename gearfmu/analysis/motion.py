@@ -36,6 +36,7 @@ if TYPE_CHECKING:
     from ..fmi.fmu import FMULike, GearFMU
     from .run import Trajectory
     from .settings import Settings
+    from .settle import SettledRun
     from .simulation import Result
 
 __all__ = ["MOTIONS", "Motion", "canonical_cycle", "classified_run", "classify", "detect_period", "label",
@@ -251,10 +252,7 @@ def classify(
         from .settle import labelled_run
 
         sr = labelled_run(g, p, st)
-        m = motion_of(sr.run, sr.motion, sr.period)
-        if sr.settled is not None:
-            m.settled, m.transient, m.spread, m.guess = sr.settled, sr.transient, sr.spread, sr.guess
-        return m
+        return motion_of(sr.run, sr.motion, sr.period, sr)
 
 
 def panel(
@@ -297,14 +295,15 @@ def panel(
         sr = labelled_run(g, p, st)  # how long the run takes to settle; then the panel's window from there
         run, _, _ = classified_run(g, p, sr.transient, st.record, st.max_period, st.ptol, st.chaos_margin,
                                    samples=samples, trace_periods=periods)
-        m = motion_of(run, sr.motion, sr.period)
-        m.settled, m.transient, m.spread, m.guess = sr.settled, sr.transient, sr.spread, sr.guess
-        return result_of(g, run), m
+        return result_of(g, run), motion_of(run, sr.motion, sr.period, sr)
 
 
-def motion_of(run: Trajectory, motion: str, period: int | None) -> Motion:
-    """Return the :class:`Motion` of a labelled trajectory."""
-    return Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, dict(run.params))
+def motion_of(run: Trajectory, motion: str, period: int | None, settled: SettledRun | None = None) -> Motion:
+    """Return the :class:`Motion` of a labelled trajectory (with a settled label's fields where it has them)."""
+    m = Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, dict(run.params))
+    if settled is not None and settled.settled is not None:
+        m.settled, m.transient, m.spread, m.guess = settled.settled, settled.transient, settled.spread, settled.guess
+    return m
 
 
 def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, record: int,
