@@ -129,23 +129,21 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256,
-                     settle: bool = True) -> None:
+def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256) -> None:
+    from .analysis.settings import DEFAULT_SETTLE_CAP
+
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
     p.add_argument("--transient", type=NONNEGATIVE, default=transient,
                    help=f"forcing periods discarded per run (default {transient})")
     p.add_argument("--record", type=POSITIVE, default=record,
                    help=f"forcing periods recorded on the Poincaré section (default {record})")
-    if settle:
-        from .analysis.settings import DEFAULT_SETTLE_CAP
-
-        p.add_argument("--settle", action=argparse.BooleanOptionalAction, default=True,
-                       help="settled labels (the default): continue each run, doubling the transient, until two "
-                            "record windows agree (chaos only after 10 000 periods); 'transient' where not settled "
-                            "by the cap. --no-settle labels from one window after the transient")
-        p.add_argument("--settle-cap", type=POSITIVE, default=DEFAULT_SETTLE_CAP,
-                       help=f"most forcing periods before the last window of a settled label "
-                            f"(default {DEFAULT_SETTLE_CAP})")
+    p.add_argument("--settle", action=argparse.BooleanOptionalAction, default=True,
+                   help="settled labels (the default): continue each run, doubling the transient, until two "
+                        "record windows agree (chaos only after 10 000 periods); 'transient' where not settled "
+                        "by the cap. --no-settle labels from one window after the transient")
+    p.add_argument("--settle-cap", type=POSITIVE, default=DEFAULT_SETTLE_CAP,
+                   help=f"most forcing periods before the last window of a settled label "
+                        f"(default {DEFAULT_SETTLE_CAP})")
 
 
 #: The --resume/--force contract, in every run command's --help and in the README.
