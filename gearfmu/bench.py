@@ -44,7 +44,7 @@ from .analysis.settings import Settings
 from .analysis.sweep import sweep
 from .analysis.workers import Sections
 from .engine.grid import Axis, Grid, run_grid
-from .fmi.build import compile_flags, compiler, fmu_path, model_sources, source_dir
+from .fmi.build import c_sources, compile_flags, compiler, fmu_path, include_flags, source_dir
 from .fmi.fmu import GearFMU
 from .fmi.model import MESH, PAIR
 
@@ -58,8 +58,8 @@ PAIR_T, PAIR_STEP = 2.0, 1e-4
 def _direct_library(work: Path) -> ctypes.CDLL:
     src = source_dir()
     lib = work / "bench_direct.so"
-    files = [src / f for f in model_sources("SpurGearMesh") if f != "fmi2_layer.c"]
-    cmd = [compiler(), *compile_flags(), f"-I{src}", "-o", str(lib), str(src / "tools" / "bench_direct.c"),
+    files = [f for f in c_sources("SpurGearMesh") if f.name not in ("fmi2_layer.c", "instance.c")]
+    cmd = [compiler(), *compile_flags(), *include_flags(), "-o", str(lib), str(src / "tools" / "bench_direct.c"),
            *map(str, files), "-lm"]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     dll = ctypes.CDLL(str(lib))

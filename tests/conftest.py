@@ -45,20 +45,21 @@ def build_test_model(c_file: Path, out_dir: Path) -> Path:
 
     import fmpy
 
-    from gearfmu.fmi.build import compile_flags, compiler, fmi_headers, source_dir
+    from gearfmu.fmi.build import compile_flags, compiler, fmi_headers, include_flags, source_dir
 
     src = source_dir()
     name = c_file.stem.title().replace("_", "")
-    core = [src / f for f in ("fmu_state.c", "gf_common.c", "model.c", "integrator.c")]
+    core = [src / f for f in ("fmi/fmu_state.c", "fmi/gf_common.c", "fmi/model.c", "integrators/integrator.c")]
     gen = out_dir / "gen_model_description"
-    subprocess.run([compiler(), "-std=c99", "-O0", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{src}", "-o",
+    subprocess.run([compiler(), "-std=c99", "-O0", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *include_flags(), "-o",
                     str(gen), str(src / "tools" / "gen_model_description.c"), *map(str, core), str(c_file), "-lm"],
                    check=True, capture_output=True, text=True)
-    xml = subprocess.run([str(gen), "fmi2_layer.c", *(p.name for p in core), c_file.name], check=True,
+    xml = subprocess.run([str(gen), "fmi2_layer.c", "instance.c", *(p.name for p in core), c_file.name], check=True,
                          capture_output=True, text=True).stdout
     lib = out_dir / (name + fmpy.sharedLibraryExtension)
-    subprocess.run([compiler(), *compile_flags(), "-Werror", f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
-                    str(src / "fmi2_layer.c"), *map(str, core), str(c_file), "-lm"],
+    subprocess.run([compiler(), *compile_flags(), "-Werror", *include_flags(), f"-I{fmi_headers()}", "-o", str(lib),
+                    str(src / "fmi" / "fmi2_layer.c"), str(src / "fmi" / "instance.c"), *map(str, core), str(c_file),
+                    "-lm"],
                    check=True, capture_output=True, text=True)
     target = out_dir / f"{name}.fmu"
     with zipfile.ZipFile(target, "w") as z:

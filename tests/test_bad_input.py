@@ -72,18 +72,23 @@ def test_doStep_with_bad_step_size(gear, h):
     with pytest.raises(FMUError) as info:
         gear.advance(h)
     assert "communicationStepSize" in str(info.value)
-    gear.time = 0.0
-    gear.advance(PERIOD)  # nothing was lost
+    assert np.array_equal(gear.get(["x", "v"]), [0.0, 0.0])  # nothing was lost: the values read as before ...
+    with pytest.raises(FMUError, match="not allowed in state 'error'"):  # ... in the standard's error state
+        gear.advance(PERIOD)
+    gear.setup({})  # from which a reset recovers
+    gear.advance(PERIOD)
 
 
 def test_doStep_communication_point_must_match(gear):
     gear.setup({})
     gear.advance(1.0)
+    blob = gear.save_state()
     gear.time = 1.5  # the master lost track
     with pytest.raises(FMUError) as info:
         gear.advance(1.0)
     assert "does not match the FMU time" in str(info.value)
-    gear.time = 1.0
+    gear.restore_state(blob)  # restoring a state taken before recovers from the error state
+    assert gear.time == 1.0
     gear.advance(1.0)
 
 
@@ -116,8 +121,10 @@ def test_rejected_calls_lose_nothing(gear, fmu_file):
         for bad in ({"dT": math.nan}, {"dT": 1e4}, {"xi": 0.3}):
             with pytest.raises(FMUError):
                 gear.set(bad)
+        blob = gear.save_state()
         with pytest.raises(FMUError):
             gear.advance(-1.0)
+        gear.restore_state(blob)  # the refused step left the instance in the error state
         gear.advance_to(k * PERIOD)
     assert np.array_equal(gear.get(["x", "v", "lyap_sum"]), expected)
 
@@ -139,7 +146,7 @@ def test_unbounded_motion_is_discarded(gear):
     assert "unbounded" in str(info.value)
     assert gear.terminated()
     assert 0 < gear.time < 5000.0
-    with pytest.raises(UnboundedMotion):
+    with pytest.raises(FMUError, match="not allowed in state 'step failed'"):  # FMI 2.0 stepFailed
         gear.advance(1.0)
 
 
@@ -171,10 +178,12 @@ def test_communication_time_never_drifts_from_the_master(gear):
 def test_overflowing_step_is_refused_and_the_instance_stays_usable(gear):
     gear.setup({}, start_time=1e308)
     comp, do_step = gear._component, gear._doStep
+    before = gear.get(["x", "v", "b_eff"])
     assert do_step(comp, 1e308, 1e308, 1) == 3  # t_end = +inf
     assert any("overflows" in m for m in gear.messages)
-    assert gear.fmu_time() == 1e308  # nothing changed ...
-    gear.set({"dT": 60.0})  # ... and the instance is still in step mode (an input may be set)
+    assert np.array_equal(gear.get(["x", "v", "b_eff"]), before)  # nothing changed, in the error state
+    gear.setup({}, start_time=1e308)  # a reset recovers
+    gear.set({"dT": 60.0})
 
 
 def test_communication_point_tolerance_does_not_grow_with_the_step(gear):
@@ -182,6 +191,7 @@ def test_communication_point_tolerance_does_not_grow_with_the_step(gear):
     comp, do_step = gear._component, gear._doStep
     assert do_step(comp, 0.2, 1e12, 1) == 3  # 0.2 is not the FMU's time 0, however long the step
     assert any("does not match" in m for m in gear.messages)
+    gear.setup({})
     assert do_step(comp, 0.0, 1.0, 1) == 0
 
 
@@ -236,12 +246,13 @@ def test_a_step_that_overflows_an_output_is_not_taken():
     with GearFMU(model="GearThermal") as g:
         g.setup({"hA": 1e-300, "C_th": 1e-300})
         g.set({"P_loss": 1e300})
-        before = g.fmu_time()
+        before, blob = g.get(["dT"]), g.save_state()
         with pytest.raises(FMUError, match="is not finite"):
             g.advance(1.0)
-        assert g.fmu_time() == before  # rolled back
+        assert np.array_equal(g.get(["dT"]), before)  # rolled back (read in the error state)
+        g.restore_state(blob)  # recovered by restoring a state
         g.set({"P_loss": 10.0})
-        g.advance(1.0)  # and still usable
+        g.advance(1.0)
         assert np.isfinite(g.get(["dT"])[0])
 
 

@@ -26,7 +26,7 @@ def test_archive_layout(fmu_file):
     assert "modelDescription.xml" in names
     assert f"binaries/{fmpy.platform}/{MODEL}{fmpy.sharedLibraryExtension}" in names
     assert "sources/buildDescription.xml" in names
-    for f in ("fmi2_layer.c", "integrator.c", "gear_physics.c", "spur_gear_mesh.c", "model.h", "integrator.h"):
+    for f in ("fmi2_layer.c", "instance.c", "integrator.c", "gear_physics.c", "spur_gear_mesh.c", "model.h", "integrator.h"):
         assert f"sources/{f}" in names
     # the FMI headers come from the importing tool, never from the FMU
     assert not any(Path(n).name.startswith("fmi2") and n.endswith(".h") for n in names)
@@ -34,7 +34,7 @@ def test_archive_layout(fmu_file):
 
 def test_committed_model_description_is_the_generated_one(fmu_file):
     generated = zipfile.ZipFile(fmu_file).read("modelDescription.xml").decode()
-    committed = (source_dir() / MODEL / "modelDescription.xml").read_text()
+    committed = (source_dir() / "models" / MODEL / "modelDescription.xml").read_text()
     assert generated == committed, "run `gearfmu build -o /tmp` and copy its modelDescription.xml"
 
 
@@ -113,7 +113,7 @@ def test_fmu_path_rebuilds_when_a_source_changes(tmp_path, monkeypatch):
     monkeypatch.setenv("GEARFMU_CACHE", str(tmp_path / "cache"))
     monkeypatch.setattr(b, "source_dir", lambda: copy)
     first = b.fmu_path(MODEL)
-    with open(copy / "gear_physics.c", "a") as f:
+    with open(copy / "physics" / "gear_physics.c", "a") as f:
         f.write("\n/* a comment changes the hash */\n")
     second = b.fmu_path(MODEL)
     assert first != second and first.is_file() and second.is_file()

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.fmi.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
+from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags, source_dir
 
 HERE = Path(__file__).parent
 
@@ -26,11 +26,10 @@ def harness(tmp_path_factory):
     if shutil.which(compiler()) is None:
         pytest.skip("no C compiler")
     exe = tmp_path_factory.mktemp("c") / "fmi_harness"
-    src = source_dir()
     cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
            "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
-           f"-I{src}", f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / "fmi_harness.c"),
-           *[str(src / f) for f in model_sources("SpurGearMesh")], "-lm"]
+           *include_flags(), f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / "fmi_harness.c"),
+           *map(str, c_sources("SpurGearMesh")), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     return exe
@@ -51,13 +50,10 @@ def sanitized_run(harness: str, model: str, tmp_path: Path, fmi: int = 2) -> str
     and return its stdout after checking that it ran clean."""
     if shutil.which(compiler()) is None:
         pytest.skip("no C compiler")
-    src = source_dir()
     exe = tmp_path / f"{Path(harness).stem}_{model}"
-    files = [*model_sources(model), *(["fmi3_layer.c"] if fmi == 3 else [])]
-    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()] if fmi == 3 else []
     cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
-           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, f"-I{src}",
-           f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / harness), *[str(src / f) for f in files], "-lm"]
+           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *include_flags(),
+           f"-I{fmi_headers()}", "-o", str(exe), str(HERE / "c" / harness), *map(str, c_sources(model, fmi)), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")

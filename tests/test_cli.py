@@ -305,7 +305,7 @@ def test_info_reads_any_fmu_file_in_aligned_columns(tmp_path):
     path = build_fmu("SpurGearPair", tmp_path).path
     res = run("info", str(path))
     head, *rows = res.stdout.splitlines()
-    assert head.startswith("SpurGearPair 1.2.0: 47 variables")
+    assert head.startswith("SpurGearPair 1.3.0: 47 variables")
     assert any(" max_steps_per_call " in r for r in rows)
     starts = {r.index(" parameter ") if " parameter " in r else r.index(" input ") if " input " in r
               else r.index(" output ") for r in rows}

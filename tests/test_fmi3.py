@@ -121,16 +121,25 @@ def test_fmi3_errors_name_fmi3_functions_and_change_nothing(fmi3):
         s.setFloat64([vr["xi"]], [-1.0])
     assert any("fmi3SetFloat64: xi = -1 is invalid" in m for m in messages), messages
     assert not any("fmi2" in m for m in messages)
+    s.reset()  # every refusal leaves the instance in the error state: fmi3Reset recovers
     with pytest.raises(FMICallException):
         s.setFloat64([vr["time"]], [1.0])
+    s.reset()
+    s.enterInitializationMode(startTime=2.0)
     with pytest.raises(FMICallException):
         s.getFloat32([vr["x"]])
     assert any("is not a Float32 variable" in m for m in messages)
+    assert s.getFloat64([vr["xi"]]) == [0.05]  # values stay readable in the error state
+    s.reset()
     s.enterInitializationMode(startTime=2.0)
     s.exitInitializationMode()
     assert s.getFloat64([vr["time"]]) == [2.0] and s.getFloat64([vr["xi"]]) == [0.05]
+    state = s.getFMUState()
     with pytest.raises(FMICallException):
         s.enterStepMode()
+    assert any("fmi3EnterStepMode: " in m for m in messages)
+    s.setFMUState(state)  # restoring a state recovers too
+    s.freeFMUState(state)
     s.doStep(2.0, 1.0)
     assert s.getFloat64([vr["time"]]) == [3.0]
     s.terminate()

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.fmi.build import FMI3_DEFINES, MODELS, fmi_headers, model_sources, source_dir
+from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
 
 FUZZ = Path(__file__).parent / "fuzz"
 SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "20"))
@@ -28,12 +28,10 @@ def build(model: str, out: Path, fmi: int = 2) -> Path:
     if clang is None:
         pytest.skip("clang not found: the fuzz run needs clang with libFuzzer (Debian: clang libclang-rt-14-dev)")
     exe = out / f"fuzz_{model}_fmi{fmi}"
-    src = source_dir()
-    files = [*model_sources(model), *(["fmi3_layer.c"] if fmi == 3 else [])]
-    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()] + ["-DGF_FUZZ_FMI3"] if fmi == 3 else []
+    defines = ["-DGF_FUZZ_FMI3"] if fmi == 3 else []
     cmd = [clang, "-std=c99", "-g", "-O1", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
-           "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, f"-I{src}", f"-I{fmi_headers()}", "-o", str(exe),
-           str(FUZZ / "fmi_fuzz.c"), *[str(src / f) for f in files], "-lm"]
+           "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, *include_flags(), f"-I{fmi_headers()}",
+           "-o", str(exe), str(FUZZ / "fmi_fuzz.c"), *map(str, c_sources(model, fmi)), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0 and "fuzzer" in res.stderr and "cannot find" in res.stderr:
         pytest.skip(f"clang has no libFuzzer runtime: {res.stderr.strip().splitlines()[-1]}")

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.fmi.build import compiler, source_dir
+from gearfmu.fmi.build import compiler, include_flags, source_dir
 
 HERE = Path(__file__).parent
 
@@ -20,8 +20,9 @@ def test_integrator_unit_tests(tmp_path):
     src = source_dir()
     exe = tmp_path / "test_integrator"
     cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
-           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", f"-I{src}", "-o", str(exe),
-           str(HERE / "c" / "test_integrator.c"), str(src / "integrator.c"), str(src / "gf_common.c"), "-lm"]
+           "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *include_flags(), "-o", str(exe),
+           str(HERE / "c" / "test_integrator.c"), str(src / "integrators" / "integrator.c"),
+           str(src / "fmi" / "gf_common.c"), "-lm"]
     build = subprocess.run(cmd, capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")

@@ -4,12 +4,15 @@ Each FMU holds ``modelDescription.xml`` (written from the model's C variable
 table by a small generator program, so names, value references and start
 values have one source of truth), the platform binary and ``sources/`` with
 every C file, its headers and ``buildDescription.xml``, so that any FMI tool
-can rebuild the binary. The FMI 2.0 headers are taken from the installed
-fmpy package at build time and are *not* shipped in ``sources/`` of an FMI 2.0
-FMU. An FMI 3.0 FMU (``fmi=3``) adds ``fmi3_layer.c``, a thin layer over the
-same FMI 2.0 layer compiled with ``GF_FMI2_ENGINE`` (its functions renamed ``gf2_fmi2*``, one instance
-machinery for both versions); its ``sources/`` carry the FMI 2.0 headers that
-layer needs, since an FMI 3.0 importer supplies only its own.
+can rebuild the binary. The FMI headers are taken from the installed
+fmpy package at build time and are *not* shipped in ``sources/``: the importer
+supplies its own. Both versions link the same instance core (``fmu_src/fmi/instance.c``);
+an FMI 2.0 FMU adds ``fmi2_layer.c``, an FMI 3.0 FMU (``fmi=3``) ``fmi3_layer.c``, each only the
+translation of its standard's signatures and status codes.
+
+In the repository the C sources live in rooms (:data:`ROOMS`: ``fmi/``, ``integrators/``,
+``physics/``, ``models/``); in an FMU's ``sources/`` they lie side by side, so that any tool
+compiles them with ``sources/`` as the only include directory.
 
 Built FMUs are cached by a hash of their sources and compiler settings:
 :func:`fmu_path` builds on first use and rebuilds only when a source changed.
@@ -37,18 +40,21 @@ __all__ = [
     "MODELS",
     "BuildError",
     "BuildResult",
+    "ROOMS",
     "build_fmu",
+    "c_sources",
     "cache_dir",
     "compile_flags",
     "compiler",
     "fmi_headers",
     "fmu_path",
+    "include_flags",
     "model_sources",
     "source_dir",
     "strobe_library",
 ]
 
-#: The FMUs this package builds, each with ``fmu_src/<name>/buildDescription.xml``.
+#: The FMUs this package builds, each with ``fmu_src/models/<name>/buildDescription.xml``.
 #: The model every analysis uses when no FMU is given.
 DEFAULT_MODEL = "SpurGearMesh"
 
@@ -56,6 +62,10 @@ MODELS: tuple[str, ...] = (DEFAULT_MODEL, "SpurGearPair", "GearThermal", "DriveT
                             "Inertia")
 
 _WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
+
+#: The folders of ``fmu_src/`` with C sources: the FMI layers and the instance core, the integrators, the gear
+#: physics, the models (and their build descriptions). ``tools/`` holds build-time and benchmark programs.
+ROOMS: tuple[str, ...] = ("fmi", "integrators", "physics", "models")
 
 
 class BuildError(RuntimeError):
@@ -86,7 +96,7 @@ def source_dir() -> Path:
     """
     package = Path(__file__).resolve().parent.parent  # gearfmu/
     for candidate in (package / "fmu_src", package.parent / "fmu_src"):
-        if (candidate / "model.h").is_file():
+        if (candidate / "fmi" / "instance.h").is_file():
             return candidate
     raise BuildError(f"C sources not found in or next to {package}")
 
@@ -103,7 +113,7 @@ def model_sources(model: str) -> list[str]:
     """Return the C files of ``model`` as listed in its ``buildDescription.xml``."""
     if model not in MODELS:
         raise BuildError(f"unknown model {model!r}; known: {', '.join(MODELS)}")
-    bd = source_dir() / model / "buildDescription.xml"
+    bd = source_dir() / "models" / model / "buildDescription.xml"
     root = ET.parse(bd).getroot()
     files = [e.get("name", "") for e in root.iter("SourceFile")]
     if not files:
@@ -111,8 +121,29 @@ def model_sources(model: str) -> list[str]:
     return files
 
 
+def _find(name: str) -> Path:
+    """Return the path of the C file ``name`` in its room (names are unique across the rooms)."""
+    src = source_dir()
+    found = [src / room / name for room in ROOMS if (src / room / name).is_file()]
+    if len(found) != 1:
+        raise BuildError(f"{name}: {'not found' if not found else 'in several rooms'} under {src}")
+    return found[0]
+
+
+def c_sources(model: str, fmi: int = 2) -> list[Path]:
+    """Return the paths of the C files of ``model``'s FMI ``fmi`` binary (its layer, the core, the model)."""
+    return [_find(f) for f in _sources(model, fmi)]
+
+
+def include_flags() -> list[str]:
+    """Return the ``-I`` flags of the rooms (the FMI headers come separately: :func:`fmi_headers`)."""
+    src = source_dir()
+    return [f"-I{src / room}" for room in ROOMS]
+
+
 def _headers() -> list[Path]:
-    return sorted(source_dir().glob("*.h"))
+    src = source_dir()
+    return sorted((h for room in ROOMS for h in (src / room).glob("*.h")), key=lambda p: p.name)
 
 
 def compile_flags() -> list[str]:
@@ -125,11 +156,6 @@ def compiler() -> str:
     return os.environ.get("CC", "cc")
 
 
-#: Preprocessor definitions of an FMI 3.0 build: the FMI 2.0 layer becomes its engine (fmu_src/gf_engine.h).
-FMI3_DEFINES = {"GF_FMI2_ENGINE": "1"}
-_FMI2_HEADERS = ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h")
-
-
 def _check_fmi(fmi: int) -> int:
     if fmi not in (2, 3):
         raise BuildError(f"fmi must be 2 or 3, not {fmi!r}")
@@ -137,17 +163,17 @@ def _check_fmi(fmi: int) -> int:
 
 
 def _sources(model: str, fmi: int) -> list[str]:
-    """Return the C files of ``model`` for an FMI ``fmi`` binary."""
+    """Return the C files of ``model`` for an FMI ``fmi`` binary: FMI 3.0 swaps the FMI 2.0 layer for its own."""
     files = model_sources(model)
-    return [*files, "fmi3_layer.c"] if _check_fmi(fmi) == 3 else files
+    return [("fmi3_layer.c" if f == "fmi2_layer.c" else f) for f in files] if _check_fmi(fmi) == 3 else files
 
 
 def _source_hash(model: str, fmi: int = 2) -> str:
     h = hashlib.sha256()
     src = source_dir()
     h.update(f"fmi{fmi}".encode())
-    files = [src / f for f in _sources(model, fmi)] + _headers()
-    files += [src / model / "buildDescription.xml", src / "tools" / "gen_model_description.c"]
+    files = [*c_sources(model, fmi), *_headers()]
+    files += [src / "models" / model / "buildDescription.xml", src / "tools" / "gen_model_description.c"]
     for f in files:
         h.update(f.name.encode())
         h.update(f.read_bytes())
@@ -181,26 +207,24 @@ def _model_description(model: str, work: Path, fmi: int = 2) -> tuple[str, str]:
     """Compile and run the generator; return (XML text, compiler stderr)."""
     src = source_dir()
     exe = work / "gen_model_description"
-    cfiles = [f for f in model_sources(model) if f != "fmi2_layer.c"]
-    cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, f"-I{src}", "-o", str(exe),
-           str(src / "tools" / "gen_model_description.c"), *[str(src / f) for f in cfiles], "-lm"]
+    cfiles = [_find(f) for f in model_sources(model) if f not in ("fmi2_layer.c", "instance.c")]
+    cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, *include_flags(), "-o", str(exe),
+           str(src / "tools" / "gen_model_description.c"), *map(str, cfiles), "-lm"]
     res = _run(cmd)
     xml = _run([str(exe), *(["--fmi3"] if fmi == 3 else model_sources(model))]).stdout
     return xml, res.stderr
 
 
 def _build_description3(model: str) -> str:
-    """Return ``sources/buildDescription.xml`` of an FMI 3.0 source FMU (the FMI 2.0 layer as its engine)."""
+    """Return ``sources/buildDescription.xml`` of an FMI 3.0 source FMU (``fmi3_layer.c`` over the core)."""
     root = ET.Element("fmiBuildDescription", {"fmiVersion": "3.0"})
     conf = ET.SubElement(root, "BuildConfiguration", {
         "modelIdentifier": model,
-        "description": f"{model} as FMI 3.0 from C99 sources: fmi3_layer.c over the FMI 2.0 layer (renamed gf2_fmi2*); "
-                       "the FMI 2.0 headers it needs are in sources/, the FMI 3.0 ones come from the importing tool"})
+        "description": f"{model} as FMI 3.0 from C99 sources: fmi3_layer.c over the instance core; "
+                       "the FMI 3.0 headers come from the importing tool"})
     files = ET.SubElement(conf, "SourceFileSet", {"language": "C99"})
     for f in _sources(model, 3):
         ET.SubElement(files, "SourceFile", {"name": f})
-    for name, value in FMI3_DEFINES.items():
-        ET.SubElement(files, "PreprocessorDefinition", {"name": name, "value": value})
     ET.SubElement(conf, "Library", {"name": "m"})
     ET.indent(root)
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
@@ -231,15 +255,14 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     src = source_dir()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    sources = _sources(model, fmi)
-    defines = [f"-D{k}={v}" for k, v in FMI3_DEFINES.items()] if fmi == 3 else []
+    sources = c_sources(model, fmi)
     with tempfile.TemporaryDirectory(prefix="gearfmu-build-") as tmp:
         work = Path(tmp)
         xml, warn_gen = _model_description(model, work, fmi)
         libname = model + fmpy.sharedLibraryExtension
         lib = work / libname
-        cmd = [compiler(), *compile_flags(), *defines, f"-I{src}", f"-I{fmi_headers()}", "-o", str(lib),
-               *[str(src / f) for f in sources], "-lm"]
+        cmd = [compiler(), *compile_flags(), *include_flags(), f"-I{fmi_headers()}", "-o", str(lib),
+               *map(str, sources), "-lm"]
         res = _run(cmd)
         platform = fmpy.platform_tuple if fmi == 3 else fmpy.platform
 
@@ -248,15 +271,13 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
                 z.writestr("modelDescription.xml", xml)
                 z.write(lib, f"binaries/{platform}/{libname}")
                 for f in sources:
-                    z.write(src / f, f"sources/{f}")
+                    z.write(f, f"sources/{f.name}")
                 for h in _headers():
                     z.write(h, f"sources/{h.name}")
                 if fmi == 3:
-                    for h in _FMI2_HEADERS:
-                        z.write(fmi_headers() / h, f"sources/{h}")
                     z.writestr("sources/buildDescription.xml", _build_description3(model))
                 else:
-                    z.write(src / model / "buildDescription.xml", "sources/buildDescription.xml")
+                    z.write(src / "models" / model / "buildDescription.xml", "sources/buildDescription.xml")
 
         target = atomic_write(out / f"{model}.fmu", pack)
     return BuildResult(target, (warn_gen + res.stderr).strip())

@@ -156,7 +156,9 @@ class GearFMU:
                 os.chdir(cwd)
         self._last_time, self._stopped = 0.0, False  # FMI 3.0: what the last fmi3DoStep reported
         if self.fmi == 3:
-            self._slave.instantiate(loggingOn=logging, logMessage=self._log3)
+            # early return: the work limit ends a step with fmi3OK, earlyReturn and lastSuccessfulTime, so that the
+            # instance stays in Step Mode and the next step continues from where it stopped
+            self._slave.instantiate(loggingOn=logging, earlyReturnAllowed=True, logMessage=self._log3)
             self._bind3()
         else:
             self._slave.instantiate(loggingOn=logging, callbacks=self._callbacks)
@@ -218,6 +220,27 @@ class GearFMU:
         enter.restype = ctypes.c_int
         self._enterInit3 = enter
         self._component = self._slave.component
+        self._bind_states("fmi3GetFMUState", "fmi3SetFMUState")
+
+    def _bind_states(self, get: str, set_: str) -> None:
+        """Bind the FMU-state calls behind :meth:`_recover`: one state slot of this instance, reused."""
+        dll = self._slave.dll
+        self._getState, self._setState = dll[get], dll[set_]
+        self._getState.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_void_p)]
+        self._setState.argtypes = [ctypes.c_void_p, ctypes.c_void_p]
+        self._getState.restype = self._setState.restype = ctypes.c_int
+        self._slot = ctypes.c_void_p()  # freed with the instance
+
+    def _checkpoint(self) -> None:
+        """Keep the instance's state in the slot (before a call that may be refused in step mode)."""
+        if self._getState(self._component, ctypes.byref(self._slot)) > _WARNING:
+            raise FMUError(f"{self._fn}GetFMUstate", 3, list(self._call_messages))
+
+    def _recover(self) -> None:
+        """Restore the slot: after a refused call (the error state) or a discarded step (FMI 2.0 stepFailed),
+        restoring an FMU state returns the instance to step mode, as both standards allow."""
+        if self._setState(self._component, self._slot) > _WARNING:
+            raise FMUError(f"{self._fn}SetFMUstate", 3, list(self._call_messages))
 
     def _bind(self) -> None:
         dll = self._slave.dll
@@ -254,6 +277,7 @@ class GearFMU:
                                           ctypes.c_int, ctypes.c_double]
         self._setupExperiment.restype = ctypes.c_int
         self._component = self._slave.component
+        self._bind_states("fmi2GetFMUstate", "fmi2SetFMUstate")
 
     def _check(self, function: str, status: int) -> int:
         if status > _DISCARD:
@@ -298,6 +322,17 @@ class GearFMU:
         FMUError
             The FMU rejected a value (its message names variable and value).
         """
+        if not self._initialized:
+            self._set(values)
+            return
+        self._checkpoint()  # a refused value leaves the instance in the error state: restore it, lose nothing
+        try:
+            self._set(values)
+        except FMUError:
+            self._recover()
+            raise
+
+    def _set(self, values: Mapping[str, float]) -> None:
         reals: list[tuple[int, float]] = []
         for name, value in values.items():
             v = self.variable(name)
@@ -351,8 +386,8 @@ class GearFMU:
         comp = self._component
         self._call_messages.clear()
         fn = self._fn
-        if self._used:
-            self._raw_call(f"{fn}Reset", self._reset(comp))
+        # always from a reset: also recovers an instance a refused call left in the error state
+        self._raw_call(f"{fn}Reset", self._reset(comp))
         self._used = True
         self._initialized = False
         if self.fmi == 2:
@@ -474,6 +509,9 @@ class GearFMU:
                 messages = list(self._call_messages)
                 self.time = self.fmu_time()
                 if not self.terminated():
+                    if self.fmi == 2:  # stepFailed: the state at the time reached, restored, is step mode again
+                        self._checkpoint()
+                        self._recover()
                     raise WorkLimitReached(fn, status, messages)
             self._check(fn, status)
         self.time = t_end
@@ -530,12 +568,17 @@ class GearFMU:
             A blob of another model, a corrupted one, or a refused state (with the FMU's messages).
         """
         case = "FMUState" if self.fmi == 3 else "FMUstate"
-        state = self._call("deserializeFMUState" if self.fmi == 3 else "deSerializeFMUstate", blob)
+        self._checkpoint()  # a refused blob leaves the instance in the error state: restore what it had
         try:
-            self._call(f"set{case}", state)
-        finally:
-            self._call(f"free{case}", state)
-        if self.fmi == 3:  # FMI 3.0 has no time query: the blob's header holds it (fmu_src/fmu_state.h)
+            state = self._call("deserializeFMUState" if self.fmi == 3 else "deSerializeFMUstate", blob)
+            try:
+                self._call(f"set{case}", state)
+            finally:
+                self._call(f"free{case}", state)
+        except FMUError:
+            self._recover()
+            raise
+        if self.fmi == 3:  # FMI 3.0 has no time query: the blob's header holds it (fmu_src/fmi/fmu_state.h)
             self._last_time, self._stopped = _blob_time(blob), False
         self.time = self.fmu_time()
         self._initialized = self._used = True
@@ -571,7 +614,7 @@ class GearFMU:
 
 
 def _blob_time(blob: bytes) -> float:
-    """Return the time recorded in a gearfmu FMU state (the layout of fmu_src/fmu_state.h: a double at byte 76)."""
+    """Return the time recorded in a gearfmu FMU state (the layout of fmu_src/fmi/fmu_state.h: a double at byte 76)."""
     import struct
 
     return float(struct.unpack_from("<d", blob, 76)[0])

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "fmi3Functions.h"
+#include "instance.h"
 #include "model.h"
 
 static int passed, failed, logged;
@@ -20,6 +21,18 @@ static int passed, failed, logged;
     do {                                                                                      \
         if (cond) ++passed;                                                                   \
         else { ++failed; fprintf(stderr, "FAILED: %s (line %d)\n", what, __LINE__); }        \
+    } while (0)
+
+/* A refused call on a live instance: fmi3Error, the instance in the standard's error state (where a doStep is
+ * refused too), and restoring an FMU state taken just before the call recovers it. */
+#define REFUSED(inst, call, what)                                                                             \
+    do {                                                                                                     \
+        fmi3FMUState k_ = NULL;                                                                            \
+        const int got_ = fmi3GetFMUState(inst, &k_) == fmi3OK;                                                \
+        EXPECT((call) == fmi3Error, what);                                                                 \
+        EXPECT(gf_state_of(gf_instance_of(inst)) == GF_STATE_ERROR, what);                  \
+        EXPECT(got_ && fmi3SetFMUState(inst, k_) == fmi3OK, what);        \
+        fmi3FreeFMUState(inst, &k_);                                                                            \
     } while (0)
 
 static void log_message(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message)
@@ -62,15 +75,18 @@ static void not_provided_modes(fmi3Instance c)
     fmi3ValueReference vr = 0;
     fmi3Int32 order = 1;
     fmi3DependencyKind k;
-    EXPECT(fmi3EnterEventMode(c) == fmi3Error && fmi3EnterStepMode(c) == fmi3Error, "event/step mode");
-    EXPECT(fmi3EnterConfigurationMode(c) == fmi3Error && fmi3ExitConfigurationMode(c) == fmi3Error, "configuration");
-    EXPECT(fmi3EvaluateDiscreteStates(c) == fmi3Error && fmi3EnterContinuousTimeMode(c) == fmi3Error, "discrete");
-    EXPECT(fmi3UpdateDiscreteStates(c, &b, &b, &b, &b, &b, &x) == fmi3Error, "update discrete states");
-    EXPECT(fmi3GetNumberOfVariableDependencies(c, 0, &n) == fmi3Error, "dependencies");
-    EXPECT(fmi3GetVariableDependencies(c, 0, &n, &vr, &n, &k, 1) == fmi3Error, "variable dependencies");
-    EXPECT(fmi3GetDirectionalDerivative(c, &vr, 1, &vr, 1, &x, 1, &x, 1) == fmi3Error, "directional");
-    EXPECT(fmi3GetAdjointDerivative(c, &vr, 1, &vr, 1, &x, 1, &x, 1) == fmi3Error, "adjoint");
-    EXPECT(fmi3GetOutputDerivatives(c, &vr, 1, &order, &x, 1) == fmi3Error, "output derivatives");
+    REFUSED(c, fmi3EnterEventMode(c), "event/step mode");
+    REFUSED(c, fmi3EnterStepMode(c), "event/step mode");
+    REFUSED(c, fmi3EnterConfigurationMode(c), "configuration");
+    REFUSED(c, fmi3ExitConfigurationMode(c), "configuration");
+    REFUSED(c, fmi3EvaluateDiscreteStates(c), "discrete");
+    REFUSED(c, fmi3EnterContinuousTimeMode(c), "discrete");
+    REFUSED(c, fmi3UpdateDiscreteStates(c, &b, &b, &b, &b, &b, &x), "update discrete states");
+    REFUSED(c, fmi3GetNumberOfVariableDependencies(c, 0, &n), "dependencies");
+    REFUSED(c, fmi3GetVariableDependencies(c, 0, &n, &vr, &n, &k, 1), "variable dependencies");
+    REFUSED(c, fmi3GetDirectionalDerivative(c, &vr, 1, &vr, 1, &x, 1, &x, 1), "directional");
+    REFUSED(c, fmi3GetAdjointDerivative(c, &vr, 1, &vr, 1, &x, 1, &x, 1), "adjoint");
+    REFUSED(c, fmi3GetOutputDerivatives(c, &vr, 1, &order, &x, 1), "output derivatives");
     EXPECT(fmi3GetOutputDerivatives(c, &vr, 0, &order, &x, 0) == fmi3OK, "no output derivatives asked");
 }
 
@@ -81,14 +97,14 @@ static void not_provided_clocks(fmi3Instance c)
     fmi3ValueReference vr = 0;
     fmi3UInt64 u;
     fmi3IntervalQualifier q;
-    EXPECT(fmi3GetIntervalDecimal(c, &vr, 1, &x, &q) == fmi3Error && fmi3GetIntervalFraction(c, &vr, 1, &u, &u, &q)
-           == fmi3Error, "intervals");
-    EXPECT(fmi3GetShiftDecimal(c, &vr, 1, &x) == fmi3Error && fmi3GetShiftFraction(c, &vr, 1, &u, &u) == fmi3Error,
-           "shifts");
-    EXPECT(fmi3SetIntervalDecimal(c, &vr, 1, &x) == fmi3Error && fmi3SetIntervalFraction(c, &vr, 1, &u, &u)
-           == fmi3Error, "set intervals");
-    EXPECT(fmi3SetShiftDecimal(c, &vr, 1, &x) == fmi3Error && fmi3SetShiftFraction(c, &vr, 1, &u, &u) == fmi3Error,
-           "set shifts");
+    REFUSED(c, fmi3GetIntervalDecimal(c, &vr, 1, &x, &q), "intervals");
+    REFUSED(c, fmi3GetIntervalFraction(c, &vr, 1, &u, &u, &q), "intervals");
+    REFUSED(c, fmi3GetShiftDecimal(c, &vr, 1, &x), "shifts");
+    REFUSED(c, fmi3GetShiftFraction(c, &vr, 1, &u, &u), "shifts");
+    REFUSED(c, fmi3SetIntervalDecimal(c, &vr, 1, &x), "set intervals");
+    REFUSED(c, fmi3SetIntervalFraction(c, &vr, 1, &u, &u), "set intervals");
+    REFUSED(c, fmi3SetShiftDecimal(c, &vr, 1, &x), "set shifts");
+    REFUSED(c, fmi3SetShiftFraction(c, &vr, 1, &u, &u), "set shifts");
 }
 
 /* The Model Exchange functions: refused by a Co-Simulation instance. */
@@ -97,14 +113,16 @@ static void not_provided_model_exchange(fmi3Instance c)
     bool b;
     double x;
     size_t n;
-    EXPECT(fmi3CompletedIntegratorStep(c, false, &b, &b) == fmi3Error && fmi3SetTime(c, 0) == fmi3Error,
-           "integrator step, time");
-    EXPECT(fmi3SetContinuousStates(c, &x, 1) == fmi3Error && fmi3GetContinuousStateDerivatives(c, &x, 1)
-           == fmi3Error && fmi3GetEventIndicators(c, &x, 1) == fmi3Error, "states, derivatives, indicators");
-    EXPECT(fmi3GetContinuousStates(c, &x, 1) == fmi3Error && fmi3GetNominalsOfContinuousStates(c, &x, 1)
-           == fmi3Error, "states, nominals");
-    EXPECT(fmi3GetNumberOfEventIndicators(c, &n) == fmi3Error && fmi3GetNumberOfContinuousStates(c, &n)
-           == fmi3Error && fmi3ActivateModelPartition(c, 0, 0) == fmi3Error, "model exchange counts, partitions");
+    REFUSED(c, fmi3CompletedIntegratorStep(c, false, &b, &b), "integrator step, time");
+    REFUSED(c, fmi3SetTime(c, 0), "integrator step, time");
+    REFUSED(c, fmi3SetContinuousStates(c, &x, 1), "states, derivatives, indicators");
+    REFUSED(c, fmi3GetContinuousStateDerivatives(c, &x, 1), "states, derivatives, indicators");
+    REFUSED(c, fmi3GetEventIndicators(c, &x, 1), "states, derivatives, indicators");
+    REFUSED(c, fmi3GetContinuousStates(c, &x, 1), "states, nominals");
+    REFUSED(c, fmi3GetNominalsOfContinuousStates(c, &x, 1), "states, nominals");
+    REFUSED(c, fmi3GetNumberOfEventIndicators(c, &n), "model exchange counts, partitions");
+    REFUSED(c, fmi3GetNumberOfContinuousStates(c, &n), "model exchange counts, partitions");
+    REFUSED(c, fmi3ActivateModelPartition(c, 0, 0), "model exchange counts, partitions");
 }
 
 static void not_provided(fmi3Instance c)
@@ -123,12 +141,18 @@ static void other_types(fmi3Instance c)
     fmi3UInt32 u32 = 0; fmi3Int64 i64 = 0; fmi3UInt64 u64 = 0; fmi3String s = "x"; fmi3Binary bin = NULL;
     fmi3Clock clk = false;
     size_t sz = 0;
-    EXPECT(fmi3GetFloat32(c, &vr, 1, &f, 1) == fmi3Error && fmi3SetFloat32(c, &vr, 1, &f, 1) == fmi3Error, "Float32");
-    EXPECT(fmi3GetInt8(c, &vr, 1, &i8, 1) == fmi3Error && fmi3SetUInt8(c, &vr, 1, &u8, 1) == fmi3Error, "8 bit");
-    EXPECT(fmi3GetInt16(c, &vr, 1, &i16, 1) == fmi3Error && fmi3SetUInt16(c, &vr, 1, &u16, 1) == fmi3Error, "16");
-    EXPECT(fmi3GetUInt32(c, &vr, 1, &u32, 1) == fmi3Error && fmi3SetInt64(c, &vr, 1, &i64, 1) == fmi3Error, "32/64");
-    EXPECT(fmi3GetUInt64(c, &vr, 1, &u64, 1) == fmi3Error && fmi3SetString(c, &vr, 1, &s, 1) == fmi3Error, "str");
-    EXPECT(fmi3GetBinary(c, &vr, 1, &sz, &bin, 1) == fmi3Error && fmi3SetClock(c, &vr, 1, &clk) == fmi3Error, "bin");
+    REFUSED(c, fmi3GetFloat32(c, &vr, 1, &f, 1), "Float32");
+    REFUSED(c, fmi3SetFloat32(c, &vr, 1, &f, 1), "Float32");
+    REFUSED(c, fmi3GetInt8(c, &vr, 1, &i8, 1), "8 bit");
+    REFUSED(c, fmi3SetUInt8(c, &vr, 1, &u8, 1), "8 bit");
+    REFUSED(c, fmi3GetInt16(c, &vr, 1, &i16, 1), "16");
+    REFUSED(c, fmi3SetUInt16(c, &vr, 1, &u16, 1), "16");
+    REFUSED(c, fmi3GetUInt32(c, &vr, 1, &u32, 1), "32/64");
+    REFUSED(c, fmi3SetInt64(c, &vr, 1, &i64, 1), "32/64");
+    REFUSED(c, fmi3GetUInt64(c, &vr, 1, &u64, 1), "str");
+    REFUSED(c, fmi3SetString(c, &vr, 1, &s, 1), "str");
+    REFUSED(c, fmi3GetBinary(c, &vr, 1, &sz, &bin, 1), "bin");
+    REFUSED(c, fmi3SetClock(c, &vr, 1, &clk), "bin");
     EXPECT(fmi3GetFloat32(c, &vr, 0, &f, 0) == fmi3OK, "no value asked");
 }
 
@@ -140,20 +164,20 @@ static void lifecycle(void)
     const fmi3ValueReference time_vr = (fmi3ValueReference)gf_model_definition()->n_vars, vr0 = 0;
     double x = 0.0, t = -1.0, v2[2];
     bool ev, term, early;
-    EXPECT(fmi3DoStep(c, 0, 1, false, &ev, &term, &early, &t) == fmi3Error, "doStep before init");
-    EXPECT(fmi3GetFloat64(c, &vr0, 1, v2, 2) == fmi3Error, "nValues mismatch");
-    EXPECT(fmi3SetFloat64(c, &time_vr, 1, &x, 1) == fmi3Error, "time is not settable");
+    REFUSED(c, fmi3DoStep(c, 0, 1, false, &ev, &term, &early, &t), "doStep before init");
+    REFUSED(c, fmi3GetFloat64(c, &vr0, 1, v2, 2), "nValues mismatch");
+    REFUSED(c, fmi3SetFloat64(c, &time_vr, 1, &x, 1), "time is not settable");
     EXPECT(fmi3EnterInitializationMode(c, true, 1e-8, 0.5, false, 0) == fmi3OK, "enter init");
     EXPECT(fmi3GetFloat64(c, &time_vr, 1, &t, 1) == fmi3OK && t == 0.5, "time in init");
     EXPECT(fmi3ExitInitializationMode(c) == fmi3OK, "exit init");
-    EXPECT(fmi3DoStep(c, 0.5, 1.0, false, NULL, &term, &early, &t) == fmi3Error, "NULL out flag");
+    REFUSED(c, fmi3DoStep(c, 0.5, 1.0, false, NULL, &term, &early, &t), "NULL out flag");
     EXPECT(fmi3DoStep(c, 0.5, 1.0, false, &ev, &term, &early, &t) == fmi3OK && t == 1.5 && !ev && !term, "step");
     fmi3FMUState s = NULL, back = NULL;
     size_t n = 0;
     EXPECT(fmi3GetFMUState(c, &s) == fmi3OK && fmi3SerializedFMUStateSize(c, s, &n) == fmi3OK, "state");
     unsigned char *blob = malloc(n);
     EXPECT(blob && fmi3SerializeFMUState(c, s, blob, n) == fmi3OK, "serialize");
-    EXPECT(fmi3DeserializeFMUState(c, blob, n / 2, &back) == fmi3Error, "truncated blob refused");
+    REFUSED(c, fmi3DeserializeFMUState(c, blob, n / 2, &back), "truncated blob refused");
     EXPECT(fmi3DeserializeFMUState(c, blob, n, &back) == fmi3OK, "deserialize");
     EXPECT(fmi3DoStep(c, 1.5, 1.0, false, &ev, &term, &early, &t) == fmi3OK, "step on");
     EXPECT(fmi3SetFMUState(c, back) == fmi3OK && fmi3GetFloat64(c, &time_vr, 1, &t, 1) == fmi3OK && t == 1.5,

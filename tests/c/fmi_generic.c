@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "instance.h"
 #include "model.h"
 
 static int passed, failed;
@@ -30,6 +31,18 @@ static fmi2CallbackFunctions callbacks = { logger, calloc, free, NULL, NULL };
         else { ++failed; fprintf(stderr, "FAILED: %s (line %d)\n", what, __LINE__); } \
     } while (0)
 
+/* A refused call on a live instance: fmi2Error, the instance in the standard's error state (where a doStep is
+ * refused too), and restoring an FMU state taken just before the call recovers it. */
+#define REFUSED(inst, call, what)                                                                             \
+    do {                                                                                                     \
+        fmi2FMUstate k_ = NULL;                                                                            \
+        const int got_ = fmi2GetFMUstate(inst, &k_) == fmi2OK;                                                \
+        EXPECT((call) == fmi2Error, what);                                                                 \
+        EXPECT(gf_state_of(gf_instance_of(inst)) == GF_STATE_ERROR, what);                  \
+        EXPECT(got_ && fmi2SetFMUstate(inst, k_) == fmi2OK, what);        \
+        fmi2FreeFMUstate(inst, &k_);                                                                            \
+    } while (0)
+
 /* Every Real parameter and input refuses NaN and the infinities. */
 static void non_finite_refused(fmi2Component c, const gf_model *m)
 {
@@ -38,22 +51,22 @@ static void non_finite_refused(fmi2Component c, const gf_model *m)
         const gf_variable *v = &m->vars[i];
         if (v->type != GF_REAL || (v->causality != GF_PARAMETER && v->causality != GF_INPUT)) continue;
         fmi2ValueReference vr = (fmi2ValueReference)i;
-        for (int k = 0; k < 3; ++k) EXPECT(fmi2SetReal(c, &vr, 1, &bad[k]) == fmi2Error, v->name);
+        for (int k = 0; k < 3; ++k) REFUSED(c, fmi2SetReal(c, &vr, 1, &bad[k]), v->name);
     }
 }
 
 /* Initialization, 20 steps, and the communication points and step sizes a doStep refuses. Returns the time. */
 static double init_and_step(fmi2Component c, double h)
 {
-    EXPECT(fmi2DoStep(c, 0.0, 1e-3, fmi2False) == fmi2Error, "doStep before init");
+    REFUSED(c, fmi2DoStep(c, 0.0, 1e-3, fmi2False), "doStep before init");
     EXPECT(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK, "setup");
     EXPECT(fmi2EnterInitializationMode(c) == fmi2OK, "enter");
     EXPECT(fmi2ExitInitializationMode(c) == fmi2OK, "exit");
     double t = 0.0;
     for (int k = 0; k < 20; ++k, t += h) EXPECT(fmi2DoStep(c, t, h, fmi2False) == fmi2OK, "doStep");
-    EXPECT(fmi2DoStep(c, t + 1.0, h, fmi2False) == fmi2Error, "wrong communication point");
-    EXPECT(fmi2DoStep(c, t, -h, fmi2False) == fmi2Error, "negative step");
-    EXPECT(fmi2DoStep(c, t, NAN, fmi2False) == fmi2Error, "NaN step");
+    REFUSED(c, fmi2DoStep(c, t + 1.0, h, fmi2False), "wrong communication point");
+    REFUSED(c, fmi2DoStep(c, t, -h, fmi2False), "negative step");
+    REFUSED(c, fmi2DoStep(c, t, NAN, fmi2False), "NaN step");
     return t;
 }
 
@@ -65,7 +78,7 @@ static void fixed_after_init(fmi2Component c, const gf_model *m)
         if (v->causality != GF_PARAMETER || v->type != GF_REAL) continue;
         fmi2ValueReference vr = (fmi2ValueReference)i;
         double one = 1.0;
-        EXPECT(fmi2SetReal(c, &vr, 1, &one) == fmi2Error, "fixed parameter after init");
+        REFUSED(c, fmi2SetReal(c, &vr, 1, &one), "fixed parameter after init");
         break;
     }
 }
@@ -80,9 +93,10 @@ static void input_derivatives(fmi2Component c, const gf_model *m)
         const fmi2Integer one = 1, two = 2;
         const double dv = 0.5, nan = NAN;
         const int interpolated = m->set_input_derivative && v->causality == GF_INPUT && v->type == GF_REAL;
-        EXPECT(fmi2SetRealInputDerivatives(c, &vr, 1, &one, &dv) == (interpolated ? fmi2OK : fmi2Error), v->name);
-        EXPECT(fmi2SetRealInputDerivatives(c, &vr, 1, &two, &dv) == fmi2Error, "order 2");
-        EXPECT(fmi2SetRealInputDerivatives(c, &vr, 1, &one, &nan) == fmi2Error, "NaN derivative");
+        if (interpolated) EXPECT(fmi2SetRealInputDerivatives(c, &vr, 1, &one, &dv) == fmi2OK, v->name);
+        else REFUSED(c, fmi2SetRealInputDerivatives(c, &vr, 1, &one, &dv), v->name);
+        REFUSED(c, fmi2SetRealInputDerivatives(c, &vr, 1, &two, &dv), "order 2");
+        REFUSED(c, fmi2SetRealInputDerivatives(c, &vr, 1, &one, &nan), "NaN derivative");
     }
 }
 

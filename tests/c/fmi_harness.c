@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
+#include "instance.h"
 #include "model.h"
 
 static int passed, failed, logged;
@@ -30,6 +31,18 @@ enum { VR_S = 0, VR_XI = 3, VR_OMEGA = 6, VR_B = 8, VR_Z1 = 10, VR_RTOL = 17, VR
     do {                                                                     \
         if (cond) ++passed;                                                  \
         else { ++failed; fprintf(stderr, "FAILED: %s (line %d)\n", what, __LINE__); } \
+    } while (0)
+
+/* A refused call on a live instance: fmi2Error, the instance in the standard's error state (where a doStep is
+ * refused too), and restoring an FMU state taken just before the call recovers it. */
+#define REFUSED(inst, call, what)                                                                             \
+    do {                                                                                                     \
+        fmi2FMUstate k_ = NULL;                                                                            \
+        const int got_ = fmi2GetFMUstate(inst, &k_) == fmi2OK;                                                \
+        EXPECT((call) == fmi2Error, what);                                                                 \
+        EXPECT(gf_state_of(gf_instance_of(inst)) == GF_STATE_ERROR, what);                  \
+        EXPECT(got_ && fmi2SetFMUstate(inst, k_) == fmi2OK, what);        \
+        fmi2FreeFMUstate(inst, &k_);                                                                            \
     } while (0)
 
 static fmi2Component make(void)
@@ -60,28 +73,28 @@ static void lifecycle(void)
 
     EXPECT(fmi2DoStep(NULL, 0, 1, 0) == fmi2Error, "NULL component");
     fmi2Component c = make();
-    EXPECT(fmi2DoStep(c, 0, 1, 0) == fmi2Error, "doStep before init");
-    EXPECT(fmi2ExitInitializationMode(c) == fmi2Error, "exit before enter");
-    EXPECT(fmi2Terminate(c) == fmi2Error, "terminate before init");
+    REFUSED(c, fmi2DoStep(c, 0, 1, 0), "doStep before init");
+    REFUSED(c, fmi2ExitInitializationMode(c), "exit before enter");
+    REFUSED(c, fmi2Terminate(c), "terminate before init");
     double x;
     fmi2ValueReference vr = VR_X;
-    EXPECT(fmi2GetReal(c, &vr, 1, &x) == fmi2Error, "get before init");
-    EXPECT(fmi2SetupExperiment(c, fmi2True, -1.0, 0, fmi2False, 0) == fmi2Error, "bad tolerance");
-    EXPECT(fmi2SetupExperiment(c, fmi2False, 0, NAN, fmi2False, 0) == fmi2Error, "NaN start");
-    EXPECT(fmi2SetupExperiment(c, fmi2False, 0, 1.0, fmi2True, 0.5) == fmi2Error, "stop before start");
+    REFUSED(c, fmi2GetReal(c, &vr, 1, &x), "get before init");
+    REFUSED(c, fmi2SetupExperiment(c, fmi2True, -1.0, 0, fmi2False, 0), "bad tolerance");
+    REFUSED(c, fmi2SetupExperiment(c, fmi2False, 0, NAN, fmi2False, 0), "NaN start");
+    REFUSED(c, fmi2SetupExperiment(c, fmi2False, 0, 1.0, fmi2True, 0.5), "stop before start");
     EXPECT(fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2True, 100.0) == fmi2OK, "setup");
     EXPECT(fmi2EnterInitializationMode(c) == fmi2OK, "enter");
-    EXPECT(fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0) == fmi2Error, "setup in init");
+    REFUSED(c, fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0), "setup in init");
     EXPECT(fmi2ExitInitializationMode(c) == fmi2OK, "exit");
-    EXPECT(fmi2DoStep(c, 0, 200.0, 0) == fmi2Error, "step past stopTime");
+    REFUSED(c, fmi2DoStep(c, 0, 200.0, 0), "step past stopTime");
     EXPECT(fmi2DoStep(c, 0, 10.0, 0) == fmi2OK, "step");
-    EXPECT(fmi2DoStep(c, 5.0, 10.0, 0) == fmi2Error, "wrong communication point");
-    EXPECT(fmi2DoStep(c, 10.0, 0.0, 0) == fmi2Error, "h = 0");
-    EXPECT(fmi2DoStep(c, 10.0, NAN, 0) == fmi2Error, "h = NaN");
-    EXPECT(fmi2DoStep(c, NAN, 1.0, 0) == fmi2Error, "cp = NaN");
-    EXPECT(fmi2CancelStep(c) == fmi2Error, "cancel");
+    REFUSED(c, fmi2DoStep(c, 5.0, 10.0, 0), "wrong communication point");
+    REFUSED(c, fmi2DoStep(c, 10.0, 0.0, 0), "h = 0");
+    REFUSED(c, fmi2DoStep(c, 10.0, NAN, 0), "h = NaN");
+    REFUSED(c, fmi2DoStep(c, NAN, 1.0, 0), "cp = NaN");
+    REFUSED(c, fmi2CancelStep(c), "cancel");
     EXPECT(fmi2Terminate(c) == fmi2OK, "terminate");
-    EXPECT(fmi2DoStep(c, 10.0, 1.0, 0) == fmi2Error, "step after terminate");
+    REFUSED(c, fmi2DoStep(c, 10.0, 1.0, 0), "step after terminate");
     EXPECT(fmi2GetReal(c, &vr, 1, &x) == fmi2OK, "get after terminate");
     EXPECT(fmi2Reset(c) == fmi2OK, "reset");
     EXPECT(fmi2EnterInitializationMode(c) == fmi2OK, "enter after reset");
@@ -93,53 +106,53 @@ static void values(void)
     fmi2Component c = make();
     fmi2ValueReference vr[2] = { VR_XI, VR_S };
     double v[2] = { -1.0, 0.2 };
-    EXPECT(fmi2SetReal(c, vr, 2, v) == fmi2Error, "xi < 0");
+    REFUSED(c, fmi2SetReal(c, vr, 2, v), "xi < 0");
     v[0] = NAN;
-    EXPECT(fmi2SetReal(c, vr, 2, v) == fmi2Error, "NaN");
+    REFUSED(c, fmi2SetReal(c, vr, 2, v), "NaN");
     v[0] = INFINITY;
-    EXPECT(fmi2SetReal(c, vr, 2, v) == fmi2Error, "Inf");
-    EXPECT(fmi2SetReal(c, NULL, 2, v) == fmi2Error, "NULL vr");
-    EXPECT(fmi2SetReal(c, vr, 2, NULL) == fmi2Error, "NULL values");
+    REFUSED(c, fmi2SetReal(c, vr, 2, v), "Inf");
+    REFUSED(c, fmi2SetReal(c, NULL, 2, v), "NULL vr");
+    REFUSED(c, fmi2SetReal(c, vr, 2, NULL), "NULL values");
     EXPECT(fmi2SetReal(c, NULL, 0, NULL) == fmi2OK, "nvr = 0");
     fmi2ValueReference bad = 9999;
-    EXPECT(fmi2SetReal(c, &bad, 1, v) == fmi2Error, "unknown vr");
+    REFUSED(c, fmi2SetReal(c, &bad, 1, v), "unknown vr");
     fmi2ValueReference z = VR_Z1;
     fmi2Integer zi = 0;
-    EXPECT(fmi2SetInteger(c, &z, 1, &zi) == fmi2Error, "z1 = 0");
-    EXPECT(fmi2SetReal(c, &z, 1, v) == fmi2Error, "Real set of Integer");
+    REFUSED(c, fmi2SetInteger(c, &z, 1, &zi), "z1 = 0");
+    REFUSED(c, fmi2SetReal(c, &z, 1, v), "Real set of Integer");
     fmi2ValueReference o = VR_OMEGA, r = VR_RTOL, b = VR_B;
     double zero = 0.0, neg = -1.0;
-    EXPECT(fmi2SetReal(c, &o, 1, &zero) == fmi2Error, "omega_h = 0");
-    EXPECT(fmi2SetReal(c, &r, 1, &zero) == fmi2Error, "rtol = 0");
-    EXPECT(fmi2SetReal(c, &b, 1, &neg) == fmi2Error, "b < 0");
+    REFUSED(c, fmi2SetReal(c, &o, 1, &zero), "omega_h = 0");
+    REFUSED(c, fmi2SetReal(c, &r, 1, &zero), "rtol = 0");
+    REFUSED(c, fmi2SetReal(c, &b, 1, &neg), "b < 0");
     fmi2String s = "x";
-    EXPECT(fmi2SetString(c, &z, 1, &s) == fmi2Error, "string");
+    REFUSED(c, fmi2SetString(c, &z, 1, &s), "string");
     fmi2ValueReference dt = VR_DT;
     double hot = 1000.0;
     EXPECT(fmi2SetReal(c, &dt, 1, &hot) == fmi2OK, "hot dT accepted before init");
     fmi2SetupExperiment(c, fmi2False, 0, 0, fmi2False, 0);
     fmi2EnterInitializationMode(c);
-    EXPECT(fmi2ExitInitializationMode(c) == fmi2Error, "thermal interference at exit");
+    REFUSED(c, fmi2ExitInitializationMode(c), "thermal interference at exit");
     double ok = 50.0;
     EXPECT(fmi2SetReal(c, &dt, 1, &ok) == fmi2OK, "fix dT");
     EXPECT(fmi2ExitInitializationMode(c) == fmi2OK, "exit after fix");
-    EXPECT(fmi2SetReal(c, &dt, 1, &hot) == fmi2Error, "thermal interference in step mode");
+    REFUSED(c, fmi2SetReal(c, &dt, 1, &hot), "thermal interference in step mode");
     double sv = 0.3;
     fmi2ValueReference sr = VR_S;
-    EXPECT(fmi2SetReal(c, &sr, 1, &sv) == fmi2Error, "fixed parameter after init");
+    REFUSED(c, fmi2SetReal(c, &sr, 1, &sv), "fixed parameter after init");
     double out[64];
     fmi2ValueReference all[31];
     for (int i = 0; i < 31; ++i) all[i] = (fmi2ValueReference)i;
-    EXPECT(fmi2GetReal(c, all, 31, out) == fmi2Error, "GetReal of an Integer");
+    REFUSED(c, fmi2GetReal(c, all, 31, out), "GetReal of an Integer");
     fmi2ValueReference xr = VR_X;
-    EXPECT(fmi2GetReal(c, &xr, 1, NULL) == fmi2Error, "NULL out");
+    REFUSED(c, fmi2GetReal(c, &xr, 1, NULL), "NULL out");
     fmi2Status st;
     EXPECT(fmi2GetStatus(c, fmi2DoStepStatus, &st) == fmi2OK, "status");
-    EXPECT(fmi2GetStatus(c, fmi2DoStepStatus, NULL) == fmi2Error, "status NULL");
+    REFUSED(c, fmi2GetStatus(c, fmi2DoStepStatus, NULL), "status NULL");
     double lt;
     EXPECT(fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &lt) == fmi2OK && lt == 0.0, "last time");
-    EXPECT(fmi2GetDirectionalDerivative(c, NULL, 0, NULL, 0, NULL, NULL) == fmi2Error, "no derivatives");
-    EXPECT(fmi2SetDebugLogging(c, fmi2True, 1, NULL) == fmi2Error, "categories NULL");
+    REFUSED(c, fmi2GetDirectionalDerivative(c, NULL, 0, NULL, 0, NULL, NULL), "no derivatives");
+    REFUSED(c, fmi2SetDebugLogging(c, fmi2True, 1, NULL), "categories NULL");
     EXPECT(fmi2SetDebugLogging(c, fmi2True, 0, NULL) == fmi2OK, "debug logging on");
     EXPECT(fmi2DoStep(c, 0.0, 1.0, 0) == fmi2OK, "step with logging");
     fmi2FreeInstance(c);
@@ -151,13 +164,13 @@ static void states(void)
     fmi2DoStep(c, 0, 30.0, 0);
     fmi2FMUstate s = NULL;
     EXPECT(fmi2GetFMUstate(c, &s) == fmi2OK && s, "get state");
-    EXPECT(fmi2GetFMUstate(c, NULL) == fmi2Error, "get state NULL");
+    REFUSED(c, fmi2GetFMUstate(c, NULL), "get state NULL");
     size_t n = 0;
     EXPECT(fmi2SerializedFMUstateSize(c, s, &n) == fmi2OK && n > 100, "size");
-    EXPECT(fmi2SerializedFMUstateSize(c, NULL, &n) == fmi2Error, "size of NULL state");
+    REFUSED(c, fmi2SerializedFMUstateSize(c, NULL, &n), "size of NULL state");
     unsigned char *blob = malloc(n);
     EXPECT(fmi2SerializeFMUstate(c, s, (fmi2Byte *)blob, n) == fmi2OK, "serialize");
-    EXPECT(fmi2SerializeFMUstate(c, s, (fmi2Byte *)blob, n - 1) == fmi2Error, "serialize short buffer");
+    REFUSED(c, fmi2SerializeFMUstate(c, s, (fmi2Byte *)blob, n - 1), "serialize short buffer");
     fmi2FMUstate d = NULL;
     EXPECT(fmi2DeSerializeFMUstate(c, (fmi2Byte *)blob, n, &d) == fmi2OK && d, "deserialize");
     int bad_ok = 0;
@@ -186,10 +199,10 @@ static void states(void)
     }
     EXPECT(flips_ok == 0, "random blobs rejected");
     free(mut);
-    EXPECT(fmi2DeSerializeFMUstate(c, NULL, n, &d) == fmi2Error, "NULL blob");
-    EXPECT(fmi2SetFMUstate(c, NULL) == fmi2Error, "set NULL state");
+    REFUSED(c, fmi2DeSerializeFMUstate(c, NULL, n, &d), "NULL blob");
+    REFUSED(c, fmi2SetFMUstate(c, NULL), "set NULL state");
     int junk[64] = { 0 };
-    EXPECT(fmi2SetFMUstate(c, (fmi2FMUstate)junk) == fmi2Error, "set foreign state");
+    REFUSED(c, fmi2SetFMUstate(c, (fmi2FMUstate)junk), "set foreign state");
     EXPECT(fmi2SetFMUstate(c, d) == fmi2OK, "set deserialized");
     EXPECT(fmi2DoStep(c, 30.0, 5.0, 0) == fmi2OK, "continue after restore");
     EXPECT(fmi2FreeFMUstate(c, &s) == fmi2OK && s == NULL, "free");
@@ -233,7 +246,7 @@ static void unbounded(void)
     double lt = -1;
     fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &lt);
     EXPECT(lt > 0 && lt < 1e4, "last successful time");
-    EXPECT(fmi2DoStep(c, lt, 1.0, 0) == fmi2Discard, "stays discarded");
+    REFUSED(c, fmi2DoStep(c, lt, 1.0, 0), "no doStep after a discarded step (stepFailed)");
     EXPECT(fmi2Reset(c) == fmi2OK, "reset after discard");
     fmi2FreeInstance(c);
 }

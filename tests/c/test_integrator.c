@@ -1,5 +1,5 @@
 /*
- * test_integrator.c -- unit tests of the DOP853 integrator (fmu_src/integrator.c)
+ * test_integrator.c -- unit tests of the DOP853 integrator (fmu_src/integrators/integrator.c)
  * on problems with known solutions, without any model or FMI layer:
  *
  *   1. order of convergence: at fixed step size (loose tolerance, h = h_max)

@@ -1,6 +1,6 @@
 /*
  * fmi_api.h -- the FMI calls of the fuzz harness (fmi_fuzz.c), for the FMI 2.0 layer or, with
- * GF_FUZZ_FMI3, for the FMI 3.0 layer (fmi3_layer.c over the renamed FMI 2.0 engine). The harness's
+ * GF_FUZZ_FMI3, for the FMI 3.0 layer (fmi3_layer.c; both layers over the one instance core). The harness's
  * programs and oracles are the same for both; only these few lines differ. Statuses are FMI's numbers
  * (OK 0, Warning 1, Discard 2, Error 3), which the two versions share.
  */

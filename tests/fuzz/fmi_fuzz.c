@@ -9,15 +9,17 @@
  * Built with -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all, so that any memory error,
  * leak or undefined behaviour stops the run. Oracles checked here (abort() on violation):
  *
- *  1. a rejected call changes nothing: the instance's serialized state is the same bytes after a call
- *     that returned API_ERROR (doStep may instead leave the instance in its error state);
+ *  1. a rejected call changes nothing but the FMI state: the instance's serialized state is the same bytes
+ *     after a call that returned API_ERROR, except its state code, which is the error state's;
  *  2. after an OK doStep the FMU time (fmi2LastSuccessfulTime) is exactly cp + h;
  *  3. a state restored from its own serialization continues bit-identically (the same doStep from the
  *     live snapshot and from its deserialized copy gives the same status and the same bytes);
- *  4. no logged message is empty, and no call returns API_ERROR or API_DISCARD without one.
+ *  4. no logged message is empty, and no call returns API_ERROR or API_DISCARD without one;
+ *  5. restoring the state taken before a refused call recovers it: OK, and the same bytes as before.
  *
- * The work limit max_steps_per_call is held at or below FUZZ_MAX_STEPS so that no input runs for long
- * (the default bounds a call to seconds, far beyond a fuzzer's per-input budget).
+ * The work per input is capped so that every model runs thousands of inputs a second under the sanitizers:
+ * max_steps_per_call is held at or below FUZZ_MAX_STEPS (re-clamped before every call, since a restored blob may
+ * carry any value) and at most FUZZ_OPS calls make one program.
  */
 #include <float.h>
 #include <math.h>
@@ -30,9 +32,10 @@
 #include "fmu_state.h"
 #include "model.h"
 
-#define FUZZ_MAX_STEPS 20000.0
+#define FUZZ_MAX_STEPS 16.0
+#define FUZZ_OPS 48
 #define STATE_CODE_OFFSET 68 /* fmu_state.h: the FMI state code in a blob */
-#define STATE_ERROR 16u      /* fmi2_layer.c: ST_ERROR */
+#define STATE_ERROR 16u      /* instance.h: GF_STATE_ERROR */
 #define FIRST_DOUBLE 76u      /* fmu_state.h: time, start, stop, last time, then the values */
 
 typedef struct {
@@ -113,17 +116,47 @@ static void check_status(int st, const char *what)
     }
 }
 
-/* Oracle 1 around a call: the same bytes after API_ERROR (or the error state, where allowed). */
+/* Oracle 1 around a call: after API_ERROR the same bytes but the state code, which is the error state's (the
+ * checksum, which covers the code, is skipped too). */
 static void expect_unchanged(fuzz_ctx *f, int have_before, int st, int error_state_ok, const char *what)
 {
+    (void)error_state_ok;
     if (st != API_ERROR || !have_before) return;
     if (!snapshot_bytes(f, f->b)) return;
-    if (memcmp(f->a, f->b, f->blob_size) == 0) return;
-    if (error_state_ok && f->b[STATE_CODE_OFFSET] == STATE_ERROR) return;
-    size_t i = 0;
-    while (f->a[i] == f->b[i]) ++i;
-    fprintf(stderr, "oracle 1: %s returned API_ERROR but changed the instance (first at byte %zu)\n", what, i);
-    abort();
+    if (f->b[STATE_CODE_OFFSET] != STATE_ERROR) {
+        fprintf(stderr, "oracle 1: %s returned API_ERROR but left state code %u, not the error state\n", what,
+                (unsigned)f->b[STATE_CODE_OFFSET]);
+        abort();
+    }
+    for (size_t i = 0; i + 4 < f->blob_size; ++i) {
+        if (i >= STATE_CODE_OFFSET && i < STATE_CODE_OFFSET + 4) continue;
+        if (f->a[i] == f->b[i]) continue;
+        fprintf(stderr, "oracle 1: %s returned API_ERROR but changed the instance (first at byte %zu)\n", what, i);
+        abort();
+    }
+}
+
+/* Oracle 5: the state taken before a refused call (its bytes in f->a) restores, giving those bytes back. */
+static void recover(fuzz_ctx *f)
+{
+    void *s = NULL;
+    if (api_deserialize(f->c, (const unsigned char *)f->a, f->blob_size, &s) != API_OK || api_set_state(f->c, s) != API_OK
+        || !snapshot_bytes(f, f->b) || (f->a[STATE_CODE_OFFSET] != 32u && memcmp(f->a, f->b, f->blob_size) != 0)) {
+        fprintf(stderr, "oracle 5: the state taken before a refused call does not restore it: %s\n", last_message);
+        abort();
+    }
+    api_free_state(f->c, &s);
+}
+
+/* Hold the work limit at FUZZ_MAX_STEPS (where the state lets it be set). */
+static void clamp_work(fuzz_ctx *f)
+{
+    if (f->max_steps_vr < 0) return;
+    const unsigned vr = (unsigned)f->max_steps_vr;
+    int v = 0;
+    if (api_get_integer(f->c, &vr, 1, &v) != API_OK || v <= (int)FUZZ_MAX_STEPS) return;
+    const int lim = (int)FUZZ_MAX_STEPS;
+    if (api_set_integer(f->c, &vr, 1, &lim) != API_OK) recover(f);
 }
 
 /* ---- operations ------------------------------------------------------------------------------ */
@@ -334,19 +367,20 @@ static int op_lifecycle(fuzz_ctx *f, input *in, const char **what)
     }
 }
 
-static void run_op(fuzz_ctx *f, input *in)
+static int run_op(fuzz_ctx *f, input *in)
 {
     const uint8_t op = byte(in) % 8;
+    clamp_work(f);
     const int have_before = snapshot_bytes(f, f->a);
     messages_in_call = 0;
     int st = API_OK;
     const char *what = "op";
     switch (op) {
     case 0: case 1: st = op_set(f, in); what = "fmi2Set*"; break;
-    case 2: op_get(f, in); return;
-    case 3: case 4: op_step(f, in, have_before); return;
-    case 5: op_round_trip(f, in); return;
-    case 6: op_blob(f, in, have_before); return;
+    case 2: op_get(f, in); return API_OK;
+    case 3: case 4: st = op_step(f, in, have_before); return have_before ? st : API_OK;
+    case 5: op_round_trip(f, in); return API_OK;
+    case 6: st = op_blob(f, in, have_before); return have_before ? st : API_OK;
     default: {
         const uint8_t sel = byte(in);
         if (sel & 1) { st = op_saved(f, in); what = "FMU state"; }
@@ -357,6 +391,7 @@ static void run_op(fuzz_ctx *f, input *in)
     }
     check_status(st, what);
     expect_unchanged(f, have_before, st, 0, what);
+    return have_before ? st : API_OK;
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -382,7 +417,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     f.b = malloc(f.blob_size);
     if (!f.a || !f.b) abort();
     input in = { data, size };
-    for (int k = 0; k < 64 && in.n > 0; ++k) run_op(&f, &in);
+    for (int k = 0; k < FUZZ_OPS && in.n > 0; ++k)
+        if (run_op(&f, &in) == API_ERROR && (byte(&in) & 3) != 0) recover(&f); /* mostly go on from before */
     /* states the input never freed are freed by fmi2FreeInstance (LeakSanitizer checks it) */
     api_free(f.c);
     free(f.a);

@@ -57,12 +57,18 @@ static void outputs(gf_data *dd)
     p[V_TAU_2] = p[V_TAU_LOAD_0] + p[V_C_LOAD] * p[V_W_2] * fabs(p[V_W_2]);
 }
 
+/* Earlier releases (CHANGELOG.md). */
+static const gf_release releases[] = {
+    { "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+};
+
 static const gf_model drive_torques = {
     .model_name = "DriveTorques",
     .model_identifier = "DriveTorques",
-    .guid = "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}",
+    .guid = "{0feb5b69-4d73-4100-882a-0cdd9556e77c}",
     .description = "Motor (ramped DC-motor line) and load (~ speed squared) torques for the drivetrain example",
-    .version = "1.0.0",
+    .version = "1.1.0",
+    .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = 0, .n_d = 0,

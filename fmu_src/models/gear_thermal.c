@@ -62,13 +62,19 @@ static void outputs(gf_data *dd)
     dd->val[V_Q_OUT] = dd->val[V_HA] * dd->y[Y_DT];
 }
 
+/* Earlier releases (CHANGELOG.md). */
+static const gf_release releases[] = {
+    { "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+};
+
 static const gf_model gear_thermal = {
     .model_name = "GearThermal",
     .model_identifier = "GearThermal",
-    .guid = "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}",
+    .guid = "{317577b8-fc29-48f3-8a0f-9808fc100514}",
     .description = "Lumped thermal model of the gear bodies: heat capacity, convection to ambient, "
                    "mesh power loss as input",
-    .version = "1.0.0",
+    .version = "1.1.0",
+    .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = N_Y, .n_d = 0,

@@ -378,15 +378,16 @@ static void outputs(gf_data *dd)
 /* Earlier releases (CHANGELOG.md): 1.2.0 changed behaviour (the tolerance rule), not the state. */
 static const gf_release releases[] = {
     { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL },
+    { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL }, /* 1.3.0: FMI state machine conformed, same layout */
 };
 
 static const gf_model spur_gear_pair = {
     .model_name = "SpurGearPair",
     .model_identifier = "SpurGearPair",
-    .guid = "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}",
+    .guid = "{1538899c-b2be-462d-8503-d0ae2d4e5b0e}",
     .description = "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness "
                    "and transmission error following the pinion angle, thermal backlash and mesh power loss",
-    .version = "1.2.0",
+    .version = "1.3.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGP_N_VARS,
     .units = gf_mesh_units, .n_units = sizeof gf_mesh_units / sizeof gf_mesh_units[0],

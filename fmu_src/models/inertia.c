@@ -77,13 +77,19 @@ static void outputs(gf_data *dd)
     o[V_A] = (o[V_TAU_A] + o[V_TAU_B]) / o[V_J];
 }
 
+/* Earlier releases (CHANGELOG.md). */
+static const gf_release releases[] = {
+    { "{9b41e6d2-7c05-4f8a-b3e1-6a2d5c8f0e17}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+};
+
 static const gf_model inertia = {
     .model_name = "Inertia",
     .model_identifier = "Inertia",
-    .guid = "{9b41e6d2-7c05-4f8a-b3e1-6a2d5c8f0e17}",
+    .guid = "{8522d6d8-a9cb-47ed-948e-8a5b25b7dd10}",
     .description = "Rigid shaft with its own moment of inertia, driven by two torques held over each step "
                    "(exact constant-torque step)",
-    .version = "1.0.0",
+    .version = "1.1.0",
+    .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = N_Y, .n_d = 0,

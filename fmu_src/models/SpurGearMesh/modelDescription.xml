@@ -2,9 +2,9 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SpurGearMesh"
-  guid="{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}"
+  guid="{34b459e9-da8a-4eff-9d20-b65053df4b22}"
   description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
-  version="2.1.1"
+  version="2.2.0"
   generationTool="gearfmu"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
@@ -22,6 +22,7 @@
     providesDirectionalDerivative="false">
     <SourceFiles>
       <File name="fmi2_layer.c"/>
+      <File name="instance.c"/>
       <File name="fmu_state.c"/>
       <File name="gf_common.c"/>
       <File name="model.c"/>

@@ -3,6 +3,7 @@
   <BuildConfiguration modelIdentifier="GearThermal" description="GearThermal from C99 sources; the FMI 2.0 headers come from the importing tool">
     <SourceFileSet language="C99">
       <SourceFile name="fmi2_layer.c"/>
+      <SourceFile name="instance.c"/>
       <SourceFile name="fmu_state.c"/>
       <SourceFile name="gf_common.c"/>
       <SourceFile name="model.c"/>

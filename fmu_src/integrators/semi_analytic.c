@@ -771,14 +771,22 @@ int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b
     if (!tb->valid) return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: tables not prepared");
     if (!(t_end > s->t))
         return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: t_end = %.17g <= t = %.17g", t_end, s->t);
-    if (!(fabs(s->t) / tb->h < 0x1p52 && fabs(t_end) / tb->h < 0x1p52)) /* sub-interval indices stay exact */
-        return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: t = %.17g is too far from 0 for its grid of "
-                          "%.17g-long sub-intervals", fmax(fabs(s->t), fabs(t_end)), tb->h);
+    /* The grid's sub-interval indices stay exact below `far`: a step is integrated up to there at most, and one
+     * that ends beyond it stops there, at the time reached, as at the work limit (never an error: every step size
+     * the master may give is valid). */
+    const double far = tb->h * 0x1p52;
+    if (!(fabs(s->t) < far))
+        return gf_msg_set(msg, GF_INCOMPLETE, "semi-analytic integrator: t = %.17g is beyond the %.17g that its grid "
+                          "of %.17g-long sub-intervals resolves; nothing was integrated", s->t, far, tb->h);
+    const double end = fabs(t_end) < far ? t_end : nextafter(far, 0.0);
     sa_run R;
     begin(&R, tb, s, b, counts);
     double t_reached = s->t;
-    const int rc = run_to(&R, t_end, x_max, &t_reached, msg);
+    int rc = run_to(&R, end, x_max, &t_reached, msg);
     if (rc == GF_ERROR) return rc;
+    if (rc == GF_OK && end != t_end)
+        rc = gf_msg_set(msg, GF_INCOMPLETE, "semi-analytic integrator: stopped at t = %.17g, the end of what its grid "
+                        "of %.17g-long sub-intervals resolves, short of %.17g", t_reached, tb->h, t_end);
     if (R.n_w >= 4) {
         if (!R.orthonormal) gram_schmidt(R.w, R.stretch, counts->lyap); /* at the end of every doStep */
         flush_stretch(R.stretch, counts->lyap);

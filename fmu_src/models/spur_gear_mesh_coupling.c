@@ -369,14 +369,20 @@ static void outputs(gf_data *dd)
     o[SMC_N_EVENTS] = d[D_EVENTS];
 }
 
+/* Earlier releases (CHANGELOG.md). */
+static const gf_release releases[] = {
+    { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+};
+
 static const gf_model spur_gear_mesh_coupling = {
     .model_name = "SpurGearMeshCoupling",
     .model_identifier = "SpurGearMeshCoupling",
-    .guid = "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}",
+    .guid = "{8439a0c4-c421-4976-9f88-8b7d72169d08}",
     .description = "Spur gear mesh between two shafts that carry their own inertias: pinion and wheel angles and "
                    "speeds in, step-averaged reaction torques out; the stiffness, transmission error, thermal "
                    "backlash, damping and power loss of SpurGearPair",
-    .version = "1.0.0",
+    .version = "1.1.0",
+    .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SMC_N_VARS,
     .units = gf_mesh_units, .n_units = sizeof gf_mesh_units / sizeof gf_mesh_units[0],
     .display_units = gf_mesh_display_units,

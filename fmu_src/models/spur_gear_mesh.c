@@ -417,16 +417,17 @@ static const gf_release releases[] = {
     { "{5f0c2b7e-3d41-4c8a-9e6b-71a2d4c0e913}", "2.0.0",
       "2.1.0 added the parameter tangents (a state holds one more variable)" },
     { "{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}", "2.1.0", NULL }, /* its states restore: same layout */
+    { "{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}", "2.1.1", NULL }, /* 2.2.0: FMI state machine conformed, same layout */
 };
 
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
-    .guid = "{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}",
+    .guid = "{34b459e9-da8a-4eff-9d20-b65053df4b22}",
     .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
                    "and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between "
                    "contact switchings) or by DOP853 with contact-event location",
-    .version = "2.1.1",
+    .version = "2.2.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGM_N_VARS,
     .units = units, .n_units = sizeof units / sizeof units[0],
