@@ -26,7 +26,8 @@ def test_archive_layout(fmu_file):
     assert "modelDescription.xml" in names
     assert f"binaries/{fmpy.platform}/{MODEL}{fmpy.sharedLibraryExtension}" in names
     assert "sources/buildDescription.xml" in names
-    for f in ("fmi2_layer.c", "instance.c", "integrator.c", "gear_physics.c", "spur_gear_mesh.c", "model.h", "integrator.h"):
+    for f in ("fmi2_layer.c", "instance.c", "integrator.c", "gear_physics.c", "spur_gear_mesh.c", "model.h",
+              "integrator.h"):
         assert f"sources/{f}" in names
     # the FMI headers come from the importing tool, never from the FMU
     assert not any(Path(n).name.startswith("fmi2") and n.endswith(".h") for n in names)

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags, source_dir
+from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
 
 HERE = Path(__file__).parent
 

@@ -237,8 +237,11 @@ class GearFMU:
             raise FMUError(f"{self._fn}GetFMUstate", 3, list(self._call_messages))
 
     def _recover(self) -> None:
-        """Restore the slot: after a refused call (the error state) or a discarded step (FMI 2.0 stepFailed),
-        restoring an FMU state returns the instance to step mode, as both standards allow."""
+        """Restore the slot, back to step mode.
+
+        After a refused call (the error state) or a discarded step (FMI 2.0 stepFailed), restoring an FMU state
+        returns the instance to step mode, as both standards allow.
+        """
         if self._setState(self._component, self._slot) > _WARNING:
             raise FMUError(f"{self._fn}SetFMUstate", 3, list(self._call_messages))
 
