@@ -138,7 +138,7 @@ def test_a_state_of_2_0_0_is_refused_naming_both_versions(gear):
     blob = (DATA / "SpurGearMesh-2.0.0.state").read_bytes()
     gear.setup({"s": 0.3})
     reference = gear.save_state()
-    with pytest.raises(FMUError, match=r"saved by SpurGearMesh 2\.0\.0; this FMU is SpurGearMesh 2\.1\.\d.*tangents"):
+    with pytest.raises(FMUError, match=r"saved by SpurGearMesh 2\.0\.0; this FMU is SpurGearMesh 2\.\d\.\d.*tangents"):
         gear.restore_state(blob)
     assert gear.save_state() == reference  # nothing lost
 
@@ -152,7 +152,7 @@ def test_a_state_of_a_compatible_earlier_release_restores_and_continues():
 
     saved = json.loads((DATA / "SpurGearPair-1.1.0.json").read_text())
     with GearFMU(fmu_path("SpurGearPair")) as g:
-        assert g.model.version == "1.2.0"
+        assert g.model.version == "1.3.0"
         g.setup(saved["params"])
         g.restore_state((DATA / "SpurGearPair-1.1.0.state").read_bytes())
         names = list(saved["outputs"])

@@ -972,14 +972,11 @@ gf_status gf_do_step(gf_instance *c, const char *fn, double current, double h, g
     if (check_step(c, fn, current, h) != GF_STATUS_OK) return GF_STATUS_ERROR;
     const double t = c->data.time, t_end = current + h;
     info->last_time = c->sc.last_time;
-    if (t_end == current) { /* a step too small to move the time: nothing to integrate */
-        c->data.time = c->sc.last_time = info->last_time = current;
-        return GF_STATUS_OK;
-    }
     txn_begin(c);
     c->data.time = current; /* adopt the master's time, so that the two never drift apart */
     gf_msg msg = { c->msg, sizeof c->msg };
-    const int res = c->m->do_step(&c->data, t_end, &msg);
+    /* a step too short to move the time has nothing to integrate: the outputs at the adopted time */
+    const int res = t_end == current ? GF_OK : c->m->do_step(&c->data, t_end, &msg);
     c->sc.last_time = c->data.time;
     c->m->outputs(&c->data);
     char text[MSG_SIZE];

@@ -374,7 +374,14 @@ class GearFMU:
         vrs = [self.variable(name).value_reference for name in values]
         if self.fmi == 3:
             raise FMUError("fmi3SetRealInputDerivatives", 3, ["FMI 3.0 Co-Simulation has no input derivatives"])
-        self._call("setRealInputDerivatives", vrs, [order] * len(vrs), [float(x) for x in values.values()])
+        if self._initialized:
+            self._checkpoint()  # a refusal leaves the instance in the error state: restore it, lose nothing
+        try:
+            self._call("setRealInputDerivatives", vrs, [order] * len(vrs), [float(x) for x in values.values()])
+        except FMUError:
+            if self._initialized:
+                self._recover()
+            raise
 
     def setup(self, params: Mapping[str, float] | None = None, start_time: float = 0.0) -> None:
         """Reset the instance, apply ``params`` and initialize at ``start_time``.

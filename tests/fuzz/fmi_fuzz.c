@@ -140,9 +140,14 @@ static void expect_unchanged(fuzz_ctx *f, int have_before, int st, int error_sta
 static void recover(fuzz_ctx *f)
 {
     void *s = NULL;
-    if (api_deserialize(f->c, (const unsigned char *)f->a, f->blob_size, &s) != API_OK || api_set_state(f->c, s) != API_OK
-        || !snapshot_bytes(f, f->b) || (f->a[STATE_CODE_OFFSET] != 32u && memcmp(f->a, f->b, f->blob_size) != 0)) {
-        fprintf(stderr, "oracle 5: the state taken before a refused call does not restore it: %s\n", last_message);
+    const int rc_d = api_deserialize(f->c, (const unsigned char *)f->a, f->blob_size, &s);
+    const int rc_s = rc_d == API_OK ? api_set_state(f->c, s) : API_ERROR;
+    const int got = rc_s == API_OK && snapshot_bytes(f, f->b);
+    size_t at = 0;
+    while (got && at < f->blob_size && f->a[at] == f->b[at]) ++at;
+    if (!got || (f->a[STATE_CODE_OFFSET] != 32u && at < f->blob_size)) {
+        fprintf(stderr, "oracle 5: the state taken before a refused call does not restore it (deserialize %d, set "
+                "%d, first different byte %zu of %zu): %s\n", rc_d, rc_s, at, f->blob_size, last_message);
         abort();
     }
     api_free_state(f->c, &s);
