@@ -30,6 +30,7 @@ def build(model: str, out: Path, fmi: int = 2) -> Path:
     exe = out / f"fuzz_{model}_fmi{fmi}"
     defines = ["-DGF_FUZZ_FMI3"] if fmi == 3 else []
     cmd = [clang, "-std=c99", "-g", "-O1", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
+           f"-fsanitize-coverage-ignorelist={FUZZ / 'coverage_ignore.txt'}",
            "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, *include_flags(), f"-I{fmi_headers()}",
            "-o", str(exe), str(FUZZ / "fmi_fuzz.c"), *map(str, c_sources(model, fmi)), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)

@@ -4,11 +4,12 @@
  *
  * For each state an instance can be in (instantiated, initialization mode, step mode, step failed after a
  * discarded step, terminated, error) and each FMI function, a fresh instance is driven into the state and the
- * function is called with valid arguments. A call the standard forbids in that state must answer Error (and
- * leave the instance in the error state); the table below is the standard's (FMI 2.0 section 4.2.4, the
- * Reference FMUs' MASK_fmi2*; FMI 3.0 section 4.2 for an FMU without event mode), written here apart from the
+ * function is called with valid arguments. A call the standard forbids in that state must answer Error (that it
+ * also leaves the instance in the error state, the REFUSED checks of the other harnesses show); the table below
+ * is the standard's (FMI 2.0 section 4.2.4, the Reference FMUs' MASK_fmi2*; FMI 3.0 section 4.2 for an FMU without event mode), written here apart from the
  * FMU's own mask table. Prints "pairs P, forbidden F, accepted forbidden A, refused allowed R" and one line per
- * accepted forbidden pair; exits 1 when A > 0. Built with ASan and UBSan.
+ * accepted forbidden pair; exits 1 when A > 0 or a finding fails. Built with ASan and UBSan. It uses the FMI
+ * functions and the model table only, so that it also builds against an earlier FMI layer.
  */
 #include <math.h>
 #include <stdbool.h>
@@ -21,7 +22,6 @@
 #else
 #include "fmi2Functions.h"
 #endif
-#include "instance.h"
 #include "model.h"
 
 enum { INST = 1, INIT = 2, STEP = 4, TERM = 8, ERR = 16, FAIL = 32 };
@@ -65,6 +65,12 @@ static int set_work_limit(void *c)
     return fmi2SetInteger(c, &vr, 1, &one);
 }
 static int long_step(void *c) { return fmi2DoStep(c, 0.0, 1e3, 0); }
+static int step_on(void *c)
+{
+    double t = 0.0;
+    fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &t);
+    return fmi2DoStep(c, t, 1e-3, 0);
+}
 static int get_state(void *c, void **s) { return fmi2GetFMUstate(c, s); }
 static void serialize(ctx *x)
 {
@@ -158,6 +164,13 @@ static int set_work_limit(void *c)
     return fmi3SetInt32(c, &vr, 1, &one, 1);
 }
 static int long_step(void *c) { return do_step(c, 0.0, 1e3); }
+static int step_on(void *c)
+{
+    double t = 0.0;
+    const fmi3ValueReference vr = (fmi3ValueReference)M->n_vars;
+    fmi3GetFloat64(c, &vr, 1, &t, 1);
+    return do_step(c, t, 1e-3);
+}
 static int get_state(void *c, void **s) { return fmi3GetFMUState(c, s); }
 static void serialize(ctx *x)
 {
@@ -288,10 +301,6 @@ static void check(const char *fn, unsigned allowed, int (*call)(ctx *))
             ++skipped;
             continue;
         }
-        if (gf_state_of(gf_instance_of(x.c)) != STATES[k]) {
-            printf("setup: %s reached state %u, not %s\n", fn, gf_state_of(gf_instance_of(x.c)), STATE_NAMES[k]);
-            ++accepted_forbidden;
-        }
         get_state(x.c, &x.s);
         serialize(&x);
         const int rc = call(&x);
@@ -299,7 +308,7 @@ static void check(const char *fn, unsigned allowed, int (*call)(ctx *))
         ++pairs;
         if (!(allowed & STATES[k])) {
             ++forbidden;
-            if (ok || gf_state_of(gf_instance_of(x.c)) != GF_STATE_ERROR) {
+            if (ok) {
                 ++accepted_forbidden;
                 printf("ACCEPTED FORBIDDEN: %s in state %s (status %d)\n", fn, STATE_NAMES[k], rc);
             }
@@ -341,7 +350,7 @@ static int findings(void)
 #else
         bad += fmi2SetFMUstate(f, t) != fmi2OK;
 #endif
-        bad += gf_state_of(gf_instance_of(f)) != GF_STATE_STEP;
+        bad += step_on(f) == ERROR_; /* step mode again: a doStep is accepted (it may stop at the work limit) */
         release(f);
     }
     if (bad) printf("FINDINGS: %d failed\n", bad);
@@ -350,6 +359,7 @@ static int findings(void)
 
 int main(void)
 {
+    setvbuf(stdout, NULL, _IONBF, 0); /* every line out before a sanitizer stops the run */
     M = gf_model_definition();
     for (size_t i = 0; i < M->n_vars; ++i)
         if (strcmp(M->vars[i].name, "max_steps_per_call") == 0) max_steps_vr = (long)i;
@@ -357,5 +367,6 @@ int main(void)
     CALLS(RUN_CHECK)
     printf("%s: pairs %d, forbidden %d, accepted forbidden %d, refused allowed %d, unreachable %d\n", M->model_name,
            pairs, forbidden, accepted_forbidden, refused_allowed, skipped);
-    return (accepted_forbidden || findings()) ? 1 : 0;
+    const int bad = findings();
+    return (accepted_forbidden || bad) ? 1 : 0;
 }
