@@ -9,23 +9,35 @@
 
 #include "model.h"
 
-enum { V_TAU_STALL, V_W_NOLOAD, V_T_RAMP, V_TAU_LOAD_0, V_C_LOAD, V_W_1, V_W_2, V_TAU_1, V_TAU_2, N_VARS };
+/* The variables in value-reference order, written once as ENTRY(name in the enum, table entry): the enum
+ * and the table are both expanded from it, so they cannot disagree; a variable added later goes at the end
+ * (earlier value references stay). */
+#define VARIABLES(ENTRY)                                                                                                \
+    ENTRY(TAU_STALL, { "tau_stall", GF_REAL, GF_PARAMETER, GF_FIXED, 120.0, "N.m", NULL, "Motor stall torque", NONE, 0 }) \
+    ENTRY(W_NOLOAD, { "w_noload", GF_REAL, GF_PARAMETER, GF_FIXED, 160.0, "rad/s", NULL, "Motor no-load speed", 0.0,    \
+        INFINITY, GF_MIN_EXCL })                                                                                        \
+    ENTRY(T_RAMP, { "t_ramp", GF_REAL, GF_PARAMETER, GF_FIXED, 0.5, "s", NULL, "Duration of the start-up ramp", 0.0,    \
+        INFINITY, 0 })                                                                                                  \
+    ENTRY(TAU_LOAD_0, { "tau_load_0", GF_REAL, GF_PARAMETER, GF_FIXED, 2.0, "N.m", NULL,                                \
+        "Constant part of the load torque", NONE, 0 })                                                                  \
+    ENTRY(C_LOAD, { "c_load", GF_REAL, GF_PARAMETER, GF_FIXED, 0.01, "N.m.s2", NULL,                                    \
+        "Load torque per squared wheel speed", 0.0, INFINITY, 0 })                                                      \
+    ENTRY(W_1, { "w_1", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Pinion (motor) speed", NONE, 0 })        \
+    ENTRY(W_2, { "w_2", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Wheel (load) speed", NONE, 0 })          \
+    ENTRY(TAU_1, { "tau_1", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Motor torque on the pinion", NONE,    \
+        0 })                                                                                                            \
+    ENTRY(TAU_2, { "tau_2", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Load torque on the wheel", NONE, 0    \
+        })
+
+#define VARIABLES_ENUM(id, ...) V_##id,
+enum { VARIABLES(VARIABLES_ENUM) N_VARS };
+#undef VARIABLES_ENUM
 
 #define NONE (-INFINITY), INFINITY
 
-static const gf_variable vars[N_VARS] = {
-    { "tau_stall", GF_REAL, GF_PARAMETER, GF_FIXED, 120.0, "N.m", NULL, "Motor stall torque", NONE, 0 },
-    { "w_noload", GF_REAL, GF_PARAMETER, GF_FIXED, 160.0, "rad/s", NULL, "Motor no-load speed",
-      0.0, INFINITY, GF_MIN_EXCL },
-    { "t_ramp", GF_REAL, GF_PARAMETER, GF_FIXED, 0.5, "s", NULL, "Duration of the start-up ramp", 0.0, INFINITY, 0 },
-    { "tau_load_0", GF_REAL, GF_PARAMETER, GF_FIXED, 2.0, "N.m", NULL, "Constant part of the load torque", NONE, 0 },
-    { "c_load", GF_REAL, GF_PARAMETER, GF_FIXED, 0.01, "N.m.s2", NULL, "Load torque per squared wheel speed",
-      0.0, INFINITY, 0 },
-    { "w_1", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Pinion (motor) speed", NONE, 0 },
-    { "w_2", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Wheel (load) speed", NONE, 0 },
-    { "tau_1", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Motor torque on the pinion", NONE, 0 },
-    { "tau_2", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "N.m", NULL, "Load torque on the wheel", NONE, 0 },
-};
+#define VARIABLES_ENTRY(id, ...) [V_##id] = __VA_ARGS__,
+static const gf_variable vars[N_VARS] = { VARIABLES(VARIABLES_ENTRY) };
+#undef VARIABLES_ENTRY
 
 #undef NONE
 

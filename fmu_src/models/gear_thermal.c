@@ -11,22 +11,33 @@
 
 #include "model.h"
 
-enum { V_C_TH, V_HA, V_DT_0, V_P_LOSS, V_DT, V_Q_OUT, N_VARS };
+/* The variables in value-reference order, written once as ENTRY(name in the enum, table entry): the enum
+ * and the table are both expanded from it, so they cannot disagree; a variable added later goes at the end
+ * (earlier value references stay). */
+#define VARIABLES(ENTRY)                                                                                                \
+    ENTRY(C_TH, { "C_th", GF_REAL, GF_PARAMETER, GF_FIXED, 3000.0, "J/K", NULL, "Heat capacity of the gear bodies",     \
+        0.0, INFINITY, GF_MIN_EXCL })                                                                                   \
+    ENTRY(HA, { "hA", GF_REAL, GF_PARAMETER, GF_FIXED, 5.0, "W/K", NULL,                                                \
+        "Convective conductance to ambient (h times area)", 0.0, INFINITY, GF_MIN_EXCL })                               \
+    ENTRY(DT_0, { "dT_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "K", NULL, "Initial temperature rise above ambient",    \
+        NONE, 0 })                                                                                                      \
+    ENTRY(P_LOSS, { "P_loss", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat input (mesh power loss)", NONE,   \
+        0 })                                                                                                            \
+    ENTRY(DT, { "dT", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "K", NULL, "Temperature rise of the gear bodies",         \
+        NONE, GF_ROLE_TEMPERATURE })                                                                                    \
+    ENTRY(Q_OUT, { "Q_out", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat flow to ambient hA dT", NONE, 0    \
+        })
+
+#define VARIABLES_ENUM(id, ...) V_##id,
+enum { VARIABLES(VARIABLES_ENUM) N_VARS };
+#undef VARIABLES_ENUM
 enum { Y_DT, N_Y };
 
 #define NONE (-INFINITY), INFINITY
 
-static const gf_variable vars[N_VARS] = {
-    { "C_th", GF_REAL, GF_PARAMETER, GF_FIXED, 3000.0, "J/K", NULL, "Heat capacity of the gear bodies",
-      0.0, INFINITY, GF_MIN_EXCL },
-    { "hA", GF_REAL, GF_PARAMETER, GF_FIXED, 5.0, "W/K", NULL, "Convective conductance to ambient (h times area)",
-      0.0, INFINITY, GF_MIN_EXCL },
-    { "dT_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "K", NULL, "Initial temperature rise above ambient", NONE, 0 },
-    { "P_loss", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat input (mesh power loss)", NONE, 0 },
-    { "dT", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "K", NULL, "Temperature rise of the gear bodies", NONE,
-      GF_ROLE_TEMPERATURE },
-    { "Q_out", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat flow to ambient hA dT", NONE, 0 },
-};
+#define VARIABLES_ENTRY(id, ...) [V_##id] = __VA_ARGS__,
+static const gf_variable vars[N_VARS] = { VARIABLES(VARIABLES_ENTRY) };
+#undef VARIABLES_ENTRY
 
 #undef NONE
 

@@ -14,25 +14,34 @@
 
 #include "model.h"
 
-enum { V_J, V_PHI_0, V_W_0, V_TAU_A, V_TAU_B, V_PHI, V_W, V_A, N_VARS };
+/* The variables in value-reference order, written once as ENTRY(name in the enum, table entry): the enum
+ * and the table are both expanded from it, so they cannot disagree; a variable added later goes at the end
+ * (earlier value references stay). */
+#define VARIABLES(ENTRY)                                                                                                \
+    ENTRY(J, { "J", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0015, "kg.m2", NULL, "Moment of inertia of the shaft",           \
+        0.0, INFINITY, GF_MIN_EXCL })                                                                                   \
+    ENTRY(PHI_0, { "phi_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "rad", NULL, "Initial angle", NONE, 0 })              \
+    ENTRY(W_0, { "w_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "rad/s", NULL, "Initial speed", NONE, 0 })                \
+    ENTRY(TAU_A, { "tau_a", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "N.m", NULL,                                         \
+        "Torque on the shaft (e.g. motor or mesh), positive in the direction of rotation", NONE, 0 })                   \
+    ENTRY(TAU_B, { "tau_b", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "N.m", NULL,                                         \
+        "Second torque on the shaft (e.g. mesh or minus a load), positive in the direction of rotation",                \
+        NONE, 0 })                                                                                                      \
+    ENTRY(PHI, { "phi", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "rad", NULL, "Shaft angle", NONE, 0 })                  \
+    ENTRY(W, { "omega", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Shaft speed", NONE, 0 })                \
+    ENTRY(A, { "domega", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "rad/s2", NULL,                                        \
+        "Angular acceleration (tau_a + tau_b) / J at the current torques", NONE, 0 })
+
+#define VARIABLES_ENUM(id, ...) V_##id,
+enum { VARIABLES(VARIABLES_ENUM) N_VARS };
+#undef VARIABLES_ENUM
 enum { Y_PHI, Y_W, N_Y };
 
 #define NONE (-INFINITY), INFINITY
 
-static const gf_variable vars[N_VARS] = {
-    { "J", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0015, "kg.m2", NULL, "Moment of inertia of the shaft",
-      0.0, INFINITY, GF_MIN_EXCL },
-    { "phi_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "rad", NULL, "Initial angle", NONE, 0 },
-    { "w_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "rad/s", NULL, "Initial speed", NONE, 0 },
-    { "tau_a", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "N.m", NULL,
-      "Torque on the shaft (e.g. motor or mesh), positive in the direction of rotation", NONE, 0 },
-    { "tau_b", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "N.m", NULL,
-      "Second torque on the shaft (e.g. mesh or minus a load), positive in the direction of rotation", NONE, 0 },
-    { "phi", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "rad", NULL, "Shaft angle", NONE, 0 },
-    { "omega", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "rad/s", NULL, "Shaft speed", NONE, 0 },
-    { "domega", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "rad/s2", NULL,
-      "Angular acceleration (tau_a + tau_b) / J at the current torques", NONE, 0 },
-};
+#define VARIABLES_ENTRY(id, ...) [V_##id] = __VA_ARGS__,
+static const gf_variable vars[N_VARS] = { VARIABLES(VARIABLES_ENTRY) };
+#undef VARIABLES_ENTRY
 
 #undef NONE
 

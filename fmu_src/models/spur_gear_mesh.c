@@ -44,67 +44,9 @@ enum { TANGENTS_NONE = 0, TANGENTS_LYAPUNOV = 1, TANGENTS_ALL = 2 };
 #define OFF_BELOW_1 " (NaN with tangents = 0)"
 #define OFF_BELOW_2 " (NaN with tangents < 2)"
 
-static const gf_variable vars[SGM_N_VARS] = {
-    PAR("s", R, 0.1, NULL, NULL, "Time-varying stiffness coefficient k_a/k_m (first harmonic)", NONE, GF_ROLE_KEY),
-    PAR("s2", R, 0.0, NULL, NULL, "Second stiffness harmonic amplitude k_2/k_m", NONE, 0),
-    PAR("s3", R, 0.0, NULL, NULL, "Third stiffness harmonic amplitude k_3/k_m", NONE, 0),
-    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio", 0.0, INFINITY, GF_ROLE_KEY),
-    PAR("F_m", R, 0.1, NULL, NULL, "Dimensionless mean load", NONE, 0),
-    PAR("F_h", R, 0.05, NULL, NULL, "Dimensionless transmission-error amplitude", NONE, 0),
-    PAR("omega_h", R, 1.0, NULL, NULL, "Dimensionless mesh frequency omega_h/omega_0", 0.0, INFINITY,
-        GF_MIN_EXCL | GF_ROLE_FREQUENCY),
-    PAR("phi_h", R, 0.0, "rad", "deg", "Phase of the error excitation relative to the stiffness", NONE, 0),
-    PAR("b", R, 0.5, NULL, NULL, "Dimensionless nominal half backlash (cold)", 0.0, INFINITY, 0),
-    PAR("module", R, 0.005, "m", "mm", "Gear module m", 0.0, INFINITY, GF_MIN_EXCL),
-    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the driving gear", 1.0, INFINITY, 0),
-    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the driven gear", 1.0, INFINITY, 0),
-    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle", 0.0, M_PI / 2, GF_MIN_EXCL | GF_MAX_EXCL),
-    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient of the gears", 0.0, INFINITY, 0),
-    PAR("b_c", R, 2e-4, "m", "mm", "Displacement length scale b_c (nominal backlash 2 b b_c)", 0.0, INFINITY,
-        GF_MIN_EXCL),
-    PAR("x0", R, 0.0, NULL, NULL, "Initial dimensionless transmission error", NONE, GF_ROLE_INITIAL_STATE),
-    PAR("v0", R, 0.0, NULL, NULL, "Initial dimensionless velocity", NONE, GF_ROLE_INITIAL_STATE),
-    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the DOP853 integrator (method = 1)", 1e-15, 1.0,
-        GF_MAX_EXCL),
-    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the DOP853 integrator (method = 1)", 0.0, INFINITY,
-        GF_MIN_EXCL), /* > 0: with atol = 0 a zero state component makes the error norm 0/0 */
-    PAR("x_max", R, 1e3, NULL, NULL, "Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)",
-        0.0, INFINITY, GF_MIN_EXCL),
-    { "dT", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL, "Gear temperature rise Delta T_1", NONE,
-      GF_ROLE_TEMPERATURE | GF_ROLE_KEY },
-    OUT("x", R, "Dimensionless dynamic transmission error", NULL, GF_ROLE_STATE),
-    OUT("v", R, "Dimensionless velocity dx/dt", NULL, GF_ROLE_STATE),
-    OUT("b_eff", R, "Effective dimensionless half backlash b' = b - Delta_b1/(2 b_c)", NULL, GF_ROLE_CLEARANCE),
-    OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "m", 0),
-    OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL, GF_ROLE_FORCE),
-    DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT),
-    OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start" OFF_BELOW_1, NULL,
-        GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF),
-    OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector" OFF_BELOW_1, NULL,
-        GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF),
-    DOUT("n_steps", R, "Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) "
-         "since the start", 0),
-    DOUT("n_events", R, "Located contact switchings since the start", 0),
-    PAR("method", I, 0.0, NULL, NULL, "Integrator: 0 semi-analytic (exact linear maps between contact switchings), "
-        "1 DOP853 with contact-event location", 0.0, 1.0, 0),
-    DOUT("stm_xx", R, "State-transition matrix of the last doStep: dx(end)/dx(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
-    DOUT("stm_xv", R, "State-transition matrix of the last doStep: dx(end)/dv(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
-    DOUT("stm_vx", R, "State-transition matrix of the last doStep: dv(end)/dx(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
-    DOUT("stm_vv", R, "State-transition matrix of the last doStep: dv(end)/dv(start)" OFF_BELOW_2, GF_ROLE_STM | GF_NAN_WHEN_OFF),
-    DOUT("x_lo", R, "Smallest x over the last doStep (turning points located)" OFF_BELOW_2,
-         GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF),
-    DOUT("x_hi", R, "Largest x over the last doStep (turning points located)" OFF_BELOW_2,
-         GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF),
-    { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,
-      "Work limit of one doStep: integrator steps (method = 1) or sub-interval pieces (method = 0) beyond "
-      "which it stops and returns fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0,
-      0 },
-    PAR("tangents", I, 2.0, NULL, NULL, "What is integrated beside x and v: 0 nothing, 1 the two Lyapunov tangent "
-        "vectors (lyap_sum, lyap_sum2), 2 also the state-transition matrix and the extremes of x (stm_*, x_lo, "
-        "x_hi); the outputs left out read NaN. With method = 0 x and v are the same bit for bit for every value; "
-        "DOP853 (method = 1) controls its step by the integrated tangents too, so its steps differ",
-        0.0, 2.0, GF_ROLE_TANGENTS),
-};
+#define SGM_ENTRY(id, ...) [SGM_##id] = __VA_ARGS__,
+static const gf_variable vars[SGM_N_VARS] = { SGM_VARIABLES(SGM_ENTRY) };
+#undef SGM_ENTRY
 
 #undef R
 #undef I
@@ -298,27 +240,28 @@ static int do_step_dop853(gf_data *dd, double t_end, gf_msg *msg)
     yl[N_Y] = 1.0; yl[N_Y + 1] = 0.0; yl[N_Y + 2] = 0.0; yl[N_Y + 3] = 1.0;
     double ex[2] = { dd->y[Y_X], dd->y[Y_X] };
     const int tangents = (int)p[SGM_TANGENTS];
-    gf_ode ode;
-    ode.n = 2;
-    ode.n_tan = (tangents == TANGENTS_ALL) ? 4 : (tangents == TANGENTS_LYAPUNOV) ? 2 : 0;
-    ode.n_gs = (tangents == TANGENTS_NONE) ? 0 : 2;
     int stm_exp = 0;
-    ode.free_exp2 = &stm_exp;
-    ode.extreme_index = (tangents == TANGENTS_ALL) ? Y_X : -1;
-    ode.extremes = ex;
-    ode.n_g = (c.b > 0.0) ? 2 : 0;
-    ode.ctx = &c;
-    ode.rhs = rhs;
-    ode.switching = switching;
-    ode.on_switch = on_switch;
-    ode.resync = resync;
-    ode.rtol = p[SGM_RTOL];
-    ode.atol = p[SGM_ATOL];
-    ode.h_max = fmin(2.0 * M_PI / c.w, 2.0 * M_PI) / 8.0;
-    ode.y_max = p[SGM_X_MAX];
-    ode.max_steps = p[SGM_MAX_STEPS];
-    ode.bound_first = 0;
-    ode.bound_count = 2;
+    const gf_ode ode = {
+        .n = 2,
+        .n_tan = (tangents == TANGENTS_ALL) ? 4 : (tangents == TANGENTS_LYAPUNOV) ? 2 : 0,
+        .n_gs = (tangents == TANGENTS_NONE) ? 0 : 2,
+        .free_exp2 = &stm_exp,
+        .extreme_index = (tangents == TANGENTS_ALL) ? Y_X : -1,
+        .extremes = ex,
+        .n_g = (c.b > 0.0) ? 2 : 0,
+        .ctx = &c,
+        .rhs = rhs,
+        .switching = switching,
+        .on_switch = on_switch,
+        .resync = resync,
+        .rtol = p[SGM_RTOL],
+        .atol = p[SGM_ATOL],
+        .h_max = fmin(2.0 * M_PI / c.w, 2.0 * M_PI) / 8.0,
+        .y_max = p[SGM_X_MAX],
+        .max_steps = p[SGM_MAX_STEPS],
+        .bound_first = 0,
+        .bound_count = 2,
+    };
 
     const int rc = gf_ode_integrate(&ode, &dd->time, yl, t_end, d + D_H, d + D_LYAP1, msg);
     memcpy(dd->y, yl, N_Y * sizeof(double));

@@ -21,18 +21,86 @@
 
 #include "model.h"
 
-enum {
-    SGM_S = 0, SGM_S2, SGM_S3, SGM_XI, SGM_F_M, SGM_F_H, SGM_OMEGA_H, SGM_PHI_H,
-    SGM_B, SGM_MODULE, SGM_Z1, SGM_Z2, SGM_ALPHA, SGM_GAMMA, SGM_B_C,
-    SGM_X0, SGM_V0, SGM_RTOL, SGM_ATOL, SGM_X_MAX,
-    SGM_DT,
-    SGM_X, SGM_V, SGM_B_EFF, SGM_DELTA_B, SGM_MESH_FORCE, SGM_CONTACT,
-    SGM_LYAP_SUM, SGM_LYAP_SUM2, SGM_N_STEPS, SGM_N_EVENTS,
-    SGM_METHOD,
-    SGM_STM_XX, SGM_STM_XV, SGM_STM_VX, SGM_STM_VV, SGM_X_LO, SGM_X_HI,
-    SGM_MAX_STEPS,
-    SGM_TANGENTS,
-    SGM_N_VARS
-};
+/* The variables in value-reference order, written once: ENTRY(name in the enum, table entry in spur_gear_mesh.c's
+ * PAR/OUT/DOUT notation). The enum below and the table are both expanded from it, so they cannot disagree;
+ * a variable added later goes at the end (earlier value references stay). */
+#define SGM_VARIABLES(ENTRY)                                                                                            \
+    ENTRY(S, PAR("s", R, 0.1, NULL, NULL, "Time-varying stiffness coefficient k_a/k_m (first harmonic)", NONE,          \
+        GF_ROLE_KEY))                                                                                                   \
+    ENTRY(S2, PAR("s2", R, 0.0, NULL, NULL, "Second stiffness harmonic amplitude k_2/k_m", NONE, 0))                    \
+    ENTRY(S3, PAR("s3", R, 0.0, NULL, NULL, "Third stiffness harmonic amplitude k_3/k_m", NONE, 0))                     \
+    ENTRY(XI, PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio", 0.0, INFINITY, GF_ROLE_KEY))                         \
+    ENTRY(F_M, PAR("F_m", R, 0.1, NULL, NULL, "Dimensionless mean load", NONE, 0))                                      \
+    ENTRY(F_H, PAR("F_h", R, 0.05, NULL, NULL, "Dimensionless transmission-error amplitude", NONE, 0))                  \
+    ENTRY(OMEGA_H, PAR("omega_h", R, 1.0, NULL, NULL, "Dimensionless mesh frequency omega_h/omega_0", 0.0, INFINITY,    \
+        GF_MIN_EXCL | GF_ROLE_FREQUENCY))                                                                               \
+    ENTRY(PHI_H, PAR("phi_h", R, 0.0, "rad", "deg", "Phase of the error excitation relative to the stiffness", NONE,    \
+        0))                                                                                                             \
+    ENTRY(B, PAR("b", R, 0.5, NULL, NULL, "Dimensionless nominal half backlash (cold)", 0.0, INFINITY, 0))              \
+    ENTRY(MODULE, PAR("module", R, 0.005, "m", "mm", "Gear module m", 0.0, INFINITY, GF_MIN_EXCL))                      \
+    ENTRY(Z1, PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the driving gear", 1.0, INFINITY, 0))                  \
+    ENTRY(Z2, PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the driven gear", 1.0, INFINITY, 0))                   \
+    ENTRY(ALPHA, PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle", 0.0, M_PI / 2, GF_MIN_EXCL |       \
+        GF_MAX_EXCL))                                                                                                   \
+    ENTRY(GAMMA, PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient of the gears", 0.0,         \
+        INFINITY, 0))                                                                                                   \
+    ENTRY(B_C, PAR("b_c", R, 2e-4, "m", "mm", "Displacement length scale b_c (nominal backlash 2 b b_c)", 0.0,          \
+        INFINITY, GF_MIN_EXCL))                                                                                         \
+    ENTRY(X0, PAR("x0", R, 0.0, NULL, NULL, "Initial dimensionless transmission error", NONE,                           \
+        GF_ROLE_INITIAL_STATE))                                                                                         \
+    ENTRY(V0, PAR("v0", R, 0.0, NULL, NULL, "Initial dimensionless velocity", NONE, GF_ROLE_INITIAL_STATE))             \
+    ENTRY(RTOL, PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the DOP853 integrator (method = 1)", 1e-15,     \
+        1.0, GF_MAX_EXCL))                                                                                              \
+    ENTRY(ATOL, PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance of the DOP853 integrator (method = 1)", 0.0,      \
+        INFINITY, GF_MIN_EXCL) /* > 0: with atol = 0 a zero state component makes the error norm 0/0 */)                \
+    ENTRY(X_MAX, PAR("x_max", R, 1e3, NULL, NULL,                                                                       \
+        "Bound on |x|: beyond it doStep returns fmi2Discard (unbounded motion)", 0.0, INFINITY,                         \
+        GF_MIN_EXCL))                                                                                                   \
+    ENTRY(DT, { "dT", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL, "Gear temperature rise Delta T_1", NONE,             \
+        GF_ROLE_TEMPERATURE | GF_ROLE_KEY })                                                                            \
+    ENTRY(X, OUT("x", R, "Dimensionless dynamic transmission error", NULL, GF_ROLE_STATE))                              \
+    ENTRY(V, OUT("v", R, "Dimensionless velocity dx/dt", NULL, GF_ROLE_STATE))                                          \
+    ENTRY(B_EFF, OUT("b_eff", R, "Effective dimensionless half backlash b' = b - Delta_b1/(2 b_c)", NULL,               \
+        GF_ROLE_CLEARANCE))                                                                                             \
+    ENTRY(DELTA_B, OUT("delta_b", R, "Thermal reduction of backlash Delta_b1 (eq. 6)", "m", 0))                         \
+    ENTRY(MESH_FORCE, OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL, GF_ROLE_FORCE))         \
+    ENTRY(CONTACT, DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT))            \
+    ENTRY(LYAP_SUM, OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start" OFF_BELOW_1, \
+        NULL, GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF))                                                                      \
+    ENTRY(LYAP_SUM2, OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector"           \
+        OFF_BELOW_1, NULL, GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF))                                                         \
+    ENTRY(N_STEPS, DOUT("n_steps", R,                                                                                   \
+        "Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) "                         \
+        "since the start", 0))                                                                                          \
+    ENTRY(N_EVENTS, DOUT("n_events", R, "Located contact switchings since the start", 0))                               \
+    ENTRY(METHOD, PAR("method", I, 0.0, NULL, NULL,                                                                     \
+        "Integrator: 0 semi-analytic (exact linear maps between contact switchings), "                                  \
+        "1 DOP853 with contact-event location", 0.0, 1.0, 0))                                                           \
+    ENTRY(STM_XX, DOUT("stm_xx", R, "State-transition matrix of the last doStep: dx(end)/dx(start)" OFF_BELOW_2,        \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+    ENTRY(STM_XV, DOUT("stm_xv", R, "State-transition matrix of the last doStep: dx(end)/dv(start)" OFF_BELOW_2,        \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+    ENTRY(STM_VX, DOUT("stm_vx", R, "State-transition matrix of the last doStep: dv(end)/dx(start)" OFF_BELOW_2,        \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+    ENTRY(STM_VV, DOUT("stm_vv", R, "State-transition matrix of the last doStep: dv(end)/dv(start)" OFF_BELOW_2,        \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+    ENTRY(X_LO, DOUT("x_lo", R, "Smallest x over the last doStep (turning points located)" OFF_BELOW_2,                 \
+        GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF))                                                                            \
+    ENTRY(X_HI, DOUT("x_hi", R, "Largest x over the last doStep (turning points located)" OFF_BELOW_2,                  \
+        GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF))                                                                            \
+    ENTRY(MAX_STEPS, { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,                \
+        "Work limit of one doStep: integrator steps (method = 1) or sub-interval pieces (method = 0) beyond "           \
+        "which it stops and returns fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0,                     \
+        2147483647.0, 0 })                                                                                              \
+    ENTRY(TANGENTS, PAR("tangents", I, 2.0, NULL, NULL,                                                                 \
+        "What is integrated beside x and v: 0 nothing, 1 the two Lyapunov tangent "                                     \
+        "vectors (lyap_sum, lyap_sum2), 2 also the state-transition matrix and the extremes of x (stm_*, x_lo, "        \
+        "x_hi); the outputs left out read NaN. With method = 0 x and v are the same bit for bit for every value; "      \
+        "DOP853 (method = 1) controls its step by the integrated tangents too, so its steps differ", 0.0,               \
+        2.0, GF_ROLE_TANGENTS))
+
+#define SGM_ENUM(id, ...) SGM_##id,
+enum { SGM_VARIABLES(SGM_ENUM) SGM_N_VARS };
+#undef SGM_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_MESH_H */

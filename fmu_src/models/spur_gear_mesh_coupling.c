@@ -42,32 +42,9 @@ enum {
 #define INP(name, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, flags }
 #define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
 
-static const gf_variable vars[SMC_N_VARS] = {
-    PAR("I_1", R, 0.0015, "kg.m2", NULL, "Pinion shaft inertia (only for the damping c_h = 2 xi sqrt(k_m m_e))", POS),
-    PAR("I_2", R, 0.025, "kg.m2", NULL, "Wheel shaft inertia (only for the damping c_h = 2 xi sqrt(k_m m_e))", POS),
-    GF_MESH_PARAMETERS,
-    { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_PIECES_DEFAULT, NULL, NULL,
-      "Work limit of one doStep: quadrature pieces; a step that needs more returns fmi2Discard without "
-      "advancing (take a shorter step)", 1.0, 2147483647.0, 0 },
-    INP("phi_1", "rad", "Pinion shaft angle", 0),
-    INP("w_1", "rad/s", "Pinion shaft speed", 0),
-    INP("phi_2", "rad", "Wheel shaft angle", 0),
-    INP("w_2", "rad/s", "Wheel shaft speed", 0),
-    INP("dT", "K", "Gear temperature rise", GF_ROLE_TEMPERATURE),
-    OUT("tau_1", R, GF_CONTINUOUS, "N.m", "Mesh torque on the pinion shaft -r_b1 F, averaged over the last step", 0),
-    OUT("tau_2", R, GF_CONTINUOUS, "N.m", "Mesh torque on the wheel shaft +r_b2 F, averaged over the last step", 0),
-    OUT("F_mesh", R, GF_CONTINUOUS, "N", "Mesh force (elastic + damping) on the line of action, averaged over the "
-        "last step", GF_ROLE_FORCE),
-    OUT("P_loss", R, GF_CONTINUOUS, "W", "Mesh power loss mu |F_el| (|w_1| + |w_2|) s_mean, averaged over the last "
-        "step", 0),
-    OUT("dte", R, GF_CONTINUOUS, "m", "Dynamic transmission error x = r_b1 phi_1 - r_b2 phi_2 - e", 0),
-    OUT("contact", I, GF_DISCRETE, NULL, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT),
-    OUT("b_eff", R, GF_CONTINUOUS, "m", "Effective half backlash b' = backlash/2 - Delta_b1/2", GF_ROLE_CLEARANCE),
-    OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)", 0),
-    OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)", 0),
-    OUT("n_pieces", R, GF_DISCRETE, NULL, "Quadrature pieces integrated since the start", 0),
-    OUT("n_events", R, GF_DISCRETE, NULL, "Located contact changes since the start", 0),
-};
+#define SMC_VARIABLES_ENTRY(id, ...) [SMC_##id] = __VA_ARGS__,
+static const gf_variable vars[SMC_N_VARS] = { SMC_VARIABLES(SMC_VARIABLES_ENTRY) };
+#undef SMC_VARIABLES_ENTRY
 
 #undef R
 #undef I

@@ -24,17 +24,47 @@
 #ifndef GEARFMU_SPUR_GEAR_MESH_COUPLING_H
 #define GEARFMU_SPUR_GEAR_MESH_COUPLING_H
 
+#include "gear_mesh.h" /* GF_MESH_PARAMETERS, in the variable list */
 #include "model.h"
 
-enum {
-    SMC_I_1 = 0, SMC_I_2, SMC_MODULE, SMC_Z1, SMC_Z2, SMC_ALPHA, SMC_HA, SMC_K_M,
-    SMC_S_1, SMC_S_2, SMC_S_3, SMC_S_4, SMC_S_5,
-    SMC_PSI_1, SMC_PSI_2, SMC_PSI_3, SMC_PSI_4, SMC_PSI_5,
-    SMC_XI, SMC_BACKLASH, SMC_E_A, SMC_PSI_E, SMC_GAMMA, SMC_MU, SMC_MAX_STEPS,
-    SMC_PHI_1, SMC_W_1, SMC_PHI_2, SMC_W_2, SMC_DT,
-    SMC_TAU_1, SMC_TAU_2, SMC_F_MESH, SMC_P_LOSS, SMC_DTE, SMC_CONTACT, SMC_B_EFF, SMC_DELTA_B, SMC_K_MESH,
-    SMC_N_PIECES, SMC_N_EVENTS,
-    SMC_N_VARS
-};
+/* The variables in value-reference order, written once as ENTRY(name in the enum, table entry): the enum
+ * and the table are both expanded from it, so they cannot disagree; a variable added later goes at the end
+ * (earlier value references stay). */
+#define SMC_VARIABLES(ENTRY)                                                                                            \
+    ENTRY(I_1, PAR("I_1", R, 0.0015, "kg.m2", NULL,                                                                     \
+        "Pinion shaft inertia (only for the damping c_h = 2 xi sqrt(k_m m_e))", POS))                                   \
+    ENTRY(I_2, PAR("I_2", R, 0.025, "kg.m2", NULL,                                                                      \
+        "Wheel shaft inertia (only for the damping c_h = 2 xi sqrt(k_m m_e))", POS))                                    \
+    GF_MESH_PARAMETERS(ENTRY)                                                                                           \
+    ENTRY(MAX_STEPS, { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_PIECES_DEFAULT, NULL, NULL,               \
+        "Work limit of one doStep: quadrature pieces; a step that needs more returns fmi2Discard without "              \
+        "advancing (take a shorter step)", 1.0, 2147483647.0, 0 })                                                      \
+    ENTRY(PHI_1, INP("phi_1", "rad", "Pinion shaft angle", 0))                                                          \
+    ENTRY(W_1, INP("w_1", "rad/s", "Pinion shaft speed", 0))                                                            \
+    ENTRY(PHI_2, INP("phi_2", "rad", "Wheel shaft angle", 0))                                                           \
+    ENTRY(W_2, INP("w_2", "rad/s", "Wheel shaft speed", 0))                                                             \
+    ENTRY(DT, INP("dT", "K", "Gear temperature rise", GF_ROLE_TEMPERATURE))                                             \
+    ENTRY(TAU_1, OUT("tau_1", R, GF_CONTINUOUS, "N.m",                                                                  \
+        "Mesh torque on the pinion shaft -r_b1 F, averaged over the last step", 0))                                     \
+    ENTRY(TAU_2, OUT("tau_2", R, GF_CONTINUOUS, "N.m",                                                                  \
+        "Mesh torque on the wheel shaft +r_b2 F, averaged over the last step", 0))                                      \
+    ENTRY(F_MESH, OUT("F_mesh", R, GF_CONTINUOUS, "N",                                                                  \
+        "Mesh force (elastic + damping) on the line of action, averaged over the " "last step",                         \
+        GF_ROLE_FORCE))                                                                                                 \
+    ENTRY(P_LOSS, OUT("P_loss", R, GF_CONTINUOUS, "W",                                                                  \
+        "Mesh power loss mu |F_el| (|w_1| + |w_2|) s_mean, averaged over the last " "step", 0))                         \
+    ENTRY(DTE, OUT("dte", R, GF_CONTINUOUS, "m", "Dynamic transmission error x = r_b1 phi_1 - r_b2 phi_2 - e", 0))      \
+    ENTRY(CONTACT, OUT("contact", I, GF_DISCRETE, NULL, "Contact: +1 drive side, 0 separated, -1 back side",            \
+        GF_ROLE_CONTACT))                                                                                               \
+    ENTRY(B_EFF, OUT("b_eff", R, GF_CONTINUOUS, "m", "Effective half backlash b' = backlash/2 - Delta_b1/2",            \
+        GF_ROLE_CLEARANCE))                                                                                             \
+    ENTRY(DELTA_B, OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)", 0))          \
+    ENTRY(K_MESH, OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)", 0))                         \
+    ENTRY(N_PIECES, OUT("n_pieces", R, GF_DISCRETE, NULL, "Quadrature pieces integrated since the start", 0))           \
+    ENTRY(N_EVENTS, OUT("n_events", R, GF_DISCRETE, NULL, "Located contact changes since the start", 0))
+
+#define SMC_VARIABLES_ENUM(id, ...) SMC_##id,
+enum { SMC_VARIABLES(SMC_VARIABLES_ENUM) SMC_N_VARS };
+#undef SMC_VARIABLES_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_MESH_COUPLING_H */

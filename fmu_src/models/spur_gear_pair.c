@@ -38,36 +38,9 @@ typedef char sgp_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H
 #define INP(name, start, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc, NONE, flags }
 #define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
 
-static const gf_variable vars[SGP_N_VARS] = {
-    PAR("I_1", R, 0.0015, "kg.m2", NULL, "Moment of inertia of the pinion (driving gear)", POS),
-    PAR("I_2", R, 0.025, "kg.m2", NULL, "Moment of inertia of the wheel (driven gear)", POS),
-    GF_MESH_PARAMETERS,
-    PAR("w_1_0", R, 0.0, "rad/s", NULL, "Initial pinion speed", FREE),
-    PAR("w_2_0", R, 0.0, "rad/s", NULL, "Initial wheel speed", FREE),
-    PAR("dte_0", R, 0.0, "m", "mm", "Initial dynamic transmission error", FREE),
-    PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator", 1e-15, 1.0, GF_MAX_EXCL),
-    PAR("atol", R, 1e-12, NULL, NULL, "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)", POS),
-    PAR("x_max", R, 0.01, "m", "mm", "Bound on |q|: beyond it doStep returns fmi2Discard", POS),
-    INP("tau_1", 0.0, "N.m", "Driving torque on the pinion", 0),
-    INP("tau_2", 0.0, "N.m", "Load torque on the wheel", 0),
-    INP("dT", 0.0, "K", "Gear temperature rise", GF_ROLE_TEMPERATURE),
-    OUT("phi_1", R, GF_CONTINUOUS, "rad", "Pinion rotation angle", 0),
-    OUT("w_1", R, GF_CONTINUOUS, "rad/s", "Pinion speed", 0),
-    OUT("phi_2", R, GF_CONTINUOUS, "rad", "Wheel rotation angle", 0),
-    OUT("w_2", R, GF_CONTINUOUS, "rad/s", "Wheel speed", 0),
-    OUT("dte", R, GF_CONTINUOUS, "m", "Dynamic transmission error x = r_b1 phi_1 - r_b2 phi_2 - e", 0),
-    OUT("F_mesh", R, GF_CONTINUOUS, "N", "Mesh force (elastic + damping) on the line of action", GF_ROLE_FORCE),
-    OUT("contact", I, GF_DISCRETE, NULL, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT),
-    OUT("P_loss", R, GF_CONTINUOUS, "W", "Mesh power loss mu |F_el| (|w_1| + |w_2|) s_mean", 0),
-    OUT("b_eff", R, GF_CONTINUOUS, "m", "Effective half backlash b' = backlash/2 - Delta_b1/2", GF_ROLE_CLEARANCE),
-    OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)", 0),
-    OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)", 0),
-    OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start", 0),
-    OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start", 0),
-    { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,
-      "Work limit of one doStep: integrator steps (accepted and rejected) beyond which it stops and returns "
-      "fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0, 0 },
-};
+#define SGP_VARIABLES_ENTRY(id, ...) [SGP_##id] = __VA_ARGS__,
+static const gf_variable vars[SGP_N_VARS] = { SGP_VARIABLES(SGP_VARIABLES_ENTRY) };
+#undef SGP_VARIABLES_ENTRY
 
 #undef R
 #undef I
@@ -319,26 +292,27 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     double h_max = 2.0 * M_PI / w0;
     if (wm > 0.0 && 2.0 * M_PI / wm < h_max) h_max = 2.0 * M_PI / wm;
 
-    gf_ode ode;
-    ode.n = N_Y;
-    ode.n_tan = 0;
-    ode.n_gs = 0;
-    ode.free_exp2 = NULL;
-    ode.extreme_index = -1;
-    ode.extremes = NULL;
-    ode.n_g = (c.b > 0.0) ? 2 : 0;
-    ode.ctx = &c;
-    ode.rhs = rhs;
-    ode.switching = switching;
-    ode.on_switch = on_switch;
-    ode.resync = resync;
-    ode.rtol = p[SGP_RTOL];
-    ode.atol = p[SGP_ATOL];
-    ode.h_max = h_max / 8.0;
-    ode.y_max = p[SGP_X_MAX] / LSCALE;
-    ode.max_steps = p[SGP_MAX_STEPS];
-    ode.bound_first = Y_Q;
-    ode.bound_count = 1;
+    const gf_ode ode = {
+        .n = N_Y,
+        .n_tan = 0,
+        .n_gs = 0,
+        .free_exp2 = NULL,
+        .extreme_index = -1,
+        .extremes = NULL,
+        .n_g = (c.b > 0.0) ? 2 : 0,
+        .ctx = &c,
+        .rhs = rhs,
+        .switching = switching,
+        .on_switch = on_switch,
+        .resync = resync,
+        .rtol = p[SGP_RTOL],
+        .atol = p[SGP_ATOL],
+        .h_max = h_max / 8.0,
+        .y_max = p[SGP_X_MAX] / LSCALE,
+        .max_steps = p[SGP_MAX_STEPS],
+        .bound_first = Y_Q,
+        .bound_count = 1,
+    };
 
     const int rc = gf_ode_integrate(&ode, &dd->time, dd->y, t_end, d + D_H, NULL, msg);
     if (c.b > 0.0) {

@@ -14,19 +14,49 @@
 #ifndef GEARFMU_SPUR_GEAR_PAIR_H
 #define GEARFMU_SPUR_GEAR_PAIR_H
 
+#include "gear_mesh.h" /* GF_MESH_PARAMETERS, in the variable list */
 #include "model.h"
 
-enum {
-    SGP_I_1 = 0, SGP_I_2, SGP_MODULE, SGP_Z1, SGP_Z2, SGP_ALPHA, SGP_HA, SGP_K_M,
-    SGP_S_1, SGP_S_2, SGP_S_3, SGP_S_4, SGP_S_5,
-    SGP_PSI_1, SGP_PSI_2, SGP_PSI_3, SGP_PSI_4, SGP_PSI_5,
-    SGP_XI, SGP_BACKLASH, SGP_E_A, SGP_PSI_E, SGP_GAMMA, SGP_MU,
-    SGP_W_1_0, SGP_W_2_0, SGP_DTE_0, SGP_RTOL, SGP_ATOL, SGP_X_MAX,
-    SGP_TAU_1, SGP_TAU_2, SGP_DT,
-    SGP_PHI_1, SGP_W_1, SGP_PHI_2, SGP_W_2, SGP_DTE, SGP_F_MESH, SGP_CONTACT, SGP_P_LOSS,
-    SGP_B_EFF, SGP_DELTA_B, SGP_K_MESH, SGP_N_STEPS, SGP_N_EVENTS,
-    SGP_MAX_STEPS,
-    SGP_N_VARS
-};
+/* The variables in value-reference order, written once as ENTRY(name in the enum, table entry): the enum
+ * and the table are both expanded from it, so they cannot disagree; a variable added later goes at the end
+ * (earlier value references stay). */
+#define SGP_VARIABLES(ENTRY)                                                                                            \
+    ENTRY(I_1, PAR("I_1", R, 0.0015, "kg.m2", NULL, "Moment of inertia of the pinion (driving gear)", POS))             \
+    ENTRY(I_2, PAR("I_2", R, 0.025, "kg.m2", NULL, "Moment of inertia of the wheel (driven gear)", POS))                \
+    GF_MESH_PARAMETERS(ENTRY)                                                                                           \
+    ENTRY(W_1_0, PAR("w_1_0", R, 0.0, "rad/s", NULL, "Initial pinion speed", FREE))                                     \
+    ENTRY(W_2_0, PAR("w_2_0", R, 0.0, "rad/s", NULL, "Initial wheel speed", FREE))                                      \
+    ENTRY(DTE_0, PAR("dte_0", R, 0.0, "m", "mm", "Initial dynamic transmission error", FREE))                           \
+    ENTRY(RTOL, PAR("rtol", R, 1e-9, NULL, NULL, "Relative tolerance of the internal DOP853 integrator", 1e-15, 1.0,    \
+        GF_MAX_EXCL))                                                                                                   \
+    ENTRY(ATOL, PAR("atol", R, 1e-12, NULL, NULL,                                                                       \
+        "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)", POS))                                       \
+    ENTRY(X_MAX, PAR("x_max", R, 0.01, "m", "mm", "Bound on |q|: beyond it doStep returns fmi2Discard", POS))           \
+    ENTRY(TAU_1, INP("tau_1", 0.0, "N.m", "Driving torque on the pinion", 0))                                           \
+    ENTRY(TAU_2, INP("tau_2", 0.0, "N.m", "Load torque on the wheel", 0))                                               \
+    ENTRY(DT, INP("dT", 0.0, "K", "Gear temperature rise", GF_ROLE_TEMPERATURE))                                        \
+    ENTRY(PHI_1, OUT("phi_1", R, GF_CONTINUOUS, "rad", "Pinion rotation angle", 0))                                     \
+    ENTRY(W_1, OUT("w_1", R, GF_CONTINUOUS, "rad/s", "Pinion speed", 0))                                                \
+    ENTRY(PHI_2, OUT("phi_2", R, GF_CONTINUOUS, "rad", "Wheel rotation angle", 0))                                      \
+    ENTRY(W_2, OUT("w_2", R, GF_CONTINUOUS, "rad/s", "Wheel speed", 0))                                                 \
+    ENTRY(DTE, OUT("dte", R, GF_CONTINUOUS, "m", "Dynamic transmission error x = r_b1 phi_1 - r_b2 phi_2 - e", 0))      \
+    ENTRY(F_MESH, OUT("F_mesh", R, GF_CONTINUOUS, "N", "Mesh force (elastic + damping) on the line of action",          \
+        GF_ROLE_FORCE))                                                                                                 \
+    ENTRY(CONTACT, OUT("contact", I, GF_DISCRETE, NULL, "Contact: +1 drive side, 0 separated, -1 back side",            \
+        GF_ROLE_CONTACT))                                                                                               \
+    ENTRY(P_LOSS, OUT("P_loss", R, GF_CONTINUOUS, "W", "Mesh power loss mu |F_el| (|w_1| + |w_2|) s_mean", 0))          \
+    ENTRY(B_EFF, OUT("b_eff", R, GF_CONTINUOUS, "m", "Effective half backlash b' = backlash/2 - Delta_b1/2",            \
+        GF_ROLE_CLEARANCE))                                                                                             \
+    ENTRY(DELTA_B, OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)", 0))          \
+    ENTRY(K_MESH, OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)", 0))                         \
+    ENTRY(N_STEPS, OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start", 0))                \
+    ENTRY(N_EVENTS, OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start", 0))             \
+    ENTRY(MAX_STEPS, { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,                \
+        "Work limit of one doStep: integrator steps (accepted and rejected) beyond which it stops and returns "         \
+        "fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0, 0 })
+
+#define SGP_VARIABLES_ENUM(id, ...) SGP_##id,
+enum { SGP_VARIABLES(SGP_VARIABLES_ENUM) SGP_N_VARS };
+#undef SGP_VARIABLES_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_PAIR_H */

@@ -22,41 +22,41 @@
 
 #define GF_MESH_HARMONICS 5
 
+/* The gear and mesh parameters of SpurGearPair and SpurGearMeshCoupling (module .. mu, in this order, in both
+ * variable lists) as ENTRY(id, table entry), the entry in the including file's PAR(name, type, start, unit,
+ * display unit, description, min, max, flags) notation with its shorthands R, I, POS, NONNEG, FREE and M_PI: one
+ * definition of names, start values, ranges and descriptions, and of the offsets GF_MESH_P_<id> below. */
+#define GF_MESH_PARAMETERS(ENTRY)                                                                                       \
+    ENTRY(MODULE, PAR("module", R, 0.005, "m", "mm", "Gear module", POS))                                               \
+    ENTRY(Z1, PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the pinion", 1.0, INFINITY, 0))                        \
+    ENTRY(Z2, PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the wheel", 1.0, INFINITY, 0))                         \
+    ENTRY(ALPHA, PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle", 0.0, M_PI / 2, GF_MIN_EXCL |       \
+        GF_MAX_EXCL))                                                                                                   \
+    ENTRY(HA, PAR("ha", R, 1.0, NULL, NULL, "Addendum coefficient (tip radius r + ha*module)", NONNEG))                 \
+    ENTRY(K_M, PAR("k_m", R, 4e8, "N/m", NULL, "Mean mesh stiffness", POS))                                             \
+    ENTRY(S_1, PAR("s_1", R, 0.1, NULL, NULL, "Stiffness harmonic 1 relative to k_m", FREE))                            \
+    ENTRY(S_2, PAR("s_2", R, 0.0, NULL, NULL, "Stiffness harmonic 2 relative to k_m", FREE))                            \
+    ENTRY(S_3, PAR("s_3", R, 0.0, NULL, NULL, "Stiffness harmonic 3 relative to k_m", FREE))                            \
+    ENTRY(S_4, PAR("s_4", R, 0.0, NULL, NULL, "Stiffness harmonic 4 relative to k_m", FREE))                            \
+    ENTRY(S_5, PAR("s_5", R, 0.0, NULL, NULL, "Stiffness harmonic 5 relative to k_m", FREE))                            \
+    ENTRY(PSI_1, PAR("psi_1", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 1", FREE))                             \
+    ENTRY(PSI_2, PAR("psi_2", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 2", FREE))                             \
+    ENTRY(PSI_3, PAR("psi_3", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 3", FREE))                             \
+    ENTRY(PSI_4, PAR("psi_4", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 4", FREE))                             \
+    ENTRY(PSI_5, PAR("psi_5", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 5", FREE))                             \
+    ENTRY(XI, PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio (c_h = 2 xi sqrt(k_m m_e))", NONNEG))                  \
+    ENTRY(BACKLASH, PAR("backlash", R, 2e-4, "m", "mm", "Nominal (cold) backlash 2b on the line of action", NONNEG))    \
+    ENTRY(E_A, PAR("e_a", R, 1e-5, "m", "mm", "Amplitude of the static transmission error", NONNEG))                    \
+    ENTRY(PSI_E, PAR("psi_e", R, 0.0, "rad", "deg", "Phase of the static transmission error", FREE))                    \
+    ENTRY(GAMMA, PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient", NONNEG))                  \
+    ENTRY(MU, PAR("mu", R, 0.05, NULL, NULL, "Sliding friction coefficient of the mesh (power loss model)",             \
+        NONNEG))
+
 /* Offsets of the parameters in GF_MESH_PARAMETERS, from `module` on: both models' value references of these
  * parameters are their own value reference of `module` plus these (checked at compile time in each model). */
-enum {
-    GF_MESH_P_MODULE = 0, GF_MESH_P_Z1, GF_MESH_P_Z2, GF_MESH_P_ALPHA, GF_MESH_P_HA, GF_MESH_P_K_M,
-    GF_MESH_P_S_1, GF_MESH_P_PSI_1 = GF_MESH_P_S_1 + GF_MESH_HARMONICS, GF_MESH_P_XI = GF_MESH_P_PSI_1 + GF_MESH_HARMONICS,
-    GF_MESH_P_BACKLASH, GF_MESH_P_E_A, GF_MESH_P_PSI_E, GF_MESH_P_GAMMA, GF_MESH_P_MU
-};
-
-/* The gear and mesh parameters of SpurGearPair and SpurGearMeshCoupling (module .. mu, in this order, in both
- * variable tables), in the including file's PAR(name, type, start, unit, display unit, description, min, max,
- * flags) notation with its shorthands R, I, POS, NONNEG, FREE and M_PI: one definition of names, start values,
- * ranges and descriptions. */
-#define GF_MESH_PARAMETERS \
-    PAR("module", R, 0.005, "m", "mm", "Gear module", POS), \
-    PAR("z1", I, 20.0, NULL, NULL, "Number of teeth of the pinion", 1.0, INFINITY, 0), \
-    PAR("z2", I, 40.0, NULL, NULL, "Number of teeth of the wheel", 1.0, INFINITY, 0), \
-    PAR("alpha", R, 0.3490658503988659, "rad", "deg", "Pressure angle", 0.0, M_PI / 2, GF_MIN_EXCL | GF_MAX_EXCL), \
-    PAR("ha", R, 1.0, NULL, NULL, "Addendum coefficient (tip radius r + ha*module)", NONNEG), \
-    PAR("k_m", R, 4e8, "N/m", NULL, "Mean mesh stiffness", POS), \
-    PAR("s_1", R, 0.1, NULL, NULL, "Stiffness harmonic 1 relative to k_m", FREE), \
-    PAR("s_2", R, 0.0, NULL, NULL, "Stiffness harmonic 2 relative to k_m", FREE), \
-    PAR("s_3", R, 0.0, NULL, NULL, "Stiffness harmonic 3 relative to k_m", FREE), \
-    PAR("s_4", R, 0.0, NULL, NULL, "Stiffness harmonic 4 relative to k_m", FREE), \
-    PAR("s_5", R, 0.0, NULL, NULL, "Stiffness harmonic 5 relative to k_m", FREE), \
-    PAR("psi_1", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 1", FREE), \
-    PAR("psi_2", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 2", FREE), \
-    PAR("psi_3", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 3", FREE), \
-    PAR("psi_4", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 4", FREE), \
-    PAR("psi_5", R, 0.0, "rad", "deg", "Phase of stiffness harmonic 5", FREE), \
-    PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio (c_h = 2 xi sqrt(k_m m_e))", NONNEG), \
-    PAR("backlash", R, 2e-4, "m", "mm", "Nominal (cold) backlash 2b on the line of action", NONNEG), \
-    PAR("e_a", R, 1e-5, "m", "mm", "Amplitude of the static transmission error", NONNEG), \
-    PAR("psi_e", R, 0.0, "rad", "deg", "Phase of the static transmission error", FREE), \
-    PAR("gamma", R, 1.2e-5, "1/K", NULL, "Linear thermal expansion coefficient", NONNEG), \
-    PAR("mu", R, 0.05, NULL, NULL, "Sliding friction coefficient of the mesh (power loss model)", NONNEG)
+#define GF_MESH_OFFSET(id, ...) GF_MESH_P_##id,
+enum { GF_MESH_PARAMETERS(GF_MESH_OFFSET) GF_MESH_N_PARAMETERS };
+#undef GF_MESH_OFFSET
 
 /* The units and display units of both models' variables. */
 static const gf_unit gf_mesh_units[] = {

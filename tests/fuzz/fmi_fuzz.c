@@ -12,8 +12,8 @@
  *  1. a rejected call changes nothing but the FMI state: the instance's serialized state is the same bytes
  *     after a call that returned API_ERROR, except its state code, which is the error state's;
  *  2. after an OK doStep the FMU time (fmi2LastSuccessfulTime) is exactly cp + h;
- *  3. a state restored from its own serialization continues bit-identically (the same doStep from the
- *     live snapshot and from its deserialized copy gives the same status and the same bytes);
+ *  3. a state restored from its own serialization continues bit-identically (the same doStep after restoring
+ *     the live snapshot and after restoring its deserialized copy gives the same status and the same bytes);
  *  4. no logged message is empty, and no call returns API_ERROR or API_DISCARD without one;
  *  5. restoring the state taken before a refused call recovers it: OK, and the same bytes as before.
  *
@@ -256,6 +256,11 @@ static void op_round_trip(fuzz_ctx *f, input *in)
         abort();
     }
     const double t0 = f->time, h = step_size(in);
+    /* both runs start from a restored state (restoring one taken after a discarded step returns to step mode) */
+    if (api_set_state(f->c, live) != API_OK && f->a[STATE_CODE_OFFSET] != STATE_ERROR) {
+        fprintf(stderr, "oracle 3: the instance's own live state was refused by fmi2SetFMUstate: %s\n", last_message);
+        abort();
+    }
     const int s1 = api_do_step(f->c, t0, h, 0);
     const int got1 = snapshot_bytes(f, f->a);
     const int restored = api_set_state(f->c, copy) == API_OK;
