@@ -179,3 +179,36 @@ def test_cli_builds_fmi3(tmp_path):
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     assert read_model_description(res.stdout.strip()).fmiVersion == "3.0"
+
+
+def test_the_work_limit_is_an_early_return_where_the_importer_allows_it(fmi3):
+    """FMI 3.0: with earlyReturnAllowed the work limit ends a doStep with fmi3OK, earlyReturn and lastSuccessfulTime,
+    in Step Mode (the next step goes on from there); without it the step is an fmi3Discard and the instance is in
+    the step-discarded state, from which restoring an FMU state goes on."""
+    path = fmi3["SpurGearMesh"]
+    md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    for early in (True, False):
+        s = FMU3Slave(guid=md.guid, unzipDirectory=fmpy.extract(str(path)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="w")
+        s.instantiate(earlyReturnAllowed=early)
+        s.setInt32([vr["max_steps_per_call"]], [100])
+        s.enterInitializationMode(startTime=0.0)
+        s.exitInitializationMode()
+        if early:
+            _, terminate, returned_early, last = s.doStep(0.0, 1000.0)
+            assert returned_early and not terminate and 0.0 < last < 1000.0
+            _, _, returned_early, later = s.doStep(last, 1000.0 - last)  # Step Mode: it goes on
+            assert later > last
+        else:
+            state = s.getFMUState()
+            with pytest.raises(FMICallException) as info:
+                s.doStep(0.0, 1000.0)
+            assert info.value.status == 2  # fmi3Discard
+            with pytest.raises(FMICallException):
+                s.doStep(0.0, 1.0)  # refused after a discarded step
+            s.setFMUState(state)
+            s.freeFMUState(state)
+            s.doStep(0.0, 1.0)
+        s.terminate()
+        s.freeInstance()
