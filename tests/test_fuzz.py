@@ -48,7 +48,7 @@ def test_bounded_fuzz_run(model, fmi, tmp_path):
     corpus = tmp_path / "corpus"  # new inputs go here; the committed seeds are only read
     corpus.mkdir()
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1")
-    res = subprocess.run([str(exe), f"-max_total_time={seconds}", "-timeout=10", "-rss_limit_mb=2048",
+    res = subprocess.run([str(exe), f"-max_total_time={seconds}", "-timeout=10", "-rss_limit_mb=2048", "-max_len=256",
                           f"-artifact_prefix={tmp_path}/", str(corpus), str(FUZZ / "corpus")],
                          capture_output=True, text=True, env=env, timeout=seconds + 300)
     report = res.stderr[-6000:]

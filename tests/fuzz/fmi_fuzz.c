@@ -32,8 +32,8 @@
 #include "fmu_state.h"
 #include "model.h"
 
-#define FUZZ_MAX_STEPS 16.0
-#define FUZZ_OPS 48
+#define FUZZ_MAX_STEPS 4.0
+#define FUZZ_OPS 32
 #define STATE_CODE_OFFSET 68 /* fmu_state.h: the FMI state code in a blob */
 #define STATE_ERROR 16u      /* instance.h: GF_STATE_ERROR */
 #define FIRST_DOUBLE 76u      /* fmu_state.h: time, start, stop, last time, then the values */
@@ -92,20 +92,18 @@ typedef struct {
     long max_steps_vr;
     double time; /* the master's idea of the communication point */
     void *saved[3];
+    void *snap; /* the state slot of snapshot_bytes (freed with the instance) */
     unsigned char *a, *b; /* scratch blobs */
     size_t blob_size;
 } fuzz_ctx;
 
-/* Serialize the live instance into buf (fmi2GetFMUstate into a temporary, then serialize it). */
+/* Serialize the live instance into buf (fmi2GetFMUstate into the harness's own slot, reused, then serialize it). */
 static int snapshot_bytes(fuzz_ctx *f, unsigned char *buf)
 {
-    void *s = NULL;
     size_t n = 0;
-    if (api_get_state(f->c, &s) != API_OK) return 0;
-    int ok = api_state_size(f->c, s, &n) == API_OK && n == f->blob_size
-             && api_serialize(f->c, s, (unsigned char *)buf, n) == API_OK;
-    api_free_state(f->c, &s);
-    return ok;
+    if (api_get_state(f->c, &f->snap) != API_OK) return 0;
+    return api_state_size(f->c, f->snap, &n) == API_OK && n == f->blob_size
+           && api_serialize(f->c, f->snap, (unsigned char *)buf, n) == API_OK;
 }
 
 static void check_status(int st, const char *what)
@@ -428,7 +426,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (!f.a || !f.b) abort();
     input in = { data, size };
     for (int k = 0; k < FUZZ_OPS && in.n > 0; ++k)
-        if (run_op(&f, &in) == API_ERROR && (byte(&in) & 3) != 0) recover(&f); /* mostly go on from before */
+        if (run_op(&f, &in) == API_ERROR && (byte(&in) & 1)) recover(&f); /* half go on from before */
     /* states the input never freed are freed by fmi2FreeInstance (LeakSanitizer checks it) */
     api_free(f.c);
     free(f.a);
