@@ -124,8 +124,9 @@ static int check_state(const gf_data *dd, gf_msg *msg)
     if (rc == GF_OK) rc = check_flag("step-end flag", d[D_END_VALID], msg);
     if (rc == GF_OK) rc = gf_check_counter("n_pieces", d[D_PIECES], msg);
     if (rc == GF_OK) rc = gf_check_counter("n_events", d[D_EVENTS], msg);
-    if (rc == GF_OK && d[D_END_VALID] != 0.0 && !(b_eff_at(dd->val, d[D_END + IN_DT]) >= 0.0))
-        rc = interference(dd->val, d[D_END + IN_DT], " at the step end", msg, GF_ERROR);
+    /* A step-end dT whose clearance is closed is no corruption: the instance can hold it (an input derivative that
+     * extrapolates into interference), and the next doStep refuses it without advancing. Found by the fuzzer: a
+     * state the instance was in must restore from its own serialization. */
     return rc;
 }
 
