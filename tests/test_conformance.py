@@ -42,6 +42,11 @@ def _run_states(model: str, fmi: int, out: Path) -> str:
     return run.stdout
 
 
+# (pairs, forbidden) per table: 6 states for the models whose steps can fail at the work limit, 5 for the others
+# (no step-failed state to reach); 30 FMI 2.0 and 49 FMI 3.0 functions
+TABLES = {(2, True): (180, 69), (2, False): (150, 59), (3, True): (294, 182), (3, False): (245, 150)}
+
+
 @pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("model", MODELS)
 def test_no_forbidden_call_is_accepted(model, fmi, tmp_path):
@@ -49,8 +54,10 @@ def test_no_forbidden_call_is_accepted(model, fmi, tmp_path):
     m = re.search(r"pairs (\d+), forbidden (\d+), accepted forbidden (\d+)", out)
     assert m, out
     pairs, forbidden, accepted = map(int, m.groups())
-    assert accepted == 0 and forbidden > 0.5 * pairs / 2, out
-    if model in ("SpurGearMesh", "SpurGearPair"):  # a step fails at their work limit: stepFailed reached too
+    can_fail = model in ("SpurGearMesh", "SpurGearPair")  # a step fails at their work limit: stepFailed too
+    assert (pairs, forbidden) == TABLES[fmi, can_fail], out
+    assert accepted == 0, out
+    if can_fail:
         assert "unreachable 0" in out, out
 
 
@@ -78,10 +85,8 @@ def test_a_step_ending_far_out_is_a_discard_at_the_time_reached(mesh, start, h):
     mesh.advance(1.0)
 
 
-def test_output_derivatives_and_status_queries_are_refused_where_forbidden(tmp_path):
+def test_output_derivatives_and_status_queries_are_refused_where_forbidden():
     import ctypes
-
-    from fmpy.fmi2 import FMU2Slave
 
     from gearfmu.fmi.build import fmu_path
 
@@ -95,6 +100,5 @@ def test_output_derivatives_and_status_queries_are_refused_where_forbidden(tmp_p
             fmu.advance(-1.0)  # refused: the instance is in the error state
         assert fmu._getRealStatus(comp, 2, ctypes.byref(ctypes.c_double())) == 3
         assert fmu._getBooleanStatus(comp, 3, ctypes.byref(ctypes.c_int())) == 3
-        assert FMU2Slave is not None
         fmu.setup()  # reset recovers
         fmu.advance(1.0)

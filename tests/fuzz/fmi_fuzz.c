@@ -116,9 +116,8 @@ static void check_status(int st, const char *what)
 
 /* Oracle 1 around a call: after API_ERROR the same bytes but the state code, which is the error state's (the
  * checksum, which covers the code, is skipped too). */
-static void expect_unchanged(fuzz_ctx *f, int have_before, int st, int error_state_ok, const char *what)
+static void expect_unchanged(fuzz_ctx *f, int have_before, int st, const char *what)
 {
-    (void)error_state_ok;
     if (st != API_ERROR || !have_before) return;
     if (!snapshot_bytes(f, f->b)) return;
     if (f->b[STATE_CODE_OFFSET] != STATE_ERROR) {
@@ -222,7 +221,7 @@ static int op_step(fuzz_ctx *f, input *in, int have_before)
         double t = NAN;
         if (api_last_time(f->c, &t) == API_OK) f->time = t;
     }
-    expect_unchanged(f, have_before, st, 1, "fmi2DoStep");
+    expect_unchanged(f, have_before, st, "fmi2DoStep");
     return st;
 }
 
@@ -297,12 +296,12 @@ static int op_blob(fuzz_ctx *f, input *in, int have_before)
     messages_in_call = 0;
     int st = api_deserialize(f->c, (const unsigned char *)f->b, f->blob_size, &s);
     check_status(st, "fmi2DeSerializeFMUstate");
-    expect_unchanged(f, have_before, st, 0, "fmi2DeSerializeFMUstate");
+    expect_unchanged(f, have_before, st, "fmi2DeSerializeFMUstate");
     if (st != API_OK) return st;
     messages_in_call = 0;
     st = api_set_state(f->c, s);
     check_status(st, "fmi2SetFMUstate");
-    expect_unchanged(f, have_before, st, 0, "fmi2SetFMUstate");
+    expect_unchanged(f, have_before, st, "fmi2SetFMUstate");
     if (st == API_OK) {
         double t = 0.0;
         if (api_last_time(f->c, &t) == API_OK) f->time = t;
@@ -398,7 +397,7 @@ static int run_op(fuzz_ctx *f, input *in)
     }
     }
     check_status(st, what);
-    expect_unchanged(f, have_before, st, 0, what);
+    expect_unchanged(f, have_before, st, what);
     return have_before ? st : API_OK;
 }
 
