@@ -92,12 +92,22 @@ def _pyplot():  # noqa: ANN202 - imported lazily: `gearfmu build` needs no matpl
     return plt
 
 
+def _platform_list(text: str) -> list[str]:
+    from .fmi.build import PLATFORMS
+
+    names = [p.strip() for p in text.split(",") if p.strip()]
+    unknown = [p for p in names if p not in PLATFORMS]
+    if not names or unknown:
+        raise argparse.ArgumentTypeError(f"{text!r}: platforms are {', '.join(PLATFORMS)}, comma-separated")
+    return names
+
+
 def _cmd_build(args: argparse.Namespace) -> int:
     from .fmi.build import MODELS, build_fmu
 
     models = MODELS if args.model == "all" else (args.model,)
     for model in models:
-        result = build_fmu(model, args.output, fmi=args.fmi)
+        result = build_fmu(model, args.output, fmi=args.fmi, platforms=args.platforms)
         if result.warnings:
             print(result.warnings, file=sys.stderr)
         print(result.path.resolve())
@@ -840,6 +850,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "Inertia) or 'all' (default)")
     b.add_argument("-o", "--output", default=".", help="output directory (default: current directory)")
     b.add_argument("--fmi", type=int, choices=(2, 3), default=2, help="FMI version of the archives (default 2)")
+    b.add_argument("--platforms", type=_platform_list, default=None, metavar="P1,P2",
+                   help="binaries to carry, comma-separated: linux64 (this machine's, the default), win64 "
+                        "(cross-compiled with mingw-w64: apt-get install gcc-mingw-w64-x86-64)")
     b.set_defaults(func=_cmd_build)
 
     s = sub.add_parser("simulate", help="simulate one run and plot its time history",

@@ -131,11 +131,7 @@ static void emit(const gf_host *h, const char *name, gf_status status, const cha
     h->emit(h, name ? name : "?", status, category_of(status), clean);
 }
 
-static gf_status say(gf_instance *c, gf_status status, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
+static gf_status say(gf_instance *c, gf_status status, const char *fmt, ...) GF_PRINTF(3, 4);
 
 /* A formatted message; OK messages only with logging on. GF_STATUS_ERROR puts the instance in the error state:
  * every fmi2Error / fmi3Error an instance answers leaves it there (FMI 2.0 section 2.1.3, FMI 3.0 2.2.4). */

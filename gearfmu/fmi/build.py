@@ -28,6 +28,7 @@ import sys
 import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -38,6 +39,7 @@ from ..files import atomic_write
 __all__ = [
     "DEFAULT_MODEL",
     "MODELS",
+    "PLATFORMS",
     "BuildError",
     "BuildResult",
     "ROOMS",
@@ -48,6 +50,8 @@ __all__ = [
     "compiler",
     "fmi_headers",
     "fmu_path",
+    "host_platform",
+    "platform_compiler",
     "include_flags",
     "model_sources",
     "source_dir",
@@ -66,6 +70,20 @@ _WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
 #: The folders of ``fmu_src/`` with C sources: the FMI layers and the instance core, the integrators, the gear
 #: physics, the models (and their build descriptions). ``tools/`` holds build-time and benchmark programs.
 ROOMS: tuple[str, ...] = ("fmi", "integrators", "physics", "models")
+
+
+#: The platforms an FMU can carry a binary for: FMI 2.0 folder name -> (FMI 3.0 folder name, library extension).
+#: The host's binary is built by :func:`compiler`; ``win64`` by mingw-w64 (:func:`platform_compiler`) from any host.
+PLATFORMS: dict[str, tuple[str, str]] = {
+    "linux64": ("x86_64-linux", ".so"),
+    "win64": ("x86_64-windows", ".dll"),
+    "darwin64": ("x86_64-darwin", ".dylib"),
+}
+
+#: mingw-w64 settings of the win64 DLL: C99 printf from mingw's ANSI stdio (msvcrt's knows no %zu), libgcc and
+#: any winpthread linked statically (the DLL imports only KERNEL32 and msvcrt), no link time stamp (repeatable).
+_WIN64_FLAGS = ["-D__USE_MINGW_ANSI_STDIO=1"]
+_WIN64_LINK = ["-static-libgcc", "-static", "-Wl,--no-insert-timestamp"]
 
 
 class BuildError(RuntimeError):
@@ -156,6 +174,42 @@ def compiler() -> str:
     return os.environ.get("CC", "cc")
 
 
+def host_platform() -> str:
+    """Return the FMI 2.0 platform name of this machine (``linux64`` here), whose binary :func:`compiler` builds."""
+    return fmpy.platform
+
+
+def platform_compiler(platform: str) -> str:
+    """Return the C compiler that builds ``platform``'s binary.
+
+    The host's is :func:`compiler`; ``win64`` is cross-compiled by mingw-w64 (``$GEARFMU_MINGW_CC`` or
+    ``x86_64-w64-mingw32-gcc``, Debian's ``gcc-mingw-w64-x86-64``).
+
+    Raises
+    ------
+    BuildError
+        A platform this machine cannot build for, or a missing cross compiler.
+    """
+    if platform == host_platform():
+        return compiler()
+    if platform == "win64":
+        cc = os.environ.get("GEARFMU_MINGW_CC", "x86_64-w64-mingw32-gcc")
+        if shutil.which(cc) is None:
+            raise BuildError(f"win64: the cross compiler {cc!r} is not installed (Debian: apt-get install "
+                             "gcc-mingw-w64-x86-64; or set GEARFMU_MINGW_CC)")
+        return cc
+    known = ", ".join(PLATFORMS)
+    raise BuildError(f"cannot build platform {platform!r} on {host_platform()} (known: {known}; this machine "
+                     f"builds {host_platform()} and win64)")
+
+
+def _binary_flags(platform: str) -> tuple[list[str], list[str]]:
+    """Return (compile flags, link flags) of ``platform``'s FMU binary."""
+    if platform == "win64" and platform != host_platform():
+        return ["-std=c99", "-O3", "-shared", *_WARNING_FLAGS, *_WIN64_FLAGS], _WIN64_LINK
+    return compile_flags(), []
+
+
 def _check_fmi(fmi: int) -> int:
     if fmi not in (2, 3):
         raise BuildError(f"fmi must be 2 or 3, not {fmi!r}")
@@ -230,7 +284,30 @@ def _build_description3(model: str) -> str:
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
 
 
-def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".", fmi: int = 2) -> BuildResult:
+def _compile_binary(model: str, fmi: int, platform: str, work: Path) -> tuple[Path, str, str]:
+    """Compile ``model``'s FMI ``fmi`` binary for ``platform``; return (library, its path in the FMU, stderr)."""
+    cflags, lflags = _binary_flags(platform)
+    folder = PLATFORMS[platform][0] if fmi == 3 else platform
+    libname = model + PLATFORMS[platform][1]
+    lib = work / platform / libname
+    lib.parent.mkdir()
+    cmd = [platform_compiler(platform), *cflags, *include_flags(), f"-I{fmi_headers()}", "-o", str(lib),
+           *map(str, c_sources(model, fmi)), *lflags, "-lm"]
+    res = _run(cmd)
+    return lib, f"binaries/{folder}/{libname}", res.stderr
+
+
+def _check_platforms(platforms: Sequence[str] | None) -> list[str]:
+    chosen = list(dict.fromkeys(platforms)) if platforms else [host_platform()]
+    for p in chosen:
+        if p not in PLATFORMS:
+            raise BuildError(f"unknown platform {p!r}; known: {', '.join(PLATFORMS)}")
+        platform_compiler(p)  # refuse before compiling anything
+    return chosen
+
+
+def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".", fmi: int = 2,
+              platforms: Sequence[str] | None = None) -> BuildResult:
     """Compile ``model`` and write ``<out_dir>/<model>.fmu``.
 
     Parameters
@@ -241,6 +318,10 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
         Directory for the archive (created if missing).
     fmi : {2, 3}
         The FMI version of the archive (the same C core either way).
+    platforms : sequence of str, optional
+        The binaries the FMU carries, by FMI 2.0 platform name (:data:`PLATFORMS`; FMI 3.0 archives use the
+        matching platform tuple): this machine's by default; ``("linux64", "win64")`` adds a DLL cross-compiled
+        with mingw-w64 from the same sources.
 
     Returns
     -------
@@ -254,22 +335,23 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     """
     src = source_dir()
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     sources = c_sources(model, fmi)
+    chosen = _check_platforms(platforms)
+    out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="gearfmu-build-") as tmp:
         work = Path(tmp)
-        xml, warn_gen = _model_description(model, work, fmi)
-        libname = model + fmpy.sharedLibraryExtension
-        lib = work / libname
-        cmd = [compiler(), *compile_flags(), *include_flags(), f"-I{fmi_headers()}", "-o", str(lib),
-               *map(str, sources), "-lm"]
-        res = _run(cmd)
-        platform = fmpy.platform_tuple if fmi == 3 else fmpy.platform
+        xml, warnings = _model_description(model, work, fmi)
+        binaries = []
+        for platform in chosen:
+            lib, arcname, warn = _compile_binary(model, fmi, platform, work)
+            binaries.append((lib, arcname))
+            warnings += warn
 
         def pack(tmp: Path) -> None:
             with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
                 z.writestr("modelDescription.xml", xml)
-                z.write(lib, f"binaries/{platform}/{libname}")
+                for lib, arcname in binaries:
+                    z.write(lib, arcname)
                 for f in sources:
                     z.write(f, f"sources/{f.name}")
                 for h in _headers():
@@ -280,7 +362,7 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
                     z.write(src / "models" / model / "buildDescription.xml", "sources/buildDescription.xml")
 
         target = atomic_write(out / f"{model}.fmu", pack)
-    return BuildResult(target, (warn_gen + res.stderr).strip())
+    return BuildResult(target, warnings.strip())
 
 
 def fmu_path(model: str = DEFAULT_MODEL, fmi: int = 2) -> Path:
