@@ -4,7 +4,7 @@
  * truth for names, value references, causality, variability, start values
  * and units). Build-time tool; not part of the FMU.
  *
- * usage: gen_model_description SOURCE.c... > modelDescription.xml
+ * usage: gen_model_description [--fmi3] [--tool=NAME] SOURCE.c... > modelDescription.xml
  */
 #include <math.h>
 #include <stdio.h>
@@ -69,14 +69,22 @@ static void print_real_attr(const char *name, double x)
     printf("\"");
 }
 
-static void header(const gf_model *m, int v3)
+/* The project's metadata, the same for every model (LICENSE at the top of the repository; every FMU carries it
+ * in documentation/licenses/). */
+#define GF_AUTHOR "the gearfmu developers"
+#define GF_COPYRIGHT "Copyright (c) 2026 the gearfmu developers"
+#define GF_LICENSE "MIT License (documentation/licenses/LICENSE.txt)"
+
+static void header(const gf_model *m, int v3, const char *tool)
 {
     printf("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     printf("<fmiModelDescription\n  fmiVersion=\"%s\"\n  modelName=\"%s\"\n  %s=\"%s\"\n  description=\"",
            v3 ? "3.0" : "2.0", m->model_name, v3 ? "instantiationToken" : "guid", m->guid);
     xml_text(m->description);
-    printf("\"\n  version=\"%s\"\n  generationTool=\"gearfmu\"\n  variableNamingConvention=\"flat\"%s>\n\n",
-           m->version, v3 ? "" : "\n  numberOfEventIndicators=\"0\"");
+    printf("\"\n  author=\"%s\"\n  version=\"%s\"\n  copyright=\"%s\"\n  license=\"%s\"\n  generationTool=\"",
+           GF_AUTHOR, m->version, GF_COPYRIGHT, GF_LICENSE);
+    xml_text(tool);
+    printf("\"\n  variableNamingConvention=\"flat\"%s>\n\n", v3 ? "" : "\n  numberOfEventIndicators=\"0\"");
 }
 
 static void co_simulation3(const gf_model *m)
@@ -355,14 +363,19 @@ static void check_dependencies(const gf_model *m)
     }
 }
 
-/* usage: gen_model_description [--fmi3] SOURCE.c... (FMI 2.0 lists the sources in <SourceFiles>) */
+/* usage: gen_model_description [--fmi3] [--tool=NAME] SOURCE.c... (FMI 2.0 lists the sources in <SourceFiles>;
+ * NAME: the generationTool, "gearfmu" by default) */
 int main(int argc, char **argv)
 {
     const gf_model *m = gf_model_definition();
-    const int v3 = argc > 1 && strcmp(argv[1], "--fmi3") == 0;
-    header(m, v3);
+    int first = 1;
+    const int v3 = argc > first && strcmp(argv[first], "--fmi3") == 0;
+    first += v3;
+    const char *tool = "gearfmu";
+    if (argc > first && strncmp(argv[first], "--tool=", 7) == 0) tool = argv[first++] + 7;
+    header(m, v3, tool);
     if (v3) co_simulation3(m);
-    else co_simulation(m, argc - 1, argv + 1);
+    else co_simulation(m, argc - first, argv + first);
     unit_definitions(m);
     log_categories_and_experiment(m);
     if (!v3) vendor_annotations(m, 0);

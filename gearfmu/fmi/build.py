@@ -53,6 +53,7 @@ __all__ = [
     "host_platform",
     "platform_compiler",
     "include_flags",
+    "license_file",
     "model_sources",
     "source_dir",
     "strobe_library",
@@ -117,6 +118,15 @@ def source_dir() -> Path:
         if (candidate / "fmi" / "instance.h").is_file():
             return candidate
     raise BuildError(f"C sources not found in or next to {package}")
+
+
+def license_file() -> Path:
+    """Return the project's ``LICENSE`` (in an installed package ``gearfmu/LICENSE``, else the repository's)."""
+    package = Path(__file__).resolve().parent.parent  # gearfmu/
+    for candidate in (package / "LICENSE", package.parent / "LICENSE"):
+        if candidate.is_file():
+            return candidate
+    raise BuildError(f"LICENSE not found in or next to {package}")
 
 
 def fmi_headers() -> Path:
@@ -232,6 +242,11 @@ def _source_hash(model: str, fmi: int = 2) -> str:
         h.update(f.name.encode())
         h.update(f.read_bytes())
     h.update(" ".join([compiler(), *compile_flags(), fmpy.platform]).encode())
+    from .. import __version__  # the generationTool attribute
+
+    h.update(__version__.encode())
+    h.update(Path(__file__).with_name("documentation.py").read_bytes())
+    h.update(license_file().read_bytes())
     h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
     if fmi == 3:
         h.update((fmi_headers() / "fmi3FunctionTypes.h").read_bytes())
@@ -265,7 +280,11 @@ def _model_description(model: str, work: Path, fmi: int = 2) -> tuple[str, str]:
     cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, *include_flags(), "-o", str(exe),
            str(src / "tools" / "gen_model_description.c"), *map(str, cfiles), "-lm"]
     res = _run(cmd)
-    xml = _run([str(exe), *(["--fmi3"] if fmi == 3 else model_sources(model))]).stdout
+    from .. import __version__
+
+    args = ["--fmi3"] if fmi == 3 else []
+    args += [f"--tool=gearfmu {__version__}", *([] if fmi == 3 else model_sources(model))]
+    xml = _run([str(exe), *args]).stdout
     return xml, res.stderr
 
 
@@ -333,6 +352,9 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     BuildError
         If the compiler is missing or a compilation fails.
     """
+    from .. import __version__
+    from .documentation import documentation_page
+
     src = source_dir()
     out = Path(out_dir)
     sources = c_sources(model, fmi)
@@ -350,6 +372,8 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
         def pack(tmp: Path) -> None:
             with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
                 z.writestr("modelDescription.xml", xml)
+                z.writestr("documentation/index.html", documentation_page(xml, __version__))
+                z.write(license_file(), "documentation/licenses/LICENSE.txt")
                 for lib, arcname in binaries:
                     z.write(lib, arcname)
                 for f in sources:

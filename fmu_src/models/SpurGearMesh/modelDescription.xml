@@ -4,8 +4,11 @@
   modelName="SpurGearMesh"
   guid="{34b459e9-da8a-4eff-9d20-b65053df4b22}"
   description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
+  author="the gearfmu developers"
   version="2.2.0"
-  generationTool="gearfmu"
+  copyright="Copyright (c) 2026 the gearfmu developers"
+  license="MIT License (documentation/licenses/LICENSE.txt)"
+  generationTool="gearfmu 0.1.0"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 
