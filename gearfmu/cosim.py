@@ -12,7 +12,7 @@ outputs passed to those stepping after it (SpurGearMeshCoupling before its shaft
 :class:`Connection` may carry the output's time derivative to an FMU that extrapolates its inputs.
 :func:`write_ssp` writes the same system as an SSP 1.0
 package (``SystemStructure.ssd`` + ``resources/*.fmu``, parameters as inline
-parameter sets, OMSimulator's fixed-step master annotation), :func:`run_libcosim`
+parameter sets or ``.ssv`` files, OMSimulator's fixed-step master annotation), :func:`run_libcosim`
 runs it in OSP's libcosim (``libcosimpy``, the ``[cosim]`` extra) and
 :func:`run_fmpy_ssp` in fmpy's own SSP simulation.
 """
@@ -32,8 +32,8 @@ import numpy as np
 from .fmi.fmu import GearFMU
 from .fmi.model import load_model
 
-__all__ = ["SCHEMES", "Component", "Connection", "System", "exchange_order", "run", "run_fmpy_ssp", "run_libcosim",
-           "ssp_parameter_set", "write_ssp"]
+__all__ = ["PARAMETER_PLACES", "SCHEMES", "Component", "Connection", "System", "exchange_order", "run",
+           "run_fmpy_ssp", "run_libcosim", "ssp_parameter_set", "write_ssp"]
 
 #: The coupling schemes of :func:`run`.
 SCHEMES = ("gauss-seidel", "jacobi", "sequential")
@@ -242,42 +242,74 @@ def _oms_annotation(parent: ET.Element, info: dict[str, str], master: dict[str, 
         ET.SubElement(sim, f"{oms}FixedStepMaster", master)
 
 
+def _parameter_set(comp: Component, types: Mapping[str, str]) -> ET.Element:
+    """Return ``comp``'s parameter values as an ``ssv:ParameterSet`` element."""
+    ssv = f"{{{_NS['ssv']}}}"
+    pset = ET.Element(f"{ssv}ParameterSet", {"version": "1.0", "name": f"{comp.name}_values"})
+    params = ET.SubElement(pset, f"{ssv}Parameters")
+    for pname, pval in comp.params.items():
+        p = ET.SubElement(params, f"{ssv}Parameter", {"name": pname})
+        if types.get(pname) == "Integer":
+            ET.SubElement(p, f"{ssv}Integer", {"value": str(int(pval))})
+        else:
+            ET.SubElement(p, f"{ssv}Real", {"value": repr(float(pval))})
+    return pset
+
+
+def _component(elements: ET.Element, comp: Component, parameters: str) -> dict[str, str]:
+    """Add ``comp`` as an ``ssd:Component``; return the ``.ssv`` files it references (path in the package: text)."""
+    ssd, ssc = (f"{{{_NS[k]}}}" for k in ("ssd", "ssc"))
+    variables = load_model(comp.fmu).variables
+    el = ET.SubElement(elements, f"{ssd}Component", {"name": comp.name, "source": f"resources/{comp.fmu.name}",
+                                                      "type": "application/x-fmu-sharedlibrary"})
+    conns = ET.SubElement(el, f"{ssd}Connectors")
+    for v in variables.values():
+        if v.causality in ("input", "output"):
+            c = ET.SubElement(conns, f"{ssd}Connector", {"name": v.name, "kind": v.causality})
+            ET.SubElement(c, f"{ssc}{'Real' if v.type == 'Real' else 'Integer'}")
+    if not comp.params:
+        return {}
+    pset = _parameter_set(comp, {v.name: v.type for v in variables.values()})
+    binds = ET.SubElement(el, f"{ssd}ParameterBindings")
+    if parameters == "inline":
+        ET.SubElement(ET.SubElement(binds, f"{ssd}ParameterBinding"), f"{ssd}ParameterValues").append(pset)
+        return {}
+    source = f"resources/{comp.name}.ssv"
+    ET.SubElement(binds, f"{ssd}ParameterBinding", {"source": source})
+    ET.indent(pset)
+    return {source: ET.tostring(pset, encoding="unicode", xml_declaration=True)}
+
+
+#: Where :func:`write_ssp` puts the parameter values.
+PARAMETER_PLACES = ("inline", "ssv")
+
+
 def write_ssp(system: System, path: str | Path, name: str = "system", stop_time: float | None = None,
-              step: float = 1e-3, tolerance: float = 1e-4) -> Path:
+              step: float = 1e-3, tolerance: float = 1e-4, parameters: str = "inline") -> Path:
     """Write ``system`` as an SSP 1.0 package (a zip with SystemStructure.ssd and resources/).
 
-    Parameter values travel as an inline ``ssv:ParameterSet`` per component. The system carries
-    OMSimulator's fixed-step master annotation (``step``, ``tolerance``) and the default experiment its
+    Parameter values travel per component either as an inline ``ssv:ParameterSet`` in its parameter binding
+    (``parameters="inline"``) or in a parameter-values file ``resources/<component>.ssv`` that the binding
+    references (``parameters="ssv"``; the file can be edited or swapped without touching the ``.ssd``). The system
+    carries OMSimulator's fixed-step master annotation (``step``, ``tolerance``) and the default experiment its
     result-file annotation, so that OMSimulator knows the system type; other engines ignore both.
+
+    Raises
+    ------
+    ValueError
+        ``parameters`` is not one of :data:`PARAMETER_PLACES`.
     """
+    if parameters not in PARAMETER_PLACES:
+        raise ValueError(f"parameters must be one of {PARAMETER_PLACES}, not {parameters!r}")
     for prefix, uri in _NS.items():
         ET.register_namespace(prefix, uri)
-    ssd, ssc, ssv = (f"{{{_NS[k]}}}" for k in ("ssd", "ssc", "ssv"))
+    ssd, ssc = (f"{{{_NS[k]}}}" for k in ("ssd", "ssc"))
     root = ET.Element(f"{ssd}SystemStructureDescription", {"name": name, "version": "1.0"})
     sysel = ET.SubElement(root, f"{ssd}System", {"name": name})
     elements = ET.SubElement(sysel, f"{ssd}Elements")
+    files: dict[str, str] = {}
     for comp in system.components:
-        variables = load_model(comp.fmu).variables
-        el = ET.SubElement(elements, f"{ssd}Component", {"name": comp.name, "source": f"resources/{comp.fmu.name}",
-                                                          "type": "application/x-fmu-sharedlibrary"})
-        conns = ET.SubElement(el, f"{ssd}Connectors")
-        for v in variables.values():
-            if v.causality in ("input", "output"):
-                c = ET.SubElement(conns, f"{ssd}Connector", {"name": v.name, "kind": v.causality})
-                ET.SubElement(c, f"{ssc}{'Real' if v.type == 'Real' else 'Integer'}")
-        if comp.params:
-            types = {v.name: v.type for v in variables.values()}
-            binds = ET.SubElement(el, f"{ssd}ParameterBindings")
-            bind = ET.SubElement(binds, f"{ssd}ParameterBinding")
-            values = ET.SubElement(bind, f"{ssd}ParameterValues")
-            pset = ET.SubElement(values, f"{ssv}ParameterSet", {"version": "1.0", "name": f"{comp.name}_values"})
-            params = ET.SubElement(pset, f"{ssv}Parameters")
-            for pname, pval in comp.params.items():
-                p = ET.SubElement(params, f"{ssv}Parameter", {"name": pname})
-                if types.get(pname) == "Integer":
-                    ET.SubElement(p, f"{ssv}Integer", {"value": str(int(pval))})
-                else:
-                    ET.SubElement(p, f"{ssv}Real", {"value": repr(float(pval))})
+        files.update(_component(elements, comp, parameters))
     connections = ET.SubElement(sysel, f"{ssd}Connections")
     for c in system.connections:
         ET.SubElement(connections, f"{ssd}Connection", {"startElement": c.src, "startConnector": c.out_var,
@@ -297,6 +329,8 @@ def write_ssp(system: System, path: str | Path, name: str = "system", stop_time:
         z.writestr("SystemStructure.ssd", ET.tostring(root, encoding="unicode", xml_declaration=True))
         for name, fmu in {f"resources/{c.fmu.name}": c.fmu for c in system.components}.items():
             z.write(fmu, name)  # an FMU shared by several components once
+        for name, text in files.items():
+            z.writestr(name, text)
     return out
 
 

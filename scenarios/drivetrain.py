@@ -168,13 +168,16 @@ def main(argv=None):
     p.add_argument("--t-end", type=float, default=None)
     p.add_argument("--step", type=float, default=5e-4, help="communication step in s (default 5e-4)")
     p.add_argument("--case", choices=sorted(CASES), default="loaded", help="operating point (default loaded)")
+    p.add_argument("--parameters", choices=("inline", "ssv"), default="inline",
+                   help="where the SSP package keeps the parameter values: inline in SystemStructure.ssd (default) "
+                        "or in one resources/<component>.ssv file per component")
     args = p.parse_args(argv)
     t_end = args.t_end or (10.0 if args.quick else 40.0)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     system = drivetrain(args.case)
     ssp_name = "drivetrain.ssp" if args.case == "loaded" else f"drivetrain_{args.case}.ssp"
-    ssp = write_ssp(system, out / ssp_name, "drivetrain", stop_time=t_end, step=args.step)
+    ssp = write_ssp(system, out / ssp_name, "drivetrain", stop_time=t_end, step=args.step, parameters=args.parameters)
     runs = engines(system, ssp, t_end, args.step)
     a, b = runs["gearfmu gauss-seidel"], runs["gearfmu jacobi"]
     agree = agreement(runs)

@@ -122,3 +122,66 @@ def test_coupling_study_quick(tmp_path):
         assert errs[0] > errs[-1] > 0  # the coupling error shrinks with the step
         assert 0.7 < study[f"order_{scheme}"]["w_1_max_abs"] < 1.5  # first order (a zero-order hold)
     assert (tmp_path / "coupling_convergence.png").stat().st_size > 0
+
+
+def test_parameter_values_in_ssv_files_are_valid_and_read_by_fmpy(tmp_path):
+    system = drivetrain("rattle")
+    ssp = write_ssp(system, tmp_path / "ssv.ssp", "drivetrain", stop_time=1.0, step=1e-3, parameters="ssv")
+    schema_dir = Path(fmpy.__file__).parent / "ssp" / "schema"
+    ssd_schema = etree.XMLSchema(etree.parse(str(schema_dir / "SystemStructureDescription.xsd")))
+    ssv_schema = etree.XMLSchema(etree.parse(str(schema_dir / "SystemStructureParameterValues.xsd")))
+    doc = etree.fromstring(ssd_of(ssp))
+    assert ssd_schema.validate(doc), ssd_schema.error_log
+    ns = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription"}
+    bindings = doc.findall(".//ssd:ParameterBinding", ns)
+    assert bindings and all(b.get("source", "").endswith(".ssv") and len(b) == 0 for b in bindings)  # no inline set
+    with zipfile.ZipFile(ssp) as z:
+        for b in bindings:
+            assert ssv_schema.validate(etree.fromstring(z.read(b.get("source")))), ssv_schema.error_log
+    inline = write_ssp(system, tmp_path / "inline.ssp", "drivetrain", stop_time=1.0, step=1e-3)
+    values = {p.name: p.value for p in ssp_parameter_set(ssp).parameters}
+    assert values == {p.name: p.value for p in ssp_parameter_set(inline).parameters}
+    expected = {f"{c.name}.{k}" for c in system.components for k in c.params}
+    assert expected and expected <= set(values)
+    with pytest.raises(ValueError, match="parameters must be one of"):
+        write_ssp(system, tmp_path / "x.ssp", parameters="json")
+
+
+def test_an_ssv_package_runs_in_fmpy_and_libcosim_as_the_inline_one(tmp_path):
+    pytest.importorskip("libcosimpy")
+    from gearfmu.cosim import run_libcosim
+
+    system = drivetrain("loaded")  # its thermal model: C_th = 2 J/K, hA = 0.2 W/K (start values 3000, 5)
+    bare = System([Component(c.name, c.fmu, {}) for c in system.components], system.connections)
+    rec = {"gear": ["w_1", "dte"], "thermal": ["dT"]}
+    runs = {}
+    for place, sysm in (("inline", system), ("ssv", system), ("bare", bare)):
+        ssp = write_ssp(sysm, tmp_path / f"{place}.ssp", "drivetrain", stop_time=0.2, step=1e-3,
+                        parameters="inline" if place == "inline" else "ssv")
+        runs[place] = (run_fmpy_ssp(ssp, 0.2, 1e-3, rec), run_libcosim(ssp, 0.2, 1e-3, rec))
+    for engine in (0, 1):
+        a, b, c = (runs[p][engine] for p in ("inline", "ssv", "bare"))
+        for key in ("gear.w_1", "gear.dte", "thermal.dT"):
+            assert np.array_equal(a[key], b[key]), key
+        assert b["thermal.dT"][-1] > 100 * c["thermal.dT"][-1] > 0  # the .ssv's C_th and hA were applied
+
+
+def test_an_ssp_of_fmi3_fmus_with_terminals_and_ssv_files_loads_in_fmpys_ssp_reader(tmp_path):
+    """fmpy's SSP reader takes it; its SSP simulation and libcosim run FMI 2.0 FMUs only (libcosim #741)."""
+    from fmpy.ssp.ssd import find_components, read_ssd
+
+    from gearfmu.fmi.model import load_model
+
+    base = drivetrain("loaded")
+    system = System([Component(c.name, fmu_path(load_model(c.fmu).name, 3), c.params) for c in base.components],
+                    base.connections)
+    ssp = write_ssp(system, tmp_path / "fmi3.ssp", "drivetrain", stop_time=1.0, step=1e-3, parameters="ssv")
+    components = {c.name: c for c in find_components(read_ssd(str(ssp)).system)}
+    assert set(components) == {c.name for c in system.components}
+    with zipfile.ZipFile(ssp) as z:
+        for comp in components.values():
+            with zipfile.ZipFile(z.open(comp.source)) as fmu:
+                assert "terminalsAndIcons/terminalsAndIcons.xml" in fmu.namelist()
+            assert comp.parameterBindings[0].source.endswith(".ssv")
+    values = {p.name for p in ssp_parameter_set(ssp).parameters}
+    assert values == {f"{c.name}.{k}" for c in system.components for k in c.params}

@@ -108,6 +108,28 @@ typedef struct {
     double start, stop, step;
 } gf_experiment;
 
+/* One member of a terminal: the variable, its name inside the terminal, and its FMI 3.0 variableKind
+ * ("signal"; "inflow" / "outflow" for a flow quantity counted positive into / out of the FMU). */
+typedef struct {
+    const char *variable;
+    const char *member;
+    const char *kind;
+} gf_terminal_member;
+
+/* A terminal of FMI 3.0's terminalsAndIcons.xml: a group of variables a tool connects as one connector
+ * (a flange, a heat port). Members are matched by name ("bus": a connected terminal may lack some). */
+typedef struct {
+    const char *name;
+    const char *kind;        /* terminalKind: what the terminal is, e.g. org.gearfmu.CausalRotationalFlange */
+    const char *description;
+    const gf_terminal_member *members;
+    size_t n_members;
+} gf_terminal;
+
+/* The terminal kinds of the gearfmu models (the generator describes each in terminalsAndIcons.xml). */
+#define GF_FLANGE "org.gearfmu.CausalRotationalFlange"
+#define GF_HEAT_PORT "org.gearfmu.CausalThermalPort"
+
 typedef struct gf_model {
     const char *model_name;
     const char *model_identifier;
@@ -177,6 +199,10 @@ typedef struct gf_model {
 
     /* The master set input `vr` in step mode (called for each, before prepare and outputs), or NULL. */
     void (*input_set)(gf_data *data, size_t vr);
+
+    /* Terminals (FMI 3.0 terminalsAndIcons.xml; none: NULL, 0). Written by the generator, not used at run time. */
+    const gf_terminal *terminals;
+    size_t n_terminals;
 } gf_model;
 
 /* Range check of one value against the variable table (min/max and their

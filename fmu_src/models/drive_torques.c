@@ -74,6 +74,24 @@ static const gf_release releases[] = {
     { "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
+/* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
+static const gf_terminal_member motor[] = {
+    { "w_1", "w", "signal" },
+    { "tau_1", "tau", "outflow" },
+};
+static const gf_terminal_member load[] = {
+    { "w_2", "w", "signal" },
+    { "tau_2", "tau", "outflow" },
+};
+static const gf_terminal terminals[] = {
+    { "motor", GF_FLANGE,
+      "The motor acting on the pinion shaft: its speed in, the motor torque out",
+      motor, sizeof motor / sizeof motor[0] },
+    { "load", GF_FLANGE,
+      "The load acting on the wheel shaft: its speed in, the load torque out",
+      load, sizeof load / sizeof load[0] },
+};
+
 static const gf_model drive_torques = {
     .model_name = "DriveTorques",
     .model_identifier = "DriveTorques",
@@ -82,6 +100,7 @@ static const gf_model drive_torques = {
     .version = "1.1.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
+    .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = 0, .n_d = 0,
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],

@@ -78,6 +78,17 @@ static const gf_release releases[] = {
     { "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
+/* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
+static const gf_terminal_member heat_port[] = {
+    { "dT", "dT", "signal" },
+    { "P_loss", "Q_flow", "inflow" },
+};
+static const gf_terminal terminals[] = {
+    { "heat_port", GF_HEAT_PORT,
+      "The gear bodies: their temperature rise out, the heat flowing into them in",
+      heat_port, sizeof heat_port / sizeof heat_port[0] },
+};
+
 static const gf_model gear_thermal = {
     .model_name = "GearThermal",
     .model_identifier = "GearThermal",
@@ -87,6 +98,7 @@ static const gf_model gear_thermal = {
     .version = "1.1.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
+    .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = N_Y, .n_d = 0,
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],

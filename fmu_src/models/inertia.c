@@ -91,6 +91,26 @@ static const gf_release releases[] = {
     { "{9b41e6d2-7c05-4f8a-b3e1-6a2d5c8f0e17}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
+/* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
+static const gf_terminal_member flange_a[] = {
+    { "phi", "phi", "signal" },
+    { "omega", "w", "signal" },
+    { "tau_a", "tau", "inflow" },
+};
+static const gf_terminal_member flange_b[] = {
+    { "phi", "phi", "signal" },
+    { "omega", "w", "signal" },
+    { "tau_b", "tau", "inflow" },
+};
+static const gf_terminal terminals[] = {
+    { "flange_a", GF_FLANGE,
+      "The shaft, driven by torque tau_a",
+      flange_a, sizeof flange_a / sizeof flange_a[0] },
+    { "flange_b", GF_FLANGE,
+      "The shaft, driven by torque tau_b",
+      flange_b, sizeof flange_b / sizeof flange_b[0] },
+};
+
 static const gf_model inertia = {
     .model_name = "Inertia",
     .model_identifier = "Inertia",
@@ -100,6 +120,7 @@ static const gf_model inertia = {
     .version = "1.1.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
+    .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = N_Y, .n_d = 0,
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],

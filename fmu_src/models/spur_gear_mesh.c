@@ -363,6 +363,17 @@ static const gf_release releases[] = {
     { "{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}", "2.1.1", NULL }, /* 2.2.0: FMI state machine conformed, same layout */
 };
 
+/* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
+static const gf_terminal_member heat_port[] = {
+    { "dT", "dT", "signal" },
+};
+static const gf_terminal terminals[] = {
+    { "heat_port", GF_HEAT_PORT,
+      "The temperature rise of the gears that sets the thermal backlash (this dimensionless model has no "
+      "heat flow)",
+      heat_port, sizeof heat_port / sizeof heat_port[0] },
+};
+
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
@@ -373,6 +384,7 @@ static const gf_model spur_gear_mesh = {
     .version = "2.2.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGM_N_VARS,
+    .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = units, .n_units = sizeof units / sizeof units[0],
     .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
     .n_y = N_Y, .n_d = N_D,

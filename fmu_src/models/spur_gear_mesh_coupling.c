@@ -352,6 +352,33 @@ static const gf_release releases[] = {
     { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
+/* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
+static const gf_terminal_member flange_1[] = {
+    { "phi_1", "phi", "signal" },
+    { "w_1", "w", "signal" },
+    { "tau_1", "tau", "outflow" },
+};
+static const gf_terminal_member flange_2[] = {
+    { "phi_2", "phi", "signal" },
+    { "w_2", "w", "signal" },
+    { "tau_2", "tau", "outflow" },
+};
+static const gf_terminal_member heat_port[] = {
+    { "dT", "dT", "signal" },
+    { "P_loss", "Q_flow", "outflow" },
+};
+static const gf_terminal terminals[] = {
+    { "flange_1", GF_FLANGE,
+      "The pinion shaft: its angle and speed in, the mesh reaction torque on it out",
+      flange_1, sizeof flange_1 / sizeof flange_1[0] },
+    { "flange_2", GF_FLANGE,
+      "The wheel shaft: its angle and speed in, the mesh reaction torque on it out",
+      flange_2, sizeof flange_2 / sizeof flange_2[0] },
+    { "heat_port", GF_HEAT_PORT,
+      "The gear bodies: their temperature rise in, the mesh power loss flowing into them out",
+      heat_port, sizeof heat_port / sizeof heat_port[0] },
+};
+
 static const gf_model spur_gear_mesh_coupling = {
     .model_name = "SpurGearMeshCoupling",
     .model_identifier = "SpurGearMeshCoupling",
@@ -362,6 +389,7 @@ static const gf_model spur_gear_mesh_coupling = {
     .version = "1.1.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SMC_N_VARS,
+    .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = gf_mesh_units, .n_units = sizeof gf_mesh_units / sizeof gf_mesh_units[0],
     .display_units = gf_mesh_display_units,
     .n_display_units = sizeof gf_mesh_display_units / sizeof gf_mesh_display_units[0],

@@ -355,6 +355,33 @@ static const gf_release releases[] = {
     { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL }, /* 1.3.0: FMI state machine conformed, same layout */
 };
 
+/* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
+static const gf_terminal_member flange_1[] = {
+    { "phi_1", "phi", "signal" },
+    { "w_1", "w", "signal" },
+    { "tau_1", "tau", "inflow" },
+};
+static const gf_terminal_member flange_2[] = {
+    { "phi_2", "phi", "signal" },
+    { "w_2", "w", "signal" },
+    { "tau_2", "tau", "inflow" },
+};
+static const gf_terminal_member heat_port[] = {
+    { "dT", "dT", "signal" },
+    { "P_loss", "Q_flow", "outflow" },
+};
+static const gf_terminal terminals[] = {
+    { "flange_1", GF_FLANGE,
+      "The pinion: the torque driving it in, its angle and speed out",
+      flange_1, sizeof flange_1 / sizeof flange_1[0] },
+    { "flange_2", GF_FLANGE,
+      "The wheel: the torque on it in, its angle and speed out",
+      flange_2, sizeof flange_2 / sizeof flange_2[0] },
+    { "heat_port", GF_HEAT_PORT,
+      "The gear bodies: their temperature rise in, the mesh power loss flowing into them out",
+      heat_port, sizeof heat_port / sizeof heat_port[0] },
+};
+
 static const gf_model spur_gear_pair = {
     .model_name = "SpurGearPair",
     .model_identifier = "SpurGearPair",
@@ -364,6 +391,7 @@ static const gf_model spur_gear_pair = {
     .version = "1.3.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGP_N_VARS,
+    .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = gf_mesh_units, .n_units = sizeof gf_mesh_units / sizeof gf_mesh_units[0],
     .display_units = gf_mesh_display_units,
     .n_display_units = sizeof gf_mesh_display_units / sizeof gf_mesh_display_units[0],

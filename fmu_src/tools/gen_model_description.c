@@ -5,6 +5,7 @@
  * and units). Build-time tool; not part of the FMU.
  *
  * usage: gen_model_description [--fmi3] [--tool=NAME] SOURCE.c... > modelDescription.xml
+ *        gen_model_description --terminals > terminalsAndIcons.xml   (FMI 3.0)
  */
 #include <math.h>
 #include <stdio.h>
@@ -363,11 +364,67 @@ static void check_dependencies(const gf_model *m)
     }
 }
 
+/* The index of the variable called `name`, or exit (a terminal must name a variable of the model). */
+static size_t variable_named(const gf_model *m, const char *name, const char *terminal)
+{
+    for (size_t i = 0; i < m->n_vars; ++i)
+        if (strcmp(m->vars[i].name, name) == 0) return i;
+    fprintf(stderr, "gen_model_description: terminal %s names '%s', no variable of %s\n", terminal, name,
+            m->model_name);
+    exit(2);
+}
+
+/* A flow member must be a Real input or output; a signal any input or output. */
+static void check_member(const gf_model *m, const gf_terminal *t, const gf_terminal_member *mb)
+{
+    const gf_variable *v = &m->vars[variable_named(m, mb->variable, t->name)];
+    const int flow = strcmp(mb->kind, "inflow") == 0 || strcmp(mb->kind, "outflow") == 0;
+    const int io = v->causality == GF_INPUT || v->causality == GF_OUTPUT;
+    if (io && (flow ? v->type == GF_REAL : strcmp(mb->kind, "signal") == 0)) return;
+    fprintf(stderr, "gen_model_description: terminal %s: member %s (%s) cannot be of kind %s\n", t->name,
+            mb->variable, causality(v->causality), mb->kind);
+    exit(2);
+}
+
+/* FMI 3.0 terminalsAndIcons/terminalsAndIcons.xml: the model's terminals, members matched by name ("bus"). */
+static void terminals_and_icons(const gf_model *m)
+{
+    printf("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+           "<!-- Terminal kinds (causal connectors; each member is one FMU variable):\n"
+           "  %s: a rotational flange as signals. phi [rad] and w [rad/s] are the shaft's angle and speed\n"
+           "    (Modelica.Mechanics.Rotational.Interfaces.Flange: phi = flange.phi, w = der(flange.phi)), tau [N.m]\n"
+           "    the torque on the shaft, a flow: inflow where this FMU receives it (flange.tau of this component),\n"
+           "    outflow where it applies it to the connected shaft. An outflow connects to an inflow of equal value.\n"
+           "  %s: a heat port as signals. dT [K] is the temperature rise over ambient\n"
+           "    (Modelica.Thermal.HeatTransfer.Interfaces.HeatPort: port.T = T_ambient + dT), Q_flow [W] the heat flow,\n"
+           "    inflow into / outflow out of this FMU (port.Q_flow). -->\n"
+           "<fmiTerminalsAndIcons fmiVersion=\"3.0\">\n  <Terminals>\n", GF_FLANGE, GF_HEAT_PORT);
+    for (size_t i = 0; i < m->n_terminals; ++i) {
+        const gf_terminal *t = &m->terminals[i];
+        printf("    <Terminal name=\"%s\" matchingRule=\"bus\" terminalKind=\"%s\" description=\"", t->name,
+               t->kind);
+        xml_text(t->description);
+        printf("\">\n");
+        for (size_t k = 0; k < t->n_members; ++k) {
+            const gf_terminal_member *mb = &t->members[k];
+            check_member(m, t, mb);
+            printf("      <TerminalMemberVariable variableName=\"%s\" memberName=\"%s\" variableKind=\"%s\"/>\n",
+                   mb->variable, mb->member, mb->kind);
+        }
+        printf("    </Terminal>\n");
+    }
+    printf("  </Terminals>\n</fmiTerminalsAndIcons>\n");
+}
+
 /* usage: gen_model_description [--fmi3] [--tool=NAME] SOURCE.c... (FMI 2.0 lists the sources in <SourceFiles>;
  * NAME: the generationTool, "gearfmu" by default) */
 int main(int argc, char **argv)
 {
     const gf_model *m = gf_model_definition();
+    if (argc > 1 && strcmp(argv[1], "--terminals") == 0) {
+        terminals_and_icons(m);
+        return 0;
+    }
     int first = 1;
     const int v3 = argc > first && strcmp(argv[first], "--fmi3") == 0;
     first += v3;

@@ -272,8 +272,11 @@ def _run(cmd: list[str], cwd: Path | None = None) -> subprocess.CompletedProcess
     return res
 
 
-def _model_description(model: str, work: Path, fmi: int = 2) -> tuple[str, str]:
-    """Compile and run the generator; return (XML text, compiler stderr)."""
+def _model_description(model: str, work: Path, fmi: int = 2) -> tuple[str, str, str | None]:
+    """Compile and run the generator; return (model description, compiler stderr, terminals).
+
+    ``terminals``: FMI 3.0's ``terminalsAndIcons.xml``, or None (FMI 2.0, or a model without terminals).
+    """
     src = source_dir()
     exe = work / "gen_model_description"
     cfiles = [_find(f) for f in model_sources(model) if f not in ("fmi2_layer.c", "instance.c")]
@@ -285,7 +288,8 @@ def _model_description(model: str, work: Path, fmi: int = 2) -> tuple[str, str]:
     args = ["--fmi3"] if fmi == 3 else []
     args += [f"--tool=gearfmu {__version__}", *([] if fmi == 3 else model_sources(model))]
     xml = _run([str(exe), *args]).stdout
-    return xml, res.stderr
+    terminals = _run([str(exe), "--terminals"]).stdout if fmi == 3 else None
+    return xml, res.stderr, (terminals if terminals and "<Terminal " in terminals else None)
 
 
 def _build_description3(model: str) -> str:
@@ -362,7 +366,7 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="gearfmu-build-") as tmp:
         work = Path(tmp)
-        xml, warnings = _model_description(model, work, fmi)
+        xml, warnings, terminals = _model_description(model, work, fmi)
         binaries = []
         for platform in chosen:
             lib, arcname, warn = _compile_binary(model, fmi, platform, work)
@@ -373,6 +377,8 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
             with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
                 z.writestr("modelDescription.xml", xml)
                 z.writestr("documentation/index.html", documentation_page(xml, __version__))
+                if terminals is not None:
+                    z.writestr("terminalsAndIcons/terminalsAndIcons.xml", terminals)
                 z.write(license_file(), "documentation/licenses/LICENSE.txt")
                 for lib, arcname in binaries:
                     z.write(lib, arcname)
