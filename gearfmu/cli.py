@@ -103,11 +103,17 @@ def _platform_list(text: str) -> list[str]:
 
 
 def _cmd_build(args: argparse.Namespace) -> int:
-    from .fmi.build import MODELS, build_fmu
+    from .fmi.build import MODELS, BuildError, build_fmu
 
     models = MODELS if args.model == "all" else (args.model,)
     for model in models:
-        result = build_fmu(model, args.output, fmi=args.fmi, platforms=args.platforms)
+        try:
+            result = build_fmu(model, args.output, fmi=args.fmi, platforms=args.platforms, kind=args.kind)
+        except BuildError as exc:  # `all` with me or both: the models without a Model Exchange interface
+            if args.model != "all" or "no Model Exchange interface" not in str(exc):
+                raise
+            print(f"{model}: Co-Simulation only, skipped for --kind {args.kind}", file=sys.stderr)
+            continue
         if result.warnings:
             print(result.warnings, file=sys.stderr)
         print(result.path.resolve())
@@ -853,6 +859,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--platforms", type=_platform_list, default=None, metavar="P1,P2",
                    help="binaries to carry, comma-separated: linux64 (this machine's, the default), win64 "
                         "(cross-compiled with mingw-w64: apt-get install gcc-mingw-w64-x86-64)")
+    b.add_argument("--kind", choices=("cs", "me", "both"), default="cs",
+                   help="interfaces the FMUs declare: cs (Co-Simulation, default), me (Model Exchange) or both in "
+                        "one FMU; 'all' with me or both builds the models that have a Model Exchange interface")
     b.set_defaults(func=_cmd_build)
 
     s = sub.add_parser("simulate", help="simulate one run and plot its time history",

@@ -5,7 +5,8 @@ step failed after a discarded step, terminated, error) and calls every FMI funct
 none that the standard forbids in that state may be accepted, and each refusal leaves the instance in the error
 state (ASan and UBSan on). Then the findings of issue 24, each a test that failed on the earlier FMI layer: a state
 freed through another instance, output derivatives before initialization, status queries in the error state,
-calls after a discarded step, and SpurGearMesh's step sizes that led to a permanent error.
+calls after a discarded step, and SpurGearMesh's step sizes that led to a permanent error. For the models with a
+Model Exchange interface, the same for FMI 2.0 Model Exchange (``tests/c/fmi_states_me.c``).
 """
 
 from __future__ import annotations
@@ -24,15 +25,15 @@ from gearfmu.fmi.fmu import FMUError, GearFMU, WorkLimitReached
 HERE = Path(__file__).parent
 
 
-def _run_states(model: str, fmi: int, out: Path) -> str:
+def _run_states(model: str, fmi: int, out: Path, program: str = "fmi_states.c") -> str:
     cc = os.environ.get("CC", "cc")
     if shutil.which(cc) is None:
         pytest.skip("no C compiler")
-    exe = out / f"fmi_states_{model}_{fmi}"
+    exe = out / f"{Path(program).stem}_{model}_{fmi}"
     cmd = [cc, "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
            "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
            *(["-DGF_STATES_FMI3"] if fmi == 3 else []), *include_flags(), f"-I{fmi_headers()}", "-o", str(exe),
-           str(HERE / "c" / "fmi_states.c"), *map(str, c_sources(model, fmi)), "-lm"]
+           str(HERE / "c" / program), *map(str, c_sources(model, fmi)), "-lm"]
     build = subprocess.run(cmd, capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
@@ -59,6 +60,21 @@ def test_no_forbidden_call_is_accepted(model, fmi, tmp_path):
     assert accepted == 0, out
     if can_fail:
         assert "unreachable 0" in out, out
+
+
+#: The models with a Model Exchange interface (the others refuse fmi2ModelExchange).
+ME_MODELS = ("SpurGearMesh",)
+
+
+@pytest.mark.parametrize("model", ME_MODELS)
+def test_no_forbidden_model_exchange_call_is_accepted(model, tmp_path):
+    """FMI 2.0 Model Exchange: 6 states x 35 functions (tests/c/fmi_states_me.c), none forbidden accepted, none
+    allowed refused; the ME calling sequence, restoring an ME state, and a CS state refused by an ME instance."""
+    out = _run_states(model, 2, tmp_path, "fmi_states_me.c")
+    m = re.search(r"pairs (\d+), forbidden (\d+), accepted forbidden (\d+), refused allowed (\d+)", out)
+    assert m, out
+    assert tuple(map(int, m.groups())) == (210, 91, 0, 0), out
+    assert "FINDINGS" not in out, out
 
 
 @pytest.fixture

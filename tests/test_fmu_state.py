@@ -167,21 +167,35 @@ def test_a_state_of_another_model_names_this_model_and_version(gear):
         gear.restore_state((DATA / "SpurGearPair-1.1.0.state").read_bytes())
 
 
-def test_a_state_of_2_1_0_restores(gear):
-    """SpurGearMesh 2.1.1 only refines grids 2.1.0 refused: a 2.1.0 state (same layout) restores unchanged."""
+def as_release(blob: bytes, guid: bytes, n_vars: int) -> bytes:
+    """The blob an earlier release with ``n_vars`` variables (a prefix of today's) would have written."""
     import struct
 
+    header, values = 108, 8
+    now = struct.unpack_from("<I", blob, 56)[0]
+    cut = bytearray(blob[:header + values * n_vars] + blob[header + values * now:-4] + b"\0\0\0\0")
+    cut[16:16 + len(guid)] = guid
+    struct.pack_into("<I", cut, 12, len(cut))
+    struct.pack_into("<I", cut, 56, n_vars)
+    h = 2166136261  # FNV-1a over everything before the checksum
+    for byte in bytes(cut[:-4]):
+        h = ((h ^ byte) * 16777619) & 0xFFFFFFFF
+    struct.pack_into("<I", cut, len(cut) - 4, h)
+    return bytes(cut)
+
+
+SGM_2_1_0, SGM_2_2_0 = b"{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}", b"{34b459e9-da8a-4eff-9d20-b65053df4b22}"
+SGM_VARS_2_2 = 40  # before 2.3.0 appended der(v), gap_drive and gap_back
+
+
+@pytest.mark.parametrize("guid", [SGM_2_1_0, SGM_2_2_0])
+def test_a_state_of_2_1_0_or_2_2_0_restores(gear, guid):
+    """2.1.1 only refined grids 2.1.0 refused, 2.2.0 conformed the state machine, 2.3.0 appended the Model Exchange
+    variables: a state of 2.1.0 or 2.2.0 (40 variables) restores, the appended ones computed from it."""
     gear.setup({"s": 0.3})
     gear.advance(10.0)
-    blob = bytearray(gear.save_state())
-    old = b"{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}"
-    assert blob[16:16 + len(old)] != old
-    blob[16:16 + len(old)] = old  # the GUID 2.1.0 wrote, then the FNV-1a checksum over the rest
-    h = 2166136261
-    for byte in bytes(blob[:-4]):
-        h = ((h ^ byte) * 16777619) & 0xFFFFFFFF
-    struct.pack_into("<I", blob, len(blob) - 4, h)
-    x = gear.get(["x"])[0]
+    blob = as_release(gear.save_state(), guid, SGM_VARS_2_2)
+    x, acc = gear.get(["x", "der(v)"])
     gear.advance(5.0)
-    gear.restore_state(bytes(blob))
-    assert gear.get(["x"])[0] == x
+    gear.restore_state(blob)
+    assert list(gear.get(["x", "der(v)"])) == [x, acc]

@@ -21,14 +21,16 @@ from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
 
 FUZZ = Path(__file__).parent / "fuzz"
 SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "20"))
+#: The models with a Model Exchange interface, fuzzed through it too (FMI 2.0, GF_FUZZ_ME).
+ME_MODELS = ("SpurGearMesh",)
 
 
-def build(model: str, out: Path, fmi: int = 2) -> Path:
+def build(model: str, out: Path, fmi: int = 2, me: bool = False) -> Path:
     clang = shutil.which(os.environ.get("GEARFMU_FUZZ_CC", "clang"))
     if clang is None:
         pytest.skip("clang not found: the fuzz run needs clang with libFuzzer (Debian: clang libclang-rt-14-dev)")
-    exe = out / f"fuzz_{model}_fmi{fmi}"
-    defines = ["-DGF_FUZZ_FMI3"] if fmi == 3 else []
+    exe = out / f"fuzz_{model}_fmi{fmi}{'_me' if me else ''}"
+    defines = ["-DGF_FUZZ_FMI3"] if fmi == 3 else ["-DGF_FUZZ_ME"] if me else []
     cmd = [clang, "-std=c99", "-g", "-O1", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
            f"-fsanitize-coverage-ignorelist={FUZZ / 'coverage_ignore.txt'}",
            "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, *include_flags(), f"-I{fmi_headers()}",
@@ -40,10 +42,12 @@ def build(model: str, out: Path, fmi: int = 2) -> Path:
     return exe
 
 
-@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("fmi", [2, 3, "me"])
 @pytest.mark.parametrize("model", MODELS)
 def test_bounded_fuzz_run(model, fmi, tmp_path):
-    exe = build(model, tmp_path, fmi)
+    if fmi == "me" and model not in ME_MODELS:
+        pytest.skip(f"{model} has no Model Exchange interface")
+    exe = build(model, tmp_path, 2 if fmi == "me" else fmi, me=fmi == "me")
     seconds = SECONDS if fmi == 2 else max(1, SECONDS // 2)
     corpus = tmp_path / "corpus"  # new inputs go here; the committed seeds are only read
     corpus.mkdir()

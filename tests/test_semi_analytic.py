@@ -180,3 +180,19 @@ def test_a_grid_whose_series_do_not_converge_is_refined(gear, defaults):
         gear.advance_to(t)
         xs.append(gear.get(["x"])[0])
     assert np.max(np.abs(np.array(xs) - ref[:, 0])) < 1e-9
+
+
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_a_start_on_a_contact_surface_at_rest_is_integrated(side):
+    """x0 = +-b' with v0 = 0: the switching function has a double zero at the start (found by the Model Exchange
+    grazing test; the semi-analytic integrator chattered there before SpurGearMesh 2.3.0). Against the scipy
+    reference with a short maximum step."""
+    with GearFMU() as g:
+        g.setup()
+        b = g.get(["b_eff"])[0]
+        params = {**g.start_values(), "x0": side * b, "v0": 0.0}
+        g.setup({"x0": side * b, "v0": 0.0})
+        g.advance(4 * np.pi)
+        end = g.get(["x", "v"])
+    ref = reference_orbit(params, np.array([0.0, 4 * np.pi]), rtol=1e-13, atol=1e-14, max_step=0.01)[-1]
+    np.testing.assert_allclose(end, ref, rtol=0, atol=1e-11)

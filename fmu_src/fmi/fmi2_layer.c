@@ -1,7 +1,7 @@
 /*
- * fmi2_layer.c -- the FMI 2.0 Co-Simulation interface: each fmi2* function translates its signature and
- * status codes onto the instance core (instance.h), which does the work, and names itself in the core's
- * messages.
+ * fmi2_layer.c -- the FMI 2.0 interfaces, Co-Simulation and Model Exchange: each fmi2* function translates its
+ * signature and status codes onto the instance core (instance.h), which does the work, and names itself in the
+ * core's messages.
  */
 #include <stdio.h>
 
@@ -42,14 +42,15 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         host.alloc = functions->allocateMemory;
         host.release = functions->freeMemory;
     }
-    if (fmuType != fmi2CoSimulation) {
+    if (fmuType != fmi2CoSimulation && fmuType != fmi2ModelExchange) {
         char text[200];
-        snprintf(text, sizeof text, "fmi2Instantiate: %s supports Co-Simulation only (fmuType = %d)",
-                 gf_model_definition()->model_identifier, (int)fmuType);
+        snprintf(text, sizeof text, "fmi2Instantiate: fmuType = %d is neither fmi2ModelExchange nor fmi2CoSimulation",
+                 (int)fmuType);
         emit2(&host, instanceName ? instanceName : "?", GF_STATUS_ERROR, "logStatusError", text);
         return NULL;
     }
-    return gf_instantiate(GF_FMI2, "fmi2Instantiate", instanceName, fmuGUID, &host, loggingOn, 0);
+    return gf_instantiate(GF_FMI2, fmuType == fmi2ModelExchange ? GF_ME : GF_CS, "fmi2Instantiate", instanceName,
+                          fmuGUID, &host, loggingOn, 0);
 }
 
 void fmi2FreeInstance(fmi2Component comp) { gf_free_instance(gf_instance_of(comp)); }
@@ -185,9 +186,8 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueRefer
                                         const fmi2Real dvKnown[], fmi2Real dvUnknown[])
 {
     INSTANCE(comp);
-    (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
-    RUN(gf_not_provided(c, GF_OP_DIRECTIONAL_DERIVATIVE, "fmi2GetDirectionalDerivative",
-                        "not provided (providesDirectionalDerivative = false)"));
+    RUN(gf_directional_derivative(c, "fmi2GetDirectionalDerivative", vUnknown_ref, nUnknown, vKnown_ref, nKnown,
+                                  dvKnown, dvUnknown));
 }
 
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
@@ -274,4 +274,86 @@ fmi2Status fmi2GetStringStatus(fmi2Component comp, const fmi2StatusKind s, fmi2S
     static const char fn[] = "fmi2GetStringStatus";
     if (gf_status_query(c, fn, value) != GF_STATUS_OK) return fmi2Error;
     return unavailable(c, fn, s);
+}
+
+/* ---- Model Exchange ---- */
+
+fmi2Status fmi2EnterEventMode(fmi2Component comp)
+{
+    INSTANCE(comp);
+    RUN(gf_enter_event_mode(c, "fmi2EnterEventMode"));
+}
+
+fmi2Status fmi2NewDiscreteStates(fmi2Component comp, fmi2EventInfo *fmi2eventInfo)
+{
+    INSTANCE(comp);
+    gf_event_info info;
+    const gf_status s = gf_update_discrete_states(c, "fmi2NewDiscreteStates", fmi2eventInfo ? &info : NULL);
+    if (s <= GF_STATUS_DISCARD && fmi2eventInfo) {
+        fmi2eventInfo->newDiscreteStatesNeeded = info.new_discrete_states_needed;
+        fmi2eventInfo->terminateSimulation = info.terminate;
+        fmi2eventInfo->nominalsOfContinuousStatesChanged = info.nominals_changed;
+        fmi2eventInfo->valuesOfContinuousStatesChanged = info.values_changed;
+        fmi2eventInfo->nextEventTimeDefined = info.next_time_defined;
+        fmi2eventInfo->nextEventTime = info.next_time;
+    }
+    RUN(s);
+}
+
+fmi2Status fmi2EnterContinuousTimeMode(fmi2Component comp)
+{
+    INSTANCE(comp);
+    RUN(gf_enter_continuous_time_mode(c, "fmi2EnterContinuousTimeMode"));
+}
+
+fmi2Status fmi2CompletedIntegratorStep(fmi2Component comp, fmi2Boolean noSetFMUStatePriorToCurrentPoint,
+                                       fmi2Boolean *enterEventMode, fmi2Boolean *terminateSimulation)
+{
+    INSTANCE(comp);
+    (void)noSetFMUStatePriorToCurrentPoint;
+    int enter = 0, terminate = 0;
+    const gf_status s = gf_completed_integrator_step(c, "fmi2CompletedIntegratorStep",
+                                                     enterEventMode ? &enter : NULL,
+                                                     terminateSimulation ? &terminate : NULL);
+    if (s <= GF_STATUS_DISCARD && enterEventMode && terminateSimulation) {
+        *enterEventMode = enter;
+        *terminateSimulation = terminate;
+    }
+    RUN(s);
+}
+
+fmi2Status fmi2SetTime(fmi2Component comp, fmi2Real time)
+{
+    INSTANCE(comp);
+    RUN(gf_set_time(c, "fmi2SetTime", time));
+}
+
+fmi2Status fmi2SetContinuousStates(fmi2Component comp, const fmi2Real x[], size_t nx)
+{
+    INSTANCE(comp);
+    RUN(gf_set_continuous_states(c, "fmi2SetContinuousStates", x, nx));
+}
+
+fmi2Status fmi2GetDerivatives(fmi2Component comp, fmi2Real derivatives[], size_t nx)
+{
+    INSTANCE(comp);
+    RUN(gf_get_continuous(c, "fmi2GetDerivatives", GF_ME_DERIVATIVES, derivatives, nx));
+}
+
+fmi2Status fmi2GetEventIndicators(fmi2Component comp, fmi2Real eventIndicators[], size_t ni)
+{
+    INSTANCE(comp);
+    RUN(gf_get_continuous(c, "fmi2GetEventIndicators", GF_ME_EVENT_INDICATORS, eventIndicators, ni));
+}
+
+fmi2Status fmi2GetContinuousStates(fmi2Component comp, fmi2Real x[], size_t nx)
+{
+    INSTANCE(comp);
+    RUN(gf_get_continuous(c, "fmi2GetContinuousStates", GF_ME_STATES, x, nx));
+}
+
+fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component comp, fmi2Real x_nominal[], size_t nx)
+{
+    INSTANCE(comp);
+    RUN(gf_get_continuous(c, "fmi2GetNominalsOfContinuousStates", GF_ME_NOMINALS, x_nominal, nx));
 }

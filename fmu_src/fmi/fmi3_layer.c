@@ -1,8 +1,8 @@
 /*
- * fmi3_layer.c -- the FMI 3.0 Co-Simulation interface: each fmi3* function translates its signature and
- * status codes onto the instance core (instance.h), which does the work, and names itself in the core's
- * messages. The types these models use are Float64, Int32 and Boolean; the independent variable `time` has
- * value reference n_vars (beyond the model table). Event mode, clocks, Model Exchange and Scheduled Execution
+ * fmi3_layer.c -- the FMI 3.0 interfaces, Co-Simulation and Model Exchange: each fmi3* function translates its
+ * signature and status codes onto the instance core (instance.h), which does the work, and names itself in the
+ * core's messages. The types these models use are Float64, Int32 and Boolean; the independent variable `time`
+ * has value reference n_vars (beyond the model table). Co-Simulation's event mode, clocks and Scheduled Execution
  * are not provided (hasEventMode = false): those functions answer fmi3Error with a message.
  */
 #include <stdio.h>
@@ -66,8 +66,8 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
     if (nRequiredIntermediateVariables > 0)
         return refuse_instantiation(&host, instanceName,
                                     "fmi3InstantiateCoSimulation: intermediate updates are not provided");
-    return gf_instantiate(GF_FMI3, "fmi3InstantiateCoSimulation", instanceName, instantiationToken, &host, loggingOn,
-                          earlyReturnAllowed);
+    return gf_instantiate(GF_FMI3, GF_CS, "fmi3InstantiateCoSimulation", instanceName, instantiationToken, &host,
+                          loggingOn, earlyReturnAllowed);
 }
 
 fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String instantiationToken,
@@ -75,10 +75,10 @@ fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName, fmi3String in
                                           fmi3InstanceEnvironment instanceEnvironment,
                                           fmi3LogMessageCallback logMessage)
 {
-    (void)instantiationToken; (void)resourcePath; (void)visible; (void)loggingOn;
+    (void)resourcePath; (void)visible;
     const gf_host host = { emit3, (void (*)(void))logMessage, instanceEnvironment, NULL, NULL };
-    return refuse_instantiation(&host, instanceName,
-                                "fmi3InstantiateModelExchange: this FMU provides Co-Simulation only");
+    return gf_instantiate(GF_FMI3, GF_ME, "fmi3InstantiateModelExchange", instanceName, instantiationToken, &host,
+                          loggingOn, 0);
 }
 
 fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3String instantiationToken,
@@ -281,7 +281,11 @@ fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance, const fmi3ValueRefere
     INSTANCE(instance);                                                                                       \
     RUN(gf_not_provided(c, op, #call, "not provided (" why ")"))
 #define NEVER GF_OP_NEVER
-fmi3Status fmi3EnterEventMode(fmi3Instance instance) { NOT_PROVIDED(fmi3EnterEventMode, NEVER, "hasEventMode = false"); }
+fmi3Status fmi3EnterEventMode(fmi3Instance instance)
+{
+    INSTANCE(instance);
+    RUN(gf_enter_event_mode(c, "fmi3EnterEventMode"));
+}
 fmi3Status fmi3EnterStepMode(fmi3Instance instance) { NOT_PROVIDED(fmi3EnterStepMode, NEVER, "hasEventMode = false"); }
 fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance)
 {
@@ -297,7 +301,14 @@ fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance)
 }
 fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
 {
-    NOT_PROVIDED(fmi3EnterContinuousTimeMode, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_enter_continuous_time_mode(c, "fmi3EnterContinuousTimeMode"));
+}
+
+/* Each out argument may be NULL (the importer asks only for what it needs). */
+static void put_bool(fmi3Boolean *p, int value)
+{
+    if (p) *p = value ? fmi3True : fmi3False;
 }
 
 fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
@@ -305,9 +316,18 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
                                     fmi3Boolean *valuesOfContinuousStatesChanged, fmi3Boolean *nextEventTimeDefined,
                                     fmi3Float64 *nextEventTime)
 {
-    (void)discreteStatesNeedUpdate; (void)terminateSimulation; (void)nominalsOfContinuousStatesChanged;
-    (void)valuesOfContinuousStatesChanged; (void)nextEventTimeDefined; (void)nextEventTime;
-    NOT_PROVIDED(fmi3UpdateDiscreteStates, NEVER, "hasEventMode = false");
+    INSTANCE(instance);
+    gf_event_info info;
+    const gf_status s = gf_update_discrete_states(c, "fmi3UpdateDiscreteStates", &info);
+    if (s <= GF_STATUS_DISCARD) {
+        put_bool(discreteStatesNeedUpdate, info.new_discrete_states_needed);
+        put_bool(terminateSimulation, info.terminate);
+        put_bool(nominalsOfContinuousStatesChanged, info.nominals_changed);
+        put_bool(valuesOfContinuousStatesChanged, info.values_changed);
+        put_bool(nextEventTimeDefined, info.next_time_defined);
+        if (nextEventTime) *nextEventTime = info.next_time;
+    }
+    RUN(s);
 }
 
 fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance, fmi3ValueReference valueReference,
@@ -331,9 +351,10 @@ fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance, const fmi3ValueRe
                                         const fmi3ValueReference knowns[], size_t nKnowns, const fmi3Float64 seed[],
                                         size_t nSeed, fmi3Float64 sensitivity[], size_t nSensitivity)
 {
-    (void)unknowns; (void)nUnknowns; (void)knowns; (void)nKnowns; (void)seed; (void)nSeed; (void)sensitivity;
-    (void)nSensitivity;
-    NOT_PROVIDED(fmi3GetDirectionalDerivative, GF_OP_DIRECTIONAL_DERIVATIVE, "providesDirectionalDerivatives = false");
+    INSTANCE(instance);
+    static const char fn[] = "fmi3GetDirectionalDerivative";
+    if (!scalars(c, fn, nKnowns, nSeed) || !scalars(c, fn, nUnknowns, nSensitivity)) return fmi3Error;
+    RUN(gf_directional_derivative(c, fn, unknowns, nUnknowns, knowns, nKnowns, seed, sensitivity));
 }
 
 fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance, const fmi3ValueReference unknowns[], size_t nUnknowns,
@@ -406,58 +427,66 @@ fmi3Status fmi3SetShiftFraction(fmi3Instance instance, const fmi3ValueReference 
 fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
                                        fmi3Boolean *enterEventMode, fmi3Boolean *terminateSimulation)
 {
-    (void)noSetFMUStatePriorToCurrentPoint; (void)enterEventMode; (void)terminateSimulation;
-    NOT_PROVIDED(fmi3CompletedIntegratorStep, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    (void)noSetFMUStatePriorToCurrentPoint;
+    int enter = 0, terminate = 0;
+    const gf_status s = gf_completed_integrator_step(c, "fmi3CompletedIntegratorStep", enterEventMode ? &enter : NULL,
+                                                     terminateSimulation ? &terminate : NULL);
+    if (s <= GF_STATUS_DISCARD) {
+        put_bool(enterEventMode, enter);
+        put_bool(terminateSimulation, terminate);
+    }
+    RUN(s);
 }
 
 fmi3Status fmi3SetTime(fmi3Instance instance, fmi3Float64 time)
 {
-    (void)time;
-    NOT_PROVIDED(fmi3SetTime, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_set_time(c, "fmi3SetTime", time));
 }
 
 fmi3Status fmi3SetContinuousStates(fmi3Instance instance, const fmi3Float64 continuousStates[],
                                    size_t nContinuousStates)
 {
-    (void)continuousStates; (void)nContinuousStates;
-    NOT_PROVIDED(fmi3SetContinuousStates, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_set_continuous_states(c, "fmi3SetContinuousStates", continuousStates, nContinuousStates));
 }
 
 fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance, fmi3Float64 derivatives[],
                                              size_t nContinuousStates)
 {
-    (void)derivatives; (void)nContinuousStates;
-    NOT_PROVIDED(fmi3GetContinuousStateDerivatives, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_get_continuous(c, "fmi3GetContinuousStateDerivatives", GF_ME_DERIVATIVES, derivatives, nContinuousStates));
 }
 
 fmi3Status fmi3GetEventIndicators(fmi3Instance instance, fmi3Float64 eventIndicators[], size_t nEventIndicators)
 {
-    (void)eventIndicators; (void)nEventIndicators;
-    NOT_PROVIDED(fmi3GetEventIndicators, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_get_continuous(c, "fmi3GetEventIndicators", GF_ME_EVENT_INDICATORS, eventIndicators, nEventIndicators));
 }
 
 fmi3Status fmi3GetContinuousStates(fmi3Instance instance, fmi3Float64 continuousStates[], size_t nContinuousStates)
 {
-    (void)continuousStates; (void)nContinuousStates;
-    NOT_PROVIDED(fmi3GetContinuousStates, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_get_continuous(c, "fmi3GetContinuousStates", GF_ME_STATES, continuousStates, nContinuousStates));
 }
 
 fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance, fmi3Float64 nominals[], size_t nContinuousStates)
 {
-    (void)nominals; (void)nContinuousStates;
-    NOT_PROVIDED(fmi3GetNominalsOfContinuousStates, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_get_continuous(c, "fmi3GetNominalsOfContinuousStates", GF_ME_NOMINALS, nominals, nContinuousStates));
 }
 
 fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance, size_t *nEventIndicators)
 {
-    (void)nEventIndicators;
-    NOT_PROVIDED(fmi3GetNumberOfEventIndicators, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_get_number_of(c, "fmi3GetNumberOfEventIndicators", 0, nEventIndicators));
 }
 
 fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *nContinuousStates)
 {
-    (void)nContinuousStates;
-    NOT_PROVIDED(fmi3GetNumberOfContinuousStates, NEVER, "Co-Simulation only");
+    INSTANCE(instance);
+    RUN(gf_get_number_of(c, "fmi3GetNumberOfContinuousStates", 1, nContinuousStates));
 }
 
 fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference clockReference,

@@ -77,23 +77,28 @@ int gf_state_encode(const gf_state_view *s, unsigned char *buf, size_t size, gf_
     return GF_OK;
 }
 
-/* A blob of another GUID: GF_OK where it is an earlier release of this model whose states restore here. */
-static int check_release(const gf_state_view *s, const char *guid, gf_msg *msg)
+/* A blob of another GUID: GF_OK where it is an earlier release of this model whose states restore here; *n_vars
+ * becomes the number of variables its blobs hold. */
+static int check_release(const gf_state_view *s, const char *guid, uint32_t *n_vars, gf_msg *msg)
 {
     for (size_t i = 0; i < s->n_releases; ++i) {
         const gf_release *r = &s->releases[i];
         if (strncmp(guid, r->guid, GF_STATE_GUID_LEN - 1) != 0) continue;
-        if (!r->change) return GF_OK;
-        return gf_msg_set(msg, GF_ERROR,
-                          "serialized FMU state was saved by %s %s; this FMU is %s %s, which cannot restore it: %s",
-                          s->model_name, r->version, s->model_name, s->version, r->change);
+        if (r->change)
+            return gf_msg_set(msg, GF_ERROR,
+                              "serialized FMU state was saved by %s %s; this FMU is %s %s, which cannot restore "
+                              "it: %s", s->model_name, r->version, s->model_name, s->version, r->change);
+        if (r->n_vars != 0 && r->n_vars < s->n_vars) *n_vars = r->n_vars;
+        return GF_OK;
     }
     return gf_msg_set(msg, GF_ERROR, "serialized FMU state belongs to model %s, not %s (%s %s)", guid, s->guid,
                       s->model_name, s->version);
 }
 
-/* Magic, version, size, GUID, array sizes and checksum of a blob for s. */
-static int check_header(const gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg)
+/* Magic, version, size, GUID, array sizes and checksum of a blob for s; *n_vars: the variables the blob holds
+ * (this model's, or fewer for an earlier release). */
+static int check_header(const gf_state_view *s, const unsigned char *buf, size_t size, uint32_t *n_vars,
+                        gf_msg *msg)
 {
     if (!buf) return gf_msg_set(msg, GF_ERROR, "serialized FMU state is NULL");
     if (size < HEADER_SIZE + 4u)
@@ -108,15 +113,16 @@ static int check_header(const gf_state_view *s, const unsigned char *buf, size_t
     char guid[GF_STATE_GUID_LEN];
     memcpy(guid, buf + 16, GF_STATE_GUID_LEN);
     guid[GF_STATE_GUID_LEN - 1] = 0;
-    if (strncmp(guid, s->guid, GF_STATE_GUID_LEN - 1) != 0 && check_release(s, guid, msg) != GF_OK)
+    *n_vars = s->n_vars;
+    if (strncmp(guid, s->guid, GF_STATE_GUID_LEN - 1) != 0 && check_release(s, guid, n_vars, msg) != GF_OK)
         return GF_ERROR;
-    const size_t need = gf_state_size(s->n_vars, s->n_y, s->n_d);
+    const size_t need = gf_state_size(*n_vars, s->n_y, s->n_d);
     const uint32_t declared = get_u32(buf + 12);
     if (declared != size || size != need)
         return gf_msg_set(msg, GF_ERROR,
                           "serialized FMU state has %zu bytes (header says %u), this model needs %zu: "
                           "truncated or from another model", size, declared, need);
-    if (get_u32(buf + 56) != s->n_vars || get_u32(buf + 60) != s->n_y || get_u32(buf + 64) != s->n_d)
+    if (get_u32(buf + 56) != *n_vars || get_u32(buf + 60) != s->n_y || get_u32(buf + 64) != s->n_d)
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state has other array sizes than this model");
     if (get_u32(buf + need - 4) != gf_state_checksum(buf, need - 4))
         return gf_msg_set(msg, GF_ERROR, "serialized FMU state is corrupted (checksum mismatch)");
@@ -148,7 +154,8 @@ static int check_finite(const gf_state_view *s, gf_msg *msg)
 
 int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_msg *msg)
 {
-    const int rc = check_header(s, buf, size, msg);
+    uint32_t n_vars = s->n_vars;
+    const int rc = check_header(s, buf, size, &n_vars, msg);
     if (rc != GF_OK) return rc;
     s->fmi_state = get_u32(buf + 68);
     s->stop_defined = get_u32(buf + 72);
@@ -157,7 +164,7 @@ int gf_state_decode(gf_state_view *s, const unsigned char *buf, size_t size, gf_
     s->stop_time = get_f64(buf + 92);
     s->last_time = get_f64(buf + 100);
     const unsigned char *p = buf + HEADER_SIZE;
-    for (uint32_t i = 0; i < s->n_vars; ++i, p += 8) s->val[i] = get_f64(p);
+    for (uint32_t i = 0; i < n_vars; ++i, p += 8) s->val[i] = get_f64(p);
     for (uint32_t i = 0; i < s->n_y; ++i, p += 8) s->y[i] = get_f64(p);
     for (uint32_t i = 0; i < s->n_d; ++i, p += 8) s->d[i] = get_f64(p);
     return check_finite(s, msg);

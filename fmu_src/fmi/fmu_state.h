@@ -30,6 +30,9 @@
 typedef struct {
     const char *guid, *version;
     const char *change; /* NULL: its states restore in this version; else why they do not */
+    uint32_t n_vars;    /* its number of variables where fewer (the later ones were appended and are restored
+                           at their start values: computed variables, recomputed when the state is set); 0: the
+                           same as this version's */
 } gf_release;
 
 typedef struct {
@@ -41,7 +44,8 @@ typedef struct {
     uint32_t fmi_state;
     uint32_t stop_defined; /* flags: bit 0 stop time defined, bit 1 terminated */
     double time, start_time, stop_time, last_time;
-    double *val, *y, *d;  /* arrays of n_vars, n_y, n_d */
+    double *val, *y, *d;  /* arrays of n_vars, n_y, n_d (a blob of a release with fewer variables fills the
+                             first ones of val and leaves the rest as the caller set them) */
     /* Values that may be NaN (an output not computed under the instance's settings; recomputed from the state
      * when the state is set): nan_ok(nan_ctx, i) is nonzero for such a variable i. NULL: none may. */
     int (*nan_ok)(const void *nan_ctx, uint32_t i);

@@ -26,28 +26,44 @@
 #define S_FAIL GF_STATE_STEP_FAILED
 #define S_TERM GF_STATE_TERMINATED
 #define S_ERR GF_STATE_ERROR
+#define S_EVT GF_STATE_EVENT
+#define S_CONT GF_STATE_CONTINUOUS
 #define S_READ (S_INIT | S_STEP | S_FAIL | S_TERM | S_ERR) /* where values may be read */
+#define S_READ_ME (S_INIT | S_EVT | S_CONT | S_TERM | S_ERR)
 
-/* The state machine: the states in which each operation is allowed, FMI 2.0 then FMI 3.0 (Co-Simulation).
- * FMI 2.0: the standard's table of calling sequences (section 4.2.4), which the Reference FMUs' MASK_fmi2*
- * transcribe, with its error state (values readable, reset and FMU states recover). FMI 3.0: section 4.2 (Step
- * Mode; fmi3Discard from fmi3DoStep leaves only reading, terminating, resetting and restoring). */
-static const unsigned MASKS[GF_OP_COUNT][2] = {
-    [GF_OP_SET_DEBUG_LOGGING] = { GF_ANY_STATE, GF_ANY_STATE },
-    [GF_OP_RESET] = { GF_ANY_STATE, GF_ANY_STATE },
-    [GF_OP_SETUP_EXPERIMENT] = { S_INST, S_INST },
-    [GF_OP_ENTER_INITIALIZATION] = { S_INST, S_INST },
-    [GF_OP_EXIT_INITIALIZATION] = { S_INIT, S_INIT },
-    [GF_OP_TERMINATE] = { S_STEP | S_FAIL, S_STEP | S_FAIL },
-    [GF_OP_GET] = { S_READ, S_READ },
-    [GF_OP_SET] = { S_INST | S_INIT | S_STEP, S_INST | S_INIT | S_STEP },
-    [GF_OP_FMU_STATE] = { GF_ANY_STATE, GF_ANY_STATE },
-    [GF_OP_DIRECTIONAL_DERIVATIVE] = { S_INIT | S_STEP | S_FAIL | S_TERM, S_INIT | S_STEP | S_TERM },
-    [GF_OP_SET_INPUT_DERIVATIVES] = { S_INST | S_INIT | S_STEP, 0 },
-    [GF_OP_GET_OUTPUT_DERIVATIVES] = { S_STEP | S_FAIL | S_TERM, S_STEP | S_FAIL | S_TERM },
-    [GF_OP_DO_STEP] = { S_STEP, S_STEP },
-    [GF_OP_STATUS] = { S_STEP | S_FAIL | S_TERM, 0 },
-    [GF_OP_NEVER] = { 0, 0 },
+/* The state machine: the states in which each operation is allowed, for FMI 2.0 and FMI 3.0 Co-Simulation, then
+ * FMI 2.0 and FMI 3.0 Model Exchange. FMI 2.0: the standard's tables of calling sequences (sections 3.2.3 and
+ * 4.2.4), which the Reference FMUs' MASK_fmi2* transcribe, with its error state (values readable, reset and FMU
+ * states recover). FMI 3.0: sections 3.2 and 4.2 (Step Mode; fmi3Discard from fmi3DoStep leaves only reading,
+ * terminating, resetting and restoring; Model Exchange's Event and Continuous-Time Modes). */
+enum { COL_FMI2_CS, COL_FMI3_CS, COL_FMI2_ME, COL_FMI3_ME, N_COLS };
+static const unsigned MASKS[GF_OP_COUNT][N_COLS] = {
+    [GF_OP_SET_DEBUG_LOGGING] = { GF_ANY_STATE, GF_ANY_STATE, GF_ANY_STATE, GF_ANY_STATE },
+    [GF_OP_RESET] = { GF_ANY_STATE, GF_ANY_STATE, GF_ANY_STATE, GF_ANY_STATE },
+    [GF_OP_SETUP_EXPERIMENT] = { S_INST, S_INST, S_INST, S_INST },
+    [GF_OP_ENTER_INITIALIZATION] = { S_INST, S_INST, S_INST, S_INST },
+    [GF_OP_EXIT_INITIALIZATION] = { S_INIT, S_INIT, S_INIT, S_INIT },
+    [GF_OP_TERMINATE] = { S_STEP | S_FAIL, S_STEP | S_FAIL, S_EVT | S_CONT, S_EVT | S_CONT },
+    [GF_OP_GET] = { S_READ, S_READ, S_READ_ME, S_READ_ME },
+    [GF_OP_SET] = { S_INST | S_INIT | S_STEP, S_INST | S_INIT | S_STEP, S_INST | S_INIT | S_EVT | S_CONT,
+                    S_INST | S_INIT | S_EVT | S_CONT },
+    [GF_OP_FMU_STATE] = { GF_ANY_STATE, GF_ANY_STATE, GF_ANY_STATE, GF_ANY_STATE },
+    [GF_OP_DIRECTIONAL_DERIVATIVE] = { S_INIT | S_STEP | S_FAIL | S_TERM, S_INIT | S_STEP | S_TERM, S_READ_ME,
+                                       S_INIT | S_EVT | S_CONT | S_TERM },
+    [GF_OP_SET_INPUT_DERIVATIVES] = { S_INST | S_INIT | S_STEP, 0, 0, 0 },
+    [GF_OP_GET_OUTPUT_DERIVATIVES] = { S_STEP | S_FAIL | S_TERM, S_STEP | S_FAIL | S_TERM, 0, 0 },
+    [GF_OP_DO_STEP] = { S_STEP, S_STEP, 0, 0 },
+    [GF_OP_STATUS] = { S_STEP | S_FAIL | S_TERM, 0, 0, 0 },
+    [GF_OP_ENTER_EVENT_MODE] = { 0, 0, S_EVT | S_CONT, S_EVT | S_CONT },
+    [GF_OP_UPDATE_DISCRETE_STATES] = { 0, 0, S_EVT, S_EVT },
+    [GF_OP_ENTER_CONTINUOUS_TIME_MODE] = { 0, 0, S_EVT, S_EVT },
+    [GF_OP_COMPLETED_INTEGRATOR_STEP] = { 0, 0, S_CONT, S_CONT },
+    [GF_OP_SET_TIME] = { 0, 0, S_EVT | S_CONT, S_EVT | S_CONT },
+    [GF_OP_SET_CONTINUOUS_STATES] = { 0, 0, S_CONT, S_CONT },
+    [GF_OP_GET_CONTINUOUS] = { 0, 0, S_READ_ME, S_INIT | S_EVT | S_CONT | S_TERM },
+    [GF_OP_GET_NOMINALS] = { 0, 0, S_INST | S_EVT | S_CONT | S_TERM | S_ERR, S_INST | S_INIT | S_EVT | S_CONT | S_TERM },
+    [GF_OP_GET_NUMBER_OF] = { 0, 0, 0, S_INST | S_INIT | S_EVT | S_CONT | S_TERM },
+    [GF_OP_NEVER] = { 0, 0, 0, 0 },
 };
 
 /* What a transaction saves beside the value buffer, and what an FMU state holds beside it. */
@@ -75,6 +91,8 @@ struct gf_instance {
     unsigned tag;
     const gf_model *m;
     gf_fmi_version version;
+    gf_kind kind;
+    int me_stale;           /* Model Exchange: time, states or inputs changed since the last evaluation */
     gf_host host;
     char *name;
     int logging;
@@ -161,6 +179,8 @@ static const char *state_name(unsigned s)
     case S_FAIL: return "step failed";
     case S_TERM: return "terminated";
     case S_ERR: return "error";
+    case S_EVT: return "event mode";
+    case S_CONT: return "continuous-time mode";
     default: return "unknown";
     }
 }
@@ -171,7 +191,8 @@ static const char *state_word(const gf_instance *c) { return c->version == GF_FM
 /* Is `op` allowed in the current state? If not: the message, the error state, 0. */
 static int begin(gf_instance *c, gf_op op, const char *fn)
 {
-    if (!(c->sc.state & MASKS[op][c->version == GF_FMI3 ? 1 : 0])) {
+    const int col = (c->version == GF_FMI3 ? COL_FMI3_CS : COL_FMI2_CS) + (c->kind == GF_ME ? 2 : 0);
+    if (!(c->sc.state & MASKS[op][col])) {
         say(c, GF_STATUS_ERROR, "%s: not allowed in state '%s'", fn, state_name(c->sc.state));
         return 0;
     }
@@ -235,7 +256,8 @@ static long nonfinite_output(const gf_instance *c)
     for (size_t i = 0; i < c->m->n_vars; ++i) {
         const gf_variable *v = &c->m->vars[i];
         const double x = c->data.val[i];
-        if (v->causality == GF_OUTPUT && !isfinite(x) && !(isnan(x) && (v->flags & GF_NAN_WHEN_OFF))) return (long)i;
+        const unsigned exempt = GF_NAN_WHEN_OFF | (c->kind == GF_ME ? GF_CS_ONLY : 0u);
+        if (v->causality == GF_OUTPUT && !isfinite(x) && !(isnan(x) && (v->flags & exempt))) return (long)i;
     }
     return -1;
 }
@@ -260,6 +282,34 @@ static int outputs_finite(const gf_instance *c, gf_msg *msg)
     const long k = nonfinite_state(c);
     if (k < 0) return GF_OK;
     return gf_msg_set(msg, GF_ERROR, "internal state value %ld would be %g (not finite)", k, c->data.y[k]);
+}
+
+/* The index in dx_vr of the first derivative that is not finite, or -1. */
+static long nonfinite_derivative(const gf_instance *c)
+{
+    for (size_t i = 0; i < c->m->n_x; ++i)
+        if (!isfinite(c->data.val[c->m->dx_vr[i]])) return (long)i;
+    return -1;
+}
+
+/* Model Exchange: evaluate the model at the current time, states and inputs where any of them changed. A value
+ * that is not finite there is fmi2Discard / fmi3Discard (the solver may retry with a smaller step); the values
+ * stay readable. */
+static gf_status me_refresh(gf_instance *c, const char *fn)
+{
+    if (c->kind != GF_ME || !c->me_stale) return GF_STATUS_OK;
+    c->m->me_eval(&c->data);
+    c->me_stale = 0;
+    const long k = nonfinite_derivative(c);
+    if (k >= 0) {
+        const size_t vr = c->m->dx_vr[k];
+        return say(c, GF_STATUS_DISCARD, "%s: %s = %g is not finite at t = %.17g", fn, c->m->vars[vr].name,
+                   c->data.val[vr], c->data.time);
+    }
+    const long bad = nonfinite_output(c);
+    if (bad < 0) return GF_STATUS_OK;
+    return say(c, GF_STATUS_DISCARD, "%s: output %s = %g is not finite at t = %.17g", fn, c->m->vars[bad].name,
+               c->data.val[bad], c->data.time);
 }
 
 static const char *type_name(const gf_instance *c, gf_type t)
@@ -299,7 +349,7 @@ static int settable(const gf_instance *c, const gf_variable *v)
     if (v->causality == GF_INPUT) return 1;
     if (v->causality != GF_PARAMETER) return 0;
     if (c->sc.state & (S_INST | S_INIT)) return 1;
-    return v->variability == GF_TUNABLE;
+    return v->variability == GF_TUNABLE && c->sc.state != S_CONT; /* ME: tunable parameters in Event Mode only */
 }
 
 /* A value set or restored for variable var: an integer of its type, and in its declared range (parameters,
@@ -343,6 +393,7 @@ static void reset_values(gf_instance *c)
     c->sc.stop_time = INFINITY;
     c->sc.state = S_INST;
     c->prepared = 0;
+    c->me_stale = 0;
     c->tol_source = TOL_START;
     c->master_tol = 0.0;
 }
@@ -383,8 +434,8 @@ static gf_instance *allocate_instance(const gf_instance *tmp, const gf_model *m,
     return c;
 }
 
-gf_instance *gf_instantiate(gf_fmi_version version, const char *fn, const char *name, const char *token,
-                            const gf_host *host, int logging, int early_return)
+gf_instance *gf_instantiate(gf_fmi_version version, gf_kind kind, const char *fn, const char *name,
+                            const char *token, const gf_host *host, int logging, int early_return)
 {
     const gf_model *m = gf_model_definition();
     gf_instance tmp;
@@ -392,11 +443,17 @@ gf_instance *gf_instantiate(gf_fmi_version version, const char *fn, const char *
     tmp.tag = INSTANCE_TAG;
     tmp.m = m;
     tmp.version = version;
+    tmp.kind = kind;
     if (host) tmp.host = *host;
     tmp.name = (char *)(name ? name : "?");
     char text[MSG_SIZE];
     if (!name || !name[0]) {
         snprintf(text, sizeof text, "%s: instanceName is missing", fn);
+        emit(&tmp.host, tmp.name, GF_STATUS_ERROR, text);
+        return NULL;
+    }
+    if (kind == GF_ME && !m->me_eval) {
+        snprintf(text, sizeof text, "%s: %s provides Co-Simulation only", fn, m->model_identifier);
         emit(&tmp.host, tmp.name, GF_STATUS_ERROR, text);
         return NULL;
     }
@@ -520,9 +577,11 @@ gf_status gf_exit_initialization(gf_instance *c, const char *fn)
     if (m->init_state) m->init_state(&c->data);
     c->data.time = c->sc.start_time;
     m->outputs(&c->data);
+    if (c->kind == GF_ME) m->me_eval(&c->data);
+    c->me_stale = 0;
     if (outputs_finite(c, &msg) != GF_OK) return txn_refuse(c, 0, fn, " with these parameters");
     c->sc.last_time = c->sc.start_time;
-    c->sc.state = S_STEP;
+    c->sc.state = c->kind == GF_ME ? S_EVT : S_STEP;
     c->prepared = 1;
     log_tolerance(c);
     return GF_STATUS_OK;
@@ -580,6 +639,7 @@ static gf_status preview_outputs(gf_instance *c, const char *fn)
     txn_begin(c);
     if (model_prepare(c->m, &c->data, &scratch) == GF_OK && c->m->init_state) c->m->init_state(&c->data);
     c->m->outputs(&c->data);
+    if (c->kind == GF_ME) c->m->me_eval(&c->data);
     gf_msg msg = { c->msg, sizeof c->msg };
     if (outputs_finite(c, &msg) != GF_OK) return txn_refuse(c, 0, fn, " with these parameters");
     return GF_STATUS_OK;
@@ -592,11 +652,12 @@ gf_status gf_get(gf_instance *c, const char *fn, const unsigned vr[], size_t nvr
     if (check_vrs(c, fn, vr, nvr, values, type) != GF_STATUS_OK) return GF_STATUS_ERROR;
     if (nvr == 0) return GF_STATUS_OK;
     if (c->sc.state == S_INIT && preview_outputs(c, fn) != GF_STATUS_OK) return GF_STATUS_ERROR;
+    const gf_status fresh = me_refresh(c, fn);
     for (size_t i = 0; i < nvr; ++i) {
         const int independent = is_time(c, vr[i]) || c->m->vars[vr[i]].causality == GF_INDEPENDENT;
         store(values, ctype, i, independent ? c->data.time : c->data.val[vr[i]]);
     }
-    return GF_STATUS_OK;
+    return fresh;
 }
 
 /* In step mode new values must also be consistent as a whole (e.g. thermal interference): apply, prepare, and
@@ -617,14 +678,36 @@ static gf_status apply_in_step_mode(gf_instance *c, const char *fn, const unsign
     return GF_STATUS_OK;
 }
 
+/* Model Exchange, Event or Continuous-Time Mode: apply, prepare (derived quantities such as b'), roll back on
+ * failure; the model is evaluated again when a value is next read. */
+static gf_status apply_in_me_mode(gf_instance *c, const char *fn, const unsigned vr[], size_t nvr,
+                                  const void *values, gf_ctype ctype, gf_type type)
+{
+    txn_begin(c);
+    for (size_t i = 0; i < nvr; ++i) c->data.val[vr[i]] = load(values, ctype, i, type);
+    gf_msg msg = { c->msg, sizeof c->msg };
+    if (model_prepare(c->m, &c->data, &msg) != GF_OK) return txn_refuse(c, 1, fn, "; the value was not applied");
+    c->me_stale = 1;
+    return GF_STATUS_OK;
+}
+
+/* Continuous-Time Mode (Model Exchange): only continuous-time (Real) inputs change there. */
+static gf_status continuous_only(gf_instance *c, const char *fn)
+{
+    return say(c, GF_STATUS_ERROR, "%s: not allowed in state '%s': only Real inputs change in continuous time", fn,
+               state_name(c->sc.state));
+}
+
 gf_status gf_set(gf_instance *c, const char *fn, const unsigned vr[], size_t nvr, const void *values,
                  gf_ctype ctype, gf_type type)
 {
     if (!begin(c, GF_OP_SET, fn)) return GF_STATUS_ERROR;
+    if (c->sc.state == S_CONT && type != GF_REAL) return continuous_only(c, fn);
     if (check_vrs(c, fn, vr, nvr, values, type) != GF_STATUS_OK) return GF_STATUS_ERROR;
     for (size_t i = 0; i < nvr; ++i)
         if (check_value(c, fn, vr[i], load(values, ctype, i, type)) != GF_STATUS_OK) return GF_STATUS_ERROR;
     if (c->sc.state == S_STEP) return apply_in_step_mode(c, fn, vr, nvr, values, ctype, type);
+    if (c->sc.state & (S_EVT | S_CONT)) return apply_in_me_mode(c, fn, vr, nvr, values, ctype, type);
     for (size_t i = 0; i < nvr; ++i) {
         c->data.val[vr[i]] = load(values, ctype, i, type);
         if (c->m->tolerance_vr >= 0 && vr[i] == (unsigned)c->m->tolerance_vr) c->tol_source = TOL_USER;
@@ -636,6 +719,7 @@ gf_status gf_no_variables(gf_instance *c, const char *fn, gf_op op, const char *
                           size_t nvr)
 {
     if (!begin(c, op, fn)) return GF_STATUS_ERROR;
+    if (op == GF_OP_SET && c->sc.state == S_CONT) return continuous_only(c, fn);
     if (nvr == 0) return GF_STATUS_OK;
     if (c->version == GF_FMI2)
         return say(c, GF_STATUS_ERROR, "%s: this model has no %s variables", fn, type);
@@ -707,11 +791,13 @@ gf_status gf_set_fmu_state(gf_instance *c, const char *fn, void *state)
     c->sc.state = restored_state(s->sc.state);
     /* Derived data (the model's work memory) is not part of a state: prepare rebuilds it from the restored
      * values of a state past initialization; the outputs come from the state, never from the blob. */
-    c->prepared = (c->sc.state & (S_STEP | S_TERM)) != 0;
+    c->prepared = (c->sc.state & (S_STEP | S_TERM | S_EVT | S_CONT)) != 0;
     if (!c->prepared) return GF_STATUS_OK;
     gf_msg msg = { c->msg, sizeof c->msg };
     if (model_prepare(c->m, &c->data, &msg) != GF_OK) return txn_refuse(c, 1, fn, "; the state was not restored");
-    c->m->outputs(&c->data);
+    if (c->kind == GF_ME) c->m->me_eval(&c->data); /* the ME states are values of the table */
+    else c->m->outputs(&c->data);
+    c->me_stale = 0;
     if (outputs_finite(c, &msg) != GF_OK) return txn_refuse(c, 1, fn, "; the state was not restored");
     return GF_STATUS_OK;
 }
@@ -742,7 +828,7 @@ gf_status gf_serialized_size(gf_instance *c, const char *fn, void *state, size_t
 static int nan_when_off(const void *ctx, uint32_t i)
 {
     const gf_model *m = (const gf_model *)ctx;
-    return i < m->n_vars && (m->vars[i].flags & GF_NAN_WHEN_OFF) && m->vars[i].causality == GF_OUTPUT;
+    return i < m->n_vars && (m->vars[i].flags & (GF_NAN_WHEN_OFF | GF_CS_ONLY)) && m->vars[i].causality == GF_OUTPUT;
 }
 
 /* The model's part of a state view: identity, releases and sizes; arrays in `buf`. */
@@ -784,14 +870,24 @@ gf_status gf_serialize(gf_instance *c, const char *fn, void *state, unsigned cha
     return GF_STATUS_OK;
 }
 
+/* A state code is one state (a single bit of GF_ANY_STATE) of the instance's interface. */
+static int check_state_code(uint32_t s, gf_kind kind, gf_msg *msg)
+{
+    if (s == 0 || (s & (s - 1)) != 0 || (s & ~(uint32_t)GF_ANY_STATE) != 0)
+        return gf_msg_set(msg, GF_ERROR, "invalid FMI state code %u", (unsigned)s);
+    const unsigned other = kind == GF_ME ? (S_STEP | S_FAIL) : (S_EVT | S_CONT);
+    if (!(s & other)) return GF_OK;
+    return gf_msg_set(msg, GF_ERROR, "a %s state (%s) cannot be restored in a %s instance",
+                      kind == GF_ME ? "Co-Simulation" : "Model Exchange", state_name(s),
+                      kind == GF_ME ? "Model Exchange" : "Co-Simulation");
+}
+
 /* A decoded state is well formed (magic, sizes, GUID, checksum, finite numbers); is it also admissible? Integer
  * and Boolean variables hold integers of their type, parameters and inputs lie in their declared ranges, and
  * the model accepts its discrete state. Derived values are recomputed by prepare when the state is set. */
-static int check_restored(const gf_model *m, const gf_state_view *v, gf_msg *msg)
+static int check_restored(const gf_model *m, gf_kind kind, const gf_state_view *v, gf_msg *msg)
 {
-    const uint32_t s = v->fmi_state;
-    if (s != S_INST && s != S_INIT && s != S_STEP && s != S_FAIL && s != S_TERM && s != S_ERR)
-        return gf_msg_set(msg, GF_ERROR, "invalid FMI state code %u", (unsigned)s);
+    if (check_state_code(v->fmi_state, kind, msg) != GF_OK) return GF_ERROR;
     if (v->stop_defined > 3u) return gf_msg_set(msg, GF_ERROR, "invalid flags %u", (unsigned)v->stop_defined);
     for (size_t i = 0; i < m->n_vars; ++i)
         if (check_admissible(&m->vars[i], v->val[i], msg) != GF_OK) return GF_ERROR;
@@ -817,9 +913,10 @@ static double *decode_state(gf_instance *c, const unsigned char *bytes, size_t s
         gf_msg_set(&msg, GF_ERROR, "out of memory");
         return NULL;
     }
+    for (size_t i = 0; i < m->n_vars; ++i) buf[i] = m->vars[i].start; /* what a blob of fewer variables lacks */
     gf_state_view v = model_state_view(m, buf);
     int rc = gf_state_decode(&v, bytes, size, &msg);
-    if (rc == GF_OK && check_restored(m, &v, &msg) != GF_OK) {
+    if (rc == GF_OK && check_restored(m, c->kind, &v, &msg) != GF_OK) {
         *refused = 1;
         rc = GF_ERROR;
     }
@@ -996,6 +1093,158 @@ gf_status gf_status_query(gf_instance *c, const char *fn, const void *value)
     if (!begin(c, GF_OP_STATUS, fn)) return GF_STATUS_ERROR;
     if (!value) return say(c, GF_STATUS_ERROR, "%s: value is NULL", fn);
     return GF_STATUS_OK;
+}
+
+/* ---- Model Exchange -------------------------------------------------------------------------- */
+
+gf_status gf_enter_event_mode(gf_instance *c, const char *fn)
+{
+    if (!begin(c, GF_OP_ENTER_EVENT_MODE, fn)) return GF_STATUS_ERROR;
+    c->sc.state = S_EVT;
+    return GF_STATUS_OK;
+}
+
+/* The models have no discrete states: an event (a contact switching) changes nothing but the region the
+ * continuous law is evaluated in, which follows the states. One iteration, nothing changed, no time event. */
+gf_status gf_update_discrete_states(gf_instance *c, const char *fn, gf_event_info *info)
+{
+    if (!begin(c, GF_OP_UPDATE_DISCRETE_STATES, fn)) return GF_STATUS_ERROR;
+    if (!info) return say(c, GF_STATUS_ERROR, "%s: the event information is NULL", fn);
+    memset(info, 0, sizeof *info);
+    return me_refresh(c, fn);
+}
+
+gf_status gf_enter_continuous_time_mode(gf_instance *c, const char *fn)
+{
+    if (!begin(c, GF_OP_ENTER_CONTINUOUS_TIME_MODE, fn)) return GF_STATUS_ERROR;
+    c->sc.state = S_CONT;
+    return GF_STATUS_OK;
+}
+
+gf_status gf_completed_integrator_step(gf_instance *c, const char *fn, int *enter_event_mode, int *terminate)
+{
+    if (!begin(c, GF_OP_COMPLETED_INTEGRATOR_STEP, fn)) return GF_STATUS_ERROR;
+    if (!enter_event_mode || !terminate)
+        return say(c, GF_STATUS_ERROR, "%s: %s is NULL", fn, !enter_event_mode ? "enterEventMode" : "terminateSimulation");
+    *enter_event_mode = 0; /* no step events: every switching is an event indicator's zero */
+    *terminate = 0;
+    c->sc.last_time = c->data.time;
+    return me_refresh(c, fn);
+}
+
+gf_status gf_set_time(gf_instance *c, const char *fn, double time)
+{
+    if (!begin(c, GF_OP_SET_TIME, fn)) return GF_STATUS_ERROR;
+    if (!isfinite(time)) return say(c, GF_STATUS_ERROR, "%s: time = %g is not finite", fn, time);
+    c->data.time = time;
+    c->me_stale = 1;
+    return GF_STATUS_OK;
+}
+
+/* n is the model's number of `what` (continuous states or event indicators), and the array is there. */
+static gf_status check_me_array(gf_instance *c, const char *fn, const void *values, size_t n, size_t expected,
+                                const char *what)
+{
+    if (n != expected)
+        return say(c, GF_STATUS_ERROR, "%s: n = %zu, but %s has %zu %s", fn, n, c->m->model_identifier, expected,
+                   what);
+    if (n > 0 && !values) return say(c, GF_STATUS_ERROR, "%s: the array of %s is NULL with n = %zu", fn, what, n);
+    return GF_STATUS_OK;
+}
+
+gf_status gf_set_continuous_states(gf_instance *c, const char *fn, const double x[], size_t nx)
+{
+    if (!begin(c, GF_OP_SET_CONTINUOUS_STATES, fn)) return GF_STATUS_ERROR;
+    const gf_model *m = c->m;
+    if (check_me_array(c, fn, x, nx, m->n_x, "continuous states") != GF_STATUS_OK) return GF_STATUS_ERROR;
+    for (size_t i = 0; i < nx; ++i)
+        if (!isfinite(x[i]))
+            return say(c, GF_STATUS_ERROR, "%s: %s = %g is invalid: states must be finite", fn,
+                       m->vars[m->x_vr[i]].name, x[i]);
+    for (size_t i = 0; i < nx; ++i) c->data.val[m->x_vr[i]] = x[i];
+    c->me_stale = 1;
+    return GF_STATUS_OK;
+}
+
+gf_status gf_get_continuous(gf_instance *c, const char *fn, gf_me_array what, double values[], size_t n)
+{
+    const gf_model *m = c->m;
+    if (!begin(c, what == GF_ME_NOMINALS ? GF_OP_GET_NOMINALS : GF_OP_GET_CONTINUOUS, fn)) return GF_STATUS_ERROR;
+    const int indicators = what == GF_ME_EVENT_INDICATORS;
+    if (check_me_array(c, fn, values, n, indicators ? m->n_z : m->n_x,
+                       indicators ? "event indicators" : "continuous states") != GF_STATUS_OK)
+        return GF_STATUS_ERROR;
+    if (what == GF_ME_NOMINALS) {
+        for (size_t i = 0; i < n; ++i) values[i] = 1.0;
+        return GF_STATUS_OK;
+    }
+    if (n == 0) return GF_STATUS_OK;
+    if (c->sc.state == S_INIT && preview_outputs(c, fn) != GF_STATUS_OK) return GF_STATUS_ERROR;
+    const gf_status fresh = me_refresh(c, fn);
+    const size_t *vr = what == GF_ME_DERIVATIVES ? m->dx_vr : indicators ? m->z_vr : m->x_vr;
+    for (size_t i = 0; i < n; ++i) values[i] = c->data.val[vr[i]];
+    return fresh;
+}
+
+gf_status gf_get_number_of(gf_instance *c, const char *fn, int states, size_t *n)
+{
+    if (!begin(c, GF_OP_GET_NUMBER_OF, fn)) return GF_STATUS_ERROR;
+    if (!n) return say(c, GF_STATUS_ERROR, "%s: the result pointer is NULL", fn);
+    *n = states ? c->m->n_x : c->m->n_z;
+    return GF_STATUS_OK;
+}
+
+/* Is vr one of the n value references in list? */
+static int listed(const size_t *list, size_t n, size_t vr)
+{
+    for (size_t i = 0; i < n; ++i)
+        if (list[i] == vr) return 1;
+    return 0;
+}
+
+/* Every unknown a derivative, an event indicator or an output, every known a state or an input. */
+static gf_status check_sensitivity_vrs(gf_instance *c, const char *fn, const unsigned unknowns[], size_t nu,
+                                       const unsigned knowns[], size_t nk)
+{
+    const gf_model *m = c->m;
+    for (size_t i = 0; i < nu; ++i) {
+        const int ok = unknowns[i] < m->n_vars && (listed(m->dx_vr, m->n_x, unknowns[i])
+                                                   || listed(m->z_vr, m->n_z, unknowns[i])
+                                                   || m->vars[unknowns[i]].causality == GF_OUTPUT);
+        if (!ok)
+            return say(c, GF_STATUS_ERROR, "%s: unknown %u is not a state derivative, an event indicator or an output",
+                       fn, unknowns[i]);
+    }
+    for (size_t j = 0; j < nk; ++j) {
+        const int ok = knowns[j] < m->n_vars && (listed(m->x_vr, m->n_x, knowns[j])
+                                                 || m->vars[knowns[j]].causality == GF_INPUT);
+        if (!ok) return say(c, GF_STATUS_ERROR, "%s: known %u is not a continuous state or an input", fn, knowns[j]);
+    }
+    return GF_STATUS_OK;
+}
+
+gf_status gf_directional_derivative(gf_instance *c, const char *fn, const unsigned unknowns[], size_t n_unknowns,
+                                    const unsigned knowns[], size_t n_knowns, const double seed[],
+                                    double sensitivity[])
+{
+    if (!begin(c, GF_OP_DIRECTIONAL_DERIVATIVE, fn)) return GF_STATUS_ERROR;
+    if (c->kind != GF_ME)
+        return say(c, GF_STATUS_ERROR, "%s: not provided in Co-Simulation (providesDirectionalDerivative = false)",
+                   fn);
+    if ((n_unknowns && (!unknowns || !sensitivity)) || (n_knowns && (!knowns || !seed)))
+        return say(c, GF_STATUS_ERROR, "%s: an argument array is NULL", fn);
+    if (check_sensitivity_vrs(c, fn, unknowns, n_unknowns, knowns, n_knowns) != GF_STATUS_OK) return GF_STATUS_ERROR;
+    if (c->sc.state == S_INIT && preview_outputs(c, fn) != GF_STATUS_OK) return GF_STATUS_ERROR;
+    const gf_status fresh = me_refresh(c, fn);
+    for (size_t i = 0; i < n_unknowns; ++i) {
+        double sum = 0.0;
+        for (size_t j = 0; j < n_knowns; ++j) {
+            const double d = unknowns[i] == knowns[j] ? 1.0 : c->m->partial(&c->data, unknowns[i], knowns[j]);
+            sum += d * seed[j];
+        }
+        sensitivity[i] = sum;
+    }
+    return fresh;
 }
 
 double gf_last_time(const gf_instance *c) { return c->sc.last_time; }

@@ -40,11 +40,16 @@ enum {
     GF_STATE_STEP = 1u << 2,        /* FMI 2.0 stepComplete, FMI 3.0 Step Mode */
     GF_STATE_TERMINATED = 1u << 3,
     GF_STATE_ERROR = 1u << 4,
-    GF_STATE_STEP_FAILED = 1u << 5  /* FMI 2.0 stepFailed, FMI 3.0 after fmi3DoStep returned fmi3Discard */
+    GF_STATE_STEP_FAILED = 1u << 5, /* FMI 2.0 stepFailed, FMI 3.0 after fmi3DoStep returned fmi3Discard */
+    GF_STATE_EVENT = 1u << 6,       /* Model Exchange: Event Mode */
+    GF_STATE_CONTINUOUS = 1u << 7   /* Model Exchange: Continuous-Time Mode */
 };
 /* (The codes are those of the serialized FMU state, format version 2: blobs of earlier releases restore.) */
 #define GF_ANY_STATE (GF_STATE_INSTANTIATED | GF_STATE_INITIALIZATION | GF_STATE_STEP | GF_STATE_STEP_FAILED \
-                      | GF_STATE_TERMINATED | GF_STATE_ERROR)
+                      | GF_STATE_TERMINATED | GF_STATE_ERROR | GF_STATE_EVENT | GF_STATE_CONTINUOUS)
+
+/* The interface an instance was instantiated for. */
+typedef enum { GF_CS = 0, GF_ME = 1 } gf_kind;
 
 /* The operations of the mask table (instance.c): one row each, with its allowed states per FMI version. */
 typedef enum {
@@ -62,6 +67,15 @@ typedef enum {
     GF_OP_GET_OUTPUT_DERIVATIVES,
     GF_OP_DO_STEP,
     GF_OP_STATUS,               /* FMI 2.0 fmi2Get*Status */
+    GF_OP_ENTER_EVENT_MODE,     /* Model Exchange from here on */
+    GF_OP_UPDATE_DISCRETE_STATES,
+    GF_OP_ENTER_CONTINUOUS_TIME_MODE,
+    GF_OP_COMPLETED_INTEGRATOR_STEP,
+    GF_OP_SET_TIME,
+    GF_OP_SET_CONTINUOUS_STATES,
+    GF_OP_GET_CONTINUOUS,       /* derivatives, event indicators, continuous states */
+    GF_OP_GET_NOMINALS,
+    GF_OP_GET_NUMBER_OF,        /* FMI 3.0 fmi3GetNumberOf{ContinuousStates,EventIndicators} */
     GF_OP_NEVER,                /* functions of interfaces and modes these FMUs do not provide */
     GF_OP_COUNT
 } gf_op;
@@ -97,9 +111,10 @@ typedef struct {
 /* ---- lifecycle ---- */
 
 /* A new instance of the linked model, or NULL (with a message through host when it can). `token`: the GUID or
- * instantiation token the master read; `early_return`: FMI 3.0 earlyReturnAllowed. */
-gf_instance *gf_instantiate(gf_fmi_version version, const char *fn, const char *name, const char *token,
-                            const gf_host *host, int logging, int early_return);
+ * instantiation token the master read; `early_return`: FMI 3.0 earlyReturnAllowed; `kind`: Co-Simulation or
+ * Model Exchange (refused for a model without a Model Exchange interface). */
+gf_instance *gf_instantiate(gf_fmi_version version, gf_kind kind, const char *fn, const char *name,
+                            const char *token, const gf_host *host, int logging, int early_return);
 /* The instance behind a layer's handle, or NULL when it is not one (checked by tag). */
 gf_instance *gf_instance_of(void *handle);
 void gf_free_instance(gf_instance *c);
@@ -151,6 +166,30 @@ gf_status gf_do_step(gf_instance *c, const char *fn, double current, double h, g
 gf_status gf_status_query(gf_instance *c, const char *fn, const void *value);
 double gf_last_time(const gf_instance *c);
 int gf_terminated(const gf_instance *c);
+
+/* ---- Model Exchange ---- */
+
+/* What an event iteration reports (fmi2EventInfo, fmi3UpdateDiscreteStates' out arguments). */
+typedef struct {
+    int new_discrete_states_needed, terminate, nominals_changed, values_changed, next_time_defined;
+    double next_time;
+} gf_event_info;
+
+gf_status gf_enter_event_mode(gf_instance *c, const char *fn);
+gf_status gf_update_discrete_states(gf_instance *c, const char *fn, gf_event_info *info);
+gf_status gf_enter_continuous_time_mode(gf_instance *c, const char *fn);
+gf_status gf_completed_integrator_step(gf_instance *c, const char *fn, int *enter_event_mode, int *terminate);
+gf_status gf_set_time(gf_instance *c, const char *fn, double time);
+gf_status gf_set_continuous_states(gf_instance *c, const char *fn, const double x[], size_t nx);
+/* `what`: the derivatives, the event indicators or the continuous states, n of them. */
+typedef enum { GF_ME_DERIVATIVES, GF_ME_EVENT_INDICATORS, GF_ME_STATES, GF_ME_NOMINALS } gf_me_array;
+gf_status gf_get_continuous(gf_instance *c, const char *fn, gf_me_array what, double values[], size_t n);
+/* FMI 3.0: the number of continuous states (`states` nonzero) or of event indicators. */
+gf_status gf_get_number_of(gf_instance *c, const char *fn, int states, size_t *n);
+/* d(unknowns)/d(knowns) * seed: unknowns derivatives or outputs, knowns states or inputs (Model Exchange). */
+gf_status gf_directional_derivative(gf_instance *c, const char *fn, const unsigned unknowns[], size_t n_unknowns,
+                                    const unsigned knowns[], size_t n_knowns, const double seed[],
+                                    double sensitivity[]);
 
 /* For tests and the fuzzer: the instance's state (a GF_STATE_* bit). */
 unsigned gf_state_of(const gf_instance *c);

@@ -50,8 +50,11 @@ enum {
     GF_ROLE_EXTREMES = 1u << 12,     /* output: min and max of the first state component over the last doStep */
     GF_ROLE_TANGENTS = 1u << 13,     /* parameter: what is integrated beside the state (0 nothing, 1 the Lyapunov
                                         vectors, 2 also the state-transition matrix and the extremes) */
-    GF_NAN_WHEN_OFF = 1u << 14       /* output: reads NaN where the tangents parameter left it out (exempt from the
+    GF_NAN_WHEN_OFF = 1u << 14,      /* output: reads NaN where the tangents parameter left it out (exempt from the
                                         non-finite checks of outputs and of serialized states) */
+    GF_CS_ONLY = 1u << 15            /* output: computed by the FMU's own integration only (Lyapunov sums, the
+                                        state-transition matrix, extremes, counters): NaN under Model Exchange,
+                                        exempt there from the non-finite checks */
 };
 
 typedef struct {
@@ -203,6 +206,28 @@ typedef struct gf_model {
     /* Terminals (FMI 3.0 terminalsAndIcons.xml; none: NULL, 0). Written by the generator, not used at run time. */
     const gf_terminal *terminals;
     size_t n_terminals;
+
+    /* ---- Model Exchange (me_eval NULL: Co-Simulation only) ----
+     * The continuous states are variables of the table (outputs, value references x_vr); their derivatives are
+     * variables too (dx_vr; a state's derivative may be another state, as a speed is the angle's). The event
+     * indicators are local variables (z_vr): every contact switching of the piecewise-linear law is a zero of
+     * one, so that the importer's solver never steps across a kink. */
+    size_t n_x;
+    const size_t *x_vr, *dx_vr;
+    size_t n_z;
+    const size_t *z_vr;
+    /* ModelStructure under Model Exchange: for each derivative and output, the states and inputs it reads
+     * (`inputs`) and what its initial value is computed from (`initial`). Outputs without an entry use
+     * `dependencies`. */
+    const gf_dependency *me_dependencies;
+    size_t n_me_dependencies;
+    /* At data->time, from the states in val (x_vr), the inputs and the parameters (prepare has run): the
+     * derivatives, the outputs and the event indicators into val; the GF_CS_ONLY outputs NaN. */
+    void (*me_eval)(gf_data *data);
+    /* After me_eval: d(unknown)/d(known) of a derivative or output with respect to a state or an input, exact
+     * from the piecewise-linear law (on a kink: the side of the region the state is in or entering). The core
+     * answers d(state)/d(same state) = 1 itself. */
+    double (*partial)(const gf_data *data, size_t unknown, size_t known);
 } gf_model;
 
 /* Range check of one value against the variable table (min/max and their

@@ -394,7 +394,9 @@ static int switching_functions(const sa_run *R, double *c0, double *c1, int *sur
     return 2;
 }
 
-/* Rigorous first root of g = c0 + c1 u on (tau_a, tau_b] (slow path). */
+/* Rigorous first root of g = c0 + c1 u on (tau_a, tau_b] (slow path). `deflate`: the order of the zero g has at
+ * tau_a (0: none; 1 on a surface the state crosses; 2 on a surface it touches with zero normal velocity, as a
+ * start at x = b' with v = 0: then g' = 0 there too, and only g / s^2 tells which way it moves). */
 static int search(const sa_run *R, double c0, double c1, int deflate, double tau_b, double *root)
 {
     const gf_sa_tables *tb = R->tb;
@@ -412,7 +414,7 @@ static int search(const sa_run *R, double c0, double c1, int deflate, double tau
             for (int k = m - 1; k >= i; --k) q[k] += ta * q[k + 1];
         double f = 1.0;
         for (int k = 0; k <= m; ++k, f *= len) q[k] *= f;
-        if (deflate) { /* g(tau_a) = 0: the roots in (0, 1] are those of g / s */
+        for (int d = 0; d < deflate && m > 0; ++d) { /* g(tau_a) = 0: the roots in (0, 1] are those of g / s */
             for (int k = 0; k < m; ++k) q[k] = q[k + 1];
             --m;
         }
@@ -445,7 +447,8 @@ static int find_switch(const sa_run *R, double tau_b, double ub, double *root, i
             continue;
         }
         double t;
-        if (search(R, c0[i], c1[i], on, tau_b, &t) && (!found || t < best)) {
+        const int order = on ? (c1[i] * R->v == 0.0 ? 2 : 1) : 0; /* the zero of g at tau on its surface */
+        if (search(R, c0[i], c1[i], order, tau_b, &t) && (!found || t < best)) {
             found = 1;
             best = t;
             *surf_out = surf[i];

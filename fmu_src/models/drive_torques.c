@@ -71,7 +71,7 @@ static void outputs(gf_data *dd)
 
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
-    { "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+    { "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */

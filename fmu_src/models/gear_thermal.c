@@ -75,7 +75,7 @@ static void outputs(gf_data *dd)
 
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
-    { "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+    { "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */

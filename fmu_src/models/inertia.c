@@ -88,7 +88,7 @@ static void outputs(gf_data *dd)
 
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
-    { "{9b41e6d2-7c05-4f8a-b3e1-6a2d5c8f0e17}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+    { "{9b41e6d2-7c05-4f8a-b3e1-6a2d5c8f0e17}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */

@@ -39,6 +39,7 @@ typedef char sgm_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H
     { name, type, GF_OUTPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, flags }
 #define DOUT(name, type, desc, flags) \
     { name, type, GF_OUTPUT, GF_DISCRETE, 0.0, NULL, NULL, desc, NONE, flags }
+#define LOC(name, desc) { name, GF_REAL, GF_LOCAL, GF_CONTINUOUS, 0.0, NULL, NULL, desc, NONE, 0 }
 /* What each tangents setting computes (the `tangents` parameter). */
 enum { TANGENTS_NONE = 0, TANGENTS_LYAPUNOV = 1, TANGENTS_ALL = 2 };
 #define OFF_BELOW_1 " (NaN with tangents = 0)"
@@ -54,6 +55,7 @@ static const gf_variable vars[SGM_N_VARS] = { SGM_VARIABLES(SGM_ENTRY) };
 #undef PAR
 #undef OUT
 #undef DOUT
+#undef LOC
 #undef OFF_BELOW_1
 #undef OFF_BELOW_2
 
@@ -331,6 +333,13 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
                                                           : do_step_dop853(dd, t_end, msg);
 }
 
+/* The right-hand side's excitation F_m + F_h w^2 sin(w t + phi_h). */
+static double forcing(const double *p, double t)
+{
+    const double w = p[SGM_OMEGA_H];
+    return p[SGM_F_M] + p[SGM_F_H] * w * w * sin(w * t + p[SGM_PHI_H]);
+}
+
 static void outputs(gf_data *dd)
 {
     const double *p = dd->val, *y = dd->y, *d = dd->d;
@@ -341,6 +350,9 @@ static void outputs(gf_data *dd)
     o[SGM_X] = y[Y_X];
     o[SGM_V] = y[Y_V];
     o[SGM_MESH_FORCE] = k * gf_dead_zone(y[Y_X], b);
+    o[SGM_DER_V] = forcing(p, dd->time) - 2.0 * p[SGM_XI] * y[Y_V] - o[SGM_MESH_FORCE];
+    o[SGM_GAP_DRIVE] = y[Y_X] - b;
+    o[SGM_GAP_BACK] = y[Y_X] + b;
     o[SGM_CONTACT] = (b > 0.0) ? d[D_MODE] : gf_dead_zone_region(y[Y_X], y[Y_V], 0.0);
     const int tangents = (int)p[SGM_TANGENTS];
     const double off = NAN; /* outputs the tangents setting leaves out */
@@ -353,14 +365,72 @@ static void outputs(gf_data *dd)
     o[SGM_X_HI] = (tangents == TANGENTS_ALL) ? d[D_X_HI] : off;
 }
 
+/* ---- Model Exchange: eq. (27) as x' = v, v' = der(v), with the contact switchings as event indicators ---- */
+
+static const size_t me_states[] = { SGM_X, SGM_V };
+static const size_t me_derivatives[] = { SGM_V, SGM_DER_V };
+static const size_t me_indicators[] = { SGM_GAP_DRIVE, SGM_GAP_BACK };
+
+/* Under Model Exchange the outputs and derivatives read the states x and v and the input dT. */
+#define BEFF_FROM "b b_c module z1 z2 alpha gamma dT"
+static const gf_dependency me_dependencies[] = {
+    { "x", "x", "x0" },
+    { "v", "v", "v0" },
+    { "der(v)", "x v dT", "xi F_m F_h omega_h phi_h s s2 s3 x0 v0 " BEFF_FROM },
+    { "mesh_force", "x dT", "s s2 s3 omega_h x0 " BEFF_FROM },
+    { "contact", "x v dT", "x0 v0 " BEFF_FROM },
+    { "gap_drive", "x dT", "x0 " BEFF_FROM },
+    { "gap_back", "x dT", "x0 " BEFF_FROM },
+};
+#undef BEFF_FROM
+
+static void me_eval(gf_data *dd)
+{
+    double *o = dd->val;
+    const double x = o[SGM_X], v = o[SGM_V], b = o[SGM_B_EFF];
+    const double k = gf_stiffness_series3(cos(o[SGM_OMEGA_H] * dd->time), o[SGM_S], o[SGM_S2], o[SGM_S3]);
+    o[SGM_MESH_FORCE] = k * gf_dead_zone(x, b);
+    o[SGM_DER_V] = forcing(o, dd->time) - 2.0 * o[SGM_XI] * v - o[SGM_MESH_FORCE];
+    o[SGM_CONTACT] = gf_dead_zone_region(x, v, b);
+    o[SGM_GAP_DRIVE] = x - b;
+    o[SGM_GAP_BACK] = x + b;
+    for (size_t i = 0; i < SGM_N_VARS; ++i)
+        if (vars[i].flags & GF_CS_ONLY) o[i] = NAN; /* the FMU's own integration computes these */
+}
+
+/* d(unknown)/d(known) for eq. (27): f'(x) has slope 1 in contact (region +-1) and 0 in the gap; b' moves with dT
+ * at db'/ddT = -(dDelta_b1/ddT) / (2 b_c), and f' moves against it (df'/db' = -region). */
+static double partial(const gf_data *dd, size_t unknown, size_t known)
+{
+    const double *p = dd->val;
+    const double x = p[SGM_X], b = p[SGM_B_EFF];
+    const int region = gf_dead_zone_region(x, p[SGM_V], b);
+    const double k = gf_stiffness_series3(cos(p[SGM_OMEGA_H] * dd->time), p[SGM_S], p[SGM_S2], p[SGM_S3]);
+    const double rate = gf_thermal_backlash_rate(p[SGM_DT], p[SGM_GAMMA], p[SGM_MODULE], p[SGM_Z1], p[SGM_Z2],
+                                                 p[SGM_ALPHA]);
+    const double db = known == SGM_DT ? -rate / (2.0 * p[SGM_B_C]) : 0.0; /* db'/d(known) */
+    const double dx = known == SGM_X ? 1.0 : 0.0;
+    const double dforce = k * (region != 0 ? dx : 0.0) - k * region * db; /* d(k f')/d(known) */
+    switch (unknown) {
+    case SGM_DER_V: return -dforce - (known == SGM_V ? 2.0 * p[SGM_XI] : 0.0);
+    case SGM_MESH_FORCE: return dforce;
+    case SGM_B_EFF: return db;
+    case SGM_DELTA_B: return known == SGM_DT ? rate : 0.0;
+    case SGM_GAP_DRIVE: return dx - db;
+    case SGM_GAP_BACK: return dx + db;
+    default: return 0.0; /* x, v (by other knowns), the piecewise-constant contact, the CS-only outputs */
+    }
+}
+
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
     { "{dca796c6-a97b-4dc7-ac2a-9055cb94a635}", "1.2.0",
-      "module, b_c and delta_b are in m since 2.0.0 (they were in mm)" },
+      "module, b_c and delta_b are in m since 2.0.0 (they were in mm)", 0 },
     { "{5f0c2b7e-3d41-4c8a-9e6b-71a2d4c0e913}", "2.0.0",
-      "2.1.0 added the parameter tangents (a state holds one more variable)" },
-    { "{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}", "2.1.0", NULL }, /* its states restore: same layout */
-    { "{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}", "2.1.1", NULL }, /* 2.2.0: FMI state machine conformed, same layout */
+      "2.1.0 added the parameter tangents (a state holds one more variable)", 0 },
+    { "{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}", "2.1.0", NULL, SGM_N_VARS_2_2 }, /* its states restore */
+    { "{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}", "2.1.1", NULL, SGM_N_VARS_2_2 }, /* 2.2.0: same layout */
+    { "{34b459e9-da8a-4eff-9d20-b65053df4b22}", "2.2.0", NULL, SGM_N_VARS_2_2 }, /* 2.3.0 appended der(v), gaps */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -377,11 +447,11 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
-    .guid = "{34b459e9-da8a-4eff-9d20-b65053df4b22}",
+    .guid = "{5b1f7c3e-92d4-4e8a-b6c0-7d3a1e9f4c28}",
     .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
                    "and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between "
                    "contact switchings) or by DOP853 with contact-event location",
-    .version = "2.2.0",
+    .version = "2.3.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGM_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
@@ -397,6 +467,11 @@ static const gf_model spur_gear_mesh = {
     .init_state = init_state,
     .do_step = do_step,
     .outputs = outputs,
+    .n_x = 2, .x_vr = me_states, .dx_vr = me_derivatives,
+    .n_z = 2, .z_vr = me_indicators,
+    .me_dependencies = me_dependencies, .n_me_dependencies = sizeof me_dependencies / sizeof me_dependencies[0],
+    .me_eval = me_eval,
+    .partial = partial,
 };
 
 const gf_model *gf_model_definition(void)

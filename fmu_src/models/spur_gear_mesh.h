@@ -11,7 +11,8 @@
  * contact-event location (integrator.h), for cross-checks.
  *
  * Value references (the index in the variable table) are fixed here; variables
- * added later (method, then stm_*, x_lo, x_hi, max_steps_per_call, tangents) come last so that the earlier
+ * added later (method, then stm_*, x_lo, x_hi, max_steps_per_call, tangents, then the Model Exchange
+ * variables der(v), gap_drive, gap_back) come last so that the earlier
  * ones keep theirs. There
  * is no `time` variable: FMI 2.0 makes the independent variable optional, and
  * masters get the time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
@@ -66,28 +67,28 @@
     ENTRY(MESH_FORCE, OUT("mesh_force", R, "Dimensionless elastic mesh force k(t) f'(x)", NULL, GF_ROLE_FORCE))         \
     ENTRY(CONTACT, DOUT("contact", I, "Contact: +1 drive side, 0 separated, -1 back side", GF_ROLE_CONTACT))            \
     ENTRY(LYAP_SUM, OUT("lyap_sum", R, "Accumulated ln stretch of the first tangent vector since the start" OFF_BELOW_1, \
-        NULL, GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF))                                                                      \
+        NULL, GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                                      \
     ENTRY(LYAP_SUM2, OUT("lyap_sum2", R, "Accumulated ln stretch of the second (Gram-Schmidt) tangent vector"           \
-        OFF_BELOW_1, NULL, GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF))                                                         \
+        OFF_BELOW_1, NULL, GF_ROLE_EXPONENT | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                         \
     ENTRY(N_STEPS, DOUT("n_steps", R,                                                                                   \
         "Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) "                         \
-        "since the start", 0))                                                                                          \
-    ENTRY(N_EVENTS, DOUT("n_events", R, "Located contact switchings since the start", 0))                               \
+        "since the start", GF_CS_ONLY))                                                                                          \
+    ENTRY(N_EVENTS, DOUT("n_events", R, "Located contact switchings since the start", GF_CS_ONLY))                               \
     ENTRY(METHOD, PAR("method", I, 0.0, NULL, NULL,                                                                     \
         "Integrator: 0 semi-analytic (exact linear maps between contact switchings), "                                  \
         "1 DOP853 with contact-event location", 0.0, 1.0, 0))                                                           \
     ENTRY(STM_XX, DOUT("stm_xx", R, "State-transition matrix of the last doStep: dx(end)/dx(start)" OFF_BELOW_2,        \
-        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                                                 \
     ENTRY(STM_XV, DOUT("stm_xv", R, "State-transition matrix of the last doStep: dx(end)/dv(start)" OFF_BELOW_2,        \
-        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                                                 \
     ENTRY(STM_VX, DOUT("stm_vx", R, "State-transition matrix of the last doStep: dv(end)/dx(start)" OFF_BELOW_2,        \
-        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                                                 \
     ENTRY(STM_VV, DOUT("stm_vv", R, "State-transition matrix of the last doStep: dv(end)/dv(start)" OFF_BELOW_2,        \
-        GF_ROLE_STM | GF_NAN_WHEN_OFF))                                                                                 \
+        GF_ROLE_STM | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                                                 \
     ENTRY(X_LO, DOUT("x_lo", R, "Smallest x over the last doStep (turning points located)" OFF_BELOW_2,                 \
-        GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF))                                                                            \
+        GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                                            \
     ENTRY(X_HI, DOUT("x_hi", R, "Largest x over the last doStep (turning points located)" OFF_BELOW_2,                  \
-        GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF))                                                                            \
+        GF_ROLE_EXTREMES | GF_NAN_WHEN_OFF | GF_CS_ONLY))                                                                            \
     ENTRY(MAX_STEPS, { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,                \
         "Work limit of one doStep: integrator steps (method = 1) or sub-interval pieces (method = 0) beyond "           \
         "which it stops and returns fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0,                     \
@@ -97,10 +98,15 @@
         "vectors (lyap_sum, lyap_sum2), 2 also the state-transition matrix and the extremes of x (stm_*, x_lo, "        \
         "x_hi); the outputs left out read NaN. With method = 0 x and v are the same bit for bit for every value; "      \
         "DOP853 (method = 1) controls its step by the integrated tangents too, so its steps differ", 0.0,               \
-        2.0, GF_ROLE_TANGENTS))
+        2.0, GF_ROLE_TANGENTS))                                                                                         \
+    ENTRY(DER_V, LOC("der(v)", "Acceleration dv/dt: F_m + F_h omega_h^2 sin(omega_h t + phi_h) - 2 xi v - k(t) f'(x)")) \
+    ENTRY(GAP_DRIVE, LOC("gap_drive", "Event indicator x - b': zero where the drive flanks meet or part"))              \
+    ENTRY(GAP_BACK, LOC("gap_back", "Event indicator x + b': zero where the back flanks meet or part"))
 
 #define SGM_ENUM(id, ...) SGM_##id,
 enum { SGM_VARIABLES(SGM_ENUM) SGM_N_VARS };
+/* The variables of releases 2.1.0 to 2.2.0 (before the Model Exchange variables): their states restore. */
+#define SGM_N_VARS_2_2 SGM_DER_V
 #undef SGM_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_MESH_H */

@@ -349,7 +349,7 @@ static void outputs(gf_data *dd)
 
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
-    { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL }, /* 1.1.0: FMI state machine conformed, same layout */
+    { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */

@@ -351,8 +351,8 @@ static void outputs(gf_data *dd)
 
 /* Earlier releases (CHANGELOG.md): 1.2.0 changed behaviour (the tolerance rule), not the state. */
 static const gf_release releases[] = {
-    { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL },
-    { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL }, /* 1.3.0: FMI state machine conformed, same layout */
+    { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL, 0 },
+    { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL, 0 }, /* 1.3.0: FMI state machine conformed, same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */

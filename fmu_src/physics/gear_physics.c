@@ -14,6 +14,12 @@ double gf_thermal_backlash_reduction(double dT, double gamma, double module,
     return e * (1.0 + e) * module * M_PI + module * e * (z1 + z2) * sin(alpha) / 2.0;
 }
 
+double gf_thermal_backlash_rate(double dT, double gamma, double module, double z1, double z2, double alpha)
+{
+    const double e = dT * gamma;
+    return gamma * (1.0 + 2.0 * e) * module * M_PI + module * gamma * (z1 + z2) * sin(alpha) / 2.0;
+}
+
 double gf_thermal_limit(double backlash, double gamma, double module, double z1, double z2, double alpha)
 {
     if (!(gamma > 0.0)) return INFINITY;

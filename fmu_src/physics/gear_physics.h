@@ -18,6 +18,9 @@ double gf_thermal_backlash_reduction(double dT, double gamma, double module,
 
 /* The temperature rise at which Delta_b1 equals `backlash` (same length unit as module): the largest
  * admissible dT of the gear, the positive root of eq. (6) in dT. INFINITY when gamma == 0. */
+/* d(Delta_b1)/d(dT): the rate at which the thermal expansion closes the backlash (m/K). */
+double gf_thermal_backlash_rate(double dT, double gamma, double module, double z1, double z2, double alpha);
+
 double gf_thermal_limit(double backlash, double gamma, double module, double z1, double z2, double alpha);
 
 /* Elastic deflection in a contact region (the branch of f' in eq. 8):

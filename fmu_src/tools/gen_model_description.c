@@ -76,7 +76,7 @@ static void print_real_attr(const char *name, double x)
 #define GF_COPYRIGHT "Copyright (c) 2026 the gearfmu developers"
 #define GF_LICENSE "MIT License (documentation/licenses/LICENSE.txt)"
 
-static void header(const gf_model *m, int v3, const char *tool)
+static void header(const gf_model *m, int v3, const char *tool, int me)
 {
     printf("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     printf("<fmiModelDescription\n  fmiVersion=\"%s\"\n  modelName=\"%s\"\n  %s=\"%s\"\n  description=\"",
@@ -85,7 +85,43 @@ static void header(const gf_model *m, int v3, const char *tool)
     printf("\"\n  author=\"%s\"\n  version=\"%s\"\n  copyright=\"%s\"\n  license=\"%s\"\n  generationTool=\"",
            GF_AUTHOR, m->version, GF_COPYRIGHT, GF_LICENSE);
     xml_text(tool);
-    printf("\"\n  variableNamingConvention=\"flat\"%s>\n\n", v3 ? "" : "\n  numberOfEventIndicators=\"0\"");
+    printf("\"\n  variableNamingConvention=\"flat\"");
+    if (!v3) printf("\n  numberOfEventIndicators=\"%zu\"", me ? m->n_z : 0);
+    printf(">\n\n");
+}
+
+/* FMI 3.0 <ModelExchange>: no event mode of its own beyond the contact switchings (event indicators), no time
+ * events, directional derivatives exact from the piecewise-linear law. */
+static void model_exchange3(const gf_model *m)
+{
+    printf("  <ModelExchange\n    modelIdentifier=\"%s\"\n"
+           "    canGetAndSetFMUState=\"true\"\n"
+           "    canSerializeFMUState=\"true\"\n"
+           "    providesDirectionalDerivatives=\"true\"\n"
+           "    providesAdjointDerivatives=\"false\"\n"
+           "    needsCompletedIntegratorStep=\"true\"\n"
+           "    providesEvaluateDiscreteStates=\"false\"/>\n\n", m->model_identifier);
+}
+
+static void source_files(int n_files, char **files)
+{
+    if (n_files <= 0) return;
+    printf("    <SourceFiles>\n");
+    for (int i = 0; i < n_files; ++i) printf("      <File name=\"%s\"/>\n", files[i]);
+    printf("    </SourceFiles>\n");
+}
+
+static void model_exchange(const gf_model *m, int n_files, char **files)
+{
+    printf("  <ModelExchange\n    modelIdentifier=\"%s\"\n"
+           "    completedIntegratorStepNotNeeded=\"false\"\n"
+           "    canBeInstantiatedOnlyOncePerProcess=\"false\"\n"
+           "    canNotUseMemoryManagementFunctions=\"false\"\n"
+           "    canGetAndSetFMUstate=\"true\"\n"
+           "    canSerializeFMUstate=\"true\"\n"
+           "    providesDirectionalDerivative=\"true\">\n", m->model_identifier);
+    source_files(n_files, files);
+    printf("  </ModelExchange>\n\n");
 }
 
 static void co_simulation3(const gf_model *m)
@@ -115,11 +151,7 @@ static void co_simulation(const gf_model *m, int n_files, char **files)
            "    canSerializeFMUstate=\"true\"\n"
            "    providesDirectionalDerivative=\"false\">\n", m->model_identifier,
            m->set_input_derivative ? "true" : "false");
-    if (n_files > 0) {
-        printf("    <SourceFiles>\n");
-        for (int i = 0; i < n_files; ++i) printf("      <File name=\"%s\"/>\n", files[i]);
-        printf("    </SourceFiles>\n");
-    }
+    source_files(n_files, files);
     printf("  </CoSimulation>\n\n");
 }
 
@@ -216,10 +248,37 @@ static void bound_attr(const char *name, double x, gf_type type)
     else printf(" %s=\"%d\"", name, (int)x);
 }
 
-static void type_element(const gf_variable *v)
+/* The value reference of the state whose derivative variable i is (Model Exchange), or -1. */
+static long state_of_derivative(const gf_model *m, size_t i)
 {
+    for (size_t k = 0; k < m->n_x; ++k)
+        if (m->dx_vr[k] == i) return (long)m->x_vr[k];
+    return -1;
+}
+
+/* A variable's description; the outputs only Co-Simulation computes say so. */
+static void description(const gf_variable *v)
+{
+    xml_text(v->description);
+    if (v->flags & GF_CS_ONLY) xml_text(" (Co-Simulation only: NaN under Model Exchange)");
+}
+
+/* `me`: 0 no Model Exchange interface, 1 ME beside Co-Simulation, ME_ONLY Model Exchange alone. An FMU without
+ * Co-Simulation declares the outputs only Co-Simulation computes as local variables (read NaN, never an output an
+ * importer must fetch: OMSimulator refuses a NaN output). */
+enum { ME_ONLY = 2 };
+static gf_causality causality_of(const gf_variable *v, int me)
+{
+    return (me == ME_ONLY && (v->flags & GF_CS_ONLY) && v->causality == GF_OUTPUT) ? GF_LOCAL : v->causality;
+}
+
+static void type_element(const gf_model *m, size_t i, int me)
+{
+    const gf_variable *v = &m->vars[i];
     const int has_start = v->causality == GF_PARAMETER || v->causality == GF_INPUT;
     printf("      <%s", v->type == GF_REAL ? "Real" : v->type == GF_INTEGER ? "Integer" : "Boolean");
+    const long state = me ? state_of_derivative(m, i) : -1;
+    if (state >= 0) printf(" derivative=\"%ld\"", state + 1);
     if (v->unit) printf(" unit=\"%s\"", v->unit);
     if (v->display_unit) printf(" displayUnit=\"%s\"", v->display_unit);
     bound_attr("min", v->min, v->type);
@@ -228,21 +287,22 @@ static void type_element(const gf_variable *v)
     printf("/>\n");
 }
 
-static void model_variables(const gf_model *m)
+static void model_variables(const gf_model *m, int me)
 {
     printf("  <ModelVariables>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
         const gf_variable *v = &m->vars[i];
         printf("    <!-- index %zu -->\n    <ScalarVariable name=\"", i + 1);
         xml_text(v->name);
-        printf("\" valueReference=\"%zu\" causality=\"%s\" variability=\"%s\"", i, causality(v->causality),
+        const gf_causality cz = causality_of(v, me);
+        printf("\" valueReference=\"%zu\" causality=\"%s\" variability=\"%s\"", i, causality(cz),
                variability(v->variability));
-        if (v->causality == GF_PARAMETER) printf(" initial=\"exact\"");
-        if (v->causality == GF_OUTPUT) printf(" initial=\"calculated\"");
+        if (cz == GF_PARAMETER) printf(" initial=\"exact\"");
+        if (cz == GF_OUTPUT) printf(" initial=\"calculated\"");
         printf(" description=\"");
-        xml_text(v->description);
+        description(v);
         printf("\">\n");
-        type_element(v);
+        type_element(m, i, me);
         printf("    </ScalarVariable>\n");
     }
     printf("  </ModelVariables>\n\n");
@@ -259,7 +319,7 @@ static void start_value(const gf_variable *v)
 
 /* FMI 3.0: one element per variable (Float64, Int32, Boolean), and the independent variable time with the
  * value reference after the model table's (the FMI 3.0 layer answers it). */
-static void model_variables3(const gf_model *m)
+static void model_variables3(const gf_model *m, int me)
 {
     printf("  <ModelVariables>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
@@ -267,11 +327,14 @@ static void model_variables3(const gf_model *m)
         printf("    <%s name=\"", v->type == GF_REAL ? "Float64" : v->type == GF_INTEGER ? "Int32" : "Boolean");
         xml_text(v->name);
         printf("\" valueReference=\"%zu\" description=\"", i);
-        xml_text(v->description);
-        printf("\" causality=\"%s\" variability=\"%s\"", causality(v->causality), variability(v->variability));
-        if (v->causality == GF_PARAMETER) printf(" initial=\"exact\"");
-        if (v->causality == GF_OUTPUT) printf(" initial=\"calculated\"");
-        if (v->causality == GF_PARAMETER || v->causality == GF_INPUT) start_value(v);
+        description(v);
+        const gf_causality cz = causality_of(v, me);
+        printf("\" causality=\"%s\" variability=\"%s\"", causality(cz), variability(v->variability));
+        const long state = me ? state_of_derivative(m, i) : -1;
+        if (state >= 0) printf(" derivative=\"%ld\"", state);
+        if (cz == GF_PARAMETER) printf(" initial=\"exact\"");
+        if (cz == GF_OUTPUT) printf(" initial=\"calculated\"");
+        if (cz == GF_PARAMETER || cz == GF_INPUT) start_value(v);
         if (v->unit) printf(" unit=\"%s\"", v->unit);
         if (v->display_unit) printf(" displayUnit=\"%s\"", v->display_unit);
         bound_attr("min", v->min, v->type);
@@ -291,26 +354,39 @@ static const gf_dependency *dependency_of(const gf_model *m, const char *name)
     return NULL;
 }
 
-/* The index (1-based) of variable `name` of length len; exits on an unknown name or a wrong causality. */
-static size_t index_of(const gf_model *m, const char *name, size_t len, int inputs_only)
+/* What a dependency list may name: the inputs (an output's direct feedthrough in Co-Simulation), the inputs
+ * and the continuous states (an output or derivative under Model Exchange), or the parameters and inputs (an
+ * initial unknown). */
+typedef enum { DEP_INPUTS, DEP_ME, DEP_INITIAL } dep_kind;
+
+static int is_state(const gf_model *m, size_t i)
 {
+    for (size_t k = 0; k < m->n_x; ++k)
+        if (m->x_vr[k] == i) return 1;
+    return 0;
+}
+
+/* The index (1-based) of variable `name` of length len; exits on an unknown name or a wrong causality. */
+static size_t index_of(const gf_model *m, const char *name, size_t len, dep_kind kind)
+{
+    static const char *const what[] = { "an input", "an input or a continuous state", "a parameter or input" };
     for (size_t i = 0; i < m->n_vars; ++i) {
         const gf_variable *v = &m->vars[i];
         if (strlen(v->name) != len || strncmp(v->name, name, len) != 0) continue;
-        const int ok = inputs_only ? v->causality == GF_INPUT
-                                   : (v->causality == GF_INPUT || v->causality == GF_PARAMETER);
+        const int input = v->causality == GF_INPUT;
+        const int ok = kind == DEP_INPUTS ? input
+                     : kind == DEP_ME ? (input || is_state(m, i)) : (input || v->causality == GF_PARAMETER);
         if (!ok) break;
         return i + 1;
     }
-    fprintf(stderr, "gen_model_description: dependency '%.*s' is not %s of %s\n", (int)len, name,
-            inputs_only ? "an input" : "a parameter or input", m->model_name);
+    fprintf(stderr, "gen_model_description: dependency '%.*s' is not %s of %s\n", (int)len, name, what[kind],
+            m->model_name);
     exit(2);
 }
 
 /* One unknown with its dependencies (names in `list`; NULL: none), in increasing order: FMI 2.0 names
  * variables by 1-based index, FMI 3.0 by value reference (index - 1). */
-static void unknown(const gf_model *m, const char *element, int v3, size_t index, const char *list,
-                    int inputs_only)
+static void unknown(const gf_model *m, const char *element, int v3, size_t index, const char *list, dep_kind kind)
 {
     size_t idx[64], n = 0;
     for (const char *p = list ? list : ""; *p;) {
@@ -318,7 +394,7 @@ static void unknown(const gf_model *m, const char *element, int v3, size_t index
         const size_t len = strcspn(p, " ");
         if (len == 0) break;
         if (n == 64) { fprintf(stderr, "gen_model_description: too many dependencies\n"); exit(2); }
-        const size_t i = index_of(m, p, len, inputs_only);
+        const size_t i = index_of(m, p, len, kind);
         size_t k = n++;
         for (; k > 0 && idx[k - 1] > i; --k) idx[k] = idx[k - 1]; /* insertion sort */
         idx[k] = i;
@@ -332,19 +408,56 @@ static void unknown(const gf_model *m, const char *element, int v3, size_t index
     printf("\"/>\n");
 }
 
-static void model_structure(const gf_model *m, int v3)
+/* The Model Exchange dependency entry of variable `name`, or NULL. */
+static const gf_dependency *me_dependency_of(const gf_model *m, const char *name)
+{
+    for (size_t k = 0; k < m->n_me_dependencies; ++k)
+        if (strcmp(m->me_dependencies[k].output, name) == 0) return &m->me_dependencies[k];
+    return NULL;
+}
+
+/* An output's (or derivative's) entry: under Model Exchange its ME entry where it has one. */
+static const gf_dependency *entry_of(const gf_model *m, const char *name, int me)
+{
+    const gf_dependency *d = me ? me_dependency_of(m, name) : NULL;
+    return d ? d : dependency_of(m, name);
+}
+
+/* Is variable i a derivative that is not itself an output (the initial unknowns list it beside the outputs)? */
+static int extra_initial(const gf_model *m, size_t i, int me)
+{
+    return me && causality_of(&m->vars[i], me) != GF_OUTPUT && state_of_derivative(m, i) >= 0;
+}
+
+static void outputs_and_derivatives(const gf_model *m, int v3, int me)
+{
+    for (size_t i = 0; i < m->n_vars; ++i) {
+        if (causality_of(&m->vars[i], me) != GF_OUTPUT) continue;
+        const gf_dependency *d = entry_of(m, m->vars[i].name, me);
+        unknown(m, v3 ? "Output" : "Unknown", v3, i + 1, d ? d->inputs : NULL, me ? DEP_ME : DEP_INPUTS);
+    }
+    if (!me) return;
+    if (!v3) printf("    </Outputs>\n    <Derivatives>\n");
+    for (size_t k = 0; k < m->n_x; ++k) {
+        const gf_dependency *d = entry_of(m, m->vars[m->dx_vr[k]].name, me);
+        unknown(m, v3 ? "ContinuousStateDerivative" : "Unknown", v3, m->dx_vr[k] + 1, d ? d->inputs : NULL, DEP_ME);
+    }
+    if (!v3) printf("    </Derivatives>\n    <InitialUnknowns>\n");
+}
+
+static void model_structure(const gf_model *m, int v3, int me)
 {
     printf(v3 ? "  <ModelStructure>\n" : "  <ModelStructure>\n    <Outputs>\n");
+    outputs_and_derivatives(m, v3, me);
+    if (!v3 && !me) printf("    </Outputs>\n    <InitialUnknowns>\n");
     for (size_t i = 0; i < m->n_vars; ++i) {
-        if (m->vars[i].causality != GF_OUTPUT) continue;
-        const gf_dependency *d = dependency_of(m, m->vars[i].name);
-        unknown(m, v3 ? "Output" : "Unknown", v3, i + 1, d ? d->inputs : NULL, 1);
+        if (causality_of(&m->vars[i], me) != GF_OUTPUT && !extra_initial(m, i, me)) continue;
+        const gf_dependency *d = entry_of(m, m->vars[i].name, me);
+        unknown(m, v3 ? "InitialUnknown" : "Unknown", v3, i + 1, d ? d->initial : NULL, DEP_INITIAL);
     }
-    if (!v3) printf("    </Outputs>\n    <InitialUnknowns>\n");
-    for (size_t i = 0; i < m->n_vars; ++i) {
-        if (m->vars[i].causality != GF_OUTPUT) continue;
-        const gf_dependency *d = dependency_of(m, m->vars[i].name);
-        unknown(m, v3 ? "InitialUnknown" : "Unknown", v3, i + 1, d ? d->initial : NULL, 0);
+    for (size_t k = 0; v3 && me && k < m->n_z; ++k) {
+        const gf_dependency *d = entry_of(m, m->vars[m->z_vr[k]].name, me);
+        unknown(m, "EventIndicator", v3, m->z_vr[k] + 1, d ? d->inputs : NULL, DEP_ME);
     }
     printf(v3 ? "  </ModelStructure>\n\n" : "    </InitialUnknowns>\n  </ModelStructure>\n\n");
 }
@@ -416,8 +529,18 @@ static void terminals_and_icons(const gf_model *m)
     printf("  </Terminals>\n</fmiTerminalsAndIcons>\n");
 }
 
-/* usage: gen_model_description [--fmi3] [--tool=NAME] SOURCE.c... (FMI 2.0 lists the sources in <SourceFiles>;
- * NAME: the generationTool, "gearfmu" by default) */
+/* <ModelExchange> and <CoSimulation>, in the schemas' order. */
+static void interfaces(const gf_model *m, int v3, int cs, int me, int n_files, char **files)
+{
+    if (me && v3) model_exchange3(m);
+    if (me && !v3) model_exchange(m, n_files, files);
+    if (cs && v3) co_simulation3(m);
+    if (cs && !v3) co_simulation(m, n_files, files);
+}
+
+/* usage: gen_model_description [--fmi3] [--kind=cs|me|both] [--tool=NAME] SOURCE.c...
+ *   FMI 2.0 lists the sources in <SourceFiles>; NAME: the generationTool, "gearfmu" by default; the kind: which
+ *   interfaces the description declares (Co-Simulation by default). */
 int main(int argc, char **argv)
 {
     const gf_model *m = gf_model_definition();
@@ -428,18 +551,24 @@ int main(int argc, char **argv)
     int first = 1;
     const int v3 = argc > first && strcmp(argv[first], "--fmi3") == 0;
     first += v3;
+    const char *kind = "cs";
+    if (argc > first && strncmp(argv[first], "--kind=", 7) == 0) kind = argv[first++] + 7;
+    const int cs = strcmp(kind, "me") != 0, me = strcmp(kind, "cs") == 0 ? 0 : cs ? 1 : ME_ONLY;
+    if (me && !m->me_eval) {
+        fprintf(stderr, "gen_model_description: %s has no Model Exchange interface\n", m->model_name);
+        return 2;
+    }
     const char *tool = "gearfmu";
     if (argc > first && strncmp(argv[first], "--tool=", 7) == 0) tool = argv[first++] + 7;
-    header(m, v3, tool);
-    if (v3) co_simulation3(m);
-    else co_simulation(m, argc - first, argv + first);
+    header(m, v3, tool, me);
+    interfaces(m, v3, cs, me, argc - first, argv + first);
     unit_definitions(m);
     log_categories_and_experiment(m);
     if (!v3) vendor_annotations(m, 0);
-    if (v3) model_variables3(m);
-    else model_variables(m);
+    if (v3) model_variables3(m, me);
+    else model_variables(m, me);
     check_dependencies(m);
-    model_structure(m, v3);
+    model_structure(m, v3, me);
     if (v3) vendor_annotations(m, 1); /* FMI 3.0: <Annotations> close the description */
     printf("</fmiModelDescription>\n");
     return 0;

@@ -63,7 +63,10 @@ static void lifecycle(void)
 {
     EXPECT(fmi2Instantiate(NULL, fmi2CoSimulation, GUID, "", &callbacks, 0, 0) == NULL, "NULL name");
     EXPECT(fmi2Instantiate("", fmi2CoSimulation, GUID, "", &callbacks, 0, 0) == NULL, "empty name");
-    EXPECT(fmi2Instantiate("h", fmi2ModelExchange, GUID, "", &callbacks, 0, 0) == NULL, "ME type");
+    EXPECT(fmi2Instantiate("h", (fmi2Type)7, GUID, "", &callbacks, 0, 0) == NULL, "unknown fmuType");
+    fmi2Component me = fmi2Instantiate("h", fmi2ModelExchange, GUID, "", &callbacks, 0, 0);
+    EXPECT(me != NULL, "Model Exchange instance");
+    fmi2FreeInstance(me);
     EXPECT(fmi2Instantiate("h", fmi2CoSimulation, "{wrong}", "", &callbacks, 0, 0) == NULL, "bad GUID");
     EXPECT(fmi2Instantiate("h", fmi2CoSimulation, NULL, "", &callbacks, 0, 0) == NULL, "NULL GUID");
     fmi2Component n = fmi2Instantiate("h", fmi2CoSimulation, GUID, NULL, NULL, 0, 0);

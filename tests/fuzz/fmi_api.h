@@ -32,10 +32,43 @@ static void api_logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status
 
 static fmi2CallbackFunctions api_callbacks = { api_logger, calloc, free, NULL, NULL };
 
+/* With GF_FUZZ_ME the instance is a Model Exchange one (models with a Model Exchange interface). */
 static api_instance api_instantiate(const char *guid)
 {
-    return fmi2Instantiate("fuzz", fmi2CoSimulation, guid, "", &api_callbacks, fmi2False, fmi2False);
+#ifdef GF_FUZZ_ME
+    const fmi2Type type = fmi2ModelExchange;
+#else
+    const fmi2Type type = fmi2CoSimulation;
+#endif
+    return fmi2Instantiate("fuzz", type, guid, "", &api_callbacks, fmi2False, fmi2False);
 }
+
+/* ---- Model Exchange (GF_FUZZ_ME) ---- */
+#ifdef GF_FUZZ_ME
+static int api_me_set_time(api_instance c, double t) { return fmi2SetTime(c, t); }
+static int api_me_set_states(api_instance c, const double *x, size_t n) { return fmi2SetContinuousStates(c, x, n); }
+static int api_me_get_states(api_instance c, double *x, size_t n) { return fmi2GetContinuousStates(c, x, n); }
+static int api_me_derivatives(api_instance c, double *dx, size_t n) { return fmi2GetDerivatives(c, dx, n); }
+static int api_me_indicators(api_instance c, double *z, size_t n) { return fmi2GetEventIndicators(c, z, n); }
+static int api_me_nominals(api_instance c, double *x, size_t n) { return fmi2GetNominalsOfContinuousStates(c, x, n); }
+static int api_me_enter_event(api_instance c) { return fmi2EnterEventMode(c); }
+static int api_me_enter_continuous(api_instance c) { return fmi2EnterContinuousTimeMode(c); }
+static int api_me_update(api_instance c)
+{
+    fmi2EventInfo info;
+    return fmi2NewDiscreteStates(c, &info);
+}
+static int api_me_completed(api_instance c)
+{
+    fmi2Boolean enter, terminate;
+    return fmi2CompletedIntegratorStep(c, fmi2True, &enter, &terminate);
+}
+static int api_me_directional(api_instance c, const unsigned *u, size_t nu, const unsigned *k, size_t nk,
+                              const double *seed, double *out)
+{
+    return fmi2GetDirectionalDerivative(c, u, nu, k, nk, seed, out);
+}
+#endif /* GF_FUZZ_ME */
 static void api_free(api_instance c) { fmi2FreeInstance(c); }
 static int api_set_real(api_instance c, const unsigned *vr, size_t n, const double *v) { return fmi2SetReal(c, vr, n, v); }
 static int api_set_integer(api_instance c, const unsigned *vr, size_t n, const int *v) { return fmi2SetInteger(c, vr, n, v); }

@@ -1,6 +1,7 @@
 /*
  * fmi_fuzz.c -- libFuzzer harness for one gearfmu model (linked with its sources, see tests/fuzz/README.md),
- * through its FMI 2.0 layer or, built with GF_FUZZ_FMI3, its FMI 3.0 layer (fmi_api.h).
+ * through its FMI 2.0 layer or, built with GF_FUZZ_FMI3, its FMI 3.0 layer (fmi_api.h); built with GF_FUZZ_ME
+ * (FMI 2.0, a model with a Model Exchange interface), through a Model Exchange instance and its calls.
  *
  * Each input is a program: its bytes choose FMI calls (set/get of any value reference, the
  * initialization calls, doStep with chosen or arbitrary communication points and step sizes, reset,
@@ -15,7 +16,8 @@
  *  3. a state restored from its own serialization continues bit-identically (the same doStep after restoring
  *     the live snapshot and after restoring its deserialized copy gives the same status and the same bytes);
  *  4. no logged message is empty, and no call returns API_ERROR or API_DISCARD without one;
- *  5. restoring the state taken before a refused call recovers it: OK, and the same bytes as before.
+ *  5. restoring the state taken before a refused call recovers it: OK, and the same bytes as before;
+ *  6. (Model Exchange, GF_FUZZ_ME) continuous states set with OK read back bit for bit.
  *
  * The work per input is capped so that every model runs thousands of inputs a second under the sanitizers:
  * max_steps_per_call is held at or below FUZZ_MAX_STEPS (re-clamped before every call, since a restored blob may
@@ -374,6 +376,69 @@ static int op_lifecycle(fuzz_ctx *f, input *in, const char **what)
     }
 }
 
+#ifdef GF_FUZZ_ME
+static const char *me_name[9] = { "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives",
+                                  "fmi2GetEventIndicators", "fmi2EnterEventMode", "fmi2NewDiscreteStates",
+                                  "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
+                                  "fmi2GetDirectionalDerivative" };
+
+/* The continuous states just set read back bit for bit (oracle 6). */
+static void expect_states(fuzz_ctx *f, const double *x, size_t n)
+{
+    double back[8];
+    if (api_me_get_states(f->c, back, n) != API_OK) return; /* a state where reading is refused */
+    if (memcmp(back, x, n * sizeof(double)) != 0) {
+        fprintf(stderr, "oracle 6: continuous states set with OK read back differently\n");
+        abort();
+    }
+}
+
+/* One Model Exchange call with fuzzed arguments (sizes right or wrong, any value references). */
+static int op_me(fuzz_ctx *f, input *in, const char **what)
+{
+    const uint8_t which = byte(in) % 9;
+    const size_t n = (byte(in) & 7) == 0 ? (size_t)(byte(in) % 4) : f->m->n_x; /* mostly the right size */
+    double x[8] = { 0 };
+    *what = me_name[which];
+    switch (which) {
+    case 0: return api_me_set_time(f->c, real(in));
+    case 1: {
+        for (size_t i = 0; i < n && i < 8; ++i) x[i] = real(in);
+        const int st = api_me_set_states(f->c, x, n);
+        if (st == API_OK && n == f->m->n_x) expect_states(f, x, n);
+        return st;
+    }
+    case 2: return api_me_derivatives(f->c, x, n);
+    case 3: return (byte(in) & 1) ? api_me_indicators(f->c, x, f->m->n_z) : api_me_nominals(f->c, x, n);
+    case 4: return api_me_enter_event(f->c);
+    case 5: return api_me_update(f->c);
+    case 6: return api_me_enter_continuous(f->c);
+    case 7: return api_me_completed(f->c);
+    default: {
+        const unsigned u = (unsigned)(byte(in) % (f->m->n_vars + 2)), k = (unsigned)(byte(in) % (f->m->n_vars + 2));
+        const double seed = real(in);
+        double out = 0.0;
+        return api_me_directional(f->c, &u, 1, &k, 1, &seed, &out);
+    }
+    }
+}
+#endif
+
+/* FMU states, input derivatives and the lifecycle calls. */
+static int op_other(fuzz_ctx *f, input *in, const char **what)
+{
+    const uint8_t sel = byte(in);
+    if (sel & 1) {
+        *what = "FMU state";
+        return op_saved(f, in);
+    }
+    if (sel >= 0xF8) {
+        *what = "fmi2SetRealInputDerivatives";
+        return op_derivative(f, in);
+    }
+    return op_lifecycle(f, in, what);
+}
+
 static int run_op(fuzz_ctx *f, input *in)
 {
     const uint8_t op = byte(in) % 8;
@@ -385,16 +450,15 @@ static int run_op(fuzz_ctx *f, input *in)
     switch (op) {
     case 0: case 1: st = op_set(f, in); what = "fmi2Set*"; break;
     case 2: op_get(f, in); return API_OK;
+#ifdef GF_FUZZ_ME
+    case 3: st = op_step(f, in, have_before); return have_before ? st : API_OK; /* refused: no doStep in ME */
+    case 4: st = op_me(f, in, &what); break;
+#else
     case 3: case 4: st = op_step(f, in, have_before); return have_before ? st : API_OK;
+#endif
     case 5: op_round_trip(f, in); return API_OK;
     case 6: st = op_blob(f, in, have_before); return have_before ? st : API_OK;
-    default: {
-        const uint8_t sel = byte(in);
-        if (sel & 1) { st = op_saved(f, in); what = "FMU state"; }
-        else if (sel >= 0xF8) { st = op_derivative(f, in); what = "fmi2SetRealInputDerivatives"; }
-        else st = op_lifecycle(f, in, &what);
-        break;
-    }
+    default: st = op_other(f, in, &what); break;
     }
     check_status(st, what);
     expect_unchanged(f, have_before, st, what);

@@ -2,10 +2,10 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SpurGearMesh"
-  guid="{34b459e9-da8a-4eff-9d20-b65053df4b22}"
+  guid="{5b1f7c3e-92d4-4e8a-b6c0-7d3a1e9f4c28}"
   description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
   author="the gearfmu developers"
-  version="2.2.0"
+  version="2.3.0"
   copyright="Copyright (c) 2026 the gearfmu developers"
   license="MIT License (documentation/licenses/LICENSE.txt)"
   generationTool="gearfmu 0.1.0"
@@ -178,19 +178,19 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="lyap_sum" valueReference="27" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the first tangent vector since the start (NaN with tangents = 0)">
+    <ScalarVariable name="lyap_sum" valueReference="27" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the first tangent vector since the start (NaN with tangents = 0) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="lyap_sum2" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the second (Gram-Schmidt) tangent vector (NaN with tangents = 0)">
+    <ScalarVariable name="lyap_sum2" valueReference="28" causality="output" variability="continuous" initial="calculated" description="Accumulated ln stretch of the second (Gram-Schmidt) tangent vector (NaN with tangents = 0) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="n_steps" valueReference="29" causality="output" variability="discrete" initial="calculated" description="Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) since the start">
+    <ScalarVariable name="n_steps" valueReference="29" causality="output" variability="discrete" initial="calculated" description="Accepted integrator steps (DOP853) or integrated sub-interval pieces (semi-analytic) since the start (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="n_events" valueReference="30" causality="output" variability="discrete" initial="calculated" description="Located contact switchings since the start">
+    <ScalarVariable name="n_events" valueReference="30" causality="output" variability="discrete" initial="calculated" description="Located contact switchings since the start (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 32 -->
@@ -198,27 +198,27 @@
       <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="stm_xx" valueReference="32" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dx(start) (NaN with tangents &lt; 2)">
+    <ScalarVariable name="stm_xx" valueReference="32" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dx(start) (NaN with tangents &lt; 2) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="stm_xv" valueReference="33" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dv(start) (NaN with tangents &lt; 2)">
+    <ScalarVariable name="stm_xv" valueReference="33" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dx(end)/dv(start) (NaN with tangents &lt; 2) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="stm_vx" valueReference="34" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dx(start) (NaN with tangents &lt; 2)">
+    <ScalarVariable name="stm_vx" valueReference="34" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dx(start) (NaN with tangents &lt; 2) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="stm_vv" valueReference="35" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dv(start) (NaN with tangents &lt; 2)">
+    <ScalarVariable name="stm_vv" valueReference="35" causality="output" variability="discrete" initial="calculated" description="State-transition matrix of the last doStep: dv(end)/dv(start) (NaN with tangents &lt; 2) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="x_lo" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Smallest x over the last doStep (turning points located) (NaN with tangents &lt; 2)">
+    <ScalarVariable name="x_lo" valueReference="36" causality="output" variability="discrete" initial="calculated" description="Smallest x over the last doStep (turning points located) (NaN with tangents &lt; 2) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="x_hi" valueReference="37" causality="output" variability="discrete" initial="calculated" description="Largest x over the last doStep (turning points located) (NaN with tangents &lt; 2)">
+    <ScalarVariable name="x_hi" valueReference="37" causality="output" variability="discrete" initial="calculated" description="Largest x over the last doStep (turning points located) (NaN with tangents &lt; 2) (Co-Simulation only: NaN under Model Exchange)">
       <Real/>
     </ScalarVariable>
     <!-- index 39 -->
@@ -228,6 +228,18 @@
     <!-- index 40 -->
     <ScalarVariable name="tangents" valueReference="39" causality="parameter" variability="fixed" initial="exact" description="What is integrated beside x and v: 0 nothing, 1 the two Lyapunov tangent vectors (lyap_sum, lyap_sum2), 2 also the state-transition matrix and the extremes of x (stm_*, x_lo, x_hi); the outputs left out read NaN. With method = 0 x and v are the same bit for bit for every value; DOP853 (method = 1) controls its step by the integrated tangents too, so its steps differ">
       <Integer min="0" max="2" start="2"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable name="der(v)" valueReference="40" causality="local" variability="continuous" description="Acceleration dv/dt: F_m + F_h omega_h^2 sin(omega_h t + phi_h) - 2 xi v - k(t) f'(x)">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable name="gap_drive" valueReference="41" causality="local" variability="continuous" description="Event indicator x - b': zero where the drive flanks meet or part">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable name="gap_back" valueReference="42" causality="local" variability="continuous" description="Event indicator x + b': zero where the back flanks meet or part">
+      <Real/>
     </ScalarVariable>
   </ModelVariables>
 

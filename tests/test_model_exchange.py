@@ -1,0 +1,227 @@
+"""Model Exchange: SpurGearMesh under the importer's solver, FMI 2.0 and 3.0.
+
+fmpy's CVode (rtol 1e-10) on the ME interface against the CS FMU's semi-analytic integration (exact between
+contact switchings), in a periodic case over 50 forcing periods and in the paper's chaotic case over 10; the
+largest Lyapunov exponent from the ME derivatives and directional derivatives (a tangent vector integrated beside
+the state) against the CS FMU's; directional derivatives against central differences, on both flanks and in the
+gap; event indicators that move with dT between steps; a grazing start (x = b', v = 0) without chattering; the
+calling sequence of the standard, FMU states, and refusals.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import math
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Model
+from scipy.integrate import solve_ivp
+
+from gearfmu.fmi.build import BuildError, build_fmu, fmu_path
+from gearfmu.fmi.fmu import GearFMU
+
+PERIOD = 2 * math.pi
+CHAOTIC = {"s": 0.6, "dT": 20.0}
+
+
+@pytest.fixture(scope="module", params=[2, 3])
+def both(request) -> tuple[str, int]:
+    return str(fmu_path("SpurGearMesh", request.param, "both")), request.param
+
+
+def at(result: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """The rows of an fmpy ME result at the communication points (fmpy adds rows at state events)."""
+    idx = np.searchsorted(result["time"], times + 1e-9 * np.maximum(1.0, np.abs(times)), side="right") - 1
+    assert np.allclose(result["time"][idx], times, rtol=0, atol=1e-8)
+    return result[idx]
+
+
+@pytest.mark.parametrize("case, start, periods", [("periodic", {}, 50), ("chaotic", CHAOTIC, 10)])
+def test_cvode_on_model_exchange_agrees_with_co_simulation(both, case, start, periods):
+    fmu, _ = both
+    kw = dict(start_values=start, stop_time=periods * PERIOD, output_interval=PERIOD / 50, output=["x", "v"])
+    me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10, **kw)
+    cs = simulate_fmu(fmu, fmi_type="CoSimulation", **kw)
+    m = at(me, cs["time"])
+    assert len(me) > len(cs)  # the contact switchings were located as state events
+    assert np.max(np.abs(m["x"] - cs["x"])) < 1e-6
+    assert np.max(np.abs(m["v"] - cs["v"])) < 1e-6
+
+
+class ME2:
+    """SpurGearMesh's FMI 2.0 ME interface driven by hand (fmpy's FMU2Model), in continuous-time mode."""
+
+    def __init__(self, params: dict[str, float] | None = None) -> None:
+        path = fmu_path("SpurGearMesh", 2, "both")
+        md = read_model_description(str(path))
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        from fmpy import extract
+
+        self.dir = extract(str(path))
+        self.fmu = FMU2Model(guid=md.guid, unzipDirectory=self.dir, modelIdentifier="SpurGearMesh",
+                             instanceName="me")
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        if params:
+            self.fmu.setReal([self.vr[k] for k in params], list(params.values()))
+        self.fmu.exitInitializationMode()
+        self.fmu.newDiscreteStates()
+        self.fmu.enterContinuousTimeMode()
+        self.x = ctypes.c_double * 2
+
+    def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
+        self.fmu.setTime(t)
+        self.fmu.setContinuousStates(self.x(*y[:2]), 2)
+        dx = self.x()
+        self.fmu.getDerivatives(dx, 2)
+        out = [dx[0], dx[1]]
+        if len(y) > 2:  # a tangent vector: J w from the directional derivatives
+            out += self.fmu.getDirectionalDerivative([self.vr["v"], self.vr["der(v)"]], [self.vr["x"], self.vr["v"]],
+                                                     list(y[2:]))
+        return np.array(out)
+
+    def directional(self, unknowns: list[str], knowns: list[str], seed: list[float]) -> list[float]:
+        return list(self.fmu.getDirectionalDerivative([self.vr[u] for u in unknowns], [self.vr[k] for k in knowns],
+                                                      seed))
+
+    def close(self) -> None:
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+def test_the_exponent_from_model_exchange_agrees_with_co_simulation():
+    periods = 300
+    me = ME2(CHAOTIC)
+    try:
+        y, total = np.array([0.0, 0.0, 1.0, 0.0]), 0.0
+        for k in range(periods):  # Benettin: the tangent vector renormalised once a period
+            sol = solve_ivp(me.rhs, (k * PERIOD, (k + 1) * PERIOD), y, method="DOP853", rtol=1e-11, atol=1e-12)
+            y = sol.y[:, -1]
+            norm = math.hypot(y[2], y[3])
+            total += math.log(norm)
+            y[2:] /= norm
+    finally:
+        me.close()
+    with GearFMU() as cs:
+        cs.setup(CHAOTIC)
+        cs.advance(periods * PERIOD)
+        lle_cs = cs.get(["lyap_sum"])[0] / (periods * PERIOD)
+    lle_me = total / (periods * PERIOD)
+    assert lle_cs > 0.01  # chaotic (0.0276 over these 300 periods)
+    assert abs(lle_me - lle_cs) < 1e-2, (lle_me, lle_cs)
+
+
+@pytest.mark.parametrize("x, v", [(0.9, 0.3), (0.1, -0.2), (-0.8, 0.1)])  # drive flank, gap, back flank
+def test_directional_derivatives_agree_with_central_differences(x, v):
+    me = ME2({"s": 0.3, "dT": 60.0})
+    try:
+        t = 1.3
+        unknowns = ["der(v)", "mesh_force", "b_eff", "gap_drive", "gap_back", "x", "v"]
+        me.rhs(t, np.array([x, v]))
+        exact = {k: me.directional(unknowns, [k], [1.0]) for k in ("x", "v", "dT")}
+
+        def values(state, temperature):
+            me.fmu.setReal([me.vr["dT"]], [temperature])
+            me.rhs(t, np.array(state))
+            return np.array(me.fmu.getReal([me.vr[u] for u in unknowns]))
+
+        h = 1e-6
+        for k, (dx, dv, dd) in {"x": (h, 0, 0), "v": (0, h, 0), "dT": (0, 0, 1e-3)}.items():
+            step = h if k != "dT" else 1e-3
+            diff = (values([x + dx, v + dv], 60.0 + dd) - values([x - dx, v - dv], 60.0 - dd)) / (2 * step)
+            np.testing.assert_allclose(exact[k], diff, rtol=1e-6, atol=1e-8, err_msg=k)
+    finally:
+        me.close()
+
+
+def test_event_indicators_move_with_dT_between_steps():
+    me = ME2()
+    try:
+        ind = ctypes.c_double * 2
+        me.rhs(0.0, np.array([0.2, 0.0]))
+        z = ind()
+        me.fmu.getEventIndicators(z, 2)
+        b50 = me.fmu.getReal([me.vr["b_eff"]])[0]
+        assert list(z) == pytest.approx([0.2 - b50, 0.2 + b50], abs=1e-15)
+        me.fmu.enterEventMode()
+        me.fmu.setReal([me.vr["dT"]], [150.0])  # the gears heat up: b' shrinks, the drive surface comes nearer
+        me.fmu.newDiscreteStates()
+        me.fmu.enterContinuousTimeMode()
+        me.fmu.getEventIndicators(z, 2)
+        b150 = me.fmu.getReal([me.vr["b_eff"]])[0]
+        assert b150 < b50
+        assert list(z) == pytest.approx([0.2 - b150, 0.2 + b150], abs=1e-15)
+    finally:
+        me.close()
+
+
+def test_a_grazing_start_neither_chatters_nor_stalls(both):
+    """x0 = b' with v0 = 0 and a load that holds the teeth together: the indicator touches zero and stays off it."""
+    fmu, _ = both
+    with GearFMU() as g:
+        g.setup()
+        b = g.get(["b_eff"])[0]
+    steps = []
+    start = {"x0": b, "v0": 0.0}
+    kw = dict(start_values=start, stop_time=5 * PERIOD, output_interval=PERIOD / 50, output=["x", "gap_drive"])
+    me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10,
+                      step_finished=lambda *a: steps.append(1) or True, **kw)
+    cs = simulate_fmu(fmu, fmi_type="CoSimulation", **kw)
+    events = len(me) - len(cs)
+    assert events < 20  # a handful of switchings over 5 periods, not a storm at the surface
+    assert np.max(np.abs(at(me, cs["time"])["x"] - cs["x"])) < 1e-6
+
+
+def test_co_simulation_only_outputs_read_nan_under_model_exchange(both):
+    fmu, _ = both
+    res = simulate_fmu(fmu, fmi_type="ModelExchange", stop_time=1.0, output_interval=0.1,
+                       output=["lyap_sum", "stm_xx", "x_lo", "n_steps", "mesh_force"])
+    for name in ("lyap_sum", "stm_xx", "x_lo", "n_steps"):
+        assert np.all(np.isnan(res[name])), name
+    assert np.all(np.isfinite(res["mesh_force"]))
+    md = read_model_description(fmu)
+    descriptions = {v.name: v.description for v in md.modelVariables}
+    assert "NaN under Model Exchange" in descriptions["lyap_sum"]
+
+
+def test_the_calling_sequence_and_refusals():
+    me = ME2()
+    try:
+        me.fmu.enterEventMode()
+        with pytest.raises(FMICallException):  # the states are set in continuous-time mode only
+            me.fmu.setContinuousStates((ctypes.c_double * 2)(0, 0), 2)
+        me.fmu.reset()  # the error state recovers by reset
+        me.fmu.setupExperiment(startTime=0.0)
+        me.fmu.enterInitializationMode()
+        me.fmu.exitInitializationMode()
+        me.fmu.newDiscreteStates()
+        me.fmu.enterContinuousTimeMode()
+        with pytest.raises(FMICallException):  # three states for two
+            me.fmu.setContinuousStates((ctypes.c_double * 3)(0, 0, 0), 3)
+    finally:
+        me.fmu.freeInstance()
+
+
+def test_fmu_states_round_trip_under_model_exchange():
+    me = ME2(CHAOTIC)
+    try:
+        y = np.array([0.0, 0.0])
+        sol = solve_ivp(me.rhs, (0, 3 * PERIOD), y, method="DOP853", rtol=1e-10, atol=1e-12)
+        me.rhs(sol.t[-1], sol.y[:, -1])
+        state = me.fmu.getFMUstate()
+        blob = me.fmu.serializeFMUstate(state)
+        before = me.fmu.getReal([me.vr["x"], me.vr["der(v)"]])
+        me.rhs(0.0, np.array([0.5, 0.5]))
+        me.fmu.setFMUstate(me.fmu.deSerializeFMUstate(blob))
+        assert me.fmu.getReal([me.vr["x"], me.vr["der(v)"]]) == before
+    finally:
+        me.close()
+
+
+def test_a_co_simulation_only_model_refuses_model_exchange(tmp_path):
+    with pytest.raises(BuildError, match="no Model Exchange interface"):
+        build_fmu("DriveTorques", tmp_path, kind="me")
