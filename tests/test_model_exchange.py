@@ -225,3 +225,70 @@ def test_fmu_states_round_trip_under_model_exchange():
 def test_a_co_simulation_only_model_refuses_model_exchange(tmp_path):
     with pytest.raises(BuildError, match="no Model Exchange interface"):
         build_fmu("DriveTorques", tmp_path, kind="me")
+
+
+# ---- the other models with a Model Exchange interface ----
+
+SIMPLE = {  # model: (start values, outputs, stop time)
+    "GearThermal": ({"dT_0": 50.0, "P_loss": 30.0}, ["dT", "Q_out"], 3000.0),
+    "Inertia": ({"w_0": 2.0, "tau_a": 0.01, "tau_b": -0.004}, ["phi", "omega", "domega"], 1.0),
+}
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
+@pytest.mark.parametrize("model", sorted(SIMPLE))
+def test_model_exchange_agrees_with_co_simulation_for_the_other_models(model, fmi):
+    start, outputs, stop = SIMPLE[model]
+    fmu = str(fmu_path(model, fmi, "both"))
+    kw = dict(start_values=start, stop_time=stop, output_interval=stop / 100, output=outputs)
+    me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10, **kw)
+    cs = simulate_fmu(fmu, fmi_type="CoSimulation", **kw)  # exact steps for inputs held constant
+    m = at(me, cs["time"])
+    for name in outputs:
+        scale = max(1.0, float(np.max(np.abs(cs[name]))))
+        assert np.max(np.abs(m[name] - cs[name])) <= 1e-6 * scale, name
+
+
+@pytest.mark.parametrize("model", sorted(SIMPLE))
+def test_directional_derivatives_of_the_other_models(model):
+    """Against central differences in every state and input (these laws are linear: the differences are exact)."""
+    from fmpy import extract
+
+    path = fmu_path(model, 2, "me")
+    md = read_model_description(str(path))
+    states = [d.variable.derivative.valueReference for d in md.derivatives]
+    inputs = [v.valueReference for v in md.modelVariables if v.causality == "input"]
+    unknowns = [d.variable.valueReference for d in md.derivatives] + [o.variable.valueReference for o in md.outputs]
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=model, instanceName="dd")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.setReal(inputs, [3.0 + i for i in range(len(inputs))])
+    fmu.exitInitializationMode()
+    fmu.newDiscreteStates()
+    fmu.enterContinuousTimeMode()
+    n = len(states)
+    x = (ctypes.c_double * n)(*[0.7 + i for i in range(n)])
+    fmu.setContinuousStates(x, n)
+    try:
+        def value(known: int, delta: float) -> np.ndarray:
+            if known in states:
+                y = list(x)
+                y[states.index(known)] += delta
+                fmu.setContinuousStates((ctypes.c_double * n)(*y), n)
+            else:
+                fmu.setReal([known], [fmu.getReal([known])[0] + delta])
+            out = np.array(fmu.getReal(unknowns))
+            if known in states:
+                fmu.setContinuousStates(x, n)
+            else:
+                fmu.setReal([known], [fmu.getReal([known])[0] - delta])
+            return out
+
+        h = 1e-3
+        for known in states + inputs:
+            exact = fmu.getDirectionalDerivative(unknowns, [known], [1.0])
+            np.testing.assert_allclose(exact, (value(known, h) - value(known, -h)) / (2 * h), rtol=1e-7, atol=1e-10)
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()

@@ -249,15 +249,17 @@ static gf_status txn_refuse(gf_instance *c, int reprepare, const char *fn, const
 
 /* ---- checks ----------------------------------------------------------------- */
 
-/* The value reference of the first output that is not finite, or -1. Finite inputs can still overflow an
- * output (a torque from a speed of 1e300): that is refused, never reported as OK. */
+/* The value reference of the first output or computed local (a derivative, an event indicator) that is not
+ * finite, or -1. Finite inputs can still overflow one (a torque from a speed of 1e300): that is refused, never
+ * reported as OK. */
 static long nonfinite_output(const gf_instance *c)
 {
     for (size_t i = 0; i < c->m->n_vars; ++i) {
         const gf_variable *v = &c->m->vars[i];
         const double x = c->data.val[i];
         const unsigned exempt = GF_NAN_WHEN_OFF | (c->kind == GF_ME ? GF_CS_ONLY : 0u);
-        if (v->causality == GF_OUTPUT && !isfinite(x) && !(isnan(x) && (v->flags & exempt))) return (long)i;
+        const int computed = v->causality == GF_OUTPUT || v->causality == GF_LOCAL;
+        if (computed && !isfinite(x) && !(isnan(x) && (v->flags & exempt))) return (long)i;
     }
     return -1;
 }
@@ -292,24 +294,34 @@ static long nonfinite_derivative(const gf_instance *c)
     return -1;
 }
 
-/* Model Exchange: evaluate the model at the current time, states and inputs where any of them changed. A value
- * that is not finite there is fmi2Discard / fmi3Discard (the solver may retry with a smaller step); the values
- * stay readable. */
+/* Model Exchange: evaluate the model at the current time, states and inputs where any of them changed. Where a
+ * value comes out not finite the evaluation is not kept (the values stay as they were, still to be evaluated):
+ * returns the value reference of that value, else -1. */
+static long me_evaluate(gf_instance *c, double *value)
+{
+    if (c->kind != GF_ME || !c->me_stale) return -1;
+    txn_begin(c);
+    c->m->me_eval(&c->data);
+    const long k = nonfinite_derivative(c);
+    const long bad = k >= 0 ? (long)c->m->dx_vr[k] : nonfinite_output(c);
+    if (bad < 0) {
+        c->me_stale = 0;
+        return -1;
+    }
+    *value = c->data.val[bad];
+    txn_rollback(c, 0);
+    return bad;
+}
+
+/* me_evaluate for a call: a value that is not finite is fmi2Discard / fmi3Discard (the solver may retry with a
+ * smaller step). */
 static gf_status me_refresh(gf_instance *c, const char *fn)
 {
-    if (c->kind != GF_ME || !c->me_stale) return GF_STATUS_OK;
-    c->m->me_eval(&c->data);
-    c->me_stale = 0;
-    const long k = nonfinite_derivative(c);
-    if (k >= 0) {
-        const size_t vr = c->m->dx_vr[k];
-        return say(c, GF_STATUS_DISCARD, "%s: %s = %g is not finite at t = %.17g", fn, c->m->vars[vr].name,
-                   c->data.val[vr], c->data.time);
-    }
-    const long bad = nonfinite_output(c);
+    double value = 0.0;
+    const long bad = me_evaluate(c, &value);
     if (bad < 0) return GF_STATUS_OK;
-    return say(c, GF_STATUS_DISCARD, "%s: output %s = %g is not finite at t = %.17g", fn, c->m->vars[bad].name,
-               c->data.val[bad], c->data.time);
+    return say(c, GF_STATUS_DISCARD, "%s: %s would be %g (not finite) at t = %.17g", fn, c->m->vars[bad].name, value,
+               c->data.time);
 }
 
 static const char *type_name(const gf_instance *c, gf_type t)
@@ -752,8 +764,12 @@ static Snapshot *new_snapshot(gf_instance *c, double *buf)
     return s;
 }
 
-static void snapshot_store(const gf_instance *c, Snapshot *s)
+/* A state holds values consistent with its time, states and inputs (Model Exchange evaluates lazily: the values
+ * derived from a change not yet read are computed first, as restoring the state would compute them). */
+static void snapshot_store(gf_instance *c, Snapshot *s)
 {
+    double ignored;
+    me_evaluate(c, &ignored); /* not finite: the values are kept as they were */
     memcpy(s->buf, c->buf, buf_len(c->m) * sizeof(double));
     s->sc = c->sc;
     s->sc.time = c->data.time;
@@ -795,9 +811,11 @@ gf_status gf_set_fmu_state(gf_instance *c, const char *fn, void *state)
     if (!c->prepared) return GF_STATUS_OK;
     gf_msg msg = { c->msg, sizeof c->msg };
     if (model_prepare(c->m, &c->data, &msg) != GF_OK) return txn_refuse(c, 1, fn, "; the state was not restored");
-    if (c->kind == GF_ME) c->m->me_eval(&c->data); /* the ME states are values of the table */
-    else c->m->outputs(&c->data);
-    c->me_stale = 0;
+    if (c->kind == GF_ME) { /* the ME states are values of the table: evaluated when next read */
+        c->me_stale = 1;
+        return GF_STATUS_OK;
+    }
+    c->m->outputs(&c->data);
     if (outputs_finite(c, &msg) != GF_OK) return txn_refuse(c, 1, fn, "; the state was not restored");
     return GF_STATUS_OK;
 }

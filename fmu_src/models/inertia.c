@@ -8,7 +8,7 @@
  * minus sign). They are held over a communication step, as a master holds them, and the step is
  * solved exactly for a constant torque: phi += omega h + a h^2 / 2, omega += a h, a = (tau_a + tau_b) / J.
  * With a step-averaged torque from SpurGearMeshCoupling this transfers the mesh's angular impulse
- * exactly.
+ * exactly. Under Model Exchange the states are phi and omega, omega is der(phi) and domega der(omega).
  */
 #include <math.h>
 
@@ -86,9 +86,32 @@ static void outputs(gf_data *dd)
     o[V_A] = (o[V_TAU_A] + o[V_TAU_B]) / o[V_J];
 }
 
+/* ---- Model Exchange: phi' = omega, omega' = domega; no contact, no event indicators ---- */
+
+static const size_t me_states[] = { V_PHI, V_W };
+static const size_t me_derivatives[] = { V_W, V_A };
+
+static const gf_dependency me_dependencies[] = {
+    { "phi", "phi", "phi_0" },
+    { "omega", "omega", "w_0" },
+    { "domega", "tau_a tau_b", "J tau_a tau_b" },
+};
+
+static void me_eval(gf_data *dd)
+{
+    double *o = dd->val;
+    o[V_A] = (o[V_TAU_A] + o[V_TAU_B]) / o[V_J];
+}
+
+static double partial(const gf_data *dd, size_t unknown, size_t known)
+{
+    return (unknown == V_A && (known == V_TAU_A || known == V_TAU_B)) ? 1.0 / dd->val[V_J] : 0.0;
+}
+
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
     { "{9b41e6d2-7c05-4f8a-b3e1-6a2d5c8f0e17}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
+    { "{8522d6d8-a9cb-47ed-948e-8a5b25b7dd10}", "1.1.0", NULL, 0 }, /* 1.2.0: Model Exchange, same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -114,10 +137,10 @@ static const gf_terminal terminals[] = {
 static const gf_model inertia = {
     .model_name = "Inertia",
     .model_identifier = "Inertia",
-    .guid = "{8522d6d8-a9cb-47ed-948e-8a5b25b7dd10}",
+    .guid = "{d7b8ba94-24a8-4c79-828d-1628e1914f40}",
     .description = "Rigid shaft with its own moment of inertia, driven by two torques held over each step "
                    "(exact constant-torque step)",
-    .version = "1.1.0",
+    .version = "1.2.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
@@ -129,6 +152,10 @@ static const gf_model inertia = {
     .init_state = init_state,
     .do_step = do_step,
     .outputs = outputs,
+    .n_x = 2, .x_vr = me_states, .dx_vr = me_derivatives,
+    .me_dependencies = me_dependencies, .n_me_dependencies = sizeof me_dependencies / sizeof me_dependencies[0],
+    .me_eval = me_eval,
+    .partial = partial,
 };
 
 const gf_model *gf_model_definition(void) { return &inertia; }
