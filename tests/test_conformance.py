@@ -63,7 +63,7 @@ def test_no_forbidden_call_is_accepted(model, fmi, tmp_path):
 
 
 #: The models with a Model Exchange interface (the others refuse fmi2ModelExchange).
-ME_MODELS = ("SpurGearMesh", "GearThermal", "Inertia")
+ME_MODELS = ("SpurGearMesh", "GearThermal", "Inertia", "DriveTorques")
 
 
 @pytest.mark.parametrize("model", ME_MODELS)

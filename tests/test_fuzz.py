@@ -22,7 +22,7 @@ from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
 FUZZ = Path(__file__).parent / "fuzz"
 SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "20"))
 #: The models with a Model Exchange interface, fuzzed through it too (FMI 2.0, GF_FUZZ_ME).
-ME_MODELS = ("SpurGearMesh", "GearThermal", "Inertia")
+ME_MODELS = ("SpurGearMesh", "GearThermal", "Inertia", "DriveTorques")
 
 
 def build(model: str, out: Path, fmi: int = 2, me: bool = False) -> Path:

@@ -232,6 +232,7 @@ def test_a_co_simulation_only_model_refuses_model_exchange(tmp_path):
 SIMPLE = {  # model: (start values, outputs, stop time)
     "GearThermal": ({"dT_0": 50.0, "P_loss": 30.0}, ["dT", "Q_out"], 3000.0),
     "Inertia": ({"w_0": 2.0, "tau_a": 0.01, "tau_b": -0.004}, ["phi", "omega", "domega"], 1.0),
+    "DriveTorques": ({"w_1": 40.0, "w_2": 20.0}, ["tau_1", "tau_2"], 2.0),  # algebraic: no states
 }
 
 
@@ -251,7 +252,8 @@ def test_model_exchange_agrees_with_co_simulation_for_the_other_models(model, fm
 
 @pytest.mark.parametrize("model", sorted(SIMPLE))
 def test_directional_derivatives_of_the_other_models(model):
-    """Against central differences in every state and input (these laws are linear: the differences are exact)."""
+    """Against central differences in every state and input (these laws are at most quadratic: central differences
+    are exact up to rounding)."""
     from fmpy import extract
 
     path = fmu_path(model, 2, "me")
@@ -267,6 +269,7 @@ def test_directional_derivatives_of_the_other_models(model):
     fmu.exitInitializationMode()
     fmu.newDiscreteStates()
     fmu.enterContinuousTimeMode()
+    fmu.setTime(0.3)  # DriveTorques: within its start-up ramp
     n = len(states)
     x = (ctypes.c_double * n)(*[0.7 + i for i in range(n)])
     fmu.setContinuousStates(x, n)

@@ -69,9 +69,23 @@ static void outputs(gf_data *dd)
     p[V_TAU_2] = p[V_TAU_LOAD_0] + p[V_C_LOAD] * p[V_W_2] * fabs(p[V_W_2]);
 }
 
+/* ---- Model Exchange: algebraic (no states, no event indicators); the same outputs at the solver's time ---- */
+
+static void me_eval(gf_data *dd) { outputs(dd); }
+
+static double partial(const gf_data *dd, size_t unknown, size_t known)
+{
+    const double *p = dd->val;
+    const double ramp = p[V_T_RAMP] > 0.0 ? fmin(1.0, fmax(0.0, dd->time / p[V_T_RAMP])) : 1.0;
+    if (unknown == V_TAU_1 && known == V_W_1) return -ramp * p[V_TAU_STALL] / p[V_W_NOLOAD];
+    if (unknown == V_TAU_2 && known == V_W_2) return 2.0 * p[V_C_LOAD] * fabs(p[V_W_2]);
+    return 0.0;
+}
+
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
     { "{c2f4a8e1-6b7d-4a39-8e05-1f9d3c7b2a64}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
+    { "{0feb5b69-4d73-4100-882a-0cdd9556e77c}", "1.1.0", NULL, 0 }, /* 1.2.0: Model Exchange, same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -95,9 +109,9 @@ static const gf_terminal terminals[] = {
 static const gf_model drive_torques = {
     .model_name = "DriveTorques",
     .model_identifier = "DriveTorques",
-    .guid = "{0feb5b69-4d73-4100-882a-0cdd9556e77c}",
+    .guid = "{1b8bb3a5-22f8-46c9-80a0-2c02f1e68609}",
     .description = "Motor (ramped DC-motor line) and load (~ speed squared) torques for the drivetrain example",
-    .version = "1.1.0",
+    .version = "1.2.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
@@ -108,6 +122,8 @@ static const gf_model drive_torques = {
     .tolerance_vr = -1,
     .do_step = do_step,
     .outputs = outputs,
+    .me_eval = me_eval, /* no states: the ME dependencies are the CS ones */
+    .partial = partial,
 };
 
 const gf_model *gf_model_definition(void) { return &drive_torques; }

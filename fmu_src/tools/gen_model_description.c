@@ -437,12 +437,12 @@ static void outputs_and_derivatives(const gf_model *m, int v3, int me)
         unknown(m, v3 ? "Output" : "Unknown", v3, i + 1, d ? d->inputs : NULL, me ? DEP_ME : DEP_INPUTS);
     }
     if (!me) return;
-    if (!v3) printf("    </Outputs>\n    <Derivatives>\n");
+    if (!v3) printf(m->n_x ? "    </Outputs>\n    <Derivatives>\n" : "    </Outputs>\n"); /* none: no element */
     for (size_t k = 0; k < m->n_x; ++k) {
         const gf_dependency *d = entry_of(m, m->vars[m->dx_vr[k]].name, me);
         unknown(m, v3 ? "ContinuousStateDerivative" : "Unknown", v3, m->dx_vr[k] + 1, d ? d->inputs : NULL, DEP_ME);
     }
-    if (!v3) printf("    </Derivatives>\n    <InitialUnknowns>\n");
+    if (!v3) printf(m->n_x ? "    </Derivatives>\n    <InitialUnknowns>\n" : "    <InitialUnknowns>\n");
 }
 
 static void model_structure(const gf_model *m, int v3, int me)

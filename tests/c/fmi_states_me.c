@@ -126,13 +126,21 @@ static int directional(ctx *x)
 
 static int pairs, forbidden, accepted_forbidden, refused_allowed;
 
+/* The first variable of this causality (a known and an unknown of a model without states). */
+static unsigned first(gf_causality causality)
+{
+    unsigned i = 0;
+    while (i < M->n_vars && M->vars[i].causality != causality) ++i;
+    return i;
+}
+
 static void check(const char *fn, unsigned allowed, int (*call)(ctx *))
 {
     for (size_t k = 0; k < sizeof STATES / sizeof STATES[0]; ++k) {
         ctx x;
         memset(&x, 0, sizeof x);
-        x.state_vr = (unsigned)M->x_vr[0];
-        x.der_vr = (unsigned)M->dx_vr[M->n_x - 1];
+        x.state_vr = M->n_x ? (unsigned)M->x_vr[0] : first(GF_INPUT);
+        x.der_vr = M->n_x ? (unsigned)M->dx_vr[M->n_x - 1] : first(GF_OUTPUT);
         x.c = in_state(STATES[k]);
         fmi2GetFMUstate(x.c, &x.s);
         fmi2SerializedFMUstateSize(x.c, x.s, &x.blob_size);
