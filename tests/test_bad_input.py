@@ -244,7 +244,7 @@ def test_a_step_that_overflows_an_output_is_not_taken():
     from gearfmu.fmi.fmu import FMUError, GearFMU
 
     with GearFMU(model="GearThermal") as g:
-        g.setup({"hA": 1e-300, "C_th": 1e-300})
+        g.setup({"hA": 1e-300, "C_th": 1.0})  # the rate (P_loss - hA dT) / C_th stays finite, dT_inf does not
         g.set({"P_loss": 1e300})
         before, blob = g.get(["dT"]), g.save_state()
         with pytest.raises(FMUError, match="is not finite"):

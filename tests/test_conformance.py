@@ -62,18 +62,27 @@ def test_no_forbidden_call_is_accepted(model, fmi, tmp_path):
         assert "unreachable 0" in out, out
 
 
-#: The models with a Model Exchange interface (the others refuse fmi2ModelExchange).
-ME_MODELS = ("SpurGearMesh", "GearThermal", "Inertia", "DriveTorques")
+#: The models with a Model Exchange interface: every model.
+ME_MODELS = MODELS
 
 
+#: (pairs, forbidden, refused allowed) of the Model Exchange tables: FMI 2.0 6 states x 35 functions; FMI 3.0 6 x 32,
+#: where the instance is stricter than the standard in 8 pairs (getters when instantiated, setters when terminated,
+#: the counts in the error state: refused, never accepted).
+ME_TABLES = {2: (210, 92, 0), 3: (192, 70, 8)}
+
+
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("model", ME_MODELS)
-def test_no_forbidden_model_exchange_call_is_accepted(model, tmp_path):
-    """FMI 2.0 Model Exchange: 6 states x 35 functions (tests/c/fmi_states_me.c), none forbidden accepted, none
-    allowed refused; the ME calling sequence, restoring an ME state, and a CS state refused by an ME instance."""
-    out = _run_states(model, 2, tmp_path, "fmi_states_me.c")
+def test_no_forbidden_model_exchange_call_is_accepted(model, fmi, tmp_path):
+    """Model Exchange (tests/c/fmi_states_me.c): none forbidden accepted; FMI 2.0 also the ME calling sequence,
+    restoring an ME state, and a CS state refused by an ME instance."""
+    out = _run_states(model, fmi, tmp_path, "fmi_states_me.c")
     m = re.search(r"pairs (\d+), forbidden (\d+), accepted forbidden (\d+), refused allowed (\d+)", out)
     assert m, out
-    assert tuple(map(int, m.groups())) == (210, 91, 0, 0), out
+    pairs, forbidden, accepted, refused = map(int, m.groups())
+    assert (pairs, forbidden, refused) == ME_TABLES[fmi], out
+    assert accepted == 0, out
     assert "FINDINGS" not in out, out
 
 

@@ -1,6 +1,7 @@
 """A bounded libFuzzer run of every model: tests/fuzz/fmi_fuzz.c under ASan/UBSan.
 
-Each model runs through its FMI 2.0 layer for ``GEARFMU_FUZZ_SECONDS`` (default 20) and through its FMI 3.0
+Each model runs through its FMI 2.0 layer for ``GEARFMU_FUZZ_SECONDS`` (default 20), through a Model Exchange
+instance for a quarter of that, and through its FMI 3.0
 layer for half that, from the committed seed
 corpus, with the harness's
 oracles (a rejected call changes nothing, an OK doStep lands on cp + h, a state restored from its own
@@ -21,8 +22,8 @@ from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
 
 FUZZ = Path(__file__).parent / "fuzz"
 SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "20"))
-#: The models with a Model Exchange interface, fuzzed through it too (FMI 2.0, GF_FUZZ_ME).
-ME_MODELS = ("SpurGearMesh", "GearThermal", "Inertia", "DriveTorques")
+#: The models with a Model Exchange interface, fuzzed through it too (FMI 2.0, GF_FUZZ_ME): every model.
+ME_MODELS = MODELS
 
 
 def build(model: str, out: Path, fmi: int = 2, me: bool = False) -> Path:
@@ -48,7 +49,7 @@ def test_bounded_fuzz_run(model, fmi, tmp_path):
     if fmi == "me" and model not in ME_MODELS:
         pytest.skip(f"{model} has no Model Exchange interface")
     exe = build(model, tmp_path, 2 if fmi == "me" else fmi, me=fmi == "me")
-    seconds = SECONDS if fmi == 2 else max(1, SECONDS // 2)
+    seconds = SECONDS if fmi == 2 else max(1, SECONDS // 2) if fmi == 3 else max(1, SECONDS // 4)
     corpus = tmp_path / "corpus"  # new inputs go here; the committed seeds are only read
     corpus.mkdir()
     env = dict(os.environ, ASAN_OPTIONS="detect_leaks=1", UBSAN_OPTIONS="print_stacktrace=1")

@@ -20,7 +20,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 from scipy.integrate import solve_ivp
 
-from gearfmu.fmi.build import BuildError, build_fmu, fmu_path
+from gearfmu.fmi.build import MODELS, BuildError, build_fmu, fmu_path
 from gearfmu.fmi.fmu import GearFMU
 
 PERIOD = 2 * math.pi
@@ -222,9 +222,10 @@ def test_fmu_states_round_trip_under_model_exchange():
         me.close()
 
 
-def test_a_co_simulation_only_model_refuses_model_exchange(tmp_path):
-    with pytest.raises(BuildError, match="no Model Exchange interface"):
-        build_fmu("DriveTorques", tmp_path, kind="me")
+def test_an_unknown_kind_is_refused_before_anything_is_built(tmp_path):
+    with pytest.raises(BuildError, match="kind must be one of cs, me, both"):
+        build_fmu("DriveTorques", tmp_path, kind="mx")
+    assert not list(tmp_path.iterdir())
 
 
 # ---- the other models with a Model Exchange interface ----
@@ -250,29 +251,66 @@ def test_model_exchange_agrees_with_co_simulation_for_the_other_models(model, fm
         assert np.max(np.abs(m[name] - cs[name])) <= 1e-6 * scale, name
 
 
-@pytest.mark.parametrize("model", sorted(SIMPLE))
-def test_directional_derivatives_of_the_other_models(model):
-    """Against central differences in every state and input (these laws are at most quadratic: central differences
-    are exact up to rounding)."""
+#: model: (central-difference step, relative tolerance); SpurGearPair's law is nonlinear in the pinion angle
+STEPS = {"GearThermal": (1e-3, 1e-7), "Inertia": (1e-3, 1e-7), "DriveTorques": (1e-3, 1e-7),
+         "SpurGearPair": (1e-6, 1e-5), "SpurGearMeshCoupling": (1e-6, 1e-5)}
+
+
+def test_spur_gear_pair_under_model_exchange_agrees_with_co_simulation():
+    """Over 0.1 s at 100 rad/s under load (the teeth part and meet again at the start), to 1e-6 of each range."""
+    fmu = str(fmu_path("SpurGearPair", 2, "both"))
+    start = {"w_1_0": 100.0, "w_2_0": 50.0, "tau_1": 20.0, "tau_2": 40.0}
+    names = ["phi_1", "w_1", "phi_2", "w_2", "dte"]
+    kw = dict(stop_time=0.1, output_interval=1e-4, output=names)
+    me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10, start_values=start,
+                      **kw)
+    cs = simulate_fmu(fmu, fmi_type="CoSimulation", start_values={**start, "rtol": 1e-12}, **kw)
+    m = at(me, cs["time"])
+    for name in names:
+        assert np.max(np.abs(m[name] - cs[name])) <= 1e-6 * np.max(np.abs(cs[name])), name
+
+
+def _running(model: str):
+    """An FMI 2.0 ME instance in continuous-time mode at a point of interest; (fmu, states, inputs, unknowns, x)."""
     from fmpy import extract
 
     path = fmu_path(model, 2, "me")
     md = read_model_description(str(path))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
     states = [d.variable.derivative.valueReference for d in md.derivatives]
     inputs = [v.valueReference for v in md.modelVariables if v.causality == "input"]
-    unknowns = [d.variable.valueReference for d in md.derivatives] + [o.variable.valueReference for o in md.outputs]
+    unknowns = [d.variable.valueReference for d in md.derivatives] + \
+        [o.variable.valueReference for o in md.outputs if o.variable.type == "Real"]
     fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=model, instanceName="dd")
     fmu.instantiate()
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.setReal(inputs, [3.0 + i for i in range(len(inputs))])
+    if model == "SpurGearPair":  # a running mesh: 100 rad/s, 20 um deflection (the angles from initialization)
+        fmu.setReal([vr[k] for k in ("w_1_0", "w_2_0", "dte_0")], [100.0, 50.0, 2e-5])
     fmu.exitInitializationMode()
     fmu.newDiscreteStates()
     fmu.enterContinuousTimeMode()
     fmu.setTime(0.3)  # DriveTorques: within its start-up ramp
     n = len(states)
     x = (ctypes.c_double * n)(*[0.7 + i for i in range(n)])
+    if model == "SpurGearPair":
+        fmu.getContinuousStates(x, n)
     fmu.setContinuousStates(x, n)
+    if model == "SpurGearMeshCoupling":  # a running mesh: the wheel angle that gives 20 um of deflection
+        fmu.setReal([vr[k] for k in ("phi_1", "w_1", "phi_2", "w_2", "dT")], [0.3, 100.0, 0.0, 50.0, 20.0])
+        x0 = fmu.getReal([vr["dte"]])[0]
+        fmu.setReal([vr["phi_2"]], [1e-3])
+        rb2 = (x0 - fmu.getReal([vr["dte"]])[0]) / 1e-3
+        fmu.setReal([vr["phi_2"]], [(x0 - 2e-5) / rb2])
+    return fmu, states, inputs, unknowns, x
+
+
+@pytest.mark.parametrize("model", sorted(STEPS))
+def test_directional_derivatives_of_the_other_models(model):
+    """Against central differences in every state and input."""
+    fmu, states, inputs, unknowns, x = _running(model)
+    n = len(states)
     try:
         def value(known: int, delta: float) -> np.ndarray:
             if known in states:
@@ -288,10 +326,111 @@ def test_directional_derivatives_of_the_other_models(model):
                 fmu.setReal([known], [fmu.getReal([known])[0] - delta])
             return out
 
-        h = 1e-3
+        h, rtol = STEPS[model]
         for known in states + inputs:
-            exact = fmu.getDirectionalDerivative(unknowns, [known], [1.0])
-            np.testing.assert_allclose(exact, (value(known, h) - value(known, -h)) / (2 * h), rtol=1e-7, atol=1e-10)
+            exact = np.array(fmu.getDirectionalDerivative(unknowns, [known], [1.0]))
+            diff = (value(known, h) - value(known, -h)) / (2 * h)
+            np.testing.assert_allclose(exact, diff, rtol=rtol, atol=1e-10 + 1e-9 * np.max(np.abs(exact)), err_msg=known)
     finally:
         fmu.terminate()
         fmu.freeInstance()
+
+
+class MEInstance:
+    """An FMI 2.0 ME instance of one of our FMUs, in continuous-time mode after initialization with `params`."""
+
+    def __init__(self, model: str, params: dict[str, float]) -> None:
+        from fmpy import extract
+
+        path = fmu_path(model, 2, "me")
+        md = read_model_description(str(path))
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.n = len(md.derivatives)
+        self.fmu = FMU2Model(guid=md.guid, unzipDirectory=extract(str(path)), modelIdentifier=model,
+                             instanceName=model)
+        self.fmu.instantiate()
+        self.fmu.setupExperiment(startTime=0.0)
+        self.fmu.enterInitializationMode()
+        self.set(params)
+        self.fmu.exitInitializationMode()
+        self.fmu.newDiscreteStates()
+        self.fmu.enterContinuousTimeMode()
+
+    def set(self, values: dict[str, float]) -> None:
+        self.fmu.setReal([self.vr[k] for k in values], list(values.values()))
+
+    def get(self, names: list[str]) -> list[float]:
+        return self.fmu.getReal([self.vr[k] for k in names])
+
+    def close(self) -> None:
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+
+
+def test_inertia_mesh_inertia_under_one_solver_is_the_gear_pair():
+    """Two Inertia FMUs and SpurGearMeshCoupling, all Model Exchange, under one scipy solver: the instantaneous
+    torques make it one ODE, which is SpurGearPair's (same mesh code): w_1, w_2 and dte over 10 ms against the
+    SpurGearPair CS FMU at rtol 1e-12 (from zero deflection the teeth part and hit again at the start)."""
+    w1, w2, tau1, tau2 = 100.0, 50.0, 20.0, 40.0
+    pinion = MEInstance("Inertia", {"J": 0.0015, "w_0": w1, "tau_b": tau1})
+    wheel = MEInstance("Inertia", {"J": 0.025, "w_0": w2, "tau_b": -tau2})
+    mesh = MEInstance("SpurGearMeshCoupling", {"I_1": 0.0015, "I_2": 0.025, "w_1": w1, "w_2": w2})
+    dx = ctypes.c_double * 2
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        for inst, (phi, w) in ((pinion, y[:2]), (wheel, y[2:])):
+            inst.fmu.setTime(t)
+            inst.fmu.setContinuousStates(dx(phi, w), 2)
+        mesh.fmu.setTime(t)
+        mesh.set({"phi_1": y[0], "w_1": y[1], "phi_2": y[2], "w_2": y[3]})
+        t1, t2 = mesh.get(["tau_1", "tau_2"])
+        pinion.set({"tau_a": t1})
+        wheel.set({"tau_a": t2})
+        out = []
+        for inst in (pinion, wheel):
+            d = dx()
+            inst.fmu.getDerivatives(d, 2)
+            out += list(d)
+        return np.array(out)
+
+    try:
+        # the wheel angle at which the deflection is zero, as SpurGearPair starts (dte_0 = 0)
+        mesh.set({"phi_1": 0.0, "phi_2": 0.0})
+        x0 = mesh.get(["dte"])[0]
+        mesh.set({"phi_2": 1e-3})
+        rb2 = (x0 - mesh.get(["dte"])[0]) / 1e-3
+        y0 = np.array([0.0, w1, x0 / rb2, w2])
+        times = np.linspace(0.0, 0.01, 101)
+        sol = solve_ivp(rhs, (0.0, 0.01), y0, method="DOP853", rtol=1e-11, atol=1e-12, t_eval=times)
+        mesh.set({"phi_1": sol.y[0, -1], "w_1": sol.y[1, -1], "phi_2": sol.y[2, -1], "w_2": sol.y[3, -1]})
+    finally:
+        for inst in (pinion, wheel, mesh):
+            inst.close()
+    pair = simulate_fmu(str(fmu_path("SpurGearPair")), start_values={"w_1_0": w1, "w_2_0": w2, "tau_1": tau1,
+                                                                     "tau_2": tau2, "rtol": 1e-12},
+                        stop_time=0.01, output_interval=1e-4, output=["w_1", "w_2"])
+    assert np.max(np.abs(sol.y[1] - pair["w_1"])) < 1e-6 * np.max(np.abs(pair["w_1"]))
+    assert np.max(np.abs(sol.y[3] - pair["w_2"])) < 1e-6 * np.max(np.abs(pair["w_2"]))
+
+
+@pytest.mark.parametrize("fmi, kind", [(2, "both"), (3, "both"), (2, "me")])
+@pytest.mark.parametrize("model", MODELS)
+def test_the_model_exchange_fmus_pass_the_validators(model, fmi, kind):
+    """fmpy's validation (schema and semantics) for every model: both interfaces in one FMU (FMI 2.0 and 3.0) and
+    Model Exchange alone (FMI 2.0; its FMI 3.0 twin was validated by hand); fmutool -check on the FMI 2.0 FMUs."""
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from fmpy.validation import validate_fmu
+
+    fmu = fmu_path(model, fmi, kind)
+    assert validate_fmu(str(fmu)) == []
+    md = read_model_description(str(fmu))
+    assert md.modelExchange is not None and (md.coSimulation is not None) == (kind == "both")
+    exe = shutil.which("fmutool") or str(Path(sys.executable).with_name("fmutool"))
+    if fmi == 2 and Path(exe).exists():
+        res = subprocess.run([exe, "-input", str(fmu), "-check"], capture_output=True, text=True)
+        out = res.stdout + res.stderr
+        assert res.returncode == 0 and "No semantic error" in out and "ERROR" not in out, out

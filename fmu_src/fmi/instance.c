@@ -54,14 +54,15 @@ static const unsigned MASKS[GF_OP_COUNT][N_COLS] = {
     [GF_OP_GET_OUTPUT_DERIVATIVES] = { S_STEP | S_FAIL | S_TERM, S_STEP | S_FAIL | S_TERM, 0, 0 },
     [GF_OP_DO_STEP] = { S_STEP, S_STEP, 0, 0 },
     [GF_OP_STATUS] = { S_STEP | S_FAIL | S_TERM, 0, 0, 0 },
-    [GF_OP_ENTER_EVENT_MODE] = { 0, 0, S_EVT | S_CONT, S_EVT | S_CONT },
+    [GF_OP_ENTER_EVENT_MODE] = { 0, 0, S_EVT | S_CONT, S_CONT },
     [GF_OP_UPDATE_DISCRETE_STATES] = { 0, 0, S_EVT, S_EVT },
     [GF_OP_ENTER_CONTINUOUS_TIME_MODE] = { 0, 0, S_EVT, S_EVT },
     [GF_OP_COMPLETED_INTEGRATOR_STEP] = { 0, 0, S_CONT, S_CONT },
     [GF_OP_SET_TIME] = { 0, 0, S_EVT | S_CONT, S_EVT | S_CONT },
     [GF_OP_SET_CONTINUOUS_STATES] = { 0, 0, S_CONT, S_CONT },
     [GF_OP_GET_CONTINUOUS] = { 0, 0, S_READ_ME, S_INIT | S_EVT | S_CONT | S_TERM },
-    [GF_OP_GET_NOMINALS] = { 0, 0, S_INST | S_EVT | S_CONT | S_TERM | S_ERR, S_INST | S_INIT | S_EVT | S_CONT | S_TERM },
+    [GF_OP_GET_DERIVATIVES] = { 0, 0, S_EVT | S_CONT | S_TERM | S_ERR, S_INIT | S_EVT | S_CONT | S_TERM },
+    [GF_OP_GET_NOMINALS] = { 0, 0, S_INST | S_EVT | S_CONT | S_TERM | S_ERR, S_INIT | S_EVT | S_CONT | S_TERM },
     [GF_OP_GET_NUMBER_OF] = { 0, 0, 0, S_INST | S_INIT | S_EVT | S_CONT | S_TERM },
     [GF_OP_NEVER] = { 0, 0, 0, 0 },
 };
@@ -279,7 +280,8 @@ static int outputs_finite(const gf_instance *c, gf_msg *msg)
 {
     const long bad = nonfinite_output(c);
     if (bad >= 0)
-        return gf_msg_set(msg, GF_ERROR, "output %s would be %g (not finite)", c->m->vars[bad].name,
+        return gf_msg_set(msg, GF_ERROR, "%s %s would be %g (not finite)",
+                          c->m->vars[bad].causality == GF_LOCAL ? "variable" : "output", c->m->vars[bad].name,
                           c->data.val[bad]);
     const long k = nonfinite_state(c);
     if (k < 0) return GF_OK;
@@ -1031,7 +1033,8 @@ static int nonfinite_after_step(const gf_instance *c, char *text, size_t size)
 {
     const long bad = nonfinite_output(c);
     if (bad >= 0) {
-        snprintf(text, size, "output %s = %g", c->m->vars[bad].name, c->data.val[bad]);
+        snprintf(text, size, "%s %s = %g", c->m->vars[bad].causality == GF_LOCAL ? "variable" : "output",
+                 c->m->vars[bad].name, c->data.val[bad]);
         return 1;
     }
     const long k = nonfinite_state(c);
@@ -1187,7 +1190,9 @@ gf_status gf_set_continuous_states(gf_instance *c, const char *fn, const double 
 gf_status gf_get_continuous(gf_instance *c, const char *fn, gf_me_array what, double values[], size_t n)
 {
     const gf_model *m = c->m;
-    if (!begin(c, what == GF_ME_NOMINALS ? GF_OP_GET_NOMINALS : GF_OP_GET_CONTINUOUS, fn)) return GF_STATUS_ERROR;
+    const gf_op op = what == GF_ME_NOMINALS ? GF_OP_GET_NOMINALS
+                   : what == GF_ME_DERIVATIVES ? GF_OP_GET_DERIVATIVES : GF_OP_GET_CONTINUOUS;
+    if (!begin(c, op, fn)) return GF_STATUS_ERROR;
     const int indicators = what == GF_ME_EVENT_INDICATORS;
     if (check_me_array(c, fn, values, n, indicators ? m->n_z : m->n_x,
                        indicators ? "event indicators" : "continuous states") != GF_STATUS_OK)

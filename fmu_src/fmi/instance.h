@@ -73,7 +73,8 @@ typedef enum {
     GF_OP_COMPLETED_INTEGRATOR_STEP,
     GF_OP_SET_TIME,
     GF_OP_SET_CONTINUOUS_STATES,
-    GF_OP_GET_CONTINUOUS,       /* derivatives, event indicators, continuous states */
+    GF_OP_GET_CONTINUOUS,       /* event indicators, continuous states */
+    GF_OP_GET_DERIVATIVES,
     GF_OP_GET_NOMINALS,
     GF_OP_GET_NUMBER_OF,        /* FMI 3.0 fmi3GetNumberOf{ContinuousStates,EventIndicators} */
     GF_OP_NEVER,                /* functions of interfaces and modes these FMUs do not provide */

@@ -41,6 +41,7 @@ enum {
     { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc, __VA_ARGS__ }
 #define INP(name, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, flags }
 #define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
+#define LOC(name, unit, desc) { name, R, GF_LOCAL, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, 0 }
 
 #define SMC_VARIABLES_ENTRY(id, ...) [SMC_##id] = __VA_ARGS__,
 static const gf_variable vars[SMC_N_VARS] = { SMC_VARIABLES(SMC_VARIABLES_ENTRY) };
@@ -55,6 +56,7 @@ static const gf_variable vars[SMC_N_VARS] = { SMC_VARIABLES(SMC_VARIABLES_ENTRY)
 #undef PAR
 #undef INP
 #undef OUT
+#undef LOC
 
 /* <ModelStructure>: the averaged outputs are computed by doStep and read no input directly; the
  * instantaneous ones are functions of the current inputs. */
@@ -345,11 +347,116 @@ static void outputs(gf_data *dd)
     o[SMC_K_MESH] = m.k;
     o[SMC_N_PIECES] = d[D_PIECES];
     o[SMC_N_EVENTS] = d[D_EVENTS];
+    o[SMC_GAP_DRIVE] = m.x - m.b;
+    o[SMC_GAP_BACK] = m.x + m.b;
+}
+
+/* ---- Model Exchange: algebraic, the instantaneous mesh at the current angles and speeds (no averaging: under one
+ * solver, Inertia - mesh - Inertia is one exact ODE); the contact switchings x = +-b' as event indicators ---- */
+
+static const size_t me_indicators[] = { SMC_GAP_DRIVE, SMC_GAP_BACK };
+
+#define FORCE "phi_1 w_1 phi_2 w_2 dT"
+static const gf_dependency me_dependencies[] = {
+    { "tau_1", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
+    { "tau_2", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
+    { "F_mesh", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
+    { "P_loss", FORCE, "mu ha I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
+    { "gap_drive", "phi_1 phi_2 dT", "module z1 z2 alpha e_a psi_e backlash gamma phi_1 phi_2 dT" },
+    { "gap_back", "phi_1 phi_2 dT", "module z1 z2 alpha e_a psi_e backlash gamma phi_1 phi_2 dT" },
+};
+#undef FORCE
+
+/* The mesh at the current inputs. */
+static void me_point(const gf_data *dd, coupling_ctx *c, mesh_point *m)
+{
+    make_ctx(dd, dd->val + SMC_PHI_1, NULL, c);
+    eval(c, 0.0, m);
+}
+
+static void me_eval(gf_data *dd)
+{
+    double *o = dd->val;
+    coupling_ctx c;
+    mesh_point m;
+    me_point(dd, &c, &m);
+    o[SMC_F_MESH] = m.F;
+    o[SMC_TAU_1] = -c.rb1 * m.F;
+    o[SMC_TAU_2] = c.rb2 * m.F;
+    o[SMC_P_LOSS] = m.P;
+    o[SMC_DTE] = m.x;
+    o[SMC_CONTACT] = gf_dead_zone_region(m.x, m.xd, m.b);
+    o[SMC_B_EFF] = m.b;
+    o[SMC_DELTA_B] = delta_b(o, o[SMC_DT]);
+    o[SMC_K_MESH] = m.k;
+    o[SMC_GAP_DRIVE] = m.x - m.b;
+    o[SMC_GAP_BACK] = m.x + m.b;
+    o[SMC_N_PIECES] = o[SMC_N_EVENTS] = NAN; /* the FMU's own quadrature counts these */
+}
+
+/* d(x, xd, k, b')/d(known) at the current inputs. */
+typedef struct {
+    double x, xd, k, b;
+} me_sens;
+
+static me_sens me_sensitivity(const double *p, const coupling_ctx *c, size_t known)
+{
+    const double th = c->law.z1 * p[SMC_PHI_1];
+    double de, dde, dk;
+    gf_mesh_slopes(&c->law, cos(th), sin(th), &de, &dde, &dk);
+    me_sens s = { 0.0, 0.0, 0.0, 0.0 };
+    switch (known) {
+    case SMC_PHI_1: s.x = c->rb1 - de; s.xd = -dde * p[SMC_W_1]; s.k = dk; break;
+    case SMC_W_1: s.xd = c->rb1 - de; break;
+    case SMC_PHI_2: s.x = -c->rb2; break;
+    case SMC_W_2: s.xd = -c->rb2; break;
+    case SMC_DT:
+        s.b = -0.5 * gf_thermal_backlash_rate(p[SMC_DT], p[SMC_GAMMA], p[SMC_MODULE], p[SMC_Z1], p[SMC_Z2],
+                                              p[SMC_ALPHA]);
+        break;
+    default: break;
+    }
+    return s;
+}
+
+/* d(P_loss)/d(known): mu |f_el| (|w_1| + |w_2|) s_mean. */
+static double loss_slope(const double *p, const coupling_ctx *c, const mesh_point *m, double df_el, size_t known)
+{
+    const double speeds = fabs(p[SMC_W_1]) + fabs(p[SMC_W_2]);
+    const double w = known == SMC_W_1 ? p[SMC_W_1] : known == SMC_W_2 ? p[SMC_W_2] : 0.0;
+    const double sign_f = (m->f_el > 0) - (m->f_el < 0);
+    return c->mu * c->sbar * (sign_f * df_el * speeds + fabs(m->f_el) * ((w > 0) - (w < 0)));
+}
+
+static double partial(const gf_data *dd, size_t unknown, size_t known)
+{
+    const double *p = dd->val;
+    coupling_ctx c;
+    mesh_point m;
+    me_point(dd, &c, &m);
+    const me_sens s = me_sensitivity(p, &c, known);
+    const double region = gf_dead_zone_region(m.x, m.xd, m.b), f = m.b > 0.0 ? gf_dead_zone(m.x, m.b) : m.x;
+    double dF, df_el;
+    gf_mesh_force_slopes(&c.law, m.k, f, region, m.b, s.x, s.xd, s.k, s.b, &dF, &df_el);
+    switch (unknown) {
+    case SMC_F_MESH: return dF;
+    case SMC_TAU_1: return -c.rb1 * dF;
+    case SMC_TAU_2: return c.rb2 * dF;
+    case SMC_P_LOSS: return loss_slope(p, &c, &m, df_el, known);
+    case SMC_DTE: return s.x;
+    case SMC_K_MESH: return s.k;
+    case SMC_B_EFF: return s.b;
+    case SMC_DELTA_B: return -2.0 * s.b;
+    case SMC_GAP_DRIVE: return s.x - s.b;
+    case SMC_GAP_BACK: return s.x + s.b;
+    default: return 0.0;
+    }
 }
 
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
-    { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
+    { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL, SMC_N_VARS_1_1 }, /* 1.1.0: state machine conformed */
+    { "{8439a0c4-c421-4976-9f88-8b7d72169d08}", "1.1.0", NULL, SMC_N_VARS_1_1 }, /* 1.2.0: Model Exchange */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -382,11 +489,11 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_mesh_coupling = {
     .model_name = "SpurGearMeshCoupling",
     .model_identifier = "SpurGearMeshCoupling",
-    .guid = "{8439a0c4-c421-4976-9f88-8b7d72169d08}",
+    .guid = "{6b40d32d-0c31-4e6a-ab1b-9e9737193e56}",
     .description = "Spur gear mesh between two shafts that carry their own inertias: pinion and wheel angles and "
                    "speeds in, step-averaged reaction torques out; the stiffness, transmission error, thermal "
                    "backlash, damping and power loss of SpurGearPair",
-    .version = "1.1.0",
+    .version = "1.2.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SMC_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
@@ -406,6 +513,10 @@ static const gf_model spur_gear_mesh_coupling = {
     .outputs = outputs,
     .set_input_derivative = set_input_derivative,
     .input_set = input_set,
+    .n_z = 2, .z_vr = me_indicators,
+    .me_dependencies = me_dependencies, .n_me_dependencies = sizeof me_dependencies / sizeof me_dependencies[0],
+    .me_eval = me_eval,
+    .partial = partial,
 };
 
 const gf_model *gf_model_definition(void)

@@ -37,6 +37,7 @@ typedef char sgp_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H
     { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc, __VA_ARGS__ }
 #define INP(name, start, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc, NONE, flags }
 #define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
+#define LOC(name, unit, desc) { name, R, GF_LOCAL, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, 0 }
 
 #define SGP_VARIABLES_ENTRY(id, ...) [SGP_##id] = __VA_ARGS__,
 static const gf_variable vars[SGP_N_VARS] = { SGP_VARIABLES(SGP_VARIABLES_ENTRY) };
@@ -47,6 +48,7 @@ static const gf_variable vars[SGP_N_VARS] = { SGP_VARIABLES(SGP_VARIABLES_ENTRY)
 #undef PAR
 #undef INP
 #undef OUT
+#undef LOC
 #undef NONE
 #undef POS
 #undef NONNEG
@@ -347,12 +349,138 @@ static void outputs(gf_data *dd)
     o[SGP_K_MESH] = m.k;
     o[SGP_N_STEPS] = d[D_STEPS];
     o[SGP_N_EVENTS] = d[D_EVENTS];
+    o[SGP_DER_W_1] = (o[SGP_TAU_1] - c.rb1 * m.F) / o[SGP_I_1];
+    o[SGP_DER_W_2] = (c.rb2 * m.F - o[SGP_TAU_2]) / o[SGP_I_2];
+    o[SGP_GAP_DRIVE] = m.x - c.b;
+    o[SGP_GAP_BACK] = m.x + c.b;
+}
+
+/* ---- Model Exchange: states phi_1, w_1, phi_2, w_2 (w_i = der(phi_i)); the contact switchings x = +-b' as event
+ * indicators. The deflection is x = r_b1 phi_1 - r_b2 phi_2 - e(phi_1) from the angles themselves. ---- */
+
+static const size_t me_states[] = { SGP_PHI_1, SGP_W_1, SGP_PHI_2, SGP_W_2 };
+static const size_t me_derivatives[] = { SGP_W_1, SGP_DER_W_1, SGP_W_2, SGP_DER_W_2 };
+static const size_t me_indicators[] = { SGP_GAP_DRIVE, SGP_GAP_BACK };
+
+#define STATES "phi_1 w_1 phi_2 w_2"
+static const gf_dependency me_dependencies[] = {
+    { "phi_1", "phi_1", "" },
+    { "w_1", "w_1", "w_1_0" },
+    { "phi_2", "phi_2", "module z1 z2 alpha dte_0 e_a psi_e" },
+    { "w_2", "w_2", "module z1 z2 alpha w_1_0 w_2_0" },
+    { "der(w_1)", STATES " tau_1 dT", "I_1 I_2 k_m xi e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 "
+      "tau_1 dT" },
+    { "der(w_2)", STATES " tau_2 dT", "I_1 I_2 k_m xi e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 "
+      "tau_2 dT" },
+    { "dte", "phi_1 phi_2", "dte_0 e_a psi_e" },
+    { "F_mesh", STATES " dT", "k_m xi e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 dT" },
+    { "contact", STATES " dT", "e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 dT" },
+    { "P_loss", STATES " dT", "mu ha k_m e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 dT" },
+    { "k_mesh", "phi_1", "k_m z1 s_1 s_2 s_3 s_4 s_5 psi_1 psi_2 psi_3 psi_4 psi_5" },
+    { "gap_drive", "phi_1 phi_2 dT", "dte_0 backlash gamma module z1 z2 alpha dT" },
+    { "gap_back", "phi_1 phi_2 dT", "dte_0 backlash gamma module z1 z2 alpha dT" },
+};
+#undef STATES
+
+/* The mesh at the ME states, with the phase functions' slopes for the partials. */
+typedef struct {
+    pair_ctx c;
+    double co, si, x, xd, k, f, f_el, F, region;
+    double de, dde, dk; /* de/dphi_1, d(de/dphi_1)/dphi_1, dk/dphi_1 */
+} me_point;
+
+static void me_mesh(const gf_data *dd, me_point *m)
+{
+    const double *p = dd->val;
+    make_ctx(dd, &m->c);
+    const gf_mesh_law *l = &m->c.law;
+    const double th = l->z1 * p[SGP_PHI_1];
+    m->co = cos(th);
+    m->si = sin(th);
+    double e, ed;
+    gf_mesh_te(l, m->co, m->si, p[SGP_W_1], &e, &ed);
+    gf_mesh_slopes(l, m->co, m->si, &m->de, &m->dde, &m->dk);
+    m->x = m->c.rb1 * p[SGP_PHI_1] - m->c.rb2 * p[SGP_PHI_2] - e;
+    m->xd = m->c.rb1 * p[SGP_W_1] - m->c.rb2 * p[SGP_W_2] - ed;
+    m->k = l->km * (1.0 + gf_mesh_harmonics(l, m->co, m->si));
+    m->region = gf_dead_zone_region(m->x, m->xd, m->c.b);
+    m->f = m->c.b > 0.0 ? gf_dead_zone(m->x, m->c.b) : m->x;
+    m->f_el = m->k * m->f;
+    m->F = l->c * m->xd + m->f_el;
+}
+
+static void me_eval(gf_data *dd)
+{
+    double *o = dd->val;
+    me_point m;
+    me_mesh(dd, &m);
+    o[SGP_DER_W_1] = (o[SGP_TAU_1] - m.c.rb1 * m.F) / o[SGP_I_1];
+    o[SGP_DER_W_2] = (m.c.rb2 * m.F - o[SGP_TAU_2]) / o[SGP_I_2];
+    o[SGP_DTE] = m.x;
+    o[SGP_F_MESH] = m.F;
+    o[SGP_CONTACT] = m.c.b > 0.0 ? m.region : gf_dead_zone_region(m.x, m.xd, 0.0);
+    o[SGP_P_LOSS] = o[SGP_MU] * fabs(m.f_el) * (fabs(o[SGP_W_1]) + fabs(o[SGP_W_2])) * dd->d[D_SBAR];
+    o[SGP_K_MESH] = m.k;
+    o[SGP_GAP_DRIVE] = m.x - m.c.b;
+    o[SGP_GAP_BACK] = m.x + m.c.b;
+    o[SGP_N_STEPS] = o[SGP_N_EVENTS] = NAN; /* the FMU's own integration counts these */
+}
+
+/* d(x, xd, k, b')/d(known) at the point. */
+typedef struct {
+    double x, xd, k, b;
+} me_sens;
+
+static me_sens me_sensitivity(const gf_data *dd, const me_point *m, size_t known)
+{
+    const double *p = dd->val;
+    me_sens s = { 0.0, 0.0, 0.0, 0.0 };
+    switch (known) {
+    case SGP_PHI_1: s.x = m->c.rb1 - m->de; s.xd = -m->dde * p[SGP_W_1]; s.k = m->dk; break;
+    case SGP_W_1: s.xd = m->c.rb1 - m->de; break;
+    case SGP_PHI_2: s.x = -m->c.rb2; break;
+    case SGP_W_2: s.xd = -m->c.rb2; break;
+    case SGP_DT:
+        s.b = -0.5 * gf_thermal_backlash_rate(p[SGP_DT], p[SGP_GAMMA], p[SGP_MODULE], p[SGP_Z1], p[SGP_Z2],
+                                              p[SGP_ALPHA]);
+        break;
+    default: break;
+    }
+    return s;
+}
+
+static double partial(const gf_data *dd, size_t unknown, size_t known)
+{
+    const double *p = dd->val;
+    me_point m;
+    me_mesh(dd, &m);
+    const me_sens s = me_sensitivity(dd, &m, known);
+    double dF, df_el;
+    gf_mesh_force_slopes(&m.c.law, m.k, m.f, m.region, m.c.b, s.x, s.xd, s.k, s.b, &dF, &df_el);
+    const double speeds = fabs(p[SGP_W_1]) + fabs(p[SGP_W_2]), sbar = dd->d[D_SBAR];
+    const double dspeeds = known == SGP_W_1 ? (p[SGP_W_1] > 0) - (p[SGP_W_1] < 0)
+                         : known == SGP_W_2 ? (p[SGP_W_2] > 0) - (p[SGP_W_2] < 0) : 0.0;
+    switch (unknown) {
+    case SGP_DER_W_1: return ((known == SGP_TAU_1 ? 1.0 : 0.0) - m.c.rb1 * dF) / p[SGP_I_1];
+    case SGP_DER_W_2: return (m.c.rb2 * dF - (known == SGP_TAU_2 ? 1.0 : 0.0)) / p[SGP_I_2];
+    case SGP_DTE: return s.x;
+    case SGP_F_MESH: return dF;
+    case SGP_K_MESH: return s.k;
+    case SGP_B_EFF: return s.b;
+    case SGP_DELTA_B: return -2.0 * s.b;
+    case SGP_GAP_DRIVE: return s.x - s.b;
+    case SGP_GAP_BACK: return s.x + s.b;
+    case SGP_P_LOSS:
+        return p[SGP_MU] * sbar * (((m.f_el > 0) - (m.f_el < 0)) * df_el * speeds + fabs(m.f_el) * dspeeds);
+    default: return 0.0;
+    }
 }
 
 /* Earlier releases (CHANGELOG.md): 1.2.0 changed behaviour (the tolerance rule), not the state. */
 static const gf_release releases[] = {
-    { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL, 0 },
-    { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL, 0 }, /* 1.3.0: FMI state machine conformed, same layout */
+    { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL, SGP_N_VARS_1_3 },
+    { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL, SGP_N_VARS_1_3 }, /* 1.3.0: state machine conformed */
+    { "{1538899c-b2be-462d-8503-d0ae2d4e5b0e}", "1.3.0", NULL, SGP_N_VARS_1_3 }, /* 1.4.0: Model Exchange */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -385,10 +513,10 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_pair = {
     .model_name = "SpurGearPair",
     .model_identifier = "SpurGearPair",
-    .guid = "{1538899c-b2be-462d-8503-d0ae2d4e5b0e}",
+    .guid = "{ab10baaa-9494-45c7-a723-458c62397ee0}",
     .description = "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness "
                    "and transmission error following the pinion angle, thermal backlash and mesh power loss",
-    .version = "1.3.0",
+    .version = "1.4.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGP_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
@@ -406,6 +534,11 @@ static const gf_model spur_gear_pair = {
     .init_state = init_state,
     .do_step = do_step,
     .outputs = outputs,
+    .n_x = 4, .x_vr = me_states, .dx_vr = me_derivatives,
+    .n_z = 2, .z_vr = me_indicators,
+    .me_dependencies = me_dependencies, .n_me_dependencies = sizeof me_dependencies / sizeof me_dependencies[0],
+    .me_eval = me_eval,
+    .partial = partial,
 };
 
 const gf_model *gf_model_definition(void)

@@ -49,14 +49,20 @@
         GF_ROLE_CLEARANCE))                                                                                             \
     ENTRY(DELTA_B, OUT("delta_b", R, GF_CONTINUOUS, "m", "Thermal reduction of backlash Delta_b1 (eq. 6)", 0))          \
     ENTRY(K_MESH, OUT("k_mesh", R, GF_CONTINUOUS, "N/m", "Current mesh stiffness k(phi_1)", 0))                         \
-    ENTRY(N_STEPS, OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start", 0))                \
-    ENTRY(N_EVENTS, OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start", 0))             \
+    ENTRY(N_STEPS, OUT("n_steps", R, GF_DISCRETE, NULL, "Accepted integrator steps since the start", GF_CS_ONLY))                \
+    ENTRY(N_EVENTS, OUT("n_events", R, GF_DISCRETE, NULL, "Located contact switchings since the start", GF_CS_ONLY))             \
     ENTRY(MAX_STEPS, { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_STEPS_DEFAULT, NULL, NULL,                \
         "Work limit of one doStep: integrator steps (accepted and rejected) beyond which it stops and returns "         \
-        "fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0, 0 })
+        "fmi2Discard at the time reached (fmi2LastSuccessfulTime)", 1.0, 2147483647.0, 0 })                           \
+    ENTRY(DER_W_1, LOC("der(w_1)", "rad/s2", "Pinion acceleration (tau_1 - r_b1 F) / I_1"))                            \
+    ENTRY(DER_W_2, LOC("der(w_2)", "rad/s2", "Wheel acceleration (r_b2 F - tau_2) / I_2"))                             \
+    ENTRY(GAP_DRIVE, LOC("gap_drive", "m", "Event indicator x - b': zero where the drive flanks meet or part"))        \
+    ENTRY(GAP_BACK, LOC("gap_back", "m", "Event indicator x + b': zero where the back flanks meet or part"))
 
 #define SGP_VARIABLES_ENUM(id, ...) SGP_##id,
 enum { SGP_VARIABLES(SGP_VARIABLES_ENUM) SGP_N_VARS };
+/* The variables of releases 1.1.0 to 1.3.0 (before the Model Exchange variables): their states restore. */
+#define SGP_N_VARS_1_3 SGP_DER_W_1
 #undef SGP_VARIABLES_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_PAIR_H */

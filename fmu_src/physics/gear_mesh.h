@@ -68,6 +68,7 @@ static const gf_unit gf_mesh_units[] = {
     { "W", 1.0, 0.0, 2, 1, -3, 0, 0 },
     { "rad", 1.0, 0.0, 0, 0, 0, 0, 1 },
     { "rad/s", 1.0, 0.0, 0, 0, -1, 0, 1 },
+    { "rad/s2", 1.0, 0.0, 0, 0, -2, 0, 1 },
     { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
     { "1/K", 1.0, 0.0, 0, 0, 0, -1, 0 },
 };
@@ -171,6 +172,34 @@ static inline void gf_mesh_te(const gf_mesh_law *l, double co, double si, double
     const double ce = co * l->cpe - si * l->spe, se = si * l->cpe + co * l->spe;
     *e = l->e_a * ce;
     *ed = -l->e_a * l->z1 * w1 * se;
+}
+
+/* The law's slopes in the pinion angle at cos/sin of th = z1 phi_1 (Model Exchange's exact partials): de/dphi_1,
+ * its derivative d2e/dphi_1^2, and dk/dphi_1. */
+static inline void gf_mesh_slopes(const gf_mesh_law *l, double co, double si, double *de, double *dde, double *dk)
+{
+    const double ce = co * l->cpe - si * l->spe, se = si * l->cpe + co * l->spe;
+    *de = -l->e_a * l->z1 * se;
+    *dde = -l->e_a * l->z1 * l->z1 * ce;
+    double dh = 0.0, ci = co, sn = si;
+    for (int i = 0; i < l->n_harm; ++i) { /* d/dphi_1 cos(i th + psi_i) = -i z1 sin(i th + psi_i) */
+        dh -= l->s[i] * (i + 1) * l->z1 * (sn * l->cpsi[i] + ci * l->spsi[i]);
+        const double cn = ci * co - sn * si, s2 = sn * co + ci * si;
+        ci = cn;
+        sn = s2;
+    }
+    *dk = l->km * dh;
+}
+
+/* d(F)/d(known) and d(f_el)/d(known) from the sensitivities of x, xd, k and b' (Model Exchange's partials): f is the
+ * dead zone's value at x (region: its side, 0 in the gap; b' = 0: one linear region). */
+static inline void gf_mesh_force_slopes(const gf_mesh_law *l, double k, double f, double region, double b, double sx,
+                                        double sxd, double sk, double sb, double *dF, double *df_el)
+{
+    const double contact = b > 0.0 ? (region != 0.0 ? 1.0 : 0.0) : 1.0;
+    const double df = contact * sx - (b > 0.0 ? region : 0.0) * sb;
+    *df_el = sk * f + k * df;
+    *dF = l->c * sxd + *df_el;
 }
 
 /* Equivalent mass on the line of action and the damping coefficient c_h = 2 xi sqrt(k_m m_e). */
