@@ -305,10 +305,10 @@ def test_info_reads_any_fmu_file_in_aligned_columns(tmp_path):
     path = build_fmu("SpurGearPair", tmp_path).path
     res = run("info", str(path))
     head, *rows = res.stdout.splitlines()
-    assert head.startswith("SpurGearPair 1.3.0: 47 variables")
-    assert any(" max_steps_per_call " in r for r in rows)
-    starts = {r.index(" parameter ") if " parameter " in r else r.index(" input ") if " input " in r
-              else r.index(" output ") for r in rows}
+    assert head.startswith("SpurGearPair 1.4.0: 51 variables")
+    assert any(" max_steps_per_call " in r for r in rows) and any(" der(w_1) " in r for r in rows)
+    starts = {next(r.index(f" {c} ") for c in ("parameter", "input", "output", "local") if f" {c} " in r)
+              for r in rows}
     assert len(starts) == 1  # the causality column starts at one place on every row
     module = next(r for r in rows if " module " in r)
     assert "m (shown in mm)" in module and "0.005" in module
