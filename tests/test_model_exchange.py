@@ -434,3 +434,25 @@ def test_the_model_exchange_fmus_pass_the_validators(model, fmi, kind):
         res = subprocess.run([exe, "-input", str(fmu), "-check"], capture_output=True, text=True)
         out = res.stdout + res.stderr
         assert res.returncode == 0 and "No semantic error" in out and "ERROR" not in out, out
+
+
+if __name__ == "__main__":  # the figures README.md quotes
+    for case, start, periods in (("periodic (defaults)", {}, 50), ("chaotic (s = 0.6, dT = 20 K)", CHAOTIC, 10)):
+        path = str(fmu_path("SpurGearMesh", 2, "both"))
+        kw = dict(start_values=start, stop_time=periods * PERIOD, output_interval=PERIOD / 50, output=["x", "v"])
+        cs = simulate_fmu(path, fmi_type="CoSimulation", **kw)
+        me = at(simulate_fmu(path, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10, **kw),
+                cs["time"])
+        print(f"SpurGearMesh {case}, {periods} periods: largest |x_ME - x_CS| {np.max(np.abs(me['x'] - cs['x'])):.2g}")
+    mex = ME2(CHAOTIC)
+    y, total = np.array([0.0, 0.0, 1.0, 0.0]), 0.0
+    for k in range(300):
+        y = solve_ivp(mex.rhs, (k * PERIOD, (k + 1) * PERIOD), y, method="DOP853", rtol=1e-11, atol=1e-12).y[:, -1]
+        total += math.log(math.hypot(y[2], y[3]))
+        y[2:] /= math.hypot(y[2], y[3])
+    mex.close()
+    with GearFMU() as g:
+        g.setup(CHAOTIC)
+        g.advance(300 * PERIOD)
+        lle_cs = g.get(["lyap_sum"])[0] / (300 * PERIOD)
+        print(f"LLE over 300 periods: ME {total / (300 * PERIOD):.4f}, CS {lle_cs:.4f}")
