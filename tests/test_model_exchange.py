@@ -444,6 +444,14 @@ if __name__ == "__main__":  # the figures README.md quotes
         me = at(simulate_fmu(path, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10, **kw),
                 cs["time"])
         print(f"SpurGearMesh {case}, {periods} periods: largest |x_ME - x_CS| {np.max(np.abs(me['x'] - cs['x'])):.2g}")
+    pair = str(fmu_path("SpurGearPair", 2, "both"))
+    start = {"w_1_0": 100.0, "w_2_0": 50.0, "tau_1": 20.0, "tau_2": 40.0}
+    kw = dict(stop_time=0.1, output_interval=1e-4, output=["phi_1", "w_1", "phi_2", "w_2", "dte"])
+    cs = simulate_fmu(pair, fmi_type="CoSimulation", start_values={**start, "rtol": 1e-12}, **kw)
+    me = at(simulate_fmu(pair, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10,
+                         start_values=start, **kw), cs["time"])
+    worst = max(np.max(np.abs(me[n] - cs[n])) / np.max(np.abs(cs[n])) for n in kw["output"])
+    print(f"SpurGearPair, 0.1 s: largest |ME - CS| relative to each state's range {worst:.2g}")
     mex = ME2(CHAOTIC)
     y, total = np.array([0.0, 0.0, 1.0, 0.0]), 0.0
     for k in range(300):
