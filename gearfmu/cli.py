@@ -162,7 +162,7 @@ def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: 
                         f"(default {DEFAULT_SETTLE_CAP})")
 
 
-#: The --resume/--force contract, in every run command's --help and in the README.
+#: The --resume/--force contract, in every run command's --help and in docs/guide/python.md.
 RUN_DIRECTORY_HELP = (
     "--out DIR holds one run: its settings (run.json), its finished chunks (chunks/) and its result files. "
     "A second run into the same DIR is refused unless one of these is given: --resume finishes the run in "

@@ -41,7 +41,17 @@ SCHEMES = ("gauss-seidel", "jacobi", "sequential")
 
 @dataclass
 class Component:
-    """One FMU instance of a system."""
+    """One FMU instance of a system.
+
+    Parameters
+    ----------
+    name : str
+        The component's name in the system.
+    fmu : Path
+        Its FMU.
+    params : dict
+        Parameter values by name (the others keep their start values).
+    """
 
     name: str
     fmu: Path
@@ -56,6 +66,19 @@ class Connection:
     shaft's acceleration for its speed): :func:`run` then also hands it to ``dst`` as the input's order-1
     derivative (``fmi2SetRealInputDerivatives``), for an FMU that extrapolates its inputs over a step
     (``canInterpolateInputs``). SSP has no such notion; :func:`write_ssp` writes the plain connection.
+
+    Parameters
+    ----------
+    src : str
+        The component whose output drives.
+    out_var : str
+        That output.
+    dst : str
+        The driven component.
+    in_var : str
+        Its input.
+    derivative : str, optional
+        An output of ``src`` that is the time derivative of ``out_var``.
     """
 
     src: str
@@ -67,13 +90,37 @@ class Connection:
 
 @dataclass
 class System:
-    """Components and their connections."""
+    """Components and their connections.
+
+    Parameters
+    ----------
+    components : list of Component
+        The FMU instances.
+    connections : list of Connection
+        Output → input connections.
+    """
 
     components: list[Component]
     connections: list[Connection]
 
     def component(self, name: str) -> Component:
-        """Return the component called ``name``."""
+        """Return the component called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            The component's name.
+
+        Returns
+        -------
+        Component
+            The component.
+
+        Raises
+        ------
+        KeyError
+            No component of that name.
+        """
         for c in self.components:
             if c.name == name:
                 return c
@@ -90,6 +137,16 @@ def _feedthrough(fmu: Path) -> dict[str, set[str]]:
 
 def exchange_order(system: System) -> list[Connection]:
     """Return the connections in an order in which every output is read after the inputs it feeds through.
+
+    Parameters
+    ----------
+    system : System
+        The system.
+
+    Returns
+    -------
+    list of Connection
+        Every connection, each after the connections its output depends on.
 
     Raises
     ------
@@ -294,6 +351,28 @@ def write_ssp(system: System, path: str | Path, name: str = "system", stop_time:
     carries OMSimulator's fixed-step master annotation (``step``, ``tolerance``) and the default experiment its
     result-file annotation, so that OMSimulator knows the system type; other engines ignore both.
 
+    Parameters
+    ----------
+    system : System
+        The system.
+    path : str or path-like
+        The ``.ssp`` file to write.
+    name : str
+        The system's name in the package.
+    stop_time : float, optional
+        The default experiment's stop time.
+    step : float
+        The fixed step of OMSimulator's master annotation (s).
+    tolerance : float
+        The tolerance of that annotation.
+    parameters : str
+        ``"inline"`` or ``"ssv"``.
+
+    Returns
+    -------
+    Path
+        The package.
+
     Raises
     ------
     ValueError
@@ -341,6 +420,16 @@ def ssp_parameter_set(ssp: str | Path) -> Any:
     ``parameter_set`` argument (names prefixed by the component): without this, a package runs at the FMUs'
     start values. ``simulate_ssp(path, stop_time=..., step_size=..., parameter_set=ssp_parameter_set(path))``
     runs it with its values.
+
+    Parameters
+    ----------
+    ssp : str or path-like
+        The ``.ssp`` package.
+
+    Returns
+    -------
+    object
+        The parameter set of fmpy with the package's values (names prefixed by the component).
     """
     from fmpy.ssp.ssd import Parameter, ParameterSet, find_components, read_ssd
 
@@ -361,6 +450,17 @@ def run_fmpy_ssp(ssp: str | Path, t_end: float, step: float,
     fmpy applies only a parameter set handed to it, with names prefixed by the component; the components'
     inline parameter bindings of the package are gathered into one here. fmpy exchanges values after every
     step (all at once, like ``scheme="jacobi"``), starting from inputs of 0.
+
+    Parameters
+    ----------
+    ssp : str or path-like
+        The ``.ssp`` package.
+    t_end : float
+        End time (s).
+    step : float
+        Communication step (s).
+    record : mapping
+        ``{component: [variables]}`` to record.
 
     Returns
     -------
@@ -383,6 +483,27 @@ def run_libcosim(ssp: str | Path, t_end: float, step: float,
 
     The package is unpacked into a temporary directory first (libcosim reads
     ``SystemStructure.ssd`` from a directory).
+
+    Parameters
+    ----------
+    ssp : str or path-like
+        The ``.ssp`` package.
+    t_end : float
+        End time (s).
+    step : float
+        Communication step (s).
+    record : mapping
+        ``{component: [variables]}`` to record.
+
+    Returns
+    -------
+    dict
+        ``"time"`` and ``"component.variable"`` arrays at every communication point.
+
+    Raises
+    ------
+    ImportError
+        libcosimpy is not installed (``pip install 'gearfmu[cosim]'``).
     """
     import tempfile
 

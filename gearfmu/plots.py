@@ -36,6 +36,7 @@ def time_history_figure(res: Result) -> Figure:
     Returns
     -------
     Figure
+        The matplotlib figure.
     """
     fig, (ax, axc) = plt.subplots(2, 1, figsize=(8, 5), sharex=True, height_ratios=[3, 1])
     ax.plot(res.t, res.x, lw=0.9, color="C0")
@@ -69,6 +70,20 @@ def context(params: Mapping[str, float], exclude: Iterable[str] = (), model: Mod
     The model's key parameters (role ``key``) and every parameter whose value differs from its start value,
     with the paper's symbols, in their display units (``m = 4 mm``, ``α = 20 deg``); ``exclude`` (the swept or
     mapped names) left out, and so is what only chose the work done (the tangents a worker asked for).
+
+    Parameters
+    ----------
+    params : mapping
+        The parameter values.
+    exclude : iterable of str
+        Names left out (the swept or mapped ones).
+    model : Model, optional
+        For symbols and units (default: SpurGearMesh's).
+
+    Returns
+    -------
+    str
+        The parameter line.
     """
     m = model if model is not None else load_model()
     skip = set(exclude) | set(m.roles.initial_state) | ({m.roles.tangents} if m.roles.tangents else set())
@@ -88,6 +103,20 @@ def wrap_title(fig: Figure, parts: Iterable[str], fontsize: float) -> str:
     """Join title parts (a heading, then ``"name = value"`` items) into lines that fit the figure's width.
 
     Lines break between parts, never inside one; the first part (the heading) starts its own line.
+
+    Parameters
+    ----------
+    fig : Figure
+        The figure whose width counts.
+    parts : iterable of str
+        The heading, then the items.
+    fontsize : float
+        The title's font size (points).
+
+    Returns
+    -------
+    str
+        The title, with line breaks.
     """
     parts = [p for p in parts if p]
     width = max(20, int(fig.get_figwidth() * 72 / (0.58 * fontsize)))  # characters per line, generously
@@ -106,7 +135,19 @@ def _plain(text: str) -> str:
 
 
 def set_title(ax: Axes, head: str, fixed: str = "", suptitle: bool = False) -> None:
-    """Title ``head`` with the parameter line ``fixed`` (from :func:`context`) wrapped to the figure's width."""
+    """Title ``head`` with the parameter line ``fixed`` (from :func:`context`) wrapped to the figure's width.
+
+    Parameters
+    ----------
+    ax : Axes
+        The axes (or, with ``suptitle``, the figure of the axes).
+    head : str
+        The heading.
+    fixed : str
+        The parameter line.
+    suptitle : bool
+        Title the figure instead of the axes.
+    """
     from matplotlib.font_manager import FontProperties
 
     fig = ax.figure
@@ -150,6 +191,11 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
         Figure title.
     label : str, optional
         Axis label of the swept parameter (default: its name).
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
     """
     n_starts = res.starts.shape[0]
     fig, (ax, axl) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, height_ratios=[3, 2])
@@ -179,7 +225,20 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
 
 
 def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
-    """2-D LLE map with a diverging colour scale centred at 0 (Fig. 16)."""
+    """Draw a 2-D LLE map with a diverging colour scale centred at 0 (Fig. 16).
+
+    Parameters
+    ----------
+    res : MapResult
+        From :func:`gearfmu.map2d`.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
+    """
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
     lam = np.ma.masked_invalid(res.lambda_max)
     lo = float(np.nanmin(res.lambda_max)) if np.isfinite(res.lambda_max).any() else -1.0
@@ -216,6 +275,11 @@ def panel_figure(res: Result, points: np.ndarray, motion: Motion | None = None, 
         Its classification, shown in the title.
     title : str, optional
         Figure title (default: the main parameters).
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
     """
     fig, axs = plt.subplots(2, 2, figsize=(10, 7.5))
     (a, b), (c, d) = axs
@@ -301,6 +365,11 @@ def continuation_figure(branch: object, overlay: SweepResult | None = None, mode
         For symbols and units (default: SpurGearMesh's).
     title : str, optional
         Figure title.
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
     """
     fig, (ax, axm) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, height_ratios=[3, 1.4])
     if overlay is not None:
@@ -334,7 +403,22 @@ def continuation_figure(branch: object, overlay: SweepResult | None = None, mode
 
 
 def basins_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
-    """Basins of attraction: one colour per attractor, its section points marked, legend with its fraction."""
+    """Draw the basins of attraction: one colour per attractor, its section points, its fraction.
+
+    Parameters
+    ----------
+    res : Basins
+        From :func:`gearfmu.basins`.
+    model : Model, optional
+        For symbols and units (default: SpurGearMesh's).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
+    """
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
@@ -387,7 +471,18 @@ def _census_diagram(ax: object, res: object, ids: list[int], colors: list) -> No
 
 
 def distinct_colors(n: int) -> list[tuple[float, float, float, float]]:
-    """Return ``n`` different colours: tab10, then tab20's light shades, tab20b, tab20c, then evenly spaced hues."""
+    """Return ``n`` different colours: tab10, then tab20's light shades, tab20b, tab20c, then evenly spaced hues.
+
+    Parameters
+    ----------
+    n : int
+        How many.
+
+    Returns
+    -------
+    list of RGBA tuples
+        The colours.
+    """
     base: list[tuple[float, float, float, float]] = []
     for name in ("tab10", "tab20", "tab20b", "tab20c"):
         for c in plt.get_cmap(name).colors:  # type: ignore[attr-defined]
@@ -401,10 +496,24 @@ def distinct_colors(n: int) -> list[tuple[float, float, float, float]]:
 
 
 def census_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
-    """Census figure: stacked basin fractions and the bifurcation diagram by attractor.
+    """Draw a census: stacked basin fractions above the bifurcation diagram by attractor.
 
     The stack has one band per attractor, coloured by its type (P1, P2, chaotic, ...); the diagram below
     colours the section points by attractor identity.
+
+    Parameters
+    ----------
+    res : Census
+        From :func:`gearfmu.census`.
+    model : Model, optional
+        For symbols and units (default: SpurGearMesh's).
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
     """
     values, rows = res.values, res.attractors  # type: ignore[attr-defined]
     ids = sorted({a.id for row in rows for a in row})
@@ -489,6 +598,11 @@ def regimes_figure(curves: Iterable[object], background: object | None = None, m
         Figure title.
     axes : ((function, label), (function, label)), optional
         Display transforms of p1 and p2 (e.g. ω_h to pinion rpm) with their axis labels.
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
     """
     from .analysis.regimes import Regimes
 
@@ -519,6 +633,19 @@ def regimes_figure(curves: Iterable[object], background: object | None = None, m
 def regimes_axes(ax: Axes, curves: list[object], background: object | None = None, model: Model | None = None,
                  axes: tuple[tuple[object, str], tuple[object, str]] | None = None) -> tuple[list[object], set[str]]:
     """Draw curves over a background into ``ax`` (as :func:`regimes_figure`, without legends or title).
+
+    Parameters
+    ----------
+    ax : Axes
+        The axes to draw into.
+    curves : list of Curve
+        The curves.
+    background : MapResult, OrbitGrid or Regimes, optional
+        As for :func:`regimes_figure`.
+    model : Model, optional
+        For symbols and units (default: SpurGearMesh's).
+    axes : ((function, label), (function, label)), optional
+        Display transforms of px and py with their axis labels.
 
     Returns
     -------
@@ -578,6 +705,18 @@ def probability_figure(res: object, model: Model | None = None) -> Figure:
 
     One uncertain input: its samples against their label (the boundary method's boundaries as lines); two or
     more: the first two inputs' samples, coloured by label.
+
+    Parameters
+    ----------
+    res : Probability
+        From :func:`gearfmu.probability`.
+    model : Model, optional
+        For symbols and units (default: SpurGearMesh's).
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
     """
     names, x, lab = res.names, res.samples, res.labels  # type: ignore[attr-defined]
     fig, ax = plt.subplots(figsize=(8, 4.8))
@@ -610,7 +749,24 @@ def probability_figure(res: object, model: Model | None = None) -> Figure:
 
 def probability_map_figure(pm: object, model: Model | None = None, title: str | None = None,
                            axes: tuple[tuple[object, str], tuple[object, str]] | None = None) -> Figure:
-    """Draw a probability map with contour lines at 10 % and 50 % (and 1 % where the boundary method gave it)."""
+    """Draw a probability map with contour lines at 10 % and 50 % (and 1 % where the boundary method gave it).
+
+    Parameters
+    ----------
+    pm : ProbabilityMap
+        From :func:`gearfmu.probability_map`.
+    model : Model, optional
+        For symbols and units (default: SpurGearMesh's).
+    title : str, optional
+        Figure title.
+    axes : ((function, label), (function, label)), optional
+        Display transforms of px and py with their axis labels.
+
+    Returns
+    -------
+    Figure
+        The matplotlib figure.
+    """
     fig, ax = plt.subplots(figsize=(8, 5.5))
     mesh = probability_map_axes(ax, pm, model, axes)
     fig.colorbar(mesh, ax=ax, label=f"P({pm.event})")  # type: ignore[attr-defined]
@@ -622,7 +778,24 @@ def probability_map_figure(pm: object, model: Model | None = None, title: str | 
 
 def probability_map_axes(ax: Axes, pm: object, model: Model | None = None,
                          axes: tuple[tuple[object, str], tuple[object, str]] | None = None) -> object:
-    """Draw a probability map into ``ax`` (contours at 10 %, 50 %, and 1 % where exact); return the mesh."""
+    """Draw a probability map into ``ax`` (contours at 10 %, 50 %, and 1 % where exact); return the mesh.
+
+    Parameters
+    ----------
+    ax : Axes
+        The axes to draw into.
+    pm : ProbabilityMap
+        From :func:`gearfmu.probability_map`.
+    model : Model, optional
+        For symbols and units (default: SpurGearMesh's).
+    axes : ((function, label), (function, label)), optional
+        Display transforms of px and py with their axis labels.
+
+    Returns
+    -------
+    QuadMesh
+        The colour mesh (for a colour bar).
+    """
     tx, ty = axes if axes else (None, None)
     xs = _display(pm.xvalues, tx)  # type: ignore[attr-defined]
     ys = _display(pm.yvalues, ty)  # type: ignore[attr-defined]

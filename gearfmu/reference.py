@@ -20,7 +20,18 @@ __all__ = ["effective_half_backlash", "reference_orbit", "variational_orbit"]
 
 
 def effective_half_backlash(p: dict) -> float:
-    """Return b' = b - Delta_b1 / (2 b_c), Delta_b1 from eq. (6)."""
+    """Return b' = b - Delta_b1 / (2 b_c), Delta_b1 from eq. (6).
+
+    Parameters
+    ----------
+    p : dict
+        The parameters of eq. (27) and (6), SpurGearMesh's names.
+
+    Returns
+    -------
+    float
+        The effective half backlash b'.
+    """
     e = p[M.dT] * p[M.gamma]
     m = p[M.module]
     delta_b1 = e * (1 + e) * m * np.pi + m * e * (p[M.z1] + p[M.z2]) * np.sin(p[M.alpha]) / 2
@@ -33,6 +44,22 @@ def reference_orbit(p: dict, times: np.ndarray, rtol: float = 1e-12, atol: float
 
     scipy looks for a switching only as a sign change between step ends: ``max_step`` bounds how short
     an excursion across a contact surface it can still see.
+
+    Parameters
+    ----------
+    p : dict
+        The parameters of eq. (27) and (6), SpurGearMesh's names. With ``x0``, ``v0``.
+    times : ndarray
+        Increasing output times.
+    rtol, atol : float
+        The tolerances of scipy's DOP853.
+    max_step : float
+        Largest step.
+
+    Returns
+    -------
+    ndarray, shape (len(times), 2)
+        The state x, v at ``times``.
     """
     b = effective_half_backlash(p)
     w = p[M.omega_h]
@@ -90,8 +117,23 @@ def variational_orbit(p: dict, t_end: float, rtol: float = 1e-9, atol: float = 1
     Integrates x, v and two tangent vectors (w' = J w) to ``t_end`` with DOP853,
     restarting at each crossing of x = +-b' (terminal events), and
     re-orthonormalises the tangent vectors (Gram-Schmidt) at every restart.
-    Returns the final state and the accumulated ln-stretches (sum_1, sum_2).
     Used by the benchmark (gearfmu.bench) as the pure-Python baseline.
+
+    Parameters
+    ----------
+    p : dict
+        The parameters of eq. (27) and (6), SpurGearMesh's names.
+    t_end : float
+        End time (dimensionless).
+    rtol, atol : float
+        The tolerances of scipy's DOP853.
+
+    Returns
+    -------
+    state : ndarray, shape (2,)
+        The state x, v at ``t_end``.
+    sums : ndarray, shape (2,)
+        The accumulated ln-stretches of the two tangent vectors.
     """
     b = effective_half_backlash(p)
     w = p[M.omega_h]

@@ -61,14 +61,38 @@ class GearPair:
     bore_ratio: float = 2.0
 
     def radii(self, z: int) -> dict[str, float]:
-        """Pitch, base, tip and root radii of a gear with z teeth."""
+        """Return the pitch, base, tip and root radii of a gear with z teeth.
+
+        Parameters
+        ----------
+        z : int
+            Number of teeth.
+
+        Returns
+        -------
+        dict
+            ``"pitch"``, ``"base"``, ``"tip"`` and ``"root"`` radii (m).
+        """
         r = self.module * z / 2
         return {"r": r, "rb": r * np.cos(self.alpha), "ra": r + self.ha * self.module,
                 "rf": r - (self.ha + self.c) * self.module}
 
 
 def contact_ratio(g: GearPair) -> float:
-    """Transverse contact ratio, closed form: (sqrt(ra1²-rb1²) + sqrt(ra2²-rb2²) - a sin α) / (π m cos α)."""
+    """Return the transverse contact ratio in closed form.
+
+    (sqrt(ra1² − rb1²) + sqrt(ra2² − rb2²) − a sin α) / (π m cos α).
+
+    Parameters
+    ----------
+    g : GearPair
+        The gear pair.
+
+    Returns
+    -------
+    float
+        The contact ratio ε.
+    """
     p1, p2 = g.radii(g.z1), g.radii(g.z2)
     a = p1["r"] + p2["r"]
     return (np.sqrt(p1["ra"] ** 2 - p1["rb"] ** 2) + np.sqrt(p2["ra"] ** 2 - p2["rb"] ** 2)
@@ -156,7 +180,20 @@ class MeshStiffness:
     pair: GearPair = field(default_factory=GearPair)
 
     def series(self, theta: np.ndarray, n: int | None = None) -> np.ndarray:
-        """Return the truncated Fourier series with n harmonics at theta."""
+        """Return the truncated Fourier series with n harmonics at theta.
+
+        Parameters
+        ----------
+        theta : ndarray
+            Mesh phases (rad).
+        n : int, optional
+            Harmonics (default: all kept).
+
+        Returns
+        -------
+        ndarray
+            The stiffness at ``theta`` (N/m).
+        """
         n = len(self.amplitudes) if n is None else n
         out = np.ones_like(np.asarray(theta, dtype=float))
         for i in range(n):
@@ -165,12 +202,12 @@ class MeshStiffness:
 
     @property
     def per_face_width(self) -> float:
-        """k_m / face width in N/(mm·µm), the unit of ISO 6336-1's c_γα."""
+        """Return k_m per face width in N/(mm·µm), the unit of ISO 6336-1's c_γα."""
         return self.k_m / self.pair.face_width * 1e-9
 
 
 def mesh_stiffness(pair: GearPair | None = None, samples: int = 360, harmonics: int = 5) -> MeshStiffness:
-    """Mesh stiffness of ``pair`` over one mesh cycle.
+    """Return the mesh stiffness of ``pair`` over one mesh cycle.
 
     Parameters
     ----------
@@ -180,6 +217,11 @@ def mesh_stiffness(pair: GearPair | None = None, samples: int = 360, harmonics: 
         Points per mesh cycle.
     harmonics : int
         Fourier harmonics kept.
+
+    Returns
+    -------
+    MeshStiffness
+        The stiffness along the cycle, its mean, harmonics and the contact ratio.
     """
     g = pair or GearPair()
     p1, p2 = g.radii(g.z1), g.radii(g.z2)
@@ -222,15 +264,48 @@ class Scales:
     k_m: float
 
     def time(self, t: float | np.ndarray) -> float | np.ndarray:
-        """Seconds of dimensionless time ``t``."""
+        """Return the seconds of dimensionless time ``t``.
+
+        Parameters
+        ----------
+        t : float or ndarray
+            Dimensionless time.
+
+        Returns
+        -------
+        float or ndarray
+            Time in s.
+        """
         return t / self.omega_0
 
     def length(self, x: float | np.ndarray) -> float | np.ndarray:
-        """Metres of a dimensionless length (x, b')."""
+        """Return the metres of a dimensionless length (x, b').
+
+        Parameters
+        ----------
+        x : float or ndarray
+            Dimensionless length.
+
+        Returns
+        -------
+        float or ndarray
+            Length in m.
+        """
         return x * self.b_c
 
     def force(self, f: float | np.ndarray) -> float | np.ndarray:
-        """Newtons of a dimensionless force (mesh_force)."""
+        """Return the newtons of a dimensionless force (mesh_force).
+
+        Parameters
+        ----------
+        f : float or ndarray
+            Dimensionless force.
+
+        Returns
+        -------
+        float or ndarray
+            Force in N.
+        """
         return f * self.k_m * self.b_c
 
 
@@ -268,6 +343,20 @@ class GearParameters:
     def model_value(self, quantity: str, value: float | np.ndarray) -> tuple[str, float | np.ndarray]:
         """Return the SpurGearMesh parameter of an engineering quantity and its value(s) there.
 
+        Parameters
+        ----------
+        quantity : str
+            A key of :attr:`factors` (``"speed"``, ``"torque"``, ``"error"``, ``"backlash"``, ``"dT"``).
+        value : float or ndarray
+            Its engineering value(s), SI.
+
+        Returns
+        -------
+        name : str
+            The SpurGearMesh parameter it maps to.
+        value : float or ndarray
+            The parameter's value(s).
+
         Raises
         ------
         KeyError
@@ -280,7 +369,25 @@ class GearParameters:
         return name, np.asarray(value, dtype=float) * f if np.ndim(value) else float(value) * f
 
     def engineering_value(self, quantity: str, value: float | np.ndarray) -> float | np.ndarray:
-        """Return the engineering value(s) of ``quantity`` for its parameter's dimensionless value(s)."""
+        """Return the engineering value(s) of ``quantity`` for its parameter's dimensionless value(s).
+
+        Parameters
+        ----------
+        quantity : str
+            A key of :attr:`factors`.
+        value : float or ndarray
+            The dimensionless value(s) of its parameter.
+
+        Returns
+        -------
+        float or ndarray
+            The engineering value(s), SI.
+
+        Raises
+        ------
+        KeyError
+            A quantity not in :attr:`factors`.
+        """
         if quantity not in self.factors:
             raise KeyError(f"{quantity!r} is not an engineering quantity of this gear: use one of "
                            f"{', '.join(self.factors)}")
@@ -307,6 +414,12 @@ class GearParameters:
             Range of the temperature rise (K).
         edition : int
             ISO 1328-1 edition (2013 or 1995).
+
+        Returns
+        -------
+        dict
+            Parameter name (``F_h``, ``b``, ``dT``) → :class:`~gearfmu.analysis.uncertainty.Distribution`, for
+            the inputs given.
         """
         out: dict[str, Distribution] = {}
         if grade is not None:
@@ -328,6 +441,16 @@ class GearParameters:
 
         Only the parameters the quantities map to change (the mesh stiffness, damping and the time origin
         stay those of the gear; the initial velocity is the nominal one at the first speed).
+
+        Parameters
+        ----------
+        **quantities : float
+            Engineering quantities by name (keys of :attr:`factors`), SI.
+
+        Returns
+        -------
+        dict
+            SpurGearMesh parameters, as :attr:`params`.
         """
         p = dict(self.params)
         for q, v in quantities.items():
@@ -349,6 +472,11 @@ def single_pitch_tolerance(module: float, diameter: float, grade: int, edition: 
         2013: ISO 1328-1:2013, f_pT = (0.001 d + 0.4 m_n + 5) · √2^(A − 5) µm (d, m_n in mm), unrounded;
         1995: ISO 1328-1:1995, f_pt = (0.3 (m + 0.4 √d) + 4) · 2^((Q − 5)/2) µm, without the edition's
         rounding of tabulated values. The two differ (for m = 5 mm, d = 100 mm, grade 6: 10.04 and 9.48 µm).
+
+    Returns
+    -------
+    float
+        The tolerance (m).
 
     Raises
     ------
@@ -409,6 +537,7 @@ def gear_parameters(pair: GearPair, I1: float, I2: float, speed: float, torque: 
     Returns
     -------
     GearParameters
+        The parameters, the scales back to SI, the SpurGearPair equivalent and what was dropped.
 
     Raises
     ------

@@ -23,7 +23,7 @@ Gears (--gear, default both):
   paper   m = 5 mm, z = 20/40, b = 20 mm, steel; I1 = 0.0015, I2 = 0.025 kg m^2; load 80 N m; backlash 0.2 mm;
           error 10 um; b_c = 0.1 mm (scenarios/mesh_stiffness.py's example)
   second  m = 4 mm, z = 25/50, b = 15 mm, steel; I1 = 0.001, I2 = 0.012 kg m^2; load 40 N m; backlash 0.2 mm;
-          error 10 um; b_c = 0.1 mm (the README's "your own gear" example)
+          error 10 um; b_c = 0.1 mm (the "your own gear" example of docs/guide/drivetrain.md)
 
 Writes DIR/operating_map_<gear>.png (three panels), DIR/operating_map_<gear>.csv (the table),
 DIR/operating_map_<gear>.json (curves per load, the table, timings) and DIR/<gear>_<torque>Nm/ (curves.npz,

@@ -16,7 +16,7 @@ def test_the_period_doubling_of_fig_10s_branch_is_found_and_followed(tmp_path):
     p1 = [f for f in out["families"].values() if "up" in f and f["up"]["period"] == 1]
     assert p1, out["families"].keys()
     kinds = [(b["kind"], round(b["value"], 4)) for b in p1[0]["up"]["bifurcations"]]
-    assert ("period-doubling", 0.7908) in kinds  # the README's continuation value 0.790814
+    assert ("period-doubling", 0.7908) in kinds  # README's and docs/guide/analysis.md's 0.790814
     assert p1[0]["up"]["children"] and p1[0]["up"]["children"][0]["period"] == 2
     assert "period-1" in out["follow_up"] and (tmp_path / "branches_table2.png").is_file()
 

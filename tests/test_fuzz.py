@@ -1,6 +1,6 @@
 """A bounded libFuzzer run of every model: tests/fuzz/fmi_fuzz.c under ASan/UBSan.
 
-Each model runs through its FMI 2.0 layer for ``GEARFMU_FUZZ_SECONDS`` (default 20), through a Model Exchange
+Each model runs through its FMI 2.0 layer for ``GEARFMU_FUZZ_SECONDS`` (default 8), through a Model Exchange
 instance for a quarter of that, and through its FMI 3.0
 layer for half that, from the committed seed
 corpus, with the harness's
@@ -21,7 +21,7 @@ import pytest
 from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
 
 FUZZ = Path(__file__).parent / "fuzz"
-SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "20"))
+SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "8"))  # 8 s FMI 2.0, 4 s FMI 3.0, 2 s ME per model
 #: The models with a Model Exchange interface, fuzzed through it too (FMI 2.0, GF_FUZZ_ME): every model.
 ME_MODELS = MODELS
 

@@ -216,11 +216,11 @@ def test_pair_state_round_trip_and_libcosim_load(fmus):
 
 
 def test_the_readme_your_own_gear_example_runs_as_written(capsys):
-    """README, "Your own gear": the code runs and prints what its comments say."""
+    """docs/guide/drivetrain.md, "Your own gear": the code runs and prints what its comments say."""
     from pathlib import Path
 
-    text = (Path(__file__).resolve().parent.parent / "README.md").read_text()
-    block = text.split("### Your own gear", 1)[1].split("```python", 1)[1].split("```", 1)[0]
-    exec(compile(block, "README.md", "exec"), {})  # noqa: S102 - our own README
+    text = (Path(__file__).resolve().parent.parent / "docs" / "guide" / "drivetrain.md").read_text()
+    block = text.split("## Your own gear", 1)[1].split("```python", 1)[1].split("```", 1)[0]
+    exec(compile(block, "drivetrain.md", "exec"), {})  # noqa: S102 - our own guide
     out = capsys.readouterr().out
     assert "period-1 (lambda_max = -0.0499" in out and "20 .. 120        period-1" in out

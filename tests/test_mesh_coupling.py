@@ -234,7 +234,7 @@ def test_coupled_shafts_match_spur_gear_pair_with_second_order_in_the_step():
     for key in ("w_1", "w_2", "dte"):
         errs = [r[key] for r in rows]
         assert errs[0] / errs[1] > 3.3 and errs[1] / errs[2] > 3.3, (key, errs)  # second order
-    assert rows[-1]["w_1"] < 1e-2 and rows[-1]["dte"] < 3e-8  # the stated tolerance at h = 2 us (README)
+    assert rows[-1]["w_1"] < 1e-2 and rows[-1]["dte"] < 3e-8  # the stated tolerance at h = 2 us (docs/guide)
     plain = [r["w_1"] for r in study["variants"]["sequential"]]
     assert 1.7 < plain[0] / plain[1] < 2.3  # without speed derivatives: first order (the damping force)
 

@@ -436,7 +436,7 @@ def test_the_model_exchange_fmus_pass_the_validators(model, fmi, kind):
         assert res.returncode == 0 and "No semantic error" in out and "ERROR" not in out, out
 
 
-if __name__ == "__main__":  # the figures README.md quotes
+if __name__ == "__main__":  # the figures docs/guide/fmu.md quotes
     for case, start, periods in (("periodic (defaults)", {}, 50), ("chaotic (s = 0.6, dT = 20 K)", CHAOTIC, 10)):
         path = str(fmu_path("SpurGearMesh", 2, "both"))
         kw = dict(start_values=start, stop_time=periods * PERIOD, output_interval=PERIOD / 50, output=["x", "v"])

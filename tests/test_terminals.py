@@ -2,7 +2,8 @@
 
 Valid against FMI 3.0's schema (shipped with fmpy), every member an input or output of the model with a kind
 that fits its causality, terminals of connected components matching member by member (an output meets an input, an
-outflow an inflow), and README.md's naming table for the FMI 2.0 FMUs equal to what the FMUs declare.
+outflow an inflow), and the naming table of docs/guide/drivetrain.md for the FMI 2.0 FMUs equal to what the
+FMUs declare.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from lxml import etree
 from gearfmu.fmi.build import MODELS, fmu_path
 from gearfmu.fmi.model import Model
 
-README = Path(__file__).resolve().parent.parent / "README.md"
+README = Path(__file__).resolve().parent.parent / "docs" / "guide" / "drivetrain.md"  # the naming table
 SCHEMA = Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3TerminalsAndIcons.xsd"
 FLANGE, HEAT = "org.gearfmu.CausalRotationalFlange", "org.gearfmu.CausalThermalPort"
 

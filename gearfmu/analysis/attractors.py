@@ -233,7 +233,18 @@ class Basins:
         return self.grid.metadata
 
     def save(self, out: str | os.PathLike[str]) -> Path:
-        """Write ``basins.npz`` and ``attractors.csv`` into ``out``."""
+        """Write ``basins.npz`` and ``attractors.csv`` into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed).
+
+        Returns
+        -------
+        Path
+            The directory.
+        """
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
         save_npz(d / "basins.npz", {"labels": self.labels, "x_axis": np.ascontiguousarray(self.x),
@@ -293,7 +304,7 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
     settings : Settings, optional
         Transient, record and classification settings (default: transient 500, record 64).
     execution : Execution, optional
-        jobs, scheduler, out, resume, progress, force, allow_large (as for :func:`gearfmu.sweep`).
+        Jobs, scheduler, out, resume, progress, force, allow_large (as for :func:`gearfmu.sweep`).
     **options
         Any field of Settings or Execution by name (``transient=``, ``jobs=``, ``out=`` ...).
 
@@ -370,7 +381,18 @@ class Census:
         return np.array([sum(a.fraction for a in row if a.motion == TRANSIENT) for row in self.attractors])
 
     def save(self, out: str | os.PathLike[str]) -> Path:
-        """Write ``census.npz`` (labels, fractions per id) and ``attractors.csv``."""
+        """Write ``census.npz`` (labels, fractions per id) and ``attractors.csv``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed).
+
+        Returns
+        -------
+        Path
+            The directory.
+        """
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
         ids = sorted({a.id for row in self.attractors for a in row})
@@ -420,8 +442,14 @@ def census(param: str, values: Sequence[float], params: Mapping[str, float] | No
         The other parameters.
     starts : int or sequence of (x0, v0)
         Initial states: a number (:func:`gearfmu.analysis.sweep.default_starts`) or a list.
-    fmu, settings, execution, **options
-        As for :func:`gearfmu.sweep` (transient, record, jobs, scheduler, out, resume, progress, ...).
+    fmu : model name, FMU path or GearFMU, optional
+        The FMU (default SpurGearMesh), as for :func:`gearfmu.sweep`.
+    settings : Settings, optional
+        Transient, record and classification settings.
+    execution : Execution, optional
+        Jobs, scheduler, out, resume, progress, force, allow_large.
+    **options
+        Any field of Settings or Execution by name (``transient=``, ``jobs=``, ``out=`` ...).
 
     Returns
     -------

@@ -761,7 +761,7 @@ def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, fl
     bounds : ((lo1, hi1), (lo2, hi2))
         The box the curve is followed in; its sides also scale the arclength.
     period : int
-        n of the orbit.
+        The orbit's period n in forcing periods.
     grazing : str, optional
         Which grazing (a key of :data:`gearfmu.analysis.orbits.GRAZING_TESTS`: ``"grazing free"``,
         ``"grazing back"``, ...); default: the start's, or the nearest one to a guess.
@@ -781,6 +781,8 @@ def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, fl
     Returns
     -------
     Curve
+        The parameter values along the curve, the orbit's section points and multipliers there, its special
+        points and why it stopped each way.
 
     Raises
     ------

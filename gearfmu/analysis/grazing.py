@@ -1,4 +1,4 @@
-"""How a periodic orbit changes at a grazing: the square-root and three-halves scaling laws, measured.
+r"""How a periodic orbit changes at a grazing: the square-root and three-halves scaling laws, measured.
 
 At a grazing the orbit touches a contact surface x = ±b' with v = 0. On the side of the parameter where it
 crosses the surface (gains a short contact or a short free flight), the map near the grazing is the smooth
@@ -8,7 +8,7 @@ from its grazing value (di Bernardo, Budd, Champneys & Kowalczyk, *Piecewise-smo
 Springer 2008, §4.4 and ch. 7; Dankowicz & Nordmark 2000). So, against the orbit that does not switch (the
 *smooth branch*, continued analytically through the grazing),
 
-    |μ − μ_smooth| ~ C_μ δ^{1/2},        ‖z* − z*_smooth‖ ~ C_z δ^{3/2},
+    \|μ − μ_smooth\| ~ C_μ δ^{1/2},        ‖z* − z*_smooth‖ ~ C_z δ^{3/2},
 
 and on the other side the orbit *is* the smooth one. :func:`grazing_scaling` measures both: it locates the
 grazing value to rounding (Newton on the orbit equations plus the grazing condition), computes the orbits at
@@ -39,7 +39,7 @@ __all__ = ["GrazingScaling", "grazing_scaling"]
 
 @dataclass
 class GrazingScaling:
-    """The measured scaling of an orbit at a grazing (:func:`grazing_scaling`).
+    r"""The measured scaling of an orbit at a grazing (:func:`grazing_scaling`).
 
     Attributes
     ----------
@@ -54,13 +54,13 @@ class GrazingScaling:
     delta : ndarray, shape (k,)
         The distances δ.
     multiplier_change : ndarray, shape (k,)
-        |μ − μ_smooth| on the crossing side (the larger of the d matched multipliers).
+        \|μ − μ_smooth\| on the crossing side (the larger of the d matched multipliers).
     state_change : ndarray, shape (k,)
         ‖z* − z*_smooth‖₂ of the section point on the crossing side.
     smooth_side : ndarray, shape (k, 2)
         The same two differences on the other side (rounding: the orbit is the smooth one there).
     multiplier_exponent, multiplier_coefficient : float
-        The fit |μ − μ_smooth| = C δ^a (theory: a = 1/2).
+        The fit \|μ − μ_smooth\| = C δ^a (theory: a = 1/2).
     state_exponent, state_coefficient : float
         The fit ‖z* − z*_smooth‖ = C δ^a (theory: a = 3/2).
     params : dict
@@ -82,7 +82,13 @@ class GrazingScaling:
     params: dict[str, float]
 
     def as_dict(self) -> dict[str, object]:
-        """Return the fit and the data as JSON-ready values."""
+        """Return the fit and the data as JSON-ready values.
+
+        Returns
+        -------
+        dict
+            JSON-ready values (lists, numbers, strings), one key per field.
+        """
         return {"param": self.param, "value": self.value, "test": self.test, "crossing": self.crossing,
                 "delta": self.delta.tolist(), "multiplier_change": self.multiplier_change.tolist(),
                 "state_change": self.state_change.tolist(), "smooth_side": self.smooth_side.tolist(),
@@ -106,7 +112,7 @@ def _fixed_point(sh: Shooter, z: np.ndarray, params: dict[str, float]) -> tuple[
 
 
 def _matched(mu: np.ndarray, ref: np.ndarray) -> float:
-    """Return the largest |μ_i − ref_π(i)| under the pairing π that makes it smallest (d = 2: two pairings)."""
+    r"""Return the largest \|μ_i − ref_π(i)\| under the pairing π that makes it smallest (d = 2: two pairings)."""
     from itertools import permutations
 
     return min(float(np.max(np.abs(mu - ref[list(p)]))) for p in permutations(range(len(mu))))
@@ -122,7 +128,9 @@ def _fit(delta: np.ndarray, change: np.ndarray) -> tuple[float, float]:
 
 def grazing_scaling(start: Bifurcation, params: Mapping[str, float] | None = None, *,
                     deltas: np.ndarray | None = None, span: float = 1e-3, fmu: FMULike = None) -> GrazingScaling:
-    """Measure |μ − μ_smooth| ~ δ^{1/2} and ‖z* − z*_smooth‖ ~ δ^{3/2} at a grazing of a branch.
+    """Measure the square-root and three-halves laws at a grazing of a branch.
+
+    ``|μ − μ_smooth| ~ δ^(1/2)`` for the multipliers and ``‖z* − z*_smooth‖ ~ δ^(3/2)`` for the orbit.
 
     Parameters
     ----------
@@ -140,6 +148,7 @@ def grazing_scaling(start: Bifurcation, params: Mapping[str, float] | None = Non
     Returns
     -------
     GrazingScaling
+        The distances, the measured changes and the fitted exponents and coefficients.
 
     Raises
     ------

@@ -1,6 +1,6 @@
 """Motion classification, period detection and spectra.
 
-Classification rules (documented in README.md as well):
+Classification rules (documented in docs/guide/model.md as well):
 
 * **unbounded** — the FMU left ``|x| <= x_max`` (doStep returned fmi2Discard).
 * **periodic, period n** — n is the smallest n <= ``max_period`` for which the
@@ -53,7 +53,7 @@ def motion_label(motion: str, period: int | None) -> str:
 
 @dataclass
 class Motion:
-    """The classified motion of one run.
+    r"""The classified motion of one run.
 
     Attributes
     ----------
@@ -74,7 +74,7 @@ class Motion:
     transient : int or None
         With ``settle``: the forcing periods integrated before the window the label was read from.
     spread : float
-        With ``settle``: |λ_max| change between the last two windows (NaN otherwise).
+        With ``settle``: \|λ_max\| change between the last two windows (NaN otherwise).
     guess : str
         With ``settle``: the last window's own label (what a ``"transient"`` run looked like).
     """
@@ -91,7 +91,13 @@ class Motion:
     guess: str = ""
 
     def as_dict(self) -> dict[str, object]:
-        """Return the JSON-friendly summary (with settle also settled, transient, spread and guess)."""
+        """Return the JSON-friendly summary (with settle also settled, transient, spread and guess).
+
+        Returns
+        -------
+        dict
+            JSON-ready values (lists, numbers, strings), one key per field.
+        """
         out: dict[str, object] = {"motion": self.motion, "period": self.period,
                                   "lambda_max": float(self.lambda_max), "lambda_2": float(self.lambda_2)}
         if self.settled is not None:
@@ -243,6 +249,8 @@ def classify(
     Returns
     -------
     Motion
+        The label (motion and period), the exponents, the section points and, with settled labels, whether
+        and after how many periods the run settled.
     """
     from ..fmi.fmu import instance
 

@@ -1,10 +1,10 @@
-"""Periodic orbits, their Floquet multipliers, and their continuation in a parameter, on the FMU itself.
+r"""Periodic orbits, their Floquet multipliers, and their continuation in a parameter, on the FMU itself.
 
 :func:`periodic_orbit` finds a fixed point of the ``period``-fold stroboscopic map P^n (the state after
 n forcing periods) by Newton shooting: the FMU integrates one doStep of n·T from the guess and reports the
 state-transition matrix of that doStep (``stm_*``, from its tangent dynamics, saltation matrix I), which is
 the exact Jacobian of P^n. Its eigenvalues are the orbit's Floquet multipliers; trace J = −2ξ makes
-μ1·μ2 = exp(−2ξ·nT) exactly, so a Neimark–Sacker bifurcation (|μ| = 1 with μ complex) cannot occur for ξ > 0.
+μ1·μ2 = exp(−2ξ·nT) exactly, so a Neimark–Sacker bifurcation (\|μ\| = 1 with μ complex) cannot occur for ξ > 0.
 
 :func:`continuation` follows an orbit in any parameter of the FMU by pseudo-arclength continuation
 (Keller 1977; the predictor–corrector in Allgower & Georg, *Introduction to Numerical Continuation Methods*,
@@ -14,7 +14,7 @@ period doubling (μ = −1), det(M − I) for a fold (μ = +1), μ1μ2 − 1 for
 distances of the orbit's extremes of x to ±b' for a **grazing** bifurcation, where the orbit gains or loses
 contact with a flank (the non-smooth bifurcation of impact oscillators: di Bernardo, Budd, Champneys &
 Kowalczyk, *Piecewise-smooth Dynamical Systems*, Springer 2008, ch. 4). Each is located by regula falsi on the
-arclength to |Δparam| ≤ 1e-10. A branch that turns back at a grazing with no multiplier through +1
+arclength to \|Δparam\| ≤ 1e-10. A branch that turns back at a grazing with no multiplier through +1
 is a ``nonsmooth-fold``.
 
 Everything the FMU describes through roles (state, initial state, frequency, clearance, stm, extremes) is
@@ -44,7 +44,7 @@ class OrbitError(RuntimeError):
 
 @dataclass
 class Orbit:
-    """A periodic orbit of the stroboscopic map.
+    r"""A periodic orbit of the stroboscopic map.
 
     Attributes
     ----------
@@ -57,7 +57,7 @@ class Orbit:
     stable : bool
         All multipliers inside the unit circle.
     exponents : ndarray, shape (d,)
-        ln|μ| / (n·T), the Lyapunov exponents of the orbit.
+        ln\|μ\| / (n·T), the Lyapunov exponents of the orbit.
     impacts : str
         Flanks touched over the orbit: ``"none"``, ``"drive"``, ``"back"`` or ``"both"``.
     grazing : float
@@ -69,7 +69,7 @@ class Orbit:
     iterations : int
         Newton iterations used.
     residual : float
-        |P^n(z) − z| at the fixed point.
+        \|P^n(z) − z\| at the fixed point.
     clearance : float
         b' of the run (0 for a model without a clearance).
     """
@@ -260,12 +260,12 @@ def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, g
     params : mapping, optional
         Parameter and input values (the others keep their start values).
     period : int
-        n: the orbit's period in forcing periods.
+        The orbit's period n in forcing periods.
     guess : sequence of float, optional
         A state near the orbit's section point; None: the state after ``transient`` periods from the
         initial state in ``params``.
     tol : float
-        Convergence: |P^n(z) − z| <= tol·max(1, |z|).
+        Convergence: ``|P^n(z) − z| <= tol·max(1, |z|)``.
     fmu : GearFMU or path, optional
         The FMU (an open instance is reused; default: the built SpurGearMesh).
     max_iter : int
@@ -276,6 +276,8 @@ def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, g
     Returns
     -------
     Orbit
+        Its section points, Floquet multipliers, stability, exponents, flank contacts and distance from
+        grazing.
 
     Raises
     ------
@@ -298,7 +300,7 @@ def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, g
 
 @dataclass(frozen=True)
 class ContinuationOptions:
-    """Step control, size and tolerances of a continuation (one-parameter branches and two-parameter curves).
+    r"""Step control, size and tolerances of a continuation (one-parameter branches and two-parameter curves).
 
     Attributes
     ----------
@@ -315,7 +317,7 @@ class ContinuationOptions:
         Most points on a branch or curve.
     tol : float
         Newton tolerance of the shooting and of the corrector (max-norm of the residual, relative to
-        max(1, |y|)).
+        max(1, \|y\|)).
     locate_tol : float
         Bifurcations and special points are located until two consecutive estimates of the parameter differ
         by at most this.
@@ -344,12 +346,12 @@ class ContinuationOptions:
 
 @dataclass
 class Bifurcation:
-    """A bifurcation located on a branch.
+    r"""A bifurcation located on a branch.
 
     Attributes
     ----------
     kind : str
-        ``"period-doubling"`` (μ = −1), ``"fold"`` (μ = +1), ``"neimark-sacker"`` (complex |μ| = 1) or
+        ``"period-doubling"`` (μ = −1), ``"fold"`` (μ = +1), ``"neimark-sacker"`` (complex \|μ\| = 1) or
         ``"grazing"`` (an extreme of x reaches ±b': a flank contact is gained or lost).
     value : float
         The parameter value.
@@ -381,7 +383,13 @@ class Bifurcation:
     params: dict[str, float] = field(default_factory=dict)
 
     def parameters(self) -> dict[str, float]:
-        """Every parameter at the bifurcation: the branch's, with ``param`` at ``value``."""
+        """Every parameter at the bifurcation: the branch's, with ``param`` at ``value``.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
         return {**self.params, **({self.param: self.value} if self.param else {})}
 
 
@@ -430,7 +438,13 @@ class Branch:
     stopped: str = ""
 
     def all_bifurcations(self) -> list[tuple[int, Bifurcation]]:
-        """Every bifurcation of this branch and its children, with the period of its branch."""
+        """Every bifurcation of this branch and its children, with the period of its branch.
+
+        Returns
+        -------
+        list of (int, Bifurcation)
+            The period of the branch each bifurcation lies on, and the bifurcation, this branch's first.
+        """
         out = [(self.period, b) for b in self.bifurcations]
         for c in self.children:
             out += c.all_bifurcations()
@@ -606,15 +620,15 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
                  switch: bool = False, out: str | Path | None = None, *, fmu: FMULike = None,
                  tol: float = 1e-10, max_step: float | None = None, options: ContinuationOptions | None = None
                  ) -> Branch:
-    """Continue a periodic orbit in ``param`` from ``start`` to ``stop`` (pseudo-arclength, passes folds).
+    r"""Continue a periodic orbit in ``param`` from ``start`` to ``stop`` (pseudo-arclength, passes folds).
 
     Method: predictor along the branch's tangent (the null vector of [M − I, ∂P/∂p], M the FMU's
-    state-transition matrix over n periods, ∂P/∂p by central differences with δ = 1e-6·max(1, |p|)), Newton
+    state-transition matrix over n periods, ∂P/∂p by central differences with δ = 1e-6·max(1, \|p\|)), Newton
     corrector on the pseudo-arclength system to ``tol``; step control: the arclength step starts at
-    ``step`` (default |stop − start|/200), grows ×1.4 after a step whose corrector converged at once, halves on
-    a failed one, stays within [1e-9, ``max_step``] (default |stop − start|/50). Between consecutive points
+    ``step`` (default ``|stop − start|/200``), grows ×1.4 after a step whose corrector converged at once, halves on
+    a failed one, stays within [1e-9, ``max_step``] (default ``|stop − start|/50``). Between consecutive points
     the test functions (see the module docstring) are checked for sign changes; each change is located by
-    regula falsi on the arclength until |Δparam| ≤ ``options.locate_tol`` (1e-10).
+    regula falsi on the arclength until \|Δparam\| ≤ ``options.locate_tol`` (1e-10).
 
     Parameters
     ----------
@@ -625,7 +639,7 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
     params : mapping, optional
         The other parameters.
     period : int
-        n of the orbit.
+        The orbit's period n in forcing periods.
     guess : sequence of float, optional
         A state near the orbit at ``start`` (default: a transient from the initial state).
     step : float, optional
@@ -649,6 +663,8 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
     Returns
     -------
     Branch
+        The orbits along the branch with their multipliers, stability, contacts and bifurcations (and the
+        doubled branches as children with ``switch``).
 
     Raises
     ------

@@ -120,11 +120,28 @@ class Probability:
     check: tuple[int, int] = (0, 0)
 
     def as_dict(self) -> dict[str, Any]:
-        """Return the result without the per-sample arrays, JSON-ready: one key per attribute."""
+        """Return the result without the per-sample arrays, JSON-ready: one key per attribute.
+
+        Returns
+        -------
+        dict
+            JSON-ready values (lists, numbers, strings), one key per field.
+        """
         return {f.name: plain(getattr(self, f.name)) for f in fields(self) if f.name not in ("samples", "labels")}
 
     def save(self, out: str | Path) -> Path:
-        """Write ``probability.npz`` (samples and labels) and ``probability.json`` into ``out``."""
+        """Write ``probability.npz`` (samples and labels) and ``probability.json`` into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed).
+
+        Returns
+        -------
+        Path
+            The directory.
+        """
         from ..files import atomic_write, save_npz
 
         d = Path(out)
@@ -455,6 +472,8 @@ def probability(event: str | Callable[[Mapping[str, Any]], bool], uncertain: Map
     Returns
     -------
     Probability
+        The estimate, its interval, the method used and why (``note``), the samples and their labels, the
+        sensitivities.
 
     Raises
     ------

@@ -74,11 +74,28 @@ class ProbabilityMap:
     note: str = ""
 
     def as_dict(self) -> dict[str, Any]:
-        """Return the map as JSON-ready values: one key per attribute."""
+        """Return the map as JSON-ready values: one key per attribute.
+
+        Returns
+        -------
+        dict
+            JSON-ready values (lists, numbers, strings), one key per field.
+        """
         return {f.name: plain(getattr(self, f.name)) for f in fields(self)}
 
     def save(self, out: str | Path) -> Path:
-        """Write ``probability_map.npz`` into ``out``."""
+        """Write ``probability_map.npz`` into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed).
+
+        Returns
+        -------
+        Path
+            The directory.
+        """
         from ..files import save_npz
 
         d = Path(out)
@@ -97,15 +114,55 @@ def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain:
                     execution: Execution | None = None, **options: Any) -> ProbabilityMap:
     """Return the probability of ``event`` at every point of the grid px × py.
 
-    Parameters as for :func:`gearfmu.probability`, plus the grid; ``method`` ``"sample"`` (default),
-    ``"boundary"`` (one uncertain input; a cell where it does not apply, or whose ``check`` simulated samples
-    disagree with it, is refused) or ``"auto"`` (the boundary method per cell where it applies and its check
-    agrees, samples elsewhere). With ``out`` the map is
-    ``out/probability_map.npz`` and the samples' runs stream to ``out/chunks`` (resume).
+    With ``out`` the map is ``out/probability_map.npz`` and the samples' runs stream to ``out/chunks`` (resume).
+
+    Parameters
+    ----------
+    event : str, callable or list
+        As for :func:`gearfmu.probability`; a list of events is counted from the same runs (sampled) and
+        gives one map per event.
+    uncertain : mapping
+        Input name → distribution or its text.
+    px : str
+        The parameter along x (not uncertain).
+    xvalues : sequence of float
+        Its values.
+    py : str
+        The parameter along y (not uncertain).
+    yvalues : sequence of float
+        Its values.
+    params : mapping, optional
+        The other parameters.
+    method : str
+        ``"sample"`` (default), ``"boundary"`` (one uncertain input; a cell where it does not apply, or whose
+        ``check`` simulated samples disagree with it, is refused) or ``"auto"`` (the boundary method per cell
+        where it applies and its check agrees, samples elsewhere).
+    n : int, optional
+        Samples per cell (default 64).
+    seed : int
+        Seed of the sampler.
+    sampler : str
+        ``"sobol"`` or ``"random"``.
+    replicates : int
+        Independent Sobol' scramblings.
+    starts : str
+        ``"region"``, ``"rest"`` or ``"worst"``.
+    check : int
+        Samples the boundary method simulates per cell to check itself.
+    fmu : model name, FMU path or GearFMU, optional
+        Default: the built SpurGearMesh.
+    settings : Settings, optional
+        Transient, record and classification settings.
+    execution : Execution, optional
+        Jobs, scheduler, out, resume, progress.
+    **options
+        Their fields as keywords.
 
     Returns
     -------
-    ProbabilityMap
+    ProbabilityMap or dict
+        Per cell the estimate and its interval, shape (len(yvalues), len(xvalues)); for a list of events a
+        dict of one map per event.
     """
     if isinstance(event, (list, tuple)):  # several events from the same runs (sampled)
         return _several(list(event), uncertain, px, xvalues, py, yvalues, params, method=method, n=n, seed=seed,

@@ -68,7 +68,7 @@ def orbit_state(o: Orbit | None) -> str:
 
 @dataclass
 class OrbitGrid:
-    """The period-n orbit continued over a grid of two parameters (:func:`orbit_grid`).
+    r"""The period-n orbit continued over a grid of two parameters (:func:`orbit_grid`).
 
     Attributes
     ----------
@@ -81,7 +81,7 @@ class OrbitGrid:
     points : ndarray, shape (ny, nx, d)
         The orbit's section point (NaN where there is none).
     mu_max : ndarray, shape (ny, nx)
-        Largest |μ|.
+        Largest \|μ\|.
     extremes : ndarray, shape (ny, nx, 2)
         Min and max of x over the orbit.
     clearance : ndarray, shape (ny, nx)
@@ -201,7 +201,13 @@ class Regimes:
     params: dict[str, float] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, object]:
-        """Return the curves (points and special points) and the region shares as JSON-ready values."""
+        """Return the curves (points and special points) and the region shares as JSON-ready values.
+
+        Returns
+        -------
+        dict
+            JSON-ready values (lists, numbers, strings), one key per field.
+        """
         labels, counts = np.unique(self.grid.labels, return_counts=True)
         return {"names": list(self.names), "bounds": [list(b) for b in self.bounds],
                 "curves": [{"kind": c.kind, "test": c.test, "period": c.period, "flank": c.flank, "label": c.label,
@@ -408,18 +414,22 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
             params: Mapping[str, float] | None = None, *, period: int = 1, seeds: int = 3, resolution: int = 41,
             cascade: bool = False, overlay: object | None = None, fmu: FMULike = None,
             options: ContinuationOptions | None = None, out: str | Path | None = None) -> Regimes:
-    """Every period-doubling, fold and grazing curve of the period-n orbit in a box, and its regions.
+    """Return every period-doubling, fold and grazing curve of the period-n orbit in a box, and its regions.
 
     Parameters
     ----------
-    p1, p2 : str
-        The parameters (x and y).
-    range1, range2 : (float, float)
-        The box.
+    p1 : str
+        The parameter along x.
+    range1 : (float, float)
+        Its range.
+    p2 : str
+        The parameter along y.
+    range2 : (float, float)
+        Its range.
     params : mapping, optional
         The other parameters.
     period : int
-        n of the orbit.
+        The orbit's period n in forcing periods.
     seeds : int
         Interior seed lines per parameter (besides the four edges).
     resolution : int
@@ -440,6 +450,8 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
     Returns
     -------
     Regimes
+        The curves with their special points, the region labels on the grid and, with ``overlay``, where
+        other attractors coexist.
     """
     from .sweep import MapResult
 

@@ -68,7 +68,13 @@ class Settings:
         check_result_size(grid_bytes(1, self.record), f"one run of {self.record} section points")
 
     def as_dict(self) -> dict[str, Any]:
-        """Return the settings as written into run.json and result metadata (settle only where it is on)."""
+        """Return the settings as written into run.json and result metadata (settle only where it is on).
+
+        Returns
+        -------
+        dict
+            JSON-ready values (lists, numbers, strings), one key per field.
+        """
         out = {"transient": int(self.transient), "record": int(self.record), "max_period": int(self.max_period),
                "ptol": float(self.ptol), "chaos_margin": float(self.chaos_margin)}
         if self.settle:

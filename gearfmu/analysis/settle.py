@@ -47,7 +47,7 @@ TRANSIENT = "transient"
 
 @dataclass
 class SettledRun:
-    """A settled label and the window it was read from.
+    r"""A settled label and the window it was read from.
 
     Attributes
     ----------
@@ -61,7 +61,7 @@ class SettledRun:
     transient : int
         Forcing periods integrated before the last window.
     spread : float
-        |λ_max(last window) − λ_max(the window before)| (NaN with one window).
+        \|λ_max(last window) − λ_max(the window before)\| (NaN with one window).
     guess : str
         The last window's own label (what a ``"transient"`` run looked like when the cap was reached).
     """

@@ -125,7 +125,18 @@ class SweepResult:
         return self.grid.axes[0].values
 
     def section(self, name: str | None = None) -> np.ndarray:
-        """Section points of one state variable, (n, S, record), or of all of them, (n, S, record, d)."""
+        """Return the section points of one state variable, or of all of them.
+
+        Parameters
+        ----------
+        name : str, optional
+            A state variable (default: all).
+
+        Returns
+        -------
+        ndarray
+            Shape (n, S, record) for one variable, (n, S, record, d) for all.
+        """
         if name is not None:
             return self._t(section_field(name))
         return np.stack([self._t(section_field(n)) for n in self.state], axis=-1)
@@ -177,7 +188,20 @@ class SweepResult:
 
     def take(self, values: Sequence[int] | slice | None = None, starts: Sequence[int] | slice | None = None
              ) -> SweepResult:
-        """Return a sweep of some of the values and starts (index arrays or slices, in the order given)."""
+        """Return a sweep of some of the values and starts (index arrays or slices, in the order given).
+
+        Parameters
+        ----------
+        values : sequence of int or slice, optional
+            Indices of the values (default: all).
+        starts : sequence of int or slice, optional
+            Indices of the starts (default: all).
+
+        Returns
+        -------
+        SweepResult
+            A sweep over the chosen values and starts.
+        """
         iv = slice(None) if values is None else values
         js = slice(None) if starts is None else starts
         g = self.grid
@@ -187,11 +211,29 @@ class SweepResult:
         return SweepResult(GridResult((ax_s, ax_v), fields, g.message[js][:, iv], g.metadata))
 
     def invalid(self, start: int = 0) -> tuple[int, str]:
-        """Return how many values of ``start`` are invalid and the first one's message (``""`` if none)."""
+        """Return how many values of ``start`` are invalid and the first one's message (``""`` if none).
+
+        Parameters
+        ----------
+        start : int
+            The start's index.
+
+        Returns
+        -------
+        count : int
+            Values the FMU refused.
+        message : str
+            The first one's message (``""`` if none).
+        """
         return _invalid_summary(self.motion[:, start], self.message[:, start] if self.message.size else None)
 
     def intervals(self, start: int = 0) -> Intervals:
-        """Merge consecutive values with the same (motion, period) for one start.
+        """Return the runs of consecutive values with the same (motion, period), for one start.
+
+        Parameters
+        ----------
+        start : int
+            The start's index.
 
         Returns
         -------
@@ -211,7 +253,13 @@ class SweepResult:
         return out
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Write a deterministic ``.npz`` (same content, same bytes)."""
+        """Write a deterministic ``.npz`` (same content, same bytes).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The ``.npz`` file (replaced atomically).
+        """
         c = np.ascontiguousarray
         arrays = {"values": c(self.values), "starts": c(self.starts), "poincare_x": c(self.poincare_x),
                   "poincare_v": c(self.poincare_v), "lambda_max": c(self.lambda_max), "lambda_2": c(self.lambda_2),
@@ -224,7 +272,18 @@ class SweepResult:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SweepResult:
-        """Read a file written by :meth:`save`."""
+        """Read a file written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The ``.npz`` file.
+
+        Returns
+        -------
+        SweepResult
+            The sweep as it was saved.
+        """
         with np.load(path, allow_pickle=False) as z:
             metadata = json.loads(str(z["metadata"]))
             message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
@@ -240,7 +299,15 @@ class SweepResult:
             return cls(GridResult(axes, fields, message.T, metadata))
 
     def write_intervals(self, path: str | os.PathLike[str], start: int = 0) -> None:
-        """Write ``intervals.csv`` (start, stop, motion, period)."""
+        """Write ``intervals.csv`` (start, stop, motion, period).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The CSV file.
+        start : int
+            The start's index.
+        """
         with open(path, "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(["start", "stop", "motion", "period"])
@@ -315,11 +382,25 @@ class MapResult:
         return self.grid.metadata
 
     def invalid(self) -> tuple[int, str]:
-        """Return how many grid points are invalid and the first one's message (``""`` if none)."""
+        """Return how many grid points are invalid and the first one's message (``""`` if none).
+
+        Returns
+        -------
+        count : int
+            Grid points the FMU refused.
+        message : str
+            The first one's message (``""`` if none).
+        """
         return _invalid_summary(self.motion.ravel(), self.message.ravel() if self.message.size else None)
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Write a deterministic ``.npz``."""
+        """Write a deterministic ``.npz``.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The ``.npz`` file (replaced atomically).
+        """
         c = np.ascontiguousarray
         save_npz(path, {"px": np.array(self.px), "xvalues": c(self.xvalues), "py": np.array(self.py),
                         "yvalues": c(self.yvalues), "lambda_max": c(self.lambda_max), "period": c(self.period),
@@ -329,7 +410,18 @@ class MapResult:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MapResult:
-        """Read a file written by :meth:`save`."""
+        """Read a file written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The ``.npz`` file.
+
+        Returns
+        -------
+        MapResult
+            The map as it was saved.
+        """
         with np.load(path, allow_pickle=False) as z:
             message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
             lam = z["lambda_max"]
@@ -460,7 +552,7 @@ def sweep(
     settings : Settings, optional
         Transient, record and classification settings (:class:`gearfmu.analysis.settings.Settings`).
     execution : Execution, optional
-        jobs, scheduler, out, resume, progress (:class:`gearfmu.engine.execution.Execution`). With ``out``,
+        Jobs, scheduler, out, resume, progress (:class:`gearfmu.engine.execution.Execution`). With ``out``,
         chunks stream to ``out/chunks``; ``out/sweep.npz`` and ``out/intervals.csv`` are written at the end.
     **options
         Any field of Settings or Execution by name (``transient=600, jobs=2, out="DIR"``), overriding
@@ -469,6 +561,8 @@ def sweep(
     Returns
     -------
     SweepResult
+        Per value and start: motion, period, exponents, section points, and the FMU's message where it
+        refused a value.
     """
     params = _deprecated_fixed(params, options, "sweep")
     st, ex = split_options(settings, execution, options)
@@ -502,13 +596,36 @@ def map2d(
     flanks: bool = False,
     **options: Any,
 ) -> MapResult:
-    """LLE and motion over the grid ``px`` × ``py`` (Fig. 16 of the paper).
+    """Return the LLE and the motion over the grid ``px`` × ``py`` (Fig. 16 of the paper).
 
-    Every grid point starts from the start state of ``params``. Parameters as for
-    :func:`sweep`; with ``out`` the result is ``out/map.npz``. Workers return no section points.
+    Every grid point starts from the start state of ``params``; with ``out`` the result is ``out/map.npz``.
+    Workers return no section points.
     With ``flanks`` every point also gets the flank class of its (settled) motion, ``MapResult.flanks``
     (single flank / loss of contact / both flanks, :func:`gearfmu.analysis.run.flank_class`), from one more
     record window.
+
+    Parameters
+    ----------
+    px : str
+        The parameter along x.
+    xvalues : iterable of float
+        Its values.
+    py : str
+        The parameter along y.
+    yvalues : iterable of float
+        Its values.
+    params : mapping, optional
+        The other parameters.
+    fmu : model name, FMU path or GearFMU, optional
+        The FMU (default SpurGearMesh).
+    settings : Settings, optional
+        Transient, record and classification settings.
+    execution : Execution, optional
+        Jobs, scheduler, out, resume, progress, force, allow_large.
+    flanks : bool
+        Also classify the flank contacts of every point's settled motion.
+    **options
+        Any field of Settings or Execution by name.
 
     Returns
     -------

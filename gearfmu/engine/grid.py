@@ -88,14 +88,38 @@ class Axis:
 
     @classmethod
     def of(cls, name: str, values: Iterable[float]) -> Axis:
-        """Return an axis over one variable."""
+        """Return an axis over one variable.
+
+        Parameters
+        ----------
+        name : str
+            The variable the axis sets.
+        values : iterable of float
+            Its values, in run order.
+
+        Returns
+        -------
+        Axis
+            An axis of one column.
+        """
         return cls((name,), np.asarray(list(values), dtype=float).reshape(-1, 1))
 
     def __len__(self) -> int:
         return len(self.values)
 
     def column(self, name: str) -> np.ndarray:
-        """Return the values of one of its variables, shape (n,)."""
+        """Return the values of one of its variables, shape (n,).
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`names`.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            The values that variable takes along the axis.
+        """
         return self.values[:, self.names.index(name)]
 
 
@@ -197,12 +221,26 @@ class GridResult:
         return self.message == ""
 
     def invalid(self) -> tuple[int, str]:
-        """How many points are invalid, and the first one's message (``""`` if none)."""
+        """Return how many points are invalid, and the first one's message.
+
+        Returns
+        -------
+        count : int
+            Points the FMU refused.
+        message : str
+            The first refused point's message (``""`` if none).
+        """
         bad = np.flatnonzero(~self.valid.ravel())
         return len(bad), (str(self.message.ravel()[bad[0]]) if len(bad) else "")
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Write a deterministic ``.npz`` (same content, same bytes)."""
+        """Write a deterministic ``.npz`` (same content, same bytes).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The ``.npz`` file to write (replaced atomically).
+        """
         arrays: dict[str, np.ndarray] = {}
         for i, a in enumerate(self.axes):
             arrays[f"axis{i}_names"] = np.array(a.names)
@@ -214,7 +252,18 @@ class GridResult:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> GridResult:
-        """Read a file written by :meth:`save`."""
+        """Read a file written by :meth:`save`.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The ``.npz`` file.
+
+        Returns
+        -------
+        GridResult
+            The result as it was saved.
+        """
         with np.load(path, allow_pickle=False) as z:
             n = sum(1 for k in z.files if k.endswith("_names"))
             axes = tuple(Axis(tuple(str(s) for s in z[f"axis{i}_names"]), z[f"axis{i}_values"]) for i in range(n))
@@ -459,7 +508,7 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     settings : object
         Handed to the worker (the analyses' :class:`gearfmu.analysis.settings.Settings`).
     execution : Execution, optional
-        jobs, scheduler, out, resume, force, progress.
+        Jobs, scheduler, out, resume, force, progress.
     metadata : mapping, optional
         The analysis's provenance; the engine adds the FMU's sha256, the versions and the worker's options.
     config : mapping, optional
@@ -469,6 +518,8 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     Returns
     -------
     GridResult
+        The named axes, every field the worker returns per point, the FMU's message at refused points and
+        the metadata (also in ``run.json`` with ``out``).
     """
     ex = execution or Execution()
     path = fmu_file(fmu)

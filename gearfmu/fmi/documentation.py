@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from .model import Model, Variable
 
-__all__ = ["ABOUT", "About", "documentation_page"]
+__all__ = ["ABOUT", "VARIABLE_COLUMNS", "About", "documentation_page", "variable_rows"]
 
 
 @dataclass(frozen=True)
@@ -149,6 +149,11 @@ ABOUT: dict[str, About] = {
 }
 
 
+#: The columns of a model's variable table, in the FMU's ``documentation/index.html`` and on the site.
+VARIABLE_COLUMNS = ("name", "value reference", "causality", "variability", "type", "unit", "start", "min", "max",
+                    "meaning")
+
+
 def _cell(text: object) -> str:
     return f"<td>{html.escape(str(text))}</td>"
 
@@ -159,12 +164,34 @@ def _number(x: float | None) -> str:
     return f"{x:.10g}"
 
 
-def _row(v: Variable) -> str:
+def _cells(v: Variable) -> tuple[str, ...]:
     start = _number(v.start) if v.settable else ""
     if v.type == "Boolean" and v.start is not None and v.settable:
         start = "true" if v.start else "false"
-    cells = (v.name, v.value_reference, v.causality, v.variability, v.type, v.unit or "", start, _number(v.min),
-             _number(v.max), v.description)
+    return (v.name, str(v.value_reference), v.causality, v.variability, v.type, v.unit or "", start,
+            _number(v.min), _number(v.max), v.description)
+
+
+def variable_rows(model: Model) -> list[tuple[str, ...]]:
+    """Return a model's variable table as text, one row per variable.
+
+    The one source of the table in the FMU's ``documentation/index.html`` and of the site's model reference.
+
+    Parameters
+    ----------
+    model : Model
+        A model read from its model description (:meth:`Model.from_xml`).
+
+    Returns
+    -------
+    list of tuple of str
+        One tuple per variable, in value-reference order, with the fields :data:`VARIABLE_COLUMNS` names
+        (empty strings where a variable has no unit, start value or bound).
+    """
+    return [_cells(v) for v in model.variables.values()]
+
+
+def _row(cells: tuple[str, ...]) -> str:
     return "<tr>" + "".join(_cell(c) for c in cells) + "</tr>"
 
 
@@ -193,9 +220,11 @@ def documentation_page(model_description: str, package_version: str) -> str:
     about = ABOUT[model.name]
     e = html.escape
     start, stop, step = model.experiment
-    rows = "\n".join(_row(v) for v in model.variables.values())
+    rows = "\n".join(_row(cells) for cells in variable_rows(model))
     equations = "\n".join(e(line) for line in about.equations)
     fmi = model.fmi_version
+    header = "<tr>" + "".join(f"<th>{e(c)}</th>" for c in VARIABLE_COLUMNS[:6]) + "\n" + "".join(
+        f"<th>{e(c)}</th>" for c in VARIABLE_COLUMNS[6:]) + "</tr>"
     cite = (f"{model.name} {model.version} (FMI {fmi} Co-Simulation), built by gearfmu {package_version} from C "
             f"sources, the gearfmu developers, MIT License. The model follows {_PAPER}; equation numbers above refer "
             "to that paper.")
@@ -217,8 +246,7 @@ def documentation_page(model_description: str, package_version: str) -> str:
 <p>Every value a parameter or input may take is checked against its range; a value outside it is refused with a
 message naming the variable, the value and the range, and changes nothing.</p>
 <table>
-<tr><th>name</th><th>value reference</th><th>causality</th><th>variability</th><th>type</th><th>unit</th>
-<th>start</th><th>min</th><th>max</th><th>meaning</th></tr>
+{header}
 {rows}
 </table>
 <h2>Default experiment</h2>

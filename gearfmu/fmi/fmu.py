@@ -306,17 +306,39 @@ class GearFMU:
             raise FMUError(name, status, list(self._call_messages)) from None
 
     def variable(self, name: str) -> Variable:
-        """Return the model's :class:`~gearfmu.fmi.model.Variable` called ``name`` (KeyError with close matches)."""
+        """Return the model's :class:`~gearfmu.fmi.model.Variable` called ``name`` (KeyError with close matches).
+
+        Parameters
+        ----------
+        name : str
+            The variable's name.
+
+        Returns
+        -------
+        Variable
+            Its value reference, type, causality, unit, start value and range.
+        """
         return self.model.variable(name)
 
     # -- set up ----------------------------------------------------------------
 
     def start_values(self) -> dict[str, float]:
-        """Return the start values of all parameters and inputs."""
+        """Return the start values of all parameters and inputs.
+
+        Returns
+        -------
+        dict
+            Name → start value, for every parameter and input.
+        """
         return self.model.start_values()
 
     def set(self, values: Mapping[str, float]) -> None:
         """Set parameters (before initialization) or inputs (any time).
+
+        Parameters
+        ----------
+        values : mapping
+            Name → value.
 
         Raises
         ------
@@ -363,6 +385,13 @@ class GearFMU:
         """Set time derivatives of Real inputs for the next step (``fmi2SetRealInputDerivatives``).
 
         Only an FMU that declares ``canInterpolateInputs`` uses them (SpurGearMeshCoupling, order 1).
+
+        Parameters
+        ----------
+        values : mapping
+            Input name → derivative.
+        order : int
+            The derivative's order.
 
         Raises
         ------
@@ -424,6 +453,11 @@ class GearFMU:
         preallocated: ``read()`` makes one C call and no Python allocation. Readers are made once per
         tuple of names and reused (so ``values`` is shared: copy what must be kept).
 
+        Parameters
+        ----------
+        names : iterable of str
+            The variables, all of one type.
+
         Returns
         -------
         read : callable
@@ -469,7 +503,20 @@ class GearFMU:
         return read, values
 
     def sampler(self, real: Sequence[str], integer: Sequence[str] = ()) -> Sampler:
-        """Return the :class:`Sampler` of these variables (made once per set of names, then reused)."""
+        """Return the :class:`Sampler` of these variables (made once per set of names, then reused).
+
+        Parameters
+        ----------
+        real : sequence of str
+            Real variables to record.
+        integer : sequence of str
+            Integer variables to record.
+
+        Returns
+        -------
+        Sampler
+            The recording loop in C over these variables.
+        """
         key = (tuple(real), tuple(integer))
         found = self._samplers.get(key)
         if found is None:
@@ -478,6 +525,16 @@ class GearFMU:
 
     def get(self, names: Iterable[str]) -> np.ndarray:
         """Return the current values of Real, Integer or Boolean variables as floats.
+
+        Parameters
+        ----------
+        names : iterable of str
+            The variables.
+
+        Returns
+        -------
+        ndarray of float
+            Their values, in the order given.
 
         Raises
         ------
@@ -498,6 +555,11 @@ class GearFMU:
 
     def advance(self, h: float) -> None:
         """Advance the FMU by one communication step of size ``h`` (one doStep).
+
+        Parameters
+        ----------
+        h : float
+            The step, > 0.
 
         Raises
         ------
@@ -530,6 +592,11 @@ class GearFMU:
         """Return the FMU's own time: fmi2GetRealStatus(fmi2LastSuccessfulTime), or FMI 3.0's lastSuccessfulTime.
 
         Under FMI 3.0 it is what the last fmi3DoStep reported (the standard has no time query).
+
+        Returns
+        -------
+        float
+            The time the FMU reached.
         """
         if self.fmi == 3:
             return self._last_time
@@ -541,6 +608,11 @@ class GearFMU:
         """Return whether the FMU ended the run (unbounded motion).
 
         fmi2GetBooleanStatus(fmi2Terminated); under FMI 3.0 the last fmi3DoStep's terminateSimulation.
+
+        Returns
+        -------
+        bool
+            True once the FMU has terminated the run.
         """
         if self.fmi == 3:
             return self._stopped
@@ -549,13 +621,29 @@ class GearFMU:
         return bool(value.value)
 
     def advance_to(self, t_end: float) -> None:
-        """Advance to ``t_end`` in one doStep (the FMU integrates internally)."""
+        """Advance to ``t_end`` in one doStep (the FMU integrates internally).
+
+        Parameters
+        ----------
+        t_end : float
+            The time to reach, after the FMU's time.
+
+        Raises
+        ------
+        UnboundedMotion, WorkLimitReached, FMUError
+            As for :meth:`advance`.
+        """
         self.advance(t_end - self.time)
 
     # -- FMU state ---------------------------------------------------------------
 
     def save_state(self) -> bytes:
         """Return the serialized FMU state (portable bytes).
+
+        Returns
+        -------
+        bytes
+            The blob (format: the FMI behaviour page of the documentation).
 
         Raises
         ------
@@ -571,6 +659,11 @@ class GearFMU:
 
     def restore_state(self, blob: bytes) -> None:
         """Restore a state written by :meth:`save_state` (of this model).
+
+        Parameters
+        ----------
+        blob : bytes
+            A state of this model, from :meth:`save_state` or ``fmi2SerializeFMUstate``.
 
         Raises
         ------

@@ -378,6 +378,16 @@ def load_model(fmu: str | os.PathLike[str] | None = None) -> Model:
     """Return the :class:`Model` of an FMU: a path to an ``.fmu``, or None for SpurGearMesh (built on first use).
 
     Models are cached per file (and its modification time).
+
+    Parameters
+    ----------
+    fmu : str or path-like, optional
+        The ``.fmu`` archive (default: SpurGearMesh, built on first use).
+
+    Returns
+    -------
+    Model
+        Its variables, roles, default experiment and version.
     """
     from .build import DEFAULT_MODEL, fmu_path
 
