@@ -49,7 +49,7 @@ suppress_warnings = ["myst.xref_missing"] if os.environ.get("GEARFMU_DOCS_LAX") 
 # API reference: autodoc + numpydoc, members in source order
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the numpydoc sections give the types
-autodoc_default_options = {"members": True, "show-inheritance": False}
+autodoc_default_options = {"members": True}
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
@@ -82,6 +82,8 @@ sphinx_gallery_conf = {
 html_theme = "furo"
 html_title = f"gearfmu {release}"
 
+html_static_path = ["_static"]
+html_css_files = ["gearfmu.css"]
 html_extra_path: list[str] = []
 html_last_updated_fmt = None
 html_show_sourcelink = False

@@ -88,7 +88,8 @@ def test_the_model_page_has_every_variable(model):
     m = Model.from_xml(text)
     assert f"{m.name} {m.version}" in page
     for name, v in m.variables.items():
-        assert f"   * - {reference_pages._escape(name)}\n" in page, f"{model}: {name} is missing"  # noqa: SLF001
+        cell = reference_pages._escape(f"{name} ({v.value_reference})")  # noqa: SLF001
+        assert f"   * - {cell}\n" in page, f"{model}: {name} is missing"
         if v.description:
             assert reference_pages._escape(v.description) in page  # noqa: SLF001
 
