@@ -16,7 +16,9 @@ from pathlib import Path
 DOCS = Path(__file__).resolve().parent
 sys.path.insert(0, str(DOCS / "_ext"))
 
-import gearfmu  # noqa: E402  (after the path of the local extension)
+import reference_pages  # noqa: E402  (the local extension, from docs/_ext)
+
+import gearfmu  # noqa: E402
 
 project = "gearfmu"
 author = "the gearfmu developers"
@@ -60,7 +62,7 @@ numpydoc_xref_param_type = False
 numpydoc_validation_checks = {"all", "SA01", "EX01", "ES01"}
 numpydoc_validation_overrides = {"PR01": [r"\nAttributes\n-{4,}\n"]}
 #: Module constants (autodata) carry a ``#:`` comment, which numpydoc cannot see: not validated.
-numpydoc_validation_exclude = {r"^gearfmu\.cosim\.(SCHEMES|PARAMETER_PLACES)$"}
+numpydoc_validation_exclude = {"^" + name.replace(".", r"\.") + "$" for name in reference_pages.data_names()}
 
 # the tutorials: run at their quick resolution in every build, downloadable as a script and a notebook
 sphinx_gallery_conf = {

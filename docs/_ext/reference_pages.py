@@ -183,6 +183,12 @@ API_MODULES = {
     "gearfmu.stiffness": "Gear geometry, mesh stiffness and tolerances",
     "gearfmu.plots": "Figures",
     "gearfmu.reference": "The independent scipy reference",
+    "gearfmu.fmi.fmu": "The FMU runner and its errors",
+    "gearfmu.fmi.model": "The model layer: variables and roles",
+    "gearfmu.fmi.build": "Building FMUs",
+    "gearfmu.analysis.run": "One recording pass",
+    "gearfmu.analysis.workers": "Workers of the grid engine",
+    "gearfmu.analysis.uncertainty": "Distributions of uncertain inputs",
 }
 
 #: Where each top-level name is defined, grouped under a heading.
@@ -228,6 +234,23 @@ def api_names() -> dict[str, list[str]]:
         mod = importlib.import_module(module)
         names[module] = [n for n in mod.__all__ if n not in names["gearfmu"]]
     return names
+
+
+def data_names() -> set[str]:
+    """Return the qualified names of the module constants the API page shows (``autodata``).
+
+    Their docstrings are ``#:`` comments, which numpydoc's validation cannot see: the build does not validate
+    them (``numpydoc_validation_exclude``).
+    """
+    import importlib
+    import inspect
+
+    out = set()
+    for module, members in api_names().items():
+        mod = importlib.import_module(module)
+        out.update(f"{module}.{n}" for n in members if not (inspect.isclass(getattr(mod, n))
+                                                              or callable(getattr(mod, n))))
+    return out
 
 
 def api_page() -> str:

@@ -82,6 +82,18 @@ def flank_class(lo: float, hi: float, b: float) -> str:
     and hit the drive flank again (rattle), never the back flank; ``"both flanks"``: drive- and back-flank
     contacts (double-flank impacts); ``"back flank"``: back-flank contact without drive-flank contact;
     ``"no contact"``: neither flank.
+
+    Parameters
+    ----------
+    lo, hi : float
+        The smallest and largest x of the motion.
+    b : float
+        The clearance b'.
+
+    Returns
+    -------
+    str
+        One of :data:`FLANK_CLASSES`.
     """
     if lo > b:
         return "single flank"
@@ -133,6 +145,12 @@ def record(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, rec
         Forcing periods covered by the trace, from the end of the transient (default ``record``); the run
         lasts ``max(record, trace_periods)`` periods.
 
+    Returns
+    -------
+    Trajectory
+        Section points, exponents, contacts at the section points, the final state, whether the motion
+        left its bound, and the trace where asked.
+
     Raises
     ------
     ValueError
@@ -159,6 +177,22 @@ def window(fmu: GearFMU, params: Mapping[str, float] | None, transient: int, rec
 
     The trajectory is not restarted: the window's section points lie at t = (transient + k + 1)·T of the same
     run, and its exponents are taken over the window alone.
+
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance :func:`record` ran on.
+    params : mapping, optional
+        The run's parameter values.
+    transient : int
+        Forcing periods from the run's start at which the window starts.
+    record : int
+        Section points in the window.
+
+    Returns
+    -------
+    Trajectory
+        The window's section points and exponents, as :func:`record` gives them.
 
     Raises
     ------

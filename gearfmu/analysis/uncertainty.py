@@ -50,22 +50,68 @@ class Distribution:
 
     @classmethod
     def uniform(cls, lo: float, hi: float) -> Distribution:
-        """Return the uniform distribution on [lo, hi]."""
+        """Return the uniform distribution on [lo, hi].
+
+        Parameters
+        ----------
+        lo, hi : float
+            The bounds, lo < hi.
+
+        Returns
+        -------
+        Distribution
+            The distribution.
+        """
         return cls("uniform", (float(lo), float(hi)))
 
     @classmethod
     def normal(cls, mean: float, sd: float, lo: float = -math.inf, hi: float = math.inf) -> Distribution:
-        """Return the normal distribution (mean, sd), truncated to [lo, hi]."""
+        """Return the normal distribution (mean, sd), truncated to [lo, hi].
+
+        Parameters
+        ----------
+        mean, sd : float
+            Mean and standard deviation (sd > 0).
+        lo, hi : float
+            Truncation bounds (infinite: none).
+
+        Returns
+        -------
+        Distribution
+            The distribution.
+        """
         return cls("normal", (float(mean), float(sd), float(lo), float(hi)))
 
     @classmethod
     def triangular(cls, lo: float, mode: float, hi: float) -> Distribution:
-        """Return the triangular distribution on [lo, hi] with its peak at mode."""
+        """Return the triangular distribution on [lo, hi] with its peak at mode.
+
+        Parameters
+        ----------
+        lo, mode, hi : float
+            Bounds and peak, lo <= mode <= hi, lo < hi.
+
+        Returns
+        -------
+        Distribution
+            The distribution.
+        """
         return cls("triangular", (float(lo), float(mode), float(hi)))
 
     @classmethod
     def fixed(cls, value: float) -> Distribution:
-        """Return a point mass at value."""
+        """Return a point mass at value.
+
+        Parameters
+        ----------
+        value : float
+            The value.
+
+        Returns
+        -------
+        Distribution
+            The point mass.
+        """
         return cls("fixed", (float(value),))
 
     def _frozen(self):  # noqa: ANN202 - a scipy frozen distribution
@@ -77,33 +123,83 @@ class Distribution:
         return stats.triang((a[1] - a[0]) / (a[2] - a[0]), loc=a[0], scale=a[2] - a[0])
 
     def ppf(self, u: np.ndarray) -> np.ndarray:
-        """Return the values at probabilities u in [0, 1) (inverse CDF)."""
+        """Return the values at probabilities u in [0, 1) (inverse CDF).
+
+        Parameters
+        ----------
+        u : ndarray
+            Probabilities in [0, 1).
+
+        Returns
+        -------
+        ndarray
+            The quantiles, shape of ``u``.
+        """
         u = np.asarray(u, dtype=float)
         if self.kind == "fixed":
             return np.full(u.shape, self.args[0])
         return np.asarray(self._frozen().ppf(u), dtype=float)
 
     def cdf(self, x: float | np.ndarray) -> float | np.ndarray:
-        """Return P(X <= x)."""
+        """Return P(X <= x).
+
+        Parameters
+        ----------
+        x : float or ndarray
+            Values.
+
+        Returns
+        -------
+        float or ndarray
+            The probabilities.
+        """
         if self.kind == "fixed":
             return np.where(np.asarray(x) >= self.args[0], 1.0, 0.0)
         return self._frozen().cdf(x)
 
     def pdf(self, x: float | np.ndarray) -> float | np.ndarray:
-        """Return the density at x (0 for a point mass)."""
+        """Return the density at x (0 for a point mass).
+
+        Parameters
+        ----------
+        x : float or ndarray
+            Values.
+
+        Returns
+        -------
+        float or ndarray
+            The densities.
+        """
         if self.kind == "fixed":
             return np.zeros_like(np.asarray(x, dtype=float))
         return self._frozen().pdf(x)
 
     def support(self, mass: float = 1e-12) -> tuple[float, float]:
-        """Return the range holding all but ``mass`` of the probability (the exact bounds where finite)."""
+        """Return the range holding all but ``mass`` of the probability (the exact bounds where finite).
+
+        Parameters
+        ----------
+        mass : float
+            The probability left out, half on each side where a bound is infinite.
+
+        Returns
+        -------
+        (float, float)
+            The range.
+        """
         if self.kind == "fixed":
             return self.args[0], self.args[0]
         f = self._frozen()
         return float(f.ppf(mass / 2)), float(f.ppf(1 - mass / 2))
 
     def mean(self) -> float:
-        """Return the mean."""
+        """Return the mean.
+
+        Returns
+        -------
+        float
+            The mean of the (truncated) distribution.
+        """
         return self.args[0] if self.kind == "fixed" else float(self._frozen().mean())
 
     def __str__(self) -> str:
@@ -143,6 +239,16 @@ _SHAPE = {
 def parse_distribution(text: str) -> Distribution:
     """Return the distribution written as ``NAME:ARG:ARG...`` (:data:`DISTRIBUTIONS`).
 
+    Parameters
+    ----------
+    text : str
+        E.g. ``"uniform:0.02:0.06"`` or ``"normal:1e-4:1e-5:0:inf"``.
+
+    Returns
+    -------
+    Distribution
+        The distribution.
+
     Raises
     ------
     ValueError
@@ -163,7 +269,23 @@ def parse_distribution(text: str) -> Distribution:
 
 
 def parse_uncertain(items: Mapping[str, object] | None) -> dict[str, Distribution]:
-    """Return the uncertain inputs as distributions (values may be Distribution objects or their text)."""
+    """Return the uncertain inputs as distributions (values may be Distribution objects or their text).
+
+    Parameters
+    ----------
+    items : mapping, optional
+        Input name → :class:`Distribution` or its text.
+
+    Returns
+    -------
+    dict
+        Input name → :class:`Distribution`.
+
+    Raises
+    ------
+    ValueError
+        A text that :func:`parse_distribution` refuses.
+    """
     out = {}
     for name, d in (items or {}).items():
         out[name] = d if isinstance(d, Distribution) else parse_distribution(str(d))

@@ -36,7 +36,18 @@ TANGENTS_ALL = 2
 
 
 def section_field(name: str) -> str:
-    """Return the field of the section points of state variable ``name`` (e.g. ``section_x``)."""
+    """Return the field of the section points of state variable ``name`` (e.g. ``section_x``).
+
+    Parameters
+    ----------
+    name : str
+        A state variable.
+
+    Returns
+    -------
+    str
+        The field's name.
+    """
     return f"section_{name}"
 
 
@@ -68,7 +79,20 @@ class Classify:
     flanks: bool = False
 
     def fields(self, model: Model, settings: Settings) -> dict[str, Field]:
-        """exponents, period, motion (``"invalid"`` where the FMU refused the point), and section points."""
+        """Return the fields: exponents, period, motion (``"invalid"`` where refused) and section points.
+
+        Parameters
+        ----------
+        model : Model
+            The model the grid runs.
+        settings : Settings
+            The run's settings (transient, record, ...).
+
+        Returns
+        -------
+        dict
+            Field name → :class:`~gearfmu.engine.grid.Field` (dtype and shape per point).
+        """
         out = {"exponents": Field((len(model.roles.exponents),), "f8", np.nan), "period": Field((), "i8", 0),
                "motion": Field((), "U16", "invalid")}
         if self.points:
@@ -83,7 +107,18 @@ class Classify:
         return out
 
     def options(self, model: Model) -> dict[str, float]:
-        """Only the Lyapunov vectors, where the model can leave out the rest (and the extremes for flanks)."""
+        """Return the FMU options: only the Lyapunov vectors, where the model can leave out the rest.
+
+        Parameters
+        ----------
+        model : Model
+            The model the grid runs.
+
+        Returns
+        -------
+        dict
+            Parameter name → value (``tangents``; the extremes too for flanks).
+        """
         if not model.roles.tangents:
             return {}
         return {model.roles.tangents: TANGENTS_ALL if self.flanks else TANGENTS_EXPONENTS}
@@ -125,11 +160,35 @@ class Sections:
     """The section points only (the data of a bifurcation diagram), integrated without any tangent vector."""
 
     def fields(self, model: Model, settings: Settings) -> dict[str, Field]:
-        """One ``section_<state>`` field per state variable."""
+        """Return one ``section_<state>`` field per state variable.
+
+        Parameters
+        ----------
+        model : Model
+            The model the grid runs.
+        settings : Settings
+            The run's settings (transient, record, ...).
+
+        Returns
+        -------
+        dict
+            Field name → :class:`~gearfmu.engine.grid.Field`.
+        """
         return {section_field(n): Field((settings.record,), "f8", np.nan) for n in model.roles.state}
 
     def options(self, model: Model) -> dict[str, float]:
-        """No tangent vectors, where the model can leave them out."""
+        """Return the FMU options: no tangent vectors, where the model can leave them out.
+
+        Parameters
+        ----------
+        model : Model
+            The model the grid runs.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
         return {model.roles.tangents: TANGENTS_NONE} if model.roles.tangents else {}
 
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings

@@ -116,6 +116,11 @@ def source_dir() -> Path:
 
     In an installed package the sources ship inside it (``gearfmu/fmu_src``);
     in a source checkout they are the repository's ``fmu_src/``.
+
+    Returns
+    -------
+    Path
+        The directory.
     """
     package = Path(__file__).resolve().parent.parent  # gearfmu/
     for candidate in (package / "fmu_src", package.parent / "fmu_src"):
@@ -125,7 +130,13 @@ def source_dir() -> Path:
 
 
 def license_file() -> Path:
-    """Return the project's ``LICENSE`` (in an installed package ``gearfmu/LICENSE``, else the repository's)."""
+    """Return the project's ``LICENSE`` (in an installed package ``gearfmu/LICENSE``, else the repository's).
+
+    Returns
+    -------
+    Path
+        The file.
+    """
     package = Path(__file__).resolve().parent.parent  # gearfmu/
     for candidate in (package / "LICENSE", package.parent / "LICENSE"):
         if candidate.is_file():
@@ -134,7 +145,13 @@ def license_file() -> Path:
 
 
 def fmi_headers() -> Path:
-    """Return the directory of the FMI 2.0 headers shipped with fmpy."""
+    """Return the directory of the FMI 2.0 headers shipped with fmpy.
+
+    Returns
+    -------
+    Path
+        The directory.
+    """
     path = Path(fmpy.__file__).resolve().parent / "c-code"
     if not (path / "fmi2Functions.h").is_file():
         raise BuildError(f"fmi2Functions.h not found in {path}")
@@ -142,7 +159,23 @@ def fmi_headers() -> Path:
 
 
 def model_sources(model: str) -> list[str]:
-    """Return the C files of ``model`` as listed in its ``buildDescription.xml``."""
+    """Return the C files of ``model`` as listed in its ``buildDescription.xml``.
+
+    Parameters
+    ----------
+    model : str
+        One of :data:`MODELS`.
+
+    Returns
+    -------
+    list of str
+        The file names (each unique across the rooms).
+
+    Raises
+    ------
+    BuildError
+        An unknown model, or a build description that lists no file.
+    """
     if model not in MODELS:
         raise BuildError(f"unknown model {model!r}; known: {', '.join(MODELS)}")
     bd = source_dir() / "models" / model / "buildDescription.xml"
@@ -163,12 +196,31 @@ def _find(name: str) -> Path:
 
 
 def c_sources(model: str, fmi: int = 2) -> list[Path]:
-    """Return the paths of the C files of ``model``'s FMI ``fmi`` binary (its layer, the core, the model)."""
+    """Return the paths of the C files of ``model``'s FMI ``fmi`` binary (its layer, the core, the model).
+
+    Parameters
+    ----------
+    model : str
+        One of :data:`MODELS`.
+    fmi : {2, 3}
+        FMI version.
+
+    Returns
+    -------
+    list of Path
+        The C files, in compilation order.
+    """
     return [_find(f) for f in _sources(model, fmi)]
 
 
 def include_flags() -> list[str]:
-    """Return the ``-I`` flags of the rooms (the FMI headers come separately: :func:`fmi_headers`)."""
+    """Return the ``-I`` flags of the rooms (the FMI headers come separately: :func:`fmi_headers`).
+
+    Returns
+    -------
+    list of str
+        The flags.
+    """
     src = source_dir()
     return [f"-I{src / room}" for room in ROOMS]
 
@@ -179,17 +231,35 @@ def _headers() -> list[Path]:
 
 
 def compile_flags() -> list[str]:
-    """Return the compiler flags used for the FMU binaries."""
+    """Return the compiler flags used for the FMU binaries.
+
+    Returns
+    -------
+    list of str
+        The flags.
+    """
     return ["-std=c99", "-O3", "-fPIC", "-shared", "-fvisibility=hidden", *_WARNING_FLAGS]
 
 
 def compiler() -> str:
-    """Return the C compiler command (``$CC`` or ``cc``)."""
+    """Return the C compiler command (``$CC`` or ``cc``).
+
+    Returns
+    -------
+    str
+        The command.
+    """
     return os.environ.get("CC", "cc")
 
 
 def host_platform() -> str:
-    """Return the FMI 2.0 platform name of this machine (``linux64`` here), whose binary :func:`compiler` builds."""
+    """Return the FMI 2.0 platform name of this machine (``linux64`` here), whose binary :func:`compiler` builds.
+
+    Returns
+    -------
+    str
+        The platform name.
+    """
     return fmpy.platform
 
 
@@ -198,6 +268,16 @@ def platform_compiler(platform: str) -> str:
 
     The host's is :func:`compiler`; ``win64`` is cross-compiled by mingw-w64 (``$GEARFMU_MINGW_CC`` or
     ``x86_64-w64-mingw32-gcc``, Debian's ``gcc-mingw-w64-x86-64``).
+
+    Parameters
+    ----------
+    platform : str
+        One of :data:`PLATFORMS`.
+
+    Returns
+    -------
+    str
+        The compiler command.
 
     Raises
     ------
@@ -258,7 +338,13 @@ def _source_hash(model: str, fmi: int = 2) -> str:
 
 
 def cache_dir() -> Path:
-    """Return the FMU cache directory (``$GEARFMU_CACHE`` or ``~/.cache/gearfmu``)."""
+    """Return the FMU cache directory (``$GEARFMU_CACHE`` or ``~/.cache/gearfmu``).
+
+    Returns
+    -------
+    Path
+        The directory (not created here).
+    """
     env = os.environ.get("GEARFMU_CACHE")
     if env:
         return Path(env)
@@ -449,6 +535,11 @@ def strobe_library() -> Path:
 
     Built on first use into :func:`cache_dir` (by a hash of its source and the compiler settings), like
     the FMUs. :class:`gearfmu.fmi.fmu.Sampler` calls the FMU's FMI functions from it.
+
+    Returns
+    -------
+    Path
+        The shared library.
 
     Raises
     ------

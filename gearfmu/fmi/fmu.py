@@ -67,7 +67,17 @@ class FMUError(RuntimeError):
 
 
 class UnboundedMotion(FMUError):
-    """``doStep`` returned fmi2Discard: the motion left the bound ``x_max``."""
+    """``doStep`` returned fmi2Discard: the motion left the bound ``x_max``.
+
+    Attributes
+    ----------
+    function : str
+        The FMI function (``fmi2DoStep`` or ``fmi3DoStep``).
+    status : int
+        Its status.
+    messages : list of str
+        What the FMU logged during the call.
+    """
 
 
 class WorkLimitReached(FMUError):
@@ -75,6 +85,15 @@ class WorkLimitReached(FMUError):
 
     The FMU stopped at a valid state at :meth:`GearFMU.fmu_time` (fmi2LastSuccessfulTime) without asking to
     terminate; another ``advance`` continues from there.
+
+    Attributes
+    ----------
+    function : str
+        The FMI function (``fmi2DoStep`` or ``fmi3DoStep``).
+    status : int
+        Its status.
+    messages : list of str
+        What the FMU logged during the call.
     """
 
 
@@ -731,6 +750,17 @@ FMULike = GearFMU | str | os.PathLike[str] | None
 def fmu_file(fmu: FMULike = None) -> Path:
     """Return the ``.fmu`` archive that ``fmu`` names (the one place where an analysis's ``fmu=`` is resolved).
 
+    Parameters
+    ----------
+    fmu : model name, path or GearFMU, optional
+        A model name (built on first use), the path of an ``.fmu``, an open :class:`GearFMU` (its archive), or
+        None (SpurGearMesh).
+
+    Returns
+    -------
+    Path
+        The archive.
+
     Raises
     ------
     ValueError
@@ -753,7 +783,20 @@ def fmu_file(fmu: FMULike = None) -> Path:
 
 @contextlib.contextmanager
 def instance(fmu: FMULike = None, instance_name: str = "gearfmu") -> Iterator[GearFMU]:
-    """Yield an instance for ``fmu``: the :class:`GearFMU` given (left open), or a new one, closed afterwards."""
+    """Yield an instance for ``fmu``: the :class:`GearFMU` given (left open), or a new one, closed afterwards.
+
+    Parameters
+    ----------
+    fmu : model name, FMU path or GearFMU, optional
+        As for :func:`fmu_file`, or an open instance.
+    instance_name : str
+        The name of a new instance.
+
+    Yields
+    ------
+    GearFMU
+        The instance.
+    """
     if isinstance(fmu, GearFMU):
         yield fmu
         return

@@ -142,6 +142,8 @@ class Model:
     output_dependencies : dict
         For each output, the variables it depends on as ``<ModelStructure>`` declares them (names), or None
         where it declares none (FMI 2.0: then it may depend on every input and state).
+    fmi_version : str
+        ``"2.0"`` or ``"3.0"``.
     """
 
     name: str
@@ -159,7 +161,18 @@ class Model:
 
     @classmethod
     def from_xml(cls, text: str | bytes) -> Model:
-        """Parse a model description (the text of ``modelDescription.xml``)."""
+        """Parse a model description (the text of ``modelDescription.xml``).
+
+        Parameters
+        ----------
+        text : str or bytes
+            The model description.
+
+        Returns
+        -------
+        Model
+            The model.
+        """
         root = ET.fromstring(text)
         cs = root.find("CoSimulation")
         fmi3 = root.get("fmiVersion", "2.0").startswith("3")
@@ -181,7 +194,18 @@ class Model:
 
     @classmethod
     def from_fmu(cls, path: str | os.PathLike[str]) -> Model:
-        """Read the model description inside an ``.fmu`` archive."""
+        """Read the model description inside an ``.fmu`` archive.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The ``.fmu`` archive.
+
+        Returns
+        -------
+        Model
+            The model.
+        """
         with zipfile.ZipFile(path) as z:
             return cls.from_xml(z.read("modelDescription.xml"))
 
@@ -189,6 +213,16 @@ class Model:
 
     def variable(self, name: str) -> Variable:
         """Return the variable called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            The variable's name.
+
+        Returns
+        -------
+        Variable
+            The variable.
 
         Raises
         ------
@@ -203,7 +237,13 @@ class Model:
             raise KeyError(f"{self.name} has no variable {name!r}{hint}") from None
 
     def start_values(self) -> dict[str, float]:
-        """Return the start values of all parameters and inputs (a new dict each call)."""
+        """Return the start values of all parameters and inputs (a new dict each call).
+
+        Returns
+        -------
+        dict
+            Name → start value.
+        """
         return dict(self._starts)
 
     @functools.cached_property
@@ -211,7 +251,18 @@ class Model:
         return {v.name: float(v.start) for v in self.variables.values() if v.settable and v.start is not None}
 
     def check_names(self, names: Sequence[str] | Mapping[str, object]) -> None:
-        """Raise KeyError (with close matches) for the first name that is not a variable."""
+        """Raise KeyError (with close matches) for the first name that is not a variable.
+
+        Parameters
+        ----------
+        names : sequence of str or mapping
+            The names (a mapping's keys).
+
+        Raises
+        ------
+        KeyError
+            A name that is not a variable of the model.
+        """
         for name in names:
             self.variable(name)
 
@@ -219,6 +270,16 @@ class Model:
         """Return every parameter and input value: the start values with ``overrides`` applied.
 
         Nothing is instantiated; unknown names raise KeyError with the closest names.
+
+        Parameters
+        ----------
+        overrides : mapping, optional
+            Values by name that replace start values.
+
+        Returns
+        -------
+        dict
+            Name → value, for every parameter and input.
         """
         full = self.start_values()
         for name, value in (overrides or {}).items():
@@ -238,6 +299,20 @@ class Model:
         """Return ``value`` of variable ``name`` in its display unit, and that unit (e.g. ``(5.0, "mm")``).
 
         Variables without a display unit keep their unit (None when they have none).
+
+        Parameters
+        ----------
+        name : str
+            The variable.
+        value : float
+            Its value in its unit.
+
+        Returns
+        -------
+        value : float
+            The value in the display unit.
+        unit : str or None
+            The display unit (or the unit).
         """
         var = self.variables.get(name)
         if var is None:
@@ -248,14 +323,36 @@ class Model:
         return float(value), var.unit
 
     def axis_label(self, name: str) -> str:
-        """Return an axis label for a variable: its symbol and unit, e.g. ``"ΔT (K)"``, ``"ξ"``."""
+        """Return an axis label for a variable: its symbol and unit, e.g. ``"ΔT (K)"``, ``"ξ"``.
+
+        Parameters
+        ----------
+        name : str
+            The variable.
+
+        Returns
+        -------
+        str
+            The label.
+        """
         symbol = SYMBOLS.get(name, name)
         var = self.variables.get(name)
         unit = var.unit if var is not None else None  # the values plotted are in the unit, not the display unit
         return f"{symbol} ({unit})" if unit else symbol
 
     def require(self, *roles: str) -> None:
-        """Raise TypeError unless the model declares every role in ``roles`` (``Roles`` field names)."""
+        """Raise TypeError unless the model declares every role in ``roles`` (``Roles`` field names).
+
+        Parameters
+        ----------
+        *roles : str
+            Role names (fields of :class:`Roles`).
+
+        Raises
+        ------
+        TypeError
+            A role the model does not declare, named in the message.
+        """
         missing = [r for r in roles if not getattr(self.roles, r)]
         if missing:
             raise TypeError(f"{self.name} declares no {', '.join(missing)} (see its modelDescription.xml "
@@ -263,6 +360,16 @@ class Model:
 
     def forcing_period(self, params: Mapping[str, float] | None = None) -> float:
         """Return the forcing period 2π/w for ``params`` (w: the frequency role; start value if not given).
+
+        Parameters
+        ----------
+        params : mapping, optional
+            Parameter and input values by name.
+
+        Returns
+        -------
+        float
+            2π/w.
 
         Raises
         ------
@@ -279,7 +386,20 @@ class Model:
         return 2.0 * math.pi / w
 
     def with_state(self, params: Mapping[str, float] | None, state: Sequence[float] | None) -> dict[str, float]:
-        """Return a copy of ``params`` with the initial state set to ``state`` (if given)."""
+        """Return a copy of ``params`` with the initial state set to ``state`` (if given).
+
+        Parameters
+        ----------
+        params : mapping or None
+            Parameter and input values by name.
+        state : sequence of float or None
+            The initial state, one value per state variable (None: unchanged).
+
+        Returns
+        -------
+        dict
+            The new values.
+        """
         p = dict(params or {})
         if state is not None:
             self.require("initial_state")
@@ -290,11 +410,33 @@ class Model:
         return p
 
     def initial_state(self, params: Mapping[str, float]) -> tuple[float, ...]:
-        """Return the initial state that ``params`` (resolved) sets."""
+        """Return the initial state that ``params`` (resolved) sets.
+
+        Parameters
+        ----------
+        params : mapping
+            Parameter and input values by name.
+
+        Returns
+        -------
+        tuple of float
+            One value per state variable.
+        """
         return tuple(float(params[name]) for name in self.roles.initial_state)
 
     def key_values(self, params: Mapping[str, float]) -> list[tuple[str, float]]:
-        """Return the key parameters (figure titles) present in ``params``, in table order."""
+        """Return the key parameters (figure titles) present in ``params``, in table order.
+
+        Parameters
+        ----------
+        params : mapping
+            Parameter and input values by name.
+
+        Returns
+        -------
+        list of (str, float)
+            Name and value of each key parameter present.
+        """
         return [(k, float(params[k])) for k in self.roles.key if k in params]
 
 
