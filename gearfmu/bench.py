@@ -3,15 +3,15 @@
 ``python -m gearfmu.bench`` prints, for the same SpurGearMesh sweep (``--values`` values of ``s``, each
 ``--transient`` periods in one doStep and then ``--record`` periods one by one, Lyapunov tangent vectors on):
 
-(a) the FMU through fmpy (a sweep with jobs=1; semi-analytic integrator, the default ``method = 0``; the
-    classify worker asks for the Lyapunov vectors only, ``tangents = 1``),
-(a0) the same grid with the section-points worker (no tangent vectors, ``tangents = 0``),
-(b) the same C model and integrator called directly (fmu_src/tools/bench_direct.c, same compiler flags;
-    tangents = 1, and (b0) tangents = 0),
-(c) scipy ``solve_ivp`` (DOP853, rtol 1e-9) doing the same job in pure Python
-    (:func:`gearfmu.reference.variational_orbit`: state + two tangent vectors, restarted at every contact
-    switch found by scipy's event location, Gram-Schmidt at each restart),
-(d) the FMU with ``method = 1`` (DOP853 with event location, rtol 1e-9),
+- (a) the FMU through fmpy (a sweep with jobs=1; semi-analytic integrator, the default ``method = 0``; the
+  classify worker asks for the Lyapunov vectors only, ``tangents = 1``),
+- (a0) the same grid with the section-points worker (no tangent vectors, ``tangents = 0``),
+- (b) the same C model and integrator called directly (fmu_src/tools/bench_direct.c, same compiler flags;
+  tangents = 1, and (b0) tangents = 0),
+- (c) scipy ``solve_ivp`` (DOP853, rtol 1e-9) doing the same job in pure Python
+  (:func:`gearfmu.reference.variational_orbit`: state + two tangent vectors, restarted at every contact
+  switch found by scipy's event location, Gram-Schmidt at each restart),
+- (d) the FMU with ``method = 1`` (DOP853 with event location, rtol 1e-9),
 
 the ratios a/b, a/c and a/d, the share of (a)'s time spent outside the model and integrator (FMI layer,
 fmpy, Python), the speed-up of 2 jobs over 1, and (e) SpurGearPair (DOP853, no tangent vectors) through
@@ -90,7 +90,18 @@ def _pair_periods(g: GearFMU) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the benchmark and print the table."""
+    """Run the benchmark and print the table.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        Command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
     ap = argparse.ArgumentParser(prog="python -m gearfmu.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--values", type=int, default=1000, help="sweep values (default 1000)")
     ap.add_argument("--transient", type=int, default=1000, help="transient periods per value (default 1000)")

@@ -18,15 +18,49 @@ __all__ = ["OneLineParser", "main", "parse_assignments"]
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are one line on stderr (exit 2), pointing at ``--help``."""
+    """An ArgumentParser whose usage errors are one line on stderr (exit 2), pointing at ``--help``.
+
+    Parameters
+    ----------
+    prog, usage, description, epilog : str, optional
+        As for :class:`argparse.ArgumentParser`.
+    parents : list of ArgumentParser
+        As for :class:`argparse.ArgumentParser`.
+    formatter_class : type
+        As for :class:`argparse.ArgumentParser`.
+    prefix_chars, fromfile_prefix_chars : str
+        As for :class:`argparse.ArgumentParser`.
+    argument_default : object
+        As for :class:`argparse.ArgumentParser`.
+    conflict_handler : str
+        As for :class:`argparse.ArgumentParser`.
+    add_help, allow_abbrev, exit_on_error : bool
+        As for :class:`argparse.ArgumentParser`.
+    """
 
     def error(self, message: str) -> NoReturn:
-        """Print ``PROG: error: MESSAGE (see PROG --help)`` and exit with status 2."""
+        """Print ``PROG: error: MESSAGE (see PROG --help)`` and exit with status 2.
+
+        Parameters
+        ----------
+        message : str
+            The usage error.
+        """
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
 def parse_assignments(items: Sequence[str] | None) -> dict[str, float]:
     """Parse ``NAME=VALUE`` strings into a dict of floats.
+
+    Parameters
+    ----------
+    items : sequence of str, optional
+        ``NAME=VALUE`` strings.
+
+    Returns
+    -------
+    dict
+        Name → value.
 
     Raises
     ------
@@ -937,7 +971,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the ``gearfmu`` command line."""
+    """Run the ``gearfmu`` command line.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0, 1 (a failure), 2 (a usage error) or 130 (interrupted).
+    """
     parser = build_parser()
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["map"]:

@@ -23,6 +23,18 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) ->
 
     Safe against concurrent writers of the same content (each has its own temporary name) and against a
     kill at any moment (the target is either the old file or the whole new one).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The target.
+    write : callable
+        Writes the content to the path it is given.
+
+    Returns
+    -------
+    Path
+        The target.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -37,7 +49,20 @@ def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) ->
 
 
 def save_npz(path: str | os.PathLike[str], arrays: Mapping[str, np.ndarray]) -> Path:
-    """np.savez with fixed timestamps (deterministic bytes), written atomically."""
+    """Write an ``.npz`` with fixed timestamps (deterministic bytes), atomically.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    arrays : mapping
+        Name → array.
+
+    Returns
+    -------
+    Path
+        The file.
+    """
 
     def write(tmp: Path) -> None:
         with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
@@ -52,6 +77,17 @@ def save_npz(path: str | os.PathLike[str], arrays: Mapping[str, np.ndarray]) -> 
 
 
 def load_npz(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
-    """Read every array of an ``.npz`` (no pickles)."""
+    """Read every array of an ``.npz`` (no pickles).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+
+    Returns
+    -------
+    dict
+        Name → array.
+    """
     with np.load(path, allow_pickle=False) as z:
         return {k: z[k] for k in z.files}

@@ -147,7 +147,7 @@ def test_every_public_docstring_passes_numpydoc_validation():
     validate = pytest.importorskip("numpydoc.validate").validate
     objects = public_objects()
     failures = [p for qual, obj in objects for p in docstring_problems(qual, obj, validate)]
-    assert len(objects) > 150
+    assert len(objects) > 300
     assert not failures, "\n".join(failures)
 
 

@@ -103,6 +103,7 @@ def identify(points: np.ndarray, motion: np.ndarray, period: np.ndarray, lambda_
     Returns
     -------
     labels : ndarray of int, shape (N,)
+        The attractor of each run, an index into ``groups``.
     groups : list of dict
         Per attractor: ``motion``, ``period``, ``points``, ``lambda_max`` (mean), ``count``.
     """

@@ -261,25 +261,79 @@ class Augmented:
         self.transient = 500  # periods of the transient whose end guesses an orbit at a (p1, p2) guess
 
     def p(self, u: np.ndarray) -> np.ndarray:
-        """Return the parameter values of scaled values u."""
+        """Return the parameter values of scaled values u.
+
+        Parameters
+        ----------
+        u : ndarray
+            Scaled parameter values (the box mapped to the unit square).
+
+        Returns
+        -------
+        ndarray
+            The parameter values.
+        """
         return self.lo + np.asarray(u, dtype=float) * self.span
 
     def u(self, p: Sequence[float]) -> np.ndarray:
-        """Return the scaled values of parameter values p."""
+        """Return the scaled values of parameter values p.
+
+        Parameters
+        ----------
+        p : sequence of float
+            Parameter values.
+
+        Returns
+        -------
+        ndarray
+            The scaled values.
+        """
         return (np.asarray(p, dtype=float) - self.lo) / self.span
 
     def params(self, u: np.ndarray) -> dict[str, float]:
-        """Return every parameter at scaled values u."""
+        """Return every parameter at scaled values u.
+
+        Parameters
+        ----------
+        u : ndarray
+            Scaled parameter values (the box mapped to the unit square).
+
+        Returns
+        -------
+        dict
+            Every parameter by name, the two at ``u``.
+        """
         return self.sh.with_params(dict(zip(self.names, map(float, self.p(u)), strict=True)))
 
     def set_border(self, M: np.ndarray) -> None:  # noqa: N803 - M: the monodromy matrix
-        """Take the bordering vectors of the μ = ∓1 condition from M (the last accepted point)."""
+        """Take the bordering vectors of the μ = ∓1 condition from M (the last accepted point).
+
+        Parameters
+        ----------
+        M : ndarray
+            The state-transition matrix over n periods at that point.
+        """
         if self.test in _SIGN:
             U, _, Vt = np.linalg.svd(M + _SIGN[self.test] * np.eye(len(M)))
             self.border = (U[:, -1].copy(), Vt[-1].copy())
 
     def condition(self, M: np.ndarray, lo: float, hi: float, b: float) -> float:  # noqa: N803
-        """Return g: 0 on the bifurcation."""
+        """Return g: 0 on the bifurcation.
+
+        Parameters
+        ----------
+        M : ndarray
+            The state-transition matrix over n periods.
+        lo, hi : float
+            The orbit's smallest and largest x.
+        b : float
+            The clearance b'.
+
+        Returns
+        -------
+        float
+            The defining condition g (0 on the curve).
+        """
         if self.test in GRAZING_TESTS:
             return GRAZING_TESTS[self.test].value(lo, hi, b)
         if self.border is None:
@@ -292,6 +346,16 @@ class Augmented:
         ∂P/∂z is the FMU's state-transition matrix; the other derivatives are forward differences (step 1e-7,
         relative for z): the Jacobian steers Newton and the predictor only, the residual alone decides
         where a point lies. One flow per state component and parameter besides the point's own.
+
+        Parameters
+        ----------
+        y : ndarray
+            The unknowns: the section point z and the scaled parameters u.
+
+        Returns
+        -------
+        _State
+            The residual, its Jacobian and what the flow gave on the way (STM, extremes, b').
         """
         d, k = self.d, len(self.names)
         z, u = y[:d], y[d:]
@@ -319,10 +383,31 @@ class Augmented:
 
     def solve(self, y: np.ndarray, tol: float, fixed: dict[int, float] | None = None, max_iter: int = 30
               ) -> _State:
-        """Newton on the system with the parameters in ``fixed`` (index → scaled value) held.
+        """Solve the system by Newton with the parameters in ``fixed`` (index → scaled value) held.
 
         Square once k − len(fixed) = 1. Iterates until the residual is below ``tol`` and then polishes
         with up to two more steps while the step shrinks.
+
+        Parameters
+        ----------
+        y : ndarray
+            The starting unknowns (z, u).
+        tol : float
+            Residual tolerance.
+        fixed : dict, optional
+            Index of a scaled parameter → its held value.
+        max_iter : int
+            Newton iterations before giving up.
+
+        Returns
+        -------
+        _State
+            The converged point.
+
+        Raises
+        ------
+        OrbitError
+            No convergence within ``max_iter`` iterations, or a singular Jacobian.
         """
         d, k = self.d, len(self.names)
         y = np.array(y, dtype=float)
@@ -355,6 +440,17 @@ class LinearLimit(Augmented):
     The same interface as :class:`Augmented` with no orbit unknowns (d = 0): y is the scaled parameters
     alone. The linear system is the model with its clearance closed (b' = 0: ``b = 0`` and ``gamma = 0``),
     whose state-transition matrix over n periods is its monodromy from any state.
+
+    Parameters
+    ----------
+    sh : Shooter
+        The stroboscopic map of the model.
+    names : sequence of str
+        The two parameters.
+    box : sequence of (float, float)
+        Their ranges.
+    test : str
+        A key of :data:`GROWTH_TESTS`: ``"growth"`` (μ = +1) or ``"growth subharmonic"`` (μ = −1).
     """
 
     def __init__(self, sh: Shooter, names: Sequence[str], box: Sequence[tuple[float, float]], test: str) -> None:
@@ -372,15 +468,48 @@ class LinearLimit(Augmented):
         self.z[0] = 1.0
 
     def params(self, u: np.ndarray) -> dict[str, float]:
-        """Return every parameter at scaled values u, with the clearance closed."""
+        """Return every parameter at scaled values u, with the clearance closed.
+
+        Parameters
+        ----------
+        u : ndarray
+            Scaled parameter values (the box mapped to the unit square).
+
+        Returns
+        -------
+        dict
+            Every parameter by name, with ``b = 0`` and ``gamma = 0``.
+        """
         return {**super().params(u), **self.closed}
 
     def monodromy(self, u: np.ndarray) -> np.ndarray:
-        """Return the linear system's state-transition matrix over n periods at scaled values u."""
+        """Return the linear system's state-transition matrix over n periods at scaled values u.
+
+        Parameters
+        ----------
+        u : ndarray
+            Scaled parameter values (the box mapped to the unit square).
+
+        Returns
+        -------
+        ndarray
+            The monodromy matrix.
+        """
         return self.sh.flow(self.z, self.params(u))[1]
 
     def evaluate(self, y: np.ndarray) -> _State:
-        """Return the residual [g] and its Jacobian in u at y = u."""
+        """Return the residual [g] and its Jacobian in u at y = u.
+
+        Parameters
+        ----------
+        y : ndarray
+            The scaled parameters.
+
+        Returns
+        -------
+        _State
+            The residual and its Jacobian.
+        """
         k = len(self.names)
         M = self.monodromy(y)
         J = np.zeros((1, k))
@@ -394,7 +523,20 @@ class LinearLimit(Augmented):
 
 
 def growth_seeds(sys: LinearLimit, samples: int = 200) -> list[tuple[float, float]]:
-    """Return the points on the box's edges where the growth condition changes sign (located by bisection)."""
+    """Return the points on the box's edges where the growth condition changes sign (located by bisection).
+
+    Parameters
+    ----------
+    sys : LinearLimit
+        The growth condition over the box.
+    samples : int
+        Points per edge where the sign is sampled.
+
+    Returns
+    -------
+    list of (float, float)
+        The seeds, in parameter values.
+    """
     out = []
     sign = _SIGN[sys.test]
     for j in range(2):
@@ -856,7 +998,25 @@ def curve_from_special(point: SpecialPoint, kind: str, p1: str, p2: str, params:
                        **options: object) -> Curve:
     """Start the other curve through a special point (e.g. the period doubling met by a grazing curve).
 
-    Parameters as for :func:`boundary`; ``kind`` defaults the grazing condition to the point's own.
+    ``kind`` defaults the grazing condition to the point's own.
+
+    Parameters
+    ----------
+    point : SpecialPoint
+        A special point of a curve.
+    kind : str
+        The kind of the other curve (as for :func:`boundary`).
+    p1, p2 : str
+        The two parameters.
+    params : mapping, optional
+        The other parameters.
+    **options
+        Further arguments of :func:`boundary` (``bounds=``, ``period=``, ``grazing=`` ...).
+
+    Returns
+    -------
+    Curve
+        The other curve.
     """
     grazing = point.test if kind == "grazing" and point.kind == "grazing" else options.pop("grazing", None)
     return boundary(kind, p1, p2, point, params, grazing=grazing, period=point.period, **options)  # type: ignore[arg-type]
@@ -909,6 +1069,20 @@ def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") 
     The CSV has one row per curve point (curve, kind, test, period, p1, p2, the first section point's state
     components in the model's order — x, v for SpurGearMesh —, the multipliers) and, after the points, one
     row per special point (``special`` in the row column).
+
+    Parameters
+    ----------
+    curves : sequence of Curve
+        The curves.
+    out : str or path-like
+        The directory (created if needed).
+    name : str
+        The files' stem.
+
+    Returns
+    -------
+    Path
+        The ``.npz`` file.
     """
     import csv
     import json
@@ -953,7 +1127,18 @@ def _special_dict(s: SpecialPoint) -> dict[str, object]:
 
 
 def load_curves(path: str | Path) -> list[Curve]:
-    """Read the curves written by :func:`save_curves` (a ``curves.npz`` or the folder holding it)."""
+    """Read the curves written by :func:`save_curves` (a ``curves.npz`` or the folder holding it).
+
+    Parameters
+    ----------
+    path : str or path-like
+        ``curves.npz`` or its folder.
+
+    Returns
+    -------
+    list of Curve
+        The curves.
+    """
     import json
 
     f = Path(path)

@@ -47,7 +47,20 @@ MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded"
 
 
 def motion_label(motion: str, period: int | None) -> str:
-    """``"period-n"`` for periodic motion with a detected period n, else the motion label."""
+    """Return ``"period-n"`` for periodic motion with a detected period n, else the motion label.
+
+    Parameters
+    ----------
+    motion : str
+        The motion.
+    period : int or None
+        Its period.
+
+    Returns
+    -------
+    str
+        The label.
+    """
     return f"period-{period}" if motion == "periodic" and period else motion
 
 
@@ -124,6 +137,11 @@ def detect_period(points: np.ndarray, max_period: int = DEFAULT_MAX_PERIOD,
         Largest period tried (at most m // 2).
     ptol : float
         Relative tolerance; absolute ``ptol * max(1, extent of the points)``.
+
+    Returns
+    -------
+    int or None
+        The period, or None where the points do not repeat within ``max_period``.
     """
     p = np.asarray(points, dtype=float)
     if p.ndim == 1:
@@ -144,6 +162,18 @@ def canonical_cycle(points: np.ndarray, period: int) -> np.ndarray:
 
     Two windows (or two runs) on the same periodic orbit give the same canonical cycle up to rounding,
     whichever point of the cycle they happened to start at.
+
+    Parameters
+    ----------
+    points : ndarray, shape (m, d)
+        Section points, the last ``period`` of which are one cycle.
+    period : int
+        The cycle's length.
+
+    Returns
+    -------
+    ndarray, shape (period, d)
+        The cycle.
     """
     cyc = np.asarray(points)[-period:]
     return np.roll(cyc, -int(np.argmin(cyc[:, 0])), axis=0)
@@ -154,10 +184,27 @@ def label(points: np.ndarray, lambda_max: float, unbounded: bool = False,
           chaos_margin: float = DEFAULT_CHAOS_MARGIN) -> tuple[str, int | None]:
     """Apply the classification rules of this module to section points and an exponent.
 
+    Parameters
+    ----------
+    points : ndarray, shape (m, d)
+        The recorded section points.
+    lambda_max : float
+        The largest Lyapunov exponent over the record.
+    unbounded : bool
+        The FMU left its bound.
+    max_period : int
+        Largest period tried.
+    ptol : float
+        Relative tolerance of the period test.
+    chaos_margin : float
+        Exponents within ±margin are zero.
+
     Returns
     -------
     motion : str
+        ``"periodic"``, ``"chaotic"``, ``"quasi-periodic"`` or ``"unbounded"``.
     period : int or None
+        The period where periodic and detected.
     """
     if unbounded:
         return "unbounded", None
@@ -278,8 +325,24 @@ def panel(
     After the transient, ``samples`` trace samples per period cover the first ``periods`` forcing
     periods and the section points of the same run cover ``record`` periods. With ``settle`` (the default) the
     label is the settled one (:func:`gearfmu.analysis.settle.labelled_run`) and the panel's run is the same
-    trajectory, its transient the periods the label settled after. ``x0``, ``fmu``, ``settings`` and
-    ``**options`` as for :func:`classify`.
+    trajectory, its transient the periods the label settled after.
+
+    Parameters
+    ----------
+    params : mapping, optional
+        Parameter values by name.
+    periods : int
+        Forcing periods of the time history.
+    samples : int
+        Samples per forcing period.
+    x0 : tuple of float, optional
+        Initial state, as for :func:`classify`.
+    fmu : GearFMU, model name or FMU path, optional
+        As for :func:`classify`.
+    settings : Settings, optional
+        As for :func:`classify`.
+    **options
+        Any field of Settings by name.
 
     Returns
     -------
@@ -325,11 +388,33 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
     left as it is).
     ``samples`` and ``trace_periods`` add a dense trace to the same run (:func:`gearfmu.analysis.run.record`).
 
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance (it is reset).
+    params : mapping
+        Parameter and input values.
+    transient, record : int
+        Forcing periods before recording, and section points recorded.
+    max_period : int
+        Largest period tried.
+    ptol : float
+        Relative tolerance of the period test.
+    chaos_margin : float
+        Exponents within ±margin are zero (module docstring).
+    samples : int
+        Trace samples per forcing period (0: none).
+    trace_periods : int, optional
+        Forcing periods the trace covers.
+
     Returns
     -------
     run : Trajectory
+        The recorded run.
     motion : str
+        Its label.
     period : int or None
+        Its period where periodic.
     """
     from .run import record as record_pass
 

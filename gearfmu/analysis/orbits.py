@@ -103,7 +103,7 @@ class Shooter:
     params : mapping, optional
         The parameters (the others keep their start values).
     period : int
-        n: the map is P^n, n forcing periods.
+        The n of the map P^n (n forcing periods).
     """
 
     def __init__(self, fmu: GearFMU, params: Mapping[str, float] | None, period: int) -> None:
@@ -119,14 +119,46 @@ class Shooter:
         self.stm_names, self.extreme_names, self.clearance = roles.stm, roles.extremes, roles.clearance
 
     def with_params(self, values: Mapping[str, float]) -> dict[str, float]:
-        """Return the map's parameters with ``values`` replaced."""
+        """Return the map's parameters with ``values`` replaced.
+
+        Parameters
+        ----------
+        values : mapping
+            Parameter values by name.
+
+        Returns
+        -------
+        dict
+            The parameters.
+        """
         p = dict(self.params)
         p.update(values)
         return p
 
     def flow(self, z: np.ndarray, params: Mapping[str, float] | None = None, periods: int | None = None
              ) -> tuple[np.ndarray, np.ndarray, tuple[float, float], float]:
-        """State after ``periods`` (default n) forcing periods from z at t = 0; its STM, extremes, b'."""
+        """Return the state after ``periods`` (default n) forcing periods from z at t = 0; its STM, extremes, b'.
+
+        Parameters
+        ----------
+        z : ndarray
+            The start state.
+        params : mapping, optional
+            Parameters that replace the map's.
+        periods : int, optional
+            Forcing periods (default n).
+
+        Returns
+        -------
+        state : ndarray
+            The end state.
+        stm : ndarray
+            The state-transition matrix over the flow.
+        extremes : (float, float)
+            Smallest and largest x along it.
+        b : float
+            The clearance b'.
+        """
         p = self.model.with_state(dict(params if params is not None else self.params), [float(x) for x in z])
         T = self.model.forcing_period(p)
         try:
@@ -186,17 +218,56 @@ GRAZING_TESTS = {
 
 
 def grazing_tests(lo: float, hi: float, b: float) -> dict[str, float]:
-    """Return the four grazing test values of an orbit with extremes ``lo``, ``hi`` of x at clearance b'."""
+    """Return the four grazing test values of an orbit with extremes ``lo``, ``hi`` of x at clearance b'.
+
+    Parameters
+    ----------
+    lo, hi : float
+        The orbit's smallest and largest x.
+    b : float
+        The clearance b'.
+
+    Returns
+    -------
+    dict
+        Test name (:data:`GRAZING_TESTS`) → value (0 at that grazing).
+    """
     return {key: g.value(lo, hi, b) for key, g in GRAZING_TESTS.items()}
 
 
 def flanks_touched(lo: float, hi: float, b: float) -> str:
-    """Flanks an orbit with extremes ``lo``, ``hi`` of x touches at clearance b': ``"none"`` ... ``"both"``."""
+    """Return the flanks an orbit with extremes ``lo``, ``hi`` of x touches at clearance b'.
+
+    Parameters
+    ----------
+    lo, hi : float
+        The orbit's smallest and largest x.
+    b : float
+        The clearance b'.
+
+    Returns
+    -------
+    str
+        ``"none"``, ``"drive"``, ``"back"`` or ``"both"``.
+    """
     return flank_name(hi > b, lo < -b)
 
 
 def grazing_distance(lo: float, hi: float, b: float) -> float:
-    """Distance of the nearest extreme of x (``lo`` or ``hi``) to a contact surface ±b'."""
+    """Return the distance of the nearest extreme of x (``lo`` or ``hi``) to a contact surface ±b'.
+
+    Parameters
+    ----------
+    lo, hi : float
+        The orbit's smallest and largest x.
+    b : float
+        The clearance b'.
+
+    Returns
+    -------
+    float
+        The distance (≥ 0).
+    """
     return float(min(abs(hi - b), abs(lo + b), abs(lo - b), abs(hi + b)))
 
 
@@ -786,7 +857,20 @@ def _switch(g: GearFMU, sh: Shooter, param: str, f: Bifurcation, stop: float, ba
 
 
 def save_branch(branch: Branch, out: str | Path) -> Path:
-    """Write ``branch.npz`` (every array, children as ``child<k>_*``) and ``bifurcations.csv`` into ``out``."""
+    """Write ``branch.npz`` (every array, children as ``child<k>_*``) and ``bifurcations.csv`` into ``out``.
+
+    Parameters
+    ----------
+    branch : Branch
+        The branch.
+    out : str or path-like
+        The directory (created if needed).
+
+    Returns
+    -------
+    Path
+        The directory.
+    """
     import csv
     import json
 
@@ -828,6 +912,16 @@ def _bifurcation_dict(f: Bifurcation) -> dict[str, object]:
 
 def load_bifurcations(path: str | Path) -> list[Bifurcation]:
     """Read the bifurcations of a ``branch.npz`` written by :func:`save_branch` (its children's included).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The ``branch.npz``.
+
+    Returns
+    -------
+    list of Bifurcation
+        The bifurcations.
 
     Raises
     ------

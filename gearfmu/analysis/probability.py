@@ -154,7 +154,18 @@ class Probability:
 
 
 def plain(v: Any) -> Any:
-    """Return v as JSON-ready values (tuples and arrays as lists)."""
+    """Return v as JSON-ready values (tuples and arrays as lists).
+
+    Parameters
+    ----------
+    v : object
+        A value.
+
+    Returns
+    -------
+    object
+        The value as lists, numbers and strings.
+    """
     if isinstance(v, np.ndarray):
         return v.tolist()
     return list(v) if isinstance(v, tuple) else v
@@ -164,6 +175,18 @@ def event_of(event: str | Callable[[Mapping[str, Any]], bool], row: Mapping[str,
     """Return 1 if a labelled run is the event, 0 if not, −1 if it cannot say (not settled, refused).
 
     ``row`` has the worker's fields: ``motion``, ``period``, ``flanks`` (and the run's values).
+
+    Parameters
+    ----------
+    event : str or callable
+        The event (as for :func:`probability`).
+    row : mapping
+        The worker's fields of one run.
+
+    Returns
+    -------
+    int
+        1, 0 or −1.
     """
     motion = str(row["motion"])
     if motion in ("transient", "invalid"):
@@ -184,7 +207,24 @@ def event_of(event: str | Callable[[Mapping[str, Any]], bool], row: Mapping[str,
 
 
 def check_request(event: object, dists: Mapping[str, Distribution], model: Model, n: int | None) -> None:
-    """Refuse an unknown event, no or unknown inputs, a support outside the FMU's ranges, n < 1."""
+    """Refuse an unknown event, no or unknown inputs, a support outside the FMU's ranges, n < 1.
+
+    Parameters
+    ----------
+    event : str or callable
+        The event (as for :func:`probability`).
+    dists : dict
+        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+    model : Model
+        The model.
+    n : int, optional
+        The samples asked for.
+
+    Raises
+    ------
+    ValueError, KeyError
+        What is refused, named.
+    """
     if not callable(event) and event not in EVENTS:
         raise ValueError(f"unknown event {event!r}: use one of {', '.join(EVENTS)} or a function of a run")
     if not dists:
@@ -230,7 +270,20 @@ def _starts_grid() -> np.ndarray:
 
 
 def periods_integrated(transient: np.ndarray, st: Settings) -> np.ndarray:
-    """Return the forcing periods of settled runs that settled after ``transient`` periods (with the flank window)."""
+    """Return the forcing periods of settled runs that settled after ``transient`` periods (with the flank window).
+
+    Parameters
+    ----------
+    transient : ndarray
+        The transient each run's label settled after.
+    st : Settings
+        The settings the runs used.
+
+    Returns
+    -------
+    ndarray
+        Forcing periods per run.
+    """
     out = np.zeros(transient.shape)
     for idx in np.ndindex(transient.shape):
         t, total = int(st.transient), st.transient + st.record
@@ -242,7 +295,24 @@ def periods_integrated(transient: np.ndarray, st: Settings) -> np.ndarray:
 
 
 def estimate_interval(labels: np.ndarray, groups: np.ndarray, sampler: str) -> tuple[float, tuple[float, float]]:
-    """Return the estimate over the settled labels and its 95 % interval (Wilson, or t over the replicates)."""
+    """Return the estimate over the settled labels and its 95 % interval (Wilson, or t over the replicates).
+
+    Parameters
+    ----------
+    labels : ndarray
+        1 (event), 0 (not), −1 (no label) per sample.
+    groups : ndarray
+        The replicate of each sample.
+    sampler : str
+        ``"sobol"`` (t over the replicates) or ``"random"`` (Wilson).
+
+    Returns
+    -------
+    estimate : float
+        The share of the event among the labelled samples.
+    interval : (float, float)
+        Its 95 % interval.
+    """
     ok = labels >= 0
     if not ok.any():
         return math.nan, (0.0, 1.0)
@@ -278,7 +348,34 @@ def _sobol_indices(x: np.ndarray, y: np.ndarray, names: Sequence[str]) -> dict[s
 
 def sample_grid(dists: Mapping[str, Distribution], model: Model, n: int, sampler: str, seed: int, replicates: int,
                 starts: str) -> tuple[list[Axis], np.ndarray, np.ndarray]:
-    """Return the grid axes of n samples (and their start states), the input values and replicate ids."""
+    """Return the grid axes of n samples (and their start states), the input values and replicate ids.
+
+    Parameters
+    ----------
+    dists : dict
+        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+    model : Model
+        The model.
+    n : int
+        Samples.
+    sampler : str
+        ``"sobol"`` or ``"random"``.
+    seed : int
+        Seed.
+    replicates : int
+        Sobol' scramblings.
+    starts : str
+        ``"region"``, ``"rest"`` or ``"worst"``.
+
+    Returns
+    -------
+    axes : list of Axis
+        The grid's axes (inputs and start states per sample).
+    values : ndarray
+        The input values, one row per sample.
+    groups : ndarray
+        The replicate of each sample.
+    """
     names = list(dists)
     state = list(model.roles.initial_state)
     dims = len(names) + (len(state) if starts == "region" else 0)
@@ -296,7 +393,22 @@ def sample_grid(dists: Mapping[str, Distribution], model: Model, n: int, sampler
 
 
 def labels_of(event: object, res: Any, starts: str) -> np.ndarray:
-    """Return the event label of each sample from the grid result (the worst case over starts for ``worst``)."""
+    """Return the event label of each sample from the grid result (the worst case over starts for ``worst``).
+
+    Parameters
+    ----------
+    event : str or callable
+        The event (as for :func:`probability`).
+    res : GridResult
+        The samples' runs.
+    starts : str
+        ``"region"``, ``"rest"`` or ``"worst"``.
+
+    Returns
+    -------
+    ndarray of int
+        1, 0 or −1 per sample.
+    """
     f = res.fields
     flat = {k: v.reshape(-1) for k, v in f.items() if v.ndim == len(res.shape)}
     per = np.array([event_of(event, {k: v[i] for k, v in flat.items()}) for i in range(len(flat["motion"]))],
@@ -363,6 +475,32 @@ def boundary_probability(event: object, dists: dict[str, Distribution], params: 
 
     That is: the boundary values, the periods integrated, the sensitivity, a predictor of samples' labels and the
     estimate's error (one input: the located boundaries'; two: the quadrature's, :mod:`.probability_2d`).
+
+    Parameters
+    ----------
+    event : str or callable
+        The event (as for :func:`probability`).
+    dists : dict
+        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+    params : dict
+        The other parameters.
+    fmu : model name, FMU path or GearFMU
+        The FMU.
+
+    Returns
+    -------
+    probability : float
+        The exact probability.
+    boundaries : list of float
+        The boundary values (one input).
+    periods : float
+        Forcing periods integrated.
+    sensitivity : dict
+        Input name → change of the probability per unit shift of its distribution.
+    predictor : callable
+        Predicts a sample's label (for the check).
+    error : float
+        The estimate's error.
     """
     if not isinstance(event, str) or event not in _TOGGLES:
         raise NotApplicable(f"the boundary method decides {', '.join(_TOGGLES)} from the period-1 orbit, not "
@@ -513,8 +651,37 @@ def boundary_with_check(event: object, dists: dict[str, Distribution], base: dic
                         st: Settings, check: int, seed: int, starts: str) -> Probability:
     """Return the boundary method's probability, checked against ``check`` simulated samples.
 
-    Raises NotApplicable where the method does not apply or any simulated sample disagrees: a share q of
-    disagreeing samples goes unseen with probability (1 − q)^check (for q = 10 % and 16 samples, 19 %).
+    A share q of disagreeing samples goes unseen with probability (1 − q)^check (for q = 10 % and 16 samples,
+    19 %).
+
+    Parameters
+    ----------
+    event : str or callable
+        The event (as for :func:`probability`).
+    dists : dict
+        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+    base : dict
+        The other parameters.
+    path : Path
+        The FMU.
+    st : Settings
+        The settings of the checking runs.
+    check : int
+        Simulated samples.
+    seed : int
+        Seed of the check's samples.
+    starts : str
+        Start states of the check's runs.
+
+    Returns
+    -------
+    Probability
+        The exact result with its check.
+
+    Raises
+    ------
+    NotApplicable
+        The method does not apply, or a simulated sample disagrees.
     """
     p, cuts, periods, sens, predict, err = boundary_probability(event, dists, base, path)
     names = tuple(dists)

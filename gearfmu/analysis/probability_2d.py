@@ -42,8 +42,39 @@ def boundary_probability_2d(event: str, toggles: tuple[str, ...], dists: dict[st
                                                                                  dict[str, float], Any]:
     """Return P, its quadrature error, the curves, the periods integrated, the sensitivity and a predictor.
 
-    Raises NotDecided where the orbit's other curves (period doublings, folds, other grazings of the same
-    event) cross the box, or a crossing cannot be solved.
+    Parameters
+    ----------
+    event : str
+        The event.
+    toggles : tuple of str
+        The curve conditions that switch the event.
+    dists : dict
+        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+    params : dict
+        The other parameters.
+    fmu : model name, FMU path or GearFMU
+        The FMU.
+
+    Returns
+    -------
+    probability : float
+        P.
+    error : float
+        The quadrature's error estimate.
+    curves : list
+        The curves that bound the event's region.
+    periods : float
+        Forcing periods integrated.
+    sensitivity : dict
+        Input name → change of P per unit shift.
+    predictor : callable
+        Predicts a sample's label.
+
+    Raises
+    ------
+    NotDecided
+        The orbit's other curves (period doublings, folds, other grazings of the same event) cross the box,
+        or a crossing cannot be solved.
     """
     (n1, d1), (n2, d2) = dists.items()
     box = (d1.support(), d2.support())

@@ -56,7 +56,18 @@ UNSTABLE_PD, UNSTABLE_FOLD, NO_ORBIT = "unstable: period doubling", "unstable: f
 
 
 def orbit_state(o: Orbit | None) -> str:
-    """Return the region label of an orbit: its flank class if stable, else how it is unstable."""
+    """Return the region label of an orbit: its flank class if stable, else how it is unstable.
+
+    Parameters
+    ----------
+    o : Orbit or None
+        The orbit (None: none found).
+
+    Returns
+    -------
+    str
+        The label.
+    """
     if o is None:
         return NO_ORBIT
     mu = o.multipliers[int(np.argmax(np.abs(o.multipliers)))]
@@ -119,14 +130,18 @@ def orbit_grid(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[flo
 
     Parameters
     ----------
-    p1, p2 : str
-        The parameters along x and y.
-    xvalues, yvalues : sequence of float
-        Their grid values.
+    p1 : str
+        The parameter along x.
+    xvalues : sequence of float
+        Its grid values.
+    p2 : str
+        The parameter along y.
+    yvalues : sequence of float
+        Its grid values.
     params : mapping, optional
         The other parameters.
     period : int
-        n.
+        The orbit's period n.
     fmu : GearFMU or path, optional
         Default: the built SpurGearMesh.
     tol : float
@@ -135,6 +150,7 @@ def orbit_grid(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[flo
     Returns
     -------
     OrbitGrid
+        The orbit's state and region label per cell.
     """
     xs, ys = np.asarray(xvalues, dtype=float), np.asarray(yvalues, dtype=float)
     base = dict(params or {})
@@ -492,7 +508,20 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
 
 
 def save_regimes(reg: Regimes, out: str | Path) -> Path:
-    """Write ``curves.npz``/``curves.csv`` (:func:`save_curves`) and ``regimes.npz`` (the labelled grid)."""
+    """Write ``curves.npz``/``curves.csv`` (:func:`save_curves`) and ``regimes.npz`` (the labelled grid).
+
+    Parameters
+    ----------
+    reg : Regimes
+        The result.
+    out : str or path-like
+        The directory (created if needed).
+
+    Returns
+    -------
+    Path
+        The directory.
+    """
     import json
 
     from ..files import save_npz
@@ -507,7 +536,18 @@ def save_regimes(reg: Regimes, out: str | Path) -> Path:
 
 
 def load_orbit_grid(path: str | Path) -> OrbitGrid:
-    """Read the orbit grid of a ``regimes.npz`` written by :func:`save_regimes` (or the folder holding it)."""
+    """Read the orbit grid of a ``regimes.npz`` written by :func:`save_regimes` (or the folder holding it).
+
+    Parameters
+    ----------
+    path : str or path-like
+        ``regimes.npz`` or its folder.
+
+    Returns
+    -------
+    OrbitGrid
+        The grid.
+    """
     f = Path(path)
     if f.is_dir():
         f = f / "regimes.npz"
@@ -549,7 +589,18 @@ class PairCheck:
 
 
 def map_labels(res: object) -> np.ndarray:
-    """Return the label of each cell of a MapResult: settled period (or motion) and flank class."""
+    """Return the label of each cell of a MapResult: settled period (or motion) and flank class.
+
+    Parameters
+    ----------
+    res : MapResult
+        A map (``flanks=True`` for the flank classes).
+
+    Returns
+    -------
+    ndarray of str
+        One label per cell.
+    """
     period, motion = res.period, res.motion  # type: ignore[attr-defined]
     flanks = res.flanks if getattr(res, "flanks", None) is not None else np.full(period.shape, "")  # type: ignore[attr-defined]
     out = np.empty(period.shape, dtype="U48")
@@ -572,7 +623,7 @@ def compare_map(res: object, curves: Sequence[Curve], params: Mapping[str, float
     params : mapping, optional
         The map's other parameters.
     period : int
-        n of the orbit.
+        The orbit's period n.
     fmu : GearFMU or path, optional
         Default: the built SpurGearMesh.
 

@@ -87,7 +87,28 @@ def split_options(settings: Settings | None, execution: Execution | None,
     """Build the Settings and Execution of a call from objects and/or keyword options.
 
     ``options`` may name any field of either (``transient=``, ``jobs=``, ``out=`` ...); they override
-    the given objects. An unknown option is a TypeError that lists the valid ones.
+    the given objects.
+
+    Parameters
+    ----------
+    settings : Settings or None
+        Given settings.
+    execution : Execution or None
+        Given execution.
+    options : mapping
+        Keyword options.
+
+    Returns
+    -------
+    settings : Settings
+        The settings.
+    execution : Execution
+        The execution.
+
+    Raises
+    ------
+    TypeError
+        An unknown option; the message lists the valid ones.
     """
     s_fields = {f.name for f in dataclasses.fields(Settings)}
     e_fields = {f.name for f in dataclasses.fields(Execution)}

@@ -76,7 +76,22 @@ class SettledRun:
 
 
 def cycles_agree(a: np.ndarray, b: np.ndarray, period: int, ptol: float) -> bool:
-    """Return whether the last ``period`` section points of two windows are one cycle (up to a cyclic shift)."""
+    """Return whether the last ``period`` section points of two windows are one cycle (up to a cyclic shift).
+
+    Parameters
+    ----------
+    a, b : ndarray
+        The section points of the two windows.
+    period : int
+        The cycle's length.
+    ptol : float
+        Relative tolerance.
+
+    Returns
+    -------
+    bool
+        True where they agree.
+    """
     scale = max(1.0, float(np.max(np.ptp(np.vstack([a, b]), axis=0))))
     return bool(np.max(np.abs(canonical_cycle(a, period) - canonical_cycle(b, period))) <= ptol * scale)
 
@@ -98,6 +113,18 @@ def next_transient(t: int, settings: Settings) -> int:
 
     The cap itself is the last; :func:`settled_run` follows this schedule and the probabilities' work
     accounting replays it.
+
+    Parameters
+    ----------
+    t : int
+        The last window's transient.
+    settings : Settings
+        ``record`` and ``settle_cap``.
+
+    Returns
+    -------
+    int
+        The next window's transient.
     """
     return min(max(2 * t, t + settings.record + 1), settings.settle_cap)
 
@@ -112,12 +139,13 @@ def settled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) -
     params : mapping
         Parameter and input values (the initial state included).
     settings : Settings
-        transient (the first window's), record (each window's), the classification settings, settle_cap and
+        Transient (the first window's), record (each window's), the classification settings, settle_cap and
         settle_aperiodic.
 
     Returns
     -------
     SettledRun
+        The last window's run and label, whether it settled, after how many periods, and the spread.
     """
     st = settings
     run, motion, period = classified_run(fmu, params, st.transient, st.record, st.max_period, st.ptol,
@@ -141,6 +169,20 @@ def labelled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) 
 
     The one place where classify and the grid workers choose between the two (``settled`` is None without
     ``settle``).
+
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance (it is reset).
+    params : mapping
+        Parameter and input values.
+    settings : Settings
+        The settings (``settle`` chooses).
+
+    Returns
+    -------
+    SettledRun
+        The run and its label.
     """
     st = settings
     if st.settle:

@@ -60,7 +60,20 @@ class Result:
 
 
 def forcing_period(params: Mapping[str, float] | None = None, model: Model | None = None) -> float:
-    """Return the forcing period 2π/w of ``params`` (default model: SpurGearMesh)."""
+    """Return the forcing period 2π/w of ``params`` (default model: SpurGearMesh).
+
+    Parameters
+    ----------
+    params : mapping, optional
+        Parameter values.
+    model : Model, optional
+        The model (default SpurGearMesh).
+
+    Returns
+    -------
+    float
+        The period.
+    """
     return (model or load_model()).forcing_period(params)
 
 
@@ -70,7 +83,20 @@ def _clearance(fmu: GearFMU) -> float:
 
 
 def result_of(fmu: GearFMU, run: Trajectory) -> Result:
-    """Return the :class:`Result` view of a trajectory's dense trace (recorded on ``fmu``)."""
+    """Return the :class:`Result` view of a trajectory's dense trace (recorded on ``fmu``).
+
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance the trajectory ran on.
+    run : Trajectory
+        A trajectory with a trace.
+
+    Returns
+    -------
+    Result
+        The time history.
+    """
     roles = fmu.model.roles
     tr = run.trace
     nan = np.full(len(run.t) if run.t is not None else 0, np.nan)

@@ -42,7 +42,17 @@ SETTLED_FIELDS = ("settled", "transient", "spread", "guess")
 
 @dataclass(frozen=True)
 class Interval:
-    """A run of equal labels along a sweep, like a row of the paper's Tables 1-3."""
+    """A run of equal labels along a sweep, like a row of the paper's Tables 1-3.
+
+    Parameters
+    ----------
+    start, stop : float
+        The first and last swept value of the run.
+    motion : str
+        The label.
+    period : int or None
+        The period.
+    """
 
     start: float
     stop: float
@@ -56,7 +66,15 @@ class Interval:
 
 
 class Intervals(list[Interval]):
-    """The intervals of a sweep (a list of :class:`Interval`) that prints as a table."""
+    """The intervals of a sweep (a list of :class:`Interval`) that prints as a table.
+
+    Parameters
+    ----------
+    items : iterable of Interval
+        The intervals.
+    param : str
+        The swept parameter (the table's heading).
+    """
 
     def __init__(self, items: Iterable[Interval] = (), param: str = "value") -> None:
         super().__init__(items)
@@ -442,6 +460,18 @@ def default_starts(n: int, *state: float) -> np.ndarray:
 
     d is the number of components of ``state`` (bases 2, 3, 5, ... per component). Deterministic, so that
     multi-start runs are reproducible.
+
+    Parameters
+    ----------
+    n : int
+        Number of states.
+    *state : float
+        The first state (default (0, 0)).
+
+    Returns
+    -------
+    ndarray, shape (n, d)
+        The states.
     """
     first = tuple(float(x) for x in state) or (0.0, 0.0)
     bases = (2, 3, 5, 7, 11, 13, 17, 19)[: len(first)]
@@ -492,6 +522,20 @@ def grid(start: float, stop: float, num: int, digits: int = 12) -> np.ndarray:
 
     ``linspace(0, 1, 101)[67]`` is 0.6699999999999999; rounded it is 0.67, the value a user means. The
     rounded values are the ones that run and are written, so what a file says is exactly what ran.
+
+    Parameters
+    ----------
+    start, stop : float
+        The range.
+    num : int
+        Number of values.
+    digits : int
+        Significant digits kept.
+
+    Returns
+    -------
+    ndarray
+        The values.
     """
     return np.array([float(f"{v:.{digits}g}") for v in np.linspace(start, stop, int(num))])
 

@@ -86,7 +86,18 @@ _WORKER_FMUS: dict[str, Any] = {}  # per worker process: FMU path or sha256 -> G
 
 
 def worker_fmu(fmu: str | bytes) -> Any:
-    """Return this process's instance of ``fmu`` (a path, or the archive's bytes shipped by Dask)."""
+    """Return this process's instance of ``fmu`` (a path, or the archive's bytes shipped by Dask).
+
+    Parameters
+    ----------
+    fmu : str or bytes
+        The FMU's path, or its bytes.
+
+    Returns
+    -------
+    GearFMU
+        The process's instance (made once, then reused).
+    """
     from ..fmi.fmu import GearFMU
 
     if _WORKER_FMUS.get("pid") != os.getpid():  # inherited through fork: start a cache of our own
@@ -264,6 +275,20 @@ def make_executor(jobs: int | None, scheduler: Any, tasks: int) -> _Serial:
 
     Every executor has ``submit``, ``wait_any``, ``capacity`` (the chunks kept in flight, so that memory
     stays flat however long the run), ``fmu_arg`` and ``shutdown``.
+
+    Parameters
+    ----------
+    jobs : int, optional
+        Local processes (None: all cores).
+    scheduler : str or Client, optional
+        A Dask scheduler address or client.
+    tasks : int
+        Chunks to run.
+
+    Returns
+    -------
+    executor
+        A serial, process-pool or Dask executor.
     """
     if scheduler is not None:
         return _Dask(scheduler)
@@ -274,7 +299,25 @@ def make_executor(jobs: int | None, scheduler: Any, tasks: int) -> _Serial:
 
 
 def task_result(f: Future[Any], store: ChunkStore | None) -> Any:
-    """Return the result of a finished task; a dead worker (broken pool, Dask KilledWorker) is :class:`WorkerLost`."""
+    """Return the result of a finished task; a dead worker (broken pool, Dask KilledWorker) is :class:`WorkerLost`.
+
+    Parameters
+    ----------
+    f : Future
+        The finished task.
+    store : ChunkStore, optional
+        The run's chunk store (for the message).
+
+    Returns
+    -------
+    object
+        The task's result.
+
+    Raises
+    ------
+    WorkerLost
+        The worker process died.
+    """
     from concurrent.futures.process import BrokenProcessPool
 
     try:

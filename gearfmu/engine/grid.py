@@ -42,18 +42,34 @@ CHUNK = 8  # fewest points per chunk
 
 
 def chunk_size(n: int) -> int:
-    """Points per chunk for a grid of n points: n/32, within [8, 64].
+    """Return the points per chunk for a grid of n points: n/32, within [8, 64].
 
     A chunk must be long enough that a worker's per-task cost (pickling, scheduling) stays small beside
     its integration (~1.3 ms per point at the benchmark's settings), and short enough to balance the
     workers and to keep a resumed run's lost work small. It depends on n only (never on jobs), so a
     resumed run finds the same chunks.
+
+    Parameters
+    ----------
+    n : int
+        Points of the grid.
+
+    Returns
+    -------
+    int
+        Points per chunk.
     """
     return int(min(64, max(CHUNK, n // 32)))
 
 
 def versions() -> dict[str, str]:
-    """Return the versions a result records (gearfmu, fmpy)."""
+    """Return the versions a result records (gearfmu, fmpy).
+
+    Returns
+    -------
+    dict
+        Package → version.
+    """
     import fmpy
 
     from .. import __version__
@@ -164,7 +180,17 @@ class Grid:
 
 @dataclass(frozen=True)
 class Field:
-    """A per-point result of a worker: its shape at one point, its dtype, and its value where none was computed."""
+    """A per-point result of a worker: its shape at one point, its dtype, and its value where none was computed.
+
+    Parameters
+    ----------
+    shape : tuple of int
+        The shape at one point.
+    dtype : str
+        NumPy dtype.
+    fill : object
+        The value where none was computed.
+    """
 
     shape: tuple[int, ...] = ()
     dtype: str = "f8"
@@ -172,13 +198,43 @@ class Field:
 
 
 class Worker(Protocol):
-    """What the engine runs at each grid point (a picklable object: it travels to the worker processes)."""
+    """What the engine runs at each grid point (a picklable object: it travels to the worker processes).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        A protocol: not instantiated itself.
+    """
 
     def fields(self, model: Model, settings: Any) -> dict[str, Field]:
-        """Return the fields it returns per point."""
+        """Return the fields it returns per point.
+
+        Parameters
+        ----------
+        model : Model
+            The model the grid runs.
+        settings : object
+            The analysis's settings.
+
+        Returns
+        -------
+        dict
+            Field name → :class:`Field`.
+        """
 
     def options(self, model: Model) -> dict[str, float]:
-        """Return the parameter values it needs (e.g. only the tangent vectors it reads); recorded in the metadata."""
+        """Return the parameter values it needs (e.g. only the tangent vectors it reads); recorded in the metadata.
+
+        Parameters
+        ----------
+        model : Model
+            The model the grid runs.
+
+        Returns
+        -------
+        dict
+            Parameter name → value.
+        """
 
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Any
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
@@ -317,7 +373,20 @@ class Chunk:
 
 
 def run_chunk(fmu: str | bytes, chunk: Chunk) -> dict[str, np.ndarray]:
-    """Run one chunk (a worker task): its fields point by point, ``message`` and the ``final`` state."""
+    """Run one chunk (a worker task): its fields point by point, ``message`` and the ``final`` state.
+
+    Parameters
+    ----------
+    fmu : str or bytes
+        The FMU's path, or its bytes.
+    chunk : Chunk
+        The points, the worker and the settings.
+
+    Returns
+    -------
+    dict
+        Field name → array over the chunk's points, with ``message`` and ``final``.
+    """
     g = worker_fmu(fmu)
     n = len(chunk.values)
     out = {k: np.full((n, *f.shape), f.fill, dtype=f.dtype) for k, f in chunk.fields.items()}

@@ -38,7 +38,18 @@ def _describe(value: Any) -> str:
 
 
 def settings_difference(old: Mapping[str, Any], new: Mapping[str, Any]) -> list[str]:
-    """Name every setting that differs between two run configurations, e.g. ``transient (1000 -> 500)``."""
+    """Return every setting that differs between two run configurations, e.g. ``transient (1000 -> 500)``.
+
+    Parameters
+    ----------
+    old, new : mapping
+        The two configurations (``run.json``).
+
+    Returns
+    -------
+    list of str
+        One entry per differing setting.
+    """
     out = []
     for key in sorted(set(old) | set(new)):
         if key not in new:
@@ -131,7 +142,18 @@ class ChunkStore:
         self._written = True
 
     def path(self, index: int) -> Path:
-        """Return the file of chunk ``index``."""
+        """Return the file of chunk ``index``.
+
+        Parameters
+        ----------
+        index : int
+            The chunk.
+
+        Returns
+        -------
+        Path
+            Its file.
+        """
         return self.chunk_dir / f"chunk_{index:06d}.npz"
 
     def load(self, index: int, values: Sequence[float] | None = None) -> dict[str, np.ndarray] | None:
@@ -139,6 +161,18 @@ class ChunkStore:
 
         None when it has not finished, and also, with a one-line report, when the file is damaged,
         truncated, or belongs to another run, another chunk or other values: the caller recomputes it.
+
+        Parameters
+        ----------
+        index : int
+            The chunk.
+        values : sequence of float, optional
+            The values it must hold.
+
+        Returns
+        -------
+        dict or None
+            Its arrays, or None.
         """
         f = self.path(index)
         if self._replacing or not f.is_file():  # a replaced run's chunks are never used
@@ -153,7 +187,15 @@ class ChunkStore:
         return {k: v for k, v in arrays.items() if not k.startswith("_")}
 
     def reject(self, index: int, why: str) -> None:
-        """Report chunk ``index`` as unusable (it is recomputed and overwritten)."""
+        """Report chunk ``index`` as unusable (it is recomputed and overwritten).
+
+        Parameters
+        ----------
+        index : int
+            The chunk.
+        why : str
+            The reason, reported on one line.
+        """
         self.report(f"{self.path(index).name} in {self.chunk_dir} is {why}; recomputing it")
         return None
 
@@ -173,6 +215,15 @@ class ChunkStore:
 
         The first save of a replacing run writes into a staging directory and then exchanges the runs
         (see the class docstring).
+
+        Parameters
+        ----------
+        index : int
+            The chunk.
+        arrays : mapping
+            Its arrays.
+        values : sequence of float
+            The values it holds.
         """
         record = {"_run": np.array(self.run_hash), "_index": np.array(index, dtype=np.int64),
                   "_values": np.asarray(values, dtype=float)}

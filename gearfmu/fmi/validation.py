@@ -28,7 +28,18 @@ MEMORY_BUDGET = 2 * 2**30
 
 
 def values_span(values: Mapping[str, float | Iterable[float]]) -> dict[str, tuple[float, float]]:
-    """Return each name's smallest and largest value (a number, or an iterable of them)."""
+    """Return each name's smallest and largest value (a number, or an iterable of them).
+
+    Parameters
+    ----------
+    values : mapping
+        Name → a number or an iterable of numbers.
+
+    Returns
+    -------
+    dict
+        Name → (smallest, largest).
+    """
     span: dict[str, tuple[float, float]] = {}
     for name, vals in values.items():
         seq = [float(vals)] if isinstance(vals, int | float) else [float(v) for v in vals]  # type: ignore[union-attr]
@@ -92,6 +103,18 @@ def check_out(text: str | os.PathLike[str], option: str = "--out") -> Path:
     A missing directory is created to test it and removed again (with every parent made for the test):
     the run creates it when it writes its first file.
 
+    Parameters
+    ----------
+    text : str or path-like
+        The directory's name.
+    option : str
+        The option it came from (for the message).
+
+    Returns
+    -------
+    Path
+        The directory.
+
     Raises
     ------
     ValueError
@@ -125,12 +148,38 @@ POINT_BYTES = 2 * 8 + 8 + 16 * 4 + 64 * 4 + 8
 
 
 def grid_bytes(points: int, record: int, keep_points: bool = True, dim: int = 2) -> int:
-    """Return the bytes of the result arrays of ``points`` grid points (``record`` section points each)."""
+    """Return the bytes of the result arrays of ``points`` grid points (``record`` section points each).
+
+    Parameters
+    ----------
+    points : int
+        Grid points.
+    record : int
+        Section points per grid point.
+    keep_points : bool
+        Whether the section points are kept.
+    dim : int
+        State dimension.
+
+    Returns
+    -------
+    int
+        Bytes.
+    """
     return int(points) * ((int(record) * dim * 8 if keep_points else 0) + POINT_BYTES)
 
 
 def check_result_size(nbytes: int, what: str, allow_large: bool = False) -> None:
     """Refuse a run whose result arrays would take more than :data:`MEMORY_BUDGET` bytes.
+
+    Parameters
+    ----------
+    nbytes : int
+        The result arrays' size.
+    what : str
+        What is run (for the message).
+    allow_large : bool
+        Run it anyway.
 
     Raises
     ------
