@@ -327,8 +327,7 @@ def api_page() -> str:
                        "user calls is re-exported above, and each name is documented once, where it is defined. Their "
                        "``__all__`` declares what the floors above and extensions (a new worker of the grid engine, "
                        "say) may use.\n\n")
-        title = API_MODULES.get(module) or (mod.__doc__ or module).strip().splitlines()[0].rstrip(".")
-        out.append(_heading(f"{title}: ``{module}``", "~" if floors else "-"))
+        out.append(_heading(f"``{module}``", "~") if floors else _heading(f"{API_MODULES[module]}: ``{module}``", "-"))
         out.append(f".. automodule:: {module}\n   :no-members:\n\n")
         out.extend(_directive(f"{module}.{n}", getattr(mod, n)) for n in names[module])
     return "".join(out)
