@@ -1,15 +1,18 @@
-"""Generated reference pages of the site: the command line and every model's variables.
+"""Generated reference pages of the site: the Python API, the command line and every model's variables.
 
-Both are written at the start of every build into ``docs/reference/generated/`` (not committed), so they cannot
+They are written at the start of every build into ``docs/reference/generated/`` (not committed), so they cannot
 drift from what they describe:
 
+* ``api.rst`` from the modules' ``__all__``: every public name, by autodoc and numpydoc (``gearfmu.__all__``
+  first, then the user-facing modules, then the floors; each name once, where it is defined);
 * ``cli.rst`` from the ``gearfmu`` command's own parser (:func:`gearfmu.cli.build_parser`): every command with
   its description, usage line and every option with its choices, default and help text;
 * ``models.rst`` and one page per model from the model description of the FMU that gearfmu builds (FMI 2.0,
-  Co-Simulation) and the account in :mod:`gearfmu.fmi.documentation` — the same two sources, and the same
-  table (:func:`gearfmu.fmi.documentation.variable_rows`), as the FMU's own ``documentation/index.html``.
+  Co-Simulation) and the account in :mod:`gearfmu.fmi.documentation` — the same two sources, and the same rows
+  (:func:`gearfmu.fmi.documentation.variable_rows`, folded into six columns), as the FMU's own
+  ``documentation/index.html``.
 
-``tests/test_docs.py`` checks that every option and every variable appears on these pages.
+``tests/test_docs.py`` checks that every public name, option and variable appears on these pages.
 """
 
 from __future__ import annotations
