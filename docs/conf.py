@@ -9,7 +9,6 @@ is no network here.
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
@@ -38,15 +37,13 @@ extensions = [
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "tutorials/README.rst", "checks", "auto_tutorials/*.ipynb",
-                    "auto_tutorials/*.py", "auto_tutorials/*.zip", "auto_tutorials/*.md5", "auto_tutorials/*.json"]
+exclude_patterns = ["_build", "tutorials/README.rst"]  # the gallery's README becomes auto_tutorials/index
 root_doc = "index"
 smartquotes = False  # "--option" stays two hyphens (the CLI reference and the guides quote options)
 
 # Markdown (the guide pages and the reports): $...$ maths and anchors for headings down to level 3
 myst_enable_extensions = ["dollarmath", "colon_fence"]
 myst_heading_anchors = 3
-suppress_warnings = ["myst.xref_missing"] if os.environ.get("GEARFMU_DOCS_LAX") else []
 
 # API reference: autodoc + numpydoc, members in source order
 autodoc_member_order = "bysource"
@@ -55,10 +52,10 @@ autodoc_default_options = {"members": True}
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
-#: numpydoc validation of every docstring the reference shows: all checks but these three (docs/api.rst says
+#: numpydoc validation of every docstring the reference shows: all checks but these three (the API page says
 #: why) — SA01 "See Also", EX01 "Examples" (the tutorials are the examples), ES01 "extended summary". PR01 is
-#: not asked of a dataclass whose fields are documented under "Attributes" (tests/test_docstrings.py checks
-#: that every field is).
+#: not asked of a dataclass whose fields are documented under "Attributes" (tests/test_docs.py checks that every
+#: field is).
 numpydoc_validation_checks = {"all", "SA01", "EX01", "ES01"}
 numpydoc_validation_overrides = {"PR01": [r"\nAttributes\n-{4,}\n"]}
 #: Module constants (autodata) carry a ``#:`` comment, which numpydoc cannot see: not validated.
@@ -71,13 +68,7 @@ sphinx_gallery_conf = {
     "filename_pattern": r"/tutorial_",
     "within_subsection_order": "FileNameSortKey",
     "download_all_examples": False,
-    "abort_on_example_error": True,
-    "only_warn_on_example_error": False,
-    "remove_config_comments": True,
-    "matplotlib_animations": False,
-    "image_scrapers": ("matplotlib",),
-    "show_memory": False,
-    "min_reported_time": 1,
+    "abort_on_example_error": True,  # a tutorial that fails fails the build
     "reset_modules_order": "both",
 }
 
@@ -86,6 +77,4 @@ html_title = f"gearfmu {release}"
 
 html_static_path = ["_static"]
 html_css_files = ["gearfmu.css"]
-html_extra_path: list[str] = []
-html_last_updated_fmt = None
 html_show_sourcelink = False

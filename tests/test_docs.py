@@ -103,6 +103,21 @@ def test_the_api_page_has_every_public_name():
     for module, members in names.items():
         for n in members:
             assert re.search(rf"^\.\. auto(class|function|data):: {re.escape(module)}\.{re.escape(n)}$", page, re.M), n
+    # independently of the generator: every module's __all__, each name documented at the top or in its module
+    import pkgutil
+
+    shown = set(re.findall(r"^\.\. auto(?:class|function|data):: (\S+)$", page, re.M))
+    top = {id(getattr(gearfmu, n)) for n in names["gearfmu"]}
+    for info in pkgutil.walk_packages(gearfmu.__path__, "gearfmu."):
+        if info.name.endswith("__main__"):
+            continue
+        mod = importlib.import_module(info.name)
+        for n in getattr(mod, "__all__", []):
+            obj = getattr(mod, n)
+            home = getattr(obj, "__module__", info.name) if inspect.isclass(obj) or callable(obj) else info.name
+            if id(obj) in top or home != info.name:
+                continue  # documented at the top, or where it is defined
+            assert f"{info.name}.{n}" in shown, f"{info.name}.{n} is not on the API page"
 
 
 def public_objects() -> list[tuple[str, object]]:

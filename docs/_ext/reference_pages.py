@@ -82,6 +82,13 @@ def option_rows(parser: argparse.ArgumentParser) -> list[tuple[str, str, str, st
     return rows
 
 
+def _options(parser: argparse.ArgumentParser) -> str:
+    """Return a parser's usage line and its table of options."""
+    usage = parser.format_usage().strip().replace("\n", "\n   ")
+    return (f".. code-block:: text\n\n   {usage}\n\n"
+            + _table(("option", "value", "default", "meaning"), option_rows(parser), "20 15 10 55", literal=3))
+
+
 def cli_page() -> str:
     """Return the reStructuredText page of the ``gearfmu`` command line."""
     from gearfmu.cli import build_parser
@@ -93,14 +100,12 @@ def cli_page() -> str:
            "Every command prints its help with ``--help``; this page is generated from the same parser at every "
            "build, so it lists every option the installed command has. Usage errors are one line on stderr and "
            "exit 2; failures exit 1 (:doc:`../../guide/python`).\n\n",
-           ".. code-block:: text\n\n   " + parser.format_usage().strip().replace("\n", "\n   ") + "\n\n",
-           _table(("option", "value", "default", "meaning"), option_rows(parser), "20 15 10 55", literal=3)]
+           _options(parser)]
     for name, summary, sub in _commands(parser):
         out.append(f".. _cli-{name}:\n\n")
         out.append(_heading(f"``gearfmu {name}``", "-"))
         out.append(_escape(sub.description or summary) + "\n\n")
-        out.append(".. code-block:: text\n\n   " + sub.format_usage().strip().replace("\n", "\n   ") + "\n\n")
-        out.append(_table(("option", "value", "default", "meaning"), option_rows(sub), "20 15 10 55", literal=3))
+        out.append(_options(sub))
     return "".join(out)
 
 
@@ -143,8 +148,8 @@ def model_page(model: str) -> str:
         _escape(about.integration), "\n\n",
         _heading("Variables", "-"),
         "Every value a parameter or input may take is checked against its range; a value outside it is refused "
-        "with a message naming the variable, the value and the range, and changes nothing. The same table is the "
-        "FMU's own ``documentation/index.html``.\n\n",
+        "with a message naming the variable, the value and the range, and changes nothing. The same rows as the "
+        "FMU's own ``documentation/index.html``, in six columns.\n\n",
         _table(*_compact(VARIABLE_COLUMNS, variable_rows(m)), "16 14 10 9 12 39"),
         _heading("Default experiment", "-"),
         f"Start time {start:g}, stop time {stop:g}, communication step {step:g}. Instantiation token "
@@ -163,24 +168,21 @@ def models_index(models: tuple[str, ...]) -> str:
             + f".. toctree::\n   :maxdepth: 1\n\n{entries}\n")
 
 
-def write_pages(target: Path = GENERATED) -> list[Path]:
+def write_pages(target: Path = GENERATED) -> None:
     """Write the generated pages (only those whose text changed, so Sphinx rebuilds only what changed)."""
     from gearfmu.fmi.build import MODELS
 
     pages = {"api.rst": api_page(), "cli.rst": cli_page(), "models.rst": models_index(MODELS)}
     pages.update({f"{m}.rst": model_page(m) for m in MODELS})
     target.mkdir(parents=True, exist_ok=True)
-    written = []
     for name, text in pages.items():
         path = target / name
         if not path.is_file() or path.read_text(encoding="utf-8") != text:
             path.write_text(text, encoding="utf-8")
-        written.append(path)
-    return written
 
 
-#: The user-facing modules beside the top level, with their titles (the floors below, ``gearfmu.analysis``,
-#: ``gearfmu.engine`` and ``gearfmu.fmi``, are re-exported at the top where a user calls them).
+#: The user-facing modules beside the top level, with their titles, in the page's order; every other module with
+#: an ``__all__`` follows them under "The floors below".
 API_MODULES = {
     "gearfmu.cosim": "Co-simulation and SSP packages",
     "gearfmu.stiffness": "Gear geometry, mesh stiffness and tolerances",

@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
+from gearfmu.analysis.motion import motion_label
 from gearfmu.stiffness import mesh_stiffness
 
 pair = gearfmu.GearPair(module=0.004, z1=25, z2=50, face_width=0.015)
@@ -78,9 +79,8 @@ param, omega_h = gp.model_value("speed", speeds)
 others = {k: v for k, v in gp.params.items() if k != param}           # the swept one is not fixed
 mp = gearfmu.map2d(param, omega_h, "dT", np.linspace(20, 120, 11), others, transient=300, record=32,
                    jobs=2, progress=False)
-names = np.array([[f"period-{p:g}" if m == "periodic" else m for m, p in zip(rm, rp, strict=True)]
-                  for rm, rp in zip(np.asarray(mp.motion), np.asarray(mp.period), strict=True)])
-labels = sorted(set(names.ravel()))
+names = np.vectorize(motion_label)(mp.motion, mp.period)         # "period-n", "chaotic", ...
+labels = sorted({str(n) for n in names.ravel()})
 print(names.shape, "(ΔT values, speeds):", {lab: int(np.sum(names == lab)) for lab in labels})
 code = np.vectorize(labels.index)(names)
 fig, ax = plt.subplots(figsize=(7, 3.5))

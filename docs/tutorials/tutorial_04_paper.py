@@ -17,6 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
+from gearfmu.analysis.motion import motion_label
 from gearfmu.plots import bifurcation_figure
 
 quick = {"transient": 400, "record": 32, "settle_cap": 3200, "jobs": 2, "progress": False}
@@ -34,18 +35,11 @@ values = np.linspace(0.0, 0.8, 401)
 ours = gearfmu.sweep("s", values, {"dT": 50.0}, **quick)
 print(ours.intervals())
 cen = gearfmu.census("s", values[::8], {"dT": 50.0}, starts=8, **quick)
-
-
-def label(motion: str, period: float) -> str:
-    """Return the paper's name of a motion."""
-    return f"period-{period:g}" if motion == "periodic" else motion
-
-
 print(f"{'paper row':28s} {'from rest':>10s}  {'from some of 8 starts':>22s}")
 for lo, hi, claim in PAPER_TABLE2:
-    rest = [label(m, p) == claim for v, m, p in zip(values, ours.motion[:, 0], ours.period[:, 0], strict=True)
+    rest = [motion_label(m, p) == claim for v, m, p in zip(values, ours.motion[:, 0], ours.period[:, 0], strict=True)
             if lo <= v <= hi]
-    some = [any(label(a.motion, a.period) == claim for a in row) for v, row in
+    some = [any(motion_label(a.motion, a.period) == claim for a in row) for v, row in
             zip(cen.values, cen.attractors, strict=True) if lo <= v <= hi]
     share = f"{np.mean(some):.0%}" if some else "(no census value)"
     print(f"{f'{lo:g}-{hi:g} {claim}':28s} {np.mean(rest):>10.0%}  {share:>22s}")
