@@ -10,7 +10,8 @@ import json
 import math
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import NoReturn
 
@@ -156,27 +157,31 @@ def _cmd_build(args: argparse.Namespace) -> int:
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .analysis.simulation import forcing_period, simulate
-    from .fmi.validation import check_out
-    from .plots import time_history_figure
 
-    out = check_out(args.out)
     params = _parameters(args)
     period = forcing_period(params)
-    res = simulate(params, t_end=(args.transient + args.periods) * period, t_start=args.transient * period,
-                   dt=period / args.samples)
-    out.mkdir(parents=True, exist_ok=True)
-    data = out / "time_history.csv"
-    roles = res.roles  # the columns are named by the model that ran
-    header = ",".join(["t", *roles.state, roles.force or "force", roles.contact or "region"])
+    with _run_directory(args, "simulate") as out:
+        res = simulate(params, t_end=(args.transient + args.periods) * period, t_start=args.transient * period,
+                       dt=period / args.samples)
+        figure = _write_time_history(res, out, args)
+    print(Path(args.out) / figure.name)
+    return 0
+
+
+def _write_time_history(res: object, out: Path, args: argparse.Namespace) -> Path:
     import numpy as np
 
-    states = [res.states[n] for n in roles.state] if res.states else [res.x, res.v]  # every state variable
-    np.savetxt(data, np.column_stack([res.t, *states, res.mesh_force, res.contact]), delimiter=",",
-               header=header, comments="")
+    from .plots import time_history_figure
+
+    data = out / "time_history.csv"
+    roles = res.roles  # type: ignore[attr-defined]  # the columns are named by the model that ran
+    header = ",".join(["t", *roles.state, roles.force or "force", roles.contact or "region"])
+    states = [res.states[n] for n in roles.state] if res.states else [res.x, res.v]  # type: ignore[attr-defined]
+    np.savetxt(data, np.column_stack([res.t, *states, res.mesh_force, res.contact]),  # type: ignore[attr-defined]
+               delimiter=",", header=header, comments="")
     figure = _save_figure(time_history_figure(res), out / "time_history.png", args)
-    (out / "params.json").write_text(json.dumps(res.params, indent=1, sort_keys=True))
-    print(figure)
-    return 0
+    (out / "params.json").write_text(json.dumps(res.params, indent=1, sort_keys=True))  # type: ignore[attr-defined]
+    return figure
 
 
 def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256) -> None:
@@ -198,11 +203,36 @@ def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: 
 
 #: The --resume/--force contract, in every run command's --help and in docs/guide/python.md.
 RUN_DIRECTORY_HELP = (
-    "--out DIR holds one run: its settings (run.json), its finished chunks (chunks/) and its result files. "
-    "A second run into the same DIR is refused unless one of these is given: --resume finishes the run in "
-    "DIR (same settings; finished chunks are not recomputed); --force replaces it, deleting nothing until "
-    "the new run's first chunk is written (a refused or failed start leaves DIR as it was). --resume and "
-    "--force exclude each other.")
+    "--out DIR holds one run: its result files (and, for the commands that stream chunks, run.json and chunks/). "
+    "A second run into a DIR that holds a run is refused, naming the command that made it, unless one of these is "
+    "given: --resume (where the command has it) finishes the run in DIR (same settings; finished chunks are not "
+    "recomputed); --force replaces it: the new run is computed beside the old one and exchanged with it only once "
+    "it has completed, so a refused, failed, interrupted or killed run leaves the old run as it was. A run in "
+    "which no value could be computed fails (exit 2) and keeps the old run. --resume and --force exclude each "
+    "other.")
+
+
+@contextmanager
+def _run_directory(args: argparse.Namespace, command: str) -> Iterator[Path]:
+    """Enter --out under the run-directory contract (:class:`gearfmu.engine.rundir.RunDirectory`).
+
+    Yields where the command writes (the staging folder of a --force), and sets ``args.work`` and
+    ``args.work_resume`` for :func:`_execution`.
+    """
+    from .engine.rundir import RunDirectory
+    from .fmi.validation import check_out
+
+    check_out(args.out)
+    resume = bool(getattr(args, "resume", False))
+    rd = RunDirectory(args.out, command, resume=resume, force=bool(getattr(args, "force", False)))
+    with rd as work:
+        args.work, args.work_resume = work, resume and not rd.staged
+        yield work
+
+
+def _add_force_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--force", action="store_true",
+                   help="replace the run in --out (kept until the new run has completed)")
 
 
 def _add_parallel_options(p: argparse.ArgumentParser) -> None:
@@ -212,8 +242,7 @@ def _add_parallel_options(p: argparse.ArgumentParser) -> None:
                         "(needs pip install 'gearfmu[distributed]')")
     again = p.add_mutually_exclusive_group()
     again.add_argument("--resume", action="store_true", help="finish the interrupted run in --out")
-    again.add_argument("--force", action="store_true",
-                       help="replace the run in --out (kept until the new run's first chunk is written)")
+    _add_force_option(again)
     p.add_argument("--allow-large", action="store_true",
                    help="run a grid whose result arrays exceed the 2 GiB memory budget")
     p.add_argument("--out", required=True, help="output directory (see below)")
@@ -245,12 +274,10 @@ def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = 
 
 def _execution(args: argparse.Namespace) -> object:
     from .engine.execution import Execution
-    from .fmi.validation import check_out
 
-    check_out(args.out)
     if args.scheduler is not None:
         _require_distributed()
-    return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume, force=args.force,
+    return Execution(jobs=args.jobs, scheduler=args.scheduler, out=args.work, resume=args.work_resume,
                      allow_large=args.allow_large)
 
 
@@ -307,12 +334,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     from .analysis.sweep import grid, sweep
     from .plots import bifurcation_figure
 
-    ex = _execution(args)
     _grid_size(args, args.num * (args.starts or 1), True, f"a sweep of {args.num} values x {args.starts or 1} starts")
     values = grid(args.start, args.stop, args.num)
-    res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
-                settings=_settings(args), execution=ex)
-    _save_figure(bifurcation_figure(res), Path(args.out) / "bifurcation.png", args)
+    with _run_directory(args, "sweep") as out:
+        res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
+                    settings=_settings(args), execution=_execution(args))
+        _save_figure(bifurcation_figure(res), out / "bifurcation.png", args)
     print(res.intervals())
     _report_invalid(*res.invalid(), len(values))
     print(Path(args.out) / "sweep.npz")
@@ -323,13 +350,13 @@ def _cmd_map(args: argparse.Namespace) -> int:
     from .analysis.sweep import grid, map2d
     from .plots import lle_map_figure
 
-    ex = _execution(args)
     _grid_size(args, args.xnum * args.ynum, False, f"a map of {args.xnum} x {args.ynum} values")
     xs = grid(args.xstart, args.xstop, args.xnum)
     ys = grid(args.ystart, args.ystop, args.ynum)
-    res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args), execution=ex,
-                flanks=args.flanks)
-    _save_figure(lle_map_figure(res), Path(args.out) / "lle_map.png", args)
+    with _run_directory(args, "map") as out:
+        res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args),
+                    execution=_execution(args), flanks=args.flanks)
+        _save_figure(lle_map_figure(res), out / "lle_map.png", args)
     _report_invalid(*res.invalid(), len(xs) * len(ys))
     print(Path(args.out) / "map.npz")
     return 0
@@ -339,17 +366,16 @@ def _cmd_panel(args: argparse.Namespace) -> int:
     import numpy as np
 
     from .analysis.motion import panel
-    from .fmi.validation import check_out
     from .plots import panel_figure
 
-    out = check_out(args.out)
-    res, motion = panel(_parameters(args), transient=args.transient, record=args.record, periods=args.periods)
-    out.mkdir(parents=True, exist_ok=True)
-    _save_figure(panel_figure(res, motion.points, motion), out / "panel.png", args)
-    np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
-             poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
+    params = _parameters(args)
+    with _run_directory(args, "panel") as out:
+        res, motion = panel(params, transient=args.transient, record=args.record, periods=args.periods)
+        _save_figure(panel_figure(res, motion.points, motion), out / "panel.png", args)
+        np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
+                 poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
     print(motion)
-    print(out / "panel.png")
+    print(Path(args.out) / "panel.png")
     return 0
 
 
@@ -393,16 +419,16 @@ def _cmd_orbit(args: argparse.Namespace) -> int:
 
 def _cmd_continue(args: argparse.Namespace) -> int:
     from .analysis.orbits import continuation
-    from .fmi.validation import check_out
     from .plots import continuation_figure
 
-    out = check_out(args.out)
     overlay = _overlay(args.overlay, args.param)
     params = _parameters(args, {args.param: [args.start, args.stop]})
     guess = _guess(args.guess)
-    branch = continuation(args.param, args.start, args.stop, params, period=args.period, guess=guess,
-                          switch=args.switch, out=out)
-    _save_figure(continuation_figure(branch, overlay), out / "continuation.png", args)
+    with _run_directory(args, "continue") as work:
+        branch = continuation(args.param, args.start, args.stop, params, period=args.period, guess=guess,
+                              switch=args.switch, out=work)
+        _save_figure(continuation_figure(branch, overlay), work / "continuation.png", args)
+    out = Path(args.out)
     bifs = [{"kind": f.kind, "value": f.value, "point": f.point.tolist(), "multipliers": _complex_pairs(f.multipliers),
              "period": n, "detail": f.detail} for n, f in branch.all_bifurcations()]
     if args.json:
@@ -495,10 +521,9 @@ def _print_curve(c: object) -> None:
 def _cmd_boundary(args: argparse.Namespace) -> int:
     from .analysis.boundaries import boundary
     from .analysis.orbits import ContinuationOptions
-    from .fmi.validation import check_out
     from .plots import regimes_figure
 
-    out = check_out(args.out)
+    out = Path(args.out)
     box = _box(args)
     params = _parameters(args, {args.p1: list(box[0]), args.p2: list(box[1])})
     test = _grazing_key(args.grazing)
@@ -509,10 +534,12 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
     else:
         start = [0.5 * (box[0][0] + box[0][1]), 0.5 * (box[1][0] + box[1][1])]
     period = args.period or getattr(start, "period", 1)
-    curve = boundary(args.kind, args.p1, args.p2, start, params, bounds=box, period=period, grazing=test,
-                     options=ContinuationOptions(max_points=args.max_points, tol=1e-11), out=out)
-    fig = _save_figure(regimes_figure([curve], title=f"{curve.label} in ({args.p1}, {args.p2})"),
-                       out / "boundary.png", args)
+    with _run_directory(args, "boundary") as work:
+        curve = boundary(args.kind, args.p1, args.p2, start, params, bounds=box, period=period, grazing=test,
+                         options=ContinuationOptions(max_points=args.max_points, tol=1e-11), out=work)
+        fig = _save_figure(regimes_figure([curve], title=f"{curve.label} in ({args.p1}, {args.p2})"),
+                           work / "boundary.png", args)
+    fig = out / fig.name
     if args.json:
         print(json.dumps({"curves": [_curve_json(curve)]}))
         return 0
@@ -526,10 +553,9 @@ def _cmd_regimes(args: argparse.Namespace) -> int:
     from .analysis.orbits import ContinuationOptions
     from .analysis.regimes import regimes
     from .analysis.sweep import MapResult
-    from .fmi.validation import check_out
     from .plots import regimes_figure
 
-    out = check_out(args.out)
+    out = Path(args.out)
     box = _box(args)
     params = _parameters(args, {args.p1: list(box[0]), args.p2: list(box[1])})
     overlay = None
@@ -540,11 +566,13 @@ def _cmd_regimes(args: argparse.Namespace) -> int:
             raise FileNotFoundError(2, "--overlay: no such file", args.overlay) from None
         if (overlay.px, overlay.py) != (args.p1, args.p2):
             raise ValueError(f"--overlay {args.overlay} maps ({overlay.px}, {overlay.py}), not ({args.p1}, {args.p2})")
-    reg = regimes(args.p1, box[0], args.p2, box[1], params, period=args.period, seeds=args.seeds,
-                  resolution=args.resolution, cascade=args.cascade, overlay=overlay,
-                  options=ContinuationOptions(max_points=args.max_points, tol=1e-11), out=out)
-    fig = _save_figure(regimes_figure(reg.curves, reg, title=f"Regimes of the period-{args.period} orbit in "
-                                      f"({args.p1}, {args.p2})"), out / "regimes.png", args)
+    with _run_directory(args, "regimes") as work:
+        reg = regimes(args.p1, box[0], args.p2, box[1], params, period=args.period, seeds=args.seeds,
+                      resolution=args.resolution, cascade=args.cascade, overlay=overlay,
+                      options=ContinuationOptions(max_points=args.max_points, tol=1e-11), out=work)
+        fig = _save_figure(regimes_figure(reg.curves, reg, title=f"Regimes of the period-{args.period} orbit in "
+                                          f"({args.p1}, {args.p2})"), work / "regimes.png", args)
+    fig = out / fig.name
     if args.json:
         print(json.dumps({"curves": [_curve_json(c) for c in reg.curves], "crossings": reg.crossings,
                           "skipped": reg.skipped, "regions": reg.as_dict()["regions"]}))
@@ -567,7 +595,9 @@ def _add_box(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
     p.add_argument("--max-points", type=_integer(2, 100000), default=2000,
                    help="most points per curve and direction (default 2000)")
-    p.add_argument("--out", required=True, help="output directory")
+    p.add_argument("--out", required=True, help="output directory (see below)")
+    _add_force_option(p)
+    p.epilog = RUN_DIRECTORY_HELP
     _add_figure_options(p)
 
 
@@ -644,30 +674,28 @@ def _cmd_probability(args: argparse.Namespace) -> int:
     cells = int(np.prod([len(v) for v in axes.values()])) if axes else 1
     _grid_size(args, cells * (args.n or 256) * (17 if args.starts == "worst" else 1), False,
                f"{args.n or 256} samples x {cells} operating points")
-    ex = _execution(args)
-    common = dict(method=args.method, n=args.n, seed=args.seed, sampler=args.sampler, starts=args.starts,
-                  settings=_settings(args), execution=ex)
-    run = {2: _probability_map_run, 1: _probability_line_run, 0: _probability_run}[len(axes)]
-    result, text = run(args, dists, params, axes, common)
+    with _run_directory(args, "probability") as out:
+        common = dict(method=args.method, n=args.n, seed=args.seed, sampler=args.sampler, starts=args.starts,
+                      settings=_settings(args), execution=_execution(args))
+        run = {2: _probability_map_run, 1: _probability_line_run, 0: _probability_run}[len(axes)]
+        result, text = run(args, out, dists, params, axes, common)
     print(json.dumps(result) if args.json else text)
     return 0
 
 
-def _probability_run(args: argparse.Namespace, dists: dict, params: dict, axes: dict, common: dict
+def _probability_run(args: argparse.Namespace, out: Path, dists: dict, params: dict, axes: dict, common: dict
                      ) -> tuple[dict[str, object], str]:
     from .analysis.probability import probability
     from .plots import probability_figure
 
-    out = Path(args.out)
     r = probability(args.event, dists, params, **common)
-    out.mkdir(parents=True, exist_ok=True)  # the boundary method writes no chunks
-    fig = _save_figure(probability_figure(r), out / "probability.png", args)
+    fig = Path(args.out) / _save_figure(probability_figure(r), out / "probability.png", args).name
     return r.as_dict(), (f"P({args.event}) = {r.estimate:.4f}, 95 % interval [{r.interval[0]:.4f}, "
                          f"{r.interval[1]:.4f}] ({r.method}; {r.runs} runs, {r.periods:.3g} forcing periods; "
                          f"{r.note})\n{fig}")
 
 
-def _probability_line_run(args: argparse.Namespace, dists: dict, params: dict, axes: dict, common: dict
+def _probability_line_run(args: argparse.Namespace, out: Path, dists: dict, params: dict, axes: dict, common: dict
                           ) -> tuple[dict[str, object], str]:
     from .analysis.probability import probability
 
@@ -677,19 +705,19 @@ def _probability_line_run(args: argparse.Namespace, dists: dict, params: dict, a
     rows = [probability(args.event, dists, {**params, px: float(x)}, **one) for x in xs]
     each = [r.as_dict() for r in rows]  # per value: estimate, interval, runs, method, ...
     result = {"param": px, "values": xs.tolist(), **{k: [e[k] for e in each] for k in each[0]}}
-    _write_json(Path(args.out) / "probability_line.json", result)
+    _write_json(out / "probability_line.json", result)
     return result, "\n".join(f"{px} = {x:.6g}: {r.estimate:.4f} [{r.interval[0]:.4f}, {r.interval[1]:.4f}] "
                              f"({r.method})" for x, r in zip(xs, rows, strict=True))
 
 
-def _probability_map_run(args: argparse.Namespace, dists: dict, params: dict, axes: dict, common: dict
+def _probability_map_run(args: argparse.Namespace, out: Path, dists: dict, params: dict, axes: dict, common: dict
                          ) -> tuple[dict[str, object], str]:
     from .analysis.probability_map import probability_map
     from .plots import probability_map_figure
 
     (px, xs), (py, ys) = axes.items()
     pm = probability_map(args.event, dists, px, xs, py, ys, params, **common)
-    fig = _save_figure(probability_map_figure(pm), Path(args.out) / "probability_map.png", args)
+    fig = Path(args.out) / _save_figure(probability_map_figure(pm), out / "probability_map.png", args).name
     return pm.as_dict(), f"{args.event}: probability over {px} x {py} ({pm.runs} runs), {fig}"
 
 
@@ -740,11 +768,10 @@ def _cmd_basins(args: argparse.Namespace) -> int:
     if len(args.num) > 2:
         raise ValueError(f"basins --num takes N (a square grid) or NX NV, not {len(args.num)} numbers")
     num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
-    _execution(args)
-    res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, settings=_settings(args),
-                 jobs=args.jobs, scheduler=args.scheduler, out=args.out, resume=args.resume, force=args.force,
-                 allow_large=args.allow_large)
-    figure = _save_figure(basins_figure(res), Path(args.out) / "basins.png", args)
+    with _run_directory(args, "basins") as out:
+        res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, settings=_settings(args),
+                     execution=_execution(args))
+        figure = Path(args.out) / _save_figure(basins_figure(res), out / "basins.png", args).name
     for a in res.attractors:
         print(f"attractor {a.id}: {a.label} (lambda_max {a.lambda_max:+.4f})")
     print(figure)
@@ -756,12 +783,12 @@ def _cmd_census(args: argparse.Namespace) -> int:
     from .analysis.sweep import grid
     from .plots import census_figure
 
-    ex = _execution(args)
     _grid_size(args, args.num * args.starts, True, f"a census of {args.num} values x {args.starts} starts")
     values = grid(args.start, args.stop, args.num)
-    res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
-                 execution=ex)
-    figure = _save_figure(census_figure(res), Path(args.out) / "census.png", args)
+    with _run_directory(args, "census") as out:
+        res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
+                     execution=_execution(args))
+        figure = Path(args.out) / _save_figure(census_figure(res), out / "census.png", args).name
     for v, row in zip(res.values, res.attractors, strict=True):
         print(f"{v:10.5g}  " + "; ".join(f"#{a.id} {a.label}" for a in row))
     print(figure)
@@ -842,7 +869,9 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     c.add_argument("--switch", action="store_true", help="follow the doubled branch at a period doubling")
     c.add_argument("--overlay", metavar="DIR/sweep.npz",
                    help="a sweep to draw underneath (gearfmu sweep ... --out DIR)")
-    c.add_argument("--out", required=True, help="output directory")
+    c.add_argument("--out", required=True, help="output directory (see below)")
+    _add_force_option(c)
+    c.epilog = RUN_DIRECTORY_HELP
     c.add_argument("--json", action="store_true",
                    help="print {bifurcations: [{kind, value, point, multipliers}, ...]}")
     _add_figure_options(c)
@@ -904,7 +933,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--transient", type=NONNEGATIVE, default=200, help="forcing periods skipped (default 200)")
     s.add_argument("--periods", type=POSITIVE, default=20, help="forcing periods recorded (default 20)")
     s.add_argument("--samples", type=POSITIVE, default=64, help="samples per forcing period (default 64)")
-    s.add_argument("--out", default="out", help="output directory (default out)")
+    s.add_argument("--out", default="out", help="output directory (default out; see below)")
+    _add_force_option(s)
+    s.epilog = RUN_DIRECTORY_HELP
     _add_figure_options(s)
     s.set_defaults(func=_cmd_simulate)
 
@@ -953,7 +984,9 @@ def build_parser() -> argparse.ArgumentParser:
                                    "DIR/panel.png and DIR/panel.npz.")
     _add_run_options(q)
     q.add_argument("--periods", type=POSITIVE, default=40, help="forcing periods in the time history (default 40)")
-    q.add_argument("--out", required=True, help="output directory")
+    q.add_argument("--out", required=True, help="output directory (see below)")
+    _add_force_option(q)
+    q.epilog = RUN_DIRECTORY_HELP
     _add_figure_options(q)
     q.set_defaults(func=_cmd_panel)
     _add_attractor_commands(sub)

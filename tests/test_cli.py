@@ -23,11 +23,13 @@ def test_help(command):
     assert "usage: gearfmu" in run(command, "--help").stdout
 
 
-@pytest.mark.parametrize("command", ["sweep", "map", "basins", "census"])
+@pytest.mark.parametrize("command", ["simulate", "panel", "sweep", "map", "basins", "census", "continue", "boundary",
+                                     "regimes", "probability"])
 def test_help_says_what_resume_and_force_do(command):
     text = " ".join(run(command, "--help").stdout.split())
-    assert "--resume finishes the run in DIR" in text and "--force replaces it, deleting nothing until the new " \
-        "run's first chunk is written" in text and "--resume and --force exclude each other" in text
+    assert "--resume (where the command has it) finishes the run in DIR" in text and "--force replaces it: the new " \
+        "run is computed beside the old one and exchanged with it only once it has completed" in text
+    assert "--force" in text.split("--out DIR holds")[0]  # every command that writes --out takes --force
 
 
 def test_classify_json():
@@ -143,7 +145,7 @@ CLI_ERRORS = [
     (["classify", "--set", "x=1"], 2, "'x' is an output of SpurGearMesh"),
     (["sweep", "s", "0", "1", "--num", "3", "--set", "xi=-1", "--out", "OUT"], 2, "xi = -1 is invalid"),
     (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "OUT", "--resume"], 2, "holds no run to resume"),
-    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN"], 2, "holds a run already"),
+    (["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", "RUN"], 2, "holds a run of 'gearfmu sweep' already"),
     (["sweep", "s", "0", "2", "--num", "3", *QUICK, "--out", "RUN", "--resume"], 2,
      "other settings: values"),
     (["sweep", "s", "0", "1", "--num", "3", "--transient", "7", "--record", "4", "--jobs", "1", "--out", "RUN",
@@ -223,7 +225,7 @@ def snapshot(directory):
     return {str(p.relative_to(directory)): p.read_bytes() for p in sorted(directory.rglob("*")) if p.is_file()}
 
 
-def test_force_keeps_the_old_run_until_the_new_one_has_a_chunk(tmp_path):
+def test_force_keeps_the_old_run_until_the_new_one_has_completed(tmp_path):
     """--force on a finished run deletes nothing up front, and replaces every result file."""
     args = ["sweep", "s", "0", "1", "--num", "3", *QUICK, "--out", str(tmp_path)]
     run(*args)
@@ -324,7 +326,7 @@ RUN_COMMANDS = {
 
 
 @pytest.mark.parametrize("command", list(RUN_COMMANDS))
-def test_force_keeps_every_run_commands_old_run_until_the_new_one_has_a_chunk(tmp_path, command, capsys):
+def test_force_keeps_every_run_commands_old_run_until_the_new_one_has_completed(tmp_path, command, capsys):
     """Map, basins and census: a refused --force changes nothing; a good one replaces all."""
     from gearfmu import cli
 

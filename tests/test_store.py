@@ -5,6 +5,7 @@ import os
 import numpy as np
 import pytest
 
+from gearfmu.engine.rundir import NoResultError, RunDirectory, held_run, recover, require_values
 from gearfmu.engine.store import (
     ChunkStore,
     NoRunError,
@@ -110,46 +111,106 @@ def test_other_settings_are_named_and_force_replaces(tmp_path):
     assert settings_difference({"a": {"b": 1}}, {"a": {"b": 2}}) == ["a.b (1 -> 2)"]
 
 
-def test_force_deletes_nothing_before_the_new_runs_first_chunk(tmp_path):
-    """The old run (settings, chunks, result files) stays whole until a new chunk is written."""
+def snapshot(run):
+    return {str(p.relative_to(run)): p.read_bytes() for p in sorted(run.rglob("*")) if p.is_file()}
+
+
+def test_force_keeps_the_old_run_until_the_new_one_has_completed(tmp_path):
+    """The old run (settings, chunks, result files) stays whole while the new one runs beside it."""
     stored_run(tmp_path)
     run = tmp_path / "run"
     (run / "sweep.npz").write_bytes(b"old result")
     (run / "bifurcation.png").write_bytes(b"old figure")
     (run / "notes.txt").write_text("the user's own file")
-    before = {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()}
-    new = ChunkStore(run, dict(CONFIG, transient=500), resume=False, force=True)
-    assert all(new.load(i) is None for i in range(3))  # the old chunks are not used, nor reported
-    assert {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()} == before
-    new.save(1, {"period": np.array([7])}, [0.5])
+    before = snapshot(run)
+    with RunDirectory(run, "sweep", force=True) as work:
+        assert work != run and work.parent == run and not any(work.iterdir())  # a fresh staging folder
+        new = ChunkStore(work, dict(CONFIG, transient=500), resume=False)
+        assert all(new.load(i) is None for i in range(3))
+        new.save(1, {"period": np.array([7])}, [0.5])
+        (work / "sweep.npz").write_bytes(b"new result")
+        assert {k: v for k, v in snapshot(run).items() if not k.startswith(".gearfmu")} == before
     names = sorted(str(p.relative_to(run)) for p in run.rglob("*"))
-    assert names == ["chunks", "chunks/chunk_000001.npz", "notes.txt", "run.json"]  # no stale result, no staging
+    assert names == ["chunks", "chunks/chunk_000001.npz", "notes.txt", "run.json", "sweep.npz"]  # no stale figure
     assert '"transient": 500' in (run / "run.json").read_text()
     again = ChunkStore(run, dict(CONFIG, transient=500), resume=True)
     assert list(again.load(1, [0.5])["period"]) == [7]
     with pytest.raises(ValueError, match="exclude each other"):
-        ChunkStore(run, CONFIG, resume=True, force=True)
+        RunDirectory(run, "sweep", resume=True, force=True)
 
 
-def test_a_failed_exchange_puts_the_old_run_back(tmp_path, monkeypatch):
+def test_a_failed_or_interrupted_replacement_leaves_the_old_run(tmp_path):
+    stored_run(tmp_path)
+    run = tmp_path / "run"
+    before = snapshot(run)
+    for error in (OSError("disk gone"), KeyboardInterrupt(), NoResultError("nothing computed")):
+        with pytest.raises(type(error)), RunDirectory(run, "sweep", force=True) as work:
+            ChunkStore(work, dict(CONFIG, transient=500), resume=False).save(0, {"period": np.array([7])}, [0.0])
+            raise error
+        assert snapshot(run) == before and sorted(p.name for p in run.iterdir()) == ["chunks", "run.json"]
+
+
+def test_a_refused_run_names_the_command_that_made_the_directory(tmp_path):
+    stored_run(tmp_path)
+    with pytest.raises(FileExistsError, match="holds a run of 'gearfmu sweep' already; pass --resume to finish it"):
+        RunDirectory(tmp_path / "run", "sweep")
+    with pytest.raises(FileExistsError, match="holds a run of 'gearfmu sweep' already; pass --force"):
+        RunDirectory(tmp_path / "run", "continue")
+    with pytest.raises(ValueError, match="not of 'gearfmu map'"):
+        RunDirectory(tmp_path / "run", "map", resume=True)
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "branch.npz").write_bytes(b"a branch")
+    assert held_run(tmp_path / "c") == "continue" and held_run(tmp_path / "nothing") is None
+    with pytest.raises(NoRunError, match="holds no run"):
+        RunDirectory(tmp_path / "nothing", "sweep", resume=True)
+    assert not (tmp_path / "nothing").exists()
+
+
+def test_a_new_run_without_any_value_leaves_nothing(tmp_path):
+    run = tmp_path / "fresh"
+    with pytest.raises(NoResultError), RunDirectory(run, "sweep") as work:
+        assert work == run
+        ChunkStore(work, CONFIG, resume=False).save(0, {"period": np.array([7])}, [0.0])
+        require_values(np.array(["invalid", "invalid"]), np.array(["refused", "refused"]), "sweep")
+    assert not run.exists()
+    require_values(np.array(["invalid", "periodic"]), np.array(["refused", ""]), "sweep")  # one value: an answer
+
+
+@pytest.mark.parametrize("step", range(7))  # 3 renames aside, 3 in; 6: every rename done, the folders left
+def test_an_exchange_killed_at_any_rename_is_rolled_forward(tmp_path, monkeypatch, step):
+    """A kill between any two renames of the exchange: the next open finishes it (the new run, whole)."""
     stored_run(tmp_path)
     run = tmp_path / "run"
     (run / "sweep.npz").write_bytes(b"old result")
-    before = {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()}
-    real = os.replace
+    (run / "notes.txt").write_text("the user's own file")
+    with RunDirectory(tmp_path / "reference", "sweep") as ref:
+        ChunkStore(ref, dict(CONFIG, transient=500), resume=False).save(0, {"period": np.array([7])}, [0.0])
+        (ref / "sweep.npz").write_bytes(b"new result")
+    expected = {**snapshot(tmp_path / "reference"), "notes.txt": b"the user's own file"}
+    real, calls = os.replace, []
 
-    def failing(src, dst):
-        if str(src).endswith("run.json") and ".gearfmu-new-run" in str(src):
-            raise OSError("disk gone")
+    def killed(src, dst):
+        calls.append(src)
+        if len(calls) > step:
+            raise SystemExit("killed")  # what SIGKILL leaves: no cleanup below this point runs
         return real(src, dst)
 
-    monkeypatch.setattr(os, "replace", failing)
-    new = ChunkStore(run, dict(CONFIG, transient=500), resume=False, force=True)
-    with pytest.raises(OSError, match="disk gone"):
-        new.save(0, {"period": np.array([7])}, [0.0])
+    dead = 2**22 + 4321  # beyond pid_max here: no such process
+    monkeypatch.setattr(os, "getpid", lambda: dead)
+    monkeypatch.setattr("gearfmu.engine.rundir.shutil.rmtree", lambda *a, **k: None)  # a kill cleans up nothing
+    try:
+        with RunDirectory(run, "sweep", force=True) as work:
+            ChunkStore(work, dict(CONFIG, transient=500), resume=False).save(0, {"period": np.array([7])}, [0.0])
+            (work / "sweep.npz").write_bytes(b"new result")
+            monkeypatch.setattr(os, "replace", killed)
+    except SystemExit:
+        pass
     monkeypatch.undo()
-    assert {p.relative_to(run): p.read_bytes() for p in run.rglob("*") if p.is_file()} == before
-    assert sorted(p.name for p in run.iterdir()) == ["chunks", "run.json", "sweep.npz"]
+    reports = []
+    recover(run, reports.append)
+    assert snapshot(run) == expected
+    assert len(reports) == 1 and sorted(p.name for p in run.iterdir()) == [
+        "chunks", "notes.txt", "run.json", "sweep.npz"]
 
 
 def test_a_run_json_that_is_not_an_object_is_refused(tmp_path):

@@ -26,6 +26,7 @@ import numpy as np
 
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, run_grid
+from ..engine.rundir import require_values, staged
 from ..files import save_npz
 from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
 from ..fmi.model import load_model
@@ -330,16 +331,18 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
     fixed = {k: val for k, val in full.items() if k not in (px, pv)}
     metadata = {"kind": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), len(xs)],
                 "v_range": [float(v[0]), float(v[1]), len(vs)], "settings": st.as_dict()}
-    res = run_grid(Grid((Axis.of(pv, vs), Axis.of(px, xs))), Classify(points=True), fixed, fmu=path, settings=st,
-                   execution=ex, metadata=metadata, config={})
-    pts = _section_points(res, model.roles.state)
-    labels, groups = identify(pts.reshape(-1, *pts.shape[2:]), res.fields["motion"].ravel(),
-                              res.fields["period"].ravel(), res.fields["exponents"][..., 0].ravel())
-    with GearFMU(path) as g:
-        attractors = _attractors(groups, labels.size, g, fixed, st.record)
-    result = Basins(labels.reshape(len(vs), len(xs)), attractors, res, fixed)
-    if ex.out is not None:
-        result.save(ex.out)
+    with staged(ex, "basins") as ex:
+        res = run_grid(Grid((Axis.of(pv, vs), Axis.of(px, xs))), Classify(points=True), fixed, fmu=path,
+                       settings=st, execution=ex, metadata=metadata, config={})
+        require_values(res.fields["motion"], res.message, "basin grid")
+        pts = _section_points(res, model.roles.state)
+        labels, groups = identify(pts.reshape(-1, *pts.shape[2:]), res.fields["motion"].ravel(),
+                                  res.fields["period"].ravel(), res.fields["exponents"][..., 0].ravel())
+        with GearFMU(path) as g:
+            attractors = _attractors(groups, labels.size, g, fixed, st.record)
+        result = Basins(labels.reshape(len(vs), len(xs)), attractors, res, fixed)
+        if ex.out is not None:
+            result.save(ex.out)
     return result
 
 
@@ -457,8 +460,14 @@ def census(param: str, values: Sequence[float], params: Mapping[str, float] | No
     Census
         With ``out``: also ``out/census.npz`` and ``out/attractors.csv`` (and the sweep's files).
     """
-    res = sweep(param, values, params, starts=starts, fmu=fmu, settings=settings, execution=execution, **options)
     st, ex = split_options(settings, execution, dict(options))
+    with staged(ex, "census") as ex:
+        return _census(param, values, params, starts, fmu, st, ex)
+
+
+def _census(param: str, values: Sequence[float], params: Mapping[str, float] | None, starts: int | Sequence[Any],
+            fmu: FMULike, st: Settings, ex: Execution) -> Census:
+    res = sweep(param, values, params, starts=starts, fmu=fmu, settings=st, execution=ex)
     n, S = res.motion.shape
     path = fmu_file(fmu)
     section = res.section()

@@ -43,6 +43,7 @@ import numpy as np
 from scipy import stats
 
 from ..engine import Axis, Execution, Grid, run_grid
+from ..engine.rundir import staged
 from ..fmi.fmu import FMULike, fmu_file, instance
 from ..fmi.model import Model, load_model
 from .orbits import ContinuationOptions, OrbitError, continuation, periodic_orbit
@@ -629,21 +630,22 @@ def probability(event: str | Callable[[Mapping[str, Any]], bool], uncertain: Map
     base = dict(params or {})
     n = n or 256
     note = ""
-    if method in ("auto", "boundary"):
-        try:
-            exact = boundary_with_check(event, dists, base, path, st, check, seed, starts)
-            if ex.out is not None:
-                exact.save(ex.out_path)  # type: ignore[arg-type]
-            return exact
-        except NotApplicable as exc:
-            if method == "boundary":
-                raise
-            note = f"sampled: {exc}"
-    res = _sample(event, dists, base, n, fmu=path, st=st, ex=ex, sampler=sampler, seed=seed, replicates=replicates,
-                  starts=starts)
-    res.note = note or ("sampled as asked" if method == "sample" else "")
-    if ex.out is not None:
-        res.save(ex.out_path)  # type: ignore[arg-type]
+    with staged(ex, "probability") as ex:
+        if method in ("auto", "boundary"):
+            try:
+                exact = boundary_with_check(event, dists, base, path, st, check, seed, starts)
+                if ex.out is not None:
+                    exact.save(ex.out_path)  # type: ignore[arg-type]
+                return exact
+            except NotApplicable as exc:
+                if method == "boundary":
+                    raise
+                note = f"sampled: {exc}"
+        res = _sample(event, dists, base, n, fmu=path, st=st, ex=ex, sampler=sampler, seed=seed,
+                      replicates=replicates, starts=starts)
+        res.note = note or ("sampled as asked" if method == "sample" else "")
+        if ex.out is not None:
+            res.save(ex.out_path)  # type: ignore[arg-type]
     return res
 
 

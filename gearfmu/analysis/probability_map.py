@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from ..engine import Axis, Execution, Grid, run_grid
+from ..engine.rundir import staged
 from ..fmi.fmu import FMULike, fmu_file
 from ..fmi.model import load_model
 from .probability import (
@@ -177,35 +178,36 @@ def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain:
         if name in dists:
             raise ValueError(f"{name} is both an axis of the map and uncertain: drop one of them")
     xs, ys = np.asarray(xvalues, dtype=float), np.asarray(yvalues, dtype=float)
-    shape = (len(ys), len(xs))
-    est, low, high = (np.full(shape, np.nan) for _ in range(3))
-    meth = np.full(shape, "", dtype="U24")
-    base = dict(params or {})
-    periods, runs, todo = 0.0, 0, []
-    for i, j in np.ndindex(shape):
-        if method == "sample":
-            todo.append((i, j))
-            continue
-        try:
-            r = boundary_with_check(event, dists, {**base, px: float(xs[j]), py: float(ys[i])}, path, st, check,
-                                    seed, starts)
-            p, per = r.estimate, r.periods
-            runs += r.runs
-        except NotApplicable as exc:
-            if method == "boundary":
-                raise NotApplicable(f"at {px} = {xs[j]:g}, {py} = {ys[i]:g}: {exc}") from None
-            todo.append((i, j))
-            continue
-        est[i, j] = low[i, j] = high[i, j] = p
-        meth[i, j], periods = "boundary", periods + per
-    if todo:
-        r, per = _sampled_cells(event, dists, base, todo, xs, ys, px, py, est, low, high, meth, path=path, st=st,
-                                ex=ex, n=n or 64, seed=seed, sampler=sampler, replicates=replicates, starts=starts)
-        runs, periods = runs + r, periods + per
-    res = ProbabilityMap(event if isinstance(event, str) else "callable", px, py, xs, ys, est, low, high, meth, runs,
-                         periods, {k: str(d) for k, d in dists.items()})
-    if ex.out is not None:
-        res.save(ex.out_path)  # type: ignore[arg-type]
+    with staged(ex, "probability") as ex:
+        shape = (len(ys), len(xs))
+        est, low, high = (np.full(shape, np.nan) for _ in range(3))
+        meth = np.full(shape, "", dtype="U24")
+        base = dict(params or {})
+        periods, runs, todo = 0.0, 0, []
+        for i, j in np.ndindex(shape):
+            if method == "sample":
+                todo.append((i, j))
+                continue
+            try:
+                r = boundary_with_check(event, dists, {**base, px: float(xs[j]), py: float(ys[i])}, path, st, check,
+                                        seed, starts)
+                p, per = r.estimate, r.periods
+                runs += r.runs
+            except NotApplicable as exc:
+                if method == "boundary":
+                    raise NotApplicable(f"at {px} = {xs[j]:g}, {py} = {ys[i]:g}: {exc}") from None
+                todo.append((i, j))
+                continue
+            est[i, j] = low[i, j] = high[i, j] = p
+            meth[i, j], periods = "boundary", periods + per
+        if todo:
+            r, per = _sampled_cells(event, dists, base, todo, xs, ys, px, py, est, low, high, meth, path=path, st=st,
+                                    ex=ex, n=n or 64, seed=seed, sampler=sampler, replicates=replicates, starts=starts)
+            runs, periods = runs + r, periods + per
+        res = ProbabilityMap(event if isinstance(event, str) else "callable", px, py, xs, ys, est, low, high, meth,
+                             runs, periods, {k: str(d) for k, d in dists.items()})
+        if ex.out is not None:
+            res.save(ex.out_path)  # type: ignore[arg-type]
     return res
 
 

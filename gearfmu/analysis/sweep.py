@@ -23,6 +23,7 @@ import numpy as np
 
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, run_grid
+from ..engine.rundir import require_values, staged
 from ..files import save_npz
 from ..fmi.fmu import FMULike, fmu_file
 from ..fmi.model import Model, load_model
@@ -618,12 +619,14 @@ def sweep(
     metadata = {"kind": "sweep", "param": param, "parameters": fixed, "follow": bool(follow),
                 "starts": start_states.tolist(), "settings": st.as_dict()}
     g = Grid((Axis(model.roles.initial_state, start_states), Axis.of(param, vals)), follow=bool(follow))
-    res = run_grid(g, Classify(points=True), fixed, fmu=fmu_file(fmu), settings=st, execution=ex,
-                   metadata=metadata, config={"values": vals.tolist()})
-    result = SweepResult(res)
-    if ex.out is not None:
-        result.save(ex.out_path / "sweep.npz")  # type: ignore[operator]
-        result.write_intervals(ex.out_path / "intervals.csv")  # type: ignore[operator]
+    with staged(ex, "sweep") as ex:
+        res = run_grid(g, Classify(points=True), fixed, fmu=fmu_file(fmu), settings=st, execution=ex,
+                       metadata=metadata, config={"values": vals.tolist()})
+        result = SweepResult(res)
+        require_values(result.motion, result.message, "sweep")
+        if ex.out is not None:
+            result.save(ex.out_path / "sweep.npz")  # type: ignore[operator]
+            result.write_intervals(ex.out_path / "intervals.csv")  # type: ignore[operator]
     return result
 
 
@@ -687,9 +690,12 @@ def map2d(
     start = dict(zip(model.roles.initial_state, state, strict=True))
     metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(fixed, **start), "settings": st.as_dict()}
     g = Grid((Axis.of(py, ys), Axis.of(px, xs)))
-    res = run_grid(g, Classify(points=False, flanks=flanks), dict(fixed, **start), fmu=fmu_file(fmu), settings=st,
-                   execution=ex, metadata=metadata, config={"xvalues": xs.tolist(), "yvalues": ys.tolist()})
-    result = MapResult(res)
-    if ex.out is not None:
-        result.save(ex.out_path / "map.npz")  # type: ignore[operator]
+    with staged(ex, "map") as ex:
+        res = run_grid(g, Classify(points=False, flanks=flanks), dict(fixed, **start), fmu=fmu_file(fmu),
+                       settings=st, execution=ex, metadata=metadata,
+                       config={"xvalues": xs.tolist(), "yvalues": ys.tolist()})
+        result = MapResult(res)
+        require_values(result.motion, result.message, "map")
+        if ex.out is not None:
+            result.save(ex.out_path / "map.npz")  # type: ignore[operator]
     return result

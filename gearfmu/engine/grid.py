@@ -33,6 +33,7 @@ from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
 from ..fmi.model import Model, load_model
 from ..fmi.validation import check_values
 from .execution import Execution, make_executor, task_result, worker_fmu
+from .rundir import COMMANDS, staged
 from .store import ChunkStore
 
 __all__ = ["Axis", "Chunk", "Field", "Grid", "GridResult", "Worker", "chunk_size", "run_chunk", "run_grid",
@@ -609,8 +610,10 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     meta = _provenance(metadata, options, path)
     extra = config if config is not None else {"axes": [[list(a.names), a.values.tolist()] for a in grid.axes]}
     config = dict(meta, **extra)
-    store = ChunkStore(ex.out_path, config, ex.resume, ex.force) if ex.out is not None else None
-    results = run_chunks(chunks, path, ex, store, str(meta.get("kind", "grid")))
+    kind = str(meta.get("kind", "grid"))
+    with staged(ex, {"probability map": "probability"}.get(kind, kind if kind in COMMANDS else "sweep")) as ex:
+        store = ChunkStore(ex.out_path, config, ex.resume) if ex.out is not None else None
+        results = run_chunks(chunks, path, ex, store, kind)
     return _assemble(grid, chunks, results, fields, meta)
 
 

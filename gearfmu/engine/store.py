@@ -9,7 +9,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import shutil
 import sys
 import zipfile
 from collections.abc import Callable, Mapping, Sequence
@@ -19,8 +18,9 @@ from typing import Any
 import numpy as np
 
 from ..files import atomic_write, load_npz, save_npz
+from .rundir import recover
 
-__all__ = ["RESULT_FILES", "ChunkStore", "NoRunError", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
+__all__ = ["ChunkStore", "NoRunError", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
            "settings_difference"]
 
 
@@ -68,13 +68,6 @@ def _report(line: str) -> None:
     print(f"gearfmu: {line}", file=sys.stderr)
 
 
-#: What a run leaves in its directory besides ``run.json`` and ``chunks/``: the result files of every command
-#: that writes a run (a replaced run's are moved away with it, so that no stale result stays beside the new one).
-RESULT_FILES = ("sweep.npz", "intervals.csv", "map.npz", "basins.npz", "census.npz", "attractors.csv",
-                *(f"{stem}.{ext}" for stem in ("bifurcation", "lle_map", "basins", "census")
-                  for ext in ("png", "pdf", "svg")))
-
-
 class ChunkStore:
     """The directory of one resumable run: ``run.json`` (its settings) and ``chunks/chunk_NNNNNN.npz``.
 
@@ -83,10 +76,9 @@ class ChunkStore:
     and recomputed, never used. ``run.json`` is written with the first finished chunk, so a run that fails
     before computing anything (bad settings, an unreachable scheduler) leaves the directory as it was.
 
-    Replacing a run (``force``) deletes nothing up front: the old run stays whole until the new run's first
-    chunk has been computed and written (beside it, in a hidden staging directory). Only then are the old
-    ``run.json``, ``chunks/`` and result files (:data:`RESULT_FILES`) moved aside, the new run renamed into
-    place, and the old one deleted; a failure during that exchange puts the old run back.
+    Replacing a run is not the store's work: :class:`~gearfmu.engine.rundir.RunDirectory` runs a replacement in a
+    fresh staging folder and exchanges it with the old run once it has completed. Opening a store finishes or
+    undoes what a killed exchange left (:func:`~gearfmu.engine.rundir.recover`).
 
     Parameters
     ----------
@@ -96,39 +88,31 @@ class ChunkStore:
         The run's settings; written to ``run.json`` on a new run, compared with it on resume.
     resume : bool
         Continue the run already in ``out`` (its finished chunks are loaded, not recomputed).
-    force : bool
-        Replace a run already in ``out`` once the new run's first chunk is written. Excludes ``resume``.
     report : callable, optional
         Receives one line per chunk that cannot be used (default: printed to stderr).
 
     Raises
     ------
     FileExistsError
-        ``out`` holds a run and neither ``resume`` nor ``force`` is given.
+        ``out`` holds a run and ``resume`` is not given.
     NoRunError
         ``resume`` on a directory without a run.
     SettingsMismatch
         ``resume`` with other settings than the run in ``out`` (the message names them), or a ``run.json``
         that is not a JSON object.
-    ValueError
-        ``resume`` and ``force`` together.
     """
 
     def __init__(self, out: str | os.PathLike[str], config: Mapping[str, Any], resume: bool,
-                 force: bool = False, report: Callable[[str], None] = _report) -> None:
-        if resume and force:
-            raise ValueError("--resume and --force exclude each other: --resume finishes the run in the "
-                             "directory, --force replaces it")
+                 report: Callable[[str], None] = _report) -> None:
         self.out = Path(out)
         self.report = report
         cfg_file = self.out / "run.json"
         self._text = json.dumps(config, sort_keys=True, indent=1)
         self.run_hash = hashlib.sha256(self._text.encode()).hexdigest()[:32]
         self.chunk_dir = self.out / "chunks"
-        _recover_exchange(self.out, report)
-        self._replacing = force and cfg_file.is_file()
+        recover(self.out, report)
         self._written = False
-        if self._replacing or not cfg_file.is_file():
+        if not cfg_file.is_file():
             if resume:
                 raise NoRunError(f"{self.out} holds no run to resume (no run.json); run without --resume")
             return
@@ -175,7 +159,7 @@ class ChunkStore:
             Its arrays, or None.
         """
         f = self.path(index)
-        if self._replacing or not f.is_file():  # a replaced run's chunks are never used
+        if not f.is_file():
             return None
         try:
             arrays = load_npz(f)
@@ -213,9 +197,6 @@ class ChunkStore:
     def save(self, index: int, arrays: Mapping[str, np.ndarray], values: Sequence[float] = ()) -> None:
         """Store chunk ``index`` with its run record (atomically); the first save also writes run.json.
 
-        The first save of a replacing run writes into a staging directory and then exchanges the runs
-        (see the class docstring).
-
         Parameters
         ----------
         index : int
@@ -230,18 +211,8 @@ class ChunkStore:
         if self._written:
             save_npz(self.path(index), {**arrays, **record})
             return
-        if not self._replacing:  # atomic_write creates the directories
-            atomic_write(self.out / "run.json", lambda tmp: tmp.write_text(self._text))
-            save_npz(self.path(index), {**arrays, **record})
-        else:
-            stage = self.out / f".gearfmu-new-run.{os.getpid()}"
-            try:
-                atomic_write(stage / "run.json", lambda tmp: tmp.write_text(self._text))
-                save_npz(stage / "chunks" / self.path(index).name, {**arrays, **record})
-                _exchange(self.out, stage)
-            finally:
-                shutil.rmtree(stage, ignore_errors=True)
-            self._replacing = False
+        atomic_write(self.out / "run.json", lambda tmp: tmp.write_text(self._text))  # creates the directories
+        save_npz(self.path(index), {**arrays, **record})
         self._written = True
 
 
@@ -255,62 +226,3 @@ def _stored_config(cfg_file: Path) -> dict[str, Any]:
         raise SettingsMismatch(f"{cfg_file} is not a gearfmu run (JSON {type(old).__name__}, not an object); "
                                "pass --force to replace it") from None
     return old
-
-
-def _pid_alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # someone else's process
-        return True
-    return True
-
-
-def _recover_exchange(out: Path, report: Callable[[str], None]) -> None:
-    """Finish or undo an exchange of runs that a killed process left half done (see :func:`_exchange`).
-
-    Its folders carry the pid of the process that made them: an old run moved aside while no run.json is in
-    place goes back; one whose replacement is in place is deleted; a staging folder is deleted.
-    """
-    if not out.is_dir():
-        return
-    for folder in sorted(out.glob(".gearfmu-*-run.*")):
-        kind, _, pid = folder.name.rpartition(".")
-        if not pid.isdigit() or _pid_alive(int(pid)):
-            continue
-        if kind == ".gearfmu-old-run" and not (out / "run.json").exists():
-            for item in folder.iterdir():  # run.json, chunks/, result files: the new run's half is dropped
-                target = out / item.name
-                if target.is_dir():
-                    shutil.rmtree(target)
-                os.replace(item, target)
-            report(f"{out}: put back the run that an interrupted --force had moved aside")
-        shutil.rmtree(folder, ignore_errors=True)
-
-
-def _exchange(out: Path, stage: Path) -> None:
-    """Move the run in ``out`` aside, move the staged run (run.json, chunks/) into place, delete the old one.
-
-    A failure before the new run is in place moves the old one back.
-    """
-    old = out / f".gearfmu-old-run.{os.getpid()}"
-    old.mkdir()
-    names = ["run.json", "chunks", *RESULT_FILES]
-    moved: list[str] = []
-    try:
-        for name in names:
-            if (out / name).exists():
-                os.replace(out / name, old / name)
-                moved.append(name)
-        os.replace(stage / "chunks", out / "chunks")
-        os.replace(stage / "run.json", out / "run.json")
-    except BaseException:
-        for name in ("run.json", "chunks"):
-            if name in moved and (out / name).exists():
-                shutil.rmtree(out / name) if (out / name).is_dir() else (out / name).unlink()
-        for name in moved:
-            os.replace(old / name, out / name)
-        old.rmdir()
-        raise
-    shutil.rmtree(old, ignore_errors=True)
