@@ -18,7 +18,7 @@ from .analysis.simulation import Result  # noqa: E402
 from .analysis.sweep import MapResult, SweepResult  # noqa: E402
 from .fmi.model import SYMBOLS, Model, load_model  # noqa: E402
 
-__all__ = ["basins_figure", "bifurcation_figure", "census_figure", "context", "continuation_figure",
+__all__ = ["basins_figure", "bifurcation_figure", "branch_segments", "census_figure", "context", "continuation_figure",
            "distinct_colors", "lle_map_figure", "panel_figure", "probability_figure", "probability_map_axes",
            "probability_map_figure",
            "regimes_axes", "regimes_figure", "set_title",
@@ -335,17 +335,38 @@ def _state_label(k: int, model: object | None) -> str:
     return m.axis_label(m.roles.state[k])  # type: ignore[attr-defined]
 
 
+def branch_segments(stable: np.ndarray, flag: bool) -> np.ndarray:
+    """Return where a branch is drawn in the style of ``flag`` (stable solid, unstable dashed).
+
+    The points of that stability, each run extended by the next point so that the solid and dashed parts meet.
+
+    Parameters
+    ----------
+    stable : array of bool, shape (m,)
+        Each orbit's stability along the branch.
+    flag : bool
+        True for the stable (solid) parts, False for the unstable (dashed) ones.
+
+    Returns
+    -------
+    ndarray of bool, shape (m,)
+        The points drawn in that style: ``[T, T, F, F, F, T]`` gives ``[T, T, T, F, F, T]`` for the stable parts and
+        ``[F, F, T, T, T, T]`` for the unstable ones.
+    """
+    st = np.asarray(stable, dtype=bool)
+    mask = st == flag
+    join = np.zeros_like(mask)
+    join[1:] = mask[:-1] & ~mask[1:]  # the first point after a run of this style (read from the input alone)
+    return mask | join
+
+
 def _branch_lines(ax: object, br: object, color: str) -> None:
     """Section-point x of a branch: stable solid, unstable dashed (one line per point of the cycle)."""
     vals, pts, stable = br.values, br.points, br.stable  # type: ignore[attr-defined]
     for k in range(pts.shape[1]):
         y = pts[:, k, 0]
         for flag, style in ((True, "-"), (False, "--")):
-            yy = np.where(stable == flag, y, np.nan)
-            # join the segments where stability changes
-            for i in range(1, len(yy)):
-                if np.isnan(yy[i]) and not np.isnan(yy[i - 1]) and stable[i] != flag:
-                    yy[i] = y[i]
+            yy = np.where(branch_segments(stable, flag), y, np.nan)
             ax.plot(vals, yy, style, color=color, lw=1.3,  # type: ignore[attr-defined]
                     label=(f"period {br.period} ({'stable' if flag else 'unstable'})"  # type: ignore[attr-defined]
                            if k == 0 else None))

@@ -38,6 +38,7 @@ import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
 from gearfmu.analysis.orbits import OrbitError  # noqa: E402
 from gearfmu.analysis.sweep import grid  # noqa: E402
+from gearfmu.plots import branch_segments  # noqa: E402
 
 
 def families(c: gearfmu.Census) -> dict[int, tuple[float, int, np.ndarray]]:
@@ -142,14 +143,14 @@ def _plot(name: str, param: str, fams: dict, up: object, down: object, path: Pat
                 stack += br.children
                 for k in range(br.points.shape[1]):
                     y = br.points[:, k, 0]
-                    ax.plot(np.where(br.stable, br.values, np.nan), np.where(br.stable, y, np.nan), "-", lw=1.2,
-                            color="k")
-                    ax.plot(np.where(~br.stable, br.values, np.nan), np.where(~br.stable, y, np.nan), "--", lw=0.8,
-                            color="0.3")
+                    for flag, style, lw, colour in ((True, "-", 1.2, "k"), (False, "--", 0.8, "0.3")):
+                        ax.plot(br.values, np.where(branch_segments(br.stable, flag), y, np.nan), style, lw=lw,
+                                color=colour)
     ax.set_xlabel(param)
     ax.set_ylabel("x on the Poincaré section")
     ax.set_title(f"{name}: every periodic family continued (solid stable, dashed unstable)", fontsize=10)
-    ax.legend(fontsize=8, loc="best")
+    for handle in ax.legend(fontsize=8, loc="best", markerscale=5).legend_handles:
+        handle.set_alpha(1.0)  # the follows' colours told apart in the legend, not 8 faint dots
     fig.savefig(path, dpi=110)
     plt.close(fig)
 

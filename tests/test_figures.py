@@ -179,3 +179,30 @@ def test_drivetrain_names_the_run_it_draws():
 
     assert drivetrain.dotted_run({"gearfmu jacobi": 1, "libcosim": 2}) == ("libcosim", 2)
     assert drivetrain.dotted_run({"gearfmu jacobi": 1, "fmpy ssp": 3}) == ("gearfmu jacobi", 1)
+
+
+def test_branch_segments_join_without_running_on():
+    from gearfmu.plots import branch_segments
+
+    st = np.array([True, True, False, False, False, True])
+    assert branch_segments(st, True).tolist() == [True, True, True, False, False, True]
+    assert branch_segments(st, False).tolist() == [False, False, True, True, True, True]
+    assert branch_segments(np.array([False, True, True]), True).tolist() == [False, True, True]
+    assert branch_segments(np.array([], dtype=bool), True).tolist() == []
+
+
+def test_the_unstable_part_of_a_branch_is_dashed():
+    """The Mathieu orbit x = 0 loses stability at the tongue's edge: stable solid before it, dashed after it."""
+    from gearfmu.analysis.orbits import continuation
+    from gearfmu.plots import continuation_figure
+
+    br = continuation("s", 0.0, 0.4, {"b": 0.0, "dT": 0.0, "F_m": 0.0, "F_h": 0.0, "omega_h": 2.0},
+                      guess=[0.0, 0.0])
+    st = np.asarray(br.stable)
+    first = int(np.argmin(st))
+    assert st[:first].all() and not st[first:].any() and 0 < first < len(st) - 2  # one change of stability
+    ax = continuation_figure(br).axes[0]
+    lines = {ln.get_linestyle(): np.isfinite(np.asarray(ln.get_ydata(), dtype=float)) for ln in ax.lines
+             if len(ln.get_xdata()) == len(st)}
+    assert lines["-"].tolist() == [True] * (first + 1) + [False] * (len(st) - first - 1)
+    assert lines["--"].tolist() == [False] * first + [True] * (len(st) - first)
