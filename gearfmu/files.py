@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["atomic_write", "load_npz", "save_npz"]
+__all__ = ["atomic_write", "csv_number", "load_npz", "save_npz"]
 
 
 def atomic_write(path: str | os.PathLike[str], write: Callable[[Path], None]) -> Path:
@@ -91,3 +91,19 @@ def load_npz(path: str | os.PathLike[str]) -> dict[str, np.ndarray]:
     """
     with np.load(path, allow_pickle=False) as z:
         return {k: z[k] for k in z.files}
+
+
+def csv_number(value: object) -> str:
+    """One number as a CSV field: the shortest repr of the float that reads back exactly ("nan", "inf" included).
+
+    Parameters
+    ----------
+    value : float, numpy scalar or None
+        The number (None gives the empty field).
+
+    Returns
+    -------
+    str
+        ``repr(float(value))``: ``0.508`` where numpy's own repr would write ``np.float64(0.508)``.
+    """
+    return "" if value is None else repr(float(value))  # type: ignore[arg-type]

@@ -27,7 +27,7 @@ import numpy as np
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, run_grid
 from ..engine.rundir import require_values, staged
-from ..files import save_npz
+from ..files import csv_number, save_npz
 from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
 from ..fmi.model import load_model
 from ..fmi.validation import check_result_size, grid_bytes
@@ -264,9 +264,9 @@ def _write_attractors(path: Path, rows: Sequence[tuple[float | None, Attractor]]
         w.writerow(["value", "id", "motion", "period", "fraction", "impacts", "lambda_max", "section_x", "section_v",
                     "settled_fraction"])
         for value, a in rows:
-            x, v = (repr(float(a.points[0, 0])), repr(float(a.points[0, 1]))) if len(a.points) else ("", "")
-            w.writerow(["" if value is None else repr(value), a.id, a.motion, a.period, repr(a.fraction),
-                        a.impacts, repr(a.lambda_max), x, v, repr(a.settled_fraction)])
+            x, v = (csv_number(a.points[0, 0]), csv_number(a.points[0, 1])) if len(a.points) else ("", "")
+            w.writerow([csv_number(value), a.id, a.motion, a.period, csv_number(a.fraction), a.impacts,
+                        csv_number(a.lambda_max), x, v, csv_number(a.settled_fraction)])
 
 
 def _initial_states(x: tuple[float, float], v: tuple[float, float], num: int | tuple[int, int], record: int,

@@ -1063,6 +1063,13 @@ def _assemble(sys: Augmented, states: list[_State], kind: str, test: str, specia
 # ------------------------------------------------------------------------------------------------- files
 
 
+def _mu_fields(mu: np.ndarray) -> list[str]:
+    """Return the first and last multipliers as four CSV numbers (re, im, re, im)."""
+    from ..files import csv_number
+
+    return [csv_number(mu[0].real), csv_number(mu[0].imag), csv_number(mu[-1].real), csv_number(mu[-1].imag)]
+
+
 def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") -> Path:
     """Write ``<name>.npz`` (every array of every curve, ``curve<k>_*``) and ``<name>.csv`` into ``out``.
 
@@ -1087,7 +1094,7 @@ def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") 
     import csv
     import json
 
-    from ..files import save_npz
+    from ..files import csv_number, save_npz
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)
@@ -1104,19 +1111,17 @@ def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") 
     save_npz(d / f"{name}.npz", arrays)
     with open(d / f"{name}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["curve", "row", "kind", "test", "period", "p1_name", "p1", "p2_name", "p2", "state_0", "state_1",
-                    "mu1_re", "mu1_im", "mu2_re", "mu2_im", "detail"])
+        w.writerow(["curve", "point", "row", "kind", "test", "period", "p1_name", "p1", "p2_name", "p2", "state_0",
+                    "state_1", "mu1_re", "mu1_im", "mu2_re", "mu2_im", "detail"])
         for k, c in enumerate(curves):
             for i in range(len(c)):
                 mu = c.multipliers[i]
-                w.writerow([k, i, c.kind, c.test, c.period, c.names[0], repr(float(c.p1[i])), c.names[1],
-                            repr(float(c.p2[i])), *map(repr, map(float, c.points[i, 0, :2])), repr(mu[0].real),
-                            repr(mu[0].imag), repr(mu[-1].real), repr(mu[-1].imag), ""])
-            for s in c.special:
-                mu = s.multipliers
-                w.writerow([k, "special", s.kind, s.test, s.period, c.names[0], repr(s.p1), c.names[1], repr(s.p2),
-                            *map(repr, map(float, s.point[:2])), repr(mu[0].real), repr(mu[0].imag),
-                            repr(mu[-1].real), repr(mu[-1].imag), s.detail])
+                w.writerow([k, "curve", i, c.kind, c.test, c.period, c.names[0], csv_number(c.p1[i]), c.names[1],
+                            csv_number(c.p2[i]), *map(csv_number, c.points[i, 0, :2]), *_mu_fields(mu), ""])
+            for i, sp in enumerate(c.special):
+                w.writerow([k, "special", i, sp.kind, sp.test, sp.period, c.names[0], csv_number(sp.p1), c.names[1],
+                            csv_number(sp.p2), *map(csv_number, sp.point[:2]), *_mu_fields(sp.multipliers),
+                            sp.detail])
     return d
 
 

@@ -874,7 +874,7 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
     import csv
     import json
 
-    from ..files import save_npz
+    from ..files import csv_number, save_npz
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)
@@ -899,8 +899,8 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
                     "detail"])
         for n, f in branch.all_bifurcations():
             mu = f.multipliers
-            w.writerow([n, f.kind, repr(f.value), *map(repr, f.point[:2]), repr(mu[0].real), repr(mu[0].imag),
-                        repr(mu[-1].real), repr(mu[-1].imag), f.detail])
+            w.writerow([n, f.kind, csv_number(f.value), *map(csv_number, f.point[:2]), csv_number(mu[0].real),
+                        csv_number(mu[0].imag), csv_number(mu[-1].real), csv_number(mu[-1].imag), f.detail])
     return d
 
 

@@ -24,7 +24,7 @@ import numpy as np
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, run_grid
 from ..engine.rundir import require_values, staged
-from ..files import save_npz
+from ..files import csv_number, save_npz
 from ..fmi.fmu import FMULike, fmu_file
 from ..fmi.model import Model, load_model
 from ..fmi.validation import check_result_size, grid_bytes
@@ -331,7 +331,7 @@ class SweepResult:
             w = csv.writer(f)
             w.writerow(["start", "stop", "motion", "period"])
             for iv in self.intervals(start):
-                w.writerow([repr(iv.start), repr(iv.stop), iv.motion, iv.period or ""])
+                w.writerow([csv_number(iv.start), csv_number(iv.stop), iv.motion, iv.period or ""])
 
 
 class MapResult:
