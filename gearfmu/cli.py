@@ -690,9 +690,7 @@ def _probability_run(args: argparse.Namespace, out: Path, dists: dict, params: d
 
     r = probability(args.event, dists, params, **common)
     fig = Path(args.out) / _save_figure(probability_figure(r), out / "probability.png", args).name
-    return r.as_dict(), (f"P({args.event}) = {r.estimate:.4f}, 95 % interval [{r.interval[0]:.4f}, "
-                         f"{r.interval[1]:.4f}] ({r.method}; {r.runs} runs, {r.periods:.3g} forcing periods; "
-                         f"{r.note})\n{fig}")
+    return r.as_dict(), f"{r.summary()}\n{fig}"
 
 
 def _probability_line_run(args: argparse.Namespace, out: Path, dists: dict, params: dict, axes: dict, common: dict

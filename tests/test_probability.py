@@ -168,3 +168,43 @@ def test_two_uncertain_inputs_integrated_over_the_curve_agree_with_sampling():
     assert s.interval[0] <= b.estimate <= s.interval[1]
     assert b.periods < s.periods / 5
     assert b.sensitivity["F_h"] > 0 > b.sensitivity["omega_h"]  # more error, more rattle; faster, less here
+
+
+def test_intervals_are_valid_at_zero_and_one():
+    """0 of 64 (Sobol' replicates that all agree) has an upper bound near 0.056, never a zero-width interval."""
+    from gearfmu.analysis.probability import clopper_pearson, estimate_interval, wilson
+
+    assert clopper_pearson(0, 64)[1] == pytest.approx(1 - 0.025 ** (1 / 64), rel=1e-9)  # 0.0560
+    assert clopper_pearson(64, 64)[0] == pytest.approx(0.025 ** (1 / 64), rel=1e-9)
+    lo, hi = clopper_pearson(7, 20)
+    assert lo == pytest.approx(0.1539, abs=1e-4) and hi == pytest.approx(0.5922, abs=1e-4)  # textbook values
+    assert wilson(0, 64)[1] == pytest.approx(0.0566, abs=1e-4)
+    groups = np.repeat(np.arange(8), 8)
+    p, (lo, hi) = estimate_interval(np.zeros(64, dtype=np.int8), groups, "sobol")
+    assert p == 0.0 and lo == 0.0 and hi == pytest.approx(0.0560, abs=1e-4)
+    p, (lo, hi) = estimate_interval(np.ones(256, dtype=np.int8), np.repeat(np.arange(8), 32), "sobol")
+    assert p == 1.0 and hi == 1.0 and lo == pytest.approx(0.025 ** (1 / 256), rel=1e-9) and lo < 0.99
+    mixed = np.array([0, 1] * 32, dtype=np.int8)  # replicates that spread: the hull is at least the t interval
+    p, (lo, hi) = estimate_interval(mixed, groups, "sobol")
+    assert lo <= clopper_pearson(32, 64)[0] and hi >= clopper_pearson(32, 64)[1]
+
+
+def test_jammed_samples_are_reported_with_their_probability():
+    """dT ~ uniform(200, 280) K: above 248.5 K the backlash is closed (jammed); those samples are counted apart."""
+    r = probability("rattle", {"dT": "uniform:200:280"}, {"s": 0.1, "omega_h": 1.3}, method="sample",
+                    sampler="random", n=16, seed=3, **QUICK)
+    jammed = int(np.sum(r.samples[:, 0] > 248.542))
+    assert jammed > 0 and r.excluded == {"jammed": jammed} and r.asked == 16 and r.runs == 16 - jammed
+    assert int(np.sum(r.labels == -2)) == jammed and r.jammed == jammed / 16
+    assert r.jammed_interval[0] < r.jammed < r.jammed_interval[1]
+    assert f"{16 - jammed} of 16 samples run" in r.summary() and f"{jammed} excluded (jammed {jammed})" in r.summary()
+
+
+def test_all_jammed_is_an_answer(tmp_path, capsys):
+    rc = main(["probability", "rattle", "--uncertain", "F_h=uniform:0.02:0.06", "--set", "s=0.1", "--set", "dT=1e6",
+               "--method", "sample", "--n", "16", "--transient", "20", "--record", "8", "--out", str(tmp_path / "p"),
+               "--json"])
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert out["jammed"] == 1.0 and out["excluded"] == {"jammed": 16} and out["runs"] == 0
+    assert out["jammed_interval"][0] == pytest.approx(0.025 ** (1 / 16), rel=1e-9)  # 0.794

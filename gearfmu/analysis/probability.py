@@ -10,9 +10,12 @@ that are not known exactly given as distributions (:mod:`gearfmu.analysis.uncert
     by their basin share), or is the rest state (``"rest"``), or the event is the worst case over the rest
     state and a 4 × 4 grid of that region (``"worst"``, 17 runs per sample). Plain Monte Carlo
     (``sampler="random"``: the Wilson score interval) or scrambled Sobol' points (``"sobol"``, scipy.stats.qmc;
-    ``replicates`` independent scramblings, and a Student-t interval over their means, since the points of
-    one scrambling are not independent: Owen 1997, L'Ecuyer et al. 2018). A run that has not settled by the
-    cap is neither event nor not: it is left out of the estimate, and ``bounds`` counts it both ways.
+    ``replicates`` independent scramblings; the interval is the hull of the Student-t interval over their means,
+    since the points of one scrambling are not independent: Owen 1997, L'Ecuyer et al. 2018, and the pooled
+    Clopper–Pearson interval, so that replicates which all agree never give a zero-width interval). A run that
+    has not settled by the cap is neither event nor not: it is left out of the estimate, and ``bounds`` counts it
+    both ways. A sample the FMU refuses (jammed: the backlash closed) is excluded from the estimate and reported
+    (``excluded``, and ``jammed``: the probability of the jammed region).
 ``"boundary"``
     One uncertain input (two: :mod:`gearfmu.analysis.probability_2d`), and an event the period-1 orbit
     decides (rattle: its minimum of x below b'; double flank: below −b'; not period 1: unstable): the orbit
@@ -54,6 +57,7 @@ from .uncertainty import Distribution, parse_uncertain
 from .workers import Classify
 
 __all__ = ["EVENTS", "START_REGION", "NotApplicable", "Probability", "boundary_probability", "boundary_with_check",
+           "clopper_pearson", "wilson",
            "check_request", "estimate_interval", "event_of", "labels_of", "periods_integrated", "probability",
            "plain", "sample_grid"]
 
@@ -79,7 +83,7 @@ class Probability:
     interval : tuple of float
         The 95 % interval (for the boundary method: the estimate ± its location error).
     runs : int
-        Settled runs (sampling; the check's runs for the boundary method).
+        Runs that ran (sampling: those the FMU did not refuse; the check's runs for the boundary method).
     periods : float
         Forcing periods integrated (continuation included).
     method : str
@@ -95,13 +99,23 @@ class Probability:
     samples : ndarray, shape (n, k)
         Their sampled values (sampling), or the check's samples.
     labels : ndarray of int8, shape (n,)
-        Per sample: 1 the event, 0 not, −1 not settled.
+        Per sample: 1 the event, 0 not, −1 not settled, −2 excluded (see ``excluded``).
     boundaries : list of float
         The boundary method's boundary values of the input.
     sensitivity : dict
         Per input (see the module docstring).
     check : tuple of int
         (agreeing, simulated) samples of the boundary method's check.
+    asked : int
+        Samples asked for (sampling).
+    excluded : dict
+        Samples no run could take, by reason: ``"jammed"`` (the thermal expansion closed the backlash: the gear
+        cannot turn, an answer of its own) and ``"refused"`` (any other refusal of the FMU). The estimate is over
+        the others.
+    jammed : float
+        The probability that a gear drawn is jammed (the share of the samples, with the sampler's estimator).
+    jammed_interval : tuple of float
+        Its 95 % interval (valid at 0 and 1).
     """
 
     event: str
@@ -119,6 +133,35 @@ class Probability:
     boundaries: list[float] = field(default_factory=list)
     sensitivity: dict[str, float] = field(default_factory=dict)
     check: tuple[int, int] = (0, 0)
+    asked: int = 0
+    excluded: dict[str, int] = field(default_factory=dict)
+    jammed: float = 0.0
+    jammed_interval: tuple[float, float] = (0.0, 0.0)
+
+    def summary(self) -> str:
+        """Return the one-line answer: estimate, interval, method, runs, exclusions and P(jammed).
+
+        Returns
+        -------
+        str
+            E.g. ``P(rattle) = 0.4704, 95 % interval [0.45, 0.49] (sample (sobol); 12 of 16 samples run, 4
+            excluded: jammed 4; P(jammed) = 0.2500 [0.07, 0.52]; ...)``.
+        """
+        head = (f"P({self.event}) = {self.estimate:.4f}, 95 % interval [{self.interval[0]:.4f}, "
+                f"{self.interval[1]:.4f}]" if math.isfinite(self.estimate) else
+                f"P({self.event}) undefined: no sample could run")
+        runs = f"{self.runs} runs"
+        if self.asked:
+            gone = sum(self.excluded.values())
+            runs = f"{self.asked - gone} of {self.asked} samples run"
+            if self.runs != self.asked - gone:  # several runs per sample (starts "worst")
+                runs += f" ({self.runs} runs)"
+            if gone:
+                why = ", ".join(f"{k} {v}" for k, v in self.excluded.items() if v)
+                runs += f", {gone} excluded ({why})"
+            runs += (f"; P(jammed) = {self.jammed:.4f} [{self.jammed_interval[0]:.4f}, "
+                     f"{self.jammed_interval[1]:.4f}]")
+        return f"{head} ({self.method}; {runs}, {self.periods:.3g} forcing periods; {self.note})"
 
     def as_dict(self) -> dict[str, Any]:
         """Return the result without the per-sample arrays, JSON-ready: one key per attribute.
@@ -295,41 +338,89 @@ def periods_integrated(transient: np.ndarray, st: Settings) -> np.ndarray:
     return out
 
 
+def clopper_pearson(k: int, m: int, level: float = 0.95) -> tuple[float, float]:
+    """Return the exact (Clopper–Pearson) interval of a binomial share k / m.
+
+    Valid at 0 and m: 0 of 64 gives [0, 0.056], never a zero-width interval.
+
+    Parameters
+    ----------
+    k : int
+        Events.
+    m : int
+        Runs (m >= 1).
+    level : float
+        Two-sided confidence level.
+
+    Returns
+    -------
+    (float, float)
+        The interval's ends.
+    """
+    a = (1.0 - level) / 2
+    lo = 0.0 if k == 0 else float(stats.beta.ppf(a, k, m - k + 1))
+    hi = 1.0 if k == m else float(stats.beta.ppf(1 - a, k + 1, m - k))
+    return lo, hi
+
+
+def wilson(k: int, m: int) -> tuple[float, float]:
+    """Return the 95 % Wilson score interval of a binomial share k / m (m >= 1).
+
+    Parameters
+    ----------
+    k : int
+        Events.
+    m : int
+        Runs.
+
+    Returns
+    -------
+    (float, float)
+        The interval's ends (0 of 64: [0, 0.057]).
+    """
+    p, z = k / m, 1.959963984540054
+    centre = (p + z * z / (2 * m)) / (1 + z * z / m)
+    half = z * math.sqrt(p * (1 - p) / m + z * z / (4 * m * m)) / (1 + z * z / m)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
 def estimate_interval(labels: np.ndarray, groups: np.ndarray, sampler: str) -> tuple[float, tuple[float, float]]:
-    """Return the estimate over the settled labels and its 95 % interval (Wilson, or t over the replicates).
+    """Return the estimate over the settled labels and its 95 % interval.
+
+    Plain Monte Carlo (``"random"``): the Wilson score interval on the labelled runs. Scrambled Sobol' points
+    (``"sobol"``): the hull of the Student-t interval over the replicates' means (the QMC spread) and the pooled
+    Clopper–Pearson interval on all labelled runs, so that replicates which all agree (0 of 64, 256 of 256) never
+    give a zero-width interval.
 
     Parameters
     ----------
     labels : ndarray
-        1 (event), 0 (not), −1 (no label) per sample.
+        1 (event), 0 (not), negative (no label: not settled, or excluded) per sample.
     groups : ndarray
         The replicate of each sample.
     sampler : str
-        ``"sobol"`` (t over the replicates) or ``"random"`` (Wilson).
+        ``"sobol"`` or ``"random"``.
 
     Returns
     -------
     estimate : float
-        The share of the event among the labelled samples.
+        The share of the event among the labelled samples (nan where none is labelled).
     interval : (float, float)
-        Its 95 % interval.
+        Its 95 % interval ((0, 1) where none is labelled).
     """
     ok = labels >= 0
     if not ok.any():
         return math.nan, (0.0, 1.0)
+    k, m = int((labels == 1).sum()), int(ok.sum())
     if sampler == "random":
-        k, m = int((labels == 1).sum()), int(ok.sum())
-        p = k / m
-        z = 1.959963984540054
-        centre = (p + z * z / (2 * m)) / (1 + z * z / m)
-        half = z * math.sqrt(p * (1 - p) / m + z * z / (4 * m * m)) / (1 + z * z / m)
-        return p, (max(0.0, centre - half), min(1.0, centre + half))
+        return k / m, wilson(k, m)
     means = np.array([np.mean(labels[(groups == r) & ok]) for r in np.unique(groups) if np.any((groups == r) & ok)])
     p = float(np.mean(means))
-    if len(means) < 2:
-        return p, (0.0, 1.0)
-    half = float(stats.t.ppf(0.975, len(means) - 1) * np.std(means, ddof=1) / math.sqrt(len(means)))
-    return p, (max(0.0, p - half), min(1.0, p + half))
+    lo, hi = clopper_pearson(k, m)
+    if len(means) >= 2:
+        half = float(stats.t.ppf(0.975, len(means) - 1) * np.std(means, ddof=1) / math.sqrt(len(means)))
+        lo, hi = min(lo, p - half), max(hi, p + half)
+    return p, (max(0.0, lo), min(1.0, hi))
 
 
 def _sobol_indices(x: np.ndarray, y: np.ndarray, names: Sequence[str]) -> dict[str, float]:
@@ -442,16 +533,38 @@ def _sample(event: object, dists: dict[str, Distribution], params: dict[str, flo
     res = run_grid(Grid(tuple(axes)), Classify(points=False, flanks=True), fixed, fmu=path, settings=st,
                    execution=ex, metadata=meta)
     labels = labels_of(event, res, starts)
+    excluded, jam = _excluded(res, starts, labels)
     p, ci = estimate_interval(labels, groups, sampler)
+    pj, cij = estimate_interval(jam.astype(np.int8), groups, sampler)
     trans = res.fields.get("transient", np.full(res.shape, st.transient))
-    periods = float(periods_integrated(np.asarray(trans), st).sum())
-    unsettled = int((labels < 0).sum())
+    ran = np.asarray(res.fields["motion"]) != "invalid"
+    periods = float(periods_integrated(np.asarray(trans), st)[ran].sum())
+    unsettled = int((labels == -1).sum())
     k = int((labels == 1).sum())
     ok = labels >= 0
+    runnable = max(1, int((labels >= -1).sum()))
     sens = _sobol_indices(vals[ok], labels[ok].astype(float), list(dists))
-    return Probability(event if isinstance(event, str) else "callable", p, ci, int(np.prod(res.shape)), periods,
-                       f"sample ({sampler})", "", unsettled, (k / n, (k + unsettled) / n), tuple(dists), vals, labels,
-                       [], sens)
+    note = "" if not excluded else ("the estimate is over the samples that ran; P(jammed) is the share of the gears "
+                                    "drawn that cannot turn")
+    return Probability(event if isinstance(event, str) else "callable", p, ci, int(ran.sum()), periods,
+                       f"sample ({sampler})", note, unsettled, (k / runnable, (k + unsettled) / runnable),
+                       tuple(dists), vals, labels, [], sens, asked=n, excluded=excluded, jammed=pj,
+                       jammed_interval=cij)
+
+
+def _excluded(res: Any, starts: str, labels: np.ndarray) -> tuple[dict[str, int], np.ndarray]:
+    """Mark the samples no run could take (−2 in ``labels``, in place); return the counts by reason and jammed.
+
+    A sample is excluded where the FMU refused its run (every start's, for ``worst``): ``"jammed"`` where the
+    thermal expansion closed the backlash (the FMU's "thermal interference"), ``"refused"`` otherwise.
+    """
+    motion = np.asarray(res.fields["motion"]).reshape(len(labels), -1)
+    message = np.asarray(res.message).astype(str).reshape(len(labels), -1)
+    refused = (motion == "invalid").all(axis=1)
+    jam = refused & (np.char.find(message[:, 0], "thermal interference") >= 0)
+    labels[refused] = -2
+    counts = {"jammed": int(jam.sum()), "refused": int((refused & ~jam).sum())}
+    return {k: v for k, v in counts.items() if v}, jam
 
 
 # ----------------------------------------------------------------------------------------------- boundary
@@ -643,7 +756,8 @@ def probability(event: str | Callable[[Mapping[str, Any]], bool], uncertain: Map
                 note = f"sampled: {exc}"
         res = _sample(event, dists, base, n, fmu=path, st=st, ex=ex, sampler=sampler, seed=seed,
                       replicates=replicates, starts=starts)
-        res.note = note or ("sampled as asked" if method == "sample" else "")
+        why = note or ("sampled as asked" if method == "sample" else "")
+        res.note = "; ".join(x for x in (why, res.note) if x)
         if ex.out is not None:
             res.save(ex.out_path)  # type: ignore[arg-type]
     return res
