@@ -164,6 +164,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         res = simulate(params, t_end=(args.transient + args.periods) * period, t_start=args.transient * period,
                        dt=period / args.samples)
         figure = _write_time_history(res, out, args)
+    facts = res.contact_facts()
+    if facts is not None:
+        print(f"contact over the {facts.periods:.4g} periods written: {facts}")
     print(Path(args.out) / figure.name)
     return 0
 
@@ -406,10 +409,13 @@ def _cmd_orbit(args: argparse.Namespace) -> int:
     o = periodic_orbit(_parameters(args), period=args.period, guess=_guess(args.guess))
     if args.json:
         print(json.dumps({"period": o.period, "points": o.points.tolist(), "multipliers": _complex_pairs(o.multipliers),
-                          "stable": o.stable, "impacts": o.impacts, "grazing": o.grazing}))
+                          "stable": o.stable, "impacts": o.impacts, "grazing": o.grazing,
+                          "contact": o.contact.as_dict() if o.contact else None}))
         return 0
-    print(f"period-{o.period} orbit ({'stable' if o.stable else 'unstable'}), impacts: {o.impacts}, "
+    print(f"period-{o.period} orbit ({'stable' if o.stable else 'unstable'}), flanks touched: {o.impacts}, "
           f"nearest extreme {o.grazing:.3g} from a contact surface")
+    if o.contact is not None:
+        print(f"  contact: {o.contact}")
     for k, pt in enumerate(o.points):
         print(f"  section point {k}: x = {pt[0]:.12g}, v = {pt[1]:.12g}")
     for m, e in zip(o.multipliers, o.exponents, strict=True):

@@ -194,6 +194,7 @@ API_MODULES = {
     "gearfmu.analysis.run": "One recording pass",
     "gearfmu.analysis.workers": "Workers of the grid engine",
     "gearfmu.analysis.uncertainty": "Distributions of uncertain inputs",
+    "gearfmu.analysis.contact": "Contact facts: does it rattle here?",
 }
 
 #: Where each top-level name is defined, grouped under a heading.

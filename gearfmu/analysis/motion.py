@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .contact import Contact, trace_contact
 from .settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
 
 if TYPE_CHECKING:
@@ -90,6 +91,10 @@ class Motion:
         With ``settle``: \|λ_max\| change between the last two windows (NaN otherwise).
     guess : str
         With ``settle``: the last window's own label (what a ``"transient"`` run looked like).
+    contact : Contact or None
+        From :func:`classify`: the contact facts of the motion over ``record`` more forcing periods after the
+        labelled window (:mod:`gearfmu.analysis.contact`: loss of contact, time out of contact, flanks touched,
+        impacts and their velocities); None for a model without a clearance or an unbounded motion.
     """
 
     motion: str
@@ -102,6 +107,7 @@ class Motion:
     transient: int | None = None
     spread: float = float("nan")
     guess: str = ""
+    contact: Contact | None = None
 
     def as_dict(self) -> dict[str, object]:
         """Return the JSON-friendly summary (with settle also settled, transient, spread and guess).
@@ -116,12 +122,16 @@ class Motion:
         if self.settled is not None:
             out.update(settled=bool(self.settled), transient=self.transient, spread=float(self.spread),
                        guess=self.guess)
+        if self.contact is not None:
+            out["contact"] = self.contact.as_dict()
         return out
 
     def __str__(self) -> str:
         text = f"{motion_label(self.motion, self.period)} (lambda_max = {self.lambda_max:.6g})"
         if self.settled is False:
             text += f"; not settled by {self.transient} periods, looked {self.guess}"
+        if self.contact is not None:
+            text += f"; {self.contact}"
         return text
 
 
@@ -296,8 +306,8 @@ def classify(
     Returns
     -------
     Motion
-        The label (motion and period), the exponents, the section points and, with settled labels, whether
-        and after how many periods the run settled.
+        The label (motion and period), the exponents, the section points, the contact facts (does it rattle
+        here?) and, with settled labels, whether and after how many periods the run settled.
     """
     from ..fmi.fmu import instance
 
@@ -307,7 +317,10 @@ def classify(
         from .settle import labelled_run
 
         sr = labelled_run(g, p, st)
-        return motion_of(sr.run, sr.motion, sr.period, sr)
+        m = motion_of(sr.run, sr.motion, sr.period, sr)
+        if not sr.run.unbounded:
+            m.contact = trace_contact(g, sr.run.period, st.record)
+        return m
 
 
 def panel(

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..fmi.fmu import FMUError, FMULike, GearFMU, instance
+from .contact import Contact, trace_contact
 from .run import flank_name
 
 __all__ = ["GRAZING_TESTS", "Bifurcation", "Branch", "ContinuationOptions", "Orbit", "OrbitError", "Shooter",
@@ -72,6 +73,10 @@ class Orbit:
         \|P^n(z) − z\| at the fixed point.
     clearance : float
         b' of the run (0 for a model without a clearance).
+    contact : Contact or None
+        Contact facts over one cycle of the orbit (:mod:`gearfmu.analysis.contact`): whether it loses contact,
+        the share of time out of contact, the flanks touched, impacts and their velocities (None for a model
+        without a clearance).
     """
 
     period: int
@@ -86,6 +91,7 @@ class Orbit:
     iterations: int
     residual: float
     clearance: float = 0.0
+    contact: Contact | None = None
 
     @property
     def state(self) -> np.ndarray:
@@ -364,7 +370,10 @@ def periodic_orbit(params: Mapping[str, float] | None = None, period: int = 1, g
         else:
             z = np.asarray(guess, dtype=float)
         z, it, res = _newton(sh, z, sh.params, tol, max_iter)
-        return _orbit(sh, z, sh.params, it, res)
+        orbit = _orbit(sh, z, sh.params, it, res)
+        g.setup(orbit.params)  # one cycle from the fixed point, densely traced
+        orbit.contact = trace_contact(g, g.model.forcing_period(orbit.params), orbit.period)
+        return orbit
 
 
 # ------------------------------------------------------------------------------------------- continuation

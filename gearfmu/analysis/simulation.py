@@ -7,6 +7,7 @@ that declares a state and a forcing frequency (:mod:`gearfmu.fmi.model`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -15,6 +16,7 @@ import numpy as np
 from ..fmi.fmu import FMULike, GearFMU, instance
 from ..fmi.model import Model, Roles, load_model
 from ..fmi.validation import check_result_size
+from .contact import Contact, contact_facts
 from .run import Readers, Trajectory
 from .run import record as record_pass
 
@@ -52,6 +54,23 @@ class Result:
     period: float = 2.0 * np.pi
     roles: Roles = field(default_factory=Roles)
     states: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def contact_facts(self) -> Contact | None:
+        """Return the contact facts of the time history (:func:`gearfmu.analysis.contact.contact_facts`).
+
+        Read from the samples themselves (crossings located on their cubic Hermite interpolant), so as fine as
+        the sampling: ``dt`` of :func:`simulate`.
+
+        Returns
+        -------
+        Contact or None
+            Loss of contact, time out of contact, flanks touched, impacts and their velocities; None for a model
+            without a clearance, or fewer than two finite samples.
+        """
+        ok = np.isfinite(self.x) & np.isfinite(self.v)
+        if not math.isfinite(self.b_eff) or int(ok.sum()) < 2:
+            return None
+        return contact_facts(self.t[ok], self.x[ok], self.v[ok], self.b_eff, self.period)
 
     @property
     def omega_h(self) -> float:
