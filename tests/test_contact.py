@@ -70,7 +70,8 @@ def test_cli_orbit_classify_and_simulate_report_contact(tmp_path, capsys):
     args = [a for k, v in RATTLE.items() for a in ("--set", f"{k}={v}")]
     assert main(["orbit", *args]) == 0
     text = capsys.readouterr().out
-    assert "flanks touched: drive" in text and "loses contact" in text and "impacts: drive 1/period" in text
+    assert "flanks touched: drive" in text and "impacts: drive 1/period (|v| up to 0.07622)" in text
+    assert "loses contact 17.7 % of the time" in text  # the guide quotes this line
     assert main(["orbit", *args, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["contact"]["loses_contact"] is True
     assert main(["classify", *args, "--transient", "200", "--record", "16", "--json"]) == 0
