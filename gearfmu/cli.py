@@ -361,8 +361,24 @@ def _cmd_map(args: argparse.Namespace) -> int:
                     execution=_execution(args), flanks=args.flanks)
         _save_figure(lle_map_figure(res), out / "lle_map.png", args)
     _report_invalid(*res.invalid(), len(xs) * len(ys))
+    print(_lle_line(res))
     print(Path(args.out) / "map.npz")
     return 0
+
+
+def _lle_line(res: object) -> str:
+    """Return the map's range of exponents and how many exceed the chaos threshold (the colour bar's line)."""
+    import numpy as np
+
+    from .analysis.settings import DEFAULT_CHAOS_MARGIN
+
+    lam = np.asarray(res.lambda_max, dtype=float)  # type: ignore[attr-defined]
+    margin = float(res.metadata.get("settings", {}).get("chaos_margin", DEFAULT_CHAOS_MARGIN))  # type: ignore[attr-defined]
+    finite = lam[np.isfinite(lam)]
+    if not finite.size:
+        return "largest Lyapunov exponent: no finite value"
+    return (f"largest Lyapunov exponent from {finite.min():.3g} to {finite.max():.3g}; positive above {margin:g} "
+            f"(the chaos threshold) at {int((finite > margin).sum())} of {lam.size} points")
 
 
 def _cmd_panel(args: argparse.Namespace) -> int:

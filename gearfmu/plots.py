@@ -10,17 +10,18 @@ matplotlib.use("Agg")  # figures are written to files; no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.colors import TwoSlopeNorm  # noqa: E402
+from matplotlib.colors import Normalize  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from .analysis.motion import Motion, motion_label, spectrum  # noqa: E402
+from .analysis.settings import DEFAULT_CHAOS_MARGIN  # noqa: E402
 from .analysis.simulation import Result  # noqa: E402
 from .analysis.sweep import MapResult, SweepResult  # noqa: E402
 from .fmi.model import SYMBOLS, Model, load_model  # noqa: E402
 
 __all__ = ["basins_figure", "bifurcation_figure", "branch_segments", "census_figure", "context", "continuation_figure",
-           "distinct_colors", "lle_map_figure", "panel_figure", "probability_figure", "probability_map_axes",
-           "probability_map_figure",
+           "distinct_colors", "lle_map_figure", "lle_scale", "panel_figure", "probability_figure",
+           "probability_map_axes", "probability_map_figure",
            "regimes_axes", "regimes_figure", "set_title",
            "time_history_figure", "wrap_title"]
 
@@ -224,8 +225,56 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
     return fig
 
 
+def lle_scale(lam: np.ndarray, margin: float = DEFAULT_CHAOS_MARGIN) -> tuple[float, float, float]:
+    """Return the colour bar's ends and the half-width of the colour scale of an LLE map.
+
+    One scale for both signs, centred at 0 (white), so that a barely positive exponent is barely red; the bar spans
+    the data and the chaos threshold, no more.
+
+    Parameters
+    ----------
+    lam : ndarray
+        The largest exponents (NaN where none).
+    margin : float
+        The chaos threshold (exponents above it are chaotic).
+
+    Returns
+    -------
+    lo, hi : float
+        The bar's ends: min(data, −margin) and max(data, 2·margin).
+    half : float
+        The colour scale's half-width, max(|lo|, |hi|).
+    """
+    finite = np.asarray(lam, dtype=float)[np.isfinite(lam)]
+    lo = min(float(finite.min()), -margin) if finite.size else -1.0
+    hi = max(float(finite.max()), 2 * margin) if finite.size else 1.0
+    return lo, hi, max(abs(lo), abs(hi))
+
+
+def _edges(values: np.ndarray) -> np.ndarray:
+    """Cell edges around grid values (midpoints; the outer cells as wide as their neighbours)."""
+    v = np.asarray(values, dtype=float)
+    if len(v) == 1:
+        return np.array([v[0] - 0.5, v[0] + 0.5])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+
+def _outline_cells(ax: Axes, xs: np.ndarray, ys: np.ndarray, mask: np.ndarray, label: str) -> None:
+    """Outline the cells of a ``nearest`` pcolormesh where ``mask`` holds (one legend entry)."""
+    from matplotlib.patches import Rectangle
+
+    ex, ey = _edges(xs), _edges(ys)
+    for n, (j, i) in enumerate(zip(*np.nonzero(mask), strict=True)):
+        ax.add_patch(Rectangle((ex[i], ey[j]), ex[i + 1] - ex[i], ey[j + 1] - ey[j], fill=False, ec="k", lw=0.9,
+                               label=label if n == 0 else None))
+
+
 def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
-    """Draw a 2-D LLE map with a diverging colour scale centred at 0 (Fig. 16).
+    """Draw a 2-D LLE map on a diverging colour scale centred at 0, the chaos threshold drawn (Fig. 16).
+
+    Both signs share one scale (:func:`lle_scale`): a barely positive cell is pale, not dark red. The threshold above
+    which an exponent counts as chaos is a line on the colour bar, and the cells above it are outlined.
 
     Parameters
     ----------
@@ -241,16 +290,21 @@ def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
     """
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
     lam = np.ma.masked_invalid(res.lambda_max)
-    lo = float(np.nanmin(res.lambda_max)) if np.isfinite(res.lambda_max).any() else -1.0
-    hi = float(np.nanmax(res.lambda_max)) if np.isfinite(res.lambda_max).any() else 1.0
-    norm = TwoSlopeNorm(vcenter=0.0, vmin=min(lo, -1e-6), vmax=max(hi, 1e-6))
-    mesh = ax.pcolormesh(res.xvalues, res.yvalues, lam, cmap="RdBu_r", norm=norm, shading="nearest")
-    fig.colorbar(mesh, ax=ax, label="largest Lyapunov exponent")
+    margin = float(res.metadata.get("settings", {}).get("chaos_margin", DEFAULT_CHAOS_MARGIN))
+    lo, hi, half = lle_scale(res.lambda_max, margin)
+    mesh = ax.pcolormesh(res.xvalues, res.yvalues, lam, cmap="RdBu_r", norm=Normalize(-half, half),
+                         shading="nearest")
+    bar = fig.colorbar(mesh, ax=ax, label=f"largest Lyapunov exponent (line: the chaos threshold {margin:g})")
+    bar.ax.set_ylim(lo, hi)  # one scale for both signs: the bar as long on each side of 0 as the data reach
+    bar.ax.axhline(margin, color="k", lw=1.5)
+    _outline_cells(ax, res.xvalues, res.yvalues, np.nan_to_num(res.lambda_max, nan=-np.inf) > margin,
+                   f"λ > {margin:g} (chaos)")
     for kind, style in (("unbounded", "kx"), ("invalid", "C3+")):
         yy, xx = np.nonzero(res.motion == kind)
         if len(xx):
             ax.plot(res.xvalues[xx], res.yvalues[yy], style, ms=3, label=kind)
-            ax.legend(loc="upper right", fontsize=8)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper right", fontsize=8)
     ax.set_xlabel(_label_of(res.px, None))
     ax.set_ylabel(_label_of(res.py, None))
     fixed = context(res.metadata.get("parameters", {}), exclude=[res.px, res.py])

@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import gearfmu
 from gearfmu.analysis.motion import panel
@@ -206,3 +207,25 @@ def test_the_unstable_part_of_a_branch_is_dashed():
              if len(ln.get_xdata()) == len(st)}
     assert lines["-"].tolist() == [True] * (first + 1) + [False] * (len(st) - first - 1)
     assert lines["--"].tolist() == [False] * first + [True] * (len(st) - first)
+
+
+def test_lle_map_scales_both_signs_alike_and_marks_the_threshold():
+    """A barely positive cell is pale, not dark red; the threshold is drawn and the cells above it outlined."""
+    from matplotlib.patches import Rectangle
+
+    from gearfmu.analysis.sweep import map2d
+    from gearfmu.plots import lle_scale
+
+    assert lle_scale(np.array([-0.05, 1e-4])) == (-0.05, 4e-3, 0.05)  # the bar reaches 2x the threshold
+    assert lle_scale(np.array([-0.05, 0.03, np.nan])) == (-0.05, 0.03, 0.05)
+    res = map2d("s", [0.53, 0.62, 0.71], "dT", [12.0, 38.0], {}, transient=300, record=64, jobs=1, progress=False,
+                settle=False)
+    fig = lle_map_figure(res)
+    ax, bar = fig.axes[0], fig.axes[1]
+    mesh = ax.collections[0]
+    lo, hi, half = lle_scale(res.lambda_max)
+    assert (mesh.norm.vmin, mesh.norm.vmax) == (-half, half) and float(mesh.norm(0.0)) == 0.5
+    assert bar.get_ylim() == pytest.approx((lo, hi))
+    assert any(np.allclose(ln.get_ydata(), 2e-3) for ln in bar.lines)  # the chaos threshold on the bar
+    above = int(np.sum(np.nan_to_num(res.lambda_max, nan=-1) > 2e-3))
+    assert above == 2 and len([p for p in ax.patches if isinstance(p, Rectangle)]) == above
