@@ -126,3 +126,17 @@ def test_build_reports_a_missing_compiler(tmp_path, monkeypatch):
     monkeypatch.setenv("CC", "no-such-compiler-xyz")
     with pytest.raises(BuildError, match="no-such-compiler-xyz"):
         build_fmu(MODEL, tmp_path)
+
+
+def test_every_fmu_says_when_it_was_generated(fmu_file, monkeypatch):
+    """generationDateAndTime: the release date (reproducible), or SOURCE_DATE_EPOCH where set."""
+    from fmpy import read_model_description
+
+    from gearfmu.fmi.build import RELEASE_DATE, generation_date
+
+    assert read_model_description(str(fmu_file)).generationDateAndTime == RELEASE_DATE
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1767225600")
+    assert generation_date() == "2026-01-01T00:00:00Z"
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "yesterday")
+    with pytest.raises(ValueError, match="SOURCE_DATE_EPOCH"):
+        generation_date()

@@ -76,7 +76,7 @@ static void print_real_attr(const char *name, double x)
 #define GF_COPYRIGHT "Copyright (c) 2026 the gearfmu developers"
 #define GF_LICENSE "MIT License (documentation/licenses/LICENSE.txt)"
 
-static void header(const gf_model *m, int v3, const char *tool, int me)
+static void header(const gf_model *m, int v3, const char *tool, const char *date, int me)
 {
     printf("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     printf("<fmiModelDescription\n  fmiVersion=\"%s\"\n  modelName=\"%s\"\n  %s=\"%s\"\n  description=\"",
@@ -85,6 +85,10 @@ static void header(const gf_model *m, int v3, const char *tool, int me)
     printf("\"\n  author=\"%s\"\n  version=\"%s\"\n  copyright=\"%s\"\n  license=\"%s\"\n  generationTool=\"",
            GF_AUTHOR, m->version, GF_COPYRIGHT, GF_LICENSE);
     xml_text(tool);
+    if (date != NULL) {
+        printf("\"\n  generationDateAndTime=\"");
+        xml_text(date);
+    }
     printf("\"\n  variableNamingConvention=\"flat\"");
     if (!v3) printf("\n  numberOfEventIndicators=\"%zu\"", me ? m->n_z : 0);
     printf(">\n\n");
@@ -538,8 +542,9 @@ static void interfaces(const gf_model *m, int v3, int cs, int me, int n_files, c
     if (cs && !v3) co_simulation(m, n_files, files);
 }
 
-/* usage: gen_model_description [--fmi3] [--kind=cs|me|both] [--tool=NAME] SOURCE.c...
- *   FMI 2.0 lists the sources in <SourceFiles>; NAME: the generationTool, "gearfmu" by default; the kind: which
+/* usage: gen_model_description [--fmi3] [--kind=cs|me|both] [--tool=NAME] [--date=DATETIME] SOURCE.c...
+ *   FMI 2.0 lists the sources in <SourceFiles>; NAME: the generationTool, "gearfmu" by default; DATETIME: the
+ *   generationDateAndTime (xs:dateTime, e.g. 2026-12-24T00:00:00Z; left out without it); the kind: which
  *   interfaces the description declares (Co-Simulation by default). */
 int main(int argc, char **argv)
 {
@@ -560,7 +565,9 @@ int main(int argc, char **argv)
     }
     const char *tool = "gearfmu";
     if (argc > first && strncmp(argv[first], "--tool=", 7) == 0) tool = argv[first++] + 7;
-    header(m, v3, tool, me);
+    const char *date = NULL;
+    if (argc > first && strncmp(argv[first], "--date=", 7) == 0) date = argv[first++] + 7;
+    header(m, v3, tool, date, me);
     interfaces(m, v3, cs, me, argc - first, argv + first);
     unit_definitions(m);
     log_categories_and_experiment(m);

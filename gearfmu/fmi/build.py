@@ -41,6 +41,7 @@ __all__ = [
     "KINDS",
     "MODELS",
     "PLATFORMS",
+    "RELEASE_DATE",
     "BuildError",
     "BuildResult",
     "ROOMS",
@@ -51,6 +52,7 @@ __all__ = [
     "compiler",
     "fmi_headers",
     "fmu_path",
+    "generation_date",
     "host_platform",
     "platform_compiler",
     "include_flags",
@@ -329,12 +331,46 @@ def _source_hash(model: str, fmi: int = 2) -> str:
     from .. import __version__  # the generationTool attribute
 
     h.update(__version__.encode())
+    h.update(generation_date().encode())
     h.update(Path(__file__).with_name("documentation.py").read_bytes())
     h.update(license_file().read_bytes())
     h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
     if fmi == 3:
         h.update((fmi_headers() / "fmi3FunctionTypes.h").read_bytes())
     return h.hexdigest()
+
+
+#: The release date of this version of gearfmu: every FMU it generates carries it as its generationDateAndTime, so
+#: that the same sources give the same FMU, byte for byte (``SOURCE_DATE_EPOCH`` overrides it).
+RELEASE_DATE = "2026-12-24T00:00:00Z"
+
+
+def generation_date() -> str:
+    """Return the generationDateAndTime of the FMUs built now (xs:dateTime in UTC).
+
+    ``$SOURCE_DATE_EPOCH`` (seconds since 1970, the reproducible-builds convention) where set, otherwise
+    :data:`RELEASE_DATE`: a build is reproducible either way.
+
+    Returns
+    -------
+    str
+        E.g. ``"2026-12-24T00:00:00Z"``.
+
+    Raises
+    ------
+    ValueError
+        ``SOURCE_DATE_EPOCH`` is not a whole number of seconds.
+    """
+    import datetime
+
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    if not epoch:
+        return RELEASE_DATE
+    try:
+        when = datetime.datetime.fromtimestamp(int(epoch), tz=datetime.timezone.utc)
+    except ValueError:
+        raise ValueError(f"SOURCE_DATE_EPOCH = {epoch!r} is invalid: seconds since 1970 expected") from None
+    return when.strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 def cache_dir() -> Path:
@@ -376,7 +412,8 @@ def _model_description(model: str, work: Path, fmi: int = 2, kind: str = "cs") -
     from .. import __version__
 
     args = ["--fmi3"] if fmi == 3 else []
-    args += [f"--kind={kind}", f"--tool=gearfmu {__version__}", *([] if fmi == 3 else model_sources(model))]
+    args += [f"--kind={kind}", f"--tool=gearfmu {__version__}", f"--date={generation_date()}",
+             *([] if fmi == 3 else model_sources(model))]
     xml = _run([str(exe), *args]).stdout
     terminals = _run([str(exe), "--terminals"]).stdout if fmi == 3 else None
     return xml, res.stderr, (terminals if terminals and "<Terminal " in terminals else None)

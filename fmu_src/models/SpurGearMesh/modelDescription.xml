@@ -9,6 +9,7 @@
   copyright="Copyright (c) 2026 the gearfmu developers"
   license="MIT License (documentation/licenses/LICENSE.txt)"
   generationTool="gearfmu 0.1.0"
+  generationDateAndTime="2026-12-24T00:00:00Z"
   variableNamingConvention="flat"
   numberOfEventIndicators="0">
 
