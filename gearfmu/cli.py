@@ -543,6 +543,7 @@ def _print_curve(c: object) -> None:
 def _cmd_boundary(args: argparse.Namespace) -> int:
     from .analysis.boundaries import boundary
     from .analysis.orbits import ContinuationOptions
+    from .fmi.model import SYMBOLS
     from .plots import regimes_figure
 
     out = Path(args.out)
@@ -559,7 +560,8 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
     with _run_directory(args, "boundary") as work:
         curve = boundary(args.kind, args.p1, args.p2, start, params, bounds=box, period=period, grazing=test,
                          options=ContinuationOptions(max_points=args.max_points, tol=1e-11), out=work)
-        fig = _save_figure(regimes_figure([curve], title=f"{curve.label} in ({args.p1}, {args.p2})"),
+        symbols = ", ".join(SYMBOLS.get(n, n) for n in (args.p1, args.p2))
+        fig = _save_figure(regimes_figure([curve], title=f"{curve.label} in ({symbols})", box=box),
                            work / "boundary.png", args)
     fig = out / fig.name
     if args.json:

@@ -655,8 +655,8 @@ def _categories(ax: Axes, x: np.ndarray, y: np.ndarray, labels: np.ndarray, coar
 
 
 def regimes_figure(curves: Iterable[object], background: object | None = None, model: Model | None = None,
-                   title: str | None = None, axes: tuple[tuple[object, str], tuple[object, str]] | None = None
-                   ) -> Figure:
+                   title: str | None = None, axes: tuple[tuple[object, str], tuple[object, str]] | None = None,
+                   box: tuple[tuple[float, float], tuple[float, float]] | None = None) -> Figure:
     """Boundary curves over a map of regions: the brute-force map's labels or the orbit's regions.
 
     Parameters
@@ -673,6 +673,8 @@ def regimes_figure(curves: Iterable[object], background: object | None = None, m
         Figure title.
     axes : ((function, label), (function, label)), optional
         Display transforms of p1 and p2 (e.g. ω_h to pinion rpm) with their axis labels.
+    box : ((lo1, hi1), (lo2, hi2)), optional
+        The box the curves were followed in: the axes' limits where no background sets them.
 
     Returns
     -------
@@ -693,16 +695,29 @@ def regimes_figure(curves: Iterable[object], background: object | None = None, m
         ax.plot(_display(coexist[:, 0], tx), _display(coexist[:, 1], ty), "k.", ms=4,
                 label="census: attractors coexist")
         seen.add("census: attractors coexist")
+    if box is not None and background is None:
+        tx, ty = axes if axes else (None, None)
+        ax.set_xlim(*_display(np.asarray(box[0], dtype=float), tx))
+        ax.set_ylim(*_display(np.asarray(box[1], dtype=float), ty))
+    marks = _special_marks(curves)
+    key = ", ".join(w for m, w in (("o", "o: a codimension-two point"), ("X", "X: a cusp")) if m in marks)
     first = ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=8, ncol=2,
-                      title="curves (o: a codimension-two point, X: a cusp)") if seen else None
+                      title=f"curves ({key})" if key else "curves") if seen else None
     if handles:
         if first is not None:
             ax.add_artist(first)
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
                   title="map cells" if hasattr(background, "motion") else "the orbit's region")
     set_title(ax, title or "Regime boundaries", "")
-    fig.subplots_adjust(left=0.08, right=0.78, top=0.92, bottom=0.17 + 0.035 * ((len(seen) + 1) // 2))
+    fig.subplots_adjust(left=0.08, right=0.78 if handles else 0.97, top=0.92,
+                        bottom=0.17 + 0.035 * ((len(seen) + 1) // 2))
     return fig
+
+
+def _special_marks(curves: list[object]) -> set[str]:
+    """Return the markers :func:`_draw_curves` draws for the curves' special points ("o", "X")."""
+    kinds = {s.kind for c in curves for s in c.special}  # type: ignore[attr-defined]
+    return ({"X"} if "cusp" in kinds else set()) | ({"o"} if kinds & {"period-doubling", "fold", "grazing"} else set())
 
 
 def regimes_axes(ax: Axes, curves: list[object], background: object | None = None, model: Model | None = None,
@@ -795,9 +810,10 @@ def probability_figure(res: object, model: Model | None = None) -> Figure:
     """
     names, x, lab = res.names, res.samples, res.labels  # type: ignore[attr-defined]
     fig, ax = plt.subplots(figsize=(8, 4.8))
-    colours = {1: "C3", 0: "C0", -1: "0.6"}
-    words = {1: f"{res.event}", 0: f"no {res.event}", -1: "not settled"}  # type: ignore[attr-defined]
-    for k in (0, 1, -1):
+    colours = {1: "C3", 0: "C0", -1: "0.6", -2: "k"}
+    words = {1: f"{res.event}", 0: f"no {res.event}", -1: "not settled",  # type: ignore[attr-defined]
+             -2: "excluded (" + ", ".join(getattr(res, "excluded", {}) or ["refused"]) + ")"}
+    for k in (0, 1, -1, -2):
         m = lab == k
         if not m.any():
             continue
@@ -812,12 +828,17 @@ def probability_figure(res: object, model: Model | None = None) -> Figure:
         if x.shape[1] >= 2:
             ax.set_ylabel(_label_of(names[1], model))
         else:
-            ax.set_yticks([-1, 0, 1], ["not settled", "no", "yes"])
+            ax.set_yticks([-2, -1, 0, 1], ["excluded", "not settled", "no", "yes"])
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
     lo, hi = res.interval  # type: ignore[attr-defined]
-    set_title(ax, f"P({res.event}) = {res.estimate:.4f}, 95 % interval [{lo:.4f}, {hi:.4f}] "  # type: ignore[attr-defined]
-              f"({res.method}, {res.runs} runs)", "")  # type: ignore[attr-defined]
+    head = (f"P({res.event}) = {res.estimate:.4f} (95 %: {lo:.4f} to {hi:.4f})"  # type: ignore[attr-defined]
+            if np.isfinite(res.estimate) else f"P({res.event}) undefined: no sample ran")  # type: ignore[attr-defined]
+    parts = [str(res.method), f"{res.runs} runs"]  # type: ignore[attr-defined]
+    if getattr(res, "excluded", None):
+        jl, jh = res.jammed_interval  # type: ignore[attr-defined]
+        parts.append(f"P(jammed) = {res.jammed:.4f} (95 %: {jl:.4f} to {jh:.4f})")  # type: ignore[attr-defined]
+    set_title(ax, head, ", ".join(parts))
     fig.tight_layout()
     return fig
 
@@ -878,7 +899,9 @@ def probability_map_axes(ax: Axes, pm: object, model: Model | None = None,
     mesh = ax.pcolormesh(xs, ys, est, cmap="magma_r", vmin=0.0, vmax=1.0, shading="nearest")
     levels = sorted([0.1, 0.5] + ([0.01] if np.any(pm.method == "boundary") else []))  # type: ignore[attr-defined]
     if min(est.shape) > 1 and np.isfinite(pm.estimate).sum() > 3:  # type: ignore[attr-defined]
-        cs = ax.contour(xs, ys, est, levels=levels, colors=["0.5", "w", "k"][-len(levels):], linewidths=1.3)
+        styles = {0.01: ":", 0.1: "--", 0.5: "-"}  # black on every part of the pale-to-dark scale
+        cs = ax.contour(xs, ys, est, levels=levels, colors="k", linestyles=[styles[v] for v in levels],
+                        linewidths=1.3)
         ax.clabel(cs, fmt=lambda v: f"{100 * v:g} %", fontsize=8)
     ax.set_xlabel(tx[1] if tx else _label_of(pm.px, model))  # type: ignore[attr-defined]
     ax.set_ylabel(ty[1] if ty else _label_of(pm.py, model))  # type: ignore[attr-defined]

@@ -175,14 +175,16 @@ def run_sweep(name: str, args: object, out: Path) -> dict:
 
 
 def _print(name: str, r: dict) -> None:
-    print(f"\n{name}: {len(r['families'])} periodic families")
-    for fid, br in r["families"].items():
+    print(f"\n{name}: {len(r['families'])} periodic families (numbered here; the census numbers every attractor, "
+          f"the non-periodic ones too)")
+    for k, (fid, br) in enumerate(r["families"].items(), start=1):
+        tag = f"family {k} (census attractor #{fid})"
         for d, b in br.items():
             if isinstance(b, str):
-                print(f"  #{fid} {d}: {b}")
+                print(f"  {tag} {d}: {b}")
                 continue
             kinds = ", ".join(f"{f['kind']} at {f['value']:.6g}" for f in b["bifurcations"]) or "none"
-            print(f"  #{fid} P{b['period']} {d} from {b['values'][0]:.6g}: over {min(b['values']):.6g} .. "
+            print(f"  {tag} P{b['period']} {d} from {b['values'][0]:.6g}: over {min(b['values']):.6g} .. "
                   f"{max(b['values']):.6g} ({b['stopped']}); {kinds}")
     print("  follow up:\n    " + r["follow_up"].replace("\n", "\n    "))
     print("  follow down:\n    " + r["follow_down"].replace("\n", "\n    "))

@@ -69,7 +69,7 @@ def overview_figure(a, b, other, out, case):
     axs[1].plot(t, a["gear.dte"] * 1e6, lw=0.4)
     axs[1].plot(t, a["gear.b_eff"] * 1e6, "r", lw=1, label="b' (half backlash)")
     axs[1].plot(t, -a["gear.b_eff"] * 1e6, "r", lw=1)
-    axs[1].set_ylabel("DTE (um)")
+    axs[1].set_ylabel("DTE (µm)")
     axs[1].legend(fontsize=8)
     axs[2].plot(t, a["gear.F_mesh"], lw=0.4)
     axs[2].set_ylabel("mesh force (N)")

@@ -38,6 +38,7 @@ import argparse
 import csv
 import json
 import math
+import re
 import sys
 import time
 from pathlib import Path
@@ -82,6 +83,19 @@ def sample(n: int, table3: bool, thermal: int = 0, seed: int = 0) -> list[dict[s
             c["s"] = float(0.1 + 0.7 * r[6])
         out.append(c)
     return out
+
+
+def _at_temperature(fig: object, choice: dict) -> object:
+    """Say the temperature of the other sign's runs as it is: dT = -50 was run for 50 K with b' = b + Delta_b1/2b_c.
+
+    The figures' parameter lines read ΔT from the run (negated for that sign); a negative temperature is not what
+    was studied.
+    """
+    if choice.get("sign", 1) < 0:
+        for ax in fig.axes:  # type: ignore[attr-defined]
+            ax.set_title(re.sub(r"ΔT = [−-]([0-9.]+) K", r"ΔT = \1 K (b' = b + Δb₁/2b_c: run as dT = −\1)",
+                                ax.get_title()))
+    return fig
 
 
 def params_of(choice: dict[str, float], fixed: dict[str, float]) -> dict[str, float]:
@@ -237,17 +251,18 @@ def figure_set(out: Path, name: str, choice: dict[str, float], args: argparse.Na
                        record=args.record, jobs=args.jobs, progress=False)
     b_eff = gearfmu.simulate(params, t_end=1.0).b_eff
     title = f"Table 2 / Fig. 10 at b_c = {choice['b_c_mm']:.3g} mm: b'(50 K) = {b_eff:.4f}"
-    save(bifurcation_figure(sw, title=title, label="time-varying stiffness coefficient s"),
+    save(_at_temperature(bifurcation_figure(sw, title=title, label="time-varying stiffness coefficient s"), choice),
          out / f"joint_{tag}_bifurcation.png")
     br = gearfmu.continuation(param, lo, hi, params, switch=True)
-    save(continuation_figure(br, sw, title=f"{title}: the period-1 branch"), out / f"joint_{tag}_continuation.png")
+    save(_at_temperature(continuation_figure(br, sw, title=f"{title}: the period-1 branch"), choice),
+         out / f"joint_{tag}_continuation.png")
     found = {"bifurcations": [(n, f.kind, float(f.value)) for n, f in br.all_bifurcations()], "b_eff": b_eff}
     c = cascade(start_route(sw.values, sw.motion[:, 0], sw.period[:, 0]))
     if c:
         i0 = int(np.argmin(np.abs(sw.values - c["P2"])))
         guess = sw.section()[i0, 0, -1]
         fam = gearfmu.continuation(param, c["P2"], hi, params, period=2, guess=guess, switch=True)
-        save(continuation_figure(fam, sw, title=f"{title}: the cascade's family"),
+        save(_at_temperature(continuation_figure(fam, sw, title=f"{title}: the cascade's family"), choice),
              out / f"joint_{tag}_cascade.png")
         found["cascade"] = {**c, "bifurcations": [(n, f.kind, float(f.value)) for n, f in fam.all_bifurcations()]}
     ours = [(iv.start, iv.stop, kind(iv.motion, iv.period)) for iv in sw.intervals(0)]

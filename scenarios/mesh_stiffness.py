@@ -66,7 +66,7 @@ def main(argv=None):
     (out / "mesh_stiffness.json").write_text(json.dumps(summary, indent=1))
     np.savetxt(out / "mesh_stiffness.csv", np.column_stack([ms.theta, ms.k]), delimiter=",",
                header="theta,k", comments="")
-    print(f"k_m = {ms.k_m:.4g} N/m  ({ms.per_face_width:.2f} N/(mm um); ISO 6336-1 c_gamma_alpha ~ 20)")
+    print(f"k_m = {ms.k_m:.4g} N/m  ({ms.per_face_width:.2f} N/(mm µm); ISO 6336-1 c_gamma_alpha ~ 20)")
     print(f"contact ratio = {ms.contact_ratio:.4f};  k from {ms.k.min():.4g} to {ms.k.max():.4g} N/m")
     for i, (a, ph) in enumerate(zip(ms.amplitudes, ms.phases, strict=True), start=1):
         print(f"  harmonic {i}: k_{i}/k_m = {a:.4f}, phase {ph:+.4f} rad")

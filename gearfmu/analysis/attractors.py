@@ -83,8 +83,15 @@ class Attractor:
 
     @property
     def label(self) -> str:
-        """A short text: e.g. ``"P2, both flanks, 37 %"``."""
+        """A short text that tells attractors apart: e.g. ``"P2 (x 0.31..0.62), both flanks, 37 %"``.
+
+        Periodic attractors name where their section points lie (two P1 orbits on the same flank differ there).
+        """
         kind = f"P{self.period}" if self.motion == "periodic" and self.period else self.motion
+        pts = np.asarray(self.points, dtype=float)
+        if self.motion == "periodic" and pts.size and np.isfinite(pts[:, 0]).all():
+            lo, hi = float(pts[:, 0].min()), float(pts[:, 0].max())
+            kind += f" (x = {lo:.3g})" if f"{lo:.3g}" == f"{hi:.3g}" else f" (x {lo:.3g}..{hi:.3g})"
         noun = "flanks" if self.impacts == "both" else "flank"
         flanks = f", {self.impacts} {noun}" if self.impacts else ""
         return f"{kind}{flanks}, {100 * self.fraction:.0f} %"
