@@ -426,7 +426,7 @@ def _cmd_orbit(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps({"period": o.period, "points": o.points.tolist(), "multipliers": _complex_pairs(o.multipliers),
                           "stable": o.stable, "impacts": o.impacts, "grazing": o.grazing,
-                          "contact": o.contact.as_dict() if o.contact else None}))
+                          "contact_facts": o.contact.as_dict() if o.contact else None}))
         return 0
     print(f"period-{o.period} orbit ({'stable' if o.stable else 'unstable'}), flanks touched: {o.impacts}, "
           f"nearest extreme {o.grazing:.3g} from a contact surface")

@@ -696,9 +696,16 @@ def regimes_figure(curves: Iterable[object], background: object | None = None, m
                 label="census: attractors coexist")
         seen.add("census: attractors coexist")
     if box is not None and background is None:
-        tx, ty = axes if axes else (None, None)
-        ax.set_xlim(*_display(np.asarray(box[0], dtype=float), tx))
-        ax.set_ylim(*_display(np.asarray(box[1], dtype=float), ty))
+        _box_limits(ax, box, axes)
+    _regimes_legends(ax, curves, seen, handles, "map cells" if hasattr(background, "motion") else "the orbit's region")
+    set_title(ax, title or "Regime boundaries", "")
+    fig.subplots_adjust(left=0.08, right=0.78 if handles else 0.97, top=0.92,
+                        bottom=0.17 + 0.035 * ((len(seen) + 1) // 2))
+    return fig
+
+
+def _regimes_legends(ax: Axes, curves: list[object], seen: set[str], handles: list[object], cells: str) -> None:
+    """Draw the curves' legend below the axes (naming only the symbols drawn) and the background's beside them."""
     marks = _special_marks(curves)
     key = ", ".join(w for m, w in (("o", "o: a codimension-two point"), ("X", "X: a cusp")) if m in marks)
     first = ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=8, ncol=2,
@@ -706,12 +713,15 @@ def regimes_figure(curves: Iterable[object], background: object | None = None, m
     if handles:
         if first is not None:
             ax.add_artist(first)
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7,
-                  title="map cells" if hasattr(background, "motion") else "the orbit's region")
-    set_title(ax, title or "Regime boundaries", "")
-    fig.subplots_adjust(left=0.08, right=0.78 if handles else 0.97, top=0.92,
-                        bottom=0.17 + 0.035 * ((len(seen) + 1) // 2))
-    return fig
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, title=cells)
+
+
+def _box_limits(ax: Axes, box: tuple[tuple[float, float], tuple[float, float]],
+                axes: tuple[tuple[object, str], tuple[object, str]] | None) -> None:
+    """Limit the axes to the box the curves were followed in (through the display transforms)."""
+    tx, ty = axes if axes else (None, None)
+    ax.set_xlim(*_display(np.asarray(box[0], dtype=float), tx))
+    ax.set_ylim(*_display(np.asarray(box[1], dtype=float), ty))
 
 
 def _special_marks(curves: list[object]) -> set[str]:

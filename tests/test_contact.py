@@ -62,7 +62,7 @@ def test_an_orbit_in_permanent_contact_does_not_rattle():
 
 def test_classify_carries_the_contact_facts():
     m = classify(RATTLE, transient=200, record=16)
-    assert m.contact.rattles and m.contact.flanks == "drive" and m.as_dict()["contact"]["rattles"] is True
+    assert m.contact.rattles and m.contact.flanks == "drive" and m.as_dict()["contact_facts"]["rattles"] is True
     assert "loses contact" in str(m)
 
 
@@ -73,8 +73,8 @@ def test_cli_orbit_classify_and_simulate_report_contact(tmp_path, capsys):
     assert "flanks touched: drive" in text and "impacts: drive 1/period (|v| up to 0.07622)" in text
     assert "loses contact 17.7 % of the time" in text  # the guide quotes this line
     assert main(["orbit", *args, "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["contact"]["loses_contact"] is True
+    assert json.loads(capsys.readouterr().out)["contact_facts"]["loses_contact"] is True
     assert main(["classify", *args, "--transient", "200", "--record", "16", "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["contact"]["flanks"] == "drive"
+    assert json.loads(capsys.readouterr().out)["contact_facts"]["flanks"] == "drive"
     assert main(["simulate", *args, "--out", str(tmp_path / "sim")]) == 0
     assert "loses contact" in capsys.readouterr().out

@@ -546,6 +546,30 @@ static void interfaces(const gf_model *m, int v3, int cs, int me, int n_files, c
  *   FMI 2.0 lists the sources in <SourceFiles>; NAME: the generationTool, "gearfmu" by default; DATETIME: the
  *   generationDateAndTime (xs:dateTime, e.g. 2026-12-24T00:00:00Z; left out without it); the kind: which
  *   interfaces the description declares (Co-Simulation by default). */
+/* The value of option NAME (e.g. "--tool=") at argv[*first], advancing *first; otherwise fallback. */
+static const char *option(int argc, char **argv, int *first, const char *name, const char *fallback)
+{
+    const size_t n = strlen(name);
+    if (*first < argc && strncmp(argv[*first], name, n) == 0) return argv[(*first)++] + n;
+    return fallback;
+}
+
+static void model_description(const gf_model *m, int v3, int cs, int me, const char *tool, const char *date,
+                              int n_files, char **files)
+{
+    header(m, v3, tool, date, me);
+    interfaces(m, v3, cs, me, n_files, files);
+    unit_definitions(m);
+    log_categories_and_experiment(m);
+    if (!v3) vendor_annotations(m, 0);
+    if (v3) model_variables3(m, me);
+    else model_variables(m, me);
+    check_dependencies(m);
+    model_structure(m, v3, me);
+    if (v3) vendor_annotations(m, 1); /* FMI 3.0: <Annotations> close the description */
+    printf("</fmiModelDescription>\n");
+}
+
 int main(int argc, char **argv)
 {
     const gf_model *m = gf_model_definition();
@@ -556,27 +580,14 @@ int main(int argc, char **argv)
     int first = 1;
     const int v3 = argc > first && strcmp(argv[first], "--fmi3") == 0;
     first += v3;
-    const char *kind = "cs";
-    if (argc > first && strncmp(argv[first], "--kind=", 7) == 0) kind = argv[first++] + 7;
+    const char *kind = option(argc, argv, &first, "--kind=", "cs");
     const int cs = strcmp(kind, "me") != 0, me = strcmp(kind, "cs") == 0 ? 0 : cs ? 1 : ME_ONLY;
     if (me && !m->me_eval) {
         fprintf(stderr, "gen_model_description: %s has no Model Exchange interface\n", m->model_name);
         return 2;
     }
-    const char *tool = "gearfmu";
-    if (argc > first && strncmp(argv[first], "--tool=", 7) == 0) tool = argv[first++] + 7;
-    const char *date = NULL;
-    if (argc > first && strncmp(argv[first], "--date=", 7) == 0) date = argv[first++] + 7;
-    header(m, v3, tool, date, me);
-    interfaces(m, v3, cs, me, argc - first, argv + first);
-    unit_definitions(m);
-    log_categories_and_experiment(m);
-    if (!v3) vendor_annotations(m, 0);
-    if (v3) model_variables3(m, me);
-    else model_variables(m, me);
-    check_dependencies(m);
-    model_structure(m, v3, me);
-    if (v3) vendor_annotations(m, 1); /* FMI 3.0: <Annotations> close the description */
-    printf("</fmiModelDescription>\n");
+    const char *tool = option(argc, argv, &first, "--tool=", "gearfmu");
+    const char *date = option(argc, argv, &first, "--date=", NULL);
+    model_description(m, v3, cs, me, tool, date, argc - first, argv + first);
     return 0;
 }

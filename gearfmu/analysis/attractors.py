@@ -341,7 +341,8 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
     with staged(ex, "basins") as ex:
         res = run_grid(Grid((Axis.of(pv, vs), Axis.of(px, xs))), Classify(points=True), fixed, fmu=path,
                        settings=st, execution=ex, metadata=metadata, config={})
-        require_values(res.fields["motion"], res.message, "basin grid")
+        if ex.out is not None:  # a run directory holds computed values only (the old run is kept otherwise)
+            require_values(res.fields["motion"], res.message, "basin grid")
         pts = _section_points(res, model.roles.state)
         labels, groups = identify(pts.reshape(-1, *pts.shape[2:]), res.fields["motion"].ravel(),
                                   res.fields["period"].ravel(), res.fields["exponents"][..., 0].ravel())

@@ -123,7 +123,7 @@ class Motion:
             out.update(settled=bool(self.settled), transient=self.transient, spread=float(self.spread),
                        guess=self.guess)
         if self.contact is not None:
-            out["contact"] = self.contact.as_dict()
+            out["contact_facts"] = self.contact.as_dict()
         return out
 
     def __str__(self) -> str:

@@ -623,8 +623,8 @@ def sweep(
         res = run_grid(g, Classify(points=True), fixed, fmu=fmu_file(fmu), settings=st, execution=ex,
                        metadata=metadata, config={"values": vals.tolist()})
         result = SweepResult(res)
-        require_values(result.motion, result.message, "sweep")
-        if ex.out is not None:
+        if ex.out is not None:  # a run directory holds computed values only (the old run is kept otherwise)
+            require_values(result.motion, result.message, "sweep")
             result.save(ex.out_path / "sweep.npz")  # type: ignore[operator]
             result.write_intervals(ex.out_path / "intervals.csv")  # type: ignore[operator]
     return result
@@ -695,7 +695,7 @@ def map2d(
                        settings=st, execution=ex, metadata=metadata,
                        config={"xvalues": xs.tolist(), "yvalues": ys.tolist()})
         result = MapResult(res)
-        require_values(result.motion, result.message, "map")
-        if ex.out is not None:
+        if ex.out is not None:  # a run directory holds computed values only (the old run is kept otherwise)
+            require_values(result.motion, result.message, "map")
             result.save(ex.out_path / "map.npz")  # type: ignore[operator]
     return result
