@@ -70,6 +70,7 @@ sphinx_gallery_conf = {
     "download_all_examples": False,
     "abort_on_example_error": True,  # a tutorial that fails fails the build
     "reset_modules_order": "both",
+    "write_computation_times": False,  # its page loads jQuery, DataTables and Bootstrap from CDNs (unstyled offline)
 }
 
 html_theme = "furo"

@@ -175,6 +175,27 @@ def built() -> Path:
     return BUILT
 
 
+def test_every_docs_link_of_the_sources_lands_on_its_object():
+    """The "[docs]" back-links of the highlighted sources point at an anchor that exists (not the page's top)."""
+    site = built()
+    links = bad = 0
+    for page in sorted((site / "_modules").rglob("*.html")):
+        for href in re.findall(r'<a class="viewcode-back" href="([^"]+)"', page.read_text()):
+            target, _, anchor = href.partition("#")
+            links += 1
+            bad += anchor not in set(re.findall(r'id="([^"]+)"', (page.parent / target).resolve().read_text()))
+    assert links > 200 and bad == 0, f"{bad} of {links} back-links point at no anchor"
+
+
+def test_the_site_loads_nothing_from_the_network():
+    """No page pulls scripts or styles from a CDN (sphinx-gallery's timing page did: jQuery, DataTables)."""
+    site = built()
+    remote = [f"{p.relative_to(site)}: {m}" for p in site.rglob("*.html")
+              for m in re.findall(r'<(?:script|link)[^>]+(?:src|href)="(https?://[^"]+)"', p.read_text())]
+    assert not remote, "\n".join(remote[:10])
+    assert not list(site.rglob("sg_execution_times.html"))
+
+
 def test_the_built_reference_pages_list_every_option_and_variable():
     site = built()
     cli = html.unescape(re.sub(r"<[^>]+>", "", (site / "reference" / "generated" / "cli.html").read_text()))

@@ -18,6 +18,7 @@ drift from what they describe:
 from __future__ import annotations
 
 import argparse
+import re
 import zipfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -26,10 +27,14 @@ GENERATED = Path(__file__).resolve().parent.parent / "reference" / "generated"
 
 
 def _escape(text: object) -> str:
-    """Escape the reStructuredText inline markup characters of plain text."""
+    """Escape the reStructuredText inline markup characters of plain text.
+
+    An address that is not a web page (``tcp://host:8786``) becomes a literal: docutils would link it.
+    """
     out = str(text).replace("\\", "\\\\")
     for ch in "*`_|[]<>":
         out = out.replace(ch, "\\" + ch)
+    out = re.sub(r"(?<![`\w])((?!https?:)[a-z][a-z0-9+.-]*://[^\s,;)]+)", r"``\1``", out)
     return " ".join(out.split())
 
 
@@ -343,7 +348,51 @@ def _on_builder_inited(app: object) -> None:
     write_pages()
 
 
+_BACKLINK = re.compile(r'(<a class="viewcode-back" href=")([^"#]*)#([^"]+)(")')
+
+
+def fix_viewcode_backlinks(html: Path) -> int:
+    """Point every "[docs]" link of the highlighted sources at the anchor its object has; return how many moved.
+
+    sphinx.ext.viewcode keeps one module prefix per source file (that of the first object documented from it):
+    where a file's objects are documented under two names (``gearfmu.GearPair`` at the top level,
+    ``gearfmu.stiffness.contact_ratio`` under its module), the others' links would land at the top of the page.
+    """
+    ids: dict[Path, set[str]] = {}
+    moved = 0
+    for page in sorted((html / "_modules").rglob("*.html")):
+        module = ".".join(page.relative_to(html / "_modules").with_suffix("").parts)
+        text = page.read_text(encoding="utf-8")
+
+        def fix(m: re.Match[str], page: Path = page, module: str = module) -> str:
+            nonlocal moved
+            target = (page.parent / m.group(2)).resolve()
+            if target not in ids:
+                ids[target] = set(re.findall(r'id="([^"]+)"', target.read_text(encoding="utf-8"))) \
+                    if target.is_file() else set()
+            anchor = m.group(3)
+            if anchor in ids[target]:
+                return m.group(0)
+            tail = anchor.split(".", 1)[1] if "." in anchor else anchor
+            for candidate in (f"{module}.{tail}", f"{module}.{anchor.rsplit('.', 1)[-1]}"):
+                if candidate in ids[target]:
+                    moved += 1
+                    return f"{m.group(1)}{m.group(2)}#{candidate}{m.group(4)}"
+            return m.group(0)
+
+        new = _BACKLINK.sub(fix, text)
+        if new != text:
+            page.write_text(new, encoding="utf-8")
+    return moved
+
+
+def _on_build_finished(app: object, exception: BaseException | None) -> None:
+    if exception is None and getattr(app, "builder", None) is not None and app.builder.format == "html":  # type: ignore[attr-defined]
+        fix_viewcode_backlinks(Path(app.outdir))  # type: ignore[attr-defined]
+
+
 def setup(app: object) -> dict[str, object]:
     """Register the page generation with Sphinx."""
-    app.connect("builder-inited", _on_builder_inited)
+    app.connect("builder-inited", _on_builder_inited)  # type: ignore[attr-defined]
+    app.connect("build-finished", _on_build_finished)  # type: ignore[attr-defined]
     return {"parallel_read_safe": True, "parallel_write_safe": True}
