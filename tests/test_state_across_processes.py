@@ -94,3 +94,29 @@ def test_a_state_saved_in_one_process_continues_in_another(tmp_path, model, fmi)
     assert np.ptp(rows[10:], axis=0).max() > 0, f"{model}: nothing moves in the second half"
     both = np.array(first["rows"] + second["rows"])
     assert np.array_equal(both, rows), f"{model} FMI {fmi}: the restored run differs"
+
+
+FREE_THE_STATE_ITSELF = r"""
+import ctypes, sys
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+path = sys.argv[1]
+md = read_model_description(path)
+fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier)
+fmu.instantiate(); fmu.setupExperiment(startTime=0.0); fmu.enterInitializationMode(); fmu.exitInitializationMode()
+state = fmu.getFMUstate()
+free = fmu.dll["fmi2FreeFMUstate"]  # a function object of its own: none of fmpy's argtypes apply
+free.argtypes, free.restype = [ctypes.c_void_p, ctypes.c_void_p], ctypes.c_int
+status = free(fmu.component, state)  # the state where its address belongs (fmusim 0.0.39)
+print("status", status)
+fmu.freeInstance()  # after fmi2Error only freeInstance (or reset): it frees the state too
+
+"""
+
+
+def test_freeing_the_state_itself_instead_of_its_address_is_an_error_not_a_crash(tmp_path):
+    """fmusim 0.0.39 hands fmi2FreeFMUstate the state instead of its address: fmi2Error with a message, no crash."""
+    res = subprocess.run([sys.executable, "-c", FREE_THE_STATE_ITSELF, str(fmu_path("SpurGearMesh"))],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert "status 3" in res.stdout  # fmi2Error

@@ -172,4 +172,33 @@ shutil.rmtree(work)
 # fmpy's Co-Simulation value at 20π above (0.435544684874) to 1e-8. OMSimulator runs the SSP packages too
 # (:doc:`tutorial_05_drivetrain`). libcosim has no FMI 3.0 (libcosim#741), so the FMI 3.0 terminals are
 # checked against the standard's schema, not in libcosim.
+
+# %%
+# An FMU state across processes
+# -----------------------------
+# fmusim writes the final FMU state of one run to a file and restores it in another process
+# (``--final-fmu-state-file``, ``--initial-fmu-state-file``). ``docs/checks/fmusim_state_round_trip.sh`` does that
+# for every model, FMI 2.0 and 3.0: the default experiment whole, then its first half in one process and the rest,
+# from the state file alone, in another (start values make the models that stand still by default move). Recorded
+# on 2026-12-24 with fmusim 0.0.39; not executed in this build:
+#
+# .. code-block:: text
+#
+#    SpurGearMesh         FMI 2: state 632 bytes, 250 rows after the restore, max |whole - restored| = 1.11e-14
+#    SpurGearPair         FMI 2: state 648 bytes, 500 rows after the restore, max |whole - restored| = 2.91e-05
+#    GearThermal          FMI 2: state 176 bytes, 1500 rows after the restore, max |whole - restored| = 0
+#    DriveTorques         FMI 2: state 184 bytes, 1000 rows after the restore, max |whole - restored| = 0
+#    SpurGearMeshCoupling FMI 2: state 632 bytes, 4999 rows after the restore, max |whole - restored| = 2.1e-13
+#    Inertia              FMI 2: state 192 bytes, 500 rows after the restore, max |whole - restored| = 1.21e-12
+#    (FMI 3.0: the same six lines, the same numbers)
+#
+# Every state restores and the run goes on: the differences are those of fmusim's time grid (the restored run
+# counts its communication points from its own start time, so they differ from the whole run's by up to 1.4e-14;
+# SpurGearPair's 2.9e-5 is on its mesh stiffness of 4.4e8 N/m, a relative 7e-14). In CI the same round trip runs
+# through two Python processes with fmpy and is bit-identical (``tests/test_state_across_processes.py``). Found on
+# the way:
+# fmusim 0.0.39 passes the FMU state to ``fmi2FreeFMUstate``/``fmi3FreeFMUState`` where the standard passes its
+# address. Our FMUs crashed on that (they read the pointer they were given); they now compare it with their live
+# states only, answer ``fmi2Error`` with "\*FMUstate is not a state of this instance", and the check above ran with
+# fmusim's four calls corrected to ``&FMUState``.
 plt.show()

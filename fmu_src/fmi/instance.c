@@ -744,10 +744,14 @@ gf_status gf_no_variables(gf_instance *c, const char *fn, gf_op op, const char *
 /* ---- FMU state ------------------------------------------------------------------------ */
 
 /* `p` as a state of instance c, or NULL (not a state, or another instance's). */
+/* The live state of this instance that p is, or NULL. p is only compared, never read: a master that passes
+ * anything else (another instance's state, a freed one, the state where the FMI function wants its address, as
+ * fmusim 0.0.39's FMISaveFMUStateToFile does in fmi2FreeFMUstate) gets an error, not a crash. */
 static Snapshot *own_state(const gf_instance *c, void *p)
 {
-    Snapshot *s = (Snapshot *)p;
-    return (s && s->tag == SNAPSHOT_TAG && s->owner == c) ? s : NULL;
+    for (Snapshot *s = c->states; p && s; s = s->next)
+        if ((void *)s == p) return s->tag == SNAPSHOT_TAG && s->owner == c ? s : NULL;
+    return NULL;
 }
 
 /* A new FMU state of this instance, on its list of live states (NULL: out of memory). */
