@@ -141,6 +141,12 @@ def _cmd_build(args: argparse.Namespace) -> int:
     from .fmi.build import MODELS, BuildError, build_fmu
 
     models = MODELS if args.model == "all" else (args.model,)
+    if args.cross_check:
+        from .fmi.cross_check import write_vendor_tree
+
+        for d in write_vendor_tree(args.cross_check, models, args.platforms):
+            print(d.resolve())
+        return 0
     for model in models:
         try:
             result = build_fmu(model, args.output, fmi=args.fmi, platforms=args.platforms, kind=args.kind)
@@ -947,6 +953,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--kind", choices=("cs", "me", "both"), default="cs",
                    help="interfaces the FMUs declare: cs (Co-Simulation, default), me (Model Exchange) or both in "
                         "one FMU; 'all' with me or both builds the models that have a Model Exchange interface")
+    b.add_argument("--cross-check", metavar="DIR", default=None,
+                   help="instead: write the fmi-cross-check vendor tree of the FMI 2.0 FMUs into DIR "
+                        "(fmus/2.0/{cs,me}/<platform>/gearfmu/<version>/<Model>/: the FMU, _ref.csv, _in.csv, "
+                        "_ref.opt, ReadMe.txt; --platforms as above, default linux64 and win64 where mingw-w64 is "
+                        "at hand)")
     b.set_defaults(func=_cmd_build)
 
     s = sub.add_parser("simulate", help="simulate one run and plot its time history",

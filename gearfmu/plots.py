@@ -243,7 +243,7 @@ def lle_scale(lam: np.ndarray, margin: float = DEFAULT_CHAOS_MARGIN) -> tuple[fl
     lo, hi : float
         The bar's ends: min(data, −margin) and max(data, 2·margin).
     half : float
-        The colour scale's half-width, max(|lo|, |hi|).
+        The colour scale's half-width, the larger of -lo and hi.
     """
     finite = np.asarray(lam, dtype=float)[np.isfinite(lam)]
     lo = min(float(finite.min()), -margin) if finite.size else -1.0

@@ -41,7 +41,7 @@ def test_a_periodic_orbit_settles_in_the_second_window():
 
 def test_without_settle_the_label_is_one_window_after_the_transient():
     m = gearfmu.classify({MESH.s: 0.39, MESH.dT: 50.0}, transient=300, record=32, settle=False)
-    assert m.settled is None and set(m.as_dict()) == {"motion", "period", "lambda_max", "lambda_2"}
+    assert m.settled is None and set(m.as_dict()) == {"motion", "period", "lambda_max", "lambda_2", "contact_facts"}
     assert "settle" not in gearfmu.Settings(settle=False).as_dict()
     assert gearfmu.Settings().settle is True and gearfmu.Settings().as_dict()["settle"] is True
 

@@ -1,7 +1,7 @@
 """Contact facts of a motion: does it rattle here? Time out of contact, flanks touched, impacts and their speeds.
 
 The mesh of eq. (27) is in drive-flank contact where x > b', out of contact (free flight, the teeth separated)
-where |x| ≤ b', and in back-flank contact where x < −b'. An *impact* is the start of a contact: x crossing +b'
+where −b' ≤ x ≤ b', and in back-flank contact where x < −b'. An *impact* is the start of a contact: x crossing +b'
 upwards (the drive flank) or −b' downwards (the back flank); its velocity is the relative velocity v = x' at that
 instant. :func:`contact_facts` reads these from a dense trace of (t, x, v): each crossing is located on the cubic
 Hermite interpolant of the samples (x and its derivative v at both ends), so its time is accurate to O(h⁴) and its

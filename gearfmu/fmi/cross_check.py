@@ -1,0 +1,244 @@
+"""The FMUs as an exporting tool's entry in the FMI cross-check (github modelica/fmi-cross-check).
+
+:func:`write_vendor_tree` writes ``fmus/2.0/{cs,me}/<platform>/gearfmu/<version>/<Model>/`` for every model: the
+FMU, ``<Model>_ref.csv`` (the reference result), ``<Model>_in.csv`` (the inputs, for models that have any),
+``<Model>_ref.opt`` (start, stop, step, tolerance) and ``ReadMe.txt``, laid out as that repository's rules say, so
+that FMPy's ``fmpy.cross_check.validate_vendor_repo`` and its importer (``python -m fmpy.cross_check --simulate``)
+run on it.
+
+The references: SpurGearMesh's from the independent scipy reference (:mod:`gearfmu.reference`, rtol = atol =
+1e-12); the other models' from a run of the Co-Simulation FMU with communication steps ten times finer (and, where
+the model integrates with tolerances, rtol = 1e-12), sampled at the reference's times. Each case drives the
+model's inputs so that it moves (several models' own defaults stand still): the cross-check sets inputs only.
+"""
+
+from __future__ import annotations
+
+import math
+import shutil
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["CASES", "CrossCheckCase", "reference_result", "simulate_case", "write_vendor_tree"]
+
+TOOL = "gearfmu"
+
+
+@dataclass(frozen=True)
+class CrossCheckCase:
+    """One model's cross-check experiment.
+
+    Attributes
+    ----------
+    outputs : tuple of str
+        The outputs the reference holds (continuous ones; counters such as n_steps depend on the step).
+    stop : float
+        Stop time (s, or dimensionless time for SpurGearMesh); the start is 0.
+    step : float
+        Communication step.
+    inputs : dict
+        Input name → (value at 0, value at ``stop``): constant or linear in time, so that the importer's linear
+        interpolation of ``_in.csv`` gives them exactly at every communication point.
+    fine : dict
+        Parameter values of the reference run (a tighter tolerance where the model has one).
+    averaged : tuple of str
+        Outputs that are averages over the last communication step (their reference is the mean of the fine run's
+        averages over the same step).
+    tolerance : float
+        The strict bound of ``tests/test_cross_check.py`` on max |result − reference| / max(1, max |reference|):
+        1e-9 where the model integrates exactly, ten times its rtol where it integrates with one.
+    """
+
+    outputs: tuple[str, ...]
+    stop: float
+    step: float
+    inputs: dict[str, tuple[float, float]] = field(default_factory=dict)
+    fine: dict[str, float] = field(default_factory=dict)
+    averaged: tuple[str, ...] = ()
+    tolerance: float = 1e-9
+
+
+_T20 = 20 * math.pi  # SpurGearMesh: ten forcing periods at omega_h = 1
+
+#: The experiment of every model.
+CASES: dict[str, CrossCheckCase] = {
+    "SpurGearMesh": CrossCheckCase(("x", "v"), _T20, _T20 / 500, {"dT": (50.0, 50.0)}),
+    "SpurGearPair": CrossCheckCase(("w_1", "w_2", "dte", "F_mesh"), 0.05, 1e-4,
+                                   {"tau_1": (20.0, 20.0), "tau_2": (40.0, 40.0), "dT": (50.0, 50.0)},
+                                   {"rtol": 1e-12, "atol": 1e-15}, tolerance=1e-8),
+    "GearThermal": CrossCheckCase(("dT", "Q_out"), 3000.0, 5.0, {"P_loss": (100.0, 100.0)}),
+    "DriveTorques": CrossCheckCase(("tau_1", "tau_2"), 2.0, 2e-3, {"w_1": (100.0, 100.0), "w_2": (50.0, 50.0)}),
+    "SpurGearMeshCoupling": CrossCheckCase(
+        ("tau_1", "tau_2", "F_mesh", "dte"), 0.01, 2e-5,
+        {"phi_1": (0.0, 1.0), "w_1": (100.0, 100.0), "phi_2": (-0.004, 0.496), "w_2": (50.0, 50.0),
+         "dT": (50.0, 50.0)}, averaged=("tau_1", "tau_2", "F_mesh")),
+    "Inertia": CrossCheckCase(("phi", "omega"), 1.0, 1e-3, {"tau_a": (0.15, 0.15), "tau_b": (0.0, 0.0)}),
+}
+
+
+def _times(case: CrossCheckCase, step: float) -> np.ndarray:
+    n = int(round(case.stop / step))
+    return np.linspace(0.0, n * step, n + 1)
+
+
+def _input_table(case: CrossCheckCase) -> np.ndarray | None:
+    if not case.inputs:
+        return None
+    names = ("time", *case.inputs)
+    table = np.zeros(2, dtype=[(n, "f8") for n in names])
+    table["time"] = (0.0, case.stop)
+    for name, ends in case.inputs.items():
+        table[name] = ends
+    return table
+
+
+def simulate_case(fmu: str | Path, model: str, step: float | None = None,
+                  start_values: dict[str, float] | None = None) -> np.ndarray:
+    """Run the case's experiment with fmpy, as the cross-check's importer does.
+
+    Parameters
+    ----------
+    fmu : path
+        The FMU (Co-Simulation or Model Exchange).
+    model : str
+        The model (a key of :data:`CASES`).
+    step : float, optional
+        The communication (output) step; default the case's.
+    start_values : dict, optional
+        Parameter values to set.
+
+    Returns
+    -------
+    ndarray
+        Structured: time and the case's outputs.
+    """
+    import fmpy
+
+    case = CASES[model]
+    h = case.step if step is None else step
+    return fmpy.simulate_fmu(str(fmu), validate=False, step_size=h, output_interval=h, stop_time=case.stop,
+                             input=_input_table(case), output=list(case.outputs),
+                             start_values=dict(start_values or {}))
+
+
+def reference_result(model: str, cs_fmu: str | Path) -> np.ndarray:
+    """Return the reference result of a model's case at the case's times.
+
+    Parameters
+    ----------
+    model : str
+        The model.
+    cs_fmu : path
+        Its Co-Simulation FMU (for the models whose reference is a finer run).
+
+    Returns
+    -------
+    ndarray
+        Structured: time and the case's outputs.
+    """
+    case = CASES[model]
+    times = _times(case, case.step)
+    out = np.zeros(len(times), dtype=[(n, "f8") for n in ("time", *case.outputs)])
+    out["time"] = times
+    if model == "SpurGearMesh":
+        from ..reference import reference_orbit
+        from .model import load_model
+
+        p = load_model(cs_fmu).resolve({k: ends[0] for k, ends in case.inputs.items()})
+        xv = reference_orbit(p, times)
+        out["x"], out["v"] = xv[:, 0], xv[:, 1]
+        return out
+    fine = simulate_case(cs_fmu, model, case.step / 10, case.fine)
+    if len(fine) != 10 * (len(times) - 1) + 1:
+        raise RuntimeError(f"{model}: the fine run has {len(fine)} rows, not {10 * (len(times) - 1) + 1}")
+    for name in case.outputs:
+        y = fine[name]
+        out[name] = y[::10]
+        if name in case.averaged:  # the mean of the ten finer steps' averages is the average over the step
+            out[name][1:] = y[1:].reshape(-1, 10).mean(axis=1)
+    return out
+
+
+def _write_csv(path: Path, table: np.ndarray) -> None:
+    names = table.dtype.names
+    assert names is not None
+    with open(path, "w") as fh:
+        fh.write(",".join(names) + "\n")
+        for row in table:
+            fh.write(",".join(repr(float(v)) for v in row) + "\n")
+
+
+def _readme(model: str, case: CrossCheckCase, source: str) -> str:
+    drive = ", ".join(case.inputs) or "none"
+    return (f"{model}, exported by gearfmu (https://doi.org/10.1007/s11071-022-07659-1 for the model of "
+            f"SpurGearMesh).\n\nExperiment: 0 to {case.stop:g} with communication step {case.step:g}; inputs "
+            f"driven by {model}_in.csv: {drive}.\nReference ({model}_ref.csv): {source}.\nOutputs compared: "
+            f"{', '.join(case.outputs)}.\n\nWritten by `gearfmu build --cross-check DIR` "
+            f"(gearfmu.fmi.cross_check.write_vendor_tree).\n")
+
+
+def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
+                      platforms: Sequence[str] | None = None) -> list[Path]:
+    """Write the fmi-cross-check vendor tree of the FMI 2.0 FMUs (Co-Simulation and, where a model has it, ME).
+
+    Parameters
+    ----------
+    out : path
+        The vendor repository's root (``fmus/`` is written below it; an existing ``fmus/2.0/*/*/gearfmu`` is
+        replaced).
+    models : sequence of str, optional
+        Default: every model.
+    platforms : sequence of str, optional
+        Default: linux64, and win64 where the MinGW-w64 compiler is at hand.
+
+    Returns
+    -------
+    list of Path
+        The model folders written.
+    """
+    from .. import __version__
+    from .build import MODELS, BuildError, build_fmu, platform_compiler
+
+    root = Path(out)
+    if platforms is None:
+        platforms = ["linux64"]
+        try:
+            platform_compiler("win64")
+            platforms.append("win64")
+        except BuildError:  # no MinGW-w64 here: linux64 only
+            pass
+    written = []
+    work = root / ".gearfmu-cross-check-build"
+    for model in models or MODELS:
+        case = CASES[model]
+        cs = build_fmu(model, work / "cs", fmi=2, platforms=list(platforms), kind="cs").path
+        ref = reference_result(model, cs)
+        source = ("the independent scipy reference of the model, DOP853 with rtol = atol = 1e-12 between located "
+                  "contact switchings" if model == "SpurGearMesh" else
+                  "the Co-Simulation FMU with a ten times finer communication step" +
+                  (", rtol = 1e-12" if case.fine else ""))
+        inputs = _input_table(case)
+        kinds = {"cs": cs}
+        try:
+            kinds["me"] = build_fmu(model, work / "me", fmi=2, platforms=list(platforms), kind="me").path
+        except BuildError as exc:  # a model without a Model Exchange interface
+            if "no Model Exchange interface" not in str(exc):
+                raise
+        for kind, fmu in kinds.items():
+            for platform in platforms:
+                d = root / "fmus" / "2.0" / kind / platform / TOOL / __version__ / model
+                shutil.rmtree(d, ignore_errors=True)
+                d.mkdir(parents=True)
+                shutil.copy2(fmu, d / f"{model}.fmu")
+                _write_csv(d / f"{model}_ref.csv", ref)
+                if inputs is not None:
+                    _write_csv(d / f"{model}_in.csv", inputs)
+                (d / f"{model}_ref.opt").write_text(f"StartTime, 0.0\nStopTime, {case.stop!r}\n"
+                                                    f"StepSize, {case.step!r}\nRelTol, 1e-06\n")
+                (d / "ReadMe.txt").write_text(_readme(model, case, source))
+                written.append(d)
+    shutil.rmtree(work, ignore_errors=True)
+    return written
