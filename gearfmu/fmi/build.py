@@ -337,6 +337,9 @@ def _source_hash(model: str, fmi: int = 2) -> str:
     h.update((fmi_headers() / "fmi2FunctionTypes.h").read_bytes())
     if fmi == 3:
         h.update((fmi_headers() / "fmi3FunctionTypes.h").read_bytes())
+        here = Path(__file__).resolve().parent
+        for module in (here / "cross_check.py", here.parent / "reference.py"):  # the FMI-LS-REF files it carries
+            h.update(module.read_bytes())
     return h.hexdigest()
 
 
@@ -510,6 +513,12 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
             binaries.append((lib, arcname))
             warnings += warn
 
+        extra: dict[str, str] = {}
+        if fmi == 3:
+            from .cross_check import ls_ref_files
+
+            extra = ls_ref_files(model)
+
         def pack(tmp: Path) -> None:
             with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
                 z.writestr("modelDescription.xml", xml)
@@ -525,6 +534,8 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
                     z.write(h, f"sources/{h.name}")
                 if fmi == 3:
                     z.writestr("sources/buildDescription.xml", _build_description3(model))
+                    for arcname, text in extra.items():  # FMI-LS-REF: the experiment and its reference
+                        z.writestr(arcname, text)
                 else:
                     z.write(src / "models" / model / "buildDescription.xml", "sources/buildDescription.xml")
 

@@ -6,6 +6,9 @@ FMU, ``<Model>_ref.csv`` (the reference result), ``<Model>_in.csv`` (the inputs,
 that FMPy's ``fmpy.cross_check.validate_vendor_repo`` and its importer (``python -m fmpy.cross_check --simulate``)
 run on it.
 
+Every FMI 3.0 FMU carries the same experiment and reference under ``extra/org.fmi-standard.fmi-ls-ref/``
+(FMI-LS-REF, github modelica/fmi-ls-ref: :func:`ls_ref_files`).
+
 The references: SpurGearMesh's from the independent scipy reference (:mod:`gearfmu.reference`, rtol = atol =
 1e-12); the other models' from a run of the Co-Simulation FMU with communication steps ten times finer (and, where
 the model integrates with tolerances, rtol = 1e-12), sampled at the reference's times. Each case drives the
@@ -22,7 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CASES", "CrossCheckCase", "reference_result", "simulate_case", "write_vendor_tree"]
+__all__ = ["CASES", "LS_REF_DIR", "LS_REF_VERSION", "CrossCheckCase", "ls_ref_files", "ls_ref_manifest",
+           "reference_result", "simulate_case", "write_vendor_tree"]
 
 TOOL = "gearfmu"
 
@@ -162,15 +166,6 @@ def reference_result(model: str, cs_fmu: str | Path) -> np.ndarray:
     return out
 
 
-def _write_csv(path: Path, table: np.ndarray) -> None:
-    names = table.dtype.names
-    assert names is not None
-    with open(path, "w") as fh:
-        fh.write(",".join(names) + "\n")
-        for row in table:
-            fh.write(",".join(repr(float(v)) for v in row) + "\n")
-
-
 def _readme(model: str, case: CrossCheckCase, source: str) -> str:
     drive = ", ".join(case.inputs) or "none"
     return (f"{model}, exported by gearfmu (https://doi.org/10.1007/s11071-022-07659-1 for the model of "
@@ -233,12 +228,102 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
                 shutil.rmtree(d, ignore_errors=True)
                 d.mkdir(parents=True)
                 shutil.copy2(fmu, d / f"{model}.fmu")
-                _write_csv(d / f"{model}_ref.csv", ref)
+                (d / f"{model}_ref.csv").write_text(_csv_text(ref))
                 if inputs is not None:
-                    _write_csv(d / f"{model}_in.csv", inputs)
-                (d / f"{model}_ref.opt").write_text(f"StartTime, 0.0\nStopTime, {case.stop!r}\n"
-                                                    f"StepSize, {case.step!r}\nRelTol, 1e-06\n")
+                    (d / f"{model}_in.csv").write_text(_csv_text(inputs))
+                (d / f"{model}_ref.opt").write_text(_opt_text(case))
                 (d / "ReadMe.txt").write_text(_readme(model, case, source))
                 written.append(d)
     shutil.rmtree(work, ignore_errors=True)
     return written
+
+
+# ------------------------------------------------------------------------------------------ FMI-LS-REF
+
+#: Where FMI-LS-REF (github modelica/fmi-ls-ref) puts its files in an FMI 3.0 archive.
+LS_REF_DIR = "extra/org.fmi-standard.fmi-ls-ref"
+LS_REF_VERSION = "1.0.0-alpha.1"
+_LS_NAMESPACE = "http://fmi-standard.org/fmi-ls-manifest"
+
+
+def _csv_text(table: np.ndarray) -> str:
+    names = table.dtype.names
+    assert names is not None
+    return "".join([",".join(names) + "\n", *(",".join(repr(float(v)) for v in row) + "\n" for row in table)])
+
+
+def _opt_text(case: CrossCheckCase) -> str:
+    return f"StartTime, 0.0\nStopTime, {case.stop!r}\nStepSize, {case.step!r}\nRelTol, 1e-06\n"
+
+
+def ls_ref_manifest(model: str) -> str:
+    """Return the FMI-LS-REF manifest of a model's FMI 3.0 FMU: its experiment, inputs and reference result.
+
+    Parameters
+    ----------
+    model : str
+        The model.
+
+    Returns
+    -------
+    str
+        ``fmi-ls-manifest.xml``.
+    """
+    import xml.etree.ElementTree as ET
+
+    case = CASES[model]
+    ET.register_namespace("fmi-ls", _LS_NAMESPACE)
+    q = f"{{{_LS_NAMESPACE}}}"
+    root = ET.Element("fmiReferences", {
+        f"{q}fmi-ls-name": "org.fmi-standard.fmi-ls-ref", f"{q}fmi-ls-version": LS_REF_VERSION,
+        f"{q}fmi-ls-description": "Layered Standard providing information on related files included in an FMU."})
+    related = [(f"{model}_ref.opt", "text/plain", "experiment/validation",
+                f"The experiment in the FMI cross-check's ref.opt form: 0 to {case.stop:g}, communication step "
+                f"{case.step:g}")]
+    if case.inputs:
+        related.append((f"{model}_in.csv", "text/csv", "experiment/validation",
+                        f"The experiment's inputs ({', '.join(case.inputs)}), linear in time between the rows"))
+    related.append((f"{model}_ref.csv", "text/csv", "result",
+                    f"The reference result of {', '.join(case.outputs)} at the communication points"))
+    for source, mime, role, text in related:
+        ET.SubElement(root, "Related", {"type": mime, "source": source, "role": role, "description": text})
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
+
+
+def ls_ref_files(model: str) -> dict[str, str]:
+    """Return the FMI-LS-REF files of a model's FMI 3.0 FMU, by their path in the archive.
+
+    The reference is that of the cross-check (:func:`reference_result`, from the model's FMI 2.0 Co-Simulation FMU
+    or the scipy reference), computed once per build of that FMU and cached beside it.
+
+    Parameters
+    ----------
+    model : str
+        The model.
+
+    Returns
+    -------
+    dict
+        Path in the archive → text: the manifest, ``<Model>_ref.opt``, ``<Model>_in.csv`` (where the model has
+        inputs) and ``<Model>_ref.csv``.
+    """
+    import hashlib
+
+    from ..files import atomic_write
+    from .build import fmu_path
+
+    cs = fmu_path(model, fmi=2)
+    case = CASES[model]
+    key = hashlib.sha256(cs.read_bytes() + repr(case).encode()).hexdigest()[:16]
+    cached = cs.with_name(f"{model}-ls-ref-{key}.csv")
+    if not cached.is_file():
+        text = _csv_text(reference_result(model, cs))
+        atomic_write(cached, lambda tmp: tmp.write_text(text))
+    files = {f"{LS_REF_DIR}/fmi-ls-manifest.xml": ls_ref_manifest(model),
+             f"{LS_REF_DIR}/{model}_ref.opt": _opt_text(case)}
+    inputs = _input_table(case)
+    if inputs is not None:
+        files[f"{LS_REF_DIR}/{model}_in.csv"] = _csv_text(inputs)
+    files[f"{LS_REF_DIR}/{model}_ref.csv"] = cached.read_text()
+    return files
