@@ -1,8 +1,9 @@
 """The package's rooms, checked on its import graph: each floor imports only the floors below it.
 
-files (atomic writes) < fmi (build, run, read FMUs) < engine (grids, executors, chunk store) < analysis (single
-runs, workers, sweeps, attractors, orbits) < the rest (plots, co-simulation, gear design, CLI, benchmark). No
-module reaches into another's private names.
+files (atomic writes) < fmi (build, run, read FMUs; beside it the independent scipy reference, which reads only
+the model layer) < engine (grids, executors, chunk store) < analysis (single runs, workers, sweeps, attractors,
+orbits) < the rest (plots, co-simulation, gear design, CLI, benchmark). No module reaches into another's private
+names.
 """
 
 import ast
@@ -11,7 +12,7 @@ from pathlib import Path
 import gearfmu
 
 PACKAGE = Path(gearfmu.__file__).parent
-FLOORS = {"files": 0, "fmi": 1, "engine": 2, "analysis": 3}
+FLOORS = {"files": 0, "fmi": 1, "reference": 1, "engine": 2, "analysis": 3}
 
 
 def _module(path: Path) -> str:
