@@ -93,8 +93,12 @@ def _at_temperature(fig: object, choice: dict) -> object:
     """
     if choice.get("sign", 1) < 0:
         for ax in fig.axes:  # type: ignore[attr-defined]
-            ax.set_title(re.sub(r"ΔT = [−-]([0-9.]+) K", r"ΔT = \1 K (b' = b + Δb₁/2b_c: run as dT = −\1)",
-                                ax.get_title()))
+            title = ax.get_title()
+            m = re.search(r"ΔT = [−-]([0-9.]+) K", title)
+            if m:  # the parameter line keeps its width; the reading of the sign goes on a line of its own
+                ax.set_title(title.replace(m.group(0), f"ΔT = {m.group(1)} K")
+                             + f"\nthe thermal term read as b' = b + Δb₁/2b_c (run as dT = −{m.group(1)})")
+        fig.tight_layout()  # type: ignore[attr-defined]  # room for the added line
     return fig
 
 
