@@ -52,7 +52,8 @@ class CrossCheckCase:
         Outputs that are averages over the last communication step (their reference is the mean of the fine run's
         averages over the same step).
     tolerance : float
-        The strict bound of ``tests/test_cross_check.py`` on max |result − reference| / max(1, max |reference|):
+        The strict bound of ``tests/test_cross_check.py`` on the largest difference from the reference over the
+        largest magnitude of the reference (at least 1):
         1e-9 where the model integrates exactly, ten times its rtol where it integrates with one.
     """
 
