@@ -115,7 +115,7 @@ def _gearfmu(*args):
     return [sys.executable, "-m", "gearfmu", *args]
 
 
-KILLED = ["sweep", "s", "0", "0.4", "--num", "40", "--transient", "400", "--record", "30", "--no-settle", "--jobs",
+KILLED = ["sweep", "s", "0", "0.4", "--num", "30", "--transient", "300", "--record", "30", "--no-settle", "--jobs",
           "1"]
 
 

@@ -1,9 +1,9 @@
 """An FMU state written by one process and restored in another (what fmusim's --final-fmu-state-file and
 --initial-fmu-state-file do), for every model, FMI 2.0 and 3.0, through fmpy alone.
 
-Process A runs the default experiment's first half, serializes the FMU state to a file and exits; process B
-instantiates the FMU afresh, restores that state and runs the second half. Its outputs must equal, bit for bit,
-those of one process that ran the whole experiment.
+Process A runs twenty steps of the default experiment's step, writing the serialized FMU state to a file halfway;
+process B instantiates the FMU afresh, restores that state and runs the last ten steps. Its outputs must equal, bit
+for bit, those of process A.
 """
 
 from __future__ import annotations
@@ -17,8 +17,8 @@ import pytest
 
 from gearfmu.fmi.build import MODELS, fmu_path
 
-#: One process: run STEPS steps of the default experiment's step size from its start (restoring a state first
-#: where given), write the outputs after each step and (where asked) the final serialized state.
+#: One process: run STEPS steps of the default experiment's step size from START (restoring a state first where
+#: given), write the outputs after each step and (where asked) the serialized state halfway.
 SCRIPT = r"""
 import json, sys
 import numpy as np
@@ -54,12 +54,13 @@ if state_in != "-":
     fmu.setFMUstate(state) if fmi == 2 else fmu.setFMUState(state)
 rows = []
 for k in range(start, start + steps):
+    if state_out != "-" and k == start + steps // 2:  # the state halfway, written for the other process
+        state = fmu.getFMUstate() if fmi == 2 else fmu.getFMUState()
+        blob = fmu.serializeFMUstate(state) if fmi == 2 else fmu.serializeFMUState(state)
+        open(state_out, "wb").write(bytes(blob))
+        fmu.freeFMUstate(state) if fmi == 2 else fmu.freeFMUState(state)
     fmu.doStep(currentCommunicationPoint=t0 + k * h, communicationStepSize=h)
     rows.append([float(x) for x in read()])
-if state_out != "-":
-    state = fmu.getFMUstate() if fmi == 2 else fmu.getFMUState()
-    blob = fmu.serializeFMUstate(state) if fmi == 2 else fmu.serializeFMUState(state)
-    open(state_out, "wb").write(bytes(blob))
 fmu.terminate(); fmu.freeInstance()
 json.dump({"names": [v.name for v in outputs], "rows": rows}, open(out, "w"))
 """
@@ -84,16 +85,13 @@ def _run(tmp, fmu, fmi, start, steps, state_in="-", state_out="-", tag="x", valu
 @pytest.mark.parametrize("model", MODELS)
 def test_a_state_saved_in_one_process_continues_in_another(tmp_path, model, fmi):
     fmu = fmu_path(model, fmi=fmi)
-    values = MOVING.get(model, {})
-    whole = _run(tmp_path, fmu, fmi, 0, 20, tag="whole", values=values)
-    state = tmp_path / "final.state"
-    first = _run(tmp_path, fmu, fmi, 0, 10, state_out=state, tag="first", values=values)
+    state = tmp_path / "halfway.state"
+    whole = _run(tmp_path, fmu, fmi, 0, 20, state_out=state, tag="whole", values=MOVING.get(model, {}))
     assert state.stat().st_size > 0
     second = _run(tmp_path, fmu, fmi, 10, 10, state_in=state, tag="second")  # the state alone carries the run
     rows = np.array(whole["rows"])
     assert np.ptp(rows[10:], axis=0).max() > 0, f"{model}: nothing moves in the second half"
-    both = np.array(first["rows"] + second["rows"])
-    assert np.array_equal(both, rows), f"{model} FMI {fmi}: the restored run differs"
+    assert np.array_equal(np.array(second["rows"]), rows[10:]), f"{model} FMI {fmi}: the restored run differs"
 
 
 FREE_THE_STATE_ITSELF = r"""

@@ -196,7 +196,7 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
         The model folders written.
     """
     from .. import __version__
-    from .build import MODELS, BuildError, build_fmu, platform_compiler
+    from .build import MODELS, BuildError, build_fmu, fmu_path, host_platform, platform_compiler
 
     root = Path(out)
     if platforms is None:
@@ -208,9 +208,16 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
             pass
     written = []
     work = root / ".gearfmu-cross-check-build"
+    host_only = list(platforms) == [host_platform()]
+
+    def build(model: str, kind: str) -> Path:  # the cached build where it carries this machine's binary only
+        if host_only:
+            return fmu_path(model, fmi=2, kind=kind)
+        return build_fmu(model, work / kind, fmi=2, platforms=list(platforms), kind=kind).path
+
     for model in models or MODELS:
         case = CASES[model]
-        cs = build_fmu(model, work / "cs", fmi=2, platforms=list(platforms), kind="cs").path
+        cs = build(model, "cs")
         ref = reference_result(model, cs)
         source = ("the independent scipy reference of the model, DOP853 with rtol = atol = 1e-12 between located "
                   "contact switchings" if model == "SpurGearMesh" else
@@ -219,7 +226,7 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
         inputs = _input_table(case)
         kinds = {"cs": cs}
         try:
-            kinds["me"] = build_fmu(model, work / "me", fmi=2, platforms=list(platforms), kind="me").path
+            kinds["me"] = build(model, "me")
         except BuildError as exc:  # a model without a Model Exchange interface
             if "no Model Exchange interface" not in str(exc):
                 raise
