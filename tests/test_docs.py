@@ -235,6 +235,16 @@ return {ready: document.readyState === 'complete',
         broken: imgs.filter(i => !(i.complete && i.naturalWidth > 0)).map(i => i.src),
         math: document.querySelectorAll('mjx-container').length,
         rawmath: document.querySelectorAll('.math').length,
+        wide: Array.from(document.querySelectorAll('div.math > mjx-container'))
+                   .filter(m => m.getBoundingClientRect().width > m.parentElement.clientWidth + 1)
+                   .map(m => Array.from(m.innerText).slice(0, 60).join('')),
+        bars: Array.from(document.querySelectorAll('div.math'))
+                   .filter(e => getComputedStyle(e).overflowY !== 'hidden' && e.scrollHeight > e.clientHeight + 1)
+                   .map(e => Array.from(e.innerText).slice(0, 40).join('')),
+        clipped: Array.from(document.querySelectorAll('div.math > mjx-container')).filter(m => {
+                     const r = m.getBoundingClientRect(), p = m.parentElement.getBoundingClientRect();
+                     return r.top < p.top - 1 || r.bottom > p.bottom + 1; })
+                   .map(m => Array.from(m.innerText).slice(0, 40).join('')),
         text: document.body.innerText.length};
 """
 
@@ -247,7 +257,7 @@ def chrome():
     driver.quit()
 
 
-@pytest.mark.parametrize("page", ["index", *(f"auto_tutorials/{t}" for t in TUTORIALS)])
+@pytest.mark.parametrize("page", ["index", "guide/model", "integrators", *(f"auto_tutorials/{t}" for t in TUTORIALS)])
 def test_the_page_renders_with_its_figures_in_chromium(chrome, page):
     import time
 
@@ -264,7 +274,11 @@ def test_the_page_renders_with_its_figures_in_chromium(chrome, page):
     shots.mkdir(exist_ok=True)
     driver.save_screenshot(str(shots / f"{page.replace('/', '_')}.png"))
     assert state["text"] > 500, f"{page}: almost no text rendered"
-    assert state["images"] >= 1 and not state["broken"], f"{page}: images not loaded: {state['broken']}"
+    assert not state["broken"], f"{page}: images not loaded: {state['broken']}"
+    assert state["images"] >= 1 or page.startswith(("guide/", "integrators")), f"{page}: no image"
     if page.startswith("auto_tutorials/"):
         assert state["figures"] >= 1, f"{page}: the tutorial's figures are missing"
     assert state["math"] >= state["rawmath"], f"{page}: {state['rawmath']} equations, {state['math']} typeset"
+    assert not state["wide"], f"{page}: display equations wider than the page at 1280 px: {state['wide']}"
+    assert not state["bars"], f"{page}: display equations with a scroll bar: {state['bars']}"
+    assert not state["clipped"], f"{page}: display equations cut off: {state['clipped']}"
