@@ -338,7 +338,7 @@ def _source_hash(model: str, fmi: int = 2) -> str:
     if fmi == 3:
         h.update((fmi_headers() / "fmi3FunctionTypes.h").read_bytes())
         here = Path(__file__).resolve().parent
-        for module in (here / "cross_check.py", here.parent / "reference.py"):  # the FMI-LS-REF files it carries
+        for module in (here / "cross_check.py", here / "model.py", here.parent / "reference.py"):  # FMI-LS-REF
             h.update(module.read_bytes())
     return h.hexdigest()
 

@@ -17,13 +17,14 @@ model's inputs so that it moves (several models' own defaults stand still): the 
 
 from __future__ import annotations
 
-import math
 import shutil
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from .model import CROSS_CHECK_EXPERIMENTS
 
 __all__ = ["CASES", "LS_REF_DIR", "LS_REF_VERSION", "CrossCheckCase", "ls_ref_files", "ls_ref_manifest",
            "reference_result", "simulate_case", "write_vendor_tree"]
@@ -66,22 +67,9 @@ class CrossCheckCase:
     tolerance: float = 1e-9
 
 
-_T20 = 20 * math.pi  # SpurGearMesh: ten forcing periods at omega_h = 1
-
-#: The experiment of every model.
-CASES: dict[str, CrossCheckCase] = {
-    "SpurGearMesh": CrossCheckCase(("x", "v"), _T20, _T20 / 500, {"dT": (50.0, 50.0)}),
-    "SpurGearPair": CrossCheckCase(("w_1", "w_2", "dte", "F_mesh"), 0.05, 1e-4,
-                                   {"tau_1": (20.0, 20.0), "tau_2": (40.0, 40.0), "dT": (50.0, 50.0)},
-                                   {"rtol": 1e-12, "atol": 1e-15}, tolerance=1e-8),
-    "GearThermal": CrossCheckCase(("dT", "Q_out"), 3000.0, 5.0, {"P_loss": (100.0, 100.0)}),
-    "DriveTorques": CrossCheckCase(("tau_1", "tau_2"), 2.0, 2e-3, {"w_1": (100.0, 100.0), "w_2": (50.0, 50.0)}),
-    "SpurGearMeshCoupling": CrossCheckCase(
-        ("tau_1", "tau_2", "F_mesh", "dte"), 0.01, 2e-5,
-        {"phi_1": (0.0, 1.0), "w_1": (100.0, 100.0), "phi_2": (-0.004, 0.496), "w_2": (50.0, 50.0),
-         "dT": (50.0, 50.0)}, averaged=("tau_1", "tau_2", "F_mesh")),
-    "Inertia": CrossCheckCase(("phi", "omega"), 1.0, 1e-3, {"tau_a": (0.15, 0.15), "tau_b": (0.0, 0.0)}),
-}
+#: The experiment of every model (the table is in :data:`gearfmu.fmi.model.CROSS_CHECK_EXPERIMENTS`: variable names
+#: are spelled in the model layer only).
+CASES: dict[str, CrossCheckCase] = {m: CrossCheckCase(**spec) for m, spec in CROSS_CHECK_EXPERIMENTS.items()}
 
 
 def _times(case: CrossCheckCase, step: float) -> np.ndarray:
@@ -154,7 +142,8 @@ def reference_result(model: str, cs_fmu: str | Path) -> np.ndarray:
 
         p = load_model(cs_fmu).resolve({k: ends[0] for k, ends in case.inputs.items()})
         xv = reference_orbit(p, times)
-        out["x"], out["v"] = xv[:, 0], xv[:, 1]
+        for k, name in enumerate(load_model(cs_fmu).roles.state):  # the state, in the reference's order
+            out[name] = xv[:, k]
         return out
     fine = simulate_case(cs_fmu, model, case.step / 10, case.fine)
     if len(fine) != 10 * (len(times) - 1) + 1:
