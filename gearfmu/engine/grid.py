@@ -33,7 +33,7 @@ from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
 from ..fmi.model import Model, load_model
 from ..fmi.validation import check_values
 from .execution import Execution, make_executor, task_result, worker_fmu
-from .rundir import COMMANDS, staged
+from .rundir import command_of, staged
 from .store import ChunkStore
 
 __all__ = ["Axis", "Chunk", "Field", "Grid", "GridResult", "Worker", "chunk_size", "run_chunk", "run_grid",
@@ -611,7 +611,7 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     extra = config if config is not None else {"axes": [[list(a.names), a.values.tolist()] for a in grid.axes]}
     config = dict(meta, **extra)
     kind = str(meta.get("kind", "grid"))
-    with staged(ex, {"probability map": "probability"}.get(kind, kind if kind in COMMANDS else "sweep")) as ex:
+    with staged(ex, command_of(kind)) as ex:
         store = ChunkStore(ex.out_path, config, ex.resume) if ex.out is not None else None
         results = run_chunks(chunks, path, ex, store, kind)
     return _assemble(grid, chunks, results, fields, meta)

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["COMMANDS", "RUN_FILES", "NoResultError", "RunCommand", "RunDirectory", "held_run", "recover",
+__all__ = ["COMMANDS", "RUN_FILES", "NoResultError", "RunCommand", "RunDirectory", "command_of", "held_run", "recover",
            "require_values", "staged"]
 
 _FIGURES = ("png", "pdf", "svg")
@@ -88,6 +88,22 @@ RUN_FILES: tuple[str, ...] = tuple(dict.fromkeys(n for c in COMMANDS.values() fo
 #: run.json's ``kind`` → the command that writes it.
 _KINDS = {"sweep": "sweep", "map": "map", "basins": "basins", "census": "census", "probability": "probability",
           "probability map": "probability"}
+
+def command_of(kind: str) -> str:
+    """Return the command whose contract a grid run of ``kind`` (its run.json ``kind``) follows.
+
+    Parameters
+    ----------
+    kind : str
+        The run's kind (``"sweep"``, ``"probability map"``, ...); any other grid is a sweep's.
+
+    Returns
+    -------
+    str
+        A key of :data:`COMMANDS`.
+    """
+    return _KINDS.get(kind, "sweep")
+
 
 _STAGE, _ASIDE = ".gearfmu-new-run", ".gearfmu-old-run"
 _COMPLETE, _MOVED = ".gearfmu-complete", ".gearfmu-moved"

@@ -207,7 +207,7 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
     for model in models or MODELS:
         case = CASES[model]
         cs = build(model, "cs")
-        ref = reference_result(model, cs)
+        ref = _reference_csv(model)  # that of this machine's CS build, the same file the FMI 3.0 FMU carries
         source = ("the independent scipy reference of the model, DOP853 with rtol = atol = 1e-12 between located "
                   "contact switchings" if model == "SpurGearMesh" else
                   "the Co-Simulation FMU with a ten times finer communication step" +
@@ -225,7 +225,7 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
                 shutil.rmtree(d, ignore_errors=True)
                 d.mkdir(parents=True)
                 shutil.copy2(fmu, d / f"{model}.fmu")
-                (d / f"{model}_ref.csv").write_text(_csv_text(ref))
+                (d / f"{model}_ref.csv").write_text(ref)
                 if inputs is not None:
                     (d / f"{model}_in.csv").write_text(_csv_text(inputs))
                 (d / f"{model}_ref.opt").write_text(_opt_text(case))
@@ -247,6 +247,25 @@ def _csv_text(table: np.ndarray) -> str:
     names = table.dtype.names
     assert names is not None
     return "".join([",".join(names) + "\n", *(",".join(repr(float(v)) for v in row) + "\n" for row in table)])
+
+
+def _reference_csv(model: str) -> str:
+    """Return :func:`reference_result` as CSV text, computed once per build of the model's FMI 2.0 CS FMU.
+
+    The vendor tree and the FMI 3.0 archives carry the same file; it is cached beside that FMU.
+    """
+    import hashlib
+
+    from ..files import atomic_write
+    from .build import fmu_path
+
+    cs = fmu_path(model, fmi=2)
+    key = hashlib.sha256(cs.read_bytes() + repr(CASES[model]).encode()).hexdigest()[:16]
+    cached = cs.with_name(f"{model}-ls-ref-{key}.csv")
+    if not cached.is_file():
+        text = _csv_text(reference_result(model, cs))
+        atomic_write(cached, lambda tmp: tmp.write_text(text))
+    return cached.read_text()
 
 
 def _opt_text(case: CrossCheckCase) -> str:
@@ -305,22 +324,11 @@ def ls_ref_files(model: str) -> dict[str, str]:
         Path in the archive → text: the manifest, ``<Model>_ref.opt``, ``<Model>_in.csv`` (where the model has
         inputs) and ``<Model>_ref.csv``.
     """
-    import hashlib
-
-    from ..files import atomic_write
-    from .build import fmu_path
-
-    cs = fmu_path(model, fmi=2)
     case = CASES[model]
-    key = hashlib.sha256(cs.read_bytes() + repr(case).encode()).hexdigest()[:16]
-    cached = cs.with_name(f"{model}-ls-ref-{key}.csv")
-    if not cached.is_file():
-        text = _csv_text(reference_result(model, cs))
-        atomic_write(cached, lambda tmp: tmp.write_text(text))
     files = {f"{LS_REF_DIR}/fmi-ls-manifest.xml": ls_ref_manifest(model),
              f"{LS_REF_DIR}/{model}_ref.opt": _opt_text(case)}
     inputs = _input_table(case)
     if inputs is not None:
         files[f"{LS_REF_DIR}/{model}_in.csv"] = _csv_text(inputs)
-    files[f"{LS_REF_DIR}/{model}_ref.csv"] = cached.read_text()
+    files[f"{LS_REF_DIR}/{model}_ref.csv"] = _reference_csv(model)
     return files
