@@ -195,7 +195,9 @@ def run(system: System, t_end: float, step: float, record: Mapping[str, Sequence
         in dependency order and also steps the components one after another (in ``sequence``): right after
         a component's step its outputs go to the components that have not stepped yet, so they step with
         values from the end of the step. SpurGearMeshCoupling stepped before its shafts hands them the
-        torque averaged over the very step they take.
+        torque averaged over the very step they take. Before the first step the start values propagate: one
+        exchange in dependency order, or for ``"jacobi"`` one all-at-once exchange per component (as libcosim
+        initialises a system).
     sequence : sequence of str, optional
         The stepping order of ``"sequential"`` (default: the order of ``system.components``).
 
@@ -265,7 +267,11 @@ def run(system: System, t_end: float, step: float, record: Mapping[str, Sequence
             for c, v in zip(order, values, strict=True):
                 put(c, v)
 
-        exchange()
+        # start values propagate as libcosim initialises: one exchange in dependency order, or (jacobi) as many
+        # all-at-once exchanges as there are components, so an input fed through a chain of direct feedthrough
+        # starts from the connected values, not from outputs computed at its partners' start values
+        for _ in range(len(system.components) if scheme == "jacobi" else 1):
+            exchange()
         sample(0)
         for k in range(1, n + 1):
             advance(k * step)

@@ -55,7 +55,8 @@ def test_no_forbidden_call_is_accepted(model, fmi, tmp_path):
     m = re.search(r"pairs (\d+), forbidden (\d+), accepted forbidden (\d+)", out)
     assert m, out
     pairs, forbidden, accepted = map(int, m.groups())
-    can_fail = model in ("SpurGearMesh", "SpurGearPair")  # a step fails at their work limit: stepFailed too
+    # a step fails at their work limit: stepFailed too (SpurGearMeshCoupling's at its default speed inputs)
+    can_fail = model in ("SpurGearMesh", "SpurGearPair", "SpurGearMeshCoupling")
     assert (pairs, forbidden) == TABLES[fmi, can_fail], out
     assert accepted == 0, out
     if can_fail:

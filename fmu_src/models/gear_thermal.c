@@ -21,7 +21,7 @@
         "Convective conductance to ambient (h times area)", 0.0, INFINITY, GF_MIN_EXCL })                               \
     ENTRY(DT_0, { "dT_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "K", NULL, "Initial temperature rise above ambient",    \
         NONE, 0 })                                                                                                      \
-    ENTRY(P_LOSS, { "P_loss", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "W", NULL, "Heat input (mesh power loss)", NONE,   \
+    ENTRY(P_LOSS, { "P_loss", GF_REAL, GF_INPUT, GF_CONTINUOUS, 100.0, "W", NULL, "Heat input (mesh power loss)", NONE, \
         0 })                                                                                                            \
     ENTRY(DT, { "dT", GF_REAL, GF_OUTPUT, GF_CONTINUOUS, 0.0, "K", NULL, "Temperature rise of the gear bodies",         \
         NONE, GF_ROLE_TEMPERATURE })                                                                                    \
@@ -108,6 +108,7 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
 static const gf_release releases[] = {
     { "{5e7a2c19-8b3d-4f10-9c6e-2d4b8a1f7e35}", "1.0.0", NULL, V_DER_DT }, /* 1.1.0: state machine conformed */
     { "{317577b8-fc29-48f3-8a0f-9808fc100514}", "1.1.0", NULL, V_DER_DT }, /* 1.2.0 appended der(dT) */
+    { "{dfe85b6b-c08a-4335-88a6-b6a238050d88}", "1.2.0", NULL, 0 }, /* 1.3.0: P_loss starts at 100 W */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -124,17 +125,17 @@ static const gf_terminal terminals[] = {
 static const gf_model gear_thermal = {
     .model_name = "GearThermal",
     .model_identifier = "GearThermal",
-    .guid = "{dfe85b6b-c08a-4335-88a6-b6a238050d88}",
+    .guid = "{ac69f85c-913a-48bc-abff-0b1a23a2860f}",
     .description = "Lumped thermal model of the gear bodies: heat capacity, convection to ambient, "
                    "mesh power loss as input",
-    .version = "1.2.0",
+    .version = "1.3.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = N_Y, .n_d = 0,
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
-    .experiment = { 0.0, 3000.0, 1.0 }, /* five time constants C_th/hA = 600 s at the defaults */
+    .experiment = { 0.0, 3000.0, 1.0 }, /* P_loss = 100 W heats the gears by 20 K in five time constants C_th/hA = 600 s */
     .tolerance_vr = -1,
     .init_state = init_state,
     .do_step = do_step,

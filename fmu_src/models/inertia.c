@@ -22,7 +22,7 @@
         0.0, INFINITY, GF_MIN_EXCL })                                                                                   \
     ENTRY(PHI_0, { "phi_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "rad", NULL, "Initial angle", NONE, 0 })              \
     ENTRY(W_0, { "w_0", GF_REAL, GF_PARAMETER, GF_FIXED, 0.0, "rad/s", NULL, "Initial speed", NONE, 0 })                \
-    ENTRY(TAU_A, { "tau_a", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "N.m", NULL,                                         \
+    ENTRY(TAU_A, { "tau_a", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.15, "N.m", NULL,                                        \
         "Torque on the shaft (e.g. motor or mesh), positive in the direction of rotation", NONE, 0 })                   \
     ENTRY(TAU_B, { "tau_b", GF_REAL, GF_INPUT, GF_CONTINUOUS, 0.0, "N.m", NULL,                                         \
         "Second torque on the shaft (e.g. mesh or minus a load), positive in the direction of rotation",                \
@@ -112,6 +112,7 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
 static const gf_release releases[] = {
     { "{9b41e6d2-7c05-4f8a-b3e1-6a2d5c8f0e17}", "1.0.0", NULL, 0 }, /* 1.1.0: FMI state machine conformed, same layout */
     { "{8522d6d8-a9cb-47ed-948e-8a5b25b7dd10}", "1.1.0", NULL, 0 }, /* 1.2.0: Model Exchange, same layout */
+    { "{d7b8ba94-24a8-4c79-828d-1628e1914f40}", "1.2.0", NULL, 0 }, /* 1.3.0: tau_a starts at 0.15 N.m */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -137,17 +138,17 @@ static const gf_terminal terminals[] = {
 static const gf_model inertia = {
     .model_name = "Inertia",
     .model_identifier = "Inertia",
-    .guid = "{d7b8ba94-24a8-4c79-828d-1628e1914f40}",
+    .guid = "{195689dc-d49a-465c-901c-9de5a7a8e1a8}",
     .description = "Rigid shaft with its own moment of inertia, driven by two torques held over each step "
                    "(exact constant-torque step)",
-    .version = "1.2.0",
+    .version = "1.3.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
     .units = units, .n_units = sizeof units / sizeof units[0],
     .n_y = N_Y, .n_d = 0,
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
-    .experiment = { 0.0, 1.0, 1e-3 },
+    .experiment = { 0.0, 1.0, 1e-3 }, /* tau_a = 0.15 N.m spins the shaft up from rest to 100 rad/s */
     .tolerance_vr = -1,
     .init_state = init_state,
     .do_step = do_step,

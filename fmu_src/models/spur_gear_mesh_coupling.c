@@ -39,7 +39,7 @@ enum {
 #define FREE NONE, 0                    /* any finite value */
 #define PAR(name, type, start, unit, dunit, desc, ...) \
     { name, type, GF_PARAMETER, GF_FIXED, start, unit, dunit, desc, __VA_ARGS__ }
-#define INP(name, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, flags }
+#define INP(name, start, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc, NONE, flags }
 #define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
 #define LOC(name, unit, desc) { name, R, GF_LOCAL, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, 0 }
 
@@ -457,6 +457,7 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
 static const gf_release releases[] = {
     { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL, SMC_N_VARS_1_1 }, /* 1.1.0: state machine conformed */
     { "{8439a0c4-c421-4976-9f88-8b7d72169d08}", "1.1.0", NULL, SMC_N_VARS_1_1 }, /* 1.2.0: Model Exchange */
+    { "{6b40d32d-0c31-4e6a-ab1b-9e9737193e56}", "1.2.0", NULL, 0 }, /* 1.3.0: the inputs start at a loaded mesh */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -489,11 +490,11 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_mesh_coupling = {
     .model_name = "SpurGearMeshCoupling",
     .model_identifier = "SpurGearMeshCoupling",
-    .guid = "{6b40d32d-0c31-4e6a-ab1b-9e9737193e56}",
+    .guid = "{e55cc8df-dea9-44cd-a268-8aeeb8ad597a}",
     .description = "Spur gear mesh between two shafts that carry their own inertias: pinion and wheel angles and "
                    "speeds in, step-averaged reaction torques out; the stiffness, transmission error, thermal "
                    "backlash, damping and power loss of SpurGearPair",
-    .version = "1.2.0",
+    .version = "1.3.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SMC_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
@@ -504,7 +505,9 @@ static const gf_model spur_gear_mesh_coupling = {
     .work_size = sizeof(gf_mesh_phases),
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
     /* 0.02 s in steps of 2 us: the explicit coupling with shaft FMUs needs h well below 2 / omega_n
-     * (omega_n = sqrt(k_m / m_e) = 2.7e4 rad/s at the defaults) */
+     * (omega_n = sqrt(k_m / m_e) = 2.7e4 rad/s at the defaults). Unconnected, its outputs follow its inputs only
+     * (it has no state of its own): they start at a mesh loaded by 20 N.m on the pinion (phi_2 = -1.18 mrad at
+     * w_1 = 100 rad/s, w_2 = 50 rad/s) and stay there; connected to two shafts it moves with them */
     .experiment = { 0.0, 0.02, 2e-6 },
     .tolerance_vr = -1,
     .prepare = prepare,

@@ -39,11 +39,11 @@
     ENTRY(MAX_STEPS, { "max_steps_per_call", I, GF_PARAMETER, GF_TUNABLE, MAX_PIECES_DEFAULT, NULL, NULL,               \
         "Work limit of one doStep: quadrature pieces; a step that needs more returns fmi2Discard without "              \
         "advancing (take a shorter step)", 1.0, 2147483647.0, 0 })                                                      \
-    ENTRY(PHI_1, INP("phi_1", "rad", "Pinion shaft angle", 0))                                                          \
-    ENTRY(W_1, INP("w_1", "rad/s", "Pinion shaft speed", 0))                                                            \
-    ENTRY(PHI_2, INP("phi_2", "rad", "Wheel shaft angle", 0))                                                           \
-    ENTRY(W_2, INP("w_2", "rad/s", "Wheel shaft speed", 0))                                                             \
-    ENTRY(DT, INP("dT", "K", "Gear temperature rise", GF_ROLE_TEMPERATURE))                                             \
+    ENTRY(PHI_1, INP("phi_1", 0.0, "rad", "Pinion shaft angle", 0))                                                     \
+    ENTRY(W_1, INP("w_1", 100.0, "rad/s", "Pinion shaft speed", 0))                                                     \
+    ENTRY(PHI_2, INP("phi_2", -0.00118, "rad", "Wheel shaft angle", 0))                                                 \
+    ENTRY(W_2, INP("w_2", 50.0, "rad/s", "Wheel shaft speed", 0))                                                       \
+    ENTRY(DT, INP("dT", 0.0, "K", "Gear temperature rise", GF_ROLE_TEMPERATURE))                                        \
     ENTRY(TAU_1, OUT("tau_1", R, GF_CONTINUOUS, "N.m",                                                                  \
         "Mesh torque on the pinion shaft -r_b1 F, averaged over the last step", 0))                                     \
     ENTRY(TAU_2, OUT("tau_2", R, GF_CONTINUOUS, "N.m",                                                                  \

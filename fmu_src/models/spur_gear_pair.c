@@ -481,6 +481,7 @@ static const gf_release releases[] = {
     { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL, SGP_N_VARS_1_3 },
     { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL, SGP_N_VARS_1_3 }, /* 1.3.0: state machine conformed */
     { "{1538899c-b2be-462d-8503-d0ae2d4e5b0e}", "1.3.0", NULL, SGP_N_VARS_1_3 }, /* 1.4.0: Model Exchange */
+    { "{ab10baaa-9494-45c7-a723-458c62397ee0}", "1.4.0", NULL, 0 }, /* 1.5.0: tau_1 starts at 20 N.m */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -513,10 +514,10 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_pair = {
     .model_name = "SpurGearPair",
     .model_identifier = "SpurGearPair",
-    .guid = "{ab10baaa-9494-45c7-a723-458c62397ee0}",
+    .guid = "{ca352196-09db-4ed0-9a2d-f7e9349fa826}",
     .description = "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness "
                    "and transmission error following the pinion angle, thermal backlash and mesh power loss",
-    .version = "1.4.0",
+    .version = "1.5.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGP_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
@@ -526,7 +527,8 @@ static const gf_model spur_gear_pair = {
     .n_y = N_Y, .n_d = N_D,
     .work_size = sizeof(gf_mesh_phases),
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],
-    /* 0.1 s in steps of 0.1 ms: ten steps per mesh period up to a pinion speed of 300 rad/s (z1 = 20) */
+    /* 0.1 s in steps of 0.1 ms: ten steps per mesh period up to a pinion speed of 300 rad/s (z1 = 20); tau_1 = 20 N.m
+     * spins the unloaded pair up from rest to about 260 rad/s, the teeth in contact after the first impacts */
     .experiment = { 0.0, 0.1, 1e-4 },
     .tolerance_vr = SGP_RTOL,
     .prepare = prepare,

@@ -32,7 +32,7 @@
     ENTRY(ATOL, PAR("atol", R, 1e-12, NULL, NULL,                                                                       \
         "Absolute tolerance (angles in rad, speeds in rad/s, q in 0.1 mm)", POS))                                       \
     ENTRY(X_MAX, PAR("x_max", R, 0.01, "m", "mm", "Bound on |q|: beyond it doStep returns fmi2Discard", POS))           \
-    ENTRY(TAU_1, INP("tau_1", 0.0, "N.m", "Driving torque on the pinion", 0))                                           \
+    ENTRY(TAU_1, INP("tau_1", 20.0, "N.m", "Driving torque on the pinion", 0))                                          \
     ENTRY(TAU_2, INP("tau_2", 0.0, "N.m", "Load torque on the wheel", 0))                                               \
     ENTRY(DT, INP("dT", 0.0, "K", "Gear temperature rise", GF_ROLE_TEMPERATURE))                                        \
     ENTRY(PHI_1, OUT("phi_1", R, GF_CONTINUOUS, "rad", "Pinion rotation angle", 0))                                     \
