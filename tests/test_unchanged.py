@@ -1,14 +1,15 @@
-"""Results and FMU states unchanged by the instance core of issue 24, against the FMUs of the commit before it.
+"""Results and FMU states unchanged since the last commit that changed them on purpose, against its FMUs.
 
-The FMUs of :data:`BASELINE` (main at the start of issue 24, the last commit with the FMI 3.0 layer running on a
-renamed FMI 2.0 layer) are built from git history with that commit's own build module, then, for every model:
+The FMUs of :data:`BASELINE` are built from git history with that commit's own build module, then, for every model:
 
 - the default experiment through fmpy, FMI 2.0 and FMI 3.0, gives bit-identical outputs;
 - an FMU state the old FMI 2.0 build serialized restores in the new one, and the next doStep gives the same
   outputs bit for bit as the old FMU gives from that state.
 
 Skipped where git or the commit is missing (a shallow or exported copy). A change that is meant to change results
-moves :data:`BASELINE` forward, with the reason in CHANGELOG.md.
+moves :data:`BASELINE` forward, in a commit of its own, with the reason in CHANGELOG.md. The baselines so far:
+3ae939c (main at the start of issue 24: the instance core changed no result), 0b80aa1 (issue 35: the default
+experiments of SpurGearPair, GearThermal, Inertia and SpurGearMeshCoupling move; their input start values changed).
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from fmpy import read_model_description, simulate_fmu
 from gearfmu.fmi.build import MODELS, build_fmu
 from gearfmu.fmi.fmu import GearFMU
 
-BASELINE = "3ae939c"
+BASELINE = "0b80aa1"
 ROOT = Path(__file__).resolve().parent.parent
 STEP = {"SpurGearMesh": 1.0}  # the others: 0.01 s
 
