@@ -179,8 +179,8 @@ shutil.rmtree(work)
 # fmusim writes the final FMU state of one run to a file and restores it in another process
 # (``--final-fmu-state-file``, ``--initial-fmu-state-file``). ``docs/checks/fmusim_state_round_trip.sh`` does that
 # for every model, FMI 2.0 and 3.0: the default experiment whole, then its first half in one process and the rest,
-# from the state file alone, in another (start values make the models that stand still by default move). Recorded
-# on 2026-12-24 with fmusim 0.0.39; not executed in this build:
+# from the state file alone, in another, with start values of its own (set before the default experiments moved:
+# SpurGearPair 1.4.0 and the 1.2.0 releases). Recorded on 2026-12-24 with fmusim 0.0.39; not executed in this build:
 #
 # .. code-block:: text
 #
