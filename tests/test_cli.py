@@ -54,7 +54,7 @@ def test_sweep_map_panel_write_their_files(tmp_path):
     run("map", "dT", "20", "200", "--num", "3", "s", "0", "0.8", "--num", "2", "--out", str(tmp_path / "m"),
         "--transient", "50", "--record", "8")
     with np.load(tmp_path / "m" / "map.npz") as z:
-        assert z["lambda_max"].shape == (2, 3)
+        assert z["field_exponents"].shape == (2, 3, 2)  # (s, dT, both exponents)
     assert (tmp_path / "m" / "lle_map.png").stat().st_size > 0
     run("panel", "--set", "s=0.6", "--set", "dT=20", "--out", str(tmp_path / "p"), "--transient", "200")
     assert (tmp_path / "p" / "panel.png").stat().st_size > 0

@@ -149,7 +149,8 @@ def test_sweep_files(tmp_path):
     loaded = SweepResult.load(tmp_path / "sweep.npz")
     assert same(res, loaded) and loaded.metadata == res.metadata
     with np.load(tmp_path / "sweep.npz") as z:
-        assert {"values", "poincare_x", "poincare_v", "lambda_max", "period", "motion", "metadata"} <= set(z.files)
+        assert {"axis0_names", "axis1_values", "field_section_x", "field_section_v", "field_exponents",
+                "field_period", "field_motion", "message", "metadata", "form"} <= set(z.files)
     rows = Path(tmp_path / "intervals.csv").read_text().splitlines()
     assert rows[0] == "start,stop,motion,period" and rows[1].endswith("periodic,1")
 

@@ -22,9 +22,9 @@ from typing import Any
 import numpy as np
 
 from ..engine.execution import Execution
-from ..engine.grid import Axis, Grid, GridResult, run_grid
+from ..engine.grid import Axis, Grid, GridResult, is_grid_file, run_grid
 from ..engine.rundir import require_values, staged
-from ..files import csv_number, save_npz
+from ..files import csv_number
 from ..fmi.fmu import FMULike, fmu_file
 from ..fmi.model import Model, load_model
 from ..fmi.validation import check_result_size, grid_bytes
@@ -272,26 +272,20 @@ class SweepResult:
         return out
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Write a deterministic ``.npz`` (same content, same bytes).
+        """Write its :class:`~gearfmu.engine.grid.GridResult`: every state, exponent and field.
+
+        The bytes are deterministic (:meth:`GridResult.save`).
 
         Parameters
         ----------
         path : str or path-like
             The ``.npz`` file (replaced atomically).
         """
-        c = np.ascontiguousarray
-        arrays = {"values": c(self.values), "starts": c(self.starts), "poincare_x": c(self.poincare_x),
-                  "poincare_v": c(self.poincare_v), "lambda_max": c(self.lambda_max), "lambda_2": c(self.lambda_2),
-                  "period": c(self.period), "motion": c(self.motion.astype("U16")), "message": c(self.message),
-                  "param": np.array(self.param), "metadata": np.array(json.dumps(self.metadata, sort_keys=True))}
-        for name in SETTLED_FIELDS:  # a settled sweep's own fields (gearfmu.analysis.settle)
-            if name in self.grid.fields:
-                arrays[name] = c(self._t(name))
-        save_npz(path, arrays)
+        self.grid.save(path)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SweepResult:
-        """Read a file written by :meth:`save`.
+        """Read a file written by :meth:`save`, or by gearfmu 0.1 (its own layout, read as it was written).
 
         Parameters
         ----------
@@ -302,20 +296,17 @@ class SweepResult:
         -------
         SweepResult
             The sweep as it was saved.
+
+        Notes
+        -----
+        A gearfmu 0.1 file holds the section points of the first two state variables and two exponents only,
+        named ``x`` and ``v`` whatever the model (the states beyond are not in it); its state names come from
+        the model record where the file has one.
         """
         with np.load(path, allow_pickle=False) as z:
-            metadata = json.loads(str(z["metadata"]))
-            message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
-            state = tuple(k.split("_", 1)[1] for k in ("poincare_x", "poincare_v"))  # as the file names them
-            starts = z["starts"]
-            names = tuple(f"{n}0" for n in state)[: starts.shape[1]]
-            fields = {"exponents": np.stack([z["lambda_max"], z["lambda_2"]], axis=-1).swapaxes(0, 1),
-                      "period": z["period"].T, "motion": z["motion"].T,
-                      section_field(state[0]): z["poincare_x"].swapaxes(0, 1),
-                      section_field(state[1]): z["poincare_v"].swapaxes(0, 1)}
-            fields.update({k: z[k].swapaxes(0, 1) for k in SETTLED_FIELDS if k in z.files})
-            axes = (Axis(names, starts), Axis((str(z["param"]),), z["values"].reshape(-1, 1)))
-            return cls(GridResult(axes, fields, message.T, metadata))
+            if is_grid_file(z.files):
+                return cls(GridResult.load(path))
+            return cls(_legacy_sweep(z))
 
     def write_intervals(self, path: str | os.PathLike[str], start: int = 0) -> None:
         """Write ``intervals.csv`` (start, stop, motion, period).
@@ -413,23 +404,20 @@ class MapResult:
         return _invalid_summary(self.motion.ravel(), self.message.ravel() if self.message.size else None)
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Write a deterministic ``.npz``.
+        """Write its :class:`~gearfmu.engine.grid.GridResult`: both exponents and every field.
+
+        The bytes are deterministic (:meth:`GridResult.save`).
 
         Parameters
         ----------
         path : str or path-like
             The ``.npz`` file (replaced atomically).
         """
-        c = np.ascontiguousarray
-        save_npz(path, {"px": np.array(self.px), "xvalues": c(self.xvalues), "py": np.array(self.py),
-                        "yvalues": c(self.yvalues), "lambda_max": c(self.lambda_max), "period": c(self.period),
-                        "motion": c(self.motion.astype("U16")), "message": c(self.message),
-                        "metadata": np.array(json.dumps(self.metadata, sort_keys=True)),
-                        **({"flanks": c(self.flanks.astype("U16"))} if self.flanks is not None else {})})
+        self.grid.save(path)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MapResult:
-        """Read a file written by :meth:`save`.
+        """Read a file written by :meth:`save`, or by gearfmu 0.1 (its own layout: ``lambda_2`` is not in it).
 
         Parameters
         ----------
@@ -442,12 +430,35 @@ class MapResult:
             The map as it was saved.
         """
         with np.load(path, allow_pickle=False) as z:
-            message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
-            lam = z["lambda_max"]
-            fields = {"exponents": np.stack([lam, np.full_like(lam, np.nan)], axis=-1), "period": z["period"],
-                      "motion": z["motion"], **({"flanks": z["flanks"]} if "flanks" in z.files else {})}
-            axes = (Axis.of(str(z["py"]), z["yvalues"]), Axis.of(str(z["px"]), z["xvalues"]))
-            return cls(GridResult(axes, fields, message, json.loads(str(z["metadata"]))))
+            if is_grid_file(z.files):
+                return cls(GridResult.load(path))
+            return cls(_legacy_map(z))
+
+
+def _legacy_sweep(z: Any) -> GridResult:
+    """Return the :class:`GridResult` of a gearfmu 0.1 ``sweep.npz`` (poincare_x/poincare_v, lambda_max/lambda_2)."""
+    metadata = json.loads(str(z["metadata"]))
+    message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
+    state = tuple((metadata.get("model") or {}).get("state") or ("x", "v"))[:2]
+    starts = z["starts"]
+    names = tuple(f"{n}0" for n in state)[: starts.shape[1]]
+    fields = {"exponents": np.stack([z["lambda_max"], z["lambda_2"]], axis=-1).swapaxes(0, 1),
+              "period": z["period"].T, "motion": z["motion"].T,
+              section_field(state[0]): z["poincare_x"].swapaxes(0, 1),
+              section_field(state[1]): z["poincare_v"].swapaxes(0, 1)}
+    fields.update({k: z[k].swapaxes(0, 1) for k in SETTLED_FIELDS if k in z.files})
+    axes = (Axis(names, starts), Axis((str(z["param"]),), z["values"].reshape(-1, 1)))
+    return GridResult(axes, fields, message.T, metadata)
+
+
+def _legacy_map(z: Any) -> GridResult:
+    """Return the :class:`GridResult` of a gearfmu 0.1 ``map.npz`` (lambda_max only: lambda_2 reads NaN)."""
+    message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
+    lam = z["lambda_max"]
+    fields = {"exponents": np.stack([lam, np.full_like(lam, np.nan)], axis=-1), "period": z["period"],
+              "motion": z["motion"], **({"flanks": z["flanks"]} if "flanks" in z.files else {})}
+    axes = (Axis.of(str(z["py"]), z["yvalues"]), Axis.of(str(z["px"]), z["xvalues"]))
+    return GridResult(axes, fields, message, json.loads(str(z["metadata"])))
 
 
 def _invalid_summary(motion: np.ndarray, message: np.ndarray | None) -> tuple[int, str]:

@@ -36,10 +36,28 @@ from .execution import Execution, make_executor, task_result, worker_fmu
 from .rundir import command_of, staged
 from .store import ChunkStore
 
-__all__ = ["Axis", "Chunk", "Field", "Grid", "GridResult", "Worker", "chunk_size", "run_chunk", "run_grid",
-           "versions"]
+__all__ = ["GRID_FORM", "Axis", "Chunk", "Field", "Grid", "GridResult", "Worker", "chunk_size", "is_grid_file",
+           "model_record", "run_chunk", "run_grid", "versions"]
 
 CHUNK = 8  # fewest points per chunk
+#: The persisted form of a :class:`GridResult` (the ``form`` entry of its ``.npz``).
+GRID_FORM = "gearfmu.GridResult/1"
+
+
+def is_grid_file(names: Sequence[str]) -> bool:
+    """Return whether the entries of an ``.npz`` are a :class:`GridResult`'s (any version of the form).
+
+    Parameters
+    ----------
+    names : sequence of str
+        The file's entries (``np.load(...).files``).
+
+    Returns
+    -------
+    bool
+        True where it has axes, fields and messages as :meth:`GridResult.save` writes them.
+    """
+    return "axis0_names" in names and "message" in names
 
 
 def chunk_size(n: int) -> int:
@@ -305,6 +323,7 @@ class GridResult:
         arrays.update({f"field_{k}": v for k, v in self.fields.items()})
         arrays["message"] = self.message
         arrays["metadata"] = np.array(json.dumps(self.metadata, sort_keys=True))
+        arrays["form"] = np.array(GRID_FORM)
         save_npz(path, arrays)
 
     @classmethod
@@ -322,6 +341,9 @@ class GridResult:
             The result as it was saved.
         """
         with np.load(path, allow_pickle=False) as z:
+            if not is_grid_file(z.files):
+                raise ValueError(f"{path} is not a GridResult file (no axis0_names): an earlier layout, read by "
+                                 "the view that wrote it (SweepResult.load, MapResult.load)")
             n = sum(1 for k in z.files if k.endswith("_names"))
             axes = tuple(Axis(tuple(str(s) for s in z[f"axis{i}_names"]), z[f"axis{i}_values"]) for i in range(n))
             fields = {k[len("field_"):]: z[k] for k in z.files if k.startswith("field_")}
@@ -607,7 +629,7 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
         model.require("initial_state")
     chunks = _chunks(grid, worker, full, model.roles.initial_state, settings, fields)
     preflight(path, full, grid)
-    meta = _provenance(metadata, options, path)
+    meta = _provenance(metadata, options, path, model)
     extra = config if config is not None else {"axes": [[list(a.names), a.values.tolist()] for a in grid.axes]}
     config = dict(meta, **extra)
     kind = str(meta.get("kind", "grid"))
@@ -617,13 +639,32 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     return _assemble(grid, chunks, results, fields, meta)
 
 
-def _provenance(metadata: Mapping[str, Any] | None, options: Mapping[str, float], path: Path) -> dict[str, Any]:
-    """Return the analysis's metadata with the worker's options in its parameters, the FMU's sha256, versions."""
+def _provenance(metadata: Mapping[str, Any] | None, options: Mapping[str, float], path: Path, model: Model
+                ) -> dict[str, Any]:
+    """Return the analysis's metadata with the worker's options in its parameters, the model, sha256, versions."""
     meta = dict(metadata or {})
     if options and isinstance(meta.get("parameters"), dict):
         meta["parameters"] = {**meta["parameters"], **{k: v for k, v in options.items() if k in meta["parameters"]}}
-    meta.update({"fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest(), **versions()})
+    meta.update({"model": model_record(model), "fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                 **versions()})
     return meta
+
+
+def model_record(model: Model) -> dict[str, Any]:
+    """Return what a result records of the model that computed it: name, version, GUID, FMI version, states.
+
+    Parameters
+    ----------
+    model : Model
+        The model.
+
+    Returns
+    -------
+    dict
+        ``name``, ``version``, ``guid``, ``fmi_version`` and ``state`` (the state variables by role, in order).
+    """
+    return {"name": model.name, "version": model.version, "guid": model.guid, "fmi_version": model.fmi_version,
+            "state": list(model.roles.state or ())}
 
 
 def _assemble(grid: Grid, chunks: Sequence[Chunk], results: Sequence[Mapping[str, np.ndarray]],
