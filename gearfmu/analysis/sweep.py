@@ -439,7 +439,8 @@ def _legacy_sweep(z: Any) -> GridResult:
     """Return the :class:`GridResult` of a gearfmu 0.1 ``sweep.npz`` (poincare_x/poincare_v, lambda_max/lambda_2)."""
     metadata = json.loads(str(z["metadata"]))
     message = z["message"] if "message" in z.files else np.full(z["motion"].shape, "")
-    state = tuple((metadata.get("model") or {}).get("state") or ("x", "v"))[:2]
+    named = tuple(k.split("_", 1)[1] for k in ("poincare_x", "poincare_v"))  # as the file names them
+    state = tuple((metadata.get("model") or {}).get("state") or named)[:2]
     starts = z["starts"]
     names = tuple(f"{n}0" for n in state)[: starts.shape[1]]
     fields = {"exponents": np.stack([z["lambda_max"], z["lambda_2"]], axis=-1).swapaxes(0, 1),
