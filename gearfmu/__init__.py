@@ -2,7 +2,7 @@
 
 The equations of motion live once, in C (``fmu_src/``); Python builds the
 FMUs, drives them through fmpy and analyses the results. The package has
-floors, each importing only those below it: :mod:`gearfmu.files` (atomic
+layers, each importing only those below it: :mod:`gearfmu.files` (atomic
 writes), :mod:`gearfmu.fmi` (build, run and read FMUs), :mod:`gearfmu.engine`
 (any worker over a grid, on local cores or Dask, streamed to disk),
 :mod:`gearfmu.analysis` (single runs, sweeps, maps, attractors, orbits), then
@@ -18,7 +18,7 @@ from .analysis.grazing import GrazingScaling, grazing_scaling
 from .analysis.motion import Motion, classify, spectrum
 from .analysis.orbits import Bifurcation, Branch, ContinuationOptions, Orbit, OrbitError, continuation, periodic_orbit
 from .analysis.probability import Probability, probability
-from .analysis.probability_map import ProbabilityMap, probability_map
+from .analysis.probability_map import ProbabilityMap, probability_map, probability_maps
 from .analysis.regimes import Regimes, regimes
 from .analysis.settings import Settings
 from .analysis.simulation import Result, poincare, simulate
@@ -77,6 +77,7 @@ __all__ = [
     "poincare",
     "probability",
     "probability_map",
+    "probability_maps",
     "regimes",
     "run_grid",
     "simulate",

@@ -1,4 +1,4 @@
-"""Files that survive a kill: atomic writes and deterministic ``.npz`` files (the package's bottom floor).
+"""Files that survive a kill: atomic writes and deterministic ``.npz`` files (the package's bottom layer).
 
 Everything is written to a temporary name beside its target and renamed into place, so a reader (or a
 resumed run) sees a whole file or none. ``.npz`` files carry fixed timestamps: the same arrays give the same

@@ -4,7 +4,7 @@
 
 For the two gears of scenarios/operating_map.py at their nominal load: the transmission-error amplitude and the
 backlash are uncertain (gearfmu.GearParameters.tolerances), the operating point (speed, dT) is the map's grid, and
-gearfmu.probability_map samples each cell (scrambled Sobol', 8 replicates; a start per sample from the start
+gearfmu.probability_maps samples each cell (scrambled Sobol', 8 replicates; a start per sample from the start
 region; settled labels) for ISO 1328-1:2013 accuracy grades 5, 6 and 8. Both events come from the same runs.
 
 Assumptions (stated, not from the paper): the amplitude e_a of the first harmonic of the transmission error is the
@@ -36,7 +36,7 @@ from common import out_dir, run, save  # noqa: E402
 from operating_map import GEARS, RPM, thermal_limit  # noqa: E402
 
 import gearfmu  # noqa: E402
-from gearfmu.analysis.probability_map import probability_map  # noqa: E402
+from gearfmu.analysis.probability_map import probability_maps  # noqa: E402
 from gearfmu.cli import OneLineParser  # noqa: E402
 from gearfmu.plots import probability_map_axes  # noqa: E402
 
@@ -61,13 +61,13 @@ def one_gear(name: str, quick: bool, jobs: int | None, out: Path) -> dict[str, o
     mesh = None
     for j, grade in enumerate(GRADES):
         unc = gp.tolerances(grade=grade, backlash=(spec["backlash"], BACKLASH_TOLERANCE))
-        maps = probability_map(list(EVENTS), unc, "omega_h", ws, "dT", dts, gp.params, n=16 if quick else 64,
-                               transient=300, record=64, settle_cap=4000, jobs=jobs, progress=False)
+        maps = probability_maps(list(EVENTS), unc, "omega_h", ws, "dT", dts, gp.params, n=16 if quick else 64,
+                                transient=300, record=64, settle_cap=4000, jobs=jobs, progress=False)
         for i, ev in enumerate(EVENTS):
             m = maps[ev]
             mesh = probability_map_axes(axs[i, j], m, axes=(to_rpm, (np.asarray, "temperature rise ΔT (K)")))
             f_pt = unc["F_h"].args[1] * spec["b_c"] * 1e6
-            axs[i, j].set_title(f"P({ev}), grade {grade} (f_pT = {f_pt:.1f} um)", fontsize=10)
+            axs[i, j].set_title(f"P({ev}), grade {grade} (f_pT = {f_pt:.1f} µm)", fontsize=10)
             if i or j:
                 axs[i, j].set_ylabel("" if j else axs[i, j].get_ylabel())
             cells[f"{ev} grade {grade}"] = {"estimate": m.estimate.tolist(), "low": m.low.tolist(),

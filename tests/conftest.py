@@ -38,38 +38,28 @@ def defaults(fmu_file) -> dict:
         return g.start_values()
 
 
-def build_test_model(c_file: Path, out_dir: Path) -> Path:
-    """Build a test-only model (one C file over the product's FMI layer and integrator) into an FMI 2.0 FMU."""
-    import subprocess
-    import zipfile
+#: The test models (not shipped), each in a folder laid out as fmu_src/models/<Model>/.
+TEST_MODELS = Path(__file__).parent / "models"
 
-    import fmpy
 
-    from gearfmu.fmi.build import compile_flags, compiler, fmi_headers, include_flags, source_dir
+def build_test_model(model: str, out_dir: Path) -> Path:
+    """Build a test-only model of :data:`TEST_MODELS` into an FMI 2.0 FMU, as the product's models are built."""
+    import os
 
-    src = source_dir()
-    name = c_file.stem.title().replace("_", "")
-    core = [src / f for f in ("fmi/fmu_state.c", "fmi/gf_common.c", "fmi/model.c", "integrators/integrator.c")]
-    gen = out_dir / "gen_model_description"
-    subprocess.run([compiler(), "-std=c99", "-O0", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *include_flags(), "-o",
-                    str(gen), str(src / "tools" / "gen_model_description.c"), *map(str, core), str(c_file), "-lm"],
-                   check=True, capture_output=True, text=True)
-    xml = subprocess.run([str(gen), "fmi2_layer.c", "instance.c", *(p.name for p in core), c_file.name], check=True,
-                         capture_output=True, text=True).stdout
-    lib = out_dir / (name + fmpy.sharedLibraryExtension)
-    subprocess.run([compiler(), *compile_flags(), "-Werror", *include_flags(), f"-I{fmi_headers()}", "-o", str(lib),
-                    str(src / "fmi" / "fmi2_layer.c"), str(src / "fmi" / "instance.c"), *map(str, core), str(c_file),
-                    "-lm"],
-                   check=True, capture_output=True, text=True)
-    target = out_dir / f"{name}.fmu"
-    with zipfile.ZipFile(target, "w") as z:
-        z.writestr("modelDescription.xml", xml)
-        z.write(lib, f"binaries/{fmpy.platform}/{lib.name}")
-    return target
+    from gearfmu.fmi.build import MODEL_PATH, build_fmu
+
+    before = os.environ.get(MODEL_PATH)
+    os.environ[MODEL_PATH] = os.pathsep.join(p for p in (before, str(TEST_MODELS)) if p)
+    try:
+        return build_fmu(model, out_dir).path
+    finally:
+        if before is None:
+            del os.environ[MODEL_PATH]
+        else:
+            os.environ[MODEL_PATH] = before
 
 
 @pytest.fixture(scope="session")
 def duffing_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """DuffingChain (tests/models/duffing_chain.c): a second forced model, four states, no contact."""
-    return build_test_model(Path(__file__).parent / "models" / "duffing_chain.c",
-                            tmp_path_factory.mktemp("duffing"))
+    """DuffingChain (tests/models/DuffingChain/): a second forced model, four states, no contact."""
+    return build_test_model("DuffingChain", tmp_path_factory.mktemp("duffing"))

@@ -1,4 +1,4 @@
-"""The package's rooms, checked on its import graph: each floor imports only the floors below it.
+"""The package's layers, checked on its import graph: each layer imports only the layers below it.
 
 files (atomic writes) < fmi (build, run, read FMUs; beside it the independent scipy reference, which reads only
 the model layer) < engine (grids, executors, chunk store) < analysis (single runs, workers, sweeps, attractors,
@@ -12,7 +12,7 @@ from pathlib import Path
 import gearfmu
 
 PACKAGE = Path(gearfmu.__file__).parent
-FLOORS = {"files": 0, "fmi": 1, "reference": 1, "engine": 2, "analysis": 3}
+LAYERS = {"files": 0, "fmi": 1, "reference": 1, "engine": 2, "analysis": 3}
 
 
 def _module(path: Path) -> str:
@@ -39,12 +39,12 @@ def _imports(path: Path) -> list[tuple[str, list[str], int]]:
     return out
 
 
-def _floor(module: str) -> int:
+def _layer(module: str) -> int:
     parts = module.split(".")
-    return FLOORS.get(parts[1], 4) if len(parts) > 1 else 5  # "gearfmu" itself: the top
+    return LAYERS.get(parts[1], 4) if len(parts) > 1 else 5  # "gearfmu" itself: the top
 
 
-def test_each_floor_imports_only_the_floors_below_it():
+def test_each_layer_imports_only_the_layers_below_it():
     offenders = []
     for path in sorted(PACKAGE.rglob("*.py")):
         me = _module(path)
@@ -53,7 +53,7 @@ def test_each_floor_imports_only_the_floors_below_it():
             for t in (submodules if target == "gearfmu" else [target]):
                 if t == "gearfmu.__version__":
                     continue
-                if _floor(t) > _floor(me):
+                if _layer(t) > _layer(me):
                     offenders.append(f"{me}:{line} imports {t}")
     assert not offenders, "\n".join(offenders)
 

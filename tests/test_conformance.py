@@ -3,7 +3,7 @@
 ``tests/c/fmi_states.c`` drives a fresh instance into each state (instantiated, initialization mode, step mode,
 step failed after a discarded step, terminated, error) and calls every FMI function there with valid arguments:
 none that the standard forbids in that state may be accepted, and each refusal leaves the instance in the error
-state (ASan and UBSan on). Then the findings of issue 24, each a test that failed on the earlier FMI layer: a state
+state (ASan and UBSan on). Then findings that each failed on an earlier FMI layer, kept as tests: a state
 freed through another instance, output derivatives before initialization, status queries in the error state,
 calls after a discarded step, and SpurGearMesh's step sizes that led to a permanent error. For the models with a
 Model Exchange interface, the same for FMI 2.0 Model Exchange (``tests/c/fmi_states_me.c``).
@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
+from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags, model_cases
 from gearfmu.fmi.fmu import FMUError, GearFMU, WorkLimitReached
 
 HERE = Path(__file__).parent
@@ -32,7 +32,7 @@ def _run_states(model: str, fmi: int, out: Path, program: str = "fmi_states.c") 
     exe = out / f"{Path(program).stem}_{model}_{fmi}"
     cmd = [cc, "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
            "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
-           *(["-DGF_STATES_FMI3"] if fmi == 3 else []), *include_flags(), f"-I{fmi_headers()}", "-o", str(exe),
+           *(["-DGF_STATES_FMI3"] if fmi == 3 else []), *include_flags(model), f"-I{fmi_headers()}", "-o", str(exe),
            str(HERE / "c" / program), *map(str, c_sources(model, fmi)), "-lm"]
     build = subprocess.run(cmd, capture_output=True, text=True)
     assert build.returncode == 0, build.stderr
@@ -55,16 +55,15 @@ def test_no_forbidden_call_is_accepted(model, fmi, tmp_path):
     m = re.search(r"pairs (\d+), forbidden (\d+), accepted forbidden (\d+)", out)
     assert m, out
     pairs, forbidden, accepted = map(int, m.groups())
-    # a step fails at their work limit: stepFailed too (SpurGearMeshCoupling's at its default speed inputs)
-    can_fail = model in ("SpurGearMesh", "SpurGearPair", "SpurGearMeshCoupling")
+    can_fail = model_cases(model)["step_can_fail"]  # a step fails at the work limit: stepFailed too
     assert (pairs, forbidden) == TABLES[fmi, can_fail], out
     assert accepted == 0, out
     if can_fail:
         assert "unreachable 0" in out, out
 
 
-#: The models with a Model Exchange interface: every model.
-ME_MODELS = MODELS
+#: The models with a Model Exchange interface (their cases.json says so).
+ME_MODELS = [m for m in MODELS if model_cases(m)["model_exchange"] is not False]
 
 
 #: (pairs, forbidden, refused allowed) of the Model Exchange tables: FMI 2.0 6 states x 35 functions; FMI 3.0 6 x 32,

@@ -17,7 +17,7 @@ from fmpy.cross_check.validate_vendor_repo import read_csv, validate_repo
 
 from gearfmu.cli import main
 from gearfmu.fmi.build import MODELS
-from gearfmu.fmi.cross_check import CASES, simulate_case
+from gearfmu.fmi.cross_check import case_of, simulate_case
 
 IMPORTER = r"""
 import runpy, sys
@@ -42,7 +42,7 @@ def test_the_vendor_tree_has_every_model_and_no_problem(vendor):
     for d in (vendor / "fmus").glob("2.0/*/*/gearfmu/*/*"):
         names = {p.name for p in d.iterdir()}
         assert {f"{d.name}.fmu", f"{d.name}_ref.csv", f"{d.name}_ref.opt", "ReadMe.txt"} <= names, d
-        assert (f"{d.name}_in.csv" in names) == bool(CASES[d.name].inputs)
+        assert (f"{d.name}_in.csv" in names) == bool(case_of(d.name).inputs)
     fmus, results, problems = validate_repo(str(vendor))
     assert fmus == 2 * len(MODELS) and results == 0 and problems == []
 
@@ -63,7 +63,7 @@ def test_co_simulation_meets_the_reference_strictly(vendor, model):
     (d,) = d.glob(f"*/{model}")
     ref = read_csv(str(d / f"{model}_ref.csv"))
     res = simulate_case(d / f"{model}.fmu", model)
-    case = CASES[model]
+    case = case_of(model)
     assert np.array_equal(res["time"], ref["time"])
     for name in case.outputs:
         err = float(np.max(np.abs(res[name] - ref[name]))) / max(1.0, float(np.max(np.abs(ref[name]))))

@@ -23,17 +23,7 @@ from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from gearfmu.fmi.build import MODELS, build_fmu, fmu_path
-
-OUTPUTS = {"SpurGearMesh": ["x", "v", "lyap_sum", "mesh_force", "contact", "stm_xx"],
-           "SpurGearPair": ["w_1", "w_2", "dte", "F_mesh", "contact", "P_loss"],
-           "GearThermal": ["dT", "Q_out"], "DriveTorques": ["tau_1", "tau_2"],
-           "SpurGearMeshCoupling": ["tau_1", "tau_2", "F_mesh", "dte", "contact", "P_loss"],
-           "Inertia": ["phi", "omega", "domega"]}
-INPUTS = {"SpurGearMesh": {"s": 0.6, "dT": 42.0, "method": 1}, "SpurGearPair": {"tau_1": 10.0, "tau_2": 20.0},
-          "GearThermal": {"P_loss": 7.0}, "DriveTorques": {"w_1": 30.0, "w_2": 14.0},
-          "SpurGearMeshCoupling": {"phi_1": 0.3, "w_1": 100.0, "phi_2": 0.14787, "w_2": 49.0},
-          "Inertia": {"tau_a": 1.0, "tau_b": -0.25}}
+from gearfmu.fmi.build import MODELS, build_fmu, fmu_path, model_cases
 
 
 @pytest.fixture(scope="module")
@@ -52,10 +42,11 @@ def test_validates_and_matches_fmi2_bit_for_bit(fmi3, model):
     deps3 = {u.variable.name: sorted(d.name for d in (u.dependencies or [])) for u in md.outputs}
     deps2 = {u.variable.name: sorted(d.name for d in (u.dependencies or [])) for u in md2.outputs}
     assert deps3 == deps2
-    opts = {"output": OUTPUTS[model], "start_values": INPUTS[model]}
+    run = model_cases(model)["run"]  # the model's cases.json
+    opts = {"output": run["outputs"], "start_values": run["start_values"]}
     a, b = simulate_fmu(str(fmu_path(model)), **opts), simulate_fmu(str(fmi3[model]), **opts)
     assert len(a) == len(b) > 10
-    for name in ("time", *OUTPUTS[model]):
+    for name in ("time", *run["outputs"]):
         assert np.array_equal(a[name], b[name]), name
 
 

@@ -17,7 +17,7 @@ import pytest
 import xmlschema
 
 from gearfmu.fmi.build import MODELS, fmu_path
-from gearfmu.fmi.cross_check import CASES, LS_REF_DIR, simulate_case
+from gearfmu.fmi.cross_check import LS_REF_DIR, case_of, simulate_case
 
 SCHEMA = Path(__file__).resolve().parent / "data" / "fmi-ls-ref" / "fmi3LayeredStandardReferenceManifest.xsd"
 FMI3 = Path(fmpy.__file__).resolve().parent / "schema" / "fmi3"
@@ -49,7 +49,7 @@ def test_every_fmi3_fmu_carries_its_experiment_and_reference(schema, model, tmp_
     (tmp_path / "ref.csv").write_text(ref_text)
     ref = np.genfromtxt(tmp_path / "ref.csv", delimiter=",", names=True)
     res = simulate_case(fmu, model)  # the FMI 3.0 Co-Simulation FMU on the experiment it carries
-    case = CASES[model]
+    case = case_of(model)
     for name in case.outputs:
         err = float(np.max(np.abs(res[name] - ref[name]))) / max(1.0, float(np.max(np.abs(ref[name]))))
         assert err <= case.tolerance, f"{model}.{name}: {err:.3g}"

@@ -14,7 +14,7 @@ from fmpy import read_model_description
 
 import gearfmu
 from gearfmu.fmi.build import MODELS, fmu_path, license_file
-from gearfmu.fmi.documentation import ABOUT
+from gearfmu.fmi.documentation import about
 from gearfmu.fmi.model import Model
 
 VOID = {"meta", "br", "hr", "img", "link", "input"}
@@ -75,7 +75,7 @@ def test_the_fmu_carries_its_documentation_and_licence(model, fmi):
         assert row[9] == v.description
     start, stop, step = described.experiment
     assert f"stop time {stop:.10g}" in page and f"communication step {step:.10g}" in page
-    for line in ABOUT[model].equations:
+    for line in about(model).equations:
         assert html.escape(line) in page
     assert f"{model} {described.version}" in page and f"gearfmu {gearfmu.__version__}" in page
 

@@ -18,12 +18,12 @@ from pathlib import Path
 
 import pytest
 
-from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags
+from gearfmu.fmi.build import MODELS, c_sources, fmi_headers, include_flags, model_cases
 
 FUZZ = Path(__file__).parent / "fuzz"
 SECONDS = int(os.environ.get("GEARFMU_FUZZ_SECONDS", "8"))  # 8 s FMI 2.0, 4 s FMI 3.0, 2 s ME per model
-#: The models with a Model Exchange interface, fuzzed through it too (FMI 2.0, GF_FUZZ_ME): every model.
-ME_MODELS = MODELS
+#: The models with a Model Exchange interface (their cases.json says so), fuzzed through it too (FMI 2.0, GF_FUZZ_ME).
+ME_MODELS = [m for m in MODELS if model_cases(m)["model_exchange"] is not False]
 
 
 def build(model: str, out: Path, fmi: int = 2, me: bool = False) -> Path:
@@ -34,7 +34,7 @@ def build(model: str, out: Path, fmi: int = 2, me: bool = False) -> Path:
     defines = ["-DGF_FUZZ_FMI3"] if fmi == 3 else ["-DGF_FUZZ_ME"] if me else []
     cmd = [clang, "-std=c99", "-g", "-O1", "-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all",
            f"-fsanitize-coverage-ignorelist={FUZZ / 'coverage_ignore.txt'}",
-           "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, *include_flags(), f"-I{fmi_headers()}",
+           "-Wall", "-Wextra", "-Wpedantic", "-Werror", *defines, *include_flags(model), f"-I{fmi_headers()}",
            "-o", str(exe), str(FUZZ / "fmi_fuzz.c"), *map(str, c_sources(model, fmi)), "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0 and "fuzzer" in res.stderr and "cannot find" in res.stderr:

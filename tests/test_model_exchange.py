@@ -20,7 +20,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model
 from scipy.integrate import solve_ivp
 
-from gearfmu.fmi.build import MODELS, BuildError, build_fmu, fmu_path
+from gearfmu.fmi.build import MODELS, BuildError, build_fmu, fmu_path, model_cases
 from gearfmu.fmi.fmu import GearFMU
 
 PERIOD = 2 * math.pi
@@ -230,17 +230,16 @@ def test_an_unknown_kind_is_refused_before_anything_is_built(tmp_path):
 
 # ---- the other models with a Model Exchange interface ----
 
-SIMPLE = {  # model: (start values, outputs, stop time)
-    "GearThermal": ({"dT_0": 50.0, "P_loss": 30.0}, ["dT", "Q_out"], 3000.0),
-    "Inertia": ({"w_0": 2.0, "tau_a": 0.01, "tau_b": -0.004}, ["phi", "omega", "domega"], 1.0),
-    "DriveTorques": ({"w_1": 40.0, "w_2": 20.0}, ["tau_1", "tau_2"], 2.0),  # algebraic: no states
-}
+def _me_checks(check: str) -> list[str]:
+    """The models whose cases.json asks for a Model Exchange check (``against_co_simulation``, ``derivatives``)."""
+    return [m for m in MODELS if check in (model_cases(m)["model_exchange"] or {})]
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("model", sorted(SIMPLE))
+@pytest.mark.parametrize("model", _me_checks("against_co_simulation"))
 def test_model_exchange_agrees_with_co_simulation_for_the_other_models(model, fmi):
-    start, outputs, stop = SIMPLE[model]
+    case = model_cases(model)["model_exchange"]["against_co_simulation"]
+    start, outputs, stop = case["start_values"], case["outputs"], case["stop"]
     fmu = str(fmu_path(model, fmi, "both"))
     kw = dict(start_values=start, stop_time=stop, output_interval=stop / 100, output=outputs)
     me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10, **kw)
@@ -249,11 +248,6 @@ def test_model_exchange_agrees_with_co_simulation_for_the_other_models(model, fm
     for name in outputs:
         scale = max(1.0, float(np.max(np.abs(cs[name]))))
         assert np.max(np.abs(m[name] - cs[name])) <= 1e-6 * scale, name
-
-
-#: model: (central-difference step, relative tolerance); SpurGearPair's law is nonlinear in the pinion angle
-STEPS = {"GearThermal": (1e-3, 1e-7), "Inertia": (1e-3, 1e-7), "DriveTorques": (1e-3, 1e-7),
-         "SpurGearPair": (1e-6, 1e-5), "SpurGearMeshCoupling": (1e-6, 1e-5)}
 
 
 def test_spur_gear_pair_under_model_exchange_agrees_with_co_simulation():
@@ -306,7 +300,7 @@ def _running(model: str):
     return fmu, states, inputs, unknowns, x
 
 
-@pytest.mark.parametrize("model", sorted(STEPS))
+@pytest.mark.parametrize("model", _me_checks("derivatives"))
 def test_directional_derivatives_of_the_other_models(model):
     """Against central differences in every state and input."""
     fmu, states, inputs, unknowns, x = _running(model)
@@ -326,7 +320,8 @@ def test_directional_derivatives_of_the_other_models(model):
                 fmu.setReal([known], [fmu.getReal([known])[0] - delta])
             return out
 
-        h, rtol = STEPS[model]
+        step = model_cases(model)["model_exchange"]["derivatives"]  # central differences; rtol of the comparison
+        h, rtol = step["step"], step["rtol"]
         for known in states + inputs:
             exact = np.array(fmu.getDirectionalDerivative(unknowns, [known], [1.0]))
             diff = (value(known, h) - value(known, -h)) / (2 * h)

@@ -12,21 +12,8 @@ import math
 import pytest
 from fmpy import read_model_description
 
-from gearfmu.fmi.build import MODELS, fmu_path
+from gearfmu.fmi.build import MODELS, fmu_path, model_cases
 from gearfmu.fmi.fmu import FMUError, GearFMU
-
-#: Probe points per model: states in contact and moving, so that dependencies show.
-BASES = {
-    "SpurGearMesh": [{"x0": 0.8, "v0": 0.1}, {"x0": -0.9, "v0": -0.3, "dT": 80.0}],
-    "SpurGearPair": [{"dte_0": 2e-4, "w_1_0": 100.0, "w_2_0": 49.0, "tau_1": 10.0},
-                     {"dte_0": -1.5e-4, "w_1_0": 50.0, "w_2_0": 25.5, "dT": 40.0}],
-    "GearThermal": [{"dT_0": 10.0, "P_loss": 5.0}],
-    "DriveTorques": [{"w_1": 10.0, "w_2": 5.0}],
-    # drive-side contact (x = 1.9e-4 m > b' = 1e-4 m), then back side, warm
-    "SpurGearMeshCoupling": [{"phi_1": 0.3, "w_1": 100.0, "phi_2": 0.14787, "w_2": 49.0},
-                             {"phi_1": 0.3, "w_1": 50.0, "phi_2": 0.15176, "w_2": 25.5, "dT": 40.0}],
-    "Inertia": [{"J": 0.01, "w_0": 3.0, "tau_a": 2.0, "tau_b": -0.5}],
-}
 
 
 def declared(model: str) -> tuple[dict[str, set[str]], dict[str, set[str]]]:
@@ -89,7 +76,7 @@ def observed(model: str, base: dict) -> tuple[dict[str, set[str]], dict[str, set
 @pytest.mark.parametrize("model", MODELS)
 def test_every_seen_dependency_is_declared(model):
     outputs, initial = declared(model)
-    for base in BASES[model]:
+    for base in model_cases(model)["structure_probes"]:  # states in contact and moving: dependencies show
         step, init = observed(model, base)
         for o in outputs:
             assert step[o] <= outputs[o], f"{model}.{o} reads {step[o] - outputs[o]} directly, undeclared"

@@ -15,7 +15,7 @@ import fmpy
 import pytest
 from lxml import etree
 
-from gearfmu.fmi.build import MODELS, fmu_path
+from gearfmu.fmi.build import MODELS, fmu_path, model_dir, source_dir
 from gearfmu.fmi.model import Model
 
 README = Path(__file__).resolve().parent.parent / "docs" / "guide" / "drivetrain.md"  # the naming table
@@ -36,8 +36,18 @@ def terminals(model: str) -> tuple[Model, dict[str, tuple[str, dict[str, tuple[s
     return described, out
 
 
+def _with_terminals(model: str) -> None:
+    """Skip a model of one's own without terminals; every model gearfmu ships has them."""
+    with zipfile.ZipFile(fmu_path(model, 3)) as z:
+        if "terminalsAndIcons/terminalsAndIcons.xml" in z.namelist():
+            return
+    assert source_dir() not in model_dir(model).parents, f"{model} is shipped without terminals"
+    pytest.skip(f"{model} declares no terminals")
+
+
 @pytest.mark.parametrize("model", MODELS)
 def test_terminals_are_valid_against_the_fmi3_schema(model):
+    _with_terminals(model)
     schema = etree.XMLSchema(etree.parse(str(SCHEMA)))
     with zipfile.ZipFile(fmu_path(model, 3)) as z:
         doc = etree.fromstring(z.read("terminalsAndIcons/terminalsAndIcons.xml"))
@@ -46,6 +56,7 @@ def test_terminals_are_valid_against_the_fmi3_schema(model):
 
 @pytest.mark.parametrize("model", MODELS)
 def test_every_member_is_an_input_or_output_of_a_fitting_kind(model):
+    _with_terminals(model)
     described, found = terminals(model)
     assert found
     for kind, members in found.values():

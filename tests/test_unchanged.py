@@ -77,6 +77,11 @@ def old(tmp_path_factory):
         subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)], capture_output=True)
 
 
+def _in_baseline(old: Path, model: str) -> None:
+    if not (old / "fmi2" / f"{model}.fmu").is_file():
+        pytest.skip(f"{model} is not in the baseline {BASELINE}: a model added since has no earlier results")
+
+
 def _simulate(fmu: Path) -> np.ndarray:
     result = simulate_fmu(str(fmu), output=_outputs(fmu))
     return np.array([tuple(row) for row in result], dtype=float)
@@ -85,12 +90,14 @@ def _simulate(fmu: Path) -> np.ndarray:
 @pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("model", MODELS)
 def test_default_experiment_is_bit_identical(old, model, fmi, tmp_path):
+    _in_baseline(old, model)
     new = build_fmu(model, tmp_path, fmi).path
     assert np.array_equal(_simulate(new), _simulate(old / f"fmi{fmi}" / f"{model}.fmu"), equal_nan=True)
 
 
 @pytest.mark.parametrize("model", MODELS)
 def test_a_state_of_the_previous_release_restores_and_continues_bit_identically(old, model, tmp_path):
+    _in_baseline(old, model)
     new = build_fmu(model, tmp_path, 2).path
     with GearFMU(new) as f:
         f.setup()

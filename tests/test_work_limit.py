@@ -43,11 +43,13 @@ def test_stopped_and_continued_equals_one_step(fmu_file):
     T = 2 * np.pi
     with GearFMU(fmu_file) as g:
         g.setup({"max_steps_per_call": 100})
+        stops = 0
         while g.time < 50 * T - 1e-9:
             try:
                 g.advance(50 * T - g.time)
             except WorkLimitReached:
-                pass
+                stops += 1
+        assert stops >= 2  # the limit fired: the run was cut, and continued
         cut = g.get(["x", "v"])
         g.setup({})
         g.advance(50 * T)

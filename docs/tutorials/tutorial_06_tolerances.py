@@ -56,16 +56,16 @@ for grade in (5, 6, 8):
 # %%
 # A map over the operating range, two events from the same runs
 # -------------------------------------------------------------
-# :func:`gearfmu.probability_map` estimates the probability at every cell of a grid; given a list of events it
-# counts all of them from the same runs. Grade 8 and the backlash tolerance, over pinion speed × ΔT (the map runs
-# in ω_h, drawn in rpm), 16 samples a cell — a quick look; the study runs 64.
+# :func:`gearfmu.probability_map` estimates the probability of an event at every cell of a grid;
+# :func:`gearfmu.probability_maps` counts several events from the same runs. Grade 8 and the backlash tolerance,
+# over pinion speed × ΔT (the map runs in ω_h, drawn in rpm), 16 samples a cell — a quick look; the study runs 64.
 dists = gp.tolerances(grade=8, backlash=(2e-4, 3e-5))
 rpm = np.linspace(3000, 8000, 8)
 speed_param, omega_h = gp.model_value("speed", rpm * 2 * np.pi / 60)
 in_rpm = ((lambda w: np.interp(w, omega_h, rpm), "pinion speed (rpm)"), (lambda t: t, "ΔT (K)"))
 fixed = {k: v for k, v in gp.params.items() if k not in dists and k != speed_param}
-maps = gearfmu.probability_map(["rattle", "double-flank"], dists, speed_param, omega_h, "dT",
-                               np.linspace(20, 220, 5), fixed, n=16, **quick)
+maps = gearfmu.probability_maps(["rattle", "double-flank"], dists, speed_param, omega_h, "dT",
+                                np.linspace(20, 220, 5), fixed, n=16, **quick)
 for event, pm in maps.items():
     probability_map_figure(pm, title=f"P({event}), grade 8, backlash 0.2 ± 0.03 mm", axes=in_rpm)
     print(event, "\n", np.round(pm.estimate, 2))

@@ -92,7 +92,7 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName, fmi3Stri
     (void)clockUpdate; (void)lockPreemption; (void)unlockPreemption;
     const gf_host host = { emit3, (void (*)(void))logMessage, instanceEnvironment, NULL, NULL };
     return refuse_instantiation(&host, instanceName,
-                                "fmi3InstantiateScheduledExecution: this FMU provides Co-Simulation only");
+                                "fmi3InstantiateScheduledExecution: this FMU provides no Scheduled Execution");
 }
 
 void fmi3FreeInstance(fmi3Instance instance) { gf_free_instance(gf_instance_of(instance)); }
@@ -493,5 +493,5 @@ fmi3Status fmi3ActivateModelPartition(fmi3Instance instance, fmi3ValueReference 
                                       fmi3Float64 activationTime)
 {
     (void)clockReference; (void)activationTime;
-    NOT_PROVIDED(fmi3ActivateModelPartition, NEVER, "Co-Simulation only");
+    NOT_PROVIDED(fmi3ActivateModelPartition, NEVER, "no Scheduled Execution");
 }

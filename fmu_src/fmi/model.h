@@ -1,6 +1,6 @@
 /*
- * model.h -- the contract between the generic FMI 2.0 layer (fmi2_layer.c)
- * and one model (e.g. spur_gear_mesh.c).
+ * model.h -- the contract between the instance core (instance.c, under the FMI 2.0 and 3.0 layers)
+ * and one model (e.g. models/SpurGearMesh/spur_gear_mesh.c).
  *
  * A model is a constant table (gf_model): its variables, the sizes of its
  * state arrays and a handful of callbacks. The FMI layer owns every

@@ -175,6 +175,7 @@ static void display_units(const gf_model *m, const gf_unit *u)
 
 static void unit_definitions(const gf_model *m)
 {
+    if (m->n_units == 0) return; /* the schemas require at least one Unit in UnitDefinitions */
     printf("  <UnitDefinitions>\n");
     for (size_t i = 0; i < m->n_units; ++i) {
         const gf_unit *u = &m->units[i];

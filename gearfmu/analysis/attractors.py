@@ -421,7 +421,10 @@ class Census:
 
 
 def _match(prev: list[Attractor], cur: list[dict[str, Any]], next_id: int) -> tuple[list[int], int]:
-    """Global ids for the groups at this value: the previous value's attractor of the same kind nearest to it."""
+    """Global ids for the groups at this value: the previous value's attractor of the same kind nearest to it.
+
+    Near is the least Euclidean distance between their section points over every state variable.
+    """
     ids = []
     used: set[int] = set()
     for g in cur:
@@ -429,7 +432,8 @@ def _match(prev: list[Attractor], cur: list[dict[str, Any]], next_id: int) -> tu
         for a in prev:
             if a.id in used or a.motion != g["motion"] or a.period != g["period"] or not len(a.points):
                 continue
-            dd = float(np.min(np.abs(a.points[:, 0, None] - g["points"][None, :, 0]))) if len(g["points"]) else 0.0
+            pts = np.asarray(g["points"])
+            dd = float(np.min(np.linalg.norm(a.points[:, None, :] - pts[None, :, :], axis=-1))) if len(pts) else 0.0
             if dd < dist:
                 best, dist = a.id, dd
         if best is None:

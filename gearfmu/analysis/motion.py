@@ -441,7 +441,3 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
                                chaos_margin)
     return run, motion, period
 
-
-def motion_code(motion: str) -> int:
-    """Integer code of a motion label (index in :data:`MOTIONS`)."""
-    return MOTIONS.index(motion)

@@ -34,7 +34,7 @@ from .settings import Settings, split_options
 from .uncertainty import parse_uncertain
 from .workers import Classify
 
-__all__ = ["ProbabilityMap", "probability_map"]
+__all__ = ["ProbabilityMap", "probability_map", "probability_maps"]
 
 
 @dataclass
@@ -119,9 +119,8 @@ def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain:
 
     Parameters
     ----------
-    event : str, callable or list
-        As for :func:`gearfmu.probability`; a list of events is counted from the same runs (sampled) and
-        gives one map per event.
+    event : str or callable
+        As for :func:`gearfmu.probability` (several events from the same runs: :func:`probability_maps`).
     uncertain : mapping
         Input name → distribution or its text.
     px : str
@@ -161,14 +160,16 @@ def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain:
 
     Returns
     -------
-    ProbabilityMap or dict
-        Per cell the estimate and its interval, shape (len(yvalues), len(xvalues)); for a list of events a
-        dict of one map per event.
+    ProbabilityMap
+        Per cell the estimate and its interval, shape (len(yvalues), len(xvalues)).
+
+    Raises
+    ------
+    TypeError
+        A list of events (:func:`probability_maps` maps several from the same runs).
     """
-    if isinstance(event, (list, tuple)):  # several events from the same runs (sampled)
-        return _several(list(event), uncertain, px, xvalues, py, yvalues, params, method=method, n=n, seed=seed,
-                        sampler=sampler, replicates=replicates, starts=starts, fmu=fmu, settings=settings,
-                        execution=execution, **options)
+    if isinstance(event, (list, tuple)):
+        raise TypeError("probability_map maps one event; probability_maps maps several from the same runs")
     st, ex = split_options(settings, execution, options)
     dists = parse_uncertain(uncertain)
     path = fmu_file(fmu)
@@ -249,13 +250,56 @@ def _targets(*arrays: Any) -> list[tuple[Any, ...]]:
     return [arrays]
 
 
-def _several(events: list[object], uncertain: Mapping[str, object], px: str, xvalues: Sequence[float], py: str,
-             yvalues: Sequence[float], params: Mapping[str, float] | None, *, method: str, n: int | None, seed: int,
-             sampler: str, replicates: int, starts: str, fmu: FMULike, settings: Settings | None,
-             execution: Execution | None, **options: Any) -> dict[str, ProbabilityMap]:
-    """Return one sampled map per event, all from the same runs."""
-    if method != "sample":
-        raise ValueError("several events in one map are sampled (method='sample'); map them one by one otherwise")
+def probability_maps(events: Sequence[str | Callable[[Mapping[str, Any]], bool]], uncertain: Mapping[str, object],
+                     px: str, xvalues: Sequence[float], py: str, yvalues: Sequence[float],
+                     params: Mapping[str, float] | None = None, *, n: int | None = None, seed: int = 0,
+                     sampler: str = "sobol", replicates: int = 8, starts: str = "region", fmu: FMULike = None,
+                     settings: Settings | None = None, execution: Execution | None = None,
+                     **options: Any) -> dict[str, ProbabilityMap]:
+    """Return the probability of each of ``events`` at every point of the grid px × py, all from the same runs.
+
+    The cells are sampled (as :func:`probability_map` with ``method="sample"``) once, and every event is counted
+    on the same runs.
+
+    Parameters
+    ----------
+    events : sequence of str or callable
+        The events (:func:`gearfmu.probability`).
+    uncertain : mapping
+        Input name → distribution or its text.
+    px, py : str
+        The parameters along x and y (not uncertain).
+    xvalues, yvalues : sequence of float
+        Their values.
+    params : mapping, optional
+        The other parameters.
+    n : int, optional
+        Samples per cell (default 64).
+    seed : int
+        Seed of the sampler.
+    sampler : str
+        ``"sobol"`` or ``"random"``.
+    replicates : int
+        Independent Sobol' scramblings.
+    starts : str
+        ``"region"``, ``"rest"`` or ``"worst"``.
+    fmu : model name, FMU path or GearFMU, optional
+        Default: the built SpurGearMesh.
+    settings : Settings, optional
+        Transient, record and classification settings.
+    execution : Execution, optional
+        Jobs, scheduler, out, resume, progress.
+    **options
+        Their fields as keywords.
+
+    Returns
+    -------
+    dict
+        Event (its text; ``"callable"`` for a function) → its :class:`ProbabilityMap`.
+    """
+    events = list(events)
+    if not events:
+        raise ValueError("probability_maps needs at least one event")
     st, ex = split_options(settings, execution, options)
     dists = parse_uncertain(uncertain)
     path = fmu_file(fmu)

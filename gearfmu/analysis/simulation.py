@@ -8,7 +8,7 @@ that declares a state and a forcing frequency (:mod:`gearfmu.fmi.model`).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -198,7 +198,7 @@ def poincare(
     params: Mapping[str, float] | None = None,
     transient: int = 1000,
     record: int = 256,
-    x0: tuple[float, float] | None = None,
+    x0: Sequence[float] | None = None,
     fmu: FMULike = None,
 ) -> np.ndarray:
     """Return stroboscopic samples of the state at t = k·T after a transient (T = 2π/w).
@@ -214,8 +214,9 @@ def poincare(
         Forcing periods integrated before recording.
     record : int
         Number of recorded section points.
-    x0 : (float, float), optional
-        Initial state; overrides the initial-state parameters in ``params``.
+    x0 : sequence of float, optional
+        Initial state, one value per state variable of the model (its initial-state parameters, in order);
+        overrides them in ``params``. A state of another size is refused.
     fmu : GearFMU, model name or FMU path, optional
         An instance to reuse, or the FMU of a new one (default SpurGearMesh).
 

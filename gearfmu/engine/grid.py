@@ -142,20 +142,6 @@ class Axis:
     def __len__(self) -> int:
         return len(self.values)
 
-    def column(self, name: str) -> np.ndarray:
-        """Return the values of one of its variables, shape (n,).
-
-        Parameters
-        ----------
-        name : str
-            One of :attr:`names`.
-
-        Returns
-        -------
-        ndarray, shape (n,)
-            The values that variable takes along the axis.
-        """
-        return self.values[:, self.names.index(name)]
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,10 @@ supplies its own. Both versions link the same instance core (``fmu_src/fmi/insta
 an FMI 2.0 FMU adds ``fmi2_layer.c``, an FMI 3.0 FMU (``fmi=3``) ``fmi3_layer.c``, each only the
 translation of its standard's signatures and status codes.
 
-In the repository the C sources live in rooms (:data:`ROOMS`: ``fmi/``, ``integrators/``,
-``physics/``, ``models/``); in an FMU's ``sources/`` they lie side by side, so that any tool
+In the repository the shared C sources live in :data:`SHARED` folders (``fmi/``, ``integrators/``, ``physics/``)
+and each model in a folder of its own, ``fmu_src/models/<Model>/`` (:func:`model_dirs`: its C files and headers,
+``buildDescription.xml``, ``about.md`` and ``cases.json``); models are found from those folders, and from the
+folders named by ``$GEARFMU_MODEL_PATH``. In an FMU's ``sources/`` the files lie side by side, so that any tool
 compiles them with ``sources/`` as the only include directory.
 
 Built FMUs are cached by a hash of their sources and compiler settings:
@@ -31,6 +33,7 @@ import zipfile
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import fmpy
 
@@ -41,10 +44,12 @@ __all__ = [
     "KINDS",
     "MODELS",
     "PLATFORMS",
+    "CASE_KEYS",
+    "MODEL_PATH",
     "RELEASE_DATE",
+    "SHARED",
     "BuildError",
     "BuildResult",
-    "ROOMS",
     "build_fmu",
     "c_sources",
     "cache_dir",
@@ -57,23 +62,27 @@ __all__ = [
     "platform_compiler",
     "include_flags",
     "license_file",
+    "model_cases",
+    "model_dir",
+    "model_dirs",
     "model_sources",
     "source_dir",
     "strobe_library",
 ]
 
-#: The FMUs this package builds, each with ``fmu_src/models/<name>/buildDescription.xml``.
 #: The model every analysis uses when no FMU is given.
 DEFAULT_MODEL = "SpurGearMesh"
 
-MODELS: tuple[str, ...] = (DEFAULT_MODEL, "SpurGearPair", "GearThermal", "DriveTorques", "SpurGearMeshCoupling",
-                            "Inertia")
+#: The environment variable naming further folders of models (``os.pathsep``-separated; each holds model folders
+#: laid out as ``fmu_src/models/<Model>/``): a model of your own builds and is tested like the package's.
+MODEL_PATH = "GEARFMU_MODEL_PATH"
 
 _WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
 
-#: The folders of ``fmu_src/`` with C sources: the FMI layers and the instance core, the integrators, the gear
-#: physics, the models (and their build descriptions). ``tools/`` holds build-time and benchmark programs.
-ROOMS: tuple[str, ...] = ("fmi", "integrators", "physics", "models")
+#: The folders of ``fmu_src/`` with the C sources every model shares: the FMI layers and the instance core, the
+#: integrators, the gear physics. The models have their own folders (:func:`model_dirs`); ``tools/`` holds
+#: build-time and benchmark programs.
+SHARED: tuple[str, ...] = ("fmi", "integrators", "physics")
 
 
 #: The interfaces an FMU can declare: Co-Simulation, Model Exchange, or both in one FMU (one variable list).
@@ -146,6 +155,115 @@ def license_file() -> Path:
     raise BuildError(f"LICENSE not found in or next to {package}")
 
 
+def model_dirs() -> dict[str, Path]:
+    """Return every model's folder by name: ``fmu_src/models/<Model>/``, then those under ``$GEARFMU_MODEL_PATH``.
+
+    A model folder holds ``buildDescription.xml`` (its ``modelIdentifier`` is the folder's name), the model's C
+    files and headers, ``about.md`` (what the FMU's documentation and the site say of it) and ``cases.json`` (its
+    experiments and what the tests expect of it).
+
+    Returns
+    -------
+    dict
+        Model name → folder, the default model first, the others in name order.
+
+    Raises
+    ------
+    BuildError
+        Two folders of the same name, or a folder whose build description names another model.
+    """
+    roots = [source_dir() / "models"]
+    roots += [Path(p) for p in os.environ.get(MODEL_PATH, "").split(os.pathsep) if p]
+    found: dict[str, Path] = {}
+    for root in roots:
+        if not root.is_dir():
+            raise BuildError(f"{root} (from ${MODEL_PATH}) is not a folder of models")
+        for d in sorted(root.iterdir()):
+            bd = d / "buildDescription.xml"
+            if not bd.is_file():
+                continue
+            if d.name in found:
+                raise BuildError(f"model {d.name} is in two folders: {found[d.name]} and {d}")
+            ids = {e.get("modelIdentifier") for e in ET.parse(bd).getroot().iter("BuildConfiguration")}
+            if ids != {d.name}:
+                raise BuildError(f"{bd} builds {', '.join(sorted(map(str, ids)))}, not the folder's {d.name}")
+            found[d.name] = d
+    return dict(sorted(found.items(), key=lambda kv: (kv[0] != DEFAULT_MODEL, kv[0])))
+
+
+def model_dir(model: str) -> Path:
+    """Return the folder of ``model`` (:func:`model_dirs`).
+
+    Parameters
+    ----------
+    model : str
+        A model name.
+
+    Returns
+    -------
+    Path
+        Its folder.
+
+    Raises
+    ------
+    BuildError
+        An unknown model (the message lists the known ones).
+    """
+    dirs = model_dirs()
+    if model not in dirs:
+        raise BuildError(f"unknown model {model!r}; known: {', '.join(dirs)}")
+    return dirs[model]
+
+
+#: The entries of a model's ``cases.json`` and their types (``docs/guide/fmu.md``, "Adding a model").
+CASE_KEYS: dict[str, type | tuple[type, ...]] = {
+    "run": dict, "structure_probes": list, "step_can_fail": bool, "model_exchange": (dict, bool),
+    "cross_check": dict,
+}
+
+
+def model_cases(model: str) -> dict[str, Any]:
+    """Return ``cases.json`` of a model: its experiments and what the tests expect of it.
+
+    ``run``: start values and outputs of a run the tests compare across FMI versions and platforms;
+    ``structure_probes``: start-value sets at which the declared dependencies are probed; ``step_can_fail``:
+    whether a step can fail at the model's work limit; ``model_exchange``: false for a model without a Model
+    Exchange interface, else its optional checks (``against_co_simulation``, ``derivatives``); ``cross_check``:
+    the cross-check experiment (:class:`gearfmu.fmi.cross_check.CrossCheckCase`).
+
+    Parameters
+    ----------
+    model : str
+        A model name.
+
+    Returns
+    -------
+    dict
+        The file's content.
+
+    Raises
+    ------
+    BuildError
+        A missing file, invalid JSON, or a missing or mistyped entry (the message names the file and entry).
+    """
+    import json
+
+    path = model_dir(model) / "cases.json"
+    try:
+        cases = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise BuildError(f"{path}: {exc}") from None
+    for key, kind in CASE_KEYS.items():
+        if not isinstance(cases.get(key), kind):
+            want = " or ".join(k.__name__ for k in (kind if isinstance(kind, tuple) else (kind,)))
+            raise BuildError(f"{path}: entry {key!r} must be a JSON {want}, not {cases.get(key)!r}")
+    return cases
+
+
+#: The models found when the package was imported (:func:`model_dirs`), the default model first.
+MODELS: tuple[str, ...] = tuple(model_dirs())
+
+
 def fmi_headers() -> Path:
     """Return the directory of the FMI 2.0 headers shipped with fmpy.
 
@@ -171,16 +289,14 @@ def model_sources(model: str) -> list[str]:
     Returns
     -------
     list of str
-        The file names (each unique across the rooms).
+        The file names (each unique across the shared folders and the model's).
 
     Raises
     ------
     BuildError
         An unknown model, or a build description that lists no file.
     """
-    if model not in MODELS:
-        raise BuildError(f"unknown model {model!r}; known: {', '.join(MODELS)}")
-    bd = source_dir() / "models" / model / "buildDescription.xml"
+    bd = model_dir(model) / "buildDescription.xml"
     root = ET.parse(bd).getroot()
     files = [e.get("name", "") for e in root.iter("SourceFile")]
     if not files:
@@ -188,12 +304,13 @@ def model_sources(model: str) -> list[str]:
     return files
 
 
-def _find(name: str) -> Path:
-    """Return the path of the C file ``name`` in its room (names are unique across the rooms)."""
-    src = source_dir()
-    found = [src / room / name for room in ROOMS if (src / room / name).is_file()]
+def _find(name: str, model: str) -> Path:
+    """Return the path of ``model``'s C file ``name``: in a shared folder or the model's (names are unique)."""
+    folders = [source_dir() / room for room in SHARED] + [model_dir(model)]
+    found = [d / name for d in folders if (d / name).is_file()]
     if len(found) != 1:
-        raise BuildError(f"{name}: {'not found' if not found else 'in several rooms'} under {src}")
+        raise BuildError(f"{name}: {'not found' if not found else 'in several folders'} in "
+                         f"{', '.join(str(d) for d in folders)}")
     return found[0]
 
 
@@ -212,11 +329,18 @@ def c_sources(model: str, fmi: int = 2) -> list[Path]:
     list of Path
         The C files, in compilation order.
     """
-    return [_find(f) for f in _sources(model, fmi)]
+    return [_find(f, model) for f in _sources(model, fmi)]
 
 
-def include_flags() -> list[str]:
-    """Return the ``-I`` flags of the rooms (the FMI headers come separately: :func:`fmi_headers`).
+def include_flags(model: str | None = None) -> list[str]:
+    """Return the ``-I`` flags of the shared folders and a model's own.
+
+    The FMI headers come separately (:func:`fmi_headers`).
+
+    Parameters
+    ----------
+    model : str, optional
+        The model whose folder is searched too (default: every model's folder).
 
     Returns
     -------
@@ -224,12 +348,14 @@ def include_flags() -> list[str]:
         The flags.
     """
     src = source_dir()
-    return [f"-I{src / room}" for room in ROOMS]
+    own = [model_dir(model)] if model is not None else list(model_dirs().values())
+    return [f"-I{d}" for d in [*(src / room for room in SHARED), *own]]
 
 
-def _headers() -> list[Path]:
-    src = source_dir()
-    return sorted((h for room in ROOMS for h in (src / room).glob("*.h")), key=lambda p: p.name)
+def _headers(model: str) -> list[Path]:
+    """Return the headers an FMU of ``model`` ships: the shared folders' and the model's own."""
+    folders = [source_dir() / room for room in SHARED] + [model_dir(model)]
+    return sorted((h for d in folders for h in d.glob("*.h")), key=lambda p: p.name)
 
 
 def compile_flags() -> list[str]:
@@ -322,8 +448,8 @@ def _source_hash(model: str, fmi: int = 2) -> str:
     h = hashlib.sha256()
     src = source_dir()
     h.update(f"fmi{fmi}".encode())
-    files = [*c_sources(model, fmi), *_headers()]
-    files += [src / "models" / model / "buildDescription.xml", src / "tools" / "gen_model_description.c"]
+    files = [*c_sources(model, fmi), *_headers(model)]
+    files += [*sorted(f for f in model_dir(model).iterdir() if f.is_file()), src / "tools" / "gen_model_description.c"]
     for f in files:
         h.update(f.name.encode())
         h.update(f.read_bytes())
@@ -408,8 +534,8 @@ def _model_description(model: str, work: Path, fmi: int = 2, kind: str = "cs") -
     """
     src = source_dir()
     exe = work / "gen_model_description"
-    cfiles = [_find(f) for f in model_sources(model) if f not in ("fmi2_layer.c", "instance.c")]
-    cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, *include_flags(), "-o", str(exe),
+    cfiles = [_find(f, model) for f in model_sources(model) if f not in ("fmi2_layer.c", "instance.c")]
+    cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, *include_flags(model), "-o", str(exe),
            str(src / "tools" / "gen_model_description.c"), *map(str, cfiles), "-lm"]
     res = _run(cmd)
     from .. import __version__
@@ -444,7 +570,7 @@ def _compile_binary(model: str, fmi: int, platform: str, work: Path) -> tuple[Pa
     libname = model + PLATFORMS[platform][1]
     lib = work / platform / libname
     lib.parent.mkdir()
-    cmd = [platform_compiler(platform), *cflags, *include_flags(), f"-I{fmi_headers()}", "-o", str(lib),
+    cmd = [platform_compiler(platform), *cflags, *include_flags(model), f"-I{fmi_headers()}", "-o", str(lib),
            *map(str, c_sources(model, fmi)), *lflags, "-lm"]
     res = _run(cmd)
     return lib, f"binaries/{folder}/{libname}", res.stderr
@@ -498,7 +624,6 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     from .. import __version__
     from .documentation import documentation_page
 
-    src = source_dir()
     out = Path(out_dir)
     sources = c_sources(model, fmi)
     chosen = _check_platforms(platforms)
@@ -530,14 +655,14 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
                     z.write(lib, arcname)
                 for f in sources:
                     z.write(f, f"sources/{f.name}")
-                for h in _headers():
+                for h in _headers(model):
                     z.write(h, f"sources/{h.name}")
                 if fmi == 3:
                     z.writestr("sources/buildDescription.xml", _build_description3(model))
                     for arcname, text in extra.items():  # FMI-LS-REF: the experiment and its reference
                         z.writestr(arcname, text)
                 else:
-                    z.write(src / "models" / model / "buildDescription.xml", "sources/buildDescription.xml")
+                    z.write(model_dir(model) / "buildDescription.xml", "sources/buildDescription.xml")
 
         target = atomic_write(out / f"{model}.fmu", pack)
     return BuildResult(target, warnings.strip())
@@ -611,6 +736,3 @@ def strobe_library() -> Path:
     return atomic_write(target, compile_to)
 
 
-def clear_cache() -> None:
-    """Delete every cached FMU."""
-    shutil.rmtree(cache_dir(), ignore_errors=True)

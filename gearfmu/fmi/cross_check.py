@@ -24,9 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .model import CROSS_CHECK_EXPERIMENTS
+from .build import model_cases
 
-__all__ = ["CASES", "LS_REF_DIR", "LS_REF_VERSION", "CrossCheckCase", "ls_ref_files", "ls_ref_manifest",
+__all__ = ["LS_REF_DIR", "LS_REF_VERSION", "CrossCheckCase", "case_of", "ls_ref_files", "ls_ref_manifest",
            "reference_result", "simulate_case", "write_vendor_tree"]
 
 TOOL = "gearfmu"
@@ -56,6 +56,9 @@ class CrossCheckCase:
         The strict bound of ``tests/test_cross_check.py`` on the largest difference from the reference over the
         largest magnitude of the reference (at least 1):
         1e-9 where the model integrates exactly, ten times its rtol where it integrates with one.
+    reference : {"fine", "scipy"}
+        Where the reference comes from: a run of the Co-Simulation FMU with steps ten times finer (and ``fine``'s
+        tolerances), or the independent scipy reference (:mod:`gearfmu.reference`, SpurGearMesh's equations).
     """
 
     outputs: tuple[str, ...]
@@ -65,11 +68,39 @@ class CrossCheckCase:
     fine: dict[str, float] = field(default_factory=dict)
     averaged: tuple[str, ...] = ()
     tolerance: float = 1e-9
+    reference: str = "fine"
 
 
-#: The experiment of every model (the table is in :data:`gearfmu.fmi.model.CROSS_CHECK_EXPERIMENTS`: variable names
-#: are spelled in the model layer only).
-CASES: dict[str, CrossCheckCase] = {m: CrossCheckCase(**spec) for m, spec in CROSS_CHECK_EXPERIMENTS.items()}
+def case_of(model: str) -> CrossCheckCase:
+    """Return a model's cross-check experiment: ``cross_check`` of its ``cases.json``.
+
+    Parameters
+    ----------
+    model : str
+        The model.
+
+    Returns
+    -------
+    CrossCheckCase
+        Its experiment.
+
+    Raises
+    ------
+    ValueError
+        An entry the experiment does not have, or a reference other than "fine" and "scipy".
+    """
+    spec = dict(model_cases(model)["cross_check"])
+    for key in ("outputs", "averaged"):
+        if key in spec:
+            spec[key] = tuple(spec[key])
+    spec["inputs"] = {k: (float(a), float(b)) for k, (a, b) in spec.get("inputs", {}).items()}
+    try:
+        case = CrossCheckCase(**spec)
+    except TypeError as exc:
+        raise ValueError(f"{model}'s cases.json: cross_check: {exc}") from None
+    if case.reference not in ("fine", "scipy"):
+        raise ValueError(f"{model}'s cases.json: cross_check: reference = {case.reference!r}: fine or scipy")
+    return case
 
 
 def _times(case: CrossCheckCase, step: float) -> np.ndarray:
@@ -97,7 +128,7 @@ def simulate_case(fmu: str | Path, model: str, step: float | None = None,
     fmu : path
         The FMU (Co-Simulation or Model Exchange).
     model : str
-        The model (a key of :data:`CASES`).
+        The model (its experiment: :func:`case_of`).
     step : float, optional
         The communication (output) step; default the case's.
     start_values : dict, optional
@@ -110,7 +141,7 @@ def simulate_case(fmu: str | Path, model: str, step: float | None = None,
     """
     import fmpy
 
-    case = CASES[model]
+    case = case_of(model)
     h = case.step if step is None else step
     return fmpy.simulate_fmu(str(fmu), validate=False, step_size=h, output_interval=h, stop_time=case.stop,
                              input=_input_table(case), output=list(case.outputs),
@@ -132,11 +163,11 @@ def reference_result(model: str, cs_fmu: str | Path) -> np.ndarray:
     ndarray
         Structured: time and the case's outputs.
     """
-    case = CASES[model]
+    case = case_of(model)
     times = _times(case, case.step)
     out = np.zeros(len(times), dtype=[(n, "f8") for n in ("time", *case.outputs)])
     out["time"] = times
-    if model == "SpurGearMesh":
+    if case.reference == "scipy":
         from ..reference import reference_orbit
         from .model import load_model
 
@@ -205,7 +236,7 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
         return build_fmu(model, work / kind, fmi=2, platforms=list(platforms), kind=kind).path
 
     for model in models or MODELS:
-        case = CASES[model]
+        case = case_of(model)
         cs = build(model, "cs")
         ref = _reference_csv(model)  # that of this machine's CS build, the same file the FMI 3.0 FMU carries
         source = ("the independent scipy reference of the model, DOP853 with rtol = atol = 1e-12 between located "
@@ -260,7 +291,7 @@ def _reference_csv(model: str) -> str:
     from .build import fmu_path
 
     cs = fmu_path(model, fmi=2)
-    key = hashlib.sha256(cs.read_bytes() + repr(CASES[model]).encode()).hexdigest()[:16]
+    key = hashlib.sha256(cs.read_bytes() + repr(case_of(model)).encode()).hexdigest()[:16]
     cached = cs.with_name(f"{model}-ls-ref-{key}.csv")
     if not cached.is_file():
         text = _csv_text(reference_result(model, cs))
@@ -287,7 +318,7 @@ def ls_ref_manifest(model: str) -> str:
     """
     import xml.etree.ElementTree as ET
 
-    case = CASES[model]
+    case = case_of(model)
     ET.register_namespace("fmi-ls", _LS_NAMESPACE)
     q = f"{{{_LS_NAMESPACE}}}"
     root = ET.Element("fmiReferences", {
@@ -324,7 +355,7 @@ def ls_ref_files(model: str) -> dict[str, str]:
         Path in the archive → text: the manifest, ``<Model>_ref.opt``, ``<Model>_in.csv`` (where the model has
         inputs) and ``<Model>_ref.csv``.
     """
-    case = CASES[model]
+    case = case_of(model)
     files = {f"{LS_REF_DIR}/fmi-ls-manifest.xml": ls_ref_manifest(model),
              f"{LS_REF_DIR}/{model}_ref.opt": _opt_text(case)}
     inputs = _input_table(case)

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["CROSS_CHECK_EXPERIMENTS", "MESH", "Model", "Roles", "Variable", "load_model"]
+__all__ = ["MESH", "Model", "Roles", "Variable", "load_model"]
 
 
 @dataclass(frozen=True)
@@ -250,22 +250,6 @@ class Model:
     def _starts(self) -> dict[str, float]:
         return {v.name: float(v.start) for v in self.variables.values() if v.settable and v.start is not None}
 
-    def check_names(self, names: Sequence[str] | Mapping[str, object]) -> None:
-        """Raise KeyError (with close matches) for the first name that is not a variable.
-
-        Parameters
-        ----------
-        names : sequence of str or mapping
-            The names (a mapping's keys).
-
-        Raises
-        ------
-        KeyError
-            A name that is not a variable of the model.
-        """
-        for name in names:
-            self.variable(name)
-
     def resolve(self, overrides: Mapping[str, float] | None = None) -> dict[str, float]:
         """Return every parameter and input value: the start values with ``overrides`` applied.
 
@@ -424,20 +408,6 @@ class Model:
         """
         return tuple(float(params[name]) for name in self.roles.initial_state)
 
-    def key_values(self, params: Mapping[str, float]) -> list[tuple[str, float]]:
-        """Return the key parameters (figure titles) present in ``params``, in table order.
-
-        Parameters
-        ----------
-        params : mapping
-            Parameter and input values by name.
-
-        Returns
-        -------
-        list of (str, float)
-            Name and value of each key parameter present.
-        """
-        return [(k, float(params[k])) for k in self.roles.key if k in params]
 
 
 def _number(text: str | None) -> float | None:
@@ -611,24 +581,3 @@ class _PairNames:
 
 #: The variable names of SpurGearPair the benchmark and gear_parameters use.
 PAIR = _PairNames()
-
-
-#: The cross-check experiment of every model (:mod:`gearfmu.fmi.cross_check`): the outputs compared, the stop
-#: time and communication step, each input's value at the start and at the stop (linear in between), the
-#: reference run's tighter tolerances, the outputs that are step averages, and the strict bound of the test.
-CROSS_CHECK_EXPERIMENTS: dict[str, dict[str, object]] = {
-    "SpurGearMesh": {"outputs": ("x", "v"), "stop": 20 * math.pi, "step": 20 * math.pi / 500,
-                     "inputs": {"dT": (50.0, 50.0)}},
-    "SpurGearPair": {"outputs": ("w_1", "w_2", "dte", "F_mesh"), "stop": 0.05, "step": 1e-4,
-                     "inputs": {"tau_1": (20.0, 20.0), "tau_2": (40.0, 40.0), "dT": (50.0, 50.0)},
-                     "fine": {"rtol": 1e-12, "atol": 1e-15}, "tolerance": 1e-8},
-    "GearThermal": {"outputs": ("dT", "Q_out"), "stop": 3000.0, "step": 5.0, "inputs": {"P_loss": (100.0, 100.0)}},
-    "DriveTorques": {"outputs": ("tau_1", "tau_2"), "stop": 2.0, "step": 2e-3,
-                     "inputs": {"w_1": (100.0, 100.0), "w_2": (50.0, 50.0)}},
-    "SpurGearMeshCoupling": {"outputs": ("tau_1", "tau_2", "F_mesh", "dte"), "stop": 0.01, "step": 2e-5,
-                             "inputs": {"phi_1": (0.0, 1.0), "w_1": (100.0, 100.0), "phi_2": (-0.004, 0.496),
-                                        "w_2": (50.0, 50.0), "dT": (50.0, 50.0)},
-                             "averaged": ("tau_1", "tau_2", "F_mesh")},
-    "Inertia": {"outputs": ("phi", "omega"), "stop": 1.0, "step": 1e-3,
-                "inputs": {"tau_a": (0.15, 0.15), "tau_b": (0.0, 0.0)}},
-}
