@@ -24,7 +24,7 @@ def _run_unit_test(name: str, integrator: str, tmp_path: Path) -> None:
     exe = tmp_path / name
     cmd = [compiler(), "-std=c99", "-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all",
            "-fno-omit-frame-pointer", "-Wall", "-Wextra", "-Wpedantic", "-Werror", *include_flags(), "-o", str(exe),
-           str(HERE / "c" / f"{name}.c"), str(src / "integrators" / integrator), str(src / "fmi" / "gf_common.c"),
+           str(HERE / "c" / f"{name}.c"), str(src / "integrators" / integrator), str(src / "common" / "gf_common.c"),
            "-lm"]
     build = subprocess.run(cmd, capture_output=True, text=True)
     assert build.returncode == 0, build.stderr

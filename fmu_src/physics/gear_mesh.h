@@ -18,7 +18,6 @@
 
 #include "gear_physics.h"
 #include "gf_common.h"
-#include "model.h"
 
 #define GF_MESH_HARMONICS 5
 
@@ -58,25 +57,14 @@
 enum { GF_MESH_PARAMETERS(GF_MESH_OFFSET) GF_MESH_N_PARAMETERS };
 #undef GF_MESH_OFFSET
 
-/* The units and display units of both models' variables. */
-static const gf_unit gf_mesh_units[] = {
-    { "m", 1.0, 0.0, 1, 0, 0, 0, 0 },
-    { "kg.m2", 1.0, 0.0, 2, 1, 0, 0, 0 },
-    { "N/m", 1.0, 0.0, 0, 1, -2, 0, 0 },
-    { "N", 1.0, 0.0, 1, 1, -2, 0, 0 },
-    { "N.m", 1.0, 0.0, 2, 1, -2, 0, 0 },
-    { "W", 1.0, 0.0, 2, 1, -3, 0, 0 },
-    { "rad", 1.0, 0.0, 0, 0, 0, 0, 1 },
-    { "rad/s", 1.0, 0.0, 0, 0, -1, 0, 1 },
-    { "rad/s2", 1.0, 0.0, 0, 0, -2, 0, 1 },
-    { "K", 1.0, 0.0, 0, 0, 0, 1, 0 },
-    { "1/K", 1.0, 0.0, 0, 0, 0, -1, 0 },
-};
-
-static const gf_display_unit gf_mesh_display_units[] = {
-    { "mm", "m", 1000.0, 0.0 },
-    { "deg", "rad", 57.29577951308232, 0.0 },
-};
+/* The units and display units of both models' variables, as initializers of the model table's unit arrays (name,
+ * factor, offset, exponents of kg, m, s, K, rad; display unit, its unit, factor, offset). */
+#define GF_MESH_UNITS                                                                                                   \
+    { "m", 1.0, 0.0, 1, 0, 0, 0, 0 }, { "kg.m2", 1.0, 0.0, 2, 1, 0, 0, 0 }, { "N/m", 1.0, 0.0, 0, 1, -2, 0, 0 },        \
+    { "N", 1.0, 0.0, 1, 1, -2, 0, 0 }, { "N.m", 1.0, 0.0, 2, 1, -2, 0, 0 }, { "W", 1.0, 0.0, 2, 1, -3, 0, 0 },          \
+    { "rad", 1.0, 0.0, 0, 0, 0, 0, 1 }, { "rad/s", 1.0, 0.0, 0, 0, -1, 0, 1 }, { "rad/s2", 1.0, 0.0, 0, 0, -2, 0, 1 },  \
+    { "K", 1.0, 0.0, 0, 0, 0, 1, 0 }, { "1/K", 1.0, 0.0, 0, 0, 0, -1, 0 }
+#define GF_MESH_DISPLAY_UNITS { "mm", "m", 1000.0, 0.0 }, { "deg", "rad", 57.29577951308232, 0.0 }
 
 /* Thermal reduction of backlash Delta_b1 (eq. 6) and b' = backlash/2 - Delta_b1/2 at dT, in m; `gear` points at
  * the model's value of `module` (GF_MESH_P_* offsets). */
@@ -200,6 +188,48 @@ static inline void gf_mesh_force_slopes(const gf_mesh_law *l, double k, double f
     const double df = contact * sx - (b > 0.0 ? region : 0.0) * sb;
     *df_el = sk * f + k * df;
     *dF = l->c * sxd + *df_el;
+}
+
+/* What a Model Exchange partial of the mesh is taken with respect to: the pinion's and wheel's angles and speeds,
+ * the temperature rise, or anything else (no direct effect on the mesh). */
+typedef enum { GF_MESH_BY_PHI_1, GF_MESH_BY_W_1, GF_MESH_BY_PHI_2, GF_MESH_BY_W_2, GF_MESH_BY_DT, GF_MESH_BY_OTHER }
+    gf_mesh_known;
+
+/* d(x, x', k, b')/d(known) of the mesh. */
+typedef struct {
+    double x, xd, k, b;
+} gf_mesh_sens;
+
+/* The sensitivities of the deflection x = r_b1 phi_1 - r_b2 phi_2 - e, its rate, the stiffness and b' to one
+ * known, at pinion speed w1; de, dde, dk are gf_mesh_slopes at the point; `gear` points at the model's value of
+ * `module` (GF_MESH_P_* offsets). */
+static inline gf_mesh_sens gf_mesh_sensitivity(gf_mesh_known by, double rb1, double rb2, double de, double dde,
+                                               double dk, double w1, const double *gear, double dT)
+{
+    gf_mesh_sens s = { 0.0, 0.0, 0.0, 0.0 };
+    switch (by) {
+    case GF_MESH_BY_PHI_1: s.x = rb1 - de; s.xd = -dde * w1; s.k = dk; break;
+    case GF_MESH_BY_W_1: s.xd = rb1 - de; break;
+    case GF_MESH_BY_PHI_2: s.x = -rb2; break;
+    case GF_MESH_BY_W_2: s.xd = -rb2; break;
+    case GF_MESH_BY_DT:
+        s.b = -0.5 * gf_thermal_backlash_rate(dT, gear[GF_MESH_P_GAMMA], gear[GF_MESH_P_MODULE], gear[GF_MESH_P_Z1],
+                                              gear[GF_MESH_P_Z2], gear[GF_MESH_P_ALPHA]);
+        break;
+    default: break;
+    }
+    return s;
+}
+
+/* d(P_loss)/d(known) of the mesh power loss P_loss = mu s_mean |f_el| (|w1| + |w2|), from the slope df_el of the
+ * elastic force. */
+static inline double gf_mesh_loss_slope(double mu, double sbar, double f_el, double df_el, double w1, double w2,
+                                        gf_mesh_known by)
+{
+    const double speeds = fabs(w1) + fabs(w2);
+    const double w = by == GF_MESH_BY_W_1 ? w1 : by == GF_MESH_BY_W_2 ? w2 : 0.0;
+    const double sign_f = (f_el > 0) - (f_el < 0);
+    return mu * sbar * (sign_f * df_el * speeds + fabs(f_el) * ((w > 0) - (w < 0)));
 }
 
 /* Equivalent mass on the line of action and the damping coefficient c_h = 2 xi sqrt(k_m m_e). */

@@ -10,7 +10,8 @@ supplies its own. Both versions link the same instance core (``fmu_src/fmi/insta
 an FMI 2.0 FMU adds ``fmi2_layer.c``, an FMI 3.0 FMU (``fmi=3``) ``fmi3_layer.c``, each only the
 translation of its standard's signatures and status codes.
 
-In the repository the shared C sources live in :data:`SHARED` folders (``fmi/``, ``integrators/``, ``physics/``)
+In the repository the shared C sources live in :data:`SHARED` folders (``common/``, ``fmi/``, ``integrators/``,
+``physics/``)
 and each model in a folder of its own, ``fmu_src/models/<Model>/`` (:func:`model_dirs`: its C files and headers,
 ``buildDescription.xml``, ``about.md`` and ``cases.json``); models are found from those folders, and from the
 folders named by ``$GEARFMU_MODEL_PATH``. In an FMU's ``sources/`` the files lie side by side, so that any tool
@@ -79,10 +80,10 @@ MODEL_PATH = "GEARFMU_MODEL_PATH"
 
 _WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
 
-#: The folders of ``fmu_src/`` with the C sources every model shares: the FMI layers and the instance core, the
-#: integrators, the gear physics. The models have their own folders (:func:`model_dirs`); ``tools/`` holds
-#: build-time and benchmark programs.
-SHARED: tuple[str, ...] = ("fmi", "integrators", "physics")
+#: The folders of ``fmu_src/`` with the C sources every model shares: the status codes and messages at the bottom,
+#: the FMI layers and the instance core, the integrators, the gear physics. The models have their own folders
+#: (:func:`model_dirs`); ``tools/`` holds build-time and benchmark programs.
+SHARED: tuple[str, ...] = ("common", "fmi", "integrators", "physics")
 
 
 #: The interfaces an FMU can declare: Co-Simulation, Model Exchange, or both in one FMU (one variable list).

@@ -394,38 +394,17 @@ static void me_eval(gf_data *dd)
     o[SMC_N_PIECES] = o[SMC_N_EVENTS] = NAN; /* the FMU's own quadrature counts these */
 }
 
-/* d(x, xd, k, b')/d(known) at the current inputs. */
-typedef struct {
-    double x, xd, k, b;
-} me_sens;
-
-static me_sens me_sensitivity(const double *p, const coupling_ctx *c, size_t known)
+/* What the mesh law sees of a known: one of the inputs. */
+static gf_mesh_known mesh_known(size_t known)
 {
-    const double th = c->law.z1 * p[SMC_PHI_1];
-    double de, dde, dk;
-    gf_mesh_slopes(&c->law, cos(th), sin(th), &de, &dde, &dk);
-    me_sens s = { 0.0, 0.0, 0.0, 0.0 };
     switch (known) {
-    case SMC_PHI_1: s.x = c->rb1 - de; s.xd = -dde * p[SMC_W_1]; s.k = dk; break;
-    case SMC_W_1: s.xd = c->rb1 - de; break;
-    case SMC_PHI_2: s.x = -c->rb2; break;
-    case SMC_W_2: s.xd = -c->rb2; break;
-    case SMC_DT:
-        s.b = -0.5 * gf_thermal_backlash_rate(p[SMC_DT], p[SMC_GAMMA], p[SMC_MODULE], p[SMC_Z1], p[SMC_Z2],
-                                              p[SMC_ALPHA]);
-        break;
-    default: break;
+    case SMC_PHI_1: return GF_MESH_BY_PHI_1;
+    case SMC_W_1: return GF_MESH_BY_W_1;
+    case SMC_PHI_2: return GF_MESH_BY_PHI_2;
+    case SMC_W_2: return GF_MESH_BY_W_2;
+    case SMC_DT: return GF_MESH_BY_DT;
+    default: return GF_MESH_BY_OTHER;
     }
-    return s;
-}
-
-/* d(P_loss)/d(known): mu |f_el| (|w_1| + |w_2|) s_mean. */
-static double loss_slope(const double *p, const coupling_ctx *c, const mesh_point *m, double df_el, size_t known)
-{
-    const double speeds = fabs(p[SMC_W_1]) + fabs(p[SMC_W_2]);
-    const double w = known == SMC_W_1 ? p[SMC_W_1] : known == SMC_W_2 ? p[SMC_W_2] : 0.0;
-    const double sign_f = (m->f_el > 0) - (m->f_el < 0);
-    return c->mu * c->sbar * (sign_f * df_el * speeds + fabs(m->f_el) * ((w > 0) - (w < 0)));
 }
 
 static double partial(const gf_data *dd, size_t unknown, size_t known)
@@ -434,7 +413,11 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     coupling_ctx c;
     mesh_point m;
     me_point(dd, &c, &m);
-    const me_sens s = me_sensitivity(p, &c, known);
+    const double th = c.law.z1 * p[SMC_PHI_1];
+    double de, dde, dk;
+    gf_mesh_slopes(&c.law, cos(th), sin(th), &de, &dde, &dk);
+    const gf_mesh_known by = mesh_known(known);
+    const gf_mesh_sens s = gf_mesh_sensitivity(by, c.rb1, c.rb2, de, dde, dk, p[SMC_W_1], p + SMC_MODULE, p[SMC_DT]);
     const double region = gf_dead_zone_region(m.x, m.xd, m.b), f = m.b > 0.0 ? gf_dead_zone(m.x, m.b) : m.x;
     double dF, df_el;
     gf_mesh_force_slopes(&c.law, m.k, f, region, m.b, s.x, s.xd, s.k, s.b, &dF, &df_el);
@@ -442,7 +425,7 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     case SMC_F_MESH: return dF;
     case SMC_TAU_1: return -c.rb1 * dF;
     case SMC_TAU_2: return c.rb2 * dF;
-    case SMC_P_LOSS: return loss_slope(p, &c, &m, df_el, known);
+    case SMC_P_LOSS: return gf_mesh_loss_slope(c.mu, c.sbar, m.f_el, df_el, p[SMC_W_1], p[SMC_W_2], by);
     case SMC_DTE: return s.x;
     case SMC_K_MESH: return s.k;
     case SMC_B_EFF: return s.b;
@@ -452,6 +435,9 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     default: return 0.0;
     }
 }
+
+static const gf_unit units[] = { GF_MESH_UNITS };
+static const gf_display_unit display_units[] = { GF_MESH_DISPLAY_UNITS };
 
 /* Earlier releases (CHANGELOG.md). */
 static const gf_release releases[] = {
@@ -498,9 +484,8 @@ static const gf_model spur_gear_mesh_coupling = {
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SMC_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
-    .units = gf_mesh_units, .n_units = sizeof gf_mesh_units / sizeof gf_mesh_units[0],
-    .display_units = gf_mesh_display_units,
-    .n_display_units = sizeof gf_mesh_display_units / sizeof gf_mesh_display_units[0],
+    .units = units, .n_units = sizeof units / sizeof units[0],
+    .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
     .n_y = 0, .n_d = N_D, .n_d_kept = D_PHI2_SET + 1, /* the derivatives and their flags */
     .work_size = sizeof(gf_mesh_phases),
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],

@@ -426,27 +426,17 @@ static void me_eval(gf_data *dd)
     o[SGP_N_STEPS] = o[SGP_N_EVENTS] = NAN; /* the FMU's own integration counts these */
 }
 
-/* d(x, xd, k, b')/d(known) at the point. */
-typedef struct {
-    double x, xd, k, b;
-} me_sens;
-
-static me_sens me_sensitivity(const gf_data *dd, const me_point *m, size_t known)
+/* What the mesh law sees of a known: a state or the temperature input. */
+static gf_mesh_known mesh_known(size_t known)
 {
-    const double *p = dd->val;
-    me_sens s = { 0.0, 0.0, 0.0, 0.0 };
     switch (known) {
-    case SGP_PHI_1: s.x = m->c.rb1 - m->de; s.xd = -m->dde * p[SGP_W_1]; s.k = m->dk; break;
-    case SGP_W_1: s.xd = m->c.rb1 - m->de; break;
-    case SGP_PHI_2: s.x = -m->c.rb2; break;
-    case SGP_W_2: s.xd = -m->c.rb2; break;
-    case SGP_DT:
-        s.b = -0.5 * gf_thermal_backlash_rate(p[SGP_DT], p[SGP_GAMMA], p[SGP_MODULE], p[SGP_Z1], p[SGP_Z2],
-                                              p[SGP_ALPHA]);
-        break;
-    default: break;
+    case SGP_PHI_1: return GF_MESH_BY_PHI_1;
+    case SGP_W_1: return GF_MESH_BY_W_1;
+    case SGP_PHI_2: return GF_MESH_BY_PHI_2;
+    case SGP_W_2: return GF_MESH_BY_W_2;
+    case SGP_DT: return GF_MESH_BY_DT;
+    default: return GF_MESH_BY_OTHER;
     }
-    return s;
 }
 
 static double partial(const gf_data *dd, size_t unknown, size_t known)
@@ -454,12 +444,11 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     const double *p = dd->val;
     me_point m;
     me_mesh(dd, &m);
-    const me_sens s = me_sensitivity(dd, &m, known);
+    const gf_mesh_known by = mesh_known(known);
+    const gf_mesh_sens s = gf_mesh_sensitivity(by, m.c.rb1, m.c.rb2, m.de, m.dde, m.dk, p[SGP_W_1], p + SGP_MODULE,
+                                               p[SGP_DT]);
     double dF, df_el;
     gf_mesh_force_slopes(&m.c.law, m.k, m.f, m.region, m.c.b, s.x, s.xd, s.k, s.b, &dF, &df_el);
-    const double speeds = fabs(p[SGP_W_1]) + fabs(p[SGP_W_2]), sbar = dd->d[D_SBAR];
-    const double dspeeds = known == SGP_W_1 ? (p[SGP_W_1] > 0) - (p[SGP_W_1] < 0)
-                         : known == SGP_W_2 ? (p[SGP_W_2] > 0) - (p[SGP_W_2] < 0) : 0.0;
     switch (unknown) {
     case SGP_DER_W_1: return ((known == SGP_TAU_1 ? 1.0 : 0.0) - m.c.rb1 * dF) / p[SGP_I_1];
     case SGP_DER_W_2: return (m.c.rb2 * dF - (known == SGP_TAU_2 ? 1.0 : 0.0)) / p[SGP_I_2];
@@ -471,10 +460,13 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     case SGP_GAP_DRIVE: return s.x - s.b;
     case SGP_GAP_BACK: return s.x + s.b;
     case SGP_P_LOSS:
-        return p[SGP_MU] * sbar * (((m.f_el > 0) - (m.f_el < 0)) * df_el * speeds + fabs(m.f_el) * dspeeds);
+        return gf_mesh_loss_slope(p[SGP_MU], dd->d[D_SBAR], m.f_el, df_el, p[SGP_W_1], p[SGP_W_2], by);
     default: return 0.0;
     }
 }
+
+static const gf_unit units[] = { GF_MESH_UNITS };
+static const gf_display_unit display_units[] = { GF_MESH_DISPLAY_UNITS };
 
 /* Earlier releases (CHANGELOG.md): 1.2.0 changed behaviour (the tolerance rule), not the state. */
 static const gf_release releases[] = {
@@ -521,9 +513,8 @@ static const gf_model spur_gear_pair = {
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGP_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],
-    .units = gf_mesh_units, .n_units = sizeof gf_mesh_units / sizeof gf_mesh_units[0],
-    .display_units = gf_mesh_display_units,
-    .n_display_units = sizeof gf_mesh_display_units / sizeof gf_mesh_display_units[0],
+    .units = units, .n_units = sizeof units / sizeof units[0],
+    .display_units = display_units, .n_display_units = sizeof display_units / sizeof display_units[0],
     .n_y = N_Y, .n_d = N_D,
     .work_size = sizeof(gf_mesh_phases),
     .dependencies = dependencies, .n_dependencies = sizeof dependencies / sizeof dependencies[0],

@@ -1,5 +1,5 @@
-/* gf_common.h -- status codes and the message buffer shared by the FMI layer,
- * the models and the integrator. */
+/* gf_common.h -- status codes and the message buffer shared by every part of the C sources: the FMI layer,
+ * the models, the physics and the integrators (the bottom folder, common/: it includes nothing of the others). */
 #ifndef GEARFMU_COMMON_H
 #define GEARFMU_COMMON_H
 
