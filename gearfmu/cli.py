@@ -797,7 +797,8 @@ def _cmd_basins(args: argparse.Namespace) -> int:
         raise ValueError(f"basins --num takes N (a square grid) or NX NV, not {len(args.num)} numbers")
     num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
     with _run_directory(args, "basins") as out:
-        res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num, settings=_settings(args),
+        res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num,
+                     plane=tuple(args.plane) if args.plane else None, settings=_settings(args),
                      execution=_execution(args))
         figure = Path(args.out) / _save_figure(basins_figure(res), out / "basins.png", args).name
     for a in res.attractors:
@@ -908,8 +909,13 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     b = sub.add_parser("basins", help="basins of attraction over a grid of initial states",
                        description="Run a grid of initial states to their attractors; writes DIR/basins.npz, "
                                    "DIR/attractors.csv and DIR/basins.png.")
-    b.add_argument("--x", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of x0")
-    b.add_argument("--v", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"), help="range of v0")
+    b.add_argument("--x", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"),
+                   help="range of the plane's first initial-state parameter (x0)")
+    b.add_argument("--v", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"),
+                   help="range of the plane's second initial-state parameter (v0)")
+    b.add_argument("--plane", nargs=2, metavar=("NAME", "NAME"), default=None,
+                   help="the two initial-state parameters the grid spans (default: the model's first two); the "
+                        "others keep their values (--set)")
     b.add_argument("--num", nargs="+", type=POSITIVE, default=[100], metavar="N",
                    help="grid points: N (square) or NX NV (default 100)")
     _add_run_options(b, transient=500, record=64)

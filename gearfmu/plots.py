@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -18,6 +19,14 @@ from .analysis.settings import DEFAULT_CHAOS_MARGIN  # noqa: E402
 from .analysis.simulation import Result  # noqa: E402
 from .analysis.sweep import MapResult, SweepResult  # noqa: E402
 from .fmi.model import SYMBOLS, Model, load_model  # noqa: E402
+
+if TYPE_CHECKING:
+    from .analysis.attractors import Basins, Census
+    from .analysis.boundaries import Curve
+    from .analysis.orbits import Branch
+    from .analysis.probability import Probability
+    from .analysis.probability_map import ProbabilityMap
+    from .analysis.regimes import Regimes
 
 __all__ = ["basins_figure", "bifurcation_figure", "branch_segments", "census_figure", "context", "continuation_figure",
            "distinct_colors", "lle_map_figure", "lle_scale", "panel_figure", "probability_figure",
@@ -374,19 +383,19 @@ _BIF_STYLE = {"period-doubling": ("^", "C3"), "fold": ("X", "C1"), "neimark-sack
               "grazing": ("D", "C2")}
 
 
-def _label_of(name: str, model: object | None) -> str:
+def _label_of(name: str, model: Model | None) -> str:
     from .fmi.model import load_model
 
     m = model if model is not None else load_model()
-    return m.axis_label(name)  # type: ignore[attr-defined]
+    return m.axis_label(name)
 
 
-def _state_label(k: int, model: object | None) -> str:
+def _state_label(k: int, model: Model | None) -> str:
     """Axis label of the k-th state component (x, then v for SpurGearMesh)."""
     from .fmi.model import load_model
 
     m = model if model is not None else load_model()
-    return m.axis_label(m.roles.state[k])  # type: ignore[attr-defined]
+    return m.axis_label(m.roles.state[k])
 
 
 def branch_segments(stable: np.ndarray, flag: bool) -> np.ndarray:
@@ -414,19 +423,19 @@ def branch_segments(stable: np.ndarray, flag: bool) -> np.ndarray:
     return mask | join
 
 
-def _branch_lines(ax: object, br: object, color: str) -> None:
+def _branch_lines(ax: Axes, br: Branch, color: str) -> None:
     """Section-point x of a branch: stable solid, unstable dashed (one line per point of the cycle)."""
-    vals, pts, stable = br.values, br.points, br.stable  # type: ignore[attr-defined]
+    vals, pts, stable = br.values, br.points, br.stable
     for k in range(pts.shape[1]):
         y = pts[:, k, 0]
         for flag, style in ((True, "-"), (False, "--")):
             yy = np.where(branch_segments(stable, flag), y, np.nan)
-            ax.plot(vals, yy, style, color=color, lw=1.3,  # type: ignore[attr-defined]
-                    label=(f"period {br.period} ({'stable' if flag else 'unstable'})"  # type: ignore[attr-defined]
+            ax.plot(vals, yy, style, color=color, lw=1.3,
+                    label=(f"period {br.period} ({'stable' if flag else 'unstable'})"
                            if k == 0 else None))
 
 
-def continuation_figure(branch: object, overlay: SweepResult | None = None, model: object | None = None,
+def continuation_figure(branch: Branch, overlay: SweepResult | None = None, model: Model | None = None,
                         title: str | None = None) -> Figure:
     """Continued branches (stable solid, unstable dashed), bifurcations marked, brute-force points underneath.
 
@@ -454,13 +463,13 @@ def continuation_figure(branch: object, overlay: SweepResult | None = None, mode
         ax.plot(xs[ok], ys[ok], ".", ms=1.0, color="0.65", rasterized=True, label="simulation (sweep)")
     branches, k = [branch], 0
     while k < len(branches):  # the branch and its children, breadth first
-        branches += branches[k].children  # type: ignore[attr-defined]
+        branches += branches[k].children
         k += 1
     for i, b in enumerate(branches):
         _branch_lines(ax, b, f"C{i if i < 3 else i + 1}")
-        axm.plot(b.values, np.max(np.abs(b.multipliers), axis=1), color=f"C{i if i < 3 else i + 1}", lw=1.1)  # type: ignore[attr-defined]
+        axm.plot(b.values, np.max(np.abs(b.multipliers), axis=1), color=f"C{i if i < 3 else i + 1}", lw=1.1)
     seen = set()
-    for _, f in branch.all_bifurcations():  # type: ignore[attr-defined]
+    for _, f in branch.all_bifurcations():
         marker, color = _BIF_STYLE.get(f.kind, ("*", "k"))
         ax.plot([f.value], [f.point[0]], marker, color=color, mec="k", ms=7, zorder=5,
                 label=f.kind if f.kind not in seen else None)
@@ -468,16 +477,16 @@ def continuation_figure(branch: object, overlay: SweepResult | None = None, mode
     axm.axhline(1.0, color="0.4", lw=0.8)
     axm.set_ylabel("max |μ|")
     ax.set_ylabel(f"{_state_label(0, model)} on the Poincaré section")
-    axm.set_xlabel(_label_of(branch.param, model))  # type: ignore[attr-defined]
+    axm.set_xlabel(_label_of(branch.param, model))
     ax.legend(fontsize=7, loc="best")
-    set_title(ax, title or f"Continuation of the period-{branch.period} orbit in "  # type: ignore[attr-defined]
-              f"{_label_of(branch.param, model)}",  # type: ignore[attr-defined]
-              context(branch.params, exclude=[branch.param], model=model))  # type: ignore[attr-defined, arg-type]
+    set_title(ax, title or f"Continuation of the period-{branch.period} orbit in "
+              f"{_label_of(branch.param, model)}",
+              context(branch.params, exclude=[branch.param], model=model))
     fig.tight_layout()
     return fig
 
 
-def basins_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
+def basins_figure(res: Basins, model: Model | None = None, title: str | None = None) -> Figure:
     """Draw the basins of attraction: one colour per attractor, its section points, its fraction.
 
     Parameters
@@ -497,20 +506,22 @@ def basins_figure(res: object, model: object | None = None, title: str | None = 
     from matplotlib.colors import ListedColormap
     from matplotlib.patches import Patch
 
-    attractors = res.attractors  # type: ignore[attr-defined]
+    attractors = res.attractors
     colors = distinct_colors(max(1, len(attractors)))
     fig, ax = plt.subplots(figsize=(7.5, 6))
-    x, v = res.x, res.v  # type: ignore[attr-defined]
-    ax.imshow(res.labels, origin="lower", aspect="auto", cmap=ListedColormap(colors),  # type: ignore[attr-defined]
+    x, v = res.x, res.v
+    ax.imshow(res.labels, origin="lower", aspect="auto", cmap=ListedColormap(colors),
               vmin=-0.5, vmax=len(colors) - 0.5, extent=(x[0], x[-1], v[0], v[-1]), interpolation="nearest")
+    m = model if model is not None else load_model()
+    kx, kv = (m.roles.initial_state.index(res.grid.axes[k].names[0]) for k in (1, 0))  # the plane's states
     for a in attractors:
         if len(a.points):
-            ax.plot(a.points[:, 0], a.points[:, 1], "o", ms=4, mfc="w", mec="k")
+            ax.plot(a.points[:, kx], a.points[:, kv], "o", ms=4, mfc="w", mec="k")
     ax.legend(handles=[Patch(color=colors[a.id], label=a.label) for a in attractors], fontsize=8, loc="upper right")
-    ax.set_xlabel(f"initial {_state_label(0, model)}")
-    ax.set_ylabel(f"initial {_state_label(1, model)}")
+    ax.set_xlabel(f"initial {_state_label(kx, m)}")
+    ax.set_ylabel(f"initial {_state_label(kv, m)}")
     set_title(ax, title or "Basins of attraction (white dots: the attractors' section points)",
-              context(res.params, model=model))  # type: ignore[attr-defined, arg-type]
+              context(res.params, model=model))
     fig.tight_layout()
     return fig
 
@@ -529,19 +540,19 @@ def _census_fractions(rows: list, ids: list[int], n: int) -> tuple[np.ndarray, d
     return frac, {i: kind_of[i] + (f", {'/'.join(flanks[i])} flank(s)" if flanks.get(i) else "") for i in ids}
 
 
-def _census_diagram(ax: object, res: object, ids: list[int], colors: list) -> None:
+def _census_diagram(ax: Axes, res: Census, ids: list[int], colors: list) -> None:
     """Section points of one start per attractor and value, coloured by attractor identity."""
-    sw, values = res.sweep, res.values  # type: ignore[attr-defined]
+    sw, values = res.sweep, res.values
     for j, gid in enumerate(ids):
         xs, ys = [], []
         for i in range(len(values)):
-            starts = np.nonzero(res.labels[i] == gid)[0]  # type: ignore[attr-defined]
+            starts = np.nonzero(res.labels[i] == gid)[0]
             if len(starts):
                 pts = sw.poincare_x[i, starts[0]]
                 xs.append(np.full(len(pts), values[i]))
                 ys.append(pts)
         if xs:
-            ax.plot(np.concatenate(xs), np.concatenate(ys), ".", ms=1.5, color=colors[j],  # type: ignore[attr-defined]
+            ax.plot(np.concatenate(xs), np.concatenate(ys), ".", ms=1.5, color=colors[j],
                     rasterized=True)
 
 
@@ -570,7 +581,7 @@ def distinct_colors(n: int) -> list[tuple[float, float, float, float]]:
     return base + [tuple(float(x) for x in hsv(k / (n - len(base) + 1))) for k in range(n - len(base))]  # type: ignore[misc]
 
 
-def census_figure(res: object, model: object | None = None, title: str | None = None) -> Figure:
+def census_figure(res: Census, model: Model | None = None, title: str | None = None) -> Figure:
     """Draw a census: stacked basin fractions above the bifurcation diagram by attractor.
 
     The stack has one band per attractor, coloured by its type (P1, P2, chaotic, ...); the diagram below
@@ -590,7 +601,7 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
     Figure
         The matplotlib figure.
     """
-    values, rows = res.values, res.attractors  # type: ignore[attr-defined]
+    values, rows = res.values, res.attractors
     ids = sorted({a.id for row in rows for a in row})
     frac, names = _census_fractions(rows, ids, len(values))
     colors = distinct_colors(len(ids))  # one per attractor id, in the stack and the diagram alike
@@ -599,12 +610,12 @@ def census_figure(res: object, model: object | None = None, title: str | None = 
     ax.set_ylim(0, 1)
     ax.set_ylabel("basin fraction")
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
-    sw = res.sweep  # type: ignore[attr-defined]
+    sw = res.sweep
     _census_diagram(axd, res, ids, colors)
     axd.set_ylabel(f"{_state_label(0, model)} on the Poincaré section")
-    axd.set_xlabel(_label_of(res.param, model))  # type: ignore[attr-defined]
-    set_title(ax, title or f"Attractors over {_label_of(res.param, model)} ({sw.starts.shape[0]} starts per value)",  # type: ignore[attr-defined]
-              context(sw.metadata.get("parameters", {}), exclude=[res.param], model=model))  # type: ignore[attr-defined, arg-type]
+    axd.set_xlabel(_label_of(res.param, model))
+    set_title(ax, title or f"Attractors over {_label_of(res.param, model)} ({sw.starts.shape[0]} starts per value)",
+              context(sw.metadata.get("parameters", {}), exclude=[res.param], model=model))
     fig.tight_layout()
     return fig
 
@@ -654,7 +665,7 @@ def _categories(ax: Axes, x: np.ndarray, y: np.ndarray, labels: np.ndarray, coar
     return [Patch(facecolor=c, edgecolor="0.6", label=n) for n, c in zip(names, colours, strict=True)]
 
 
-def regimes_figure(curves: Iterable[object], background: object | None = None, model: Model | None = None,
+def regimes_figure(curves: Iterable[Curve], background: Regimes | MapResult | None = None, model: Model | None = None,
                    title: str | None = None, axes: tuple[tuple[object, str], tuple[object, str]] | None = None,
                    box: tuple[tuple[float, float], tuple[float, float]] | None = None) -> Figure:
     """Boundary curves over a map of regions: the brute-force map's labels or the orbit's regions.
@@ -704,7 +715,7 @@ def regimes_figure(curves: Iterable[object], background: object | None = None, m
     return fig
 
 
-def _regimes_legends(ax: Axes, curves: list[object], seen: set[str], handles: list[object], cells: str) -> None:
+def _regimes_legends(ax: Axes, curves: list[Curve], seen: set[str], handles: list[object], cells: str) -> None:
     """Draw the curves' legend below the axes (naming only the symbols drawn) and the background's beside them."""
     marks = _special_marks(curves)
     key = ", ".join(w for m, w in (("o", "o: a codimension-two point"), ("X", "X: a cusp")) if m in marks)
@@ -724,14 +735,15 @@ def _box_limits(ax: Axes, box: tuple[tuple[float, float], tuple[float, float]],
     ax.set_ylim(*_display(np.asarray(box[1], dtype=float), ty))
 
 
-def _special_marks(curves: list[object]) -> set[str]:
+def _special_marks(curves: list[Curve]) -> set[str]:
     """Return the markers :func:`_draw_curves` draws for the curves' special points ("o", "X")."""
-    kinds = {s.kind for c in curves for s in c.special}  # type: ignore[attr-defined]
+    kinds = {s.kind for c in curves for s in c.special}
     return ({"X"} if "cusp" in kinds else set()) | ({"o"} if kinds & {"period-doubling", "fold", "grazing"} else set())
 
 
-def regimes_axes(ax: Axes, curves: list[object], background: object | None = None, model: Model | None = None,
-                 axes: tuple[tuple[object, str], tuple[object, str]] | None = None) -> tuple[list[object], set[str]]:
+def regimes_axes(ax: Axes, curves: list[Curve], background: Regimes | MapResult | None = None,
+                 model: Model | None = None, axes: tuple[tuple[object, str], tuple[object, str]] | None = None
+                 ) -> tuple[list[object], set[str]]:
     """Draw curves over a background into ``ax`` (as :func:`regimes_figure`, without legends or title).
 
     Parameters
@@ -756,13 +768,13 @@ def regimes_axes(ax: Axes, curves: list[object], background: object | None = Non
     handles = _region_background(ax, background, tx, ty)
     seen = _draw_curves(ax, curves, tx, ty)
     if curves:
-        names = curves[0].names  # type: ignore[attr-defined]
+        names = curves[0].names
         ax.set_xlabel(tx[1] if tx else _label_of(names[0], model))
         ax.set_ylabel(ty[1] if ty else _label_of(names[1], model))
     return handles, seen
 
 
-def _region_background(ax: Axes, background: object | None, tx: tuple[object, str] | None,
+def _region_background(ax: Axes, background: Regimes | MapResult | None, tx: tuple[object, str] | None,
                        ty: tuple[object, str] | None) -> list[object]:
     """Draw the map or orbit grid underneath, limit the axes to it; return its legend handles."""
     from .analysis.regimes import map_labels
@@ -770,25 +782,25 @@ def _region_background(ax: Axes, background: object | None, tx: tuple[object, st
     if background is None:
         return []
     is_map = hasattr(background, "motion")
-    lab = map_labels(background) if is_map else background.labels  # type: ignore[attr-defined]
-    xs = _display(background.xvalues, tx)  # type: ignore[attr-defined]
-    ys = _display(background.yvalues, ty)  # type: ignore[attr-defined]
+    lab = map_labels(background) if is_map else background.labels
+    xs = _display(background.xvalues, tx)
+    ys = _display(background.yvalues, ty)
     handles = _categories(ax, xs, ys, lab, coarse=is_map)
     ax.set_xlim(xs.min(), xs.max())
     ax.set_ylim(ys.min(), ys.max())
     return handles
 
 
-def _draw_curves(ax: Axes, curves: list[object], tx: tuple[object, str] | None, ty: tuple[object, str] | None
+def _draw_curves(ax: Axes, curves: list[Curve], tx: tuple[object, str] | None, ty: tuple[object, str] | None
                  ) -> set[str]:
     """Draw each curve and its codimension-two points and cusps; return the legend labels used."""
     seen: set[str] = set()
     for c in curves:
-        label = None if c.label in seen else c.label  # type: ignore[attr-defined]
-        seen.add(c.label)  # type: ignore[attr-defined]
-        ax.plot(_display(c.p1, tx), _display(c.p2, ty), _PERIOD_STYLE.get(c.period, "-."),  # type: ignore[attr-defined]
-                color=_CURVE_COLOURS.get(c.test, "k"), lw=2.0, label=label)  # type: ignore[attr-defined]
-        for s in c.special:  # type: ignore[attr-defined]
+        label = None if c.label in seen else c.label
+        seen.add(c.label)
+        ax.plot(_display(c.p1, tx), _display(c.p2, ty), _PERIOD_STYLE.get(c.period, "-."),
+                color=_CURVE_COLOURS.get(c.test, "k"), lw=2.0, label=label)
+        for s in c.special:
             if s.kind in ("cusp", "period-doubling", "fold", "grazing"):
                 cusp = s.kind == "cusp"
                 ax.plot(_display(np.array([s.p1]), tx), _display(np.array([s.p2]), ty), "kX" if cusp else "ko",
@@ -800,7 +812,7 @@ def _draw_curves(ax: Axes, curves: list[object], tx: tuple[object, str] | None, 
 # -------------------------------------------------------------------------------------------- probability
 
 
-def probability_figure(res: object, model: Model | None = None) -> Figure:
+def probability_figure(res: Probability, model: Model | None = None) -> Figure:
     """Draw the samples of a probability, coloured by their label, with the estimate in the title.
 
     One uncertain input: its samples against their label (the boundary method's boundaries as lines); two or
@@ -818,10 +830,10 @@ def probability_figure(res: object, model: Model | None = None) -> Figure:
     Figure
         The matplotlib figure.
     """
-    names, x, lab = res.names, res.samples, res.labels  # type: ignore[attr-defined]
+    names, x, lab = res.names, res.samples, res.labels
     fig, ax = plt.subplots(figsize=(8, 4.8))
     colours = {1: "C3", 0: "C0", -1: "0.6", -2: "k"}
-    words = {1: f"{res.event}", 0: f"no {res.event}", -1: "not settled",  # type: ignore[attr-defined]
+    words = {1: f"{res.event}", 0: f"no {res.event}", -1: "not settled",
              -2: "excluded (" + ", ".join(getattr(res, "excluded", {}) or ["refused"]) + ")"}
     for k in (0, 1, -1, -2):
         m = lab == k
@@ -831,7 +843,7 @@ def probability_figure(res: object, model: Model | None = None) -> Figure:
             ax.plot(x[m, 0], x[m, 1], ".", color=colours[k], ms=5, label=words[k])
         else:
             ax.plot(x[m, 0], np.full(m.sum(), k), "|", color=colours[k], ms=12, label=words[k])
-    for b in res.boundaries:  # type: ignore[attr-defined]
+    for b in res.boundaries:
         ax.axvline(b, color="k", lw=1.2, ls="--")
     if len(names):
         ax.set_xlabel(_label_of(names[0], model))
@@ -841,19 +853,19 @@ def probability_figure(res: object, model: Model | None = None) -> Figure:
             ax.set_yticks([-2, -1, 0, 1], ["excluded", "not settled", "no", "yes"])
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
-    lo, hi = res.interval  # type: ignore[attr-defined]
-    head = (f"P({res.event}) = {res.estimate:.4f} (95 %: {lo:.4f} to {hi:.4f})"  # type: ignore[attr-defined]
-            if np.isfinite(res.estimate) else f"P({res.event}) undefined: no sample ran")  # type: ignore[attr-defined]
-    parts = [str(res.method), f"{res.runs} runs"]  # type: ignore[attr-defined]
+    lo, hi = res.interval
+    head = (f"P({res.event}) = {res.estimate:.4f} (95 %: {lo:.4f} to {hi:.4f})"
+            if np.isfinite(res.estimate) else f"P({res.event}) undefined: no sample ran")
+    parts = [str(res.method), f"{res.runs} runs"]
     if getattr(res, "excluded", None):
-        jl, jh = res.jammed_interval  # type: ignore[attr-defined]
-        parts.append(f"P(jammed) = {res.jammed:.4f} (95 %: {jl:.4f} to {jh:.4f})")  # type: ignore[attr-defined]
+        jl, jh = res.jammed_interval
+        parts.append(f"P(jammed) = {res.jammed:.4f} (95 %: {jl:.4f} to {jh:.4f})")
     set_title(ax, head, ", ".join(parts))
     fig.tight_layout()
     return fig
 
 
-def probability_map_figure(pm: object, model: Model | None = None, title: str | None = None,
+def probability_map_figure(pm: ProbabilityMap, model: Model | None = None, title: str | None = None,
                            axes: tuple[tuple[object, str], tuple[object, str]] | None = None) -> Figure:
     """Draw a probability map with contour lines at 10 % and 50 % (and 1 % where the boundary method gave it).
 
@@ -875,14 +887,14 @@ def probability_map_figure(pm: object, model: Model | None = None, title: str | 
     """
     fig, ax = plt.subplots(figsize=(8, 5.5))
     mesh = probability_map_axes(ax, pm, model, axes)
-    fig.colorbar(mesh, ax=ax, label=f"P({pm.event})")  # type: ignore[attr-defined]
-    unc = ", ".join(f"{k} ~ {v}" for k, v in pm.uncertain.items())  # type: ignore[attr-defined]
-    set_title(ax, title or f"P({pm.event}) with {unc}", "")  # type: ignore[attr-defined]
+    fig.colorbar(mesh, ax=ax, label=f"P({pm.event})")
+    unc = ", ".join(f"{k} ~ {v}" for k, v in pm.uncertain.items())
+    set_title(ax, title or f"P({pm.event}) with {unc}", "")
     fig.tight_layout()
     return fig
 
 
-def probability_map_axes(ax: Axes, pm: object, model: Model | None = None,
+def probability_map_axes(ax: Axes, pm: ProbabilityMap, model: Model | None = None,
                          axes: tuple[tuple[object, str], tuple[object, str]] | None = None) -> object:
     """Draw a probability map into ``ax`` (contours at 10 %, 50 %, and 1 % where exact); return the mesh.
 
@@ -903,16 +915,16 @@ def probability_map_axes(ax: Axes, pm: object, model: Model | None = None,
         The colour mesh (for a colour bar).
     """
     tx, ty = axes if axes else (None, None)
-    xs = _display(pm.xvalues, tx)  # type: ignore[attr-defined]
-    ys = _display(pm.yvalues, ty)  # type: ignore[attr-defined]
-    est = np.ma.masked_invalid(pm.estimate)  # type: ignore[attr-defined]
+    xs = _display(pm.xvalues, tx)
+    ys = _display(pm.yvalues, ty)
+    est = np.ma.masked_invalid(pm.estimate)
     mesh = ax.pcolormesh(xs, ys, est, cmap="magma_r", vmin=0.0, vmax=1.0, shading="nearest")
-    levels = sorted([0.1, 0.5] + ([0.01] if np.any(pm.method == "boundary") else []))  # type: ignore[attr-defined]
-    if min(est.shape) > 1 and np.isfinite(pm.estimate).sum() > 3:  # type: ignore[attr-defined]
+    levels = sorted([0.1, 0.5] + ([0.01] if np.any(pm.method == "boundary") else []))
+    if min(est.shape) > 1 and np.isfinite(pm.estimate).sum() > 3:
         styles = {0.01: ":", 0.1: "--", 0.5: "-"}  # black on every part of the pale-to-dark scale
         cs = ax.contour(xs, ys, est, levels=levels, colors="k", linestyles=[styles[v] for v in levels],
                         linewidths=1.3)
         ax.clabel(cs, fmt=lambda v: f"{100 * v:g} %", fontsize=8)
-    ax.set_xlabel(tx[1] if tx else _label_of(pm.px, model))  # type: ignore[attr-defined]
-    ax.set_ylabel(ty[1] if ty else _label_of(pm.py, model))  # type: ignore[attr-defined]
+    ax.set_xlabel(tx[1] if tx else _label_of(pm.px, model))
+    ax.set_ylabel(ty[1] if ty else _label_of(pm.py, model))
     return mesh

@@ -60,3 +60,20 @@ def test_census_identifies_attractors_from_four_dimensional_points(duffing_fmu):
     for row in c.attractors:
         assert row and sum(a.fraction for a in row) == pytest.approx(1.0)
         assert all(a.points.shape[1] == 4 and a.impacts == "" for a in row)  # no contact outputs: no flanks
+
+
+def test_basins_on_a_plane_through_the_four_dimensional_initial_state(duffing_fmu, model, tmp_path):
+    b = gearfmu.basins({"beta": 0.5, "F": 0.4, "p1_0": 0.2}, x=(-1.0, 1.0), v=(-0.5, 0.5), num=(3, 2),
+                       plane=("q1_0", "q2_0"), transient=200, record=16, jobs=1, fmu=duffing_fmu, progress=False)
+    assert b.grid.axes[1].names == ("q1_0",) and b.grid.axes[0].names == ("q2_0",) and b.labels.shape == (2, 3)
+    assert b.params["p1_0"] == 0.2 and b.params["p2_0"] == 0.0  # the others fixed: given or start values
+    assert all(a.points.shape[1] == 4 for a in b.attractors)
+    from gearfmu.plots import basins_figure
+
+    fig = basins_figure(b, model=model)
+    assert fig.axes[0].get_xlabel().startswith("initial") and "q" in fig.axes[0].get_xlabel()
+    default = gearfmu.basins({"beta": 0.5}, num=(2, 2), transient=50, record=8, jobs=1, fmu=duffing_fmu,
+                             progress=False)
+    assert default.grid.axes[1].names == ("q1_0",) and default.grid.axes[0].names == ("p1_0",)
+    with pytest.raises(ValueError, match="initial-state parameters"):
+        gearfmu.basins({"beta": 0.5}, num=(2, 2), plane=("q1_0", "beta"), fmu=duffing_fmu, jobs=1)

@@ -205,7 +205,8 @@ class Basins:
     Attributes
     ----------
     labels : ndarray of int, shape (nv, nx)
-        Attractor id of each initial state (rows: v, columns: x).
+        Attractor id of each initial state (rows: the plane's second initial-state parameter, columns: its
+        first).
     attractors : list of Attractor
     grid : GridResult
         The engine's result underneath: axes (v0, x0), the classify worker's fields per initial state.
@@ -296,18 +297,26 @@ BASINS_TRANSIENT, BASINS_RECORD = 500, 64
 
 
 def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] = (-1.5, 1.5),
-           v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100), fmu: FMULike = None,
-           settings: Settings | None = None, execution: Execution | None = None, **options: Any) -> Basins:
+           v: tuple[float, float] = (-1.5, 1.5), num: int | tuple[int, int] = (100, 100),
+           plane: tuple[str, str] | None = None, fmu: FMULike = None, settings: Settings | None = None,
+           execution: Execution | None = None, **options: Any) -> Basins:
     """Run a grid of initial states to their attractors and identify the attractors across the grid.
+
+    The grid is a plane through the initial state: two of the model's initial-state parameters vary, the others
+    keep their values from ``params`` (or their start values).
 
     Parameters
     ----------
     params : mapping, optional
         The model's parameters (the others keep their start values).
     x, v : (float, float)
-        Ranges of the initial state (x0, v0).
+        Ranges of the plane's first (columns) and second (rows) initial-state parameter; for SpurGearMesh x0 and
+        v0.
     num : int or (int, int)
         Grid points (nx, nv).
+    plane : (str, str), optional
+        The two initial-state parameters the grid spans (default: the model's first two, e.g. ``("q1_0",
+        "p1_0")``; ``("q1_0", "q2_0")`` for a slice through two displacements).
     fmu : model name, FMU path or GearFMU, optional
         The FMU (default SpurGearMesh; resolved by :func:`gearfmu.fmi.fmu.fmu_file`).
     settings : Settings, optional
@@ -330,7 +339,7 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
     model = load_model(path)
     model.require("state", "frequency", "initial_state")
     full = model.resolve(params)
-    px, pv = model.roles.initial_state
+    px, pv = _plane(model.roles.initial_state, plane)
     for name in (px, pv):
         if name in (params or {}):
             raise ValueError(f"{name} is swept and also fixed ({name} = {full[name]:g}, e.g. by --set): the basin "
@@ -352,6 +361,19 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
         if ex.out is not None:
             result.save(ex.out)
     return result
+
+
+def _plane(initial: tuple[str, ...], plane: tuple[str, str] | None) -> tuple[str, str]:
+    """Return the two initial-state parameters a basin grid spans (refusing anything else)."""
+    if plane is None:
+        if len(initial) < 2:
+            raise ValueError(f"a basin grid spans two initial-state parameters; the model has {len(initial)}")
+        return initial[0], initial[1]
+    names = tuple(plane)
+    if len(names) != 2 or names[0] == names[1] or not set(names) <= set(initial):
+        raise ValueError(f"plane = {names!r}: name two different initial-state parameters of the model "
+                         f"({', '.join(initial)})")
+    return names[0], names[1]
 
 
 def _section_points(res: GridResult, state: tuple[str, ...]) -> np.ndarray:
