@@ -267,10 +267,14 @@ def probability_maps(events: Sequence[str | Callable[[Mapping[str, Any]], bool]]
         The events (:func:`gearfmu.probability`).
     uncertain : mapping
         Input name → distribution or its text.
-    px, py : str
-        The parameters along x and y (not uncertain).
-    xvalues, yvalues : sequence of float
-        Their values.
+    px : str
+        The parameter along x (not uncertain).
+    xvalues : sequence of float
+        Its values.
+    py : str
+        The parameter along y (not uncertain).
+    yvalues : sequence of float
+        Its values.
     params : mapping, optional
         The other parameters.
     n : int, optional
