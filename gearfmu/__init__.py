@@ -10,8 +10,6 @@ plots, co-simulation, gear design, the CLI and the benchmark. Everything a
 user calls is here at the top.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
 from .analysis.attractors import Attractor, Basins, Census, basins, census
 from .analysis.boundaries import Curve, SpecialPoint, boundary
 from .analysis.grazing import GrazingScaling, grazing_scaling
@@ -28,11 +26,7 @@ from .fmi.build import build_fmu, fmu_path
 from .fmi.fmu import GearFMU
 from .fmi.model import load_model
 from .stiffness import GearPair, GearParameters, gear_parameters
-
-try:
-    __version__ = version("gearfmu")
-except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
-    __version__ = "0.0.0"
+from .version import __version__
 
 __all__ = [
     "Attractor",

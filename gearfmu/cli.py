@@ -939,7 +939,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of the ``gearfmu`` command."""
-    from . import __version__
+    from .version import __version__
 
     p = OneLineParser(prog="gearfmu", description=__doc__.splitlines()[0] if __doc__ else None)
     p.add_argument("--version", action="version", version=f"gearfmu {__version__}")

@@ -19,26 +19,22 @@ two follows' section points (the hysteresis loops) over the census's section poi
 from __future__ import annotations
 
 import json
-import sys
 import time
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from choices_scan import STARTS  # noqa: E402
 from common import base_params, parser, resolve  # noqa: E402
-from routes import SWEEPS  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
 from gearfmu.analysis.orbits import OrbitError  # noqa: E402
 from gearfmu.analysis.sweep import grid  # noqa: E402
 from gearfmu.plots import branch_segments  # noqa: E402
+from gearfmu.studies.paper import STARTS, SWEEPS  # noqa: E402
 
 
 def families(c: gearfmu.Census) -> dict[int, tuple[float, int, np.ndarray]]:

@@ -22,29 +22,16 @@ import argparse
 import csv
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from common import PAPER_TABLE1, PAPER_TABLE2, PAPER_TABLE3  # noqa: E402
-
 import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
 from gearfmu.plots import census_figure  # noqa: E402
-
-STARTS = [(x, v) for x in np.linspace(-1.5, 1.5, 4) for v in np.linspace(-1.5, 1.5, 4)] + [
-    (0.8, 0.0), (0.8, -0.5), (-0.8, 0.0), (-0.8, 0.5)]
-
-TABLES = {  # name: (param, paper rows, our range, fixed)
-    "Table 1 (Fig. 6)": ("dT", PAPER_TABLE1, (20.0, 200.0), {"s": 0.6}),
-    "Table 2 (Fig. 10)": ("s", PAPER_TABLE2, (0.0, 0.8), {"dT": 50.0}),
-    "Table 3 (Fig. 17)": ("xi", PAPER_TABLE3, (0.005, 0.2), {"dT": 50.0, "s": 0.6}),
-}
+from gearfmu.studies.paper import STARTS, TABLES  # noqa: E402
 
 
 def variants(table: str) -> dict[str, tuple[dict[str, float], int]]:

@@ -27,34 +27,7 @@ from gearfmu.analysis.sweep import SweepResult, default_starts, grid
 from gearfmu.cli import OneLineParser, parse_assignments
 from gearfmu.fmi.validation import check_out
 from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
-
-# ---- the paper's claims (Tables 1-3 and the panel figures), as printed in the paper
-
-PAPER_TABLE1 = [  # s = 0.6, dT sweep
-    (0, 26, "period-2"), (26, 50, "period-4"), (50, 80, "period-2"), (80, 80, "chaotic"), (80, 200, "period-2")]
-PAPER_TABLE2 = [  # dT = 50, s sweep
-    (0.0, 0.386, "period-1"), (0.386, 0.4, "period-3"), (0.4, 0.464, "period-2"), (0.464, 0.47, "period-4"),
-    (0.47, 0.5, "chaotic"), (0.5, 0.6, "period-2"), (0.6, 0.8, "chaotic")]
-PAPER_TABLE3 = [  # dT = 50, xi sweep
-    (0.0, 0.03, "chaotic"), (0.03, 0.148, "period-2"), (0.148, 0.2, "period-1")]
-PAPER_FIG4 = [(20, 200, "period-1")]  # s = 0.1: "keeps a single-fold periodic motion"
-
-#: The paper's panel points (Figs 5, 7-9, 11-15, 18-20): figure, parameters, the paper's claim.
-PANEL_POINTS = [
-    ("Fig 5", {"s": 0.1, "dT": 50.0}, "period-1"),
-    ("Fig 7", {"s": 0.6, "dT": 20.0}, "period-2"),
-    ("Fig 8", {"s": 0.6, "dT": 42.0}, "period-4"),
-    ("Fig 9", {"s": 0.6, "dT": 120.0}, "period-2"),
-    ("Fig 11", {"s": 0.2, "dT": 50.0}, "period-1"),
-    ("Fig 12", {"s": 0.39, "dT": 50.0}, "period-3"),
-    ("Fig 13", {"s": 0.45, "dT": 50.0}, "period-2"),
-    ("Fig 14", {"s": 0.56, "dT": 50.0}, "period-2"),
-    ("Fig 15", {"s": 0.75, "dT": 50.0}, "chaotic"),
-    ("Fig 18", {"xi": 0.01, "dT": 50.0, "s": 0.6}, "chaotic"),
-    ("Fig 19", {"xi": 0.08, "dT": 50.0, "s": 0.6}, "period-2"),
-    ("Fig 20", {"xi": 0.18, "dT": 50.0, "s": 0.6}, "period-1"),
-]
-
+from gearfmu.studies.paper import PANEL_POINTS, PAPER_FIG4, PAPER_TABLE1, PAPER_TABLE2, PAPER_TABLE3  # noqa: F401 - the figure scripts' rows
 
 kind = motion_label  # 'period-n' for periodic motion with a detected period, else the motion label
 

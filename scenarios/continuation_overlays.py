@@ -11,17 +11,13 @@ stability and flanks.
 
 import argparse
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from choices_scan import STARTS  # noqa: E402
-
 import gearfmu  # noqa: E402
 from gearfmu.plots import continuation_figure  # noqa: E402
+from gearfmu.studies.paper import STARTS  # noqa: E402
 
 CASES = [  # name, param, lo, hi, fixed
     ("fig06_default", "dT", 20.0, 200.0, {"s": 0.6}),

@@ -10,10 +10,7 @@ A label that survives the finer run is a property of the model, not of the numer
 
 import argparse
 import csv
-import sys
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import PANEL_POINTS as POINTS  # noqa: E402
 from common import kind  # noqa: E402

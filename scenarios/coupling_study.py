@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
@@ -29,10 +28,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from drivetrain import RECORD, drivetrain  # noqa: E402
-
 from gearfmu.cosim import run  # noqa: E402
+from gearfmu.studies.drivetrain import RECORD, drivetrain  # noqa: E402
 
 STEPS = (4e-3, 2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4)
 #: The exchange schemes compared (gearfmu.cosim.run's "sequential" stepping is studied in mesh_coupling.py).

@@ -25,30 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from gearfmu import fmu_path  # noqa: E402
-from gearfmu.cosim import Component, Connection, System, run, run_fmpy_ssp, run_libcosim, write_ssp  # noqa: E402
-
-CASES = {
-    # loaded drive at 130 rad/s: mesh frequency ~415 Hz, far below the mesh resonance; permanent contact
-    "loaded": {"motor": {"tau_stall": 120.0, "w_noload": 160.0, "t_ramp": 0.5, "tau_load_0": 2.0, "c_load": 0.01},
-               "thermal": {"C_th": 2.0, "hA": 0.2}},
-    # light load at ~1450 rad/s: the mesh frequency z1*w_1 is near the mesh resonance (omega_h ~ 1 of the
-    # paper); the teeth lose contact and rattle in the backlash
-    "rattle": {"motor": {"tau_stall": 40.0, "w_noload": 1800.0, "t_ramp": 0.5, "tau_load_0": 0.5, "c_load": 2.7e-5},
-               "thermal": {"C_th": 20.0, "hA": 2.0}},
-}
-RECORD = {"gear": ["w_1", "w_2", "dte", "F_mesh", "P_loss", "b_eff", "contact"], "thermal": ["dT"]}
-
-
-def drivetrain(case: str = "loaded") -> System:
-    """Return the example system (motor/load, gear pair, thermal model) of one case."""
-    return System(
-        [Component("motor", fmu_path("DriveTorques"), dict(CASES[case]["motor"])),
-         Component("gear", fmu_path("SpurGearPair"), {"mu": 0.06}),
-         Component("thermal", fmu_path("GearThermal"), dict(CASES[case]["thermal"]))],
-        [Connection("motor", "tau_1", "gear", "tau_1"), Connection("motor", "tau_2", "gear", "tau_2"),
-         Connection("gear", "w_1", "motor", "w_1"), Connection("gear", "w_2", "motor", "w_2"),
-         Connection("gear", "P_loss", "thermal", "P_loss"), Connection("thermal", "dT", "gear", "dT")])
+from gearfmu.cosim import run, run_fmpy_ssp, run_libcosim, write_ssp  # noqa: E402
+from gearfmu.studies.drivetrain import CASES, RECORD, drivetrain  # noqa: E402
 
 
 def dotted_run(runs):

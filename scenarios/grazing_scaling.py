@@ -12,10 +12,6 @@ the smooth branch. Prints a table, writes DIR/grazing_scaling.json and DIR/grazi
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import matplotlib  # noqa: E402
 

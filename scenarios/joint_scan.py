@@ -37,52 +37,31 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import math
 import re
-import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
 import numpy as np  # noqa: E402
 from common import kind, parser, print_table, resolve, save  # noqa: E402
-from routes import SWEEPS, compare, dominant, grid_starts, paper_route, regime, route, shares  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
 from gearfmu.analysis.sweep import grid  # noqa: E402
 from gearfmu.plots import bifurcation_figure, continuation_figure  # noqa: E402
-
-#: The defaults of every choice (our reading of the paper), the first combination of each sweep.
-DEFAULTS = {"b_c_mm": 0.2, "sign": 1, "phi_h": 0.0, "F_h_scale": 1.0, "s2": 0.0, "s3": 0.0}
-F_H = 0.05  # the paper's F_h
-INTERFERENCE = "interference"  # the route's label where b' < 0 (the FMU refuses the point)
-REFUSED = "refused"  # where the FMU refuses the point for another reason (e.g. a Taylor series not converged)
-CHEAP_STARTS = [(0.0, 0.0), (0.8, 0.0), (0.8, -0.5), (-0.8, 0.0), (-0.8, 0.5)]
-
-
-def sample(n: int, table3: bool, thermal: int = 0, seed: int = 0) -> list[dict[str, float]]:
-    """Return the defaults, the thermal line and n - 1 combinations of a scrambled Sobol sample of the box.
-
-    The thermal line is the defaults with b_c alone at ``thermal`` log-spaced values over the scale's range (the
-    thermal scale as a continuous choice, both signs of the thermal term).
-    """
-    from scipy.stats import qmc
-
-    dims = 7 if table3 else 6
-    u = qmc.Sobol(dims, scramble=True, seed=seed).random(max(1, 2 ** math.ceil(math.log2(max(n, 2)))))[: n - 1]
-    out = [dict(DEFAULTS, **({"s": 0.6} if table3 else {}))]
-    for sign in (1, -1):
-        out += [dict(out[0], b_c_mm=float(bc), sign=sign) for bc in np.geomspace(0.04, 3.2, thermal // 2)]
-    for r in u:
-        c = {"b_c_mm": float(0.04 * (3.2 / 0.04) ** r[0]), "sign": 1 if r[1] < 0.5 else -1,
-             "phi_h": float(2 * math.pi * r[2]), "F_h_scale": float(0.5 * 4.0 ** r[3]), "s2": float(0.1 * r[4]),
-             "s3": float(0.1 * r[5])}
-        if table3:
-            c["s"] = float(0.1 + 0.7 * r[6])
-        out.append(c)
-    return out
+from gearfmu.studies.paper import SWEEPS  # noqa: E402
+from gearfmu.studies.routes import compare, dominant, grid_starts, paper_route, route, shares  # noqa: E402
+from gearfmu.studies.scan import (  # noqa: E402
+    CHEAP_STARTS,
+    DEFAULTS,
+    REFUSED,
+    cascade,
+    on_thermal_line,
+    params_of,
+    refusal,
+    sample,
+    start_route,
+    thermal_onsets,
+)
 
 
 def _at_temperature(fig: object, choice: dict) -> object:
@@ -102,18 +81,6 @@ def _at_temperature(fig: object, choice: dict) -> object:
     return fig
 
 
-def params_of(choice: dict[str, float], fixed: dict[str, float]) -> dict[str, float]:
-    """Return the FMU parameters of one combination (dT negated for the other sign where dT is fixed)."""
-    p = dict(fixed)
-    p.update(b_c=choice["b_c_mm"] * 1e-3, phi_h=choice["phi_h"], F_h=F_H * choice["F_h_scale"], s2=choice["s2"],
-             s3=choice["s3"])
-    if "s" in choice:
-        p["s"] = choice["s"]
-    if "dT" in p:
-        p["dT"] = choice["sign"] * p["dT"]
-    return p
-
-
 def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.ndarray, jobs: int | None,
              **run: object) -> dict:
     """One combination on one sweep: the census, its route of dominant regimes and the comparison."""
@@ -122,7 +89,7 @@ def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.nd
     swept = values * choice["sign"] if param == "dT" else values
     c = census(param, swept, params_of(choice, fixed), starts=starts, jobs=jobs, progress=False, **run)
     per_value = [shares(row) for row in c.attractors]
-    labels = [_refusal(c.sweep.message[i]) or dominant(s) for i, (s, _) in enumerate(per_value)]
+    labels = [refusal(c.sweep.message[i]) or dominant(s) for i, (s, _) in enumerate(per_value)]
     ours = route(values, labels)
     cmp = compare(ours, paper_route(rows), hi - lo)
     refused = int(sum(lab == REFUSED for lab in labels))
@@ -131,62 +98,6 @@ def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.nd
             "score": [int(refused > 0), cmp["distance"], cmp["largest_shift"]],
             "unsettled": float(np.mean([u for _, u in per_value])), "rest_route": singles[0],
             "cascade_share": float(np.mean([cascade(r) is not None for r in singles]))}
-
-
-def start_route(values: np.ndarray, motion: np.ndarray, period: np.ndarray) -> list[tuple[str, float, float]]:
-    """Return one start's own route (its regime per value: what a single-start diagram shows)."""
-    labels = [regime(str(m), int(p)) or str(m) for m, p in zip(motion, period, strict=True)]
-    return route(values, labels)
-
-
-def _refusal(messages: np.ndarray) -> str | None:
-    """Return the route's label of a value whose every start the FMU refused (None where some ran)."""
-    if not all(str(m) for m in messages):
-        return None
-    return INTERFERENCE if all("thermal interference" in str(m) for m in messages) else REFUSED
-
-
-#: The paper's period-doubling route of Fig. 10 / Table 2 and where its runs start: P2 from s = 0.4, P4 from 0.464,
-#: chaos from 0.47.
-CASCADE = (("P2", 0.4), ("P4", 0.464), ("chaos", 0.47))
-
-
-def cascade(ours: list[tuple[str, float, float]]) -> dict[str, float] | None:
-    """Return where a route holds the period-doubling cascade: consecutive runs P2 → P4 → (P>=8 or chaos).
-
-    Returns the first value of its P2 and P4 runs, of the first chaos run after them (None where the route has
-    none), and the largest shift of these from the paper's (:data:`CASCADE`); None where the route has no
-    cascade.
-    """
-    labels = [r[0] for r in ours]
-    for i in range(len(labels) - 2):
-        if labels[i:i + 2] == ["P2", "P4"] and labels[i + 2] in ("P>=8", "chaos"):
-            chaos = next((ours[j][1] for j in range(i + 2, len(ours)) if labels[j] == "chaos"), None)
-            at = {"P2": ours[i][1], "P4": ours[i + 1][1], "chaos": chaos}
-            return {**at, "shift": max(abs(at[k] - v) for k, v in CASCADE if at[k] is not None)}
-    return None
-
-
-def _on_thermal_line(c: dict[str, float]) -> bool:
-    return c["s2"] == 0.0 and c["phi_h"] == 0.0 and c["F_h_scale"] == 1.0 and c["s3"] == 0.0
-
-
-def thermal_onsets(combos: list[dict[str, float]], routes: dict[int, list]) -> dict[str, int]:
-    """Return the thermal line's cascade onsets: per sign the smallest b_c with it, and the ``best`` one.
-
-    ``routes`` maps thermal-line indices to their routes; ``best`` is the thermal scale whose cascade lies
-    nearest the paper's.
-    """
-    found = [(i, cascade(r)) for i, r in routes.items()]
-    found = [(i, c) for i, c in found if c is not None]
-    out: dict[str, int] = {}
-    for sign, tag in ((1, "b' = b - Delta_b1/2b_c"), (-1, "b' = b + Delta_b1/2b_c")):
-        mine = [(i, c) for i, c in found if combos[i]["sign"] == sign]
-        if mine:
-            out[f"onset, {tag}"] = min(mine, key=lambda ic: combos[ic[0]]["b_c_mm"])[0]
-    if found:
-        out["best"] = min(found, key=lambda ic: (ic[1]["shift"], ic[0]))[0]
-    return out
 
 
 def thermal_stage(name: str, combos: list[dict[str, float]], cheap: list[dict], args: argparse.Namespace
@@ -198,7 +109,7 @@ def thermal_stage(name: str, combos: list[dict[str, float]], cheap: list[dict], 
     """
     pick: list[int] = []
     for sign in (1, -1):  # per sign, its smallest b_c with a screened cascade first, the rest spread over the scale
-        found = [i for i in range(1, len(combos)) if _on_thermal_line(combos[i]) and combos[i]["sign"] == sign
+        found = [i for i in range(1, len(combos)) if on_thermal_line(combos[i]) and combos[i]["sign"] == sign
                  and cascade(cheap[i]["rest_route"])]
         n = args.thermal_medium // 2
         pick += [found[k] for k in sorted(set(np.linspace(0, len(found) - 1, n).astype(int)))] if found and n else []

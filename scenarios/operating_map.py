@@ -35,11 +35,8 @@ from __future__ import annotations
 import csv
 import json
 import os
-import sys
 import time
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import matplotlib  # noqa: E402
 
@@ -52,32 +49,8 @@ import gearfmu  # noqa: E402
 from gearfmu.analysis.orbits import ContinuationOptions, OrbitError  # noqa: E402
 from gearfmu.analysis.regimes import regimes  # noqa: E402
 from gearfmu.cli import OneLineParser  # noqa: E402
-from gearfmu.fmi.fmu import FMUError  # noqa: E402
 from gearfmu.plots import regimes_axes  # noqa: E402
-
-GEARS = {
-    "paper": {"pair": gearfmu.GearPair(module=0.005, z1=20, z2=40, face_width=0.020), "I1": 0.0015, "I2": 0.025,
-              "speed": 130.0, "torque": 80.0, "b_c": 1e-4, "error": 1e-5, "backlash": 2e-4},
-    "second": {"pair": gearfmu.GearPair(module=0.004, z1=25, z2=50, face_width=0.015), "I1": 0.001, "I2": 0.012,
-               "speed": 150.0, "torque": 40.0, "b_c": 1e-4, "error": 1e-5, "backlash": 2e-4},
-}
-LOADS = (0.5, 1.0, 2.0)  # the three load torques, as multiples of the gear's nominal one
-RPM = 2 * np.pi / 60  # rad/s per rpm
-NOMINAL_DT = 50.0
-
-
-def thermal_limit(params: dict[str, float]) -> float:
-    """Return the dT at which the backlash closes (b' = 0), where the FMU starts to refuse (bisection on it)."""
-    lo, hi = 0.0, 1e4
-    with gearfmu.GearFMU(gearfmu.fmu_path("SpurGearMesh")) as g:
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            try:
-                g.setup(g.model.resolve({**params, "dT": mid}))
-                lo = mid
-            except FMUError:
-                hi = mid
-    return lo
+from gearfmu.studies.operating import GEARS, LOADS, NOMINAL_DT, RPM, thermal_limit  # noqa: E402
 
 
 def largest_error(params: dict[str, float], f_hi: float) -> float:

@@ -13,17 +13,14 @@ still transient are counted apart; --no-settle labels from one window after the 
 
 import argparse
 import csv
-import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
 import numpy as np  # noqa: E402
-from choices_scan import STARTS  # noqa: E402
 from common import PANEL_POINTS as POINTS  # noqa: E402
 
 from gearfmu.analysis.attractors import census  # noqa: E402
 from gearfmu.analysis.sweep import grid  # noqa: E402
+from gearfmu.studies.paper import STARTS  # noqa: E402
 
 
 def main(argv=None):

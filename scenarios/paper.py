@@ -9,16 +9,13 @@ such as --phi-h, --x0, --v0, --follow, --set) are passed to every scenario.
 
 import argparse
 import importlib
-import sys
 import time
 from pathlib import Path
 
+from common import parser, run  # noqa: E402 - the scenarios' shared module, found through the path above
 from tqdm.auto import tqdm
 
 from gearfmu.cli import OneLineParser
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from common import parser, run  # noqa: E402 - the scenarios' shared module, found through the path above
 
 SCENARIOS = [
     "fig04_temperature_s01",

@@ -24,11 +24,8 @@ from __future__ import annotations
 
 import csv
 import json
-import sys
 import time
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 from common import out_dir, run, save  # noqa: E402

@@ -13,10 +13,7 @@ that gives them; they are not recomputed here.
 
 import argparse
 import re
-import sys
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from common import PANEL_POINTS, kind  # noqa: E402
 

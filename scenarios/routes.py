@@ -20,148 +20,16 @@ from __future__ import annotations
 import argparse
 import csv
 import json
-import sys
 import time
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
 import numpy as np  # noqa: E402
-from common import PAPER_FIG4, PAPER_TABLE1, PAPER_TABLE2, PAPER_TABLE3, base_params, parser, resolve  # noqa: E402
+from common import base_params, parser, resolve  # noqa: E402
 
 from gearfmu.analysis.attractors import census  # noqa: E402
 from gearfmu.analysis.sweep import grid  # noqa: E402
-
-#: name: (swept parameter, the paper's rows, our range, fixed parameters).
-SWEEPS = {
-    "Fig. 4": ("dT", PAPER_FIG4, (20.0, 200.0), {"s": 0.1}),
-    "Table 1 (Fig. 6)": ("dT", PAPER_TABLE1, (20.0, 200.0), {"s": 0.6}),
-    "Table 2 (Fig. 10)": ("s", PAPER_TABLE2, (0.0, 0.8), {"dT": 50.0}),
-    "Table 3 (Fig. 17)": ("xi", PAPER_TABLE3, (0.005, 0.2), {"dT": 50.0, "s": 0.6}),
-}
-COEXIST = "coexist"
-#: Largest transition shift of a "reproduced, shifted" route, as a share of the sweep's range: 0.05 in s over
-#: 0..0.8 (the issue's |dp| <= 0.05), 11 K over 20..200 K, 0.012 in xi over 0.005..0.2.
-SHIFT_TOLERANCE = 0.05 / 0.8
-
-
-def grid_starts(n: int) -> np.ndarray:
-    """Return the rest start and an n x n grid of starts over [-1.5, 1.5]^2 (the region the orbits visit)."""
-    return np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, n) for x in grid(-1.5, 1.5, n)])
-
-
-def regime(motion: str, period: int) -> str | None:
-    """Return the regime of one attractor (None: a run that has not settled, left out of the shares)."""
-    if motion == "transient":
-        return None
-    if motion == "chaotic":
-        return "chaos"
-    if motion == "quasi-periodic":
-        return "QP"
-    if motion == "unbounded":
-        return "unbounded"
-    if motion != "periodic" or not period:
-        return "other Pn"
-    if period in (1, 2, 4):
-        return f"P{period}"
-    if period >= 8:
-        return "P>=8"
-    return "odd Pn" if period % 2 else "other Pn"
-
-
-def claim_regime(claim: str) -> str:
-    """Return the regime of a paper row's claim ('period-2', 'chaotic')."""
-    return "chaos" if claim == "chaotic" else regime("periodic", int(claim.split("-")[1])) or ""
-
-
-def shares(attractors: list) -> tuple[dict[str, float], float]:
-    """Start-weighted shares of the settled regimes at one value, and the share of runs not settled."""
-    out: dict[str, float] = {}
-    unsettled = 0.0
-    for a in attractors:
-        r = regime(a.motion, a.period)
-        if r is None:
-            unsettled += a.fraction
-        else:
-            out[r] = out.get(r, 0.0) + a.fraction
-    settled = 1.0 - unsettled
-    return ({k: v / settled for k, v in out.items()} if settled > 0 else {}), unsettled
-
-
-def dominant(share: dict[str, float]) -> str:
-    """Return the regime with more than half of the settled starts, else 'coexist'."""
-    best = max(share, key=share.get, default=COEXIST)
-    return best if share.get(best, 0.0) > 0.5 else COEXIST
-
-
-def route(values: np.ndarray, labels: list[str]) -> list[tuple[str, float, float]]:
-    """Return the runs of equal labels along the values: (label, first value, last value)."""
-    out: list[tuple[str, float, float]] = []
-    for v, lab in zip(values, labels, strict=True):
-        if out and out[-1][0] == lab:
-            out[-1] = (lab, out[-1][1], float(v))
-        else:
-            out.append((lab, float(v), float(v)))
-    return out
-
-
-def paper_route(rows: list[tuple[float, float, str]]) -> list[tuple[str, float, float]]:
-    """Return the paper's rows as a route (single-point rows kept; equal neighbours merged)."""
-    out: list[tuple[str, float, float]] = []
-    for a, b, claim in rows:
-        lab = claim_regime(claim)
-        if out and out[-1][0] == lab:
-            out[-1] = (lab, out[-1][1], float(b))
-        else:
-            out.append((lab, float(a), float(b)))
-    return out
-
-
-def align(ours: list[str], paper: list[str]) -> tuple[int, list[tuple[int, int]]]:
-    """Levenshtein distance between two label sequences and the matched index pairs of one optimal alignment."""
-    n, m = len(ours), len(paper)
-    d = np.zeros((n + 1, m + 1), dtype=int)
-    d[:, 0], d[0, :] = np.arange(n + 1), np.arange(m + 1)
-    for i in range(1, n + 1):
-        for j in range(1, m + 1):
-            d[i, j] = min(d[i - 1, j] + 1, d[i, j - 1] + 1, d[i - 1, j - 1] + (ours[i - 1] != paper[j - 1]))
-    pairs, i, j = [], n, m
-    while i > 0 and j > 0:
-        if ours[i - 1] == paper[j - 1] and d[i, j] == d[i - 1, j - 1]:
-            pairs.append((i - 1, j - 1))
-            i, j = i - 1, j - 1
-        elif d[i, j] == d[i - 1, j - 1] + 1:
-            i, j = i - 1, j - 1
-        elif d[i, j] == d[i - 1, j] + 1:
-            i -= 1
-        else:
-            j -= 1
-    return int(d[n, m]), pairs[::-1]
-
-
-def compare(ours: list[tuple[str, float, float]], paper: list[tuple[str, float, float]], span: float) -> dict:
-    """Edit distance, the shifts of matched transitions (start of each matched run after the first) and a verdict."""
-    dist, pairs = align([r[0] for r in ours], [r[0] for r in paper])
-    shifts = [ours[i][1] - paper[j][1] for i, j in pairs if j > 0 and i > 0]
-    largest = max((abs(s) for s in shifts), default=0.0)
-    if dist == 0 and largest <= SHIFT_TOLERANCE * span * (1 + 1e-9):  # grid values carry rounding
-        verdict = "reproduced" if largest == 0 else f"reproduced, shifted (largest shift {largest:.3g})"
-    elif dist == 0:
-        verdict = f"the same route, shifted by more than the tolerance (largest shift {largest:.3g})"
-    else:
-        verdict = f"not reproduced (edit distance {dist})"
-    return {"distance": dist, "shifts": shifts, "largest_shift": largest, "verdict": verdict}
-
-
-def interval_score(rows: list[tuple[float, float, str]], values: np.ndarray, by_value: list[dict[str, float]]
-                   ) -> list[float | None]:
-    """(c) Share of each paper row's values at which the claimed regime is present from some start."""
-    out = []
-    for a, b, claim in rows:
-        idx = [i for i, v in enumerate(values) if a - 1e-12 <= v <= b + 1e-12]
-        want = claim_regime(claim)
-        out.append(None if not idx else float(np.mean([by_value[i].get(want, 0.0) > 0 for i in idx])))
-    return out
+from gearfmu.studies.paper import SWEEPS  # noqa: E402
+from gearfmu.studies.routes import compare, dominant, grid_starts, interval_score, paper_route, route, shares  # noqa: E402
 
 
 def run_sweep(name: str, args: argparse.Namespace, starts: np.ndarray) -> dict:

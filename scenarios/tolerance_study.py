@@ -21,11 +21,8 @@ Writes DIR/tolerance_<gear>.png (two rows: rattle, double flank; a column per gr
 from __future__ import annotations
 
 import json
-import sys
 import time
 from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import matplotlib  # noqa: E402
 
@@ -33,12 +30,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from common import out_dir, run, save  # noqa: E402
-from operating_map import GEARS, RPM, thermal_limit  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.analysis.probability_map import probability_maps  # noqa: E402
 from gearfmu.cli import OneLineParser  # noqa: E402
 from gearfmu.plots import probability_map_axes  # noqa: E402
+from gearfmu.studies.operating import GEARS, RPM, thermal_limit  # noqa: E402
 
 GRADES = (5, 6, 8)
 EVENTS = ("rattle", "double-flank")

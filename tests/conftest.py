@@ -63,3 +63,24 @@ def build_test_model(model: str, out_dir: Path) -> Path:
 def duffing_fmu(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """DuffingChain (tests/models/DuffingChain/): a second forced model, four states, no contact."""
     return build_test_model("DuffingChain", tmp_path_factory.mktemp("duffing"))
+
+
+@pytest.fixture()
+def scenario_module():
+    """Load a script of scenarios/ by its file (no sys.path change): ``scenario_module("common")``.
+
+    For the tests of a script's own drawing and option helpers; the study logic is in gearfmu.studies.
+    """
+    import importlib.util
+    import sys
+
+    scenarios = Path(__file__).resolve().parent.parent / "scenarios"
+
+    def load(name: str):
+        spec = importlib.util.spec_from_file_location(f"scenario_{name}", scenarios / f"{name}.py")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[spec.name] = module
+        spec.loader.exec_module(module)
+        return module
+
+    return load

@@ -12,7 +12,7 @@ from pathlib import Path
 import gearfmu
 
 PACKAGE = Path(gearfmu.__file__).parent
-LAYERS = {"files": 0, "fmi": 1, "reference": 1, "engine": 2, "analysis": 3}
+LAYERS = {"version": 0, "files": 0, "fmi": 1, "reference": 1, "engine": 2, "analysis": 3}
 
 
 def _module(path: Path) -> str:
@@ -75,3 +75,96 @@ def test_the_public_api_stays_at_the_top():
                  "build_fmu", "gear_parameters", "boundary", "regimes", "grazing_scaling", "ContinuationOptions",
                  "Curve", "Regimes"):
         assert hasattr(gearfmu, name), name
+
+
+def _circles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), each sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    out: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in graph[v]:
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            comp = []
+            while True:
+                w = stack.pop()
+                comp.append(w)
+                if w == v:
+                    break
+            if len(comp) > 1:
+                out.append(sorted(comp))
+
+    for v in graph:
+        if v not in index:
+            visit(v)
+    return out
+
+
+def _graph(lazy: bool) -> dict[str, set[str]]:
+    """Module → the package modules it imports: at import time only, or also from inside functions (lazy);
+    ``if TYPE_CHECKING:`` imports never run and are left out."""
+    modules = {_module(p): p for p in sorted(PACKAGE.rglob("*.py"))}
+    graph = {}
+    for me, path in modules.items():
+        tree = ast.parse(path.read_text())
+        guarded = [node for node in ast.walk(tree)
+                   if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)]
+        skip = {id(n) for node in guarded for n in ast.walk(node)}
+        nodes = tree.body if not lazy else list(ast.walk(tree))
+        targets = set()
+        for node in nodes:
+            if id(node) in skip or not isinstance(node, (ast.Import, ast.ImportFrom)):
+                continue
+            mod = ast.Module(body=[node], type_ignores=[])
+            for target, names, _ in _imports_of(mod, me, path):
+                targets |= {t for t in [target, *(f"{target}.{n}" for n in names)] if t in modules and t != me}
+        graph[me] = targets
+    return graph
+
+
+def _imports_of(tree: ast.AST, me: str, path: Path) -> list[tuple[str, list[str], int]]:
+    package = me if path.name == "__init__.py" else me.rsplit(".", 1)[0]
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
+            target = ".".join([*base, *([node.module] if node.module else [])]) if node.level else node.module or ""
+            if target.startswith("gearfmu"):
+                out.append((target, [a.name for a in node.names], node.lineno))
+        elif isinstance(node, ast.Import):
+            out += [(a.name, [], node.lineno) for a in node.names if a.name.startswith("gearfmu")]
+    return out
+
+
+#: The circles that lazy imports (from inside a function) still close, each broken at import time; the next
+#: issue's continuation core and FMI-layer split remove them. A new one fails the test.
+KNOWN_LAZY_CIRCLES = [
+    ["gearfmu.analysis.boundaries", "gearfmu.analysis.grazing"],
+    ["gearfmu.analysis.motion", "gearfmu.analysis.settle"],
+    ["gearfmu.analysis.probability", "gearfmu.analysis.probability_2d"],
+    ["gearfmu.fmi.build", "gearfmu.fmi.cross_check", "gearfmu.fmi.documentation", "gearfmu.fmi.model",
+     "gearfmu.reference"],
+]
+
+
+def test_no_import_circle():
+    """No circle among the imports that run when a module is imported; with the lazy ones, only the known."""
+    assert not _circles(_graph(lazy=False)), _circles(_graph(lazy=False))
+    assert sorted(_circles(_graph(lazy=True))) == sorted(KNOWN_LAZY_CIRCLES)
+
+
+def test_no_sys_path_manipulation_in_the_package_tests_or_scenarios():
+    root = PACKAGE.parent
+    files = [p for d in ("gearfmu", "tests", "scenarios") for p in sorted((root / d).rglob("*.py"))]
+    offenders = [str(p.relative_to(root)) for p in files
+                 if "sys.path." in p.read_text() and p.name != Path(__file__).name]
+    assert not offenders, offenders

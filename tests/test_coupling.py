@@ -24,10 +24,9 @@ from gearfmu.cosim import (
     write_ssp,
 )
 from gearfmu.fmi.build import fmu_path
+from gearfmu.studies.drivetrain import RECORD, drivetrain
 
 SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
-sys.path.insert(0, str(SCENARIOS))
-from drivetrain import RECORD, drivetrain  # noqa: E402
 
 OMS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
 

@@ -29,9 +29,19 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 BUILT = DOCS / "_build" / "html"
-sys.path.insert(0, str(DOCS / "_ext"))
 
-import reference_pages  # noqa: E402  (the site's own generator, from docs/_ext)
+def _load(path: Path):
+    """Import a module from its file (the site's own generator, docs/_ext/reference_pages.py)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[path.stem] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+reference_pages = _load(DOCS / "_ext" / "reference_pages.py")
 
 from gearfmu.cli import build_parser  # noqa: E402
 from gearfmu.fmi.build import MODELS  # noqa: E402

@@ -143,12 +143,8 @@ def test_census_legend_gives_every_attractor_its_own_colour():
     assert len(set(distinct_colors(200))) == 200
 
 
-def test_a_scenario_figure_shows_the_values_set_on_its_command_line(monkeypatch, tmp_path):
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scenarios"))
-    import common
+def test_a_scenario_figure_shows_the_values_set_on_its_command_line(monkeypatch, tmp_path, scenario_module):
+    common = scenario_module("common")
 
     titles = []
     monkeypatch.setattr(common, "save", lambda fig, path, dpi=100: titles.append(fig.axes[0].get_title()))
@@ -171,12 +167,8 @@ def test_grid_values_are_the_values_a_user_types(tmp_path):
     assert list(gearfmu.SweepResult.load(tmp_path / "sweep.npz").values)[5:8] == [0.65, 0.66, 0.67]
 
 
-def test_drivetrain_names_the_run_it_draws():
-    import sys
-    from pathlib import Path
-
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scenarios"))
-    import drivetrain
+def test_drivetrain_names_the_run_it_draws(scenario_module):
+    drivetrain = scenario_module("drivetrain")
 
     assert drivetrain.dotted_run({"gearfmu jacobi": 1, "libcosim": 2}) == ("libcosim", 2)
     assert drivetrain.dotted_run({"gearfmu jacobi": 1, "fmpy ssp": 3}) == ("gearfmu jacobi", 1)

@@ -1,14 +1,15 @@
-"""The joint scan of unstated choices (scenarios/joint_scan.py): its sample, parameters, cascade and a small run."""
+"""The joint scan of unstated choices (gearfmu.studies.scan, run by scenarios/joint_scan.py): its sample,
+parameters, cascade and a small run."""
 
 import json
 import math
+import subprocess
 import sys
 from pathlib import Path
 
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
-sys.path.insert(0, str(SCENARIOS))
+from gearfmu.studies import scan as joint_scan
 
-import joint_scan  # noqa: E402
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
 
 def test_the_sample_starts_at_the_defaults_then_the_thermal_line_then_sobol():
@@ -50,7 +51,9 @@ def test_a_small_scan_writes_its_scores_and_the_figure_set(tmp_path):
     args = ["--quick", "--out", str(tmp_path), "--sweeps", "Table 2 (Fig. 10)", "--budget", "2", "--thermal", "2",
             "--cheap-num", "7", "--grid", "2", "--num", "5", "--fig-num", "5", "--jobs", "1", "--transient", "100",
             "--record", "16"]
-    assert joint_scan.main(args) == 0
+    res = subprocess.run([sys.executable, str(SCENARIOS / "joint_scan.py"), *args], capture_output=True, text=True,
+                         timeout=900)
+    assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-3000:]
     out = json.loads((tmp_path / "joint_scan.json").read_text())
     r = out["results"]["Table 2 (Fig. 10)"]
     assert len(r["cheap"]) == 1 + 2 + 1 and "0" in r["dense"]  # defaults, thermal line, Sobol; the defaults dense

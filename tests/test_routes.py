@@ -1,4 +1,5 @@
-"""The route-aware comparison (scenarios/routes.py): regimes, dominant labels, routes, edit distance, shifts."""
+"""The route-aware comparison (gearfmu.studies.routes, run by scenarios/routes.py): regimes, dominant labels, routes,
+edit distance, shifts."""
 
 import subprocess
 import sys
@@ -6,10 +7,9 @@ from pathlib import Path
 
 import pytest
 
-SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
-sys.path.insert(0, str(SCENARIOS))
+from gearfmu.studies import routes
 
-import routes  # noqa: E402
+SCENARIOS = Path(__file__).resolve().parent.parent / "scenarios"
 
 
 def test_the_regime_alphabet():

@@ -6,7 +6,6 @@ parameter file is refused by the same check.
 
 from __future__ import annotations
 
-import sys
 import zipfile
 from pathlib import Path
 
@@ -18,9 +17,7 @@ from pyssp_standard.ssd import SSD  # noqa: E402
 from pyssp_standard.ssv import SSV  # noqa: E402
 
 from gearfmu.cosim import write_ssp  # noqa: E402
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "scenarios"))
-from drivetrain import drivetrain  # noqa: E402
+from gearfmu.studies.drivetrain import drivetrain  # noqa: E402
 
 
 def _unpacked(ssp: Path, into: Path) -> Path:

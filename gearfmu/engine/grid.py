@@ -91,7 +91,7 @@ def versions() -> dict[str, str]:
     """
     import fmpy
 
-    from .. import __version__
+    from ..version import __version__
 
     return {"gearfmu": __version__, "fmpy": getattr(fmpy, "__version__", "?")}
 

@@ -30,8 +30,12 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["COMMANDS", "RUN_FILES", "NoResultError", "RunCommand", "RunDirectory", "command_of", "held_run", "recover",
-           "require_values", "staged"]
+__all__ = ["COMMANDS", "RUN_FILES", "NoResultError", "NoRunError", "RunCommand", "RunDirectory", "command_of",
+           "held_run", "recover", "require_values", "staged"]
+
+
+class NoRunError(ValueError):
+    """``--resume`` on a directory that holds no run (no ``run.json``)."""
 
 _FIGURES = ("png", "pdf", "svg")
 
@@ -290,8 +294,6 @@ class RunDirectory:
 
     def __init__(self, out: str | os.PathLike[str], command: str, *, resume: bool = False, force: bool = False,
                  report: Callable[[str], None] = _report) -> None:
-        from .store import NoRunError
-
         if command not in COMMANDS:
             raise ValueError(f"unknown command {command!r}: one of {', '.join(COMMANDS)}")
         if resume and force:

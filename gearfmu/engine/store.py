@@ -18,14 +18,10 @@ from typing import Any
 import numpy as np
 
 from ..files import atomic_write, load_npz, save_npz
-from .rundir import recover
+from .rundir import NoRunError, recover
 
-__all__ = ["ChunkStore", "NoRunError", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
+__all__ = ["ChunkStore", "SettingsMismatch", "atomic_write", "load_npz", "save_npz",
            "settings_difference"]
-
-
-class NoRunError(ValueError):
-    """``--resume`` on a directory that holds no run (no ``run.json``)."""
 
 
 class SettingsMismatch(ValueError):

@@ -455,7 +455,7 @@ def _source_hash(model: str, fmi: int = 2) -> str:
         h.update(f.name.encode())
         h.update(f.read_bytes())
     h.update(" ".join([compiler(), *compile_flags(), fmpy.platform]).encode())
-    from .. import __version__  # the generationTool attribute
+    from ..version import __version__  # the generationTool attribute
 
     h.update(__version__.encode())
     h.update(generation_date().encode())
@@ -539,7 +539,7 @@ def _model_description(model: str, work: Path, fmi: int = 2, kind: str = "cs") -
     cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, *include_flags(model), "-o", str(exe),
            str(src / "tools" / "gen_model_description.c"), *map(str, cfiles), "-lm"]
     res = _run(cmd)
-    from .. import __version__
+    from ..version import __version__
 
     args = ["--fmi3"] if fmi == 3 else []
     args += [f"--kind={kind}", f"--tool=gearfmu {__version__}", f"--date={generation_date()}",
@@ -622,7 +622,7 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     BuildError
         If the compiler is missing or a compilation fails.
     """
-    from .. import __version__
+    from ..version import __version__
     from .documentation import documentation_page
 
     out = Path(out_dir)

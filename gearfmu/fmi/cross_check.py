@@ -215,7 +215,7 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
     list of Path
         The model folders written.
     """
-    from .. import __version__
+    from ..version import __version__
     from .build import MODELS, BuildError, build_fmu, fmu_path, host_platform, platform_compiler
 
     root = Path(out)
