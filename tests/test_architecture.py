@@ -150,7 +150,6 @@ def _imports_of(tree: ast.AST, me: str, path: Path) -> list[tuple[str, list[str]
 KNOWN_LAZY_CIRCLES = [
     ["gearfmu.analysis.boundaries", "gearfmu.analysis.grazing"],
     ["gearfmu.analysis.motion", "gearfmu.analysis.settle"],
-    ["gearfmu.analysis.probability", "gearfmu.analysis.probability_2d"],
     ["gearfmu.fmi.build", "gearfmu.fmi.cross_check", "gearfmu.fmi.documentation", "gearfmu.fmi.model",
      "gearfmu.reference"],
 ]

@@ -50,7 +50,7 @@ from ..engine.rundir import staged
 from ..fmi.fmu import FMULike, fmu_file, instance
 from ..fmi.model import Model, load_model
 from .orbits import ContinuationOptions, OrbitError, continuation, periodic_orbit
-from .regimes import orbit_state
+from .regimes import orbit_state, state_is_event
 from .settings import Settings, split_options
 from .settle import next_transient
 from .uncertainty import Distribution, parse_uncertain
@@ -572,15 +572,6 @@ def _excluded(res: Any, starts: str, labels: np.ndarray) -> tuple[dict[str, int]
 
 _TOGGLES = {"rattle": ("grazing free",), "double-flank": ("grazing back",), "not-period-1": ("period-doubling",
                                                                                                "fold")}
-
-
-def state_is_event(event: str, state: str) -> bool:
-    """Return whether a period-1 orbit in ``state`` (:func:`gearfmu.analysis.regimes.orbit_state`) is the event."""
-    if event == "rattle":
-        return state != "single flank"
-    if event == "double-flank":
-        return state in ("both flanks", "back flank")
-    return state.startswith("unstable")
 
 
 def boundary_probability(event: object, dists: dict[str, Distribution], params: dict[str, float], fmu: FMULike

@@ -24,8 +24,7 @@ import numpy as np
 from ..fmi.fmu import FMULike, instance
 from .boundaries import Augmented
 from .orbits import OrbitError, Shooter, periodic_orbit
-from .probability import state_is_event
-from .regimes import orbit_state, regimes
+from .regimes import orbit_state, regimes, state_is_event
 from .uncertainty import Distribution
 
 __all__ = ["boundary_probability_2d"]

@@ -50,7 +50,7 @@ from .orbits import (
 from .run import flank_class
 
 __all__ = ["OrbitGrid", "PairCheck", "Regimes", "compare_map", "load_orbit_grid", "map_labels", "orbit_grid",
-           "orbit_state", "regimes", "save_regimes"]
+           "orbit_state", "regimes", "save_regimes", "state_is_event"]
 
 UNSTABLE_PD, UNSTABLE_FOLD, NO_ORBIT = "unstable: period doubling", "unstable: fold", "no orbit"
 
@@ -107,6 +107,29 @@ class OrbitGrid:
     mu_max: np.ndarray
     extremes: np.ndarray
     clearance: np.ndarray
+
+
+def state_is_event(event: str, state: str) -> bool:
+    """Return whether a period-1 orbit in ``state`` (:func:`orbit_state`) is the event.
+
+    Parameters
+    ----------
+    event : str
+        ``"rattle"`` (any loss of single-flank contact), ``"double-flank"`` (the back flank touched); any other
+        event is the orbit's loss of stability.
+    state : str
+        The orbit's state (:func:`orbit_state`).
+
+    Returns
+    -------
+    bool
+        True where the orbit in that state is the event.
+    """
+    if event == "rattle":
+        return state != "single flank"
+    if event == "double-flank":
+        return state in ("both flanks", "back flank")
+    return state.startswith("unstable")
 
 
 def _orbit_at(g: GearFMU, params: dict[str, float], period: int, guesses: Sequence[np.ndarray | None],
