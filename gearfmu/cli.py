@@ -322,7 +322,7 @@ def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
 
 
 def _cmd_classify(args: argparse.Namespace) -> int:
-    from .analysis.motion import classify
+    from .analysis.single import classify
 
     m = classify(_parameters(args), settings=_settings(args))
     if args.json:
@@ -390,7 +390,7 @@ def _lle_line(res: object) -> str:
 def _cmd_panel(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from .analysis.motion import panel
+    from .analysis.single import panel
     from .plots import panel_figure
 
     params = _parameters(args)

@@ -22,7 +22,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
-from gearfmu.analysis.motion import motion_label, panel
+from gearfmu.analysis.motion import motion_label
+from gearfmu.analysis.single import panel
 from gearfmu.analysis.sweep import SweepResult, default_starts, grid
 from gearfmu.cli import OneLineParser, parse_assignments
 from gearfmu.fmi.validation import check_out

@@ -109,23 +109,23 @@ def _circles(graph: dict[str, set[str]]) -> list[list[str]]:
     return out
 
 
+def _import_nodes(tree: ast.Module, lazy: bool) -> list[ast.stmt]:
+    """The import statements of a module: at its top level, or anywhere (lazy); never ``if TYPE_CHECKING:`` ones."""
+    guarded = [node for node in ast.walk(tree)
+               if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)]
+    skip = {id(n) for node in guarded for n in ast.walk(node)}
+    nodes = tree.body if not lazy else list(ast.walk(tree))
+    return [n for n in nodes if isinstance(n, (ast.Import, ast.ImportFrom)) and id(n) not in skip]
+
+
 def _graph(lazy: bool) -> dict[str, set[str]]:
-    """Module → the package modules it imports: at import time only, or also from inside functions (lazy);
-    ``if TYPE_CHECKING:`` imports never run and are left out."""
+    """Module → the package modules it imports: at import time only, or also from inside functions (lazy)."""
     modules = {_module(p): p for p in sorted(PACKAGE.rglob("*.py"))}
     graph = {}
     for me, path in modules.items():
-        tree = ast.parse(path.read_text())
-        guarded = [node for node in ast.walk(tree)
-                   if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test)]
-        skip = {id(n) for node in guarded for n in ast.walk(node)}
-        nodes = tree.body if not lazy else list(ast.walk(tree))
         targets = set()
-        for node in nodes:
-            if id(node) in skip or not isinstance(node, (ast.Import, ast.ImportFrom)):
-                continue
-            mod = ast.Module(body=[node], type_ignores=[])
-            for target, names, _ in _imports_of(mod, me, path):
+        for node in _import_nodes(ast.parse(path.read_text()), lazy):
+            for target, names, _ in _imports_of(ast.Module(body=[node], type_ignores=[]), me, path):
                 targets |= {t for t in [target, *(f"{target}.{n}" for n in names)] if t in modules and t != me}
         graph[me] = targets
     return graph
@@ -149,7 +149,6 @@ def _imports_of(tree: ast.AST, me: str, path: Path) -> list[tuple[str, list[str]
 #: issue's continuation core and FMI-layer split remove them. A new one fails the test.
 KNOWN_LAZY_CIRCLES = [
     ["gearfmu.analysis.boundaries", "gearfmu.analysis.grazing"],
-    ["gearfmu.analysis.motion", "gearfmu.analysis.settle"],
     ["gearfmu.fmi.build", "gearfmu.fmi.cross_check", "gearfmu.fmi.documentation", "gearfmu.fmi.model",
      "gearfmu.reference"],
 ]

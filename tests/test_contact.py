@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from gearfmu.analysis.contact import contact_facts
-from gearfmu.analysis.motion import classify
 from gearfmu.analysis.orbits import periodic_orbit
+from gearfmu.analysis.single import classify
 from gearfmu.cli import main
 from gearfmu.reference import effective_half_backlash, reference_orbit
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.motion import panel
+from gearfmu.analysis.single import panel
 from gearfmu.plots import bifurcation_figure, context, lle_map_figure, panel_figure
 
 QUICK = dict(transient=50, record=8, jobs=1, progress=False)

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.motion import panel
 from gearfmu.analysis.run import record
+from gearfmu.analysis.single import panel
 
 T = 2 * np.pi
 

@@ -206,6 +206,7 @@ API_MODULES = {
 API_GROUPS = {
     "gearfmu.analysis.simulation": "Single runs",
     "gearfmu.analysis.motion": "Single runs",
+    "gearfmu.analysis.single": "Single runs",
     "gearfmu.analysis.settings": "Settings and execution",
     "gearfmu.engine.execution": "Settings and execution",
     "gearfmu.analysis.sweep": "Sweeps and maps",

@@ -18,7 +18,7 @@ Classification rules (documented in docs/guide/model.md as well):
 
 A repeating orbit with ``lambda_max > chaos_margin`` is an *unstable* invariant
 orbit (e.g. x = 0 of the undriven Mathieu equation, which the trajectory never
-leaves without a perturbation); :func:`gearfmu.classify` then restarts from a
+leaves without a perturbation); :func:`classified_run` (and so :func:`gearfmu.classify`) then restarts from a
 perturbed state and classifies that trajectory instead.
 """
 
@@ -26,22 +26,20 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .contact import Contact, trace_contact
+from .contact import Contact
 from .settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
 
 if TYPE_CHECKING:
-    from ..fmi.fmu import FMULike, GearFMU
+    from ..fmi.fmu import GearFMU
     from .run import Trajectory
-    from .settings import Settings
     from .settle import SettledRun
-    from .simulation import Result
 
-__all__ = ["MOTIONS", "Motion", "canonical_cycle", "classified_run", "classify", "detect_period", "label",
-           "motion_label", "panel", "spectrum"]
+__all__ = ["MOTIONS", "Motion", "canonical_cycle", "classified_run", "detect_period", "label", "motion_label",
+           "motion_of", "spectrum"]
 
 #: The motion labels, in the order of their integer codes in sweep files.
 MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded", "transient")
@@ -266,124 +264,25 @@ def spectrum(result: object, detrend: bool = True) -> tuple[np.ndarray, np.ndarr
     return freq, amp
 
 
-def _settings(settings: Settings | None, options: Mapping[str, Any], what: str) -> Settings:
-    """Return the Settings of a single-run analysis from ``settings`` and Settings fields by name."""
-    import dataclasses
-
-    from .settings import Settings
-
-    names = {f.name for f in dataclasses.fields(Settings)}
-    unknown = set(options) - names
-    if unknown:
-        raise TypeError(f"{what}: unknown option(s) {', '.join(sorted(unknown))}; valid: {', '.join(sorted(names))}")
-    return dataclasses.replace(settings or Settings(), **options)
-
-
-def classify(
-    params: Mapping[str, float] | None = None,
-    *,
-    x0: tuple[float, ...] | None = None,
-    fmu: FMULike = None,
-    settings: Settings | None = None,
-    **options: Any,
-) -> Motion:
-    """Run the FMU and classify the motion (rules in the module docstring).
-
-    Parameters
-    ----------
-    params : mapping, optional
-        Parameter values by name.
-    x0 : tuple of float, optional
-        Initial state; overrides the initial-state parameters in ``params``.
-    fmu : GearFMU, model name or FMU path, optional
-        An instance to reuse, or the FMU of a new one (default SpurGearMesh; :func:`gearfmu.fmi.fmu.fmu_file`).
-    settings : Settings, optional
-        Transient, record and classification settings (:class:`gearfmu.analysis.settings.Settings`).
-    **options
-        Any field of Settings by name (``transient=300, record=64, max_period=..., ptol=..., chaos_margin=...``),
-        overriding ``settings``.
-
-    Returns
-    -------
-    Motion
-        The label (motion and period), the exponents, the section points, the contact facts (does it rattle
-        here?) and, with settled labels, whether and after how many periods the run settled.
-    """
-    from ..fmi.fmu import instance
-
-    st = _settings(settings, options, "classify")
-    with instance(fmu) as g:
-        p = g.model.with_state(params, x0)
-        from .settle import labelled_run
-
-        sr = labelled_run(g, p, st)
-        m = motion_of(sr.run, sr.motion, sr.period, sr)
-        if not sr.run.unbounded:
-            m.contact = trace_contact(g, sr.run.period, st.record)
-        return m
-
-
-def panel(
-    params: Mapping[str, float] | None = None,
-    *,
-    periods: int = 40,
-    samples: int = 64,
-    x0: tuple[float, ...] | None = None,
-    fmu: FMULike = None,
-    settings: Settings | None = None,
-    **options: Any,
-) -> tuple[Result, Motion]:
-    """Classify the motion and record its time history in one run (the four-panel figure's data).
-
-    After the transient, ``samples`` trace samples per period cover the first ``periods`` forcing
-    periods and the section points of the same run cover ``record`` periods. With ``settle`` (the default) the
-    label is the settled one (:func:`gearfmu.analysis.settle.labelled_run`) and the panel's run is the same
-    trajectory, its transient the periods the label settled after.
-
-    Parameters
-    ----------
-    params : mapping, optional
-        Parameter values by name.
-    periods : int
-        Forcing periods of the time history.
-    samples : int
-        Samples per forcing period.
-    x0 : tuple of float, optional
-        Initial state, as for :func:`classify`.
-    fmu : GearFMU, model name or FMU path, optional
-        As for :func:`classify`.
-    settings : Settings, optional
-        As for :func:`classify`.
-    **options
-        Any field of Settings by name.
-
-    Returns
-    -------
-    Result
-        The time history (from the end of the transient).
-    Motion
-        The classification, with the section points.
-    """
-    from ..fmi.fmu import instance
-    from .simulation import result_of
-
-    st = _settings(settings, options, "panel")
-    with instance(fmu) as g:
-        p = g.model.with_state(params, x0)
-        if not st.settle:
-            run, motion, period = classified_run(g, p, st.transient, st.record, st.max_period, st.ptol,
-                                                 st.chaos_margin, samples=samples, trace_periods=periods)
-            return result_of(g, run), motion_of(run, motion, period)
-        from .settle import labelled_run
-
-        sr = labelled_run(g, p, st)  # how long the run takes to settle; then the panel's window from there
-        run, _, _ = classified_run(g, p, sr.transient, st.record, st.max_period, st.ptol, st.chaos_margin,
-                                   samples=samples, trace_periods=periods)
-        return result_of(g, run), motion_of(run, sr.motion, sr.period, sr)
-
-
 def motion_of(run: Trajectory, motion: str, period: int | None, settled: SettledRun | None = None) -> Motion:
-    """Return the :class:`Motion` of a labelled trajectory (with a settled label's fields where it has them)."""
+    """Return the :class:`Motion` of a labelled trajectory (with a settled label's fields where it has them).
+
+    Parameters
+    ----------
+    run : Trajectory
+        The recorded run (:func:`classified_run`).
+    motion : str
+        Its label.
+    period : int or None
+        Its period where periodic.
+    settled : SettledRun, optional
+        The settled run behind the label (:func:`gearfmu.analysis.settle.labelled_run`).
+
+    Returns
+    -------
+    Motion
+        The label, the exponents, the section points and, with ``settled``, whether and when it settled.
+    """
     m = Motion(motion, period, float(run.exponents[0]), float(run.exponents[1]), run.points, dict(run.params))
     if settled is not None and settled.settled is not None:
         m.settled, m.transient, m.spread, m.guess = settled.settled, settled.transient, settled.spread, settled.guess
