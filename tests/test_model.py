@@ -106,10 +106,12 @@ def _string_constants(tree: ast.AST):
 
 
 def test_no_variable_name_is_spelled_outside_model_py(models):
+    """The library reads variable names from the model layer; gearfmu/studies/ is exempt: its studies are experiments
+    on named models (the paper's parameters, the example drivetrain's connections), as the scenarios and tests are."""
     names = {n for m in models.values() for n in m.variables}
     offenders = []
     for path in sorted(PACKAGE.rglob("*.py")):
-        if path.name == "model.py":
+        if path.name == "model.py" or (PACKAGE / "studies") in path.parents:
             continue
         tree = ast.parse(path.read_text())
         for node in _string_constants(tree):
