@@ -8,8 +8,8 @@ The FMUs of :data:`BASELINE` are built from git history with that commit's own b
 
 Skipped where git or the commit is missing (a shallow or exported copy). A change that is meant to change results
 moves :data:`BASELINE` forward, in a commit of its own, with the reason in CHANGELOG.md. The baselines so far:
-3ae939c (main at the start of issue 24: the instance core changed no result), 0b80aa1 (issue 35: the default
-experiments of SpurGearPair, GearThermal, Inertia and SpurGearMeshCoupling move; their input start values changed).
+3ae939c (before the version-neutral instance core, which changed no result), 0b80aa1 (the default experiments of
+SpurGearPair, GearThermal, Inertia and SpurGearMeshCoupling move: their input start values changed).
 """
 
 from __future__ import annotations
