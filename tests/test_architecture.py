@@ -22,21 +22,7 @@ def _module(path: Path) -> str:
 
 def _imports(path: Path) -> list[tuple[str, list[str], int]]:
     """(absolute module, imported names, line) of every gearfmu import in one file, lazy ones included."""
-    me = _module(path)
-    package = me if path.name == "__init__.py" else me.rsplit(".", 1)[0]
-    out = []
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")[: len(package.split(".")) - node.level + 1]
-                target = ".".join([*base, *([node.module] if node.module else [])])
-            else:
-                target = node.module or ""
-            if target.startswith("gearfmu"):
-                out.append((target, [a.name for a in node.names], node.lineno))
-        elif isinstance(node, ast.Import):
-            out += [(a.name, [], node.lineno) for a in node.names if a.name.startswith("gearfmu")]
-    return out
+    return _imports_of(ast.parse(path.read_text()), _module(path), path)
 
 
 def _layer(module: str) -> int:
@@ -132,12 +118,16 @@ def _graph(lazy: bool) -> dict[str, set[str]]:
 
 
 def _imports_of(tree: ast.AST, me: str, path: Path) -> list[tuple[str, list[str], int]]:
+    """(absolute module, imported names, line) of every gearfmu import under ``tree`` of module ``me``."""
     package = me if path.name == "__init__.py" else me.rsplit(".", 1)[0]
     out = []
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
-            base = package.split(".")[: len(package.split(".")) - node.level + 1] if node.level else []
-            target = ".".join([*base, *([node.module] if node.module else [])]) if node.level else node.module or ""
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                target = ".".join([*base, *([node.module] if node.module else [])])
+            else:
+                target = node.module or ""
             if target.startswith("gearfmu"):
                 out.append((target, [a.name for a in node.names], node.lineno))
         elif isinstance(node, ast.Import):
