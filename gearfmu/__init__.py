@@ -23,9 +23,10 @@ from .analysis.simulation import Result, poincare, simulate
 from .analysis.single import classify
 from .analysis.sweep import MapResult, SweepResult, map2d, sweep
 from .engine import Axis, Execution, Grid, GridResult, run_grid
+from .engine.trace import Trace
 from .fmi.build import build_fmu, fmu_path
-from .fmi.fmu import GearFMU
-from .fmi.model import load_model
+from .fmi.fmu import GearFMU, load_model
+from .results import load, save
 from .stiffness import GearPair, GearParameters, gear_parameters
 from .version import __version__
 
@@ -56,6 +57,7 @@ __all__ = [
     "Settings",
     "SpecialPoint",
     "SweepResult",
+    "Trace",
     "__version__",
     "basins",
     "boundary",
@@ -66,6 +68,7 @@ __all__ = [
     "fmu_path",
     "gear_parameters",
     "grazing_scaling",
+    "load",
     "load_model",
     "map2d",
     "periodic_orbit",
@@ -75,6 +78,7 @@ __all__ = [
     "probability_maps",
     "regimes",
     "run_grid",
+    "save",
     "simulate",
     "spectrum",
     "sweep",

@@ -13,7 +13,10 @@ import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
+
+if TYPE_CHECKING:  # the commands import the analyses they run lazily (a fast --help)
+    from .analysis.simulation import Result
 
 __all__ = ["OneLineParser", "main", "parse_assignments"]
 
@@ -142,7 +145,7 @@ def _cmd_build(args: argparse.Namespace) -> int:
 
     models = MODELS if args.model == "all" else (args.model,)
     if args.cross_check:
-        from .fmi.cross_check import write_vendor_tree
+        from .fmi.vendor import write_vendor_tree
 
         for d in write_vendor_tree(args.cross_check, models, args.platforms):
             print(d.resolve())
@@ -177,19 +180,20 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _write_time_history(res: object, out: Path, args: argparse.Namespace) -> Path:
+def _write_time_history(res: Result, out: Path, args: argparse.Namespace) -> Path:
     import numpy as np
 
     from .plots import time_history_figure
 
     data = out / "time_history.csv"
-    roles = res.roles  # type: ignore[attr-defined]  # the columns are named by the model that ran
+    roles = res.roles  # the columns are named by the model that ran
     header = ",".join(["t", *roles.state, roles.force or "force", roles.contact or "region"])
-    states = [res.states[n] for n in roles.state] if res.states else [res.x, res.v]  # type: ignore[attr-defined]
-    np.savetxt(data, np.column_stack([res.t, *states, res.mesh_force, res.contact]),  # type: ignore[attr-defined]
+    states = [res.states[n] for n in roles.state] if res.states else [res.x, res.v]
+    np.savetxt(data, np.column_stack([res.t, *states, res.mesh_force, res.contact]),
                delimiter=",", header=header, comments="")
+    res.save(out)
     figure = _save_figure(time_history_figure(res), out / "time_history.png", args)
-    (out / "params.json").write_text(json.dumps(res.params, indent=1, sort_keys=True))  # type: ignore[attr-defined]
+    (out / "params.json").write_text(json.dumps(res.params, indent=1, sort_keys=True))
     return figure
 
 
@@ -388,17 +392,17 @@ def _lle_line(res: object) -> str:
 
 
 def _cmd_panel(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from .analysis.single import panel
+    from .engine.trace import Trace
     from .plots import panel_figure
 
     params = _parameters(args)
     with _run_directory(args, "panel") as out:
         res, motion = panel(params, transient=args.transient, record=args.record, periods=args.periods)
         _save_figure(panel_figure(res, motion.points, motion), out / "panel.png", args)
-        np.savez(out / "panel.npz", t=res.t, x=res.x, v=res.v, mesh_force=res.mesh_force, contact=res.contact,
-                 poincare=motion.points, motion=json.dumps(motion.as_dict()), params=json.dumps(motion.params))
+        tr = res.trace()
+        Trace(tr.columns, {**tr.metadata, "motion": motion.as_dict()}, (Trace({"poincare": motion.points}),)).save(
+            out / "panel.npz", view="Panel")
     print(motion)
     print(Path(args.out) / "panel.png")
     return 0
@@ -657,8 +661,8 @@ def _add_boundary_commands(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser("regimes", help="every boundary curve of a periodic orbit in a box, and its regions",
                        description="Seed continuations along the box edges and interior lines, follow every period "
                                    "doubling, fold and grazing found into a curve, label the regions by the orbit's "
-                                   "state; writes DIR/curves.npz, DIR/curves.csv, DIR/regimes.npz and "
-                                   "DIR/regimes.png.")
+                                   "state; writes DIR/curves.npz, DIR/curves.csv, DIR/regimes.npz, DIR/overlay/ (with "
+                                   "--overlay) and DIR/regimes.png.")
     _add_box(r)
     r.add_argument("--overlay", metavar="DIR/map.npz",
                    help="a brute-force map over P1 x P2 to draw underneath (gearfmu map ... --flanks --out DIR)")
@@ -841,7 +845,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
     from xml.etree import ElementTree
 
     from .fmi.build import MODELS, fmu_path
-    from .fmi.model import Model, load_model
+    from .fmi.fmu import load_model
+    from .fmi.model import Model
 
     target = Path(args.model)
     if target.suffix == ".fmu" or target.is_file():
@@ -908,7 +913,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
 
     b = sub.add_parser("basins", help="basins of attraction over a grid of initial states",
                        description="Run a grid of initial states to their attractors; writes DIR/basins.npz, "
-                                   "DIR/attractors.csv and DIR/basins.png.")
+                                   "DIR/attractors.npz, DIR/attractors.csv and DIR/basins.png.")
     b.add_argument("--x", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"),
                    help="range of the plane's first initial-state parameter (x0)")
     b.add_argument("--v", nargs=2, type=_finite, default=[-1.5, 1.5], metavar=("LO", "HI"),
@@ -925,7 +930,8 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
 
     n = sub.add_parser("census", help="the attractors at every value of a parameter, with basin fractions",
                        description="Multi-start sweep over linspace(START, STOP, NUM), attractors identified at "
-                                   "every value; writes DIR/census.npz, DIR/attractors.csv and DIR/census.png.")
+                                   "every value; writes DIR/census.npz, DIR/attractors.npz, DIR/attractors.csv, "
+                                   "DIR/sweep.npz and DIR/census.png.")
     n.add_argument("param")
     n.add_argument("start", type=_finite)
     n.add_argument("stop", type=_finite)
@@ -967,7 +973,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_cmd_build)
 
     s = sub.add_parser("simulate", help="simulate one run and plot its time history",
-                       description="Simulate SpurGearMesh and write time_history.png/.csv and params.json.")
+                       description="Simulate SpurGearMesh and write time_history.png/.csv/.npz and params.json.")
     s.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
     s.add_argument("--transient", type=NONNEGATIVE, default=200, help="forcing periods skipped (default 200)")
     s.add_argument("--periods", type=POSITIVE, default=20, help="forcing periods recorded (default 20)")

@@ -29,8 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from .fmi.fmu import GearFMU
-from .fmi.model import load_model
+from .fmi.fmu import GearFMU, load_model
 
 __all__ = ["PARAMETER_PLACES", "SCHEMES", "Component", "Connection", "System", "exchange_order", "run",
            "run_fmpy_ssp", "run_libcosim", "ssp_parameter_set", "write_ssp"]

@@ -18,7 +18,8 @@ from .analysis.motion import Motion, motion_label, spectrum  # noqa: E402
 from .analysis.settings import DEFAULT_CHAOS_MARGIN  # noqa: E402
 from .analysis.simulation import Result  # noqa: E402
 from .analysis.sweep import MapResult, SweepResult  # noqa: E402
-from .fmi.model import SYMBOLS, Model, load_model  # noqa: E402
+from .fmi.fmu import load_model
+from .fmi.model import SYMBOLS, Model  # noqa: E402
 
 if TYPE_CHECKING:
     from .analysis.attractors import Basins, Census
@@ -384,7 +385,7 @@ _BIF_STYLE = {"period-doubling": ("^", "C3"), "fold": ("X", "C1"), "neimark-sack
 
 
 def _label_of(name: str, model: Model | None) -> str:
-    from .fmi.model import load_model
+    from .fmi.fmu import load_model
 
     m = model if model is not None else load_model()
     return m.axis_label(name)
@@ -392,7 +393,7 @@ def _label_of(name: str, model: Model | None) -> str:
 
 def _state_label(k: int, model: Model | None) -> str:
     """Axis label of the k-th state component (x, then v for SpurGearMesh)."""
-    from .fmi.model import load_model
+    from .fmi.fmu import load_model
 
     m = model if model is not None else load_model()
     return m.axis_label(m.roles.state[k])

@@ -135,19 +135,10 @@ def _imports_of(tree: ast.AST, me: str, path: Path) -> list[tuple[str, list[str]
     return out
 
 
-#: The circles that lazy imports (from inside a function) still close, each broken at import time; the next
-#: issue's continuation core and FMI-layer split remove them. A new one fails the test.
-KNOWN_LAZY_CIRCLES = [
-    ["gearfmu.analysis.boundaries", "gearfmu.analysis.grazing"],
-    ["gearfmu.fmi.build", "gearfmu.fmi.cross_check", "gearfmu.fmi.documentation", "gearfmu.fmi.model",
-     "gearfmu.reference"],
-]
-
-
 def test_no_import_circle():
-    """No circle among the imports that run when a module is imported; with the lazy ones, only the known."""
+    """No circle among the package's imports: neither those that run when a module is imported nor the lazy ones."""
     assert not _circles(_graph(lazy=False)), _circles(_graph(lazy=False))
-    assert sorted(_circles(_graph(lazy=True))) == sorted(KNOWN_LAZY_CIRCLES)
+    assert not _circles(_graph(lazy=True)), _circles(_graph(lazy=True))
 
 
 def test_no_sys_path_manipulation_in_the_package_tests_or_scenarios():

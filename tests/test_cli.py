@@ -10,6 +10,8 @@ import time
 import numpy as np
 import pytest
 
+from gearfmu.engine.trace import Trace
+
 
 def run(*args, check=True):
     res = subprocess.run([sys.executable, "-m", "gearfmu", *args], capture_output=True, text=True, timeout=600)
@@ -58,8 +60,8 @@ def test_sweep_map_panel_write_their_files(tmp_path):
     assert (tmp_path / "m" / "lle_map.png").stat().st_size > 0
     run("panel", "--set", "s=0.6", "--set", "dT=20", "--out", str(tmp_path / "p"), "--transient", "200")
     assert (tmp_path / "p" / "panel.png").stat().st_size > 0
-    with np.load(tmp_path / "p" / "panel.npz") as z:
-        assert json.loads(str(z["motion"]))["motion"] == "chaotic"
+    panel = Trace.load(tmp_path / "p" / "panel.npz")
+    assert panel.metadata["motion"]["motion"] == "chaotic" and panel.parts[0].columns["poincare"].shape[1] == 2
 
 
 def test_benchmark_runs():

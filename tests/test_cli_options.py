@@ -105,7 +105,7 @@ def _cases() -> list[tuple[str, list[str]]]:
 
 def _set_cases() -> list[tuple[str, list[str]]]:
     """``--set NAME=bad`` for every parameter and input, in the fastest command."""
-    from gearfmu.fmi.model import load_model
+    from gearfmu.fmi.fmu import load_model
 
     names = sorted(v.name for v in load_model().variables.values() if v.settable)
     return [(f"classify --set {name}={kind}", ["classify", *QUICK, "--set", f"{name}={value}"])

@@ -169,7 +169,7 @@ def test_an_ssp_of_fmi3_fmus_with_terminals_and_ssv_files_loads_in_fmpys_ssp_rea
     """fmpy's SSP reader takes it; its SSP simulation and libcosim run FMI 2.0 FMUs only (libcosim #741)."""
     from fmpy.ssp.ssd import find_components, read_ssd
 
-    from gearfmu.fmi.model import load_model
+    from gearfmu.fmi.fmu import load_model
 
     base = drivetrain("loaded")
     system = System([Component(c.name, fmu_path(load_model(c.fmu).name, 3), c.params) for c in base.components],

@@ -11,7 +11,7 @@ from gearfmu.analysis.workers import Classify
 from gearfmu.engine.execution import Execution, make_executor
 from gearfmu.engine.grid import Chunk, run_chunk, run_chunks
 from gearfmu.engine.store import ChunkStore
-from gearfmu.fmi.model import load_model
+from gearfmu.fmi.fmu import load_model
 
 
 def test_settings_validate_and_serialize():

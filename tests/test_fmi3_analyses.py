@@ -5,8 +5,8 @@ import pytest
 
 import gearfmu
 from gearfmu.fmi.build import build_fmu
-from gearfmu.fmi.fmu import GearFMU, Sampler, UnboundedMotion
-from gearfmu.fmi.model import MESH, load_model
+from gearfmu.fmi.fmu import GearFMU, Sampler, UnboundedMotion, load_model
+from gearfmu.fmi.model import MESH
 
 CHAOTIC = {MESH.s: 0.6, MESH.dT: 20.0}
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.fmi.model import load_model
+from gearfmu.fmi.fmu import load_model
 
 LINEAR = {"beta": 0.0, "F": 0.3}  # a damped linear chain: every Lyapunov exponent is -zeta
 

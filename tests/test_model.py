@@ -8,8 +8,8 @@ import pytest
 
 import gearfmu
 from gearfmu.fmi.build import MODELS, fmu_path
-from gearfmu.fmi.fmu import GearFMU
-from gearfmu.fmi.model import MESH, PAIR, Model, load_model
+from gearfmu.fmi.fmu import GearFMU, load_model
+from gearfmu.fmi.model import MESH, PAIR, Model
 
 PACKAGE = Path(gearfmu.__file__).parent
 
@@ -137,7 +137,7 @@ def test_output_dependencies_read_as_fmpy_reads_them():
     from fmpy import read_model_description
 
     from gearfmu.fmi.build import MODELS
-    from gearfmu.fmi.model import load_model
+    from gearfmu.fmi.fmu import load_model
 
     for name in MODELS:
         path = gearfmu.fmu_path(name)

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gearfmu.analysis.probability import probability
+from gearfmu.analysis.probability import Probability, probability
 
 ARGS = ["rattle", "--uncertain", "F_h=uniform:0.02:0.06", "--set", "s=0.1", "--set", "omega_h=1.3", "--method",
         "sample", "--transient", "300", "--record", "32", "--seed", "3"]
@@ -94,8 +94,8 @@ def test_a_cluster_from_the_command_line_that_loses_a_worker_gives_the_local_lab
     _kill_group(procs[1])  # one worker (its nanny and process) dies in the middle of the run
     _, err = p.communicate(timeout=600)
     assert p.returncode == 0, err
-    with np.load(out / "probability.npz") as z:
-        labels, samples = z["labels"], z["samples"]
+    saved = Probability.load(out)
+    labels, samples = saved.labels, saved.samples
     local = probability("rattle", {"F_h": "uniform:0.02:0.06"}, {"s": 0.1, "omega_h": 1.3}, n=2048, jobs=1, **LOCAL)
     assert np.array_equal(samples, local.samples)
     assert np.array_equal(labels, local.labels)

@@ -71,7 +71,7 @@ def test_sweeps_ask_for_the_lyapunov_vectors_only(fmu_file):
 
     res = gearfmu.sweep(MESH.s, [0.3, 0.39], {MESH.dT: 50.0}, transient=50, record=8, jobs=1, fmu=fmu_file,
                         progress=False)
-    from gearfmu.fmi.model import load_model
+    from gearfmu.fmi.fmu import load_model
 
     tangents = load_model(fmu_file).roles.tangents
     assert res.metadata["parameters"][tangents] == 1 and np.isfinite(res.lambda_max).all()

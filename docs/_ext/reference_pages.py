@@ -216,12 +216,15 @@ API_GROUPS = {
     "gearfmu.analysis.boundaries": "Boundaries in two parameters",
     "gearfmu.analysis.regimes": "Boundaries in two parameters",
     "gearfmu.analysis.grazing": "Boundaries in two parameters",
+    "gearfmu.analysis.augmented": "Boundaries in two parameters",
     "gearfmu.analysis.probability": "Probabilities",
     "gearfmu.analysis.probability_map": "Probabilities",
     "gearfmu.fmi.build": "FMUs",
     "gearfmu.fmi.fmu": "FMUs",
     "gearfmu.fmi.model": "FMUs",
     "gearfmu.stiffness": "Your own gear",
+    "gearfmu.results": "Results on disk",
+    "gearfmu.engine.trace": "Results on disk",
 }
 
 

@@ -27,9 +27,10 @@ import numpy as np
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, run_grid
 from ..engine.rundir import require_values, staged
-from ..files import csv_number, save_npz
-from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
-from ..fmi.model import load_model
+from ..engine.trace import Trace, form_of, npz_path
+from ..files import csv_number
+from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file, load_model
+from ..fmi.model import MESH
 from ..fmi.validation import check_result_size, grid_bytes
 from .motion import canonical_cycle
 from .run import flank_name
@@ -242,8 +243,22 @@ class Basins:
         """The provenance (every parameter value, the settings, the FMU's sha256, versions)."""
         return self.grid.metadata
 
+    def forms(self) -> tuple[GridResult, Trace]:
+        """Return the persisted forms: the grid (with each start's attractor id as the field ``attractor``).
+
+        Returns
+        -------
+        grid : GridResult
+            :attr:`grid` with the field ``attractor`` (:attr:`labels`).
+        attractors : Trace
+            The attractors (:func:`attractor_trace`), with :attr:`params` in its metadata.
+        """
+        g = self.grid
+        grid = GridResult(g.axes, {**g.fields, "attractor": self.labels}, g.message, g.metadata)
+        return grid, attractor_trace([(None, a) for a in self.attractors], {"params": self.params})
+
     def save(self, out: str | os.PathLike[str]) -> Path:
-        """Write ``basins.npz`` and ``attractors.csv`` into ``out``.
+        """Write ``basins.npz`` (the grid), ``attractors.npz`` (the attractors) and ``attractors.csv`` into ``out``.
 
         Parameters
         ----------
@@ -257,11 +272,144 @@ class Basins:
         """
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
-        save_npz(d / "basins.npz", {"labels": self.labels, "x_axis": np.ascontiguousarray(self.x),
-                                     "v_axis": np.ascontiguousarray(self.v),
-                                     "metadata": np.array(json.dumps(self.metadata, sort_keys=True))})
+        grid, trace = self.forms()
+        grid.save(d / "basins.npz", view="Basins")
+        trace.save(d / "attractors.npz", view="Attractors")
         _write_attractors(d / "attractors.csv", [(None, a) for a in self.attractors])
         return d
+
+    @classmethod
+    def from_forms(cls, grid: GridResult, attractors: Trace) -> Basins:
+        """Rebuild the basins from their forms (:meth:`forms`).
+
+        Parameters
+        ----------
+        grid : GridResult
+            The grid with the field ``attractor``.
+        attractors : Trace
+            The attractors.
+
+        Returns
+        -------
+        Basins
+            The basins.
+        """
+        fields = dict(grid.fields)
+        labels = fields.pop("attractor")
+        base = GridResult(grid.axes, fields, grid.message, grid.metadata)
+        return cls(labels, [a for _, a in attractors_of(attractors)], base, dict(attractors.metadata["params"]))
+
+    @classmethod
+    def load(cls, out: str | os.PathLike[str]) -> Basins:
+        """Read the basins that :meth:`save` wrote, or a gearfmu 0.1 ``basins.npz`` (its own layout).
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``basins.npz``).
+
+        Returns
+        -------
+        Basins
+            The basins as they were saved.
+
+        Notes
+        -----
+        A gearfmu 0.1 directory holds the labels, the axes and the metadata in ``basins.npz`` and the attractors
+        in ``attractors.csv`` (with their first section point only): the grid comes back with the field
+        ``attractor`` alone, and each attractor with that one point.
+        """
+        f = npz_path(out, "basins")
+        if not form_of(f):
+            return _legacy_basins(f)
+        return cls.from_forms(GridResult.load(f), Trace.load(f.parent / "attractors.npz"))
+
+
+def attractor_trace(rows: Sequence[tuple[float | None, Attractor]], metadata: Mapping[str, Any]) -> Trace:
+    """Return a table of attractors as a :class:`~gearfmu.engine.trace.Trace` (one row per attractor).
+
+    Parameters
+    ----------
+    rows : sequence of (float or None, Attractor)
+        The parameter value each belongs to (None in a basin grid) and the attractor.
+    metadata : mapping
+        Recorded with the table.
+
+    Returns
+    -------
+    Trace
+        Columns ``value``, ``id``, ``motion``, ``period``, ``lambda_max``, ``impacts``, ``fraction``,
+        ``settled_fraction``, ``count`` and ``points`` (each attractor's section points, padded with NaN to the
+        longest; ``count`` of them are its own).
+    """
+    d = max((a.points.shape[1] for _, a in rows if np.ndim(a.points) == 2), default=0)
+    k = max((len(a.points) for _, a in rows), default=0)
+    points = np.full((len(rows), k, d), np.nan)
+    for i, (_, a) in enumerate(rows):
+        points[i, :len(a.points)] = a.points
+    columns = {"value": np.array([np.nan if v is None else v for v, _ in rows], dtype=float),
+               "id": np.array([a.id for _, a in rows], dtype=np.int64),
+               "motion": np.array([a.motion for _, a in rows], dtype=str),
+               "period": np.array([a.period for _, a in rows], dtype=np.int64),
+               "lambda_max": np.array([a.lambda_max for _, a in rows], dtype=float),
+               "impacts": np.array([a.impacts for _, a in rows], dtype=str),
+               "fraction": np.array([a.fraction for _, a in rows], dtype=float),
+               "settled_fraction": np.array([a.settled_fraction for _, a in rows], dtype=float),
+               "count": np.array([len(a.points) for _, a in rows], dtype=np.int64), "points": points}
+    return Trace(columns, dict(metadata))
+
+
+def attractors_of(trace: Trace) -> list[tuple[float | None, Attractor]]:
+    """Return the attractors of a table written by :func:`attractor_trace`.
+
+    Parameters
+    ----------
+    trace : Trace
+        The table.
+
+    Returns
+    -------
+    list of (float or None, Attractor)
+        The parameter value of each (None where the table has none) and the attractor.
+    """
+    c = trace.columns
+    out = []
+    for i in range(len(trace)):
+        value = float(c["value"][i])
+        a = Attractor(int(c["id"][i]), str(c["motion"][i]), int(c["period"][i]), c["points"][i, :int(c["count"][i])],
+                      float(c["lambda_max"][i]), str(c["impacts"][i]), float(c["fraction"][i]),
+                      float(c["settled_fraction"][i]))
+        out.append((None if np.isnan(value) else value, a))
+    return out
+
+
+def _csv_attractors(path: Path) -> list[tuple[float | None, Attractor]]:
+    """Return the attractors of a gearfmu 0.1 ``attractors.csv`` (their first section point only)."""
+    import csv
+
+    def num(text: str) -> float:
+        return float(text) if text else float("nan")
+
+    out = []
+    with open(path, newline="") as fh:
+        for r in csv.DictReader(fh):
+            pts = (np.array([[num(r["section_x"]), num(r["section_v"])]]) if r["section_x"] else np.zeros((0, 2)))
+            a = Attractor(int(r["id"]), r["motion"], int(r["period"]), pts, num(r["lambda_max"]), r["impacts"],
+                          num(r["fraction"]), num(r["settled_fraction"]))
+            out.append((num(r["value"]) if r["value"] else None, a))
+    return out
+
+
+def _legacy_basins(f: Path) -> Basins:
+    """Return the basins of a gearfmu 0.1 directory (``basins.npz`` and ``attractors.csv``)."""
+    with np.load(f, allow_pickle=False) as z:
+        labels, xs, vs = z["labels"], z["x_axis"], z["v_axis"]
+        meta = json.loads(str(z["metadata"]))
+    fixed = dict(meta.get("parameters") or {})
+    initial = load_model(meta["model"]["name"]).roles.initial_state if "model" in meta else (MESH.x0, MESH.v0)
+    px, pv = [n for n in initial if n not in fixed][:2]
+    grid = GridResult((Axis.of(pv, vs), Axis.of(px, xs)), {}, np.full(labels.shape, "", dtype=str), meta)
+    return Basins(labels, [a for _, a in _csv_attractors(f.parent / "attractors.csv")], grid, fixed)
 
 
 def _write_attractors(path: Path, rows: Sequence[tuple[float | None, Attractor]]) -> None:
@@ -414,8 +562,25 @@ class Census:
         """Per value, the share of starts whose runs had not settled by the cap (in no attractor's share)."""
         return np.array([sum(a.fraction for a in row if a.motion == TRANSIENT) for row in self.attractors])
 
+    def forms(self) -> tuple[GridResult, Trace]:
+        """Return the persisted forms: the sweep's grid with each start's attractor id, and the attractors.
+
+        Returns
+        -------
+        grid : GridResult
+            The sweep's grid with the field ``attractor`` (:attr:`labels`, in the grid's (starts, values) order).
+        attractors : Trace
+            The attractors of every value (:func:`attractor_trace`; the column ``row`` is the value's index).
+        """
+        g = self.sweep.grid
+        grid = GridResult(g.axes, {**g.fields, "attractor": np.swapaxes(self.labels, 0, 1)}, g.message, g.metadata)
+        rows = [(float(val), a) for val, row in zip(self.values, self.attractors, strict=True) for a in row]
+        trace = attractor_trace(rows, {"param": self.param})
+        trace.columns["row"] = np.array([i for i, row in enumerate(self.attractors) for _ in row], dtype=np.int64)
+        return grid, trace
+
     def save(self, out: str | os.PathLike[str]) -> Path:
-        """Write ``census.npz`` (labels, fractions per id) and ``attractors.csv``.
+        """Write ``census.npz`` (the grid), ``attractors.npz`` (the attractors) and ``attractors.csv``.
 
         Parameters
         ----------
@@ -429,17 +594,71 @@ class Census:
         """
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
-        ids = sorted({a.id for row in self.attractors for a in row})
-        frac = np.zeros((len(self.values), len(ids)))
-        for i, row in enumerate(self.attractors):
-            for a in row:
-                frac[i, ids.index(a.id)] = a.fraction
-        save_npz(d / "census.npz", {"param": np.array(self.param), "values": self.values, "labels": self.labels,
-                                     "ids": np.array(ids), "fractions": frac,
-                                     "metadata": np.array(json.dumps(self.sweep.metadata, sort_keys=True))})
+        grid, trace = self.forms()
+        grid.save(d / "census.npz", view="Census")
+        trace.save(d / "attractors.npz", view="Attractors")
         _write_attractors(d / "attractors.csv",
                           [(float(val), a) for val, row in zip(self.values, self.attractors, strict=True) for a in row])
         return d
+
+    @classmethod
+    def from_forms(cls, grid: GridResult, attractors: Trace) -> Census:
+        """Rebuild the census from its forms (:meth:`forms`).
+
+        Parameters
+        ----------
+        grid : GridResult
+            The sweep's grid with the field ``attractor``.
+        attractors : Trace
+            The attractors, with the column ``row``.
+
+        Returns
+        -------
+        Census
+            The census.
+        """
+        fields = dict(grid.fields)
+        labels = np.swapaxes(fields.pop("attractor"), 0, 1)
+        sw = SweepResult(GridResult(grid.axes, fields, grid.message, grid.metadata))
+        rows: list[list[Attractor]] = [[] for _ in sw.values]
+        for i, (_, a) in zip(attractors.columns["row"], attractors_of(attractors), strict=True):
+            rows[int(i)].append(a)
+        return cls(sw.param, sw.values, rows, labels, sw)
+
+    @classmethod
+    def load(cls, out: str | os.PathLike[str]) -> Census:
+        """Read the census that :meth:`save` wrote, or a gearfmu 0.1 census directory (its own layout).
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``census.npz``).
+
+        Returns
+        -------
+        Census
+            The census as it was saved.
+
+        Notes
+        -----
+        A gearfmu 0.1 directory holds the labels in ``census.npz``, the sweep in ``sweep.npz`` and the attractors
+        in ``attractors.csv`` (with their first section point only): each attractor comes back with that one point.
+        """
+        f = npz_path(out, "census")
+        if not form_of(f):
+            return _legacy_census(f)
+        return cls.from_forms(GridResult.load(f), Trace.load(f.parent / "attractors.npz"))
+
+
+def _legacy_census(f: Path) -> Census:
+    """Return the census of a gearfmu 0.1 directory (``census.npz``, ``sweep.npz`` and ``attractors.csv``)."""
+    with np.load(f, allow_pickle=False) as z:
+        labels, values = z["labels"], z["values"]
+    sw = SweepResult.load(f.parent / "sweep.npz")
+    rows: list[list[Attractor]] = [[] for _ in values]
+    for value, a in _csv_attractors(f.parent / "attractors.csv"):
+        rows[int(np.argmin(np.abs(values - float(value or 0.0))))].append(a)
+    return Census(sw.param, values, rows, labels, sw)
 
 
 def _match(prev: list[Attractor], cur: list[dict[str, Any]], next_id: int) -> tuple[list[int], int]:

@@ -52,10 +52,22 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from ..engine.trace import Trace, form_of, npz_path
 from ..fmi.fmu import FMULike, GearFMU, instance
+from .augmented import (
+    SIGN,
+    Augmented,
+    Evaluation,
+    LinearLimit,
+    correct,
+    growth_start,
+    null_vector,
+)
+from .grazing import GrazingScaling, grazing_scaling
 from .orbits import (
     GRAZING_TESTS,
     Bifurcation,
@@ -69,15 +81,10 @@ from .orbits import (
 )
 from .settings import Settings
 
-__all__ = ["BIFURCATION_KINDS", "GROWTH_TESTS", "Augmented", "Curve", "LinearLimit", "SpecialPoint", "boundary",
-           "curve_from_special", "growth_seeds", "load_curves", "save_curves"]
+__all__ = ["BIFURCATION_KINDS", "Curve", "SpecialPoint", "boundary", "curve_from_special", "load_curves", "save_curves"]
 
 #: The kinds of :func:`boundary`.
 BIFURCATION_KINDS = ("period-doubling", "fold", "grazing", "nonsmooth-fold", "growth")
-#: The conditions of a ``growth`` curve: the linear both-flank system's multiplier at +1 (its harmonic
-#: parametric-resonance tongue) or at −1 (its subharmonic tongue).
-GROWTH_TESTS = {"growth": -1.0, "growth subharmonic": 1.0}
-_SIGN = {"period-doubling": 1.0, "fold": -1.0, **GROWTH_TESTS}  # M + sign·I is singular on the curve
 _STALL = 50  # a curve whose parameters move less than 1e-3 of the box over this many points has stalled
 
 
@@ -174,7 +181,7 @@ class Curve:
     stopped: tuple[str, str] = ("", "")
     start: int = 0
     params: dict[str, float] = field(default_factory=dict)
-    scaling: object | None = None
+    scaling: GrazingScaling | None = None
 
     @property
     def label(self) -> str:
@@ -188,432 +195,46 @@ class Curve:
     def __len__(self) -> int:
         return len(self.p1)
 
-
-# ------------------------------------------------------------------------------------------ defining system
-
-
-@dataclass
-class _State:
-    """One evaluation of the defining system at y = (z, u)."""
-
-    y: np.ndarray
-    F: np.ndarray
-    J: np.ndarray
-    M: np.ndarray
-    lo: float
-    hi: float
-    b: float
-
-    def tests(self, d: int) -> dict[str, float]:
-        eye = np.eye(len(self.M))
-        return {"period-doubling": float(np.linalg.det(self.M + eye)), "fold": float(np.linalg.det(self.M - eye)),
-                **grazing_tests(self.lo, self.hi, self.b)}
-
-    def multipliers(self) -> np.ndarray:
-        mu = np.linalg.eigvals(self.M).astype(complex)
-        return mu[np.argsort(-np.abs(mu))]
-
-
-def _bordered(M: np.ndarray, sign: float, border: tuple[np.ndarray, np.ndarray]) -> float:  # noqa: N803
-    """Return g of the minimally augmented system [[M + sign·I, b], [cᵀ, 0]] [w; g] = [0; 1]."""
-    bb, cc = border
-    n = len(M)
-    A = np.zeros((n + 1, n + 1))
-    A[:n, :n] = M + sign * np.eye(n)
-    A[:n, n], A[n, :n] = bb, cc
-    rhs = np.zeros(n + 1)
-    rhs[n] = 1.0
-    return float(np.linalg.solve(A, rhs)[n])
-
-
-class Augmented:
-    """The periodic-orbit equations plus one bifurcation condition, in k scaled parameters.
-
-    With k = 1 the system is square (a bifurcation point on a line: :meth:`solve`); with k = 2 its solutions
-    form a curve (:func:`boundary`).
-
-    Parameters
-    ----------
-    sh : Shooter
-        The n-fold map.
-    names : sequence of str
-        The k free parameters.
-    box : sequence of (lo, hi)
-        Their scaling: u = (p − lo)/(hi − lo).
-    test : str
-        ``"period-doubling"``, ``"fold"`` or a key of :data:`GRAZING_TESTS`.
-    """
-
-    def __init__(self, sh: Shooter, names: Sequence[str], box: Sequence[tuple[float, float]], test: str) -> None:
-        for n in names:
-            if n not in sh.params:
-                raise KeyError(f"{n!r} is not a parameter of {sh.model.name}")
-        if test not in _SIGN and test not in GRAZING_TESTS:
-            raise ValueError(f"unknown condition {test!r}: use period-doubling, fold or one of {list(GRAZING_TESTS)}")
-        self.sh, self.names, self.test = sh, tuple(names), test
-        self.lo = np.array([float(b[0]) for b in box])
-        self.span = np.array([float(b[1]) - float(b[0]) for b in box])
-        if np.any(~(self.span > 0)):
-            raise ValueError(f"every box side needs lo < hi, got {list(box)}")
-        self.d = len(sh.state_names)
-        self.border: tuple[np.ndarray, np.ndarray] | None = None
-        self.origin: Bifurcation | None = None  # the bifurcation of a branch the curve started from
-        self.transient = 500  # periods of the transient whose end guesses an orbit at a (p1, p2) guess
-
-    def p(self, u: np.ndarray) -> np.ndarray:
-        """Return the parameter values of scaled values u.
-
-        Parameters
-        ----------
-        u : ndarray
-            Scaled parameter values (the box mapped to the unit square).
+    def trace(self) -> Trace:
+        """Return the curve as its persisted form: one row per point of the curve.
 
         Returns
         -------
-        ndarray
-            The parameter values.
+        Trace
+            Columns ``p1``, ``p2``, ``points``, ``multipliers``, ``extremes``, ``impacts``; the rest in its
+            metadata (the special points and the grazing scaling as JSON-ready records).
         """
-        return self.lo + np.asarray(u, dtype=float) * self.span
+        columns = {"p1": self.p1, "p2": self.p2, "points": self.points, "multipliers": self.multipliers,
+                   "extremes": self.extremes, "impacts": self.impacts.astype(str)}
+        meta = {"kind": self.kind, "names": list(self.names), "period": self.period, "test": self.test,
+                "flank": self.flank, "stopped": list(self.stopped), "start": self.start, "params": self.params,
+                "special": [_special_dict(s) for s in self.special],
+                "scaling": self.scaling.as_dict() if self.scaling is not None else None}
+        return Trace(columns, meta)
 
-    def u(self, p: Sequence[float]) -> np.ndarray:
-        """Return the scaled values of parameter values p.
+    @classmethod
+    def from_trace(cls, trace: Trace) -> Curve:
+        """Rebuild a curve from its persisted form (:meth:`trace`).
 
         Parameters
         ----------
-        p : sequence of float
-            Parameter values.
+        trace : Trace
+            The form.
 
         Returns
         -------
-        ndarray
-            The scaled values.
+        Curve
+            The curve.
         """
-        return (np.asarray(p, dtype=float) - self.lo) / self.span
-
-    def params(self, u: np.ndarray) -> dict[str, float]:
-        """Return every parameter at scaled values u.
-
-        Parameters
-        ----------
-        u : ndarray
-            Scaled parameter values (the box mapped to the unit square).
-
-        Returns
-        -------
-        dict
-            Every parameter by name, the two at ``u``.
-        """
-        return self.sh.with_params(dict(zip(self.names, map(float, self.p(u)), strict=True)))
-
-    def set_border(self, M: np.ndarray) -> None:  # noqa: N803 - M: the monodromy matrix
-        """Take the bordering vectors of the μ = ∓1 condition from M (the last accepted point).
-
-        Parameters
-        ----------
-        M : ndarray
-            The state-transition matrix over n periods at that point.
-        """
-        if self.test in _SIGN:
-            U, _, Vt = np.linalg.svd(M + _SIGN[self.test] * np.eye(len(M)))
-            self.border = (U[:, -1].copy(), Vt[-1].copy())
-
-    def condition(self, M: np.ndarray, lo: float, hi: float, b: float) -> float:  # noqa: N803
-        """Return g: 0 on the bifurcation.
-
-        Parameters
-        ----------
-        M : ndarray
-            The state-transition matrix over n periods.
-        lo, hi : float
-            The orbit's smallest and largest x.
-        b : float
-            The clearance b'.
-
-        Returns
-        -------
-        float
-            The defining condition g (0 on the curve).
-        """
-        if self.test in GRAZING_TESTS:
-            return GRAZING_TESTS[self.test].value(lo, hi, b)
-        if self.border is None:
-            self.set_border(M)
-        return _bordered(M, _SIGN[self.test], self.border)  # type: ignore[arg-type]
-
-    def evaluate(self, y: np.ndarray) -> _State:
-        """Return the residual [P^n(z) − z, g] and its Jacobian in (z, u) at y = (z, u).
-
-        ∂P/∂z is the FMU's state-transition matrix; the other derivatives are forward differences (step 1e-7,
-        relative for z): the Jacobian steers Newton and the predictor only, the residual alone decides
-        where a point lies. One flow per state component and parameter besides the point's own.
-
-        Parameters
-        ----------
-        y : ndarray
-            The unknowns: the section point z and the scaled parameters u.
-
-        Returns
-        -------
-        _State
-            The residual, its Jacobian and what the flow gave on the way (STM, extremes, b').
-        """
-        d, k = self.d, len(self.names)
-        z, u = y[:d], y[d:]
-        pz, M, (lo, hi), b = self.sh.flow(z, self.params(u))
-        g0 = self.condition(M, lo, hi, b)
-        J = np.zeros((d + 1, d + k))
-        J[:d, :d] = M - np.eye(d)
-        for i in range(d):
-            h = 1e-7 * max(1.0, abs(float(z[i])))
-            e = np.zeros(d)
-            e[i] = h
-            J[d, i] = (self.condition(*self._flow_data(z + e, u)) - g0) / h
-        for j in range(k):
-            h = 1e-7
-            e = np.zeros(k)
-            e[j] = h
-            fp, Mp, (lp, hp), bp = self.sh.flow(z, self.params(u + e))
-            J[:d, d + j] = (fp - pz) / h
-            J[d, d + j] = (self.condition(Mp, lp, hp, bp) - g0) / h
-        return _State(y.copy(), np.append(pz - z, g0), J, M, lo, hi, b)
-
-    def _flow_data(self, z: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, float, float, float]:
-        _, M, (lo, hi), b = self.sh.flow(z, self.params(u))
-        return M, lo, hi, b
-
-    def solve(self, y: np.ndarray, tol: float, fixed: dict[int, float] | None = None, max_iter: int = 30
-              ) -> _State:
-        """Solve the system by Newton with the parameters in ``fixed`` (index → scaled value) held.
-
-        Square once k − len(fixed) = 1. Iterates until the residual is below ``tol`` and then polishes
-        with up to two more steps while the step shrinks.
-
-        Parameters
-        ----------
-        y : ndarray
-            The starting unknowns (z, u).
-        tol : float
-            Residual tolerance.
-        fixed : dict, optional
-            Index of a scaled parameter → its held value.
-        max_iter : int
-            Newton iterations before giving up.
-
-        Returns
-        -------
-        _State
-            The converged point.
-
-        Raises
-        ------
-        OrbitError
-            No convergence within ``max_iter`` iterations, or a singular Jacobian.
-        """
-        d, k = self.d, len(self.names)
-        y = np.array(y, dtype=float)
-        fixed = fixed or {}
-        for j, v in fixed.items():
-            y[d + j] = v
-        free = [i for i in range(d + k) if i - d not in fixed]
-        if len(free) != d + 1:
-            raise ValueError(f"solve needs exactly one free parameter, got {len(free) - d}")
-        last, polish = math.inf, 0
-        for _ in range(max_iter):
-            st = self.evaluate(y)
-            res = float(np.max(np.abs(st.F)))
-            if res <= tol * max(1.0, float(np.max(np.abs(y)))):
-                polish += 1
-                if polish > 2:
-                    return st
-            dy = np.linalg.solve(st.J[:, free], -st.F)
-            step = float(np.max(np.abs(dy)))
-            if polish and step >= last:
-                return st
-            last = step
-            y[free] = y[free] + dy
-        raise OrbitError(f"no {self.test} point near {self.params(y[d:])!r} within {max_iter} Newton steps")
-
-
-class LinearLimit(Augmented):
-    """The growth condition: the linear both-flank system's monodromy with a multiplier at ±1.
-
-    The same interface as :class:`Augmented` with no orbit unknowns (d = 0): y is the scaled parameters
-    alone. The linear system is the model with its clearance closed (b' = 0: ``b = 0`` and ``gamma = 0``),
-    whose state-transition matrix over n periods is its monodromy from any state.
-
-    Parameters
-    ----------
-    sh : Shooter
-        The stroboscopic map of the model.
-    names : sequence of str
-        The two parameters.
-    box : sequence of (float, float)
-        Their ranges.
-    test : str
-        A key of :data:`GROWTH_TESTS`: ``"growth"`` (μ = +1) or ``"growth subharmonic"`` (μ = −1).
-    """
-
-    def __init__(self, sh: Shooter, names: Sequence[str], box: Sequence[tuple[float, float]], test: str) -> None:
-        if test not in GROWTH_TESTS:
-            raise ValueError(f"unknown growth condition {test!r}: use one of {', '.join(GROWTH_TESTS)}")
-        from ..fmi.model import MESH
-
-        for name in (MESH.b, MESH.gamma):
-            if name not in sh.params:
-                raise TypeError(f"{sh.model.name} has no {name}: its clearance cannot be closed for the linear limit")
-        super().__init__(sh, names, box, test)
-        self.closed = {MESH.b: 0.0, MESH.gamma: 0.0}
-        self.d = 0
-        self.z = np.zeros(len(sh.state_names))
-        self.z[0] = 1.0
-
-    def params(self, u: np.ndarray) -> dict[str, float]:
-        """Return every parameter at scaled values u, with the clearance closed.
-
-        Parameters
-        ----------
-        u : ndarray
-            Scaled parameter values (the box mapped to the unit square).
-
-        Returns
-        -------
-        dict
-            Every parameter by name, with ``b = 0`` and ``gamma = 0``.
-        """
-        return {**super().params(u), **self.closed}
-
-    def monodromy(self, u: np.ndarray) -> np.ndarray:
-        """Return the linear system's state-transition matrix over n periods at scaled values u.
-
-        Parameters
-        ----------
-        u : ndarray
-            Scaled parameter values (the box mapped to the unit square).
-
-        Returns
-        -------
-        ndarray
-            The monodromy matrix.
-        """
-        return self.sh.flow(self.z, self.params(u))[1]
-
-    def evaluate(self, y: np.ndarray) -> _State:
-        """Return the residual [g] and its Jacobian in u at y = u.
-
-        Parameters
-        ----------
-        y : ndarray
-            The scaled parameters.
-
-        Returns
-        -------
-        _State
-            The residual and its Jacobian.
-        """
-        k = len(self.names)
-        M = self.monodromy(y)
-        J = np.zeros((1, k))
-        for j in range(k):
-            e = np.zeros(k)
-            e[j] = 1e-6
-            gp, gm = (self.condition(self.monodromy(y + sg * e), 0, 0, 0) for sg in (1.0, -1.0))
-            J[0, j] = (gp - gm) / 2e-6
-        return _State(np.array(y, dtype=float), np.array([self.condition(M, 0, 0, 0)]), J, M, math.nan, math.nan,
-                      math.nan)
-
-
-def growth_seeds(sys: LinearLimit, samples: int = 200) -> list[tuple[float, float]]:
-    """Return the points on the box's edges where the growth condition changes sign (located by bisection).
-
-    Parameters
-    ----------
-    sys : LinearLimit
-        The growth condition over the box.
-    samples : int
-        Points per edge where the sign is sampled.
-
-    Returns
-    -------
-    list of (float, float)
-        The seeds, in parameter values.
-    """
-    out = []
-    sign = _SIGN[sys.test]
-    for j in range(2):
-        for edge in (0.0, 1.0):
-            t = np.linspace(0.0, 1.0, samples)
-            u = np.zeros((samples, 2))
-            u[:, j], u[:, 1 - j] = t, edge
-            g = [float(np.linalg.det(sys.monodromy(v) + sign * np.eye(len(sys.z)))) for v in u]
-            for i in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
-                a, b, ga = float(t[i]), float(t[i + 1]), g[i]
-                for _ in range(50):
-                    m = 0.5 * (a + b)
-                    v = np.array([m, edge]) if j == 0 else np.array([edge, m])
-                    gm = float(np.linalg.det(sys.monodromy(v) + sign * np.eye(len(sys.z))))
-                    a, b, ga = (m, b, gm) if (gm > 0) == (ga > 0) else (a, m, ga)
-                v = np.array([0.5 * (a + b), edge]) if j == 0 else np.array([edge, 0.5 * (a + b)])
-                out.append(tuple(float(x) for x in sys.p(v)))
-    return out
-
-
-def _growth_start(sys: LinearLimit, p: list[float], opts: ContinuationOptions) -> _State:
-    """Return the growth point nearest the guess on the lines through it along p1, then p2."""
-    sign = _SIGN[sys.test]
-    u0 = sys.u(p)
-    for j in range(2):
-        t = np.linspace(0.0, 1.0, 201)
-        u = np.tile(u0, (len(t), 1))
-        u[:, j] = t
-        g = np.array([float(np.linalg.det(sys.monodromy(v) + sign * np.eye(len(sys.z)))) for v in u])
-        hits = np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)
-        if len(hits):
-            i = int(hits[np.argmin(np.abs(t[hits] - u0[j]))])
-            y = u[i] + (u[i + 1] - u[i]) * g[i] / (g[i] - g[i + 1])
-            sys.set_border(sys.monodromy(y))
-            return sys.solve(y, opts.tol, {1 - j: float(u0[1 - j])})
-    mu = "+1" if sign < 0 else "-1"
-    raise OrbitError(f"no {sys.test} on the lines through {p} in the box: the linear system's multiplier {mu} "
-                     "is not crossed there")
-
-
-def _null(J: np.ndarray, prev: np.ndarray | None) -> np.ndarray:  # noqa: N803
-    t = np.linalg.svd(J)[2][-1]
-    if prev is not None and float(t @ prev) < 0:
-        t = -t
-    return t / np.linalg.norm(t)
-
-
-def _correct(sys: Augmented, y0: np.ndarray, t0: np.ndarray, sigma: float, tol: float, max_iter: int = 10
-             ) -> _State | None:
-    """Newton on [F(y), t0·(y − y0) − sigma] = 0 from the predictor y0 + sigma·t0 (None: it failed)."""
-    y = y0 + sigma * t0
-    polish = 0
-    for _ in range(max_iter):
-        try:
-            st = sys.evaluate(y)
-        except (OrbitError, ValueError, np.linalg.LinAlgError):  # no orbit, or a parameter out of range
-            return None
-        G = np.append(st.F, float(t0 @ (y - y0)) - sigma)
-        if np.max(np.abs(G)) <= tol * max(1.0, float(np.max(np.abs(y)))):
-            polish += 1
-            if polish > 1:
-                return st
-        try:
-            dy = np.linalg.solve(np.vstack([st.J, t0]), -G)
-        except np.linalg.LinAlgError:
-            return None
-        if polish and np.max(np.abs(dy)) > 1e-6:
-            return None
-        y = y + dy
-    return None
+        c, m = trace.columns, trace.metadata
+        return _curve(m, c["p1"], c["p2"], c["points"], c["multipliers"], c["extremes"], c["impacts"])
 
 
 # ------------------------------------------------------------------------------------------------ starting
 
 
 def _start_point(sys: Augmented, start: object, kind: str, test: str | None, period: int, g: GearFMU,
-                 opts: ContinuationOptions) -> tuple[_State, str]:
+                 opts: ContinuationOptions) -> tuple[Evaluation, str]:
     """Return the first point on the curve and its condition, from a Bifurcation, a SpecialPoint or a guess."""
     if isinstance(start, (Bifurcation, SpecialPoint)):
         cond, free = _condition_of(sys, start, kind, test)
@@ -640,9 +261,9 @@ def _condition_of(sys: Augmented, start: Bifurcation | SpecialPoint, kind: str, 
 
 
 def _refine(sys: Augmented, z: np.ndarray, p: list[float], cond: str, kind: str, free: int,
-            opts: ContinuationOptions) -> tuple[_State, str]:
+            opts: ContinuationOptions) -> tuple[Evaluation, str]:
     """Return the start point solved from (z, p), with one parameter held (the other first, then this one)."""
-    sys.test = cond if cond in GRAZING_TESTS or cond in _SIGN else kind
+    sys.test = cond if cond in GRAZING_TESTS or cond in SIGN else kind
     u = sys.u(p)
     y = np.concatenate([z, u])
     sys.set_border(sys.sh.flow(z, sys.params(u))[1])
@@ -654,7 +275,7 @@ def _refine(sys: Augmented, z: np.ndarray, p: list[float], cond: str, kind: str,
 
 
 def _from_guess(sys: Augmented, p: list[float], kind: str, test: str | None, period: int, g: GearFMU,
-                opts: ContinuationOptions) -> tuple[_State, str]:
+                opts: ContinuationOptions) -> tuple[Evaluation, str]:
     """Return the bifurcation nearest the guess by one-parameter continuations along p1, then p2, through it."""
     box = [(float(lo), float(lo + sp)) for lo, sp in zip(sys.lo, sys.span, strict=True)]
     best: tuple[float, Bifurcation] | None = None
@@ -704,7 +325,7 @@ def _period_collapse(sh: Shooter, z: np.ndarray, params: dict[str, float]) -> in
     return None
 
 
-def _tests(sys: Augmented, st: _State, t: np.ndarray) -> dict[str, float]:
+def _tests(sys: Augmented, st: Evaluation, t: np.ndarray) -> dict[str, float]:
     # a growth curve has no orbit: the multiplier tests there are its own condition's
     out = {} if isinstance(sys, LinearLimit) else {k: v for k, v in st.tests(sys.d).items() if k != sys.test}
     for j, n in enumerate(sys.names):
@@ -712,8 +333,8 @@ def _tests(sys: Augmented, st: _State, t: np.ndarray) -> dict[str, float]:
     return out
 
 
-def _locate_special(sys: Augmented, a: _State, ta: np.ndarray, sigma: float, key: str, fa: float, fb: float,
-                    opts: ContinuationOptions) -> tuple[_State, np.ndarray]:
+def _locate_special(sys: Augmented, a: Evaluation, ta: np.ndarray, sigma: float, key: str, fa: float, fb: float,
+                    opts: ContinuationOptions) -> tuple[Evaluation, np.ndarray]:
     """Regula falsi (Illinois) on the arclength from a for the zero of test ``key``."""
     lo, hi, f_lo, f_hi, side = 0.0, sigma, fa, fb, 0
     best, tb, p_prev = a, ta, np.full(len(sys.names), np.inf)
@@ -721,10 +342,10 @@ def _locate_special(sys: Augmented, a: _State, ta: np.ndarray, sigma: float, key
         mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
         if not lo < mid < hi:
             mid = 0.5 * (lo + hi)
-        st = _correct(sys, a.y, ta, mid, opts.tol)
+        st = correct(sys, a.y, ta, mid, opts.tol)
         if st is None:
             break
-        best, tb = st, _null(st.J, ta)
+        best, tb = st, null_vector(st.J, ta)
         f = _tests(sys, st, tb)[key]
         p_now = sys.p(st.y[sys.d:])
         if f == 0.0 or float(np.max(np.abs(p_now - p_prev))) <= opts.locate_tol:
@@ -739,7 +360,7 @@ def _locate_special(sys: Augmented, a: _State, ta: np.ndarray, sigma: float, key
     return best, tb
 
 
-def _special(sys: Augmented, key: str, st: _State, index: int) -> SpecialPoint:
+def _special(sys: Augmented, key: str, st: Evaluation, index: int) -> SpecialPoint:
     p = sys.p(st.y[sys.d:])
     if key.startswith("turning "):
         kind, test, detail = "turning", key.split(" ", 1)[1], f"the curve turns back in {key.split(' ', 1)[1]}"
@@ -751,8 +372,8 @@ def _special(sys: Augmented, key: str, st: _State, index: int) -> SpecialPoint:
                         sys.sh.n, index)
 
 
-def _step(sys: Augmented, a: _State, t: np.ndarray, ds: float, opts: ContinuationOptions
-          ) -> tuple[_State | None, float, int]:
+def _step(sys: Augmented, a: Evaluation, t: np.ndarray, ds: float, opts: ContinuationOptions
+          ) -> tuple[Evaluation | None, float, int]:
     """Return the next point, its step and the tries.
 
     ds is halved until the corrector converges; then a few longer jumps are tried (across a non-smooth
@@ -761,18 +382,18 @@ def _step(sys: Augmented, a: _State, t: np.ndarray, ds: float, opts: Continuatio
     tries = 0
     while ds >= opts.min_step:
         tries += 1
-        b = _correct(sys, a.y, t, ds, opts.tol)
+        b = correct(sys, a.y, t, ds, opts.tol)
         if b is not None:
             return b, ds, tries
         ds *= 0.5
     for jump in (1e-3, 3e-3, 1e-2):
-        b = _correct(sys, a.y, t, jump, opts.tol)
+        b = correct(sys, a.y, t, jump, opts.tol)
         if b is not None:
             return b, jump, tries + 1
     return None, ds, tries
 
 
-def _failed(sys: Augmented, a: _State, index: int, special: list[tuple[int, SpecialPoint]]) -> str:
+def _failed(sys: Augmented, a: Evaluation, index: int, special: list[tuple[int, SpecialPoint]]) -> str:
     """Why the corrector stopped at a; at a grazing of the orbit (the usual reason) mark it as a special point."""
     p = sys.p(a.y[sys.d:])
     where = f"{sys.names[0]} = {p[0]:.9g}, {sys.names[1]} = {p[1]:.9g}"
@@ -785,7 +406,7 @@ def _failed(sys: Augmented, a: _State, index: int, special: list[tuple[int, Spec
     return f"corrector failed at {where}"
 
 
-def _specials(sys: Augmented, a: _State, ta: np.ndarray, b: _State, tb: np.ndarray, ds: float, index: int,
+def _specials(sys: Augmented, a: Evaluation, ta: np.ndarray, b: Evaluation, tb: np.ndarray, ds: float, index: int,
               opts: ContinuationOptions) -> list[tuple[int, SpecialPoint]]:
     """Return the special points between consecutive points a and b (a cusp where the curve turns in both)."""
     fa, fb = _tests(sys, a, ta), _tests(sys, b, tb)
@@ -806,10 +427,10 @@ def _specials(sys: Augmented, a: _State, ta: np.ndarray, b: _State, tb: np.ndarr
 
 
 @dataclass
-class _Walk:
+class Direction:
     """The points of one direction of a curve."""
 
-    states: list[_State]
+    states: list[Evaluation]
     special: list[tuple[int, SpecialPoint]]
     stopped: str
 
@@ -819,7 +440,7 @@ def _inside(sys: Augmented, y: np.ndarray) -> bool:
     return bool(np.all(u >= -1e-12) and np.all(u <= 1 + 1e-12))
 
 
-def _to_edge(sys: Augmented, a: _State, b: _State, opts: ContinuationOptions) -> _State | None:
+def _to_edge(sys: Augmented, a: Evaluation, b: Evaluation, opts: ContinuationOptions) -> Evaluation | None:
     """Return the point where the curve leaves the box between a (inside) and b (outside)."""
     ua, ub = a.y[sys.d:], b.y[sys.d:]
     for j in range(len(ua)):
@@ -833,8 +454,8 @@ def _to_edge(sys: Augmented, a: _State, b: _State, opts: ContinuationOptions) ->
     return None
 
 
-def _walk(sys: Augmented, first: _State, t: np.ndarray, opts: ContinuationOptions, ds: float, ds_max: float,
-          home: np.ndarray | None) -> _Walk:
+def _walk(sys: Augmented, first: Evaluation, t: np.ndarray, opts: ContinuationOptions, ds: float, ds_max: float,
+          home: np.ndarray | None) -> Direction:
     """Follow the curve from ``first`` along tangent t until it stops."""
     a, states, special = first, [first], []
     stopped = "max points"
@@ -844,7 +465,7 @@ def _walk(sys: Augmented, first: _State, t: np.ndarray, opts: ContinuationOption
         if b is None:
             stopped = _failed(sys, a, len(states), special)
             break
-        tb = _null(b.J, t)
+        tb = null_vector(b.J, t)
         special += _specials(sys, a, t, b, tb, ds, len(states), opts)
         if not _inside(sys, b.y):
             edge = _to_edge(sys, a, b, opts)
@@ -874,7 +495,7 @@ def _walk(sys: Augmented, first: _State, t: np.ndarray, opts: ContinuationOption
         a, t = b, tb
         if tries == 1:
             ds = min(ds_max, ds * opts.growth)
-    return _Walk(states, special, stopped)
+    return Direction(states, special, stopped)
 
 
 def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, float] | None = None, *,
@@ -940,7 +561,7 @@ def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, fl
         if kind == "growth":
             test = "growth subharmonic" if tongue == "subharmonic" else "growth"
             sys: Augmented = LinearLimit(sh, (p1, p2), box, test)
-            first = _growth_start(sys, _plane_point(start, p1, p2), opts)
+            first = growth_start(sys, _plane_point(start, p1, p2), opts)
         else:
             sys = Augmented(sh, (p1, p2), box, kind if kind != "grazing" else (grazing or "grazing free"))
             if settings is not None:
@@ -954,10 +575,8 @@ def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, fl
     return curve
 
 
-def _scaling(origin: Bifurcation, g: GearFMU) -> object | None:
+def _scaling(origin: Bifurcation, g: GearFMU) -> GrazingScaling | None:
     """Return the grazing scaling at the curve's start, or None where an orbit near it cannot be found."""
-    from .grazing import grazing_scaling
-
     try:
         return grazing_scaling(origin, fmu=g)
     except (OrbitError, np.linalg.LinAlgError):
@@ -1022,14 +641,14 @@ def curve_from_special(point: SpecialPoint, kind: str, p1: str, p2: str, params:
     return boundary(kind, p1, p2, point, params, grazing=grazing, period=point.period, **options)  # type: ignore[arg-type]
 
 
-def _follow(sys: Augmented, first: _State, kind: str, test: str, opts: ContinuationOptions) -> Curve:
+def _follow(sys: Augmented, first: Evaluation, kind: str, test: str, opts: ContinuationOptions) -> Curve:
     ds = opts.step or 1.0 / 200.0
     ds_max = opts.max_step or 1.0 / 50.0
-    t = _null(first.J, None)
+    t = null_vector(first.J, None)
     home = first.y[sys.d:].copy()
     fwd = _walk(sys, first, t, opts, ds, ds_max, home)
     closed = fwd.stopped.startswith("closed")
-    bwd = _Walk([first], [], "closed: the curve returned to its start") if closed else \
+    bwd = Direction([first], [], "closed: the curve returned to its start") if closed else \
         _walk(sys, first, -t, opts, ds, ds_max, None)
     states = bwd.states[:0:-1] + fwd.states
     nb = len(bwd.states) - 1
@@ -1039,7 +658,7 @@ def _follow(sys: Augmented, first: _State, kind: str, test: str, opts: Continuat
     return _assemble(sys, states, kind, test, [sp for _, sp in special], (bwd.stopped, fwd.stopped), nb)
 
 
-def _assemble(sys: Augmented, states: list[_State], kind: str, test: str, special: list[SpecialPoint],
+def _assemble(sys: Augmented, states: list[Evaluation], kind: str, test: str, special: list[SpecialPoint],
               stopped: tuple[str, str], start: int) -> Curve:
     sh, d = sys.sh, sys.d
     p = np.array([sys.p(st.y[d:]) for st in states])
@@ -1071,7 +690,7 @@ def _mu_fields(mu: np.ndarray) -> list[str]:
 
 
 def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") -> Path:
-    """Write ``<name>.npz`` (every array of every curve, ``curve<k>_*``) and ``<name>.csv`` into ``out``.
+    """Write ``<name>.npz`` (a :class:`~gearfmu.engine.trace.Trace` whose parts are the curves) and ``<name>.csv``.
 
     The CSV has one row per curve point (curve, kind, test, period, p1, p2, the first section point's state
     components in the model's order — x, v for SpurGearMesh —, the multipliers) and, after the points, one
@@ -1089,26 +708,15 @@ def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") 
     Returns
     -------
     Path
-        The ``.npz`` file.
+        The directory.
     """
     import csv
-    import json
 
-    from ..files import csv_number, save_npz
+    from ..files import csv_number
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)
-    arrays: dict[str, np.ndarray] = {"count": np.array(len(curves))}
-    for k, c in enumerate(curves):
-        pre = f"curve{k}_"
-        arrays.update({pre + "p1": c.p1, pre + "p2": c.p2, pre + "points": c.points, pre + "multipliers": c.multipliers,
-                       pre + "extremes": c.extremes, pre + "impacts": c.impacts.astype("U8"),
-                       pre + "meta": np.array(json.dumps({
-                           "kind": c.kind, "names": list(c.names), "period": c.period, "test": c.test,
-                           "flank": c.flank, "stopped": list(c.stopped), "start": c.start, "params": c.params,
-                           "special": [_special_dict(s) for s in c.special],
-                           "scaling": c.scaling.as_dict() if c.scaling is not None else None}))})
-    save_npz(d / f"{name}.npz", arrays)
+    Trace({}, {}, tuple(c.trace() for c in curves)).save(d / f"{name}.npz", view="Curves")
     with open(d / f"{name}.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["curve", "point", "row", "kind", "test", "period", "p1_name", "p1", "p2_name", "p2", "state_0",
@@ -1131,8 +739,19 @@ def _special_dict(s: SpecialPoint) -> dict[str, object]:
             "detail": s.detail, "period": s.period, "index": s.index}
 
 
+def _curve(meta: Mapping[str, Any], *arrays: np.ndarray) -> Curve:
+    """Return the curve of its metadata and its arrays (p1, p2, points, multipliers, extremes, impacts)."""
+    special = [SpecialPoint(s["kind"], s["p1"], s["p2"], np.array(s["point"], dtype=float),
+                            np.array([complex(*m) for m in s["multipliers"]], dtype=complex), s["test"], s["detail"],
+                            s["period"], s["index"]) for s in meta["special"]]
+    p1, p2, points, mu, extremes, impacts = arrays
+    return Curve(meta["kind"], (meta["names"][0], meta["names"][1]), p1, p2, points, mu, extremes, impacts,
+                 meta["period"], meta["test"], meta["flank"], special, (meta["stopped"][0], meta["stopped"][1]),
+                 meta["start"], dict(meta["params"]), _scaling_of(meta.get("scaling")))
+
+
 def load_curves(path: str | Path) -> list[Curve]:
-    """Read the curves written by :func:`save_curves` (a ``curves.npz`` or the folder holding it).
+    """Read the curves written by :func:`save_curves`, or by gearfmu 0.1 (its own layout, the same content).
 
     Parameters
     ----------
@@ -1146,32 +765,18 @@ def load_curves(path: str | Path) -> list[Curve]:
     """
     import json
 
-    f = Path(path)
-    if f.is_dir():
-        f = f / "curves.npz"
-    out = []
-    with np.load(f, allow_pickle=False) as z:
-        for k in range(int(z["count"])):
-            pre = f"curve{k}_"
-            meta = json.loads(str(z[pre + "meta"]))
-            special = [SpecialPoint(s["kind"], s["p1"], s["p2"], np.array(s["point"]),
-                                    np.array([complex(*m) for m in s["multipliers"]]), s["test"], s["detail"],
-                                    s["period"], s["index"]) for s in meta["special"]]
-            out.append(Curve(meta["kind"], tuple(meta["names"]), z[pre + "p1"], z[pre + "p2"], z[pre + "points"],
-                             z[pre + "multipliers"], z[pre + "extremes"], z[pre + "impacts"], meta["period"],
-                             meta["test"], meta["flank"], special, tuple(meta["stopped"]), meta["start"],
-                             meta["params"], _scaling_of(meta.get("scaling"))))
-    return out
+    f = npz_path(path, "curves")
+    if form_of(f):
+        return [Curve.from_trace(p) for p in Trace.load(f).parts]
+    with np.load(f, allow_pickle=False) as z:  # gearfmu 0.1: curve<k>_* arrays and a JSON record per curve
+        return [_curve(json.loads(str(z[f"curve{k}_meta"])), *(z[f"curve{k}_{n}"] for n in _ARRAYS[:-1]),
+                       np.array(z[f"curve{k}_impacts"].tolist(), dtype=str))  # written as U8: as wide as today's
+                for k in range(int(z["count"]))]
 
 
-def _scaling_of(d: dict[str, object] | None) -> object | None:
+_ARRAYS = ("p1", "p2", "points", "multipliers", "extremes", "impacts")
+
+
+def _scaling_of(d: Mapping[str, Any] | None) -> GrazingScaling | None:
     """Return the GrazingScaling written by :func:`save_curves` (None if there was none)."""
-    if d is None:
-        return None
-    from .grazing import GrazingScaling
-
-    arrays = {k: np.asarray(d[k]) for k in ("delta", "multiplier_change", "state_change", "smooth_side")}
-    return GrazingScaling(d["param"], d["value"], d["test"], d["crossing"], arrays["delta"],  # type: ignore[arg-type]
-                          arrays["multiplier_change"], arrays["state_change"], arrays["smooth_side"],
-                          d["multiplier_exponent"], d["multiplier_coefficient"], d["state_exponent"],  # type: ignore[arg-type]
-                          d["state_coefficient"], {})
+    return None if d is None else GrazingScaling.from_dict(d)

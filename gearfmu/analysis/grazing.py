@@ -27,11 +27,12 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from ..fmi.fmu import FMULike, instance
-from .boundaries import Augmented
+from .augmented import Augmented
 from .orbits import GRAZING_TESTS, Bifurcation, OrbitError, Shooter
 
 __all__ = ["GrazingScaling", "grazing_scaling"]
@@ -93,7 +94,26 @@ class GrazingScaling:
                 "delta": self.delta.tolist(), "multiplier_change": self.multiplier_change.tolist(),
                 "state_change": self.state_change.tolist(), "smooth_side": self.smooth_side.tolist(),
                 "multiplier_exponent": self.multiplier_exponent, "multiplier_coefficient": self.multiplier_coefficient,
-                "state_exponent": self.state_exponent, "state_coefficient": self.state_coefficient}
+                "state_exponent": self.state_exponent, "state_coefficient": self.state_coefficient,
+                "params": self.params}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> GrazingScaling:
+        """Rebuild the scaling from :meth:`as_dict` (a record without ``params``, of gearfmu 0.1, gives none).
+
+        Parameters
+        ----------
+        d : mapping
+            The record.
+
+        Returns
+        -------
+        GrazingScaling
+            The scaling.
+        """
+        arrays = [np.asarray(d[k], dtype=float) for k in ("delta", "multiplier_change", "state_change", "smooth_side")]
+        return cls(d["param"], d["value"], d["test"], d["crossing"], *arrays, d["multiplier_exponent"],
+                   d["multiplier_coefficient"], d["state_exponent"], d["state_coefficient"], dict(d.get("params", {})))
 
 
 def _fixed_point(sh: Shooter, z: np.ndarray, params: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:

@@ -23,13 +23,17 @@ read from its model description; plain arrays out, as in scipy.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from ..engine.grid import model_record
+from ..engine.trace import Trace, form_of, npz_path, plain
 from ..fmi.fmu import FMUError, FMULike, GearFMU, instance
 from .contact import Contact, trace_contact
 from .run import flank_name
@@ -92,6 +96,74 @@ class Orbit:
     residual: float
     clearance: float = 0.0
     contact: Contact | None = None
+
+    def trace(self) -> Trace:
+        """Return the orbit as its persisted form: one row per section point, the rest in its metadata.
+
+        Returns
+        -------
+        Trace
+            Column ``points``; metadata every other attribute (multipliers as [re, im], the contact facts as a
+            record, ``contact_facts``).
+        """
+        meta = {"period": self.period, "multipliers": plain(self.multipliers), "stable": bool(self.stable),
+                "exponents": plain(self.exponents), "impacts": self.impacts, "grazing": self.grazing,
+                "extremes": plain(self.extremes), "params": self.params, "iterations": self.iterations,
+                "residual": self.residual, "clearance": self.clearance,
+                "contact_facts": None if self.contact is None else dataclasses.asdict(self.contact)}
+        return Trace({"points": self.points}, meta)
+
+    @classmethod
+    def from_trace(cls, trace: Trace) -> Orbit:
+        """Rebuild the orbit from its persisted form (:meth:`trace`).
+
+        Parameters
+        ----------
+        trace : Trace
+            The form.
+
+        Returns
+        -------
+        Orbit
+            The orbit.
+        """
+        m = trace.metadata
+        contact = None if m["contact_facts"] is None else Contact(**m["contact_facts"])
+        return cls(int(m["period"]), trace.columns["points"], np.array([complex(*z) for z in m["multipliers"]]),
+                   m["stable"], np.array(m["exponents"], dtype=float), m["impacts"], m["grazing"],
+                   (m["extremes"][0], m["extremes"][1]), dict(m["params"]), m["iterations"], m["residual"],
+                   m["clearance"], contact)
+
+    def save(self, out: str | Path) -> Path:
+        """Write ``orbit.npz`` (:meth:`trace`) into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed), or the ``.npz`` file.
+
+        Returns
+        -------
+        Path
+            The file.
+        """
+        return self.trace().save(npz_path(out, "orbit", create=True), view="Orbit")
+
+    @classmethod
+    def load(cls, out: str | Path) -> Orbit:
+        """Read an orbit that :meth:`save` wrote.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``orbit.npz``).
+
+        Returns
+        -------
+        Orbit
+            The orbit as it was saved.
+        """
+        return cls.from_trace(Trace.load(npz_path(out, "orbit")))
 
     @property
     def state(self) -> np.ndarray:
@@ -502,6 +574,8 @@ class Branch:
         the range while the orbit changed: an asymptote, e.g. an orbit growing without bound), or
         ``"corrector failed at <param> = <value>"`` (no orbit within the smallest arclength step: a fold it
         could not turn, a grazing, the orbit leaving the FMU's bound).
+    metadata : dict
+        The model that computed it (name, version, GUID, states) and the continuation options.
     """
 
     param: str
@@ -516,6 +590,75 @@ class Branch:
     children: list[Branch] = field(default_factory=list)
     params: dict[str, float] = field(default_factory=dict)
     stopped: str = ""
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def trace(self) -> Trace:
+        """Return the branch as its persisted form: one row per orbit, its children as parts.
+
+        Returns
+        -------
+        Trace
+            Columns ``values``, ``points``, ``multipliers``, ``stable``, ``impacts``, ``extremes``; metadata
+            ``param``, ``period``, ``params``, ``stopped``, ``bifurcations`` (this branch's) and :attr:`metadata`.
+        """
+        columns = {"values": self.values, "points": self.points, "multipliers": self.multipliers,
+                   "stable": self.stable, "impacts": self.impacts.astype(str), "extremes": self.extremes}
+        meta = {"param": self.param, "period": self.period, "params": self.params, "stopped": self.stopped,
+                "bifurcations": [bifurcation_record(f) for f in self.bifurcations], "metadata": self.metadata}
+        return Trace(columns, meta, tuple(c.trace() for c in self.children))
+
+    @classmethod
+    def from_trace(cls, trace: Trace) -> Branch:
+        """Rebuild a branch from its persisted form (:meth:`trace`).
+
+        Parameters
+        ----------
+        trace : Trace
+            The form.
+
+        Returns
+        -------
+        Branch
+            The branch, its children included.
+        """
+        c, m = trace.columns, trace.metadata
+        return cls(m["param"], int(m["period"]), c["values"], c["points"], c["multipliers"], c["stable"],
+                   c["impacts"], c["extremes"], [bifurcation_of(r) for r in m["bifurcations"]],
+                   [cls.from_trace(p) for p in trace.parts], dict(m["params"]), m["stopped"], dict(m["metadata"]))
+
+    def save(self, out: str | Path) -> Path:
+        """Write ``branch.npz`` (:meth:`trace`) and ``bifurcations.csv`` into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed).
+
+        Returns
+        -------
+        Path
+            The directory.
+        """
+        return save_branch(self, out)
+
+    @classmethod
+    def load(cls, out: str | Path) -> Branch:
+        """Read a branch that :meth:`save` wrote, or a gearfmu 0.1 ``branch.npz`` (its own layout).
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``branch.npz``).
+
+        Returns
+        -------
+        Branch
+            The branch as it was saved.
+        """
+        f = npz_path(out, "branch")
+        if form_of(f):
+            return cls.from_trace(Trace.load(f))
+        return _legacy_branch(f)
 
     def all_bifurcations(self) -> list[tuple[int, Bifurcation]]:
         """Every bifurcation of this branch and its children, with the period of its branch.
@@ -755,6 +898,7 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
                                                                    max_points=max_points, tol=tol)
     with instance(fmu) as g:
         branch = _continue(g, param, float(start), float(stop), params, period, guess, switch, opts)
+        branch.metadata = {"model": model_record(g.model), "options": dataclasses.asdict(opts)}
     if out is not None:
         save_branch(branch, out)
     return branch
@@ -866,7 +1010,7 @@ def _switch(g: GearFMU, sh: Shooter, param: str, f: Bifurcation, stop: float, ba
 
 
 def save_branch(branch: Branch, out: str | Path) -> Path:
-    """Write ``branch.npz`` (every array, children as ``child<k>_*``) and ``bifurcations.csv`` into ``out``.
+    """Write ``branch.npz`` (the branch's :class:`~gearfmu.engine.trace.Trace`) and ``bifurcations.csv`` into ``out``.
 
     Parameters
     ----------
@@ -881,27 +1025,12 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
         The directory.
     """
     import csv
-    import json
 
-    from ..files import csv_number, save_npz
+    from ..files import csv_number
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)
-    arrays: dict[str, np.ndarray] = {}
-
-    def put(prefix: str, b: Branch) -> None:
-        arrays.update({f"{prefix}values": b.values, f"{prefix}points": b.points,
-                       f"{prefix}multipliers": b.multipliers, f"{prefix}stable": b.stable,
-                       f"{prefix}impacts": b.impacts.astype("U8"), f"{prefix}extremes": b.extremes,
-                       f"{prefix}period": np.array(b.period)})
-        for k, ch in enumerate(b.children):
-            put(f"{prefix}child{k}_", ch)
-
-    put("", branch)
-    arrays["param"] = np.array(branch.param)
-    arrays["params"] = np.array(json.dumps(branch.params, sort_keys=True))
-    arrays["bifurcations"] = np.array(json.dumps([_bifurcation_dict(f) for _, f in branch.all_bifurcations()]))
-    save_npz(d / "branch.npz", arrays)
+    branch.trace().save(d / "branch.npz", view="Branch")
     with open(d / "bifurcations.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["period", "kind", "value", "section_x", "section_v", "mu1_re", "mu1_im", "mu2_re", "mu2_im",
@@ -913,10 +1042,81 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
     return d
 
 
-def _bifurcation_dict(f: Bifurcation) -> dict[str, object]:
+def bifurcation_record(f: Bifurcation) -> dict[str, Any]:
+    """Return a bifurcation as JSON-ready values (multipliers as [re, im]).
+
+    Parameters
+    ----------
+    f : Bifurcation
+        The bifurcation.
+
+    Returns
+    -------
+    dict
+        One key per attribute.
+    """
     return {"kind": f.kind, "value": f.value, "point": [float(v) for v in f.point],
             "multipliers": [[float(m.real), float(m.imag)] for m in f.multipliers], "detail": f.detail,
             "param": f.param, "period": f.period, "test": f.test, "params": f.params}
+
+
+def bifurcation_of(r: Mapping[str, Any]) -> Bifurcation:
+    """Return the bifurcation of a record written by :func:`bifurcation_record`.
+
+    Parameters
+    ----------
+    r : mapping
+        The record.
+
+    Returns
+    -------
+    Bifurcation
+        The bifurcation.
+    """
+    return Bifurcation(r["kind"], r["value"], np.array(r["point"], dtype=float),
+                       np.array([complex(*m) for m in r["multipliers"]], dtype=complex), r["detail"], r["param"],
+                       r["period"], r["test"], dict(r["params"]))
+
+
+def _legacy_branch(f: Path) -> Branch:
+    """Return the branch of a gearfmu 0.1 ``branch.npz`` (arrays per branch, children as ``child<k>_*``)."""
+    import json
+
+    with np.load(f, allow_pickle=False) as z:
+        bifs = [bifurcation_of(r) for r in json.loads(str(z["bifurcations"]))] if "bifurcations" in z.files else []
+        param, params = str(z["param"]), json.loads(str(z["params"]))
+
+        def read(prefix: str) -> Branch:
+            n = int(z[f"{prefix}period"])
+            kids = []
+            while f"{prefix}child{len(kids)}_values" in z.files:
+                kids.append(read(f"{prefix}child{len(kids)}_"))
+            return Branch(param, n, z[f"{prefix}values"], z[f"{prefix}points"], z[f"{prefix}multipliers"],
+                          z[f"{prefix}stable"], np.array(z[f"{prefix}impacts"].tolist(), dtype=str),  # U8 then
+                          z[f"{prefix}extremes"], [], kids, params)
+
+        root = read("")
+    _assign_bifurcations(root, bifs)
+    return root
+
+
+def _assign_bifurcations(root: Branch, bifs: list[Bifurcation]) -> None:
+    """Give each bifurcation of a gearfmu 0.1 file (one list, in ``all_bifurcations`` order) to its branch.
+
+    Depth first, as the list was written: a branch takes the bifurcations that lie on it (its period, within its
+    parameter range); any left (none in a file written by gearfmu 0.1) go to the root.
+    """
+    todo = list(bifs)
+
+    def walk(b: Branch) -> None:
+        while todo and todo[0].period == b.period and len(b.values) and \
+                float(b.values.min()) - 1e-12 <= todo[0].value <= float(b.values.max()) + 1e-12:
+            b.bifurcations.append(todo.pop(0))
+        for c in b.children:
+            walk(c)
+
+    walk(root)
+    root.bifurcations.extend(todo)
 
 
 def load_bifurcations(path: str | Path) -> list[Bifurcation]:
@@ -937,14 +1137,9 @@ def load_bifurcations(path: str | Path) -> list[Bifurcation]:
     ValueError
         A file without them (written before they were saved, or not a branch).
     """
-    import json
-
-    f = Path(path)
-    if f.is_dir():
-        f = f / "branch.npz"
-    with np.load(f, allow_pickle=False) as z:
-        if "bifurcations" not in z.files:
-            raise ValueError(f"{f} holds no bifurcations: write it again with this version of gearfmu continue")
-        rows = json.loads(str(z["bifurcations"]))
-    return [Bifurcation(r["kind"], r["value"], np.array(r["point"]), np.array([complex(*m) for m in r["multipliers"]]),
-                        r["detail"], r["param"], r["period"], r["test"], r["params"]) for r in rows]
+    f = npz_path(path, "branch")
+    if not form_of(f):
+        with np.load(f, allow_pickle=False) as z:
+            if "bifurcations" not in z.files:
+                raise ValueError(f"{f} holds no bifurcations: write it again with this version of gearfmu continue")
+    return [b for _, b in Branch.load(f).all_bifurcations()]

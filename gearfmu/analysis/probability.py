@@ -47,8 +47,9 @@ from scipy import stats
 
 from ..engine import Axis, Execution, Grid, run_grid
 from ..engine.rundir import staged
-from ..fmi.fmu import FMULike, fmu_file, instance
-from ..fmi.model import Model, load_model
+from ..engine.trace import Trace, form_of, npz_path, plain
+from ..fmi.fmu import FMULike, fmu_file, instance, load_model
+from ..fmi.model import Model
 from .orbits import ContinuationOptions, OrbitError, continuation, periodic_orbit
 from .regimes import orbit_state, state_is_event
 from .settings import Settings, split_options
@@ -173,8 +174,34 @@ class Probability:
         """
         return {f.name: plain(getattr(self, f.name)) for f in fields(self) if f.name not in ("samples", "labels")}
 
+    def trace(self) -> Trace:
+        """Return the result as its persisted form: one row per sample, the rest in its metadata.
+
+        Returns
+        -------
+        Trace
+            Columns ``samples`` and ``labels``; metadata :meth:`as_dict`.
+        """
+        return Trace({"samples": self.samples, "labels": self.labels}, self.as_dict())
+
+    @classmethod
+    def from_trace(cls, trace: Trace) -> Probability:
+        """Rebuild the result from its persisted form (:meth:`trace`).
+
+        Parameters
+        ----------
+        trace : Trace
+            The form.
+
+        Returns
+        -------
+        Probability
+            The result.
+        """
+        return cls(**_fields_of(cls, trace.metadata), samples=trace.columns["samples"], labels=trace.columns["labels"])
+
     def save(self, out: str | Path) -> Path:
-        """Write ``probability.npz`` (samples and labels) and ``probability.json`` into ``out``.
+        """Write ``probability.npz`` (:meth:`trace`) and ``probability.json`` (:meth:`as_dict`) into ``out``.
 
         Parameters
         ----------
@@ -186,33 +213,45 @@ class Probability:
         Path
             The directory.
         """
-        from ..files import atomic_write, save_npz
+        from ..files import atomic_write
 
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
-        save_npz(d / "probability.npz", {"names": np.array(list(self.names)), "samples": self.samples,
-                                         "labels": self.labels, "summary": np.array(json.dumps(self.as_dict()))})
+        self.trace().save(d / "probability.npz", view="Probability")
         text = json.dumps(self.as_dict(), indent=1)
         atomic_write(d / "probability.json", lambda tmp: tmp.write_text(text))
         return d
 
+    @classmethod
+    def load(cls, out: str | Path) -> Probability:
+        """Read a result that :meth:`save` wrote, or a gearfmu 0.1 ``probability.npz`` (the same content).
 
-def plain(v: Any) -> Any:
-    """Return v as JSON-ready values (tuples and arrays as lists).
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``probability.npz``).
 
-    Parameters
-    ----------
-    v : object
-        A value.
+        Returns
+        -------
+        Probability
+            The result as it was saved.
+        """
+        f = npz_path(out, "probability")
+        if form_of(f):
+            return cls.from_trace(Trace.load(f))
+        with np.load(f, allow_pickle=False) as z:  # gearfmu 0.1: the arrays and the summary
+            return cls.from_trace(Trace({"samples": z["samples"], "labels": z["labels"]},
+                                        json.loads(str(z["summary"]))))
 
-    Returns
-    -------
-    object
-        The value as lists, numbers and strings.
-    """
-    if isinstance(v, np.ndarray):
-        return v.tolist()
-    return list(v) if isinstance(v, tuple) else v
+
+def _fields_of(cls: type, record: Mapping[str, Any]) -> dict[str, Any]:
+    """Return the dataclass fields of ``cls`` in a JSON record (lists back to tuples where the field is one)."""
+    out = {}
+    for f in fields(cls):
+        if f.name in record:
+            v = record[f.name]
+            out[f.name] = tuple(v) if str(f.type).startswith("tuple") and isinstance(v, list) else v
+    return out
 
 
 def event_of(event: str | Callable[[Mapping[str, Any]], bool], row: Mapping[str, Any]) -> int:

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..fmi.fmu import FMULike, instance
-from .boundaries import Augmented
+from .augmented import Augmented
 from .orbits import OrbitError, Shooter, periodic_orbit
 from .regimes import orbit_state, regimes, state_is_event
 from .uncertainty import Distribution

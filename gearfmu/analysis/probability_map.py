@@ -17,9 +17,10 @@ from typing import Any
 import numpy as np
 
 from ..engine import Axis, Execution, Grid, run_grid
+from ..engine.grid import GridResult
 from ..engine.rundir import staged
-from ..fmi.fmu import FMULike, fmu_file
-from ..fmi.model import load_model
+from ..engine.trace import form_of, npz_path, plain
+from ..fmi.fmu import FMULike, fmu_file, load_model
 from .probability import (
     NotApplicable,
     boundary_with_check,
@@ -27,7 +28,6 @@ from .probability import (
     estimate_interval,
     labels_of,
     periods_integrated,
-    plain,
     sample_grid,
 )
 from .settings import Settings, split_options
@@ -84,8 +84,40 @@ class ProbabilityMap:
         """
         return {f.name: plain(getattr(self, f.name)) for f in fields(self)}
 
+    def form(self) -> GridResult:
+        """Return the map as its persisted form: axes (py, px), the per-cell arrays as fields.
+
+        Returns
+        -------
+        GridResult
+            Fields ``estimate``, ``low``, ``high``, ``methods`` (:attr:`method`); the rest in its metadata.
+        """
+        arrays = dict(zip(_CELLS, (self.estimate, self.low, self.high, self.method), strict=True))
+        meta = {k: v for k, v in self.as_dict().items() if k in ("event", "runs", "periods", "uncertain", "note")}
+        return GridResult((Axis.of(self.py, self.yvalues), Axis.of(self.px, self.xvalues)), arrays,
+                          np.full(self.estimate.shape, "", dtype=str), meta)
+
+    @classmethod
+    def from_form(cls, grid: GridResult) -> ProbabilityMap:
+        """Rebuild the map from its persisted form (:meth:`form`).
+
+        Parameters
+        ----------
+        grid : GridResult
+            The form.
+
+        Returns
+        -------
+        ProbabilityMap
+            The map.
+        """
+        ay, ax = grid.axes
+        m = grid.metadata
+        return cls(m["event"], ax.names[0], ay.names[0], ax.values[:, 0], ay.values[:, 0],
+                   *(grid.fields[k] for k in _CELLS), m["runs"], m["periods"], dict(m["uncertain"]), m["note"])
+
     def save(self, out: str | Path) -> Path:
-        """Write ``probability_map.npz`` into ``out``.
+        """Write ``probability_map.npz`` (:meth:`form`) into ``out``.
 
         Parameters
         ----------
@@ -97,14 +129,36 @@ class ProbabilityMap:
         Path
             The directory.
         """
-        from ..files import save_npz
-
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
-        arrays = {f.name: np.asarray(getattr(self, f.name)) for f in fields(self)
-                  if isinstance(getattr(self, f.name), np.ndarray)}
-        save_npz(d / "probability_map.npz", {**arrays, "summary": np.array(json.dumps(self.as_dict()))})
+        self.form().save(d / "probability_map.npz", view="ProbabilityMap")
         return d
+
+    @classmethod
+    def load(cls, out: str | Path) -> ProbabilityMap:
+        """Read a map that :meth:`save` wrote, or a gearfmu 0.1 ``probability_map.npz`` (the same content).
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``probability_map.npz``).
+
+        Returns
+        -------
+        ProbabilityMap
+            The map as it was saved.
+        """
+        f = npz_path(out, "probability_map")
+        if form_of(f):
+            return cls.from_form(GridResult.load(f))
+        with np.load(f, allow_pickle=False) as z:  # gearfmu 0.1: one entry per array and the summary
+            m = json.loads(str(z["summary"]))
+            cells = [f.name for f in fields(cls)][5:9]  # estimate, low, high and method: entries by attribute name
+            return cls(m["event"], m["px"], m["py"], z["xvalues"], z["yvalues"], *(z[k] for k in cells), m["runs"],
+                       m["periods"], dict(m["uncertain"]), m["note"])
+
+
+_CELLS = ("estimate", "low", "high", "methods")  # the fields of the grid; ``methods`` holds the attribute method
 
 
 def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain: Mapping[str, object],

@@ -30,27 +30,36 @@ within one cell of a curve.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from ..engine.grid import Axis, GridResult
+from ..engine.trace import form_of, npz_path
 from ..fmi.fmu import FMULike, GearFMU, instance
-from .boundaries import Curve, LinearLimit, boundary, growth_seeds, save_curves
+from .attractors import Census
+from .augmented import LinearLimit, growth_seeds
+from .boundaries import Curve, boundary, load_curves, save_curves
 from .orbits import (
     Bifurcation,
     ContinuationOptions,
     Orbit,
     OrbitError,
     Shooter,
+    bifurcation_of,
+    bifurcation_record,
     continuation,
     periodic_orbit,
 )
 from .run import flank_class
+from .sweep import MapResult
 
-__all__ = ["OrbitGrid", "PairCheck", "Regimes", "compare_map", "load_orbit_grid", "map_labels", "orbit_grid",
-           "orbit_state", "regimes", "save_regimes", "state_is_event"]
+__all__ = ["OrbitGrid", "PairCheck", "Regimes", "compare_map", "load_orbit_grid", "load_regimes", "map_labels",
+           "orbit_grid", "orbit_state", "regimes", "save_regimes", "state_is_event"]
 
 UNSTABLE_PD, UNSTABLE_FOLD, NO_ORBIT = "unstable: period doubling", "unstable: fold", "no orbit"
 
@@ -107,6 +116,43 @@ class OrbitGrid:
     mu_max: np.ndarray
     extremes: np.ndarray
     clearance: np.ndarray
+
+    def form(self, metadata: Mapping[str, Any] | None = None) -> GridResult:
+        """Return the grid as its persisted form: axes (p2, p1), one field per array.
+
+        Parameters
+        ----------
+        metadata : mapping, optional
+            Recorded with it.
+
+        Returns
+        -------
+        GridResult
+            Fields ``labels``, ``points``, ``mu_max``, ``extremes``, ``clearance``; every cell valid.
+        """
+        fields = {"labels": self.labels, "points": self.points, "mu_max": self.mu_max, "extremes": self.extremes,
+                  "clearance": self.clearance}
+        return GridResult((Axis.of(self.names[1], self.yvalues), Axis.of(self.names[0], self.xvalues)), fields,
+                          np.full(self.labels.shape, "", dtype=str), dict(metadata or {}))
+
+    @classmethod
+    def from_form(cls, grid: GridResult) -> OrbitGrid:
+        """Rebuild the orbit grid from its persisted form (:meth:`form`).
+
+        Parameters
+        ----------
+        grid : GridResult
+            The form.
+
+        Returns
+        -------
+        OrbitGrid
+            The grid.
+        """
+        ay, ax = grid.axes
+        f = grid.fields
+        return cls((ax.names[0], ay.names[0]), ax.values[:, 0], ay.values[:, 0], f["labels"], f["points"],
+                   f["mu_max"], f["extremes"], f["clearance"])
 
 
 def state_is_event(event: str, state: str) -> bool:
@@ -234,10 +280,41 @@ class Regimes:
     skipped: list[str]
     grid: OrbitGrid
     crossings: list[tuple[int, int, float, float]] = field(default_factory=list)
-    overlay: object | None = None
+    overlay: MapResult | Census | None = None
     coexist: np.ndarray | None = None
     coexist_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     params: dict[str, float] = field(default_factory=dict)
+
+    def save(self, out: str | Path) -> Path:
+        """Write the result into ``out`` (:func:`save_regimes`).
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed).
+
+        Returns
+        -------
+        Path
+            The directory.
+        """
+        return save_regimes(self, out)
+
+    @classmethod
+    def load(cls, out: str | Path) -> Regimes:
+        """Read a result that :meth:`save` wrote (:func:`load_regimes`).
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``regimes.npz``).
+
+        Returns
+        -------
+        Regimes
+            The result as it was saved.
+        """
+        return load_regimes(out)
 
     def as_dict(self) -> dict[str, object]:
         """Return the curves (points and special points) and the region shares as JSON-ready values.
@@ -409,36 +486,36 @@ def _intersections(a: np.ndarray, b: np.ndarray) -> list[tuple[float, float]]:
     return pts
 
 
-def _coexist(grid: OrbitGrid, overlay: object, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+def _coexist(grid: OrbitGrid, overlay: MapResult | Census, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """Return the coexistence mask of an overlay (a map or a census) and the (p1, p2) points where it holds."""
-    if hasattr(overlay, "attractors"):  # a Census along p1 or p2
+    if isinstance(overlay, Census):  # a census along p1 or p2
         return _census_coexist(grid, overlay, base)
     mask = _map_coexist(grid, overlay)
     yy, xx = np.nonzero(mask)
-    return mask, np.column_stack([overlay.xvalues[xx], overlay.yvalues[yy]])  # type: ignore[attr-defined]
+    return mask, np.column_stack([overlay.xvalues[xx], overlay.yvalues[yy]])
 
 
-def _census_coexist(grid: OrbitGrid, census: object, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+def _census_coexist(grid: OrbitGrid, census: Census, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     from .settle import TRANSIENT
 
-    param = census.param  # type: ignore[attr-defined]
+    param = census.param
     if param not in grid.names:
         raise ValueError(f"the census overlay runs along {param}, not along {grid.names[0]} or {grid.names[1]}")
     other = grid.names[1] if param == grid.names[0] else grid.names[0]
-    fixed = {**base, **census.sweep.metadata.get("parameters", {})}  # type: ignore[attr-defined]
+    fixed = {**base, **census.sweep.metadata.get("parameters", {})}
     if other not in fixed:
         raise ValueError(f"the census overlay does not say its {other}: pass it in params")
-    mask = np.array([sum(a.motion != TRANSIENT for a in row) > 1 for row in census.attractors])  # type: ignore[attr-defined]
-    vals = np.asarray(census.values, dtype=float)[mask]  # type: ignore[attr-defined]
+    mask = np.array([sum(a.motion != TRANSIENT for a in row) > 1 for row in census.attractors])
+    vals = np.asarray(census.values, dtype=float)[mask]
     col = np.full(len(vals), float(fixed[other]))
     pts = np.column_stack([vals, col]) if param == grid.names[0] else np.column_stack([col, vals])
     return mask, pts
 
 
-def _map_coexist(grid: OrbitGrid, overlay: object) -> np.ndarray:
+def _map_coexist(grid: OrbitGrid, overlay: MapResult) -> np.ndarray:
     """Cells of the overlay whose settled attractor is not the orbit's stable state there."""
-    period, flanks = overlay.period, getattr(overlay, "flanks", None)  # type: ignore[attr-defined]
-    ox, oy = overlay.xvalues, overlay.yvalues  # type: ignore[attr-defined]
+    period, flanks = overlay.period, getattr(overlay, "flanks", None)
+    ox, oy = overlay.xvalues, overlay.yvalues
     ix = np.abs(grid.xvalues[None, :] - ox[:, None]).argmin(axis=1)
     iy = np.abs(grid.yvalues[None, :] - oy[:, None]).argmin(axis=1)
     lab = grid.labels[np.ix_(iy, ix)]
@@ -451,7 +528,7 @@ def _map_coexist(grid: OrbitGrid, overlay: object) -> np.ndarray:
 
 def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, float],
             params: Mapping[str, float] | None = None, *, period: int = 1, seeds: int = 3, resolution: int = 41,
-            cascade: bool = False, overlay: object | None = None, fmu: FMULike = None,
+            cascade: bool = False, overlay: MapResult | Census | str | Path | None = None, fmu: FMULike = None,
             options: ContinuationOptions | None = None, out: str | Path | None = None) -> Regimes:
     """Return every period-doubling, fold and grazing curve of the period-n orbit in a box, and its regions.
 
@@ -492,8 +569,6 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
         The curves with their special points, the region labels on the grid and, with ``overlay``, where
         other attractors coexist.
     """
-    from .sweep import MapResult
-
     box = np.array([sorted(map(float, range1)), sorted(map(float, range2))])
     names = (p1, p2)
     base = dict(params or {})
@@ -531,7 +606,10 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
 
 
 def save_regimes(reg: Regimes, out: str | Path) -> Path:
-    """Write ``curves.npz``/``curves.csv`` (:func:`save_curves`) and ``regimes.npz`` (the labelled grid).
+    """Write ``curves.npz``/``curves.csv`` (:func:`save_curves`), ``regimes.npz`` and the overlay into ``out``.
+
+    ``regimes.npz`` is the orbit grid's :class:`~gearfmu.engine.grid.GridResult` with the rest of the result in
+    its metadata; the overlay (a map or a census) is saved in ``out/overlay`` by its own ``save``.
 
     Parameters
     ----------
@@ -545,17 +623,56 @@ def save_regimes(reg: Regimes, out: str | Path) -> Path:
     Path
         The directory.
     """
-    import json
-
-    from ..files import save_npz
-
     d = Path(out)
     save_curves(reg.curves, d)
-    g = reg.grid
-    save_npz(d / "regimes.npz", {"names": np.array(list(reg.names)), "xvalues": g.xvalues, "yvalues": g.yvalues,
-                                 "labels": g.labels, "points": g.points, "mu_max": g.mu_max, "extremes": g.extremes,
-                                 "clearance": g.clearance, "summary": np.array(json.dumps(reg.as_dict()))})
+    meta = {"names": list(reg.names), "bounds": [list(b) for b in reg.bounds],
+            "seeds": [bifurcation_record(f) for f in reg.seeds], "skipped": list(reg.skipped),
+            "crossings": [list(x) for x in reg.crossings], "params": reg.params,
+            "coexist": None if reg.coexist is None else reg.coexist.tolist(),
+            "coexist_points": reg.coexist_points.tolist(), "summary": reg.as_dict()}
+    reg.grid.form(meta).save(d / "regimes.npz", view="Regimes")
+    if reg.overlay is not None:
+        reg.overlay.save(d / "overlay")
     return d
+
+
+def load_regimes(path: str | Path) -> Regimes:
+    """Read the regimes that :func:`save_regimes` wrote, or a gearfmu 0.1 regimes directory (its own layout).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The directory (or its ``regimes.npz``).
+
+    Returns
+    -------
+    Regimes
+        The result as it was saved, its overlay included.
+
+    Notes
+    -----
+    A gearfmu 0.1 ``regimes.npz`` holds the orbit grid and a summary: the seeds, the parameters and the coexistence
+    come back empty (they were not written), the curves from ``curves.npz`` in full.
+    """
+    f = npz_path(path, "regimes")
+    curves = load_curves(f.parent)
+    if not form_of(f):
+        grid = load_orbit_grid(f)
+        with np.load(f, allow_pickle=False) as z:
+            summary = json.loads(str(z["summary"]))
+        bounds = tuple((float(lo), float(hi)) for lo, hi in summary["bounds"])
+        return Regimes(grid.names, bounds, curves, [], list(summary["skipped"]), grid,  # type: ignore[arg-type]
+                       [tuple(x) for x in summary["crossings"]])  # type: ignore[misc]
+    g = GridResult.load(f)
+    m = g.metadata
+    coexist = None if m["coexist"] is None else np.array(m["coexist"], dtype=bool)
+    over = f.parent / "overlay"
+    overlay = (Census.load(over) if (over / "census.npz").exists() else MapResult.load(over)) if over.is_dir() else None
+    return Regimes((m["names"][0], m["names"][1]), ((m["bounds"][0][0], m["bounds"][0][1]),
+                                                     (m["bounds"][1][0], m["bounds"][1][1])),
+                   curves, [bifurcation_of(r) for r in m["seeds"]], list(m["skipped"]), OrbitGrid.from_form(g),
+                   [(int(i), int(j), float(a), float(b)) for i, j, a, b in m["crossings"]], overlay, coexist,
+                   np.array(m["coexist_points"], dtype=float).reshape(-1, 2), dict(m["params"]))
 
 
 def load_orbit_grid(path: str | Path) -> OrbitGrid:
@@ -571,12 +688,12 @@ def load_orbit_grid(path: str | Path) -> OrbitGrid:
     OrbitGrid
         The grid.
     """
-    f = Path(path)
-    if f.is_dir():
-        f = f / "regimes.npz"
-    with np.load(f, allow_pickle=False) as z:
-        return OrbitGrid(tuple(str(n) for n in z["names"]), z["xvalues"], z["yvalues"], z["labels"], z["points"],  # type: ignore[arg-type]
-                         z["mu_max"], z["extremes"], z["clearance"])
+    f = npz_path(path, "regimes")
+    if form_of(f):
+        return OrbitGrid.from_form(GridResult.load(f))
+    with np.load(f, allow_pickle=False) as z:  # gearfmu 0.1: one entry per array
+        return OrbitGrid((str(z["names"][0]), str(z["names"][1])), z["xvalues"], z["yvalues"], z["labels"],
+                         z["points"], z["mu_max"], z["extremes"], z["clearance"])
 
 
 # ------------------------------------------------------------------------------------------ map comparison

@@ -7,14 +7,18 @@ that declares a state and a forcing frequency (:mod:`gearfmu.fmi.model`).
 
 from __future__ import annotations
 
+import dataclasses
 import math
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
-from ..fmi.fmu import FMULike, GearFMU, instance
-from ..fmi.model import Model, Roles, load_model
+from ..engine.trace import Trace, npz_path
+from ..fmi.fmu import FMULike, GearFMU, instance, load_model
+from ..fmi.model import Model, Roles
 from ..fmi.validation import check_result_size
 from .contact import Contact, contact_facts
 from .run import Readers, Trajectory
@@ -76,6 +80,97 @@ class Result:
     def omega_h(self) -> float:
         """Forcing (mesh) frequency of the run, 2π/period."""
         return 2.0 * np.pi / self.period
+
+    def state(self, name: str) -> np.ndarray:
+        """Return the samples of one state variable by its name (``"x"``, ``"q2"``, ...).
+
+        Parameters
+        ----------
+        name : str
+            A state variable of the model that ran (:attr:`roles` ``.state``).
+
+        Returns
+        -------
+        ndarray
+            Its samples at :attr:`t`.
+
+        Raises
+        ------
+        KeyError
+            Not a state variable of the model (the message lists them).
+        """
+        if name not in self.states:
+            raise KeyError(f"{name!r} is not a state variable of this run; its states are "
+                           f"{', '.join(self.states) or 'not recorded'}")
+        return self.states[name]
+
+    def trace(self) -> Trace:
+        """Return the time history as its persisted form: one row per sample.
+
+        Returns
+        -------
+        Trace
+            Columns ``t``, ``state_<name>`` for every state variable, ``force`` (:attr:`mesh_force`) and
+            ``region`` (:attr:`contact`); metadata ``params``, ``clearance`` (:attr:`b_eff`), ``period`` and
+            ``roles``.
+        """
+        columns = {"t": self.t, **{f"state_{k}": v for k, v in self.states.items()}, "force": self.mesh_force,
+                   "region": self.contact}
+        meta = {"params": self.params, "clearance": self.b_eff, "period": self.period,
+                "roles": dataclasses.asdict(self.roles)}
+        return Trace(columns, meta)
+
+    @classmethod
+    def from_trace(cls, trace: Trace) -> Result:
+        """Rebuild the time history from its persisted form (:meth:`trace`).
+
+        Parameters
+        ----------
+        trace : Trace
+            The form.
+
+        Returns
+        -------
+        Result
+            The time history.
+        """
+        c, m = trace.columns, trace.metadata
+        roles = Roles(**{k: tuple(v) if isinstance(v, list) else v for k, v in m["roles"].items()})
+        states = {k[len("state_"):]: v for k, v in c.items() if k.startswith("state_")}
+        x, v = (states[roles.state[0]], states[roles.state[1]]) if len(roles.state) >= 2 else (c["t"] * np.nan,) * 2
+        return cls(c["t"], x, v, c["force"], c["region"], dict(m["params"]), m["clearance"], m["period"], roles,
+                   states)
+
+    def save(self, out: str | os.PathLike[str]) -> Path:
+        """Write ``time_history.npz`` (:meth:`trace`) into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed), or the ``.npz`` file.
+
+        Returns
+        -------
+        Path
+            The file.
+        """
+        return self.trace().save(npz_path(out, "time_history", create=True), view="Result")
+
+    @classmethod
+    def load(cls, out: str | os.PathLike[str]) -> Result:
+        """Read a time history that :meth:`save` wrote.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``time_history.npz``).
+
+        Returns
+        -------
+        Result
+            The time history as it was saved.
+        """
+        return cls.from_trace(Trace.load(npz_path(out, "time_history")))
 
 
 def forcing_period(params: Mapping[str, float] | None = None, model: Model | None = None) -> float:

@@ -17,6 +17,7 @@ import json
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -24,9 +25,10 @@ import numpy as np
 from ..engine.execution import Execution
 from ..engine.grid import Axis, Grid, GridResult, is_grid_file, run_grid
 from ..engine.rundir import require_values, staged
+from ..engine.trace import npz_path
 from ..files import csv_number
-from ..fmi.fmu import FMULike, fmu_file
-from ..fmi.model import Model, load_model
+from ..fmi.fmu import FMULike, fmu_file, load_model
+from ..fmi.model import Model
 from ..fmi.validation import check_result_size, grid_bytes
 from .settings import Settings, split_options
 from .workers import Classify, section_field
@@ -271,7 +273,7 @@ class SweepResult:
                 out.append(Interval(float(v), float(v), m, p))
         return out
 
-    def save(self, path: str | os.PathLike[str]) -> None:
+    def save(self, path: str | os.PathLike[str]) -> Path:
         """Write its :class:`~gearfmu.engine.grid.GridResult`: every state, exponent and field.
 
         The bytes are deterministic (:meth:`GridResult.save`).
@@ -279,9 +281,14 @@ class SweepResult:
         Parameters
         ----------
         path : str or path-like
-            The ``.npz`` file (replaced atomically).
+            A directory (``sweep.npz`` is written there) or the ``.npz`` file (replaced atomically).
+
+        Returns
+        -------
+        Path
+            The file.
         """
-        self.grid.save(path)
+        return self.grid.save(npz_path(path, "sweep", create=True), view="SweepResult")
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SweepResult:
@@ -290,7 +297,7 @@ class SweepResult:
         Parameters
         ----------
         path : str or path-like
-            The ``.npz`` file.
+            The ``.npz`` file, or the directory holding ``sweep.npz``.
 
         Returns
         -------
@@ -303,9 +310,10 @@ class SweepResult:
         named ``x`` and ``v`` whatever the model (the states beyond are not in it); its state names come from
         the model record where the file has one.
         """
-        with np.load(path, allow_pickle=False) as z:
+        f = npz_path(path, "sweep")
+        with np.load(f, allow_pickle=False) as z:
             if is_grid_file(z.files):
-                return cls(GridResult.load(path))
+                return cls(GridResult.load(f))
             return cls(_legacy_sweep(z))
 
     def write_intervals(self, path: str | os.PathLike[str], start: int = 0) -> None:
@@ -403,7 +411,7 @@ class MapResult:
         """
         return _invalid_summary(self.motion.ravel(), self.message.ravel() if self.message.size else None)
 
-    def save(self, path: str | os.PathLike[str]) -> None:
+    def save(self, path: str | os.PathLike[str]) -> Path:
         """Write its :class:`~gearfmu.engine.grid.GridResult`: both exponents and every field.
 
         The bytes are deterministic (:meth:`GridResult.save`).
@@ -411,9 +419,14 @@ class MapResult:
         Parameters
         ----------
         path : str or path-like
-            The ``.npz`` file (replaced atomically).
+            A directory (``map.npz`` is written there) or the ``.npz`` file (replaced atomically).
+
+        Returns
+        -------
+        Path
+            The file.
         """
-        self.grid.save(path)
+        return self.grid.save(npz_path(path, "map", create=True), view="MapResult")
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MapResult:
@@ -422,16 +435,17 @@ class MapResult:
         Parameters
         ----------
         path : str or path-like
-            The ``.npz`` file.
+            The ``.npz`` file, or the directory holding ``map.npz``.
 
         Returns
         -------
         MapResult
             The map as it was saved.
         """
-        with np.load(path, allow_pickle=False) as z:
+        f = npz_path(path, "map")
+        with np.load(f, allow_pickle=False) as z:
             if is_grid_file(z.files):
-                return cls(GridResult.load(path))
+                return cls(GridResult.load(f))
             return cls(_legacy_map(z))
 
 

@@ -29,12 +29,13 @@ from typing import Any, Protocol
 import numpy as np
 
 from ..files import save_npz
-from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file
-from ..fmi.model import Model, load_model
+from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file, load_model
+from ..fmi.model import Model
 from ..fmi.validation import check_values
 from .execution import Execution, make_executor, task_result, worker_fmu
 from .rundir import command_of, staged
 from .store import ChunkStore
+from .trace import FORM_KEY, VIEW_KEY
 
 __all__ = ["GRID_FORM", "Axis", "Chunk", "Field", "Grid", "GridResult", "Worker", "chunk_size", "is_grid_file",
            "model_record", "run_chunk", "run_grid", "versions"]
@@ -294,13 +295,20 @@ class GridResult:
         bad = np.flatnonzero(~self.valid.ravel())
         return len(bad), (str(self.message.ravel()[bad[0]]) if len(bad) else "")
 
-    def save(self, path: str | os.PathLike[str]) -> None:
+    def save(self, path: str | os.PathLike[str], view: str = "") -> Path:
         """Write a deterministic ``.npz`` (same content, same bytes).
 
         Parameters
         ----------
         path : str or path-like
             The ``.npz`` file to write (replaced atomically).
+        view : str
+            The name of the view the grid holds (read back by :func:`gearfmu.engine.trace.view_of`).
+
+        Returns
+        -------
+        Path
+            The file.
         """
         arrays: dict[str, np.ndarray] = {}
         for i, a in enumerate(self.axes):
@@ -309,8 +317,10 @@ class GridResult:
         arrays.update({f"field_{k}": v for k, v in self.fields.items()})
         arrays["message"] = self.message
         arrays["metadata"] = np.array(json.dumps(self.metadata, sort_keys=True))
-        arrays["form"] = np.array(GRID_FORM)
-        save_npz(path, arrays)
+        arrays[FORM_KEY] = np.array(GRID_FORM)
+        if view:
+            arrays[VIEW_KEY] = np.array(view)
+        return save_npz(path, arrays)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> GridResult:

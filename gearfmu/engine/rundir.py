@@ -72,15 +72,18 @@ _PROBABILITY_FILES = ("probability.npz", "probability.json", *_figure("probabili
 
 #: Every command that writes ``--out``, in the order of the guide's contract table.
 COMMANDS: dict[str, RunCommand] = {c.name: c for c in (
-    RunCommand("simulate", False, ("time_history.csv", "params.json", *_figure("time_history")), ("time_history.csv",)),
+    RunCommand("simulate", False, ("time_history.npz", "time_history.csv", "params.json", *_figure("time_history")),
+               ("time_history.csv",)),
     RunCommand("panel", False, ("panel.npz", *_figure("panel")), ("panel.npz",)),
     RunCommand("sweep", True, (*_CHUNKED, "sweep.npz", "intervals.csv", *_figure("bifurcation")), ("sweep.npz",)),
     RunCommand("map", True, (*_CHUNKED, "map.npz", *_figure("lle_map")), ("map.npz",)),
-    RunCommand("basins", True, (*_CHUNKED, "basins.npz", "attractors.csv", *_figure("basins")), ("basins.npz",)),
-    RunCommand("census", True, (*_CHUNKED, "census.npz", "attractors.csv", "sweep.npz", "intervals.csv",
-                                *_figure("census")), ("census.npz",)),
+    RunCommand("basins", True, (*_CHUNKED, "basins.npz", "attractors.npz", "attractors.csv", *_figure("basins")),
+               ("basins.npz",)),
+    RunCommand("census", True, (*_CHUNKED, "census.npz", "attractors.npz", "attractors.csv", "sweep.npz",
+                                "intervals.csv", *_figure("census")), ("census.npz",)),
     RunCommand("continue", False, ("branch.npz", "bifurcations.csv", *_figure("continuation")), ("branch.npz",)),
-    RunCommand("regimes", False, ("curves.npz", "curves.csv", "regimes.npz", *_figure("regimes")), ("regimes.npz",)),
+    RunCommand("regimes", False, ("curves.npz", "curves.csv", "regimes.npz", "overlay", *_figure("regimes")),
+               ("regimes.npz",)),
     RunCommand("boundary", False, ("curves.npz", "curves.csv", *_figure("boundary")), ("curves.npz",)),
     RunCommand("probability", True, (*_CHUNKED, *_PROBABILITY_FILES),
                ("probability.npz", "probability_line.json", "probability_map.npz")),

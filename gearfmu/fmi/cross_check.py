@@ -1,10 +1,10 @@
-"""The FMUs as an exporting tool's entry in the FMI cross-check (github modelica/fmi-cross-check).
+"""The cross-check experiments and their reference results, for the FMI cross-check and FMI-LS-REF.
 
-:func:`write_vendor_tree` writes ``fmus/2.0/{cs,me}/<platform>/gearfmu/<version>/<Model>/`` for every model: the
-FMU, ``<Model>_ref.csv`` (the reference result), ``<Model>_in.csv`` (the inputs, for models that have any),
-``<Model>_ref.opt`` (start, stop, step, tolerance) and ``ReadMe.txt``, laid out as that repository's rules say, so
-that FMPy's ``fmpy.cross_check.validate_vendor_repo`` and its importer (``python -m fmpy.cross_check --simulate``)
-run on it.
+Each model's ``cases.json`` names its cross-check experiment (:func:`case_of`); :func:`reference_result` computes
+its reference. :func:`gearfmu.fmi.vendor.write_vendor_tree` writes them with the FMUs into the vendor tree of the
+FMI cross-check (``<Model>_ref.csv``, ``<Model>_in.csv``, ``<Model>_ref.opt``), so that FMPy's
+``fmpy.cross_check.validate_vendor_repo`` and its importer run on it. This module builds nothing: it runs an FMU
+it is given.
 
 Every FMI 3.0 FMU carries the same experiment and reference under ``extra/org.fmi-standard.fmi-ls-ref/``
 (FMI-LS-REF, github modelica/fmi-ls-ref: :func:`ls_ref_files`).
@@ -17,17 +17,18 @@ model's inputs so that it moves (several models' own defaults stand still): the 
 
 from __future__ import annotations
 
-import shutil
-from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .build import model_cases
+from ..files import atomic_write
+from ..reference import reference_orbit
+from .model import read_model
+from .sources import model_cases
 
 __all__ = ["LS_REF_DIR", "LS_REF_VERSION", "CrossCheckCase", "case_of", "ls_ref_files", "ls_ref_manifest",
-           "reference_result", "simulate_case", "write_vendor_tree"]
+           "csv_text", "input_table", "opt_text", "reference_csv", "reference_result", "simulate_case"]
 
 TOOL = "gearfmu"
 
@@ -108,7 +109,19 @@ def _times(case: CrossCheckCase, step: float) -> np.ndarray:
     return np.linspace(0.0, n * step, n + 1)
 
 
-def _input_table(case: CrossCheckCase) -> np.ndarray | None:
+def input_table(case: CrossCheckCase) -> np.ndarray | None:
+    """Return the case's inputs as the cross-check's ``_in.csv`` table: each input linear from 0 to the stop time.
+
+    Parameters
+    ----------
+    case : CrossCheckCase
+        The experiment.
+
+    Returns
+    -------
+    ndarray or None
+        Structured (time and each input; two rows), or None for a case without inputs.
+    """
     if not case.inputs:
         return None
     names = ("time", *case.inputs)
@@ -144,7 +157,7 @@ def simulate_case(fmu: str | Path, model: str, step: float | None = None,
     case = case_of(model)
     h = case.step if step is None else step
     return fmpy.simulate_fmu(str(fmu), validate=False, step_size=h, output_interval=h, stop_time=case.stop,
-                             input=_input_table(case), output=list(case.outputs),
+                             input=input_table(case), output=list(case.outputs),
                              start_values=dict(start_values or {}))
 
 
@@ -168,12 +181,10 @@ def reference_result(model: str, cs_fmu: str | Path) -> np.ndarray:
     out = np.zeros(len(times), dtype=[(n, "f8") for n in ("time", *case.outputs)])
     out["time"] = times
     if case.reference == "scipy":
-        from ..reference import reference_orbit
-        from .model import load_model
-
-        p = load_model(cs_fmu).resolve({k: ends[0] for k, ends in case.inputs.items()})
+        model_of = read_model(cs_fmu)
+        p = model_of.resolve({k: ends[0] for k, ends in case.inputs.items()})
         xv = reference_orbit(p, times)
-        for k, name in enumerate(load_model(cs_fmu).roles.state):  # the state, in the reference's order
+        for k, name in enumerate(model_of.roles.state):  # the state, in the reference's order
             out[name] = xv[:, k]
         return out
     fine = simulate_case(cs_fmu, model, case.step / 10, case.fine)
@@ -187,85 +198,6 @@ def reference_result(model: str, cs_fmu: str | Path) -> np.ndarray:
     return out
 
 
-def _readme(model: str, case: CrossCheckCase, source: str) -> str:
-    drive = ", ".join(case.inputs) or "none"
-    return (f"{model}, exported by gearfmu (https://doi.org/10.1007/s11071-022-07659-1 for the model of "
-            f"SpurGearMesh).\n\nExperiment: 0 to {case.stop:g} with communication step {case.step:g}; inputs "
-            f"driven by {model}_in.csv: {drive}.\nReference ({model}_ref.csv): {source}.\nOutputs compared: "
-            f"{', '.join(case.outputs)}.\n\nWritten by `gearfmu build --cross-check DIR` "
-            f"(gearfmu.fmi.cross_check.write_vendor_tree).\n")
-
-
-def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
-                      platforms: Sequence[str] | None = None) -> list[Path]:
-    """Write the fmi-cross-check vendor tree of the FMI 2.0 FMUs (Co-Simulation and, where a model has it, ME).
-
-    Parameters
-    ----------
-    out : path
-        The vendor repository's root (``fmus/`` is written below it; an existing ``fmus/2.0/*/*/gearfmu`` is
-        replaced).
-    models : sequence of str, optional
-        Default: every model.
-    platforms : sequence of str, optional
-        Default: linux64, and win64 where the MinGW-w64 compiler is at hand.
-
-    Returns
-    -------
-    list of Path
-        The model folders written.
-    """
-    from ..version import __version__
-    from .build import MODELS, BuildError, build_fmu, fmu_path, host_platform, platform_compiler
-
-    root = Path(out)
-    if platforms is None:
-        platforms = ["linux64"]
-        try:
-            platform_compiler("win64")
-            platforms.append("win64")
-        except BuildError:  # no MinGW-w64 here: linux64 only
-            pass
-    written = []
-    work = root / ".gearfmu-cross-check-build"
-    host_only = list(platforms) == [host_platform()]
-
-    def build(model: str, kind: str) -> Path:  # the cached build where it carries this machine's binary only
-        if host_only:
-            return fmu_path(model, fmi=2, kind=kind)
-        return build_fmu(model, work / kind, fmi=2, platforms=list(platforms), kind=kind).path
-
-    for model in models or MODELS:
-        case = case_of(model)
-        cs = build(model, "cs")
-        ref = _reference_csv(model)  # that of this machine's CS build, the same file the FMI 3.0 FMU carries
-        source = ("the independent scipy reference of the model, DOP853 with rtol = atol = 1e-12 between located "
-                  "contact switchings" if model == "SpurGearMesh" else
-                  "the Co-Simulation FMU with a ten times finer communication step" +
-                  (", rtol = 1e-12" if case.fine else ""))
-        inputs = _input_table(case)
-        kinds = {"cs": cs}
-        try:
-            kinds["me"] = build(model, "me")
-        except BuildError as exc:  # a model without a Model Exchange interface
-            if "no Model Exchange interface" not in str(exc):
-                raise
-        for kind, fmu in kinds.items():
-            for platform in platforms:
-                d = root / "fmus" / "2.0" / kind / platform / TOOL / __version__ / model
-                shutil.rmtree(d, ignore_errors=True)
-                d.mkdir(parents=True)
-                shutil.copy2(fmu, d / f"{model}.fmu")
-                (d / f"{model}_ref.csv").write_text(ref)
-                if inputs is not None:
-                    (d / f"{model}_in.csv").write_text(_csv_text(inputs))
-                (d / f"{model}_ref.opt").write_text(_opt_text(case))
-                (d / "ReadMe.txt").write_text(_readme(model, case, source))
-                written.append(d)
-    shutil.rmtree(work, ignore_errors=True)
-    return written
-
-
 # ------------------------------------------------------------------------------------------ FMI-LS-REF
 
 #: Where FMI-LS-REF (github modelica/fmi-ls-ref) puts its files in an FMI 3.0 archive.
@@ -274,32 +206,65 @@ LS_REF_VERSION = "1.0.0-alpha.1"
 _LS_NAMESPACE = "http://fmi-standard.org/fmi-ls-manifest"
 
 
-def _csv_text(table: np.ndarray) -> str:
+def csv_text(table: np.ndarray) -> str:
+    """Return a structured table as CSV text: a header of its field names, every number in full (``repr``).
+
+    Parameters
+    ----------
+    table : ndarray
+        A structured array.
+
+    Returns
+    -------
+    str
+        The CSV text.
+    """
     names = table.dtype.names
     assert names is not None
     return "".join([",".join(names) + "\n", *(",".join(repr(float(v)) for v in row) + "\n" for row in table)])
 
 
-def _reference_csv(model: str) -> str:
+def reference_csv(model: str, cs_fmu: str | Path) -> str:
     """Return :func:`reference_result` as CSV text, computed once per build of the model's FMI 2.0 CS FMU.
 
     The vendor tree and the FMI 3.0 archives carry the same file; it is cached beside that FMU.
+
+    Parameters
+    ----------
+    model : str
+        The model.
+    cs_fmu : str or path-like
+        Its FMI 2.0 Co-Simulation FMU (the cached build of this machine).
+
+    Returns
+    -------
+    str
+        The CSV text: time and the case's outputs.
     """
     import hashlib
 
-    from ..files import atomic_write
-    from .build import fmu_path
-
-    cs = fmu_path(model, fmi=2)
+    cs = Path(cs_fmu)
     key = hashlib.sha256(cs.read_bytes() + repr(case_of(model)).encode()).hexdigest()[:16]
     cached = cs.with_name(f"{model}-ls-ref-{key}.csv")
     if not cached.is_file():
-        text = _csv_text(reference_result(model, cs))
+        text = csv_text(reference_result(model, cs))
         atomic_write(cached, lambda tmp: tmp.write_text(text))
     return cached.read_text()
 
 
-def _opt_text(case: CrossCheckCase) -> str:
+def opt_text(case: CrossCheckCase) -> str:
+    """Return the experiment in the cross-check's ``_ref.opt`` form (start, stop, step, tolerance).
+
+    Parameters
+    ----------
+    case : CrossCheckCase
+        The experiment.
+
+    Returns
+    -------
+    str
+        The file's text.
+    """
     return f"StartTime, 0.0\nStopTime, {case.stop!r}\nStepSize, {case.step!r}\nRelTol, 1e-06\n"
 
 
@@ -338,7 +303,7 @@ def ls_ref_manifest(model: str) -> str:
     return ET.tostring(root, encoding="unicode", xml_declaration=True) + "\n"
 
 
-def ls_ref_files(model: str) -> dict[str, str]:
+def ls_ref_files(model: str, cs_fmu: str | Path) -> dict[str, str]:
     """Return the FMI-LS-REF files of a model's FMI 3.0 FMU, by their path in the archive.
 
     The reference is that of the cross-check (:func:`reference_result`, from the model's FMI 2.0 Co-Simulation FMU
@@ -348,6 +313,8 @@ def ls_ref_files(model: str) -> dict[str, str]:
     ----------
     model : str
         The model.
+    cs_fmu : str or path-like
+        Its FMI 2.0 Co-Simulation FMU (:func:`reference_csv`).
 
     Returns
     -------
@@ -357,9 +324,9 @@ def ls_ref_files(model: str) -> dict[str, str]:
     """
     case = case_of(model)
     files = {f"{LS_REF_DIR}/fmi-ls-manifest.xml": ls_ref_manifest(model),
-             f"{LS_REF_DIR}/{model}_ref.opt": _opt_text(case)}
-    inputs = _input_table(case)
+             f"{LS_REF_DIR}/{model}_ref.opt": opt_text(case)}
+    inputs = input_table(case)
     if inputs is not None:
-        files[f"{LS_REF_DIR}/{model}_in.csv"] = _csv_text(inputs)
-    files[f"{LS_REF_DIR}/{model}_ref.csv"] = _reference_csv(model)
+        files[f"{LS_REF_DIR}/{model}_in.csv"] = csv_text(inputs)
+    files[f"{LS_REF_DIR}/{model}_ref.csv"] = reference_csv(model, cs_fmu)
     return files

@@ -16,6 +16,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
 from .model import Model, Variable
+from .sources import model_dir
 
 __all__ = ["ABOUT_SECTIONS", "VARIABLE_COLUMNS", "About", "about", "documentation_page", "variable_rows"]
 
@@ -54,7 +55,7 @@ def about(model: str) -> About:
     Parameters
     ----------
     model : str
-        A model name (:func:`gearfmu.fmi.build.model_dirs`).
+        A model name (:func:`gearfmu.fmi.sources.model_dirs`).
 
     Returns
     -------
@@ -66,8 +67,6 @@ def about(model: str) -> About:
     ValueError
         The file lacks a section (the message names it and the file).
     """
-    from .build import model_dir
-
     path = model_dir(model) / "about.md"
     sections: dict[str, list[str]] = {}
     current = None

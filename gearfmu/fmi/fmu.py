@@ -31,9 +31,10 @@ from fmpy.fmi2 import (
 from fmpy.fmi3 import FMU3Slave
 
 from .build import DEFAULT_MODEL, fmu_path
-from .model import Model, Variable
+from .model import Model, Variable, read_model
 
-__all__ = ["FMULike", "FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached", "fmu_file", "instance"]
+__all__ = ["FMULike", "FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached", "fmu_file", "instance",
+           "load_model"]
 
 _STATUS = ("OK", "Warning", "Discard", "Error", "Fatal", "Pending")
 _OK, _WARNING, _DISCARD = 0, 1, 2
@@ -764,7 +765,7 @@ def fmu_file(fmu: FMULike = None) -> Path:
     Raises
     ------
     ValueError
-        A name that is neither one of :data:`gearfmu.fmi.build.MODELS` nor an existing file.
+        A name that is neither one of :data:`gearfmu.fmi.sources.MODELS` nor an existing file.
     """
     from .build import MODELS
 
@@ -779,6 +780,24 @@ def fmu_file(fmu: FMULike = None) -> Path:
     if not path.is_file():
         raise ValueError(f"fmu = {text!r} is neither a model ({', '.join(MODELS)}) nor an FMU file")
     return path
+
+
+def load_model(fmu: FMULike = None) -> Model:
+    """Return the :class:`~gearfmu.fmi.model.Model` of an FMU: a model name, an ``.fmu`` path, a GearFMU or None.
+
+    Models are cached per file (and its modification time).
+
+    Parameters
+    ----------
+    fmu : model name, path or GearFMU, optional
+        As for :func:`fmu_file` (default: SpurGearMesh, built on first use).
+
+    Returns
+    -------
+    Model
+        Its variables, roles, default experiment and version.
+    """
+    return read_model(fmu_file(fmu))
 
 
 @contextlib.contextmanager

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-__all__ = ["MESH", "Model", "Roles", "Variable", "load_model"]
+__all__ = ["MESH", "Model", "Roles", "Variable", "read_model"]
 
 
 @dataclass(frozen=True)
@@ -486,24 +486,22 @@ def _cached(path: str, mtime: float) -> Model:
     return Model.from_fmu(path)
 
 
-def load_model(fmu: str | os.PathLike[str] | None = None) -> Model:
-    """Return the :class:`Model` of an FMU: a path to an ``.fmu``, or None for SpurGearMesh (built on first use).
+def read_model(fmu: str | os.PathLike[str]) -> Model:
+    """Return the :class:`Model` of an ``.fmu`` archive (cached per file and its modification time).
 
-    Models are cached per file (and its modification time).
+    :func:`gearfmu.load_model` also takes a model name or nothing (the default model, built on first use).
 
     Parameters
     ----------
-    fmu : str or path-like, optional
-        The ``.fmu`` archive (default: SpurGearMesh, built on first use).
+    fmu : str or path-like
+        The ``.fmu`` archive.
 
     Returns
     -------
     Model
         Its variables, roles, default experiment and version.
     """
-    from .build import DEFAULT_MODEL, fmu_path
-
-    path = fmu_path(DEFAULT_MODEL) if fmu is None else Path(fmu)
+    path = Path(fmu)
     return _cached(str(path), path.stat().st_mtime)
 
 

@@ -75,8 +75,7 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: FMULike = N
     ValueError
         A refused value; the message names the variable and the value.
     """
-    from .fmu import FMUError, GearFMU, fmu_file
-    from .model import load_model
+    from .fmu import FMUError, GearFMU, fmu_file, load_model
 
     path = fmu_file(fmu)
     model = load_model(path)
