@@ -11,17 +11,25 @@ user calls is here at the top.
 """
 
 from .analysis.attractors import Attractor, Basins, Census, basins, census
-from .analysis.boundaries import Curve, SpecialPoint, boundary
-from .analysis.grazing import GrazingScaling, grazing_scaling
-from .analysis.motion import Motion, spectrum
-from .analysis.orbits import Bifurcation, Branch, ContinuationOptions, Orbit, OrbitError, continuation, periodic_orbit
-from .analysis.probability import Probability, probability
-from .analysis.probability_map import ProbabilityMap, probability_map, probability_maps
-from .analysis.regimes import Regimes, regimes
+from .analysis.grids.sweep import MapResult, SweepResult, map2d, sweep
+from .analysis.labels.motion import Motion, spectrum
+from .analysis.labels.single import classify
+from .analysis.orbits.boundaries import Curve, SpecialPoint, boundary
+from .analysis.orbits.grazing import GrazingScaling, grazing_scaling
+from .analysis.orbits.periodic import (
+    Bifurcation,
+    Branch,
+    ContinuationOptions,
+    Orbit,
+    OrbitError,
+    continuation,
+    periodic_orbit,
+)
+from .analysis.orbits.regimes import Regimes, regimes
+from .analysis.probability.estimate import Probability, probability
+from .analysis.probability.maps import ProbabilityMap, probability_map, probability_maps
+from .analysis.runs.simulation import Result, poincare, simulate
 from .analysis.settings import Settings
-from .analysis.simulation import Result, poincare, simulate
-from .analysis.single import classify
-from .analysis.sweep import MapResult, SweepResult, map2d, sweep
 from .engine import Axis, Execution, Grid, GridResult, run_grid
 from .engine.trace import Trace
 from .fmi.build import build_fmu, fmu_path

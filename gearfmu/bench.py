@@ -40,9 +40,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .analysis.grids.sweep import sweep
+from .analysis.grids.workers import Sections
 from .analysis.settings import Settings
-from .analysis.sweep import sweep
-from .analysis.workers import Sections
 from .engine.grid import Axis, Grid, run_grid
 from .fmi.build import c_sources, compile_flags, compiler, fmu_path, include_flags, source_dir
 from .fmi.fmu import GearFMU
@@ -258,8 +258,8 @@ def _work_limit_timings() -> int:
 
 def _curve_timing() -> None:
     """Time one period-doubling curve of 201 points in (omega_h, F_h) on one core (two directions of 101)."""
-    from .analysis.boundaries import boundary
-    from .analysis.orbits import ContinuationOptions, continuation
+    from .analysis.orbits.boundaries import boundary
+    from .analysis.orbits.periodic import ContinuationOptions, continuation
 
     fixed = {MESH.s: 0.1, MESH.dT: 50.0}
     start = [f for f in continuation(MESH.F_h, 0.05, 0.25, {**fixed, MESH.omega_h: 1.0}).bifurcations
@@ -276,7 +276,7 @@ def _curve_timing() -> None:
 
 def _probability_timing() -> None:
     """Work of the boundary method against sampling for P(rattle) to a 95 % half-width of 0.01."""
-    from .analysis.probability import probability
+    from .analysis.probability.estimate import probability
 
     case, unc = {MESH.s: 0.1, MESH.dT: 50.0, MESH.omega_h: 1.3}, {MESH.F_h: "uniform:0.02:0.06"}
     quick = {"transient": 100, "record": 32, "progress": False}
@@ -297,7 +297,7 @@ def _probability_timing() -> None:
 def _attractor_timings(n_basins: int) -> None:
     """Time the continuation of the period-1 orbit (one core) and a basins grid (2 jobs)."""
     from .analysis.attractors import basins
-    from .analysis.orbits import continuation
+    from .analysis.orbits.periodic import continuation
 
     t = time.perf_counter()
     branch = continuation(MESH.s, 0.1, 0.8, {MESH.dT: 50.0}, switch=True)

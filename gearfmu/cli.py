@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 if TYPE_CHECKING:  # the commands import the analyses they run lazily (a fast --help)
-    from .analysis.simulation import Result
+    from .analysis.runs.simulation import Result
 
 __all__ = ["OneLineParser", "main", "parse_assignments"]
 
@@ -152,11 +152,11 @@ def _cmd_build(args: argparse.Namespace) -> int:
         return 0
     for model in models:
         try:
-            result = build_fmu(model, args.output, fmi=args.fmi, platforms=args.platforms, kind=args.kind)
+            result = build_fmu(model, args.output, fmi=args.fmi, platforms=args.platforms, interface=args.interface)
         except BuildError as exc:  # `all` with me or both: the models without a Model Exchange interface
             if args.model != "all" or "no Model Exchange interface" not in str(exc):
                 raise
-            print(f"{model}: Co-Simulation only, skipped for --kind {args.kind}", file=sys.stderr)
+            print(f"{model}: Co-Simulation only, skipped for --interface {args.interface}", file=sys.stderr)
             continue
         if result.warnings:
             print(result.warnings, file=sys.stderr)
@@ -165,7 +165,7 @@ def _cmd_build(args: argparse.Namespace) -> int:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .analysis.simulation import forcing_period, simulate
+    from .analysis.runs.simulation import forcing_period, simulate
 
     params = _parameters(args)
     period = forcing_period(params)
@@ -326,7 +326,7 @@ def _save_figure(fig: object, path: Path, args: argparse.Namespace) -> Path:
 
 
 def _cmd_classify(args: argparse.Namespace) -> int:
-    from .analysis.single import classify
+    from .analysis.labels.single import classify
 
     m = classify(_parameters(args), settings=_settings(args))
     if args.json:
@@ -344,11 +344,11 @@ def _report_invalid(count: int, message: str, total: int) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .analysis.sweep import grid, sweep
+    from .analysis.grids.sweep import rounded_grid, sweep
     from .plots import bifurcation_figure
 
     _grid_size(args, args.num * (args.starts or 1), True, f"a sweep of {args.num} values x {args.starts or 1} starts")
-    values = grid(args.start, args.stop, args.num)
+    values = rounded_grid(args.start, args.stop, args.num)
     with _run_directory(args, "sweep") as out:
         res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
                     settings=_settings(args), execution=_execution(args))
@@ -360,12 +360,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_map(args: argparse.Namespace) -> int:
-    from .analysis.sweep import grid, map2d
+    from .analysis.grids.sweep import map2d, rounded_grid
     from .plots import lle_map_figure
 
     _grid_size(args, args.xnum * args.ynum, False, f"a map of {args.xnum} x {args.ynum} values")
-    xs = grid(args.xstart, args.xstop, args.xnum)
-    ys = grid(args.ystart, args.ystop, args.ynum)
+    xs = rounded_grid(args.xstart, args.xstop, args.xnum)
+    ys = rounded_grid(args.ystart, args.ystop, args.ynum)
     with _run_directory(args, "map") as out:
         res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args),
                     execution=_execution(args), flanks=args.flanks)
@@ -392,7 +392,7 @@ def _lle_line(res: object) -> str:
 
 
 def _cmd_panel(args: argparse.Namespace) -> int:
-    from .analysis.single import panel
+    from .analysis.labels.single import panel
     from .engine.trace import Trace
     from .plots import panel_figure
 
@@ -430,7 +430,7 @@ def _complex_pairs(mu: object) -> list[list[float]]:
 
 
 def _cmd_orbit(args: argparse.Namespace) -> int:
-    from .analysis.orbits import periodic_orbit
+    from .analysis.orbits.periodic import periodic_orbit
 
     o = periodic_orbit(_parameters(args), period=args.period, guess=_guess(args.guess))
     if args.json:
@@ -450,7 +450,7 @@ def _cmd_orbit(args: argparse.Namespace) -> int:
 
 
 def _cmd_continue(args: argparse.Namespace) -> int:
-    from .analysis.orbits import continuation
+    from .analysis.orbits.periodic import continuation
     from .plots import continuation_figure
 
     overlay = _overlay(args.overlay, args.param)
@@ -479,7 +479,7 @@ def _cmd_continue(args: argparse.Namespace) -> int:
 
 def _overlay(path: str | None, param: str) -> object:
     """Load the --overlay sweep before anything is computed; it must sweep the continued parameter."""
-    from .analysis.sweep import SweepResult
+    from .analysis.grids.sweep import SweepResult
 
     if not path:
         return None
@@ -513,7 +513,7 @@ def _box(args: argparse.Namespace) -> tuple[tuple[float, float], tuple[float, fl
 
 def _from_branch(path: str, kind: str, names: tuple[str, str], test: str | None, period: int | None) -> object:
     """Return the first bifurcation of ``kind`` in a saved branch (continued in P1 or P2)."""
-    from .analysis.orbits import load_bifurcations
+    from .analysis.orbits.periodic import load_bifurcations
 
     try:
         bifs = load_bifurcations(path)
@@ -551,8 +551,8 @@ def _print_curve(c: object) -> None:
 
 
 def _cmd_boundary(args: argparse.Namespace) -> int:
-    from .analysis.boundaries import boundary
-    from .analysis.orbits import ContinuationOptions
+    from .analysis.orbits.boundaries import boundary
+    from .analysis.orbits.periodic import ContinuationOptions
     from .fmi.model import SYMBOLS
     from .plots import regimes_figure
 
@@ -584,9 +584,9 @@ def _cmd_boundary(args: argparse.Namespace) -> int:
 
 
 def _cmd_regimes(args: argparse.Namespace) -> int:
-    from .analysis.orbits import ContinuationOptions
-    from .analysis.regimes import regimes
-    from .analysis.sweep import MapResult
+    from .analysis.grids.sweep import MapResult
+    from .analysis.orbits.periodic import ContinuationOptions
+    from .analysis.orbits.regimes import regimes
     from .plots import regimes_figure
 
     out = Path(args.out)
@@ -636,7 +636,7 @@ def _add_box(p: argparse.ArgumentParser) -> None:
 
 
 def _add_boundary_commands(sub: argparse._SubParsersAction) -> None:
-    from .analysis.boundaries import BIFURCATION_KINDS
+    from .analysis.orbits.boundaries import BIFURCATION_KINDS
 
     b = sub.add_parser("boundary", help="continue a period doubling, fold or grazing in two parameters",
                        description="Follow a codimension-one bifurcation of a periodic orbit as a curve in the box "
@@ -679,7 +679,7 @@ def _add_boundary_commands(sub: argparse._SubParsersAction) -> None:
 
 
 def _uncertain(items: Sequence[str] | None) -> dict[str, object]:
-    from .analysis.uncertainty import parse_distribution
+    from .analysis.probability.uncertainty import parse_distribution
 
     out: dict[str, object] = {}
     for item in items or []:
@@ -696,13 +696,13 @@ def _uncertain(items: Sequence[str] | None) -> dict[str, object]:
 def _cmd_probability(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from .analysis.sweep import grid
+    from .analysis.grids.sweep import rounded_grid
 
     dists = _uncertain(args.uncertain)
     grids = args.grid or []
     if len(grids) > 2:
         raise argparse.ArgumentTypeError("--grid: at most two (a map over two operating parameters)")
-    axes = {g[0]: grid(_finite(g[1]), _finite(g[2]), _integer(1, 10000)(g[3])) for g in grids}
+    axes = {g[0]: rounded_grid(_finite(g[1]), _finite(g[2]), _integer(1, 10000)(g[3])) for g in grids}
     support = {k: list(d.support()) for k, d in dists.items()}  # type: ignore[attr-defined]
     params = _parameters(args, {**support, **{k: [float(v.min()), float(v.max())] for k, v in axes.items()}})
     cells = int(np.prod([len(v) for v in axes.values()])) if axes else 1
@@ -719,7 +719,7 @@ def _cmd_probability(args: argparse.Namespace) -> int:
 
 def _probability_run(args: argparse.Namespace, out: Path, dists: dict, params: dict, axes: dict, common: dict
                      ) -> tuple[dict[str, object], str]:
-    from .analysis.probability import probability
+    from .analysis.probability.estimate import probability
     from .plots import probability_figure
 
     r = probability(args.event, dists, params, **common)
@@ -729,7 +729,7 @@ def _probability_run(args: argparse.Namespace, out: Path, dists: dict, params: d
 
 def _probability_line_run(args: argparse.Namespace, out: Path, dists: dict, params: dict, axes: dict, common: dict
                           ) -> tuple[dict[str, object], str]:
-    from .analysis.probability import probability
+    from .analysis.probability.estimate import probability
 
     (px, xs), = axes.items()
     ex = common["execution"]
@@ -744,7 +744,7 @@ def _probability_line_run(args: argparse.Namespace, out: Path, dists: dict, para
 
 def _probability_map_run(args: argparse.Namespace, out: Path, dists: dict, params: dict, axes: dict, common: dict
                          ) -> tuple[dict[str, object], str]:
-    from .analysis.probability_map import probability_map
+    from .analysis.probability.maps import probability_map
     from .plots import probability_map_figure
 
     (px, xs), (py, ys) = axes.items()
@@ -762,7 +762,7 @@ def _write_json(path: Path, data: object) -> None:
 
 
 def _add_probability_command(sub: argparse._SubParsersAction) -> None:
-    from .analysis.probability import EVENTS
+    from .analysis.probability.estimate import EVENTS
 
     p = sub.add_parser("probability", help="the probability of rattle, double-flank impacts, chaos ... under "
                                            "uncertain inputs",
@@ -813,11 +813,11 @@ def _cmd_basins(args: argparse.Namespace) -> int:
 
 def _cmd_census(args: argparse.Namespace) -> int:
     from .analysis.attractors import census
-    from .analysis.sweep import grid
+    from .analysis.grids.sweep import rounded_grid
     from .plots import census_figure
 
     _grid_size(args, args.num * args.starts, True, f"a census of {args.num} values x {args.starts} starts")
-    values = grid(args.start, args.stop, args.num)
+    values = rounded_grid(args.start, args.stop, args.num)
     with _run_directory(args, "census") as out:
         res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
                      execution=_execution(args))
@@ -962,9 +962,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--platforms", type=_platform_list, default=None, metavar="P1,P2",
                    help="binaries to carry, comma-separated: linux64 (this machine's, the default), win64 "
                         "(cross-compiled with mingw-w64: apt-get install gcc-mingw-w64-x86-64)")
-    b.add_argument("--kind", choices=("cs", "me", "both"), default="cs",
+    b.add_argument("--interface", "--kind", dest="interface", choices=("cs", "me", "both"), default="cs",
                    help="interfaces the FMUs declare: cs (Co-Simulation, default), me (Model Exchange) or both in "
-                        "one FMU; 'all' with me or both builds the models that have a Model Exchange interface")
+                        "one FMU; 'all' with me or both builds the models that have a Model Exchange interface "
+                        "(--kind: its earlier name)")
     b.add_argument("--cross-check", metavar="DIR", default=None,
                    help="instead: write the fmi-cross-check vendor tree of the FMI 2.0 FMUs into DIR "
                         "(fmus/2.0/{cs,me}/<platform>/gearfmu/<version>/<Model>/: the FMU, _ref.csv, _in.csv, "

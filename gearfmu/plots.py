@@ -14,20 +14,20 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.colors import Normalize  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from .analysis.motion import Motion, motion_label, spectrum  # noqa: E402
+from .analysis.grids.sweep import MapResult, SweepResult  # noqa: E402
+from .analysis.labels.motion import Motion, motion_label, spectrum  # noqa: E402
+from .analysis.runs.simulation import Result  # noqa: E402
 from .analysis.settings import DEFAULT_CHAOS_MARGIN  # noqa: E402
-from .analysis.simulation import Result  # noqa: E402
-from .analysis.sweep import MapResult, SweepResult  # noqa: E402
 from .fmi.fmu import load_model
 from .fmi.model import SYMBOLS, Model  # noqa: E402
 
 if TYPE_CHECKING:
     from .analysis.attractors import Basins, Census
-    from .analysis.boundaries import Curve
-    from .analysis.orbits import Branch
-    from .analysis.probability import Probability
-    from .analysis.probability_map import ProbabilityMap
-    from .analysis.regimes import Regimes
+    from .analysis.orbits.boundaries import Curve
+    from .analysis.orbits.periodic import Branch
+    from .analysis.orbits.regimes import Regimes
+    from .analysis.probability.estimate import Probability
+    from .analysis.probability.maps import ProbabilityMap
 
 __all__ = ["basins_figure", "bifurcation_figure", "branch_segments", "census_figure", "context", "continuation_figure",
            "distinct_colors", "lle_map_figure", "lle_scale", "panel_figure", "probability_figure",
@@ -442,7 +442,7 @@ def continuation_figure(branch: Branch, overlay: SweepResult | None = None, mode
 
     Parameters
     ----------
-    branch : gearfmu.analysis.orbits.Branch
+    branch : gearfmu.analysis.orbits.periodic.Branch
         The branch (its children are drawn too).
     overlay : SweepResult, optional
         A sweep over the same parameter, drawn as grey dots.
@@ -675,9 +675,9 @@ def regimes_figure(curves: Iterable[Curve], background: Regimes | MapResult | No
     ----------
     curves : iterable of Curve
         The curves (one colour per condition, one line style per period; legend names each).
-    background : MapResult, OrbitGrid or Regimes, optional
+    background : MapResult, OrbitRegions or Regimes, optional
         A brute-force map (its cells labelled by settled period and flank class), an orbit grid (its region
-        labels), or a Regimes (its map overlay if it has one, else its grid; a census overlay's values where
+        labels), or a Regimes (its map overlay if it has one, else its orbit regions; a census overlay's values where
         attractors coexist as dots).
     model : Model, optional
         For symbols and units (default: SpurGearMesh's).
@@ -693,13 +693,13 @@ def regimes_figure(curves: Iterable[Curve], background: Regimes | MapResult | No
     Figure
         The matplotlib figure.
     """
-    from .analysis.regimes import Regimes
+    from .analysis.orbits.regimes import Regimes
 
     curves = list(curves)
     coexist = np.zeros((0, 2))
     if isinstance(background, Regimes):
         coexist = background.coexist_points if hasattr(background.overlay, "attractors") else coexist
-        background = background.overlay if hasattr(background.overlay, "motion") else background.grid
+        background = background.overlay if hasattr(background.overlay, "motion") else background.regions
     fig, ax = plt.subplots(figsize=(10.5, 7.0))
     handles, seen = regimes_axes(ax, curves, background, model, axes)
     if len(coexist):
@@ -753,7 +753,7 @@ def regimes_axes(ax: Axes, curves: list[Curve], background: Regimes | MapResult 
         The axes to draw into.
     curves : list of Curve
         The curves.
-    background : MapResult, OrbitGrid or Regimes, optional
+    background : MapResult, OrbitRegions or Regimes, optional
         As for :func:`regimes_figure`.
     model : Model, optional
         For symbols and units (default: SpurGearMesh's).
@@ -778,7 +778,7 @@ def regimes_axes(ax: Axes, curves: list[Curve], background: Regimes | MapResult 
 def _region_background(ax: Axes, background: Regimes | MapResult | None, tx: tuple[object, str] | None,
                        ty: tuple[object, str] | None) -> list[object]:
     """Draw the map or orbit grid underneath, limit the axes to it; return its legend handles."""
-    from .analysis.regimes import map_labels
+    from .analysis.orbits.regimes import map_labels
 
     if background is None:
         return []

@@ -16,13 +16,13 @@ from pathlib import Path
 from typing import Any
 
 from .analysis.attractors import Basins, Census, attractors_of
-from .analysis.boundaries import Curve, load_curves, save_curves
-from .analysis.orbits import Branch, Orbit
-from .analysis.probability import Probability
-from .analysis.probability_map import ProbabilityMap
-from .analysis.regimes import Regimes, load_regimes
-from .analysis.simulation import Result
-from .analysis.sweep import MapResult, SweepResult
+from .analysis.grids.sweep import MapResult, SweepResult
+from .analysis.orbits.boundaries import Curve, load_curves, save_curves
+from .analysis.orbits.periodic import Branch, Orbit
+from .analysis.orbits.regimes import Regimes, load_regimes
+from .analysis.probability.estimate import Probability
+from .analysis.probability.maps import ProbabilityMap
+from .analysis.runs.simulation import Result
 from .engine.grid import GridResult
 from .engine.trace import TRACE_FORM, Trace, form_of, view_of
 

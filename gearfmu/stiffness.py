@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import quad
 
-from .analysis.uncertainty import Distribution
+from .analysis.probability.uncertainty import Distribution
 from .fmi.model import MESH, PAIR
 
 __all__ = ["GearPair", "GearParameters", "MeshStiffness", "Scales", "contact_ratio", "gear_parameters",
@@ -418,8 +418,8 @@ class GearParameters:
         Returns
         -------
         dict
-            Parameter name (``F_h``, ``b``, ``dT``) → :class:`~gearfmu.analysis.uncertainty.Distribution`, for
-            the inputs given.
+            Parameter name (``F_h``, ``b``, ``dT``) →
+            :class:`~gearfmu.analysis.probability.uncertainty.Distribution`, for the inputs given.
         """
         out: dict[str, Distribution] = {}
         if grade is not None:

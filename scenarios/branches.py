@@ -31,8 +31,8 @@ from common import base_params, parser, resolve  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
-from gearfmu.analysis.orbits import OrbitError  # noqa: E402
-from gearfmu.analysis.sweep import grid  # noqa: E402
+from gearfmu.analysis.grids.sweep import rounded_grid  # noqa: E402
+from gearfmu.analysis.orbits.periodic import OrbitError  # noqa: E402
 from gearfmu.plots import branch_segments  # noqa: E402
 from gearfmu.studies.paper import STARTS, SWEEPS  # noqa: E402
 
@@ -71,7 +71,7 @@ def continue_family(param: str, lo: float, hi: float, params: dict, value: float
 
 def follows(param: str, lo: float, hi: float, params: dict, num: int, args: object) -> tuple:
     """Up from rest and down from the up follow's last state, both with --follow."""
-    values = grid(lo, hi, num)
+    values = rounded_grid(lo, hi, num)
     up = gearfmu.sweep(param, values, params, follow=True, transient=args.transient, record=32, jobs=1,
                        progress=False)
     down = gearfmu.sweep(param, values[::-1], params, follow=True, starts=[up.section()[-1, 0, -1]],
@@ -93,7 +93,7 @@ def other_follows(c: gearfmu.Census, param: str, params: dict, num: int, args: o
     Returns (direction, the attractor's label and value, the follow's SweepResult), at most
     :data:`MAX_OTHER_FOLLOWS` attractors (the first found along the sweep).
     """
-    full = grid(float(c.values[0]), float(c.values[-1]), num)
+    full = rounded_grid(float(c.values[0]), float(c.values[-1]), num)
     rest = up.section()[:, 0, -1]  # where the follow from rest is, per value of its grid
     seen: set[int] = set()
     out = []
@@ -155,7 +155,7 @@ def run_sweep(name: str, args: object, out: Path) -> dict:
     """Census, families, continuation up and down, follows; the JSON record of one sweep."""
     param, _, (lo, hi), fixed = SWEEPS[name]
     params = base_params(args, **fixed)
-    c = census(param, grid(lo, hi, args.num), params, starts=np.array(STARTS), transient=args.transient,
+    c = census(param, rounded_grid(lo, hi, args.num), params, starts=np.array(STARTS), transient=args.transient,
                record=args.record, settle=True, jobs=args.jobs, progress=False)
     fams = {fid: continue_family(param, lo, hi, params, v, p, z) for fid, (v, p, z) in families(c).items()}
     up, down = follows(param, lo, hi, params, 4 * args.num, args)

@@ -139,7 +139,8 @@ def main(argv=None):
     p.add_argument("--num", type=int, default=None, help="values per sweep (overrides --quick's)")
     p.add_argument("--transient", type=int, default=None, help="transient of the default runs (1000)")
     p.add_argument("--settle", action=argparse.BooleanOptionalAction, default=True,
-                   help="settled labels (the default; gearfmu.analysis.settle; chaos only after 10 000 periods); "
+                   help="settled labels (the default; gearfmu.analysis.labels.settled; chaos only after 10 000 "
+                        "periods); "
                         "--no-settle: one window after the transient")
     args = p.parse_args(argv)
     num, record = (31, 64) if args.quick else (61, 128)

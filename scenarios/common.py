@@ -22,9 +22,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
-from gearfmu.analysis.motion import motion_label
-from gearfmu.analysis.single import panel
-from gearfmu.analysis.sweep import SweepResult, default_starts, grid
+from gearfmu.analysis.grids.sweep import SweepResult, default_starts, rounded_grid
+from gearfmu.analysis.labels.motion import motion_label
+from gearfmu.analysis.labels.single import panel
 from gearfmu.cli import OneLineParser, parse_assignments
 from gearfmu.fmi.validation import check_out
 from gearfmu.plots import bifurcation_figure, lle_map_figure, panel_figure
@@ -134,7 +134,7 @@ def sweep_scenario(name: str, param: str, lo: float, hi: float, fixed: dict[str,
     out = out_dir(args)
     if args.range:
         lo, hi = args.range
-    values = grid(lo, hi, args.num)
+    values = rounded_grid(lo, hi, args.num)
     if args.down:
         values = values[::-1]
     starts = default_starts(args.starts, args.x0, args.v0)
@@ -201,7 +201,7 @@ def map_scenario(name: str, args: argparse.Namespace, fixed: dict[str, float], n
     """LLE map over (dT, s)."""
     out = out_dir(args)
     t0 = time.perf_counter()
-    res = gearfmu.map2d("dT", grid(20, 200, nx), "s", grid(0.0, 0.8, ny), dict(fixed, x0=args.x0,
+    res = gearfmu.map2d("dT", rounded_grid(20, 200, nx), "s", rounded_grid(0.0, 0.8, ny), dict(fixed, x0=args.x0,
                         v0=args.v0), transient=args.transient, record=args.record, jobs=args.jobs, progress=None)
     seconds = time.perf_counter() - t0
     out.mkdir(parents=True, exist_ok=True)

@@ -20,8 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 from common import out_dir, run, save  # noqa: E402
 
 import gearfmu  # noqa: E402
-from gearfmu.analysis.grazing import grazing_scaling  # noqa: E402
-from gearfmu.analysis.orbits import ContinuationOptions  # noqa: E402
+from gearfmu.analysis.orbits.grazing import grazing_scaling  # noqa: E402
+from gearfmu.analysis.orbits.periodic import ContinuationOptions  # noqa: E402
 from gearfmu.cli import OneLineParser  # noqa: E402
 
 TIGHT = ContinuationOptions(tol=1e-12)

@@ -11,7 +11,7 @@ both methods and scipy with steps <= 0.002 over 5 periods from the same state, w
 
 import numpy as np
 
-from gearfmu.analysis.run import record
+from gearfmu.analysis.runs.record import record
 from gearfmu.fmi.fmu import GearFMU
 from gearfmu.fmi.model import MESH
 from gearfmu.reference import reference_orbit

@@ -46,7 +46,7 @@ from common import kind, parser, print_table, resolve, save  # noqa: E402
 
 import gearfmu  # noqa: E402
 from gearfmu.analysis.attractors import census  # noqa: E402
-from gearfmu.analysis.sweep import grid  # noqa: E402
+from gearfmu.analysis.grids.sweep import rounded_grid  # noqa: E402
 from gearfmu.plots import bifurcation_figure, continuation_figure  # noqa: E402
 from gearfmu.studies.paper import SWEEPS  # noqa: E402
 from gearfmu.studies.routes import compare, dominant, grid_starts, paper_route, route, shares  # noqa: E402
@@ -85,7 +85,7 @@ def evaluate(name: str, choice: dict[str, float], num: int, starts: list | np.nd
              **run: object) -> dict:
     """One combination on one sweep: the census, its route of dominant regimes and the comparison."""
     param, rows, (lo, hi), fixed = SWEEPS[name]
-    values = grid(lo, hi, num)
+    values = rounded_grid(lo, hi, num)
     swept = values * choice["sign"] if param == "dT" else values
     c = census(param, swept, params_of(choice, fixed), starts=starts, jobs=jobs, progress=False, **run)
     per_value = [shares(row) for row in c.attractors]
@@ -161,7 +161,7 @@ def figure_set(out: Path, name: str, choice: dict[str, float], args: argparse.Na
         raise ValueError("the figure set is drawn for the s sweep (Table 2 / Fig. 10)")
     tag = "fig10_best"
     params = params_of(choice, fixed)
-    values = grid(lo, hi, args.fig_num)
+    values = rounded_grid(lo, hi, args.fig_num)
     sw = gearfmu.sweep(param, values, params, starts=np.array(CHEAP_STARTS), transient=args.transient,
                        record=args.record, jobs=args.jobs, progress=False)
     b_eff = gearfmu.simulate(params, t_end=1.0).b_eff

@@ -46,8 +46,8 @@ import numpy as np  # noqa: E402
 from common import out_dir, run, save  # noqa: E402
 
 import gearfmu  # noqa: E402
-from gearfmu.analysis.orbits import ContinuationOptions, OrbitError  # noqa: E402
-from gearfmu.analysis.regimes import regimes  # noqa: E402
+from gearfmu.analysis.orbits.periodic import ContinuationOptions, OrbitError  # noqa: E402
+from gearfmu.analysis.orbits.regimes import regimes  # noqa: E402
 from gearfmu.cli import OneLineParser  # noqa: E402
 from gearfmu.plots import regimes_axes  # noqa: E402
 from gearfmu.studies.operating import GEARS, LOADS, NOMINAL_DT, RPM, thermal_limit  # noqa: E402
@@ -77,7 +77,7 @@ def along_dT(params: dict[str, float], grid: object, box: tuple[float, float]) -
     Returns its state at the nominal dT, the dT of its first back-flank contact (inf: none in the box; 0:
     already at the coldest) and a note where the continuation stopped short.
     """
-    from gearfmu.analysis.regimes import orbit_state
+    from gearfmu.analysis.orbits.regimes import orbit_state
 
     i0 = int(np.argmin(np.abs(grid.yvalues - box[0])))
     near = np.argsort(np.abs(grid.xvalues - params["omega_h"]))[:2]
@@ -130,7 +130,7 @@ def one_load(name: str, k: float, rpm: tuple[float, float], quick: bool, out: Pa
         w = float(gp.model_value("speed", r * RPM)[1])
         at = {**params, "omega_h": w}
         f_max = largest_error({**at, "dT": NOMINAL_DT}, 20 * params["F_h"])
-        state, back, note = along_dT(at, reg.grid, dT_box)
+        state, back, note = along_dT(at, reg.regions, dT_box)
         rows.append({"torque_Nm": torque, "rpm": float(r), "omega_h": w,
                      f"period_1_orbit_at_{NOMINAL_DT:g}K": state, "largest_dT_without_back_flank_K": back,
                      "dT_note": note, "largest_error_single_flank_um": f_max * spec["b_c"] * 1e6,
@@ -175,14 +175,14 @@ def one_gear(name: str, rpm: tuple[float, float], quick: bool, out: Path, jobs: 
 
 
 def _figure(name: str, spec: dict, limit: float, gp: object, loads: list[dict], out: Path) -> None:
-    from gearfmu.analysis.boundaries import load_curves
-    from gearfmu.analysis.regimes import load_orbit_grid
+    from gearfmu.analysis.orbits.boundaries import load_curves
+    from gearfmu.analysis.orbits.regimes import load_orbit_regions
 
     to_rpm = (lambda w: np.asarray(w) / gp.factors["speed"][1] / RPM, "pinion speed (rpm)")
     fig, axs = plt.subplots(1, len(loads), figsize=(16, 6.2), sharey=True)
     handles, seen = [], {}
     for ax, load in zip(axs, loads, strict=True):
-        handles, _ = regimes_axes(ax, load_curves(load["dir"]), load_orbit_grid(load["dir"]),
+        handles, _ = regimes_axes(ax, load_curves(load["dir"]), load_orbit_regions(load["dir"]),
                                   axes=(to_rpm, (np.asarray, "temperature rise ΔT (K)")))
         ax.set_title(f"load {load['torque_Nm']:g} N m (F_m = {load['F_m']:.4g})", fontsize=10)
         for line in ax.get_lines():

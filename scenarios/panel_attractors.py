@@ -6,7 +6,7 @@ At each point the documented start set of scenarios/choices_scan.py (a 4 x 4 gri
 four states beyond either flank), or with --grid N an N x N grid of starts over [-1.5, 1.5]^2, is run to its
 attractors (gearfmu.census at the single value); prints, per point, the paper's claim and every attractor found
 with its share of the starts, the flanks it touches and its largest Lyapunov exponent; writes
-DIR/panel_attractors.csv. Every label is a settled one (gearfmu.analysis.settle: the transient doubles until two
+DIR/panel_attractors.csv. Every label is a settled one (gearfmu.analysis.labels.settled: the transient doubles until two
 windows agree; chaos only after 10 000 periods; "transient" where a run has not settled by 16 000), and runs
 still transient are counted apart; --no-settle labels from one window after the transient.
 """
@@ -19,7 +19,7 @@ import numpy as np  # noqa: E402
 from common import PANEL_POINTS as POINTS  # noqa: E402
 
 from gearfmu.analysis.attractors import census  # noqa: E402
-from gearfmu.analysis.sweep import grid  # noqa: E402
+from gearfmu.analysis.grids.sweep import rounded_grid  # noqa: E402
 from gearfmu.studies.paper import STARTS  # noqa: E402
 
 
@@ -36,8 +36,8 @@ def main(argv=None):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
-    starts = STARTS if not args.grid else [(x, v) for v in grid(-1.5, 1.5, args.grid) for x in grid(-1.5, 1.5,
-                                                                                                       args.grid)]
+    side = rounded_grid(-1.5, 1.5, args.grid) if args.grid else []
+    starts = STARTS if not args.grid else [(x, v) for v in side for x in side]
     print(f"every attractor from {len(starts)} starts (transient {args.transient}, record {args.record}"
           f"{', settled labels' if args.settle else ''})")
     for name, params, claim in POINTS:

@@ -5,7 +5,7 @@
 For each plane, gearfmu.regimes follows every period-doubling, fold and grazing curve of the period-1 orbit
 (seeded along the box edges and three interior lines per parameter), and gearfmu.map2d labels every cell by its
 settled period and flank class (single flank / loss of contact / both flanks) from the rest start x = v = 0.
-gearfmu.analysis.regimes.compare_map then takes every pair of neighbouring cells with different labels and asks
+gearfmu.analysis.orbits.regimes.compare_map then takes every pair of neighbouring cells with different labels and asks
 the period-1 orbit, continued from one cell to the other, whether it changes stability or contact class between
 them; such a change is caused by the orbit and must lie within one cell of a curve. The others (a coexisting
 attractor taking over, a chaotic band changing its period) are not the orbit's and are not counted.
@@ -31,7 +31,7 @@ import numpy as np  # noqa: E402
 from common import out_dir, run, save  # noqa: E402
 
 import gearfmu  # noqa: E402
-from gearfmu.analysis.regimes import compare_map, regimes  # noqa: E402
+from gearfmu.analysis.orbits.regimes import compare_map, regimes  # noqa: E402
 from gearfmu.cli import OneLineParser  # noqa: E402
 from gearfmu.plots import regimes_figure  # noqa: E402
 

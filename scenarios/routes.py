@@ -4,7 +4,7 @@
 
 For Fig. 4 and Tables 1-3 (Figs 6, 10, 17), at every value of the sweep, a census from a dense set of starts
 (an N x N grid over [-1.5, 1.5]^2, default 16 x 16, plus the rest start) with settled labels
-(gearfmu.analysis.settle) gives (a) the start-weighted share of each regime. The regimes form an alphabet:
+(gearfmu.analysis.labels.settled) gives (a) the start-weighted share of each regime. The regimes form an alphabet:
 P1, P2, P4, P>=8 (a period of 8 or more), odd Pn (an odd period above 1), other Pn (6: even, not a power of
 two, below 8), QP (quasi-periodic) and chaos; runs not settled are left out of the shares and counted. (b) Per
 value the dominant regime (share > 50 %, else "coexist"); runs of equal dominant regimes form our route, and
@@ -27,7 +27,7 @@ import numpy as np  # noqa: E402
 from common import base_params, parser, resolve  # noqa: E402
 
 from gearfmu.analysis.attractors import census  # noqa: E402
-from gearfmu.analysis.sweep import grid  # noqa: E402
+from gearfmu.analysis.grids.sweep import rounded_grid  # noqa: E402
 from gearfmu.studies.paper import SWEEPS  # noqa: E402
 from gearfmu.studies.routes import compare, dominant, grid_starts, interval_score, paper_route, route, shares  # noqa: E402
 
@@ -35,7 +35,7 @@ from gearfmu.studies.routes import compare, dominant, grid_starts, interval_scor
 def run_sweep(name: str, args: argparse.Namespace, starts: np.ndarray) -> dict:
     """Census with settled labels over one sweep, and the comparisons (a)-(c)."""
     param, rows, (lo, hi), fixed = SWEEPS[name]
-    values = grid(lo, hi, args.num)
+    values = rounded_grid(lo, hi, args.num)
     c = census(param, values, base_params(args, **fixed), starts=starts, transient=args.transient,
                record=args.record, settle=True, jobs=args.jobs, progress=False)
     per_value = [shares(row) for row in c.attractors]

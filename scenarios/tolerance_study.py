@@ -32,7 +32,7 @@ import numpy as np  # noqa: E402
 from common import out_dir, run, save  # noqa: E402
 
 import gearfmu  # noqa: E402
-from gearfmu.analysis.probability_map import probability_maps  # noqa: E402
+from gearfmu.analysis.probability.maps import probability_maps  # noqa: E402
 from gearfmu.cli import OneLineParser  # noqa: E402
 from gearfmu.plots import probability_map_axes  # noqa: E402
 from gearfmu.studies.operating import GEARS, RPM, thermal_limit  # noqa: E402

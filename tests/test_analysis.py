@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.motion import detect_period, label
+from gearfmu.analysis.labels.motion import detect_period, label
 
 
 def test_linear_case_is_period_one_with_lle_minus_xi(fmu_file):

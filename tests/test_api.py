@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.motion import classified_run
+from gearfmu.analysis.labels.motion import classified_run
 from gearfmu.fmi import fmu as fmu_module
 from gearfmu.fmi.fmu import GearFMU
 

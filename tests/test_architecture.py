@@ -141,6 +141,23 @@ def test_no_import_circle():
     assert not _circles(_graph(lazy=True)), _circles(_graph(lazy=True))
 
 
+#: The topics of gearfmu.analysis, each importing only those before it (gearfmu/analysis/__init__.py lists them).
+TOPICS = ["runs", "settings", "labels", "grids", "attractors", "orbits", "probability"]
+
+
+def test_each_analysis_topic_imports_only_the_topics_before_it():
+    def topic(module: str) -> str | None:
+        parts = module.split(".")
+        return parts[2] if len(parts) > 2 and parts[1] == "analysis" else None
+
+    graph = _graph(lazy=True)
+    found = {topic(m) for m in graph} - {None}
+    assert found == set(TOPICS), found
+    wrong = [f"{m} imports {x}" for m, targets in sorted(graph.items()) for x in sorted(targets)
+             if topic(m) and topic(x) and TOPICS.index(topic(x)) > TOPICS.index(topic(m))]  # type: ignore[arg-type]
+    assert not wrong, wrong
+
+
 def test_no_sys_path_manipulation_in_the_package_tests_or_scenarios():
     root = PACKAGE.parent
     files = [p for d in ("gearfmu", "tests", "scenarios") for p in sorted((root / d).rglob("*.py"))]

@@ -5,7 +5,7 @@ import pytest
 
 import gearfmu
 from gearfmu.analysis.attractors import Basins, basins, census, identify
-from gearfmu.analysis.orbits import periodic_orbit
+from gearfmu.analysis.orbits.periodic import periodic_orbit
 
 POINT = {"s": 0.6, "dT": 50.0}  # Fig. 6's coexisting period-1 and period-3 attractors
 GRID = dict(num=(12, 10), transient=400, record=48, progress=False)

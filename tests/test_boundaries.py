@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.boundaries import boundary, curve_from_special, load_curves, save_curves
-from gearfmu.analysis.orbits import ContinuationOptions, OrbitError
+from gearfmu.analysis.orbits.boundaries import boundary, curve_from_special, load_curves, save_curves
+from gearfmu.analysis.orbits.periodic import ContinuationOptions, OrbitError
 from gearfmu.cli import main
 
 P = {"s": 0.1, "dT": 50.0}

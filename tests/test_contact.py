@@ -1,4 +1,4 @@
-"""Contact facts (gearfmu.analysis.contact): analytic traces, the FMU's orbit against the scipy reference, CLI."""
+"""Contact facts (gearfmu.analysis.runs.contact): analytic traces, the FMU's orbit against the scipy reference, CLI."""
 
 import json
 import math
@@ -6,9 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from gearfmu.analysis.contact import contact_facts
-from gearfmu.analysis.orbits import periodic_orbit
-from gearfmu.analysis.single import classify
+from gearfmu.analysis.labels.single import classify
+from gearfmu.analysis.orbits.periodic import periodic_orbit
+from gearfmu.analysis.runs.contact import contact_facts
 from gearfmu.cli import main
 from gearfmu.reference import effective_half_backlash, reference_orbit
 

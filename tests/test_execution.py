@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from gearfmu.analysis.grids.workers import Classify
 from gearfmu.analysis.settings import Settings, split_options
-from gearfmu.analysis.workers import Classify
 from gearfmu.engine.execution import Execution, make_executor
 from gearfmu.engine.grid import Chunk, run_chunk, run_chunks
 from gearfmu.engine.store import ChunkStore
@@ -33,9 +33,9 @@ def test_chunk_result_round_trip(tmp_path, fmu_file, defaults):
     st = Settings(transient=20, record=4)
     chunk = _chunk(fmu_file, defaults, 0, (0.3, 0.31), (0.0, 0.0), st)
     r = run_chunk(str(fmu_file), chunk)
-    store = ChunkStore(tmp_path, {"kind": "test"}, False, False)
+    store = ChunkStore(tmp_path, {"analysis": "test"}, False, False)
     store.save(0, r, chunk.values)
-    back = ChunkStore(tmp_path, {"kind": "test"}, True, False).load(0, chunk.values)
+    back = ChunkStore(tmp_path, {"analysis": "test"}, True, False).load(0, chunk.values)
     assert back is not None and all(np.array_equal(r[k], back[k]) for k in r)
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.single import panel
+from gearfmu.analysis.labels.single import panel
 from gearfmu.plots import bifurcation_figure, context, lle_map_figure, panel_figure
 
 QUICK = dict(transient=50, record=8, jobs=1, progress=False)
@@ -114,7 +114,7 @@ def test_time_history_writes_the_backlash_value():
 
 def test_continuation_basins_census_titles_name_the_parameters():
     from gearfmu.analysis.attractors import basins, census
-    from gearfmu.analysis.orbits import continuation
+    from gearfmu.analysis.orbits.periodic import continuation
     from gearfmu.plots import basins_figure, census_figure, continuation_figure
 
     branch = continuation("s", 0.1, 0.12, {"dT": 60.0, "xi": 0.07})
@@ -156,9 +156,9 @@ def test_a_scenario_figure_shows_the_values_set_on_its_command_line(monkeypatch,
 
 
 def test_grid_values_are_the_values_a_user_types(tmp_path):
-    from gearfmu.analysis.sweep import grid
+    from gearfmu.analysis.grids.sweep import rounded_grid
 
-    assert grid(0, 1, 101)[67] == 0.67 and list(grid(0.6, 0.7, 11))[5:8] == [0.65, 0.66, 0.67]
+    assert rounded_grid(0, 1, 101)[67] == 0.67 and list(rounded_grid(0.6, 0.7, 11))[5:8] == [0.65, 0.66, 0.67]
     cmd = [sys.executable, "-m", "gearfmu", "sweep", "s", "0.6", "0.7", "--num", "11", "--transient", "5",
            "--record", "8", "--jobs", "1", "--out", str(tmp_path)]
     assert subprocess.run(cmd, capture_output=True, text=True, timeout=300).returncode == 0
@@ -186,7 +186,7 @@ def test_branch_segments_join_without_running_on():
 
 def test_the_unstable_part_of_a_branch_is_dashed():
     """The Mathieu orbit x = 0 loses stability at the tongue's edge: stable solid before it, dashed after it."""
-    from gearfmu.analysis.orbits import continuation
+    from gearfmu.analysis.orbits.periodic import continuation
     from gearfmu.plots import continuation_figure
 
     br = continuation("s", 0.0, 0.4, {"b": 0.0, "dT": 0.0, "F_m": 0.0, "F_h": 0.0, "omega_h": 2.0},
@@ -205,7 +205,7 @@ def test_lle_map_scales_both_signs_alike_and_marks_the_threshold():
     """A barely positive cell is pale, not dark red; the threshold is drawn and the cells above it outlined."""
     from matplotlib.patches import Rectangle
 
-    from gearfmu.analysis.sweep import map2d
+    from gearfmu.analysis.grids.sweep import map2d
     from gearfmu.plots import lle_scale
 
     assert lle_scale(np.array([-0.05, 1e-4])) == (-0.05, 4e-3, 0.05)  # the bar reaches 2x the threshold

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.grazing import grazing_scaling
-from gearfmu.analysis.orbits import ContinuationOptions
+from gearfmu.analysis.orbits.grazing import grazing_scaling
+from gearfmu.analysis.orbits.periodic import ContinuationOptions
 
 TIGHT = ContinuationOptions(tol=1e-12)
 

@@ -222,9 +222,9 @@ def test_fmu_states_round_trip_under_model_exchange():
         me.close()
 
 
-def test_an_unknown_kind_is_refused_before_anything_is_built(tmp_path):
-    with pytest.raises(BuildError, match="kind must be one of cs, me, both"):
-        build_fmu("DriveTorques", tmp_path, kind="mx")
+def test_an_unknown_interface_is_refused_before_anything_is_built(tmp_path):
+    with pytest.raises(BuildError, match="interface must be one of cs, me, both"):
+        build_fmu("DriveTorques", tmp_path, interface="mx")
     assert not list(tmp_path.iterdir())
 
 
@@ -408,9 +408,9 @@ def test_inertia_mesh_inertia_under_one_solver_is_the_gear_pair():
     assert np.max(np.abs(sol.y[3] - pair["w_2"])) < 1e-6 * np.max(np.abs(pair["w_2"]))
 
 
-@pytest.mark.parametrize("fmi, kind", [(2, "both"), (3, "both"), (2, "me")])
+@pytest.mark.parametrize("fmi, interface", [(2, "both"), (3, "both"), (2, "me")])
 @pytest.mark.parametrize("model", MODELS)
-def test_the_model_exchange_fmus_pass_the_validators(model, fmi, kind):
+def test_the_model_exchange_fmus_pass_the_validators(model, fmi, interface):
     """fmpy's validation (schema and semantics) for every model: both interfaces in one FMU (FMI 2.0 and 3.0) and
     Model Exchange alone (FMI 2.0; its FMI 3.0 twin was validated by hand); fmutool -check on the FMI 2.0 FMUs."""
     import shutil
@@ -420,10 +420,10 @@ def test_the_model_exchange_fmus_pass_the_validators(model, fmi, kind):
 
     from fmpy.validation import validate_fmu
 
-    fmu = fmu_path(model, fmi, kind)
+    fmu = fmu_path(model, fmi, interface)
     assert validate_fmu(str(fmu)) == []
     md = read_model_description(str(fmu))
-    assert md.modelExchange is not None and (md.coSimulation is not None) == (kind == "both")
+    assert md.modelExchange is not None and (md.coSimulation is not None) == (interface == "both")
     exe = shutil.which("fmutool") or str(Path(sys.executable).with_name("fmutool"))
     if fmi == 2 and Path(exe).exists():
         res = subprocess.run([exe, "-input", str(fmu), "-check"], capture_output=True, text=True)

@@ -1,4 +1,4 @@
-"""Periodic orbits, Floquet multipliers and continuation (gearfmu.analysis.orbits) against analytic cases, an
+"""Periodic orbits, Floquet multipliers and continuation (gearfmu.analysis.orbits.periodic) against analytic cases, an
 independent scipy monodromy, and brute-force simulation."""
 
 import numpy as np
@@ -7,7 +7,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 import gearfmu
-from gearfmu.analysis.orbits import OrbitError, continuation, periodic_orbit
+from gearfmu.analysis.orbits.periodic import OrbitError, continuation, periodic_orbit
 
 XI = 0.05
 LINEAR = {"b": 0.0, "dT": 0.0, "s": 0.0}

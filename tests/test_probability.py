@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.probability import event_of, probability
-from gearfmu.analysis.probability_map import probability_map
-from gearfmu.analysis.uncertainty import Distribution, parse_distribution
+from gearfmu.analysis.probability.estimate import event_of, probability
+from gearfmu.analysis.probability.maps import probability_map
+from gearfmu.analysis.probability.uncertainty import Distribution, parse_distribution
 from gearfmu.cli import main
 from gearfmu.stiffness import single_pitch_tolerance
 
@@ -32,7 +32,7 @@ def exact():
 
 def test_distributions_parse_sample_and_refuse():
     d = parse_distribution("normal:50:5:40:60")
-    assert d.kind == "normal" and d.support() == pytest.approx((40.0, 60.0))
+    assert d.family == "normal" and d.support() == pytest.approx((40.0, 60.0))
     assert float(d.cdf(50.0)) == pytest.approx(0.5)
     assert parse_distribution("triangular:0:1:4").mean() == pytest.approx(5 / 3)
     u = np.linspace(0.05, 0.95, 7)
@@ -172,7 +172,7 @@ def test_two_uncertain_inputs_integrated_over_the_curve_agree_with_sampling():
 
 def test_intervals_are_valid_at_zero_and_one():
     """0 of 64 (Sobol' replicates that all agree) has an upper bound near 0.056, never a zero-width interval."""
-    from gearfmu.analysis.probability import clopper_pearson, estimate_interval, wilson
+    from gearfmu.analysis.probability.estimate import clopper_pearson, estimate_interval, wilson
 
     assert clopper_pearson(0, 64)[1] == pytest.approx(1 - 0.025 ** (1 / 64), rel=1e-9)  # 0.0560
     assert clopper_pearson(64, 64)[0] == pytest.approx(0.025 ** (1 / 64), rel=1e-9)

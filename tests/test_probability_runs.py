@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gearfmu.analysis.probability import Probability, probability
+from gearfmu.analysis.probability.estimate import Probability, probability
 
 ARGS = ["rattle", "--uncertain", "F_h=uniform:0.02:0.06", "--set", "s=0.1", "--set", "omega_h=1.3", "--method",
         "sample", "--transient", "300", "--record", "32", "--seed", "3"]

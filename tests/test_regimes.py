@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.regimes import compare_map, map_labels, orbit_grid, regimes
-from gearfmu.analysis.run import FLANK_CLASSES, flank_class
+from gearfmu.analysis.orbits.regimes import compare_map, map_labels, orbit_regions, regimes
+from gearfmu.analysis.runs.record import FLANK_CLASSES, flank_class
 from gearfmu.cli import main
 
 P = {"s": 0.1, "dT": 50.0, "x0": 0.0, "v0": 0.0}
@@ -67,7 +67,7 @@ def test_every_label_change_the_period_1_orbit_causes_lies_within_one_cell_of_a_
 
 
 def test_the_orbit_grid_follows_one_orbit_cell_by_cell():
-    g = orbit_grid("omega_h", np.linspace(0.6, 1.0, 5), "F_h", np.linspace(0.0, 0.1, 4), P)
+    g = orbit_regions("omega_h", np.linspace(0.6, 1.0, 5), "F_h", np.linspace(0.0, 0.1, 4), P)
     assert g.labels.shape == (4, 5) and np.all(np.isfinite(g.points))
     assert g.labels[0, 0] == "single flank"
     assert np.all(g.clearance > 0.39) and np.all(g.clearance < 0.41)

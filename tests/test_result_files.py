@@ -19,9 +19,9 @@ import pytest
 
 import gearfmu
 from gearfmu import Basins, Branch, Census, MapResult, Probability, ProbabilityMap, Regimes, SweepResult
-from gearfmu.analysis.boundaries import boundary, load_curves
-from gearfmu.analysis.probability import probability
-from gearfmu.analysis.probability_map import probability_map
+from gearfmu.analysis.orbits.boundaries import boundary, load_curves
+from gearfmu.analysis.probability.estimate import probability
+from gearfmu.analysis.probability.maps import probability_map
 from gearfmu.engine.grid import GRID_FORM, GridResult
 from gearfmu.engine.trace import TRACE_FORM, Trace, form_of, view_of
 
@@ -250,7 +250,7 @@ def test_a_branch_curves_and_regimes_of_gearfmu_0_1_load_as_the_same_runs_today(
     reg = gearfmu.load(OLD / "regimes")
     today = gearfmu.regimes("omega_h", (1.2, 1.4), "F_h", (0.02, 0.06), GRAZE, seeds=0, resolution=3)
     assert isinstance(reg, Regimes) and reg.seeds == [] and reg.overlay is None  # not in the old file
-    assert_same(reg.grid, today.grid)
+    assert_same(reg.regions, today.regions)
     fill_scaling_params(reg.curves, today.curves)
     assert_same(reg.curves, today.curves)
 

@@ -1,11 +1,11 @@
-"""gearfmu.analysis.run: one recording pass — section points, exponents, contacts and a dense trace from one run."""
+"""gearfmu.analysis.runs.record: one recording pass — section points, exponents, contacts, a dense trace of one run."""
 
 import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.run import record
-from gearfmu.analysis.single import panel
+from gearfmu.analysis.labels.single import panel
+from gearfmu.analysis.runs.record import record
 
 T = 2 * np.pi
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from gearfmu.analysis.run import record
+from gearfmu.analysis.runs.record import record
 from gearfmu.fmi.fmu import GearFMU, Sampler
 from gearfmu.reference import reference_orbit
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.settle import cycles_agree
+from gearfmu.analysis.labels.settled import cycles_agree
 from gearfmu.fmi.model import MESH
 
 TRANSIENT_CHAOS = {MESH.xi: 0.01, MESH.dT: 50.0, MESH.s: 0.6}  # Fig. 18's point: chaotic for ~2000 periods, then P1
@@ -78,11 +78,11 @@ def test_the_cli_gives_settled_labels(tmp_path):
 def test_a_panel_shows_the_settled_window():
     """The panel's label is the settled one, and its time history and sections come from after the periods the
     label settled after (the same trajectory)."""
-    res, m = gearfmu.analysis.single.panel(TRANSIENT_CHAOS, transient=1000, record=64, periods=4)
+    res, m = gearfmu.analysis.labels.single.panel(TRANSIENT_CHAOS, transient=1000, record=64, periods=4)
     assert (m.motion, m.period, m.settled) == ("periodic", 1, True) and m.transient >= 2000
     assert np.ptp(m.points[:, 0]) < 1e-6  # period-1 section points in the panel's own window
     assert res.t[0] == pytest.approx(m.transient * 2 * np.pi, rel=1e-12)
-    _, plain = gearfmu.analysis.single.panel(TRANSIENT_CHAOS, transient=1000, record=64, periods=4, settle=False)
+    _, plain = gearfmu.analysis.labels.single.panel(TRANSIENT_CHAOS, transient=1000, record=64, periods=4, settle=False)
     assert plain.motion == "chaotic" and plain.settled is None
 
 

@@ -41,19 +41,19 @@ def test_atomic_write_leaves_old_file_when_writer_fails(tmp_path):
 
 
 def test_chunk_store_new_resume_and_mismatch(tmp_path):
-    store = ChunkStore(tmp_path / "run", {"kind": "sweep", "n": 1}, resume=False)
+    store = ChunkStore(tmp_path / "run", {"analysis": "sweep", "n": 1}, resume=False)
     assert store.load(0) is None
     store.save(0, {"period": np.array([1, 2])})
     with pytest.raises(FileExistsError, match="holds a run already"):
-        ChunkStore(tmp_path / "run", {"kind": "sweep", "n": 1}, resume=False)
+        ChunkStore(tmp_path / "run", {"analysis": "sweep", "n": 1}, resume=False)
     with pytest.raises(ValueError, match="other settings"):
-        ChunkStore(tmp_path / "run", {"kind": "sweep", "n": 2}, resume=True)
-    again = ChunkStore(tmp_path / "run", {"kind": "sweep", "n": 1}, resume=True)
+        ChunkStore(tmp_path / "run", {"analysis": "sweep", "n": 2}, resume=True)
+    again = ChunkStore(tmp_path / "run", {"analysis": "sweep", "n": 1}, resume=True)
     assert np.array_equal(again.load(0)["period"], [1, 2]) and again.load(1) is None
     assert sorted(os.listdir(tmp_path / "run" / "chunks")) == ["chunk_000000.npz"]
 
 
-CONFIG = {"kind": "sweep", "transient": 100, "values": [0.1, 0.2]}
+CONFIG = {"analysis": "sweep", "transient": 100, "values": [0.1, 0.2]}
 
 
 def stored_run(tmp_path):

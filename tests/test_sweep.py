@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import gearfmu
-from gearfmu.analysis.sweep import SweepResult, default_starts, grid
+from gearfmu.analysis.grids.sweep import SweepResult, default_starts, rounded_grid
 
 VALUES = np.linspace(0.3, 0.8, 20)
 OPTS = {"transient": 300, "record": 64}
@@ -115,7 +115,7 @@ def test_resume_refuses_other_settings(tmp_path):
 def test_resume_recomputes_damaged_and_foreign_chunks(tmp_path):
     """On --resume a truncated or foreign chunk is named on one line and recomputed."""
     args = dict(jobs=1, transient=20, record=8, progress=False)
-    values = grid(0.1, 0.6, 24)  # 3 chunks of 8, the values the CLI runs
+    values = rounded_grid(0.1, 0.6, 24)  # 3 chunks of 8, the values the CLI runs
     full = gearfmu.sweep("s", values, {"dT": 50.0}, out=tmp_path / "full", **args)
     run = tmp_path / "full" / "chunks"
     other = gearfmu.sweep("s", values, {"dT": 80.0}, out=tmp_path / "other", **args)

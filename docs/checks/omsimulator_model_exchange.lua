@@ -1,6 +1,6 @@
 -- SpurGearMesh as a Model Exchange FMU under OMSimulator's own solver (CVODE), against the CS FMU's values.
 -- By hand, where OMSimulator is built (../shared/tools/build_fmi_tools.sh builds it):
---   gearfmu build SpurGearMesh --kind me -o .   # SpurGearMesh.fmu (Model Exchange) into this folder
+--   gearfmu build SpurGearMesh --interface me -o .   # SpurGearMesh.fmu (Model Exchange) into this folder
 --   OMSimulator omsimulator_model_exchange.lua
 -- writes oms_model_exchange.csv over ten forcing periods and prints x and v at the end (the CS FMU and fmpy's
 -- CVode give x = 0.435544684874, v = -0.197046370205 there). The result file records x and v only: OMSimulator

@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
-from gearfmu.analysis.motion import motion_label
+from gearfmu.analysis.labels.motion import motion_label
 from gearfmu.stiffness import mesh_stiffness
 
 pair = gearfmu.GearPair(module=0.004, z1=25, z2=50, face_width=0.015)

@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
-from gearfmu.analysis.motion import motion_label
+from gearfmu.analysis.labels.motion import motion_label
 from gearfmu.plots import bifurcation_figure
 
 quick = {"transient": 400, "record": 32, "settle_cap": 3200, "jobs": 2, "progress": False}

@@ -12,7 +12,7 @@ install (fmusim, the FMU Compliance Checker, OMSimulator) are shown as recorded 
 # %%
 # FMI 2.0 and 3.0, Co-Simulation and Model Exchange
 # -------------------------------------------------
-# ``gearfmu build MODEL --fmi 2|3 --kind cs|me|both`` (or :func:`gearfmu.build_fmu`) writes an archive; the
+# ``gearfmu build MODEL --fmi 2|3 --interface cs|me|both`` (or :func:`gearfmu.build_fmu`) writes an archive; the
 # same C core answers both standards.
 import shutil
 import struct
@@ -30,11 +30,11 @@ from gearfmu.fmi.build import build_fmu
 work = Path(tempfile.mkdtemp())
 fmus = {}
 for fmi in (2, 3):
-    for kind in ("cs", "me", "both"):
-        result = build_fmu("SpurGearMesh", work / f"fmi{fmi}-{kind}", fmi, kind=kind)
+    for interface in ("cs", "me", "both"):
+        result = build_fmu("SpurGearMesh", work / f"fmi{fmi}-{interface}", fmi, interface=interface)
         md = fmpy.read_model_description(str(result.path))
-        fmus[fmi, kind] = result.path
-        print(f"FMI {md.fmiVersion} {kind:4s}: Co-Simulation {md.coSimulation is not None!s:5s} "
+        fmus[fmi, interface] = result.path
+        print(f"FMI {md.fmiVersion} {interface:4s}: Co-Simulation {md.coSimulation is not None!s:5s} "
               f"Model Exchange {md.modelExchange is not None!s:5s} {result.path.stat().st_size / 1024:6.0f} KiB")
 
 # %%
@@ -126,9 +126,9 @@ with gearfmu.GearFMU(fmus[2, "cs"]) as c:
 # Validation
 # ----------
 # fmpy's validator (the model description against the FMI schema and its rules), for every archive built above:
-for (fmi, kind), path in fmus.items():
+for (fmi, interface), path in fmus.items():
     problems = fmpy.validation.validate_fmu(str(path))
-    print(f"FMI {fmi} {kind:4s}: {len(problems)} problems")
+    print(f"FMI {fmi} {interface:4s}: {len(problems)} problems")
 shutil.rmtree(work)
 
 # %%
@@ -138,7 +138,7 @@ shutil.rmtree(work)
 # and the SSP packages), ``fmutool -check`` (every FMU), ``fmpy compile`` (rebuilds from ``sources/``
 # bit-identically), the win64 DLLs under wine. By hand, with the tools built from source (FMU Compliance
 # Checker, fmusim 0.0.39 of the Reference FMUs, OMSimulator), on 2026-12-18, for SpurGearMesh (FMI 2.0 and 3.0
-# archives with both interfaces, ``gearfmu build SpurGearMesh --kind both [--fmi 3]``); not executed in this
+# archives with both interfaces, ``gearfmu build SpurGearMesh --interface both [--fmi 3]``); not executed in this
 # build:
 #
 # .. code-block:: text
@@ -161,7 +161,7 @@ shutil.rmtree(work)
 #    62.831853056,0.4355446879866951,-0.19704637146905
 #    ==> me.csv <==
 #    62.831853056,0.435544677154701,-0.1970463625125038
-#    $ OMSimulator omsimulator_model_exchange.lua     # docs/checks/; SpurGearMesh.fmu built with --kind me
+#    $ OMSimulator omsimulator_model_exchange.lua     # docs/checks/; SpurGearMesh.fmu built with --interface me
 #    x = 0.43554467785495, v = -0.19704636586398
 #    info:    Final Statistics for 'm.root':
 #             NumSteps = 3613 NumRhsEvals  = 3619 NumLinSolvSetups = 189

@@ -32,12 +32,12 @@ from ..files import csv_number
 from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file, load_model
 from ..fmi.model import MESH
 from ..fmi.validation import check_result_size, grid_bytes
-from .motion import canonical_cycle
-from .run import flank_name
+from .grids.sweep import SweepResult, rounded_grid, sweep
+from .grids.workers import TANGENTS_ALL, Classify
+from .labels.motion import canonical_cycle
+from .labels.settled import TRANSIENT
+from .runs.record import flank_name
 from .settings import Settings, split_options
-from .settle import TRANSIENT
-from .sweep import SweepResult, grid, sweep
-from .workers import TANGENTS_ALL, Classify
 
 __all__ = ["BASINS_RECORD", "BASINS_TRANSIENT", "Attractor", "Basins", "Census", "basins", "census", "identify"]
 
@@ -70,7 +70,8 @@ class Attractor:
         (:attr:`Census.unsettled`, :attr:`Basins.unsettled`) is the upper bound (they all would).
     settled_fraction : float
         Share of the starts whose runs settled (the share with unsettled runs left out); NaN for the pseudo-attractor
-        ``motion == "transient"`` that collects the runs not settled by the cap (:mod:`gearfmu.analysis.settle`).
+        ``motion == "transient"`` that collects the runs not settled by the cap
+        (:mod:`gearfmu.analysis.labels.settled`).
     """
 
     id: int
@@ -107,7 +108,7 @@ def identify(points: np.ndarray, motion: np.ndarray, period: np.ndarray, lambda_
     points : ndarray, shape (N, record, d)
         Section points of each run (NaN where it became unbounded).
     motion, period, lambda_max : ndarray, shape (N,)
-        Labels and exponents of each run (:mod:`gearfmu.analysis.motion`).
+        Labels and exponents of each run (:mod:`gearfmu.analysis.labels.motion`).
 
     Returns
     -------
@@ -436,7 +437,7 @@ def _initial_states(x: tuple[float, float], v: tuple[float, float], num: int | t
             raise ValueError(f"{option} {lo:g} {hi:g} is an empty range: give LO < HI")
     check_result_size(grid_bytes(int(nx) * int(nv), record), f"a basin grid of {nx} x {nv} initial states",
                       allow_large)
-    return grid(x[0], x[1], int(nx)), grid(v[0], v[1], int(nv))
+    return rounded_grid(x[0], x[1], int(nx)), rounded_grid(v[0], v[1], int(nv))
 
 
 #: Transient and record of a basin grid unless ``settings`` or options say otherwise (shorter than a sweep's:
@@ -493,7 +494,7 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
             raise ValueError(f"{name} is swept and also fixed ({name} = {full[name]:g}, e.g. by --set): the basin "
                              "grid sets the initial state; drop it")
     fixed = {k: val for k, val in full.items() if k not in (px, pv)}
-    metadata = {"kind": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), len(xs)],
+    metadata = {"analysis": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), len(xs)],
                 "v_range": [float(v[0]), float(v[1]), len(vs)], "settings": st.as_dict()}
     with staged(ex, "basins") as ex:
         res = run_grid(Grid((Axis.of(pv, vs), Axis.of(px, xs))), Classify(points=True), fixed, fmu=path,
@@ -526,7 +527,7 @@ def _plane(initial: tuple[str, ...], plane: tuple[str, str] | None) -> tuple[str
 
 def _section_points(res: GridResult, state: tuple[str, ...]) -> np.ndarray:
     """Return the section points of every grid point, shape (grid shape, record, d)."""
-    from .workers import section_field
+    from .grids.workers import section_field
 
     return np.stack([res.fields[section_field(n)] for n in state], axis=-1)
 
@@ -698,7 +699,7 @@ def census(param: str, values: Sequence[float], params: Mapping[str, float] | No
     params : mapping, optional
         The other parameters.
     starts : int or sequence of (x0, v0)
-        Initial states: a number (:func:`gearfmu.analysis.sweep.default_starts`) or a list.
+        Initial states: a number (:func:`gearfmu.analysis.grids.sweep.default_starts`) or a list.
     fmu : model name, FMU path or GearFMU, optional
         The FMU (default SpurGearMesh), as for :func:`gearfmu.sweep`.
     settings : Settings, optional

@@ -21,7 +21,8 @@ __all__ = ["DEFAULT_CHAOS_MARGIN", "DEFAULT_MAX_PERIOD", "DEFAULT_PTOL", "DEFAUL
 DEFAULT_PTOL = 1e-6
 DEFAULT_CHAOS_MARGIN = 2e-3
 DEFAULT_MAX_PERIOD = 64
-#: Most forcing periods a settled label may integrate before its last record window (:mod:`gearfmu.analysis.settle`).
+#: Most forcing periods a settled label may integrate before its last record window
+#: (:mod:`gearfmu.analysis.labels.settled`).
 DEFAULT_SETTLE_CAP = 16000
 #: Fewest forcing periods before the last window of a settled chaotic or quasi-periodic label.
 DEFAULT_SETTLE_APERIODIC = 10000
@@ -38,9 +39,9 @@ class Settings:
     record : int
         Forcing periods recorded on the Poincaré section.
     max_period, ptol, chaos_margin
-        Classification settings (:mod:`gearfmu.analysis.motion`).
+        Classification settings (:mod:`gearfmu.analysis.labels.motion`).
     settle : bool
-        Give a label only once the run has settled (:func:`gearfmu.analysis.settle.settled_run`): the transient
+        Give a label only once the run has settled (:func:`gearfmu.analysis.labels.settled.settled_run`): the transient
         doubles until two consecutive record windows agree; a run that has not settled by ``settle_cap`` periods
         is labelled ``"transient"``. On by default; ``settle=False`` labels from one window after the transient
         (the benchmark's fixed work, and the one-window numbers the report quotes beside the settled ones).

@@ -628,10 +628,10 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     meta = _provenance(metadata, options, path, model)
     extra = config if config is not None else {"axes": [[list(a.names), a.values.tolist()] for a in grid.axes]}
     config = dict(meta, **extra)
-    kind = str(meta.get("kind", "grid"))
-    with staged(ex, command_of(kind)) as ex:
+    analysis = str(meta.get("analysis", "grid"))
+    with staged(ex, command_of(analysis)) as ex:
         store = ChunkStore(ex.out_path, config, ex.resume) if ex.out is not None else None
-        results = run_chunks(chunks, path, ex, store, kind)
+        results = run_chunks(chunks, path, ex, store, analysis)
     return _assemble(grid, chunks, results, fields, meta)
 
 

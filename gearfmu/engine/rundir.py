@@ -92,24 +92,24 @@ COMMANDS: dict[str, RunCommand] = {c.name: c for c in (
 #: Every name a run of any command may leave in its directory: what an exchange moves aside.
 RUN_FILES: tuple[str, ...] = tuple(dict.fromkeys(n for c in COMMANDS.values() for n in c.files))
 
-#: run.json's ``kind`` → the command that writes it.
-_KINDS = {"sweep": "sweep", "map": "map", "basins": "basins", "census": "census", "probability": "probability",
+#: run.json's ``analysis`` → the command that writes it.
+_ANALYSES = {"sweep": "sweep", "map": "map", "basins": "basins", "census": "census", "probability": "probability",
           "probability map": "probability"}
 
-def command_of(kind: str) -> str:
-    """Return the command whose contract a grid run of ``kind`` (its run.json ``kind``) follows.
+def command_of(analysis: str) -> str:
+    """Return the command whose contract a grid run of ``analysis`` (its run.json ``analysis``) follows.
 
     Parameters
     ----------
-    kind : str
-        The run's kind (``"sweep"``, ``"probability map"``, ...); any other grid is a sweep's.
+    analysis : str
+        The run's analysis (``"sweep"``, ``"probability map"``, ...); any other grid is a sweep's.
 
     Returns
     -------
     str
         A key of :data:`COMMANDS`.
     """
-    return _KINDS.get(kind, "sweep")
+    return _ANALYSES.get(analysis, "sweep")
 
 
 _STAGE, _ASIDE = ".gearfmu-new-run", ".gearfmu-old-run"
@@ -166,11 +166,12 @@ def held_run(out: str | os.PathLike[str]) -> str | None:
         return None
     if (d / "run.json").is_file():
         try:
-            kind = json.loads((d / "run.json").read_text()).get("kind")
+            record = json.loads((d / "run.json").read_text())
+            analysis = record.get("analysis", record.get("kind"))  # "kind" in run directories of gearfmu 0.1
         except (ValueError, UnicodeDecodeError, AttributeError):
-            kind = None
-        if kind in _KINDS and not (kind == "sweep" and (d / "census.npz").exists()):
-            return _KINDS[kind]
+            analysis = None
+        if analysis in _ANALYSES and not (analysis == "sweep" and (d / "census.npz").exists()):
+            return _ANALYSES[analysis]
         return "census" if (d / "census.npz").exists() else "a gearfmu run"
     for cmd in COMMANDS.values():
         if any((d / m).exists() for m in cmd.marks):

@@ -7,9 +7,9 @@ columns), and parts (traces of their own: the branches switched to from a branch
 :meth:`Trace.save` writes a deterministic ``.npz`` (same content, same bytes) and :meth:`Trace.load` reads it
 back exactly: arrays with their dtypes, metadata as saved, parts in order.
 
-The analyses' result types (:class:`~gearfmu.analysis.orbits.Branch`, :class:`~gearfmu.analysis.boundaries.Curve`,
-:class:`~gearfmu.analysis.simulation.Result`, ...) are views: they convert to these forms and are rebuilt from
-them (:mod:`gearfmu.results`).
+The analyses' result types (:class:`~gearfmu.analysis.orbits.periodic.Branch`,
+:class:`~gearfmu.analysis.orbits.boundaries.Curve`, :class:`~gearfmu.analysis.runs.simulation.Result`, ...) are
+views: they convert to these forms and are rebuilt from them (:mod:`gearfmu.results`).
 """
 
 from __future__ import annotations

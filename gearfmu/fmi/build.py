@@ -48,7 +48,7 @@ from .sources import MODELS as MODELS
 from .sources import model_cases as model_cases
 
 __all__ = [
-    "KINDS",
+    "INTERFACES",
     "PLATFORMS",
     "RELEASE_DATE",
     "BuildResult",
@@ -72,7 +72,7 @@ _WARNING_FLAGS = ["-Wall", "-Wextra", "-Wpedantic"]
 
 
 #: The interfaces an FMU can declare: Co-Simulation, Model Exchange, or both in one FMU (one variable list).
-KINDS: tuple[str, ...] = ("cs", "me", "both")
+INTERFACES: tuple[str, ...] = ("cs", "me", "both")
 
 #: The platforms an FMU can carry a binary for: FMI 2.0 folder name -> (FMI 3.0 folder name, library extension).
 #: The host's binary is built by :func:`compiler`; ``win64`` by mingw-w64 (:func:`platform_compiler`) from any host.
@@ -367,7 +367,7 @@ def _run(cmd: list[str], cwd: Path | None = None) -> subprocess.CompletedProcess
     return res
 
 
-def _model_description(model: str, work: Path, fmi: int = 2, kind: str = "cs") -> tuple[str, str, str | None]:
+def _model_description(model: str, work: Path, fmi: int = 2, interface: str = "cs") -> tuple[str, str, str | None]:
     """Compile and run the generator; return (model description, compiler stderr, terminals).
 
     ``terminals``: FMI 3.0's ``terminalsAndIcons.xml``, or None (FMI 2.0, or a model without terminals).
@@ -381,7 +381,7 @@ def _model_description(model: str, work: Path, fmi: int = 2, kind: str = "cs") -
     from ..version import __version__
 
     args = ["--fmi3"] if fmi == 3 else []
-    args += [f"--kind={kind}", f"--tool=gearfmu {__version__}", f"--date={generation_date()}",
+    args += [f"--kind={interface}", f"--tool=gearfmu {__version__}", f"--date={generation_date()}",
              *([] if fmi == 3 else model_sources(model))]
     xml = _run([str(exe), *args]).stdout
     terminals = _run([str(exe), "--terminals"]).stdout if fmi == 3 else None
@@ -425,14 +425,14 @@ def _check_platforms(platforms: Sequence[str] | None) -> list[str]:
     return chosen
 
 
-def _check_kind(kind: str) -> str:
-    if kind not in KINDS:
-        raise BuildError(f"kind must be one of {', '.join(KINDS)}, not {kind!r}")
-    return kind
+def _check_interface(interface: str) -> str:
+    if interface not in INTERFACES:
+        raise BuildError(f"interface must be one of {', '.join(INTERFACES)}, not {interface!r}")
+    return interface
 
 
 def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".", fmi: int = 2,
-              platforms: Sequence[str] | None = None, kind: str = "cs") -> BuildResult:
+              platforms: Sequence[str] | None = None, interface: str = "cs") -> BuildResult:
     """Compile ``model`` and write ``<out_dir>/<model>.fmu``.
 
     Parameters
@@ -447,7 +447,7 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
         The binaries the FMU carries, by FMI 2.0 platform name (:data:`PLATFORMS`; FMI 3.0 archives use the
         matching platform tuple): this machine's by default; ``("linux64", "win64")`` adds a DLL cross-compiled
         with mingw-w64 from the same sources.
-    kind : {"cs", "me", "both"}
+    interface : {"cs", "me", "both"}
         The interfaces the FMU declares: Co-Simulation (default), Model Exchange, or both in one FMU. The binary
         is the same; a model without a Model Exchange interface refuses ``"me"`` and ``"both"``.
 
@@ -466,11 +466,11 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     out = Path(out_dir)
     sources = c_sources(model, fmi)
     chosen = _check_platforms(platforms)
-    _check_kind(kind)
+    _check_interface(interface)
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="gearfmu-build-") as tmp:
         work = Path(tmp)
-        xml, warnings, terminals = _model_description(model, work, fmi, kind)
+        xml, warnings, terminals = _model_description(model, work, fmi, interface)
         binaries = []
         for platform in chosen:
             lib, arcname, warn = _compile_binary(model, fmi, platform, work)
@@ -505,7 +505,7 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     return BuildResult(target, warnings.strip())
 
 
-def fmu_path(model: str = DEFAULT_MODEL, fmi: int = 2, kind: str = "cs") -> Path:
+def fmu_path(model: str = DEFAULT_MODEL, fmi: int = 2, interface: str = "cs") -> Path:
     """Return the path of a ready-built FMU, building it on first use.
 
     The FMU is cached under :func:`cache_dir` by a hash of its sources, the
@@ -519,7 +519,7 @@ def fmu_path(model: str = DEFAULT_MODEL, fmi: int = 2, kind: str = "cs") -> Path
         One of :data:`MODELS`.
     fmi : {2, 3}
         FMI version.
-    kind : {"cs", "me", "both"}
+    interface : {"cs", "me", "both"}
         The interfaces it declares (:func:`build_fmu`).
 
     Returns
@@ -528,13 +528,13 @@ def fmu_path(model: str = DEFAULT_MODEL, fmi: int = 2, kind: str = "cs") -> Path
         The ``.fmu`` archive.
     """
     digest = _source_hash(model, _check_fmi(fmi))[:16]
-    suffix = "" if _check_kind(kind) == "cs" else f"-{kind}"
+    suffix = "" if _check_interface(interface) == "cs" else f"-{interface}"
     folder = cache_dir() / ((f"{model}-{digest}" if fmi == 2 else f"{model}-fmi3-{digest}") + suffix)
     target = folder / f"{model}.fmu"
     if target.is_file():
         return target
     folder.mkdir(parents=True, exist_ok=True)
-    result = build_fmu(model, folder, fmi, kind=kind)
+    result = build_fmu(model, folder, fmi, interface=interface)
     if result.warnings:
         print(result.warnings, file=sys.stderr)
     return result.path

@@ -10,7 +10,7 @@ never spells a variable name; this module is the only place in the package
 that does (:data:`MESH`, for the code that is about SpurGearMesh by nature).
 
 System definition stays apart from analysis: a model and a parameter mapping
-go in, plain arrays come out (:mod:`gearfmu.analysis.run`).
+go in, plain arrays come out (:mod:`gearfmu.analysis.runs.record`).
 """
 
 from __future__ import annotations

@@ -60,10 +60,10 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
     work = root / ".gearfmu-cross-check-build"
     host_only = list(platforms) == [host_platform()]
 
-    def build(model: str, kind: str) -> Path:  # the cached build where it carries this machine's binary only
+    def build(model: str, interface: str) -> Path:  # the cached build where it carries this machine's binary only
         if host_only:
-            return fmu_path(model, fmi=2, kind=kind)
-        return build_fmu(model, work / kind, fmi=2, platforms=list(platforms), kind=kind).path
+            return fmu_path(model, fmi=2, interface=interface)
+        return build_fmu(model, work / interface, fmi=2, platforms=list(platforms), interface=interface).path
 
     for model in models or MODELS:
         case = case_of(model)
@@ -74,15 +74,15 @@ def write_vendor_tree(out: str | Path, models: Sequence[str] | None = None,
                   "the Co-Simulation FMU with a ten times finer communication step" +
                   (", rtol = 1e-12" if case.fine else ""))
         inputs = input_table(case)
-        kinds = {"cs": cs}
+        interfaces = {"cs": cs}
         try:
-            kinds["me"] = build(model, "me")
+            interfaces["me"] = build(model, "me")
         except BuildError as exc:  # a model without a Model Exchange interface
             if "no Model Exchange interface" not in str(exc):
                 raise
-        for kind, fmu in kinds.items():
+        for interface, fmu in interfaces.items():
             for platform in platforms:
-                d = root / "fmus" / "2.0" / kind / platform / TOOL / __version__ / model
+                d = root / "fmus" / "2.0" / interface / platform / TOOL / __version__ / model
                 shutil.rmtree(d, ignore_errors=True)
                 d.mkdir(parents=True)
                 shutil.copy2(fmu, d / f"{model}.fmu")

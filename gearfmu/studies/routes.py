@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ..analysis.sweep import grid
+from ..analysis.grids.sweep import rounded_grid
 
 __all__ = ["COEXIST", "SHIFT_TOLERANCE", "align", "claim_regime", "compare", "dominant", "grid_starts",
            "interval_score", "paper_route", "regime", "route", "shares"]
@@ -41,7 +41,7 @@ def grid_starts(n: int) -> np.ndarray:
     ndarray, shape (1 + n * n, 2)
         The rest start (0, 0) first.
     """
-    return np.array([(0.0, 0.0)] + [(x, v) for v in grid(-1.5, 1.5, n) for x in grid(-1.5, 1.5, n)])
+    return np.array([(0.0, 0.0)] + [(x, v) for v in rounded_grid(-1.5, 1.5, n) for x in rounded_grid(-1.5, 1.5, n)])
 
 
 def regime(motion: str, period: int) -> str | None:
@@ -50,7 +50,7 @@ def regime(motion: str, period: int) -> str | None:
     Parameters
     ----------
     motion : str
-        Its motion label (:mod:`gearfmu.analysis.motion`).
+        Its motion label (:mod:`gearfmu.analysis.labels.motion`).
     period : int
         Its period (0 where not periodic).
 

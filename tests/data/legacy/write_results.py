@@ -9,11 +9,12 @@ then the ``.npz`` and ``.csv`` files of each folder copied (not ``chunks/`` or `
 import sys
 from pathlib import Path
 
-import gearfmu
 from gearfmu.analysis.boundaries import boundary
-from gearfmu.analysis.probability import probability
 from gearfmu.analysis.probability_map import probability_map
 from gearfmu.analysis.regimes import regimes
+
+import gearfmu
+from gearfmu.analysis.probability import probability
 
 RUN = {"transient": 40, "record": 6, "jobs": 1, "progress": False}
 PROB = {"transient": 100, "record": 32, "progress": False}

@@ -1,8 +1,8 @@
 """Parameter sweeps and 2-D maps: the classify worker over a grid on the engine (:mod:`gearfmu.engine.grid`).
 
 A sweep is the grid (starts) x (values) and a map the grid (py) x (px), run by
-:func:`gearfmu.engine.grid.run_grid` with the :class:`gearfmu.analysis.workers.Classify` worker on the executor the
-:class:`~gearfmu.engine.execution.Execution` names, chunks streamed to ``DIR/chunks/``, so an interrupted run (even
+:func:`gearfmu.engine.grid.run_grid` with the :class:`gearfmu.analysis.grids.workers.Classify` worker on the executor
+the :class:`~gearfmu.engine.execution.Execution` names, chunks streamed to ``DIR/chunks/``, so an interrupted run (even
 SIGKILL) resumes with ``resume=True`` without recomputing finished chunks, and the final files are
 byte-identical to those of an uninterrupted run. :class:`SweepResult` and :class:`MapResult` are views over
 the engine's :class:`~gearfmu.engine.grid.GridResult` with the names of the paper's quantities. Results do not
@@ -22,19 +22,19 @@ from typing import Any
 
 import numpy as np
 
-from ..engine.execution import Execution
-from ..engine.grid import Axis, Grid, GridResult, is_grid_file, run_grid
-from ..engine.rundir import require_values, staged
-from ..engine.trace import npz_path
-from ..files import csv_number
-from ..fmi.fmu import FMULike, fmu_file, load_model
-from ..fmi.model import Model
-from ..fmi.validation import check_result_size, grid_bytes
-from .settings import Settings, split_options
+from ...engine.execution import Execution
+from ...engine.grid import Axis, Grid, GridResult, is_grid_file, run_grid
+from ...engine.rundir import require_values, staged
+from ...engine.trace import npz_path
+from ...files import csv_number
+from ...fmi.fmu import FMULike, fmu_file, load_model
+from ...fmi.model import Model
+from ...fmi.validation import check_result_size, grid_bytes
+from ..settings import Settings, split_options
 from .workers import Classify, section_field
 
-__all__ = ["SETTLED_FIELDS", "Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "grid", "map2d",
-           "sweep"]
+__all__ = ["SETTLED_FIELDS", "Interval", "Intervals", "MapResult", "SweepResult", "default_starts", "map2d",
+           "rounded_grid", "sweep"]
 
 #: The per-point fields of a settled label, saved with a sweep where it has them.
 SETTLED_FIELDS = ("settled", "transient", "spread", "guess")
@@ -63,7 +63,7 @@ class Interval:
     period: int | None
 
     def __str__(self) -> str:
-        from .motion import motion_label
+        from ..labels.motion import motion_label
 
         return f"{self.start:10.5g} .. {self.stop:<10.5g} {motion_label(self.motion, self.period)}"
 
@@ -544,7 +544,7 @@ def _start_states(starts: int | Sequence[Sequence[float]] | None, state: tuple[f
     return np.asarray(starts, dtype=float).reshape(-1, len(state))
 
 
-def grid(start: float, stop: float, num: int, digits: int = 12) -> np.ndarray:
+def rounded_grid(start: float, stop: float, num: int, digits: int = 12) -> np.ndarray:
     """Return ``linspace(start, stop, num)`` rounded to ``digits`` significant digits.
 
     ``linspace(0, 1, 101)[67]`` is 0.6699999999999999; rounded it is 0.67, the value a user means. The
@@ -642,7 +642,7 @@ def sweep(
     start_states = _start_states(starts, state)
     check_result_size(grid_bytes(len(vals) * len(start_states), st.record, dim=len(state)),
                       f"a sweep of {len(vals)} values x {len(start_states)} starts", ex.allow_large)
-    metadata = {"kind": "sweep", "param": param, "parameters": fixed, "follow": bool(follow),
+    metadata = {"analysis": "sweep", "param": param, "parameters": fixed, "follow": bool(follow),
                 "starts": start_states.tolist(), "settings": st.as_dict()}
     g = Grid((Axis(model.roles.initial_state, start_states), Axis.of(param, vals)), follow=bool(follow))
     with staged(ex, "sweep") as ex:
@@ -674,7 +674,7 @@ def map2d(
     Every grid point starts from the start state of ``params``; with ``out`` the result is ``out/map.npz``.
     Workers return no section points.
     With ``flanks`` every point also gets the flank class of its (settled) motion, ``MapResult.flanks``
-    (single flank / loss of contact / both flanks, :func:`gearfmu.analysis.run.flank_class`), from one more
+    (single flank / loss of contact / both flanks, :func:`gearfmu.analysis.runs.record.flank_class`), from one more
     record window.
 
     Parameters
@@ -714,7 +714,7 @@ def map2d(
                       f"a map of {len(xs)} x {len(ys)} values", ex.allow_large)
     model, fixed, state = _setup(fmu, params, [px, py])
     start = dict(zip(model.roles.initial_state, state, strict=True))
-    metadata = {"kind": "map", "px": px, "py": py, "parameters": dict(fixed, **start), "settings": st.as_dict()}
+    metadata = {"analysis": "map", "px": px, "py": py, "parameters": dict(fixed, **start), "settings": st.as_dict()}
     g = Grid((Axis.of(py, ys), Axis.of(px, xs)))
     with staged(ex, "map") as ex:
         res = run_grid(g, Classify(points=False, flanks=flanks), dict(fixed, **start), fmu=fmu_file(fmu),

@@ -36,17 +36,17 @@ class Distribution:
 
     Attributes
     ----------
-    kind : str
+    family : str
         ``"uniform"``, ``"normal"``, ``"triangular"`` or ``"fixed"``.
     args : tuple of float
         As in :data:`DISTRIBUTIONS` (for ``normal`` always four: mean, sd, lo, hi).
     """
 
-    kind: str
+    family: str
     args: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        _check(self.kind, self.args)
+        _check(self.family, self.args)
 
     @classmethod
     def uniform(cls, lo: float, hi: float) -> Distribution:
@@ -116,9 +116,9 @@ class Distribution:
 
     def _frozen(self):  # noqa: ANN202 - a scipy frozen distribution
         a = self.args
-        if self.kind == "uniform":
+        if self.family == "uniform":
             return stats.uniform(a[0], a[1] - a[0])
-        if self.kind == "normal":
+        if self.family == "normal":
             return stats.truncnorm((a[2] - a[0]) / a[1], (a[3] - a[0]) / a[1], loc=a[0], scale=a[1])
         return stats.triang((a[1] - a[0]) / (a[2] - a[0]), loc=a[0], scale=a[2] - a[0])
 
@@ -136,7 +136,7 @@ class Distribution:
             The quantiles, shape of ``u``.
         """
         u = np.asarray(u, dtype=float)
-        if self.kind == "fixed":
+        if self.family == "fixed":
             return np.full(u.shape, self.args[0])
         return np.asarray(self._frozen().ppf(u), dtype=float)
 
@@ -153,7 +153,7 @@ class Distribution:
         float or ndarray
             The probabilities.
         """
-        if self.kind == "fixed":
+        if self.family == "fixed":
             return np.where(np.asarray(x) >= self.args[0], 1.0, 0.0)
         return self._frozen().cdf(x)
 
@@ -170,7 +170,7 @@ class Distribution:
         float or ndarray
             The densities.
         """
-        if self.kind == "fixed":
+        if self.family == "fixed":
             return np.zeros_like(np.asarray(x, dtype=float))
         return self._frozen().pdf(x)
 
@@ -187,7 +187,7 @@ class Distribution:
         (float, float)
             The range.
         """
-        if self.kind == "fixed":
+        if self.family == "fixed":
             return self.args[0], self.args[0]
         f = self._frozen()
         return float(f.ppf(mass / 2)), float(f.ppf(1 - mass / 2))
@@ -200,27 +200,27 @@ class Distribution:
         float
             The mean of the (truncated) distribution.
         """
-        return self.args[0] if self.kind == "fixed" else float(self._frozen().mean())
+        return self.args[0] if self.family == "fixed" else float(self._frozen().mean())
 
     def __str__(self) -> str:
         a = self.args
-        if self.kind == "normal" and math.isinf(a[2]) and math.isinf(a[3]):
+        if self.family == "normal" and math.isinf(a[2]) and math.isinf(a[3]):
             a = a[:2]
-        return ":".join([self.kind, *(f"{v:g}" for v in a)])
+        return ":".join([self.family, *(f"{v:g}" for v in a)])
 
 
-def _check(kind: str, a: tuple[float, ...]) -> None:
-    if kind not in DISTRIBUTIONS:
-        raise ValueError(f"unknown distribution {kind!r}: use one of " +
+def _check(family: str, a: tuple[float, ...]) -> None:
+    if family not in DISTRIBUTIONS:
+        raise ValueError(f"unknown distribution {family!r}: use one of " +
                          ", ".join(f"{k}:{v}" for k, v in DISTRIBUTIONS.items()))
-    need = {"uniform": 2, "normal": 4, "triangular": 3, "fixed": 1}[kind]
+    need = {"uniform": 2, "normal": 4, "triangular": 3, "fixed": 1}[family]
     if len(a) != need:
-        raise ValueError(f"{kind} takes {DISTRIBUTIONS[kind]}, got {len(a)} numbers")
-    finite = a[:2] if kind == "normal" else a
+        raise ValueError(f"{family} takes {DISTRIBUTIONS[family]}, got {len(a)} numbers")
+    finite = a[:2] if family == "normal" else a
     if not all(math.isfinite(v) for v in finite) or any(math.isnan(v) for v in a):
-        raise ValueError(f"{kind}:{':'.join(map(str, a))}: its numbers must be finite (the bounds of normal may be "
+        raise ValueError(f"{family}:{':'.join(map(str, a))}: its numbers must be finite (the bounds of normal may be "
                          "-inf/inf)")
-    problem = _SHAPE[kind](a)
+    problem = _SHAPE[family](a)
     if problem:
         raise ValueError(problem)
 
@@ -255,17 +255,17 @@ def parse_distribution(text: str) -> Distribution:
         An unknown name, a wrong number of arguments, a non-number, a non-positive standard deviation, empty
         bounds.
     """
-    kind, *rest = text.strip().split(":")
-    if kind not in DISTRIBUTIONS:
-        raise ValueError(f"unknown distribution {kind!r} in {text!r}: use one of " +
+    family, *rest = text.strip().split(":")
+    if family not in DISTRIBUTIONS:
+        raise ValueError(f"unknown distribution {family!r} in {text!r}: use one of " +
                          ", ".join(f"{k}:{v}" for k, v in DISTRIBUTIONS.items()))
     try:
         args = tuple(float(v) for v in rest)
     except ValueError:
-        raise ValueError(f"{text!r}: {kind} takes numbers {DISTRIBUTIONS[kind]}") from None
-    if kind == "normal" and len(args) == 2:
+        raise ValueError(f"{text!r}: {family} takes numbers {DISTRIBUTIONS[family]}") from None
+    if family == "normal" and len(args) == 2:
         args = (*args, -math.inf, math.inf)
-    return Distribution(kind, args)
+    return Distribution(family, args)
 
 
 def parse_uncertain(items: Mapping[str, object] | None) -> dict[str, Distribution]:

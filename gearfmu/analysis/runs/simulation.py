@@ -16,13 +16,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..engine.trace import Trace, npz_path
-from ..fmi.fmu import FMULike, GearFMU, instance, load_model
-from ..fmi.model import Model, Roles
-from ..fmi.validation import check_result_size
+from ...engine.trace import Trace, npz_path
+from ...fmi.fmu import FMULike, GearFMU, instance, load_model
+from ...fmi.model import Model, Roles
+from ...fmi.validation import check_result_size
 from .contact import Contact, contact_facts
-from .run import Readers, Trajectory
-from .run import record as record_pass
+from .record import Readers, Trajectory
+from .record import record as record_pass
 
 __all__ = ["Result", "forcing_period", "poincare", "result_of", "simulate"]
 
@@ -60,7 +60,7 @@ class Result:
     states: dict[str, np.ndarray] = field(default_factory=dict)
 
     def contact_facts(self) -> Contact | None:
-        """Return the contact facts of the time history (:func:`gearfmu.analysis.contact.contact_facts`).
+        """Return the contact facts of the time history (:func:`gearfmu.analysis.runs.contact.contact_facts`).
 
         Read from the samples themselves (crossings located on their cubic Hermite interpolant), so as fine as
         the sampling: ``dt`` of :func:`simulate`.

@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
-from ..engine.grid import Field
-from ..fmi.fmu import GearFMU
-from ..fmi.model import Model
-from .run import Trajectory
-from .settings import Settings
+from ...engine.grid import Field
+from ...fmi.fmu import GearFMU
+from ...fmi.model import Model
+from ..runs.record import Trajectory
+from ..settings import Settings
 
 __all__ = ["Classify", "Sections", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "TANGENTS_NONE", "section_field"]
 
@@ -63,14 +63,14 @@ def _sections(fmu: GearFMU, run: Trajectory, record: int) -> dict[str, np.ndarra
 
 @dataclass(frozen=True)
 class Classify:
-    """Label the motion at a grid point (:func:`gearfmu.analysis.motion.classified_run`).
+    """Label the motion at a grid point (:func:`gearfmu.analysis.labels.motion.classified_run`).
 
     Parameters
     ----------
     points : bool
         Return the section points (maps need only exponents and labels).
     flanks : bool
-        Also the flank class of the settled motion (:func:`gearfmu.analysis.run.flank_class`): after the
+        Also the flank class of the settled motion (:func:`gearfmu.analysis.runs.record.flank_class`): after the
         labelled window, one more window of ``record`` periods in one doStep, whose located extremes of x
         (the model's extremes role) and clearance b' it records (the model then integrates its tangent vectors).
     """
@@ -97,7 +97,7 @@ class Classify:
                "motion": Field((), "U16", "invalid")}
         if self.points:
             out.update({section_field(n): Field((settings.record,), "f8", np.nan) for n in model.roles.state})
-        if settings.settle:  # the settled label's own fields (gearfmu.analysis.settle)
+        if settings.settle:  # the settled label's own fields (gearfmu.analysis.labels.settled)
             out.update(settled=Field((), "?", False), transient=Field((), "i8", 0), spread=Field((), "f8", np.nan),
                        guess=Field((), "U16", ""))
         if self.flanks:
@@ -126,7 +126,7 @@ class Classify:
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record and label one trajectory; its fields and final state (None if it became unbounded)."""
-        from .settle import labelled_run
+        from ..labels.settled import labelled_run
 
         sr = labelled_run(fmu, params, settings)
         run = sr.run
@@ -142,8 +142,8 @@ class Classify:
 
 def _flanks(fmu: GearFMU, span: float) -> dict[str, Any]:
     """Return the flank class over one more doStep of ``span`` from where the run ended."""
-    from ..fmi.fmu import FMUError
-    from .run import flank_class
+    from ...fmi.fmu import FMUError
+    from ..runs.record import flank_class
 
     roles = fmu.model.roles
     try:
@@ -194,7 +194,7 @@ class Sections:
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record the section points of one run; its final state (None if it became unbounded)."""
-        from .run import record
+        from ..runs.record import record
 
         run = record(fmu, params, settings.transient, settings.record)
         return _sections(fmu, run, settings.record), (None if run.unbounded else run.final)

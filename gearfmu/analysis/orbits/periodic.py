@@ -32,11 +32,11 @@ from typing import Any
 
 import numpy as np
 
-from ..engine.grid import model_record
-from ..engine.trace import Trace, form_of, npz_path, plain
-from ..fmi.fmu import FMUError, FMULike, GearFMU, instance
-from .contact import Contact, trace_contact
-from .run import flank_name
+from ...engine.grid import model_record
+from ...engine.trace import Trace, form_of, npz_path, plain
+from ...fmi.fmu import FMUError, FMULike, GearFMU, instance
+from ..runs.contact import Contact, trace_contact
+from ..runs.record import flank_name
 
 __all__ = ["GRAZING_TESTS", "Bifurcation", "Branch", "ContinuationOptions", "Orbit", "OrbitError", "Shooter",
            "continuation", "flanks_touched", "grazing_distance", "grazing_tests", "load_bifurcations",
@@ -78,7 +78,7 @@ class Orbit:
     clearance : float
         b' of the run (0 for a model without a clearance).
     contact : Contact or None
-        Contact facts over one cycle of the orbit (:mod:`gearfmu.analysis.contact`): whether it loses contact,
+        Contact facts over one cycle of the orbit (:mod:`gearfmu.analysis.runs.contact`): whether it loses contact,
         the share of time out of contact, the flanks touched, impacts and their velocities (None for a model
         without a clearance).
     """
@@ -675,7 +675,7 @@ class Branch:
 
 
 @dataclass
-class _Point:
+class _BranchPoint:
     """One corrected point of the branch: y = (z, p), its Jacobian data and test functions."""
 
     y: np.ndarray
@@ -710,16 +710,16 @@ class _Continuer:
             raise KeyError(f"{param!r} is not a parameter of {sh.model.name}")
         self.sh, self.param, self.tol, self.locate_tol = sh, param, tol, locate_tol
 
-    def evaluate(self, y: np.ndarray) -> tuple[np.ndarray, _Point]:
+    def evaluate(self, y: np.ndarray) -> tuple[np.ndarray, _BranchPoint]:
         """Residual P^n(z; p) − z and the point's data (dP/dp by central differences)."""
         z, p = y[:-1], float(y[-1])
         pz, M, (lo, hi), b = self.sh.flow(z, self.sh.with_params({self.param: p}))
         dp = 1e-6 * max(1.0, abs(p))
         fp = self.sh.flow(z, self.sh.with_params({self.param: p + dp}))[0]
         fm = self.sh.flow(z, self.sh.with_params({self.param: p - dp}))[0]
-        return pz - z, _Point(y.copy(), M, (fp - fm) / (2 * dp), lo, hi, b)
+        return pz - z, _BranchPoint(y.copy(), M, (fp - fm) / (2 * dp), lo, hi, b)
 
-    def tangent(self, pt: _Point, prev: np.ndarray | None) -> np.ndarray:
+    def tangent(self, pt: _BranchPoint, prev: np.ndarray | None) -> np.ndarray:
         d = len(pt.z)
         J = np.hstack([pt.M - np.eye(d), pt.dp_dparam[:, None]])
         t = np.linalg.svd(J)[2][-1]  # the null vector of the d x (d+1) Jacobian
@@ -727,7 +727,7 @@ class _Continuer:
             t = -t
         return t / np.linalg.norm(t)
 
-    def correct(self, y0: np.ndarray, t0: np.ndarray, sigma: float, max_iter: int = 12) -> _Point | None:
+    def correct(self, y0: np.ndarray, t0: np.ndarray, sigma: float, max_iter: int = 12) -> _BranchPoint | None:
         """Newton on [P(z;p) − z, t0·(y − y0) − sigma] = 0 from the predictor y0 + sigma t0."""
         y = y0 + sigma * t0
         d = len(y) - 1
@@ -747,8 +747,8 @@ class _Continuer:
         return None
 
 
-def _locate(c: _Continuer, a: _Point, ta: np.ndarray, sigma: float, key: str, fa: float, fb: float,
-            tol: float = 1e-10) -> _Point:
+def _locate(c: _Continuer, a: _BranchPoint, ta: np.ndarray, sigma: float, key: str, fa: float, fb: float,
+            tol: float = 1e-10) -> _BranchPoint:
     """Return the zero of test function ``key`` on the arclength from a (tangent ta) to sigma.
 
     Regula falsi with the Illinois modification (a bracketing secant: the bracket [lo, hi] keeps the sign
@@ -785,7 +785,7 @@ def _locate(c: _Continuer, a: _Point, ta: np.ndarray, sigma: float, key: str, fa
     return best
 
 
-def _turned(c: _Continuer, a: _Point, ta: np.ndarray, b: _Point, tb: np.ndarray) -> Bifurcation | None:
+def _turned(c: _Continuer, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, tb: np.ndarray) -> Bifurcation | None:
     """Return a nonsmooth fold: the branch turns back at a grazing with no multiplier through +1 (or None)."""
     if float(ta[-1]) * float(tb[-1]) >= 0.0:
         return None
@@ -802,7 +802,7 @@ def _turned(c: _Continuer, a: _Point, ta: np.ndarray, b: _Point, tb: np.ndarray)
                        grazed[0], dict(c.sh.params))
 
 
-def _bifurcations(c: _Continuer, a: _Point, ta: np.ndarray, b: _Point, sigma: float) -> list[Bifurcation]:
+def _bifurcations(c: _Continuer, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, sigma: float) -> list[Bifurcation]:
     fa, fb = a.tests(), b.tests()
     found = []
     for key, va in fa.items():
@@ -823,7 +823,7 @@ def _bifurcations(c: _Continuer, a: _Point, ta: np.ndarray, b: _Point, sigma: fl
     return sorted(found, key=lambda f: f.value)
 
 
-def _record(branch: dict[str, list], pt: _Point, sh: Shooter, param: str) -> None:
+def _record(branch: dict[str, list], pt: _BranchPoint, sh: Shooter, param: str) -> None:
     p = sh.with_params({param: pt.p})
     pts = [pt.z.copy()]
     cur = pt.z.copy()
@@ -904,8 +904,8 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
     return branch
 
 
-def _next_point(c: _Continuer, a: _Point, t: np.ndarray, ds: float, min_step: float = 1e-9
-                ) -> tuple[_Point | None, float, int]:
+def _next_point(c: _Continuer, a: _BranchPoint, t: np.ndarray, ds: float, min_step: float = 1e-9
+                ) -> tuple[_BranchPoint | None, float, int]:
     """Corrected point one arclength step ds from a (halving ds until the corrector converges)."""
     tries = 0
     while ds >= min_step:
@@ -1026,7 +1026,7 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
     """
     import csv
 
-    from ..files import csv_number
+    from ...files import csv_number
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)

@@ -16,12 +16,14 @@ from typing import Any
 
 import numpy as np
 
-from ..engine import Axis, Execution, Grid, run_grid
-from ..engine.grid import GridResult
-from ..engine.rundir import staged
-from ..engine.trace import form_of, npz_path, plain
-from ..fmi.fmu import FMULike, fmu_file, load_model
-from .probability import (
+from ...engine import Axis, Execution, Grid, run_grid
+from ...engine.grid import GridResult
+from ...engine.rundir import staged
+from ...engine.trace import form_of, npz_path, plain
+from ...fmi.fmu import FMULike, fmu_file, load_model
+from ..grids.workers import Classify
+from ..settings import Settings, split_options
+from .estimate import (
     NotApplicable,
     boundary_with_check,
     check_request,
@@ -30,9 +32,7 @@ from .probability import (
     periods_integrated,
     sample_grid,
 )
-from .settings import Settings, split_options
 from .uncertainty import parse_uncertain
-from .workers import Classify
 
 __all__ = ["ProbabilityMap", "probability_map", "probability_maps"]
 
@@ -279,7 +279,7 @@ def _sampled_cells(event: object, dists: dict, base: dict[str, float], cells: li
         fixed.pop(name, None)
     if starts == "rest":
         fixed.update(dict.fromkeys(model.roles.initial_state, 0.0))
-    meta = {"kind": "probability map", "event": [e if isinstance(e, str) else "callable" for e in _events(event)],
+    meta = {"analysis": "probability map", "event": [e if isinstance(e, str) else "callable" for e in _events(event)],
             "uncertain": {k: str(d) for k, d in dists.items()}, "sampler": sampler, "seed": seed,
             "replicates": replicates, "starts": starts, "parameters": fixed, "settings": st.as_dict()}
     res = run_grid(Grid((cell_axis, *axes)), Classify(points=False, flanks=True), fixed, fmu=path, settings=st,

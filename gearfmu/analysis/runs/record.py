@@ -19,8 +19,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..fmi.fmu import GearFMU, UnboundedMotion
-from ..fmi.validation import check_result_size, grid_bytes
+from ...fmi.fmu import GearFMU, UnboundedMotion
+from ...fmi.validation import check_result_size, grid_bytes
 
 __all__ = ["FLANK_CLASSES", "Trajectory", "flank_class", "record", "window"]
 

@@ -21,10 +21,10 @@ from typing import Any
 
 import numpy as np
 
-from ..fmi.fmu import FMULike, instance
-from .augmented import Augmented
-from .orbits import OrbitError, Shooter, periodic_orbit
-from .regimes import orbit_state, regimes, state_is_event
+from ...fmi.fmu import FMULike, instance
+from ..orbits.augmented import Augmented
+from ..orbits.periodic import OrbitError, Shooter, periodic_orbit
+from ..orbits.regimes import orbit_state, regimes, state_is_event
 from .uncertainty import Distribution
 
 __all__ = ["boundary_probability_2d"]
@@ -48,7 +48,7 @@ def boundary_probability_2d(event: str, toggles: tuple[str, ...], dists: dict[st
     toggles : tuple of str
         The curve conditions that switch the event.
     dists : dict
-        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+        Input name → :class:`~gearfmu.analysis.probability.uncertainty.Distribution`.
     params : dict
         The other parameters.
     fmu : model name, FMU path or GearFMU

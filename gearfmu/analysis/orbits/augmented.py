@@ -4,7 +4,7 @@
 +1 through a minimally augmented determinant, or a grazing condition on the orbit's extremes) in k scaled
 parameters; :class:`LinearLimit` is the same for the both-flank linear system (the growth tongues, where no
 bounded orbit is left to shoot). :func:`correct` is the pseudo-arclength corrector that
-:func:`gearfmu.analysis.boundaries.boundary` and :mod:`gearfmu.analysis.grazing` share.
+:func:`gearfmu.analysis.orbits.boundaries.boundary` and :mod:`gearfmu.analysis.orbits.grazing` share.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .orbits import GRAZING_TESTS, Bifurcation, ContinuationOptions, OrbitError, Shooter, grazing_tests
+from .periodic import GRAZING_TESTS, Bifurcation, ContinuationOptions, OrbitError, Shooter, grazing_tests
 
 __all__ = ["GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "correct", "growth_seeds",
            "growth_start", "null_vector"]
@@ -327,7 +327,7 @@ class LinearLimit(Augmented):
     def __init__(self, sh: Shooter, names: Sequence[str], box: Sequence[tuple[float, float]], test: str) -> None:
         if test not in GROWTH_TESTS:
             raise ValueError(f"unknown growth condition {test!r}: use one of {', '.join(GROWTH_TESTS)}")
-        from ..fmi.model import MESH
+        from ...fmi.model import MESH
 
         for name in (MESH.b, MESH.gamma):
             if name not in sh.params:

@@ -30,13 +30,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .contact import Contact
-from .settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
+from ..runs.contact import Contact
+from ..settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
 
 if TYPE_CHECKING:
-    from ..fmi.fmu import GearFMU
-    from .run import Trajectory
-    from .settle import SettledRun
+    from ...fmi.fmu import GearFMU
+    from ..runs.record import Trajectory
+    from .settled import SettledRun
 
 __all__ = ["MOTIONS", "Motion", "canonical_cycle", "classified_run", "detect_period", "label", "motion_label",
            "motion_of", "spectrum"]
@@ -82,7 +82,7 @@ class Motion:
     params : dict
         The parameters of the run.
     settled : bool or None
-        With ``settle`` (:mod:`gearfmu.analysis.settle`): whether two consecutive windows agreed; None without.
+        With ``settle`` (:mod:`gearfmu.analysis.labels.settled`): whether two consecutive windows agreed; None without.
     transient : int or None
         With ``settle``: the forcing periods integrated before the window the label was read from.
     spread : float
@@ -91,7 +91,7 @@ class Motion:
         With ``settle``: the last window's own label (what a ``"transient"`` run looked like).
     contact : Contact or None
         From :func:`classify`: the contact facts of the motion over ``record`` more forcing periods after the
-        labelled window (:mod:`gearfmu.analysis.contact`: loss of contact, time out of contact, flanks touched,
+        labelled window (:mod:`gearfmu.analysis.runs.contact`: loss of contact, time out of contact, flanks touched,
         impacts and their velocities); None for a model without a clearance or an unbounded motion.
     """
 
@@ -276,7 +276,7 @@ def motion_of(run: Trajectory, motion: str, period: int | None, settled: Settled
     period : int or None
         Its period where periodic.
     settled : SettledRun, optional
-        The settled run behind the label (:func:`gearfmu.analysis.settle.labelled_run`).
+        The settled run behind the label (:func:`gearfmu.analysis.labels.settled.labelled_run`).
 
     Returns
     -------
@@ -298,7 +298,7 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
     A repeating orbit with a positive exponent is an unstable invariant orbit: the run is repeated
     from a slightly perturbed final state (the returned trajectory's ``params`` say so; ``params`` itself is
     left as it is).
-    ``samples`` and ``trace_periods`` add a dense trace to the same run (:func:`gearfmu.analysis.run.record`).
+    ``samples`` and ``trace_periods`` add a dense trace to the same run (:func:`gearfmu.analysis.runs.record.record`).
 
     Parameters
     ----------
@@ -328,7 +328,7 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
     period : int or None
         Its period where periodic.
     """
-    from .run import record as record_pass
+    from ..runs.record import record as record_pass
 
     run = record_pass(fmu, params, transient, record, samples, trace_periods)
     motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol, chaos_margin)

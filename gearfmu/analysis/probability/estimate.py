@@ -1,11 +1,11 @@
 """Probabilities of regimes under uncertain inputs: rattle, double-flank impacts, chaos, not period 1.
 
 :func:`probability` answers "what share of the gears built, at this operating point, rattle?" with the inputs
-that are not known exactly given as distributions (:mod:`gearfmu.analysis.uncertainty`). Two methods:
+that are not known exactly given as distributions (:mod:`gearfmu.analysis.probability.uncertainty`). Two methods:
 
 ``"sample"``
     Each sample draws the uncertain inputs and a start state, and is one settled run (settled labels,
-    :mod:`gearfmu.analysis.settle`) on the grid engine (process pool, Dask, chunks on disk, resume). The start
+    :mod:`gearfmu.analysis.labels.settled`) on the grid engine (process pool, Dask, chunks on disk, resume). The start
     is drawn from the start region [-1.5, 1.5]² of (x0, v0) (``starts="region"``: coexisting attractors count
     by their basin share), or is the rest state (``"rest"``), or the event is the worst case over the rest
     state and a 4 × 4 grid of that region (``"worst"``, 17 runs per sample). Plain Monte Carlo
@@ -17,7 +17,7 @@ that are not known exactly given as distributions (:mod:`gearfmu.analysis.uncert
     both ways. A sample the FMU refuses (jammed: the backlash closed) is excluded from the estimate and reported
     (``excluded``, and ``jammed``: the probability of the jammed region).
 ``"boundary"``
-    One uncertain input (two: :mod:`gearfmu.analysis.probability_2d`), and an event the period-1 orbit
+    One uncertain input (two: :mod:`gearfmu.analysis.probability.plane`), and an event the period-1 orbit
     decides (rattle: its minimum of x below b'; double flank: below −b'; not period 1: unstable): the orbit
     is continued across the input's support (:func:`gearfmu.continuation`), the event's region is bounded by
     the located bifurcations (grazings, period doublings), and the probability is the input's CDF over it,
@@ -45,17 +45,17 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from ..engine import Axis, Execution, Grid, run_grid
-from ..engine.rundir import staged
-from ..engine.trace import Trace, form_of, npz_path, plain
-from ..fmi.fmu import FMULike, fmu_file, instance, load_model
-from ..fmi.model import Model
-from .orbits import ContinuationOptions, OrbitError, continuation, periodic_orbit
-from .regimes import orbit_state, state_is_event
-from .settings import Settings, split_options
-from .settle import next_transient
+from ...engine import Axis, Execution, Grid, run_grid
+from ...engine.rundir import staged
+from ...engine.trace import Trace, form_of, npz_path, plain
+from ...fmi.fmu import FMULike, fmu_file, instance, load_model
+from ...fmi.model import Model
+from ..grids.workers import Classify
+from ..labels.settled import next_transient
+from ..orbits.periodic import ContinuationOptions, OrbitError, continuation, periodic_orbit
+from ..orbits.regimes import orbit_state, state_is_event
+from ..settings import Settings, split_options
 from .uncertainty import Distribution, parse_uncertain
-from .workers import Classify
 
 __all__ = ["EVENTS", "START_REGION", "NotApplicable", "Probability", "boundary_probability", "boundary_with_check",
            "clopper_pearson", "wilson",
@@ -213,7 +213,7 @@ class Probability:
         Path
             The directory.
         """
-        from ..files import atomic_write
+        from ...files import atomic_write
 
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
@@ -297,7 +297,7 @@ def check_request(event: object, dists: Mapping[str, Distribution], model: Model
     event : str or callable
         The event (as for :func:`probability`).
     dists : dict
-        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+        Input name → :class:`~gearfmu.analysis.probability.uncertainty.Distribution`.
     model : Model
         The model.
     n : int, optional
@@ -484,7 +484,7 @@ def sample_grid(dists: Mapping[str, Distribution], model: Model, n: int, sampler
     Parameters
     ----------
     dists : dict
-        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+        Input name → :class:`~gearfmu.analysis.probability.uncertainty.Distribution`.
     model : Model
         The model.
     n : int
@@ -554,7 +554,7 @@ def labels_of(event: object, res: Any, starts: str) -> np.ndarray:
 
 def _sample(event: object, dists: dict[str, Distribution], params: dict[str, float], n: int, *, fmu: FMULike,
             st: Settings, ex: Execution, sampler: str, seed: int, replicates: int, starts: str) -> Probability:
-    from ..fmi.validation import check_result_size, grid_bytes
+    from ...fmi.validation import check_result_size, grid_bytes
 
     path = fmu_file(fmu)
     model = load_model(path)
@@ -566,7 +566,7 @@ def _sample(event: object, dists: dict[str, Distribution], params: dict[str, flo
         fixed.pop(name, None)
     if starts == "rest":
         fixed.update(dict.fromkeys(model.roles.initial_state, 0.0))
-    meta = {"kind": "probability", "event": event if isinstance(event, str) else "callable",
+    meta = {"analysis": "probability", "event": event if isinstance(event, str) else "callable",
             "uncertain": {k: str(d) for k, d in dists.items()}, "sampler": sampler, "seed": seed,
             "replicates": replicates, "starts": starts, "parameters": fixed, "settings": st.as_dict()}
     res = run_grid(Grid(tuple(axes)), Classify(points=False, flanks=True), fixed, fmu=path, settings=st,
@@ -625,7 +625,7 @@ def boundary_probability(event: object, dists: dict[str, Distribution], params: 
     event : str or callable
         The event (as for :func:`probability`).
     dists : dict
-        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+        Input name → :class:`~gearfmu.analysis.probability.uncertainty.Distribution`.
     params : dict
         The other parameters.
     fmu : model name, FMU path or GearFMU
@@ -677,7 +677,7 @@ def boundary_probability(event: object, dists: dict[str, Distribution], params: 
 
 
 def _two_inputs(event: str, dists: dict[str, Distribution], params: dict[str, float], fmu: FMULike) -> tuple:
-    from .probability_2d import NotDecided, boundary_probability_2d
+    from .plane import NotDecided, boundary_probability_2d
 
     try:
         p, err, curves, periods, sens, predict = boundary_probability_2d(event, _TOGGLES[event], dists, params, fmu)
@@ -727,7 +727,8 @@ def probability(event: str | Callable[[Mapping[str, Any]], bool], uncertain: Map
         contact there), ``"chaotic"``, ``"not-period-1"``, or a function of a run's fields (``motion``,
         ``period``, ``flanks``, ``exponents``) returning True for the event.
     uncertain : mapping
-        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution` or its text (``"uniform:0.035:0.05"``).
+        Input name → :class:`~gearfmu.analysis.probability.uncertainty.Distribution` or its text
+        (``"uniform:0.035:0.05"``).
     params : mapping, optional
         The other parameters.
     method : str
@@ -805,7 +806,7 @@ def boundary_with_check(event: object, dists: dict[str, Distribution], base: dic
     event : str or callable
         The event (as for :func:`probability`).
     dists : dict
-        Input name → :class:`~gearfmu.analysis.uncertainty.Distribution`.
+        Input name → :class:`~gearfmu.analysis.probability.uncertainty.Distribution`.
     base : dict
         The other parameters.
     path : Path

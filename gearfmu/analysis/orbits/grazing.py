@@ -31,9 +31,9 @@ from typing import Any
 
 import numpy as np
 
-from ..fmi.fmu import FMULike, instance
+from ...fmi.fmu import FMULike, instance
 from .augmented import Augmented
-from .orbits import GRAZING_TESTS, Bifurcation, OrbitError, Shooter
+from .periodic import GRAZING_TESTS, Bifurcation, OrbitError, Shooter
 
 __all__ = ["GrazingScaling", "grazing_scaling"]
 
@@ -49,7 +49,7 @@ class GrazingScaling:
     value : float
         Its grazing value, located to rounding.
     test : str
-        The grazing condition (a key of :data:`gearfmu.analysis.orbits.GRAZING_TESTS`).
+        The grazing condition (a key of :data:`gearfmu.analysis.orbits.periodic.GRAZING_TESTS`).
     crossing : int
         +1 or −1: the orbit crosses the surface for param = value + crossing·δ.
     delta : ndarray, shape (k,)

@@ -208,7 +208,7 @@ def trace_contact(fmu: Any, period: float, periods: float, samples: int = DEFAUL
     Contact or None
         The facts; None for a model without a clearance role, or where the motion leaves the FMU's bound.
     """
-    from ..fmi.fmu import UnboundedMotion
+    from ...fmi.fmu import UnboundedMotion
 
     roles = fmu.model.roles
     if roles.clearance is None or len(roles.state) < 2:

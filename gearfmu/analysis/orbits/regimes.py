@@ -2,8 +2,8 @@
 
 :func:`regimes` seeds one-parameter continuations of the period-n orbit along the four edges of the box
 and along interior lines, continues every period doubling, fold and grazing found there into a curve with
-:func:`gearfmu.analysis.boundaries.boundary` (a seed that lies on a curve already followed is skipped),
-and labels the regions between the curves by the state of the orbit there (:func:`orbit_grid`: the orbit
+:func:`gearfmu.analysis.orbits.boundaries.boundary` (a seed that lies on a curve already followed is skipped),
+and labels the regions between the curves by the state of the orbit there (:func:`orbit_regions`: the orbit
 continued cell by cell over a grid):
 
 - ``"single flank"``: stable, permanent drive-flank contact;
@@ -38,13 +38,15 @@ from typing import Any
 
 import numpy as np
 
-from ..engine.grid import Axis, GridResult
-from ..engine.trace import form_of, npz_path
-from ..fmi.fmu import FMULike, GearFMU, instance
-from .attractors import Census
+from ...engine.grid import Axis, GridResult
+from ...engine.trace import form_of, npz_path
+from ...fmi.fmu import FMULike, GearFMU, instance
+from ..attractors import Census
+from ..grids.sweep import MapResult
+from ..runs.record import flank_class
 from .augmented import LinearLimit, growth_seeds
 from .boundaries import Curve, boundary, load_curves, save_curves
-from .orbits import (
+from .periodic import (
     Bifurcation,
     ContinuationOptions,
     Orbit,
@@ -55,11 +57,9 @@ from .orbits import (
     continuation,
     periodic_orbit,
 )
-from .run import flank_class
-from .sweep import MapResult
 
-__all__ = ["OrbitGrid", "PairCheck", "Regimes", "compare_map", "load_orbit_grid", "load_regimes", "map_labels",
-           "orbit_grid", "orbit_state", "regimes", "save_regimes", "state_is_event"]
+__all__ = ["OrbitRegions", "PairCheck", "Regimes", "compare_map", "load_orbit_regions", "load_regimes", "map_labels",
+           "orbit_regions", "orbit_state", "regimes", "save_regimes", "state_is_event"]
 
 UNSTABLE_PD, UNSTABLE_FOLD, NO_ORBIT = "unstable: period doubling", "unstable: fold", "no orbit"
 
@@ -87,8 +87,8 @@ def orbit_state(o: Orbit | None) -> str:
 
 
 @dataclass
-class OrbitGrid:
-    r"""The period-n orbit continued over a grid of two parameters (:func:`orbit_grid`).
+class OrbitRegions:
+    r"""The period-n orbit continued over a grid of two parameters (:func:`orbit_regions`).
 
     Attributes
     ----------
@@ -136,7 +136,7 @@ class OrbitGrid:
                           np.full(self.labels.shape, "", dtype=str), dict(metadata or {}))
 
     @classmethod
-    def from_form(cls, grid: GridResult) -> OrbitGrid:
+    def from_form(cls, grid: GridResult) -> OrbitRegions:
         """Rebuild the orbit grid from its persisted form (:meth:`form`).
 
         Parameters
@@ -146,7 +146,7 @@ class OrbitGrid:
 
         Returns
         -------
-        OrbitGrid
+        OrbitRegions
             The grid.
         """
         ay, ax = grid.axes
@@ -188,9 +188,9 @@ def _orbit_at(g: GearFMU, params: dict[str, float], period: int, guesses: Sequen
     return None
 
 
-def orbit_grid(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[float],
+def orbit_regions(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[float],
                params: Mapping[str, float] | None = None, *, period: int = 1, fmu: FMULike = None,
-               tol: float = 1e-10) -> OrbitGrid:
+               tol: float = 1e-10) -> OrbitRegions:
     """Continue the period-n orbit over the grid p1 × p2, cell by cell.
 
     The first row starts from a transient from the start state at its first cell (else at the next cell);
@@ -218,7 +218,7 @@ def orbit_grid(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[flo
 
     Returns
     -------
-    OrbitGrid
+    OrbitRegions
         The orbit's state and region label per cell.
     """
     xs, ys = np.asarray(xvalues, dtype=float), np.asarray(yvalues, dtype=float)
@@ -239,7 +239,7 @@ def orbit_grid(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[flo
                     continue
                 pts[i, j], labels[i, j] = o.state, orbit_state(o)
                 mu[i, j], ext[i, j], clr[i, j] = float(np.max(np.abs(o.multipliers))), o.extremes, o.clearance
-    return OrbitGrid((p1, p2), xs, ys, labels, pts, mu, ext, clr)
+    return OrbitRegions((p1, p2), xs, ys, labels, pts, mu, ext, clr)
 
 
 # ---------------------------------------------------------------------------------------------------- regimes
@@ -259,7 +259,7 @@ class Regimes:
         Every codimension-one point the seed lines met.
     skipped : list of str
         Seeds not continued, and why (on a curve already followed, or the start failed).
-    grid : OrbitGrid
+    regions : OrbitRegions
         The orbit's region labels on a grid.
     crossings : list of tuple
         (curve i, curve j, p1, p2): where two curves cross in the plane (polyline intersections).
@@ -278,7 +278,7 @@ class Regimes:
     curves: list[Curve]
     seeds: list[Bifurcation]
     skipped: list[str]
-    grid: OrbitGrid
+    regions: OrbitRegions
     crossings: list[tuple[int, int, float, float]] = field(default_factory=list)
     overlay: MapResult | Census | None = None
     coexist: np.ndarray | None = None
@@ -324,7 +324,7 @@ class Regimes:
         dict
             JSON-ready values (lists, numbers, strings), one key per field.
         """
-        labels, counts = np.unique(self.grid.labels, return_counts=True)
+        labels, counts = np.unique(self.regions.labels, return_counts=True)
         return {"names": list(self.names), "bounds": [list(b) for b in self.bounds],
                 "curves": [{"kind": c.kind, "test": c.test, "period": c.period, "flank": c.flank, "label": c.label,
                             "p1": c.p1.tolist(), "p2": c.p2.tolist(), "stopped": list(c.stopped),
@@ -388,7 +388,7 @@ def _growth_curves(g: GearFMU, curves: list[Curve], skipped: list[str], names: t
                 skipped.append(f"{test} at {pt}: {exc}")
 
 
-def _grid_seeds(g: GearFMU, grid: OrbitGrid, curves: list[Curve], base: dict[str, float], period: int,
+def _grid_seeds(g: GearFMU, grid: OrbitRegions, curves: list[Curve], base: dict[str, float], period: int,
                 opts: ContinuationOptions, limit: int = 60) -> list[Bifurcation]:
     """Bifurcations between neighbouring grid cells whose orbit states differ with no curve within one cell."""
     xs, ys = grid.xvalues, grid.yvalues
@@ -486,7 +486,7 @@ def _intersections(a: np.ndarray, b: np.ndarray) -> list[tuple[float, float]]:
     return pts
 
 
-def _coexist(grid: OrbitGrid, overlay: MapResult | Census, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+def _coexist(grid: OrbitRegions, overlay: MapResult | Census, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
     """Return the coexistence mask of an overlay (a map or a census) and the (p1, p2) points where it holds."""
     if isinstance(overlay, Census):  # a census along p1 or p2
         return _census_coexist(grid, overlay, base)
@@ -495,8 +495,8 @@ def _coexist(grid: OrbitGrid, overlay: MapResult | Census, base: dict[str, float
     return mask, np.column_stack([overlay.xvalues[xx], overlay.yvalues[yy]])
 
 
-def _census_coexist(grid: OrbitGrid, census: Census, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    from .settle import TRANSIENT
+def _census_coexist(grid: OrbitRegions, census: Census, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+    from ..labels.settled import TRANSIENT
 
     param = census.param
     if param not in grid.names:
@@ -512,7 +512,7 @@ def _census_coexist(grid: OrbitGrid, census: Census, base: dict[str, float]) -> 
     return mask, pts
 
 
-def _map_coexist(grid: OrbitGrid, overlay: MapResult) -> np.ndarray:
+def _map_coexist(grid: OrbitRegions, overlay: MapResult) -> np.ndarray:
     """Cells of the overlay whose settled attractor is not the orbit's stable state there."""
     period, flanks = overlay.period, getattr(overlay, "flanks", None)
     ox, oy = overlay.xvalues, overlay.yvalues
@@ -575,7 +575,7 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
     xs, ys = np.linspace(*box[0], resolution), np.linspace(*box[1], resolution)
     line_opts = options or ContinuationOptions(tol=1e-11)
     with instance(fmu) as g:
-        grid = orbit_grid(p1, xs, p2, ys, base, period=period, fmu=g)
+        grid = orbit_regions(p1, xs, p2, ys, base, period=period, fmu=g)
         found: list[Bifurcation] = []
         for y in _lines(*box[1], ys, seeds):
             i = int(np.argmin(np.abs(ys - y)))
@@ -630,7 +630,7 @@ def save_regimes(reg: Regimes, out: str | Path) -> Path:
             "crossings": [list(x) for x in reg.crossings], "params": reg.params,
             "coexist": None if reg.coexist is None else reg.coexist.tolist(),
             "coexist_points": reg.coexist_points.tolist(), "summary": reg.as_dict()}
-    reg.grid.form(meta).save(d / "regimes.npz", view="Regimes")
+    reg.regions.form(meta).save(d / "regimes.npz", view="Regimes")
     if reg.overlay is not None:
         reg.overlay.save(d / "overlay")
     return d
@@ -657,7 +657,7 @@ def load_regimes(path: str | Path) -> Regimes:
     f = npz_path(path, "regimes")
     curves = load_curves(f.parent)
     if not form_of(f):
-        grid = load_orbit_grid(f)
+        grid = load_orbit_regions(f)
         with np.load(f, allow_pickle=False) as z:
             summary = json.loads(str(z["summary"]))
         bounds = tuple((float(lo), float(hi)) for lo, hi in summary["bounds"])
@@ -670,12 +670,12 @@ def load_regimes(path: str | Path) -> Regimes:
     overlay = (Census.load(over) if (over / "census.npz").exists() else MapResult.load(over)) if over.is_dir() else None
     return Regimes((m["names"][0], m["names"][1]), ((m["bounds"][0][0], m["bounds"][0][1]),
                                                      (m["bounds"][1][0], m["bounds"][1][1])),
-                   curves, [bifurcation_of(r) for r in m["seeds"]], list(m["skipped"]), OrbitGrid.from_form(g),
+                   curves, [bifurcation_of(r) for r in m["seeds"]], list(m["skipped"]), OrbitRegions.from_form(g),
                    [(int(i), int(j), float(a), float(b)) for i, j, a, b in m["crossings"]], overlay, coexist,
                    np.array(m["coexist_points"], dtype=float).reshape(-1, 2), dict(m["params"]))
 
 
-def load_orbit_grid(path: str | Path) -> OrbitGrid:
+def load_orbit_regions(path: str | Path) -> OrbitRegions:
     """Read the orbit grid of a ``regimes.npz`` written by :func:`save_regimes` (or the folder holding it).
 
     Parameters
@@ -685,14 +685,14 @@ def load_orbit_grid(path: str | Path) -> OrbitGrid:
 
     Returns
     -------
-    OrbitGrid
+    OrbitRegions
         The grid.
     """
     f = npz_path(path, "regimes")
     if form_of(f):
-        return OrbitGrid.from_form(GridResult.load(f))
+        return OrbitRegions.from_form(GridResult.load(f))
     with np.load(f, allow_pickle=False) as z:  # gearfmu 0.1: one entry per array
-        return OrbitGrid((str(z["names"][0]), str(z["names"][1])), z["xvalues"], z["yvalues"], z["labels"],
+        return OrbitRegions((str(z["names"][0]), str(z["names"][1])), z["xvalues"], z["yvalues"], z["labels"],
                          z["points"], z["mu_max"], z["extremes"], z["clearance"])
 
 
@@ -780,7 +780,7 @@ def compare_map(res: object, curves: Sequence[Curve], params: Mapping[str, float
     polys = [np.column_stack([(c.p1 - xs[0]) / hx, (c.p2 - ys[0]) / hy]) for c in curves
              if tuple(c.names) == (px, py)]
     with instance(fmu) as g:
-        grid = orbit_grid(px, xs, py, ys, base, period=period, fmu=g)
+        grid = orbit_regions(px, xs, py, ys, base, period=period, fmu=g)
         out = []
         for (i, j), (k, m) in _neighbours(labels.shape):
             if labels[i, j] == labels[k, m]:
@@ -798,7 +798,7 @@ def _neighbours(shape: tuple[int, ...]) -> list[tuple[tuple[int, int], tuple[int
             if i + di < ny and j + dj < nx]
 
 
-def _explained(g: GearFMU, grid: OrbitGrid, base: dict[str, float], period: int, a: tuple[int, int],
+def _explained(g: GearFMU, grid: OrbitRegions, base: dict[str, float], period: int, a: tuple[int, int],
                b: tuple[int, int]) -> tuple[bool, tuple[str, str]]:
     """Return whether the orbit, continued from cell a to b (or b to a), changes state, and the two states."""
     px, py = grid.names

@@ -1,8 +1,8 @@
 """Single runs: the motion at one parameter set, and the panel of one run with its label.
 
 The panel is a time history, a section and a spectrum. The classification rules are
-:mod:`gearfmu.analysis.motion`'s; with settled labels (``settle``, the default) the label is the settled one
-(:func:`gearfmu.analysis.settle.labelled_run`).
+:mod:`gearfmu.analysis.labels.motion`'s; with settled labels (``settle``, the default) the label is the settled one
+(:func:`gearfmu.analysis.labels.settled.labelled_run`).
 """
 
 from __future__ import annotations
@@ -11,15 +11,15 @@ import dataclasses
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
-from ..fmi.fmu import FMULike, instance
-from .contact import trace_contact
+from ...fmi.fmu import FMULike, instance
+from ..runs.contact import trace_contact
+from ..runs.simulation import result_of
+from ..settings import Settings
 from .motion import Motion, classified_run, motion_of
-from .settings import Settings
-from .settle import labelled_run
-from .simulation import result_of
+from .settled import labelled_run
 
 if TYPE_CHECKING:
-    from .simulation import Result
+    from ..runs.simulation import Result
 
 __all__ = ["classify", "panel"]
 
@@ -87,7 +87,7 @@ def panel(
 
     After the transient, ``samples`` trace samples per period cover the first ``periods`` forcing
     periods and the section points of the same run cover ``record`` periods. With ``settle`` (the default) the
-    label is the settled one (:func:`gearfmu.analysis.settle.labelled_run`) and the panel's run is the same
+    label is the settled one (:func:`gearfmu.analysis.labels.settled.labelled_run`) and the panel's run is the same
     trajectory, its transient the periods the label settled after.
 
     Parameters

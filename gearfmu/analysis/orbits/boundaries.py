@@ -40,7 +40,7 @@ condition on that system's monodromy (:class:`LinearLimit`), with no orbit unkno
 ``"nonsmooth-fold"`` (a branch that turns at a grazing with no multiplier through +1) is accepted as a
 kind, and the one-parameter continuation reports such a turning when it meets one. In SpurGearMesh's
 continuous contact law (the vector field continuous, its Jacobian not) the grazing correction to the map is
-O(δ^{3/2}) (:mod:`gearfmu.analysis.grazing`): the fixed point is C¹ through every grazing, so a branch
+O(δ^{3/2}) (:mod:`gearfmu.analysis.orbits.grazing`): the fixed point is C¹ through every grazing, so a branch
 can only turn where M − I is singular, a fold at a grazing. That is a codimension-two point of the plane,
 found here as a special point of a grazing or fold curve, not a curve: :func:`boundary` says so instead of
 following one.
@@ -56,8 +56,9 @@ from typing import Any
 
 import numpy as np
 
-from ..engine.trace import Trace, form_of, npz_path
-from ..fmi.fmu import FMULike, GearFMU, instance
+from ...engine.trace import Trace, form_of, npz_path
+from ...fmi.fmu import FMULike, GearFMU, instance
+from ..settings import Settings
 from .augmented import (
     SIGN,
     Augmented,
@@ -68,7 +69,7 @@ from .augmented import (
     null_vector,
 )
 from .grazing import GrazingScaling, grazing_scaling
-from .orbits import (
+from .periodic import (
     GRAZING_TESTS,
     Bifurcation,
     ContinuationOptions,
@@ -79,7 +80,6 @@ from .orbits import (
     grazing_tests,
     periodic_orbit,
 )
-from .settings import Settings
 
 __all__ = ["BIFURCATION_KINDS", "Curve", "SpecialPoint", "boundary", "curve_from_special", "load_curves", "save_curves"]
 
@@ -526,7 +526,7 @@ def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, fl
     period : int
         The orbit's period n in forcing periods.
     grazing : str, optional
-        Which grazing (a key of :data:`gearfmu.analysis.orbits.GRAZING_TESTS`: ``"grazing free"``,
+        Which grazing (a key of :data:`gearfmu.analysis.orbits.periodic.GRAZING_TESTS`: ``"grazing free"``,
         ``"grazing back"``, ...); default: the start's, or the nearest one to a guess.
     tongue : str
         For ``"growth"``: ``"harmonic"`` (μ = +1) or ``"subharmonic"`` (μ = −1).
@@ -684,7 +684,7 @@ def _assemble(sys: Augmented, states: list[Evaluation], kind: str, test: str, sp
 
 def _mu_fields(mu: np.ndarray) -> list[str]:
     """Return the first and last multipliers as four CSV numbers (re, im, re, im)."""
-    from ..files import csv_number
+    from ...files import csv_number
 
     return [csv_number(mu[0].real), csv_number(mu[0].imag), csv_number(mu[-1].real), csv_number(mu[-1].imag)]
 
@@ -712,7 +712,7 @@ def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") 
     """
     import csv
 
-    from ..files import csv_number
+    from ...files import csv_number
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)

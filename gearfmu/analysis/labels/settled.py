@@ -32,12 +32,12 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..runs.record import Trajectory, window
 from .motion import canonical_cycle, classified_run, label
-from .run import Trajectory, window
 
 if TYPE_CHECKING:
-    from ..fmi.fmu import GearFMU
-    from .settings import Settings
+    from ...fmi.fmu import GearFMU
+    from ..settings import Settings
 
 __all__ = ["TRANSIENT", "SettledRun", "cycles_agree", "labelled_run", "next_transient", "settled_run"]
 

@@ -1,0 +1,1 @@
+"""Analyses on the grid engine: its workers, sweeps and maps."""

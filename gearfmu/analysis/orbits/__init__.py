@@ -1,0 +1,1 @@
+"""Periodic orbits: shooting, continuation, the boundaries in two parameters, grazing, regimes."""

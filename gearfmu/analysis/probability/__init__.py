@@ -1,0 +1,1 @@
+"""Probabilities under uncertain inputs: distributions, sampling, the boundary method, maps."""
