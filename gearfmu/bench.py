@@ -40,13 +40,19 @@ from pathlib import Path
 
 import numpy as np
 
+from .analysis.attractors import basins
 from .analysis.grids.sweep import sweep
 from .analysis.grids.workers import Sections
+from .analysis.orbits.boundaries import boundary
+from .analysis.orbits.periodic import ContinuationOptions, continuation
+from .analysis.probability.estimate import probability
 from .analysis.settings import Settings
+from .engine.execution import Execution
 from .engine.grid import Axis, Grid, run_grid
 from .fmi.build import c_sources, compile_flags, compiler, fmu_path, include_flags, source_dir
-from .fmi.fmu import GearFMU
+from .fmi.fmu import GearFMU, WorkLimitReached
 from .fmi.model import MESH, PAIR
+from .reference import variational_orbit
 
 __all__ = ["main"]
 
@@ -147,7 +153,6 @@ def main(argv: list[str] | None = None) -> int:
                 best[key] = max(best.get(key, 0.0), work / _timed(fn))
         direct(1)
         same = np.allclose(np.array(lle), res.lambda_max[:, 0], rtol=0, atol=1e-12)
-    from .reference import variational_orbit
 
     with GearFMU(fmu) as g:
         p = g.model.resolve(fixed)
@@ -195,8 +200,6 @@ def _jobs(args: argparse.Namespace, stack: contextlib.ExitStack, values: np.ndar
 
 
 def _serial() -> object:
-    from .engine.execution import Execution
-
     return Execution(jobs=1, progress=False)
 
 
@@ -237,8 +240,6 @@ WORK_LIMIT_JOBS = (
 
 def _work_limit_timings() -> int:
     """Time one doStep that stops at the default work limit, per model and integrator."""
-    from .fmi.fmu import WorkLimitReached
-
     print(f"doSteps stopped by the default max_steps_per_call; {os.cpu_count()} cores, {platform.machine()}, "
           f"{platform.processor() or platform.system()}")
     for model, params, h in WORK_LIMIT_JOBS:
@@ -258,9 +259,6 @@ def _work_limit_timings() -> int:
 
 def _curve_timing() -> None:
     """Time one period-doubling curve of 201 points in (omega_h, F_h) on one core (two directions of 101)."""
-    from .analysis.orbits.boundaries import boundary
-    from .analysis.orbits.periodic import ContinuationOptions, continuation
-
     fixed = {MESH.s: 0.1, MESH.dT: 50.0}
     start = [f for f in continuation(MESH.F_h, 0.05, 0.25, {**fixed, MESH.omega_h: 1.0}).bifurcations
              if f.kind == "period-doubling"][0]
@@ -276,8 +274,6 @@ def _curve_timing() -> None:
 
 def _probability_timing() -> None:
     """Work of the boundary method against sampling for P(rattle) to a 95 % half-width of 0.01."""
-    from .analysis.probability.estimate import probability
-
     case, unc = {MESH.s: 0.1, MESH.dT: 50.0, MESH.omega_h: 1.3}, {MESH.F_h: "uniform:0.02:0.06"}
     quick = {"transient": 100, "record": 32, "progress": False}
     t = time.perf_counter()
@@ -296,9 +292,6 @@ def _probability_timing() -> None:
 
 def _attractor_timings(n_basins: int) -> None:
     """Time the continuation of the period-1 orbit (one core) and a basins grid (2 jobs)."""
-    from .analysis.attractors import basins
-    from .analysis.orbits.periodic import continuation
-
     t = time.perf_counter()
     branch = continuation(MESH.s, 0.1, 0.8, {MESH.dT: 50.0}, switch=True)
     dt = time.perf_counter() - t

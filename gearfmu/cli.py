@@ -16,6 +16,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 if TYPE_CHECKING:  # the commands import the analyses they run lazily (a fast --help)
+    from .analysis.grids.sweep import MapResult
+    from .analysis.orbits.boundaries import Curve
     from .analysis.runs.simulation import Result
 
 __all__ = ["OneLineParser", "main", "parse_assignments"]
@@ -376,14 +378,14 @@ def _cmd_map(args: argparse.Namespace) -> int:
     return 0
 
 
-def _lle_line(res: object) -> str:
+def _lle_line(res: MapResult) -> str:
     """Return the map's range of exponents and how many exceed the chaos threshold (the colour bar's line)."""
     import numpy as np
 
     from .analysis.settings import DEFAULT_CHAOS_MARGIN
 
-    lam = np.asarray(res.lambda_max, dtype=float)  # type: ignore[attr-defined]
-    margin = float(res.metadata.get("settings", {}).get("chaos_margin", DEFAULT_CHAOS_MARGIN))  # type: ignore[attr-defined]
+    lam = np.asarray(res.lambda_max, dtype=float)
+    margin = float(res.metadata.get("settings", {}).get("chaos_margin", DEFAULT_CHAOS_MARGIN))
     finite = lam[np.isfinite(lam)]
     if not finite.size:
         return "largest Lyapunov exponent: no finite value"
@@ -527,23 +529,23 @@ def _from_branch(path: str, kind: str, names: tuple[str, str], test: str | None,
     raise ValueError(f"--from-branch {path}: no {test or kind} of a branch in {names[0]} or {names[1]}; it has: {have}")
 
 
-def _curve_json(c: object) -> dict[str, object]:
-    return {"kind": c.kind, "test": c.test, "flank": c.flank, "period": c.period, "names": list(c.names),  # type: ignore[attr-defined]
-            "p1": c.p1.tolist(), "p2": c.p2.tolist(), "points": c.points[:, 0].tolist(),  # type: ignore[attr-defined]
-            "multipliers": [_complex_pairs(m) for m in c.multipliers], "stopped": list(c.stopped),  # type: ignore[attr-defined]
+def _curve_json(c: Curve) -> dict[str, object]:
+    return {"kind": c.kind, "test": c.test, "flank": c.flank, "period": c.period, "names": list(c.names),
+            "p1": c.p1.tolist(), "p2": c.p2.tolist(), "points": c.points[:, 0].tolist(),
+            "multipliers": [_complex_pairs(m) for m in c.multipliers], "stopped": list(c.stopped),
             "special": [{"kind": sp.kind, "test": sp.test, "p1": sp.p1, "p2": sp.p2, "point": sp.point.tolist(),
                          "multipliers": _complex_pairs(sp.multipliers), "detail": sp.detail}
-                        for sp in c.special],  # type: ignore[attr-defined]
-            "scaling": c.scaling.as_dict() if c.scaling is not None else None}  # type: ignore[attr-defined]
+                        for sp in c.special],
+            "scaling": c.scaling.as_dict() if c.scaling is not None else None}
 
 
-def _print_curve(c: object) -> None:
-    n1, n2 = c.names  # type: ignore[attr-defined]
-    print(f"{c.label}: {len(c)} points, {n1} {c.p1.min():.6g} .. {c.p1.max():.6g}, "  # type: ignore[attr-defined]
-          f"{n2} {c.p2.min():.6g} .. {c.p2.max():.6g}; stopped: {c.stopped[0]} / {c.stopped[1]}")  # type: ignore[attr-defined]
-    for sp in c.special:  # type: ignore[attr-defined]
+def _print_curve(c: Curve) -> None:
+    n1, n2 = c.names
+    print(f"{c.label}: {len(c)} points, {n1} {c.p1.min():.6g} .. {c.p1.max():.6g}, "
+          f"{n2} {c.p2.min():.6g} .. {c.p2.max():.6g}; stopped: {c.stopped[0]} / {c.stopped[1]}")
+    for sp in c.special:
         print(f"  {sp.kind:16s} {n1} = {sp.p1:.9g}, {n2} = {sp.p2:.9g}  {sp.detail}")
-    sc = c.scaling  # type: ignore[attr-defined]
+    sc = c.scaling
     if sc is not None:
         print(f"  at the start ({sc.param} = {sc.value:.12g}): |mu - mu_smooth| = {sc.multiplier_coefficient:.3g} "
               f"delta^{sc.multiplier_exponent:.4f}, |z* - z*_smooth| = {sc.state_coefficient:.3g} "

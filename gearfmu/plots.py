@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -14,20 +13,18 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.colors import Normalize  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from .analysis.attractors import Basins, Census
 from .analysis.grids.sweep import MapResult, SweepResult  # noqa: E402
 from .analysis.labels.motion import Motion, motion_label, spectrum  # noqa: E402
+from .analysis.orbits.boundaries import Curve
+from .analysis.orbits.periodic import Branch
+from .analysis.orbits.regimes import Regimes, map_labels
+from .analysis.probability.estimate import Probability
+from .analysis.probability.maps import ProbabilityMap
 from .analysis.runs.simulation import Result  # noqa: E402
 from .analysis.settings import DEFAULT_CHAOS_MARGIN  # noqa: E402
 from .fmi.fmu import load_model
 from .fmi.model import SYMBOLS, Model  # noqa: E402
-
-if TYPE_CHECKING:
-    from .analysis.attractors import Basins, Census
-    from .analysis.orbits.boundaries import Curve
-    from .analysis.orbits.periodic import Branch
-    from .analysis.orbits.regimes import Regimes
-    from .analysis.probability.estimate import Probability
-    from .analysis.probability.maps import ProbabilityMap
 
 __all__ = ["basins_figure", "bifurcation_figure", "branch_segments", "census_figure", "context", "continuation_figure",
            "distinct_colors", "lle_map_figure", "lle_scale", "panel_figure", "probability_figure",
@@ -385,16 +382,12 @@ _BIF_STYLE = {"period-doubling": ("^", "C3"), "fold": ("X", "C1"), "neimark-sack
 
 
 def _label_of(name: str, model: Model | None) -> str:
-    from .fmi.fmu import load_model
-
     m = model if model is not None else load_model()
     return m.axis_label(name)
 
 
 def _state_label(k: int, model: Model | None) -> str:
     """Axis label of the k-th state component (x, then v for SpurGearMesh)."""
-    from .fmi.fmu import load_model
-
     m = model if model is not None else load_model()
     return m.axis_label(m.roles.state[k])
 
@@ -693,8 +686,6 @@ def regimes_figure(curves: Iterable[Curve], background: Regimes | MapResult | No
     Figure
         The matplotlib figure.
     """
-    from .analysis.orbits.regimes import Regimes
-
     curves = list(curves)
     coexist = np.zeros((0, 2))
     if isinstance(background, Regimes):
@@ -778,8 +769,6 @@ def regimes_axes(ax: Axes, curves: list[Curve], background: Regimes | MapResult 
 def _region_background(ax: Axes, background: Regimes | MapResult | None, tx: tuple[object, str] | None,
                        ty: tuple[object, str] | None) -> list[object]:
     """Draw the map or orbit grid underneath, limit the axes to it; return its legend handles."""
-    from .analysis.orbits.regimes import map_labels
-
     if background is None:
         return []
     is_map = hasattr(background, "motion")

@@ -141,6 +141,21 @@ def test_no_import_circle():
     assert not _circles(_graph(lazy=True)), _circles(_graph(lazy=True))
 
 
+def test_the_package_imports_itself_at_the_top_of_its_modules_except_the_cli():
+    """Lazy imports of the package's own modules (inside functions) only in the CLI, which keeps --help fast."""
+    lazy = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        me = _module(path)
+        if me == "gearfmu.cli":
+            continue
+        tree = ast.parse(path.read_text())
+        top = {id(n) for n in _import_nodes(tree, lazy=False)}
+        for node in _import_nodes(tree, lazy=True):
+            if id(node) not in top and _imports_of(ast.Module(body=[node], type_ignores=[]), me, path):
+                lazy.append(f"{me}:{node.lineno}")
+    assert not lazy, lazy
+
+
 #: The topics of gearfmu.analysis, each importing only those before it (gearfmu/analysis/__init__.py lists them).
 TOPICS = ["runs", "settings", "labels", "grids", "attractors", "orbits", "probability"]
 

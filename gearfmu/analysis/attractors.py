@@ -33,7 +33,7 @@ from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file, load_model
 from ..fmi.model import MESH
 from ..fmi.validation import check_result_size, grid_bytes
 from .grids.sweep import SweepResult, rounded_grid, sweep
-from .grids.workers import TANGENTS_ALL, Classify
+from .grids.workers import TANGENTS_ALL, Classify, section_field
 from .labels.motion import canonical_cycle
 from .labels.settled import TRANSIENT
 from .runs.record import flank_name
@@ -527,8 +527,6 @@ def _plane(initial: tuple[str, ...], plane: tuple[str, str] | None) -> tuple[str
 
 def _section_points(res: GridResult, state: tuple[str, ...]) -> np.ndarray:
     """Return the section points of every grid point, shape (grid shape, record, d)."""
-    from .grids.workers import section_field
-
     return np.stack([res.fields[section_field(n)] for n in state], axis=-1)
 
 

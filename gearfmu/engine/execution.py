@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from ..files import atomic_write
+from ..fmi.fmu import GearFMU
 from .store import ChunkStore
 
 __all__ = ["Execution", "WorkerLost", "make_executor", "task_result", "worker_fmu"]
@@ -98,8 +99,6 @@ def worker_fmu(fmu: str | bytes) -> Any:
     GearFMU
         The process's instance (made once, then reused).
     """
-    from ..fmi.fmu import GearFMU
-
     if _WORKER_FMUS.get("pid") != os.getpid():  # inherited through fork: start a cache of our own
         _WORKER_FMUS.clear()
         _WORKER_FMUS["pid"] = os.getpid()

@@ -32,6 +32,7 @@ from ..files import save_npz
 from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file, load_model
 from ..fmi.model import Model
 from ..fmi.validation import check_values
+from ..version import __version__
 from .execution import Execution, make_executor, task_result, worker_fmu
 from .rundir import command_of, staged
 from .store import ChunkStore
@@ -92,7 +93,6 @@ def versions() -> dict[str, str]:
     """
     import fmpy
 
-    from ..version import __version__
 
     return {"gearfmu": __version__, "fmpy": getattr(fmpy, "__version__", "?")}
 

@@ -39,6 +39,7 @@ from pathlib import Path
 import fmpy
 
 from ..files import atomic_write
+from ..version import __version__
 from .cross_check import ls_ref_files
 from .documentation import documentation_page
 from .sources import CASE_KEYS as CASE_KEYS  # these four are used elsewhere, importable from here as before
@@ -294,7 +295,6 @@ def _source_hash(model: str, fmi: int = 2) -> str:
         h.update(f.name.encode())
         h.update(f.read_bytes())
     h.update(" ".join([compiler(), *compile_flags(), fmpy.platform]).encode())
-    from ..version import __version__  # the generationTool attribute
 
     h.update(__version__.encode())
     h.update(generation_date().encode())
@@ -378,7 +378,6 @@ def _model_description(model: str, work: Path, fmi: int = 2, interface: str = "c
     cmd = [compiler(), "-std=c99", "-O0", *_WARNING_FLAGS, *include_flags(model), "-o", str(exe),
            str(src / "tools" / "gen_model_description.c"), *map(str, cfiles), "-lm"]
     res = _run(cmd)
-    from ..version import __version__
 
     args = ["--fmi3"] if fmi == 3 else []
     args += [f"--kind={interface}", f"--tool=gearfmu {__version__}", f"--date={generation_date()}",
@@ -461,8 +460,6 @@ def build_fmu(model: str = DEFAULT_MODEL, out_dir: str | os.PathLike[str] = ".",
     BuildError
         If the compiler is missing or a compilation fails.
     """
-    from ..version import __version__
-
     out = Path(out_dir)
     sources = c_sources(model, fmi)
     chosen = _check_platforms(platforms)

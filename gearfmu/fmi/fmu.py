@@ -30,7 +30,7 @@ from fmpy.fmi2 import (
 )
 from fmpy.fmi3 import FMU3Slave
 
-from .build import DEFAULT_MODEL, fmu_path
+from .build import DEFAULT_MODEL, MODELS, BuildError, fmu_path, strobe_library
 from .model import Model, Variable, read_model
 
 __all__ = ["FMULike", "FMUError", "GearFMU", "Sampler", "UnboundedMotion", "WorkLimitReached", "fmu_file", "instance",
@@ -767,8 +767,6 @@ def fmu_file(fmu: FMULike = None) -> Path:
     ValueError
         A name that is neither one of :data:`gearfmu.fmi.sources.MODELS` nor an existing file.
     """
-    from .build import MODELS
-
     if isinstance(fmu, GearFMU):
         return fmu.path
     if fmu is None:
@@ -944,8 +942,6 @@ class Sampler:
 @functools.lru_cache(maxsize=2)
 def _strobe_function(fmi: int = 2) -> Callable[..., int] | None:
     """Return the C recording loop of :class:`Sampler` for FMI ``fmi``, or None where it cannot be built."""
-    from .build import BuildError, strobe_library
-
     try:
         lib = ctypes.CDLL(str(strobe_library()))
     except (BuildError, OSError):

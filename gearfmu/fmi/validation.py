@@ -18,6 +18,8 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from .fmu import FMUError, GearFMU, fmu_file, load_model
+
 if TYPE_CHECKING:
     from .fmu import FMULike
 
@@ -75,8 +77,6 @@ def check_values(values: Mapping[str, float | Iterable[float]], fmu: FMULike = N
     ValueError
         A refused value; the message names the variable and the value.
     """
-    from .fmu import FMUError, GearFMU, fmu_file, load_model
-
     path = fmu_file(fmu)
     model = load_model(path)
     span = values_span(values)

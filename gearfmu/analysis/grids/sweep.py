@@ -30,6 +30,7 @@ from ...files import csv_number
 from ...fmi.fmu import FMULike, fmu_file, load_model
 from ...fmi.model import Model
 from ...fmi.validation import check_result_size, grid_bytes
+from ..labels.motion import motion_label
 from ..settings import Settings, split_options
 from .workers import Classify, section_field
 
@@ -63,8 +64,6 @@ class Interval:
     period: int | None
 
     def __str__(self) -> str:
-        from ..labels.motion import motion_label
-
         return f"{self.start:10.5g} .. {self.stop:<10.5g} {motion_label(self.motion, self.period)}"
 
 

@@ -18,9 +18,10 @@ from typing import Any
 import numpy as np
 
 from ...engine.grid import Field
-from ...fmi.fmu import GearFMU
+from ...fmi.fmu import FMUError, GearFMU
 from ...fmi.model import Model
-from ..runs.record import Trajectory
+from ..labels.settled import labelled_run
+from ..runs.record import Trajectory, flank_class, record
 from ..settings import Settings
 
 __all__ = ["Classify", "Sections", "TANGENTS_ALL", "TANGENTS_EXPONENTS", "TANGENTS_NONE", "section_field"]
@@ -126,8 +127,6 @@ class Classify:
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record and label one trajectory; its fields and final state (None if it became unbounded)."""
-        from ..labels.settled import labelled_run
-
         sr = labelled_run(fmu, params, settings)
         run = sr.run
         out: dict[str, Any] = {"exponents": run.exponents, "period": sr.period or 0, "motion": sr.motion}
@@ -142,9 +141,6 @@ class Classify:
 
 def _flanks(fmu: GearFMU, span: float) -> dict[str, Any]:
     """Return the flank class over one more doStep of ``span`` from where the run ended."""
-    from ...fmi.fmu import FMUError
-    from ..runs.record import flank_class
-
     roles = fmu.model.roles
     try:
         fmu.advance(span)
@@ -194,7 +190,5 @@ class Sections:
     def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Settings
                  ) -> tuple[Mapping[str, Any], Sequence[float] | None]:
         """Record the section points of one run; its final state (None if it became unbounded)."""
-        from ..runs.record import record
-
         run = record(fmu, params, settings.transient, settings.record)
         return _sections(fmu, run, settings.record), (None if run.unbounded else run.final)

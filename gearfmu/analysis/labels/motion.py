@@ -31,6 +31,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..runs.contact import Contact
+from ..runs.record import record as record_pass
 from ..settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
 
 if TYPE_CHECKING:
@@ -328,8 +329,6 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
     period : int or None
         Its period where periodic.
     """
-    from ..runs.record import record as record_pass
-
     run = record_pass(fmu, params, transient, record, samples, trace_periods)
     motion, period = label(run.points, float(run.exponents[0]), run.unbounded, max_period, ptol, chaos_margin)
     if motion == "periodic" and period is not None and run.exponents[0] > chaos_margin:

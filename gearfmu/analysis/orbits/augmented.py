@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...fmi.model import MESH
 from .periodic import GRAZING_TESTS, Bifurcation, ContinuationOptions, OrbitError, Shooter, grazing_tests
 
 __all__ = ["GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "correct", "growth_seeds",
@@ -327,7 +328,6 @@ class LinearLimit(Augmented):
     def __init__(self, sh: Shooter, names: Sequence[str], box: Sequence[tuple[float, float]], test: str) -> None:
         if test not in GROWTH_TESTS:
             raise ValueError(f"unknown growth condition {test!r}: use one of {', '.join(GROWTH_TESTS)}")
-        from ...fmi.model import MESH
 
         for name in (MESH.b, MESH.gamma):
             if name not in sh.params:

@@ -57,6 +57,7 @@ from typing import Any
 import numpy as np
 
 from ...engine.trace import Trace, form_of, npz_path
+from ...files import csv_number
 from ...fmi.fmu import FMULike, GearFMU, instance
 from ..settings import Settings
 from .augmented import (
@@ -684,8 +685,6 @@ def _assemble(sys: Augmented, states: list[Evaluation], kind: str, test: str, sp
 
 def _mu_fields(mu: np.ndarray) -> list[str]:
     """Return the first and last multipliers as four CSV numbers (re, im, re, im)."""
-    from ...files import csv_number
-
     return [csv_number(mu[0].real), csv_number(mu[0].imag), csv_number(mu[-1].real), csv_number(mu[-1].imag)]
 
 
@@ -712,7 +711,6 @@ def save_curves(curves: Sequence[Curve], out: str | Path, name: str = "curves") 
     """
     import csv
 
-    from ...files import csv_number
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)

@@ -34,6 +34,7 @@ import numpy as np
 
 from ...engine.grid import model_record
 from ...engine.trace import Trace, form_of, npz_path, plain
+from ...files import csv_number
 from ...fmi.fmu import FMUError, FMULike, GearFMU, instance
 from ..runs.contact import Contact, trace_contact
 from ..runs.record import flank_name
@@ -1026,7 +1027,6 @@ def save_branch(branch: Branch, out: str | Path) -> Path:
     """
     import csv
 
-    from ...files import csv_number
 
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)

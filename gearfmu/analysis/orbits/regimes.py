@@ -43,6 +43,7 @@ from ...engine.trace import form_of, npz_path
 from ...fmi.fmu import FMULike, GearFMU, instance
 from ..attractors import Census
 from ..grids.sweep import MapResult
+from ..labels.settled import TRANSIENT
 from ..runs.record import flank_class
 from .augmented import LinearLimit, growth_seeds
 from .boundaries import Curve, boundary, load_curves, save_curves
@@ -496,8 +497,6 @@ def _coexist(grid: OrbitRegions, overlay: MapResult | Census, base: dict[str, fl
 
 
 def _census_coexist(grid: OrbitRegions, census: Census, base: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
-    from ..labels.settled import TRANSIENT
-
     param = census.param
     if param not in grid.names:
         raise ValueError(f"the census overlay runs along {param}, not along {grid.names[0]} or {grid.names[1]}")

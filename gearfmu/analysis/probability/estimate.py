@@ -48,13 +48,16 @@ from scipy import stats
 from ...engine import Axis, Execution, Grid, run_grid
 from ...engine.rundir import staged
 from ...engine.trace import Trace, form_of, npz_path, plain
+from ...files import atomic_write
 from ...fmi.fmu import FMULike, fmu_file, instance, load_model
 from ...fmi.model import Model
+from ...fmi.validation import check_result_size, grid_bytes
 from ..grids.workers import Classify
 from ..labels.settled import next_transient
 from ..orbits.periodic import ContinuationOptions, OrbitError, continuation, periodic_orbit
 from ..orbits.regimes import orbit_state, state_is_event
 from ..settings import Settings, split_options
+from .plane import NotDecided, boundary_probability_2d
 from .uncertainty import Distribution, parse_uncertain
 
 __all__ = ["EVENTS", "START_REGION", "NotApplicable", "Probability", "boundary_probability", "boundary_with_check",
@@ -213,8 +216,6 @@ class Probability:
         Path
             The directory.
         """
-        from ...files import atomic_write
-
         d = Path(out)
         d.mkdir(parents=True, exist_ok=True)
         self.trace().save(d / "probability.npz", view="Probability")
@@ -554,8 +555,6 @@ def labels_of(event: object, res: Any, starts: str) -> np.ndarray:
 
 def _sample(event: object, dists: dict[str, Distribution], params: dict[str, float], n: int, *, fmu: FMULike,
             st: Settings, ex: Execution, sampler: str, seed: int, replicates: int, starts: str) -> Probability:
-    from ...fmi.validation import check_result_size, grid_bytes
-
     path = fmu_file(fmu)
     model = load_model(path)
     check_result_size(grid_bytes(n * (17 if starts == "worst" else 1), st.record, keep_points=False),
@@ -677,8 +676,6 @@ def boundary_probability(event: object, dists: dict[str, Distribution], params: 
 
 
 def _two_inputs(event: str, dists: dict[str, Distribution], params: dict[str, float], fmu: FMULike) -> tuple:
-    from .plane import NotDecided, boundary_probability_2d
-
     try:
         p, err, curves, periods, sens, predict = boundary_probability_2d(event, _TOGGLES[event], dists, params, fmu)
     except NotDecided as exc:

@@ -17,6 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from ...fmi.fmu import UnboundedMotion
+
 __all__ = ["Contact", "contact_facts", "trace_contact", "DEFAULT_SAMPLES"]
 
 #: Trace samples per forcing period of :func:`trace_contact`.
@@ -208,8 +210,6 @@ def trace_contact(fmu: Any, period: float, periods: float, samples: int = DEFAUL
     Contact or None
         The facts; None for a model without a clearance role, or where the motion leaves the FMU's bound.
     """
-    from ...fmi.fmu import UnboundedMotion
-
     roles = fmu.model.roles
     if roles.clearance is None or len(roles.state) < 2:
         return None
