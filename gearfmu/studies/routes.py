@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from ..analysis.grids.sweep import rounded_grid
+from ..analysis.labels.motion import label_runs
 
 __all__ = ["COEXIST", "SHIFT_TOLERANCE", "align", "claim_regime", "compare", "dominant", "grid_starts",
            "interval_score", "paper_route", "regime", "route", "shares"]
@@ -151,13 +152,7 @@ def route(values: Sequence[float] | np.ndarray, labels: Sequence[str]) -> Route:
     list of (str, float, float)
         (label, first value, last value) per run.
     """
-    out: Route = []
-    for v, lab in zip(values, labels, strict=True):
-        if out and out[-1][0] == lab:
-            out[-1] = (lab, out[-1][1], float(v))
-        else:
-            out.append((lab, float(v), float(v)))
-    return out
+    return [(str(lab), a, b) for lab, a, b in label_runs(labels, values)]
 
 
 def paper_route(rows: Sequence[tuple[float, float, str]]) -> Route:
@@ -173,14 +168,8 @@ def paper_route(rows: Sequence[tuple[float, float, str]]) -> Route:
     list of (str, float, float)
         (regime, first value, last value) per run.
     """
-    out: Route = []
-    for a, b, claim in rows:
-        lab = claim_regime(claim)
-        if out and out[-1][0] == lab:
-            out[-1] = (lab, out[-1][1], float(b))
-        else:
-            out.append((lab, float(a), float(b)))
-    return out
+    runs = label_runs([claim_regime(claim) for _, _, claim in rows], [a for a, _, _ in rows], [b for _, b, _ in rows])
+    return [(str(lab), a, b) for lab, a, b in runs]
 
 
 def align(ours: Sequence[str], paper: Sequence[str]) -> tuple[int, list[tuple[int, int]]]:

@@ -30,7 +30,7 @@ from ...files import csv_number
 from ...fmi.fmu import FMULike, fmu_file, load_model
 from ...fmi.model import Model
 from ...fmi.validation import check_result_size, grid_bytes
-from ..labels.motion import motion_label
+from ..labels.motion import label_runs, motion_label
 from ..settings import Settings, split_options
 from .workers import Classify, section_field
 
@@ -261,16 +261,9 @@ class SweepResult:
             A list of :class:`Interval` (``start``/``stop`` are the first and last swept values of each run)
             that prints as a table.
         """
-        out = Intervals(param=self.param)
-        motion, period = self.motion, self.period
-        for i, v in enumerate(self.values):
-            m = str(motion[i, start])
-            p = int(period[i, start]) or None
-            if out and out[-1].motion == m and out[-1].period == p:
-                out[-1] = Interval(out[-1].start, float(v), m, p)
-            else:
-                out.append(Interval(float(v), float(v), m, p))
-        return out
+        keys = [(str(m), int(p) or None) for m, p in zip(self.motion[:, start], self.period[:, start], strict=True)]
+        return Intervals([Interval(a, b, m, p) for (m, p), a, b in label_runs(keys, self.values)],  # type: ignore[misc]
+                         param=self.param)
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write its :class:`~gearfmu.engine.grid.GridResult`: every state, exponent and field.

@@ -24,7 +24,7 @@ perturbed state and classifies that trajectory instead.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -39,8 +39,8 @@ if TYPE_CHECKING:
     from ..runs.record import Trajectory
     from .settled import SettledRun
 
-__all__ = ["MOTIONS", "Motion", "canonical_cycle", "classified_run", "detect_period", "label", "motion_label",
-           "motion_of", "spectrum"]
+__all__ = ["MOTIONS", "Motion", "canonical_cycle", "classified_run", "detect_period", "label", "label_runs",
+           "motion_label", "motion_of", "spectrum"]
 
 #: The motion labels, in the order of their integer codes in sweep files.
 MOTIONS: tuple[str, ...] = ("periodic", "quasi-periodic", "chaotic", "unbounded", "transient")
@@ -339,3 +339,31 @@ def classified_run(fmu: GearFMU, params: Mapping[str, float], transient: int, re
                                chaos_margin)
     return run, motion, period
 
+
+def label_runs(labels: Iterable[Hashable], starts: Iterable[float], stops: Iterable[float] | None = None
+               ) -> list[tuple[Hashable, float, float]]:
+    """Return the runs of equal consecutive labels along a sequence: the one run-length encoder of labels.
+
+    Parameters
+    ----------
+    labels : iterable of hashable
+        One label per item (a motion and period, a regime, ...).
+    starts : iterable of float
+        Where each item starts (a swept value).
+    stops : iterable of float, optional
+        Where each item stops (default: where it starts: one value per item).
+
+    Returns
+    -------
+    list of (label, float, float)
+        Per run: its label, the first item's start and the last item's stop.
+    """
+    starts = list(starts)
+    ends = starts if stops is None else list(stops)
+    out: list[tuple[Hashable, float, float]] = []
+    for lab, a, b in zip(labels, starts, ends, strict=True):
+        if out and out[-1][0] == lab:
+            out[-1] = (lab, out[-1][1], float(b))
+        else:
+            out.append((lab, float(a), float(b)))
+    return out

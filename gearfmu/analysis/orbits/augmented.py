@@ -16,7 +16,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...fmi.model import MESH
-from .periodic import GRAZING_TESTS, Bifurcation, ContinuationOptions, OrbitError, Shooter, grazing_tests
+from .periodic import (
+    GRAZING_TESTS,
+    Bifurcation,
+    ContinuationOptions,
+    OrbitError,
+    Shooter,
+    grazing_tests,
+    multiplier_tests,
+    shifted_det,
+)
 
 __all__ = ["GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "correct", "growth_seeds",
            "growth_start", "null_vector"]
@@ -70,9 +79,7 @@ class Evaluation:
         dict
             Test name → value (a sign change between two points brackets a special point).
         """
-        eye = np.eye(len(self.M))
-        return {"period-doubling": float(np.linalg.det(self.M + eye)), "fold": float(np.linalg.det(self.M - eye)),
-                **grazing_tests(self.lo, self.hi, self.b)}
+        return {**multiplier_tests(self.M), **grazing_tests(self.lo, self.hi, self.b)}
 
     def multipliers(self) -> np.ndarray:
         """Return the Floquet multipliers here, largest modulus first.
@@ -415,13 +422,13 @@ def growth_seeds(sys: LinearLimit, samples: int = 200) -> list[tuple[float, floa
             t = np.linspace(0.0, 1.0, samples)
             u = np.zeros((samples, 2))
             u[:, j], u[:, 1 - j] = t, edge
-            g = [float(np.linalg.det(sys.monodromy(v) + sign * np.eye(len(sys.z)))) for v in u]
+            g = [shifted_det(sys.monodromy(v), sign) for v in u]
             for i in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
                 a, b, ga = float(t[i]), float(t[i + 1]), g[i]
                 for _ in range(50):
                     m = 0.5 * (a + b)
                     v = np.array([m, edge]) if j == 0 else np.array([edge, m])
-                    gm = float(np.linalg.det(sys.monodromy(v) + sign * np.eye(len(sys.z))))
+                    gm = shifted_det(sys.monodromy(v), sign)
                     a, b, ga = (m, b, gm) if (gm > 0) == (ga > 0) else (a, m, ga)
                 v = np.array([0.5 * (a + b), edge]) if j == 0 else np.array([edge, 0.5 * (a + b)])
                 out.append(tuple(float(x) for x in sys.p(v)))
@@ -456,7 +463,7 @@ def growth_start(sys: LinearLimit, p: list[float], opts: ContinuationOptions) ->
         t = np.linspace(0.0, 1.0, 201)
         u = np.tile(u0, (len(t), 1))
         u[:, j] = t
-        g = np.array([float(np.linalg.det(sys.monodromy(v) + sign * np.eye(len(sys.z)))) for v in u])
+        g = np.array([shifted_det(sys.monodromy(v), sign) for v in u])
         hits = np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)
         if len(hits):
             i = int(hits[np.argmin(np.abs(t[hits] - u0[j]))])

@@ -41,7 +41,7 @@ from ..runs.record import flank_name
 
 __all__ = ["GRAZING_TESTS", "Bifurcation", "Branch", "ContinuationOptions", "Orbit", "OrbitError", "Shooter",
            "continuation", "flanks_touched", "grazing_distance", "grazing_tests", "load_bifurcations",
-           "periodic_orbit", "save_branch"]
+           "multiplier_tests", "periodic_orbit", "save_branch", "shifted_det"]
 
 
 class OrbitError(RuntimeError):
@@ -294,6 +294,40 @@ GRAZING_TESTS = {
     "grazing back": GrazingTest("min", -1, -1, "back-flank contact"),
     "grazing back free": GrazingTest("max", -1, +1, "loss of back-flank contact"),
 }
+
+
+def shifted_det(M: np.ndarray, sign: float) -> float:  # noqa: N803
+    """Return det(M + sign·I): zero where M has the multiplier −sign (+1: a period doubling, −1: a fold).
+
+    Parameters
+    ----------
+    M : ndarray, shape (d, d)
+        A monodromy matrix.
+    sign : float
+        +1 or −1.
+
+    Returns
+    -------
+    float
+        The determinant.
+    """
+    return float(np.linalg.det(M + sign * np.eye(len(M))))
+
+
+def multiplier_tests(M: np.ndarray) -> dict[str, float]:  # noqa: N803
+    """Return the test functions of the real multiplier crossings: det(M + I) and det(M − I) by kind.
+
+    Parameters
+    ----------
+    M : ndarray, shape (d, d)
+        A monodromy matrix.
+
+    Returns
+    -------
+    dict
+        ``"period-doubling"`` → det(M + I), ``"fold"`` → det(M − I): a sign change brackets the crossing.
+    """
+    return {"period-doubling": shifted_det(M, 1.0), "fold": shifted_det(M, -1.0)}
 
 
 def grazing_tests(lo: float, hi: float, b: float) -> dict[str, float]:
@@ -695,14 +729,10 @@ class _BranchPoint:
         return float(self.y[-1])
 
     def tests(self) -> dict[str, float]:
-        d = len(self.z)
-        eye = np.eye(d)
         mu = np.linalg.eigvals(self.M)
         # |mu| - 1 of a complex pair; undefined (NaN) while the multipliers are real
         ns = float(np.sqrt(np.prod(np.abs(mu))) - 1.0) if np.any(np.abs(mu.imag) > 1e-12) else math.nan
-        return {"period-doubling": float(np.linalg.det(self.M + eye)),
-                "fold": float(np.linalg.det(self.M - eye)),
-                "neimark-sacker": ns, **grazing_tests(self.lo, self.hi, self.b)}
+        return {**multiplier_tests(self.M), "neimark-sacker": ns, **grazing_tests(self.lo, self.hi, self.b)}
 
 
 class _Continuer:
