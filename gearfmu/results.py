@@ -17,7 +17,9 @@ from typing import Any
 
 from .analysis.attractors import Basins, Census, attractors_of
 from .analysis.grids.sweep import MapResult, SweepResult
+from .analysis.labels.motion import Motion
 from .analysis.orbits.boundaries import Curve, load_curves, save_curves
+from .analysis.orbits.grazing import GrazingScaling
 from .analysis.orbits.periodic import Branch, Orbit
 from .analysis.orbits.regimes import Regimes, load_regimes
 from .analysis.probability.estimate import Probability
@@ -42,7 +44,7 @@ VIEWS: dict[str, Callable[[Path], Any]] = {
     "SweepResult": SweepResult.load, "MapResult": MapResult.load, "Basins": Basins.load, "Census": Census.load,
     "Branch": Branch.load, "Orbit": Orbit.load, "Curves": load_curves, "Regimes": load_regimes,
     "Probability": Probability.load, "ProbabilityMap": ProbabilityMap.load, "Result": Result.load, "Panel": _panel,
-    "Attractors": _attractors,
+    "Attractors": _attractors, "Motion": Motion.load, "GrazingScaling": GrazingScaling.load,
 }
 
 #: A directory's result files, the one that names its result first (a census directory also holds its sweep, a
@@ -51,7 +53,7 @@ FILES: tuple[tuple[str, str], ...] = (
     ("census.npz", "Census"), ("basins.npz", "Basins"), ("regimes.npz", "Regimes"), ("branch.npz", "Branch"),
     ("curves.npz", "Curves"), ("probability_map.npz", "ProbabilityMap"), ("probability.npz", "Probability"),
     ("map.npz", "MapResult"), ("sweep.npz", "SweepResult"), ("time_history.npz", "Result"), ("panel.npz", "Panel"),
-    ("orbit.npz", "Orbit"),
+    ("orbit.npz", "Orbit"), ("motion.npz", "Motion"), ("grazing_scaling.npz", "GrazingScaling"),
 )
 
 
@@ -66,8 +68,8 @@ def load(path: str | os.PathLike[str]) -> Any:
 
     Returns
     -------
-    SweepResult, MapResult, Basins, Census, Branch, Orbit, list of Curve, Regimes, Probability, ProbabilityMap or \
-Result
+    SweepResult, MapResult, Basins, Census, Branch, Orbit, list of Curve, GrazingScaling, Regimes, Probability, \
+ProbabilityMap, Result or Motion
         What was saved.
 
     Raises
@@ -95,8 +97,8 @@ def save(result: Any, out: str | os.PathLike[str]) -> Path:
 
     Parameters
     ----------
-    result : SweepResult, MapResult, Basins, Census, Branch, Orbit, Curve or list of Curve, Regimes, \
-Probability, ProbabilityMap or Result
+    result : SweepResult, MapResult, Basins, Census, Branch, Orbit, Curve or list of Curve, GrazingScaling, \
+Regimes, Probability, ProbabilityMap, Result or Motion
         The result.
     out : str or path-like
         The directory (created if needed).
@@ -117,7 +119,7 @@ Probability, ProbabilityMap or Result
     if isinstance(result, Sequence) and result and all(isinstance(c, Curve) for c in result):
         save_curves(result, d)
     elif isinstance(result, SweepResult | MapResult | Basins | Census | Branch | Orbit | Regimes | Probability |
-                    ProbabilityMap | Result):
+                    ProbabilityMap | Result | Motion | GrazingScaling):
         result.save(d)
     else:
         raise TypeError(f"a {type(result).__name__} is not a result of gearfmu; save takes the result of an analysis")

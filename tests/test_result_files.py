@@ -180,11 +180,21 @@ def test_a_branch_an_orbit_and_a_time_history_saved_and_loaded_compare_equal(bra
     assert np.array_equal(back.state("x"), res.x) and back.roles.state == ("x", "v")  # type: ignore[attr-defined]
 
 
+def test_a_classified_motion_saved_and_loaded_compares_equal(tmp_path):
+    settled = gearfmu.classify({"s": 0.3, "dT": 20.0}, transient=200, record=16)
+    assert settled.contact is not None and settled.points.shape == (16, 2)
+    round_trip(settled, tmp_path / "settled")
+    one_window = gearfmu.classify({"s": 0.6, "dT": 20.0}, transient=50, record=8, settle=False)
+    assert one_window.settled is None
+    round_trip(one_window, tmp_path / "window")
+
+
 def test_curves_and_regimes_saved_and_loaded_compare_equal(branch, tmp_path):
     f = next(f for f in branch.bifurcations if f.test == "grazing free")
     curve = boundary("grazing", "omega_h", "F_h", f, GRAZE, bounds=((1.2, 1.4), (0.02, 0.06)))
     assert curve.scaling is not None and len(curve) > 10
     round_trip([curve], tmp_path / "curves")
+    round_trip(curve.scaling, tmp_path / "scaling")  # also a result of its own (gearfmu.grazing_scaling)
     overlay = gearfmu.map2d("omega_h", [1.2, 1.4], "F_h", [0.02, 0.06], GRAZE, flanks=True, **RUN)
     reg = gearfmu.regimes("omega_h", (1.2, 1.4), "F_h", (0.02, 0.06), GRAZE, seeds=1, resolution=3, overlay=overlay)
     assert reg.seeds and reg.coexist is not None
@@ -202,7 +212,7 @@ def test_probabilities_saved_and_loaded_compare_equal(tmp_path):
 
 # ------------------------------------------------------------------------------ the four-state model
 
-def test_four_state_basins_census_and_history_saved_and_loaded_compare_equal(duffing_fmu, tmp_path):
+def test_four_state_basins_census_motion_and_history_saved_and_loaded_compare_equal(duffing_fmu, tmp_path):
     b = gearfmu.basins({"beta": 0.5, "F": 0.4}, x=(-1.0, 1.0), v=(-0.5, 0.5), num=(3, 2), plane=("q1_0", "q2_0"),
                        fmu=duffing_fmu, **RUN)
     back = round_trip(b, tmp_path / "b")
@@ -210,6 +220,8 @@ def test_four_state_basins_census_and_history_saved_and_loaded_compare_equal(duf
     c = gearfmu.census("F", [0.2, 0.6], {"beta": 0.5}, starts=3, fmu=duffing_fmu, **RUN)
     back = round_trip(c, tmp_path / "c")
     assert back.sweep.state == ("q1", "p1", "q2", "p2")  # type: ignore[attr-defined]
+    m = gearfmu.classify({"beta": 0.5, "F": 0.4}, transient=100, record=8, fmu=duffing_fmu)
+    assert round_trip(m, tmp_path / "m").points.shape == (8, 4)  # type: ignore[attr-defined]
     res = gearfmu.simulate({"beta": 0.5, "F": 0.4}, t_end=10.0, fmu=duffing_fmu)
     back = round_trip(res, tmp_path / "h")
     assert sorted(back.states) == ["p1", "p2", "q1", "q2"] and np.array_equal(back.state("q2"), res.states["q2"])  # type: ignore[attr-defined]

@@ -24,12 +24,16 @@ perturbed state and classifies that trajectory instead.
 
 from __future__ import annotations
 
+import dataclasses
+import os
 from collections.abc import Hashable, Iterable, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ...engine.trace import Trace, npz_path
 from ..runs.contact import Contact
 from ..runs.record import record as record_pass
 from ..settings import DEFAULT_CHAOS_MARGIN, DEFAULT_MAX_PERIOD, DEFAULT_PTOL
@@ -78,8 +82,9 @@ class Motion:
         Largest Lyapunov exponent per unit time over the recorded window.
     lambda_2 : float
         Second exponent over the same window (``lambda_max + lambda_2 = -2 xi``).
-    points : ndarray, shape (record, 2)
-        The recorded Poincaré section points (x, v); fewer if unbounded.
+    points : ndarray, shape (record, d)
+        The recorded Poincaré section points, every state variable in the model's order (x, v for SpurGearMesh);
+        fewer if unbounded.
     params : dict
         The parameters of the run.
     settled : bool or None
@@ -124,6 +129,70 @@ class Motion:
         if self.contact is not None:
             out["contact_facts"] = self.contact.as_dict()
         return out
+
+    def trace(self) -> Trace:
+        """Return the classified motion as its persisted form: one row per section point, the rest in its metadata.
+
+        Returns
+        -------
+        Trace
+            Column ``points``; metadata every other attribute (the contact facts as a record, ``contact_facts``).
+        """
+        contact = None if self.contact is None else dataclasses.asdict(self.contact)
+        meta = {"motion": self.motion, "period": self.period, "lambda_max": self.lambda_max, "lambda_2": self.lambda_2,
+                "params": self.params, "settled": self.settled, "transient": self.transient, "spread": self.spread,
+                "guess": self.guess, "contact_facts": contact}
+        return Trace({"points": self.points}, meta)
+
+    @classmethod
+    def from_trace(cls, trace: Trace) -> Motion:
+        """Rebuild the classified motion from its persisted form (:meth:`trace`).
+
+        Parameters
+        ----------
+        trace : Trace
+            The form.
+
+        Returns
+        -------
+        Motion
+            The motion.
+        """
+        m = trace.metadata
+        contact = None if m["contact_facts"] is None else Contact(**m["contact_facts"])
+        return cls(m["motion"], m["period"], m["lambda_max"], m["lambda_2"], trace.columns["points"], dict(m["params"]),
+                   m["settled"], m["transient"], m["spread"], m["guess"], contact)
+
+    def save(self, out: str | os.PathLike[str]) -> Path:
+        """Write ``motion.npz`` (:meth:`trace`) into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed), or the ``.npz`` file.
+
+        Returns
+        -------
+        Path
+            The file.
+        """
+        return self.trace().save(npz_path(out, "motion", create=True), view="Motion")
+
+    @classmethod
+    def load(cls, out: str | os.PathLike[str]) -> Motion:
+        """Read a classified motion that :meth:`save` wrote.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``motion.npz``).
+
+        Returns
+        -------
+        Motion
+            The motion as it was saved.
+        """
+        return cls.from_trace(Trace.load(npz_path(out, "motion")))
 
     def __str__(self) -> str:
         text = f"{motion_label(self.motion, self.period)} (lambda_max = {self.lambda_max:.6g})"

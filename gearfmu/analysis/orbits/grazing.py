@@ -25,12 +25,15 @@ than a step and so sees the smooth orbit at small δ: docs/integrators.md shows 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ...engine.trace import Trace, npz_path
 from ...fmi.fmu import FMULike, instance
 from .augmented import Augmented
 from .periodic import GRAZING_TESTS, Bifurcation, OrbitError, Shooter
@@ -97,6 +100,41 @@ class GrazingScaling:
                 "state_exponent": self.state_exponent, "state_coefficient": self.state_coefficient,
                 "params": self.params}
 
+    def save(self, out: str | os.PathLike[str]) -> Path:
+        """Write ``grazing_scaling.npz`` (a :class:`~gearfmu.engine.trace.Trace`: a row per δ) into ``out``.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (created if needed), or the ``.npz`` file.
+
+        Returns
+        -------
+        Path
+            The file.
+        """
+        d = self.as_dict()
+        columns = {k: getattr(self, k) for k in _SCALING_ARRAYS}
+        meta = {k: v for k, v in d.items() if k not in _SCALING_ARRAYS}
+        return Trace(columns, meta).save(npz_path(out, "grazing_scaling", create=True), view="GrazingScaling")
+
+    @classmethod
+    def load(cls, out: str | os.PathLike[str]) -> GrazingScaling:
+        """Read a scaling that :meth:`save` wrote.
+
+        Parameters
+        ----------
+        out : str or path-like
+            The directory (or its ``grazing_scaling.npz``).
+
+        Returns
+        -------
+        GrazingScaling
+            The scaling as it was saved.
+        """
+        tr = Trace.load(npz_path(out, "grazing_scaling"))
+        return cls.from_dict({**tr.metadata, **tr.columns})
+
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> GrazingScaling:
         """Rebuild the scaling from :meth:`as_dict` (a record without ``params``, of gearfmu 0.1, gives none).
@@ -111,9 +149,12 @@ class GrazingScaling:
         GrazingScaling
             The scaling.
         """
-        arrays = [np.asarray(d[k], dtype=float) for k in ("delta", "multiplier_change", "state_change", "smooth_side")]
+        arrays = [np.asarray(d[k], dtype=float) for k in _SCALING_ARRAYS]
         return cls(d["param"], d["value"], d["test"], d["crossing"], *arrays, d["multiplier_exponent"],
                    d["multiplier_coefficient"], d["state_exponent"], d["state_coefficient"], dict(d.get("params", {})))
+
+
+_SCALING_ARRAYS = ("delta", "multiplier_change", "state_change", "smooth_side")
 
 
 def _fixed_point(sh: Shooter, z: np.ndarray, params: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
