@@ -217,6 +217,7 @@ def test_four_state_basins_census_motion_and_history_saved_and_loaded_compare_eq
                        fmu=duffing_fmu, **RUN)
     back = round_trip(b, tmp_path / "b")
     assert all(a.points.shape[1] == 4 for a in back.attractors)  # type: ignore[attr-defined]
+    assert all(a.state == "q1" and ("q1" in a.label or a.motion != "periodic") for a in back.attractors)  # type: ignore[attr-defined]
     c = gearfmu.census("F", [0.2, 0.6], {"beta": 0.5}, starts=3, fmu=duffing_fmu, **RUN)
     back = round_trip(c, tmp_path / "c")
     assert back.sweep.state == ("q1", "p1", "q2", "p2")  # type: ignore[attr-defined]

@@ -72,6 +72,9 @@ class Attractor:
         Share of the starts whose runs settled (the share with unsettled runs left out); NaN for the pseudo-attractor
         ``motion == "transient"`` that collects the runs not settled by the cap
         (:mod:`gearfmu.analysis.labels.settled`).
+    state : str
+        The name of the first state variable (the one :attr:`label` locates a periodic attractor by: ``x`` for
+        SpurGearMesh, ``q1`` for a chain of oscillators).
     """
 
     id: int
@@ -82,6 +85,7 @@ class Attractor:
     impacts: str
     fraction: float
     settled_fraction: float = float("nan")
+    state: str = "x"
 
     @property
     def label(self) -> str:
@@ -93,7 +97,8 @@ class Attractor:
         pts = np.asarray(self.points, dtype=float)
         if self.motion == "periodic" and pts.size and np.isfinite(pts[:, 0]).all():
             lo, hi = float(pts[:, 0].min()), float(pts[:, 0].max())
-            kind += f" (x = {lo:.3g})" if f"{lo:.3g}" == f"{hi:.3g}" else f" (x {lo:.3g}..{hi:.3g})"
+            x = self.state
+            kind += f" ({x} = {lo:.3g})" if f"{lo:.3g}" == f"{hi:.3g}" else f" ({x} {lo:.3g}..{hi:.3g})"
         noun = "flanks" if self.impacts == "both" else "flank"
         flanks = f", {self.impacts} {noun}" if self.impacts else ""
         return f"{kind}{flanks}, {100 * self.fraction:.0f} %"
@@ -188,12 +193,14 @@ def _flanks(fmu: GearFMU, params: Mapping[str, float], state: np.ndarray, period
 def _attractors(groups: list[dict[str, Any]], total: int, fmu: GearFMU, params: Mapping[str, float],
                 record: int) -> list[Attractor]:
     out = []
+    first = fmu.model.roles.state[0]
     settled = total - sum(g["count"] for g in groups if g["motion"] == TRANSIENT)
     for k, g in enumerate(groups):
         pts = g["points"]
         impacts = "" if g["motion"] == "unbounded" else _flanks(fmu, params, pts[0], max(g["period"], record))
         share = g["count"] / settled if g["motion"] != TRANSIENT and settled else float("nan")
-        out.append(Attractor(k, g["motion"], g["period"], pts, g["lambda_max"], impacts, g["count"] / total, share))
+        out.append(Attractor(k, g["motion"], g["period"], pts, g["lambda_max"], impacts, g["count"] / total, share,
+                             first))
     return out
 
 
@@ -340,8 +347,8 @@ def attractor_trace(rows: Sequence[tuple[float | None, Attractor]], metadata: Ma
     -------
     Trace
         Columns ``value``, ``id``, ``motion``, ``period``, ``lambda_max``, ``impacts``, ``fraction``,
-        ``settled_fraction``, ``count`` and ``points`` (each attractor's section points, padded with NaN to the
-        longest; ``count`` of them are its own).
+        ``settled_fraction``, ``state``, ``count`` and ``points`` (each attractor's section points, padded with NaN
+        to the longest; ``count`` of them are its own).
     """
     d = max((a.points.shape[1] for _, a in rows if np.ndim(a.points) == 2), default=0)
     k = max((len(a.points) for _, a in rows), default=0)
@@ -356,7 +363,8 @@ def attractor_trace(rows: Sequence[tuple[float | None, Attractor]], metadata: Ma
                "impacts": np.array([a.impacts for _, a in rows], dtype=str),
                "fraction": np.array([a.fraction for _, a in rows], dtype=float),
                "settled_fraction": np.array([a.settled_fraction for _, a in rows], dtype=float),
-               "count": np.array([len(a.points) for _, a in rows], dtype=np.int64), "points": points}
+               "count": np.array([len(a.points) for _, a in rows], dtype=np.int64), "points": points,
+               "state": np.array([a.state for _, a in rows], dtype=str)}
     return Trace(columns, dict(metadata))
 
 
@@ -379,24 +387,28 @@ def attractors_of(trace: Trace) -> list[tuple[float | None, Attractor]]:
         value = float(c["value"][i])
         a = Attractor(int(c["id"][i]), str(c["motion"][i]), int(c["period"][i]), c["points"][i, :int(c["count"][i])],
                       float(c["lambda_max"][i]), str(c["impacts"][i]), float(c["fraction"][i]),
-                      float(c["settled_fraction"][i]))
+                      float(c["settled_fraction"][i]), str(c["state"][i]))
         out.append((None if np.isnan(value) else value, a))
     return out
 
 
-def _csv_attractors(path: Path) -> list[tuple[float | None, Attractor]]:
-    """Return the attractors of a gearfmu 0.1 ``attractors.csv`` (their first section point only)."""
+def _csv_attractors(path: Path, meta: Mapping[str, Any]) -> list[tuple[float | None, Attractor]]:
+    """Return the attractors of a gearfmu 0.1 ``attractors.csv`` (their first section point only).
+
+    The state's name comes from the result's model record (x where it has none).
+    """
     import csv
 
     def num(text: str) -> float:
         return float(text) if text else float("nan")
 
+    first = (meta.get("model", {}).get("state") or ["x"])[0]
     out = []
     with open(path, newline="") as fh:
         for r in csv.DictReader(fh):
             pts = (np.array([[num(r["section_x"]), num(r["section_v"])]]) if r["section_x"] else np.zeros((0, 2)))
             a = Attractor(int(r["id"]), r["motion"], int(r["period"]), pts, num(r["lambda_max"]), r["impacts"],
-                          num(r["fraction"]), num(r["settled_fraction"]))
+                          num(r["fraction"]), num(r["settled_fraction"]), first)
             out.append((num(r["value"]) if r["value"] else None, a))
     return out
 
@@ -410,7 +422,7 @@ def _legacy_basins(f: Path) -> Basins:
     initial = load_model(meta["model"]["name"]).roles.initial_state if "model" in meta else (MESH.x0, MESH.v0)
     px, pv = [n for n in initial if n not in fixed][:2]
     grid = GridResult((Axis.of(pv, vs), Axis.of(px, xs)), {}, np.full(labels.shape, "", dtype=str), meta)
-    return Basins(labels, [a for _, a in _csv_attractors(f.parent / "attractors.csv")], grid, fixed)
+    return Basins(labels, [a for _, a in _csv_attractors(f.parent / "attractors.csv", meta)], grid, fixed)
 
 
 def _write_attractors(path: Path, rows: Sequence[tuple[float | None, Attractor]]) -> None:
@@ -655,7 +667,7 @@ def _legacy_census(f: Path) -> Census:
         labels, values = z["labels"], z["values"]
     sw = SweepResult.load(f.parent / "sweep.npz")
     rows: list[list[Attractor]] = [[] for _ in values]
-    for value, a in _csv_attractors(f.parent / "attractors.csv"):
+    for value, a in _csv_attractors(f.parent / "attractors.csv", sw.metadata):
         rows[int(np.argmin(np.abs(values - float(value or 0.0))))].append(a)
     return Census(sw.param, values, rows, labels, sw)
 
