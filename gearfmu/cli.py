@@ -638,14 +638,14 @@ def _add_box(p: argparse.ArgumentParser) -> None:
 
 
 def _add_boundary_commands(sub: argparse._SubParsersAction) -> None:
-    from .analysis.orbits.boundaries import BIFURCATION_KINDS
+    from .analysis.orbits.kinds import boundary_kinds
 
     b = sub.add_parser("boundary", help="continue a period doubling, fold or grazing in two parameters",
                        description="Follow a codimension-one bifurcation of a periodic orbit as a curve in the box "
                                    "P1 x P2, both ways from its start; writes DIR/curves.npz, DIR/curves.csv and "
                                    "DIR/boundary.png. Example: gearfmu boundary period-doubling omega_h 0.4 2.5 "
                                    "F_h 0 0.25 --set s=0.1 --set dT=50 --start 1,0.13 --out DIR")
-    b.add_argument("kind", choices=BIFURCATION_KINDS)
+    b.add_argument("kind", choices=boundary_kinds())
     _add_box(b)
     b.add_argument("--from-branch", metavar="DIR/branch.npz",
                    help="start at the first bifurcation of KIND of a saved branch (gearfmu continue ... --out DIR)")

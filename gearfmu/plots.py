@@ -17,6 +17,7 @@ from .analysis.attractors import Basins, Census
 from .analysis.grids.sweep import MapResult, SweepResult  # noqa: E402
 from .analysis.labels.motion import Motion, motion_label, spectrum  # noqa: E402
 from .analysis.orbits.boundaries import Curve
+from .analysis.orbits.kinds import colour_of
 from .analysis.orbits.periodic import Branch
 from .analysis.orbits.regimes import Regimes, map_labels
 from .analysis.probability.estimate import Probability
@@ -616,8 +617,6 @@ def census_figure(res: Census, model: Model | None = None, title: str | None = N
 
 # ------------------------------------------------------------------------------------------------ regimes
 
-_CURVE_COLOURS = {"period-doubling": "C3", "fold": "C1", "grazing drive": "C9", "grazing free": "C2",
-                  "grazing back": "C0", "grazing back free": "C4"}
 _PERIOD_STYLE = {1: "-", 2: "--", 4: ":"}
 
 
@@ -789,7 +788,7 @@ def _draw_curves(ax: Axes, curves: list[Curve], tx: tuple[object, str] | None, t
         label = None if c.label in seen else c.label
         seen.add(c.label)
         ax.plot(_display(c.p1, tx), _display(c.p2, ty), _PERIOD_STYLE.get(c.period, "-."),
-                color=_CURVE_COLOURS.get(c.test, "k"), lw=2.0, label=label)
+                color=colour_of(c.test), lw=2.0, label=label)
         for s in c.special:
             if s.kind in ("cusp", "period-doubling", "fold", "grazing"):
                 cusp = s.kind == "cusp"

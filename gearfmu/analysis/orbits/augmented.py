@@ -27,7 +27,7 @@ from .periodic import (
     shifted_det,
 )
 
-__all__ = ["GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "correct", "growth_seeds",
+__all__ = ["DEFINED", "GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "correct", "growth_seeds",
            "growth_start", "null_vector"]
 
 #: The conditions of a ``growth`` curve: the linear both-flank system's multiplier at +1 (its harmonic
@@ -35,6 +35,9 @@ __all__ = ["GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "co
 GROWTH_TESTS = {"growth": -1.0, "growth subharmonic": 1.0}
 #: The sign of each multiplier condition: M + sign·I is singular on the curve.
 SIGN = {"period-doubling": 1.0, "fold": -1.0, **GROWTH_TESTS}
+#: The kinds (:mod:`gearfmu.analysis.orbits.kinds`) whose defining system is written here: a multiplier at −1 or
+#: +1 (:class:`Augmented`), a grazing condition (:class:`Augmented`), a growth tongue (:class:`LinearLimit`).
+DEFINED = ("period-doubling", "fold", "grazing", "growth")
 
 
 

@@ -61,6 +61,7 @@ from ...files import csv_number
 from ...fmi.fmu import FMULike, GearFMU, instance
 from ..settings import Settings
 from .augmented import (
+    DEFINED,
     SIGN,
     Augmented,
     Evaluation,
@@ -70,6 +71,7 @@ from .augmented import (
     null_vector,
 )
 from .grazing import GrazingScaling, grazing_scaling
+from .kinds import KINDS, boundary_kinds
 from .periodic import (
     GRAZING_TESTS,
     Bifurcation,
@@ -82,10 +84,8 @@ from .periodic import (
     periodic_orbit,
 )
 
-__all__ = ["BIFURCATION_KINDS", "Curve", "SpecialPoint", "boundary", "curve_from_special", "load_curves", "save_curves"]
+__all__ = ["Curve", "SpecialPoint", "boundary", "curve_from_special", "load_curves", "save_curves"]
 
-#: The kinds of :func:`boundary`.
-BIFURCATION_KINDS = ("period-doubling", "fold", "grazing", "nonsmooth-fold", "growth")
 _STALL = 50  # a curve whose parameters move less than 1e-3 of the box over this many points has stalled
 
 
@@ -190,7 +190,8 @@ class Curve:
         if self.kind == "growth":
             tongue = "subharmonic" if self.test.endswith("subharmonic") else "harmonic"
             return f"unbounded growth: the linear system's {tongue} tongue"
-        what = f"grazing: {GRAZING_TESTS[self.test].meaning}" if self.kind == "grazing" else self.kind
+        what = (f"grazing: {GRAZING_TESTS[self.test].meaning}" if self.kind == "grazing" else
+                KINDS[self.kind].label if self.kind in KINDS else self.kind)
         return f"{what}, P{self.period}"
 
     def __len__(self) -> int:
@@ -587,13 +588,13 @@ def _scaling(origin: Bifurcation, g: GearFMU) -> GrazingScaling | None:
 def _check_request(kind: str, p1: str, p2: str, grazing: str | None, bounds: Sequence[tuple[float, float]]
                    ) -> list[tuple[float, float]]:
     """Refuse what cannot be followed, with the reason; return the box."""
-    if kind not in BIFURCATION_KINDS:
-        raise ValueError(f"unknown kind {kind!r}: use one of {', '.join(BIFURCATION_KINDS)}")
-    if kind == "nonsmooth-fold":
-        raise ValueError("nonsmooth-fold: SpurGearMesh's contact force is continuous, so the grazing correction "
-                         "to its map is O(delta^(3/2)) and a branch is C1 through a grazing; it can turn there "
-                         "only where a multiplier is +1 as well, a codimension-two point, not a curve. Follow the "
-                         "grazing or fold curve: the point is a special point of either.")
+    if kind not in boundary_kinds():
+        raise ValueError(f"unknown kind {kind!r}: use one of {', '.join(boundary_kinds())}")
+    if not KINDS[kind].followed:
+        raise ValueError(KINDS[kind].refusal)
+    if kind not in DEFINED:
+        raise ValueError(f"{kind}: no defining system is written for it (gearfmu.analysis.orbits.augmented), so "
+                         "its curves cannot be followed yet")
     if grazing is not None and grazing not in GRAZING_TESTS:
         raise ValueError(f"unknown grazing condition {grazing!r}: use one of {', '.join(GRAZING_TESTS)}")
     if p1 == p2:
