@@ -333,6 +333,11 @@ class Basins:
         return cls.from_forms(GridResult.load(f), Trace.load(f.parent / "attractors.npz"))
 
 
+#: The attributes of an Attractor that are one column each of its table, with their dtypes.
+_COLUMNS = (("id", np.int64), ("motion", str), ("period", np.int64), ("lambda_max", float), ("impacts", str),
+            ("fraction", float), ("settled_fraction", float), ("state", str))
+
+
 def attractor_trace(rows: Sequence[tuple[float | None, Attractor]], metadata: Mapping[str, Any]) -> Trace:
     """Return a table of attractors as a :class:`~gearfmu.engine.trace.Trace` (one row per attractor).
 
@@ -350,21 +355,14 @@ def attractor_trace(rows: Sequence[tuple[float | None, Attractor]], metadata: Ma
         ``settled_fraction``, ``state``, ``count`` and ``points`` (each attractor's section points, padded with NaN
         to the longest; ``count`` of them are its own).
     """
-    d = max((a.points.shape[1] for _, a in rows if np.ndim(a.points) == 2), default=0)
-    k = max((len(a.points) for _, a in rows), default=0)
-    points = np.full((len(rows), k, d), np.nan)
-    for i, (_, a) in enumerate(rows):
+    attrs = [a for _, a in rows]
+    d = max((a.points.shape[1] for a in attrs if np.ndim(a.points) == 2), default=0)
+    points = np.full((len(attrs), max((len(a.points) for a in attrs), default=0), d), np.nan)
+    for i, a in enumerate(attrs):
         points[i, :len(a.points)] = a.points
-    columns = {"value": np.array([np.nan if v is None else v for v, _ in rows], dtype=float),
-               "id": np.array([a.id for _, a in rows], dtype=np.int64),
-               "motion": np.array([a.motion for _, a in rows], dtype=str),
-               "period": np.array([a.period for _, a in rows], dtype=np.int64),
-               "lambda_max": np.array([a.lambda_max for _, a in rows], dtype=float),
-               "impacts": np.array([a.impacts for _, a in rows], dtype=str),
-               "fraction": np.array([a.fraction for _, a in rows], dtype=float),
-               "settled_fraction": np.array([a.settled_fraction for _, a in rows], dtype=float),
-               "count": np.array([len(a.points) for _, a in rows], dtype=np.int64), "points": points,
-               "state": np.array([a.state for _, a in rows], dtype=str)}
+    columns = {"value": np.array([np.nan if v is None else v for v, _ in rows], dtype=float)}
+    columns.update({name: np.array([getattr(a, name) for a in attrs], dtype=dtype) for name, dtype in _COLUMNS})
+    columns.update(count=np.array([len(a.points) for a in attrs], dtype=np.int64), points=points)
     return Trace(columns, dict(metadata))
 
 
