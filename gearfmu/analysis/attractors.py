@@ -74,7 +74,7 @@ class Attractor:
         (:mod:`gearfmu.analysis.labels.settled`).
     state : str
         The name of the first state variable (the one :attr:`label` locates a periodic attractor by: ``x`` for
-        SpurGearMesh, ``q1`` for a chain of oscillators).
+        SpurGearMesh, ``q1`` for a chain of oscillators; ``""``: the label gives the values only).
     """
 
     id: int
@@ -85,7 +85,7 @@ class Attractor:
     impacts: str
     fraction: float
     settled_fraction: float = float("nan")
-    state: str = "x"
+    state: str = ""
 
     @property
     def label(self) -> str:
@@ -97,8 +97,8 @@ class Attractor:
         pts = np.asarray(self.points, dtype=float)
         if self.motion == "periodic" and pts.size and np.isfinite(pts[:, 0]).all():
             lo, hi = float(pts[:, 0].min()), float(pts[:, 0].max())
-            x = self.state
-            kind += f" ({x} = {lo:.3g})" if f"{lo:.3g}" == f"{hi:.3g}" else f" ({x} {lo:.3g}..{hi:.3g})"
+            at = f"{self.state} " if self.state else ""
+            kind += f" ({at}= {lo:.3g})" if f"{lo:.3g}" == f"{hi:.3g}" else f" ({at}{lo:.3g}..{hi:.3g})"
         noun = "flanks" if self.impacts == "both" else "flank"
         flanks = f", {self.impacts} {noun}" if self.impacts else ""
         return f"{kind}{flanks}, {100 * self.fraction:.0f} %"
@@ -393,14 +393,14 @@ def attractors_of(trace: Trace) -> list[tuple[float | None, Attractor]]:
 def _csv_attractors(path: Path, meta: Mapping[str, Any]) -> list[tuple[float | None, Attractor]]:
     """Return the attractors of a gearfmu 0.1 ``attractors.csv`` (their first section point only).
 
-    The state's name comes from the result's model record (x where it has none).
+    The state's name comes from the result's model record (none where it has none).
     """
     import csv
 
     def num(text: str) -> float:
         return float(text) if text else float("nan")
 
-    first = (meta.get("model", {}).get("state") or ["x"])[0]
+    first = (meta.get("model", {}).get("state") or [""])[0]
     out = []
     with open(path, newline="") as fh:
         for r in csv.DictReader(fh):
