@@ -246,7 +246,8 @@ def test_basins_and_census_of_gearfmu_0_1_load_with_what_they_hold():
     oc = gearfmu.load(OLD / "census")
     nc = gearfmu.census("s", [0.1, 0.3], {"dT": 20.0}, starts=3, **RUN)
     assert isinstance(oc, Census) and np.array_equal(oc.labels, nc.labels) and np.array_equal(oc.values, nc.values)
-    assert_same(oc.sweep.grid.fields, nc.sweep.grid.fields) and assert_same(oc.sweep.grid.axes, nc.sweep.grid.axes)
+    assert_same(oc.sweep.grid.fields, nc.sweep.grid.fields)
+    assert_same(oc.sweep.grid.axes, nc.sweep.grid.axes)
     assert [[a.label for a in row] for row in oc.attractors] == [[a.label for a in row] for row in nc.attractors]
 
 
