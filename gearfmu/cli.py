@@ -605,7 +605,8 @@ def _cmd_regimes(args: argparse.Namespace) -> int:
     with _run_directory(args, "regimes") as work:
         reg = regimes(args.p1, box[0], args.p2, box[1], params, period=args.period, seeds=args.seeds,
                       resolution=args.resolution, cascade=args.cascade, overlay=overlay,
-                      options=ContinuationOptions(max_points=args.max_points, tol=1e-11), out=work)
+                      options=ContinuationOptions(max_points=args.max_points, tol=1e-11),
+                      execution=_execution(args))
         fig = _save_figure(regimes_figure(reg.curves, reg, title=f"Regimes of the period-{args.period} orbit in "
                                           f"({args.p1}, {args.p2})"), work / "regimes.png", args)
     fig = out / fig.name
@@ -623,7 +624,7 @@ def _cmd_regimes(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_box(p: argparse.ArgumentParser) -> None:
+def _add_box(p: argparse.ArgumentParser, parallel: bool = False) -> None:
     for k in ("1", "2"):
         p.add_argument(f"p{k}", metavar=f"P{k}", help=f"parameter {k}")
         p.add_argument(f"lo{k}", metavar=f"LO{k}", type=_finite, help=f"lower end of P{k}'s range")
@@ -631,9 +632,12 @@ def _add_box(p: argparse.ArgumentParser) -> None:
     p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
     p.add_argument("--max-points", type=_integer(2, 100000), default=2000,
                    help="most points per curve and direction (default 2000)")
-    p.add_argument("--out", required=True, help="output directory (see below)")
-    _add_force_option(p)
-    p.epilog = RUN_DIRECTORY_HELP
+    if parallel:  # --jobs, --scheduler, --resume/--force, --out
+        _add_parallel_options(p)
+    else:
+        p.add_argument("--out", required=True, help="output directory (see below)")
+        _add_force_option(p)
+        p.epilog = RUN_DIRECTORY_HELP
     _add_figure_options(p)
 
 
@@ -664,8 +668,10 @@ def _add_boundary_commands(sub: argparse._SubParsersAction) -> None:
                        description="Seed continuations along the box edges and interior lines, follow every period "
                                    "doubling, fold and grazing found into a curve, label the regions by the orbit's "
                                    "state; writes DIR/curves.npz, DIR/curves.csv, DIR/regimes.npz, DIR/overlay/ (with "
-                                   "--overlay) and DIR/regimes.png.")
-    _add_box(r)
+                                   "--overlay) and DIR/regimes.png. Its phases (the orbit grid's rows, the seed "
+                                   "lines, both directions of each curve) run on every core (--jobs) or a Dask "
+                                   "cluster; --resume finishes an interrupted run.")
+    _add_box(r, parallel=True)
     r.add_argument("--overlay", metavar="DIR/map.npz",
                    help="a brute-force map over P1 x P2 to draw underneath (gearfmu map ... --flanks --out DIR)")
     r.add_argument("--period", type=_integer(1, MAX_ORBIT_PERIOD), default=1, help="period of the orbit (default 1)")

@@ -14,10 +14,11 @@ import os
 import re
 import sys
 import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor
 from concurrent.futures import wait as cf_wait
-from dataclasses import dataclass
+from contextlib import contextmanager
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +26,7 @@ from ..files import atomic_write
 from ..fmi.fmu import GearFMU
 from .store import ChunkStore
 
-__all__ = ["Execution", "WorkerLost", "make_executor", "task_result", "worker_fmu"]
+__all__ = ["Execution", "WorkerLost", "kept", "make_executor", "task_result", "worker_fmu"]
 
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
@@ -56,6 +57,8 @@ class Execution:
         chunk is written (:class:`~gearfmu.engine.store.ChunkStore`). Excludes ``resume``.
     allow_large : bool
         Run a grid whose result arrays exceed :data:`gearfmu.fmi.validation.MEMORY_BUDGET` (refused otherwise).
+    executor : object, optional
+        An executor kept open across the grids of one analysis (:func:`kept`); not set by hand.
     """
 
     jobs: int | None = None
@@ -65,6 +68,7 @@ class Execution:
     progress: bool | None = None
     force: bool = False
     allow_large: bool = False
+    executor: Any = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if self.resume and self.force:
@@ -295,6 +299,34 @@ def make_executor(jobs: int | None, scheduler: Any, tasks: int) -> _Serial:
     if jobs > 1 and tasks > 1:
         return _Pool(min(jobs, tasks))
     return _Serial()
+
+
+@contextmanager
+def kept(execution: Execution) -> Iterator[Execution]:
+    """Yield ``execution`` with one executor that every grid run under it uses (an analysis of many phases).
+
+    The local workers (and their FMU instances) then start once for the whole analysis, not once per phase.
+
+    Parameters
+    ----------
+    execution : Execution
+        Jobs, scheduler, ...
+
+    Yields
+    ------
+    Execution
+        The same, with its ``executor`` set (shut down when the block ends).
+    """
+    if execution.executor is not None:
+        yield execution
+        return
+    ex = make_executor(execution.jobs, execution.scheduler, 1 << 30)
+    finished = False
+    try:
+        yield replace(execution, executor=ex)
+        finished = True
+    finally:
+        ex.shutdown(wait=finished)
 
 
 def task_result(f: Future[Any], store: ChunkStore | None) -> Any:

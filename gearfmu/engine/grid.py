@@ -202,9 +202,29 @@ class Field:
     dtype: str = "f8"
     fill: Any = float("nan")
 
+    def empty(self, lead: tuple[int, ...]) -> np.ndarray:
+        """Return the field's array over points of shape ``lead``, filled with ``fill``.
+
+        A text field of dtype ``"U"`` (no width: a record a worker hands back, e.g. :meth:`Trace.to_text`)
+        is held as objects until :meth:`final` sizes it to its longest value.
+        """
+        if self.dtype == "U":
+            out = np.empty((*lead, *self.shape), dtype=object)
+            out.fill(str(self.fill))
+            return out
+        return np.full((*lead, *self.shape), self.fill, dtype=self.dtype)
+
+    def final(self, array: np.ndarray) -> np.ndarray:
+        """Return the array as stored: a text field as unicode as wide as its longest value."""
+        return np.array(array.tolist(), dtype=str).reshape(array.shape) if self.dtype == "U" else array
+
 
 class Worker(Protocol):
     """What the engine runs at each grid point (a picklable object: it travels to the worker processes).
+
+    Two optional attributes: ``own`` (names of axes the worker reads itself, not model variables: an index
+    into its tasks, :mod:`gearfmu.analysis.grids.tasks`) and ``points_per_chunk`` (instead of
+    :func:`chunk_size`, for points that are long pieces of work).
 
     Parameters
     ----------
@@ -408,7 +428,7 @@ def run_chunk(fmu: str | bytes, chunk: Chunk) -> dict[str, np.ndarray]:
     """
     g = worker_fmu(fmu)
     n = len(chunk.values)
-    out = {k: np.full((n, *f.shape), f.fill, dtype=f.dtype) for k, f in chunk.fields.items()}
+    out = {k: f.empty((n,)) for k, f in chunk.fields.items()}
     messages = [""] * n
     state = chunk.state
     for i, vals in enumerate(chunk.values):
@@ -423,6 +443,7 @@ def run_chunk(fmu: str | bytes, chunk: Chunk) -> dict[str, np.ndarray]:
             out[k][i] = v
         if chunk.follow and final is not None:
             state = tuple(float(x) for x in final)
+    out = {k: chunk.fields[k].final(v) for k, v in out.items()}
     out["message"] = np.array(messages, dtype=str)
     out["final"] = np.array(state if state is not None else (), dtype=float)
     return out
@@ -431,7 +452,7 @@ def run_chunk(fmu: str | bytes, chunk: Chunk) -> dict[str, np.ndarray]:
 def _chunks(grid: Grid, worker: Any, params: dict[str, float], initial: tuple[str, ...], settings: Any,
             fields: Mapping[str, Field]) -> list[Chunk]:
     *lead, last = grid.axes
-    size = min(len(last), chunk_size(grid.size))
+    size = min(len(last), int(getattr(worker, "points_per_chunk", 0) or chunk_size(grid.size)))
     chunks: list[Chunk] = []
     for slot in np.ndindex(*(len(a) for a in lead)):
         fixed = dict(params)
@@ -493,7 +514,8 @@ def run_chunks(chunks: Sequence[Chunk], fmu: Path, execution: Execution, store: 
     sched = _Schedule(chunks, results)
     total = sum(len(c.values) for c in chunks)
     done = total - sum(len(chunks[i].values) for i in sched.waiting)
-    ex = make_executor(execution.jobs, execution.scheduler, len(sched.waiting))
+    held = execution.executor  # kept open by the analysis for all its grids (execution.kept)
+    ex = held if held is not None else make_executor(execution.jobs, execution.scheduler, len(sched.waiting))
     bar = tqdm(total=total, initial=done, disable=None if execution.progress is None else not execution.progress,
                unit="value", desc=desc, dynamic_ncols=True)
     finished = False
@@ -517,10 +539,16 @@ def run_chunks(chunks: Sequence[Chunk], fmu: Path, execution: Execution, store: 
         finished = True
     finally:
         bar.close()
-        for f in sched.pending:
-            f.cancel()
-        ex.shutdown(wait=finished)
+        _close(ex, sched, own=held is None, finished=finished)
     return [r for r in results if r is not None]
+
+
+def _close(ex: Any, sched: _Schedule, own: bool, finished: bool) -> None:
+    """Cancel what is still in flight; shut the executor down unless an analysis keeps it (``own`` False)."""
+    for f in sched.pending:
+        f.cancel()
+    if own:
+        ex.shutdown(wait=finished)
 
 
 def _submit_ready(ex: Any, sched: _Schedule, fmu_arg: Any) -> None:
@@ -562,7 +590,7 @@ def _stored(store: ChunkStore, chunk: Chunk) -> dict[str, np.ndarray] | None:
 # ------------------------------------------------------------------------------------------------ the run
 
 
-def preflight(fmu: Path, params: Mapping[str, float], grid: Grid) -> None:
+def preflight(fmu: Path, params: Mapping[str, float], grid: Grid, skip: Iterable[str] = ()) -> None:
     """Check every value of a run (fixed or on an axis) before anything is written.
 
     The checks are :func:`gearfmu.fmi.validation.check_values`.
@@ -571,8 +599,11 @@ def preflight(fmu: Path, params: Mapping[str, float], grid: Grid) -> None:
     run goes on.
     """
     span = {name: (float(v), float(v)) for name, v in params.items()}
+    skip = set(skip)  # the axes a worker reads itself (not the model's variables)
     for a in grid.axes:
         for j, name in enumerate(a.names):
+            if name in skip:
+                continue
             col = a.values[:, j]
             span[name] = (float(np.min(col)), float(np.max(col)))
     check_values(span, fmu)
@@ -580,7 +611,7 @@ def preflight(fmu: Path, params: Mapping[str, float], grid: Grid) -> None:
 
 def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None, *, fmu: FMULike = None,
              settings: Any = None, execution: Execution | None = None, metadata: Mapping[str, Any] | None = None,
-             config: Mapping[str, Any] | None = None) -> GridResult:
+             config: Mapping[str, Any] | None = None, part: str = "") -> GridResult:
     """Run ``worker`` at every point of ``grid``.
 
     Parameters
@@ -602,6 +633,11 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     config : mapping, optional
         What ``run.json`` records beside the metadata, so that a resumed run is recognised and a changed one
         named (default: every axis's names and values).
+    part : str
+        Run as one phase of an analysis that has set up ``execution.out`` itself (a run of several grids, e.g.
+        the regimes' orbit grid, seed lines and curves): the chunks go to ``out/chunks/<part>/`` with a
+        ``run.json`` of their own, continued wherever that phase has begun (a resumed analysis meets the
+        same phases again), and ``out`` is not staged again.
 
     Returns
     -------
@@ -612,11 +648,13 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     ex = execution or Execution()
     path = fmu_file(fmu)
     model = load_model(path)
+    own = set(getattr(worker, "own", ()))  # axes the worker reads itself (an index into its tasks)
     for name in grid.names:
         if name in (params or {}):
             raise ValueError(f"{name} is on an axis of the grid and also fixed ({name} = {params[name]:g}, "  # type: ignore[index]
                              "e.g. by --set): drop one of them")
-    model.resolve({name: 0.0 for name in grid.names})  # an axis variable must be a parameter or input (KeyError)
+    # an axis variable must be a parameter or input (KeyError), unless the worker reads it itself
+    model.resolve({name: 0.0 for name in grid.names if name not in own})
     full = model.resolve(params)
     options = {k: float(v) for k, v in worker.options(model).items()}
     full.update(options)
@@ -624,14 +662,21 @@ def run_grid(grid: Grid, worker: Any, params: Mapping[str, float] | None = None,
     if grid.follow:
         model.require("initial_state")
     chunks = _chunks(grid, worker, full, model.roles.initial_state, settings, fields)
-    preflight(path, full, grid)
+    preflight(path, full, grid, skip=own)
     meta = _provenance(metadata, options, path, model)
     extra = config if config is not None else {"axes": [[list(a.names), a.values.tolist()] for a in grid.axes]}
     config = dict(meta, **extra)
     analysis = str(meta.get("analysis", "grid"))
-    with staged(ex, command_of(analysis)) as ex:
-        store = ChunkStore(ex.out_path, config, ex.resume) if ex.out is not None else None
-        results = run_chunks(chunks, path, ex, store, analysis)
+    if part:
+        store = None
+        if ex.out is not None:
+            where = Path(ex.out) / "chunks" / part
+            store = ChunkStore(where, config, (where / "run.json").is_file())
+        results = run_chunks(chunks, path, ex, store, f"{analysis}: {part.split('-')[0]}")
+    else:
+        with staged(ex, command_of(analysis)) as ex:
+            store = ChunkStore(ex.out_path, config, ex.resume) if ex.out is not None else None
+            results = run_chunks(chunks, path, ex, store, analysis)
     return _assemble(grid, chunks, results, fields, meta)
 
 
@@ -666,7 +711,7 @@ def model_record(model: Model) -> dict[str, Any]:
 def _assemble(grid: Grid, chunks: Sequence[Chunk], results: Sequence[Mapping[str, np.ndarray]],
               fields: Mapping[str, Field], metadata: dict[str, Any]) -> GridResult:
     shape = grid.shape
-    arrays = {k: np.full((*shape, *f.shape), f.fill, dtype=f.dtype) for k, f in fields.items()}
+    arrays = {k: f.empty(shape) for k, f in fields.items()}
     message = np.full(shape, "", dtype=object)
     for chunk, res in zip(chunks, results, strict=True):
         *lead, c0 = chunk.slot
@@ -674,4 +719,5 @@ def _assemble(grid: Grid, chunks: Sequence[Chunk], results: Sequence[Mapping[str
         for k in fields:
             arrays[k][sl] = res[k]
         message[sl] = [str(t) for t in res["message"]]
+    arrays = {k: fields[k].final(v) for k, v in arrays.items()}
     return GridResult(grid.axes, arrays, np.array(message.tolist(), dtype=str).reshape(shape), metadata)

@@ -82,8 +82,8 @@ COMMANDS: dict[str, RunCommand] = {c.name: c for c in (
     RunCommand("census", True, (*_CHUNKED, "census.npz", "attractors.npz", "attractors.csv", "sweep.npz",
                                 "intervals.csv", *_figure("census")), ("census.npz",)),
     RunCommand("continue", False, ("branch.npz", "bifurcations.csv", *_figure("continuation")), ("branch.npz",)),
-    RunCommand("regimes", False, ("curves.npz", "curves.csv", "regimes.npz", "overlay", *_figure("regimes")),
-               ("regimes.npz",)),
+    RunCommand("regimes", True, (*_CHUNKED, "curves.npz", "curves.csv", "regimes.npz", "overlay",
+                                 *_figure("regimes")), ("regimes.npz",)),
     RunCommand("boundary", False, ("curves.npz", "curves.csv", *_figure("boundary")), ("curves.npz",)),
     RunCommand("probability", True, (*_CHUNKED, *_PROBABILITY_FILES),
                ("probability.npz", "probability_line.json", "probability_map.npz")),
@@ -94,7 +94,7 @@ RUN_FILES: tuple[str, ...] = tuple(dict.fromkeys(n for c in COMMANDS.values() fo
 
 #: run.json's ``analysis`` → the command that writes it.
 _ANALYSES = {"sweep": "sweep", "map": "map", "basins": "basins", "census": "census", "probability": "probability",
-          "probability map": "probability"}
+          "probability map": "probability", "regimes": "regimes"}
 
 def command_of(analysis: str) -> str:
     """Return the command whose contract a grid run of ``analysis`` (its run.json ``analysis``) follows.

@@ -121,6 +121,15 @@ class ChunkStore:
                                    "with its own settings, or pass --force to replace it")
         self._written = True
 
+    def begin(self) -> None:
+        """Write ``run.json`` now (a run of several phases, each with a store of its own under ``chunks/``).
+
+        Afterwards the directory holds the run, and a resume compares its settings with it.
+        """
+        if not self._written:
+            atomic_write(self.out / "run.json", lambda tmp: tmp.write_text(self._text))
+            self._written = True
+
     def path(self, index: int) -> Path:
         """Return the file of chunk ``index``.
 

@@ -14,6 +14,7 @@ views: they convert to these forms and are rebuilt from them (:mod:`gearfmu.resu
 
 from __future__ import annotations
 
+import base64
 import json
 import os
 from collections.abc import Mapping
@@ -192,6 +193,47 @@ class Trace:
         columns = {k[len(head):]: z[k] for k in z.files if k.startswith(head)}  # type: ignore[attr-defined]
         parts = tuple(cls._read(z, f"{prefix}part{k}_") for k in range(int(z[f"{prefix}parts"])))
         return cls(columns, json.loads(str(z[f"{prefix}metadata"])), parts)
+
+    def to_text(self) -> str:
+        """Return the trace as one line of text that :meth:`from_text` reads back bit for bit.
+
+        The form a worker of the grid engine hands a sequence back in (a text field of its grid point):
+        every column as its dtype, shape and raw bytes (base64), the metadata as JSON, the parts nested.
+
+        Returns
+        -------
+        str
+            JSON text.
+        """
+        return json.dumps(self._record(), sort_keys=True)
+
+    def _record(self) -> dict[str, Any]:
+        cols = {k: {"dtype": v.dtype.str, "shape": list(v.shape),
+                    "data": base64.b64encode(np.ascontiguousarray(v).tobytes()).decode()}
+                for k, v in self.columns.items()}
+        return {"columns": cols, "metadata": self.metadata, "parts": [p._record() for p in self.parts]}
+
+    @classmethod
+    def from_text(cls, text: str) -> Trace:
+        """Read a trace written by :meth:`to_text` (the same arrays, bit for bit).
+
+        Parameters
+        ----------
+        text : str
+            The text.
+
+        Returns
+        -------
+        Trace
+            The trace.
+        """
+        return cls._from_record(json.loads(text))
+
+    @classmethod
+    def _from_record(cls, r: Mapping[str, Any]) -> Trace:
+        cols = {k: np.frombuffer(base64.b64decode(c["data"]), dtype=np.dtype(c["dtype"])).reshape(c["shape"]).copy()
+                for k, c in r["columns"].items()}
+        return cls(cols, dict(r["metadata"]), tuple(cls._from_record(p) for p in r["parts"]))
 
 
 def plain(v: Any) -> Any:

@@ -48,6 +48,7 @@ following one.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -56,9 +57,11 @@ from typing import Any
 
 import numpy as np
 
+from ...engine.execution import Execution
 from ...engine.trace import Trace, form_of, npz_path
 from ...files import csv_number
 from ...fmi.fmu import FMULike, GearFMU, instance
+from ..grids.tasks import run_tasks
 from ..settings import Settings
 from .augmented import (
     DEFINED,
@@ -503,7 +506,8 @@ def _walk(sys: Augmented, first: Evaluation, t: np.ndarray, opts: ContinuationOp
 def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, float] | None = None, *,
              bounds: Sequence[tuple[float, float]], period: int = 1, grazing: str | None = None,
              tongue: str = "harmonic", fmu: FMULike = None, settings: Settings | None = None,
-             options: ContinuationOptions | None = None, out: str | Path | None = None) -> Curve:
+             options: ContinuationOptions | None = None, out: str | Path | None = None,
+             execution: Execution | None = None) -> Curve:
     """Continue a codimension-one bifurcation of a period-n orbit in two parameters, both ways from ``start``.
 
     See the module docstring for the defining systems and the special points.
@@ -542,6 +546,10 @@ def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, fl
         points per direction, tolerances (default tol 1e-11).
     out : path, optional
         Write ``curves.npz`` and ``curves.csv`` there (:func:`save_curves`).
+    execution : Execution, optional
+        Follow the two directions side by side on the grid engine (``jobs``, ``scheduler``; with ``out`` the
+        directions' chunks go to ``out/chunks/``). Default: one after the other in this process. The curve is the
+        same either way.
 
     Returns
     -------
@@ -569,7 +577,7 @@ def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, fl
             if settings is not None:
                 sys.transient = int(settings.transient)
             first, test = _start_point(sys, start, kind, grazing, period, g, opts)
-        curve = _follow(sys, first, kind, test, opts)
+        curve = _follow(sys, first, kind, test, opts, None if execution is None else (g.path, execution))
         if kind == "grazing" and sys.origin is not None and sys.origin.kind == "grazing":
             curve.scaling = _scaling(sys.origin, g)
     if out is not None:
@@ -643,15 +651,106 @@ def curve_from_special(point: SpecialPoint, kind: str, p1: str, p2: str, params:
     return boundary(kind, p1, p2, point, params, grazing=grazing, period=point.period, **options)  # type: ignore[arg-type]
 
 
-def _follow(sys: Augmented, first: Evaluation, kind: str, test: str, opts: ContinuationOptions) -> Curve:
+@dataclass(frozen=True)
+class WalkTask:
+    """One direction of a curve as a task of the grid engine (:mod:`gearfmu.analysis.grids.tasks`).
+
+    The worker rebuilds the defining system from what it is made of (its class, the parameters, the box, the
+    condition) and walks from ``first`` along ``t``: what :func:`_walk` does in this process, there.
+    """
+
+    growth: bool
+    names: tuple[str, str]
+    box: tuple[tuple[float, float], ...]
+    test: str
+    params: dict[str, float]
+    period: int
+    first: Evaluation
+    t: np.ndarray
+    opts: ContinuationOptions
+    ds: float
+    ds_max: float
+    home: np.ndarray | None
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Walk on ``fmu`` and return the direction as text (:func:`direction_text`)."""
+        sh = Shooter(fmu, self.params, self.period)
+        cls = LinearLimit if self.growth else Augmented
+        sys = cls(sh, self.names, list(self.box), self.test)
+        return direction_text(_walk(sys, self.first, self.t, self.opts, self.ds, self.ds_max, self.home))
+
+
+#: A direction's columns as text: column → attribute of :class:`Evaluation`, in the order of its fields.
+_EVALUATION_COLUMNS = dict(zip(("point", "residual", "jacobian", "monodromy", "low", "high", "clearance"),
+                               (f.name for f in dataclasses.fields(Evaluation)), strict=True))
+
+
+def direction_text(d: Direction) -> str:
+    """Return a direction of a curve as text that :func:`direction_of` reads back bit for bit.
+
+    Parameters
+    ----------
+    d : Direction
+        Its points (evaluations of the defining system), special points and why it stopped.
+
+    Returns
+    -------
+    str
+        A :class:`~gearfmu.engine.trace.Trace` as text.
+    """
+    cols = {k: np.array([getattr(st, attr) for st in d.states]) for k, attr in _EVALUATION_COLUMNS.items()}
+    meta = {"stopped": d.stopped, "special": [[i, _special_dict(sp)] for i, sp in d.special]}
+    return Trace(cols, meta).to_text()
+
+
+def direction_of(text: str) -> Direction:
+    """Return the direction that :func:`direction_text` wrote.
+
+    Parameters
+    ----------
+    text : str
+        The text.
+
+    Returns
+    -------
+    Direction
+        The same points, special points and reason.
+    """
+    tr = Trace.from_text(text)
+    c = tr.columns
+    names = list(_EVALUATION_COLUMNS)
+    states = [Evaluation(*(c[n][k] for n in names[:4]), *(float(c[n][k]) for n in names[4:])) for k in range(len(tr))]
+    return Direction(states, [(int(i), _special_of(r)) for i, r in tr.metadata["special"]], tr.metadata["stopped"])
+
+
+def _walks(sys: Augmented, first: Evaluation, t: np.ndarray, opts: ContinuationOptions, ds: float, ds_max: float,
+           engine: tuple[Path, Execution] | None) -> tuple[Direction, Direction]:
+    """Return the forward and backward directions: one after the other here, or side by side on the engine."""
+    home = first.y[sys.d:].copy()
+    closed = Direction([first], [], "closed: the curve returned to its start")
+    if engine is None:
+        fwd = _walk(sys, first, t, opts, ds, ds_max, home)
+        return fwd, closed if fwd.stopped.startswith("closed") else _walk(sys, first, -t, opts, ds, ds_max, None)
+    fmu, ex = engine
+    box = tuple((float(lo), float(lo + span)) for lo, span in zip(sys.lo, sys.span, strict=True))
+    made = dict(growth=isinstance(sys, LinearLimit), names=sys.names, box=box, test=sys.test,
+                params=dict(sys.sh.params), period=sys.sh.n, first=first, opts=opts, ds=ds, ds_max=ds_max)
+    res = run_tasks("walks", [WalkTask(t=t, home=home, **made), WalkTask(t=-t, home=None, **made)], fmu=fmu,
+                    execution=ex, metadata={"analysis": "boundary"})
+    for r in res:
+        if not r.ok:
+            raise OrbitError(f"the FMU refused a step of the curve: {r.message}")
+    fwd = direction_of(res[0].text)
+    # the backward walk ran beside the forward one; a closed curve has no backward direction (as one after the other)
+    return fwd, closed if fwd.stopped.startswith("closed") else direction_of(res[1].text)
+
+
+def _follow(sys: Augmented, first: Evaluation, kind: str, test: str, opts: ContinuationOptions,
+            engine: tuple[Path, Execution] | None = None) -> Curve:
     ds = opts.step or 1.0 / 200.0
     ds_max = opts.max_step or 1.0 / 50.0
     t = null_vector(first.J, None)
-    home = first.y[sys.d:].copy()
-    fwd = _walk(sys, first, t, opts, ds, ds_max, home)
-    closed = fwd.stopped.startswith("closed")
-    bwd = Direction([first], [], "closed: the curve returned to its start") if closed else \
-        _walk(sys, first, -t, opts, ds, ds_max, None)
+    fwd, bwd = _walks(sys, first, t, opts, ds, ds_max, engine)
     states = bwd.states[:0:-1] + fwd.states
     nb = len(bwd.states) - 1
     special = [(nb - i + 1, sp) for i, sp in reversed(bwd.special)] + [(nb + i, sp) for i, sp in fwd.special]
@@ -738,11 +837,16 @@ def _special_dict(s: SpecialPoint) -> dict[str, object]:
             "detail": s.detail, "period": s.period, "index": s.index}
 
 
+def _special_of(s: Mapping[str, Any]) -> SpecialPoint:
+    """Return the special point of a record written by :func:`_special_dict`."""
+    return SpecialPoint(s["kind"], s["p1"], s["p2"], np.array(s["point"], dtype=float),
+                        np.array([complex(*m) for m in s["multipliers"]], dtype=complex), s["test"], s["detail"],
+                        s["period"], s["index"])
+
+
 def _curve(meta: Mapping[str, Any], *arrays: np.ndarray) -> Curve:
     """Return the curve of its metadata and its arrays (p1, p2, points, multipliers, extremes, impacts)."""
-    special = [SpecialPoint(s["kind"], s["p1"], s["p2"], np.array(s["point"], dtype=float),
-                            np.array([complex(*m) for m in s["multipliers"]], dtype=complex), s["test"], s["detail"],
-                            s["period"], s["index"]) for s in meta["special"]]
+    special = [_special_of(s) for s in meta["special"]]
     p1, p2, points, mu, extremes, impacts = arrays
     return Curve(meta["kind"], (meta["names"][0], meta["names"][1]), p1, p2, points, mu, extremes, impacts,
                  meta["period"], meta["test"], meta["flank"], special, (meta["stopped"][0], meta["stopped"][1]),

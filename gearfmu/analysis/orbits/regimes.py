@@ -30,19 +30,25 @@ within one cell of a curve.
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
 import json
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ...engine.execution import Execution, kept
 from ...engine.grid import Axis, GridResult
+from ...engine.rundir import staged
+from ...engine.store import ChunkStore
 from ...engine.trace import form_of, npz_path
-from ...fmi.fmu import FMULike, GearFMU, instance
+from ...fmi.fmu import FMULike, GearFMU, fmu_file, instance
 from ..attractors import Census
 from ..grids.sweep import MapResult
+from ..grids.tasks import Task, TaskResult, run_tasks
 from ..labels.settled import TRANSIENT
 from ..runs.record import flank_class
 from .augmented import LinearLimit, growth_seeds
@@ -189,14 +195,64 @@ def _orbit_at(g: GearFMU, params: dict[str, float], period: int, guesses: Sequen
     return None
 
 
-def orbit_regions(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[float],
-               params: Mapping[str, float] | None = None, *, period: int = 1, fmu: FMULike = None,
-               tol: float = 1e-10) -> OrbitRegions:
-    """Continue the period-n orbit over the grid p1 × p2, cell by cell.
+@dataclass(frozen=True)
+class CellsTask:
+    """A run of grid cells, each continued from the orbit of the cell before it (a task of the grid engine).
 
-    The first row starts from a transient from the start state at its first cell (else at the next cell);
-    every other cell from its computed neighbours (left, below), so that one orbit is followed where
-    several coexist; a cell no neighbour leads to gets a transient of its own as the last try.
+    The first cell starts from ``start`` (else from a transient); a cell whose guess fails gets a transient of
+    its own; a cell after one without an orbit starts from a transient.
+    """
+
+    names: tuple[str, str]
+    cells: tuple[tuple[float, float], ...]
+    params: dict[str, float]
+    period: int
+    tol: float
+    start: np.ndarray | None = None
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Continue the orbit along the cells on ``fmu``; return one record per cell (JSON)."""
+        guess, rows = self.start, []
+        for x, y in self.cells:
+            tries = [guess, None] if guess is not None else [None]
+            o = _orbit_at(fmu, {**self.params, self.names[0]: x, self.names[1]: y}, self.period, tries, self.tol)
+            guess = None if o is None else o.state
+            rows.append(None if o is None else [o.state.tolist(), orbit_state(o),
+                                                float(np.max(np.abs(o.multipliers))), [*map(float, o.extremes)],
+                                                float(o.clearance)])
+        return json.dumps(rows)
+
+
+@dataclass(frozen=True)
+class EdgesTask:
+    """The first column of an orbit grid (up from its first cell), then its first row (on from that cell)."""
+
+    column: CellsTask
+    row: CellsTask
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Continue both on ``fmu``; return their records (JSON: the column's, then the row's)."""
+        col = json.loads(self.column(fmu))
+        start = None if not col or col[0] is None else np.array(col[0][0], dtype=float)
+        return json.dumps([col, json.loads(dataclasses.replace(self.row, start=start)(fmu))])
+
+
+def _put(grid: dict[str, np.ndarray], cells: Sequence[tuple[int, int]], records: Sequence[Any] | None) -> None:
+    """Write a :class:`CellsTask`'s records into the grid's arrays at ``cells`` (None: the FMU refused them)."""
+    for (i, j), r in zip(cells, records if records is not None else [None] * len(cells), strict=True):
+        if r is not None:
+            grid["points"][i, j], grid["labels"][i, j], grid["mu_max"][i, j], grid["ext"][i, j], grid["clr"][i, j] = r
+
+
+def orbit_regions(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[float],
+                  params: Mapping[str, float] | None = None, *, period: int = 1, fmu: FMULike = None,
+                  tol: float = 1e-10, execution: Execution | None = None) -> OrbitRegions:
+    """Continue the period-n orbit over the grid p1 × p2: up the first column and along the first row, then every row.
+
+    The first column is one continuation from a transient at its first cell, each cell from the one below, and
+    so is the first row from that cell on; every other row then continues from its first cell to the right,
+    each cell from its left neighbour (so that one orbit is followed where several coexist); a cell its
+    neighbour does not lead to gets a transient of its own. The rows run side by side on the grid engine.
 
     Parameters
     ----------
@@ -216,31 +272,49 @@ def orbit_regions(p1: str, xvalues: Sequence[float], p2: str, yvalues: Sequence[
         Default: the built SpurGearMesh.
     tol : float
         Newton tolerance.
+    execution : Execution, optional
+        Jobs, scheduler, out (where a calling analysis has set it up) for the rows; default: every local core.
+        The grid is the same for any.
 
     Returns
     -------
     OrbitRegions
         The orbit's state and region label per cell.
     """
-    xs, ys = np.asarray(xvalues, dtype=float), np.asarray(yvalues, dtype=float)
-    base = dict(params or {})
     with instance(fmu) as g:
-        d = len(g.model.roles.state)
-        pts = np.full((len(ys), len(xs), d), np.nan)
-        labels = np.full((len(ys), len(xs)), NO_ORBIT, dtype="U32")
-        mu = np.full((len(ys), len(xs)), np.nan)
-        ext = np.full((len(ys), len(xs), 2), np.nan)
-        clr = np.full((len(ys), len(xs)), np.nan)
-        for i, y in enumerate(ys):
-            for j, x in enumerate(xs):
-                nbrs = [pts[i, j - 1] if j else None, pts[i - 1, j] if i else None]
-                guesses = [z for z in nbrs if z is not None and np.all(np.isfinite(z))]
-                o = _orbit_at(g, {**base, p1: float(x), p2: float(y)}, period, [*guesses, None], tol)
-                if o is None:
-                    continue
-                pts[i, j], labels[i, j] = o.state, orbit_state(o)
-                mu[i, j], ext[i, j], clr[i, j] = float(np.max(np.abs(o.multipliers))), o.extremes, o.clearance
-    return OrbitRegions((p1, p2), xs, ys, labels, pts, mu, ext, clr)
+        return _orbit_grid(g, (p1, p2), np.asarray(xvalues, dtype=float), np.asarray(yvalues, dtype=float),
+                           dict(params or {}), period, tol, execution or Execution(progress=False))[0]
+
+
+def _orbit_grid(g: GearFMU, names: tuple[str, str], xs: np.ndarray, ys: np.ndarray, base: dict[str, float],
+                period: int, tol: float, ex: Execution,
+                more: Callable[[np.ndarray], Sequence[Task]] | None = None) -> tuple[OrbitRegions, list[TaskResult]]:
+    """Return the orbit grid, and the results of the tasks ``more(points of the first column and row)`` gives.
+
+    Those tasks (the regimes' seed lines) run beside the grid's rows.
+    """
+    d = len(g.model.roles.state)
+    shape = (len(ys), len(xs))
+    grid = {"points": np.full((*shape, d), np.nan), "labels": np.full(shape, NO_ORBIT, dtype="U32"),
+            "mu_max": np.full(shape, np.nan), "ext": np.full((*shape, 2), np.nan), "clr": np.full(shape, np.nan)}
+    made = dict(names=names, params=base, period=period, tol=tol)
+    meta = {"analysis": "regimes"}
+    with kept(ex) as ex:
+        edge = EdgesTask(CellsTask(cells=tuple((float(xs[0]), float(y)) for y in ys), **made),
+                         CellsTask(cells=tuple((float(x), float(ys[0])) for x in xs[1:]), **made))
+        r = run_tasks("edges", [edge], fmu=g.path, execution=ex, metadata=meta)[0]
+        col, row = json.loads(r.text) if r.ok else (None, None)
+        _put(grid, [(i, 0) for i in range(len(ys))], col)
+        _put(grid, [(0, j) for j in range(1, len(xs))], row)
+        extra = list(more(grid["points"])) if more is not None else []
+        rows = [[(i, j) for j in range(1, len(xs))] for i in range(1, len(ys))] if len(xs) > 1 else []
+        tasks = [CellsTask(cells=tuple((float(xs[j]), float(ys[i])) for i, j in cells), **made,
+                           start=_finite_or_none(grid["points"][cells[0][0], 0])) for cells in rows]
+        res = run_tasks("rows", [*extra, *tasks], fmu=g.path, execution=ex, metadata=meta)
+    for cells, r in zip(rows, res[len(extra):], strict=True):
+        _put(grid, cells, json.loads(r.text) if r.ok else None)
+    return OrbitRegions(names, xs, ys, grid["labels"], grid["points"], grid["mu_max"], grid["ext"], grid["clr"]), \
+        res[:len(extra)]
 
 
 # ---------------------------------------------------------------------------------------------------- regimes
@@ -342,63 +416,127 @@ def _lines(lo: float, hi: float, values: np.ndarray, interior: int) -> list[floa
     return sorted(set(out))
 
 
-def _seed_line(g: GearFMU, along: str, lo: float, hi: float, fixed: dict[str, float], guess: np.ndarray | None,
-               period: int, cascade: bool, opts: ContinuationOptions) -> list[Bifurcation]:
-    try:
-        br = continuation(along, lo, hi, fixed, period=period, guess=guess, switch=cascade, fmu=g, options=opts)
-    except (OrbitError, ValueError):
-        return []
-    return [f for _, f in br.all_bifurcations() if f.kind in ("period-doubling", "fold", "grazing")]
+#: The kinds a seed line hands on to the curves.
+_SEEDED = ("period-doubling", "fold", "grazing")
 
 
-def _follow_seeds(g: GearFMU, seeds: list[Bifurcation], curves: list[Curve], skipped: list[str],
-                  names: tuple[str, str], box: np.ndarray, base: dict[str, float],
-                  options: ContinuationOptions | None) -> None:
-    """Continue every seed not on a curve already followed into a curve (appended to ``curves``)."""
+@dataclass(frozen=True)
+class LineTask:
+    """A seed line: the period-n orbit continued along one parameter, its bifurcations (a task of the grid engine)."""
+
+    along: str
+    lo: float
+    hi: float
+    fixed: dict[str, float]
+    guess: np.ndarray | None
+    period: int
+    cascade: bool
+    options: ContinuationOptions
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Continue along the line on ``fmu``; return its period doublings, folds and grazings (JSON records)."""
+        try:
+            br = continuation(self.along, self.lo, self.hi, self.fixed, period=self.period, guess=self.guess,
+                              switch=self.cascade, fmu=fmu, options=self.options)
+        except (OrbitError, ValueError):
+            return "[]"
+        return json.dumps([bifurcation_record(f) for _, f in br.all_bifurcations() if f.kind in _SEEDED])
+
+
+def _bifurcations_of(r: TaskResult) -> list[Bifurcation]:
+    """Return the bifurcations a :class:`LineTask` found (none where the FMU refused it)."""
+    return [bifurcation_of(b) for b in json.loads(r.text)] if r.ok else []
+
+
+def _run_lines(tasks: Sequence[LineTask], name: str, path: Path, ex: Execution) -> list[Bifurcation]:
+    """Run seed lines on the engine; return their bifurcations in the lines' order."""
+    return [f for r in run_tasks(name, tasks, fmu=path, execution=ex, metadata={"analysis": "regimes"})
+            for f in _bifurcations_of(r)]
+
+
+@dataclass
+class _Work:
+    """What the phases of one regimes run share: the FMU, the engine, the box, the curves so far."""
+
+    fmu: GearFMU
+    ex: Execution
+    names: tuple[str, str]
+    box: np.ndarray
+    base: dict[str, float]
+    options: ContinuationOptions | None
+    curves: list[Curve] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+
+    def follow(self, kind: str, start: object, where: str, **how: Any) -> None:
+        """Continue one start into a curve (its two directions side by side); a failure is recorded as skipped."""
+        try:
+            self.curves.append(boundary(kind, self.names[0], self.names[1], start, self.base,
+                                        bounds=tuple(map(tuple, self.box)), fmu=self.fmu, options=self.options,
+                                        execution=self.ex, **how))
+        except (OrbitError, ValueError, np.linalg.LinAlgError) as exc:
+            self.skipped.append(f"{where}: {exc}")
+
+
+def _follow_seeds(w: _Work, seeds: list[Bifurcation]) -> None:
+    """Continue every seed not on a curve already followed into a curve (appended to ``w.curves``)."""
     for f in seeds:
         where = f"{f.kind} ({f.test}, P{f.period}) at {f.param} = {f.value:.6g}"
-        if _near_curve(curves, f, names, box, 2e-3):
-            skipped.append(f"{where}: on a curve already followed")
+        if _near_curve(w.curves, f, w.names, w.box, 2e-3):
+            w.skipped.append(f"{where}: on a curve already followed")
             continue
-        try:
-            curves.append(boundary(f.kind, names[0], names[1], f, base, bounds=tuple(map(tuple, box)),
-                                   period=f.period, grazing=f.test if f.kind == "grazing" else None, fmu=g,
-                                   options=options))
-        except (OrbitError, ValueError, np.linalg.LinAlgError) as exc:
-            skipped.append(f"{where}: {exc}")
+        w.follow(f.kind, f, where, period=f.period, grazing=f.test if f.kind == "grazing" else None)
 
 
-def _growth_curves(g: GearFMU, curves: list[Curve], skipped: list[str], names: tuple[str, str], box: np.ndarray,
-                   base: dict[str, float], options: ContinuationOptions | None) -> None:
-    """Follow every growth curve (the linear both-flank system's tongues) that crosses the box's edges."""
-    sh = Shooter(g, base, 1)
-    for test, tongue in (("growth", "harmonic"), ("growth subharmonic", "subharmonic")):
+@dataclass(frozen=True)
+class GrowthSeedsTask:
+    """Where a growth curve (a tongue of the linear both-flank system) crosses the box's edges (an engine task)."""
+
+    params: dict[str, float]
+    names: tuple[str, str]
+    box: tuple[tuple[float, float], ...]
+    test: str
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Return the seeds as JSON (``{"seeds": [[p1, p2], ...]}``, or ``{"error": ...}`` where none can be had)."""
         try:
-            seeds = growth_seeds(LinearLimit(sh, names, [tuple(b) for b in box], test))
+            seeds = growth_seeds(LinearLimit(Shooter(fmu, self.params, 1), self.names, list(self.box), self.test))
         except (OrbitError, TypeError, ValueError) as exc:
-            skipped.append(f"{test}: {exc}")
+            return json.dumps({"error": str(exc)})
+        return json.dumps({"seeds": [[float(v) for v in pt] for pt in seeds]})
+
+
+_TONGUES = (("growth", "harmonic"), ("growth subharmonic", "subharmonic"))
+
+
+def _growth_tasks(w: _Work) -> list[GrowthSeedsTask]:
+    """Return the tasks that find where each growth tongue crosses the box's edges."""
+    return [GrowthSeedsTask(w.base, w.names, tuple(map(tuple, w.box.tolist())), test) for test, _ in _TONGUES]
+
+
+def _growth_curves(w: _Work, seeds: Sequence[TaskResult]) -> None:
+    """Follow every growth curve (the linear both-flank system's tongues) that crosses the box's edges."""
+    box = w.box
+    for (test, tongue), r in zip(_TONGUES, seeds, strict=True):
+        rec = json.loads(r.text) if r.ok else {"error": r.message}
+        if "error" in rec:
+            w.skipped.append(f"{test}: {rec['error']}")
             continue
-        for pt in seeds:
+        for pt in rec["seeds"]:
             u = (np.array(pt) - box[:, 0]) / (box[:, 1] - box[:, 0])
-            if any(c.test == test and _distance(u, _scaled(c, box)) < 2e-3 for c in curves):
+            if any(c.test == test and _distance(u, _scaled(c, box)) < 2e-3 for c in w.curves):
                 continue
-            try:
-                curves.append(boundary("growth", names[0], names[1], pt, base, bounds=tuple(map(tuple, box)),
-                                       tongue=tongue, fmu=g, options=options))
-            except (OrbitError, ValueError, np.linalg.LinAlgError) as exc:
-                skipped.append(f"{test} at {pt}: {exc}")
+            w.follow("growth", pt, f"{test} at {pt}", tongue=tongue)
 
 
-def _grid_seeds(g: GearFMU, grid: OrbitRegions, curves: list[Curve], base: dict[str, float], period: int,
-                opts: ContinuationOptions, limit: int = 60) -> list[Bifurcation]:
+def _grid_seeds(w: _Work, grid: OrbitRegions, period: int, opts: ContinuationOptions, limit: int = 60
+                ) -> list[Bifurcation]:
     """Bifurcations between neighbouring grid cells whose orbit states differ with no curve within one cell."""
     xs, ys = grid.xvalues, grid.yvalues
     hx, hy = (xs[-1] - xs[0]) / max(1, len(xs) - 1), (ys[-1] - ys[0]) / max(1, len(ys) - 1)
-    polys = [np.column_stack([(c.p1 - xs[0]) / hx, (c.p2 - ys[0]) / hy]) for c in curves]
-    out: list[Bifurcation] = []
-    tried = 0
+    polys = [np.column_stack([(c.p1 - xs[0]) / hx, (c.p2 - ys[0]) / hy]) for c in w.curves]
+    lines: list[LineTask] = []
     for (i, j), (k, m) in _neighbours(grid.labels.shape):
-        if grid.labels[i, j] == grid.labels[k, m] or tried >= limit:
+        if grid.labels[i, j] == grid.labels[k, m] or len(lines) >= limit:
             continue
         if min((_cheb(np.array([(j + m) / 2, (i + k) / 2]), p) for p in polys), default=np.inf) <= 1.0:
             continue
@@ -406,14 +544,12 @@ def _grid_seeds(g: GearFMU, grid: OrbitRegions, curves: list[Curve], base: dict[
         if not pair:
             continue
         a, b = pair[0]
-        tried += 1
         along, fixed_name = (grid.names[0], grid.names[1]) if a[0] == b[0] else (grid.names[1], grid.names[0])
         va, vb = (xs[a[1]], xs[b[1]]) if a[0] == b[0] else (ys[a[0]], ys[b[0]])
         other = ys[a[0]] if a[0] == b[0] else xs[a[1]]
-        fixed = {**base, fixed_name: float(other)}
-        out += _seed_line(g, along, float(va), float(vb), fixed, grid.points[a], period, False,
-                          ContinuationOptions(max_points=200, tol=opts.tol))
-    return out
+        lines.append(LineTask(along, float(va), float(vb), {**w.base, fixed_name: float(other)}, grid.points[a],
+                              period, False, ContinuationOptions(max_points=200, tol=opts.tol)))
+    return _run_lines(lines, "cells", w.fmu.path, w.ex)
 
 
 def _near_curve(curves: list[Curve], f: Bifurcation, names: tuple[str, str], box: np.ndarray, tol: float) -> bool:
@@ -528,7 +664,8 @@ def _map_coexist(grid: OrbitRegions, overlay: MapResult) -> np.ndarray:
 def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, float],
             params: Mapping[str, float] | None = None, *, period: int = 1, seeds: int = 3, resolution: int = 41,
             cascade: bool = False, overlay: MapResult | Census | str | Path | None = None, fmu: FMULike = None,
-            options: ContinuationOptions | None = None, out: str | Path | None = None) -> Regimes:
+            options: ContinuationOptions | None = None, out: str | Path | None = None,
+            execution: Execution | None = None) -> Regimes:
     """Return every period-doubling, fold and grazing curve of the period-n orbit in a box, and its regions.
 
     Parameters
@@ -560,7 +697,14 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
     options : ContinuationOptions, optional
         For the seed lines and the curves.
     out : path, optional
-        Write ``curves.npz``, ``curves.csv`` and ``regimes.npz`` there.
+        Write ``curves.npz``, ``curves.csv`` and ``regimes.npz`` there (no run-directory contract: a folder
+        that holds other files, e.g. the overlay's map, is fine).
+    execution : Execution, optional
+        Where the phases run (default: every local core) — the orbit grid's rows, the seed lines, the cells'
+        lines and the two directions of every curve, each phase side by side on the grid engine — and, with
+        ``execution.out``, the run directory: every finished piece in ``out/chunks/<phase>-<digest>/``,
+        ``resume=True`` finishes an interrupted run (byte-identical to an uninterrupted one), the result files
+        written there at the end. The result is the same for any execution.
 
     Returns
     -------
@@ -573,35 +717,51 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
     base = dict(params or {})
     xs, ys = np.linspace(*box[0], resolution), np.linspace(*box[1], resolution)
     line_opts = options or ContinuationOptions(tol=1e-11)
-    with instance(fmu) as g:
-        grid = orbit_regions(p1, xs, p2, ys, base, period=period, fmu=g)
-        found: list[Bifurcation] = []
-        for y in _lines(*box[1], ys, seeds):
-            i = int(np.argmin(np.abs(ys - y)))
-            guess = grid.points[i, 0] if np.all(np.isfinite(grid.points[i, 0])) else None
-            found += _seed_line(g, p1, *box[0], {**base, p2: y}, guess, period, cascade, line_opts)
-        for x in _lines(*box[0], xs, seeds):
-            j = int(np.argmin(np.abs(xs - x)))
-            guess = grid.points[0, j] if np.all(np.isfinite(grid.points[0, j])) else None
-            found += _seed_line(g, p2, *box[1], {**base, p1: x}, guess, period, cascade, line_opts)
-        curves: list[Curve] = []
-        skipped: list[str] = []
-        _follow_seeds(g, found, curves, skipped, names, box, base, options)
+    path = fmu_file(fmu)
+    ex = execution or Execution(progress=False)
+    config = {"analysis": "regimes", "names": list(names), "bounds": box.tolist(), "params": base, "period": period,
+              "seeds": seeds, "resolution": resolution, "cascade": cascade,
+              "options": None if options is None else dataclasses.asdict(options),
+              "fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
+    with staged(ex, "regimes") as ex, kept(ex) as ex, instance(path) as g:
+        if ex.out is not None:
+            ChunkStore(ex.out, config, ex.resume).begin()
+        w = _Work(g, ex, names, box, base, options)
+
+        def seed_tasks(points: np.ndarray) -> list[Task]:
+            along1 = [LineTask(p1, *map(float, box[0]), {**base, p2: y}, _finite_or_none(points[i, 0]), period,
+                               cascade, line_opts) for i, y in ((int(np.argmin(np.abs(ys - y))), y)
+                                                                for y in _lines(*box[1], ys, seeds))]
+            along2 = [LineTask(p2, *map(float, box[1]), {**base, p1: x}, _finite_or_none(points[0, j]), period,
+                               cascade, line_opts) for j, x in ((int(np.argmin(np.abs(xs - x))), x)
+                                                                for x in _lines(*box[0], xs, seeds))]
+            return [*along1, *along2, *(_growth_tasks(w) if period == 1 else [])]
+
+        grid, early = _orbit_grid(g, names, xs, ys, base, period, 1e-10, ex, seed_tasks)
+        n_lines = len(early) - (2 if period == 1 else 0)
+        found = [f for r in early[:n_lines] for f in _bifurcations_of(r)]
+        _follow_seeds(w, found)
         # the regions' own boundaries: every change of the orbit's state between neighbouring grid cells that
         # no curve explains yet is crossed by a short continuation, whose bifurcations seed more curves
-        more = _grid_seeds(g, grid, curves, base, period, line_opts)
+        more = _grid_seeds(w, grid, period, line_opts)
         found += more
-        _follow_seeds(g, more, curves, skipped, names, box, base, options)
+        _follow_seeds(w, more)
         if period == 1:
-            _growth_curves(g, curves, skipped, names, box, base, options)
-    curves = _drop_subsumed(curves, box)
-    ov = MapResult.load(overlay) if isinstance(overlay, (str, Path)) else overlay
-    mask, points = _coexist(grid, ov, base) if ov is not None else (None, np.zeros((0, 2)))
-    reg = Regimes(names, (tuple(box[0]), tuple(box[1])), curves, found, skipped, grid, _crossings(curves, box), ov,
-                  mask, points, base)
+            _growth_curves(w, early[n_lines:])
+        curves = _drop_subsumed(w.curves, box)
+        ov = MapResult.load(overlay) if isinstance(overlay, (str, Path)) else overlay
+        mask, points = _coexist(grid, ov, base) if ov is not None else (None, np.zeros((0, 2)))
+        reg = Regimes(names, (tuple(box[0]), tuple(box[1])), curves, found, w.skipped, grid,
+                      _crossings(curves, box), ov, mask, points, base)
+        if ex.out is not None:
+            save_regimes(reg, ex.out)
     if out is not None:
         save_regimes(reg, out)
     return reg
+
+
+def _finite_or_none(z: np.ndarray) -> np.ndarray | None:
+    return z if np.all(np.isfinite(z)) else None
 
 
 def save_regimes(reg: Regimes, out: str | Path) -> Path:

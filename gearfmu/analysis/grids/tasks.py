@@ -1,0 +1,174 @@
+"""Work that is no grid point — a continuation, a curve, an attractor's re-simulation — on the grid engine.
+
+An analysis made of pieces that are not points of a parameter grid (the regimes' orbit-grid rows, seed lines and
+curves; a census's attractor re-simulations) hands them to :func:`run_tasks` as a list of :class:`Task` objects:
+small picklable objects whose call runs the piece on a worker's FMU instance and returns its result as text
+(JSON, or :meth:`gearfmu.engine.trace.Trace.to_text` for arrays, bit for bit). The engine runs them like the
+points of a grid, along an axis of task indices that the worker reads itself: on every local core or a Dask
+cluster, each finished piece on disk at once (``out/chunks/<phase>/``), an interrupted run resumed without
+recomputing a finished piece, a piece the FMU refuses recorded with its message. The result does not depend on
+the executor: a task computes the same text wherever it runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import pickle
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+from ...engine.execution import Execution
+from ...engine.grid import Axis, Field, Grid, run_grid
+from ...fmi.fmu import FMULike, GearFMU
+from ...fmi.model import Model
+
+__all__ = ["TASK", "Task", "TaskResult", "Tasks", "run_tasks"]
+
+#: The axis of task indices (read by the worker itself, not a model variable).
+TASK = "task"
+
+
+class Task(Protocol):
+    """One piece of work (picklable: it travels to the worker processes)."""
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Run the piece on ``fmu`` (the worker's instance) and return its result as text."""
+
+
+@dataclass(frozen=True)
+class Tasks:
+    """The engine's worker for tasks: the grid point ``task = k`` runs ``settings[k]``.
+
+    Every task is one chunk (a task is long beside the engine's per-chunk cost, and the pieces balance).
+    """
+
+    own: tuple[str, ...] = (TASK,)
+    points_per_chunk: int = 1
+
+    def fields(self, model: Model, settings: Any) -> dict[str, Field]:
+        """Return the one field: the task's text.
+
+        Parameters
+        ----------
+        model : Model
+            The model (unused: a task returns text).
+        settings : sequence of Task
+            The tasks.
+
+        Returns
+        -------
+        dict
+            ``{"result": text}``.
+        """
+        return {"result": Field((), "U", "")}
+
+    def options(self, model: Model) -> dict[str, float]:
+        """Return no parameter values (a task sets its own).
+
+        Parameters
+        ----------
+        model : Model
+            The model.
+
+        Returns
+        -------
+        dict
+            Empty.
+        """
+        return {}
+
+    def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Sequence[Task]
+                 ) -> tuple[Mapping[str, Any], None]:
+        """Run task ``params["task"]`` of ``settings``.
+
+        Parameters
+        ----------
+        fmu : GearFMU
+            The worker's instance.
+        params : dict
+            The point: its ``task`` index (the model's values are the task's own business).
+        settings : sequence of Task
+            The tasks.
+
+        Returns
+        -------
+        fields : dict
+            ``{"result": text}``.
+        final : None
+            No state to follow.
+        """
+        return {"result": settings[int(params[TASK])](fmu)}, None
+
+
+@dataclass(frozen=True)
+class TaskResult:
+    """What one task gave: its text, or the FMU's message where the FMU refused it.
+
+    Attributes
+    ----------
+    text : str
+        The task's result ("" where it was refused).
+    message : str
+        The FMU's message ("" where the task ran).
+    """
+
+    text: str
+    message: str
+
+    @property
+    def ok(self) -> bool:
+        """Whether the task ran."""
+        return not self.message
+
+
+def phase_name(name: str, tasks: Sequence[Task]) -> str:
+    """Return the folder of a phase: its name and a digest of its tasks (another phase's chunks are never read).
+
+    Parameters
+    ----------
+    name : str
+        The phase (``"grid"``, ``"lines"``, ...).
+    tasks : sequence of Task
+        Its tasks.
+
+    Returns
+    -------
+    str
+        E.g. ``"lines-3f2a9c01d4e5b6a7"``.
+    """
+    return f"{name}-{hashlib.sha256(pickle.dumps(list(tasks), protocol=4)).hexdigest()[:16]}"
+
+
+def run_tasks(name: str, tasks: Sequence[Task], *, fmu: FMULike = None, execution: Execution | None = None,
+              metadata: Mapping[str, Any] | None = None, config: Mapping[str, Any] | None = None
+              ) -> list[TaskResult]:
+    """Run ``tasks`` as one phase of an analysis on the grid engine and return their results in order.
+
+    Parameters
+    ----------
+    name : str
+        The phase; with ``execution.out`` its chunks go to ``out/chunks/<name>-<digest>/`` (the analysis has
+        set ``out`` up: :func:`gearfmu.engine.rundir.staged`).
+    tasks : sequence of Task
+        The pieces.
+    fmu : model name, FMU path or GearFMU, optional
+        The FMU the workers run them on.
+    execution : Execution, optional
+        Jobs, scheduler, out (resume is per phase: a phase begun in ``out`` is continued).
+    metadata : mapping, optional
+        The analysis's provenance (recorded in the phase's ``run.json``).
+    config : mapping, optional
+        What else the phase's ``run.json`` records.
+
+    Returns
+    -------
+    list of TaskResult
+        One per task, in order.
+    """
+    if not tasks:
+        return []
+    grid = Grid((Axis.of(TASK, range(len(tasks))),))
+    res = run_grid(grid, Tasks(), {}, fmu=fmu, settings=tuple(tasks), execution=execution, metadata=metadata,
+                   config=dict(config or {}), part=phase_name(name, tasks))
+    return [TaskResult(str(t), str(m)) for t, m in zip(res.fields["result"], res.message, strict=True)]
