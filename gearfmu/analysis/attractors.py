@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..engine.execution import Execution
+from ..engine.execution import Execution, kept
 from ..engine.grid import Axis, Grid, GridResult, run_grid
 from ..engine.rundir import require_values, staged
 from ..engine.trace import Trace, form_of, npz_path
@@ -33,6 +33,7 @@ from ..fmi.fmu import FMUError, FMULike, GearFMU, fmu_file, load_model
 from ..fmi.model import MESH
 from ..fmi.validation import check_result_size, grid_bytes
 from .grids.sweep import SweepResult, rounded_grid, sweep
+from .grids.tasks import run_tasks
 from .grids.workers import TANGENTS_ALL, Classify, section_field
 from .labels.motion import canonical_cycle
 from .labels.settled import TRANSIENT
@@ -190,17 +191,39 @@ def _flanks(fmu: GearFMU, params: Mapping[str, float], state: np.ndarray, period
     return flank_name(hi > b, lo < -b)
 
 
-def _attractors(groups: list[dict[str, Any]], total: int, fmu: GearFMU, params: Mapping[str, float],
-                record: int) -> list[Attractor]:
+@dataclass(frozen=True)
+class FlanksTask:
+    """The flanks one attractor touches, from one of its states (a task of the grid engine)."""
+
+    params: dict[str, float]
+    state: np.ndarray
+    periods: int
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Re-simulate the attractor on ``fmu``; return the flanks (``""``: none, or not computable)."""
+        return _flanks(fmu, self.params, self.state, self.periods)
+
+
+def _flank_tasks(groups: list[dict[str, Any]], params: Mapping[str, float], record: int) -> list[FlanksTask | None]:
+    """One re-simulation per attractor that is not unbounded (None for those)."""
+    return [None if g["motion"] == "unbounded" else FlanksTask(dict(params), np.asarray(g["points"][0], dtype=float),
+                                                                 max(g["period"], record)) for g in groups]
+
+
+def _resimulate(rows: Sequence[list[FlanksTask | None]], path: Path, ex: Execution) -> list[list[str]]:
+    """Run every attractor's re-simulation on the engine; return each row's flanks in order."""
+    flat = [t for row in rows for t in row if t is not None]
+    res = iter(run_tasks("attractors", flat, fmu=path, execution=ex, metadata={"analysis": "attractors"}))
+    return [["" if t is None else next(res).text for t in row] for row in rows]
+
+
+def _attractors(groups: list[dict[str, Any]], total: int, first: str, impacts: Sequence[str]) -> list[Attractor]:
     out = []
-    first = fmu.model.roles.state[0]
     settled = total - sum(g["count"] for g in groups if g["motion"] == TRANSIENT)
-    for k, g in enumerate(groups):
-        pts = g["points"]
-        impacts = "" if g["motion"] == "unbounded" else _flanks(fmu, params, pts[0], max(g["period"], record))
+    for k, (g, flanks) in enumerate(zip(groups, impacts, strict=True)):
         share = g["count"] / settled if g["motion"] != TRANSIENT and settled else float("nan")
-        out.append(Attractor(k, g["motion"], g["period"], pts, g["lambda_max"], impacts, g["count"] / total, share,
-                             first))
+        out.append(Attractor(k, g["motion"], g["period"], g["points"], g["lambda_max"], flanks, g["count"] / total,
+                             share, first))
     return out
 
 
@@ -506,7 +529,7 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
     fixed = {k: val for k, val in full.items() if k not in (px, pv)}
     metadata = {"analysis": "basins", "parameters": fixed, "x_range": [float(x[0]), float(x[1]), len(xs)],
                 "v_range": [float(v[0]), float(v[1]), len(vs)], "settings": st.as_dict()}
-    with staged(ex, "basins") as ex:
+    with staged(ex, "basins") as ex, kept(ex) as ex:
         res = run_grid(Grid((Axis.of(pv, vs), Axis.of(px, xs))), Classify(points=True), fixed, fmu=path,
                        settings=st, execution=ex, metadata=metadata, config={})
         if ex.out is not None:  # a run directory holds computed values only (the old run is kept otherwise)
@@ -514,8 +537,8 @@ def basins(params: Mapping[str, float] | None = None, *, x: tuple[float, float] 
         pts = _section_points(res, model.roles.state)
         labels, groups = identify(pts.reshape(-1, *pts.shape[2:]), res.fields["motion"].ravel(),
                                   res.fields["period"].ravel(), res.fields["exponents"][..., 0].ravel())
-        with GearFMU(path) as g:
-            attractors = _attractors(groups, labels.size, g, fixed, st.record)
+        flanks = _resimulate([_flank_tasks(groups, fixed, st.record)], path, ex)[0]
+        attractors = _attractors(groups, labels.size, model.roles.state[0], flanks)
         result = Basins(labels.reshape(len(vs), len(xs)), attractors, res, fixed)
         if ex.out is not None:
             result.save(ex.out)
@@ -723,7 +746,7 @@ def census(param: str, values: Sequence[float], params: Mapping[str, float] | No
         With ``out``: also ``out/census.npz`` and ``out/attractors.csv`` (and the sweep's files).
     """
     st, ex = split_options(settings, execution, dict(options))
-    with staged(ex, "census") as ex:
+    with staged(ex, "census") as ex, kept(ex) as ex:
         return _census(param, values, params, starts, fmu, st, ex)
 
 
@@ -737,18 +760,19 @@ def _census(param: str, values: Sequence[float], params: Mapping[str, float] | N
     labels = np.zeros((n, S), dtype=np.int64)
     next_id = 0
     prev: list[Attractor] = []
-    with GearFMU(path) as g:
-        for i in range(n):
-            pts = section[i]
-            lab, groups = identify(pts, res.motion[i], res.period[i], res.lambda_max[i])
-            fixed = {**(res.metadata.get("parameters") or {}), param: float(res.values[i])}
-            attrs = _attractors(groups, S, g, fixed, st.record)
-            ids, next_id = _match(prev, groups, next_id)
-            for a, gid in zip(attrs, ids, strict=True):
-                a.id = gid
-            labels[i] = [ids[k] for k in lab]
-            rows.append(attrs)
-            prev = attrs
+    found = [identify(section[i], res.motion[i], res.period[i], res.lambda_max[i]) for i in range(n)]
+    base = res.metadata.get("parameters") or {}
+    flanks = _resimulate([_flank_tasks(groups, {**base, param: float(res.values[i])}, st.record)
+                          for i, (_, groups) in enumerate(found)], path, ex)
+    first = load_model(path).roles.state[0]
+    for i, (lab, groups) in enumerate(found):
+        attrs = _attractors(groups, S, first, flanks[i])
+        ids, next_id = _match(prev, groups, next_id)
+        for a, gid in zip(attrs, ids, strict=True):
+            a.id = gid
+        labels[i] = [ids[k] for k in lab]
+        rows.append(attrs)
+        prev = attrs
     result = Census(param, res.values, rows, labels, res)
     if ex.out is not None:
         result.save(ex.out)
