@@ -20,8 +20,9 @@ row (a) is also run on OLD.fmu, and (a) and (a0) are given as ratios to it. Timi
 machine; every row but (c) is repeated ``--repeat`` times, interleaved, and the best of each is reported
 (the machine's noise only ever slows a run down). (c) and (d) run on values spread over the sweep (their
 rates are per period, so they compare directly). Last, the attractor tools: a one-parameter continuation, one
-period-doubling curve of 200 points in two parameters (one core), the work of an exact probability against
-sampling it, and a basins grid (2 jobs).
+period-doubling curve of 200 points in two parameters (one core), the regimes of a box and a census of 64
+starts x 40 values each on one job and on two (their pieces on the grid engine), the work of an exact
+probability against sampling it, and a basins grid (2 jobs).
 """
 
 from __future__ import annotations
@@ -40,11 +41,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .analysis.attractors import basins
+from .analysis.attractors import basins, census
 from .analysis.grids.sweep import sweep
 from .analysis.grids.workers import Sections
 from .analysis.orbits.boundaries import boundary
 from .analysis.orbits.periodic import ContinuationOptions, continuation
+from .analysis.orbits.regimes import regimes
 from .analysis.probability.estimate import probability
 from .analysis.settings import Settings
 from .engine.execution import Execution
@@ -272,6 +274,25 @@ def _curve_timing() -> None:
           f"{', '.join(sp.kind for sp in c.special) or 'none'}")
 
 
+def _orbit_engine_timings() -> None:
+    """Time the regimes of the period-1 orbit and a census of 64 starts x 40 values on one job and on two."""
+    def reg(jobs: int) -> object:
+        return regimes(MESH.omega_h, (0.6, 1.5), MESH.F_h, (0.02, 0.14), {MESH.s: 0.1, MESH.dT: 50.0},
+                       resolution=41, execution=Execution(jobs=jobs, progress=False))
+
+    def cen(jobs: int) -> object:
+        return census(MESH.s, np.linspace(0.1, 0.8, 40), {MESH.dT: 50.0}, starts=64, transient=500, record=64,
+                      settle=False, jobs=jobs, progress=False)
+
+    for what, fn in (("regimes in (omega_h, F_h), 41 x 41 cells (s = 0.1, dT = 50 K)", reg),
+                     ("census of 64 starts x 40 values of s (500 + 64 periods, dT = 50 K)", cen)):
+        best = {1: np.inf, 2: np.inf}
+        for _ in range(2):  # best of two, one job and two jobs taking turns
+            for jobs in (1, 2):
+                best[jobs] = min(best[jobs], _timed(lambda fn=fn, jobs=jobs: fn(jobs)))
+        print(f"{what}: {best[1]:.2f} s on 1 job, {best[2]:.2f} s on 2 jobs ({best[1] / best[2]:.2f}x)")
+
+
 def _probability_timing() -> None:
     """Work of the boundary method against sampling for P(rattle) to a 95 % half-width of 0.01."""
     case, unc = {MESH.s: 0.1, MESH.dT: 50.0, MESH.omega_h: 1.3}, {MESH.F_h: "uniform:0.02:0.06"}
@@ -299,6 +320,7 @@ def _attractor_timings(n_basins: int) -> None:
     print(f"continuation of the period-1 orbit in s from 0.1 to 0.8 (dT = 50 K, with the doubled branch): "
           f"{dt:.2f} s on one core, {len(branch.values)} points; bifurcations: {kinds}")
     _curve_timing()
+    _orbit_engine_timings()
     _probability_timing()
     if n_basins:
         t = time.perf_counter()
