@@ -26,7 +26,7 @@ from ..files import atomic_write
 from ..fmi.fmu import GearFMU
 from .store import ChunkStore
 
-__all__ = ["Execution", "WorkerLost", "kept", "make_executor", "task_result", "worker_fmu"]
+__all__ = ["Execution", "WorkerLost", "kept", "make_executor", "on_instance", "task_result", "worker_fmu"]
 
 _THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
@@ -90,19 +90,21 @@ class Execution:
 _WORKER_FMUS: dict[str, Any] = {}  # per worker process: FMU path or sha256 -> GearFMU
 
 
-def worker_fmu(fmu: str | bytes) -> Any:
+def worker_fmu(fmu: str | bytes | GearFMU) -> Any:
     """Return this process's instance of ``fmu`` (a path, or the archive's bytes shipped by Dask).
 
     Parameters
     ----------
-    fmu : str or bytes
-        The FMU's path, or its bytes.
+    fmu : str, bytes or GearFMU
+        The FMU's path, or its bytes; or an instance, returned as it is (:func:`on_instance`).
 
     Returns
     -------
     GearFMU
         The process's instance (made once, then reused).
     """
+    if isinstance(fmu, GearFMU):  # an analysis that runs on its own instance (on_instance)
+        return fmu
     if _WORKER_FMUS.get("pid") != os.getpid():  # inherited through fork: start a cache of our own
         _WORKER_FMUS.clear()
         _WORKER_FMUS["pid"] = os.getpid()
@@ -166,6 +168,35 @@ def _orphan_watch(parent: int) -> None:
                 os._exit(1)
 
     threading.Thread(target=watch, name="gearfmu-orphan-watch", daemon=True).start()
+
+
+class _OnInstance(_Serial):
+    """Runs each task at once on one given instance (whose ``integrated`` time then counts every task)."""
+
+    def __init__(self, fmu: GearFMU) -> None:
+        self.fmu = fmu
+
+    def fmu_arg(self, fmu_file: Path) -> Any:
+        return self.fmu
+
+
+def on_instance(fmu: GearFMU) -> Execution:
+    """Return an execution that runs every grid of an analysis in this process on ``fmu`` itself.
+
+    For a caller that accounts for the work an analysis does through the instance's ``integrated`` time (the
+    boundary method of probabilities).
+
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance.
+
+    Returns
+    -------
+    Execution
+        One job, no progress bar, its executor the instance.
+    """
+    return Execution(jobs=1, progress=False, executor=_OnInstance(fmu))
 
 
 class _Pool(_Serial):

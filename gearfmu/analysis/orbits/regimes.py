@@ -723,7 +723,7 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
               "seeds": seeds, "resolution": resolution, "cascade": cascade,
               "options": None if options is None else dataclasses.asdict(options),
               "fmu_sha256": hashlib.sha256(path.read_bytes()).hexdigest()}
-    with staged(ex, "regimes") as ex, kept(ex) as ex, instance(path) as g:
+    with staged(ex, "regimes") as ex, kept(ex) as ex, instance(fmu if fmu is not None else path) as g:
         if ex.out is not None:
             ChunkStore(ex.out, config, ex.resume).begin()
         w = _Work(g, ex, names, box, base, options)

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from ...engine.execution import on_instance
 from ...fmi.fmu import FMULike, instance
 from ..orbits.augmented import Augmented
 from ..orbits.periodic import OrbitError, Shooter, periodic_orbit
@@ -79,7 +80,8 @@ def boundary_probability_2d(event: str, toggles: tuple[str, ...], dists: dict[st
     box = (d1.support(), d2.support())
     with instance(fmu) as g:
         t0 = g.integrated
-        reg = regimes(n1, box[0], n2, box[1], params, seeds=2, resolution=9, fmu=g)
+        # on g itself, so that g.integrated counts the regimes' work in the periods this method reports
+        reg = regimes(n1, box[0], n2, box[1], params, seeds=2, resolution=9, fmu=g, execution=on_instance(g))
         own = [c for c in reg.curves if c.test in toggles and c.period == 1]
         if any(c.kind in ("period-doubling", "fold") and c.test not in toggles for c in reg.curves):
             raise NotDecided("a period doubling or fold of the period-1 orbit crosses the box: the attractor there "
