@@ -157,7 +157,7 @@ def test_the_package_imports_itself_at_the_top_of_its_modules_except_the_cli():
 
 
 #: The topics of gearfmu.analysis, each importing only those before it (gearfmu/analysis/__init__.py lists them).
-TOPICS = ["runs", "settings", "labels", "grids", "attractors", "orbits", "probability"]
+TOPICS = ["runs", "settings", "labels", "grids", "attractors", "continuation", "orbits", "probability"]
 
 
 def test_each_analysis_topic_imports_only_the_topics_before_it():

@@ -10,6 +10,8 @@
 - :mod:`~gearfmu.analysis.grids`: over grids on the engine — its workers (:mod:`~gearfmu.analysis.grids.workers`),
   sweeps and maps (:mod:`~gearfmu.analysis.grids.sweep`).
 - :mod:`~gearfmu.analysis.attractors`: basins and the census of attractors.
+- :mod:`~gearfmu.analysis.continuation`: the one pseudo-arclength continuation that every branch and curve is
+  followed with (:mod:`~gearfmu.analysis.continuation.core`: a problem, its corrector, steps, event location, the walk).
 - :mod:`~gearfmu.analysis.orbits`: periodic orbits and their continuation (:mod:`~gearfmu.analysis.orbits.periodic`),
   the defining systems of the boundaries (:mod:`~gearfmu.analysis.orbits.augmented`), the boundaries in two
   parameters (:mod:`~gearfmu.analysis.orbits.boundaries`), grazing (:mod:`~gearfmu.analysis.orbits.grazing`) and

@@ -207,6 +207,16 @@ class Field:
 
         A text field of dtype ``"U"`` (no width: a record a worker hands back, e.g. :meth:`Trace.to_text`)
         is held as objects until :meth:`final` sizes it to its longest value.
+
+        Parameters
+        ----------
+        lead : tuple of int
+            The shape of the points (a chunk's length, or the grid's shape).
+
+        Returns
+        -------
+        ndarray
+            Shape ``(*lead, *shape)``.
         """
         if self.dtype == "U":
             out = np.empty((*lead, *self.shape), dtype=object)
@@ -215,7 +225,18 @@ class Field:
         return np.full((*lead, *self.shape), self.fill, dtype=self.dtype)
 
     def final(self, array: np.ndarray) -> np.ndarray:
-        """Return the array as stored: a text field as unicode as wide as its longest value."""
+        """Return the array as stored: a text field as unicode as wide as its longest value.
+
+        Parameters
+        ----------
+        array : ndarray
+            The array :meth:`empty` gave, filled.
+
+        Returns
+        -------
+        ndarray
+            The same values (a text field's as ``<U<width>``).
+        """
         return np.array(array.tolist(), dtype=str).reshape(array.shape) if self.dtype == "U" else array
 
 

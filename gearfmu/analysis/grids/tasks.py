@@ -30,7 +30,13 @@ TASK = "task"
 
 
 class Task(Protocol):
-    """One piece of work (picklable: it travels to the worker processes)."""
+    """One piece of work (picklable: it travels to the worker processes).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        A protocol: not instantiated itself.
+    """
 
     def __call__(self, fmu: GearFMU) -> str:
         """Run the piece on ``fmu`` (the worker's instance) and return its result as text."""
@@ -41,6 +47,13 @@ class Tasks:
     """The engine's worker for tasks: the grid point ``task = k`` runs ``settings[k]``.
 
     Every task is one chunk (a task is long beside the engine's per-chunk cost, and the pieces balance).
+
+    Parameters
+    ----------
+    own : tuple of str
+        The axis the worker reads itself (:data:`TASK`).
+    points_per_chunk : int
+        One task per chunk.
     """
 
     own: tuple[str, ...] = (TASK,)

@@ -3,8 +3,8 @@
 :class:`Augmented` is the shooting equations of the period-n orbit with one more equation (a multiplier at −1 or
 +1 through a minimally augmented determinant, or a grazing condition on the orbit's extremes) in k scaled
 parameters; :class:`LinearLimit` is the same for the both-flank linear system (the growth tongues, where no
-bounded orbit is left to shoot). :func:`correct` is the pseudo-arclength corrector that
-:func:`gearfmu.analysis.orbits.boundaries.boundary` and :mod:`gearfmu.analysis.orbits.grazing` share.
+bounded orbit is left to shoot). :func:`gearfmu.analysis.orbits.boundaries.boundary` follows them with the one
+pseudo-arclength continuation of :mod:`gearfmu.analysis.continuation.core`.
 """
 
 from __future__ import annotations
@@ -27,8 +27,8 @@ from .periodic import (
     shifted_det,
 )
 
-__all__ = ["DEFINED", "GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "correct", "growth_seeds",
-           "growth_start", "null_vector"]
+__all__ = ["DEFINED", "GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "growth_seeds",
+           "growth_start"]
 
 #: The conditions of a ``growth`` curve: the linear both-flank system's multiplier at +1 (its harmonic
 #: parametric-resonance tongue) or at −1 (its subharmonic tongue).
@@ -476,68 +476,3 @@ def growth_start(sys: LinearLimit, p: list[float], opts: ContinuationOptions) ->
     mu = "+1" if sign < 0 else "-1"
     raise OrbitError(f"no {sys.test} on the lines through {p} in the box: the linear system's multiplier {mu} "
                      "is not crossed there")
-
-
-def null_vector(J: np.ndarray, prev: np.ndarray | None) -> np.ndarray:  # noqa: N803
-    """Return the unit tangent of a curve: the null vector of its Jacobian, oriented along ``prev``.
-
-    Parameters
-    ----------
-    J : ndarray, shape (m, m + 1)
-        The Jacobian of the defining system.
-    prev : ndarray or None
-        The previous tangent (None: either orientation).
-
-    Returns
-    -------
-    ndarray
-        The tangent.
-    """
-    t = np.linalg.svd(J)[2][-1]
-    if prev is not None and float(t @ prev) < 0:
-        t = -t
-    return t / np.linalg.norm(t)
-
-
-def correct(sys: Augmented, y0: np.ndarray, t0: np.ndarray, sigma: float, tol: float, max_iter: int = 10
-             ) -> Evaluation | None:
-    """Newton on [F(y), t0·(y − y0) − sigma] = 0 from the predictor y0 + sigma·t0: the pseudo-arclength corrector.
-
-    Parameters
-    ----------
-    sys : Augmented
-        The defining system.
-    y0, t0 : ndarray
-        The last point and its tangent.
-    sigma : float
-        The arclength step.
-    tol : float
-        Converged where the residual is below tol (relative to the point's size), twice in a row (a polish).
-    max_iter : int
-        Newton iterations at most.
-
-    Returns
-    -------
-    Evaluation or None
-        The corrected point, or None where it failed (no orbit, a parameter out of range, no convergence).
-    """
-    y = y0 + sigma * t0
-    polish = 0
-    for _ in range(max_iter):
-        try:
-            st = sys.evaluate(y)
-        except (OrbitError, ValueError, np.linalg.LinAlgError):  # no orbit, or a parameter out of range
-            return None
-        G = np.append(st.F, float(t0 @ (y - y0)) - sigma)
-        if np.max(np.abs(G)) <= tol * max(1.0, float(np.max(np.abs(y)))):
-            polish += 1
-            if polish > 1:
-                return st
-        try:
-            dy = np.linalg.solve(np.vstack([st.J, t0]), -G)
-        except np.linalg.LinAlgError:
-            return None
-        if polish and np.max(np.abs(dy)) > 1e-6:
-            return None
-        y = y + dy
-    return None

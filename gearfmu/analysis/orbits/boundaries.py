@@ -61,6 +61,7 @@ from ...engine.execution import Execution
 from ...engine.trace import Trace, form_of, npz_path
 from ...files import csv_number
 from ...fmi.fmu import FMULike, GearFMU, instance
+from ..continuation.core import Rules, locate, tangent, walk
 from ..grids.tasks import run_tasks
 from ..settings import Settings
 from .augmented import (
@@ -69,9 +70,7 @@ from .augmented import (
     Augmented,
     Evaluation,
     LinearLimit,
-    correct,
     growth_start,
-    null_vector,
 )
 from .grazing import GrazingScaling, grazing_scaling
 from .kinds import KINDS, boundary_kinds
@@ -338,31 +337,86 @@ def _tests(sys: Augmented, st: Evaluation, t: np.ndarray) -> dict[str, float]:
     return out
 
 
-def _locate_special(sys: Augmented, a: Evaluation, ta: np.ndarray, sigma: float, key: str, fa: float, fb: float,
-                    opts: ContinuationOptions) -> tuple[Evaluation, np.ndarray]:
-    """Regula falsi (Illinois) on the arclength from a for the zero of test ``key``."""
-    lo, hi, f_lo, f_hi, side = 0.0, sigma, fa, fb, 0
-    best, tb, p_prev = a, ta, np.full(len(sys.names), np.inf)
-    for _ in range(60):
-        mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
-        if not lo < mid < hi:
-            mid = 0.5 * (lo + hi)
-        st = correct(sys, a.y, ta, mid, opts.tol)
-        if st is None:
-            break
-        best, tb = st, null_vector(st.J, ta)
-        f = _tests(sys, st, tb)[key]
-        p_now = sys.p(st.y[sys.d:])
-        if f == 0.0 or float(np.max(np.abs(p_now - p_prev))) <= opts.locate_tol:
-            break
-        p_prev = p_now
-        if (f > 0) == (f_lo > 0):
-            lo, f_lo = mid, f
-            f_hi, side = (f_hi * 0.5 if side == -1 else f_hi), -1
-        else:
-            hi, f_hi = mid, f
-            f_lo, side = (f_lo * 0.5 if side == 1 else f_lo), 1
-    return best, tb
+class CurveProblem:
+    """A boundary's defining system as a continuation problem (:mod:`gearfmu.analysis.continuation.core`).
+
+    Its test functions are the orbit's other multiplier tests and grazing conditions, and one turning test per
+    parameter (the tangent's component along it).
+
+    Parameters
+    ----------
+    sys : Augmented
+        The defining system.
+    """
+
+    def __init__(self, sys: Augmented) -> None:
+        self.sys = sys
+
+    def evaluate(self, y: np.ndarray) -> Evaluation:
+        """Return the defining system's point at y (:meth:`Augmented.evaluate`).
+
+        Parameters
+        ----------
+        y : ndarray
+            The unknowns (z, u).
+
+        Returns
+        -------
+        Evaluation
+            The point.
+        """
+        return self.sys.evaluate(y)
+
+    def tests(self, point: Evaluation, tangent: np.ndarray) -> dict[str, float]:
+        """Return the test functions at a point.
+
+        Parameters
+        ----------
+        point : Evaluation
+            The point.
+        tangent : ndarray
+            Its tangent.
+
+        Returns
+        -------
+        dict
+            Test name → value.
+        """
+        return _tests(self.sys, point, tangent)
+
+    def parameters(self, point: Evaluation) -> np.ndarray:
+        """Return the two parameters' values at a point.
+
+        Parameters
+        ----------
+        point : Evaluation
+            The point.
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            (p1, p2).
+        """
+        return self.sys.p(point.y[self.sys.d:])
+
+
+def curve_rules(opts: ContinuationOptions) -> Rules:
+    """Return the core's rules for a boundary curve: 10 Newton iterations and a polish, jumps, 60 to locate.
+
+    Parameters
+    ----------
+    opts : ContinuationOptions
+        Tolerances and step control.
+
+    Returns
+    -------
+    Rules
+        A converged point is evaluated once more (a Newton step above 1e-6 there fails it); after halving the
+        step, jumps of 1e-3, 3e-3 and 1e-2 are tried (across a non-smooth point such as a grazing).
+    """
+    return Rules(tol=opts.tol, max_iter=10, polish=1, polish_step=1e-6,
+                 failures=(OrbitError, ValueError, np.linalg.LinAlgError), min_step=opts.min_step,
+                 jumps=(1e-3, 3e-3, 1e-2), growth=opts.growth, locate_iterations=60, locate_tol=opts.locate_tol)
 
 
 def _special(sys: Augmented, key: str, st: Evaluation, index: int) -> SpecialPoint:
@@ -375,27 +429,6 @@ def _special(sys: Augmented, key: str, st: Evaluation, index: int) -> SpecialPoi
         kind, test, detail = key, key, f"meets the {key} curve"
     return SpecialPoint(kind, float(p[0]), float(p[1]), st.y[:sys.d].copy(), st.multipliers(), test, detail,
                         sys.sh.n, index)
-
-
-def _step(sys: Augmented, a: Evaluation, t: np.ndarray, ds: float, opts: ContinuationOptions
-          ) -> tuple[Evaluation | None, float, int]:
-    """Return the next point, its step and the tries.
-
-    ds is halved until the corrector converges; then a few longer jumps are tried (across a non-smooth
-    point such as a grazing, where Newton can fail on short steps).
-    """
-    tries = 0
-    while ds >= opts.min_step:
-        tries += 1
-        b = correct(sys, a.y, t, ds, opts.tol)
-        if b is not None:
-            return b, ds, tries
-        ds *= 0.5
-    for jump in (1e-3, 3e-3, 1e-2):
-        b = correct(sys, a.y, t, jump, opts.tol)
-        if b is not None:
-            return b, jump, tries + 1
-    return None, ds, tries
 
 
 def _failed(sys: Augmented, a: Evaluation, index: int, special: list[tuple[int, SpecialPoint]]) -> str:
@@ -421,7 +454,7 @@ def _specials(sys: Augmented, a: Evaluation, ta: np.ndarray, b: Evaluation, tb: 
         if key.startswith("turning ") and max(abs(va), abs(vb)) < 1e-5:
             continue  # a tangent component at rounding level: the curve runs along that parameter
         if va != 0.0 and (va > 0) != (vb > 0) and math.isfinite(va) and math.isfinite(vb):
-            st, _ = _locate_special(sys, a, ta, ds, key, va, vb, opts)
+            st, _ = locate(CurveProblem(sys), a, ta, ds, key, va, vb, curve_rules(opts))
             found.append((index, _special(sys, key, st, 0)))
     turns = [sp for _, sp in found if sp.kind == "turning"]
     if len(turns) == 2:  # both parameters turn at once: the curve reverses, a cusp
@@ -459,48 +492,62 @@ def _to_edge(sys: Augmented, a: Evaluation, b: Evaluation, opts: ContinuationOpt
     return None
 
 
-def _walk(sys: Augmented, first: Evaluation, t: np.ndarray, opts: ContinuationOptions, ds: float, ds_max: float,
-          home: np.ndarray | None) -> Direction:
-    """Follow the curve from ``first`` along tangent t until it stops."""
-    a, states, special = first, [first], []
-    stopped = "max points"
-    while len(states) < opts.max_points:
-        sys.set_border(a.M)
-        b, ds, tries = _step(sys, a, t, ds, opts)
-        if b is None:
-            stopped = _failed(sys, a, len(states), special)
-            break
-        tb = null_vector(b.J, t)
-        special += _specials(sys, a, t, b, tb, ds, len(states), opts)
+@dataclass
+class _CurveWalker:
+    """What a curve's walk does at each step: special points, the box's edge, period changes, closing, stalls."""
+
+    sys: Augmented
+    opts: ContinuationOptions
+    home: np.ndarray | None
+    states: list[Evaluation]
+    special: list[tuple[int, SpecialPoint]] = field(default_factory=list)
+
+    def before(self, a: Evaluation) -> None:
+        """Take the bordering vectors from a."""
+        self.sys.set_border(a.M)
+
+    def failed(self, a: Evaluation, n: int) -> str:
+        """Return why no step from a converged (a grazing met is marked as a special point)."""
+        return _failed(self.sys, a, n, self.special)
+
+    def accept(self, a: Evaluation, ta: np.ndarray, b: Evaluation, tb: np.ndarray, ds: float, n: int
+               ) -> tuple[list[Evaluation], str]:
+        """Locate the special points between a and b; keep b, or the edge point where the curve leaves the box."""
+        sys = self.sys
+        self.special += _specials(sys, a, ta, b, tb, ds, n, self.opts)
         if not _inside(sys, b.y):
-            edge = _to_edge(sys, a, b, opts)
-            if edge is not None:
-                states.append(edge)
+            edge = _to_edge(sys, a, b, self.opts)
             p = sys.p((edge or a).y[sys.d:])  # no edge point: a lies on the edge already (a seed on a box side)
-            stopped = f"left the box at {sys.names[0]} = {p[0]:.9g}, {sys.names[1]} = {p[1]:.9g}"
-            break
-        states.append(b)
+            return ([edge] if edge is not None else []), \
+                f"left the box at {sys.names[0]} = {p[0]:.9g}, {sys.names[1]} = {p[1]:.9g}"
+        self.states.append(b)
+        return [b], self._stop(b, ds)
+
+    def _stop(self, b: Evaluation, ds: float) -> str:
+        sys, states = self.sys, self.states
         collapsed = _period_collapse(sys.sh, b.y[:sys.d], sys.params(b.y[sys.d:])) if sys.sh.n > 1 and sys.d \
             else None
         if collapsed is not None:
-            special.append((len(states) - 1, SpecialPoint(
+            self.special.append((len(states) - 1, SpecialPoint(
                 "period change", *map(float, sys.p(b.y[sys.d:])), b.y[:sys.d].copy(), b.multipliers(), sys.test,
                 f"the period-{sys.sh.n} orbit is a period-{collapsed} orbit here", sys.sh.n, 0)))
-            stopped = f"the period changed to {collapsed}"
-            break
-        if home is not None and len(states) > 4 and float(np.linalg.norm(b.y[sys.d:] - home)) < 0.5 * ds:
-            stopped = "closed: the curve returned to its start"
-            break
+            return f"the period changed to {collapsed}"
+        if self.home is not None and len(states) > 4 and float(np.linalg.norm(b.y[sys.d:] - self.home)) < 0.5 * ds:
+            return "closed: the curve returned to its start"
         if len(states) > _STALL and float(np.linalg.norm(b.y[sys.d:] - states[-_STALL].y[sys.d:])) < 1e-3:
             p = sys.p(b.y[sys.d:])
-            stopped = (f"stalled at {sys.names[0]} = {p[0]:.9g}, {sys.names[1]} = {p[1]:.9g}: over {_STALL} points "
-                       f"the orbit changed (x in [{b.lo:.4g}, {b.hi:.4g}]) but the parameters moved less than 1e-3 "
-                       "of the box (an asymptote of the curve)")
-            break
-        a, t = b, tb
-        if tries == 1:
-            ds = min(ds_max, ds * opts.growth)
-    return Direction(states, special, stopped)
+            return (f"stalled at {sys.names[0]} = {p[0]:.9g}, {sys.names[1]} = {p[1]:.9g}: over {_STALL} points "
+                    f"the orbit changed (x in [{b.lo:.4g}, {b.hi:.4g}]) but the parameters moved less than 1e-3 "
+                    "of the box (an asymptote of the curve)")
+        return ""
+
+
+def _walk(sys: Augmented, first: Evaluation, t: np.ndarray, opts: ContinuationOptions, ds: float, ds_max: float,
+          home: np.ndarray | None) -> Direction:
+    """Follow the curve from ``first`` along tangent t until it stops (the core's walk)."""
+    w = _CurveWalker(sys, opts, home, [first])
+    done = walk(CurveProblem(sys), w, first, t, ds, ds_max, curve_rules(opts), opts.max_points)
+    return Direction(done.points, w.special, done.stopped)
 
 
 def boundary(kind: str, p1: str, p2: str, start: object, params: Mapping[str, float] | None = None, *,
@@ -749,7 +796,7 @@ def _follow(sys: Augmented, first: Evaluation, kind: str, test: str, opts: Conti
             engine: tuple[Path, Execution] | None = None) -> Curve:
     ds = opts.step or 1.0 / 200.0
     ds_max = opts.max_step or 1.0 / 50.0
-    t = null_vector(first.J, None)
+    t = tangent(first.J, None)
     fwd, bwd = _walks(sys, first, t, opts, ds, ds_max, engine)
     states = bwd.states[:0:-1] + fwd.states
     nb = len(bwd.states) - 1

@@ -36,6 +36,7 @@ from ...engine.grid import model_record
 from ...engine.trace import Trace, form_of, npz_path, plain
 from ...files import csv_number
 from ...fmi.fmu import FMUError, FMULike, GearFMU, instance
+from ..continuation.core import Rules, locate, tangent, walk
 from ..runs.contact import Contact, trace_contact
 from ..runs.record import flank_name
 
@@ -711,11 +712,12 @@ class Branch:
 
 @dataclass
 class _BranchPoint:
-    """One corrected point of the branch: y = (z, p), its Jacobian data and test functions."""
+    """One corrected point of the branch: y = (z, p), its residual and Jacobian, what the flow gave."""
 
     y: np.ndarray
+    F: np.ndarray
+    J: np.ndarray
     M: np.ndarray
-    dp_dparam: np.ndarray
     lo: float
     hi: float
     b: float
@@ -735,88 +737,100 @@ class _BranchPoint:
         return {**multiplier_tests(self.M), "neimark-sacker": ns, **grazing_tests(self.lo, self.hi, self.b)}
 
 
-class _Continuer:
-    def __init__(self, sh: Shooter, param: str, tol: float, locate_tol: float = 1e-10) -> None:
+class OrbitProblem:
+    r"""The periodic orbit in one parameter as a continuation problem: F(z, p) = P^n(z; p) − z.
+
+    Its Jacobian is [M − I, ∂P/∂p] (M the FMU's state-transition matrix over n periods, ∂P/∂p by central
+    differences with δ = 1e-6·max(1, \|p\|)); its test functions are det(M ± I), the Neimark–Sacker test and
+    the grazing conditions (:meth:`_BranchPoint.tests`).
+
+    Parameters
+    ----------
+    sh : Shooter
+        The orbit's shooter (model, other parameters, period).
+    param : str
+        The continued parameter.
+    """
+
+    def __init__(self, sh: Shooter, param: str) -> None:
         if param not in sh.params:
             raise KeyError(f"{param!r} is not a parameter of {sh.model.name}")
-        self.sh, self.param, self.tol, self.locate_tol = sh, param, tol, locate_tol
+        self.sh, self.param = sh, param
 
-    def evaluate(self, y: np.ndarray) -> tuple[np.ndarray, _BranchPoint]:
-        """Residual P^n(z; p) − z and the point's data (dP/dp by central differences)."""
+    def evaluate(self, y: np.ndarray) -> _BranchPoint:
+        """Return the point at y = (z, p): residual P^n(z; p) − z, Jacobian, STM, extremes.
+
+        Parameters
+        ----------
+        y : ndarray
+            The section point and the parameter.
+
+        Returns
+        -------
+        _BranchPoint
+            The point.
+        """
         z, p = y[:-1], float(y[-1])
         pz, M, (lo, hi), b = self.sh.flow(z, self.sh.with_params({self.param: p}))
         dp = 1e-6 * max(1.0, abs(p))
         fp = self.sh.flow(z, self.sh.with_params({self.param: p + dp}))[0]
         fm = self.sh.flow(z, self.sh.with_params({self.param: p - dp}))[0]
-        return pz - z, _BranchPoint(y.copy(), M, (fp - fm) / (2 * dp), lo, hi, b)
+        J = np.hstack([M - np.eye(len(z)), ((fp - fm) / (2 * dp))[:, None]])
+        return _BranchPoint(y.copy(), pz - z, J, M, lo, hi, b)
 
-    def tangent(self, pt: _BranchPoint, prev: np.ndarray | None) -> np.ndarray:
-        d = len(pt.z)
-        J = np.hstack([pt.M - np.eye(d), pt.dp_dparam[:, None]])
-        t = np.linalg.svd(J)[2][-1]  # the null vector of the d x (d+1) Jacobian
-        if prev is not None and float(t @ prev) < 0:
-            t = -t
-        return t / np.linalg.norm(t)
+    def tests(self, point: _BranchPoint, tangent: np.ndarray) -> dict[str, float]:
+        """Return the test functions at a point (the tangent is not read).
 
-    def correct(self, y0: np.ndarray, t0: np.ndarray, sigma: float, max_iter: int = 12) -> _BranchPoint | None:
-        """Newton on [P(z;p) − z, t0·(y − y0) − sigma] = 0 from the predictor y0 + sigma t0."""
-        y = y0 + sigma * t0
-        d = len(y) - 1
-        for _ in range(max_iter):
-            try:
-                r, pt = self.evaluate(y)
-            except (OrbitError, ValueError):  # no orbit there, or a parameter outside the FMU's range
-                return None
-            g = np.append(r, float(t0 @ (y - y0)) - sigma)
-            if np.max(np.abs(g)) <= self.tol * max(1.0, float(np.max(np.abs(y)))):
-                return pt
-            J = np.vstack([np.hstack([pt.M - np.eye(d), pt.dp_dparam[:, None]]), t0])
-            try:
-                y = y - np.linalg.solve(J, g)
-            except np.linalg.LinAlgError:
-                return None
-        return None
+        Parameters
+        ----------
+        point : _BranchPoint
+            The point.
+        tangent : ndarray
+            Its tangent.
+
+        Returns
+        -------
+        dict
+            Test name → value.
+        """
+        return point.tests()
+
+    def parameters(self, point: _BranchPoint) -> np.ndarray:
+        """Return the continued parameter's value at a point.
+
+        Parameters
+        ----------
+        point : _BranchPoint
+            The point.
+
+        Returns
+        -------
+        ndarray, shape (1,)
+            p.
+        """
+        return point.y[-1:]
 
 
-def _locate(c: _Continuer, a: _BranchPoint, ta: np.ndarray, sigma: float, key: str, fa: float, fb: float,
-            tol: float = 1e-10) -> _BranchPoint:
-    """Return the zero of test function ``key`` on the arclength from a (tangent ta) to sigma.
+def orbit_rules(opts: ContinuationOptions) -> Rules:
+    """Return the core's rules for a branch of periodic orbits (12 Newton iterations, no polish, 80 to locate).
 
-    Regula falsi with the Illinois modification (a bracketing secant: the bracket [lo, hi] keeps the sign
-    change; a bisection step wherever the secant would leave it or the corrector fails), until two
-    consecutive located parameter values differ by at most ``tol``.
+    Parameters
+    ----------
+    opts : ContinuationOptions
+        Tolerances and step control.
+
+    Returns
+    -------
+    Rules
+        A location retries the bracket's midpoint where the corrector fails at the secant's point, and stops
+        only once the bracket is within 1e-3 of the step.
     """
-    lo, hi, f_lo, f_hi = 0.0, sigma, fa, fb
-    best, side, p_prev = a, 0, math.inf
-    for _ in range(80):
-        mid = (lo * f_hi - hi * f_lo) / (f_hi - f_lo) if f_hi != f_lo else 0.5 * (lo + hi)
-        if not lo < mid < hi:
-            mid = 0.5 * (lo + hi)
-        pt = c.correct(a.y, ta, mid)
-        if pt is None:
-            mid = 0.5 * (lo + hi)
-            pt = c.correct(a.y, ta, mid)
-            if pt is None:
-                break
-        best = pt
-        f = pt.tests()[key]
-        if f == 0.0 or abs(pt.p - p_prev) <= tol and hi - lo <= 1e-3 * sigma:
-            break
-        p_prev = pt.p
-        if (f > 0) == (f_lo > 0):
-            lo, f_lo = mid, f
-            if side == -1:
-                f_hi *= 0.5  # Illinois: the same end kept twice, halve the other's value
-            side = -1
-        else:
-            hi, f_hi = mid, f
-            if side == 1:
-                f_lo *= 0.5
-            side = 1
-    return best
+    return Rules(tol=opts.tol, max_iter=12, failures=(OrbitError, ValueError), min_step=opts.min_step,
+                 growth=opts.growth, locate_iterations=80, locate_tol=opts.locate_tol, locate_bracket=1e-3,
+                 locate_retry=True)
 
 
-def _turned(c: _Continuer, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, tb: np.ndarray) -> Bifurcation | None:
+def _turned(c: OrbitProblem, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, tb: np.ndarray) -> Bifurcation | None:
     """Return a nonsmooth fold: the branch turns back at a grazing with no multiplier through +1 (or None)."""
     if float(ta[-1]) * float(tb[-1]) >= 0.0:
         return None
@@ -833,14 +847,15 @@ def _turned(c: _Continuer, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, tb:
                        grazed[0], dict(c.sh.params))
 
 
-def _bifurcations(c: _Continuer, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, sigma: float) -> list[Bifurcation]:
+def _bifurcations(c: OrbitProblem, rules: Rules, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, sigma: float
+                  ) -> list[Bifurcation]:
     fa, fb = a.tests(), b.tests()
     found = []
     for key, va in fa.items():
         vb = fb[key]
         if math.isnan(va) or math.isnan(vb) or va == 0.0 or (va > 0) == (vb > 0):
             continue
-        pt = _locate(c, a, ta, sigma, key, va, vb, c.locate_tol)
+        pt = locate(c, a, ta, sigma, key, va, vb, rules)[0]
         mu = np.linalg.eigvals(pt.M).astype(complex)
         kind = "grazing" if key.startswith("grazing") else key
         detail = ""
@@ -935,26 +950,14 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
     return branch
 
 
-def _next_point(c: _Continuer, a: _BranchPoint, t: np.ndarray, ds: float, min_step: float = 1e-9
-                ) -> tuple[_BranchPoint | None, float, int]:
-    """Corrected point one arclength step ds from a (halving ds until the corrector converges)."""
-    tries = 0
-    while ds >= min_step:
-        tries += 1
-        b = c.correct(a.y, t, ds)
-        if b is not None:
-            return b, ds, tries
-        ds *= 0.5
-    return None, ds, tries
-
-
 @dataclass
 class _Run:
     """What one continuation needs besides the current point."""
 
     g: GearFMU
     sh: Shooter
-    c: _Continuer
+    c: OrbitProblem
+    rules: Rules
     param: str
     lo: float
     hi: float
@@ -975,50 +978,62 @@ def _handle_bifurcations(run: _Run, found: list[Bifurcation], bifs: list[Bifurca
                 children.append(child)
 
 
+@dataclass
+class _BranchWalker:
+    """What a branch's walk does at each step: bifurcations (and switching), the record, when to stop."""
+
+    run: _Run
+    rec: dict[str, list]
+    bifs: list[Bifurcation] = field(default_factory=list)
+    children: list[Branch] = field(default_factory=list)
+
+    def before(self, a: _BranchPoint) -> None:
+        """Nothing to prepare."""
+
+    def failed(self, a: _BranchPoint, n: int) -> str:
+        """Return why the walk stops: the corrector failed from a."""
+        return f"corrector failed at {self.run.param} = {a.p:.9g}"
+
+    def accept(self, a: _BranchPoint, ta: np.ndarray, b: _BranchPoint, tb: np.ndarray, ds: float, n: int
+               ) -> tuple[list[_BranchPoint], str]:
+        """Locate the bifurcations between a and b, record b; stop at the range's end or a stall."""
+        run = self.run
+        found = _bifurcations(run.c, run.rules, a, ta, b, ds)
+        turned = _turned(run.c, a, ta, b, tb)
+        _handle_bifurcations(run, found + ([turned] if turned is not None else []), self.bifs, self.children)
+        _record(self.rec, b, run.sh, run.param)
+        if not (run.lo - 1e-12 <= b.p <= run.hi + 1e-12):
+            return [b], "end of range"
+        values, span = self.rec["values"], run.hi - run.lo
+        if len(values) > 50 and abs(b.p - values[-51]) < 1e-3 * span:
+            return [b], (f"stalled at {run.param} = {b.p:.9g}: over 50 points the orbit changed (x in [{b.lo:.4g}, "
+                         f"{b.hi:.4g}]) but {run.param} moved less than 1e-3 of the range (an asymptote: the orbit "
+                         "grows without bound)")
+        return [b], ""
+
+
 def _continue(g: GearFMU, param: str, start: float, stop: float, params: Mapping[str, float] | None, period: int,
               guess: object, switch: bool, opts: ContinuationOptions) -> Branch:
     base = dict(params or {})
     base[param] = start
     orbit = periodic_orbit(base, period, guess, opts.tol, fmu=g)
     sh = Shooter(g, base, period)
-    c = _Continuer(sh, param, opts.tol, opts.locate_tol)
+    c = OrbitProblem(sh, param)
+    rules = orbit_rules(opts)
     span = abs(stop - start)
     ds = opts.step or span / 200.0
     ds_max = opts.max_step or span / 50.0
-    run = _Run(g, sh, c, param, min(start, stop), max(start, stop), stop, base, switch, opts)
-    _, a = c.evaluate(np.append(orbit.state, start))
-    t = c.tangent(a, np.append(np.zeros(len(orbit.state)), 1.0 if stop >= start else -1.0))
+    run = _Run(g, sh, c, rules, param, min(start, stop), max(start, stop), stop, base, switch, opts)
+    a = c.evaluate(np.append(orbit.state, start))
+    t = tangent(a.J, np.append(np.zeros(len(orbit.state)), 1.0 if stop >= start else -1.0))
     rec: dict[str, list] = {"values": [], "points": [], "multipliers": [], "extremes": [], "impacts": []}
     _record(rec, a, sh, param)
-    bifs: list[Bifurcation] = []
-    children: list[Branch] = []
-    stopped = "max points"
-    while len(rec["values"]) < opts.max_points:
-        b, ds, tries = _next_point(c, a, t, ds, opts.min_step)
-        if b is None:
-            stopped = f"corrector failed at {param} = {a.p:.9g}"
-            break
-        found = _bifurcations(c, a, t, b, ds)
-        tb = c.tangent(b, t)
-        turned = _turned(c, a, t, b, tb)
-        _handle_bifurcations(run, found + ([turned] if turned is not None else []), bifs, children)
-        t = tb
-        a = b
-        _record(rec, a, sh, param)
-        if not (run.lo - 1e-12 <= a.p <= run.hi + 1e-12):
-            stopped = "end of range"
-            break
-        if len(rec["values"]) > 50 and abs(a.p - rec["values"][-51]) < 1e-3 * span:
-            stopped = (f"stalled at {param} = {a.p:.9g}: over 50 points the orbit changed (x in [{a.lo:.4g}, "
-                       f"{a.hi:.4g}]) but {param} moved less than 1e-3 of the range (an asymptote: the orbit grows "
-                       "without bound)")
-            break
-        if tries == 1:
-            ds = min(ds_max, ds * opts.growth)
+    w = _BranchWalker(run, rec)
+    stopped = walk(c, w, a, t, ds, ds_max, rules, opts.max_points).stopped
     mult = np.array(rec["multipliers"])
     return Branch(param, period, np.array(rec["values"]), np.array(rec["points"]), mult,
                   np.all(np.abs(mult) < 1.0, axis=1), np.array(rec["impacts"]), np.array(rec["extremes"]),
-                  bifs, children, sh.params, stopped)
+                  w.bifs, w.children, sh.params, stopped)
 
 
 def _switch(g: GearFMU, sh: Shooter, param: str, f: Bifurcation, stop: float, base: dict[str, float],
