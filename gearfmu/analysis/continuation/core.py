@@ -92,7 +92,8 @@ class Rules:
     Attributes
     ----------
     tol : float
-        Converged where max |[F, t0·(y − y0) − σ]| ≤ tol · max(1, max |y|).
+        Converged where the largest component of [F, t0·(y − y0) − σ] is at most tol · max(1, the largest
+        component of y) in size.
     max_iter : int
         Newton iterations at most.
     polish : int
