@@ -30,9 +30,9 @@ def _boundary_choices() -> list[str]:
 
 
 def test_the_built_in_kinds_and_their_order():
-    assert _boundary_choices() == ["period-doubling", "fold", "grazing", "nonsmooth-fold", "growth"]
+    assert _boundary_choices() == ["period-doubling", "fold", "grazing", "nonsmooth-fold", "growth", "neimark-sacker"]
     assert kinds.colour_of("grazing free") == "C2" and kinds.colour_of("no such test") == "k"
-    assert "neimark-sacker" in kinds.KINDS and "neimark-sacker" not in kinds.boundary_kinds()  # located, not followed
+    assert kinds.colour_of("neimark-sacker") == "C6"  # followed in two parameters (tests/test_neimark_sacker.py)
 
 
 def test_a_registered_kind_is_a_choice_of_the_cli_and_draws_with_its_own_colour_and_legend(dummy, capsys, tmp_path):

@@ -24,10 +24,11 @@ from .periodic import (
     Shooter,
     grazing_tests,
     multiplier_tests,
+    neimark_sacker_condition,
     shifted_det,
 )
 
-__all__ = ["DEFINED", "GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "growth_seeds",
+__all__ = ["CONDITIONS", "DEFINED", "GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "growth_seeds",
            "growth_start"]
 
 #: The conditions of a ``growth`` curve: the linear both-flank system's multiplier at +1 (its harmonic
@@ -37,7 +38,9 @@ GROWTH_TESTS = {"growth": -1.0, "growth subharmonic": 1.0}
 SIGN = {"period-doubling": 1.0, "fold": -1.0, **GROWTH_TESTS}
 #: The kinds (:mod:`gearfmu.analysis.orbits.kinds`) whose defining system is written here: a multiplier at −1 or
 #: +1 (:class:`Augmented`), a grazing condition (:class:`Augmented`), a growth tongue (:class:`LinearLimit`).
-DEFINED = ("period-doubling", "fold", "grazing", "growth")
+DEFINED = ("period-doubling", "fold", "grazing", "growth", "neimark-sacker")
+#: The conditions written as a function of the monodromy matrix alone (no bordering).
+CONDITIONS = {"neimark-sacker": neimark_sacker_condition}
 
 
 
@@ -130,8 +133,9 @@ class Augmented:
         for n in names:
             if n not in sh.params:
                 raise KeyError(f"{n!r} is not a parameter of {sh.model.name}")
-        if test not in SIGN and test not in GRAZING_TESTS:
-            raise ValueError(f"unknown condition {test!r}: use period-doubling, fold or one of {list(GRAZING_TESTS)}")
+        if test not in SIGN and test not in GRAZING_TESTS and test not in CONDITIONS:
+            raise ValueError(f"unknown condition {test!r}: use period-doubling, fold, {', '.join(CONDITIONS)} or one "
+                             f"of {list(GRAZING_TESTS)}")
         self.sh, self.names, self.test = sh, tuple(names), test
         self.lo = np.array([float(b[0]) for b in box])
         self.span = np.array([float(b[1]) - float(b[0]) for b in box])
@@ -218,6 +222,8 @@ class Augmented:
         """
         if self.test in GRAZING_TESTS:
             return GRAZING_TESTS[self.test].value(lo, hi, b)
+        if self.test in CONDITIONS:
+            return CONDITIONS[self.test](M)
         if self.border is None:
             self.set_border(M)
         return _bordered(M, SIGN[self.test], self.border)  # type: ignore[arg-type]

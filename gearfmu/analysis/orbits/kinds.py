@@ -110,6 +110,6 @@ for _kind in (
                                 "grazing back free": "C4"}),
     Kind("nonsmooth-fold", "nonsmooth fold", followed=False, refusal=_NONSMOOTH),
     Kind("growth", "unbounded growth", {"growth": "k", "growth subharmonic": "k"}),
-    Kind("neimark-sacker", "Neimark-Sacker", {"neimark-sacker": "C6"}, followed=False),
+    Kind("neimark-sacker", "Neimark-Sacker", {"neimark-sacker": "C6"}),
 ):
     register(_kind)
