@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import build_test_model
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
-from conftest import build_test_model
 from gearfmu.analysis.orbits.boundaries import boundary
 from gearfmu.analysis.orbits.periodic import continuation, neimark_sacker_condition, second_compound
 
@@ -28,17 +28,17 @@ def vdp(tmp_path_factory):
     return build_test_model("ForcedVanDerPol", tmp_path_factory.mktemp("vdp"))
 
 
-def _rhs(t, y, eps, F, w):
+def _rhs(t, y, eps, force, w):
     x, v = y[0], y[1]
     P = y[2:].reshape(2, 2)
     J = np.array([[0.0, 1.0], [-1.0 - 2.0 * eps * x * v, eps * (1.0 - x * x)]])
-    return np.concatenate([[v, eps * (1.0 - x * x) * v - x + F * np.cos(w * t)], (J @ P).ravel()])
+    return np.concatenate([[v, eps * (1.0 - x * x) * v - x + force * np.cos(w * t)], (J @ P).ravel()])
 
 
-def _scipy_orbit(z, F, w, eps=EPS):
+def _scipy_orbit(z, force, w, eps=EPS):
     """The period-1 orbit near z and its monodromy matrix, by scipy alone."""
     for _ in range(40):
-        s = solve_ivp(_rhs, (0.0, 2 * np.pi / w), np.concatenate([z, np.eye(2).ravel()]), args=(eps, F, w),
+        s = solve_ivp(_rhs, (0.0, 2 * np.pi / w), np.concatenate([z, np.eye(2).ravel()]), args=(eps, force, w),
                       method="DOP853", rtol=1e-12, atol=1e-13)
         pz, M = s.y[:2, -1], s.y[2:, -1].reshape(2, 2)
         if np.max(np.abs(pz - z)) < 1e-12:
@@ -47,8 +47,8 @@ def _scipy_orbit(z, F, w, eps=EPS):
     raise AssertionError("scipy's Newton did not converge")
 
 
-def _modulus(F, z, w=OMEGA):
-    return float(np.max(np.abs(np.linalg.eigvals(_scipy_orbit(z, F, w)[1]))))
+def _modulus(force, z, w=OMEGA):
+    return float(np.max(np.abs(np.linalg.eigvals(_scipy_orbit(z, force, w)[1]))))
 
 
 def test_the_second_compound_gives_the_products_of_the_multipliers():
@@ -72,7 +72,7 @@ def test_a_neimark_sacker_point_is_located_on_the_branch(vdp):
     np.testing.assert_allclose(np.abs(f.multipliers), 1.0, atol=1e-8)  # the FMU's own multipliers
     lo, hi = f.value - 1e-3, f.value + 1e-3
     assert (_modulus(lo, z) - 1.0) * (_modulus(hi, z) - 1.0) < 0
-    crossing = brentq(lambda F: _modulus(F, z) - 1.0, lo, hi, xtol=1e-12)
+    crossing = brentq(lambda force: _modulus(force, z) - 1.0, lo, hi, xtol=1e-12)
     assert abs(f.value - crossing) < 1e-7
     # above the crossing the orbit is stable, below it a torus is born (a complex pair outside the circle)
     assert br.stable[0] and not br.stable[-1]

@@ -383,7 +383,7 @@ def neimark_sacker_test(M: np.ndarray) -> float:  # noqa: N803
     Returns
     -------
     float
-        max |μ| − 1 over the complex multipliers, or NaN.
+        The modulus of the largest complex multiplier less 1, or NaN.
     """
     mu = np.linalg.eigvals(M)
     pair = np.abs(mu.imag) > 1e-12
