@@ -287,7 +287,7 @@ def _orbit_engine_timings() -> None:
     for what, fn in (("regimes in (omega_h, F_h), 41 x 41 cells (s = 0.1, dT = 50 K)", reg),
                      ("census of 64 starts x 40 values of s (500 + 64 periods, dT = 50 K)", cen)):
         best = {1: np.inf, 2: np.inf}
-        for _ in range(2):  # best of two, one job and two jobs taking turns
+        for _ in range(3):  # best of three, one job and two jobs taking turns
             for jobs in (1, 2):
                 best[jobs] = min(best[jobs], _timed(lambda fn=fn, jobs=jobs: fn(jobs)))
         print(f"{what}: {best[1]:.2f} s on 1 job, {best[2]:.2f} s on 2 jobs ({best[1] / best[2]:.2f}x)")

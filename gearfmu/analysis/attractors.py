@@ -210,6 +210,38 @@ def _flank_tasks(groups: list[dict[str, Any]], params: Mapping[str, float], reco
                                                                  max(g["period"], record)) for g in groups]
 
 
+@dataclass(frozen=True)
+class RowAttractorsTask:
+    """The attractors at one value of a census: its runs grouped (:func:`identify`), each re-simulated for its flanks.
+
+    A task of the grid engine: the rows of a census are grouped side by side.
+    """
+
+    points: np.ndarray
+    motion: np.ndarray
+    period: np.ndarray
+    lambda_max: np.ndarray
+    params: dict[str, float]
+    record: int
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Group the runs and re-simulate each attractor on ``fmu``; return the labels, groups and flanks (JSON)."""
+        labels, groups = identify(self.points, self.motion, self.period, self.lambda_max)
+        flanks = [t(fmu) if t is not None else "" for t in _flank_tasks(groups, self.params, self.record)]
+        return json.dumps({"labels": labels.tolist(), "flanks": flanks,
+                           "groups": [{"motion": g["motion"], "period": g["period"], "lambda_max": g["lambda_max"],
+                                       "count": g["count"], "points": Trace({"points": g["points"]}).to_text()}
+                                      for g in groups]})
+
+
+def _row_attractors(text: str) -> tuple[np.ndarray, list[dict[str, Any]], list[str]]:
+    """Return what a :class:`RowAttractorsTask` found: labels, groups, flanks."""
+    r = json.loads(text)
+    groups = [{**{k: v for k, v in g.items() if k != "points"},
+               "points": Trace.from_text(g["points"]).columns["points"]} for g in r["groups"]]
+    return np.array(r["labels"], dtype=np.int64), groups, list(r["flanks"])
+
+
 def _resimulate(rows: Sequence[list[FlanksTask | None]], path: Path, ex: Execution) -> list[list[str]]:
     """Run every attractor's re-simulation on the engine; return each row's flanks in order."""
     flat = [t for row in rows for t in row if t is not None]
@@ -760,13 +792,16 @@ def _census(param: str, values: Sequence[float], params: Mapping[str, float] | N
     labels = np.zeros((n, S), dtype=np.int64)
     next_id = 0
     prev: list[Attractor] = []
-    found = [identify(section[i], res.motion[i], res.period[i], res.lambda_max[i]) for i in range(n)]
     base = res.metadata.get("parameters") or {}
-    flanks = _resimulate([_flank_tasks(groups, {**base, param: float(res.values[i])}, st.record)
-                          for i, (_, groups) in enumerate(found)], path, ex)
+    tasks = [RowAttractorsTask(section[i], res.motion[i], res.period[i], res.lambda_max[i],
+                               {**base, param: float(res.values[i])}, st.record) for i in range(n)]
+    done = run_tasks("attractors", tasks, fmu=path, execution=ex, metadata={"analysis": "attractors"})
     first = load_model(path).roles.state[0]
-    for i, (lab, groups) in enumerate(found):
-        attrs = _attractors(groups, S, first, flanks[i])
+    for i, r in enumerate(done):
+        if not r.ok:
+            raise FMUError(f"the attractors at {param} = {res.values[i]:g} could not be re-simulated: {r.message}")
+        lab, groups, flanks = _row_attractors(r.text)
+        attrs = _attractors(groups, S, first, flanks)
         ids, next_id = _match(prev, groups, next_id)
         for a, gid in zip(attrs, ids, strict=True):
             a.id = gid

@@ -243,9 +243,10 @@ class Field:
 class Worker(Protocol):
     """What the engine runs at each grid point (a picklable object: it travels to the worker processes).
 
-    Two optional attributes: ``own`` (names of axes the worker reads itself, not model variables: an index
-    into its tasks, :mod:`gearfmu.analysis.grids.tasks`) and ``points_per_chunk`` (instead of
-    :func:`chunk_size`, for points that are long pieces of work).
+    Optional: ``own`` (names of axes the worker reads itself, not model variables: an index into its tasks,
+    :mod:`gearfmu.analysis.grids.tasks`), ``points_per_chunk`` (instead of :func:`chunk_size`, for points that are
+    long pieces of work) and ``chunk_settings(settings, values)`` (the part of the settings one chunk's points
+    need: a chunk then carries only its own tasks to its worker).
 
     Parameters
     ----------
@@ -485,7 +486,8 @@ def _chunks(grid: Grid, worker: Any, params: dict[str, float], initial: tuple[st
         prev = None
         for c0 in range(0, len(last), size):
             vals = tuple(tuple(v) for v in last.values[c0:c0 + size].tolist())
-            chunks.append(Chunk(len(chunks), last.names, vals, fixed, worker, settings, fields, grid.follow,
+            own = worker.chunk_settings(settings, vals) if hasattr(worker, "chunk_settings") else settings
+            chunks.append(Chunk(len(chunks), last.names, vals, fixed, worker, own, fields, grid.follow,
                                 prev if grid.follow else None, first if prev is None else None,
                                 (*slot, c0)))
             prev = len(chunks) - 1

@@ -91,7 +91,24 @@ class Tasks:
         """
         return {}
 
-    def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Sequence[Task]
+    def chunk_settings(self, settings: Sequence[Task], values: Sequence[Sequence[float]]) -> dict[int, Task]:
+        """Return the tasks of one chunk (by index), so that a chunk carries only its own to the worker.
+
+        Parameters
+        ----------
+        settings : sequence of Task
+            Every task.
+        values : sequence of (float,)
+            The chunk's task indices.
+
+        Returns
+        -------
+        dict
+            Index → task.
+        """
+        return {int(v[0]): settings[int(v[0])] for v in values}
+
+    def __call__(self, fmu: GearFMU, params: dict[str, float], settings: Mapping[int, Task]
                  ) -> tuple[Mapping[str, Any], None]:
         """Run task ``params["task"]`` of ``settings``.
 
@@ -101,8 +118,8 @@ class Tasks:
             The worker's instance.
         params : dict
             The point: its ``task`` index (the model's values are the task's own business).
-        settings : sequence of Task
-            The tasks.
+        settings : mapping
+            The chunk's tasks by index (:meth:`chunk_settings`).
 
         Returns
         -------
