@@ -20,7 +20,8 @@ from ...engine import Axis, Execution, Grid, run_grid
 from ...engine.grid import GridResult
 from ...engine.rundir import staged
 from ...engine.trace import form_of, npz_path, plain
-from ...fmi.fmu import FMULike, fmu_file, load_model
+from ...fmi.fmu import FMULike, GearFMU, fmu_file, load_model
+from ..grids.tasks import run_tasks
 from ..grids.workers import Classify
 from ..settings import Settings, split_options
 from .estimate import (
@@ -239,22 +240,18 @@ def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain:
         meth = np.full(shape, "", dtype="U24")
         base = dict(params or {})
         periods, runs, todo = 0.0, 0, []
-        for i, j in np.ndindex(shape):
-            if method == "sample":
+        cells = list(np.ndindex(shape))
+        tried = [] if method == "sample" else _boundary_cells(event, dists, base, cells, (px, xs), (py, ys), path, st,
+                                                             ex, check, seed, starts)
+        for (i, j), r in zip(cells, tried or [None] * len(cells), strict=True):
+            if r is None or "not_applicable" in r:
+                if r is not None and method == "boundary":
+                    raise NotApplicable(f"at {px} = {xs[j]:g}, {py} = {ys[i]:g}: {r['not_applicable']}")
                 todo.append((i, j))
                 continue
-            try:
-                r = boundary_with_check(event, dists, {**base, px: float(xs[j]), py: float(ys[i])}, path, st, check,
-                                        seed, starts)
-                p, per = r.estimate, r.periods
-                runs += r.runs
-            except NotApplicable as exc:
-                if method == "boundary":
-                    raise NotApplicable(f"at {px} = {xs[j]:g}, {py} = {ys[i]:g}: {exc}") from None
-                todo.append((i, j))
-                continue
-            est[i, j] = low[i, j] = high[i, j] = p
-            meth[i, j], periods = "boundary", periods + per
+            runs += r["runs"]
+            est[i, j] = low[i, j] = high[i, j] = r["estimate"]
+            meth[i, j], periods = "boundary", periods + r["periods"]
         if todo:
             r, per = _sampled_cells(event, dists, base, todo, xs, ys, px, py, est, low, high, meth, path=path, st=st,
                                     ex=ex, n=n or 64, seed=seed, sampler=sampler, replicates=replicates, starts=starts)
@@ -264,6 +261,44 @@ def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain:
         if ex.out is not None:
             res.save(ex.out_path)  # type: ignore[arg-type]
     return res
+
+
+@dataclass(frozen=True)
+class BoundaryCellTask:
+    """The boundary method with its check at one cell of a probability map (a task of the grid engine)."""
+
+    event: str
+    dists: dict[str, Any]
+    params: dict[str, float]
+    settings: Settings
+    check: int
+    seed: int
+    starts: str
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Run the method on ``fmu``; return its estimate, periods and runs, or why it does not apply (JSON)."""
+        try:
+            r = boundary_with_check(self.event, self.dists, self.params, fmu.path, self.settings, self.check,
+                                    self.seed, self.starts)
+        except NotApplicable as exc:
+            return json.dumps({"not_applicable": str(exc)})
+        return json.dumps({"estimate": r.estimate, "periods": r.periods, "runs": r.runs})
+
+
+def _boundary_cells(event: object, dists: dict, base: dict[str, float], cells: list[tuple[int, ...]],
+                    x: tuple[str, np.ndarray], y: tuple[str, np.ndarray], path: Path, st: Settings, ex: Execution,
+                    check: int, seed: int, starts: str) -> list[dict[str, Any]]:
+    """Return the boundary method at every cell, side by side on the engine (here for a callable event)."""
+    (px, xs), (py, ys) = x, y
+    tasks = [BoundaryCellTask(event, dists, {**base, px: float(xs[j]), py: float(ys[i])}, st, check, seed, starts)
+             for i, j in cells]  # type: ignore[arg-type]
+    if not isinstance(event, str):  # a callable need not travel to another process: one cell after the other
+        with GearFMU(path) as g:
+            return [json.loads(t(g)) for t in tasks]
+    out = []
+    for r in run_tasks("boundary", tasks, fmu=path, execution=ex, metadata={"analysis": "probability map"}):
+        out.append(json.loads(r.text) if r.ok else {"not_applicable": f"the FMU refused it: {r.message}"})
+    return out
 
 
 def _sampled_cells(event: object, dists: dict, base: dict[str, float], cells: list[tuple[int, int]],
