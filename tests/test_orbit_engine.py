@@ -106,3 +106,14 @@ def test_a_regimes_run_killed_with_sigkill_resumes_to_the_same_bytes(tmp_path):
     assert done >= 4 and _pieces(out) > done
     for name in ("regimes.npz", "curves.npz", "curves.csv"):
         assert (out / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
+
+
+def test_doubled_branches_continued_on_the_engine_are_the_same_branches():
+    here = continuation("s", 0.1, 0.8, {"dT": 50.0}, switch=True)
+    engine = continuation("s", 0.1, 0.8, {"dT": 50.0}, switch=True, execution=Execution(jobs=2, progress=False))
+    assert len(here.children) == len(engine.children) == 1
+    for a, b in zip(here.children, engine.children, strict=True):
+        for name in ("values", "points", "multipliers", "stable", "extremes"):
+            np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+        assert [(f.kind, f.value) for f in a.bifurcations] == [(f.kind, f.value) for f in b.bifurcations]
+        assert (a.stopped, a.period, a.params) == (b.stopped, b.period, b.params)

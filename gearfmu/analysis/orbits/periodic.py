@@ -32,11 +32,13 @@ from typing import Any
 
 import numpy as np
 
+from ...engine.execution import Execution
 from ...engine.grid import model_record
 from ...engine.trace import Trace, form_of, npz_path, plain
 from ...files import csv_number
 from ...fmi.fmu import FMUError, FMULike, GearFMU, instance
 from ..continuation.core import Rules, locate, tangent, walk
+from ..grids.tasks import run_tasks
 from ..runs.contact import Contact, trace_contact
 from ..runs.record import flank_name
 
@@ -944,8 +946,8 @@ def _record(branch: dict[str, list], pt: _BranchPoint, sh: Shooter, param: str) 
 def continuation(param: str, start: float, stop: float, params: Mapping[str, float] | None = None,
                  period: int = 1, guess: object = None, step: float | None = None, max_points: int = 2000,
                  switch: bool = False, out: str | Path | None = None, *, fmu: FMULike = None,
-                 tol: float = 1e-10, max_step: float | None = None, options: ContinuationOptions | None = None
-                 ) -> Branch:
+                 tol: float = 1e-10, max_step: float | None = None, options: ContinuationOptions | None = None,
+                 execution: Execution | None = None) -> Branch:
     r"""Continue a periodic orbit in ``param`` from ``start`` to ``stop`` (pseudo-arclength, passes folds).
 
     Method: predictor along the branch's tangent (the null vector of [M − I, ∂P/∂p], M the FMU's
@@ -985,6 +987,9 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
     options : ContinuationOptions, optional
         Step control, size and tolerances in one object; given, it replaces ``step``, ``max_step``,
         ``max_points`` and ``tol``.
+    execution : Execution, optional
+        With ``switch``: continue the doubled branches side by side on the grid engine (``jobs``, ``scheduler``)
+        once the branch is done. Default: one after the other in this process. The branches are the same.
 
     Returns
     -------
@@ -1000,7 +1005,7 @@ def continuation(param: str, start: float, stop: float, params: Mapping[str, flo
     opts = options if options is not None else ContinuationOptions(step=step, max_step=max_step,
                                                                    max_points=max_points, tol=tol)
     with instance(fmu) as g:
-        branch = _continue(g, param, float(start), float(stop), params, period, guess, switch, opts)
+        branch = _continue(g, param, float(start), float(stop), params, period, guess, switch, opts, execution)
         branch.metadata = {"model": model_record(g.model), "options": dataclasses.asdict(opts)}
     if out is not None:
         save_branch(branch, out)
@@ -1024,15 +1029,46 @@ class _Run:
     options: ContinuationOptions
 
 
-def _handle_bifurcations(run: _Run, found: list[Bifurcation], bifs: list[Bifurcation], children: list[Branch]) -> None:
+def _handle_bifurcations(run: _Run, found: list[Bifurcation], bifs: list[Bifurcation], doubled: list[Bifurcation]
+                         ) -> None:
     for f in found:
         if not run.lo - 1e-9 <= f.value <= run.hi + 1e-9:
             continue
         bifs.append(f)
         if run.switch and f.kind == "period-doubling":
-            child = _switch(run.g, run.sh, run.param, f, run.stop, run.base, run.sh.n, run.options)
-            if child is not None:
-                children.append(child)
+            doubled.append(f)  # its doubled branch is continued once this branch is done
+
+
+@dataclass(frozen=True)
+class SwitchTask:
+    """The doubled branch born at a period doubling, continued to ``stop`` (a task of the grid engine)."""
+
+    param: str
+    f: Bifurcation
+    stop: float
+    base: dict[str, float]
+    period: int
+    options: ContinuationOptions
+
+    def __call__(self, fmu: GearFMU) -> str:
+        """Continue the doubled branch on ``fmu``; return it as text (``""`` where it could not be started)."""
+        child = _switch(fmu, Shooter(fmu, self.base, self.period), self.param, self.f, self.stop, self.base,
+                        self.period, self.options)
+        return "" if child is None else child.trace().to_text()
+
+
+def _children(run: _Run, doubled: list[Bifurcation], execution: Execution | None) -> list[Branch]:
+    """Return the doubled branches of the period doublings met: one after the other, or side by side on the engine."""
+    if execution is None:
+        return [c for f in doubled
+                if (c := _switch(run.g, run.sh, run.param, f, run.stop, run.base, run.sh.n, run.options)) is not None]
+    tasks = [SwitchTask(run.param, f, run.stop, run.base, run.sh.n, run.options) for f in doubled]
+    texts = []
+    for r in run_tasks("branches", tasks, fmu=run.g.path, execution=execution, metadata={"analysis": "continue"}):
+        if not r.ok:
+            raise OrbitError(f"the FMU refused a doubled branch: {r.message}")
+        texts.append(r.text)
+    return [Branch.from_trace(Trace.from_text(t)) for t in texts if t]
 
 
 @dataclass
@@ -1042,7 +1078,7 @@ class _BranchWalker:
     run: _Run
     rec: dict[str, list]
     bifs: list[Bifurcation] = field(default_factory=list)
-    children: list[Branch] = field(default_factory=list)
+    doubled: list[Bifurcation] = field(default_factory=list)
 
     def before(self, a: _BranchPoint) -> None:
         """Nothing to prepare."""
@@ -1057,7 +1093,7 @@ class _BranchWalker:
         run = self.run
         found = _bifurcations(run.c, run.rules, a, ta, b, ds)
         turned = _turned(run.c, a, ta, b, tb)
-        _handle_bifurcations(run, found + ([turned] if turned is not None else []), self.bifs, self.children)
+        _handle_bifurcations(run, found + ([turned] if turned is not None else []), self.bifs, self.doubled)
         _record(self.rec, b, run.sh, run.param)
         if not (run.lo - 1e-12 <= b.p <= run.hi + 1e-12):
             return [b], "end of range"
@@ -1070,7 +1106,7 @@ class _BranchWalker:
 
 
 def _continue(g: GearFMU, param: str, start: float, stop: float, params: Mapping[str, float] | None, period: int,
-              guess: object, switch: bool, opts: ContinuationOptions) -> Branch:
+              guess: object, switch: bool, opts: ContinuationOptions, execution: Execution | None = None) -> Branch:
     base = dict(params or {})
     base[param] = start
     orbit = periodic_orbit(base, period, guess, opts.tol, fmu=g)
@@ -1087,10 +1123,11 @@ def _continue(g: GearFMU, param: str, start: float, stop: float, params: Mapping
     _record(rec, a, sh, param)
     w = _BranchWalker(run, rec)
     stopped = walk(c, w, a, t, ds, ds_max, rules, opts.max_points).stopped
+    children = _children(run, w.doubled, execution) if w.doubled else []
     mult = np.array(rec["multipliers"])
     return Branch(param, period, np.array(rec["values"]), np.array(rec["points"]), mult,
                   np.all(np.abs(mult) < 1.0, axis=1), np.array(rec["impacts"]), np.array(rec["extremes"]),
-                  w.bifs, w.children, sh.params, stopped)
+                  w.bifs, children, sh.params, stopped)
 
 
 def _switch(g: GearFMU, sh: Shooter, param: str, f: Bifurcation, stop: float, base: dict[str, float],
