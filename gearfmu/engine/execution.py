@@ -352,6 +352,7 @@ def kept(execution: Execution) -> Iterator[Execution]:
         yield execution
         return
     ex = make_executor(execution.jobs, execution.scheduler, 1 << 30)
+    ex.phases = {}  # phase name -> how many of that name have run (gearfmu.analysis.grids.tasks.phase_name)
     finished = False
     try:
         yield replace(execution, executor=ex)

@@ -5,7 +5,7 @@ curves; a census's attractor re-simulations) hands them to :func:`run_tasks` as 
 small picklable objects whose call runs the piece on a worker's FMU instance and returns its result as text
 (JSON, or :meth:`gearfmu.engine.trace.Trace.to_text` for arrays, bit for bit). The engine runs them like the
 points of a grid, along an axis of task indices that the worker reads itself: on every local core or a Dask
-cluster, each finished piece on disk at once (``out/chunks/<phase>/``), an interrupted run resumed without
+cluster, each finished piece on disk at once (``out/chunks/<phase>-<k>/``), an interrupted run resumed without
 recomputing a finished piece, a piece the FMU refuses recorded with its message. The result does not depend on
 the executor: a task computes the same text wherever it runs.
 """
@@ -23,7 +23,7 @@ from ...engine.grid import Axis, Field, Grid, run_grid
 from ...fmi.fmu import FMULike, GearFMU
 from ...fmi.model import Model
 
-__all__ = ["TASK", "Task", "TaskResult", "Tasks", "run_tasks"]
+__all__ = ["TASK", "Task", "TaskResult", "Tasks", "digest", "phase_name", "run_tasks"]
 
 #: The axis of task indices (read by the worker itself, not a model variable).
 TASK = "task"
@@ -152,22 +152,47 @@ class TaskResult:
         return not self.message
 
 
-def phase_name(name: str, tasks: Sequence[Task]) -> str:
-    """Return the folder of a phase: its name and a digest of its tasks (another phase's chunks are never read).
+def digest(tasks: Sequence[Task]) -> str:
+    """Return a digest of a phase's tasks (recorded in its ``run.json``: a resume never reads another phase's chunks).
 
     Parameters
     ----------
-    name : str
-        The phase (``"grid"``, ``"lines"``, ...).
     tasks : sequence of Task
-        Its tasks.
+        The tasks.
 
     Returns
     -------
     str
-        E.g. ``"lines-3f2a9c01d4e5b6a7"``.
+        32 hex digits.
     """
-    return f"{name}-{hashlib.sha256(pickle.dumps(list(tasks), protocol=4)).hexdigest()[:16]}"
+    return hashlib.sha256(pickle.dumps(list(tasks), protocol=4)).hexdigest()[:32]
+
+
+def phase_name(name: str, execution: Execution | None) -> str:
+    """Return the folder of the next phase called ``name`` of an analysis: ``name-k``, its k-th such phase.
+
+    The count is kept on the executor the analysis keeps open (:func:`gearfmu.engine.execution.kept`), so that the
+    phases of a run are numbered in the order they run, the same order in a resumed run.
+
+    Parameters
+    ----------
+    name : str
+        The phase (``"rows"``, ``"walks"``, ...).
+    execution : Execution, optional
+        The analysis's execution.
+
+    Returns
+    -------
+    str
+        E.g. ``"walks-3"``.
+    """
+    held = execution.executor if execution is not None else None
+    phases = getattr(held, "phases", None)
+    if phases is None:
+        return f"{name}-0"
+    k = phases.get(name, 0)
+    phases[name] = k + 1
+    return f"{name}-{k}"
 
 
 def run_tasks(name: str, tasks: Sequence[Task], *, fmu: FMULike = None, execution: Execution | None = None,
@@ -178,8 +203,8 @@ def run_tasks(name: str, tasks: Sequence[Task], *, fmu: FMULike = None, executio
     Parameters
     ----------
     name : str
-        The phase; with ``execution.out`` its chunks go to ``out/chunks/<name>-<digest>/`` (the analysis has
-        set ``out`` up: :func:`gearfmu.engine.rundir.staged`).
+        The phase; with ``execution.out`` its chunks go to ``out/chunks/<name>-<k>/`` (the analysis's k-th phase
+        of that name, :func:`phase_name`; the analysis has set ``out`` up: :func:`gearfmu.engine.rundir.staged`).
     tasks : sequence of Task
         The pieces.
     fmu : model name, FMU path or GearFMU, optional
@@ -200,5 +225,5 @@ def run_tasks(name: str, tasks: Sequence[Task], *, fmu: FMULike = None, executio
         return []
     grid = Grid((Axis.of(TASK, range(len(tasks))),))
     res = run_grid(grid, Tasks(), {}, fmu=fmu, settings=tuple(tasks), execution=execution, metadata=metadata,
-                   config=dict(config or {}), part=phase_name(name, tasks))
+                   config={**(config or {}), "tasks": digest(tasks)}, part=phase_name(name, execution))
     return [TaskResult(str(t), str(m)) for t, m in zip(res.fields["result"], res.message, strict=True)]

@@ -702,7 +702,7 @@ def regimes(p1: str, range1: tuple[float, float], p2: str, range2: tuple[float, 
     execution : Execution, optional
         Where the phases run (default: every local core) — the orbit grid's rows, the seed lines, the cells'
         lines and the two directions of every curve, each phase side by side on the grid engine — and, with
-        ``execution.out``, the run directory: every finished piece in ``out/chunks/<phase>-<digest>/``,
+        ``execution.out``, the run directory: every finished piece in ``out/chunks/<phase>-<k>/``,
         ``resume=True`` finishes an interrupted run (byte-identical to an uninterrupted one), the result files
         written there at the end. The result is the same for any execution.
 
