@@ -1,7 +1,8 @@
 """The registry of bifurcation kinds: the CLI's choices, the figures' colours and legends, boundary's refusals.
 
 A kind registered here (a dummy condition, no defining system) is a choice of ``gearfmu boundary`` and draws with
-its own colour and legend, with no other file edited; ``boundary`` refuses to follow it and says why.
+its own colour and legend, with no other file edited; ``boundary`` refuses to follow it and says why. A kind
+registered with a test function and a condition is located on branches and followed in two parameters.
 """
 
 import matplotlib.colors
@@ -56,3 +57,24 @@ def test_a_kind_may_not_claim_another_kinds_test():
     with pytest.raises(ValueError, match="the test 'fold' belongs to kind 'fold'"):
         kinds.register(kinds.Kind("second fold", "fold again", {"fold": "C5"}))
     assert "second fold" not in kinds.KINDS
+
+
+def _largest_at(M):  # noqa: N803
+    return float(np.max(np.abs(np.linalg.eigvals(M)))) - 0.9
+
+
+#: A kind whose registry entry is all there is: its test function (located on every branch) and its condition
+#: (followed in two parameters): the largest multiplier's modulus at 0.9.
+AT = kinds.Kind("mu-0.9", "largest multiplier 0.9", {"mu-0.9": "C8"}, test=_largest_at, condition=_largest_at)
+
+
+def test_a_kind_with_a_test_and_a_condition_is_located_and_followed_with_no_other_edit(monkeypatch):
+    monkeypatch.setitem(kinds.KINDS, AT.name, AT)
+    assert "mu-0.9" in _boundary_choices()
+    br = gearfmu.continuation("s", 0.1, 0.8, {"dT": 50.0})
+    found = [f for f in br.bifurcations if f.kind == "mu-0.9"]
+    assert found and abs(float(np.max(np.abs(found[0].multipliers))) - 0.9) < 1e-8
+    c = gearfmu.boundary("mu-0.9", "s", "dT", found[0], {}, bounds=((0.1, 0.8), (30.0, 80.0)),
+                         options=gearfmu.ContinuationOptions(max_points=25, tol=1e-11))
+    assert c.kind == "mu-0.9" and c.label == "largest multiplier 0.9, P1" and len(c) > 10
+    np.testing.assert_allclose(np.max(np.abs(c.multipliers), axis=1), 0.9, atol=1e-8)

@@ -18,7 +18,8 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 
 from gearfmu.analysis.orbits.boundaries import boundary
-from gearfmu.analysis.orbits.periodic import continuation, neimark_sacker_condition, second_compound
+from gearfmu.analysis.orbits.kinds import neimark_sacker_condition, second_compound
+from gearfmu.analysis.orbits.periodic import continuation
 
 EPS, OMEGA = 0.3, 1.3
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...fmi.model import MESH
+from .kinds import condition_of, registry_tests
 from .periodic import (
     GRAZING_TESTS,
     Bifurcation,
@@ -24,12 +25,11 @@ from .periodic import (
     Shooter,
     grazing_tests,
     multiplier_tests,
-    neimark_sacker_condition,
     shifted_det,
 )
 
-__all__ = ["CONDITIONS", "DEFINED", "GROWTH_TESTS", "SIGN", "Augmented", "Evaluation", "LinearLimit", "growth_seeds",
-           "growth_start"]
+__all__ = ["GROWTH_TESTS", "SIGN", "WRITTEN", "Augmented", "Evaluation", "LinearLimit", "growth_seeds",
+           "growth_start", "is_defined"]
 
 #: The conditions of a ``growth`` curve: the linear both-flank system's multiplier at +1 (its harmonic
 #: parametric-resonance tongue) or at −1 (its subharmonic tongue).
@@ -38,9 +38,23 @@ GROWTH_TESTS = {"growth": -1.0, "growth subharmonic": 1.0}
 SIGN = {"period-doubling": 1.0, "fold": -1.0, **GROWTH_TESTS}
 #: The kinds (:mod:`gearfmu.analysis.orbits.kinds`) whose defining system is written here: a multiplier at −1 or
 #: +1 (:class:`Augmented`), a grazing condition (:class:`Augmented`), a growth tongue (:class:`LinearLimit`).
-DEFINED = ("period-doubling", "fold", "grazing", "growth", "neimark-sacker")
-#: The conditions written as a function of the monodromy matrix alone (no bordering).
-CONDITIONS = {"neimark-sacker": neimark_sacker_condition}
+WRITTEN = ("period-doubling", "fold", "grazing", "growth")
+
+
+def is_defined(kind: str) -> bool:
+    """Return whether a kind's curve has a defining system: written here, or its registered condition.
+
+    Parameters
+    ----------
+    kind : str
+        The kind (:mod:`gearfmu.analysis.orbits.kinds`).
+
+    Returns
+    -------
+    bool
+        True where :func:`gearfmu.analysis.orbits.boundaries.boundary` can set up its curve.
+    """
+    return kind in WRITTEN or condition_of(kind) is not None
 
 
 
@@ -85,7 +99,7 @@ class Evaluation:
         dict
             Test name → value (a sign change between two points brackets a special point).
         """
-        return {**multiplier_tests(self.M), **grazing_tests(self.lo, self.hi, self.b)}
+        return {**multiplier_tests(self.M), **registry_tests(self.M), **grazing_tests(self.lo, self.hi, self.b)}
 
     def multipliers(self) -> np.ndarray:
         """Return the Floquet multipliers here, largest modulus first.
@@ -133,9 +147,9 @@ class Augmented:
         for n in names:
             if n not in sh.params:
                 raise KeyError(f"{n!r} is not a parameter of {sh.model.name}")
-        if test not in SIGN and test not in GRAZING_TESTS and test not in CONDITIONS:
-            raise ValueError(f"unknown condition {test!r}: use period-doubling, fold, {', '.join(CONDITIONS)} or one "
-                             f"of {list(GRAZING_TESTS)}")
+        if test not in SIGN and test not in GRAZING_TESTS and condition_of(test) is None:
+            raise ValueError(f"unknown condition {test!r}: use period-doubling, fold, a kind with a registered "
+                             f"condition or one of {list(GRAZING_TESTS)}")
         self.sh, self.names, self.test = sh, tuple(names), test
         self.lo = np.array([float(b[0]) for b in box])
         self.span = np.array([float(b[1]) - float(b[0]) for b in box])
@@ -222,8 +236,9 @@ class Augmented:
         """
         if self.test in GRAZING_TESTS:
             return GRAZING_TESTS[self.test].value(lo, hi, b)
-        if self.test in CONDITIONS:
-            return CONDITIONS[self.test](M)
+        registered = condition_of(self.test)
+        if registered is not None:
+            return float(registered(M))
         if self.border is None:
             self.set_border(M)
         return _bordered(M, SIGN[self.test], self.border)  # type: ignore[arg-type]

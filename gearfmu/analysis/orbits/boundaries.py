@@ -65,12 +65,12 @@ from ..continuation.core import Rules, locate, tangent, walk
 from ..grids.tasks import run_tasks
 from ..settings import Settings
 from .augmented import (
-    DEFINED,
     SIGN,
     Augmented,
     Evaluation,
     LinearLimit,
     growth_start,
+    is_defined,
 )
 from .grazing import GrazingScaling, grazing_scaling
 from .kinds import KINDS, boundary_kinds
@@ -647,7 +647,7 @@ def _check_request(kind: str, p1: str, p2: str, grazing: str | None, bounds: Seq
         raise ValueError(f"unknown kind {kind!r}: use one of {', '.join(boundary_kinds())}")
     if not KINDS[kind].followed:
         raise ValueError(KINDS[kind].refusal)
-    if kind not in DEFINED:
+    if not is_defined(kind):
         raise ValueError(f"{kind}: no defining system is written for it (gearfmu.analysis.orbits.augmented), so "
                          "its curves cannot be followed yet")
     if grazing is not None and grazing not in GRAZING_TESTS:

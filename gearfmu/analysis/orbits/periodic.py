@@ -41,11 +41,11 @@ from ..continuation.core import Rules, locate, tangent, walk
 from ..grids.tasks import run_tasks
 from ..runs.contact import Contact, trace_contact
 from ..runs.record import flank_name
+from .kinds import kind_of, registry_tests
 
 __all__ = ["GRAZING_TESTS", "Bifurcation", "Branch", "ContinuationOptions", "Orbit", "OrbitError", "Shooter",
            "continuation", "flanks_touched", "grazing_distance", "grazing_tests", "load_bifurcations",
-           "multiplier_tests", "neimark_sacker_condition", "neimark_sacker_test", "periodic_orbit", "save_branch",
-           "second_compound", "shifted_det"]
+           "multiplier_tests", "periodic_orbit", "save_branch", "shifted_det"]
 
 
 class OrbitError(RuntimeError):
@@ -332,64 +332,6 @@ def multiplier_tests(M: np.ndarray) -> dict[str, float]:  # noqa: N803
         ``"period-doubling"`` → det(M + I), ``"fold"`` → det(M − I): a sign change brackets the crossing.
     """
     return {"period-doubling": shifted_det(M, 1.0), "fold": shifted_det(M, -1.0)}
-
-
-def second_compound(M: np.ndarray) -> np.ndarray:  # noqa: N803
-    """Return the second compound matrix of M: its eigenvalues are the products μ_i μ_j (i < j) of M's.
-
-    Parameters
-    ----------
-    M : ndarray, shape (d, d)
-        A matrix.
-
-    Returns
-    -------
-    ndarray, shape (d(d − 1)/2, d(d − 1)/2)
-        The 2 × 2 minors of M, rows and columns by the pairs (i < j) in lexicographic order.
-    """
-    pairs = [(i, j) for i in range(len(M)) for j in range(i + 1, len(M))]
-    return np.array([[M[i, k] * M[j, m] - M[i, m] * M[j, k] for k, m in pairs] for i, j in pairs])
-
-
-def neimark_sacker_condition(M: np.ndarray) -> float:  # noqa: N803
-    """Return det(M⊙M − I), M⊙M the second compound: zero where two multipliers have μ_i μ_j = 1.
-
-    On a complex pair that is its modulus 1, a Neimark–Sacker point (for d = 2 the condition is det M − 1); a
-    real pair with μ_i μ_j = 1 (a neutral saddle) is zero too and is no bifurcation: the curve it follows is
-    the Neimark–Sacker curve only where the pair is complex.
-
-    Parameters
-    ----------
-    M : ndarray, shape (d, d)
-        A monodromy matrix (d ≥ 2).
-
-    Returns
-    -------
-    float
-        The determinant.
-    """
-    C = second_compound(M)
-    return float(np.linalg.det(C - np.eye(len(C))))
-
-
-def neimark_sacker_test(M: np.ndarray) -> float:  # noqa: N803
-    """Return the largest modulus of a complex multiplier, less 1 (NaN while every multiplier is real).
-
-    A sign change along a branch is a complex pair crossing the unit circle (a Neimark–Sacker bifurcation).
-
-    Parameters
-    ----------
-    M : ndarray, shape (d, d)
-        A monodromy matrix.
-
-    Returns
-    -------
-    float
-        The modulus of the largest complex multiplier less 1, or NaN.
-    """
-    mu = np.linalg.eigvals(M)
-    pair = np.abs(mu.imag) > 1e-12
-    return float(np.max(np.abs(mu[pair])) - 1.0) if np.any(pair) else math.nan
 
 
 def grazing_tests(lo: float, hi: float, b: float) -> dict[str, float]:
@@ -792,8 +734,7 @@ class _BranchPoint:
         return float(self.y[-1])
 
     def tests(self) -> dict[str, float]:
-        return {**multiplier_tests(self.M), "neimark-sacker": neimark_sacker_test(self.M),
-                **grazing_tests(self.lo, self.hi, self.b)}
+        return {**multiplier_tests(self.M), **registry_tests(self.M), **grazing_tests(self.lo, self.hi, self.b)}
 
 
 class OrbitProblem:
@@ -916,7 +857,7 @@ def _bifurcations(c: OrbitProblem, rules: Rules, a: _BranchPoint, ta: np.ndarray
             continue
         pt = locate(c, a, ta, sigma, key, va, vb, rules)[0]
         mu = np.linalg.eigvals(pt.M).astype(complex)
-        kind = "grazing" if key.startswith("grazing") else key
+        kind = kind_of(key)
         detail = ""
         if kind == "grazing":
             before, after = flanks_touched(a.lo, a.hi, a.b), flanks_touched(b.lo, b.hi, b.b)

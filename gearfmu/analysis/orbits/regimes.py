@@ -9,7 +9,8 @@ continued cell by cell over a grid):
 - ``"single flank"``: stable, permanent drive-flank contact;
 - ``"loss of contact"``: stable, the teeth separate and meet the drive flank again (rattle);
 - ``"both flanks"``: stable, drive- and back-flank contacts (double-flank impacts);
-- ``"unstable: period doubling"`` / ``"unstable: fold"``: a multiplier beyond −1 / +1;
+- ``"unstable: period doubling"`` / ``"unstable: fold"`` / ``"unstable: Neimark-Sacker"``: a multiplier beyond −1 /
+  +1, a complex pair outside the unit circle;
 - ``"no orbit"``: Newton found none by continuation from the neighbouring cells.
 
 Besides the seed lines, every change of the orbit's state between neighbouring grid cells that no curve
@@ -69,6 +70,7 @@ __all__ = ["OrbitRegions", "PairCheck", "Regimes", "compare_map", "load_orbit_re
            "orbit_regions", "orbit_state", "regimes", "save_regimes", "state_is_event"]
 
 UNSTABLE_PD, UNSTABLE_FOLD, NO_ORBIT = "unstable: period doubling", "unstable: fold", "no orbit"
+UNSTABLE_NS = "unstable: Neimark-Sacker"
 
 
 def orbit_state(o: Orbit | None) -> str:
@@ -88,6 +90,8 @@ def orbit_state(o: Orbit | None) -> str:
         return NO_ORBIT
     mu = o.multipliers[int(np.argmax(np.abs(o.multipliers)))]
     if abs(mu) >= 1.0:
+        if abs(mu.imag) > 1e-12:  # a complex pair outside the circle
+            return UNSTABLE_NS
         return UNSTABLE_PD if mu.real < 0 else UNSTABLE_FOLD
     lo, hi = o.extremes
     return flank_class(lo, hi, o.clearance)
@@ -654,7 +658,7 @@ def _map_coexist(grid: OrbitRegions, overlay: MapResult) -> np.ndarray:
     ix = np.abs(grid.xvalues[None, :] - ox[:, None]).argmin(axis=1)
     iy = np.abs(grid.yvalues[None, :] - oy[:, None]).argmin(axis=1)
     lab = grid.labels[np.ix_(iy, ix)]
-    stable = ~np.isin(lab, (UNSTABLE_PD, UNSTABLE_FOLD, NO_ORBIT))
+    stable = ~np.isin(lab, (UNSTABLE_PD, UNSTABLE_FOLD, UNSTABLE_NS, NO_ORBIT))
     other = period != 1
     if flanks is not None:
         other |= (flanks != lab) & (period == 1)

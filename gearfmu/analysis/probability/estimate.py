@@ -54,6 +54,7 @@ from ...fmi.model import Model
 from ...fmi.validation import check_result_size, grid_bytes
 from ..grids.workers import Classify
 from ..labels.settled import next_transient
+from ..orbits.kinds import toggles
 from ..orbits.periodic import ContinuationOptions, OrbitError, continuation, periodic_orbit
 from ..orbits.regimes import orbit_state, state_is_event
 from ..settings import Settings, split_options
@@ -608,8 +609,9 @@ def _excluded(res: Any, starts: str, labels: np.ndarray) -> tuple[dict[str, int]
 # ----------------------------------------------------------------------------------------------- boundary
 
 
-_TOGGLES = {"rattle": ("grazing free",), "double-flank": ("grazing back",), "not-period-1": ("period-doubling",
-                                                                                               "fold")}
+def _toggles() -> dict[str, tuple[str, ...]]:
+    """Return, per event the boundary method decides, the test functions that change it (the kinds' registry)."""
+    return toggles(EVENTS)
 
 
 def boundary_probability(event: object, dists: dict[str, Distribution], params: dict[str, float], fmu: FMULike
@@ -645,8 +647,8 @@ def boundary_probability(event: object, dists: dict[str, Distribution], params: 
     error : float
         The estimate's error.
     """
-    if not isinstance(event, str) or event not in _TOGGLES:
-        raise NotApplicable(f"the boundary method decides {', '.join(_TOGGLES)} from the period-1 orbit, not "
+    if not isinstance(event, str) or event not in _toggles():
+        raise NotApplicable(f"the boundary method decides {', '.join(_toggles())} from the period-1 orbit, not "
                             f"{event if isinstance(event, str) else 'a function of a run'}")
     if len(dists) == 2:
         return _two_inputs(event, dists, params, fmu)
@@ -660,7 +662,7 @@ def boundary_probability(event: object, dists: dict[str, Distribution], params: 
         first = periodic_orbit({**params, name: lo}, guess=br.points[0, 0], fmu=g)
         T = 2 * np.pi / float(g.model.resolve(params).get(g.model.roles.frequency, 1.0))
         periods = (g.integrated - t0) / T
-    cuts = sorted(f.value for f in br.bifurcations if f.test in _TOGGLES[event] and lo <= f.value <= hi)
+    cuts = sorted(f.value for f in br.bifurcations if f.test in _toggles()[event] and lo <= f.value <= hi)
     edges = [lo, *cuts, hi]
     on = state_is_event(event, orbit_state(first))
     parts, p = [], 0.0
@@ -677,7 +679,7 @@ def boundary_probability(event: object, dists: dict[str, Distribution], params: 
 
 def _two_inputs(event: str, dists: dict[str, Distribution], params: dict[str, float], fmu: FMULike) -> tuple:
     try:
-        p, err, curves, periods, sens, predict = boundary_probability_2d(event, _TOGGLES[event], dists, params, fmu)
+        p, err, curves, periods, sens, predict = boundary_probability_2d(event, _toggles()[event], dists, params, fmu)
     except NotDecided as exc:
         raise NotApplicable(str(exc)) from None
     cuts = [float(v) for c in curves for v in (c.p1[0], c.p2[0])]
