@@ -117,3 +117,15 @@ def test_doubled_branches_continued_on_the_engine_are_the_same_branches():
             np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
         assert [(f.kind, f.value) for f in a.bifurcations] == [(f.kind, f.value) for f in b.bifurcations]
         assert (a.stopped, a.period, a.params) == (b.stopped, b.period, b.params)
+
+
+def test_regimes_on_a_dask_cluster_are_the_same_as_on_one_job():
+    distributed = pytest.importorskip("distributed")
+    kw = dict(resolution=11, seeds=1)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cl, \
+            distributed.Client(cl) as client:
+        dask = regimes(*BOX, FIXED, execution=Execution(scheduler=client, progress=False), **kw)
+    one = regimes(*BOX, FIXED, execution=Execution(jobs=1, progress=False), **kw)
+    _same_curves(one.curves, dask.curves)
+    np.testing.assert_array_equal(one.regions.labels, dask.regions.labels)
+    np.testing.assert_array_equal(one.regions.points, dask.regions.points)
