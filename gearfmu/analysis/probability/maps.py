@@ -239,19 +239,10 @@ def probability_map(event: str | Callable[[Mapping[str, Any]], bool], uncertain:
         est, low, high = (np.full(shape, np.nan) for _ in range(3))
         meth = np.full(shape, "", dtype="U24")
         base = dict(params or {})
-        periods, runs, todo = 0.0, 0, []
         cells = list(np.ndindex(shape))
         tried = [] if method == "sample" else _boundary_cells(event, dists, base, cells, (px, xs), (py, ys), path, st,
                                                              ex, check, seed, starts)
-        for (i, j), r in zip(cells, tried or [None] * len(cells), strict=True):
-            if r is None or "not_applicable" in r:
-                if r is not None and method == "boundary":
-                    raise NotApplicable(f"at {px} = {xs[j]:g}, {py} = {ys[i]:g}: {r['not_applicable']}")
-                todo.append((i, j))
-                continue
-            runs += r["runs"]
-            est[i, j] = low[i, j] = high[i, j] = r["estimate"]
-            meth[i, j], periods = "boundary", periods + r["periods"]
+        runs, periods, todo = _put_boundary_cells(cells, tried, method, (px, xs), (py, ys), (est, low, high, meth))
         if todo:
             r, per = _sampled_cells(event, dists, base, todo, xs, ys, px, py, est, low, high, meth, path=path, st=st,
                                     ex=ex, n=n or 64, seed=seed, sampler=sampler, replicates=replicates, starts=starts)
@@ -299,6 +290,28 @@ def _boundary_cells(event: object, dists: dict, base: dict[str, float], cells: l
     for r in run_tasks("boundary", tasks, fmu=path, execution=ex, metadata={"analysis": "probability map"}):
         out.append(json.loads(r.text) if r.ok else {"not_applicable": f"the FMU refused it: {r.message}"})
     return out
+
+
+def _put_boundary_cells(cells: list[tuple[int, ...]], tried: list[dict[str, Any]], method: str,
+                        x: tuple[str, np.ndarray], y: tuple[str, np.ndarray], arrays: tuple[np.ndarray, ...]
+                        ) -> tuple[int, float, list[tuple[int, int]]]:
+    """Write the boundary method's cells into the map's arrays; return its runs, periods and the cells to sample.
+
+    With ``method="boundary"`` the first cell (in order) where it does not apply is refused.
+    """
+    (px, xs), (py, ys) = x, y
+    est, low, high, meth = arrays
+    runs, periods, todo = 0, 0.0, []
+    for (i, j), r in zip(cells, tried or [None] * len(cells), strict=True):
+        if r is None or "not_applicable" in r:
+            if r is not None and method == "boundary":
+                raise NotApplicable(f"at {px} = {xs[j]:g}, {py} = {ys[i]:g}: {r['not_applicable']}")
+            todo.append((i, j))
+            continue
+        runs += r["runs"]
+        est[i, j] = low[i, j] = high[i, j] = r["estimate"]
+        meth[i, j], periods = "boundary", periods + r["periods"]
+    return runs, periods, todo
 
 
 def _sampled_cells(event: object, dists: dict, base: dict[str, float], cells: list[tuple[int, int]],
