@@ -336,7 +336,8 @@ def make_executor(jobs: int | None, scheduler: Any, tasks: int) -> _Serial:
 def kept(execution: Execution) -> Iterator[Execution]:
     """Yield ``execution`` with one executor that every grid run under it uses (an analysis of many phases).
 
-    The local workers (and their FMU instances) then start once for the whole analysis, not once per phase.
+    The local workers (and their FMU instances) then start once for the whole analysis, not once per phase; there
+    are ``jobs`` of them, at most one per core.
 
     Parameters
     ----------
@@ -351,7 +352,10 @@ def kept(execution: Execution) -> Iterator[Execution]:
     if execution.executor is not None:
         yield execution
         return
-    ex = make_executor(execution.jobs, execution.scheduler, 1 << 30)
+    # one worker per core at most: the executor serves every phase, and a phase's tasks are CPU-bound (a pool of
+    # `jobs` workers would start that many processes, however large jobs is)
+    cores = os.cpu_count() or 1
+    ex = make_executor(None if execution.jobs is None else min(int(execution.jobs), cores), execution.scheduler, cores)
     ex.phases = {}  # phase name -> how many of that name have run (gearfmu.analysis.grids.tasks.phase_name)
     finished = False
     try:
