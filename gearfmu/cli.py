@@ -13,7 +13,7 @@ import sys
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import TYPE_CHECKING, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 if TYPE_CHECKING:  # the commands import the analyses they run lazily (a fast --help)
     from .analysis.grids.sweep import MapResult
@@ -202,7 +202,13 @@ def _write_time_history(res: Result, out: Path, args: argparse.Namespace) -> Pat
 def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256) -> None:
     from .analysis.settings import DEFAULT_SETTLE_CAP
 
-    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help="fixed parameter value (repeatable); with --gear also an operating quantity with its unit: "
+                        "speed, torque, dT, backlash, error (e.g. --set 'speed=300 rpm')")
+    p.add_argument("--gear", metavar="FILE", default=None,
+                   help="a gear file (gearfmu gear init FILE): its parameters at its operating point; --set and the "
+                        "axes then take speed, torque, dT, backlash and error with units, and files and figures "
+                        "are in rpm, N*m, K and um")
     p.add_argument("--transient", type=NONNEGATIVE, default=transient,
                    help=f"forcing periods discarded per run (default {transient})")
     p.add_argument("--record", type=POSITIVE, default=record,
@@ -279,12 +285,122 @@ def _parameters(args: argparse.Namespace, grid: dict[str, list[float]] | None = 
     """
     from .fmi.validation import check_values
 
-    params = parse_assignments(args.set)
+    gear = _gear(args)
+    if gear is not None:
+        raw = _raw_assignments(args.set)
+        params = gear.resolve(raw)
+        given = set(raw) | {gear.parameters().factors[q][0] for q in raw if q in _quantities()}
+        for name in grid or {}:
+            if name in given:
+                raise ValueError(f"{name} is swept and also fixed by --set: drop one of them")
+            params.pop(name, None)  # the gear's value at its operating point gives way to the axis
+    else:
+        params = parse_assignments(args.set)
     for name in grid or {}:
         if name in params:
             raise ValueError(f"{name} is swept and also fixed (--set {name}={params[name]:g}): drop one of them")
     check_values({**params, **(grid or {})}, initialize=not grid)
     return params
+
+
+def _raw_assignments(items: Sequence[str] | None) -> dict[str, str]:
+    """``NAME=VALUE`` strings as text (a gear's --set: the values may carry units)."""
+    out: dict[str, str] = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise argparse.ArgumentTypeError(f"--set expects NAME=VALUE, got {item!r}")
+        out[name.strip()] = value.strip()
+    return out
+
+
+def _gear(args: argparse.Namespace) -> Any:
+    """Return the --gear file's Gear (read once per command), or None."""
+    path = getattr(args, "gear", None)
+    if path is None:
+        return None
+    if getattr(args, "_gear", None) is None:
+        from .gear import load_gear
+
+        args._gear = load_gear(path)
+    return args._gear
+
+
+def _axis(args: argparse.Namespace, name: str, start: str, stop: str, num: int) -> tuple[str, Any, Any]:
+    """Return an axis of a sweep or map: (model parameter, its values, the engineering axis or None).
+
+    Without --gear, START and STOP are numbers of the parameter NAME. With --gear, NAME may be an operating quantity
+    (speed, torque, dT, backlash, error) and START, STOP quantities with units ("50rpm"); the values are then evenly
+    spaced in that quantity, mapped to its parameter (eq. 26).
+    """
+    from .analysis.grids.sweep import rounded_grid
+
+    gear = _gear(args)
+    if gear is None or name not in _quantities():
+        return name, rounded_grid(_finite(start), _finite(stop), num), None
+    from .gear.units import parse
+
+    from .gear.units import registry
+
+    kind, unit, _ = _quantities()[name]
+    lo, hi = parse(f"{name} start", start, kind), parse(f"{name} stop", stop, kind)
+    per = float(registry().Quantity(1.0, unit).to_base_units().magnitude)  # SI per display unit
+    si = rounded_grid(lo / per, hi / per, num) * per  # evenly spaced (and rounded) in the user's unit
+    param, values = gear.axis(name, si)
+    return param, values, _EngineeringAxis(name, unit, si, param, values)
+
+
+def _quantities() -> dict[str, tuple[str, str, str]]:
+    from .gear import QUANTITIES
+
+    return QUANTITIES
+
+
+class _EngineeringAxis:
+    """An axis in the user's unit beside the model parameter it maps to (files, figure labels)."""
+
+    def __init__(self, name: str, unit: str, si: Any, param: str, values: Any) -> None:
+        from .gear.units import registry
+
+        self.name, self.unit, self.param, self.values = name, unit, param, values
+        ureg = registry()
+        base = ureg.Quantity(1.0, unit).to_base_units()
+        self.shown = si / float(base.magnitude)  # SI -> the display unit (rpm: rad/s -> rev/min)
+
+    @property
+    def label(self) -> str:
+        """The figure label, e.g. 'speed (rpm)'."""
+        return f"{self.name} ({self.unit.replace('*', '·').replace('um', 'µm')})"
+
+    def columns(self) -> dict[str, Any]:
+        """Return the axis in the user's unit and the model's parameter, for the files."""
+        return {f"{self.name}_{self.unit.replace('*', '').replace('/', '_per_')}": self.shown, self.param: self.values}
+
+
+def _write_axes(out: Path, axes: Sequence[Any], gear: Any) -> None:
+    """DIR/axes.csv and axes.json: each axis in the user's unit beside the model parameter's values."""
+    import csv
+
+    from .files import atomic_write
+
+    shown = [a for a in axes if a is not None]
+    if not shown:
+        return
+    for k, a in enumerate(shown):
+        cols = a.columns()
+        name = "axes.csv" if len(shown) == 1 else f"axes_{'xy'[k]}.csv"
+
+        def write(tmp: Path, cols: dict[str, Any] = cols) -> None:
+            with tmp.open("w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(list(cols))
+                for row in zip(*cols.values(), strict=True):
+                    w.writerow([repr(float(v)) for v in row])
+
+        atomic_write(out / name, write)
+    _write_json(out / "gear.json", {"gear": gear.path, "axes": [
+        {"quantity": a.name, "unit": a.unit, "parameter": a.param, "values": [float(v) for v in a.shown],
+         "parameter_values": [float(v) for v in a.values]} for a in shown]})
 
 
 def _execution(args: argparse.Namespace) -> object:
@@ -346,15 +462,19 @@ def _report_invalid(count: int, message: str, total: int) -> None:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from .analysis.grids.sweep import rounded_grid, sweep
+    from .analysis.grids.sweep import sweep
     from .plots import bifurcation_figure
 
     _grid_size(args, args.num * (args.starts or 1), True, f"a sweep of {args.num} values x {args.starts or 1} starts")
-    values = rounded_grid(args.start, args.stop, args.num)
+    param, values, eng = _axis(args, args.param, args.start, args.stop, args.num)
+    fixed = _parameters(args, {param: list(values)}) if _gear(args) is not None else parse_assignments(args.set)
     with _run_directory(args, "sweep") as out:
-        res = sweep(args.param, values, parse_assignments(args.set), follow=args.follow, starts=args.starts,
+        res = sweep(param, values, fixed, follow=args.follow, starts=args.starts,
                     settings=_settings(args), execution=_execution(args))
-        _save_figure(bifurcation_figure(res), out / "bifurcation.png", args)
+        label = eng.label if eng is not None else None
+        _save_figure(bifurcation_figure(res, label=label, values=None if eng is None else eng.shown),
+                     out / "bifurcation.png", args)
+        _write_axes(out, [eng], _gear(args))
     print(res.intervals())
     _report_invalid(*res.invalid(), len(values))
     print(Path(args.out) / "sweep.npz")
@@ -362,16 +482,21 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 def _cmd_map(args: argparse.Namespace) -> int:
-    from .analysis.grids.sweep import map2d, rounded_grid
+    from .analysis.grids.sweep import map2d
     from .plots import lle_map_figure
 
     _grid_size(args, args.xnum * args.ynum, False, f"a map of {args.xnum} x {args.ynum} values")
-    xs = rounded_grid(args.xstart, args.xstop, args.xnum)
-    ys = rounded_grid(args.ystart, args.ystop, args.ynum)
+    px, xs, ex = _axis(args, args.px, args.xstart, args.xstop, args.xnum)
+    py, ys, ey = _axis(args, args.py, args.ystart, args.ystop, args.ynum)
+    fixed = (_parameters(args, {px: list(xs), py: list(ys)}) if _gear(args) is not None
+             else parse_assignments(args.set))
     with _run_directory(args, "map") as out:
-        res = map2d(args.px, xs, args.py, ys, parse_assignments(args.set), settings=_settings(args),
+        res = map2d(px, xs, py, ys, fixed, settings=_settings(args),
                     execution=_execution(args), flanks=args.flanks)
-        _save_figure(lle_map_figure(res), out / "lle_map.png", args)
+        shown = {"xvalues": None if ex is None else ex.shown, "yvalues": None if ey is None else ey.shown,
+                 "xlabel": None if ex is None else ex.label, "ylabel": None if ey is None else ey.label}
+        _save_figure(lle_map_figure(res, **shown), out / "lle_map.png", args)
+        _write_axes(out, [ex, ey], _gear(args))
     _report_invalid(*res.invalid(), len(xs) * len(ys))
     print(_lle_line(res))
     print(Path(args.out) / "map.npz")
@@ -686,7 +811,7 @@ def _add_boundary_commands(sub: argparse._SubParsersAction) -> None:
     r.set_defaults(func=_cmd_regimes)
 
 
-def _uncertain(items: Sequence[str] | None) -> dict[str, object]:
+def _uncertain(items: Sequence[str] | None, gear: Any = None) -> dict[str, object]:
     from .analysis.probability.uncertainty import parse_distribution
 
     out: dict[str, object] = {}
@@ -695,22 +820,45 @@ def _uncertain(items: Sequence[str] | None) -> dict[str, object]:
         if not sep or not name:
             raise argparse.ArgumentTypeError(f"--uncertain expects NAME=DIST (e.g. F_h=uniform:0.035:0.05), got "
                                              f"{item!r}")
-        out[name.strip()] = parse_distribution(text)
-    if not out:
+        name = name.strip()
+        if gear is not None and name in _quantities():
+            name, text = _gear_distribution(gear, name, text)
+        out[name] = parse_distribution(text)
+    if not out and gear is None:
         raise argparse.ArgumentTypeError("give at least one --uncertain NAME=DIST")
     return out
+
+
+def _gear_distribution(gear: Any, name: str, text: str) -> tuple[str, str]:
+    """Return a distribution of an operating quantity with units ("uniform:0K:80K") as one of its parameter.
+
+    Every quantity maps linearly to its parameter (eq. 26), so each of the distribution's numbers (bounds, mean,
+    spread) maps by the same factor.
+    """
+    from .gear.units import parse
+
+    kind, *numbers = text.split(":")
+    qkind = _quantities()[name][0]
+    si = [parse(f"--uncertain {name}", v, qkind) for v in numbers]
+    param, values = gear.axis(name, si)
+    return param, ":".join([kind, *(repr(float(v)) for v in values)])
 
 
 def _cmd_probability(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from .analysis.grids.sweep import rounded_grid
-
-    dists = _uncertain(args.uncertain)
+    dists = _uncertain(args.uncertain, _gear(args))
+    if _gear(args) is not None and args.tolerances:
+        dists = {**_gear(args).distributions(), **dists}
+    if not dists:
+        raise argparse.ArgumentTypeError("give at least one --uncertain NAME=DIST (or --tolerances with --gear)")
     grids = args.grid or []
     if len(grids) > 2:
         raise argparse.ArgumentTypeError("--grid: at most two (a map over two operating parameters)")
-    axes = {g[0]: rounded_grid(_finite(g[1]), _finite(g[2]), _integer(1, 10000)(g[3])) for g in grids}
+    axes = {}
+    for g in grids:
+        param, values, _ = _axis(args, g[0], g[1], g[2], _integer(1, 10000)(g[3]))
+        axes[param] = values
     support = {k: list(d.support()) for k, d in dists.items()}  # type: ignore[attr-defined]
     params = _parameters(args, {**support, **{k: [float(v.min()), float(v.max())] for k, v in axes.items()}})
     cells = int(np.prod([len(v) for v in axes.values()])) if axes else 1
@@ -795,6 +943,9 @@ def _add_probability_command(sub: argparse._SubParsersAction) -> None:
                    help="an operating parameter over LO..HI in N values (once: a line, twice: a map)")
     p.add_argument("--json", action="store_true",
                    help="print one JSON object: estimate, interval, runs, periods, method, ... (a map: its arrays)")
+    p.add_argument("--tolerances", action="store_true",
+                   help="with --gear: also draw the backlash (uniform over the allowances' range) and the "
+                        "transmission error (uniform on [0, f_pT] of the grade) from the file's tolerances")
     _add_run_options(p, transient=300, record=64)
     _add_parallel_options(p)
     _add_figure_options(p)
@@ -846,6 +997,54 @@ def _range_text(lo: float, hi: float) -> str:
     if math.isinf(lo):
         return f"<= {hi:g}"
     return f"[{lo:g}, {hi:g}]"
+
+
+def _cmd_gear_init(args: argparse.Namespace) -> int:
+    from .gear import TEMPLATE
+
+    path = Path(args.file)
+    if path.exists() and not args.force:
+        raise FileExistsError(f"{path} exists: give --force to overwrite it")
+    path.write_text(TEMPLATE, encoding="utf-8")
+    print(path)
+    return 0
+
+
+def _cmd_gear_show(args: argparse.Namespace) -> int:
+    from .gear import load_gear
+
+    gear = load_gear(args.file)
+    derived = gear.derived()
+    if args.json:
+        print(json.dumps(derived, default=float))
+        return 0
+    print(f"{args.file}: {gear.pinion.teeth}/{gear.wheel.teeth} teeth, m = {gear.module * 1e3:g} mm")
+    for name, q in derived.items():
+        value = q["value"]
+        if isinstance(value, dict):
+            text = ", ".join(f"{k} = {v:.6g}" for k, v in value.items())
+        elif isinstance(value, list):
+            text = ", ".join(f"{v:.6g}" for v in value)
+        else:
+            text = f"{value:.6g}"
+        unit = f" {q['unit']}" if q["unit"] else ""
+        print(f"  {name:26s} {text}{unit}    [{q['from']}]")
+    return 0
+
+
+def _add_gear_command(sub: argparse._SubParsersAction) -> None:
+    g = sub.add_parser("gear", help="a gear file: write a template, show what follows from it",
+                       description="A TOML gear file with units (pinion, wheel, mesh, operating point, tolerances). "
+                                   "Every analysis command takes it as --gear FILE.")
+    gs = g.add_subparsers(dest="gear_command", required=True, metavar="ACTION")
+    i = gs.add_parser("init", help="write a commented template gear file")
+    i.add_argument("file")
+    i.add_argument("--force", action="store_true", help="overwrite an existing file")
+    i.set_defaults(func=_cmd_gear_init)
+    s = gs.add_parser("show", help="the derived quantities, with units and the inputs they came from")
+    s.add_argument("file")
+    s.add_argument("--json", action="store_true", help="one JSON object: name -> {value, unit, from}")
+    s.set_defaults(func=_cmd_gear_show)
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
@@ -1004,8 +1203,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Sweep PARAM over linspace(START, STOP, NUM); writes DIR/sweep.npz, "
                                    "DIR/intervals.csv and DIR/bifurcation.png.")
     w.add_argument("param")
-    w.add_argument("start", type=_finite)
-    w.add_argument("stop", type=_finite)
+    w.add_argument("start", help="first value (with --gear and an operating quantity: with its unit, e.g. 50rpm)")
+    w.add_argument("stop", help="last value")
     w.add_argument("--num", type=POSITIVE, default=200, help="number of values (default 200)")
     w.add_argument("--follow", action="store_true", help="carry the final state to the next value")
     w.add_argument("--starts", type=POSITIVE, default=None, help="initial states per value (coexisting attractors)")
@@ -1018,14 +1217,14 @@ def build_parser() -> argparse.ArgumentParser:
                        description="LLE over PX x PY grid; writes DIR/map.npz and DIR/lle_map.png. "
                                    "Example: gearfmu map dT 20 200 --num 46 s 0 0.8 --num 41 --out DIR")
     m.add_argument("px")
-    m.add_argument("xstart", type=_finite)
-    m.add_argument("xstop", type=_finite)
+    m.add_argument("xstart")
+    m.add_argument("xstop")
     m.add_argument("--num", dest="xnum", type=POSITIVE, default=21,
                    help="grid size of PX (after its range) and, given again after PY's range, of PY (default 21)")
     m.add_argument("--ynum", type=POSITIVE, default=None, help=argparse.SUPPRESS)
     m.add_argument("py")
-    m.add_argument("ystart", type=_finite)
-    m.add_argument("ystop", type=_finite)
+    m.add_argument("ystart")
+    m.add_argument("ystop")
     m.add_argument("--flanks", action="store_true",
                    help="also record each point's flank class (single flank / loss of contact / both flanks)")
     _add_run_options(m)
@@ -1046,6 +1245,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_attractor_commands(sub)
     _add_boundary_commands(sub)
     _add_probability_command(sub)
+    _add_gear_command(sub)
     from .fmi.build import DEFAULT_MODEL
 
     i = sub.add_parser("info", help="list a model's variables: causality, unit, start value, admissible range",

@@ -186,7 +186,8 @@ def _fixed_scale(ax: Axes, points: np.ndarray, portrait: tuple[np.ndarray, np.nd
         setter(mid - half, mid + half)
 
 
-def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | None = None) -> Figure:
+def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | None = None,
+                       values: np.ndarray | None = None) -> Figure:
     """Bifurcation diagram (Poincaré x over the parameter) above the LLE panel (Figs 4, 6, 10, 17).
 
     With several starts the points are coloured by start and every start's
@@ -200,6 +201,8 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
         Figure title.
     label : str, optional
         Axis label of the swept parameter (default: its name).
+    values : ndarray, optional
+        The abscissa of each value in another unit (a gear's rpm; default: the parameter's values).
 
     Returns
     -------
@@ -207,15 +210,16 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
         The matplotlib figure.
     """
     n_starts = res.starts.shape[0]
+    xv = res.values if values is None else np.asarray(values, dtype=float)
     fig, (ax, axl) = plt.subplots(2, 1, figsize=(8, 6.5), sharex=True, height_ratios=[3, 2])
     colors = plt.get_cmap("tab10")
     for j in range(n_starts):
-        xs = np.repeat(res.values, res.poincare_x.shape[2])
+        xs = np.repeat(xv, res.poincare_x.shape[2])
         ys = res.poincare_x[:, j, :].ravel()
         ok = np.isfinite(ys)
         c = "k" if n_starts == 1 else colors(j % 10)
         ax.plot(xs[ok], ys[ok], ".", ms=1.2, color=c, alpha=0.8 if n_starts == 1 else 0.5, rasterized=True)
-        axl.plot(res.values, res.lambda_max[:, j], "-", lw=0.9, color="C0" if n_starts == 1 else c,
+        axl.plot(xv, res.lambda_max[:, j], "-", lw=0.9, color="C0" if n_starts == 1 else c,
                  label=None if n_starts == 1 else f"start {j}: ({res.starts[j, 0]:.2g}, {res.starts[j, 1]:.2g})")
     ax.set_ylabel(f"{_state_label(0, None)} on the Poincaré section")
     axl.axhline(0.0, color="0.4", lw=0.8)
@@ -225,7 +229,7 @@ def bifurcation_figure(res: SweepResult, title: str | None = None, label: str | 
         axl.legend(fontsize=7, ncol=2, loc="best")
     bad = res.motion[:, 0] == "invalid"
     if bad.any():
-        axl.plot(res.values[bad], np.zeros(int(bad.sum())), marker="X", ls="none", color="C3", ms=4, label="invalid")
+        axl.plot(xv[bad], np.zeros(int(bad.sum())), marker="X", ls="none", color="C3", ms=4, label="invalid")
         axl.legend(fontsize=7, loc="best")
     fixed = context(res.metadata.get("parameters", {}), exclude=[res.param])
     set_title(ax, title or f"Bifurcation diagram over {SYMBOLS.get(res.param, res.param)}", fixed)
@@ -278,7 +282,8 @@ def _outline_cells(ax: Axes, xs: np.ndarray, ys: np.ndarray, mask: np.ndarray, l
                                label=label if n == 0 else None))
 
 
-def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
+def lle_map_figure(res: MapResult, title: str | None = None, xvalues: np.ndarray | None = None,
+                   yvalues: np.ndarray | None = None, xlabel: str | None = None, ylabel: str | None = None) -> Figure:
     """Draw a 2-D LLE map on a diverging colour scale centred at 0, the chaos threshold drawn (Fig. 16).
 
     Both signs share one scale (:func:`lle_scale`): a barely positive cell is pale, not dark red. The threshold above
@@ -290,6 +295,10 @@ def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
         From :func:`gearfmu.map2d`.
     title : str, optional
         Figure title.
+    xvalues, yvalues : ndarray, optional
+        The axes' values in other units (a gear's rpm, N·m; default: the parameters' values).
+    xlabel, ylabel : str, optional
+        Their labels (default: the parameters' symbols).
 
     Returns
     -------
@@ -298,23 +307,25 @@ def lle_map_figure(res: MapResult, title: str | None = None) -> Figure:
     """
     fig, ax = plt.subplots(figsize=(7.5, 5.5))
     lam = np.ma.masked_invalid(res.lambda_max)
+    xs = res.xvalues if xvalues is None else np.asarray(xvalues, dtype=float)
+    ys = res.yvalues if yvalues is None else np.asarray(yvalues, dtype=float)
     margin = float(res.metadata.get("settings", {}).get("chaos_margin", DEFAULT_CHAOS_MARGIN))
     lo, hi, half = lle_scale(res.lambda_max, margin)
-    mesh = ax.pcolormesh(res.xvalues, res.yvalues, lam, cmap="RdBu_r", norm=Normalize(-half, half),
+    mesh = ax.pcolormesh(xs, ys, lam, cmap="RdBu_r", norm=Normalize(-half, half),
                          shading="nearest")
     bar = fig.colorbar(mesh, ax=ax, label=f"largest Lyapunov exponent (line: the chaos threshold {margin:g})")
     bar.ax.set_ylim(lo, hi)  # one scale for both signs: the bar as long on each side of 0 as the data reach
     bar.ax.axhline(margin, color="k", lw=1.5)
-    _outline_cells(ax, res.xvalues, res.yvalues, np.nan_to_num(res.lambda_max, nan=-np.inf) > margin,
+    _outline_cells(ax, xs, ys, np.nan_to_num(res.lambda_max, nan=-np.inf) > margin,
                    f"λ > {margin:g} (chaos)")
     for kind, style in (("unbounded", "kx"), ("invalid", "C3+")):
         yy, xx = np.nonzero(res.motion == kind)
         if len(xx):
-            ax.plot(res.xvalues[xx], res.yvalues[yy], style, ms=3, label=kind)
+            ax.plot(xs[xx], ys[yy], style, ms=3, label=kind)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="upper right", fontsize=8)
-    ax.set_xlabel(_label_of(res.px, None))
-    ax.set_ylabel(_label_of(res.py, None))
+    ax.set_xlabel(xlabel or _label_of(res.px, None))
+    ax.set_ylabel(ylabel or _label_of(res.py, None))
     fixed = context(res.metadata.get("parameters", {}), exclude=[res.px, res.py])
     set_title(ax, title or f"Largest Lyapunov exponent over ({SYMBOLS.get(res.px, res.px)}, "
               f"{SYMBOLS.get(res.py, res.py)})", fixed)

@@ -25,8 +25,8 @@ from scipy.integrate import quad
 from .analysis.probability.uncertainty import Distribution
 from .fmi.model import MESH, PAIR
 
-__all__ = ["GearPair", "GearParameters", "MeshStiffness", "Scales", "contact_ratio", "gear_parameters",
-           "mesh_stiffness", "single_pitch_tolerance"]
+__all__ = ["GearPair", "GearParameters", "MeshStiffness", "Scales", "check_pair", "contact_ratio", "gear_parameters",
+           "mesh_stiffness", "single_pitch_tolerance", "undercut_limit"]
 
 # Sainsot et al. (2004) polynomial coefficients A..F for L*, M*, P*, Q*.
 _SAINSOT = {
@@ -39,7 +39,11 @@ _SAINSOT = {
 
 @dataclass(frozen=True)
 class GearPair:
-    """A standard involute spur pair (no profile shift). SI units.
+    """An involute spur pair, with profile shift, at its working (zero-backlash) centre distance. SI units.
+
+    Values are checked: a module, face width or pressure angle typed in the wrong unit (``module=4``,
+    ``alpha=20``), a tooth count below the undercut limit for its profile shift, a non-finite or negative value
+    raise ValueError naming the field.
 
     Attributes
     ----------
@@ -47,6 +51,11 @@ class GearPair:
     E, nu : Young's modulus (Pa) and Poisson's ratio of both gears
     ha, c : addendum and tip-clearance coefficients
     bore_ratio : root radius / bore radius of both gear bodies (Sainsot's h)
+    x1, x2 : profile shift coefficients of pinion and wheel. The tip and root radii move by x·m (no tip
+        shortening), the working pressure angle follows from inv α_w = inv α + 2 tan α (x1 + x2)/(z1 + z2),
+        the centre distance is a_w = a cos α / cos α_w, and the contact ratio and the mesh stiffness's path
+        of contact and tooth thickness take them; the fillet-foundation term (Sainsot et al.) keeps the
+        unshifted root geometry (its fit has no shift).
     """
 
     module: float = 0.005
@@ -59,23 +68,134 @@ class GearPair:
     ha: float = 1.0
     c: float = 0.25
     bore_ratio: float = 2.0
+    x1: float = 0.0
+    x2: float = 0.0
 
-    def radii(self, z: int) -> dict[str, float]:
+    def __post_init__(self) -> None:
+        check_pair(self)
+
+    def shift(self, z: int) -> float:
+        """Return the profile shift coefficient of the gear with z teeth (x1 for the pinion).
+
+        Parameters
+        ----------
+        z : int
+            Number of teeth (z1 or z2).
+
+        Returns
+        -------
+        float
+            Its profile shift coefficient (x1 where z1 = z2).
+        """
+        return self.x1 if z == self.z1 else self.x2 if z == self.z2 else 0.0
+
+    def radii(self, z: int, x: float | None = None) -> dict[str, float]:
         """Return the pitch, base, tip and root radii of a gear with z teeth.
 
         Parameters
         ----------
         z : int
             Number of teeth.
+        x : float, optional
+            Profile shift coefficient (default: :meth:`shift` of z).
 
         Returns
         -------
         dict
-            ``"pitch"``, ``"base"``, ``"tip"`` and ``"root"`` radii (m).
+            ``"r"`` (reference), ``"rb"`` (base), ``"ra"`` (tip) and ``"rf"`` (root) radii (m).
         """
+        x = self.shift(z) if x is None else x
         r = self.module * z / 2
-        return {"r": r, "rb": r * np.cos(self.alpha), "ra": r + self.ha * self.module,
-                "rf": r - (self.ha + self.c) * self.module}
+        return {"r": r, "rb": r * np.cos(self.alpha), "ra": r + (self.ha + x) * self.module,
+                "rf": r - (self.ha + self.c - x) * self.module}
+
+    @property
+    def working_pressure_angle(self) -> float:
+        """The working pressure angle α_w (rad): inv α_w = inv α + 2 tan α (x1 + x2) / (z1 + z2)."""
+        if self.x1 + self.x2 == 0.0:
+            return self.alpha
+        target = _inv(self.alpha) + 2 * np.tan(self.alpha) * (self.x1 + self.x2) / (self.z1 + self.z2)
+        return _inverse_involute(target)
+
+    @property
+    def centre_distance(self) -> float:
+        """The working centre distance a_w = a cos α / cos α_w at zero backlash (m)."""
+        a = self.module * self.z1 / 2 + self.module * self.z2 / 2  # r1 + r2, as the contact ratio had it
+        aw = self.working_pressure_angle
+        return a if aw == self.alpha else float(a * np.cos(self.alpha) / np.cos(aw))
+
+
+def _inverse_involute(target: float) -> float:
+    """Return the angle a in (0, π/2) with tan a - a = target (Newton from Cheng's start)."""
+    a = float(np.cbrt(3 * target)) if target < 0.2 else 1.0
+    for _ in range(60):
+        f = np.tan(a) - a - target
+        a_new = a - f / np.tan(a) ** 2
+        if abs(a_new - a) < 1e-15:
+            return float(a_new)
+        a = a_new
+    return float(a)
+
+
+def undercut_limit(alpha: float, x: float = 0.0, ha: float = 1.0) -> float:
+    """Return the fewest teeth without undercut for a rack-cut gear, 2 (ha − x) / sin² α.
+
+    Parameters
+    ----------
+    alpha : float
+        Pressure angle (rad).
+    x : float
+        Profile shift coefficient.
+    ha : float
+        Addendum coefficient of the rack.
+
+    Returns
+    -------
+    float
+        The limit (a tooth count z >= it is free of undercut).
+    """
+    return 2 * (ha - x) / np.sin(alpha) ** 2
+
+
+def check_pair(g: GearPair) -> None:
+    """Refuse a gear pair whose values are not finite, have the wrong sign, or look typed in the wrong unit.
+
+    Parameters
+    ----------
+    g : GearPair
+        The pair.
+
+    Raises
+    ------
+    ValueError
+        Naming the field, its value and, where a unit slip is likely, the unit meant.
+    """
+    for name in ("module", "alpha", "face_width", "E", "nu", "ha", "c", "bore_ratio", "x1", "x2"):
+        v = getattr(g, name)
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not np.isfinite(v):
+            raise ValueError(f"{name} = {v!r} is invalid: it must be a finite number")
+    for name in ("z1", "z2"):
+        z = getattr(g, name)
+        if isinstance(z, bool) or not float(z).is_integer() or z < 1:
+            raise ValueError(f"{name} = {z!r} is invalid: a number of teeth is a whole number >= 1")
+    for name, hint in (("module", "mm"), ("face_width", "mm")):
+        v = getattr(g, name)
+        if not v > 0:
+            raise ValueError(f"{name} = {v!r} m is invalid: it must be > 0")
+        if v >= (0.1 if name == "module" else 2.0):
+            raise ValueError(f"{name} = {v:g} m: did you mean '{v:g} {hint}'? (lengths are in m)")
+    if not 0 < g.alpha < 1.0:
+        hint = f": did you mean '{g.alpha:g} deg'? (angles are in rad)" if g.alpha >= 1.0 else ": it must be > 0"
+        raise ValueError(f"alpha = {g.alpha!r} rad is invalid{hint}")
+    if not (g.E > 0 and 0 <= g.nu < 0.5 and g.ha > 0 and g.c >= 0 and g.bore_ratio > 0):
+        raise ValueError(f"E = {g.E!r}, nu = {g.nu!r}, ha = {g.ha!r}, c = {g.c!r}, bore_ratio = {g.bore_ratio!r}: "
+                         "need E > 0, 0 <= nu < 0.5, ha > 0, c >= 0, bore_ratio > 0")
+    for name, z, x in (("z1", g.z1, g.x1), ("z2", g.z2, g.x2)):
+        limit = undercut_limit(g.alpha, x, g.ha)
+        if z < limit:
+            raise ValueError(f"{name} = {z} is below the undercut limit {limit:.1f} teeth for its profile shift "
+                             f"x = {x:g} at alpha = {np.rad2deg(g.alpha):g} deg: give more teeth or a profile shift "
+                             f">= {g.ha - z * np.sin(g.alpha) ** 2 / 2:.3f}")
 
 
 def contact_ratio(g: GearPair) -> float:
@@ -93,20 +213,25 @@ def contact_ratio(g: GearPair) -> float:
     float
         The contact ratio ε.
     """
-    p1, p2 = g.radii(g.z1), g.radii(g.z2)
-    a = p1["r"] + p2["r"]
+    p1, p2 = g.radii(g.z1, g.x1), g.radii(g.z2, g.x2)
     return (np.sqrt(p1["ra"] ** 2 - p1["rb"] ** 2) + np.sqrt(p2["ra"] ** 2 - p2["rb"] ** 2)
-            - a * np.sin(g.alpha)) / (np.pi * g.module * np.cos(g.alpha))
+            - g.centre_distance * np.sin(g.working_pressure_angle)) / (np.pi * g.module * np.cos(g.alpha))
 
 
 def _inv(a: float) -> float:
     return float(np.tan(a) - a)
 
 
-def _tooth_compliance(g: GearPair, z: int, alpha1: float) -> float:
+def _half_tooth_angle(g: GearPair, z: int, x: float) -> float:
+    """Half the tooth's angle on the base circle: π/(2z) + inv α, plus 2 x tan α / z for a profile shift."""
+    a2 = np.pi / (2 * z) + _inv(g.alpha)
+    return a2 + 2 * x * np.tan(g.alpha) / z if x else a2
+
+
+def _tooth_compliance(g: GearPair, z: int, alpha1: float, x: float = 0.0) -> float:
     """Bending + shear + axial + foundation compliance of one tooth for load angle alpha1 (m/N)."""
     E, nu, L = g.E, g.nu, g.face_width
-    a2 = np.pi / (2 * z) + _inv(g.alpha)  # half tooth angle on the base circle
+    a2 = _half_tooth_angle(g, z, x)  # half tooth angle on the base circle
     ca1, sa1 = np.cos(alpha1), np.sin(alpha1)
 
     def den(a: float) -> float:
@@ -126,7 +251,7 @@ def _tooth_compliance(g: GearPair, z: int, alpha1: float) -> float:
     ks = quad(shear, -alpha1, a2, limit=200)[0]
     ka = quad(axial, -alpha1, a2, limit=200)[0]
     # fillet foundation (Sainsot et al. 2004)
-    rad = g.radii(z)
+    rad = g.radii(z, x)
     rho = g.c / (1 - np.sin(g.alpha))  # cutter tip radius / module
     theta_f = (np.pi / 2 + 2 * np.tan(g.alpha) * (g.ha - rho) + 2 * rho / np.cos(g.alpha)) / z
     h = g.bore_ratio
@@ -144,13 +269,14 @@ def pair_stiffness(g: GearPair, s: float) -> float:
 
     s is measured along the line of action, positive towards the pinion tip.
     """
-    p1, p2 = g.radii(g.z1), g.radii(g.z2)
-    roll1 = np.tan(g.alpha) + s / p1["rb"]  # roll angles of the contact point on each involute
-    roll2 = np.tan(g.alpha) - s / p2["rb"]
-    a1 = roll1 - (np.pi / (2 * g.z1) + _inv(g.alpha))
-    a2 = roll2 - (np.pi / (2 * g.z2) + _inv(g.alpha))
+    p1, p2 = g.radii(g.z1, g.x1), g.radii(g.z2, g.x2)
+    aw = g.working_pressure_angle
+    roll1 = np.tan(aw) + s / p1["rb"]  # roll angles of the contact point on each involute
+    roll2 = np.tan(aw) - s / p2["rb"]
+    a1 = roll1 - _half_tooth_angle(g, g.z1, g.x1)
+    a2 = roll2 - _half_tooth_angle(g, g.z2, g.x2)
     hertz = 4 * (1 - g.nu**2) / (np.pi * g.E * g.face_width)
-    return 1.0 / (hertz + _tooth_compliance(g, g.z1, a1) + _tooth_compliance(g, g.z2, a2))
+    return 1.0 / (hertz + _tooth_compliance(g, g.z1, a1, g.x1) + _tooth_compliance(g, g.z2, a2, g.x2))
 
 
 @dataclass
@@ -224,9 +350,11 @@ def mesh_stiffness(pair: GearPair | None = None, samples: int = 360, harmonics: 
         The stiffness along the cycle, its mean, harmonics and the contact ratio.
     """
     g = pair or GearPair()
-    p1, p2 = g.radii(g.z1), g.radii(g.z2)
-    g_f = np.sqrt(p1["ra"] ** 2 - p1["rb"] ** 2) - p1["r"] * np.sin(g.alpha)  # recess (pinion tip side)
-    g_a = np.sqrt(p2["ra"] ** 2 - p2["rb"] ** 2) - p2["r"] * np.sin(g.alpha)  # approach (wheel tip side)
+    p1, p2 = g.radii(g.z1, g.x1), g.radii(g.z2, g.x2)
+    aw = g.working_pressure_angle
+    rw1, rw2 = (p1["r"], p2["r"]) if aw == g.alpha else (p1["rb"] / np.cos(aw), p2["rb"] / np.cos(aw))
+    g_f = np.sqrt(p1["ra"] ** 2 - p1["rb"] ** 2) - rw1 * np.sin(aw)  # recess (pinion tip side)
+    g_a = np.sqrt(p2["ra"] ** 2 - p2["rb"] ** 2) - rw2 * np.sin(aw)  # approach (wheel tip side)
     p_b = np.pi * g.module * np.cos(g.alpha)
     theta = 2 * np.pi * np.arange(samples) / samples
     k = np.zeros(samples)

@@ -156,12 +156,14 @@ def test_sampler_reports_unbounded_motion_with_what_it_recorded(gear):
     assert np.all(np.abs(info.value.real[: info.value.done, 0]) <= 5.0)
 
 
-def test_too_long_a_period_names_the_alternative(gear):
+def test_too_long_a_period_names_the_limit_and_the_alternative(gear):
     from gearfmu.fmi.fmu import FMUError
 
-    with pytest.raises(FMUError, match="method = 1"):
-        gear.setup({"omega_h": 0.01})
-    gear.setup({"omega_h": 0.01, "method": 1})
+    gear.setup({"omega_h": 0.01})  # refused before SpurGearMesh 2.5.0 (256 sub-intervals per period at most)
+    gear.advance(10.0)
+    with pytest.raises(FMUError, match=r"w = 1e-05 is too low.*lowest w it runs is .*method = 1"):
+        gear.setup({"omega_h": 1e-5})  # a period of 6.3e5: beyond the tables' 65536 sub-intervals
+    gear.setup({"omega_h": 1e-5, "method": 1})
     gear.advance(10.0)
     assert np.isfinite(gear.get(["x"])[0])
 

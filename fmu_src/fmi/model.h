@@ -52,9 +52,11 @@ enum {
                                         vectors, 2 also the state-transition matrix and the extremes) */
     GF_NAN_WHEN_OFF = 1u << 14,      /* output: reads NaN where the tangents parameter left it out (exempt from the
                                         non-finite checks of outputs and of serialized states) */
-    GF_CS_ONLY = 1u << 15            /* output: computed by the FMU's own integration only (Lyapunov sums, the
+    GF_CS_ONLY = 1u << 15,           /* output: computed by the FMU's own integration only (Lyapunov sums, the
                                         state-transition matrix, extremes, counters): NaN under Model Exchange,
                                         exempt there from the non-finite checks */
+    GF_ROLE_DAMPING = 1u << 16       /* parameter: the damping ratio zeta whose time 1 / zeta sets how fast a
+                                        transient decays (x'' + 2 zeta x' + ...: as e^(-zeta t)) */
 };
 
 typedef struct {

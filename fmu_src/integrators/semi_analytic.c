@@ -8,6 +8,9 @@
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
+#ifndef M_LN2
+#define M_LN2 0.69314718055994530942
+#endif
 
 /* ---- tables ---------------------------------------------------------------- */
 
@@ -118,31 +121,30 @@ static int sub_intervals(const gf_sa_system *sys, double *rho_out)
     return n;
 }
 
-static void build_piece(gf_sa_tables *tb, int kind, int j)
+/* Taylor series of sub-interval j for region kind `kind` into p (coefficients up to GF_SA_MAX_DEG). */
+static void build_piece(const gf_sa_tables *tb, int kind, int j, gf_sa_poly *p)
 {
     const gf_sa_system *sys = &tb->sys;
     double K[GF_SA_NC], F[GF_SA_NC];
     const double t0 = j * tb->h;
     trig_series(K, sys->kc, sys->ks, sys->w, t0, tb->h);
     trig_series(F, sys->fc, sys->fs, sys->w, t0, tb->h);
-    gf_sa_poly *p = &tb->poly[kind][j];
     const double *Kk = (kind == GF_SA_CONTACT) ? K : NULL;
     solve_series(p->a, 1.0, 0.0, Kk, NULL, sys->zeta, tb->h);
     solve_series(p->b, 0.0, 1.0, Kk, NULL, sys->zeta, tb->h);
     solve_series(p->p, 0.0, 0.0, Kk, F, sys->zeta, tb->h);
 }
 
-/* End map, second-derivative bounds and Bernstein form of one piece at degree tb->deg. */
-static void finish_piece(gf_sa_tables *tb, int kind, int j)
+/* Truncate p at degree tb->deg and complete it (Bernstein form, derivative); the end map and second-derivative
+ * bounds into mp unless NULL. */
+static void finish_piece(const gf_sa_tables *tb, gf_sa_poly *p, gf_sa_map *mp)
 {
-    gf_sa_poly *p = &tb->poly[kind][j];
-    gf_sa_map *mp = &tb->map[kind][j];
     const int deg = tb->deg;
-    const double *c[3] = { p->a, p->b, p->p };
+    double *c[3] = { p->a, p->b, p->p };
     double *bern[3] = { p->ba, p->bb, p->bp };
     double *dcoef[3] = { p->da, p->db, p->dp };
     for (int f = 0; f < 3; ++f) {
-        double *cf = (double *)c[f];
+        double *cf = c[f];
         for (int k = deg + 1; k <= GF_SA_MAX_DEG; ++k) cf[k] = 0.0;
         double val = 0.0, der = 0.0, d2 = 0.0;
         for (int k = deg; k >= 0; --k) {
@@ -150,29 +152,44 @@ static void finish_piece(gf_sa_tables *tb, int kind, int j)
             der += k * cf[k];
             d2 += k * (k - 1.0) * fabs(cf[k]);
         }
-        mp->m[f] = val;
-        mp->m[3 + f] = der / tb->h;
-        /* sup |u''| <= sum k (k-1) |c_k| / h^2; 1 + 1e-12 covers the rounding of the sum */
-        mp->d2[f] = d2 / (tb->h * tb->h) * (1.0 + 1e-12);
+        if (mp) {
+            mp->m[f] = val;
+            mp->m[3 + f] = der / tb->h;
+            /* sup |u''| <= sum k (k-1) |c_k| / h^2; 1 + 1e-12 covers the rounding of the sum */
+            mp->d2[f] = d2 / (tb->h * tb->h) * (1.0 + 1e-12);
+        }
         to_bernstein(tb, cf, deg, bern[f]);
         for (int k = 0; k < GF_SA_NC; ++k) dcoef[f][k] = (k < deg) ? (k + 1) * cf[k + 1] : 0.0;
     }
 }
 
-/* Build the Taylor series of every sub-interval of an n_sub grid; 0 and the degree in *deg where all converged,
- * else the index of the first sub-interval whose series did not, plus one. */
+static int piece_converged(const gf_sa_poly *p)
+{
+    return converged(p->a) && converged(p->b) && converged(p->p);
+}
+
+/* Build the Taylor series of every sub-interval of an n_sub grid; 0 where all converged, else the index of the
+ * first sub-interval whose series did not, plus one. A period of at most GF_SA_POLY_SLOTS sub-intervals keeps
+ * every series and truncates them at the highest significant degree (*deg; finished by the caller); a longer one
+ * keeps the full degree and only the end maps, finished here (the polynomials are rebuilt on demand). */
 static int build_pieces(gf_sa_tables *tb, int n_sub, int *deg)
 {
     tb->n_sub = n_sub;
     tb->h = tb->period / n_sub; /* exact: n_sub is a power of two */
-    *deg = 2;
+    const int all = n_sub <= GF_SA_POLY_SLOTS;
+    *deg = all ? 2 : GF_SA_MAX_DEG;
+    tb->deg = *deg;
+    gf_sa_poly scratch;
     for (int kind = 0; kind < 2; ++kind)
         for (int j = 0; j < n_sub; ++j) {
-            build_piece(tb, kind, j);
-            const gf_sa_poly *p = &tb->poly[kind][j];
-            if (!converged(p->a) || !converged(p->b) || !converged(p->p)) return j + 1;
-            *deg = (int)fmax(*deg, fmax(significant_degree(p->a),
-                                        fmax(significant_degree(p->b), significant_degree(p->p))));
+            gf_sa_poly *p = all ? &tb->poly[kind][j] : &scratch;
+            build_piece(tb, kind, j, p);
+            if (!piece_converged(p)) return j + 1;
+            if (all)
+                *deg = (int)fmax(*deg, fmax(significant_degree(p->a),
+                                            fmax(significant_degree(p->b), significant_degree(p->p))));
+            else
+                finish_piece(tb, p, &tb->map[kind][j]);
         }
     return 0;
 }
@@ -186,10 +203,12 @@ int gf_sa_prepare(gf_sa_tables *tb, const gf_sa_system *sys, gf_msg *msg)
     int n_sub = sub_intervals(sys, &rho);
     if (n_sub == 0)
         return gf_msg_set(msg, GF_ERROR,
-                          "semi-analytic integrator: the forcing period 2 pi / w = %g is too long for the "
-                          "system's fastest rate %g (it would need more than %d sub-intervals per period); "
-                          "use the DOP853 integrator (method = 1) for this case",
-                          2.0 * M_PI / sys->w, rho, GF_SA_MAX_SUB);
+                          "semi-analytic integrator: w = %g is too low: its forcing period 2 pi / w = %g "
+                          "would need more than %d sub-intervals at the system's fastest rate %g (the lowest "
+                          "w it runs is 2 pi rho / (1.5 * %d) = %g, the limit that keeps its tables within "
+                          "about 10.5 MB); use the DOP853 integrator (method = 1) below it",
+                          sys->w, 2.0 * M_PI / sys->w, GF_SA_MAX_SUB, rho, GF_SA_MAX_SUB,
+                          2.0 * M_PI * rho / (1.5 * GF_SA_MAX_SUB));
     tb->sys = *sys;
     tb->period = 2.0 * M_PI / sys->w;
     for (int i = 0; i < GF_SA_NC; ++i) {
@@ -210,7 +229,10 @@ int gf_sa_prepare(gf_sa_tables *tb, const gf_sa_system *sys, gf_msg *msg)
     }
     tb->deg = deg;
     for (int kind = 0; kind < 2; ++kind)
-        for (int j = 0; j < n_sub; ++j) finish_piece(tb, kind, j);
+        for (int i = 0; i < GF_SA_POLY_SLOTS; ++i) {
+            tb->slot[kind][i] = -1;
+            if (n_sub <= GF_SA_POLY_SLOTS && i < n_sub) finish_piece(tb, &tb->poly[kind][i], &tb->map[kind][i]);
+        }
     tb->valid = 1;
     return GF_OK;
 }
@@ -296,7 +318,7 @@ static int first_root(const double *beta, int m, const double *q, double lo, dou
 /* ---- the run ----------------------------------------------------------------- */
 
 typedef struct {
-    const gf_sa_tables *tb;
+    gf_sa_tables *tb;
     double b;
     int switching;
     int r, surf;      /* region, surface the state is on */
@@ -315,6 +337,7 @@ typedef struct {
     int n_w;          /* entries of w integrated: 0, 4 (the Gram-Schmidt pair) or 8 (also the matrix) */
     int extremes;     /* track x_lo, x_hi */
     double stretch[2];/* stretch factors not yet in cnt->lyap */
+    int texp[2];      /* tangent vector i is w[2i..2i+1] * 2^-texp[i] of its length since the last Gram-Schmidt */
     gf_sa_counts *cnt;
 } sa_run;
 
@@ -324,9 +347,21 @@ typedef struct {
 
 static int kind_of(int r) { return r != 0 ? GF_SA_CONTACT : GF_SA_FREE; }
 
+/* The polynomials of the current sub-interval and region kind: from the table, or (a long period) from the cache,
+ * rebuilt there when its slot holds another sub-interval. */
 static const gf_sa_poly *poly_of(const sa_run *R)
 {
-    return &R->tb->poly[kind_of(R->r)][R->j];
+    gf_sa_tables *tb = R->tb;
+    const int kind = kind_of(R->r);
+    if (tb->n_sub <= GF_SA_POLY_SLOTS) return &tb->poly[kind][R->j];
+    const int i = R->j & (GF_SA_POLY_SLOTS - 1);
+    gf_sa_poly *p = &tb->poly[kind][i];
+    if (tb->slot[kind][i] != R->j) {
+        build_piece(tb, kind, R->j, p); /* converged: checked when the tables were prepared */
+        finish_piece(tb, p, NULL);
+        tb->slot[kind][i] = R->j;
+    }
+    return p;
 }
 
 static const gf_sa_map *map_of(const sa_run *R)
@@ -579,8 +614,9 @@ static int advance_within(sa_run *R, double tau_b, gf_msg *msg)
 }
 
 /* Gram-Schmidt on the two tangent vectors; their stretch factors are multiplied into stretch[] and the
- * logarithms taken only when a product nears the range of a double (and at the end: flush_stretch). */
-static void gram_schmidt(double *w, double *stretch, double *lyap)
+ * logarithms taken only when a product nears the range of a double (and at the end: flush_stretch). texp[i]: the
+ * powers of two vector i was scaled by within a long period (keep_vectors_in_range), added back here. */
+static void gram_schmidt(double *w, double *stretch, int *texp, double *lyap)
 {
     const double n1 = sqrt(w[0] * w[0] + w[1] * w[1]);
     w[0] /= n1;
@@ -593,11 +629,31 @@ static void gram_schmidt(double *w, double *stretch, double *lyap)
     w[3] /= n2;
     stretch[0] *= n1;
     stretch[1] *= n2;
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < 2; ++i) {
+        if (texp[i] != 0) {
+            lyap[i] -= texp[i] * M_LN2;
+            texp[i] = 0;
+        }
         if (!(stretch[i] > 1e-200 && stretch[i] < 1e200)) {
             lyap[i] += log(stretch[i]);
             stretch[i] = 1.0;
         }
+    }
+}
+
+/* Within a forcing period (Gram-Schmidt runs at its ends), scale each tangent vector by a power of two when it
+ * leaves [2^-500, 2^500]: a period of thousands of damping times (a low speed) would underflow it. Exact, and
+ * never needed where a period lasts less than about 700 / zeta. */
+static void keep_vectors_in_range(double *w, int *texp)
+{
+    for (int i = 0; i < 2; ++i) {
+        const double big = fmax(fabs(w[2 * i]), fabs(w[2 * i + 1]));
+        const int shift = (big > 0x1p500) ? -500 : (big > 0.0 && big < 0x1p-500) ? 500 : 0;
+        if (!shift) continue;
+        w[2 * i] = ldexp(w[2 * i], shift);
+        w[2 * i + 1] = ldexp(w[2 * i + 1], shift);
+        texp[i] += shift;
+    }
 }
 
 static void flush_stretch(double *stretch, double *lyap)
@@ -663,7 +719,7 @@ static void locate(sa_run *R, double t)
 }
 
 /* Set up the run from the state: region, position on the grid, basis coordinates. */
-static void begin(sa_run *R, const gf_sa_tables *tb, const gf_sa_state *s, double b, gf_sa_counts *counts)
+static void begin(sa_run *R, gf_sa_tables *tb, const gf_sa_state *s, double b, gf_sa_counts *counts)
 {
     memset(R, 0, sizeof *R);
     R->tb = tb;
@@ -720,7 +776,8 @@ static void next_grid_point(sa_run *R)
     R->j = (R->j + 1 == R->tb->n_sub) ? 0 : R->j + 1;
     R->tau = 0.0;
     R->orthonormal = R->j == 0;
-    if (R->orthonormal && R->n_w >= 4) gram_schmidt(R->w, R->stretch, R->cnt->lyap);
+    if (R->orthonormal && R->n_w >= 4) gram_schmidt(R->w, R->stretch, R->texp, R->cnt->lyap);
+    else if (R->n_w >= 4) keep_vectors_in_range(R->w, R->texp);
     if (R->n_w == 8) keep_in_range(R->w + 4, &R->stm_exp);
     R->al = R->u;
     R->be = R->v;
@@ -768,7 +825,7 @@ static int run_to(sa_run *R, double t_end, double x_max, double *t_reached, gf_m
     }
 }
 
-int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b, double x_max,
+int gf_sa_advance(gf_sa_tables *tb, gf_sa_state *s, double t_end, double b, double x_max,
                   gf_sa_counts *counts, gf_msg *msg)
 {
     if (!tb->valid) return gf_msg_set(msg, GF_ERROR, "semi-analytic integrator: tables not prepared");
@@ -791,7 +848,7 @@ int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b
         rc = gf_msg_set(msg, GF_INCOMPLETE, "semi-analytic integrator: stopped at t = %.17g, the end of what its grid "
                         "of %.17g-long sub-intervals resolves, short of %.17g", t_reached, tb->h, t_end);
     if (R.n_w >= 4) {
-        if (!R.orthonormal) gram_schmidt(R.w, R.stretch, counts->lyap); /* at the end of every doStep */
+        if (!R.orthonormal) gram_schmidt(R.w, R.stretch, R.texp, counts->lyap); /* at the end of every doStep */
         flush_stretch(R.stretch, counts->lyap);
     }
     s->t = t_reached;

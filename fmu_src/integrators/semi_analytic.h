@@ -44,7 +44,8 @@
 #include "gf_common.h"
 
 #define GF_SA_MIN_SUB 16    /* fewest sub-intervals per period (a power of two) */
-#define GF_SA_MAX_SUB 256   /* most sub-intervals per period */
+#define GF_SA_MAX_SUB 65536 /* most sub-intervals per period (a forcing period of up to 98304 / rho) */
+#define GF_SA_POLY_SLOTS 256 /* polynomials kept: every sub-interval's up to this many per period, else a cache */
 #define GF_SA_MAX_DEG 28    /* highest Taylor degree computed */
 #define GF_SA_NC (GF_SA_MAX_DEG + 1)
 #define GF_SA_MAX_HARM 3    /* highest harmonic of kappa and F */
@@ -76,7 +77,17 @@ typedef struct {
 enum { GF_SA_FREE = 0, GF_SA_CONTACT = 1 };
 
 /* The tables: derived data, rebuilt from the system (not part of a
- * serialized state). About 0.8 MB; allocate one per instance. */
+ * serialized state). About 10.5 MB of address space, of which a period of
+ * n_sub sub-intervals touches 144 n_sub bytes of maps and at most 1.07 MB of
+ * polynomials; allocate one per instance (zeroed).
+ *
+ * Every sub-interval's end map is kept (what a sub-interval without a
+ * switching needs). The polynomials (what locating a switching, a turning
+ * point or a partial sub-interval needs) are kept for every sub-interval when
+ * a period has at most GF_SA_POLY_SLOTS of them; for longer periods (low
+ * speeds) poly[kind][j mod GF_SA_POLY_SLOTS] is a cache, built on demand from
+ * the same series as the map (`slot` says which sub-interval it holds), so
+ * memory stays bounded however long the period. */
 typedef struct {
     int valid;
     gf_sa_system sys;          /* what the tables were built for */
@@ -84,7 +95,8 @@ typedef struct {
     double period, h;
     double binom[GF_SA_NC][GF_SA_NC];  /* binomial coefficients */
     gf_sa_map map[2][GF_SA_MAX_SUB];   /* [kind][sub-interval] */
-    gf_sa_poly poly[2][GF_SA_MAX_SUB];
+    gf_sa_poly poly[2][GF_SA_POLY_SLOTS];
+    int slot[2][GF_SA_POLY_SLOTS];     /* with n_sub > GF_SA_POLY_SLOTS: the sub-interval poly[kind][i] holds, or -1 */
 } gf_sa_tables;
 
 /* The state the integrator advances. The region is -1, 0 or +1 (x < -b,
@@ -125,8 +137,9 @@ int gf_sa_region(double x, double v, double b);
  * linear region, no switching). Gram-Schmidt on the tangent vectors at each
  * period boundary and at the end. |x| > x_max at a sub-interval end stops the
  * integration there with GF_DISCARD; a non-finite state gives GF_ERROR.
- * On GF_OK s->t == t_end. */
-int gf_sa_advance(const gf_sa_tables *tb, gf_sa_state *s, double t_end, double b, double x_max,
+ * On GF_OK s->t == t_end. The tables are written only as the cache of
+ * polynomials of a long period (see gf_sa_tables). */
+int gf_sa_advance(gf_sa_tables *tb, gf_sa_state *s, double t_end, double b, double x_max,
                   gf_sa_counts *counts, gf_msg *msg);
 
 #endif /* GEARFMU_SEMI_ANALYTIC_H */

@@ -233,6 +233,7 @@ static void vendor_annotations(const gf_model *m, int v3)
         { "clearance", GF_ROLE_CLEARANCE }, { "frequency", GF_ROLE_FREQUENCY },
         { "temperature", GF_ROLE_TEMPERATURE }, { "key", GF_ROLE_KEY },
         { "stm", GF_ROLE_STM }, { "extremes", GF_ROLE_EXTREMES }, { "tangents", GF_ROLE_TANGENTS },
+        { "damping", GF_ROLE_DAMPING },
     };
     printf(v3 ? "  <Annotations>\n    <Annotation type=\"gearfmu\">\n      <Roles"
               : "  <VendorAnnotations>\n    <Tool name=\"gearfmu\">\n      <Roles");

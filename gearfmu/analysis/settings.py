@@ -8,6 +8,7 @@ analysis takes both (``settings=``, ``execution=``) and any of their fields by n
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -16,7 +17,7 @@ from ..engine.execution import Execution
 from ..fmi.validation import check_result_size, grid_bytes
 
 __all__ = ["DEFAULT_CHAOS_MARGIN", "DEFAULT_MAX_PERIOD", "DEFAULT_PTOL", "DEFAULT_SETTLE_APERIODIC",
-           "DEFAULT_SETTLE_CAP", "Settings", "split_options"]
+           "DEFAULT_SETTLE_CAP", "DECAY_LIMIT", "Settings", "split_options"]
 
 DEFAULT_PTOL = 1e-6
 DEFAULT_CHAOS_MARGIN = 2e-3
@@ -26,6 +27,8 @@ DEFAULT_MAX_PERIOD = 64
 DEFAULT_SETTLE_CAP = 16000
 #: Fewest forcing periods before the last window of a settled chaotic or quasi-periodic label.
 DEFAULT_SETTLE_APERIODIC = 10000
+#: Damping times per forcing period above which :meth:`Settings.for_decay` shortens the run lengths.
+DECAY_LIMIT = 20.0
 
 
 @dataclass(frozen=True)
@@ -50,6 +53,9 @@ class Settings:
     settle_aperiodic : int
         The fewest periods integrated before the last window of a settled chaotic or quasi-periodic label (a
         long chaotic transient agrees with itself window after window).
+    decay_scaled : bool
+        Shorten the run lengths where one forcing period holds more than :data:`DECAY_LIMIT` damping times (a
+        low speed): :meth:`for_decay`, applied to each run by the model's damping role. On by default.
     """
 
     transient: int = 1000
@@ -60,6 +66,7 @@ class Settings:
     settle: bool = True
     settle_cap: int = DEFAULT_SETTLE_CAP
     settle_aperiodic: int = DEFAULT_SETTLE_APERIODIC
+    decay_scaled: bool = True
 
     def __post_init__(self) -> None:
         if self.transient < 0 or self.record < 2:
@@ -80,7 +87,40 @@ class Settings:
                "ptol": float(self.ptol), "chaos_margin": float(self.chaos_margin)}
         if self.settle:
             out.update(settle=True, settle_cap=int(self.settle_cap), settle_aperiodic=int(self.settle_aperiodic))
+        if not self.decay_scaled:
+            out["decay_scaled"] = False
         return out
+
+    def for_decay(self, decays: float) -> Settings:
+        """Return the settings of a run whose forcing period holds ``decays`` damping times.
+
+        The run lengths count forcing periods; what a transient needs is damping times. Where one period holds
+        n = ζT > :data:`DECAY_LIMIT` damping times (T = 2π/ω; a low speed, where the natural frequency is many
+        times the mesh frequency), every count N becomes ceil(N · DECAY_LIMIT / n): as many damping times as N
+        periods hold at n = DECAY_LIMIT, at least 3 periods of transient and 16 recorded (period-8 motions are
+        still told apart). Nothing changes where n <= DECAY_LIMIT (ω >= 2πζ / DECAY_LIMIT ≈ 0.0157 at ζ = 0.05)
+        or with ``decay_scaled`` off.
+
+        Parameters
+        ----------
+        decays : float
+            ζT, the damping times per forcing period (NaN or 0: no damping role; nothing changes).
+
+        Returns
+        -------
+        Settings
+            These settings, or a copy with shorter ``transient``, ``record``, ``settle_cap`` and
+            ``settle_aperiodic``.
+        """
+        if not self.decay_scaled or not (decays > DECAY_LIMIT) or not math.isfinite(decays):
+            return self
+        f = DECAY_LIMIT / decays
+        transient = min(self.transient, max(3, math.ceil(self.transient * f)))
+        record = min(self.record, max(16, math.ceil(self.record * f)))
+        cap = min(self.settle_cap, max(transient, math.ceil(self.settle_cap * f)))
+        aperiodic = min(self.settle_aperiodic, max(transient, math.ceil(self.settle_aperiodic * f)))
+        return dataclasses.replace(self, transient=transient, record=record, settle_cap=cap,
+                                   settle_aperiodic=aperiodic)
 
 
 def split_options(settings: Settings | None, execution: Execution | None,

@@ -336,7 +336,7 @@ def generation_date() -> str:
     if not epoch:
         return RELEASE_DATE
     try:
-        when = datetime.datetime.fromtimestamp(int(epoch), tz=datetime.timezone.utc)
+        when = datetime.datetime.fromtimestamp(int(epoch), tz=datetime.UTC)
     except ValueError:
         raise ValueError(f"SOURCE_DATE_EPOCH = {epoch!r} is invalid: seconds since 1970 expected") from None
     return when.strftime("%Y-%m-%dT%H:%M:%SZ")

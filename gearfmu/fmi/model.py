@@ -97,6 +97,9 @@ class Roles:
     tangents : str or None
         The parameter choosing what the FMU integrates beside the state (0: nothing, 1: the Lyapunov
         vectors, 2: also the state-transition matrix and the extremes).
+    damping : str or None
+        The damping-ratio parameter ζ: a transient decays as e^(-ζ t), so 1/ζ is the damping time that
+        :meth:`gearfmu.Settings.for_decay` scales the default run lengths by.
     """
 
     state: tuple[str, ...] = ()
@@ -112,6 +115,7 @@ class Roles:
     stm: tuple[str, ...] = ()
     extremes: tuple[str, ...] = ()
     tangents: str | None = None
+    damping: str | None = None
 
 
 _ROLE_ATTRS = {  # annotation attribute -> (Roles field, several names)
@@ -119,6 +123,7 @@ _ROLE_ATTRS = {  # annotation attribute -> (Roles field, several names)
     "contact": ("contact", False), "force": ("force", False), "clearance": ("clearance", False),
     "frequency": ("frequency", False), "temperature": ("temperature", False), "tolerance": ("tolerance", False),
     "key": ("key", True), "stm": ("stm", True), "extremes": ("extremes", True), "tangents": ("tangents", False),
+    "damping": ("damping", False),
 }
 
 

@@ -2,10 +2,10 @@
 <fmiModelDescription
   fmiVersion="2.0"
   modelName="SpurGearMesh"
-  guid="{5b1f7c3e-92d4-4e8a-b6c0-7d3a1e9f4c28}"
+  guid="{4646b9dc-4fa7-4343-8743-bc8322890147}"
   description="Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between contact switchings) or by DOP853 with contact-event location"
   author="the gearfmu developers"
-  version="2.3.0"
+  version="2.4.0"
   copyright="Copyright (c) 2026 the gearfmu developers"
   license="MIT License (documentation/licenses/LICENSE.txt)"
   generationTool="gearfmu 0.1.0"
@@ -65,7 +65,7 @@
 
   <VendorAnnotations>
     <Tool name="gearfmu">
-      <Roles state="x v" initialState="x0 v0" exponents="lyap_sum lyap_sum2" contact="contact" force="mesh_force" clearance="b_eff" frequency="omega_h" temperature="dT" key="s xi dT" stm="stm_xx stm_xv stm_vx stm_vv" extremes="x_lo x_hi" tangents="tangents" tolerance="rtol"/>
+      <Roles state="x v" initialState="x0 v0" exponents="lyap_sum lyap_sum2" contact="contact" force="mesh_force" clearance="b_eff" frequency="omega_h" temperature="dT" key="s xi dT" stm="stm_xx stm_xv stm_vx stm_vv" extremes="x_lo x_hi" tangents="tangents" damping="xi" tolerance="rtol"/>
     </Tool>
   </VendorAnnotations>
 

@@ -300,7 +300,7 @@ static int do_step_semi_analytic(gf_data *dd, double t_end, gf_msg *msg)
     s.surface = (d[D_SURFACE] > 0.0) - (d[D_SURFACE] < 0.0);
     s.tangents = (int)p[SGM_TANGENTS];
     gf_sa_counts n = { d[D_STEPS], d[D_EVENTS], { d[D_LYAP1], d[D_LYAP2] }, p[SGM_MAX_STEPS] };
-    const int rc = gf_sa_advance((const gf_sa_tables *)dd->work, &s, t_end, d[D_B_EFF], p[SGM_X_MAX], &n, msg);
+    const int rc = gf_sa_advance((gf_sa_tables *)dd->work, &s, t_end, d[D_B_EFF], p[SGM_X_MAX], &n, msg);
     if (rc == GF_ERROR) return rc;
     dd->time = s.t;
     y[Y_X] = s.x;
@@ -431,6 +431,7 @@ static const gf_release releases[] = {
     { "{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}", "2.1.0", NULL, SGM_N_VARS_2_2 }, /* its states restore */
     { "{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}", "2.1.1", NULL, SGM_N_VARS_2_2 }, /* 2.2.0: same layout */
     { "{34b459e9-da8a-4eff-9d20-b65053df4b22}", "2.2.0", NULL, SGM_N_VARS_2_2 }, /* 2.3.0 appended der(v), gaps */
+    { "{5b1f7c3e-92d4-4e8a-b6c0-7d3a1e9f4c28}", "2.3.0", NULL, SGM_N_VARS }, /* 2.4.0: same layout */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -447,11 +448,11 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_mesh = {
     .model_name = "SpurGearMesh",
     .model_identifier = "SpurGearMesh",
-    .guid = "{5b1f7c3e-92d4-4e8a-b6c0-7d3a1e9f4c28}",
+    .guid = "{4646b9dc-4fa7-4343-8743-bc8322890147}",
     .description = "Dimensionless spur gear mesh with time-varying stiffness, transmission-error excitation "
                    "and thermal backlash (eq. 27), integrated semi-analytically (exact linear maps between "
                    "contact switchings) or by DOP853 with contact-event location",
-    .version = "2.3.0",
+    .version = "2.4.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGM_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],

@@ -30,7 +30,7 @@
         GF_ROLE_KEY))                                                                                                   \
     ENTRY(S2, PAR("s2", R, 0.0, NULL, NULL, "Second stiffness harmonic amplitude k_2/k_m", NONE, 0))                    \
     ENTRY(S3, PAR("s3", R, 0.0, NULL, NULL, "Third stiffness harmonic amplitude k_3/k_m", NONE, 0))                     \
-    ENTRY(XI, PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio", 0.0, INFINITY, GF_ROLE_KEY))                         \
+    ENTRY(XI, PAR("xi", R, 0.05, NULL, NULL, "Mesh damping ratio", 0.0, INFINITY, GF_ROLE_KEY | GF_ROLE_DAMPING))                         \
     ENTRY(F_M, PAR("F_m", R, 0.1, NULL, NULL, "Dimensionless mean load", NONE, 0))                                      \
     ENTRY(F_H, PAR("F_h", R, 0.05, NULL, NULL, "Dimensionless transmission-error amplitude", NONE, 0))                  \
     ENTRY(OMEGA_H, PAR("omega_h", R, 1.0, NULL, NULL, "Dimensionless mesh frequency omega_h/omega_0", 0.0, INFINITY,    \

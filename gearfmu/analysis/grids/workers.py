@@ -135,7 +135,7 @@ class Classify:
         if self.points:
             out.update(_sections(fmu, run, settings.record))
         if self.flanks and not run.unbounded:
-            out.update(_flanks(fmu, run.period * settings.record))
+            out.update(_flanks(fmu, run.period * len(run.points)))  # the record window (shorter at low speed)
         return out, (None if run.unbounded else run.final)
 
 

@@ -164,6 +164,29 @@ def settled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) -
     return SettledRun(run, motion, period, True, t, spread, motion)
 
 
+def decays(fmu: GearFMU, params: Mapping[str, float]) -> float:
+    """Return ζT, the damping times in one forcing period of ``params`` (NaN for a model without a damping role).
+
+    Parameters
+    ----------
+    fmu : GearFMU
+        The instance (its model's damping and frequency roles).
+    params : mapping
+        Parameter values (start values where not given).
+
+    Returns
+    -------
+    float
+        ζ · 2π/ω, or NaN.
+    """
+    model = fmu.model
+    name = model.roles.damping
+    if name is None or not model.roles.frequency:
+        return math.nan
+    zeta = float(params.get(name, model.variables[name].start))
+    return zeta * model.forcing_period(params)
+
+
 def labelled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) -> SettledRun:
     """Label one run as ``settings`` say: :func:`settled_run` with ``settle``, else one window after the transient.
 
@@ -184,7 +207,7 @@ def labelled_run(fmu: GearFMU, params: Mapping[str, float], settings: Settings) 
     SettledRun
         The run and its label.
     """
-    st = settings
+    st = settings.for_decay(decays(fmu, params))
     if st.settle:
         return settled_run(fmu, params, st)
     run, motion, period = classified_run(fmu, params, st.transient, st.record, st.max_period, st.ptol,
