@@ -6,8 +6,9 @@ layers, each importing only those below it: :mod:`gearfmu.files` (atomic
 writes), :mod:`gearfmu.fmi` (build, run and read FMUs), :mod:`gearfmu.engine`
 (any worker over a grid, on local cores or Dask, streamed to disk),
 :mod:`gearfmu.analysis` (single runs, sweeps, maps, attractors, orbits), then
-plots, co-simulation, gear design, the CLI and the benchmark. Everything a
-user calls is here at the top.
+plots, co-simulation, gear design (:mod:`gearfmu.gear`: gear files with
+units), the CLI and the benchmark. Everything a user calls is here at the
+top; here every analysis also takes ``gear=`` (:func:`gearfmu.gear.api.accepts_gear`).
 """
 
 from .analysis.attractors import Attractor, Basins, Census, basins, census
@@ -34,9 +35,28 @@ from .engine import Axis, Execution, Grid, GridResult, run_grid
 from .engine.trace import Trace
 from .fmi.build import build_fmu, fmu_path
 from .fmi.fmu import GearFMU, load_model
+from .gear import Gear, load_gear
+from .gear.api import accepts_gear
 from .results import load, save
 from .stiffness import GearPair, GearParameters, gear_parameters
 from .version import __version__
+
+# gear= where params= (the gear translates; the analyses stay dimensionless)
+classify = accepts_gear()(classify)
+simulate = accepts_gear()(simulate)
+poincare = accepts_gear()(poincare)
+sweep = accepts_gear(("param", "values"))(sweep)
+map2d = accepts_gear(("px", "xvalues"), ("py", "yvalues"))(map2d)
+periodic_orbit = accepts_gear()(periodic_orbit)
+continuation = accepts_gear(("param", "start", "stop"))(continuation)
+basins = accepts_gear()(basins)
+census = accepts_gear(("param", "values"))(census)
+boundary = accepts_gear()(boundary)  # p1, p2 stay model parameters (its start and bounds are theirs)
+regimes = accepts_gear(("p1", "range1"), ("p2", "range2"))(regimes)
+grazing_scaling = accepts_gear()(grazing_scaling)
+probability = accepts_gear()(probability)
+probability_map = accepts_gear(("px", "xvalues"), ("py", "yvalues"))(probability_map)
+probability_maps = accepts_gear(("px", "xvalues"), ("py", "yvalues"))(probability_maps)
 
 __all__ = [
     "Attractor",
@@ -48,6 +68,7 @@ __all__ = [
     "ContinuationOptions",
     "Curve",
     "Execution",
+    "Gear",
     "GearFMU",
     "GearPair",
     "GearParameters",
@@ -77,6 +98,7 @@ __all__ = [
     "gear_parameters",
     "grazing_scaling",
     "load",
+    "load_gear",
     "load_model",
     "map2d",
     "periodic_orbit",

@@ -338,9 +338,7 @@ def _axis(args: argparse.Namespace, name: str, start: str, stop: str, num: int) 
     gear = _gear(args)
     if gear is None or name not in _quantities():
         return name, rounded_grid(_finite(start), _finite(stop), num), None
-    from .gear.units import parse
-
-    from .gear.units import registry
+    from .gear.units import parse, registry
 
     kind, unit, _ = _quantities()[name]
     lo, hi = parse(f"{name} start", start, kind), parse(f"{name} stop", stop, kind)

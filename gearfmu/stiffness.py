@@ -17,7 +17,7 @@ circle; the part between root and base circle enters through the foundation term
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 from scipy.integrate import quad
@@ -170,27 +170,26 @@ def check_pair(g: GearPair) -> None:
     ValueError
         Naming the field, its value and, where a unit slip is likely, the unit meant.
     """
-    for name in ("module", "alpha", "face_width", "E", "nu", "ha", "c", "bore_ratio", "x1", "x2"):
-        v = getattr(g, name)
+    teeth = (MESH.z1, MESH.z2)
+    for f in fields(g):
+        v = getattr(g, f.name)
         if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) or not np.isfinite(v):
-            raise ValueError(f"{name} = {v!r} is invalid: it must be a finite number")
-    for name in ("z1", "z2"):
-        z = getattr(g, name)
-        if isinstance(z, bool) or not float(z).is_integer() or z < 1:
-            raise ValueError(f"{name} = {z!r} is invalid: a number of teeth is a whole number >= 1")
-    for name, hint in (("module", "mm"), ("face_width", "mm")):
+            raise ValueError(f"{f.name} = {v!r} is invalid: it must be a finite number")
+        if f.name in teeth and (not float(v).is_integer() or v < 1):
+            raise ValueError(f"{f.name} = {v!r} is invalid: a number of teeth is a whole number >= 1")
+    for name, largest in ((MESH.module, 0.1), ("face_width", 2.0)):  # what a gear has, in m
         v = getattr(g, name)
         if not v > 0:
             raise ValueError(f"{name} = {v!r} m is invalid: it must be > 0")
-        if v >= (0.1 if name == "module" else 2.0):
-            raise ValueError(f"{name} = {v:g} m: did you mean '{v:g} {hint}'? (lengths are in m)")
+        if v >= largest:
+            raise ValueError(f"{name} = {v:g} m: did you mean '{v:g} mm'? (lengths are in m)")
     if not 0 < g.alpha < 1.0:
         hint = f": did you mean '{g.alpha:g} deg'? (angles are in rad)" if g.alpha >= 1.0 else ": it must be > 0"
-        raise ValueError(f"alpha = {g.alpha!r} rad is invalid{hint}")
+        raise ValueError(f"{MESH.alpha} = {g.alpha!r} rad is invalid{hint}")
     if not (g.E > 0 and 0 <= g.nu < 0.5 and g.ha > 0 and g.c >= 0 and g.bore_ratio > 0):
         raise ValueError(f"E = {g.E!r}, nu = {g.nu!r}, ha = {g.ha!r}, c = {g.c!r}, bore_ratio = {g.bore_ratio!r}: "
                          "need E > 0, 0 <= nu < 0.5, ha > 0, c >= 0, bore_ratio > 0")
-    for name, z, x in (("z1", g.z1, g.x1), ("z2", g.z2, g.x2)):
+    for name, z, x in ((MESH.z1, g.z1, g.x1), (MESH.z2, g.z2, g.x2)):
         limit = undercut_limit(g.alpha, x, g.ha)
         if z < limit:
             raise ValueError(f"{name} = {z} is below the undercut limit {limit:.1f} teeth for its profile shift "

@@ -44,7 +44,9 @@ def test_an_unknown_fmu_is_named():
 
 def test_basins_and_census_are_exported_like_the_other_analyses():
     assert {"basins", "census", "Basins", "Census", "Attractor"} <= set(gearfmu.__all__)
-    assert gearfmu.basins is gearfmu.analysis.attractors.basins and gearfmu.census is gearfmu.analysis.attractors.census
+    # at the top they also take gear= (gearfmu.gear.api.accepts_gear), around the same functions
+    assert gearfmu.basins.__wrapped__ is gearfmu.analysis.attractors.basins
+    assert gearfmu.census.__wrapped__ is gearfmu.analysis.attractors.census
 
 
 def test_classified_run_leaves_its_callers_parameters_alone():

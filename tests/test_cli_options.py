@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import signal
 import time
+from pathlib import Path
 
 import pytest
 
@@ -45,6 +46,7 @@ BASELINES = {
                     "--jobs", "1", "--grid", "dT", "40", "60", "1", "--out", "OUT"],
     "regimes": ["regimes", "omega_h", "0.9", "1.1", "F_h", "0.1", "0.2", "--set", "s=0.1", "--set", "dT=50",
                 "--seeds", "0", "--resolution", "3", "--period", "1", "--max-points", "5", "--out", "OUT"],
+    "gear": ["gear", "show", str(Path(__file__).parent / "data" / "gears" / "engineer.toml")],
 }
 def _commands() -> dict[str, argparse.ArgumentParser]:
     parser = cli.build_parser()

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from ..analysis.probability.uncertainty import Distribution
+from ..fmi.fmu import GearFMU
 from ..fmi.model import MESH, PAIR
 from ..stiffness import GearPair, GearParameters, MeshStiffness, gear_parameters, mesh_stiffness, single_pitch_tolerance
 from .backlash import Backlash, backlash_range
@@ -568,8 +569,6 @@ def _q(value: Any, unit: str, source: str) -> dict[str, Any]:
 
 def _b_eff(p: Mapping[str, float], dT: float) -> float:  # noqa: N803
     """Return b' of eq. 6, read from the FMU itself (the equations live in C)."""
-    from ..fmi.fmu import GearFMU
-
     with GearFMU() as g:
         g.setup({**p, MESH.dT: dT})
         clearance = g.model.roles.clearance
