@@ -66,6 +66,27 @@ enum { GF_MESH_PARAMETERS(GF_MESH_OFFSET) GF_MESH_N_PARAMETERS };
     { "K", 1.0, 0.0, 0, 0, 0, 1, 0 }, { "1/K", 1.0, 0.0, 0, 0, 0, -1, 0 }
 #define GF_MESH_DISPLAY_UNITS { "mm", "m", 1000.0, 0.0 }, { "deg", "rad", 57.29577951308232, 0.0 }
 
+/* The split temperatures of both models (appended to their variable lists in this order, at the end), as ENTRY(id,
+ * table entry) like GF_MESH_PARAMETERS: split_temperatures = 0 is eq. (6) (both gears at dT, a housing that does
+ * not expand); 1 puts the pinion at dT with gamma, the wheel at dT_2 with gamma_2 and the housing at dT_h with
+ * gamma_h (gf_backlash_reduction). The inputs take the model's INPUT(name, start, description) notation. */
+#define GF_MESH_TEMPERATURES(ENTRY)                                                                                     \
+    ENTRY(SPLIT, PAR("split_temperatures", I, 0.0, NULL, NULL,                                                          \
+        "0: both gears at dT with gamma, a housing that does not expand (eq. 6); 1: the pinion at dT with gamma, "      \
+        "the wheel at dT_2 with gamma_2, the housing (centre distance) at dT_h with gamma_h", 0.0, 1.0, 0))             \
+    ENTRY(GAMMA_2, PAR("gamma_2", R, 1.2e-5, "1/K", NULL,                                                               \
+        "Linear thermal expansion coefficient of the wheel (split_temperatures = 1)", NONNEG))                          \
+    ENTRY(GAMMA_H, PAR("gamma_h", R, 1.2e-5, "1/K", NULL,                                                               \
+        "Linear thermal expansion coefficient of the housing (split_temperatures = 1; aluminium about 2.3e-5)",         \
+        NONNEG))                                                                                                        \
+    ENTRY(DT_2, INPUT("dT_2", 50.0, "Wheel temperature rise (split_temperatures = 1)"))                                 \
+    ENTRY(DT_H, INPUT("dT_h", 0.0, "Housing temperature rise: its expansion opens the centre distance "                \
+        "(split_temperatures = 1)"))
+
+#define GF_MESH_T_OFFSET(id, ...) GF_MESH_T_##id,
+enum { GF_MESH_TEMPERATURES(GF_MESH_T_OFFSET) GF_MESH_N_TEMPERATURES };
+#undef GF_MESH_T_OFFSET
+
 /* Thermal reduction of backlash Delta_b1 (eq. 6) and b' = backlash/2 - Delta_b1/2 at dT, in m; `gear` points at
  * the model's value of `module` (GF_MESH_P_* offsets). */
 static inline double gf_mesh_delta_b(const double *gear, double dT)
@@ -90,6 +111,56 @@ static inline int gf_mesh_interference(const double *gear, double dT, const char
                       backlash, gf_mesh_b_eff(gear, dT),
                       gf_thermal_limit(backlash, gear[GF_MESH_P_GAMMA], gear[GF_MESH_P_MODULE], gear[GF_MESH_P_Z1],
                                        gear[GF_MESH_P_Z2], gear[GF_MESH_P_ALPHA]));
+}
+
+/* Delta_b1 at pinion temperature rise dT with the split temperatures `temps` (the model's value of
+ * split_temperatures, GF_MESH_T_* offsets): eq. (6) unless split, else gf_backlash_reduction. */
+static inline double gf_mesh_delta_b_split(const double *gear, const double *temps, double dT)
+{
+    if (temps[GF_MESH_T_SPLIT] == 0.0) return gf_mesh_delta_b(gear, dT);
+    gf_thermal_strains e;
+    e.pinion = dT * gear[GF_MESH_P_GAMMA];
+    e.wheel = temps[GF_MESH_T_DT_2] * temps[GF_MESH_T_GAMMA_2];
+    e.housing = temps[GF_MESH_T_DT_H] * temps[GF_MESH_T_GAMMA_H];
+    return gf_backlash_reduction(e, gear[GF_MESH_P_MODULE], gear[GF_MESH_P_Z1], gear[GF_MESH_P_Z2],
+                                 gear[GF_MESH_P_ALPHA]);
+}
+
+static inline double gf_mesh_b_eff_split(const double *gear, const double *temps, double dT)
+{
+    return 0.5 * gear[GF_MESH_P_BACKLASH] - 0.5 * gf_mesh_delta_b_split(gear, temps, dT);
+}
+
+/* d(Delta_b1)/d(dT_i) with the split temperatures: which = 0 the pinion's dT, 1 the wheel's dT_2, 2 the
+ * housing's dT_h (without a split only dT acts, through eq. 6). */
+static inline double gf_mesh_delta_b_rate(const double *gear, const double *temps, double dT, int which)
+{
+    if (temps[GF_MESH_T_SPLIT] == 0.0)
+        return which == 0 ? gf_thermal_backlash_rate(dT, gear[GF_MESH_P_GAMMA], gear[GF_MESH_P_MODULE],
+                                                     gear[GF_MESH_P_Z1], gear[GF_MESH_P_Z2], gear[GF_MESH_P_ALPHA])
+                          : 0.0;
+    gf_thermal_strains e;
+    e.pinion = dT * gear[GF_MESH_P_GAMMA];
+    e.wheel = temps[GF_MESH_T_DT_2] * temps[GF_MESH_T_GAMMA_2];
+    e.housing = temps[GF_MESH_T_DT_H] * temps[GF_MESH_T_GAMMA_H];
+    double r[3];
+    gf_backlash_reduction_rates(e, gear[GF_MESH_P_MODULE], gear[GF_MESH_P_Z1], gear[GF_MESH_P_Z2],
+                                gear[GF_MESH_P_ALPHA], r);
+    const double gamma[3] = { gear[GF_MESH_P_GAMMA], temps[GF_MESH_T_GAMMA_2], temps[GF_MESH_T_GAMMA_H] };
+    return gamma[which] * r[which];
+}
+
+/* The message of a closed backlash with the split temperatures (as gf_mesh_interference without a split). */
+static inline int gf_mesh_interference_split(const double *gear, const double *temps, double dT, const char *when,
+                                             gf_msg *msg, int status)
+{
+    if (temps[GF_MESH_T_SPLIT] == 0.0) return gf_mesh_interference(gear, dT, when, msg, status);
+    return gf_msg_set(msg, status,
+                      "thermal interference%s: the thermal expansion closed the backlash at dT = %g K (pinion), "
+                      "dT_2 = %g K (wheel), dT_h = %g K (housing) (Delta_b1 = %.6g m exceeds the nominal backlash "
+                      "%.6g m), giving b' = b_eff = %.6g m < 0", when, dT, temps[GF_MESH_T_DT_2],
+                      temps[GF_MESH_T_DT_H], gf_mesh_delta_b_split(gear, temps, dT), gear[GF_MESH_P_BACKLASH],
+                      gf_mesh_b_eff_split(gear, temps, dT));
 }
 
 /* cos and sin of the fixed phases psi_1..psi_5 and psi_e, kept in an instance's work memory and
@@ -192,8 +263,8 @@ static inline void gf_mesh_force_slopes(const gf_mesh_law *l, double k, double f
 
 /* What a Model Exchange partial of the mesh is taken with respect to: the pinion's and wheel's angles and speeds,
  * the temperature rise, or anything else (no direct effect on the mesh). */
-typedef enum { GF_MESH_BY_PHI_1, GF_MESH_BY_W_1, GF_MESH_BY_PHI_2, GF_MESH_BY_W_2, GF_MESH_BY_DT, GF_MESH_BY_OTHER }
-    gf_mesh_known;
+typedef enum { GF_MESH_BY_PHI_1, GF_MESH_BY_W_1, GF_MESH_BY_PHI_2, GF_MESH_BY_W_2, GF_MESH_BY_DT, GF_MESH_BY_DT_2,
+               GF_MESH_BY_DT_H, GF_MESH_BY_OTHER } gf_mesh_known;
 
 /* d(x, x', k, b')/d(known) of the mesh. */
 typedef struct {
@@ -202,9 +273,10 @@ typedef struct {
 
 /* The sensitivities of the deflection x = r_b1 phi_1 - r_b2 phi_2 - e, its rate, the stiffness and b' to one
  * known, at pinion speed w1; de, dde, dk are gf_mesh_slopes at the point; `gear` points at the model's value of
- * `module` (GF_MESH_P_* offsets). */
+ * `module` (GF_MESH_P_* offsets), `temps` at its split_temperatures (GF_MESH_T_*). */
 static inline gf_mesh_sens gf_mesh_sensitivity(gf_mesh_known by, double rb1, double rb2, double de, double dde,
-                                               double dk, double w1, const double *gear, double dT)
+                                               double dk, double w1, const double *gear, const double *temps,
+                                               double dT)
 {
     gf_mesh_sens s = { 0.0, 0.0, 0.0, 0.0 };
     switch (by) {
@@ -212,10 +284,9 @@ static inline gf_mesh_sens gf_mesh_sensitivity(gf_mesh_known by, double rb1, dou
     case GF_MESH_BY_W_1: s.xd = rb1 - de; break;
     case GF_MESH_BY_PHI_2: s.x = -rb2; break;
     case GF_MESH_BY_W_2: s.xd = -rb2; break;
-    case GF_MESH_BY_DT:
-        s.b = -0.5 * gf_thermal_backlash_rate(dT, gear[GF_MESH_P_GAMMA], gear[GF_MESH_P_MODULE], gear[GF_MESH_P_Z1],
-                                              gear[GF_MESH_P_Z2], gear[GF_MESH_P_ALPHA]);
-        break;
+    case GF_MESH_BY_DT: s.b = -0.5 * gf_mesh_delta_b_rate(gear, temps, dT, 0); break;
+    case GF_MESH_BY_DT_2: s.b = -0.5 * gf_mesh_delta_b_rate(gear, temps, dT, 1); break;
+    case GF_MESH_BY_DT_H: s.b = -0.5 * gf_mesh_delta_b_rate(gear, temps, dT, 2); break;
     default: break;
     }
     return s;

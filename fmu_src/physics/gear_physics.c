@@ -20,6 +20,25 @@ double gf_thermal_backlash_rate(double dT, double gamma, double module, double z
     return gamma * (1.0 + 2.0 * e) * module * M_PI + module * gamma * (z1 + z2) * sin(alpha) / 2.0;
 }
 
+double gf_backlash_reduction(gf_thermal_strains e, double module, double z1, double z2, double alpha)
+{
+    const double e1 = e.pinion, e2 = e.wheel;
+    /* written so that e1 == e2, e_h == 0 repeats eq. (6)'s operations: (t + t) m pi / 2 == t m pi exactly */
+    const double thickness = (e1 * (1.0 + e1) + e2 * (1.0 + e2)) * module * M_PI / 2.0;
+    const double gears = (e1 == e2) ? module * e1 * (z1 + z2) : module * (e1 * z1 + e2 * z2);
+    const double housing = module * e.housing * (z1 + z2);
+    return thickness + (gears - housing) * sin(alpha) / 2.0;
+}
+
+void gf_backlash_reduction_rates(gf_thermal_strains e, double module, double z1, double z2, double alpha,
+                                 double rate[3])
+{
+    const double s = sin(alpha) / 2.0;
+    rate[0] = (1.0 + 2.0 * e.pinion) * module * M_PI / 2.0 + module * z1 * s;
+    rate[1] = (1.0 + 2.0 * e.wheel) * module * M_PI / 2.0 + module * z2 * s;
+    rate[2] = -module * (z1 + z2) * s;
+}
+
 double gf_thermal_limit(double backlash, double gamma, double module, double z1, double z2, double alpha)
 {
     if (!(gamma > 0.0)) return INFINITY;

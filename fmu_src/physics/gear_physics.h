@@ -16,12 +16,28 @@ enum { GF_BACK_SIDE = -1, GF_SEPARATED = 0, GF_DRIVE_SIDE = 1 };
 double gf_thermal_backlash_reduction(double dT, double gamma, double module,
                                      double z1, double z2, double alpha);
 
-/* The temperature rise at which Delta_b1 equals `backlash` (same length unit as module): the largest
- * admissible dT of the gear, the positive root of eq. (6) in dT. INFINITY when gamma == 0. */
 /* d(Delta_b1)/d(dT): the rate at which the thermal expansion closes the backlash (m/K). */
 double gf_thermal_backlash_rate(double dT, double gamma, double module, double z1, double z2, double alpha);
 
+/* The temperature rise at which Delta_b1 equals `backlash` (same length unit as module): the largest
+ * admissible dT of the gear, the positive root of eq. (6) in dT. INFINITY when gamma == 0. */
 double gf_thermal_limit(double backlash, double gamma, double module, double z1, double z2, double alpha);
+
+/* Thermal strains gamma_i dT_i of pinion, wheel and housing. */
+typedef struct {
+    double pinion, wheel, housing;
+} gf_thermal_strains;
+
+/* Eq. (6) generalised to a pinion, a wheel and a housing that each expand with their own strain:
+ *   Delta_b1 = m pi [e1 (1 + e1) + e2 (1 + e2)] / 2 + m [e1 z1 + e2 z2 - e_h (z1 + z2)] sin(alpha) / 2
+ * (each gear's tooth thickness grows with its own strain, each pitch radius r_i = m z_i / 2 by e_i r_i, and the
+ * housing's centre distance a = r1 + r2 by e_h a). With e1 == e2 == e and e_h == 0 it is eq. (6) bit for bit;
+ * a housing that expands more than the gears (steel gears in aluminium) gains backlash (Delta_b1 < 0). */
+double gf_backlash_reduction(gf_thermal_strains e, double module, double z1, double z2, double alpha);
+
+/* d(Delta_b1)/d(e_i) of gf_backlash_reduction for the pinion, wheel and housing strain (rate[0..2]). */
+void gf_backlash_reduction_rates(gf_thermal_strains e, double module, double z1, double z2, double alpha,
+                                 double rate[3]);
 
 /* Elastic deflection in a contact region (the branch of f' in eq. 8):
  * x - b (drive side), 0 (separated), x + b (back side). */

@@ -242,16 +242,36 @@
     <ScalarVariable name="gap_back" valueReference="42" causality="local" variability="continuous" description="Event indicator x + b': zero where the back flanks meet or part">
       <Real/>
     </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable name="split_temperatures" valueReference="43" causality="parameter" variability="fixed" initial="exact" description="0: both gears at dT with gamma, a housing that does not expand (eq. 6); 1: the pinion at dT with gamma, the wheel at dT_2 with gamma_2, the housing (centre distance) at dT_h with gamma_h">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable name="gamma_2" valueReference="44" causality="parameter" variability="fixed" initial="exact" description="Linear thermal expansion coefficient of the wheel (split_temperatures = 1)">
+      <Real unit="1/K" min="0" start="1.2e-05"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable name="gamma_h" valueReference="45" causality="parameter" variability="fixed" initial="exact" description="Linear thermal expansion coefficient of the housing (split_temperatures = 1; aluminium about 2.3e-5)">
+      <Real unit="1/K" min="0" start="1.2e-05"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="dT_2" valueReference="46" causality="input" variability="continuous" description="Wheel temperature rise (split_temperatures = 1)">
+      <Real unit="K" start="5e+01"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="dT_h" valueReference="47" causality="input" variability="continuous" description="Housing temperature rise: its expansion opens the centre distance (split_temperatures = 1)">
+      <Real unit="K" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
     <Outputs>
       <Unknown index="22" dependencies="" dependenciesKind=""/>
       <Unknown index="23" dependencies="" dependenciesKind=""/>
-      <Unknown index="24" dependencies="21" dependenciesKind="dependent"/>
-      <Unknown index="25" dependencies="21" dependenciesKind="dependent"/>
-      <Unknown index="26" dependencies="21" dependenciesKind="dependent"/>
-      <Unknown index="27" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="24" dependencies="21 47 48" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="25" dependencies="21 47 48" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="26" dependencies="21 47 48" dependenciesKind="dependent dependent dependent"/>
+      <Unknown index="27" dependencies="21 47 48" dependenciesKind="dependent dependent dependent"/>
       <Unknown index="28" dependencies="" dependenciesKind=""/>
       <Unknown index="29" dependencies="" dependenciesKind=""/>
       <Unknown index="30" dependencies="" dependenciesKind=""/>
@@ -266,10 +286,10 @@
     <InitialUnknowns>
       <Unknown index="22" dependencies="16" dependenciesKind="dependent"/>
       <Unknown index="23" dependencies="17" dependenciesKind="dependent"/>
-      <Unknown index="24" dependencies="9 10 11 12 13 14 15 21" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="25" dependencies="10 11 12 13 14 21" dependenciesKind="dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="26" dependencies="1 2 3 7 9 10 11 12 13 14 15 16 21" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
-      <Unknown index="27" dependencies="9 10 11 12 13 14 15 16 17 21" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="9 10 11 12 13 14 15 21 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="10 11 12 13 14 21 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="26" dependencies="1 2 3 7 9 10 11 12 13 14 15 16 21 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="27" dependencies="9 10 11 12 13 14 15 16 17 21 44 45 46 47 48" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
       <Unknown index="28" dependencies="" dependenciesKind=""/>
       <Unknown index="29" dependencies="" dependenciesKind=""/>
       <Unknown index="30" dependencies="" dependenciesKind=""/>

@@ -59,19 +59,20 @@ static const gf_variable vars[SGM_N_VARS] = { SGM_VARIABLES(SGM_ENTRY) };
 #undef OFF_BELOW_1
 #undef OFF_BELOW_2
 
-/* <ModelStructure>: b' and everything computed from it read dT directly; the state does not. */
-#define BEFF_FROM "b b_c module z1 z2 alpha gamma dT"
+/* <ModelStructure>: b' and everything computed from it read the temperatures directly; the state does not. */
+#define TEMPS "dT dT_2 dT_h"
+#define DB_FROM "module z1 z2 alpha gamma split_temperatures gamma_2 gamma_h " TEMPS
+#define BEFF_FROM "b b_c " DB_FROM
 static const gf_dependency dependencies[] = {
     { "x", NULL, "x0" },
     { "v", NULL, "v0" },
-    { "b_eff", "dT", BEFF_FROM },
-    { "delta_b", "dT", "module z1 z2 alpha gamma dT" },
-    { "mesh_force", "dT", "s s2 s3 omega_h x0 " BEFF_FROM },
-    { "contact", "dT", "x0 v0 " BEFF_FROM },
+    { "b_eff", TEMPS, BEFF_FROM },
+    { "delta_b", TEMPS, DB_FROM },
+    { "mesh_force", TEMPS, "s s2 s3 omega_h x0 " BEFF_FROM },
+    { "contact", TEMPS, "x0 v0 " BEFF_FROM },
     { "x_lo", NULL, "x0" },
     { "x_hi", NULL, "x0" },
 };
-#undef BEFF_FROM
 
 static const gf_unit units[] = {
     { "m", 1.0, 0.0, 1, 0, 0, 0, 0 },
@@ -106,12 +107,36 @@ static int prepare_tables(gf_data *dd, gf_msg *msg)
     return gf_sa_prepare((gf_sa_tables *)dd->work, &sys, msg);
 }
 
+/* The thermal strains of pinion, wheel and housing (split_temperatures = 1). */
+static gf_thermal_strains strains(const double *p)
+{
+    gf_thermal_strains e;
+    e.pinion = p[SGM_DT] * p[SGM_GAMMA];
+    e.wheel = p[SGM_DT_2] * p[SGM_GAMMA_2];
+    e.housing = p[SGM_DT_H] * p[SGM_GAMMA_H];
+    return e;
+}
+
+/* Delta_b1: eq. (6) at dT, or (split temperatures) its generalisation to pinion, wheel and housing. */
+static double backlash_reduction(const double *p)
+{
+    if (p[SGM_SPLIT] == 0.0)
+        return gf_thermal_backlash_reduction(p[SGM_DT], p[SGM_GAMMA], p[SGM_MODULE], p[SGM_Z1], p[SGM_Z2],
+                                             p[SGM_ALPHA]);
+    return gf_backlash_reduction(strains(p), p[SGM_MODULE], p[SGM_Z1], p[SGM_Z2], p[SGM_ALPHA]);
+}
+
 static int prepare(gf_data *dd, gf_msg *msg)
 {
     const double *p = dd->val;
-    const double db = gf_thermal_backlash_reduction(p[SGM_DT], p[SGM_GAMMA], p[SGM_MODULE],
-                                                    p[SGM_Z1], p[SGM_Z2], p[SGM_ALPHA]);
+    const double db = backlash_reduction(p);
     const double b_eff = p[SGM_B] - db / (2.0 * p[SGM_B_C]);
+    if (!(b_eff >= 0.0) && p[SGM_SPLIT] != 0.0)
+        return gf_msg_set(msg, GF_ERROR,
+                          "thermal interference: the thermal expansion closed the backlash at dT = %g K (pinion), "
+                          "dT_2 = %g K (wheel), dT_h = %g K (housing) (Delta_b1 = %.6g mm exceeds the nominal "
+                          "backlash 2*b*b_c = %.6g mm), giving b' = b_eff = %.6g < 0",
+                          p[SGM_DT], p[SGM_DT_2], p[SGM_DT_H], 1e3 * db, 2e3 * p[SGM_B] * p[SGM_B_C], b_eff);
     if (!(b_eff >= 0.0))
         return gf_msg_set(msg, GF_ERROR,
                           "thermal interference: the thermal expansion closed the backlash at dT = %g K "
@@ -371,18 +396,19 @@ static const size_t me_states[] = { SGM_X, SGM_V };
 static const size_t me_derivatives[] = { SGM_V, SGM_DER_V };
 static const size_t me_indicators[] = { SGM_GAP_DRIVE, SGM_GAP_BACK };
 
-/* Under Model Exchange the outputs and derivatives read the states x and v and the input dT. */
-#define BEFF_FROM "b b_c module z1 z2 alpha gamma dT"
+/* Under Model Exchange the outputs and derivatives read the states x and v and the temperature inputs. */
 static const gf_dependency me_dependencies[] = {
     { "x", "x", "x0" },
     { "v", "v", "v0" },
-    { "der(v)", "x v dT", "xi F_m F_h omega_h phi_h s s2 s3 x0 v0 " BEFF_FROM },
-    { "mesh_force", "x dT", "s s2 s3 omega_h x0 " BEFF_FROM },
-    { "contact", "x v dT", "x0 v0 " BEFF_FROM },
-    { "gap_drive", "x dT", "x0 " BEFF_FROM },
-    { "gap_back", "x dT", "x0 " BEFF_FROM },
+    { "der(v)", "x v " TEMPS, "xi F_m F_h omega_h phi_h s s2 s3 x0 v0 " BEFF_FROM },
+    { "mesh_force", "x " TEMPS, "s s2 s3 omega_h x0 " BEFF_FROM },
+    { "contact", "x v " TEMPS, "x0 v0 " BEFF_FROM },
+    { "gap_drive", "x " TEMPS, "x0 " BEFF_FROM },
+    { "gap_back", "x " TEMPS, "x0 " BEFF_FROM },
 };
 #undef BEFF_FROM
+#undef DB_FROM
+#undef TEMPS
 
 static void me_eval(gf_data *dd)
 {
@@ -398,6 +424,18 @@ static void me_eval(gf_data *dd)
         if (vars[i].flags & GF_CS_ONLY) o[i] = NAN; /* the FMU's own integration computes these */
 }
 
+/* d(Delta_b1)/d(known): nonzero for the temperature inputs only. */
+static double thermal_rate(const double *p, size_t known)
+{
+    if (p[SGM_SPLIT] == 0.0)
+        return known == SGM_DT ? gf_thermal_backlash_rate(p[SGM_DT], p[SGM_GAMMA], p[SGM_MODULE], p[SGM_Z1],
+                                                          p[SGM_Z2], p[SGM_ALPHA]) : 0.0;
+    if (known != SGM_DT && known != SGM_DT_2 && known != SGM_DT_H) return 0.0;
+    double r[3];
+    gf_backlash_reduction_rates(strains(p), p[SGM_MODULE], p[SGM_Z1], p[SGM_Z2], p[SGM_ALPHA], r);
+    return known == SGM_DT ? p[SGM_GAMMA] * r[0] : known == SGM_DT_2 ? p[SGM_GAMMA_2] * r[1] : p[SGM_GAMMA_H] * r[2];
+}
+
 /* d(unknown)/d(known) for eq. (27): f'(x) has slope 1 in contact (region +-1) and 0 in the gap; b' moves with dT
  * at db'/ddT = -(dDelta_b1/ddT) / (2 b_c), and f' moves against it (df'/db' = -region). */
 static double partial(const gf_data *dd, size_t unknown, size_t known)
@@ -406,16 +444,15 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     const double x = p[SGM_X], b = p[SGM_B_EFF];
     const int region = gf_dead_zone_region(x, p[SGM_V], b);
     const double k = gf_stiffness_series3(cos(p[SGM_OMEGA_H] * dd->time), p[SGM_S], p[SGM_S2], p[SGM_S3]);
-    const double rate = gf_thermal_backlash_rate(p[SGM_DT], p[SGM_GAMMA], p[SGM_MODULE], p[SGM_Z1], p[SGM_Z2],
-                                                 p[SGM_ALPHA]);
-    const double db = known == SGM_DT ? -rate / (2.0 * p[SGM_B_C]) : 0.0; /* db'/d(known) */
+    const double rate = thermal_rate(p, known); /* d(Delta_b1)/d(known) */
+    const double db = -rate / (2.0 * p[SGM_B_C]); /* db'/d(known) */
     const double dx = known == SGM_X ? 1.0 : 0.0;
     const double dforce = k * (region != 0 ? dx : 0.0) - k * region * db; /* d(k f')/d(known) */
     switch (unknown) {
     case SGM_DER_V: return -dforce - (known == SGM_V ? 2.0 * p[SGM_XI] : 0.0);
     case SGM_MESH_FORCE: return dforce;
     case SGM_B_EFF: return db;
-    case SGM_DELTA_B: return known == SGM_DT ? rate : 0.0;
+    case SGM_DELTA_B: return rate;
     case SGM_GAP_DRIVE: return dx - db;
     case SGM_GAP_BACK: return dx + db;
     default: return 0.0; /* x, v (by other knowns), the piecewise-constant contact, the CS-only outputs */
@@ -431,7 +468,7 @@ static const gf_release releases[] = {
     { "{c3a8e41d-7b25-4f96-8d0e-2e5b9a17f604}", "2.1.0", NULL, SGM_N_VARS_2_2 }, /* its states restore */
     { "{8e2f6d14-5a9c-4b73-a1d8-3c70e95b2f46}", "2.1.1", NULL, SGM_N_VARS_2_2 }, /* 2.2.0: same layout */
     { "{34b459e9-da8a-4eff-9d20-b65053df4b22}", "2.2.0", NULL, SGM_N_VARS_2_2 }, /* 2.3.0 appended der(v), gaps */
-    { "{5b1f7c3e-92d4-4e8a-b6c0-7d3a1e9f4c28}", "2.3.0", NULL, SGM_N_VARS }, /* 2.4.0: same layout */
+    { "{5b1f7c3e-92d4-4e8a-b6c0-7d3a1e9f4c28}", "2.3.0", NULL, SGM_N_VARS_2_3 }, /* 2.4.0 appended split temperatures */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */

@@ -12,7 +12,7 @@
  *
  * Value references (the index in the variable table) are fixed here; variables
  * added later (method, then stm_*, x_lo, x_hi, max_steps_per_call, tangents, then the Model Exchange
- * variables der(v), gap_drive, gap_back) come last so that the earlier
+ * variables der(v), gap_drive, gap_back, then the split temperatures) come last so that the earlier
  * ones keep theirs. There
  * is no `time` variable: FMI 2.0 makes the independent variable optional, and
  * masters get the time from fmi2GetRealStatus(fmi2LastSuccessfulTime).
@@ -101,12 +101,26 @@
         2.0, GF_ROLE_TANGENTS))                                                                                         \
     ENTRY(DER_V, LOC("der(v)", "Acceleration dv/dt: F_m + F_h omega_h^2 sin(omega_h t + phi_h) - 2 xi v - k(t) f'(x)")) \
     ENTRY(GAP_DRIVE, LOC("gap_drive", "Event indicator x - b': zero where the drive flanks meet or part"))              \
-    ENTRY(GAP_BACK, LOC("gap_back", "Event indicator x + b': zero where the back flanks meet or part"))
+    ENTRY(GAP_BACK, LOC("gap_back", "Event indicator x + b': zero where the back flanks meet or part"))              \
+    ENTRY(SPLIT, PAR("split_temperatures", I, 0.0, NULL, NULL,                                                          \
+        "0: both gears at dT with gamma, a housing that does not expand (eq. 6); 1: the pinion at dT with gamma, "      \
+        "the wheel at dT_2 with gamma_2, the housing (centre distance) at dT_h with gamma_h", 0.0, 1.0, 0))             \
+    ENTRY(GAMMA_2, PAR("gamma_2", R, 1.2e-5, "1/K", NULL,                                                               \
+        "Linear thermal expansion coefficient of the wheel (split_temperatures = 1)", 0.0, INFINITY, 0))                \
+    ENTRY(GAMMA_H, PAR("gamma_h", R, 1.2e-5, "1/K", NULL,                                                               \
+        "Linear thermal expansion coefficient of the housing (split_temperatures = 1; aluminium about 2.3e-5)", 0.0,    \
+        INFINITY, 0))                                                                                                   \
+    ENTRY(DT_2, { "dT_2", R, GF_INPUT, GF_CONTINUOUS, 50.0, "K", NULL,                                                   \
+        "Wheel temperature rise (split_temperatures = 1)", NONE, 0 })                                                   \
+    ENTRY(DT_H, { "dT_h", R, GF_INPUT, GF_CONTINUOUS, 0.0, "K", NULL,                                                    \
+        "Housing temperature rise: its expansion opens the centre distance (split_temperatures = 1)", NONE, 0 })
 
 #define SGM_ENUM(id, ...) SGM_##id,
 enum { SGM_VARIABLES(SGM_ENUM) SGM_N_VARS };
 /* The variables of releases 2.1.0 to 2.2.0 (before the Model Exchange variables): their states restore. */
 #define SGM_N_VARS_2_2 SGM_DER_V
+/* The variables of release 2.3.0 (before the split temperatures): its states restore. */
+#define SGM_N_VARS_2_3 SGM_SPLIT
 #undef SGM_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_MESH_H */

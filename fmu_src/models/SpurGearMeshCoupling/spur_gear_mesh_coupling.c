@@ -42,6 +42,7 @@ enum {
 #define INP(name, start, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc, NONE, flags }
 #define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
 #define LOC(name, unit, desc) { name, R, GF_LOCAL, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, 0 }
+#define INPUT(name, start, desc) INP(name, start, "K", desc, 0)
 
 #define SMC_VARIABLES_ENTRY(id, ...) [SMC_##id] = __VA_ARGS__,
 static const gf_variable vars[SMC_N_VARS] = { SMC_VARIABLES(SMC_VARIABLES_ENTRY) };
@@ -57,11 +58,12 @@ static const gf_variable vars[SMC_N_VARS] = { SMC_VARIABLES(SMC_VARIABLES_ENTRY)
 #undef INP
 #undef OUT
 #undef LOC
+#undef INPUT
 
 /* <ModelStructure>: the averaged outputs are computed by doStep and read no input directly; the
  * instantaneous ones are functions of the current inputs. */
 #define GEOMETRY "module z1 z2 alpha"
-#define BEFF_FROM "backlash gamma " GEOMETRY " dT"
+#define BEFF_FROM "backlash gamma split_temperatures gamma_2 gamma_h " GEOMETRY " dT dT_2 dT_h"
 #define STIFFNESS "k_m z1 s_1 s_2 s_3 s_4 s_5 psi_1 psi_2 psi_3 psi_4 psi_5"
 #define FORCE_FROM "I_1 I_2 xi e_a psi_e " STIFFNESS " " BEFF_FROM " phi_1 w_1 phi_2 w_2"
 #define X_FROM GEOMETRY " e_a psi_e phi_1 phi_2"
@@ -71,9 +73,9 @@ static const gf_dependency dependencies[] = {
     { "F_mesh", NULL, FORCE_FROM },
     { "P_loss", NULL, "mu ha " FORCE_FROM },
     { "dte", "phi_1 phi_2", X_FROM },
-    { "contact", "phi_1 w_1 phi_2 w_2 dT", X_FROM " w_1 w_2 backlash gamma dT" },
-    { "b_eff", "dT", BEFF_FROM },
-    { "delta_b", "dT", "gamma " GEOMETRY " dT" },
+    { "contact", "phi_1 w_1 phi_2 w_2 dT dT_2 dT_h", X_FROM " w_1 w_2 backlash gamma split_temperatures gamma_2 gamma_h dT dT_2 dT_h" },
+    { "b_eff", "dT dT_2 dT_h", BEFF_FROM },
+    { "delta_b", "dT dT_2 dT_h", "gamma split_temperatures gamma_2 gamma_h " GEOMETRY " dT dT_2 dT_h" },
     { "k_mesh", "phi_1", STIFFNESS " phi_1" },
 };
 #undef GEOMETRY
@@ -86,14 +88,18 @@ static const gf_dependency dependencies[] = {
 typedef char smc_gear_layout[(SMC_MU - SMC_MODULE == GF_MESH_P_MU && SMC_S_1 - SMC_MODULE == GF_MESH_P_S_1
                               && SMC_BACKLASH - SMC_MODULE == GF_MESH_P_BACKLASH) ? 1 : -1];
 
-static double delta_b(const double *p, double dT) { return gf_mesh_delta_b(p + SMC_MODULE, dT); }
+/* Delta_b1 and b' at pinion temperature rise dT (the wheel's and housing's, where split, held over a step). */
+static double delta_b(const double *p, double dT) { return gf_mesh_delta_b_split(p + SMC_MODULE, p + SMC_SPLIT, dT); }
 
-static double b_eff_at(const double *p, double dT) { return gf_mesh_b_eff(p + SMC_MODULE, dT); }
+static double b_eff_at(const double *p, double dT) { return gf_mesh_b_eff_split(p + SMC_MODULE, p + SMC_SPLIT, dT); }
 
 static int interference(const double *p, double dT, const char *when, gf_msg *msg, int status)
 {
-    return gf_mesh_interference(p + SMC_MODULE, dT, when, msg, status);
+    return gf_mesh_interference_split(p + SMC_MODULE, p + SMC_SPLIT, dT, when, msg, status);
 }
+
+/* Is vr one of the inputs phi_1 .. dT that a step extrapolates (dT_2, dT_h are held over a step)? */
+static int extrapolated(size_t vr) { return vr >= SMC_PHI_1 && vr < SMC_PHI_1 + N_IN; }
 
 static int prepare(gf_data *dd, gf_msg *msg)
 {
@@ -137,6 +143,9 @@ static int set_input_derivative(gf_data *dd, size_t vr, int order, double value,
     if (order != 1)
         return gf_msg_set(msg, GF_ERROR, "order %d of %s is not interpolated: inputs are extrapolated linearly "
                           "(order 1 only)", order, vars[vr].name);
+    if (!extrapolated(vr))
+        return gf_msg_set(msg, GF_ERROR, "%s has no derivative here: it is held over a step (only phi_1, w_1, "
+                          "phi_2, w_2 and dT are extrapolated)", vars[vr].name);
     const size_t k = vr - SMC_PHI_1; /* vr is a Real input: phi_1 .. dT */
     dd->d[D_DER + k] = value;
     if (k == IN_PHI1) dd->d[D_PHI1_SET] = 1.0;
@@ -146,7 +155,7 @@ static int set_input_derivative(gf_data *dd, size_t vr, int order, double value,
 
 static void input_set(gf_data *dd, size_t vr)
 {
-    if (dd->d[D_END_VALID] != 0.0) dd->d[D_END + (vr - SMC_PHI_1)] = dd->val[vr];
+    if (dd->d[D_END_VALID] != 0.0 && extrapolated(vr)) dd->d[D_END + (vr - SMC_PHI_1)] = dd->val[vr];
 }
 
 /* The mesh along the extrapolated motion of one step, s in [0, h] from its start. */
@@ -356,14 +365,14 @@ static void outputs(gf_data *dd)
 
 static const size_t me_indicators[] = { SMC_GAP_DRIVE, SMC_GAP_BACK };
 
-#define FORCE "phi_1 w_1 phi_2 w_2 dT"
+#define FORCE "phi_1 w_1 phi_2 w_2 dT dT_2 dT_h"
 static const gf_dependency me_dependencies[] = {
-    { "tau_1", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
-    { "tau_2", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
-    { "F_mesh", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
-    { "P_loss", FORCE, "mu ha I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma module z2 alpha " FORCE },
-    { "gap_drive", "phi_1 phi_2 dT", "module z1 z2 alpha e_a psi_e backlash gamma phi_1 phi_2 dT" },
-    { "gap_back", "phi_1 phi_2 dT", "module z1 z2 alpha e_a psi_e backlash gamma phi_1 phi_2 dT" },
+    { "tau_1", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma split_temperatures gamma_2 gamma_h module z2 alpha " FORCE },
+    { "tau_2", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma split_temperatures gamma_2 gamma_h module z2 alpha " FORCE },
+    { "F_mesh", FORCE, "I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma split_temperatures gamma_2 gamma_h module z2 alpha " FORCE },
+    { "P_loss", FORCE, "mu ha I_1 I_2 xi e_a psi_e k_m z1 s_1 s_2 s_3 s_4 s_5 backlash gamma split_temperatures gamma_2 gamma_h module z2 alpha " FORCE },
+    { "gap_drive", "phi_1 phi_2 dT dT_2 dT_h", "module z1 z2 alpha e_a psi_e backlash gamma split_temperatures gamma_2 gamma_h phi_1 phi_2 dT dT_2 dT_h" },
+    { "gap_back", "phi_1 phi_2 dT dT_2 dT_h", "module z1 z2 alpha e_a psi_e backlash gamma split_temperatures gamma_2 gamma_h phi_1 phi_2 dT dT_2 dT_h" },
 };
 #undef FORCE
 
@@ -403,6 +412,8 @@ static gf_mesh_known mesh_known(size_t known)
     case SMC_PHI_2: return GF_MESH_BY_PHI_2;
     case SMC_W_2: return GF_MESH_BY_W_2;
     case SMC_DT: return GF_MESH_BY_DT;
+    case SMC_DT_2: return GF_MESH_BY_DT_2;
+    case SMC_DT_H: return GF_MESH_BY_DT_H;
     default: return GF_MESH_BY_OTHER;
     }
 }
@@ -417,7 +428,8 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     double de, dde, dk;
     gf_mesh_slopes(&c.law, cos(th), sin(th), &de, &dde, &dk);
     const gf_mesh_known by = mesh_known(known);
-    const gf_mesh_sens s = gf_mesh_sensitivity(by, c.rb1, c.rb2, de, dde, dk, p[SMC_W_1], p + SMC_MODULE, p[SMC_DT]);
+    const gf_mesh_sens s = gf_mesh_sensitivity(by, c.rb1, c.rb2, de, dde, dk, p[SMC_W_1], p + SMC_MODULE,
+                                               p + SMC_SPLIT, p[SMC_DT]);
     const double region = gf_dead_zone_region(m.x, m.xd, m.b), f = m.b > 0.0 ? gf_dead_zone(m.x, m.b) : m.x;
     double dF, df_el;
     gf_mesh_force_slopes(&c.law, m.k, f, region, m.b, s.x, s.xd, s.k, s.b, &dF, &df_el);
@@ -443,7 +455,8 @@ static const gf_display_unit display_units[] = { GF_MESH_DISPLAY_UNITS };
 static const gf_release releases[] = {
     { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL, SMC_N_VARS_1_1 }, /* 1.1.0: state machine conformed */
     { "{8439a0c4-c421-4976-9f88-8b7d72169d08}", "1.1.0", NULL, SMC_N_VARS_1_1 }, /* 1.2.0: Model Exchange */
-    { "{6b40d32d-0c31-4e6a-ab1b-9e9737193e56}", "1.2.0", NULL, 0 }, /* 1.3.0: the inputs start at a loaded mesh */
+    { "{6b40d32d-0c31-4e6a-ab1b-9e9737193e56}", "1.2.0", NULL, SMC_N_VARS_1_3 }, /* 1.3.0: the inputs start at a loaded mesh */
+    { "{e55cc8df-dea9-44cd-a268-8aeeb8ad597a}", "1.3.0", NULL, SMC_N_VARS_1_3 }, /* 1.4.0 appended the split temperatures */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -476,11 +489,11 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_mesh_coupling = {
     .model_name = "SpurGearMeshCoupling",
     .model_identifier = "SpurGearMeshCoupling",
-    .guid = "{e55cc8df-dea9-44cd-a268-8aeeb8ad597a}",
+    .guid = "{2c5534bb-5ae0-4db5-9484-078a88917c52}",
     .description = "Spur gear mesh between two shafts that carry their own inertias: pinion and wheel angles and "
                    "speeds in, step-averaged reaction torques out; the stiffness, transmission error, thermal "
                    "backlash, damping and power loss of SpurGearPair",
-    .version = "1.3.0",
+    .version = "1.4.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SMC_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],

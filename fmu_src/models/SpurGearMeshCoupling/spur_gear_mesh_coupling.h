@@ -63,12 +63,15 @@
     ENTRY(N_PIECES, OUT("n_pieces", R, GF_DISCRETE, NULL, "Quadrature pieces integrated since the start", GF_CS_ONLY))           \
     ENTRY(N_EVENTS, OUT("n_events", R, GF_DISCRETE, NULL, "Located contact changes since the start", GF_CS_ONLY))     \
     ENTRY(GAP_DRIVE, LOC("gap_drive", "m", "Event indicator x - b': zero where the drive flanks meet or part"))        \
-    ENTRY(GAP_BACK, LOC("gap_back", "m", "Event indicator x + b': zero where the back flanks meet or part"))
+    ENTRY(GAP_BACK, LOC("gap_back", "m", "Event indicator x + b': zero where the back flanks meet or part"))        \
+    GF_MESH_TEMPERATURES(ENTRY)
 
 #define SMC_VARIABLES_ENUM(id, ...) SMC_##id,
 enum { SMC_VARIABLES(SMC_VARIABLES_ENUM) SMC_N_VARS };
 /* The variables of releases 1.0.0 and 1.1.0 (before the Model Exchange event indicators): their states restore. */
 #define SMC_N_VARS_1_1 SMC_GAP_DRIVE
+/* The variables of releases 1.2.0 and 1.3.0 (before the split temperatures): their states restore. */
+#define SMC_N_VARS_1_3 SMC_SPLIT
 #undef SMC_VARIABLES_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_MESH_COUPLING_H */

@@ -38,6 +38,7 @@ typedef char sgp_stats_layout[(D_STEPS - D_H == GF_ODE_STEPS && D_REJECTED - D_H
 #define INP(name, start, unit, desc, flags) { name, R, GF_INPUT, GF_CONTINUOUS, start, unit, NULL, desc, NONE, flags }
 #define OUT(name, type, var, unit, desc, flags) { name, type, GF_OUTPUT, var, 0.0, unit, NULL, desc, NONE, flags }
 #define LOC(name, unit, desc) { name, R, GF_LOCAL, GF_CONTINUOUS, 0.0, unit, NULL, desc, NONE, 0 }
+#define INPUT(name, start, desc) INP(name, start, "K", desc, 0)
 
 #define SGP_VARIABLES_ENTRY(id, ...) [SGP_##id] = __VA_ARGS__,
 static const gf_variable vars[SGP_N_VARS] = { SGP_VARIABLES(SGP_VARIABLES_ENTRY) };
@@ -49,26 +50,27 @@ static const gf_variable vars[SGP_N_VARS] = { SGP_VARIABLES(SGP_VARIABLES_ENTRY)
 #undef INP
 #undef OUT
 #undef LOC
+#undef INPUT
 #undef NONE
 #undef POS
 #undef NONNEG
 #undef FREE
 
-/* <ModelStructure>: the mesh force, contact, loss and b' read dT directly (through b'); the torques
+/* <ModelStructure>: the mesh force, contact, loss and b' read dT dT_2 dT_h directly (through b'); the torques
  * enter the accelerations only, so no output reads tau_1 or tau_2 directly. */
-#define BEFF_FROM "backlash gamma module z1 z2 alpha dT"
+#define BEFF_FROM "backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha dT dT_2 dT_h"
 #define MESH_FROM "I_1 I_2 module z1 z2 alpha k_m s_1 s_2 s_3 s_4 s_5 psi_1 psi_2 psi_3 psi_4 psi_5 xi e_a psi_e " \
-                  "w_1_0 w_2_0 dte_0 backlash gamma dT"
+                  "w_1_0 w_2_0 dte_0 backlash gamma split_temperatures gamma_2 gamma_h dT dT_2 dT_h"
 static const gf_dependency dependencies[] = {
     { "w_1", NULL, "w_1_0" },
     { "phi_2", NULL, "module z1 z2 alpha dte_0 e_a psi_e" },
     { "w_2", NULL, "module z1 z2 alpha w_1_0 w_2_0" },
     { "dte", NULL, "dte_0 e_a psi_e" },
-    { "F_mesh", "dT", MESH_FROM },
-    { "contact", "dT", "module z1 z2 alpha dte_0 w_1_0 w_2_0 e_a psi_e " BEFF_FROM },
-    { "P_loss", "dT", "mu ha " MESH_FROM },
-    { "b_eff", "dT", BEFF_FROM },
-    { "delta_b", "dT", "gamma module z1 z2 alpha dT" },
+    { "F_mesh", "dT dT_2 dT_h", MESH_FROM },
+    { "contact", "dT dT_2 dT_h", "module z1 z2 alpha dte_0 w_1_0 w_2_0 e_a psi_e " BEFF_FROM },
+    { "P_loss", "dT dT_2 dT_h", "mu ha " MESH_FROM },
+    { "b_eff", "dT dT_2 dT_h", BEFF_FROM },
+    { "delta_b", "dT dT_2 dT_h", "gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha dT dT_2 dT_h" },
     { "k_mesh", NULL, "k_m z1 s_1 s_2 s_3 s_4 s_5 psi_1 psi_2 psi_3 psi_4 psi_5" },
 };
 #undef BEFF_FROM
@@ -90,9 +92,9 @@ static int prepare(gf_data *dd, gf_msg *msg)
     const double *p = dd->val;
     gf_spur_geometry g;
     gf_spur_geometry_of(p[SGP_MODULE], p[SGP_Z1], p[SGP_Z2], p[SGP_ALPHA], p[SGP_HA], &g);
-    const double db = gf_mesh_delta_b(p + SGP_MODULE, p[SGP_DT]);
-    const double b_eff = 0.5 * p[SGP_BACKLASH] - 0.5 * db; /* gf_mesh_b_eff, from the db at hand */
-    if (!(b_eff >= 0.0)) return gf_mesh_interference(p + SGP_MODULE, p[SGP_DT], "", msg, GF_ERROR);
+    const double db = gf_mesh_delta_b_split(p + SGP_MODULE, p + SGP_SPLIT, p[SGP_DT]);
+    const double b_eff = 0.5 * p[SGP_BACKLASH] - 0.5 * db; /* gf_mesh_b_eff_split, from the db at hand */
+    if (!(b_eff >= 0.0)) return gf_mesh_interference_split(p + SGP_MODULE, p + SGP_SPLIT, p[SGP_DT], "", msg, GF_ERROR);
     const double m_e = gf_mesh_equivalent_mass(p[SGP_I_1], p[SGP_I_2], g.rb1, g.rb2);
     double *d = dd->d;
     if (b_eff != d[D_B_EFF]) {
@@ -368,17 +370,17 @@ static const gf_dependency me_dependencies[] = {
     { "w_1", "w_1", "w_1_0" },
     { "phi_2", "phi_2", "module z1 z2 alpha dte_0 e_a psi_e" },
     { "w_2", "w_2", "module z1 z2 alpha w_1_0 w_2_0" },
-    { "der(w_1)", STATES " tau_1 dT", "I_1 I_2 k_m xi e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 "
-      "tau_1 dT" },
-    { "der(w_2)", STATES " tau_2 dT", "I_1 I_2 k_m xi e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 "
-      "tau_2 dT" },
+    { "der(w_1)", STATES " tau_1 dT dT_2 dT_h", "I_1 I_2 k_m xi e_a psi_e backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha w_1_0 w_2_0 dte_0 "
+      "tau_1 dT dT_2 dT_h" },
+    { "der(w_2)", STATES " tau_2 dT dT_2 dT_h", "I_1 I_2 k_m xi e_a psi_e backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha w_1_0 w_2_0 dte_0 "
+      "tau_2 dT dT_2 dT_h" },
     { "dte", "phi_1 phi_2", "dte_0 e_a psi_e" },
-    { "F_mesh", STATES " dT", "k_m xi e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 dT" },
-    { "contact", STATES " dT", "e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 dT" },
-    { "P_loss", STATES " dT", "mu ha k_m e_a psi_e backlash gamma module z1 z2 alpha w_1_0 w_2_0 dte_0 dT" },
+    { "F_mesh", STATES " dT dT_2 dT_h", "k_m xi e_a psi_e backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha w_1_0 w_2_0 dte_0 dT dT_2 dT_h" },
+    { "contact", STATES " dT dT_2 dT_h", "e_a psi_e backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha w_1_0 w_2_0 dte_0 dT dT_2 dT_h" },
+    { "P_loss", STATES " dT dT_2 dT_h", "mu ha k_m e_a psi_e backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha w_1_0 w_2_0 dte_0 dT dT_2 dT_h" },
     { "k_mesh", "phi_1", "k_m z1 s_1 s_2 s_3 s_4 s_5 psi_1 psi_2 psi_3 psi_4 psi_5" },
-    { "gap_drive", "phi_1 phi_2 dT", "dte_0 backlash gamma module z1 z2 alpha dT" },
-    { "gap_back", "phi_1 phi_2 dT", "dte_0 backlash gamma module z1 z2 alpha dT" },
+    { "gap_drive", "phi_1 phi_2 dT dT_2 dT_h", "dte_0 backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha dT dT_2 dT_h" },
+    { "gap_back", "phi_1 phi_2 dT dT_2 dT_h", "dte_0 backlash gamma split_temperatures gamma_2 gamma_h module z1 z2 alpha dT dT_2 dT_h" },
 };
 #undef STATES
 
@@ -435,6 +437,8 @@ static gf_mesh_known mesh_known(size_t known)
     case SGP_PHI_2: return GF_MESH_BY_PHI_2;
     case SGP_W_2: return GF_MESH_BY_W_2;
     case SGP_DT: return GF_MESH_BY_DT;
+    case SGP_DT_2: return GF_MESH_BY_DT_2;
+    case SGP_DT_H: return GF_MESH_BY_DT_H;
     default: return GF_MESH_BY_OTHER;
     }
 }
@@ -446,7 +450,7 @@ static double partial(const gf_data *dd, size_t unknown, size_t known)
     me_mesh(dd, &m);
     const gf_mesh_known by = mesh_known(known);
     const gf_mesh_sens s = gf_mesh_sensitivity(by, m.c.rb1, m.c.rb2, m.de, m.dde, m.dk, p[SGP_W_1], p + SGP_MODULE,
-                                               p[SGP_DT]);
+                                               p + SGP_SPLIT, p[SGP_DT]);
     double dF, df_el;
     gf_mesh_force_slopes(&m.c.law, m.k, m.f, m.region, m.c.b, s.x, s.xd, s.k, s.b, &dF, &df_el);
     switch (unknown) {
@@ -473,7 +477,8 @@ static const gf_release releases[] = {
     { "{a063730e-8e7c-4a50-80e7-991b38d1557d}", "1.1.0", NULL, SGP_N_VARS_1_3 },
     { "{9b3e6d12-58c4-4f07-a2d9-0c6e8f41b735}", "1.2.0", NULL, SGP_N_VARS_1_3 }, /* 1.3.0: state machine conformed */
     { "{1538899c-b2be-462d-8503-d0ae2d4e5b0e}", "1.3.0", NULL, SGP_N_VARS_1_3 }, /* 1.4.0: Model Exchange */
-    { "{ab10baaa-9494-45c7-a723-458c62397ee0}", "1.4.0", NULL, 0 }, /* 1.5.0: tau_1 starts at 20 N.m */
+    { "{ab10baaa-9494-45c7-a723-458c62397ee0}", "1.4.0", NULL, SGP_N_VARS_1_5 }, /* 1.5.0: tau_1 starts at 20 N.m */
+    { "{ca352196-09db-4ed0-9a2d-f7e9349fa826}", "1.5.0", NULL, SGP_N_VARS_1_5 }, /* 1.6.0 appended the split temperatures */
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
@@ -506,10 +511,10 @@ static const gf_terminal terminals[] = {
 static const gf_model spur_gear_pair = {
     .model_name = "SpurGearPair",
     .model_identifier = "SpurGearPair",
-    .guid = "{ca352196-09db-4ed0-9a2d-f7e9349fa826}",
+    .guid = "{b80e9240-8d29-4b75-bda1-33bc6882205e}",
     .description = "Dimensional torque-driven spur gear pair: two inertias on the line of action, mesh stiffness "
                    "and transmission error following the pinion angle, thermal backlash and mesh power loss",
-    .version = "1.5.0",
+    .version = "1.6.0",
     .releases = releases, .n_releases = sizeof releases / sizeof releases[0],
     .vars = vars, .n_vars = SGP_N_VARS,
     .terminals = terminals, .n_terminals = sizeof terminals / sizeof terminals[0],

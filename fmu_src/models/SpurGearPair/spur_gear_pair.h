@@ -57,12 +57,15 @@
     ENTRY(DER_W_1, LOC("der(w_1)", "rad/s2", "Pinion acceleration (tau_1 - r_b1 F) / I_1"))                            \
     ENTRY(DER_W_2, LOC("der(w_2)", "rad/s2", "Wheel acceleration (r_b2 F - tau_2) / I_2"))                             \
     ENTRY(GAP_DRIVE, LOC("gap_drive", "m", "Event indicator x - b': zero where the drive flanks meet or part"))        \
-    ENTRY(GAP_BACK, LOC("gap_back", "m", "Event indicator x + b': zero where the back flanks meet or part"))
+    ENTRY(GAP_BACK, LOC("gap_back", "m", "Event indicator x + b': zero where the back flanks meet or part"))        \
+    GF_MESH_TEMPERATURES(ENTRY)
 
 #define SGP_VARIABLES_ENUM(id, ...) SGP_##id,
 enum { SGP_VARIABLES(SGP_VARIABLES_ENUM) SGP_N_VARS };
 /* The variables of releases 1.1.0 to 1.3.0 (before the Model Exchange variables): their states restore. */
 #define SGP_N_VARS_1_3 SGP_DER_W_1
+/* The variables of releases 1.4.0 and 1.5.0 (before the split temperatures): their states restore. */
+#define SGP_N_VARS_1_5 SGP_SPLIT
 #undef SGP_VARIABLES_ENUM
 
 #endif /* GEARFMU_SPUR_GEAR_PAIR_H */
