@@ -22,7 +22,11 @@ machine; every row but (c) is repeated ``--repeat`` times, interleaved, and the 
 rates are per period, so they compare directly). Last, the attractor tools: a one-parameter continuation, one
 period-doubling curve of 200 points in two parameters (one core), the regimes of a box and a census of 64
 starts x 40 values each on one job and on two (their pieces on the grid engine), the work of an exact
-probability against sampling it, and a basins grid (2 jobs).
+probability against sampling it, and a basins grid (2 jobs). ``--low-speed`` (also part of the full run): the
+template gear file's gear (m 4 mm, z 23/67, 900 N m) at 300, 10 and 1 rpm, ΔT 40 K: a classify with the default
+settings (settled, run lengths scaled by the damping time) and the cost per natural period of the semi-analytic
+integrator (a fixed run on prepared tables), 300 rpm being a speed the 256-sub-interval tables of SpurGearMesh
+2.3.0 already ran.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from collections.abc import Callable
 from pathlib import Path
 
@@ -44,6 +49,7 @@ import numpy as np
 from .analysis.attractors import basins, census
 from .analysis.grids.sweep import sweep
 from .analysis.grids.workers import Sections
+from .analysis.labels.single import classify
 from .analysis.orbits.boundaries import boundary
 from .analysis.orbits.periodic import ContinuationOptions, continuation
 from .analysis.orbits.regimes import regimes
@@ -54,6 +60,7 @@ from .engine.grid import Axis, Grid, run_grid
 from .fmi.build import c_sources, compile_flags, compiler, fmu_path, include_flags, source_dir
 from .fmi.fmu import GearFMU, WorkLimitReached
 from .fmi.model import MESH, PAIR
+from .gear import TEMPLATE, read_gear
 from .reference import variational_orbit
 
 __all__ = ["main"]
@@ -125,11 +132,16 @@ def main(argv: list[str] | None = None) -> int:
                     help="another SpurGearMesh.fmu (e.g. built from an earlier commit) timed on row (a)'s job")
     ap.add_argument("--baseline-pair", type=Path, default=None, metavar="FMU",
                     help="another SpurGearPair.fmu (e.g. built from an earlier commit) timed on row (e)'s job")
+    ap.add_argument("--low-speed", action="store_true",
+                    help="only the low-speed row: classify and the cost per natural period at 300, 10 and 1 rpm")
     ap.add_argument("--work-limit", action="store_true",
                     help="only time doSteps that run into the default max_steps_per_call (about 10 s each)")
     args = ap.parse_args(argv)
     if args.work_limit:
         return _work_limit_timings()
+    if args.low_speed:
+        _low_speed_timings()
+        return 0
 
     values = np.linspace(0.0, 0.8, args.values)
     fixed = {MESH.dT: 50.0, MESH.rtol: 1e-9}
@@ -167,7 +179,30 @@ def main(argv: list[str] | None = None) -> int:
     _print_rows(best, c, args)
     print(f"FMU and direct C give the same exponents: {same}")
     _attractor_timings(args.basins)
+    _low_speed_timings()
     return 0
+
+
+def _low_speed_timings() -> None:
+    """Time a classify and the integrator's cost per natural period at 300, 10 and 1 rpm on the template gear."""
+    gear = read_gear(tomllib.loads(TEMPLATE))
+    cells = []
+    for rpm in (300, 10, 1):
+        p = gear.params(speed=f"{rpm} rpm", dT="40 K")
+        period = 2 * np.pi / p[MESH.omega_h]
+        t = time.perf_counter()
+        m = classify(p)
+        t_classify = time.perf_counter() - t
+        periods = max(2, round(200 * 243.3 / period))  # about 7700 natural periods at each speed
+        with GearFMU() as g:
+            g.setup({**p, g.model.roles.tangents: 1})  # the tables are built here
+            g.advance(period)
+            t = time.perf_counter()
+            g.advance(periods * period)  # on prepared tables
+            per_natural = (time.perf_counter() - t) / (periods * period / (2 * np.pi)) * 1e6
+        cells.append(f"{rpm} rpm: classify {t_classify:.2f} s ({m.motion} {m.period or ''}, {m.transient} + "
+                     f"{len(m.points)} periods), {per_natural:.2f} us per natural period")
+    print("low speed, the template gear (m 4 mm, z 23/67, 900 N m, dT 40 K), one core: " + "; ".join(cells))
 
 
 def _jobs(args: argparse.Namespace, stack: contextlib.ExitStack, values: np.ndarray, fixed: dict[str, float],

@@ -170,6 +170,18 @@ def check_pair(g: GearPair) -> None:
     ValueError
         Naming the field, its value and, where a unit slip is likely, the unit meant.
     """
+    _check_numbers(g)
+    _check_units(g)
+    for name, z, x in ((MESH.z1, g.z1, g.x1), (MESH.z2, g.z2, g.x2)):
+        limit = undercut_limit(g.alpha, x, g.ha)
+        if z < limit:
+            raise ValueError(f"{name} = {z} is below the undercut limit {limit:.1f} teeth for its profile shift "
+                             f"x = {x:g} at alpha = {np.rad2deg(g.alpha):g} deg: give more teeth or a profile shift "
+                             f">= {g.ha - z * np.sin(g.alpha) ** 2 / 2:.3f}")
+
+
+def _check_numbers(g: GearPair) -> None:
+    """Every field a finite number, the tooth counts whole and >= 1."""
     teeth = (MESH.z1, MESH.z2)
     for f in fields(g):
         v = getattr(g, f.name)
@@ -177,6 +189,10 @@ def check_pair(g: GearPair) -> None:
             raise ValueError(f"{f.name} = {v!r} is invalid: it must be a finite number")
         if f.name in teeth and (not float(v).is_integer() or v < 1):
             raise ValueError(f"{f.name} = {v!r} is invalid: a number of teeth is a whole number >= 1")
+
+
+def _check_units(g: GearPair) -> None:
+    """Lengths and the pressure angle in SI, not in mm and degrees; the material constants in range."""
     for name, largest in ((MESH.module, 0.1), ("face_width", 2.0)):  # what a gear has, in m
         v = getattr(g, name)
         if not v > 0:
@@ -189,12 +205,6 @@ def check_pair(g: GearPair) -> None:
     if not (g.E > 0 and 0 <= g.nu < 0.5 and g.ha > 0 and g.c >= 0 and g.bore_ratio > 0):
         raise ValueError(f"E = {g.E!r}, nu = {g.nu!r}, ha = {g.ha!r}, c = {g.c!r}, bore_ratio = {g.bore_ratio!r}: "
                          "need E > 0, 0 <= nu < 0.5, ha > 0, c >= 0, bore_ratio > 0")
-    for name, z, x in ((MESH.z1, g.z1, g.x1), (MESH.z2, g.z2, g.x2)):
-        limit = undercut_limit(g.alpha, x, g.ha)
-        if z < limit:
-            raise ValueError(f"{name} = {z} is below the undercut limit {limit:.1f} teeth for its profile shift "
-                             f"x = {x:g} at alpha = {np.rad2deg(g.alpha):g} deg: give more teeth or a profile shift "
-                             f">= {g.ha - z * np.sin(g.alpha) ** 2 / 2:.3f}")
 
 
 def contact_ratio(g: GearPair) -> float:

@@ -642,8 +642,9 @@ static void gram_schmidt(double *w, double *stretch, int *texp, double *lyap)
 }
 
 /* Within a forcing period (Gram-Schmidt runs at its ends), scale each tangent vector by a power of two when it
- * leaves [2^-500, 2^500]: a period of thousands of damping times (a low speed) would underflow it. Exact, and
- * never needed where a period lasts less than about 700 / zeta. */
+ * leaves [2^-500, 2^500]: a period of thousands of damping times (a low speed) would underflow it. Exact; only for
+ * periods of more than GF_SA_POLY_SLOTS sub-intervals (a shorter one, T <= 384 / rho with rho >= 2 zeta, decays by
+ * at most e^-192 between two Gram-Schmidt steps). */
 static void keep_vectors_in_range(double *w, int *texp)
 {
     for (int i = 0; i < 2; ++i) {
@@ -777,7 +778,7 @@ static void next_grid_point(sa_run *R)
     R->tau = 0.0;
     R->orthonormal = R->j == 0;
     if (R->orthonormal && R->n_w >= 4) gram_schmidt(R->w, R->stretch, R->texp, R->cnt->lyap);
-    else if (R->n_w >= 4) keep_vectors_in_range(R->w, R->texp);
+    else if (R->n_w >= 4 && R->tb->n_sub > GF_SA_POLY_SLOTS) keep_vectors_in_range(R->w, R->texp);
     if (R->n_w == 8) keep_in_range(R->w + 4, &R->stm_exp);
     R->al = R->u;
     R->be = R->v;

@@ -52,19 +52,28 @@ def gear_params(gear: Gear, params: Mapping[str, Any] | None, swept: Sequence[st
     return out
 
 
+def _parameters_section(lines: list[str]) -> tuple[int, int, str] | None:
+    """Return where a numpydoc Parameters section starts and ends (before trailing blanks), and its indent."""
+    heads = [i for i in range(len(lines) - 1) if lines[i].strip() and set(lines[i + 1].strip()) == {"-"}]
+    start = next((i for i in heads if lines[i].strip() == "Parameters"), None)
+    if start is None:
+        return None
+    indent = lines[start][: len(lines[start]) - len(lines[start].lstrip())]
+    end = next((i for i in heads if i > start), len(lines))
+    while end > start and not lines[end - 1].strip():
+        end -= 1
+    return start, end, indent
+
+
 def _doc_with_gear(doc: str | None) -> str | None:
     """Return the docstring with the ``gear`` entry at the end of its Parameters section (before ``**options``)."""
     if not doc or "gear : Gear" in doc:
         return doc
     lines = doc.split("\n")
-    heads = [i for i in range(len(lines) - 1) if lines[i].strip() and set(lines[i + 1].strip()) == {"-"}]
-    start = next((i for i in heads if lines[i].strip() == "Parameters"), None)
-    if start is None:
+    where = _parameters_section(lines)
+    if where is None:
         return doc
-    indent = lines[start][: len(lines[start]) - len(lines[start].lstrip())]
-    end = next((i for i in heads if i > start), len(lines))
-    while end > start and not lines[end - 1].strip():
-        end -= 1
+    start, end, indent = where
     at = next((i for i in range(start + 2, end) if lines[i].startswith(indent + "**")), end)
     entry = [indent + line if line else line for line in GEAR_DOC.split("\n")]
     return "\n".join(lines[:at] + entry + lines[at:])

@@ -585,6 +585,55 @@ def _pair_of(where: str, value: object) -> tuple[float, float]:
     return upper, lower
 
 
+def _shared(mesh: Mapping[str, Any], s1: Mapping[str, float], s2: Mapping[str, float]) -> dict[str, float]:
+    """Return module and pressure angle: given once or more, in [pinion], [wheel] or [mesh], and the same everywhere."""
+    shared = {k: parse(f"mesh.{k}", mesh[k], "module" if k == "module" else "angle")
+              for k in ("module", "pressure_angle") if k in mesh}
+    for k in ("module", "pressure_angle"):
+        given = [v for v in (s1.get(k), s2.get(k), shared.get(k)) if v is not None]
+        if not given:
+            raise UnitError(f"no {k}: give it in [pinion] (or [mesh])")
+        if any(not math.isclose(v, given[0], rel_tol=1e-12) for v in given):
+            raise UnitError(f"{k} differs between [pinion], [wheel] and [mesh] ({', '.join(f'{v:g}' for v in given)}"
+                            "): a spur pair meshes only with one")
+        shared[k] = given[0]
+    return shared
+
+
+def _operating(data: Mapping[str, Any]) -> dict[str, Any]:
+    """Return the [operating] table, checked: speed and torque (SI), the shafts they are on, dT, the error amplitude."""
+    op = _section(data, "operating")
+    _known(op, "operating", {"speed", "speed_of", "torque", "torque_on", "dT", "transmission_error"})
+    for k in ("speed", "torque"):
+        if k not in op:
+            raise UnitError(f"[operating] needs {k}")
+    for k in ("speed_of", "torque_on"):
+        if op.get(k, "pinion") not in ("pinion", "wheel"):
+            raise UnitError(f"operating.{k} = {op[k]!r} is invalid: use 'pinion' or 'wheel'")
+    error = None
+    if "transmission_error" in op:
+        error = parse("operating.transmission_error", op["transmission_error"], KINDS["allowance"])
+        if error < 0:
+            raise UnitError(f"operating.transmission_error = {op['transmission_error']!r} is invalid: it must be >= 0")
+    return {"speed": parse("operating.speed", op["speed"], "speed"),
+            "torque": parse("operating.torque", op["torque"], "torque"),
+            "dT": parse("operating.dT", op.get("dT", 0.0), "rise"), "error": error,
+            "speed_of": op.get("speed_of", "pinion"), "torque_on": op.get("torque_on", "pinion")}
+
+
+def _tolerances(data: Mapping[str, Any]) -> dict[str, Any]:
+    """Return the [tolerances] table, checked: the grade and the (upper, lower) allowances given."""
+    tol = _section(data, "tolerances", required=False)
+    _known(tol, "tolerances", {"grade", "pinion_thickness", "wheel_thickness", "centre_distance"})
+    grade = tol.get("grade")
+    if grade is not None and (isinstance(grade, bool) or not isinstance(grade, int) or not 1 <= grade <= 11):
+        raise UnitError(f"tolerances.grade = {grade!r} is invalid: an ISO 1328-1:2013 class is 1 ... 11")
+    allowances = {key: _pair_of(f"tolerances.{name}", tol[name])
+                  for key, name in (("pinion", "pinion_thickness"), ("wheel", "wheel_thickness"),
+                                    ("centre", "centre_distance")) if name in tol}
+    return {"grade": grade, "allowances": allowances}
+
+
 def read_gear(data: Mapping[str, Any], path: str = "") -> Gear:
     """Return the gear a parsed gear file (a dict, as ``tomllib`` reads it) describes.
 
@@ -610,47 +659,13 @@ def read_gear(data: Mapping[str, Any], path: str = "") -> Gear:
     wheel, s2 = _member(data, "wheel")
     mesh = _section(data, "mesh", required=False)
     _known(mesh, "mesh", {"module", "pressure_angle", "damping", "thermal_scale", "contact_ratio"})
-    shared = {k: parse(f"mesh.{k}", mesh[k], "module" if k == "module" else "angle")
-              for k in ("module", "pressure_angle") if k in mesh}
-    for k in ("module", "pressure_angle"):
-        given = [v for v in (s1.get(k), s2.get(k), shared.get(k)) if v is not None]
-        if not given:
-            raise UnitError(f"no {k}: give it in [pinion] (or [mesh])")
-        if any(not math.isclose(v, given[0], rel_tol=1e-12) for v in given):
-            raise UnitError(f"{k} differs between [pinion], [wheel] and [mesh] ({', '.join(f'{v:g}' for v in given)}"
-                            "): a spur pair meshes only with one")
-        shared[k] = given[0]
-    op = _section(data, "operating")
-    _known(op, "operating", {"speed", "speed_of", "torque", "torque_on", "dT", "transmission_error"})
-    for k in ("speed", "torque"):
-        if k not in op:
-            raise UnitError(f"[operating] needs {k}")
-    shafts = ("pinion", "wheel")
-    for k in ("speed_of", "torque_on"):
-        if op.get(k, "pinion") not in shafts:
-            raise UnitError(f"operating.{k} = {op[k]!r} is invalid: use 'pinion' or 'wheel'")
-    tol = _section(data, "tolerances", required=False)
-    _known(tol, "tolerances", {"grade", "pinion_thickness", "wheel_thickness", "centre_distance"})
-    grade = tol.get("grade")
-    if grade is not None and (isinstance(grade, bool) or not isinstance(grade, int) or not 1 <= grade <= 11):
-        raise UnitError(f"tolerances.grade = {grade!r} is invalid: an ISO 1328-1:2013 class is 1 ... 11")
-    allowances = {key: _pair_of(f"tolerances.{name}", tol[name])
-                  for key, name in (("pinion", "pinion_thickness"), ("wheel", "wheel_thickness"),
-                                    ("centre", "centre_distance")) if name in tol}
+    shared = _shared(mesh, s1, s2)
     cr = mesh.get("contact_ratio")
     gear = Gear(pinion, wheel, shared["module"], shared["pressure_angle"],
                 damping=parse("mesh.damping", mesh.get("damping", 0.05), "ratio"),
                 thermal_scale=parse("mesh.thermal_scale", mesh.get("thermal_scale", "10 um"), "small_length"),
-                speed=parse("operating.speed", op["speed"], "speed"),
-                torque=parse("operating.torque", op["torque"], "torque"),
-                dT=parse("operating.dT", op.get("dT", 0.0), "rise"),
-                error=(parse("operating.transmission_error", op["transmission_error"], KINDS["allowance"])
-                       if "transmission_error" in op else None),
-                grade=grade, allowances=allowances,
                 contact_ratio=parse("mesh.contact_ratio", cr, "ratio") if cr is not None else None,
-                speed_of=op.get("speed_of", "pinion"), torque_on=op.get("torque_on", "pinion"), path=path)
-    if gear.error is not None and gear.error < 0:
-        raise UnitError(f"operating.transmission_error = {op['transmission_error']!r} is invalid: it must be >= 0")
+                path=path, **_operating(data), **_tolerances(data))
     gear.pair  # noqa: B018 - the geometry's own checks (undercut, units) now, not at the first analysis
     gear.backlash  # noqa: B018
     return gear

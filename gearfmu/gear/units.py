@@ -135,29 +135,37 @@ def parse(field: str, value: object, kind: str | Kind) -> float:
     if k.dimension == "[temperature]":
         q = _temperature_rise(field, value, q)
     plain = q.dimensionless and not (isinstance(value, str) and str(q.units) not in ("", "dimensionless"))
+    si = _si(field, value, q, k, plain)
+    _check_value(field, value, si, k)
+    if plain and abs(si) >= k.plausible:
+        si_unit = "rad" if k.dimension == "[]" else f"{ureg.Quantity(1.0, k.unit).to_base_units().units:~}"
+        raise UnitError(f"{field} = {si:g} {si_unit}: did you mean '{si:g} {k.unit}'? (a plain number is SI)")
+    return si
+
+
+def _si(field: str, value: object, q: pint.Quantity, k: Kind, plain: bool) -> float:
+    """Return the SI magnitude of ``q`` for kind ``k`` (its dimension checked)."""
     if k.dimension in ("", "[]"):
         if not q.dimensionless:
             raise UnitError(f"{field} = {value!r} has unit {q.units:~}: it takes " +
                             (f"an angle, e.g. '{k.example}'" if k.dimension == "[]" else "a plain number"))
-        si = float(q.to(ureg.radian).magnitude if k.dimension == "[]" else q.to("").magnitude)
-    else:
-        if plain:
-            si = float(q.magnitude)
-        else:
-            if not q.check(k.dimension):
-                raise UnitError(f"{field} = {value!r} has the wrong unit ({q.units:~}, a {q.dimensionality}): it "
-                                f"takes a quantity like '{k.example}'")
-            si = float(q.to_base_units().magnitude)
+        return float(q.to(registry().radian).magnitude if k.dimension == "[]" else q.to("").magnitude)
+    if plain:
+        return float(q.magnitude)
+    if not q.check(k.dimension):
+        raise UnitError(f"{field} = {value!r} has the wrong unit ({q.units:~}, a {q.dimensionality}): it "
+                        f"takes a quantity like '{k.example}'")
+    return float(q.to_base_units().magnitude)
+
+
+def _check_value(field: str, value: object, si: float, k: Kind) -> None:
+    """Refuse a value that is not finite or has the wrong sign for its kind."""
     if not math.isfinite(si):
         raise UnitError(f"{field} = {value!r} is not finite")
     if k.sign == "positive" and not si > 0:
         raise UnitError(f"{field} = {value!r} is invalid: it must be > 0")
     if k.sign == "nonnegative" and not si >= 0:
         raise UnitError(f"{field} = {value!r} is invalid: it must be >= 0")
-    if plain and abs(si) >= k.plausible:
-        si_unit = "rad" if k.dimension == "[]" else f"{ureg.Quantity(1.0, k.unit).to_base_units().units:~}"
-        raise UnitError(f"{field} = {si:g} {si_unit}: did you mean '{si:g} {k.unit}'? (a plain number is SI)")
-    return si
 
 
 def _temperature_rise(field: str, value: object, q: pint.Quantity) -> pint.Quantity:

@@ -148,9 +148,28 @@ static void limits(void)
            "far end: %s", text);
 }
 
+/* A forcing period of up to 65536 sub-intervals in at most 16 MB per instance; a longer one is refused clearly. */
+static void memory_and_long_periods(void)
+{
+    EXPECT(sizeof(gf_sa_tables) <= (16u << 20), "tables of %zu bytes exceed 16 MB", sizeof(gf_sa_tables));
+    gf_sa_system sys;
+    memset(&sys, 0, sizeof sys);
+    sys.zeta = 0.05;
+    sys.kc[0] = 1.0;
+    sys.kc[1] = 0.3;
+    sys.w = 1e-3;
+    tables->valid = 0;
+    EXPECT(gf_sa_prepare(tables, &sys, &msg) == GF_OK && tables->n_sub > GF_SA_POLY_SLOTS,
+           "w = 1e-3: %d sub-intervals (%s)", tables->n_sub, text);
+    sys.w = 1e-300;
+    EXPECT(gf_sa_prepare(tables, &sys, &msg) == GF_ERROR && strstr(text, "is too low") && strstr(text, "method = 1"),
+           "w = 1e-300 refused: %s", text);
+}
+
 int main(void)
 {
     tables = (gf_sa_tables *)calloc(1, sizeof *tables);
+    memory_and_long_periods();
     if (!tables) return 2;
     linear_cases();
     crossing_location();
