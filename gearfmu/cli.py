@@ -199,16 +199,21 @@ def _write_time_history(res: Result, out: Path, args: argparse.Namespace) -> Pat
     return figure
 
 
+def _add_set_options(p: argparse.ArgumentParser, what: str = "fixed parameter value", axes: bool = True) -> None:
+    """--set NAME=VALUE and --gear FILE (with a gear, --set takes operating quantities with units)."""
+    p.add_argument("--set", action="append", metavar="NAME=VALUE",
+                   help=f"{what} (repeatable); with --gear also an operating quantity with its unit: "
+                        "speed, torque, dT, backlash, error (e.g. --set 'speed=300 rpm')")
+    tail = ("; --set and the axes then take speed, torque, dT, backlash and error with units, and files and "
+            "figures are in rpm, N*m, K and um") if axes else "; --set then takes operating quantities with units"
+    p.add_argument("--gear", metavar="FILE", default=None,
+                   help=f"a gear file (gearfmu gear init FILE): its parameters at its operating point{tail}")
+
+
 def _add_run_options(p: argparse.ArgumentParser, transient: int = 1000, record: int = 256) -> None:
     from .analysis.settings import DEFAULT_SETTLE_CAP
 
-    p.add_argument("--set", action="append", metavar="NAME=VALUE",
-                   help="fixed parameter value (repeatable); with --gear also an operating quantity with its unit: "
-                        "speed, torque, dT, backlash, error (e.g. --set 'speed=300 rpm')")
-    p.add_argument("--gear", metavar="FILE", default=None,
-                   help="a gear file (gearfmu gear init FILE): its parameters at its operating point; --set and the "
-                        "axes then take speed, torque, dT, backlash and error with units, and files and figures "
-                        "are in rpm, N*m, K and um")
+    _add_set_options(p)
     p.add_argument("--transient", type=NONNEGATIVE, default=transient,
                    help=f"forcing periods discarded per run (default {transient})")
     p.add_argument("--record", type=POSITIVE, default=record,
@@ -346,6 +351,13 @@ def _axis(args: argparse.Namespace, name: str, start: str, stop: str, num: int) 
     si = rounded_grid(lo / per, hi / per, num) * per  # evenly spaced (and rounded) in the user's unit
     param, values = gear.axis(name, si)
     return param, values, _EngineeringAxis(name, unit, si, param, values)
+
+
+def _si_of(name: str, text: str) -> float:
+    """Return the SI value of an operating quantity given with its unit ("300rpm")."""
+    from .gear.units import parse
+
+    return parse(name, text, _quantities()[name][0])
 
 
 def _quantities() -> dict[str, tuple[str, str, str]]:
@@ -578,11 +590,17 @@ def _cmd_continue(args: argparse.Namespace) -> int:
     from .analysis.orbits.periodic import continuation
     from .plots import continuation_figure
 
-    overlay = _overlay(args.overlay, args.param)
-    params = _parameters(args, {args.param: [args.start, args.stop]})
+    param = args.param
+    if _gear(args) is not None and param in _quantities():  # an operating quantity: its ends with units
+        param, ends = _gear(args).axis(param, [_si_of(param, args.start), _si_of(param, args.stop)])
+        start, stop = float(ends[0]), float(ends[1])
+    else:
+        start, stop = _finite(args.start), _finite(args.stop)
+    overlay = _overlay(args.overlay, param)
+    params = _parameters(args, {param: [start, stop]})
     guess = _guess(args.guess)
     with _run_directory(args, "continue") as work:
-        branch = continuation(args.param, args.start, args.stop, params, period=args.period, guess=guess,
+        branch = continuation(param, start, stop, params, period=args.period, guess=guess,
                               switch=args.switch, out=work)
         _save_figure(continuation_figure(branch, overlay), work / "continuation.png", args)
     out = Path(args.out)
@@ -592,10 +610,10 @@ def _cmd_continue(args: argparse.Namespace) -> int:
         print(json.dumps({"bifurcations": bifs}))
         return 0
     for b in bifs:
-        print(f"{b['kind']:16s} {args.param} = {b['value']:.9g}  (period-{b['period']} branch) {b['detail']}")
+        print(f"{b['kind']:16s} {param} = {b['value']:.9g}  (period-{b['period']} branch) {b['detail']}")
     for br in [branch, *branch.children]:
         impacts = ", ".join(sorted(set(str(i) for i in br.impacts)))
-        print(f"period-{br.period} branch: {len(br.values)} orbits over {args.param} = {br.values.min():.6g} .. "
+        print(f"period-{br.period} branch: {len(br.values)} orbits over {param} = {br.values.min():.6g} .. "
               f"{br.values.max():.6g}, {100 * br.stable.mean():.0f} % stable, flanks touched: {impacts}, "
               f"x between {br.extremes[:, 0].min():.4f} and {br.extremes[:, 1].max():.4f}; stopped: {br.stopped}")
     print(out / "continuation.png")
@@ -752,7 +770,7 @@ def _add_box(p: argparse.ArgumentParser, parallel: bool = False) -> None:
         p.add_argument(f"p{k}", metavar=f"P{k}", help=f"parameter {k}")
         p.add_argument(f"lo{k}", metavar=f"LO{k}", type=_finite, help=f"lower end of P{k}'s range")
         p.add_argument(f"hi{k}", metavar=f"HI{k}", type=_finite, help=f"upper end of P{k}'s range")
-    p.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
+    _add_set_options(p, axes=False)
     p.add_argument("--max-points", type=_integer(2, 100000), default=2000,
                    help="most points per curve and direction (default 2000)")
     if parallel:  # --jobs, --scheduler, --resume/--force, --out
@@ -958,7 +976,8 @@ def _cmd_basins(args: argparse.Namespace) -> int:
         raise ValueError(f"basins --num takes N (a square grid) or NX NV, not {len(args.num)} numbers")
     num = tuple(args.num) if len(args.num) == 2 else (args.num[0], args.num[0])
     with _run_directory(args, "basins") as out:
-        res = basins(parse_assignments(args.set), x=tuple(args.x), v=tuple(args.v), num=num,
+        fixed = _parameters(args) if _gear(args) is not None else parse_assignments(args.set)
+        res = basins(fixed, x=tuple(args.x), v=tuple(args.v), num=num,
                      plane=tuple(args.plane) if args.plane else None, settings=_settings(args),
                      execution=_execution(args))
         figure = Path(args.out) / _save_figure(basins_figure(res), out / "basins.png", args).name
@@ -970,14 +989,15 @@ def _cmd_basins(args: argparse.Namespace) -> int:
 
 def _cmd_census(args: argparse.Namespace) -> int:
     from .analysis.attractors import census
-    from .analysis.grids.sweep import rounded_grid
     from .plots import census_figure
 
     _grid_size(args, args.num * args.starts, True, f"a census of {args.num} values x {args.starts} starts")
-    values = rounded_grid(args.start, args.stop, args.num)
+    param, values, eng = _axis(args, args.param, args.start, args.stop, args.num)
+    fixed = _parameters(args, {param: list(values)}) if _gear(args) is not None else parse_assignments(args.set)
     with _run_directory(args, "census") as out:
-        res = census(args.param, values, parse_assignments(args.set), starts=args.starts, settings=_settings(args),
+        res = census(param, values, fixed, starts=args.starts, settings=_settings(args),
                      execution=_execution(args))
+        _write_axes(out, [eng], _gear(args))
         figure = Path(args.out) / _save_figure(census_figure(res), out / "census.png", args).name
     for v, row in zip(res.values, res.attractors, strict=True):
         print(f"{v:10.5g}  " + "; ".join(f"#{a.id} {a.label}" for a in row))
@@ -1087,7 +1107,7 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
     o = sub.add_parser("orbit", help="periodic orbit by Newton shooting, with its Floquet multipliers",
                        description="Find a periodic orbit of SpurGearMesh (Newton shooting with the FMU's "
                                    "state-transition matrix) and print its section points and multipliers.")
-    o.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
+    _add_set_options(o, "parameter value", axes=False)
     o.add_argument("--period", type=_integer(1, MAX_ORBIT_PERIOD), default=1,
                    help=f"period in forcing periods (default 1, at most {MAX_ORBIT_PERIOD})")
     o.add_argument("--guess", metavar="X,V", help="a state near the orbit (default: after a transient)")
@@ -1099,9 +1119,9 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                        description="Pseudo-arclength continuation of a periodic orbit from START to STOP; writes "
                                    "DIR/branch.npz, DIR/bifurcations.csv and DIR/continuation.png.")
     c.add_argument("param")
-    c.add_argument("start", type=_finite)
-    c.add_argument("stop", type=_finite)
-    c.add_argument("--set", action="append", metavar="NAME=VALUE", help="fixed parameter value (repeatable)")
+    c.add_argument("start", help="first value (with --gear and an operating quantity: with its unit)")
+    c.add_argument("stop", help="last value")
+    _add_set_options(c)
     c.add_argument("--period", type=_integer(1, MAX_ORBIT_PERIOD), default=1,
                    help=f"period of the orbit (default 1, at most {MAX_ORBIT_PERIOD})")
     c.add_argument("--guess", metavar="X,V", help="a state near the orbit at START")
@@ -1138,8 +1158,8 @@ def _add_attractor_commands(sub: argparse._SubParsersAction) -> None:
                                    "every value; writes DIR/census.npz, DIR/attractors.npz, DIR/attractors.csv, "
                                    "DIR/sweep.npz and DIR/census.png.")
     n.add_argument("param")
-    n.add_argument("start", type=_finite)
-    n.add_argument("stop", type=_finite)
+    n.add_argument("start", help="first value (with --gear and an operating quantity: with its unit)")
+    n.add_argument("stop", help="last value")
     n.add_argument("--num", type=POSITIVE, default=51, help="number of values (default 51)")
     n.add_argument("--starts", type=POSITIVE, default=16, help="initial states per value (default 16)")
     _add_run_options(n, transient=500, record=64)
@@ -1180,7 +1200,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("simulate", help="simulate one run and plot its time history",
                        description="Simulate SpurGearMesh and write time_history.png/.csv/.npz and params.json.")
-    s.add_argument("--set", action="append", metavar="NAME=VALUE", help="parameter value (repeatable)")
+    _add_set_options(s, "parameter value", axes=False)
     s.add_argument("--transient", type=NONNEGATIVE, default=200, help="forcing periods skipped (default 200)")
     s.add_argument("--periods", type=POSITIVE, default=20, help="forcing periods recorded (default 20)")
     s.add_argument("--samples", type=POSITIVE, default=64, help="samples per forcing period (default 64)")

@@ -1,6 +1,6 @@
 """Tolerances as probabilities: P(rattle) and P(double-flank impacts) over speed x temperature rise, per accuracy grade.
 
-    python scenarios/tolerance_study.py --out DIR [--quick] [--gear paper|second] [--jobs N]
+    python scenarios/tolerance_study.py --out DIR [--quick] [--gear paper|second] [--gear-file g.toml] [--jobs N]
 
 For the two gears of scenarios/operating_map.py at their nominal load: the transmission-error amplitude and the
 backlash are uncertain (gearfmu.GearParameters.tolerances), the operating point (speed, dT) is the map's grid, and
@@ -13,6 +13,10 @@ pinion's single pitch deviation, uniform on [0, f_pT] with f_pT = (0.001 d + 0.4
 the backlash 2b is uniform on 0.2 +- 0.03 mm; rattle is any loss of drive-flank contact in the settled record
 window, double-flank impacts any back-flank contact there. Runs not settled by the cap (4000 periods here) are left
 out of a cell's estimate.
+
+With ``--gear-file FILE`` (a gear file, ``gearfmu gear init``) the study runs on that gear instead, at its operating
+torque: the backlash uniform over the range its tooth-thickness and centre-distance allowances give
+(gearfmu.gear.backlash_range; the assumption above where the file gives no allowances), the grades as above.
 
 Writes DIR/tolerance_<gear>.png (two rows: rattle, double flank; a column per grade), DIR/tolerance_<gear>.json
 (every cell's estimate and interval) and prints per grade the probabilities at a reference operating point.
@@ -43,11 +47,23 @@ BACKLASH_TOLERANCE = 3e-5  # m: 2b = 0.2 +- 0.03 mm
 REFERENCE = (5000.0, 50.0)  # rpm, K: the point the printed table quotes
 
 
-def one_gear(name: str, quick: bool, jobs: int | None, out: Path) -> dict[str, object]:
-    spec = GEARS[name]
+def from_file(path: str) -> tuple[str, dict[str, object], object]:
+    """Return a gear file as the study's gear: its name, a spec like GEARS' and the backlash distribution."""
+    gear = gearfmu.load_gear(path)
+    gp = gear.parameters()
+    spec = {"pair": gear.pair, "torque": gear.wheel_torque(gear.torque), "b_c": gear.thermal_scale,
+            "backlash": gear.backlash.nominal if gear.backlash else 2e-4, "gp": gp}
+    backlash = gear.distributions().get("b")
+    return Path(path).stem, spec, backlash
+
+
+def one_gear(name: str, quick: bool, jobs: int | None, out: Path, spec: dict[str, object] | None = None,
+             backlash: object = None) -> dict[str, object]:
+    spec = spec or GEARS[name]
     t0 = time.perf_counter()
-    gp = gearfmu.gear_parameters(spec["pair"], spec["I1"], spec["I2"], spec["speed"], spec["torque"], spec["b_c"],
-                                 spec["error"], backlash=spec["backlash"])
+    gp = spec.get("gp") or gearfmu.gear_parameters(spec["pair"], spec["I1"], spec["I2"], spec["speed"],
+                                                   spec["torque"], spec["b_c"], spec["error"],
+                                                   backlash=spec["backlash"])
     limit = thermal_limit(gp.params)
     rpm = np.linspace(1000.0, 8000.0, 5 if quick else 9)
     dts = np.linspace(20.0, 0.9 * limit, 4 if quick else 6)
@@ -58,6 +74,8 @@ def one_gear(name: str, quick: bool, jobs: int | None, out: Path) -> dict[str, o
     mesh = None
     for j, grade in enumerate(GRADES):
         unc = gp.tolerances(grade=grade, backlash=(spec["backlash"], BACKLASH_TOLERANCE))
+        if backlash is not None:  # the gear file's allowances
+            unc["b"] = backlash
         maps = probability_maps(list(EVENTS), unc, "omega_h", ws, "dT", dts, gp.params, n=16 if quick else 64,
                                 transient=300, record=64, settle_cap=4000, jobs=jobs, progress=False)
         for i, ev in enumerate(EVENTS):
@@ -76,8 +94,10 @@ def one_gear(name: str, quick: bool, jobs: int | None, out: Path) -> dict[str, o
                                                                               float(m.high[ri, rj])]})
         runs = maps[EVENTS[0]].runs
     fig.colorbar(mesh, ax=axs, label="probability", shrink=0.8)
+    spread = ("backlash from the file's allowances" if backlash is not None
+              else f"backlash {spec['backlash'] * 1e3:g} ± {BACKLASH_TOLERANCE * 1e3:g} mm")
     fig.suptitle(f"{name} gear (m = {spec['pair'].module * 1e3:g} mm, z = {spec['pair'].z1}/{spec['pair'].z2}, "
-                 f"{spec['torque']:g} N m): F_h from ISO 1328-1:2013 grades, backlash 0.2 ± 0.03 mm", fontsize=11)
+                 f"{spec['torque']:.4g} N m on the wheel): F_h from ISO 1328-1:2013 grades, {spread}", fontsize=11)
     save(fig, out / f"tolerance_{name}.png", dpi=100)
     seconds = time.perf_counter() - t0
     summary = {"gear": name, "rpm": rpm.tolist(), "dT": dts.tolist(), "thermal_limit_K": limit, "cells": cells,
@@ -96,10 +116,16 @@ def main(argv=None):
     p.add_argument("--out", required=True, help="output directory")
     p.add_argument("--quick", action="store_true", help="a 5 x 4 grid, 16 samples per cell")
     p.add_argument("--gear", action="append", choices=sorted(GEARS), help="only these gears (repeatable)")
+    p.add_argument("--gear-file", metavar="FILE", default=None,
+                   help="a gear file (gearfmu gear init FILE): run the study on it (its allowances give the backlash)")
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
     args, _ = p.parse_known_args(argv)
     out = out_dir(args)
     out.mkdir(parents=True, exist_ok=True)
+    if args.gear_file:
+        name, spec, backlash = from_file(args.gear_file)
+        one_gear(name, args.quick, args.jobs, out, spec, backlash)
+        return 0
     for name in args.gear or GEARS:
         one_gear(name, args.quick, args.jobs, out)
     return 0

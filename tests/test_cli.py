@@ -309,7 +309,7 @@ def test_info_reads_any_fmu_file_in_aligned_columns(tmp_path):
     path = build_fmu("SpurGearPair", tmp_path).path
     res = run("info", str(path))
     head, *rows = res.stdout.splitlines()
-    assert head.startswith("SpurGearPair 1.5.0: 51 variables")
+    assert head.startswith("SpurGearPair 1.6.0: 56 variables")
     assert any(" max_steps_per_call " in r for r in rows) and any(" der(w_1) " in r for r in rows)
     starts = {next(r.index(f" {c} ") for c in ("parameter", "input", "output", "local") if f" {c} " in r)
               for r in rows}

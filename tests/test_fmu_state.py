@@ -152,7 +152,7 @@ def test_a_state_of_a_compatible_earlier_release_restores_and_continues():
 
     saved = json.loads((DATA / "SpurGearPair-1.1.0.json").read_text())
     with GearFMU(fmu_path("SpurGearPair")) as g:
-        assert g.model.version == "1.5.0"
+        assert g.model.version == "1.6.0"
         g.setup(saved["params"])
         g.restore_state((DATA / "SpurGearPair-1.1.0.state").read_bytes())
         names = list(saved["outputs"])

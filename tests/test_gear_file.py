@@ -194,6 +194,14 @@ def test_backlash_from_tolerances():
         backlash_range(pair, (10e-6, 0.0), (0.0, -5e-6), (0.0, -30e-6))
 
 
+def test_a_longer_centre_distance_opens_the_backlash():
+    data = engineer_data()
+    data["mesh"]["centre_distance"] = "180.01 mm"
+    shifted, nominal = read_gear(data).backlash, load_gear(ENGINEER).backlash
+    gain = 2 * 10e-6 * math.sin(math.radians(20))
+    assert shifted.normal == pytest.approx(tuple(j + gain for j in nominal.normal), rel=1e-9)
+
+
 def test_the_file_s_tolerances_are_distributions():
     g = load_gear(ENGINEER)
     d = g.distributions()

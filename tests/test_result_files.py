@@ -10,6 +10,7 @@ they load, and what they hold equals the same run today.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import numbers
 from pathlib import Path
@@ -255,18 +256,41 @@ def test_a_branch_curves_and_regimes_of_gearfmu_0_1_load_as_the_same_runs_today(
     old = Branch.load(OLD / "branch")
     for name in ("values", "points", "multipliers", "stable", "impacts", "extremes"):
         assert np.array_equal(getattr(old, name), getattr(branch, name)), name
-    assert_same(old.bifurcations, branch.bifurcations)
+    assert_same(old.bifurcations, without_new_variables(copy.deepcopy(branch.bifurcations)))
     (curve,) = load_curves(OLD / "curves")
     f = next(f for f in branch.bifurcations if f.test == "grazing free")
-    new = boundary("grazing", "omega_h", "F_h", f, GRAZE, bounds=((1.2, 1.4), (0.02, 0.06)))
+    new = without_new_variables(boundary("grazing", "omega_h", "F_h", f, GRAZE, bounds=((1.2, 1.4), (0.02, 0.06))))
     fill_scaling_params([curve], [new])
     assert_same(curve, new)
     reg = gearfmu.load(OLD / "regimes")
-    today = gearfmu.regimes("omega_h", (1.2, 1.4), "F_h", (0.02, 0.06), GRAZE, seeds=0, resolution=3)
+    today = without_new_variables(gearfmu.regimes("omega_h", (1.2, 1.4), "F_h", (0.02, 0.06), GRAZE, seeds=0,
+                                                  resolution=3))
     assert isinstance(reg, Regimes) and reg.seeds == [] and reg.overlay is None  # not in the old file
     assert_same(reg.regions, today.regions)
     fill_scaling_params(reg.curves, today.curves)
     assert_same(reg.curves, today.curves)
+
+
+#: The variables SpurGearMesh 2.4.0 appended, at their start values: gearfmu 0.1's runs knew none of them (and ran
+#: as these values do, eq. 6).
+NEW_IN_2_4 = {"split_temperatures": 0.0, "gamma_2": 1.2e-5, "gamma_h": 1.2e-5, "dT_2": 50.0, "dT_h": 0.0}
+
+
+def without_new_variables(result: object) -> object:
+    """Drop NEW_IN_2_4 from every ``params`` dict in ``result`` (checking that each holds its start value)."""
+    if isinstance(result, list | tuple):
+        for item in result:
+            without_new_variables(item)
+    elif dataclasses.is_dataclass(result):
+        for f in dataclasses.fields(result):
+            value = getattr(result, f.name)
+            if f.name == "params" and isinstance(value, dict):
+                for k, start in NEW_IN_2_4.items():
+                    if k in value:
+                        assert value.pop(k) == start, k
+            else:
+                without_new_variables(value)
+    return result
 
 
 def fill_scaling_params(old: list, new: list) -> None:

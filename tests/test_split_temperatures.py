@@ -64,10 +64,13 @@ def test_interference_names_all_three_temperatures(model):
         g.setup({**SPLIT, "dT": 0.0, "dT_2": 900.0, "dT_h": 0.0})
 
 
-def test_the_coupling_holds_the_wheel_and_housing_temperatures_over_a_step():
-    from gearfmu.fmi.fmu import FMUError
-
+def test_the_coupling_extrapolates_the_wheel_and_housing_temperatures_over_a_step():
+    """Like dT, dT_2 and dT_h follow their input derivatives over a doStep (FMI 2.0 canInterpolateInputs)."""
+    base = {**SPLIT, "dT": 40.0, "dT_2": 40.0, "dT_h": 10.0, "gamma_h": 2.3e-5}
     with GearFMU(fmu_path("SpurGearMeshCoupling")) as g:
-        g.setup(SPLIT)
-        with pytest.raises(FMUError, match="dT_2 has no derivative here: it is held over a step"):
-            g.set_derivatives({"dT_2": 1.0})
+        g.setup(base)
+        g.set_derivatives({"dT_2": 100.0, "dT_h": 50.0})
+        g.advance(0.1)
+        moved = float(g.get(["b_eff"])[0])
+    assert moved == pytest.approx(_backlash("SpurGearMeshCoupling", {**base, "dT_2": 50.0, "dT_h": 15.0})[1],
+                                  rel=1e-12)

@@ -223,6 +223,7 @@ API_GROUPS = {
     "gearfmu.fmi.fmu": "FMUs",
     "gearfmu.fmi.model": "FMUs",
     "gearfmu.stiffness": "Your own gear",
+    "gearfmu.gear.file": "Your own gear",
     "gearfmu.results": "Results on disk",
     "gearfmu.engine.trace": "Results on disk",
 }

@@ -2,93 +2,107 @@
 2. Your own gear
 ================
 
-From a real gear to the dimensionless model and back: geometry → mesh stiffness (potential-energy method) →
-SpurGearMesh parameters at an operating point → the motion at one point → a sweep across temperature → an
-operating map of pinion speed against ΔT. The full-resolution version of the last step is
-``python scenarios/operating_map.py --out DIR`` (:doc:`../guide/analysis`).
+From a gear data sheet to answers in engineering units: a gear file (mm, deg, rpm, N·m, K, µm) → what follows
+from it → the motion at an operating point → a sweep across temperature → an operating map of speed against
+torque. The dimensionless model stays underneath; every number in and out is in the units of the data sheet.
+The guide page :doc:`../guide/gear` lists the file's fields.
 """
 
 # %%
-# Geometry and mesh stiffness
-# ---------------------------
-# A steel pair of module 4 mm, 25 and 50 teeth, 15 mm face width. :func:`gearfmu.stiffness.mesh_stiffness`
-# sums Hertz, bending, shear and axial compliance of the involute teeth in contact along the mesh cycle and
-# gives its Fourier series (eq. 3): the s of the paper is the first harmonic over the mean.
+# The gear file
+# -------------
+# ``gearfmu gear init g.toml`` writes a commented template: a steel pair of module 4 mm with 23 and 67 teeth,
+# 40 mm face width, 20°, inertias 0.0022 and 0.159 kg·m², 900 N·m on the pinion at 300 rpm, ΔT 40 K, ISO 1328
+# grade 6 and the tooth-thickness and centre-distance allowances of its drawing. Here it is written from
+# Python and read back with :func:`gearfmu.load_gear`.
+import tempfile
+from pathlib import Path
+
 import matplotlib.pyplot as plt
 import numpy as np
 
 import gearfmu
 from gearfmu.analysis.labels.motion import motion_label
-from gearfmu.stiffness import mesh_stiffness
+from gearfmu.gear import TEMPLATE
 
-pair = gearfmu.GearPair(module=0.004, z1=25, z2=50, face_width=0.015)
-ms = mesh_stiffness(pair)
-print(f"k_m = {ms.k_m:.3e} N/m, contact ratio {ms.contact_ratio:.4f}")
-print("harmonics k_i/k_m:", np.round(ms.amplitudes, 3))
+path = Path(tempfile.mkdtemp()) / "g.toml"
+path.write_text(TEMPLATE)
+print(TEMPLATE[TEMPLATE.index("[pinion]"):TEMPLATE.index("[wheel]")])
+gear = gearfmu.load_gear(path)
+
+# %%
+# What follows from it
+# --------------------
+# The same as ``gearfmu gear show g.toml``: every derived quantity with its unit and the inputs it came from —
+# the mesh stiffness of the geometry (potential-energy method) and its harmonics, the natural and mesh
+# frequencies, the static deflection, the backlash range from the allowances, b′ at the temperature.
+for name, q in gear.derived().items():
+    if name != "parameters":
+        value = q["value"]
+        text = ", ".join(f"{v:.4g}" for v in value) if isinstance(value, list) else f"{value:.6g}"
+        print(f"{name:26s} {text} {q['unit']}")
+
+ms = gear.stiffness
 fig, ax = plt.subplots(figsize=(7, 3))
 ax.plot(np.degrees(ms.theta), ms.k / 1e6)
 ax.axhline(ms.k_m / 1e6, color="k", lw=0.8, ls=":", label="k_m")
 ax.set_xlabel("mesh phase z1·φ1 (deg)")
-ax.set_ylabel("k (N/µm)")
+ax.set_ylabel("mesh stiffness (N/µm)")
 ax.legend()
 fig.tight_layout()
 
 # %%
-# SpurGearMesh parameters at an operating point
-# ---------------------------------------------
-# :func:`gearfmu.gear_parameters` takes the inertias, the pinion speed (rad/s), the wheel torque (N m), the
-# characteristic length b_c and the transmission-error amplitude (m), and returns parameters the FMU
-# accepts as they are, the scales back to SI, the same model as SpurGearPair parameters, and what the
-# dimensionless model cannot represent (``dropped``).
-gp = gearfmu.gear_parameters(pair, I1=0.001, I2=0.012, speed=150.0, torque=40.0, b_c=1e-4, error=1e-5)
-for k in ("s", "s2", "s3", "xi", "F_m", "F_h", "omega_h", "b"):
-    print(f"  {k:8s} {gp.params[k]:.5g}")
-print(f"omega_0 = {gp.scales.omega_0:.4g} rad/s, dropped: {sorted(gp.dropped)}")
-
-# %%
-# Classify the motion at 50 K
-# ---------------------------
-# A settled label: the run is continued until two record windows agree (:doc:`../guide/model`).
-m = gearfmu.classify({**gp.params, "dT": 50.0}, transient=300, record=64)
+# The motion at an operating point
+# --------------------------------
+# Every analysis takes ``gear=``; its ``params`` may then hold the operating quantities with their units. At
+# 300 rpm the mesh frequency (115 Hz) is far below the natural frequency (4.5 kHz): the teeth stay in contact.
+m = gearfmu.classify({"speed": "300 rpm", "dT": "40 K"}, gear=gear)
 print(m)
+scales = gear.parameters().scales  # the way back to SI: lengths, times, forces
+b_hot = gear.derived(dT=40.0)["b_prime"]["value"]  # x is measured from the middle of the backlash
+print(f"tooth deflection on the section: {scales.length(m.points[0, 0] - b_hot) * 1e6:.2f} µm "
+      f"(static deflection {gear.derived()['static_deflection']['value']:.2f} µm; the rest is the transmission "
+      "error's phase there)")
 
 # %%
-# Sweep across temperature
-# ------------------------
-# ΔT only moves b'. :meth:`SweepResult.intervals <gearfmu.SweepResult.intervals>` gives the motion's
-# intervals like the paper's Tables 1–3; ``gp.scales`` turns the section points back into metres.
-sw = gearfmu.sweep("dT", np.linspace(20, 120, 21), gp.params, transient=300, record=32, jobs=2, progress=False)
-print(sw.intervals())
-x_m = gp.scales.length(sw.poincare_x)
+# Across temperature
+# ------------------
+# A sweep's axis may be an operating quantity, in SI (K for a temperature rise). At 50 N·m and 9000 rpm the
+# teeth lose contact; heating eats the backlash (the hot backlash 2b′b_c printed below), while the label stays
+# what the last line says.
+temps = np.linspace(0.0, 80.0, 17)
+sw = gearfmu.sweep("dT", temps, {"speed": "9000 rpm", "torque": "50 N*m"}, gear=gear, transient=300,
+                   record=32, jobs=2, progress=False)
+x_um = scales.length(sw.poincare_x) * 1e6
 fig, ax = plt.subplots(figsize=(7, 3))
-ax.plot(np.repeat(sw.values, x_m.shape[-1]), (x_m * 1e6).ravel(), "k.", ms=2)
+ax.plot(np.repeat(temps, x_um.shape[-1]), x_um.ravel(), "k.", ms=2)
 ax.set_xlabel("ΔT (K)")
-ax.set_ylabel("DTE at the sections (µm)")
+ax.set_ylabel("transmission error at the sections (µm)")
 fig.tight_layout()
+for t, mo, p in zip(temps[::4], sw.motion[::4, 0], sw.period[::4, 0], strict=True):
+    hot = gear.derived(dT=float(t))["b_prime_length"]["value"]
+    print(f"dT = {t:4.0f} K: hot backlash {hot:6.1f} µm, {motion_label(mo, p)}")
 
 # %%
-# An operating map: pinion speed × ΔT
-# -----------------------------------
-# ``gp.factors`` says which dimensionless parameter each engineering quantity maps to; the speed maps to
-# ω_h. A coarse map2d over pinion speed and ΔT (here 33 × 11 cells at 300 + 32 periods, settled labels — a
-# quick look; the scenario runs finer grids and continues the period-1 orbit's boundaries). At this light
-# load (F_m ≈ 0.013) the teeth lose contact towards the mesh resonance (ω_h = 1 is about 12 000 rpm for this
-# gear's ω₀) and much of the map there is chaotic.
-speeds = np.linspace(100.0, 1700.0, 33)                              # rad/s
-param, omega_h = gp.model_value("speed", speeds)
-others = {k: v for k, v in gp.params.items() if k != param}           # the swept one is not fixed
-mp = gearfmu.map2d(param, omega_h, "dT", np.linspace(20, 120, 11), others, transient=300, record=32,
-                   jobs=2, progress=False)
-names = np.vectorize(motion_label)(mp.motion, mp.period)         # "period-n", "chaotic", ...
+# An operating map: speed × torque
+# --------------------------------
+# A map over pinion speed (rad/s in, rpm out) and input torque (N·m) at 40 K, towards the mesh resonance
+# (z1·speed = the natural frequency: about 11 600 rpm). ``gearfmu map speed 3000rpm 14000rpm --num 24 torque
+# 20N*m 900N*m --num 10 --gear g.toml --set "dT=40 K" --out DIR`` is the same from the command line, with the
+# axes in rpm and N·m in ``axes_x.csv``, ``axes_y.csv`` and the figure.
+rpm = np.linspace(3000.0, 14000.0, 24)
+torque = np.linspace(20.0, 900.0, 10)
+mp = gearfmu.map2d("speed", rpm * 2 * np.pi / 60, "torque", torque, {"dT": "40 K"}, gear=gear, transient=300,
+                   record=32, jobs=2, progress=False)
+names = np.vectorize(motion_label)(mp.motion, mp.period)
 labels = sorted({str(n) for n in names.ravel()})
-print(names.shape, "(ΔT values, speeds):", {lab: int(np.sum(names == lab)) for lab in labels})
+print({lab: int(np.sum(names == lab)) for lab in labels})
 code = np.vectorize(labels.index)(names)
 fig, ax = plt.subplots(figsize=(7, 3.5))
-im = ax.pcolormesh(speeds * 60 / (2 * np.pi), mp.yvalues, code, shading="nearest",
-                   cmap=plt.get_cmap("tab10", len(labels)))
+im = ax.pcolormesh(rpm, torque, code, shading="nearest", cmap=plt.get_cmap("tab10", len(labels)))
 cb = fig.colorbar(im, ticks=range(len(labels)))
 cb.ax.set_yticklabels(labels)
 ax.set_xlabel("pinion speed (rpm)")
-ax.set_ylabel("ΔT (K)")
-ax.set_title("motion at each operating point (settled labels)")
+ax.set_ylabel("input torque (N·m)")
+ax.set_title("motion at each operating point, ΔT = 40 K (settled labels)")
 fig.tight_layout()

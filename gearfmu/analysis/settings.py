@@ -104,7 +104,7 @@ class Settings:
         Parameters
         ----------
         decays : float
-            ζT, the damping times per forcing period (NaN or 0: no damping role; nothing changes).
+            The damping times ζT per forcing period (NaN or 0: no damping role; nothing changes).
 
         Returns
         -------

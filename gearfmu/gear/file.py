@@ -97,6 +97,8 @@ inertia = "0.159 kg*m^2"
 damping = 0.05                # mesh damping ratio xi
 thermal_scale = "10 um"       # b_c, the length scale of the dimensionless deflection
 # contact_ratio = 1.6         # override the contact ratio of the geometry (stiffness model only)
+# centre_distance = "180 mm"  # the drawing's centre distance (default: the zero-backlash one, here 180 mm);
+                              #   its difference shifts the centre-distance allowances below
 
 [operating]
 speed = "300 rpm"
@@ -224,6 +226,9 @@ class Gear:
         ``pinion``, ``wheel``, ``centre``: (upper, lower) allowances (m), where given.
     contact_ratio : float or None
         Override of the contact ratio.
+    centre_distance : float or None
+        The drawing's centre distance (m), where given: its difference from the zero-backlash working centre
+        distance shifts the centre-distance allowances (:attr:`backlash`).
     speed_of, torque_on : str
         The shaft the file gives the speed and the torque on (``"pinion"`` or ``"wheel"``): ``--set`` and axes
         speak of the same shafts.
@@ -244,6 +249,7 @@ class Gear:
     grade: int | None = None
     allowances: dict[str, tuple[float, float]] = field(default_factory=dict)
     contact_ratio: float | None = None
+    centre_distance: float | None = None
     speed_of: str = "pinion"
     torque_on: str = "pinion"
     path: str = ""
@@ -280,7 +286,7 @@ class Gear:
         Returns
         -------
         inertia : float
-            kg m²: given, or a disc of the gear's material and face width over its reference circle,
+            In kg m²: given, or a disc of the gear's material and face width over its reference circle,
             ρ π b (r⁴ − r_bore⁴) / 2.
         source : str
             ``"given"`` or a description of the disc.
@@ -299,7 +305,7 @@ class Gear:
 
     @property
     def ratio(self) -> float:
-        """z2 / z1."""
+        """The ratio z2 / z1."""
         return self.wheel.teeth / self.pinion.teeth
 
     # -- operating point ----------------------------------------------------------------------
@@ -309,12 +315,12 @@ class Gear:
         Parameters
         ----------
         speed : float
-            rad/s on the file's shaft.
+            Speed on the file's shaft (rad/s).
 
         Returns
         -------
         float
-            rad/s of the pinion.
+            The pinion's speed (rad/s).
         """
         return speed if self.speed_of == "pinion" else speed * self.ratio
 
@@ -338,9 +344,11 @@ class Gear:
         """The backlash range from the tolerances (None where the file gives no thickness allowances)."""
         if "pinion" not in self.allowances or "wheel" not in self.allowances:
             return None
+        hi, lo = self.allowances.get("centre", (0.0, 0.0))
+        shift = 0.0 if self.centre_distance is None else self.centre_distance - self.pair.centre_distance
         try:
             return backlash_range(self.pair, self.allowances["pinion"], self.allowances["wheel"],
-                                  self.allowances.get("centre", (0.0, 0.0)))
+                                  (hi + shift, lo + shift))
         except ValueError as exc:
             raise UnitError(str(exc)) from None
 
@@ -350,7 +358,9 @@ class Gear:
         Returns
         -------
         e_a : float
+            The amplitude (m).
         source : str
+            Where it came from (given, or the grade's single pitch tolerance).
         """
         if self.error is not None:
             return self.error, "given"
@@ -475,6 +485,7 @@ class Gear:
         Returns
         -------
         parameter : str
+            The SpurGearMesh parameter.
         values : ndarray
             The parameter's values (each quantity maps linearly to one parameter, eq. 26).
         """
@@ -658,13 +669,15 @@ def read_gear(data: Mapping[str, Any], path: str = "") -> Gear:
     pinion, s1 = _member(data, "pinion")
     wheel, s2 = _member(data, "wheel")
     mesh = _section(data, "mesh", required=False)
-    _known(mesh, "mesh", {"module", "pressure_angle", "damping", "thermal_scale", "contact_ratio"})
+    _known(mesh, "mesh", {"module", "pressure_angle", "damping", "thermal_scale", "contact_ratio", "centre_distance"})
     shared = _shared(mesh, s1, s2)
     cr = mesh.get("contact_ratio")
     gear = Gear(pinion, wheel, shared["module"], shared["pressure_angle"],
                 damping=parse("mesh.damping", mesh.get("damping", 0.05), "ratio"),
                 thermal_scale=parse("mesh.thermal_scale", mesh.get("thermal_scale", "10 um"), "small_length"),
                 contact_ratio=parse("mesh.contact_ratio", cr, "ratio") if cr is not None else None,
+                centre_distance=(parse("mesh.centre_distance", mesh["centre_distance"], "distance")
+                                 if "centre_distance" in mesh else None),
                 path=path, **_operating(data), **_tolerances(data))
     gear.pair  # noqa: B018 - the geometry's own checks (undercut, units) now, not at the first analysis
     gear.backlash  # noqa: B018

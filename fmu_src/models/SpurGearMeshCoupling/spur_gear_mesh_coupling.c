@@ -10,8 +10,9 @@
 #define M_PI 3.14159265358979323846
 #endif
 
-/* The extrapolated inputs, in this order in the discrete state (derivatives, step-end values). */
-enum { IN_PHI1, IN_W1, IN_PHI2, IN_W2, IN_DT, N_IN };
+/* The extrapolated inputs, in this order in the discrete state (derivatives, step-end values); in_vr below holds
+ * their value references. */
+enum { IN_PHI1, IN_W1, IN_PHI2, IN_W2, IN_DT, IN_DT2, IN_DTH, N_IN };
 
 enum {
     D_DER = 0,                 /* N_IN derivatives for the next doStep (fmi2SetRealInputDerivatives) */
@@ -88,24 +89,57 @@ static const gf_dependency dependencies[] = {
 typedef char smc_gear_layout[(SMC_MU - SMC_MODULE == GF_MESH_P_MU && SMC_S_1 - SMC_MODULE == GF_MESH_P_S_1
                               && SMC_BACKLASH - SMC_MODULE == GF_MESH_P_BACKLASH) ? 1 : -1];
 
-/* Delta_b1 and b' at pinion temperature rise dT (the wheel's and housing's, where split, held over a step). */
-static double delta_b(const double *p, double dT) { return gf_mesh_delta_b_split(p + SMC_MODULE, p + SMC_SPLIT, dT); }
+static const size_t in_vr[N_IN] = { SMC_PHI_1, SMC_W_1, SMC_PHI_2, SMC_W_2, SMC_DT, SMC_DT_2, SMC_DT_H };
 
-static double b_eff_at(const double *p, double dT) { return gf_mesh_b_eff_split(p + SMC_MODULE, p + SMC_SPLIT, dT); }
-
-static int interference(const double *p, double dT, const char *when, gf_msg *msg, int status)
+/* The index of input vr in in_vr (every Real input is one of them). */
+static size_t input_index(size_t vr)
 {
-    return gf_mesh_interference_split(p + SMC_MODULE, p + SMC_SPLIT, dT, when, msg, status);
+    size_t k = 0;
+    while (k + 1 < N_IN && in_vr[k] != vr) ++k;
+    return k;
 }
 
-/* Is vr one of the inputs phi_1 .. dT that a step extrapolates (dT_2, dT_h are held over a step)? */
-static int extrapolated(size_t vr) { return vr >= SMC_PHI_1 && vr < SMC_PHI_1 + N_IN; }
+/* The split temperatures of p with the wheel's and housing's rises dT2, dTh (t: GF_MESH_N_TEMPERATURES values). */
+static const double *temps_at(const double *p, double dT2, double dTh, double *t)
+{
+    for (int i = 0; i < GF_MESH_N_TEMPERATURES; ++i) t[i] = p[SMC_SPLIT + i];
+    t[GF_MESH_T_DT_2] = dT2;
+    t[GF_MESH_T_DT_H] = dTh;
+    return t;
+}
+
+/* Delta_b1 and b' at the temperature rises of pinion, wheel and housing (u: the inputs, in_vr order). */
+static double delta_b(const double *p, const double *u)
+{
+    double t[GF_MESH_N_TEMPERATURES];
+    return gf_mesh_delta_b_split(p + SMC_MODULE, temps_at(p, u[IN_DT2], u[IN_DTH], t), u[IN_DT]);
+}
+
+static double b_eff_temps(const double *p, double dT, double dT2, double dTh)
+{
+    double t[GF_MESH_N_TEMPERATURES];
+    return gf_mesh_b_eff_split(p + SMC_MODULE, temps_at(p, dT2, dTh, t), dT);
+}
+
+static int interference(const double *p, double dT, double dT2, double dTh, const char *when, gf_msg *msg,
+                        int status)
+{
+    double t[GF_MESH_N_TEMPERATURES];
+    return gf_mesh_interference_split(p + SMC_MODULE, temps_at(p, dT2, dTh, t), dT, when, msg, status);
+}
+
+/* The inputs in in_vr order. */
+static void inputs_of(const double *p, double *u)
+{
+    for (int i = 0; i < N_IN; ++i) u[i] = p[in_vr[i]];
+}
 
 static int prepare(gf_data *dd, gf_msg *msg)
 {
     const double *p = dd->val;
     double *d = dd->d;
-    if (!(b_eff_at(p, p[SMC_DT]) >= 0.0)) return interference(p, p[SMC_DT], "", msg, GF_ERROR);
+    if (!(b_eff_temps(p, p[SMC_DT], p[SMC_DT_2], p[SMC_DT_H]) >= 0.0))
+        return interference(p, p[SMC_DT], p[SMC_DT_2], p[SMC_DT_H], "", msg, GF_ERROR);
     gf_spur_geometry g;
     gf_spur_geometry_of(p[SMC_MODULE], p[SMC_Z1], p[SMC_Z2], p[SMC_ALPHA], p[SMC_HA], &g);
     d[D_RB1] = g.rb1;
@@ -143,10 +177,7 @@ static int set_input_derivative(gf_data *dd, size_t vr, int order, double value,
     if (order != 1)
         return gf_msg_set(msg, GF_ERROR, "order %d of %s is not interpolated: inputs are extrapolated linearly "
                           "(order 1 only)", order, vars[vr].name);
-    if (!extrapolated(vr))
-        return gf_msg_set(msg, GF_ERROR, "%s has no derivative here: it is held over a step (only phi_1, w_1, "
-                          "phi_2, w_2 and dT are extrapolated)", vars[vr].name);
-    const size_t k = vr - SMC_PHI_1; /* vr is a Real input: phi_1 .. dT */
+    const size_t k = input_index(vr); /* vr is a Real input */
     dd->d[D_DER + k] = value;
     if (k == IN_PHI1) dd->d[D_PHI1_SET] = 1.0;
     if (k == IN_PHI2) dd->d[D_PHI2_SET] = 1.0;
@@ -155,7 +186,7 @@ static int set_input_derivative(gf_data *dd, size_t vr, int order, double value,
 
 static void input_set(gf_data *dd, size_t vr)
 {
-    if (dd->d[D_END_VALID] != 0.0 && extrapolated(vr)) dd->d[D_END + (vr - SMC_PHI_1)] = dd->val[vr];
+    if (dd->d[D_END_VALID] != 0.0) dd->d[D_END + input_index(vr)] = dd->val[vr];
 }
 
 /* The mesh along the extrapolated motion of one step, s in [0, h] from its start. */
@@ -166,7 +197,8 @@ typedef struct {
     double phi1, v1, w1, a1, w2, a2; /* phi_1(s) = phi1 + v1 s, w_i(s) = w_i + a_i s */
     double q0, dq;                   /* q = r_b1 phi_1 - r_b2 phi_2 = q0 + dq s */
     double vrel, dvrel;              /* r_b1 w_1 - r_b2 w_2 = vrel + dvrel s */
-    double dT, dTd, b0;              /* dT(s) = dT + dTd s; b0: b' when dTd == 0 */
+    double dT, dTd, b0;              /* dT(s) = dT + dTd s; b0: b' when no temperature moves */
+    double t2, t2d, th, thd;         /* dT_2(s) = t2 + t2d s, dT_h(s) = th + thd s */
 } coupling_ctx;
 
 typedef struct {
@@ -199,12 +231,17 @@ static void make_ctx(const gf_data *dd, const double *u, const double *der, coup
     c->dvrel = c->rb1 * a1 - c->rb2 * a2;
     c->dT = u[IN_DT];
     c->dTd = der ? der[IN_DT] : 0.0;
-    c->b0 = b_eff_at(p, u[IN_DT]);
+    c->t2 = u[IN_DT2];
+    c->t2d = der ? der[IN_DT2] : 0.0;
+    c->th = u[IN_DTH];
+    c->thd = der ? der[IN_DTH] : 0.0;
+    c->b0 = b_eff_temps(p, c->dT, c->t2, c->th);
 }
 
 static double b_at(const coupling_ctx *c, double s)
 {
-    return (c->dTd == 0.0) ? c->b0 : b_eff_at(c->p, c->dT + c->dTd * s);
+    if (c->dTd == 0.0 && c->t2d == 0.0 && c->thd == 0.0) return c->b0;
+    return b_eff_temps(c->p, c->dT + c->dTd * s, c->t2 + c->t2d * s, c->th + c->thd * s);
 }
 
 /* x(s) alone (for locating contact changes). */
@@ -296,12 +333,13 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     double *d = dd->d;
     const double h = t_end - dd->time;
     double u[N_IN];
-    for (int i = 0; i < N_IN; ++i) u[i] = p[SMC_PHI_1 + i];
+    inputs_of(p, u);
     coupling_ctx c;
     make_ctx(dd, u, d + D_DER, &c);
     if (!(b_at(&c, h) >= 0.0))
-        return interference(p, c.dT + c.dTd * h, " at the end of the step (dT extrapolated with its derivative)",
-                            msg, GF_INCOMPLETE);
+        return interference(p, c.dT + c.dTd * h, c.t2 + c.t2d * h, c.th + c.thd * h,
+                            " at the end of the step (the temperatures extrapolated with their derivatives)", msg,
+                            GF_INCOMPLETE);
     const int harm = c.law.n_harm > 1 ? c.law.n_harm : 1;
     const double span = c.law.z1 * harm * fabs(c.v1) * h;
     const double n = fmax(1.0, ceil(span / PIECE_PHASE));
@@ -324,6 +362,8 @@ static int do_step(gf_data *dd, double t_end, gf_msg *msg)
     d[D_END + IN_PHI2] = u[IN_PHI2] + h * (d[D_PHI2_SET] != 0.0 ? d[D_DER + IN_PHI2] : u[IN_W2]);
     d[D_END + IN_W2] = c.w2 + c.a2 * h;
     d[D_END + IN_DT] = c.dT + c.dTd * h;
+    d[D_END + IN_DT2] = c.t2 + c.t2d * h;
+    d[D_END + IN_DTH] = c.th + c.thd * h;
     d[D_END_VALID] = 1.0;
     for (int i = 0; i < N_IN; ++i) d[D_DER + i] = 0.0; /* derivatives hold for one step */
     d[D_PHI1_SET] = d[D_PHI2_SET] = 0.0;
@@ -338,7 +378,7 @@ static void outputs(gf_data *dd)
     const double *d = dd->d;
     double *o = dd->val;
     double u[N_IN];
-    for (int i = 0; i < N_IN; ++i) u[i] = (d[D_END_VALID] != 0.0) ? d[D_END + i] : o[SMC_PHI_1 + i];
+    for (int i = 0; i < N_IN; ++i) u[i] = (d[D_END_VALID] != 0.0) ? d[D_END + i] : o[in_vr[i]];
     coupling_ctx c;
     make_ctx(dd, u, NULL, &c);
     mesh_point m;
@@ -352,7 +392,7 @@ static void outputs(gf_data *dd)
     o[SMC_DTE] = m.x;
     o[SMC_CONTACT] = gf_dead_zone_region(m.x, m.xd, m.b);
     o[SMC_B_EFF] = m.b;
-    o[SMC_DELTA_B] = delta_b(o, u[IN_DT]);
+    o[SMC_DELTA_B] = delta_b(o, u);
     o[SMC_K_MESH] = m.k;
     o[SMC_N_PIECES] = d[D_PIECES];
     o[SMC_N_EVENTS] = d[D_EVENTS];
@@ -379,7 +419,9 @@ static const gf_dependency me_dependencies[] = {
 /* The mesh at the current inputs. */
 static void me_point(const gf_data *dd, coupling_ctx *c, mesh_point *m)
 {
-    make_ctx(dd, dd->val + SMC_PHI_1, NULL, c);
+    double u[N_IN];
+    inputs_of(dd->val, u);
+    make_ctx(dd, u, NULL, c);
     eval(c, 0.0, m);
 }
 
@@ -396,7 +438,9 @@ static void me_eval(gf_data *dd)
     o[SMC_DTE] = m.x;
     o[SMC_CONTACT] = gf_dead_zone_region(m.x, m.xd, m.b);
     o[SMC_B_EFF] = m.b;
-    o[SMC_DELTA_B] = delta_b(o, o[SMC_DT]);
+    double u[N_IN];
+    inputs_of(o, u);
+    o[SMC_DELTA_B] = delta_b(o, u);
     o[SMC_K_MESH] = m.k;
     o[SMC_GAP_DRIVE] = m.x - m.b;
     o[SMC_GAP_BACK] = m.x + m.b;
@@ -452,11 +496,14 @@ static const gf_unit units[] = { GF_MESH_UNITS };
 static const gf_display_unit display_units[] = { GF_MESH_DISPLAY_UNITS };
 
 /* Earlier releases (CHANGELOG.md). */
+#define CHANGE_1_4 "1.4.0 extrapolates the new inputs dT_2 and dT_h over a step: a state holds four more discrete values"
 static const gf_release releases[] = {
-    { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", NULL, SMC_N_VARS_1_1 }, /* 1.1.0: state machine conformed */
-    { "{8439a0c4-c421-4976-9f88-8b7d72169d08}", "1.1.0", NULL, SMC_N_VARS_1_1 }, /* 1.2.0: Model Exchange */
-    { "{6b40d32d-0c31-4e6a-ab1b-9e9737193e56}", "1.2.0", NULL, SMC_N_VARS_1_3 }, /* 1.3.0: the inputs start at a loaded mesh */
-    { "{e55cc8df-dea9-44cd-a268-8aeeb8ad597a}", "1.3.0", NULL, SMC_N_VARS_1_3 }, /* 1.4.0 appended the split temperatures */
+    /* 1.4.0 added the split temperatures, whose inputs dT_2 and dT_h are extrapolated like dT: four more discrete
+     * values in a state, so no earlier state restores */
+    { "{5d0c8f3a-2b9e-4c71-a6d4-8e13f0b7c952}", "1.0.0", CHANGE_1_4, SMC_N_VARS_1_1 },
+    { "{8439a0c4-c421-4976-9f88-8b7d72169d08}", "1.1.0", CHANGE_1_4, SMC_N_VARS_1_1 },
+    { "{6b40d32d-0c31-4e6a-ab1b-9e9737193e56}", "1.2.0", CHANGE_1_4, SMC_N_VARS_1_3 },
+    { "{e55cc8df-dea9-44cd-a268-8aeeb8ad597a}", "1.3.0", CHANGE_1_4, SMC_N_VARS_1_3 },
 };
 
 /* Terminals (FMI 3.0 terminalsAndIcons.xml; the FMI 2.0 names map to them as README.md tabulates). */
