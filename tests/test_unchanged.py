@@ -9,7 +9,8 @@ The FMUs of :data:`BASELINE` are built from git history with that commit's own b
 Skipped where git or the commit is missing (a shallow or exported copy). A change that is meant to change results
 moves :data:`BASELINE` forward, in a commit of its own, with the reason in CHANGELOG.md. The baselines so far:
 3ae939c (before the version-neutral instance core, which changed no result), 0b80aa1 (the default experiments of
-SpurGearPair, GearThermal, Inertia and SpurGearMeshCoupling move: their input start values changed).
+SpurGearPair, GearThermal, Inertia and SpurGearMeshCoupling move: their input start values changed). Models whose
+state layout changed on purpose (:data:`STATE_CHANGED`) keep the first check and must refuse the old state by name.
 """
 
 from __future__ import annotations
@@ -25,11 +26,14 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 
 from gearfmu.fmi.build import MODELS, build_fmu
-from gearfmu.fmi.fmu import GearFMU
+from gearfmu.fmi.fmu import FMUError, GearFMU
 
 BASELINE = "0b80aa1"
 ROOT = Path(__file__).resolve().parent.parent
 STEP = {"SpurGearMesh": 1.0}  # the others: 0.01 s
+#: Models whose state layout changed on purpose since the baseline, with the reason their refusal must name
+#: (CHANGELOG.md): their earlier states are refused by name instead of restoring.
+STATE_CHANGED = {"SpurGearMeshCoupling": "1.4.0 extrapolates the new inputs dT_2 and dT_h over a step"}
 
 _OLD = """
 import json, sys
@@ -99,6 +103,12 @@ def test_default_experiment_is_bit_identical(old, model, fmi, tmp_path):
 def test_a_state_of_the_previous_release_restores_and_continues_bit_identically(old, model, tmp_path):
     _in_baseline(old, model)
     new = build_fmu(model, tmp_path, 2).path
+    if model in STATE_CHANGED:
+        with GearFMU(new) as f, pytest.raises(FMUError, match=rf"saved by {model} .*cannot restore it: "
+                                              rf"{STATE_CHANGED[model]}"):
+            f.setup()
+            f.restore_state((old / f"{model}.state").read_bytes())
+        return
     with GearFMU(new) as f:
         f.setup()
         f.restore_state((old / f"{model}.state").read_bytes())
