@@ -1,4 +1,4 @@
-"""The engineer's gear file: units at every entry point, backlash from tolerances, the CLI's --gear (issue 38)."""
+"""The engineer's gear file: units at every entry point, backlash from tolerances, the CLI's --gear."""
 
 from __future__ import annotations
 

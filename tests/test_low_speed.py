@@ -1,4 +1,4 @@
-"""Every speed down to 1 rpm with the default integrator (issue 38 §3): the semi-analytic tables hold up to 65536
+"""Every speed down to 1 rpm with the default integrator: the semi-analytic tables hold up to 65536
 sub-intervals per forcing period, against DOP853; run lengths scaled by the damping time."""
 
 from __future__ import annotations

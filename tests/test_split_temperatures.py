@@ -1,5 +1,5 @@
 """Eq. 6 generalised: pinion, wheel and housing each with their own temperature rise and expansion coefficient
-(SpurGearMesh 2.4.0, SpurGearPair 1.6.0, SpurGearMeshCoupling 1.4.0; issue 38)."""
+(SpurGearMesh 2.4.0, SpurGearPair 1.6.0, SpurGearMeshCoupling 1.4.0)."""
 
 from __future__ import annotations
 
